@@ -1,0 +1,83 @@
+//! The precomputed brackets of the paper, exactly: the Gaunt tensor (Eq. 5),
+//! the clamped-cosine matrix K of the normal frame (Eq. 11), the ZH-rotation
+//! brackets (Eq. 10), the clamped-cosine zonal coefficients and √(4π) (Eq. 9).
+
+mod cosine;
+mod gaunt;
+
+use serde::Serialize;
+
+use crate::exact::Radical;
+
+pub use cosine::{
+    clamped_cosine_convolution, clamped_cosine_local, clamped_cosine_zh, clamped_cosine_zonal,
+    diffuse_from_product,
+};
+pub use gaunt::gaunt;
+
+/// The largest band count every bracket supports.
+pub const MAX_BANDS: u32 = 16;
+
+/// Γ_ijk or a bracket with the same three indices.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TripleEntry {
+    pub i: usize,
+    pub j: usize,
+    pub k: usize,
+    pub value: Radical,
+}
+
+/// K_ik.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PairEntry {
+    pub i: usize,
+    pub k: usize,
+    pub value: Radical,
+}
+
+/// The brackets that `shgen coeffs` lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Bracket {
+    /// Γ_ijk = ∫ Y_i Y_j Y_k dω (Eq. 5).
+    Gaunt,
+    /// K_ik = ∫_{z≥0} Y_i Y_k z dω (Eq. 11).
+    CosLocal,
+    /// Γ_ijk·√(4π/(2l_j+1))·z_{l_j} (Eq. 10).
+    CosZh,
+    /// The Eq. 10 bracket restricted to l_j < 3.
+    CosZh3,
+    /// z_l of the clamped cosine.
+    CosZonal,
+}
+
+/// One non-zero entry of any bracket, with the indices it has.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Entry {
+    /// (name, value) pairs: i/j/k, i/k, or l.
+    pub indices: Vec<(&'static str, usize)>,
+    pub value: Radical,
+}
+
+/// The non-zero entries of `bracket` at `bands` bands, in index order.
+pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
+    let triples = |t: Vec<TripleEntry>| -> Vec<Entry> {
+        t.into_iter()
+            .map(|e| Entry { indices: vec![("i", e.i), ("j", e.j), ("k", e.k)], value: e.value })
+            .collect()
+    };
+    match bracket {
+        Bracket::Gaunt => triples(gaunt(bands)),
+        Bracket::CosZh => triples(clamped_cosine_zh(bands, bands)),
+        Bracket::CosZh3 => triples(clamped_cosine_zh(bands, 3)),
+        Bracket::CosLocal => clamped_cosine_local(bands)
+            .into_iter()
+            .map(|e| Entry { indices: vec![("i", e.i), ("k", e.k)], value: e.value })
+            .collect(),
+        Bracket::CosZonal => (0..bands)
+            .map(|l| (l, clamped_cosine_zonal(l)))
+            .filter(|(_, z)| !z.is_zero())
+            .map(|(l, value)| Entry { indices: vec![("l", l as usize)], value })
+            .collect(),
+    }
+}

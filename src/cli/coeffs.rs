@@ -1,0 +1,94 @@
+//! `shgen coeffs`: the non-zero entries of a bracket, exact and as f64.
+
+use std::io::Write;
+
+use serde::Serialize;
+
+use crate::brackets::{self, Bracket, MAX_BANDS};
+
+use super::{Failure, parse_bands};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Which bracket to list.
+    #[arg(long, value_enum)]
+    bracket: Bracket,
+    /// Number of bands N (l = 0..N-1), 1 to 16.
+    #[arg(long, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
+    bands: u32,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Format {
+    Json,
+    Table,
+}
+
+#[derive(Serialize)]
+struct Listing {
+    bracket: Bracket,
+    bands: u32,
+    entries: Vec<Row>,
+}
+
+#[derive(Serialize)]
+struct Row {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    i: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    j: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    k: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    l: Option<usize>,
+    exact: String,
+    value: f64,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let entries = brackets::entries(args.bracket, args.bands);
+    let rows: Vec<Row> = entries
+        .iter()
+        .map(|e| {
+            let index = |name: &str| e.indices.iter().find(|(n, _)| *n == name).map(|&(_, v)| v);
+            Row {
+                i: index("i"),
+                j: index("j"),
+                k: index("k"),
+                l: index("l"),
+                exact: e.value.to_string(),
+                value: e.value.to_f64(),
+            }
+        })
+        .collect();
+    let text = match args.format {
+        Format::Json => {
+            let listing = Listing { bracket: args.bracket, bands: args.bands, entries: rows };
+            serde_json::to_string_pretty(&listing).expect("listing serialises") + "\n"
+        }
+        Format::Table => table(&entries, &rows),
+    };
+    std::io::stdout()
+        .write_all(text.as_bytes())
+        .map_err(|e| Failure::other(format!("cannot write to stdout: {e}")))
+}
+
+fn table(entries: &[brackets::Entry], rows: &[Row]) -> String {
+    let names: Vec<&str> = entries.first().map(|e| e.indices.iter().map(|(n, _)| *n).collect()).unwrap_or_default();
+    let exact_width = rows.iter().map(|r| r.exact.len()).max().unwrap_or(5).max(5);
+    let mut out = String::new();
+    for name in &names {
+        out += &format!("{name:>4} ");
+    }
+    out += &format!(" {:<exact_width$}  value\n", "exact");
+    for (entry, row) in entries.iter().zip(rows) {
+        for (_, v) in &entry.indices {
+            out += &format!("{v:>4} ");
+        }
+        out += &format!(" {:<exact_width$}  {:e}\n", row.exact, row.value);
+    }
+    out
+}

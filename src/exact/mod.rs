@@ -1,0 +1,14 @@
+//! Exact arithmetic: radicals ±√r·π^(h/2), exact real spherical harmonics,
+//! exact integrals, and correct rounding to f32 and f64.
+
+mod integrate;
+mod radical;
+mod rounding;
+mod sh;
+
+pub use integrate::{
+    Domain, Integrator, azimuthal_integral, integrate_polynomial, monomial_integral, z_moment,
+};
+pub use radical::{Radical, rational_sqrt};
+pub use rounding::{Format, pi_bounds, round_rational};
+pub use sh::{Harmonic, Polynomial, basis, binomial, coefficient_count, degree_order, factorial, index};

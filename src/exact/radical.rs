@@ -1,0 +1,247 @@
+//! Exact numbers of the form ±√r·π^(h/2), with r rational and h an integer.
+//!
+//! Every bracket of the paper is one such number. Products and quotients
+//! stay in the form; a sum does only when both terms share √r up to a
+//! rational factor and the same power of π.
+
+use std::fmt;
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use super::rounding::{self, Format};
+
+/// sign·√square·π^(pi_half/2). Canonical: zero has square 0 and pi_half 0.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Radical {
+    sign: i8,
+    square: BigRational,
+    pi_half: i32,
+}
+
+impl Radical {
+    pub fn zero() -> Self {
+        Radical { sign: 0, square: BigRational::zero(), pi_half: 0 }
+    }
+
+    pub fn one() -> Self {
+        Self::from_rational(BigRational::one())
+    }
+
+    pub fn from_integer(n: i64) -> Self {
+        Self::from_rational(BigRational::from_integer(n.into()))
+    }
+
+    pub fn from_rational(q: BigRational) -> Self {
+        let sign = sign_of(&q);
+        Self::build(sign, &q * &q, 0)
+    }
+
+    /// √q for q ≥ 0.
+    pub fn sqrt(q: BigRational) -> Self {
+        assert!(!q.is_negative(), "square root of a negative rational");
+        let sign = sign_of(&q);
+        Self::build(sign, q, 0)
+    }
+
+    /// π^(half/2).
+    pub fn pi_power(half: i32) -> Self {
+        Self::build(1, BigRational::one(), half)
+    }
+
+    /// sign·√square·π^(pi_half/2); square must be ≥ 0.
+    pub fn new(sign: i8, square: BigRational, pi_half: i32) -> Self {
+        assert!(!square.is_negative(), "negative radicand");
+        Self::build(sign, square, pi_half)
+    }
+
+    fn build(sign: i8, square: BigRational, pi_half: i32) -> Self {
+        if sign == 0 || square.is_zero() {
+            return Self::zero();
+        }
+        Radical { sign: sign.signum(), square, pi_half }
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.sign == 0
+    }
+
+    pub fn is_one(&self) -> bool {
+        self.sign == 1 && self.pi_half == 0 && self.square.is_one()
+    }
+
+    /// -1, 0 or +1.
+    pub fn signum(&self) -> i8 {
+        self.sign
+    }
+
+    /// The radicand r of |x| = √r·π^(h/2).
+    pub fn square(&self) -> &BigRational {
+        &self.square
+    }
+
+    pub fn pi_half(&self) -> i32 {
+        self.pi_half
+    }
+
+    pub fn abs(&self) -> Self {
+        Self::build(self.sign.abs(), self.square.clone(), self.pi_half)
+    }
+
+    pub fn neg(&self) -> Self {
+        Self::build(-self.sign, self.square.clone(), self.pi_half)
+    }
+
+    pub fn mul(&self, other: &Radical) -> Self {
+        Self::build(
+            self.sign * other.sign,
+            &self.square * &other.square,
+            self.pi_half + other.pi_half,
+        )
+    }
+
+    /// self / other; other must be non-zero.
+    pub fn div(&self, other: &Radical) -> Self {
+        assert!(!other.is_zero(), "division by an exact zero");
+        Self::build(
+            self.sign * other.sign,
+            &self.square / &other.square,
+            self.pi_half - other.pi_half,
+        )
+    }
+
+    /// The rational value when the number is rational.
+    pub fn to_rational(&self) -> Option<BigRational> {
+        if self.pi_half != 0 {
+            return None;
+        }
+        let root = rational_sqrt(&self.square)?;
+        Some(if self.sign < 0 { -root } else { root })
+    }
+
+    /// The exact sum, when it is again a single radical.
+    pub fn checked_add(&self, other: &Radical) -> Option<Radical> {
+        if self.is_zero() {
+            return Some(other.clone());
+        }
+        if other.is_zero() {
+            return Some(self.clone());
+        }
+        if self.pi_half != other.pi_half {
+            return None;
+        }
+        // other = self.sign'·√(self.square)·ratio, with ratio rational.
+        let ratio = rational_sqrt(&(&other.square / &self.square))?;
+        let mut factor = BigRational::from_integer(self.sign.into());
+        let signed_ratio = if other.sign < 0 { -ratio } else { ratio };
+        factor += signed_ratio;
+        let sign = sign_of(&factor);
+        Some(Self::build(sign, &self.square * &factor * &factor, self.pi_half))
+    }
+
+    /// The nearest f64 (ties to even), rounded once from the exact value.
+    pub fn to_f64(&self) -> f64 {
+        self.round(Format::F64)
+    }
+
+    /// The nearest f32 (ties to even), rounded once from the exact value.
+    pub fn to_f32(&self) -> f32 {
+        // The f64 carries a value that is exactly an f32.
+        self.round(Format::F32) as f32
+    }
+
+    fn round(&self, format: Format) -> f64 {
+        if let Some(q) = self.to_rational() {
+            return rounding::round_rational(&q, format);
+        }
+        let mut bits = 96u64;
+        loop {
+            let (lo, hi) = self.magnitude_bounds(bits);
+            let (lo, hi) = (
+                rounding::round_rational(&lo, format),
+                rounding::round_rational(&hi, format),
+            );
+            if lo == hi {
+                return if self.sign < 0 { -lo } else { lo };
+            }
+            bits *= 2;
+        }
+    }
+
+    /// Rational bounds on |self| whose relative width shrinks like 2^-bits.
+    fn magnitude_bounds(&self, bits: u64) -> (BigRational, BigRational) {
+        let (pi_lo, pi_hi) = rounding::pi_bounds(bits + 8 * self.pi_half.unsigned_abs() as u64);
+        let power = self.pi_half.unsigned_abs() as usize;
+        let (lo_pi, hi_pi) = (pow(&pi_lo, power), pow(&pi_hi, power));
+        let (lo_sq, hi_sq) = if self.pi_half >= 0 {
+            (&self.square * lo_pi, &self.square * hi_pi)
+        } else {
+            (&self.square / hi_pi, &self.square / lo_pi)
+        };
+        (
+            rounding::sqrt_bounds(&lo_sq, bits).0,
+            rounding::sqrt_bounds(&hi_sq, bits).1,
+        )
+    }
+}
+
+fn pow(base: &BigRational, exp: usize) -> BigRational {
+    (0..exp).fold(BigRational::one(), |acc, _| acc * base)
+}
+
+fn sign_of(q: &BigRational) -> i8 {
+    if q.is_zero() {
+        0
+    } else if q.is_negative() {
+        -1
+    } else {
+        1
+    }
+}
+
+/// √q when it is rational.
+pub fn rational_sqrt(q: &BigRational) -> Option<BigRational> {
+    let n = integer_sqrt(q.numer())?;
+    let d = integer_sqrt(q.denom())?;
+    Some(BigRational::new(n, d))
+}
+
+fn integer_sqrt(n: &BigInt) -> Option<BigInt> {
+    if n.is_negative() {
+        return None;
+    }
+    let root = n.sqrt();
+    (&root * &root == *n).then_some(root)
+}
+
+impl fmt::Display for Radical {
+    /// `0`, `1/4`, `sqrt(3/16)`, `-sqrt(5/7)/sqrt(pi)`, `2*pi^(3/2)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_zero() {
+            return write!(f, "0");
+        }
+        if self.sign < 0 {
+            write!(f, "-")?;
+        }
+        let magnitude = match rational_sqrt(&self.square) {
+            Some(q) if q.is_one() && self.pi_half > 0 => None,
+            Some(q) => Some(q.to_string()),
+            None => Some(format!("sqrt({})", self.square)),
+        };
+        let h = self.pi_half;
+        let pi = match h.abs() {
+            0 => String::new(),
+            1 => "sqrt(pi)".to_string(),
+            2 => "pi".to_string(),
+            a if a % 2 == 0 => format!("pi^{}", a / 2),
+            a => format!("pi^({a}/2)"),
+        };
+        match (magnitude, h.signum()) {
+            (Some(m), 0) => write!(f, "{m}"),
+            (Some(m), 1) => write!(f, "{m}*{pi}"),
+            (None, _) => write!(f, "{pi}"),
+            (Some(m), _) => write!(f, "{m}/{pi}"),
+        }
+    }
+}

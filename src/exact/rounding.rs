@@ -1,0 +1,164 @@
+//! Correct rounding of exact values to binary floating point.
+//!
+//! A value is enclosed in a rational interval that shrinks as the working
+//! precision grows (Ziv's strategy); it is rounded once both ends of the
+//! interval round to the same float.
+
+use num_bigint::{BigInt, BigUint, Sign};
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+/// The binary formats shgen rounds to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    F32,
+    F64,
+}
+
+impl Format {
+    fn mantissa_bits(self) -> u64 {
+        match self {
+            Format::F32 => 24,
+            Format::F64 => 53,
+        }
+    }
+
+    /// Exponent of the least significant bit of the smallest subnormal.
+    fn min_lsb_exponent(self) -> i64 {
+        match self {
+            Format::F32 => -149,
+            Format::F64 => -1074,
+        }
+    }
+
+    /// Exponent at which values overflow to infinity.
+    fn overflow_exponent(self) -> i64 {
+        match self {
+            Format::F32 => 128,
+            Format::F64 => 1024,
+        }
+    }
+}
+
+/// Rounds a rational to the nearest float of `format`, ties to even, as f64.
+pub fn round_rational(value: &BigRational, format: Format) -> f64 {
+    if value.is_zero() {
+        return 0.0;
+    }
+    let negative = value.is_negative();
+    let numer = value.numer().magnitude().clone();
+    let denom = value.denom().magnitude().clone();
+    let magnitude = round_positive(&numer, &denom, format);
+    if negative { -magnitude } else { magnitude }
+}
+
+fn round_positive(numer: &BigUint, denom: &BigUint, format: Format) -> f64 {
+    // Choose the exponent e of the last kept bit: numer/denom = q·2^e with
+    // q holding `mantissa_bits` bits (fewer for subnormals).
+    let mantissa_bits = format.mantissa_bits() as i64;
+    let mut e = numer.bits() as i64 - denom.bits() as i64 - mantissa_bits;
+    // Make sure 2^(bits-1) <= numer/denom / 2^e < 2^bits.
+    loop {
+        let (q, _) = scaled_div(numer, denom, e);
+        if q.bits() as i64 > mantissa_bits {
+            e += 1;
+        } else if (q.bits() as i64) < mantissa_bits {
+            e -= 1;
+        } else {
+            break;
+        }
+    }
+    let e = e.max(format.min_lsb_exponent());
+    let (mut q, remainder_twice_cmp) = scaled_div(numer, denom, e);
+    // remainder_twice_cmp: ordering of 2·remainder against the divisor.
+    let round_up = match remainder_twice_cmp {
+        std::cmp::Ordering::Greater => true,
+        std::cmp::Ordering::Equal => q.is_odd(),
+        std::cmp::Ordering::Less => false,
+    };
+    if round_up {
+        q += 1u32;
+    }
+    let top = q.bits() as i64 + e;
+    if top > format.overflow_exponent() {
+        return f64::INFINITY;
+    }
+    // q fits in 54 bits, so the conversion and the scaling below are exact.
+    let q = u64::try_from(&q).expect("mantissa fits in 64 bits") as f64;
+    q * 2f64.powi(e as i32)
+}
+
+/// Returns floor(numer / denom / 2^e) and how twice the remainder compares to
+/// the divisor.
+fn scaled_div(numer: &BigUint, denom: &BigUint, e: i64) -> (BigUint, std::cmp::Ordering) {
+    let (n, d) = if e >= 0 {
+        (numer.clone(), denom << (e as u64))
+    } else {
+        (numer << ((-e) as u64), denom.clone())
+    };
+    let (q, r) = n.div_rem(&d);
+    let twice = r << 1u32;
+    (q, twice.cmp(&d))
+}
+
+/// Rational bounds on π with a width below 2^-bits, from Machin's formula.
+pub fn pi_bounds(bits: u64) -> (BigRational, BigRational) {
+    // Fixed point with `guard` extra bits; each arctan term is truncated, so
+    // the absolute error of each series stays below (terms + 2) units.
+    let guard = 16u64;
+    let scale_bits = bits + guard;
+    let one = BigInt::one() << scale_bits;
+    let (a5, err5) = arctan_inverse(5, &one);
+    let (a239, err239) = arctan_inverse(239, &one);
+    let approx = a5 * 16 - a239 * 4;
+    let error = BigInt::from(16 * err5 + 4 * err239);
+    let denom = BigInt::one() << scale_bits;
+    (
+        BigRational::new(&approx - &error, denom.clone()),
+        BigRational::new(&approx + &error, denom),
+    )
+}
+
+/// arctan(1/x) in fixed point with unit `one`, and a bound on the error in units.
+fn arctan_inverse(x: u64, one: &BigInt) -> (BigInt, u64) {
+    let x2 = BigInt::from(x * x);
+    let mut power = one / BigInt::from(x);
+    let mut sum = power.clone();
+    let mut n = 1u64;
+    let mut terms = 1u64;
+    loop {
+        power /= &x2;
+        if power.is_zero() {
+            break;
+        }
+        let term = &power / BigInt::from(2 * n + 1);
+        if n % 2 == 1 {
+            sum -= term;
+        } else {
+            sum += term;
+        }
+        n += 1;
+        terms += 1;
+    }
+    // Each division truncates by less than one unit; the tail of the
+    // alternating series is below the last (zero) power, so below one unit.
+    (sum, 2 * terms + 2)
+}
+
+/// Rational bounds [lo, hi] on √a for a ≥ 0, with relative width about 2^-bits.
+pub fn sqrt_bounds(a: &BigRational, bits: u64) -> (BigRational, BigRational) {
+    if a.is_zero() {
+        return (BigRational::zero(), BigRational::zero());
+    }
+    // √(p/q) = √(p·q·4^k) / (q·2^k)
+    let p = a.numer().magnitude();
+    let q = a.denom().magnitude();
+    let k = bits + q.bits() + 2;
+    let radicand: BigUint = (p * q) << (2 * k);
+    let root = radicand.sqrt();
+    let denom = BigInt::from(q << k);
+    let lo = BigInt::from_biguint(Sign::Plus, root.clone());
+    let hi = if &root * &root == radicand { lo.clone() } else { &lo + 1 };
+    (BigRational::new(lo, denom.clone()), BigRational::new(hi, denom))
+}
