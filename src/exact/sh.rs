@@ -17,7 +17,7 @@ use super::radical::Radical;
 
 /// The ACN index of (l, m): l(l+1) + m.
 pub fn index(l: u32, m: i32) -> usize {
-    (l * (l + 1)) as usize + m as isize as usize
+    (i64::from(l * (l + 1)) + i64::from(m)) as usize
 }
 
 /// The (l, m) of an ACN index.
