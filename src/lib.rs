@@ -6,3 +6,6 @@
 pub mod brackets;
 pub mod cli;
 pub mod exact;
+pub mod ir;
+pub mod methods;
+pub mod passes;

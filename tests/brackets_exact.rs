@@ -22,7 +22,11 @@ fn gaunt_non_zero_counts_match_math_md() {
 fn cosine_matrix_non_zero_counts_match_math_md() {
     let expected = [6, 19, 42, 77, 126, 191, 274, 377];
     for (bands, want) in (2..=9).zip(expected) {
-        assert_eq!(brackets::clamped_cosine_local(bands).len(), want, "bands {bands}");
+        assert_eq!(
+            brackets::clamped_cosine_local(bands).len(),
+            want,
+            "bands {bands}"
+        );
     }
 }
 
@@ -52,11 +56,24 @@ fn cosine_matrix_at_three_bands_matches_math_md() {
     let k = brackets::clamped_cosine_local(3);
     assert_eq!(k.len(), expected.len());
     for &((i, j), want) in expected {
-        let entry = k.iter().find(|e| e.i == i && e.k == j).unwrap_or_else(|| panic!("K{i},{j} missing"));
-        assert!((entry.value.to_f64() - want).abs() < 5e-8, "K{i},{j} = {}", entry.value);
+        let entry = k
+            .iter()
+            .find(|e| e.i == i && e.k == j)
+            .unwrap_or_else(|| panic!("K{i},{j} missing"));
+        assert!(
+            (entry.value.to_f64() - want).abs() < 5e-8,
+            "K{i},{j} = {}",
+            entry.value
+        );
     }
     // The rational ones are exact, and K0,2 = 1/(2√3) exactly.
-    let at = |i: usize, j: usize| k.iter().find(|e| e.i == i && e.k == j).unwrap().value.clone();
+    let at = |i: usize, j: usize| {
+        k.iter()
+            .find(|e| e.i == i && e.k == j)
+            .unwrap()
+            .value
+            .clone()
+    };
     assert_eq!(at(0, 0), Radical::from_rational(rational(1, 4)));
     assert_eq!(at(4, 4), Radical::from_rational(rational(5, 32)));
     assert_eq!(at(0, 2), Radical::sqrt(rational(1, 12)));
@@ -64,7 +81,9 @@ fn cosine_matrix_at_three_bands_matches_math_md() {
 
 #[test]
 fn clamped_cosine_zonal_coefficients_match_math_md() {
-    let expected = [0.886227, 1.023327, 0.495416, 0.0, -0.110778, 0.0, 0.049927, 0.0, -0.028547];
+    let expected = [
+        0.886227, 1.023327, 0.495416, 0.0, -0.110778, 0.0, 0.049927, 0.0, -0.028547,
+    ];
     for (l, want) in expected.iter().enumerate() {
         let z = brackets::clamped_cosine_zonal(l as u32);
         assert!((z.to_f64() - want).abs() < 5e-7, "z_{l} = {z}");
@@ -81,7 +100,10 @@ fn odd_zonal_coefficients_above_one_are_exactly_zero() {
 #[test]
 fn convolution_factors_follow_the_closed_form() {
     // Â_l = 2π·(−1)^(l/2−1)/((l+2)(l−1)) · l!/(2^l·((l/2)!)²) for even l ≥ 2.
-    assert_eq!(brackets::clamped_cosine_convolution(0), Radical::pi_power(2));
+    assert_eq!(
+        brackets::clamped_cosine_convolution(0),
+        Radical::pi_power(2)
+    );
     assert_eq!(
         brackets::clamped_cosine_convolution(1),
         Radical::from_rational(rational(2, 3)).mul(&Radical::pi_power(2))
@@ -92,7 +114,11 @@ fn convolution_factors_follow_the_closed_form() {
             BigInt::from(2) * shgen::exact::factorial(l),
             BigInt::from((l + 2) * (l - 1)) * (BigInt::from(1) << l) * &half * &half,
         );
-        let signed = if (l / 2 - 1) % 2 == 0 { magnitude } else { -magnitude };
+        let signed = if (l / 2 - 1) % 2 == 0 {
+            magnitude
+        } else {
+            -magnitude
+        };
         let want = Radical::from_rational(signed).mul(&Radical::pi_power(2));
         assert_eq!(brackets::clamped_cosine_convolution(l), want, "l = {l}");
     }
@@ -148,9 +174,15 @@ fn gaunt_with_constant_harmonic_is_exactly_delta_over_sqrt_four_pi() {
 fn cosine_matrix_is_exactly_symmetric_and_diagonal_in_m() {
     let k = brackets::clamped_cosine_local(9);
     for e in &k {
-        let mirror = k.iter().find(|t| t.i == e.k && t.k == e.i).expect("mirror entry");
+        let mirror = k
+            .iter()
+            .find(|t| t.i == e.k && t.k == e.i)
+            .expect("mirror entry");
         assert_eq!(mirror.value, e.value);
-        assert_eq!(shgen::exact::degree_order(e.i).1, shgen::exact::degree_order(e.k).1);
+        assert_eq!(
+            shgen::exact::degree_order(e.i).1,
+            shgen::exact::degree_order(e.k).1
+        );
     }
 }
 
@@ -189,14 +221,25 @@ fn every_bracket_supports_sixteen_bands() {
 #[test]
 fn radicals_print_and_round_exactly() {
     assert_eq!(Radical::sqrt(rational(3, 16)).to_string(), "sqrt(3/16)");
-    let r = Radical::sqrt(rational(5, 7)).neg().mul(&Radical::pi_power(-1));
+    let r = Radical::sqrt(rational(5, 7))
+        .neg()
+        .mul(&Radical::pi_power(-1));
     assert_eq!(r.to_string(), "-sqrt(5/7)/sqrt(pi)");
     assert_eq!(Radical::pi_power(1).to_string(), "sqrt(pi)");
     assert_eq!(Radical::from_rational(rational(1, 4)).to_string(), "1/4");
     assert_eq!(Radical::pi_power(2).to_f64(), std::f64::consts::PI);
     assert_eq!(Radical::pi_power(2).to_f32(), std::f32::consts::PI);
-    assert_eq!(Radical::sqrt(rational(2, 1)).to_f64(), std::f64::consts::SQRT_2);
-    assert_eq!(Radical::sqrt(rational(1, 2)).to_f32(), std::f32::consts::FRAC_1_SQRT_2);
+    assert_eq!(
+        Radical::sqrt(rational(2, 1)).to_f64(),
+        std::f64::consts::SQRT_2
+    );
+    assert_eq!(
+        Radical::sqrt(rational(1, 2)).to_f32(),
+        std::f32::consts::FRAC_1_SQRT_2
+    );
     assert_eq!(Radical::pi_power(-2).to_f64(), std::f64::consts::FRAC_1_PI);
-    assert_eq!(Radical::from_rational(rational(1, 3)).to_f32(), 1.0f32 / 3.0);
+    assert_eq!(
+        Radical::from_rational(rational(1, 3)).to_f32(),
+        1.0f32 / 3.0
+    );
 }

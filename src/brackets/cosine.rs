@@ -17,7 +17,8 @@ pub fn clamped_cosine_convolution(l: u32) -> Radical {
 
 /// √(4π/(2l+1)), the factor of the ZH rotation c_lm = √(4π/(2l+1))·z_l·Y_lm(d).
 fn zh_rotation_factor(l: u32) -> Radical {
-    Radical::sqrt(BigRational::new(BigInt::from(4), BigInt::from(2 * l + 1))).mul(&Radical::pi_power(1))
+    Radical::sqrt(BigRational::new(BigInt::from(4), BigInt::from(2 * l + 1)))
+        .mul(&Radical::pi_power(1))
 }
 
 /// √(4π), the factor of Eq. 9: ∫ f g dω = √(4π)·(f ⊗ g)_0.
@@ -54,6 +55,9 @@ pub fn clamped_cosine_zh(bands: u32, cosine_bands: u32) -> Vec<TripleEntry> {
     gaunt(bands)
         .into_iter()
         .filter(|e| lj(e.j) < limit && !factors[lj(e.j) as usize].is_zero())
-        .map(|e| TripleEntry { value: e.value.mul(&factors[lj(e.j) as usize]), ..e })
+        .map(|e| TripleEntry {
+            value: e.value.mul(&factors[lj(e.j) as usize]),
+            ..e
+        })
         .collect()
 }

@@ -27,12 +27,22 @@ pub fn gaunt(bands: u32) -> Vec<TripleEntry> {
     }
     let mut entries = Vec::new();
     for ([a, b, c], value) in unordered {
-        let mut permutations = vec![[a, b, c], [a, c, b], [b, a, c], [b, c, a], [c, a, b], [c, b, a]];
+        let mut permutations = vec![
+            [a, b, c],
+            [a, c, b],
+            [b, a, c],
+            [b, c, a],
+            [c, a, b],
+            [c, b, a],
+        ];
         permutations.sort();
         permutations.dedup();
-        entries.extend(
-            permutations.into_iter().map(|[i, j, k]| TripleEntry { i, j, k, value: value.clone() }),
-        );
+        entries.extend(permutations.into_iter().map(|[i, j, k]| TripleEntry {
+            i,
+            j,
+            k,
+            value: value.clone(),
+        }));
     }
     entries.sort_by_key(|e| (e.i, e.j, e.k));
     entries

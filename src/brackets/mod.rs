@@ -63,7 +63,10 @@ pub struct Entry {
 pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
     let triples = |t: Vec<TripleEntry>| -> Vec<Entry> {
         t.into_iter()
-            .map(|e| Entry { indices: vec![("i", e.i), ("j", e.j), ("k", e.k)], value: e.value })
+            .map(|e| Entry {
+                indices: vec![("i", e.i), ("j", e.j), ("k", e.k)],
+                value: e.value,
+            })
             .collect()
     };
     match bracket {
@@ -72,12 +75,18 @@ pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
         Bracket::CosZh3 => triples(clamped_cosine_zh(bands, 3)),
         Bracket::CosLocal => clamped_cosine_local(bands)
             .into_iter()
-            .map(|e| Entry { indices: vec![("i", e.i), ("k", e.k)], value: e.value })
+            .map(|e| Entry {
+                indices: vec![("i", e.i), ("k", e.k)],
+                value: e.value,
+            })
             .collect(),
         Bracket::CosZonal => (0..bands)
             .map(|l| (l, clamped_cosine_zonal(l)))
             .filter(|(_, z)| !z.is_zero())
-            .map(|(l, value)| Entry { indices: vec![("l", l as usize)], value })
+            .map(|(l, value)| Entry {
+                indices: vec![("l", l as usize)],
+                value,
+            })
             .collect(),
     }
 }

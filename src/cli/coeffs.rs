@@ -66,7 +66,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .collect();
     let text = match args.format {
         Format::Json => {
-            let listing = Listing { bracket: args.bracket, bands: args.bands, entries: rows };
+            let listing = Listing {
+                bracket: args.bracket,
+                bands: args.bands,
+                entries: rows,
+            };
             serde_json::to_string_pretty(&listing).expect("listing serialises") + "\n"
         }
         Format::Table => table(&entries, &rows),
@@ -77,7 +81,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 }
 
 fn table(entries: &[brackets::Entry], rows: &[Row]) -> String {
-    let names: Vec<&str> = entries.first().map(|e| e.indices.iter().map(|(n, _)| *n).collect()).unwrap_or_default();
+    let names: Vec<&str> = entries
+        .first()
+        .map(|e| e.indices.iter().map(|(n, _)| *n).collect())
+        .unwrap_or_default();
     let exact_width = rows.iter().map(|r| r.exact.len()).max().unwrap_or(5).max(5);
     let mut out = String::new();
     for name in &names {

@@ -30,12 +30,18 @@ pub struct Failure {
 impl Failure {
     /// Bad arguments or input: exit code 2.
     pub fn usage(message: impl Into<String>) -> Self {
-        Failure { code: 2, message: message.into() }
+        Failure {
+            code: 2,
+            message: message.into(),
+        }
     }
 
     /// Anything else that went wrong: exit code 1.
     pub fn other(message: impl Into<String>) -> Self {
-        Failure { code: 1, message: message.into() }
+        Failure {
+            code: 1,
+            message: message.into(),
+        }
     }
 }
 
@@ -49,7 +55,9 @@ impl fmt::Display for Failure {
 pub fn parse_bands(text: &str, max: u32) -> Result<u32, String> {
     match text.parse::<u32>() {
         Ok(n) if (1..=max).contains(&n) => Ok(n),
-        _ => Err(format!("bands must be a whole number from 1 to {max}, got '{text}'")),
+        _ => Err(format!(
+            "bands must be a whole number from 1 to {max}, got '{text}'"
+        )),
     }
 }
 

@@ -63,8 +63,10 @@ pub fn monomial_integral(a: u32, b: u32, c: u32, domain: Domain) -> BigRational 
             if a % 2 == 1 || b % 2 == 1 {
                 return BigRational::zero();
             }
-            BigRational::new(BigInt::from(2) * df(a) * df(b), double_factorial((a + b) as i64))
-                * z_moment(c, (a + b) / 2, Domain::UpperHemisphere)
+            BigRational::new(
+                BigInt::from(2) * df(a) * df(b),
+                double_factorial((a + b) as i64),
+            ) * z_moment(c, (a + b) / 2, Domain::UpperHemisphere)
         }
     }
 }
@@ -116,12 +118,17 @@ pub struct Integrator {
 
 impl Integrator {
     pub fn new(domain: Domain) -> Self {
-        Integrator { domain, moments: HashMap::new() }
+        Integrator {
+            domain,
+            moments: HashMap::new(),
+        }
     }
 
     fn moment(&mut self, n: u32, s: u32) -> &BigRational {
         let domain = self.domain;
-        self.moments.entry((n, s)).or_insert_with(|| z_moment(n, s, domain))
+        self.moments
+            .entry((n, s))
+            .or_insert_with(|| z_moment(n, s, domain))
     }
 
     /// ∫ Π Y · z^z_power dω, exactly.

@@ -11,4 +11,6 @@ pub use integrate::{
 };
 pub use radical::{Radical, rational_sqrt};
 pub use rounding::{Format, pi_bounds, round_rational};
-pub use sh::{Harmonic, Polynomial, basis, binomial, coefficient_count, degree_order, factorial, index};
+pub use sh::{
+    Harmonic, Polynomial, basis, binomial, coefficient_count, degree_order, factorial, index,
+};

@@ -22,7 +22,11 @@ pub struct Radical {
 
 impl Radical {
     pub fn zero() -> Self {
-        Radical { sign: 0, square: BigRational::zero(), pi_half: 0 }
+        Radical {
+            sign: 0,
+            square: BigRational::zero(),
+            pi_half: 0,
+        }
     }
 
     pub fn one() -> Self {
@@ -60,7 +64,11 @@ impl Radical {
         if sign == 0 || square.is_zero() {
             return Self::zero();
         }
-        Radical { sign: sign.signum(), square, pi_half }
+        Radical {
+            sign: sign.signum(),
+            square,
+            pi_half,
+        }
     }
 
     pub fn is_zero(&self) -> bool {
@@ -137,7 +145,11 @@ impl Radical {
         let signed_ratio = if other.sign < 0 { -ratio } else { ratio };
         factor += signed_ratio;
         let sign = sign_of(&factor);
-        Some(Self::build(sign, &self.square * &factor * &factor, self.pi_half))
+        Some(Self::build(
+            sign,
+            &self.square * &factor * &factor,
+            self.pi_half,
+        ))
     }
 
     /// The nearest f64 (ties to even), rounded once from the exact value.

@@ -4,6 +4,9 @@
 //! precision grows (Ziv's strategy); it is rounded once both ends of the
 //! interval round to the same float.
 
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
 use num_bigint::{BigInt, BigUint, Sign};
 use num_integer::Integer;
 use num_rational::BigRational;
@@ -103,7 +106,19 @@ fn scaled_div(numer: &BigUint, denom: &BigUint, e: i64) -> (BigUint, std::cmp::O
 }
 
 /// Rational bounds on π with a width below 2^-bits, from Machin's formula.
+/// Bounds are cached per precision: every rounding needs them.
 pub fn pi_bounds(bits: u64) -> (BigRational, BigRational) {
+    static CACHE: Mutex<BTreeMap<u64, (BigRational, BigRational)>> = Mutex::new(BTreeMap::new());
+    let mut cache = CACHE
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    cache
+        .entry(bits)
+        .or_insert_with(|| compute_pi_bounds(bits))
+        .clone()
+}
+
+fn compute_pi_bounds(bits: u64) -> (BigRational, BigRational) {
     // Fixed point with `guard` extra bits; each arctan term is truncated, so
     // the absolute error of each series stays below (terms + 2) units.
     let guard = 16u64;
@@ -159,6 +174,13 @@ pub fn sqrt_bounds(a: &BigRational, bits: u64) -> (BigRational, BigRational) {
     let root = radicand.sqrt();
     let denom = BigInt::from(q << k);
     let lo = BigInt::from_biguint(Sign::Plus, root.clone());
-    let hi = if &root * &root == radicand { lo.clone() } else { &lo + 1 };
-    (BigRational::new(lo, denom.clone()), BigRational::new(hi, denom))
+    let hi = if &root * &root == radicand {
+        lo.clone()
+    } else {
+        &lo + 1
+    };
+    (
+        BigRational::new(lo, denom.clone()),
+        BigRational::new(hi, denom),
+    )
 }

@@ -23,7 +23,11 @@ pub fn index(l: u32, m: i32) -> usize {
 /// The (l, m) of an ACN index.
 pub fn degree_order(i: usize) -> (u32, i32) {
     let l = (i as f64).sqrt() as u32;
-    let l = if ((l + 1) * (l + 1)) as usize <= i { l + 1 } else { l };
+    let l = if ((l + 1) * (l + 1)) as usize <= i {
+        l + 1
+    } else {
+        l
+    };
     (l, i as i32 - (l * (l + 1)) as i32)
 }
 

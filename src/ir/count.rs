@@ -1,0 +1,73 @@
+use std::collections::HashMap;
+use std::ops::{Add, Mul};
+
+use serde::Serialize;
+
+use super::{Module, Op};
+
+/// Arithmetic operations of a function, its callees included.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct OpCount {
+    pub mul: u64,
+    /// Additions and subtractions.
+    pub add: u64,
+    pub fma: u64,
+}
+
+impl OpCount {
+    pub fn total(&self) -> u64 {
+        self.mul + self.add + self.fma
+    }
+
+    /// Counts of every function of `module`, each with the callees it calls
+    /// (once per call). [`Op::Linear`] must be lowered first.
+    pub fn of_module(module: &Module) -> HashMap<String, OpCount> {
+        let mut counts: HashMap<String, OpCount> = HashMap::new();
+        for function in &module.functions {
+            let mut count = OpCount::default();
+            for op in &function.body {
+                count = count
+                    + match op {
+                        Op::Mul(..) => OpCount {
+                            mul: 1,
+                            ..OpCount::default()
+                        },
+                        Op::Add(..) | Op::Sub(..) => OpCount {
+                            add: 1,
+                            ..OpCount::default()
+                        },
+                        Op::Fma(..) => OpCount {
+                            fma: 1,
+                            ..OpCount::default()
+                        },
+                        Op::Call { callee, .. } => counts[callee.as_str()],
+                        Op::Linear(_) => panic!("count after lowering Linear in {}", function.name),
+                    };
+            }
+            counts.insert(function.name.clone(), count);
+        }
+        counts
+    }
+}
+
+impl Add for OpCount {
+    type Output = OpCount;
+    fn add(self, o: OpCount) -> OpCount {
+        OpCount {
+            mul: self.mul + o.mul,
+            add: self.add + o.add,
+            fma: self.fma + o.fma,
+        }
+    }
+}
+
+impl Mul<u64> for OpCount {
+    type Output = OpCount;
+    fn mul(self, n: u64) -> OpCount {
+        OpCount {
+            mul: self.mul * n,
+            add: self.add * n,
+            fma: self.fma * n,
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! A straight-line program IR for shader functions.
+//!
+//! A [`Function`] is a list of operations in SSA form: operation `n` defines
+//! value `n`. Operands are parameters, exact constants, earlier values or
+//! elements of an earlier call's result. [`Op::Linear`] is a sum of exact
+//! coefficients times operands; the passes lower it to binary operations.
+
+mod count;
+mod interpret;
+
+use crate::exact::Radical;
+
+pub use count::OpCount;
+pub use interpret::{InterpretError, Interpreter};
+
+/// Index of an operation in [`Function::body`], and of the value it defines.
+pub type ValueId = usize;
+
+/// Shapes of parameters and results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Ty {
+    Scalar,
+    Vec3,
+    Array(usize),
+}
+
+impl Ty {
+    /// Number of f32 components.
+    pub fn components(self) -> usize {
+        match self {
+            Ty::Scalar => 1,
+            Ty::Vec3 => 3,
+            Ty::Array(n) => n,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Param {
+    pub name: String,
+    pub ty: Ty,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Operand {
+    /// Component of a parameter (0 for scalars).
+    Param {
+        param: usize,
+        component: usize,
+    },
+    Const(Radical),
+    /// The scalar defined by an arithmetic operation.
+    Value(ValueId),
+    /// Component of the result of a call.
+    Element {
+        call: ValueId,
+        component: usize,
+    },
+}
+
+impl Operand {
+    pub fn constant(&self) -> Option<&Radical> {
+        match self {
+            Operand::Const(c) => Some(c),
+            _ => None,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Op {
+    Add(Operand, Operand),
+    Sub(Operand, Operand),
+    Mul(Operand, Operand),
+    /// a·b + c.
+    Fma(Operand, Operand, Operand),
+    /// Σ coefficient·operand.
+    Linear(Vec<(Radical, Operand)>),
+    /// Calls another function of the module; each argument lists the
+    /// components of one parameter.
+    Call {
+        callee: String,
+        args: Vec<Vec<Operand>>,
+    },
+}
+
+impl Op {
+    pub fn operands(&self) -> Vec<&Operand> {
+        match self {
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => vec![a, b],
+            Op::Fma(a, b, c) => vec![a, b, c],
+            Op::Linear(terms) => terms.iter().map(|(_, x)| x).collect(),
+            Op::Call { args, .. } => args.iter().flatten().collect(),
+        }
+    }
+
+    /// The same operation with every operand mapped through `f`.
+    pub fn map_operands(&self, mut f: impl FnMut(&Operand) -> Operand) -> Op {
+        match self {
+            Op::Add(a, b) => Op::Add(f(a), f(b)),
+            Op::Sub(a, b) => Op::Sub(f(a), f(b)),
+            Op::Mul(a, b) => Op::Mul(f(a), f(b)),
+            Op::Fma(a, b, c) => Op::Fma(f(a), f(b), f(c)),
+            Op::Linear(terms) => Op::Linear(terms.iter().map(|(c, x)| (c.clone(), f(x))).collect()),
+            Op::Call { callee, args } => Op::Call {
+                callee: callee.clone(),
+                args: args
+                    .iter()
+                    .map(|arg| arg.iter().map(&mut f).collect())
+                    .collect(),
+            },
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Function {
+    /// The name without the emitter's prefix.
+    pub name: String,
+    /// One line of documentation for the emitted code.
+    pub doc: String,
+    pub params: Vec<Param>,
+    pub result: Ty,
+    pub body: Vec<Op>,
+    /// The components of the result.
+    pub outputs: Vec<Operand>,
+}
+
+impl Function {
+    /// Names of the functions this one calls, in first-call order.
+    pub fn callees(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = Vec::new();
+        for op in &self.body {
+            if let Op::Call { callee, .. } = op
+                && !names.contains(&callee.as_str())
+            {
+                names.push(callee);
+            }
+        }
+        names
+    }
+}
+
+/// Functions in dependency order: every callee comes before its callers.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Module {
+    pub functions: Vec<Function>,
+}
+
+impl Module {
+    pub fn function(&self, name: &str) -> Option<&Function> {
+        self.functions.iter().find(|f| f.name == name)
+    }
+
+    /// Adds `function` unless a function of that name is already present.
+    pub fn add(&mut self, function: Function) {
+        if self.function(&function.name).is_none() {
+            self.functions.push(function);
+        }
+    }
+
+    /// The module restricted to `roots` and the functions they reach.
+    pub fn reachable_from(&self, roots: &[&str]) -> Module {
+        let mut keep: Vec<&str> = Vec::new();
+        let mut stack: Vec<&str> = roots.to_vec();
+        while let Some(name) = stack.pop() {
+            if keep.contains(&name) {
+                continue;
+            }
+            let function = self
+                .function(name)
+                .unwrap_or_else(|| panic!("unknown function {name}"));
+            keep.push(&function.name);
+            stack.extend(function.callees());
+        }
+        Module {
+            functions: self
+                .functions
+                .iter()
+                .filter(|f| keep.contains(&f.name.as_str()))
+                .cloned()
+                .collect(),
+        }
+    }
+}
+
+/// Builds a [`Function`] one operation at a time.
+pub struct FunctionBuilder {
+    function: Function,
+}
+
+impl FunctionBuilder {
+    pub fn new(name: impl Into<String>, doc: impl Into<String>) -> Self {
+        FunctionBuilder {
+            function: Function {
+                name: name.into(),
+                doc: doc.into(),
+                params: Vec::new(),
+                result: Ty::Scalar,
+                body: Vec::new(),
+                outputs: Vec::new(),
+            },
+        }
+    }
+
+    /// Declares a parameter and returns its components.
+    pub fn param(&mut self, name: &str, ty: Ty) -> Vec<Operand> {
+        let param = self.function.params.len();
+        self.function.params.push(Param {
+            name: name.to_string(),
+            ty,
+        });
+        (0..ty.components())
+            .map(|component| Operand::Param { param, component })
+            .collect()
+    }
+
+    fn push(&mut self, op: Op) -> ValueId {
+        self.function.body.push(op);
+        self.function.body.len() - 1
+    }
+
+    pub fn add(&mut self, a: Operand, b: Operand) -> Operand {
+        Operand::Value(self.push(Op::Add(a, b)))
+    }
+
+    pub fn sub(&mut self, a: Operand, b: Operand) -> Operand {
+        Operand::Value(self.push(Op::Sub(a, b)))
+    }
+
+    pub fn mul(&mut self, a: Operand, b: Operand) -> Operand {
+        Operand::Value(self.push(Op::Mul(a, b)))
+    }
+
+    pub fn linear(&mut self, terms: Vec<(Radical, Operand)>) -> Operand {
+        Operand::Value(self.push(Op::Linear(terms)))
+    }
+
+    /// Calls `callee` (whose result has `result` shape) and returns the result's components.
+    pub fn call(&mut self, callee: &str, args: Vec<Vec<Operand>>, result: Ty) -> Vec<Operand> {
+        let call = self.push(Op::Call {
+            callee: callee.to_string(),
+            args,
+        });
+        (0..result.components())
+            .map(|component| Operand::Element { call, component })
+            .collect()
+    }
+
+    pub fn finish(mut self, result: Ty, outputs: Vec<Operand>) -> Function {
+        assert_eq!(
+            result.components(),
+            outputs.len(),
+            "result shape of {}",
+            self.function.name
+        );
+        self.function.result = result;
+        self.function.outputs = outputs;
+        self.function
+    }
+}

@@ -1,0 +1,89 @@
+//! Builders that turn exact brackets into IR functions, one per operation.
+
+mod eval;
+mod products;
+
+use serde::Serialize;
+
+use crate::ir::{Function, Module};
+
+pub use eval::{emit_eval, eval};
+pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
+
+/// The ways to compute T = P_N[L·cos⁺].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Cosine projected to N bands around n, then the generic triple product.
+    Eq5,
+    /// Constant brackets Γ·Â_{l_j}, with Y(n) evaluated at run time.
+    Eq10,
+    /// Eq. 10 with the cosine limited to l_j < 3.
+    #[value(name = "eq10-l3")]
+    #[serde(rename = "eq10-l3")]
+    Eq10L3,
+    /// The constant matrix K in the normal frame.
+    Eq11,
+}
+
+impl Method {
+    pub const ALL: [Method; 4] = [Method::Eq5, Method::Eq10, Method::Eq10L3, Method::Eq11];
+
+    /// Name of the function that computes T, before the prefix.
+    pub fn function_name(self) -> &'static str {
+        match self {
+            Method::Eq5 => "mul_cos_eq5",
+            Method::Eq10 => "mul_cos_eq10",
+            Method::Eq10L3 => "mul_cos_eq10_l3",
+            Method::Eq11 => "mul_cos",
+        }
+    }
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Eq5 => "eq5",
+            Method::Eq10 => "eq10",
+            Method::Eq10L3 => "eq10-l3",
+            Method::Eq11 => "eq11",
+        }
+    }
+
+    /// The largest band count this method is generated for.
+    pub fn max_bands(self) -> u32 {
+        match self {
+            Method::Eq11 => crate::brackets::MAX_BANDS,
+            _ => 9,
+        }
+    }
+
+    /// The method's function and everything it calls, unoptimised.
+    fn functions(self, bands: u32) -> Vec<Function> {
+        match self {
+            Method::Eq5 => vec![triple(bands), mul_cos_eq5(bands)],
+            Method::Eq10 => vec![mul_cos_eq10(bands, None)],
+            Method::Eq10L3 => vec![mul_cos_eq10(bands, Some(3))],
+            Method::Eq11 => vec![mul_cos(bands)],
+        }
+    }
+}
+
+/// The include for `bands` bands: eval, dot, diffuse_from_product, triple,
+/// and the functions of `methods`, in dependency order, unoptimised.
+pub fn library(bands: u32, methods: &[Method]) -> Module {
+    let mut module = Module::default();
+    for f in [
+        eval(bands),
+        dot(bands),
+        diffuse_from_product(bands),
+        triple(bands),
+    ] {
+        module.add(f);
+    }
+    for method in methods {
+        for f in method.functions(bands) {
+            module.add(f);
+        }
+    }
+    module
+}

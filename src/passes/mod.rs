@@ -1,0 +1,219 @@
+//! Exact passes over the IR: constant folding, elimination of zero and one,
+//! grouping of equal coefficients, lowering of sums, common-subexpression
+//! elimination, dead-code elimination, fma fusion, and splitting of long
+//! functions. No pass ever compares a float: zeros and equal constants are
+//! decided on exact radicals.
+
+mod lower;
+mod rewrite;
+mod split;
+
+use std::collections::HashMap;
+
+use crate::exact::Radical;
+use crate::ir::{Function, Module, Op, Operand};
+
+use rewrite::{Rewriter, rewrite, rewrite_live};
+
+pub use split::split;
+
+/// What the optimizer may do beyond the exact, always-on passes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Fuse a·b + c into fma when the product has no other use.
+    pub fuse_fma: bool,
+}
+
+/// Runs the whole pipeline on every function of `module`.
+pub fn optimize_module(module: &Module, options: Options) -> Module {
+    Module {
+        functions: module
+            .functions
+            .iter()
+            .map(|f| optimize(f, options))
+            .collect(),
+    }
+}
+
+/// Folds, lowers every [`Op::Linear`], shares common subexpressions and drops dead code.
+pub fn optimize(function: &Function, options: Options) -> Function {
+    let mut f = rewrite(function, simplify);
+    f = rewrite(&f, lower::lower_linear);
+    f = rewrite(&f, simplify);
+    f = eliminate_common_subexpressions(&f);
+    f = eliminate_dead_code(&f);
+    if options.fuse_fma {
+        f = eliminate_dead_code(&fuse_fma(&f));
+    }
+    f
+}
+
+fn is_zero(o: &Operand) -> bool {
+    o.constant().is_some_and(Radical::is_zero)
+}
+
+fn is_one(o: &Operand) -> bool {
+    o.constant().is_some_and(Radical::is_one)
+}
+
+/// Exact constant folding and elimination of zero and one.
+fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
+    match op {
+        Op::Mul(a, b) => {
+            if let (Some(x), Some(y)) = (a.constant(), b.constant()) {
+                Operand::Const(x.mul(y))
+            } else if is_zero(&a) || is_zero(&b) {
+                Operand::Const(Radical::zero())
+            } else if is_one(&a) {
+                b
+            } else if is_one(&b) {
+                a
+            } else {
+                rw.emit(Op::Mul(a, b))
+            }
+        }
+        Op::Add(a, b) => {
+            if is_zero(&a) {
+                return b;
+            }
+            if is_zero(&b) {
+                return a;
+            }
+            match (a.constant(), b.constant()) {
+                (Some(x), Some(y)) => match x.checked_add(y) {
+                    Some(sum) => Operand::Const(sum),
+                    None => rw.emit(Op::Add(a, b)),
+                },
+                _ => rw.emit(Op::Add(a, b)),
+            }
+        }
+        Op::Sub(a, b) => {
+            if is_zero(&b) {
+                return a;
+            }
+            if a == b {
+                return Operand::Const(Radical::zero());
+            }
+            match (a.constant(), b.constant()) {
+                (Some(x), Some(y)) => match x.checked_add(&y.neg()) {
+                    Some(difference) => Operand::Const(difference),
+                    None => rw.emit(Op::Sub(a, b)),
+                },
+                _ => rw.emit(Op::Sub(a, b)),
+            }
+        }
+        Op::Fma(a, b, c) => {
+            let product = simplify(rw, Op::Mul(a, b));
+            simplify(rw, Op::Add(product, c))
+        }
+        Op::Linear(terms) => simplify_linear(rw, terms),
+        Op::Call { .. } => unreachable!("calls are copied by the rewriter"),
+    }
+}
+
+/// Merges constants and repeated operands, drops zero terms.
+fn simplify_linear(rw: &mut Rewriter, terms: Vec<(Radical, Operand)>) -> Operand {
+    let unit = Operand::Const(Radical::one());
+    let mut merged: Vec<(Radical, Operand)> = Vec::new();
+    for (c, x) in terms {
+        let (c, x) = match x.constant() {
+            Some(k) => (c.mul(k), unit.clone()),
+            None => (c, x),
+        };
+        if c.is_zero() {
+            continue;
+        }
+        let same = merged
+            .iter_mut()
+            .find(|(d, y)| *y == x && d.checked_add(&c).is_some());
+        match same {
+            Some((d, _)) => *d = d.checked_add(&c).expect("checked above"),
+            None => merged.push((c, x)),
+        }
+    }
+    merged.retain(|(c, _)| !c.is_zero());
+    match merged.as_slice() {
+        [] => Operand::Const(Radical::zero()),
+        [(c, x)] if *x == unit => Operand::Const(c.clone()),
+        [(c, x)] if c.is_one() => x.clone(),
+        [(c, x)] => rw.emit(Op::Mul(x.clone(), Operand::Const(c.clone()))),
+        _ => rw.emit(Op::Linear(merged)),
+    }
+}
+
+/// Shares identical operations; sums and products are keyed up to the
+/// order of their operands.
+fn eliminate_common_subexpressions(function: &Function) -> Function {
+    let mut seen: HashMap<Op, Operand> = HashMap::new();
+    rewrite(function, |rw, op| {
+        let key = match op.clone() {
+            Op::Add(a, b) if b < a => Op::Add(b, a),
+            Op::Mul(a, b) if b < a => Op::Mul(b, a),
+            Op::Fma(a, b, c) if b < a => Op::Fma(b, a, c),
+            other => other,
+        };
+        if let Some(existing) = seen.get(&key) {
+            return existing.clone();
+        }
+        let value = rw.emit(op);
+        seen.insert(key, value.clone());
+        value
+    })
+}
+
+/// Drops every operation that no output depends on.
+fn eliminate_dead_code(function: &Function) -> Function {
+    let mut live = vec![false; function.body.len()];
+    let mark = |o: &Operand, live: &mut Vec<bool>| match o {
+        Operand::Value(v) | Operand::Element { call: v, .. } => live[*v] = true,
+        _ => {}
+    };
+    function.outputs.iter().for_each(|o| mark(o, &mut live));
+    for id in (0..function.body.len()).rev() {
+        if live[id] {
+            function.body[id]
+                .operands()
+                .into_iter()
+                .for_each(|o| mark(o, &mut live));
+        }
+    }
+    rewrite_live(function, &live, |rw, op| rw.emit(op))
+}
+
+/// a·b + c → fma(a, b, c) where the product has no other use.
+fn fuse_fma(function: &Function) -> Function {
+    let mut uses = vec![0usize; function.body.len()];
+    for o in function
+        .body
+        .iter()
+        .flat_map(Op::operands)
+        .chain(&function.outputs)
+    {
+        if let Operand::Value(v) = o {
+            uses[*v] += 1;
+        }
+    }
+    let single_product = |o: &Operand| match o {
+        Operand::Value(v) if uses[*v] == 1 => match &function.body[*v] {
+            Op::Mul(a, b) => Some((a.clone(), b.clone())),
+            _ => None,
+        },
+        _ => None,
+    };
+    let fused: Vec<Op> = function
+        .body
+        .iter()
+        .map(|op| match op {
+            Op::Add(x, y) => match (single_product(x), single_product(y)) {
+                (Some((a, b)), _) => Op::Fma(a, b, y.clone()),
+                (None, Some((a, b))) => Op::Fma(a, b, x.clone()),
+                _ => op.clone(),
+            },
+            _ => op.clone(),
+        })
+        .collect();
+    Function {
+        body: fused,
+        ..function.clone()
+    }
+}
