@@ -5,6 +5,7 @@
 
 pub mod brackets;
 pub mod cli;
+pub mod emit;
 pub mod exact;
 pub mod ir;
 pub mod methods;

@@ -1,3 +1,6 @@
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
 use crate::exact::{Domain, Harmonic, Integrator, basis};
 
 use super::TripleEntry;
@@ -7,6 +10,20 @@ use super::TripleEntry;
 /// Each unordered triple is integrated once. Triples that break the parity
 /// or triangle rule of l are skipped: those integrals are exactly zero.
 pub fn gaunt(bands: u32) -> Vec<TripleEntry> {
+    // Every method and test at a band count needs the same tensor.
+    static CACHE: Mutex<BTreeMap<u32, Vec<TripleEntry>>> = Mutex::new(BTreeMap::new());
+    if let Some(cached) = CACHE.lock().unwrap_or_else(|p| p.into_inner()).get(&bands) {
+        return cached.clone();
+    }
+    let entries = compute(bands);
+    CACHE
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .insert(bands, entries.clone());
+    entries
+}
+
+fn compute(bands: u32) -> Vec<TripleEntry> {
     let harmonics = basis(bands);
     let n = harmonics.len();
     let mut unordered = Vec::new();

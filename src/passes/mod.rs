@@ -68,6 +68,10 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
                 b
             } else if is_one(&b) {
                 a
+            } else if let Some((x, product)) =
+                fold_constant_factor(rw, &a, &b).or_else(|| fold_constant_factor(rw, &b, &a))
+            {
+                rw.emit(Op::Mul(x, Operand::Const(product)))
             } else {
                 rw.emit(Op::Mul(a, b))
             }
@@ -108,6 +112,24 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
         }
         Op::Linear(terms) => simplify_linear(rw, terms),
         Op::Call { .. } => unreachable!("calls are copied by the rewriter"),
+    }
+}
+
+/// (x·c)·d → x·(c·d): for `value` = x·c and `factor` = d, returns (x, c·d).
+fn fold_constant_factor(
+    rw: &Rewriter,
+    value: &Operand,
+    factor: &Operand,
+) -> Option<(Operand, Radical)> {
+    let d = factor.constant()?;
+    let Operand::Value(v) = value else {
+        return None;
+    };
+    match rw.op(*v) {
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
+            Some((x.clone(), c.mul(d)))
+        }
+        _ => None,
     }
 }
 

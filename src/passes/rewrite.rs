@@ -20,6 +20,11 @@ impl Rewriter {
         Operand::Value(self.body.len() - 1)
     }
 
+    /// An operation already in the new body.
+    pub fn op(&self, id: ValueId) -> &Op {
+        &self.body[id]
+    }
+
     fn remap(&self, o: &Operand) -> Operand {
         match o {
             Operand::Value(v) => match &self.map[*v] {

@@ -1,0 +1,141 @@
+//! Generated names must be valid WGSL identifiers that shadow nothing.
+
+use crate::ir::Module;
+
+use super::EmitError;
+
+/// WGSL keywords, reserved words and predeclared names that a generated
+/// function could collide with.
+const RESERVED: &[&str] = &[
+    "alias",
+    "bitcast",
+    "bool",
+    "break",
+    "case",
+    "const",
+    "const_assert",
+    "continue",
+    "continuing",
+    "default",
+    "diagnostic",
+    "discard",
+    "else",
+    "enable",
+    "false",
+    "fn",
+    "for",
+    "if",
+    "let",
+    "loop",
+    "override",
+    "requires",
+    "return",
+    "struct",
+    "switch",
+    "true",
+    "var",
+    "while",
+    "f16",
+    "f32",
+    "i32",
+    "u32",
+    "vec2",
+    "vec3",
+    "vec4",
+    "mat2x2",
+    "mat2x3",
+    "mat2x4",
+    "mat3x2",
+    "mat3x3",
+    "mat3x4",
+    "mat4x2",
+    "mat4x3",
+    "mat4x4",
+    "array",
+    "atomic",
+    "ptr",
+    "sampler",
+    "sampler_comparison",
+    "abs",
+    "acos",
+    "all",
+    "any",
+    "asin",
+    "atan",
+    "atan2",
+    "ceil",
+    "clamp",
+    "cos",
+    "cosh",
+    "cross",
+    "degrees",
+    "determinant",
+    "distance",
+    "dot",
+    "exp",
+    "exp2",
+    "floor",
+    "fma",
+    "fract",
+    "frexp",
+    "inverseSqrt",
+    "length",
+    "log",
+    "log2",
+    "max",
+    "min",
+    "mix",
+    "modf",
+    "normalize",
+    "pow",
+    "radians",
+    "reflect",
+    "refract",
+    "round",
+    "saturate",
+    "select",
+    "sign",
+    "sin",
+    "sinh",
+    "smoothstep",
+    "sqrt",
+    "step",
+    "tan",
+    "tanh",
+    "transpose",
+    "trunc",
+    "main",
+];
+
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !name.starts_with("__")
+}
+
+/// Rejects a prefix that makes an invalid or colliding function name.
+pub fn check_prefix(prefix: &str, module: &Module) -> Result<(), EmitError> {
+    for f in &module.functions {
+        let name = format!("{prefix}{}", f.name);
+        if !is_identifier(&name) || RESERVED.contains(&name.as_str()) {
+            return Err(EmitError(format!(
+                "prefix '{prefix}' makes the function name '{name}', which is not a free WGSL identifier"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// An import path is identifiers joined by `::`.
+pub fn check_import_path(path: &str) -> Result<(), EmitError> {
+    if path.split("::").all(is_identifier) {
+        Ok(())
+    } else {
+        Err(EmitError(format!(
+            "import path '{path}' is not identifiers joined by '::'"
+        )))
+    }
+}

@@ -1,0 +1,40 @@
+{% if let Some(path) = import_path %}#define_import_path {{ path }}
+
+{% endif -%}
+{% for line in header %}// {{ line }}
+{% endfor %}
+{%- for f in functions %}
+// {{ f.doc }}
+fn {{ f.name }}({{ f.params }}) -> {{ f.result }} {
+{%- for s in f.statements %}
+    let {{ s.name }} = {{ s.value }};
+{%- endfor %}
+    return {{ f.returned }};
+}
+{% endfor %}
+{%- if !kernels.is_empty() %}
+// Batch kernels: record r of {{ globals.input }} holds the parameters of one
+// call, flattened; the result goes to record r of {{ globals.output }}.
+struct {{ globals.batch_type }} {
+    count: u32,
+}
+
+@group(0) @binding(0) var<storage, read> {{ globals.input }}: array<f32>;
+@group(0) @binding(1) var<storage, read_write> {{ globals.output }}: array<f32>;
+@group(0) @binding(2) var<uniform> {{ globals.batch }}: {{ globals.batch_type }};
+{% for k in kernels %}
+@compute @workgroup_size({{ workgroup_size }})
+fn {{ k.name }}(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let record = id.x + id.y * groups.x * {{ workgroup_size }}u;
+    if (record >= {{ globals.batch }}.count) {
+        return;
+    }
+    let src = record * {{ k.input_stride }}u;
+    let dst = record * {{ k.output_stride }}u;
+    let result = {{ k.function }}({{ k.args }});
+{%- for store in k.stores %}
+    {{ globals.output }}[dst + {{ store.offset }}u] = result{{ store.access }};
+{%- endfor %}
+}
+{% endfor %}
+{%- endif %}
