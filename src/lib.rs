@@ -3,6 +3,7 @@
 //! The pipeline: [`exact`] arithmetic → [`brackets`] → IR → passes → WGSL →
 //! naga backends → wgpu validation → reports. See ARCHITECTURE.md.
 
+pub mod backends;
 pub mod brackets;
 pub mod cli;
 pub mod exact;

@@ -1,0 +1,358 @@
+//! Translation of shgen's WGSL into the other shading languages through naga.
+//!
+//! Every target is written from the same parsed and validated [`naga::Module`].
+//! Choices that hold for all targets:
+//!
+//! - Bounds checks use [`BoundsCheckPolicy::Restrict`] everywhere (what wgpu does by
+//!   default). naga emits no check for a constant index it can prove in range, so the
+//!   straight-line SH functions pay nothing; only the kernels' runtime buffer indices
+//!   get clamped. (HLSL has no such policy; D3D defines out-of-range buffer reads.)
+//! - Writer flags are spelled out, never taken from naga's `Default`, which differs
+//!   between debug and release builds; output is byte-identical across runs and builds.
+//!
+//! Per target: GLSL is `450 core` or ES `310` (see [`Lang`]); SPIR-V is version 1.3
+//! (Vulkan 1.1) without debug info or names; MSL is version 2.0; HLSL is shader
+//! model 6.0 (DXC).
+//!
+//! Resource bindings: SPIR-V keeps the WGSL `@group`/`@binding`; HLSL uses register
+//! `binding` in `space(group)`; GLSL `binding =` and MSL `[[buffer(i)]]` use the
+//! slot `i` from `resource_slots` (the WGSL binding for one group of dense bindings),
+//! and MSL passes `_buffer_sizes` (for the runtime-array bounds checks) in the next
+//! slot after the last.
+
+mod glsl;
+
+use std::fmt;
+
+use naga::back::{hlsl, msl, spv};
+use naga::proc::{BoundsCheckPolicies, BoundsCheckPolicy};
+use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
+use naga::{EntryPoint, Module, ResourceBinding};
+
+/// A target shading language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Lang {
+    /// WGSL, passed through unchanged after validation.
+    Wgsl,
+    /// Desktop GLSL 450 core.
+    Glsl,
+    /// GLSL ES 310 (the first ES version with compute shaders).
+    GlslEs,
+    /// SPIR-V 1.3 binary for Vulkan 1.1.
+    Spirv,
+    /// Metal Shading Language 2.0.
+    Msl,
+    /// HLSL for shader model 6.0.
+    Hlsl,
+}
+
+impl Lang {
+    /// File extension (without the dot) for output in this language.
+    ///
+    /// GLSL ES gets `es.glsl` so that both GLSL flavours of one shader can sit in the
+    /// same directory; neither uses a stage extension because include-mode output is
+    /// no stage at all.
+    pub fn file_extension(self) -> &'static str {
+        match self {
+            Lang::Wgsl => "wgsl",
+            Lang::Glsl => "glsl",
+            Lang::GlslEs => "es.glsl",
+            Lang::Spirv => "spv",
+            Lang::Msl => "metal",
+            Lang::Hlsl => "hlsl",
+        }
+    }
+}
+
+/// What to translate.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Entry point to write. `None` writes every entry point, except for GLSL, which
+    /// holds one entry point per shader and so needs the module to have exactly one.
+    pub entry_point: Option<String>,
+    /// GLSL only: write the functions alone as an includable file (see
+    /// [`translate`]). An error for other languages.
+    pub include: bool,
+    /// GLSL include only: the include guard is `SHGEN_<GUARD>_GLSL`, with `GUARD`
+    /// upper-cased and every character outside `[A-Z0-9_]` replaced by `_`.
+    /// `None` uses the name of the module's first function.
+    pub guard: Option<String>,
+}
+
+/// Translated shader code.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Output {
+    /// Source text (WGSL, GLSL, MSL, HLSL).
+    Text(String),
+    /// SPIR-V words as little-endian bytes.
+    Binary(Vec<u8>),
+}
+
+impl Output {
+    /// The bytes to write to a file.
+    pub fn as_bytes(&self) -> &[u8] {
+        match self {
+            Output::Text(text) => text.as_bytes(),
+            Output::Binary(bytes) => bytes,
+        }
+    }
+}
+
+/// A failure to parse, validate or translate a module; displays as one line.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BackendError(String);
+
+impl fmt::Display for BackendError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BackendError {}
+
+impl BackendError {
+    /// `context: error: its source: ...`, all on one line.
+    fn chain(context: &str, error: &dyn std::error::Error) -> Self {
+        let mut message = format!("{context}: {error}");
+        let mut source = error.source();
+        while let Some(cause) = source {
+            message.push_str(&format!(": {cause}"));
+            source = cause.source();
+        }
+        BackendError(message.replace('\n', " "))
+    }
+}
+
+const BOUNDS_CHECKS: BoundsCheckPolicies = BoundsCheckPolicies {
+    index: BoundsCheckPolicy::Restrict,
+    buffer: BoundsCheckPolicy::Restrict,
+    image_load: BoundsCheckPolicy::Restrict,
+    binding_array: BoundsCheckPolicy::Restrict,
+};
+
+/// Numbers the module's resource bindings `0, 1, …` in `(group, binding)` order, for
+/// targets with one flat slot space. At most 255, so one `u8` slot remains after them.
+fn resource_slots(module: &Module) -> Result<Vec<(ResourceBinding, u8)>, BackendError> {
+    let mut bindings: Vec<ResourceBinding> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, global)| global.binding)
+        .collect();
+    bindings.sort_unstable_by_key(|b| (b.group, b.binding));
+    bindings.dedup();
+    if bindings.len() > usize::from(u8::MAX) {
+        return Err(BackendError(format!(
+            "{} resource bindings; at most 255 are supported",
+            bindings.len()
+        )));
+    }
+    Ok(bindings.into_iter().zip(0..).collect())
+}
+
+/// Parses and validates WGSL with naga's default capabilities.
+pub fn parse(wgsl: &str) -> Result<(Module, ModuleInfo), BackendError> {
+    let module = naga::front::wgsl::parse_str(wgsl).map_err(|error| {
+        let at = error
+            .location(wgsl)
+            .map(|l| format!(" at {}:{}", l.line_number, l.line_position))
+            .unwrap_or_default();
+        let labels: Vec<&str> = error
+            .labels()
+            .map(|(_, label)| label)
+            .filter(|label| !label.is_empty())
+            .collect();
+        let detail = if labels.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", labels.join("; "))
+        };
+        BackendError(format!("WGSL parse error{at}: {}{detail}", error.message()))
+    })?;
+    let info = validate(&module, wgsl)?;
+    Ok((module, info))
+}
+
+/// Validates a module; `source` locates errors in modules parsed from text.
+fn validate(module: &Module, source: &str) -> Result<ModuleInfo, BackendError> {
+    Validator::new(ValidationFlags::all(), Capabilities::default())
+        .validate(module)
+        .map_err(|error| {
+            let context = match error.location(source) {
+                Some(l) => format!(
+                    "WGSL validation error at {}:{}",
+                    l.line_number, l.line_position
+                ),
+                None => "WGSL validation error".to_string(),
+            };
+            BackendError::chain(&context, error.as_inner())
+        })
+}
+
+/// Translates a WGSL module into `lang`.
+///
+/// GLSL has two modes. Full mode writes one entry point as a complete shader, with
+/// `#version`, resource blocks and `main`. Include mode writes only the functions that
+/// touch no global variable, wrapped in an include guard, to be pasted or `#include`d
+/// after the `#version` line (and, for ES, the precision statements) of another shader.
+pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, BackendError> {
+    let (module, info) = parse(wgsl)?;
+    if options.include && !matches!(lang, Lang::Glsl | Lang::GlslEs) {
+        return Err(BackendError(format!(
+            "include mode is only for GLSL, not {lang:?}"
+        )));
+    }
+    let entry_point = options
+        .entry_point
+        .as_deref()
+        .map(|name| find_entry_point(&module, name))
+        .transpose()?;
+    match lang {
+        Lang::Wgsl => Ok(Output::Text(wgsl.to_string())),
+        Lang::Glsl | Lang::GlslEs => {
+            let version = match lang {
+                Lang::Glsl => naga::back::glsl::Version::Desktop(450),
+                _ => naga::back::glsl::Version::new_gles(310),
+            };
+            let text = if options.include {
+                glsl::write_include(&module, &info, version, options.guard.as_deref())?
+            } else {
+                let entry_point = match entry_point {
+                    Some(entry_point) => entry_point,
+                    None => sole_entry_point(&module)?,
+                };
+                glsl::write_shader(&module, &info, version, entry_point)?
+            };
+            Ok(Output::Text(text))
+        }
+        Lang::Spirv => write_spirv(&module, &info, entry_point).map(Output::Binary),
+        Lang::Msl => write_msl(&module, &info, entry_point).map(Output::Text),
+        Lang::Hlsl => write_hlsl(&module, &info, entry_point).map(Output::Text),
+    }
+}
+
+fn entry_point_names(module: &Module) -> String {
+    let names: Vec<&str> = module
+        .entry_points
+        .iter()
+        .map(|ep| ep.name.as_str())
+        .collect();
+    names.join(", ")
+}
+
+fn find_entry_point<'m>(module: &'m Module, name: &str) -> Result<&'m EntryPoint, BackendError> {
+    module
+        .entry_points
+        .iter()
+        .find(|ep| ep.name == name)
+        .ok_or_else(|| {
+            BackendError(format!(
+                "no entry point named `{name}`; the module has: {}",
+                match module.entry_points.len() {
+                    0 => "none".to_string(),
+                    _ => entry_point_names(module),
+                }
+            ))
+        })
+}
+
+fn sole_entry_point(module: &Module) -> Result<&EntryPoint, BackendError> {
+    match module.entry_points.as_slice() {
+        [only] => Ok(only),
+        [] => Err(BackendError(
+            "a GLSL shader needs an entry point and the module has none; use include mode for functions alone".to_string(),
+        )),
+        _ => Err(BackendError(format!(
+            "GLSL writes one entry point per shader; choose one of: {}",
+            entry_point_names(module)
+        ))),
+    }
+}
+
+fn write_spirv(
+    module: &Module,
+    info: &ModuleInfo,
+    entry_point: Option<&EntryPoint>,
+) -> Result<Vec<u8>, BackendError> {
+    if module.entry_points.is_empty() {
+        return Err(BackendError(
+            "SPIR-V output needs a kernel (entry point); a module of functions alone would need the Linkage capability".to_string(),
+        ));
+    }
+    let options = spv::Options {
+        lang_version: (1, 3),
+        flags: spv::WriterFlags::empty(),
+        bounds_check_policies: BOUNDS_CHECKS,
+        debug_info: None,
+        ..spv::Options::default()
+    };
+    let pipeline = entry_point.map(|ep| spv::PipelineOptions {
+        shader_stage: ep.stage,
+        entry_point: ep.name.clone(),
+    });
+    let words = spv::write_vec(module, info, &options, pipeline.as_ref())
+        .map_err(|error| BackendError::chain("SPIR-V output", &error))?;
+    Ok(words.iter().flat_map(|word| word.to_le_bytes()).collect())
+}
+
+fn write_msl(
+    module: &Module,
+    info: &ModuleInfo,
+    entry_point: Option<&EntryPoint>,
+) -> Result<String, BackendError> {
+    let slots = resource_slots(module)?;
+    let resources = msl::EntryPointResources {
+        resources: slots
+            .iter()
+            .map(|&(binding, slot)| {
+                let target = msl::BindTarget {
+                    buffer: Some(slot),
+                    ..msl::BindTarget::default()
+                };
+                (binding, target)
+            })
+            .collect(),
+        immediates_buffer: None,
+        // `resource_slots` leaves room for this slot.
+        sizes_buffer: Some(slots.len() as u8),
+    };
+    let options = msl::Options {
+        lang_version: (2, 0),
+        per_entry_point_map: module
+            .entry_points
+            .iter()
+            .map(|ep| (ep.name.clone(), resources.clone()))
+            .collect(),
+        fake_missing_bindings: false,
+        bounds_check_policies: BOUNDS_CHECKS,
+        ..msl::Options::default()
+    };
+    let pipeline = msl::PipelineOptions {
+        entry_point: entry_point.map(|ep| (ep.stage, ep.name.clone())),
+        ..msl::PipelineOptions::default()
+    };
+    msl::write_string(module, info, &options, &pipeline)
+        .map(|(text, _)| text)
+        .map_err(|error| BackendError::chain("MSL output", &error))
+}
+
+fn write_hlsl(
+    module: &Module,
+    info: &ModuleInfo,
+    entry_point: Option<&EntryPoint>,
+) -> Result<String, BackendError> {
+    let options = hlsl::Options {
+        shader_model: hlsl::ShaderModel::V6_0,
+        fake_missing_bindings: true,
+        restrict_indexing: true,
+        ..hlsl::Options::default()
+    };
+    let pipeline = hlsl::PipelineOptions {
+        entry_point: entry_point.map(|ep| (ep.stage, ep.name.clone())),
+    };
+    let mut text = String::new();
+    hlsl::Writer::new(&mut text, &options, &pipeline)
+        .write(module, info, None)
+        .map_err(|error| BackendError::chain("HLSL output", &error))?;
+    Ok(text)
+}
