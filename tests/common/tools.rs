@@ -1,0 +1,56 @@
+//! Run the external shader validators. They are required: a missing tool is an
+//! error naming the Debian package to install, so the test fails instead of skipping.
+
+use std::io::Write;
+use std::path::Path;
+use std::process::Command;
+
+/// Validates a SPIR-V binary with `spirv-val --target-env vulkan1.1`.
+pub fn spirv_val(bytes: &[u8]) -> Result<(), String> {
+    let file = temp_file("spv", bytes)?;
+    run(
+        "spirv-val",
+        "spirv-tools",
+        &["--target-env", "vulkan1.1"],
+        file.path(),
+    )
+}
+
+/// Compiles GLSL with `glslangValidator` for the stage named by `stage_ext`
+/// (`comp`, `vert`, `frag`, ...). Desktop or ES follows the source's `#version` line.
+pub fn glslang_validate(source: &str, stage_ext: &str) -> Result<(), String> {
+    let file = temp_file(stage_ext, source.as_bytes())?;
+    run("glslangValidator", "glslang-tools", &[], file.path())
+}
+
+fn temp_file(extension: &str, contents: &[u8]) -> Result<tempfile::NamedTempFile, String> {
+    let mut file = tempfile::Builder::new()
+        .prefix("shgen-")
+        .suffix(&format!(".{extension}"))
+        .tempfile()
+        .map_err(|e| format!("cannot create a temporary file: {e}"))?;
+    file.write_all(contents)
+        .map_err(|e| format!("cannot write a temporary file: {e}"))?;
+    Ok(file)
+}
+
+fn run(tool: &str, package: &str, args: &[&str], file: &Path) -> Result<(), String> {
+    let output = Command::new(tool)
+        .args(args)
+        .arg(file)
+        .output()
+        .map_err(|e| format!("cannot run {tool} ({e}); install the Debian package {package}"))?;
+    if output.status.success() {
+        return Ok(());
+    }
+    let report = format!(
+        "{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    Err(format!(
+        "{tool} rejected the shader ({}): {}",
+        output.status,
+        report.trim()
+    ))
+}
