@@ -1,0 +1,333 @@
+//! The exact brackets against an independent f64 reference (quadrature of
+//! recurrence-evaluated SH), value by value and zero by zero.
+
+mod reference;
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+use proptest::prelude::*;
+use reference::{
+    Quadrature, Table, cos_convolution_f64, cos_local_f64, cos_zh_f64, cos_zonal_f64, gaunt_f64,
+    legendre, project_f64, sh_eval_f64,
+};
+use shgen::brackets::{self, Bracket};
+use shgen::exact::{Radical, index};
+
+/// Largest |exact − reference| accepted.
+const TOLERANCE: f64 = 1e-12;
+/// Reference values at or below this count as zero. Quadrature error is
+/// ~1e-15 and the smallest non-zero bracket up to 9 bands is ~4e-5; every
+/// reference value must lie outside the gap (ZERO_GAP), so the threshold
+/// decides nothing borderline.
+const REFERENCE_ZERO: f64 = 1e-10;
+const ZERO_GAP: (f64, f64) = (1e-13, 1e-6);
+
+const MAX_BANDS: u32 = 9;
+
+/// Every listed entry of `bracket` matches `reference`, is non-zero there, and
+/// comes in strictly ascending index order; every non-zero of `reference` is
+/// listed. Returns the number of entries.
+fn assert_matches_reference(
+    bracket: Bracket,
+    bands: u32,
+    names: &[&str],
+    reference: &Table,
+) -> usize {
+    let mut listed = vec![false; reference.values.len()];
+    let mut previous: Option<Vec<usize>> = None;
+    let entries = brackets::entries(bracket, bands);
+    // Correct rounding is slow and most values repeat across permutations.
+    let mut rounded: HashMap<&Radical, f64> = HashMap::new();
+    for entry in &entries {
+        let entry_names: Vec<&str> = entry.indices.iter().map(|&(name, _)| name).collect();
+        assert_eq!(entry_names, names, "{bracket:?} index names");
+        let indices: Vec<usize> = entry.indices.iter().map(|&(_, i)| i).collect();
+        assert!(
+            previous.as_ref().is_none_or(|p| *p < indices),
+            "{bracket:?} {bands} bands: {indices:?} out of order"
+        );
+        let offset = reference.offset(&indices);
+        let exact = *rounded
+            .entry(&entry.value)
+            .or_insert_with(|| entry.value.to_f64());
+        let wanted = reference.values[offset];
+        assert!(
+            (exact - wanted).abs() <= TOLERANCE,
+            "{bracket:?} {bands} bands {indices:?}: exact {} = {exact}, reference {wanted}",
+            entry.value
+        );
+        assert!(
+            wanted.abs() > REFERENCE_ZERO,
+            "{bracket:?} {bands} bands {indices:?}: listed but reference {wanted}"
+        );
+        listed[offset] = true;
+        previous = Some(indices);
+    }
+    for (offset, (&value, &is_listed)) in reference.values.iter().zip(&listed).enumerate() {
+        assert!(
+            is_listed || value.abs() <= REFERENCE_ZERO,
+            "{bracket:?} {bands} bands: flat index {offset} (dims {:?}) missing, reference {value}",
+            reference.dims
+        );
+        assert!(
+            value.abs() < ZERO_GAP.0 || value.abs() > ZERO_GAP.1,
+            "{bracket:?} {bands} bands: reference {value} at flat index {offset} is near the zero threshold"
+        );
+    }
+    entries.len()
+}
+
+fn zonal_table(bands: u32) -> Table {
+    Table {
+        dims: vec![bands as usize],
+        values: (0..bands).map(cos_zonal_f64).collect(),
+    }
+}
+
+/// Non-zeros of Γ and K at bands 1..=9: MATH.md's counts, with 1 for one band.
+const GAUNT_COUNTS: [usize; 9] = [1, 10, 83, 353, 1158, 2907, 6460, 12868, 23621];
+const COSINE_MATRIX_COUNTS: [usize; 9] = [1, 6, 19, 42, 77, 126, 191, 274, 377];
+
+#[test]
+fn gaunt_matches_reference() {
+    for (bands, count) in (1..=MAX_BANDS).zip(GAUNT_COUNTS) {
+        let listed =
+            assert_matches_reference(Bracket::Gaunt, bands, &["i", "j", "k"], &gaunt_f64(bands));
+        assert_eq!(listed, count, "Γ at {bands} bands");
+    }
+}
+
+#[test]
+fn cosine_matrix_matches_reference() {
+    for (bands, count) in (1..=MAX_BANDS).zip(COSINE_MATRIX_COUNTS) {
+        let listed =
+            assert_matches_reference(Bracket::CosLocal, bands, &["i", "k"], &cos_local_f64(bands));
+        assert_eq!(listed, count, "K at {bands} bands");
+    }
+}
+
+#[test]
+fn zh_brackets_match_reference() {
+    for bands in 1..=MAX_BANDS {
+        assert_matches_reference(
+            Bracket::CosZh,
+            bands,
+            &["i", "j", "k"],
+            &cos_zh_f64(bands, bands),
+        );
+    }
+}
+
+#[test]
+fn zh_brackets_below_three_bands_match_reference() {
+    for bands in 1..=MAX_BANDS {
+        assert_matches_reference(
+            Bracket::CosZh3,
+            bands,
+            &["i", "j", "k"],
+            &cos_zh_f64(bands, 3),
+        );
+    }
+}
+
+#[test]
+fn zonal_coefficients_match_reference() {
+    for bands in 1..=MAX_BANDS {
+        assert_matches_reference(Bracket::CosZonal, bands, &["l"], &zonal_table(bands));
+    }
+}
+
+#[test]
+fn convolution_factors_match_reference() {
+    for l in 0..16 {
+        let exact = brackets::clamped_cosine_convolution(l).to_f64();
+        assert!(
+            (exact - cos_convolution_f64(l)).abs() <= TOLERANCE,
+            "Â_{l} = {exact}"
+        );
+    }
+}
+
+#[test]
+fn reference_cosine_matrix_at_three_bands_matches_math_md() {
+    let expected: &[((usize, usize), f64)] = &[
+        ((0, 0), 0.25),
+        ((0, 2), 0.2886751),
+        ((2, 0), 0.2886751),
+        ((0, 6), 0.1397542),
+        ((6, 0), 0.1397542),
+        ((1, 1), 0.1875),
+        ((3, 3), 0.1875),
+        ((1, 5), 0.2236068),
+        ((5, 1), 0.2236068),
+        ((3, 7), 0.2236068),
+        ((7, 3), 0.2236068),
+        ((2, 2), 0.375),
+        ((2, 6), 0.2581989),
+        ((6, 2), 0.2581989),
+        ((4, 4), 0.15625),
+        ((8, 8), 0.15625),
+        ((5, 5), 0.3125),
+        ((7, 7), 0.3125),
+        ((6, 6), 0.3125),
+    ];
+    let k = cos_local_f64(3);
+    for i in 0..9 {
+        for j in 0..9 {
+            let wanted = expected
+                .iter()
+                .find(|(at, _)| *at == (i, j))
+                .map_or(0.0, |&(_, v)| v);
+            assert!(
+                (k.get(&[i, j]) - wanted).abs() < 5e-8,
+                "K{i},{j} = {}",
+                k.get(&[i, j])
+            );
+        }
+    }
+}
+
+#[test]
+fn reference_zonal_coefficients_match_math_md() {
+    let expected = [
+        0.886227, 1.023327, 0.495416, 0.0, -0.110778, 0.0, 0.049927, 0.0, -0.028547,
+    ];
+    for (l, wanted) in (0..).zip(expected) {
+        assert!(
+            (cos_zonal_f64(l) - wanted).abs() < 5e-7,
+            "z_{l} = {}",
+            cos_zonal_f64(l)
+        );
+    }
+}
+
+/// Â_l against MATH.md's closed form for the clamped cosine.
+#[test]
+fn reference_convolution_factors_follow_the_closed_form() {
+    for l in 0..16u32 {
+        let closed = match l {
+            0 => PI,
+            1 => 2.0 * PI / 3.0,
+            _ if l % 2 == 1 => 0.0,
+            _ => {
+                let half = l / 2;
+                let central = (1..=half).fold(1.0, |c, n| c * f64::from(half + n) / f64::from(n)); // C(l, l/2)
+                let sign = if half % 2 == 1 { 1.0 } else { -1.0 };
+                2.0 * PI * sign / f64::from((l + 2) * (l - 1)) * central / 2f64.powi(l as i32)
+            }
+        };
+        assert!(
+            (cos_convolution_f64(l) - closed).abs() < 1e-14,
+            "Â_{l} = {}",
+            cos_convolution_f64(l)
+        );
+    }
+}
+
+#[test]
+fn sh_matches_math_md_check_values() {
+    let d = [0.48, -0.6, 0.64];
+    let [x, y, z] = d;
+    let wanted = [
+        0.2820948,
+        -0.4886025 * y,
+        0.4886025 * z,
+        -0.4886025 * x,
+        1.0925484 * x * y,
+        -1.0925484 * y * z,
+        0.3153916 * (3.0 * z * z - 1.0),
+        -1.0925484 * x * z,
+        0.5462742 * (x * x - y * y),
+    ];
+    for (i, (got, want)) in sh_eval_f64(3, d).into_iter().zip(wanted).enumerate() {
+        assert!((got - want).abs() < 5e-7, "Y_{i} = {got}, want {want}");
+    }
+}
+
+/// ∫ Y_i Y_j dω = δ_ij at 16 bands: tests the recurrence and the quadrature at once.
+#[test]
+fn reference_sh_is_orthonormal_to_sixteen_bands() {
+    let bands = 16;
+    let quadrature = Quadrature::sphere(2 * (bands - 1));
+    let values: Vec<(Vec<f64>, f64)> = quadrature
+        .nodes
+        .iter()
+        .map(|&(d, w)| (sh_eval_f64(bands, d), w))
+        .collect();
+    let n = (bands * bands) as usize;
+    for i in 0..n {
+        for j in i..n {
+            let gram: f64 = values.iter().map(|(y, w)| w * y[i] * y[j]).sum();
+            let wanted = if i == j { 1.0 } else { 0.0 };
+            assert!((gram - wanted).abs() < 1e-13, "<Y_{i}, Y_{j}> = {gram}");
+        }
+    }
+}
+
+/// The projection of L·cos⁺ over the hemisphere is K·L (Eq. 11), with the exact K.
+#[test]
+fn projection_of_radiance_times_cosine_is_the_exact_cosine_matrix() {
+    let bands = 5;
+    let n = (bands * bands) as usize;
+    let radiance: Vec<f64> = (0..n)
+        .map(|i| ((i * 7 + 3) % 11) as f64 / 11.0 - 0.4)
+        .collect();
+    let projected = project_f64(
+        bands,
+        |d| {
+            d[2] * sh_eval_f64(bands, d)
+                .iter()
+                .zip(&radiance)
+                .map(|(y, l)| y * l)
+                .sum::<f64>()
+        },
+        true,
+    );
+    let mut via_matrix = vec![0.0; n];
+    for e in brackets::clamped_cosine_local(bands) {
+        via_matrix[e.k] += e.value.to_f64() * radiance[e.i];
+    }
+    for (k, (p, m)) in projected.iter().zip(&via_matrix).enumerate() {
+        assert!((p - m).abs() < 1e-13, "T_{k}: projected {p}, K·L {m}");
+    }
+    // Over the whole sphere, projecting an SH function returns it.
+    let round_trip = project_f64(
+        bands,
+        |d| {
+            sh_eval_f64(bands, d)
+                .iter()
+                .zip(&radiance)
+                .map(|(y, l)| y * l)
+                .sum()
+        },
+        false,
+    );
+    for (r, l) in round_trip.iter().zip(&radiance) {
+        assert!((r - l).abs() < 1e-13, "round trip {r} vs {l}");
+    }
+}
+
+fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
+    let norm = v.iter().map(|c| c * c).sum::<f64>().sqrt();
+    (norm > 1e-3).then(|| v.map(|c| c / norm))
+}
+
+proptest! {
+    /// Addition theorem: Σ_m Y_lm(a)·Y_lm(b) = (2l+1)/(4π)·P_l(a·b).
+    #[test]
+    fn sh_satisfies_the_addition_theorem(
+        a in prop::array::uniform3(-1.0f64..1.0),
+        b in prop::array::uniform3(-1.0f64..1.0),
+    ) {
+        let (Some(a), Some(b)) = (unit(a), unit(b)) else { return Ok(()) };
+        let bands = 16;
+        let (ya, yb) = (sh_eval_f64(bands, a), sh_eval_f64(bands, b));
+        let cosine = a.iter().zip(&b).map(|(p, q)| p * q).sum::<f64>().clamp(-1.0, 1.0);
+        for l in 0..bands {
+            let sum: f64 = (-(l as i32)..=l as i32).map(|m| ya[index(l, m)] * yb[index(l, m)]).sum();
+            let wanted = f64::from(2 * l + 1) / (4.0 * PI) * legendre(l, cosine);
+            prop_assert!((sum - wanted).abs() < 1e-13, "l = {}: {} vs {}", l, sum, wanted);
+        }
+    }
+}
