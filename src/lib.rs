@@ -7,6 +7,7 @@ pub mod backends;
 pub mod brackets;
 pub mod cli;
 pub mod emit;
+pub mod generate;
 pub mod exact;
 pub mod ir;
 pub mod methods;

@@ -1,10 +1,15 @@
 //! The `shgen` command line: parsing, dispatch, and one-line errors with exit codes.
 
 mod coeffs;
+mod emit;
 
 use std::fmt;
+use std::io::Write;
+use std::path::Path;
 
 use clap::{Parser, Subcommand};
+
+use crate::methods::Method;
 
 /// Generates exact spherical-harmonics shading code.
 #[derive(Parser, Debug)]
@@ -18,6 +23,72 @@ pub struct Cli {
 enum Command {
     /// List the non-zero entries of a precomputed bracket, exactly.
     Coeffs(coeffs::Args),
+    /// Generate shader code: WGSL, GLSL, SPIR-V, MSL or HLSL.
+    Emit(emit::Args),
+}
+
+/// `--method` values: a method, or `all`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodSelection {
+    All,
+    Eq5,
+    Eq10,
+    #[value(name = "eq10-l3")]
+    Eq10L3,
+    Eq11,
+}
+
+impl MethodSelection {
+    /// The methods selected at `bands`: `all` keeps those that support it,
+    /// a named method must.
+    pub fn resolve(selection: &[MethodSelection], bands: u32) -> Result<Vec<Method>, Failure> {
+        let mut methods = Vec::new();
+        for s in selection {
+            let named = match s {
+                MethodSelection::All => {
+                    methods.extend(Method::ALL.iter().filter(|m| bands <= m.max_bands()));
+                    continue;
+                }
+                MethodSelection::Eq5 => Method::Eq5,
+                MethodSelection::Eq10 => Method::Eq10,
+                MethodSelection::Eq10L3 => Method::Eq10L3,
+                MethodSelection::Eq11 => Method::Eq11,
+            };
+            if bands > named.max_bands() {
+                return Err(Failure::usage(format!(
+                    "method {} supports 1 to {} bands, got {bands}",
+                    named.name(),
+                    named.max_bands()
+                )));
+            }
+            methods.push(named);
+        }
+        methods.sort();
+        methods.dedup();
+        Ok(methods)
+    }
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
+pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    let directory = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let fail = |e: std::io::Error| Failure::usage(format!("cannot write {}: {e}", path.display()));
+    let mut file = tempfile::NamedTempFile::new_in(directory).map_err(fail)?;
+    file.write_all(bytes).map_err(fail)?;
+    file.persist(path).map_err(|e| fail(e.error))?;
+    Ok(())
+}
+
+/// The command line as recorded in generated headers.
+fn command_line() -> String {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .map(|a| if a.contains(char::is_whitespace) { format!("'{a}'") } else { a })
+        .collect();
+    format!("shgen {}", args.join(" "))
 }
 
 /// A failure that ends the program with a one-line message and an exit code.
@@ -80,6 +151,7 @@ pub fn main() -> i32 {
     };
     let result = match cli.command {
         Command::Coeffs(args) => coeffs::run(&args),
+        Command::Emit(args) => emit::run(&args, command_line()),
     };
     match result {
         Ok(()) => 0,

@@ -1,0 +1,66 @@
+//! `shgen emit`: shader code for a band count, in one language.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use crate::backends::{Lang, Output};
+use crate::brackets::MAX_BANDS;
+use crate::generate::{self, Request};
+
+use super::{Failure, MethodSelection, parse_bands, write_output};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Number of bands N (l = 0..N-1), 1 to 16.
+    #[arg(long, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
+    bands: u32,
+    /// Methods for T = P_N[L·cos⁺]; `all` takes every method that supports the band count.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    method: Vec<MethodSelection>,
+    /// Target language.
+    #[arg(long, value_enum, default_value_t = Lang::Wgsl)]
+    lang: Lang,
+    /// Output file, replaced atomically; standard output when absent.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Prefix of every function name, so that several band counts can share a shader.
+    #[arg(long, default_value = "sh_")]
+    prefix: String,
+    /// naga_oil's `#define_import_path` (WGSL, for Bevy).
+    #[arg(long)]
+    import_path: Option<String>,
+    /// The functions alone, without batch kernels (WGSL and GLSL).
+    #[arg(long)]
+    include: bool,
+    /// The batch kernel to write in GLSL, which holds one entry point per shader.
+    #[arg(long)]
+    kernel: Option<String>,
+    /// Fuse a·b + c into fma.
+    #[arg(long)]
+    fma: bool,
+}
+
+pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
+    let request = Request {
+        bands: args.bands,
+        methods: MethodSelection::resolve(&args.method, args.bands)?,
+        lang: args.lang,
+        prefix: args.prefix.clone(),
+        import_path: args.import_path.clone(),
+        include: args.include,
+        kernel: args.kernel.clone(),
+        fuse_fma: args.fma,
+        command_line,
+    };
+    let output = generate::generate(&request).map_err(|e| Failure::usage(e.0))?;
+    let bytes = match &output {
+        Output::Text(text) => text.as_bytes(),
+        Output::Binary(bytes) => bytes.as_slice(),
+    };
+    match &args.output {
+        Some(path) => write_output(path, bytes),
+        None => std::io::stdout()
+            .write_all(bytes)
+            .map_err(|e| Failure::other(format!("cannot write to stdout: {e}"))),
+    }
+}

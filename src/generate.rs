@@ -1,0 +1,113 @@
+//! The whole pipeline from a band count and a selection of methods to
+//! shader code in one language: build, optimise, split, emit, translate.
+
+use std::fmt;
+
+use crate::backends::{self, Lang, Output};
+use crate::emit;
+use crate::ir::Module;
+use crate::methods::{self, Method};
+use crate::passes;
+
+/// What to generate.
+#[derive(Clone, Debug)]
+pub struct Request {
+    pub bands: u32,
+    pub methods: Vec<Method>,
+    pub lang: Lang,
+    pub prefix: String,
+    pub import_path: Option<String>,
+    /// Functions alone (WGSL and GLSL only).
+    pub include: bool,
+    /// The GLSL kernel to write when the module has several.
+    pub kernel: Option<String>,
+    pub fuse_fma: bool,
+    /// Recorded in the header.
+    pub command_line: String,
+}
+
+impl Request {
+    /// The default selection at `bands`: every method, WGSL include, prefix `sh_`.
+    pub fn new(bands: u32, lang: Lang) -> Self {
+        Request {
+            bands,
+            methods: Method::ALL.to_vec(),
+            lang,
+            prefix: "sh_".to_string(),
+            import_path: None,
+            include: false,
+            kernel: None,
+            fuse_fma: false,
+            command_line: String::new(),
+        }
+    }
+}
+
+#[derive(Debug, PartialEq, Eq)]
+pub struct GenerateError(pub String);
+
+impl fmt::Display for GenerateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The optimised and split IR module of `request`.
+pub fn module(request: &Request) -> Result<Module, GenerateError> {
+    for method in &request.methods {
+        if request.bands > method.max_bands() {
+            return Err(GenerateError(format!(
+                "method {} supports 1 to {} bands, got {}",
+                method.name(),
+                method.max_bands(),
+                request.bands
+            )));
+        }
+    }
+    let options = passes::Options { fuse_fma: request.fuse_fma };
+    let optimised = passes::optimize_module(&methods::library(request.bands, &request.methods), options);
+    Ok(emit::split_long_functions(&optimised))
+}
+
+/// The WGSL text of `request` (the input of every other language).
+pub fn wgsl(request: &Request, module: &Module) -> Result<String, GenerateError> {
+    let include = request.include && request.lang == Lang::Wgsl;
+    let options = emit::Options {
+        prefix: request.prefix.clone(),
+        import_path: request.import_path.clone(),
+        include,
+        header: emit::header(&request.command_line, request.bands),
+    };
+    emit::wgsl(module, &options).map_err(|e| GenerateError(e.0))
+}
+
+/// Generates `request` in its language.
+pub fn generate(request: &Request) -> Result<Output, GenerateError> {
+    if request.include && !matches!(request.lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs) {
+        return Err(GenerateError("--include is for wgsl, glsl and glsl-es".to_string()));
+    }
+    if request.import_path.is_some() && request.lang != Lang::Wgsl {
+        return Err(GenerateError("--import-path is for wgsl".to_string()));
+    }
+    let module = module(request)?;
+    let text = wgsl(request, &module)?;
+    if request.lang == Lang::Wgsl {
+        return Ok(Output::Text(text));
+    }
+    let options = backends::Options {
+        entry_point: request.kernel.clone(),
+        include: request.include,
+        guard: Some(format!("{}{}", request.prefix, request.bands)),
+    };
+    let output = backends::translate(&text, request.lang, &options).map_err(|e| GenerateError(e.to_string()))?;
+    Ok(match output {
+        Output::Text(body) => {
+            let header: String = emit::header(&request.command_line, request.bands)
+                .iter()
+                .map(|line| format!("// {line}\n"))
+                .collect();
+            Output::Text(header + &body)
+        }
+        binary => binary,
+    })
+}
