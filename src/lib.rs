@@ -6,3 +6,4 @@
 pub mod brackets;
 pub mod cli;
 pub mod exact;
+pub mod gpu;

@@ -1,0 +1,410 @@
+use std::sync::mpsc;
+use std::time::Instant;
+
+use wgpu::util::DeviceExt;
+
+use super::error::{naga_diagnostic, one_line};
+use super::{Gpu, GpuError};
+
+/// Most dispatches one job may time: two timestamps each must fit one query set.
+pub const MAX_REPEATS: u32 = wgpu::QUERY_SET_MAX_QUERIES / 2;
+
+/// One binding at `@group(0) @binding(i)`, where `i` is its index in [`Job::buffers`].
+#[derive(Debug, Clone, Copy)]
+pub enum Buffer<'a> {
+    /// Read-only input, declared `var<storage, read>`.
+    Storage(&'a [u8]),
+    /// Zero-initialised output of `size` bytes, declared `var<storage, read_write>`;
+    /// its contents after the last dispatch come back in [`RunOutput::read_back`].
+    ReadWrite { size: u64 },
+    /// Input declared `var<uniform>`.
+    Uniform(&'a [u8]),
+}
+
+/// A compute dispatch to run [`Job::repeats`] times.
+#[derive(Debug, Clone)]
+pub struct Job<'a> {
+    pub wgsl: &'a str,
+    pub entry_point: &'a str,
+    pub buffers: Vec<Buffer<'a>>,
+    /// Workgroup counts per dimension (at most the device limit, usually 65535).
+    pub workgroups: [u32; 3],
+    /// Number of dispatches, 1 to [`MAX_REPEATS`]; each is timed separately.
+    pub repeats: u32,
+}
+
+/// What a [`Job`] produced.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// Contents of each [`Buffer::ReadWrite`], in binding order.
+    pub read_back: Vec<Vec<u8>>,
+    /// Duration of each dispatch in milliseconds, `repeats` entries.
+    pub times_ms: Vec<f64>,
+    pub timing_source: TimingSource,
+}
+
+/// How [`RunOutput::times_ms`] was measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimingSource {
+    /// GPU timestamp queries around each compute pass.
+    Timestamps,
+    /// Host time around submitting each dispatch and waiting for it.
+    WallClock,
+}
+
+/// A `ReadWrite` buffer and the mappable copy it is read back through.
+struct Output {
+    buffer: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    size: u64,
+}
+
+struct Bindings {
+    layout: wgpu::BindGroupLayout,
+    group: wgpu::BindGroup,
+    outputs: Vec<Output>,
+}
+
+struct TimestampQueries {
+    set: wgpu::QuerySet,
+    count: u32,
+    resolved: wgpu::Buffer,
+    staging: wgpu::Buffer,
+}
+
+impl Gpu {
+    /// Compiles `job.wgsl`, dispatches `job.entry_point` `job.repeats` times and reads
+    /// back every [`Buffer::ReadWrite`] as left by the last dispatch.
+    pub fn run(&self, job: &Job) -> Result<RunOutput, GpuError> {
+        check_shape(job)?;
+        let (bindings, queries) = self
+            .capture(|| {
+                let queries = self
+                    .has_timestamps
+                    .then(|| self.create_queries(job.repeats));
+                (self.create_bindings(&job.buffers), queries)
+            })
+            .map_err(|e| GpuError::Device(one_line(&e)))?;
+        let pipeline = self
+            .capture(|| self.create_pipeline(job, &bindings.layout))
+            .map_err(|e| {
+                GpuError::Shader(naga_diagnostic(job.wgsl).unwrap_or_else(|| one_line(&e)))
+            })?;
+        let wall_times_ms = self
+            .capture(|| {
+                let times_ms = self.dispatch(job, &pipeline, &bindings, queries.as_ref())?;
+                self.copy_results(&bindings.outputs, queries.as_ref())?;
+                Ok(times_ms)
+            })
+            .map_err(|e| GpuError::Device(one_line(&e)))??;
+
+        let read_back = bindings
+            .outputs
+            .iter()
+            .map(|output| read_mapped(&output.staging, output.size))
+            .collect::<Result<Vec<_>, _>>()?;
+        let (times_ms, timing_source) = match &queries {
+            Some(queries) => {
+                let ticks = read_mapped(&queries.staging, queries.staging.size())?;
+                (self.ticks_to_ms(&ticks), TimingSource::Timestamps)
+            }
+            None => (wall_times_ms, TimingSource::WallClock),
+        };
+        Ok(RunOutput {
+            read_back,
+            times_ms,
+            timing_source,
+        })
+    }
+
+    /// Runs `work` inside error scopes and returns the first error it raised, if any.
+    fn capture<T>(&self, work: impl FnOnce() -> T) -> Result<T, wgpu::Error> {
+        let scopes = [
+            wgpu::ErrorFilter::Validation,
+            wgpu::ErrorFilter::OutOfMemory,
+            wgpu::ErrorFilter::Internal,
+        ]
+        .map(|filter| self.device.push_error_scope(filter));
+        let value = work();
+        // Pop every scope, innermost first, before reporting.
+        let errors: Vec<wgpu::Error> = scopes
+            .into_iter()
+            .rev()
+            .filter_map(|scope| pollster::block_on(scope.pop()))
+            .collect();
+        match errors.into_iter().next() {
+            Some(error) => Err(error),
+            None => Ok(value),
+        }
+    }
+
+    fn create_bindings(&self, buffers: &[Buffer]) -> Bindings {
+        let mut layout_entries = Vec::with_capacity(buffers.len());
+        let mut bound = Vec::with_capacity(buffers.len());
+        let mut outputs = Vec::new();
+        for (index, spec) in buffers.iter().enumerate() {
+            let (ty, buffer) = match *spec {
+                Buffer::Storage(bytes) => (
+                    storage_type(true),
+                    self.init_buffer(bytes, wgpu::BufferUsages::STORAGE),
+                ),
+                Buffer::Uniform(bytes) => (
+                    wgpu::BufferBindingType::Uniform,
+                    self.init_buffer(bytes, wgpu::BufferUsages::UNIFORM),
+                ),
+                Buffer::ReadWrite { size } => {
+                    let padded = size.next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
+                    let buffer = self.empty_buffer(
+                        padded,
+                        wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                    );
+                    let staging = self.empty_buffer(
+                        padded,
+                        wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    );
+                    outputs.push(Output {
+                        buffer: buffer.clone(),
+                        staging,
+                        size,
+                    });
+                    (storage_type(false), buffer)
+                }
+            };
+            layout_entries.push(wgpu::BindGroupLayoutEntry {
+                binding: index as u32,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            });
+            bound.push(buffer);
+        }
+        let layout = self
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("job bindings"),
+                entries: &layout_entries,
+            });
+        let entries: Vec<wgpu::BindGroupEntry> = bound
+            .iter()
+            .enumerate()
+            .map(|(index, buffer)| wgpu::BindGroupEntry {
+                binding: index as u32,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("job bindings"),
+            layout: &layout,
+            entries: &entries,
+        });
+        Bindings {
+            layout,
+            group,
+            outputs,
+        }
+    }
+
+    fn init_buffer(&self, contents: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+        self.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: None,
+                contents,
+                usage,
+            })
+    }
+
+    fn empty_buffer(&self, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+        self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: None,
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    }
+
+    fn create_pipeline(&self, job: &Job, layout: &wgpu::BindGroupLayout) -> wgpu::ComputePipeline {
+        let module = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(job.entry_point),
+                source: wgpu::ShaderSource::Wgsl(job.wgsl.into()),
+            });
+        let pipeline_layout = self
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: None,
+                bind_group_layouts: &[Some(layout)],
+                immediate_size: 0,
+            });
+        self.device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(job.entry_point),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(job.entry_point),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+    }
+
+    fn create_queries(&self, repeats: u32) -> TimestampQueries {
+        let count = 2 * repeats;
+        let bytes = u64::from(count) * size_of::<u64>() as u64;
+        TimestampQueries {
+            set: self.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("dispatch timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count,
+            }),
+            count,
+            resolved: self.empty_buffer(
+                bytes,
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            staging: self.empty_buffer(
+                bytes,
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            ),
+        }
+    }
+
+    /// Submits every dispatch. With timestamp queries they go in one submission and no host
+    /// times are returned; otherwise each is submitted and awaited alone, and timed.
+    fn dispatch(
+        &self,
+        job: &Job,
+        pipeline: &wgpu::ComputePipeline,
+        bindings: &Bindings,
+        queries: Option<&TimestampQueries>,
+    ) -> Result<Vec<f64>, GpuError> {
+        let encode = |repeat: u32| {
+            let mut encoder = self.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: None,
+                    timestamp_writes: queries.map(|q| wgpu::ComputePassTimestampWrites {
+                        query_set: &q.set,
+                        beginning_of_pass_write_index: Some(2 * repeat),
+                        end_of_pass_write_index: Some(2 * repeat + 1),
+                    }),
+                });
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &bindings.group, &[]);
+                let [x, y, z] = job.workgroups;
+                pass.dispatch_workgroups(x, y, z);
+            }
+            encoder.finish()
+        };
+        if queries.is_some() {
+            self.queue.submit((0..job.repeats).map(encode));
+            self.wait()?;
+            return Ok(Vec::new());
+        }
+        let mut times_ms = Vec::with_capacity(job.repeats as usize);
+        for repeat in 0..job.repeats {
+            let commands = encode(repeat);
+            let start = Instant::now();
+            self.queue.submit([commands]);
+            self.wait()?;
+            times_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+        Ok(times_ms)
+    }
+
+    /// Copies outputs (and resolved timestamps) into their staging buffers and maps them.
+    fn copy_results(
+        &self,
+        outputs: &[Output],
+        queries: Option<&TimestampQueries>,
+    ) -> Result<(), GpuError> {
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        let mut staged = Vec::new();
+        for output in outputs {
+            encoder.copy_buffer_to_buffer(&output.buffer, 0, &output.staging, 0, None);
+            staged.push(&output.staging);
+        }
+        if let Some(queries) = queries {
+            encoder.resolve_query_set(&queries.set, 0..queries.count, &queries.resolved, 0);
+            encoder.copy_buffer_to_buffer(&queries.resolved, 0, &queries.staging, 0, None);
+            staged.push(&queries.staging);
+        }
+        self.queue.submit([encoder.finish()]);
+        let (sender, receiver) = mpsc::channel();
+        for staging in &staged {
+            let sender = sender.clone();
+            staging.map_async(wgpu::MapMode::Read, .., move |result| {
+                // The receiver outlives every callback: they all run inside `wait` below.
+                let _ = sender.send(result);
+            });
+        }
+        self.wait()?;
+        let mapped = receiver.try_iter().filter(Result::is_ok).count();
+        if mapped == staged.len() {
+            Ok(())
+        } else {
+            Err(GpuError::Device(format!(
+                "mapped only {mapped} of {} read-back buffers",
+                staged.len()
+            )))
+        }
+    }
+
+    fn wait(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(drop)
+            .map_err(|e| GpuError::Device(format!("waiting for the GPU: {e}")))
+    }
+
+    fn ticks_to_ms(&self, ticks: &[u8]) -> Vec<f64> {
+        let ns_per_tick = f64::from(self.queue.get_timestamp_period());
+        let stamps: Vec<u64> = ticks
+            .chunks_exact(size_of::<u64>())
+            .map(|bytes| u64::from_le_bytes(bytes.try_into().expect("chunk of 8 bytes")))
+            .collect();
+        stamps
+            .chunks_exact(2)
+            .map(|pair| pair[1].saturating_sub(pair[0]) as f64 * ns_per_tick / 1e6)
+            .collect()
+    }
+}
+
+fn storage_type(read_only: bool) -> wgpu::BufferBindingType {
+    wgpu::BufferBindingType::Storage { read_only }
+}
+
+/// Rejects malformed jobs up front, with clearer messages than wgpu would give.
+fn check_shape(job: &Job) -> Result<(), GpuError> {
+    if !(1..=MAX_REPEATS).contains(&job.repeats) {
+        return Err(GpuError::Device(format!(
+            "repeats must be 1 to {MAX_REPEATS}, got {}",
+            job.repeats
+        )));
+    }
+    for (index, buffer) in job.buffers.iter().enumerate() {
+        let empty = match buffer {
+            Buffer::Storage(bytes) | Buffer::Uniform(bytes) => bytes.is_empty(),
+            Buffer::ReadWrite { size } => *size == 0,
+        };
+        if empty {
+            return Err(GpuError::Device(format!("buffer {index} is empty")));
+        }
+    }
+    Ok(())
+}
+
+/// First `size` bytes of a mapped staging buffer, which is then unmapped.
+fn read_mapped(staging: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+    let bytes = {
+        let view = staging
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Device(format!("reading back results: {e}")))?;
+        view[..size as usize].to_vec()
+    };
+    staging.unmap();
+    Ok(bytes)
+}
