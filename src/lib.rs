@@ -1,14 +1,17 @@
 //! shgen: exact spherical-harmonics shading code generation.
 //!
-//! The pipeline: [`exact`] arithmetic → [`brackets`] → IR → passes → WGSL →
-//! naga backends → wgpu validation → reports. See ARCHITECTURE.md.
+//! The pipeline: [`exact`] arithmetic → [`brackets`] → [`ir`] built by
+//! [`methods`] → [`passes`] → [`emit`] (WGSL) → [`backends`] (naga) →
+//! [`gpu`] validation → reports. [`generate`] runs the code-generation
+//! stages in order; [`cli`] is the command line. See ARCHITECTURE.md.
 
 pub mod backends;
 pub mod brackets;
 pub mod cli;
 pub mod emit;
-pub mod generate;
 pub mod exact;
+pub mod generate;
+pub mod gpu;
 pub mod ir;
 pub mod methods;
 pub mod passes;
