@@ -21,6 +21,8 @@ pub type ValueId = usize;
 pub enum Ty {
     Scalar,
     Vec3,
+    /// Four packed scalars, e.g. the angles (cos α, sin α, cos β, sin β) of a rotation.
+    Vec4,
     Array(usize),
 }
 
@@ -30,6 +32,7 @@ impl Ty {
         match self {
             Ty::Scalar => 1,
             Ty::Vec3 => 3,
+            Ty::Vec4 => 4,
             Ty::Array(n) => n,
         }
     }

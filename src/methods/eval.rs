@@ -25,17 +25,7 @@ pub fn eval(bands: u32) -> crate::ir::Function {
 /// polynomials of [`Harmonic`].
 pub fn emit_eval(f: &mut FunctionBuilder, d: [Operand; 3], bands: u32) -> Vec<Operand> {
     let [x, y, z] = d;
-    let mut cos_m = vec![Operand::Const(Radical::one())];
-    let mut sin_m = vec![Operand::Const(Radical::zero())];
-    for m in 1..bands as usize {
-        let (c, s) = (cos_m[m - 1].clone(), sin_m[m - 1].clone());
-        let xc = f.mul(x.clone(), c.clone());
-        let ys = f.mul(y.clone(), s.clone());
-        let xs = f.mul(x.clone(), s);
-        let yc = f.mul(y.clone(), c);
-        cos_m.push(f.sub(xc, ys));
-        sin_m.push(f.add(xs, yc));
-    }
+    let (cos_m, sin_m) = emit_complex_powers(f, x, y, bands);
     let mut out = vec![Operand::Const(Radical::zero()); coefficient_count(bands)];
     for m in 0..bands {
         let mut legendre: Vec<Operand> = Vec::new();
@@ -63,6 +53,29 @@ pub fn emit_eval(f: &mut FunctionBuilder, d: [Operand; 3], bands: u32) -> Vec<Op
         }
     }
     out
+}
+
+/// Re and Im of (x + iy)^m for m < count, by repeated complex
+/// multiplication (stable: the error grows only linearly in m). With
+/// (x, y) = (cos α, sin α) these are cos(mα) and sin(mα).
+pub(super) fn emit_complex_powers(
+    f: &mut FunctionBuilder,
+    x: Operand,
+    y: Operand,
+    count: u32,
+) -> (Vec<Operand>, Vec<Operand>) {
+    let mut re = vec![Operand::Const(Radical::one())];
+    let mut im = vec![Operand::Const(Radical::zero())];
+    for m in 1..count as usize {
+        let (c, s) = (re[m - 1].clone(), im[m - 1].clone());
+        let xc = f.mul(x.clone(), c.clone());
+        let ys = f.mul(y.clone(), s.clone());
+        let xs = f.mul(x.clone(), s);
+        let yc = f.mul(y.clone(), c);
+        re.push(f.sub(xc, ys));
+        im.push(f.add(xs, yc));
+    }
+    (re, im)
 }
 
 /// P̃_mm = √(q/π)·Q_mm, a constant since Q_mm has degree 0.
