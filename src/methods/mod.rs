@@ -2,6 +2,7 @@
 
 mod eval;
 mod products;
+mod rotation;
 
 use serde::Serialize;
 
@@ -9,6 +10,10 @@ use crate::ir::{Function, Module};
 
 pub use eval::{emit_eval, eval};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
+pub use rotation::{
+    NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles_f64, rotate_zxzxz,
+    signed_permutation_band, x90_band,
+};
 
 /// The ways to compute T = P_N[L·cos⁺].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize)]
@@ -24,10 +29,21 @@ pub enum Method {
     Eq10L3,
     /// The constant matrix K in the normal frame.
     Eq11,
+    /// Eq. 11 for world-frame L, rotated into the normal frame by zxzxz.
+    /// Takes (l, angles: vec4) with angles = `normal_frame_angles(n)`.
+    #[value(name = "eq11-rot")]
+    #[serde(rename = "eq11-rot")]
+    Eq11Rot,
 }
 
 impl Method {
-    pub const ALL: [Method; 4] = [Method::Eq5, Method::Eq10, Method::Eq10L3, Method::Eq11];
+    pub const ALL: [Method; 5] = [
+        Method::Eq5,
+        Method::Eq10,
+        Method::Eq10L3,
+        Method::Eq11,
+        Method::Eq11Rot,
+    ];
 
     /// Name of the function that computes T, before the prefix.
     pub fn function_name(self) -> &'static str {
@@ -36,6 +52,7 @@ impl Method {
             Method::Eq10 => "mul_cos_eq10",
             Method::Eq10L3 => "mul_cos_eq10_l3",
             Method::Eq11 => "mul_cos",
+            Method::Eq11Rot => "mul_cos_world",
         }
     }
 
@@ -46,13 +63,14 @@ impl Method {
             Method::Eq10 => "eq10",
             Method::Eq10L3 => "eq10-l3",
             Method::Eq11 => "eq11",
+            Method::Eq11Rot => "eq11-rot",
         }
     }
 
     /// The largest band count this method is generated for.
     pub fn max_bands(self) -> u32 {
         match self {
-            Method::Eq11 => crate::brackets::MAX_BANDS,
+            Method::Eq11 | Method::Eq11Rot => crate::brackets::MAX_BANDS,
             _ => 9,
         }
     }
@@ -64,6 +82,7 @@ impl Method {
             Method::Eq10 => vec![mul_cos_eq10(bands, None)],
             Method::Eq10L3 => vec![mul_cos_eq10(bands, Some(3))],
             Method::Eq11 => vec![mul_cos(bands)],
+            Method::Eq11Rot => vec![mul_cos(bands), rotate_zxzxz(bands), mul_cos_world(bands)],
         }
     }
 }

@@ -1,0 +1,195 @@
+//! Eq. 11 with world-frame input: the coefficients are rotated into the
+//! normal frame by the zxzxz factorisation (Kautz, Sloan, Snyder 2002),
+//! then multiplied by the constant matrix K.
+//!
+//! Convention. For a unit normal n = (sin θ cos φ, sin θ sin φ, cos θ), the
+//! normal frame is the image of the world frame under R = Ry(−θ)·Rz(−φ),
+//! which maps n onto +z; the rotated coefficients are those of
+//! f_normal(d) = f_world(Rᵀ·d). Since Ry(β) = X(−90°)·Z(β)·X(+90°),
+//! R = Z(γ)·X(−90°)·Z(β)·X(+90°)·Z(α) with α = −φ, β = −θ and γ = 0, so the
+//! last z-rotation is skipped. Where n is ±z to within 1e-15 (x² + y² ≤
+//! 1e-30) the azimuth is taken as φ = 0.
+//!
+//! The IR has no square root, division or select, so the angles enter the
+//! IR as a `vec4` (cos α, sin α, cos β, sin β), computed from n by
+//! [`NORMAL_FRAME_ANGLES_WGSL`] on the GPU and [`normal_frame_angles_f64`]
+//! on the CPU.
+
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
+
+use crate::exact::{
+    Domain, Harmonic, Polynomial, Radical, coefficient_count, index, integrate_polynomial,
+};
+use crate::ir::{Function, FunctionBuilder, Operand, Ty};
+
+use super::eval::emit_complex_powers;
+
+/// x² + y² at or below which n counts as ±z: well above the f32 subnormals,
+/// whose square roots GPUs may flush to zero.
+const POLE_THRESHOLD: f64 = 1e-30;
+
+/// WGSL template of `{prefix}normal_frame_angles(n) -> vec4<f32>`, the same
+/// formula as [`normal_frame_angles_f64`]; the emitter replaces `{prefix}`.
+///
+/// Safe at the poles: `inverseSqrt` only ever sees x² + y² > 1e-30 (a normal
+/// f32, so the result is finite, at most 1e15) or 1. The only other
+/// operations are products and a negation, so a unit n yields no NaN nor
+/// infinity, and |n.x|·inverseSqrt(x² + y²) ≤ 1 up to rounding.
+pub const NORMAL_FRAME_ANGLES_WGSL: &str = "\
+// (cos α, sin α, cos β, sin β) of the rotation Ry(β)·Rz(α) that maps the unit
+// normal n = (sin θ cos φ, sin θ sin φ, cos θ) onto +z: α = −φ, β = −θ.
+// Where n is ±z to within 1e-15, φ = 0.
+fn {prefix}normal_frame_angles(n: vec3<f32>) -> vec4<f32> {
+    let rho2 = n.x * n.x + n.y * n.y;
+    let off_axis = rho2 > 1e-30;
+    let inv_rho = inverseSqrt(select(1.0, rho2, off_axis));
+    let cos_phi = select(1.0, n.x * inv_rho, off_axis);
+    let sin_phi = select(0.0, n.y * inv_rho, off_axis);
+    let sin_theta = select(0.0, rho2 * inv_rho, off_axis);
+    return vec4<f32>(cos_phi, -sin_phi, n.z, -sin_theta);
+}
+";
+
+/// (cos α, sin α, cos β, sin β) with α = −φ, β = −θ for a unit normal
+/// n = (sin θ cos φ, sin θ sin φ, cos θ), by the formula of
+/// [`NORMAL_FRAME_ANGLES_WGSL`].
+pub fn normal_frame_angles_f64(n: [f64; 3]) -> [f64; 4] {
+    let rho2 = n[0] * n[0] + n[1] * n[1];
+    if rho2 > POLE_THRESHOLD {
+        let inv_rho = 1.0 / rho2.sqrt();
+        [n[0] * inv_rho, -n[1] * inv_rho, n[2], -rho2 * inv_rho]
+    } else {
+        [1.0, 0.0, n[2], 0.0]
+    }
+}
+
+/// Band `l` of the matrix of f ↦ f∘S for a signed permutation S of the
+/// axes, given as [`Polynomial::substitute_axes`] takes it: entry
+/// (m_i + l)·(2l + 1) + (m_j + l) is ∫ Y_l,m_i(d)·Y_l,m_j(S·d) dω, exactly
+/// √(q_i·q_j) times a rational.
+pub fn signed_permutation_band(l: u32, axes: [(usize, bool); 3]) -> Vec<Radical> {
+    let harmonics: Vec<Harmonic> = (-(l as i32)..=l as i32)
+        .map(|m| Harmonic::new(l, m))
+        .collect();
+    let original: Vec<Polynomial> = harmonics.iter().map(Harmonic::polynomial).collect();
+    let substituted: Vec<Polynomial> = original.iter().map(|p| p.substitute_axes(axes)).collect();
+    let mut entries = Vec::with_capacity(harmonics.len() * harmonics.len());
+    for (hi, pi) in harmonics.iter().zip(&original) {
+        for (hj, pj) in harmonics.iter().zip(&substituted) {
+            // The integral vanishes unless the product is even in every axis.
+            let entry = if parities(pi) == parities(pj) {
+                let integral = integrate_polynomial(&pi.mul(pj), Domain::Sphere);
+                Radical::sqrt(&hi.q * &hj.q).mul(&Radical::from_rational(integral))
+            } else {
+                Radical::zero()
+            };
+            entries.push(entry);
+        }
+    }
+    entries
+}
+
+/// Parity of every exponent; a harmonic's terms all share it.
+fn parities(p: &Polynomial) -> [u32; 3] {
+    let (e, _) = p.terms().next().expect("a harmonic is not zero");
+    e.map(|k| k % 2)
+}
+
+/// X(+90°): (x, y, z) ↦ (x, −z, y). Rotating a function by it means
+/// composing with X(−90°): (x, y, z) ↦ (x, z, −y).
+const X_MINUS_90: [(usize, bool); 3] = [(0, false), (2, false), (1, true)];
+
+/// Band `l` of the rotation of coefficients by X(+90°) (row-major, as
+/// [`signed_permutation_band`]), computed once per band.
+pub fn x90_band(l: u32) -> Arc<[Radical]> {
+    static CACHE: Mutex<BTreeMap<u32, Arc<[Radical]>>> = Mutex::new(BTreeMap::new());
+    let mut cache = CACHE
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    cache
+        .entry(l)
+        .or_insert_with(|| signed_permutation_band(l, X_MINUS_90).into())
+        .clone()
+}
+
+/// `rotate_zxzxz(l, angles) -> array<f32, N²>`: the coefficients of
+/// f∘Rᵀ for R = X(−90°)·Z(β)·X(+90°)·Z(α) = Ry(β)·Rz(α).
+pub fn rotate_zxzxz(bands: u32) -> Function {
+    let n = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        "rotate_zxzxz",
+        "SH coefficients rotated by Ry(β)·Rz(α) = X(−90°)·Z(β)·X(+90°)·Z(α), angles = (cos α, sin α, cos β, sin β).",
+    );
+    let l = f.param("l", Ty::Array(n));
+    let angles = f.param("angles", Ty::Vec4);
+    let alpha = emit_complex_powers(&mut f, angles[0].clone(), angles[1].clone(), bands);
+    let beta = emit_complex_powers(&mut f, angles[2].clone(), angles[3].clone(), bands);
+    let mut v = emit_z_rotation(&mut f, l, &alpha, bands);
+    v = emit_x90(&mut f, &v, bands, false);
+    v = emit_z_rotation(&mut f, v, &beta, bands);
+    v = emit_x90(&mut f, &v, bands, true);
+    f.finish(Ty::Array(n), v)
+}
+
+/// `mul_cos_world(l, angles) -> array<f32, N²>`: Eq. 11 for world-frame L,
+/// with `angles` from `normal_frame_angles(n)`.
+pub fn mul_cos_world(bands: u32) -> Function {
+    let n = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        "mul_cos_world",
+        "T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: mul_cos(rotate_zxzxz(l, normal_frame_angles(n))).",
+    );
+    let l = f.param("l", Ty::Array(n));
+    let angles = f.param("angles", Ty::Vec4);
+    let local = f.call("rotate_zxzxz", vec![l, angles], Ty::Array(n));
+    let t = f.call("mul_cos", vec![local], Ty::Array(n));
+    f.finish(Ty::Array(n), t)
+}
+
+/// Rotates by Z(α) given (cos mα, sin mα): within each band, the pair
+/// (c_l,m, c_l,−m) turns by the angle mα.
+fn emit_z_rotation(
+    f: &mut FunctionBuilder,
+    mut v: Vec<Operand>,
+    (cos_m, sin_m): &(Vec<Operand>, Vec<Operand>),
+    bands: u32,
+) -> Vec<Operand> {
+    for l in 0..bands {
+        for m in 1..=l as usize {
+            let (cos_i, sin_i) = (index(l, m as i32), index(l, -(m as i32)));
+            let (a, b) = (v[cos_i].clone(), v[sin_i].clone());
+            let ac = f.mul(a.clone(), cos_m[m].clone());
+            let bs = f.mul(b.clone(), sin_m[m].clone());
+            let as_ = f.mul(a, sin_m[m].clone());
+            let bc = f.mul(b, cos_m[m].clone());
+            v[cos_i] = f.sub(ac, bs);
+            v[sin_i] = f.add(as_, bc);
+        }
+    }
+    v
+}
+
+/// Rotates by X(+90°), or by X(−90°) (the transpose) when `inverse`.
+fn emit_x90(f: &mut FunctionBuilder, v: &[Operand], bands: u32, inverse: bool) -> Vec<Operand> {
+    let mut out = v.to_vec();
+    for l in 0..bands {
+        let matrix = x90_band(l);
+        let size = 2 * l as usize + 1;
+        let first = index(l, -(l as i32));
+        for i in 0..size {
+            let terms = (0..size)
+                .filter_map(|j| {
+                    let entry = if inverse {
+                        &matrix[j * size + i]
+                    } else {
+                        &matrix[i * size + j]
+                    };
+                    (!entry.is_zero()).then(|| (entry.clone(), v[first + j].clone()))
+                })
+                .collect();
+            out[first + i] = f.linear(terms);
+        }
+    }
+    out
+}
