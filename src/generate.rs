@@ -64,8 +64,11 @@ pub fn module(request: &Request) -> Result<Module, GenerateError> {
             )));
         }
     }
-    let options = passes::Options { fuse_fma: request.fuse_fma };
-    let optimised = passes::optimize_module(&methods::library(request.bands, &request.methods), options);
+    let options = passes::Options {
+        fuse_fma: request.fuse_fma,
+    };
+    let optimised =
+        passes::optimize_module(&methods::library(request.bands, &request.methods), options);
     Ok(emit::split_long_functions(&optimised))
 }
 
@@ -84,7 +87,9 @@ pub fn wgsl(request: &Request, module: &Module) -> Result<String, GenerateError>
 /// Generates `request` in its language.
 pub fn generate(request: &Request) -> Result<Output, GenerateError> {
     if request.include && !matches!(request.lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs) {
-        return Err(GenerateError("--include is for wgsl, glsl and glsl-es".to_string()));
+        return Err(GenerateError(
+            "--include is for wgsl, glsl and glsl-es".to_string(),
+        ));
     }
     if request.import_path.is_some() && request.lang != Lang::Wgsl {
         return Err(GenerateError("--import-path is for wgsl".to_string()));
@@ -99,7 +104,8 @@ pub fn generate(request: &Request) -> Result<Output, GenerateError> {
         include: request.include,
         guard: Some(format!("{}{}", request.prefix, request.bands)),
     };
-    let output = backends::translate(&text, request.lang, &options).map_err(|e| GenerateError(e.to_string()))?;
+    let output = backends::translate(&text, request.lang, &options)
+        .map_err(|e| GenerateError(e.to_string()))?;
     Ok(match output {
         Output::Text(body) => {
             let header: String = emit::header(&request.command_line, request.bands)

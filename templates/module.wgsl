@@ -3,6 +3,9 @@
 {% endif -%}
 {% for line in header %}// {{ line }}
 {% endfor %}
+{%- for native in natives %}
+{{ native }}
+{%- endfor %}
 {%- for f in functions %}
 // {{ f.doc }}
 fn {{ f.name }}({{ f.params }}) -> {{ f.result }} {

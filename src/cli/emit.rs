@@ -15,7 +15,7 @@ pub struct Args {
     #[arg(long, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
     bands: u32,
     /// Methods for T = P_N[L·cos⁺]; `all` takes every method that supports the band count.
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',', default_value = "all")]
     method: Vec<MethodSelection>,
     /// Target language.
     #[arg(long, value_enum, default_value_t = Lang::Wgsl)]

@@ -28,40 +28,49 @@ enum Command {
 }
 
 /// `--method` values: a method, or `all`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MethodSelection {
     All,
-    Eq5,
-    Eq10,
-    #[value(name = "eq10-l3")]
-    Eq10L3,
-    Eq11,
+    One(Method),
 }
 
 impl MethodSelection {
+    /// Parses `all` or a method name.
+    pub fn parse(text: &str) -> Result<MethodSelection, String> {
+        if text == "all" {
+            return Ok(MethodSelection::All);
+        }
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == text)
+            .map(MethodSelection::One)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                format!(
+                    "unknown method '{text}': expected all, {}",
+                    names.join(", ")
+                )
+            })
+    }
+
     /// The methods selected at `bands`: `all` keeps those that support it,
     /// a named method must.
     pub fn resolve(selection: &[MethodSelection], bands: u32) -> Result<Vec<Method>, Failure> {
         let mut methods = Vec::new();
         for s in selection {
-            let named = match s {
+            match s {
                 MethodSelection::All => {
-                    methods.extend(Method::ALL.iter().filter(|m| bands <= m.max_bands()));
-                    continue;
+                    methods.extend(Method::ALL.iter().filter(|m| bands <= m.max_bands()))
                 }
-                MethodSelection::Eq5 => Method::Eq5,
-                MethodSelection::Eq10 => Method::Eq10,
-                MethodSelection::Eq10L3 => Method::Eq10L3,
-                MethodSelection::Eq11 => Method::Eq11,
-            };
-            if bands > named.max_bands() {
-                return Err(Failure::usage(format!(
-                    "method {} supports 1 to {} bands, got {bands}",
-                    named.name(),
-                    named.max_bands()
-                )));
+                MethodSelection::One(m) if bands > m.max_bands() => {
+                    return Err(Failure::usage(format!(
+                        "method {} supports 1 to {} bands, got {bands}",
+                        m.name(),
+                        m.max_bands()
+                    )));
+                }
+                MethodSelection::One(m) => methods.push(*m),
             }
-            methods.push(named);
         }
         methods.sort();
         methods.dedup();
@@ -86,7 +95,13 @@ pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
 fn command_line() -> String {
     let args: Vec<String> = std::env::args()
         .skip(1)
-        .map(|a| if a.contains(char::is_whitespace) { format!("'{a}'") } else { a })
+        .map(|a| {
+            if a.contains(char::is_whitespace) {
+                format!("'{a}'")
+            } else {
+                a
+            }
+        })
         .collect();
     format!("shgen {}", args.join(" "))
 }

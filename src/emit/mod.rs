@@ -7,7 +7,7 @@ use std::fmt;
 
 use askama::Template;
 
-use crate::ir::{Function, Module, Op, Operand, Ty};
+use crate::ir::{Function, Module, Op, Operand, Param, Ty};
 use crate::passes;
 
 /// Longest function body emitted before splitting; naga's WGSL parser is
@@ -57,6 +57,7 @@ pub fn kernel_name(prefix: &str, function: &str) -> String {
 /// Splits long functions so that no emitted body exceeds [`MAX_STATEMENTS`].
 pub fn split_long_functions(module: &Module) -> Module {
     Module {
+        natives: module.natives.clone(),
         functions: module
             .functions
             .iter()
@@ -71,6 +72,11 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
     if let Some(path) = &options.import_path {
         names::check_import_path(path)?;
     }
+    let natives = module
+        .natives
+        .iter()
+        .map(|n| n.wgsl.replace("{prefix}", &options.prefix))
+        .collect();
     let functions = module
         .functions
         .iter()
@@ -79,11 +85,18 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
     let kernels = if options.include {
         Vec::new()
     } else {
-        module
+        let natives = module
+            .natives
+            .iter()
+            .map(|n| (n.name.as_str(), n.params.as_slice(), n.result));
+        let functions = module
             .functions
             .iter()
             .filter(|f| !is_part(f))
-            .map(|f| render_kernel(f, &options.prefix))
+            .map(|f| (f.name.as_str(), f.params.as_slice(), f.result));
+        natives
+            .chain(functions)
+            .map(|(name, params, result)| render_kernel(name, params, result, &options.prefix))
             .collect()
     };
     let globals = Globals {
@@ -95,6 +108,7 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
     let template = ModuleTemplate {
         import_path: options.import_path.as_deref(),
         header: &options.header,
+        natives,
         functions,
         kernels,
         globals,
@@ -117,6 +131,7 @@ fn is_part(f: &Function) -> bool {
 struct ModuleTemplate<'a> {
     import_path: Option<&'a str>,
     header: &'a [String],
+    natives: Vec<String>,
     functions: Vec<RenderedFunction>,
     kernels: Vec<RenderedKernel>,
     globals: Globals,
@@ -162,15 +177,18 @@ fn type_name(ty: Ty) -> String {
     match ty {
         Ty::Scalar => "f32".to_string(),
         Ty::Vec3 => "vec3<f32>".to_string(),
+        Ty::Vec4 => "vec4<f32>".to_string(),
         Ty::Array(n) => format!("array<f32, {n}>"),
     }
 }
+
+const VECTOR_COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
 
 /// Component `c` of a value of type `ty` named `base`.
 fn component(base: &str, ty: Ty, c: usize) -> String {
     match ty {
         Ty::Scalar => base.to_string(),
-        Ty::Vec3 => format!("{base}.{}", ["x", "y", "z"][c]),
+        Ty::Vec3 | Ty::Vec4 => format!("{base}.{}", VECTOR_COMPONENTS[c]),
         Ty::Array(_) => format!("{base}[{c}]"),
     }
 }
@@ -195,14 +213,14 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
             Operand::Element { call, component: c } => format!("v{call}[{c}]"),
         }
     };
-    let callee_of = |call: usize| -> &Function {
+    let callee_result = |call: usize| -> Ty {
         match &f.body[call] {
-            Op::Call { callee, .. } => module.function(callee).expect("callee is in the module"),
+            Op::Call { callee, .. } => module.signature(callee).expect("callee is in the module").1,
             _ => panic!("element of a non-call in {}", f.name),
         }
     };
     let argument = |ty: Ty, components: &[Operand]| -> String {
-        if let Some(name) = passed_whole(f, components, &callee_of) {
+        if let Some(name) = passed_whole(f, components, &callee_result) {
             return name;
         }
         match ty {
@@ -223,10 +241,10 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
                 Op::Fma(a, b, c) => format!("fma({}, {}, {})", operand(a), operand(b), operand(c)),
                 Op::Linear(_) => panic!("emit after lowering Linear in {}", f.name),
                 Op::Call { callee, args } => {
-                    let callee_function = module.function(callee).expect("callee is in the module");
+                    let (params, _) = module.signature(callee).expect("callee is in the module");
                     let args: Vec<String> = args
                         .iter()
-                        .zip(&callee_function.params)
+                        .zip(params)
                         .map(|(arg, p)| argument(p.ty, arg))
                         .collect();
                     format!("{prefix}{callee}({})", args.join(", "))
@@ -239,7 +257,7 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
         .iter()
         .map(|p| format!("{}: {}", p.name, type_name(p.ty)))
         .collect();
-    let returned = match passed_whole(f, &f.outputs, &callee_of) {
+    let returned = match passed_whole(f, &f.outputs, &callee_result) {
         Some(name) => name,
         None => match f.result {
             Ty::Scalar => operand(&f.outputs[0]),
@@ -257,10 +275,10 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
 }
 
 /// The name of a parameter or call result when `components` are all of it, in order.
-fn passed_whole<'m>(
+fn passed_whole(
     f: &Function,
     components: &[Operand],
-    callee_of: &dyn Fn(usize) -> &'m Function,
+    callee_result: &dyn Fn(usize) -> Ty,
 ) -> Option<String> {
     let all = |expected: &dyn Fn(usize) -> Operand| {
         components
@@ -277,7 +295,7 @@ fn passed_whole<'m>(
         }
         Operand::Element { call, .. } => {
             let call = *call;
-            (callee_of(call).result.components() == components.len()
+            (callee_result(call).components() == components.len()
                 && all(&|component| Operand::Element { call, component }))
             .then(|| format!("v{call}"))
         }
@@ -289,10 +307,9 @@ fn constructor(ty: Ty, parts: &[String]) -> String {
     format!("{}({})", type_name(ty), parts.join(", "))
 }
 
-fn render_kernel(f: &Function, prefix: &str) -> RenderedKernel {
+fn render_kernel(name: &str, params: &[Param], result: Ty, prefix: &str) -> RenderedKernel {
     let mut offset = 0usize;
-    let args: Vec<String> = f
-        .params
+    let args: Vec<String> = params
         .iter()
         .map(|p| {
             let parts: Vec<String> = (0..p.ty.components())
@@ -305,21 +322,21 @@ fn render_kernel(f: &Function, prefix: &str) -> RenderedKernel {
             }
         })
         .collect();
-    let stores = (0..f.result.components())
+    let stores = (0..result.components())
         .map(|c| Store {
             offset: c,
-            access: match f.result {
+            access: match result {
                 Ty::Scalar => String::new(),
-                Ty::Vec3 => format!(".{}", ["x", "y", "z"][c]),
+                Ty::Vec3 | Ty::Vec4 => format!(".{}", VECTOR_COMPONENTS[c]),
                 Ty::Array(_) => format!("[{c}]"),
             },
         })
         .collect();
     RenderedKernel {
-        name: kernel_name(prefix, &f.name),
-        function: format!("{prefix}{}", f.name),
+        name: kernel_name(prefix, name),
+        function: format!("{prefix}{name}"),
         input_stride: offset.max(1),
-        output_stride: f.result.components(),
+        output_stride: result.components(),
         args: args.join(", "),
         stores,
     }

@@ -22,7 +22,11 @@ impl OpCount {
     /// Counts of every function of `module`, each with the callees it calls
     /// (once per call). [`Op::Linear`] must be lowered first.
     pub fn of_module(module: &Module) -> HashMap<String, OpCount> {
-        let mut counts: HashMap<String, OpCount> = HashMap::new();
+        let mut counts: HashMap<String, OpCount> = module
+            .natives
+            .iter()
+            .map(|n| (n.name.clone(), n.ops))
+            .collect();
         for function in &module.functions {
             let mut count = OpCount::default();
             for op in &function.body {

@@ -17,6 +17,7 @@ impl fmt::Display for InterpretError {
 /// Constants are rounded to f64 once, when the interpreter is made.
 pub struct Interpreter {
     functions: HashMap<String, Compiled>,
+    natives: HashMap<String, fn(&[Vec<f64>]) -> Vec<f64>>,
 }
 
 struct Compiled {
@@ -85,11 +86,19 @@ impl Interpreter {
                 },
             );
         }
-        Interpreter { functions }
+        let natives = module
+            .natives
+            .iter()
+            .map(|n| (n.name.clone(), n.eval))
+            .collect();
+        Interpreter { functions, natives }
     }
 
     /// Runs `name`; `args` holds the components of each parameter.
     pub fn run(&self, name: &str, args: &[Vec<f64>]) -> Result<Vec<f64>, InterpretError> {
+        if let Some(native) = self.natives.get(name) {
+            return Ok(native(args));
+        }
         let function = self
             .functions
             .get(name)

@@ -144,15 +144,49 @@ impl Function {
     }
 }
 
+/// A hand-written WGSL function that IR functions may call, for what the
+/// IR cannot express (square roots, selects). Its arithmetic is counted by
+/// hand and checked against naga's count of the emitted module.
+#[derive(Clone, Debug)]
+pub struct Native {
+    pub name: String,
+    pub params: Vec<Param>,
+    pub result: Ty,
+    /// The WGSL definition, with `{prefix}` where the prefix goes.
+    pub wgsl: &'static str,
+    pub ops: OpCount,
+    /// The same function in f64, for the interpreter.
+    pub eval: fn(&[Vec<f64>]) -> Vec<f64>,
+}
+
 /// Functions in dependency order: every callee comes before its callers.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default)]
 pub struct Module {
+    pub natives: Vec<Native>,
     pub functions: Vec<Function>,
 }
 
 impl Module {
     pub fn function(&self, name: &str) -> Option<&Function> {
         self.functions.iter().find(|f| f.name == name)
+    }
+
+    pub fn native(&self, name: &str) -> Option<&Native> {
+        self.natives.iter().find(|f| f.name == name)
+    }
+
+    /// Adds `native` unless one of that name is already present.
+    pub fn add_native(&mut self, native: Native) {
+        if self.native(&native.name).is_none() {
+            self.natives.push(native);
+        }
+    }
+
+    /// Parameters and result of a function or native called `name`.
+    pub fn signature(&self, name: &str) -> Option<(&[Param], Ty)> {
+        self.function(name)
+            .map(|f| (f.params.as_slice(), f.result))
+            .or_else(|| self.native(name).map(|n| (n.params.as_slice(), n.result)))
     }
 
     /// Adds `function` unless a function of that name is already present.
@@ -170,13 +204,20 @@ impl Module {
             if keep.contains(&name) {
                 continue;
             }
-            let function = self
-                .function(name)
-                .unwrap_or_else(|| panic!("unknown function {name}"));
-            keep.push(&function.name);
-            stack.extend(function.callees());
+            keep.push(name);
+            if let Some(function) = self.function(name) {
+                stack.extend(function.callees());
+            } else {
+                assert!(self.native(name).is_some(), "unknown function {name}");
+            }
         }
         Module {
+            natives: self
+                .natives
+                .iter()
+                .filter(|n| keep.contains(&n.name.as_str()))
+                .cloned()
+                .collect(),
             functions: self
                 .functions
                 .iter()

@@ -11,8 +11,8 @@ use crate::ir::{Function, Module};
 pub use eval::{emit_eval, eval};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
 pub use rotation::{
-    NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles_f64, rotate_zxzxz,
-    signed_permutation_band, x90_band,
+    NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
+    rotate_zxzxz, signed_permutation_band, x90_band,
 };
 
 /// The ways to compute T = P_N[L·cos⁺].
@@ -103,6 +103,9 @@ pub fn library(bands: u32, methods: &[Method]) -> Module {
         for f in method.functions(bands) {
             module.add(f);
         }
+    }
+    if methods.contains(&Method::Eq11Rot) {
+        module.add_native(rotation::normal_frame_angles());
     }
     module
 }

@@ -21,7 +21,7 @@ use std::sync::{Arc, Mutex};
 use crate::exact::{
     Domain, Harmonic, Polynomial, Radical, coefficient_count, index, integrate_polynomial,
 };
-use crate::ir::{Function, FunctionBuilder, Operand, Ty};
+use crate::ir::{Function, FunctionBuilder, Native, OpCount, Operand, Param, Ty};
 
 use super::eval::emit_complex_powers;
 
@@ -50,6 +50,26 @@ fn {prefix}normal_frame_angles(n: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(cos_phi, -sin_phi, n.z, -sin_theta);
 }
 ";
+
+/// `normal_frame_angles(n: vec3) -> vec4`, the native of [`NORMAL_FRAME_ANGLES_WGSL`].
+pub fn normal_frame_angles() -> Native {
+    Native {
+        name: "normal_frame_angles".to_string(),
+        params: vec![Param {
+            name: "n".to_string(),
+            ty: Ty::Vec3,
+        }],
+        result: Ty::Vec4,
+        wgsl: NORMAL_FRAME_ANGLES_WGSL,
+        // x·x, y·y, x·ρ⁻¹, y·ρ⁻¹, ρ²·ρ⁻¹ and one add; inverseSqrt and selects uncounted.
+        ops: OpCount {
+            mul: 5,
+            add: 1,
+            fma: 0,
+        },
+        eval: |args| normal_frame_angles_f64([args[0][0], args[0][1], args[0][2]]).to_vec(),
+    }
+}
 
 /// (cos α, sin α, cos β, sin β) with α = −φ, β = −θ for a unit normal
 /// n = (sin θ cos φ, sin θ sin φ, cos θ), by the formula of

@@ -27,6 +27,7 @@ pub struct Options {
 /// Runs the whole pipeline on every function of `module`.
 pub fn optimize_module(module: &Module, options: Options) -> Module {
     Module {
+        natives: module.natives.clone(),
         functions: module
             .functions
             .iter()
