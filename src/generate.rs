@@ -112,7 +112,13 @@ pub fn generate(request: &Request) -> Result<Output, GenerateError> {
                 .iter()
                 .map(|line| format!("// {line}\n"))
                 .collect();
-            Output::Text(header + &body)
+            // `#version` must stay the first line.
+            match body.split_once('\n') {
+                Some((version, rest)) if version.starts_with("#version") => {
+                    Output::Text(format!("{version}\n{header}{rest}"))
+                }
+                _ => Output::Text(header + &body),
+            }
         }
         binary => binary,
     })

@@ -1,0 +1,99 @@
+//! Every emitted target passes its external validator, and output is
+//! deterministic.
+
+mod common;
+
+use common::tools::{glslang_validate, spirv_val};
+use shgen::backends::{self, Lang, Output};
+use shgen::emit::kernel_name;
+use shgen::generate::{self, Request, generate};
+
+fn text(output: Output) -> String {
+    match output {
+        Output::Text(t) => t,
+        Output::Binary(_) => panic!("expected text"),
+    }
+}
+
+fn kernels(bands: u32) -> Vec<String> {
+    let request = Request::new(bands, Lang::Wgsl);
+    let module = generate::module(&request).unwrap();
+    let natives = module.natives.iter().map(|n| n.name.clone());
+    let functions = module
+        .functions
+        .iter()
+        .map(|f| f.name.clone())
+        .filter(|n| !n.contains("_part"));
+    natives
+        .chain(functions)
+        .map(|n| kernel_name("sh_", &n))
+        .collect()
+}
+
+#[test]
+fn spirv_passes_spirv_val_at_every_band_count() {
+    for bands in 1..=9 {
+        let bytes = match generate(&Request::new(bands, Lang::Spirv)).unwrap() {
+            Output::Binary(b) => b,
+            Output::Text(_) => panic!("SPIR-V is binary"),
+        };
+        spirv_val(&bytes).unwrap_or_else(|e| panic!("bands {bands}: {e}"));
+    }
+}
+
+#[test]
+fn every_glsl_kernel_compiles_with_glslang() {
+    for bands in 1..=9 {
+        // One WGSL text per band count, translated once per kernel.
+        let request = Request::new(bands, Lang::Wgsl);
+        let wgsl = generate::wgsl(&request, &generate::module(&request).unwrap()).unwrap();
+        for kernel in kernels(bands) {
+            for lang in [Lang::Glsl, Lang::GlslEs] {
+                if lang == Lang::GlslEs && ![3, 9].contains(&bands) {
+                    continue;
+                }
+                let options = backends::Options {
+                    entry_point: Some(kernel.clone()),
+                    ..Default::default()
+                };
+                let source = text(backends::translate(&wgsl, lang, &options).unwrap());
+                glslang_validate(&source, "comp")
+                    .unwrap_or_else(|e| panic!("bands {bands} {kernel} {lang:?}: {e}"));
+            }
+        }
+    }
+}
+
+#[test]
+fn glsl_includes_compile_inside_a_shader() {
+    for bands in 1..=9 {
+        let mut request = Request::new(bands, Lang::Glsl);
+        request.include = true;
+        let include = text(generate(&request).unwrap());
+        assert!(!include.contains("#version"));
+        let n = bands * bands;
+        let shader = format!(
+            "#version 450\n{include}\nlayout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer Out {{ float data[]; }};\n\
+             void main() {{ float y[{n}] = sh_eval(vec3(0.0, 0.0, 1.0)); data[0] = sh_dot(y, sh_mul_cos(y)); }}\n"
+        );
+        glslang_validate(&shader, "comp").unwrap_or_else(|e| panic!("bands {bands}: {e}"));
+    }
+}
+
+#[test]
+fn output_is_identical_across_runs_for_every_language() {
+    for lang in [
+        Lang::Wgsl,
+        Lang::Glsl,
+        Lang::GlslEs,
+        Lang::Spirv,
+        Lang::Msl,
+        Lang::Hlsl,
+    ] {
+        let mut request = Request::new(4, lang);
+        request.kernel = Some("sh_mul_cos_kernel".to_string());
+        let first = generate(&request).unwrap();
+        let second = generate(&request).unwrap();
+        assert_eq!(first.as_bytes(), second.as_bytes(), "{lang:?}");
+    }
+}

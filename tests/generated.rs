@@ -1,0 +1,50 @@
+//! `generated/` holds the committed include files for 2..9 bands; this test
+//! regenerates them and fails on any byte difference.
+//!
+//! Refresh with `UPDATE_EXPECT=1 cargo test --test generated`.
+
+use std::path::PathBuf;
+
+use shgen::backends::{Lang, Output};
+use shgen::generate::{Request, generate};
+
+/// The committed files: (path under generated/, request).
+fn golden_files() -> Vec<(PathBuf, Request)> {
+    let mut files = Vec::new();
+    for bands in 2..=9 {
+        for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
+            let mut request = Request::new(bands, lang);
+            request.include = true;
+            request.command_line = format!("shgen emit --bands {bands} --lang {dir} --include");
+            let path = PathBuf::from(format!("{dir}/sh{bands}.{}", lang.file_extension()));
+            files.push((path, request));
+        }
+    }
+    files
+}
+
+#[test]
+fn generated_files_are_up_to_date() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("generated");
+    let update = std::env::var_os("UPDATE_EXPECT").is_some();
+    let mut stale = Vec::new();
+    for (path, request) in golden_files() {
+        let Output::Text(text) = generate(&request).unwrap() else {
+            panic!("text output")
+        };
+        let full = root.join(&path);
+        if update {
+            std::fs::create_dir_all(full.parent().unwrap()).unwrap();
+            std::fs::write(&full, &text).unwrap();
+            continue;
+        }
+        match std::fs::read_to_string(&full) {
+            Ok(committed) if committed == text => {}
+            _ => stale.push(path.display().to_string()),
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "stale generated files (refresh with UPDATE_EXPECT=1): {stale:?}"
+    );
+}
