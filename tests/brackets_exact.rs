@@ -227,6 +227,10 @@ fn radicals_print_and_round_exactly() {
     assert_eq!(r.to_string(), "-sqrt(5/7)/sqrt(pi)");
     assert_eq!(Radical::pi_power(1).to_string(), "sqrt(pi)");
     assert_eq!(Radical::from_rational(rational(1, 4)).to_string(), "1/4");
+    let gaunt_000 = Radical::sqrt(rational(1, 4)).mul(&Radical::pi_power(-1));
+    assert_eq!(gaunt_000.to_string(), "1/(2*sqrt(pi))");
+    let a1 = Radical::from_rational(rational(2, 3)).mul(&Radical::pi_power(2));
+    assert_eq!(a1.to_string(), "2*pi/3");
     assert_eq!(Radical::pi_power(2).to_f64(), std::f64::consts::PI);
     assert_eq!(Radical::pi_power(2).to_f32(), std::f32::consts::PI);
     assert_eq!(

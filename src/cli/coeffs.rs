@@ -14,7 +14,7 @@ pub struct Args {
     #[arg(long, value_enum)]
     bracket: Bracket,
     /// Number of bands N (l = 0..N-1), 1 to 16.
-    #[arg(long, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
+    #[arg(long, allow_hyphen_values = true, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
     bands: u32,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]

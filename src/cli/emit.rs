@@ -12,7 +12,7 @@ use super::{Failure, MethodSelection, parse_bands, write_output};
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Number of bands N (l = 0..N-1), 1 to 16.
-    #[arg(long, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
+    #[arg(long, allow_hyphen_values = true, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
     bands: u32,
     /// Methods for T = P_N[L·cos⁺]; `all` takes every method that supports the band count.
     #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',', default_value = "all")]

@@ -228,7 +228,7 @@ fn integer_sqrt(n: &BigInt) -> Option<BigInt> {
 }
 
 impl fmt::Display for Radical {
-    /// `0`, `1/4`, `sqrt(3/16)`, `-sqrt(5/7)/sqrt(pi)`, `2*pi^(3/2)`.
+    /// `0`, `1/4`, `sqrt(3/16)`, `-sqrt(5/7)/sqrt(pi)`, `1/(2*sqrt(pi))`, `2*pi/3`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.is_zero() {
             return write!(f, "0");
@@ -236,11 +236,6 @@ impl fmt::Display for Radical {
         if self.sign < 0 {
             write!(f, "-")?;
         }
-        let magnitude = match rational_sqrt(&self.square) {
-            Some(q) if q.is_one() && self.pi_half > 0 => None,
-            Some(q) => Some(q.to_string()),
-            None => Some(format!("sqrt({})", self.square)),
-        };
         let h = self.pi_half;
         let pi = match h.abs() {
             0 => String::new(),
@@ -249,11 +244,23 @@ impl fmt::Display for Radical {
             a if a % 2 == 0 => format!("pi^{}", a / 2),
             a => format!("pi^({a}/2)"),
         };
-        match (magnitude, h.signum()) {
-            (Some(m), 0) => write!(f, "{m}"),
-            (Some(m), 1) => write!(f, "{m}*{pi}"),
-            (None, _) => write!(f, "{pi}"),
-            (Some(m), _) => write!(f, "{m}/{pi}"),
+        let Some(q) = rational_sqrt(&self.square) else {
+            let root = format!("sqrt({})", self.square);
+            return match h.signum() {
+                0 => write!(f, "{root}"),
+                1 => write!(f, "{root}*{pi}"),
+                _ => write!(f, "{root}/{pi}"),
+            };
+        };
+        let (p, d) = (q.numer(), q.denom());
+        match (h.signum(), p.is_one(), d.is_one()) {
+            (0, _, _) => write!(f, "{q}"),
+            (1, true, true) => write!(f, "{pi}"),
+            (1, true, false) => write!(f, "{pi}/{d}"),
+            (1, false, true) => write!(f, "{p}*{pi}"),
+            (1, false, false) => write!(f, "{p}*{pi}/{d}"),
+            (_, _, true) => write!(f, "{p}/{pi}"),
+            (_, _, false) => write!(f, "{p}/({d}*{pi})"),
         }
     }
 }

@@ -1,0 +1,165 @@
+//! End-to-end tests of the real binary.
+
+use std::process::{Command, Output};
+
+fn shgen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(args)
+        .output()
+        .expect("shgen runs")
+}
+
+fn stderr_line(output: &Output) -> String {
+    let text = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(text.lines().count(), 1, "one line of error, got {text:?}");
+    text
+}
+
+#[test]
+fn coeffs_json_has_the_documented_shape() {
+    let out = shgen(&[
+        "coeffs",
+        "--bracket",
+        "gaunt",
+        "--bands",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["bracket"], "gaunt");
+    assert_eq!(json["bands"], 2);
+    let entries = json["entries"].as_array().unwrap();
+    assert_eq!(entries.len(), 10);
+    let first = entries[0].as_object().unwrap();
+    let keys: Vec<&str> = first.keys().map(String::as_str).collect();
+    assert_eq!(keys, ["exact", "i", "j", "k", "value"]);
+    assert_eq!(first["exact"], "1/(2*sqrt(pi))");
+    assert_eq!(first["value"], 0.28209479177387814);
+}
+
+#[test]
+fn coeffs_keys_follow_the_bracket() {
+    let keys = |bracket: &str| -> Vec<String> {
+        let out = shgen(&[
+            "coeffs",
+            "--bracket",
+            bracket,
+            "--bands",
+            "3",
+            "--format",
+            "json",
+        ]);
+        assert!(out.status.success());
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        json["entries"][0]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect()
+    };
+    assert_eq!(keys("cos-local"), ["exact", "i", "k", "value"]);
+    assert_eq!(keys("cos-zonal"), ["exact", "l", "value"]);
+    assert_eq!(keys("cos-zh"), ["exact", "i", "j", "k", "value"]);
+}
+
+#[test]
+fn coeffs_table_lists_exact_values() {
+    let out = shgen(&["coeffs", "--bracket", "cos-local", "--bands", "3"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 1 + 19);
+    assert!(text.contains("sqrt(1/12)"), "{text}");
+}
+
+#[test]
+fn bad_band_counts_are_one_line_errors_with_exit_code_two() {
+    for bands in ["0", "17", "abc", "-1"] {
+        let out = shgen(&["coeffs", "--bracket", "gaunt", "--bands", bands]);
+        assert_eq!(out.status.code(), Some(2), "bands {bands}");
+        assert!(stderr_line(&out).contains("1 to 16"), "bands {bands}");
+    }
+}
+
+#[test]
+fn emit_writes_a_file_atomically_and_keeps_it_on_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sh.wgsl");
+    let path_text = path.to_str().unwrap();
+    let out = shgen(&["emit", "--bands", "3", "-o", path_text]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let written = std::fs::read_to_string(&path).unwrap();
+    assert!(written.contains("fn sh_mul_cos(l: array<f32, 9>) -> array<f32, 9>"));
+    assert!(written.contains("// Command: shgen emit --bands 3 -o"));
+    // A failing run leaves the existing file as it was, and no temporary behind.
+    let out = shgen(&["emit", "--bands", "3", "--prefix", "9x", "-o", path_text]);
+    assert_eq!(out.status.code(), Some(2));
+    stderr_line(&out);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), written);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn emit_rejects_bad_input_with_exit_code_two() {
+    let cases: &[&[&str]] = &[
+        &["emit", "--bands", "3", "--lang", "cobol"],
+        &["emit", "--bands", "3", "--method", "eq12"],
+        &["emit", "--bands", "12", "--method", "eq5"],
+        &["emit", "--bands", "0"],
+        &["emit", "--bands", "3", "-o", "/nonexistent-dir/sh.wgsl"],
+        &["emit", "--bands", "3", "--lang", "glsl"],
+        &["emit", "--bands", "3", "--lang", "spirv", "--include"],
+        &["emit", "--bands", "3", "--prefix", ""],
+    ];
+    for args in cases {
+        let out = shgen(args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        stderr_line(&out);
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn emit_modes_shape_the_output() {
+    let text = |args: &[&str]| String::from_utf8(shgen(args).stdout).unwrap();
+    let include = text(&["emit", "--bands", "2", "--include"]);
+    assert!(!include.contains("@compute"));
+    let full = text(&["emit", "--bands", "2"]);
+    assert!(full.contains("@compute @workgroup_size(64)\nfn sh_mul_cos_kernel("));
+    let bevy = text(&[
+        "emit",
+        "--bands",
+        "2",
+        "--include",
+        "--import-path",
+        "shgen::sh2",
+    ]);
+    assert!(bevy.starts_with("#define_import_path shgen::sh2\n"));
+    let prefixed = text(&["emit", "--bands", "2", "--include", "--prefix", "sh2_"]);
+    assert!(prefixed.contains("fn sh2_eval(") && !prefixed.contains("fn sh_eval("));
+    let glsl = text(&["emit", "--bands", "2", "--lang", "glsl", "--include"]);
+    assert!(glsl.contains("#ifndef SHGEN_SH_2_GLSL") && !glsl.contains("#version"));
+    let kernel = text(&[
+        "emit",
+        "--bands",
+        "2",
+        "--lang",
+        "glsl",
+        "--kernel",
+        "sh_eval_kernel",
+    ]);
+    assert!(kernel.starts_with("#version 450"));
+    let spirv = shgen(&["emit", "--bands", "2", "--lang", "spirv"]).stdout;
+    assert_eq!(&spirv[..4], &0x0723_0203u32.to_le_bytes());
+}
