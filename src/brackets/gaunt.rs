@@ -1,7 +1,7 @@
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 
-use crate::exact::{Domain, Harmonic, Integrator, basis};
+use crate::exact::{Domain, Harmonic, Integrator, Radical, basis};
 
 use super::TripleEntry;
 
@@ -26,22 +26,40 @@ pub fn gaunt(bands: u32) -> Vec<TripleEntry> {
 fn compute(bands: u32) -> Vec<TripleEntry> {
     let harmonics = basis(bands);
     let n = harmonics.len();
-    let mut unordered = Vec::new();
-    let mut integrator = Integrator::new(Domain::Sphere);
-    for a in 0..n {
-        for b in a..n {
-            for c in b..n {
-                let (ha, hb, hc) = (&harmonics[a], &harmonics[b], &harmonics[c]);
-                if !selection_rules_allow(ha, hb, hc) {
-                    continue;
-                }
-                let value = integrator.product(&[ha, hb, hc], 0);
-                if !value.is_zero() {
-                    unordered.push(([a, b, c], value));
-                }
-            }
-        }
-    }
+    // Rows a are dealt round-robin to the cores; each has its own moment cache.
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |p| p.get())
+        .min(n.max(1));
+    let unordered: Vec<([usize; 3], Radical)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|worker| {
+                let harmonics = &harmonics;
+                scope.spawn(move || {
+                    let mut integrator = Integrator::new(Domain::Sphere);
+                    let mut found = Vec::new();
+                    for a in (worker..n).step_by(workers) {
+                        for b in a..n {
+                            for c in b..n {
+                                let (ha, hb, hc) = (&harmonics[a], &harmonics[b], &harmonics[c]);
+                                if !selection_rules_allow(ha, hb, hc) {
+                                    continue;
+                                }
+                                let value = integrator.product(&[ha, hb, hc], 0);
+                                if !value.is_zero() {
+                                    found.push(([a, b, c], value));
+                                }
+                            }
+                        }
+                    }
+                    found
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("Gaunt worker"))
+            .collect()
+    });
     let mut entries = Vec::new();
     for ([a, b, c], value) in unordered {
         let mut permutations = vec![

@@ -1,10 +1,12 @@
 //! `shgen coeffs`: the non-zero entries of a bracket, exact and as f64.
 
+use std::collections::HashMap;
 use std::io::Write;
 
 use serde::Serialize;
 
 use crate::brackets::{self, Bracket, MAX_BANDS};
+use crate::exact::Radical;
 
 use super::{Failure, parse_bands};
 
@@ -50,17 +52,23 @@ struct Row {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     let entries = brackets::entries(args.bracket, args.bands);
+    // Symmetric brackets repeat each value up to six times: round it once.
+    let mut printed: HashMap<&Radical, (String, f64)> = HashMap::new();
     let rows: Vec<Row> = entries
         .iter()
         .map(|e| {
             let index = |name: &str| e.indices.iter().find(|(n, _)| *n == name).map(|&(_, v)| v);
+            let (exact, value) = printed
+                .entry(&e.value)
+                .or_insert_with(|| (e.value.to_string(), e.value.to_f64()))
+                .clone();
             Row {
                 i: index("i"),
                 j: index("j"),
                 k: index("k"),
                 l: index("l"),
-                exact: e.value.to_string(),
-                value: e.value.to_f64(),
+                exact,
+                value,
             }
         })
         .collect();

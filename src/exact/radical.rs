@@ -164,42 +164,12 @@ impl Radical {
     }
 
     fn round(&self, format: Format) -> f64 {
-        if let Some(q) = self.to_rational() {
-            return rounding::round_rational(&q, format);
-        }
-        let mut bits = 96u64;
-        loop {
-            let (lo, hi) = self.magnitude_bounds(bits);
-            let (lo, hi) = (
-                rounding::round_rational(&lo, format),
-                rounding::round_rational(&hi, format),
-            );
-            if lo == hi {
-                return if self.sign < 0 { -lo } else { lo };
-            }
-            bits *= 2;
-        }
-    }
-
-    /// Rational bounds on |self| whose relative width shrinks like 2^-bits.
-    fn magnitude_bounds(&self, bits: u64) -> (BigRational, BigRational) {
-        let (pi_lo, pi_hi) = rounding::pi_bounds(bits + 8 * self.pi_half.unsigned_abs() as u64);
-        let power = self.pi_half.unsigned_abs() as usize;
-        let (lo_pi, hi_pi) = (pow(&pi_lo, power), pow(&pi_hi, power));
-        let (lo_sq, hi_sq) = if self.pi_half >= 0 {
-            (&self.square * lo_pi, &self.square * hi_pi)
-        } else {
-            (&self.square / hi_pi, &self.square / lo_pi)
+        let magnitude = match self.to_rational() {
+            Some(q) => rounding::round_rational(&q.abs(), format),
+            None => rounding::round_sqrt_pi_power(&self.square, self.pi_half, format),
         };
-        (
-            rounding::sqrt_bounds(&lo_sq, bits).0,
-            rounding::sqrt_bounds(&hi_sq, bits).1,
-        )
+        if self.sign < 0 { -magnitude } else { magnitude }
     }
-}
-
-fn pow(base: &BigRational, exp: usize) -> BigRational {
-    (0..exp).fold(BigRational::one(), |acc, _| acc * base)
 }
 
 fn sign_of(q: &BigRational) -> i8 {

@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 
-use num_bigint::{BigInt, BigUint, Sign};
+use num_bigint::{BigInt, BigUint};
 use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
@@ -105,10 +105,11 @@ fn scaled_div(numer: &BigUint, denom: &BigUint, e: i64) -> (BigUint, std::cmp::O
     (q, twice.cmp(&d))
 }
 
-/// Rational bounds on π with a width below 2^-bits, from Machin's formula.
-/// Bounds are cached per precision: every rounding needs them.
-pub fn pi_bounds(bits: u64) -> (BigRational, BigRational) {
-    static CACHE: Mutex<BTreeMap<u64, (BigRational, BigRational)>> = Mutex::new(BTreeMap::new());
+/// Integers (lo, hi) with lo/2^bits ≤ π ≤ hi/2^bits and hi − lo small
+/// (a few units), from Machin's formula. Cached per precision: every
+/// rounding needs them.
+fn pi_bounds(bits: u64) -> (BigUint, BigUint) {
+    static CACHE: Mutex<BTreeMap<u64, (BigUint, BigUint)>> = Mutex::new(BTreeMap::new());
     let mut cache = CACHE
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
@@ -118,21 +119,66 @@ pub fn pi_bounds(bits: u64) -> (BigRational, BigRational) {
         .clone()
 }
 
-fn compute_pi_bounds(bits: u64) -> (BigRational, BigRational) {
+fn compute_pi_bounds(bits: u64) -> (BigUint, BigUint) {
     // Fixed point with `guard` extra bits; each arctan term is truncated, so
     // the absolute error of each series stays below (terms + 2) units.
     let guard = 16u64;
-    let scale_bits = bits + guard;
-    let one = BigInt::one() << scale_bits;
+    let one = BigInt::one() << (bits + guard);
     let (a5, err5) = arctan_inverse(5, &one);
     let (a239, err239) = arctan_inverse(239, &one);
-    let approx = a5 * 16 - a239 * 4;
+    let approx: BigInt = a5 * 16 - a239 * 4;
     let error = BigInt::from(16 * err5 + 4 * err239);
-    let denom = BigInt::one() << scale_bits;
-    (
-        BigRational::new(&approx - &error, denom.clone()),
-        BigRational::new(&approx + &error, denom),
-    )
+    let lo: BigInt = (&approx - &error) >> guard;
+    let hi: BigInt = ((&approx + &error) >> guard) + 1;
+    let (lo, hi) = (
+        lo.to_biguint().expect("π > 0"),
+        hi.to_biguint().expect("π > 0"),
+    );
+    (lo, hi)
+}
+
+/// Rounds ±√(square·π^pi_half) to `format`, once, from the exact value.
+///
+/// Bounds on the value are dyadic (m/2^k) and shrink as the precision
+/// doubles until both round to the same float (Ziv). The value is
+/// irrational here, so the loop ends.
+pub fn round_sqrt_pi_power(square: &BigRational, pi_half: i32, format: Format) -> f64 {
+    let (p, q) = (square.numer().magnitude(), square.denom().magnitude());
+    let power = pi_half.unsigned_abs();
+    let mut bits = 96u64;
+    loop {
+        let pi_bits = bits + 8 * power as u64;
+        let (pi_lo, pi_hi) = pi_bounds(pi_bits);
+        let (pi_lo, pi_hi) = (pi_lo.pow(power), pi_hi.pow(power));
+        let scale = BigUint::one() << (pi_bits * power as u64);
+        // value² ∈ [a_lo/b_lo, a_hi/b_hi].
+        let (a_lo, b_lo, a_hi, b_hi) = if pi_half >= 0 {
+            (p * &pi_lo, q * &scale, p * &pi_hi, q * &scale)
+        } else {
+            (p * &scale, q * &pi_hi, p * &scale, q * &pi_lo)
+        };
+        let lo = sqrt_floor_dyadic(&a_lo, &b_lo, bits, false);
+        let hi = sqrt_floor_dyadic(&a_hi, &b_hi, bits, true);
+        let (lo, hi) = (
+            round_positive(&lo.0, &lo.1, format),
+            round_positive(&hi.0, &hi.1, format),
+        );
+        if lo == hi {
+            return lo;
+        }
+        bits *= 2;
+    }
+}
+
+/// A dyadic bound (m, 2^k) on √(a/b) with about `bits` significant bits:
+/// below it, or above it when `upper`.
+fn sqrt_floor_dyadic(a: &BigUint, b: &BigUint, bits: u64, upper: bool) -> (BigUint, BigUint) {
+    let k = (bits as i64 + (b.bits() as i64 - a.bits() as i64) / 2 + 2).max(0) as u64;
+    let (quotient, remainder) = (a << (2 * k)).div_rem(b);
+    let root = quotient.sqrt();
+    let exact = remainder.is_zero() && &root * &root == quotient;
+    let m = if upper && !exact { root + 1u32 } else { root };
+    (m, BigUint::one() << k)
 }
 
 /// arctan(1/x) in fixed point with unit `one`, and a bound on the error in units.
@@ -159,28 +205,4 @@ fn arctan_inverse(x: u64, one: &BigInt) -> (BigInt, u64) {
     // Each division truncates by less than one unit; the tail of the
     // alternating series is below the last (zero) power, so below one unit.
     (sum, 2 * terms + 2)
-}
-
-/// Rational bounds [lo, hi] on √a for a ≥ 0, with relative width about 2^-bits.
-pub fn sqrt_bounds(a: &BigRational, bits: u64) -> (BigRational, BigRational) {
-    if a.is_zero() {
-        return (BigRational::zero(), BigRational::zero());
-    }
-    // √(p/q) = √(p·q·4^k) / (q·2^k)
-    let p = a.numer().magnitude();
-    let q = a.denom().magnitude();
-    let k = bits + q.bits() + 2;
-    let radicand: BigUint = (p * q) << (2 * k);
-    let root = radicand.sqrt();
-    let denom = BigInt::from(q << k);
-    let lo = BigInt::from_biguint(Sign::Plus, root.clone());
-    let hi = if &root * &root == radicand {
-        lo.clone()
-    } else {
-        &lo + 1
-    };
-    (
-        BigRational::new(lo, denom.clone()),
-        BigRational::new(hi, denom),
-    )
 }
