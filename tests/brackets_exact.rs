@@ -149,7 +149,8 @@ fn irradiance_weights_match_ramamoorthi_hanrahan() {
     let a2 = brackets::clamped_cosine_convolution(2).to_f64();
     let y22 = Harmonic::new(2, 2).normalisation().to_f64();
     assert!((a2 * y22 - c1).abs() < 2.5e-6);
-    assert_eq!(scale.to_f64(), 3.544_907_701_811_032_054_6);
+    // √(4π) = 3.5449077018110320546…, whose nearest f64 has these bits.
+    assert_eq!(scale.to_f64().to_bits(), 0x400c_5bf8_91b4_ef6b);
 }
 
 #[test]

@@ -31,7 +31,7 @@ fn mul_cos_matches_the_cosine_matrix() {
         let module = optimised(bands);
         let run = Interpreter::new(&module);
         let l = pseudo_random(bands as u64, n);
-        let got = run.run("mul_cos", &[l.clone()]).unwrap();
+        let got = run.run("mul_cos", std::slice::from_ref(&l)).unwrap();
         let mut want = vec![0.0; n];
         for e in brackets::clamped_cosine_local(bands) {
             want[e.k] += e.value.to_f64() * l[e.i];

@@ -55,7 +55,7 @@ impl Harmonic {
         let mut rodrigues = vec![BigInt::zero(); 2 * l as usize + 1];
         for k in 0..=l {
             let c = binomial(l, k);
-            rodrigues[2 * k as usize] = if (l - k) % 2 == 0 { c } else { -c };
+            rodrigues[2 * k as usize] = if (l - k).is_multiple_of(2) { c } else { -c };
         }
         let derivatives = (l + am) as usize;
         let mut legendre: Vec<BigInt> = (derivatives..rodrigues.len())

@@ -1,7 +1,7 @@
 use std::collections::HashMap;
 use std::fmt;
 
-use super::{Module, Op, Operand};
+use super::{Module, NativeEval, Op, Operand};
 
 /// Why a function could not be run.
 #[derive(Debug, PartialEq, Eq)]
@@ -17,7 +17,7 @@ impl fmt::Display for InterpretError {
 /// Constants are rounded to f64 once, when the interpreter is made.
 pub struct Interpreter {
     functions: HashMap<String, Compiled>,
-    natives: HashMap<String, fn(&[Vec<f64>]) -> Vec<f64>>,
+    natives: HashMap<String, NativeEval>,
 }
 
 struct Compiled {

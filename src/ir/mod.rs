@@ -144,6 +144,9 @@ impl Function {
     }
 }
 
+/// The f64 twin of a [`Native`]: parameter components in, result components out.
+pub type NativeEval = fn(&[Vec<f64>]) -> Vec<f64>;
+
 /// A hand-written WGSL function that IR functions may call, for what the
 /// IR cannot express (square roots, selects). Its arithmetic is counted by
 /// hand and checked against naga's count of the emitted module.
@@ -156,7 +159,7 @@ pub struct Native {
     pub wgsl: &'static str,
     pub ops: OpCount,
     /// The same function in f64, for the interpreter.
-    pub eval: fn(&[Vec<f64>]) -> Vec<f64>,
+    pub eval: NativeEval,
 }
 
 /// Functions in dependency order: every callee comes before its callers.
