@@ -202,6 +202,12 @@ fn literal(c: &crate::exact::Radical) -> String {
 }
 
 fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunction {
+    let callee_result = |call: usize| -> Ty {
+        match &f.body[call] {
+            Op::Call { callee, .. } => module.signature(callee).expect("callee is in the module").1,
+            _ => panic!("element of a non-call in {}", f.name),
+        }
+    };
     let operand = |o: &Operand| -> String {
         match o {
             Operand::Param {
@@ -210,13 +216,9 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
             } => component(&f.params[*param].name, f.params[*param].ty, *c),
             Operand::Const(k) => literal(k),
             Operand::Value(v) => format!("v{v}"),
-            Operand::Element { call, component: c } => format!("v{call}[{c}]"),
-        }
-    };
-    let callee_result = |call: usize| -> Ty {
-        match &f.body[call] {
-            Op::Call { callee, .. } => module.signature(callee).expect("callee is in the module").1,
-            _ => panic!("element of a non-call in {}", f.name),
+            Operand::Element { call, component: c } => {
+                component(&format!("v{call}"), callee_result(*call), *c)
+            }
         }
     };
     let argument = |ty: Ty, components: &[Operand]| -> String {
@@ -238,6 +240,7 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
                 Op::Add(a, b) => format!("{} + {}", operand(a), operand(b)),
                 Op::Sub(a, b) => format!("{} - {}", operand(a), operand(b)),
                 Op::Mul(a, b) => format!("{} * {}", operand(a), operand(b)),
+                Op::Div(a, b) => format!("{} / {}", operand(a), operand(b)),
                 Op::Fma(a, b, c) => format!("fma({}, {}, {})", operand(a), operand(b), operand(c)),
                 Op::Linear(_) => panic!("emit after lowering Linear in {}", f.name),
                 Op::Call { callee, args } => {

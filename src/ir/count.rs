@@ -12,11 +12,30 @@ pub struct OpCount {
     /// Additions and subtractions.
     pub add: u64,
     pub fma: u64,
+    /// Divisions: only run-time quotients, since constant ones fold exactly.
+    /// Left out of JSON when zero, so division-free counts keep their shape.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub div: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 impl OpCount {
     pub fn total(&self) -> u64 {
-        self.mul + self.add + self.fma
+        self.mul + self.add + self.fma + self.div
+    }
+
+    fn one(op: &Op) -> OpCount {
+        let unit = OpCount::default();
+        match op {
+            Op::Mul(..) => OpCount { mul: 1, ..unit },
+            Op::Add(..) | Op::Sub(..) => OpCount { add: 1, ..unit },
+            Op::Fma(..) => OpCount { fma: 1, ..unit },
+            Op::Div(..) => OpCount { div: 1, ..unit },
+            Op::Linear(_) | Op::Call { .. } => unreachable!("not a single operation"),
+        }
     }
 
     /// Counts of every function of `module`, each with the callees it calls
@@ -32,20 +51,9 @@ impl OpCount {
             for op in &function.body {
                 count = count
                     + match op {
-                        Op::Mul(..) => OpCount {
-                            mul: 1,
-                            ..OpCount::default()
-                        },
-                        Op::Add(..) | Op::Sub(..) => OpCount {
-                            add: 1,
-                            ..OpCount::default()
-                        },
-                        Op::Fma(..) => OpCount {
-                            fma: 1,
-                            ..OpCount::default()
-                        },
                         Op::Call { callee, .. } => counts[callee.as_str()],
                         Op::Linear(_) => panic!("count after lowering Linear in {}", function.name),
+                        arithmetic => OpCount::one(arithmetic),
                     };
             }
             counts.insert(function.name.clone(), count);
@@ -61,6 +69,7 @@ impl Add for OpCount {
             mul: self.mul + o.mul,
             add: self.add + o.add,
             fma: self.fma + o.fma,
+            div: self.div + o.div,
         }
     }
 }
@@ -72,6 +81,7 @@ impl Mul<u64> for OpCount {
             mul: self.mul * n,
             add: self.add * n,
             fma: self.fma * n,
+            div: self.div * n,
         }
     }
 }

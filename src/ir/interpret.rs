@@ -38,6 +38,7 @@ enum Step {
     Add(Source, Source),
     Sub(Source, Source),
     Mul(Source, Source),
+    Div(Source, Source),
     Fma(Source, Source, Source),
     Linear(Vec<(f64, Source)>),
     Call(String, Vec<Vec<Source>>),
@@ -63,6 +64,7 @@ impl Interpreter {
                     Op::Add(a, b) => Step::Add(source(a), source(b)),
                     Op::Sub(a, b) => Step::Sub(source(a), source(b)),
                     Op::Mul(a, b) => Step::Mul(source(a), source(b)),
+                    Op::Div(a, b) => Step::Div(source(a), source(b)),
                     Op::Fma(a, b, c) => Step::Fma(source(a), source(b), source(c)),
                     Op::Linear(terms) => {
                         Step::Linear(terms.iter().map(|(c, x)| (c.to_f64(), source(x))).collect())
@@ -124,6 +126,7 @@ impl Interpreter {
                 Step::Add(a, b) => scalars[id] = r(a) + r(b),
                 Step::Sub(a, b) => scalars[id] = r(a) - r(b),
                 Step::Mul(a, b) => scalars[id] = r(a) * r(b),
+                Step::Div(a, b) => scalars[id] = r(a) / r(b),
                 Step::Fma(a, b, c) => scalars[id] = r(a).mul_add(r(b), r(c)),
                 Step::Linear(terms) => scalars[id] = terms.iter().map(|(c, x)| c * r(x)).sum(),
                 Step::Call(callee, call_args) => {

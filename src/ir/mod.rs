@@ -75,6 +75,8 @@ pub enum Op {
     Add(Operand, Operand),
     Sub(Operand, Operand),
     Mul(Operand, Operand),
+    /// a / b, for run-time quotients (e.g. of a Phong exponent).
+    Div(Operand, Operand),
     /// a·b + c.
     Fma(Operand, Operand, Operand),
     /// Σ coefficient·operand.
@@ -90,7 +92,7 @@ pub enum Op {
 impl Op {
     pub fn operands(&self) -> Vec<&Operand> {
         match self {
-            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => vec![a, b],
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
             Op::Fma(a, b, c) => vec![a, b, c],
             Op::Linear(terms) => terms.iter().map(|(_, x)| x).collect(),
             Op::Call { args, .. } => args.iter().flatten().collect(),
@@ -103,6 +105,7 @@ impl Op {
             Op::Add(a, b) => Op::Add(f(a), f(b)),
             Op::Sub(a, b) => Op::Sub(f(a), f(b)),
             Op::Mul(a, b) => Op::Mul(f(a), f(b)),
+            Op::Div(a, b) => Op::Div(f(a), f(b)),
             Op::Fma(a, b, c) => Op::Fma(f(a), f(b), f(c)),
             Op::Linear(terms) => Op::Linear(terms.iter().map(|(c, x)| (c.clone(), f(x))).collect()),
             Op::Call { callee, args } => Op::Call {
@@ -274,6 +277,10 @@ impl FunctionBuilder {
 
     pub fn mul(&mut self, a: Operand, b: Operand) -> Operand {
         Operand::Value(self.push(Op::Mul(a, b)))
+    }
+
+    pub fn div(&mut self, a: Operand, b: Operand) -> Operand {
+        Operand::Value(self.push(Op::Div(a, b)))
     }
 
     pub fn linear(&mut self, terms: Vec<(Radical, Operand)>) -> Operand {

@@ -65,7 +65,7 @@ pub fn normal_frame_angles() -> Native {
         ops: OpCount {
             mul: 5,
             add: 1,
-            fma: 0,
+            ..OpCount::default()
         },
         eval: |args| normal_frame_angles_f64([args[0][0], args[0][1], args[0][2]]).to_vec(),
     }

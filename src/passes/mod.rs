@@ -1,7 +1,7 @@
-//! Exact passes over the IR: constant folding, elimination of zero and one,
-//! grouping of equal coefficients, lowering of sums, common-subexpression
-//! elimination, dead-code elimination, fma fusion, and splitting of long
-//! functions. No pass ever compares a float: zeros and equal constants are
+//! Exact passes over the IR: constant folding (quotients included),
+//! elimination of zero and one, grouping of equal coefficients, lowering of
+//! sums, common-subexpression elimination, dead-code elimination, fma
+//! fusion, and splitting of long functions. No pass ever compares a float: zeros and equal constants are
 //! decided on exact radicals.
 
 mod lower;
@@ -107,6 +107,11 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
                 _ => rw.emit(Op::Sub(a, b)),
             }
         }
+        Op::Div(a, b) => match (a.constant(), b.constant()) {
+            (Some(x), Some(y)) if !y.is_zero() => Operand::Const(x.div(y)),
+            _ if is_one(&b) => a,
+            _ => rw.emit(Op::Div(a, b)),
+        },
         Op::Fma(a, b, c) => {
             let product = simplify(rw, Op::Mul(a, b));
             simplify(rw, Op::Add(product, c))

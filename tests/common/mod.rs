@@ -1,4 +1,6 @@
 //! Helpers shared by the integration tests; each test binary uses a subset.
 #![allow(dead_code)]
 
+pub mod naga_count;
+pub mod random;
 pub mod tools;
