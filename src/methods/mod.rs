@@ -1,19 +1,27 @@
 //! Builders that turn exact brackets into IR functions, one per operation.
 
 mod eval;
+mod irradiance;
 mod products;
 mod rotation;
+mod zonal;
 
 use serde::Serialize;
 
 use crate::ir::{Function, Module};
 
 pub use eval::{emit_eval, eval};
+pub use irradiance::{irradiance_constants, irradiance_rh};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
-    rotate_zxzxz, signed_permutation_band, x90_band,
+    rotate_direction, rotate_zxzxz, signed_permutation_band, x90_band,
 };
+pub use zonal::{cap_zh, phong_zh, zh_rotate};
+
+/// The most bands of what is built on the Gaunt tensor Γ (the triple
+/// product, Eq. 5, Eq. 10), whose non-zeros grow as about N⁵.
+pub const TRIPLE_MAX_BANDS: u32 = 9;
 
 /// The ways to compute T = P_N[L·cos⁺].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize)]
@@ -71,7 +79,7 @@ impl Method {
     pub fn max_bands(self) -> u32 {
         match self {
             Method::Eq11 | Method::Eq11Rot => crate::brackets::MAX_BANDS,
-            _ => 9,
+            _ => TRIPLE_MAX_BANDS,
         }
     }
 

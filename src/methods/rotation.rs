@@ -167,6 +167,31 @@ pub fn mul_cos_world(bands: u32) -> Function {
     f.finish(Ty::Array(n), t)
 }
 
+/// `rotate_direction(d: vec3, angles: vec4) -> vec3`: R·d for
+/// R = Ry(β)·Rz(α), the rotation of [`rotate_zxzxz`], so that a direction
+/// follows the coefficients into the normal frame.
+pub fn rotate_direction() -> Function {
+    let mut f = FunctionBuilder::new(
+        "rotate_direction",
+        "R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.",
+    );
+    let d = f.param("d", Ty::Vec3);
+    let a = f.param("angles", Ty::Vec4);
+    let (cos_a, sin_a, cos_b, sin_b) = (&a[0], &a[1], &a[2], &a[3]);
+    let turn = |f: &mut FunctionBuilder, c: &Operand, s: &Operand, u: &Operand, v: &Operand| {
+        // (u, v) ↦ (c·u − s·v, s·u + c·v).
+        let cu = f.mul(c.clone(), u.clone());
+        let sv = f.mul(s.clone(), v.clone());
+        let su = f.mul(s.clone(), u.clone());
+        let cv = f.mul(c.clone(), v.clone());
+        (f.sub(cu, sv), f.add(su, cv))
+    };
+    // Rz(α) turns (x, y); Ry(β) turns (z, x).
+    let (x, y) = turn(&mut f, cos_a, sin_a, &d[0], &d[1]);
+    let (z, x) = turn(&mut f, cos_b, sin_b, &d[2], &x);
+    f.finish(Ty::Vec3, vec![x, y, z])
+}
+
 /// Rotates by Z(α) given (cos mα, sin mα): within each band, the pair
 /// (c_l,m, c_l,−m) turns by the angle mα.
 fn emit_z_rotation(

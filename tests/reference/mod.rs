@@ -292,3 +292,119 @@ pub fn cos_zh_f64(bands: u32, cosine_bands: u32) -> Table {
     }
     table
 }
+
+/// Gauss–Legendre (node, weight) pairs mapped from [−1, 1] to [a, b].
+fn gauss_on(rule: &[(f64, f64)], a: f64, b: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let (middle, half) = ((a + b) / 2.0, (b - a) / 2.0);
+    rule.iter()
+        .map(move |&(t, w)| (middle + half * t, half * w))
+}
+
+/// Y_l0(t) = √((2l+1)/4π)·P_l(t).
+fn zonal_harmonic(l: u32, t: f64) -> f64 {
+    (f64::from(2 * l + 1) / (4.0 * PI)).sqrt() * legendre(l, t)
+}
+
+/// z_l, l < bands, of the indicator of the cap of half-angle `alpha` about
+/// +z: 2π ∫₀^α Y_l0(cos θ)·sin θ dθ, by Gauss–Legendre in θ (the integrand
+/// is smooth in θ, so small caps keep their relative accuracy).
+pub fn cap_zonal_f64(bands: u32, alpha: f64) -> Vec<f64> {
+    let rule = gauss_legendre(40);
+    (0..bands)
+        .map(|l| {
+            2.0 * PI
+                * gauss_on(&rule, 0.0, alpha)
+                    .map(|(theta, w)| w * zonal_harmonic(l, theta.cos()) * theta.sin())
+                    .sum::<f64>()
+        })
+        .collect()
+}
+
+/// z_l, l < bands, of the normalized Phong lobe (s+1)/(2π)·max(0, cos θ)^s
+/// about +z: (s+1)·∫₀¹ t^s·Y_l0(t) dt, by 20-point Gauss–Legendre panels
+/// graded dyadically towards t = 0 (where t^s is not smooth for fractional s)
+/// and towards t = 1 (where the lobe of a large s lives, within 1/s).
+pub fn phong_zonal_f64(bands: u32, s: f64) -> Vec<f64> {
+    let rule = gauss_legendre(20);
+    // Panels in u = 1 − t for t ≥ ½, in t below, so that neither loses digits.
+    let dyadic: Vec<f64> = (1..50).map(|k| 0.5f64.powi(k)).chain([0.0]).collect();
+    let mut pieces: Vec<(f64, f64, bool)> = Vec::new();
+    for pair in dyadic.windows(2) {
+        pieces.push((pair[1], pair[0], false)); // t in [2^-(k+1), 2^-k]
+        pieces.push((pair[1], pair[0], true)); // u in the same range
+    }
+    (0..bands)
+        .map(|l| {
+            let integral: f64 = pieces
+                .iter()
+                .flat_map(|&(a, b, near_one)| {
+                    gauss_on(&rule, a, b).map(move |(x, w)| {
+                        let (t, power) = if near_one {
+                            (1.0 - x, (s * (-x).ln_1p()).exp())
+                        } else {
+                            (x, x.powf(s))
+                        };
+                        w * power * zonal_harmonic(l, t)
+                    })
+                })
+                .sum();
+            (s + 1.0) * integral
+        })
+        .collect()
+}
+
+/// Coefficients of Σ_l z_l·Y_l0(d·ω), the zonal z rotated to the axis d,
+/// projected by quadrature over the sphere.
+pub fn rotated_zonal_f64(z: &[f64], d: [f64; 3]) -> Vec<f64> {
+    let bands = z.len() as u32;
+    let value = |w: [f64; 3]| {
+        let t = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+        (0..bands)
+            .map(|l| z[l as usize] * zonal_harmonic(l, t))
+            .sum::<f64>()
+    };
+    Quadrature::sphere(2 * bands.saturating_sub(1)).project(bands, value)
+}
+
+/// Σ_i c_i·Y_i(d).
+pub fn sh_value_f64(coefficients: &[f64], d: [f64; 3]) -> f64 {
+    let bands = (coefficients.len() as f64).sqrt() as u32;
+    dot(&sh_eval_f64(bands, d), coefficients)
+}
+
+/// Exact on the hemisphere n·ω ≥ 0 for polynomials of degree ≤ `degree`:
+/// the upper-hemisphere rule carried by a rotation that takes +z to n.
+pub fn hemisphere_about(n: [f64; 3], degree: u32) -> Quadrature {
+    let helper = if n[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let along = dot(&helper, &n);
+    let t1 = normalised([
+        helper[0] - along * n[0],
+        helper[1] - along * n[1],
+        helper[2] - along * n[2],
+    ]);
+    let t2 = [
+        n[1] * t1[2] - n[2] * t1[1],
+        n[2] * t1[0] - n[0] * t1[2],
+        n[0] * t1[1] - n[1] * t1[0],
+    ];
+    let local = Quadrature::upper_hemisphere(degree);
+    Quadrature {
+        nodes: local
+            .nodes
+            .into_iter()
+            .map(|([x, y, z], w)| {
+                let d = [0, 1, 2].map(|i| x * t1[i] + y * t2[i] + z * n[i]);
+                (d, w)
+            })
+            .collect(),
+    }
+}
+
+pub fn normalised(v: [f64; 3]) -> [f64; 3] {
+    let r = dot(&v, &v).sqrt();
+    v.map(|c| c / r)
+}
