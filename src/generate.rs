@@ -6,6 +6,7 @@ use std::fmt;
 use crate::backends::{self, Lang, Output};
 use crate::emit;
 use crate::ir::Module;
+use crate::methods::paths::{self, Path};
 use crate::methods::{self, Method};
 use crate::passes;
 
@@ -13,7 +14,11 @@ use crate::passes;
 #[derive(Clone, Debug)]
 pub struct Request {
     pub bands: u32,
+    /// With a path, at most one method (none: the path's default).
     pub methods: Vec<Method>,
+    /// One shading function `shade` for this path of Fig. 3, instead of
+    /// the library of every method.
+    pub path: Option<Path>,
     pub lang: Lang,
     pub prefix: String,
     pub import_path: Option<String>,
@@ -32,6 +37,7 @@ impl Request {
         Request {
             bands,
             methods: Method::ALL.to_vec(),
+            path: None,
             lang,
             prefix: "sh_".to_string(),
             import_path: None,
@@ -54,6 +60,34 @@ impl fmt::Display for GenerateError {
 
 /// The optimised and split IR module of `request`.
 pub fn module(request: &Request) -> Result<Module, GenerateError> {
+    let options = passes::Options {
+        fuse_fma: request.fuse_fma,
+    };
+    let optimised = match request.path {
+        // The passes may drop calls (e.g. to eval at 1 band): prune again.
+        Some(path) => passes::optimize_module(&path_module(request, path)?, options)
+            .reachable_from(&["shade"]),
+        None => passes::optimize_module(&library_module(request)?, options),
+    };
+    Ok(emit::split_long_functions(&optimised))
+}
+
+fn path_module(request: &Request, path: Path) -> Result<Module, GenerateError> {
+    let method = match request.methods.as_slice() {
+        [] => None,
+        [method] => Some(*method),
+        _ => {
+            return Err(GenerateError(format!(
+                "path {} takes one method, got {}",
+                path.name(),
+                request.methods.len()
+            )));
+        }
+    };
+    paths::shading_module(request.bands, path, method).map_err(|e| GenerateError(e.0))
+}
+
+fn library_module(request: &Request) -> Result<Module, GenerateError> {
     for method in &request.methods {
         if request.bands > method.max_bands() {
             return Err(GenerateError(format!(
@@ -64,12 +98,7 @@ pub fn module(request: &Request) -> Result<Module, GenerateError> {
             )));
         }
     }
-    let options = passes::Options {
-        fuse_fma: request.fuse_fma,
-    };
-    let optimised =
-        passes::optimize_module(&methods::library(request.bands, &request.methods), options);
-    Ok(emit::split_long_functions(&optimised))
+    Ok(methods::library(request.bands, &request.methods))
 }
 
 /// The WGSL text of `request` (the input of every other language).

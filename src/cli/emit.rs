@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use crate::backends::{Lang, Output};
 use crate::brackets::MAX_BANDS;
 use crate::generate::{self, Request};
+use crate::methods::paths::Path;
 
 use super::{Failure, MethodSelection, parse_bands, write_output};
 
@@ -14,9 +15,14 @@ pub struct Args {
     /// Number of bands N (l = 0..N-1), 1 to 16.
     #[arg(long, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
     bands: u32,
-    /// Methods for T = P_N[L·cos⁺]; `all` takes every method that supports the band count.
-    #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',', default_value = "all")]
+    /// Methods for T = P_N[L·cos⁺]; `all` (the default) takes every method that supports
+    /// the band count. With --path, one method (default: the path's own, eq11-rot).
+    #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',')]
     method: Vec<MethodSelection>,
+    /// Emit one shading function `shade` for this path of the paper's Fig. 3 instead of
+    /// the library.
+    #[arg(long, value_enum)]
+    path: Option<Path>,
     /// Target language.
     #[arg(long, value_enum, default_value_t = Lang::Wgsl)]
     lang: Lang,
@@ -41,9 +47,15 @@ pub struct Args {
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
+    let methods = match (args.path, args.method.is_empty()) {
+        (Some(_), true) => Vec::new(),
+        (None, true) => MethodSelection::resolve(&[MethodSelection::All], args.bands)?,
+        (_, false) => MethodSelection::resolve(&args.method, args.bands)?,
+    };
     let request = Request {
         bands: args.bands,
-        methods: MethodSelection::resolve(&args.method, args.bands)?,
+        methods,
+        path: args.path,
         lang: args.lang,
         prefix: args.prefix.clone(),
         import_path: args.import_path.clone(),

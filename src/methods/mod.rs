@@ -2,6 +2,7 @@
 
 mod eval;
 mod irradiance;
+pub mod paths;
 mod products;
 mod rotation;
 mod zonal;

@@ -1,0 +1,237 @@
+//! The shading paths of the paper's Fig. 3, each one top-level function
+//! `shade` returning the outgoing radiance L_o = ρ_d/π·D + k_s·S of one
+//! colour channel (call it once per channel, or pass each channel's
+//! coefficients separately).
+//!
+//! Common inputs: `r` is the unit reflection of the view direction about the
+//! normal, `s` the Phong exponent, `albedo` ρ_d and `specular` the weight k_s.
+//! The specular lobe is F = P_N[(s+1)/(2π)·max(0, r·ω)^s], built at run time
+//! by `zh_rotate(phong_zh(s), r)`; S = Σ_k T_k F_k and, by Eq. 9,
+//! D = √(4π)·T_0, where T is the product of everything but the lobe.
+//! Arrays hold K = N² coefficients in ACN order; n and r are unit vectors
+//! and s > −1.
+//!
+//! On prt and cos-light, T is P_N[L·V·cos⁺] (the triple product of the two
+//! packed inputs), and Eq. 9 gives the double product exactly, one multiply
+//! instead of K: √(4π)·(a ⊗ b)_0 = Σ_i a_i·b_i since Γ_ij0 = δ_ij/√(4π).
+//!
+//! | path | `shade` parameters | T |
+//! |---|---|---|
+//! | `magenta` | `l, n, r, s, albedo, specular` (`l, r, …` for eq11) | method(L, n) |
+//! | `prt` | `l, t_vis, r, s, albedo, specular` | L ⊗ t_vis, t_vis = P_N[V·cos⁺] |
+//! | `cos-light` | `t, v, r, s, albedo, specular` | t ⊗ V, t = P_N[L·cos⁺] |
+//! | `general` | `l, v, n, r, s, albedo, specular` (`l, v, r, …` for eq11) | method(L ⊗ V, n) |
+//! | `irradiance` | `l: array<f32, 9>, n, albedo` | none: ρ_d/π·E(n), diffuse only |
+//!
+//! Frames: with eq11-rot, `l` (and `v`) and `r` are in the world frame, and
+//! `shade` rotates both into the normal frame of n. With eq11 everything is
+//! already in the normal frame (n = +z, so there is no `n`). With eq5, eq10
+//! and eq10-l3 everything is in the world frame. For prt and cos-light all
+//! inputs share whatever frame the precomputation used.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::brackets;
+use crate::exact::{Radical, coefficient_count};
+use crate::ir::{Function, FunctionBuilder, Module, Ty};
+
+use super::irradiance::irradiance_rh;
+use super::rotation::{normal_frame_angles, rotate_direction};
+use super::zonal::{phong_zh, zh_rotate};
+use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
+
+/// A path of Fig. 3: which functions are separate SH inputs at run time.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Path {
+    /// The paper's evaluation path: L and cos separate, no visibility.
+    #[default]
+    Magenta,
+    /// Traditional PRT: the cosine packed with the visibility per vertex.
+    Prt,
+    /// The cosine packed with the light; visibility separate (dynamic).
+    CosLight,
+    /// L, V and cos all separate.
+    General,
+    /// Ramamoorthi & Hanrahan's irradiance: diffuse only, 3 bands.
+    Irradiance,
+}
+
+/// Why a path cannot be built as asked.
+#[derive(Debug, PartialEq, Eq)]
+pub struct PathError(pub String);
+
+impl fmt::Display for PathError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl Path {
+    pub const ALL: [Path; 5] = [
+        Path::Magenta,
+        Path::Prt,
+        Path::CosLight,
+        Path::General,
+        Path::Irradiance,
+    ];
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Path::Magenta => "magenta",
+            Path::Prt => "prt",
+            Path::CosLight => "cos-light",
+            Path::General => "general",
+            Path::Irradiance => "irradiance",
+        }
+    }
+
+    /// The method used when none is given: eq11-rot for the paths that
+    /// multiply by the cosine at run time (world-frame input, exact cosine,
+    /// the fewest operations of the world-frame methods), none for the others.
+    pub fn default_method(self) -> Option<Method> {
+        match self {
+            Path::Magenta | Path::General => Some(Method::Eq11Rot),
+            Path::Prt | Path::CosLight | Path::Irradiance => None,
+        }
+    }
+
+    /// The method this path runs with at `bands`, after checking that the
+    /// combination exists.
+    pub fn resolve(self, bands: u32, method: Option<Method>) -> Result<Option<Method>, PathError> {
+        let method = match (self.default_method(), method) {
+            (None, Some(m)) => {
+                return Err(PathError(format!(
+                    "path {} takes no method, got {}",
+                    self.name(),
+                    m.name()
+                )));
+            }
+            (default, given) => given.or(default),
+        };
+        let high = match (self, method) {
+            (Path::Irradiance, _) if bands == 3 => return Ok(None),
+            (Path::Irradiance, _) => {
+                return Err(PathError(format!(
+                    "path irradiance supports 3 bands only, got {bands}"
+                )));
+            }
+            (Path::Magenta, Some(m)) => m.max_bands(),
+            (Path::General, Some(m)) => m.max_bands().min(TRIPLE_MAX_BANDS),
+            _ => TRIPLE_MAX_BANDS,
+        };
+        if !(1..=high).contains(&bands) {
+            let with = method.map_or(String::new(), |m| format!(" with method {}", m.name()));
+            return Err(PathError(format!(
+                "path {}{with} supports 1 to {high} bands, got {bands}",
+                self.name()
+            )));
+        }
+        Ok(method)
+    }
+}
+
+/// The module of `path` at `bands`: `shade` and exactly the functions it
+/// reaches, unoptimised. `method` (for magenta and general) defaults to
+/// [`Path::default_method`].
+pub fn shading_module(bands: u32, path: Path, method: Option<Method>) -> Result<Module, PathError> {
+    let method = path.resolve(bands, method)?;
+    let mut module = Module::default();
+    for f in [eval(bands), dot(bands), phong_zh(bands), zh_rotate(bands)] {
+        module.add(f);
+    }
+    if matches!(path, Path::Prt | Path::CosLight | Path::General) {
+        module.add(triple(bands));
+    }
+    if method == Some(Method::Eq11Rot) {
+        module.add_native(normal_frame_angles());
+        module.add(rotate_direction());
+    }
+    for f in method.map_or_else(Vec::new, |m| m.functions(bands)) {
+        module.add(f);
+    }
+    if path == Path::Irradiance {
+        module.add(irradiance_rh());
+    }
+    module.add(shade(bands, path, method));
+    Ok(module.reachable_from(&["shade"]))
+}
+
+fn shade(bands: u32, path: Path, method: Option<Method>) -> Function {
+    let mut f = FunctionBuilder::new("shade", doc(path, method));
+    let inv_pi = Radical::pi_power(-2);
+    if path == Path::Irradiance {
+        let l = f.param("l", Ty::Array(9));
+        let n = f.param("n", Ty::Vec3);
+        let albedo = f.param("albedo", Ty::Scalar).remove(0);
+        let e = f.call("irradiance_rh", vec![l, n], Ty::Scalar).remove(0);
+        let diffuse = f.mul(albedo, e);
+        let radiance = f.linear(vec![(inv_pi, diffuse)]);
+        return f.finish(Ty::Scalar, vec![radiance]);
+    }
+    let k = Ty::Array(coefficient_count(bands));
+    let (first, second) = match path {
+        Path::Magenta => ("l", None),
+        Path::Prt => ("l", Some("t_vis")),
+        Path::CosLight => ("t", Some("v")),
+        Path::General => ("l", Some("v")),
+        Path::Irradiance => unreachable!("built above"),
+    };
+    let first = f.param(first, k);
+    let second = second.map(|name| f.param(name, k));
+    let normal = method
+        .filter(|m| *m != Method::Eq11)
+        .map(|_| f.param("n", Ty::Vec3));
+    let r = f.param("r", Ty::Vec3);
+    let s = f.param("s", Ty::Scalar);
+    let albedo = f.param("albedo", Ty::Scalar).remove(0);
+    let weight = f.param("specular", Ty::Scalar).remove(0);
+    let product = match second {
+        Some(second) => f.call("triple", vec![first, second], k),
+        None => first,
+    };
+    // T, and r in T's frame.
+    let (t, r) = match (method, normal) {
+        (None, _) => (product, r),
+        (Some(Method::Eq11), _) => (f.call("mul_cos", vec![product], k), r),
+        (Some(Method::Eq11Rot), Some(n)) => {
+            let angles = f.call("normal_frame_angles", vec![n], Ty::Vec4);
+            let t = f.call("mul_cos_world", vec![product, angles.clone()], k);
+            (t, f.call("rotate_direction", vec![r, angles], Ty::Vec3))
+        }
+        (Some(m), Some(n)) => (f.call(m.function_name(), vec![product, n], k), r),
+        (Some(_), None) => unreachable!("every method but eq11 takes n"),
+    };
+    let z = f.call("phong_zh", vec![s], Ty::Array(bands as usize));
+    let lobe = f.call("zh_rotate", vec![z, r], k);
+    let specular = f.call("dot", vec![t.clone(), lobe], Ty::Scalar).remove(0);
+    // Eq. 9: ρ_d/π·D = ρ_d·(√(4π)/π)·T_0.
+    let diffuse = f.mul(albedo, t[0].clone());
+    let weighted = f.mul(weight, specular);
+    let radiance = f.linear(vec![
+        (brackets::diffuse_from_product().mul(&inv_pi), diffuse),
+        (Radical::one(), weighted),
+    ]);
+    f.finish(Ty::Scalar, vec![radiance])
+}
+
+/// One line for the emitted code: the path, its method and its inputs.
+fn doc(path: Path, method: Option<Method>) -> String {
+    let with = method.map_or(String::new(), |m| format!(", method {}", m.name()));
+    let inputs = match path {
+        Path::Magenta => "L (SH of incident radiance) and cos separate, no visibility",
+        Path::Prt => "L and t_vis = P_N[V·cos⁺] precomputed per vertex",
+        Path::CosLight => "t = P_N[L·cos⁺] precomputed per light and visibility v",
+        Path::General => "L, visibility v and cos separate",
+        Path::Irradiance => "L at 3 bands, diffuse only: albedo/π·E(n)",
+    };
+    format!(
+        "L_o = albedo/π·D + specular·S for one colour channel; path {}{with}: {inputs}.",
+        path.name()
+    )
+}

@@ -1,0 +1,518 @@
+//! The shading paths of Fig. 3: every `shade`, run by the f64 interpreter
+//! after the exact passes, against quadrature; the emitted WGSL of each is
+//! valid, holds only what `shade` reaches, and counts what the IR counts.
+//!
+//! What is compared. L, V and the packed inputs are random band-limited SH
+//! vectors; F is the Phong lobe projected to N bands (its zonal
+//! coefficients by quadrature, rotated to r). The reference is
+//! L_o = albedo/π·∫ A·c dω + specular·∫ A·c·F dω, where A is the function
+//! multiplied by the cosine (L, or P_N[L·V] for general) and c the cosine
+//! the method uses: the exact clamped cosine over the hemisphere of n for
+//! eq11 and eq11-rot, so that their only approximation is the projection of
+//! F; the cosine projected to N bands (eq5, eq10) or to 3 bands (eq10-l3)
+//! over the sphere. For prt and cos-light it is ∫ A·B and ∫ A·B·F over the
+//! sphere for the two packed inputs.
+
+mod common;
+mod reference;
+
+use std::f64::consts::PI;
+use std::process::Command;
+
+use common::naga_count::{naga_counts, reachable_from};
+use common::random::Random;
+use shgen::backends::{Lang, Output};
+use shgen::exact::coefficient_count;
+use shgen::generate::{self, Request};
+use shgen::ir::{Interpreter, OpCount};
+use shgen::methods::Method;
+use shgen::methods::paths::{Path, shading_module};
+use shgen::passes::{Options, optimize_module};
+
+fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
+    let module = shading_module(bands, path, method).unwrap();
+    Interpreter::new(&optimize_module(&module, Options::default()))
+}
+
+/// The cosine a method multiplies by.
+#[derive(Clone, Copy)]
+enum Cosine {
+    /// max(0, n·ω), exactly.
+    Clamped,
+    /// The clamped cosine projected to this many bands around n.
+    Projected(u32),
+}
+
+impl Cosine {
+    fn of(method: Method, bands: u32) -> Cosine {
+        match method {
+            Method::Eq11 | Method::Eq11Rot => Cosine::Clamped,
+            Method::Eq5 | Method::Eq10 => Cosine::Projected(bands),
+            Method::Eq10L3 => Cosine::Projected(bands.min(3)),
+        }
+    }
+}
+
+/// Inputs of one shading point, in the world frame.
+struct Point {
+    bands: u32,
+    n: [f64; 3],
+    r: [f64; 3],
+    s: f64,
+    albedo: f64,
+    specular: f64,
+}
+
+impl Point {
+    fn random(bands: u32, random: &mut Random) -> Point {
+        Point {
+            bands,
+            n: random.unit(),
+            r: random.unit(),
+            s: [1.0, 4.5, 20.0, 150.0][(random.next().abs() * 4.0) as usize % 4],
+            albedo: 0.5 + 0.5 * random.next().abs(),
+            specular: 0.5 * random.next().abs(),
+        }
+    }
+
+    /// F: the Phong lobe about r projected to N bands.
+    fn lobe(&self) -> Vec<f64> {
+        let z = reference::phong_zonal_f64(self.bands, self.s);
+        let y = reference::sh_eval_f64(self.bands, self.r);
+        y.iter()
+            .enumerate()
+            .map(|(i, y)| {
+                let l = (i as f64).sqrt() as usize;
+                (4.0 * PI / (2 * l + 1) as f64).sqrt() * z[l] * y
+            })
+            .collect()
+    }
+
+    /// albedo/π·∫ a·c + specular·∫ a·c·F for the SH function a and cosine c.
+    fn with_cosine(&self, a: &[f64], cosine: Cosine) -> f64 {
+        let f = self.lobe();
+        let n = self.n;
+        let degree = 2 * self.bands;
+        let (quadrature, cos) = match cosine {
+            Cosine::Clamped => (reference::hemisphere_about(n, degree), None),
+            Cosine::Projected(m) => (
+                reference::Quadrature::sphere(degree + m),
+                Some(
+                    (0..m)
+                        .map(|l| {
+                            reference::cos_zonal_f64(l) * ((2 * l + 1) as f64 / (4.0 * PI)).sqrt()
+                        })
+                        .collect::<Vec<f64>>(),
+                ),
+            ),
+        };
+        let c = |w: [f64; 3]| {
+            let t = n[0] * w[0] + n[1] * w[1] + n[2] * w[2];
+            match &cos {
+                None => t,
+                Some(z) => z
+                    .iter()
+                    .enumerate()
+                    .map(|(l, zl)| zl * reference::legendre(l as u32, t))
+                    .sum(),
+            }
+        };
+        let value = |w| reference::sh_value_f64(a, w);
+        let diffuse = quadrature.integrate(|w| value(w) * c(w));
+        let specular = quadrature.integrate(|w| value(w) * c(w) * reference::sh_value_f64(&f, w));
+        self.albedo / PI * diffuse + self.specular * specular
+    }
+
+    /// albedo/π·∫ a·b + specular·∫ a·b·F over the sphere.
+    fn packed(&self, a: &[f64], b: &[f64]) -> f64 {
+        let f = self.lobe();
+        let quadrature = reference::Quadrature::sphere(3 * self.bands);
+        let ab = |w| reference::sh_value_f64(a, w) * reference::sh_value_f64(b, w);
+        let diffuse = quadrature.integrate(ab);
+        let specular = quadrature.integrate(|w| ab(w) * reference::sh_value_f64(&f, w));
+        self.albedo / PI * diffuse + self.specular * specular
+    }
+
+    fn scalars(&self) -> [Vec<f64>; 3] {
+        [vec![self.s], vec![self.albedo], vec![self.specular]]
+    }
+}
+
+/// P_N[a·b] by quadrature.
+fn product_f64(bands: u32, a: &[f64], b: &[f64]) -> Vec<f64> {
+    reference::project_f64(
+        bands,
+        |w| reference::sh_value_f64(a, w) * reference::sh_value_f64(b, w),
+        false,
+    )
+}
+
+/// Coefficients of f∘Rᵀ for the rotation R that takes n to +z, by
+/// quadrature: the inputs of eq11, which expects them in the normal frame.
+fn to_normal_frame(bands: u32, coefficients: &[f64], n: [f64; 3]) -> Vec<f64> {
+    let [t1, t2] = frame(n);
+    // d in the normal frame is d_x·t1 + d_y·t2 + d_z·n in the world.
+    let world = |d: [f64; 3]| [0, 1, 2].map(|i| d[0] * t1[i] + d[1] * t2[i] + d[2] * n[i]);
+    reference::project_f64(
+        bands,
+        |d| reference::sh_value_f64(coefficients, world(d)),
+        false,
+    )
+}
+
+/// Direction `d` (world) in the normal frame of [`to_normal_frame`].
+fn direction_to_normal_frame(d: [f64; 3], n: [f64; 3]) -> [f64; 3] {
+    let [t1, t2] = frame(n);
+    let along = |a: [f64; 3]| a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+    [along(t1), along(t2), along(n)]
+}
+
+/// Two unit vectors completing n to a right-handed orthonormal frame.
+fn frame(n: [f64; 3]) -> [[f64; 3]; 2] {
+    let helper = if n[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let along = helper[0] * n[0] + helper[1] * n[1] + helper[2] * n[2];
+    let t1 = reference::normalised([0, 1, 2].map(|i| helper[i] - along * n[i]));
+    let t2 = [
+        n[1] * t1[2] - n[2] * t1[1],
+        n[2] * t1[0] - n[0] * t1[2],
+        n[0] * t1[1] - n[1] * t1[0],
+    ];
+    [t1, t2]
+}
+
+fn close(got: f64, want: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= 1e-10 * (1.0 + want.abs()),
+        "{what}: {got} vs {want}"
+    );
+}
+
+/// `shade` of magenta or general with `method`; `visibility` for general.
+fn check_cosine_path(path: Path, method: Method, bands: u32, random: &mut Random) {
+    let run = interpreter(bands, path, Some(method));
+    let count = coefficient_count(bands);
+    for _ in 0..3 {
+        let point = Point::random(bands, random);
+        let l = random.vector(count);
+        let v = (path == Path::General).then(|| random.vector(count));
+        let multiplied = match &v {
+            Some(v) => product_f64(bands, &l, v),
+            None => l.clone(),
+        };
+        let want = point.with_cosine(&multiplied, Cosine::of(method, bands));
+        let [s, albedo, specular] = point.scalars();
+        let (inputs, r): (Vec<Vec<f64>>, Vec<f64>) = if method == Method::Eq11 {
+            // Everything in the normal frame, no n.
+            let frame_of = |c: &[f64]| to_normal_frame(bands, c, point.n);
+            let mut inputs = vec![frame_of(&l)];
+            inputs.extend(v.iter().map(|v| frame_of(v)));
+            (inputs, direction_to_normal_frame(point.r, point.n).to_vec())
+        } else {
+            let mut inputs = vec![l.clone()];
+            inputs.extend(v.clone());
+            inputs.push(point.n.to_vec());
+            (inputs, point.r.to_vec())
+        };
+        let mut args = inputs;
+        args.extend([r, s, albedo, specular]);
+        let got = run.run("shade", &args).unwrap()[0];
+        close(
+            got,
+            want,
+            &format!("{} {} {bands} bands", path.name(), method.name()),
+        );
+    }
+}
+
+#[test]
+fn magenta_matches_quadrature_for_every_method() {
+    let mut random = Random(1);
+    for bands in [1, 2, 3, 5] {
+        for method in Method::ALL {
+            check_cosine_path(Path::Magenta, method, bands, &mut random);
+        }
+    }
+    for method in [Method::Eq11, Method::Eq11Rot] {
+        check_cosine_path(Path::Magenta, method, 9, &mut random);
+    }
+}
+
+#[test]
+fn general_matches_quadrature_for_every_method() {
+    let mut random = Random(2);
+    for bands in [1, 2, 3, 4] {
+        for method in Method::ALL {
+            check_cosine_path(Path::General, method, bands, &mut random);
+        }
+    }
+}
+
+#[test]
+fn prt_and_cos_light_match_quadrature() {
+    let mut random = Random(3);
+    for path in [Path::Prt, Path::CosLight] {
+        for bands in [1, 2, 3, 5] {
+            let run = interpreter(bands, path, None);
+            let count = coefficient_count(bands);
+            for _ in 0..3 {
+                let point = Point::random(bands, &mut random);
+                let (a, b) = (random.vector(count), random.vector(count));
+                let want = point.packed(&a, &b);
+                let [s, albedo, specular] = point.scalars();
+                let args = [a, b, point.r.to_vec(), s, albedo, specular];
+                let got = run.run("shade", &args).unwrap()[0];
+                close(got, want, &format!("{} {bands} bands", path.name()));
+            }
+        }
+    }
+}
+
+#[test]
+fn irradiance_matches_quadrature_and_eq9_on_the_eq11_rot_path() {
+    let irradiance = interpreter(3, Path::Irradiance, None);
+    let magenta = interpreter(3, Path::Magenta, Some(Method::Eq11Rot));
+    let mut random = Random(4);
+    for _ in 0..50 {
+        let point = Point::random(3, &mut random);
+        let l = random.vector(9);
+        let rh = irradiance
+            .run("shade", &[l.clone(), point.n.to_vec(), vec![point.albedo]])
+            .unwrap()[0];
+        let diffuse_only = Point {
+            specular: 0.0,
+            ..point
+        };
+        close(
+            rh,
+            diffuse_only.with_cosine(&l, Cosine::Clamped),
+            "irradiance",
+        );
+        // Eq. 9 from the product with the exact cosine, through the zxzxz rotation.
+        let [s, albedo, specular] = diffuse_only.scalars();
+        let args = [l, point.n.to_vec(), point.r.to_vec(), s, albedo, specular];
+        let eq9 = magenta.run("shade", &args).unwrap()[0];
+        assert!((rh - eq9).abs() < 1e-12, "R&H {rh} vs Eq. 9 {eq9}");
+    }
+}
+
+/// The emitted WGSL of `path` (include mode: functions alone) and its IR.
+fn emitted(bands: u32, path: Path, method: Option<Method>) -> (shgen::ir::Module, String) {
+    let mut request = Request::new(bands, Lang::Wgsl);
+    request.path = Some(path);
+    request.methods = method.into_iter().collect();
+    request.include = true;
+    let module = generate::module(&request).unwrap();
+    let text = generate::wgsl(&request, &module).unwrap();
+    (module, text)
+}
+
+fn path_methods(path: Path) -> Vec<Option<Method>> {
+    match path.default_method() {
+        Some(_) => Method::ALL.into_iter().map(Some).collect(),
+        None => vec![None],
+    }
+}
+
+#[test]
+fn every_path_emits_valid_wgsl_of_exactly_what_shade_reaches_with_the_irs_counts() {
+    let mut table = Vec::new();
+    for path in Path::ALL {
+        for method in path_methods(path) {
+            // Every band count of the report for the default method, fewer for the others.
+            let all_bands: &[u32] = if path == Path::Irradiance {
+                &[3]
+            } else if method == path.default_method() {
+                &[1, 3, 5, 7, 9]
+            } else {
+                &[1, 3, 5]
+            };
+            for &bands in all_bands {
+                let (module, text) = emitted(bands, path, method);
+                let (parsed, _) = shgen::backends::parse(&text).unwrap_or_else(|e| panic!("{e}"));
+                let mut names: Vec<String> = parsed
+                    .functions
+                    .iter()
+                    .map(|(_, f)| f.name.clone().unwrap())
+                    .collect();
+                names.sort();
+                assert!(parsed.entry_points.is_empty());
+                assert_eq!(
+                    reachable_from(&parsed, "sh_shade"),
+                    names,
+                    "{}",
+                    path.name()
+                );
+                let ir = OpCount::of_module(&module);
+                let naga = naga_counts(&parsed);
+                for f in &module.functions {
+                    assert_eq!(
+                        ir[&f.name],
+                        naga[&format!("sh_{}", f.name)],
+                        "{bands} {}",
+                        f.name
+                    );
+                }
+                let method_name = method.map_or("-", Method::name);
+                let shade = ir["shade"];
+                table.push(format!(
+                    "{:<10} {:<8} N={bands}: mul {} add {} div {} total {}",
+                    path.name(),
+                    method_name,
+                    shade.mul,
+                    shade.add,
+                    shade.div,
+                    shade.total()
+                ));
+            }
+        }
+    }
+    println!("{}", table.join("\n"));
+}
+
+#[test]
+fn shade_signatures_are_documented_ones() {
+    let signature = |path, method: Option<Method>| {
+        let (_, text) = emitted(3, path, method);
+        text.lines()
+            .find(|line| line.starts_with("fn sh_shade("))
+            .unwrap()
+            .to_string()
+    };
+    let k = "array<f32, 9>";
+    let tail = "r: vec3<f32>, s: f32, albedo: f32, specular: f32) -> f32 {";
+    assert_eq!(
+        signature(Path::Magenta, None),
+        format!("fn sh_shade(l: {k}, n: vec3<f32>, {tail}")
+    );
+    assert_eq!(
+        signature(Path::Magenta, Some(Method::Eq11)),
+        format!("fn sh_shade(l: {k}, {tail}")
+    );
+    assert_eq!(
+        signature(Path::Prt, None),
+        format!("fn sh_shade(l: {k}, t_vis: {k}, {tail}")
+    );
+    assert_eq!(
+        signature(Path::CosLight, None),
+        format!("fn sh_shade(t: {k}, v: {k}, {tail}")
+    );
+    assert_eq!(
+        signature(Path::General, None),
+        format!("fn sh_shade(l: {k}, v: {k}, n: vec3<f32>, {tail}")
+    );
+    assert_eq!(
+        signature(Path::Irradiance, None),
+        format!("fn sh_shade(l: {k}, n: vec3<f32>, albedo: f32) -> f32 {{")
+    );
+}
+
+#[test]
+fn invalid_combinations_are_one_line_errors() {
+    let cases = [
+        (
+            Path::Irradiance,
+            None,
+            5,
+            "path irradiance supports 3 bands only, got 5",
+        ),
+        (
+            Path::Prt,
+            Some(Method::Eq11),
+            3,
+            "path prt takes no method, got eq11",
+        ),
+        (
+            Path::Irradiance,
+            Some(Method::Eq5),
+            3,
+            "path irradiance takes no method, got eq5",
+        ),
+        (
+            Path::CosLight,
+            None,
+            10,
+            "path cos-light supports 1 to 9 bands, got 10",
+        ),
+        (
+            Path::General,
+            Some(Method::Eq11),
+            12,
+            "path general with method eq11 supports 1 to 9 bands, got 12",
+        ),
+        (
+            Path::Magenta,
+            Some(Method::Eq10),
+            10,
+            "path magenta with method eq10 supports 1 to 9 bands, got 10",
+        ),
+    ];
+    for (path, method, bands, message) in cases {
+        assert_eq!(shading_module(bands, path, method).unwrap_err().0, message);
+    }
+    assert!(shading_module(16, Path::Magenta, None).is_ok());
+}
+
+fn shgen(args: &[&str]) -> (i32, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        output.status.code().unwrap(),
+        String::from_utf8(output.stdout).unwrap(),
+        String::from_utf8(output.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
+    let (code, text, _) = shgen(&["emit", "--bands", "3", "--include", "--path", "cos-light"]);
+    assert_eq!(code, 0);
+    assert_eq!(text.matches("fn sh_shade(").count(), 1);
+    assert!(!text.contains("fn sh_mul_cos"));
+    let (code, default_path, _) =
+        shgen(&["emit", "--bands", "3", "--include", "--path", "magenta"]);
+    assert_eq!(code, 0);
+    assert!(default_path.contains("fn sh_mul_cos_world("));
+    let (_, library, _) = shgen(&["emit", "--bands", "3", "--include"]);
+    let Output::Text(expected) = generate::generate(&Request {
+        include: true,
+        command_line: "shgen emit --bands 3 --include".to_string(),
+        ..Request::new(3, Lang::Wgsl)
+    })
+    .unwrap() else {
+        panic!("WGSL is text");
+    };
+    assert_eq!(library, expected);
+    assert!(!library.contains("fn sh_shade("));
+    for (args, message) in [
+        (
+            vec!["emit", "--bands", "5", "--path", "irradiance"],
+            "shgen: error: path irradiance supports 3 bands only, got 5\n",
+        ),
+        (
+            vec![
+                "emit", "--bands", "3", "--path", "magenta", "--method", "eq5,eq11",
+            ],
+            "shgen: error: path magenta takes one method, got 2\n",
+        ),
+    ] {
+        let (code, out, err) = shgen(&args);
+        assert_eq!((code, out.as_str(), err.as_str()), (2, "", message));
+    }
+}
+
+#[test]
+fn paths_have_their_cli_and_json_names() {
+    for path in Path::ALL {
+        let json = serde_json::to_string(&path).unwrap();
+        assert_eq!(json, format!("\"{}\"", path.name()));
+        let value = <Path as clap::ValueEnum>::from_str(path.name(), false).unwrap();
+        assert_eq!(value, path);
+    }
+    assert_eq!(Path::default(), Path::Magenta);
+}
