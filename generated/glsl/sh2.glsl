@@ -157,8 +157,7 @@ float[4] sh_rotate_zxzxz(float l_4[4], vec4 angles) {
     float v9_3 = (l_4[2] * angles.z);
     float v10_3 = (v6_5 - v7_4);
     float v11_3 = (v8_3 + v9_3);
-    float v12_3 = (v5_5 * 1.0);
-    return float[4](l_4[0], v12_3, v11_3, v10_3);
+    return float[4](l_4[0], v5_5, v11_3, v10_3);
 }
 
 float[4] sh_mul_cos_world(float l_5[4], vec4 angles_1) {

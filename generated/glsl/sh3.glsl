@@ -854,17 +854,16 @@ float[9] sh_rotate_zxzxz(float l_4[9], vec4 angles) {
     float v51_3 = (v20_4 * v8_7);
     float v52_3 = (v48_3 - v49_3);
     float v53_3 = (v50_3 + v51_3);
-    float v54_3 = (v15_7 * 1.0);
-    float v55_3 = (v46_3 * -1.0);
-    float v56_3 = (v47_3 * -1.0);
-    float v57_3 = (v31_3 * -0.5);
-    float v58_3 = (v52_3 * 0.8660254);
-    float v59_3 = (v57_3 + v58_3);
-    float v60_3 = (v59_3 * -1.0);
-    float v61_3 = (v31_3 * -0.8660254);
-    float v62_3 = (v52_3 * 0.5);
-    float v63_3 = (v62_3 - v61_3);
-    return float[9](l_4[0], v54_3, v41_3, v40_3, v55_3, v56_3, v60_3, v53_3, v63_3);
+    float v54_3 = (v46_3 * -1.0);
+    float v55_3 = (v47_3 * -1.0);
+    float v56_3 = (v31_3 * -0.5);
+    float v57_3 = (v52_3 * 0.8660254);
+    float v58_3 = (v56_3 + v57_3);
+    float v59_3 = (v58_3 * -1.0);
+    float v60_3 = (v31_3 * -0.8660254);
+    float v61_3 = (v52_3 * 0.5);
+    float v62_3 = (v61_3 - v60_3);
+    return float[9](l_4[0], v15_7, v41_3, v40_3, v54_3, v55_3, v59_3, v53_3, v62_3);
 }
 
 float[9] sh_mul_cos_world(float l_5[9], vec4 angles_1) {

@@ -167,8 +167,7 @@ fn sh_rotate_zxzxz(l: array<f32, 4>, angles: vec4<f32>) -> array<f32, 4> {
     let v9 = l[2] * angles.z;
     let v10 = v6 - v7;
     let v11 = v8 + v9;
-    let v12 = v5 * 1.0f;
-    return array<f32, 4>(l[0], v12, v11, v10);
+    return array<f32, 4>(l[0], v5, v11, v10);
 }
 
 // T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: mul_cos(rotate_zxzxz(l, normal_frame_angles(n))).

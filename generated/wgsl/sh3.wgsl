@@ -864,17 +864,16 @@ fn sh_rotate_zxzxz(l: array<f32, 9>, angles: vec4<f32>) -> array<f32, 9> {
     let v51 = v20 * v8;
     let v52 = v48 - v49;
     let v53 = v50 + v51;
-    let v54 = v15 * 1.0f;
-    let v55 = v46 * -1.0f;
-    let v56 = v47 * -1.0f;
-    let v57 = v31 * -0.5f;
-    let v58 = v52 * 0.8660254f;
-    let v59 = v57 + v58;
-    let v60 = v59 * -1.0f;
-    let v61 = v31 * -0.8660254f;
-    let v62 = v52 * 0.5f;
-    let v63 = v62 - v61;
-    return array<f32, 9>(l[0], v54, v41, v40, v55, v56, v60, v53, v63);
+    let v54 = v46 * -1.0f;
+    let v55 = v47 * -1.0f;
+    let v56 = v31 * -0.5f;
+    let v57 = v52 * 0.8660254f;
+    let v58 = v56 + v57;
+    let v59 = v58 * -1.0f;
+    let v60 = v31 * -0.8660254f;
+    let v61 = v52 * 0.5f;
+    let v62 = v61 - v60;
+    return array<f32, 9>(l[0], v15, v41, v40, v54, v55, v59, v53, v62);
 }
 
 // T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: mul_cos(rotate_zxzxz(l, normal_frame_angles(n))).

@@ -72,7 +72,7 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
             } else if let Some((x, product)) =
                 fold_constant_factor(rw, &a, &b).or_else(|| fold_constant_factor(rw, &b, &a))
             {
-                rw.emit(Op::Mul(x, Operand::Const(product)))
+                simplify(rw, Op::Mul(x, Operand::Const(product)))
             } else {
                 rw.emit(Op::Mul(a, b))
             }
@@ -83,6 +83,12 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
             }
             if is_zero(&b) {
                 return a;
+            }
+            if let Some(x) = negated(rw, &b) {
+                return simplify(rw, Op::Sub(a, x));
+            }
+            if let Some(x) = negated(rw, &a) {
+                return simplify(rw, Op::Sub(b, x));
             }
             match (a.constant(), b.constant()) {
                 (Some(x), Some(y)) => match x.checked_add(y) {
@@ -95,6 +101,9 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
         Op::Sub(a, b) => {
             if is_zero(&b) {
                 return a;
+            }
+            if let Some(x) = negated(rw, &b) {
+                return simplify(rw, Op::Add(a, x));
             }
             if a == b {
                 return Operand::Const(Radical::zero());
@@ -118,6 +127,20 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
         }
         Op::Linear(terms) => simplify_linear(rw, terms),
         Op::Call { .. } => unreachable!("calls are copied by the rewriter"),
+    }
+}
+
+/// x when `value` is x·(−1): a sum absorbs the sign as a subtraction.
+fn negated(rw: &Rewriter, value: &Operand) -> Option<Operand> {
+    let Operand::Value(v) = value else {
+        return None;
+    };
+    let minus_one = Radical::from_integer(-1);
+    match rw.op(*v) {
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if *c == minus_one => {
+            Some(x.clone())
+        }
+        _ => None,
     }
 }
 
