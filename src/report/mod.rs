@@ -1,0 +1,3 @@
+//! Reports about the generated code.
+
+pub mod ops;

@@ -1,0 +1,422 @@
+//! Arithmetic cost of each method of T = P_N[L·cos⁺] per band count: the
+//! paper's Fig. 2 as a table, CSV, JSON or an SVG plot.
+//!
+//! Every count is taken on the optimised IR and checked against naga's parse
+//! of the emitted WGSL, so the figures are those of the shipped code.
+
+use std::collections::HashMap;
+use std::fmt;
+
+use plotters::prelude::*;
+use serde::Serialize;
+
+use crate::backends::{self, Lang};
+use crate::generate::{self, Request};
+use crate::ir::{Module, OpCount};
+use crate::methods::{self, Method};
+
+/// Published multiply counts of the factored general SH product (Snyder
+/// 2006), N = 2..9; see MATH.md, "Reference numbers".
+pub const SNYDER_FACTORED_MULS: [(u32, u64); 8] = [
+    (2, 20),
+    (3, 120),
+    (4, 399),
+    (5, 1135),
+    (6, 2527),
+    (7, 5351),
+    (8, 9896),
+    (9, 17640),
+];
+
+/// DirectXMath's `XMSHMultiply`, defined for N = 2..6 only, carries the same counts.
+pub const XM_SH_MULTIPLY_MAX_BANDS: u32 = 6;
+
+/// The cost of one method at one band count. For eq11-rot it includes
+/// `normal_frame_angles`, so that the row is the whole cost from
+/// (L in world frame, n) to T.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct OpsRow {
+    pub method: Method,
+    pub bands: u32,
+    pub mul: u64,
+    pub add: u64,
+    pub fma: u64,
+    pub total: u64,
+}
+
+impl OpsRow {
+    fn new(method: Method, bands: u32, ops: OpCount) -> Self {
+        OpsRow {
+            method,
+            bands,
+            mul: ops.mul,
+            add: ops.add,
+            fma: ops.fma,
+            total: ops.total(),
+        }
+    }
+}
+
+/// A failure to generate, parse or count the code; always an internal error.
+#[derive(Debug, PartialEq, Eq)]
+pub struct OpsError(pub String);
+
+impl fmt::Display for OpsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The name of the native that turns n into the angles eq11-rot takes.
+const ANGLES: &str = "normal_frame_angles";
+
+/// Binary add/sub/mul and `fma` expressions of each function of `module`, by
+/// name, with each callee's count added once per call. Calls are looked up in
+/// the top-level block only, which is where shgen's straight-line functions
+/// make them.
+pub fn naga_counts(module: &naga::Module) -> HashMap<String, OpCount> {
+    let mut by_handle: HashMap<naga::Handle<naga::Function>, OpCount> = HashMap::new();
+    let mut by_name = HashMap::new();
+    // naga keeps functions in dependency order, so callees are counted first.
+    for (handle, function) in module.functions.iter() {
+        let mut count = OpCount::default();
+        for (_, expression) in function.expressions.iter() {
+            match expression {
+                naga::Expression::Binary {
+                    op: naga::BinaryOperator::Multiply,
+                    ..
+                } => count.mul += 1,
+                naga::Expression::Binary {
+                    op: naga::BinaryOperator::Add | naga::BinaryOperator::Subtract,
+                    ..
+                } => count.add += 1,
+                naga::Expression::Math {
+                    fun: naga::MathFunction::Fma,
+                    ..
+                } => count.fma += 1,
+                _ => {}
+            }
+        }
+        for statement in function.body.iter() {
+            if let naga::Statement::Call { function, .. } = statement {
+                count = count + by_handle[function];
+            }
+        }
+        by_handle.insert(handle, count);
+        if let Some(name) = &function.name {
+            by_name.insert(name.clone(), count);
+        }
+    }
+    by_name
+}
+
+/// Counts of every method of `methods` at every band count of `bands` that
+/// it supports, ordered by method then band count. `fuse_fma` counts the
+/// code generated with a·b + c fused. Band counts are generated in parallel.
+pub fn count(methods: &[Method], bands: &[u32], fuse_fma: bool) -> Result<Vec<OpsRow>, OpsError> {
+    let per_band: Vec<Result<Vec<OpsRow>, OpsError>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = bands
+            .iter()
+            .map(|&n| scope.spawn(move || rows_at(n, methods, fuse_fma)))
+            .collect();
+        workers
+            .into_iter()
+            .map(|w| {
+                w.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+            .collect()
+    });
+    let mut rows = Vec::new();
+    for band_rows in per_band {
+        rows.extend(band_rows?);
+    }
+    rows.sort_by_key(|r| (r.method, r.bands));
+    Ok(rows)
+}
+
+/// The rows at `bands` of the methods of `methods` that support it.
+fn rows_at(bands: u32, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRow>, OpsError> {
+    let supported: Vec<Method> = methods
+        .iter()
+        .copied()
+        .filter(|m| bands <= m.max_bands())
+        .collect();
+    if supported.is_empty() {
+        return Ok(Vec::new());
+    }
+    let counts = checked_counts(bands, &supported, fuse_fma)?;
+    Ok(supported
+        .into_iter()
+        .map(|method| {
+            let mut ops = counts[method.function_name()];
+            if method == Method::Eq11Rot {
+                ops = ops + counts[ANGLES];
+            }
+            OpsRow::new(method, bands, ops)
+        })
+        .collect())
+}
+
+/// IR counts of the functions generated for `methods` at `bands`, after
+/// checking that naga counts the same in the emitted WGSL.
+fn checked_counts(
+    bands: u32,
+    methods: &[Method],
+    fuse_fma: bool,
+) -> Result<HashMap<String, OpCount>, OpsError> {
+    let request = Request {
+        methods: methods.to_vec(),
+        include: true,
+        fuse_fma,
+        command_line: "shgen ops".to_string(),
+        ..Request::new(bands, Lang::Wgsl)
+    };
+    let fail = |e: &dyn fmt::Display| OpsError(format!("{bands} bands: {e}"));
+    let module: Module = generate::module(&request).map_err(|e| fail(&e))?;
+    let text = generate::wgsl(&request, &module).map_err(|e| fail(&e))?;
+    let (parsed, _) = backends::parse(&text).map_err(|e| fail(&e))?;
+    let ir = OpCount::of_module(&module);
+    let naga = naga_counts(&parsed);
+    for (name, ir_count) in &ir {
+        let emitted = format!("{}{name}", request.prefix);
+        if naga.get(&emitted) != Some(ir_count) {
+            return Err(OpsError(format!(
+                "{bands} bands: {name} counts {ir_count:?} in the IR but {:?} in naga's parse of the WGSL",
+                naga.get(&emitted)
+            )));
+        }
+    }
+    Ok(ir)
+}
+
+/// The published anchors at `bands`: Snyder's factored product and
+/// `XMSHMultiply`, both multiplies only.
+fn anchors(bands: u32) -> (Option<u64>, Option<u64>) {
+    let snyder = SNYDER_FACTORED_MULS
+        .iter()
+        .find(|&&(n, _)| n == bands)
+        .map(|&(_, muls)| muls);
+    let xm = snyder.filter(|_| bands <= XM_SH_MULTIPLY_MAX_BANDS);
+    (snyder, xm)
+}
+
+fn distinct<T: PartialEq + Copy>(values: impl Iterator<Item = T>) -> Vec<T> {
+    let mut out = Vec::new();
+    for v in values {
+        if !out.contains(&v) {
+            out.push(v);
+        }
+    }
+    out
+}
+
+fn sorted_bands(rows: &[OpsRow]) -> Vec<u32> {
+    let mut bands = distinct(rows.iter().map(|r| r.bands));
+    bands.sort_unstable();
+    bands
+}
+
+fn footer(rows: &[OpsRow]) -> Vec<String> {
+    let mut lines = vec![
+        "Counted on the optimised IR and checked against naga's parse of the emitted WGSL."
+            .to_string(),
+    ];
+    if rows.iter().any(|r| r.method == Method::Eq11Rot) {
+        let angles = methods::normal_frame_angles().ops;
+        lines.push(format!(
+            "eq11-rot: mul_cos_world(l, angles) plus {ANGLES}(n) ({} mul, {} add; inverseSqrt and selects not counted), the full cost from (L world, n) to T.",
+            angles.mul, angles.add
+        ));
+    }
+    lines.push("† Published anchor figures, not computed here, multiplies only (MATH.md): Snyder 2006, factored general SH product (published at N=3 and N=7; the rest by the same method); DirectXMath XMSHMultiply, defined for N=2..6.".to_string());
+    lines
+}
+
+/// The text table: one line per band count, one column of total operations
+/// per method, then the two anchor columns.
+pub fn table(rows: &[OpsRow]) -> String {
+    let methods = distinct(rows.iter().map(|r| r.method));
+    let fused = rows.iter().any(|r| r.fma > 0);
+    let mut header = vec!["N".to_string()];
+    header.extend(methods.iter().map(|m| m.name().to_string()));
+    header.push("Snyder factored†".to_string());
+    header.push("XMSHMultiply†".to_string());
+    let cell = |v: Option<u64>| v.map_or("-".to_string(), |v| v.to_string());
+    let lines: Vec<Vec<String>> = sorted_bands(rows)
+        .into_iter()
+        .map(|n| {
+            let mut line = vec![n.to_string()];
+            line.extend(methods.iter().map(|&m| {
+                cell(
+                    rows.iter()
+                        .find(|r| r.method == m && r.bands == n)
+                        .map(|r| r.total),
+                )
+            }));
+            let (snyder, xm) = anchors(n);
+            line.push(cell(snyder));
+            line.push(cell(xm));
+            line
+        })
+        .collect();
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| {
+            std::iter::once(&header)
+                .chain(&lines)
+                .map(|l| l[c].chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let format_line = |cells: &[String]| {
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, &w)| format!("{}{c}", " ".repeat(w - c.chars().count())))
+            .collect();
+        padded.join(" | ").trim_end().to_string() + "\n"
+    };
+    let rule: Vec<String> = widths.iter().map(|&w| "-".repeat(w)).collect();
+    let operations = if fused {
+        "mul + add + fma"
+    } else {
+        "mul + add"
+    };
+    let mut out = format!(
+        "Operations ({operations}) of T = P_N[L·cos⁺] per band count N (the paper's Fig. 2)\n\n"
+    );
+    out += &format_line(&header);
+    out += &rule.join("-+-");
+    out += "\n";
+    for line in &lines {
+        out += &format_line(line);
+    }
+    out += "\n";
+    for line in footer(rows) {
+        out += &line;
+        out += "\n";
+    }
+    out
+}
+
+/// One CSV line per method and band count, with the columns of [`json`].
+pub fn csv(rows: &[OpsRow]) -> String {
+    let mut out = "method,bands,mul,add,fma,total\n".to_string();
+    for r in rows {
+        out += &format!(
+            "{},{},{},{},{},{}\n",
+            r.method.name(),
+            r.bands,
+            r.mul,
+            r.add,
+            r.fma,
+            r.total
+        );
+    }
+    out
+}
+
+/// `[{"method":"eq11","bands":9,"mul":…,"add":…,"fma":…,"total":…}, …]`, one
+/// object per line: computed rows only, the anchors are not in it.
+pub fn json(rows: &[OpsRow]) -> String {
+    let objects: Vec<String> = rows
+        .iter()
+        .map(|r| serde_json::to_string(r).expect("rows serialise"))
+        .collect();
+    format!("[\n{}\n]\n", objects.join(",\n"))
+}
+
+/// A plot of total operations against band count on a logarithmic axis: one
+/// line per method and the anchors, with a legend. Zero totals, which a
+/// logarithmic axis cannot show, are left out.
+pub fn svg(rows: &[OpsRow]) -> Result<String, OpsError> {
+    let mut text = String::new();
+    draw(rows, &mut text).map_err(|e| OpsError(format!("cannot draw the plot: {e}")))?;
+    Ok(text)
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn draw(rows: &[OpsRow], text: &mut String) -> DrawResult {
+    let bands = sorted_bands(rows);
+    let (first, last) = (bands[0], bands[bands.len() - 1]);
+    let anchor_points: Vec<(u32, u64)> = bands
+        .iter()
+        .filter_map(|&n| anchors(n).0.map(|m| (n, m)))
+        .collect();
+    let values = rows
+        .iter()
+        .map(|r| r.total)
+        .chain(anchor_points.iter().map(|&(_, m)| m));
+    let top = values.max().unwrap_or(1).max(1) as f64;
+    let y_range = 1.0..10f64.powf(top.log10().ceil().max(1.0));
+    let x_range = first..last.max(first + 1);
+
+    let root = SVGBackend::with_string(text, (900, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Operations of T = P_N[L·cos⁺] per band count",
+            ("sans-serif", 22),
+        )
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x_range, y_range.log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("bands N")
+        .y_desc("operations (log scale)")
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .x_labels((last - first + 1) as usize)
+        .draw()?;
+
+    let methods = distinct(rows.iter().map(|r| r.method));
+    for (i, &method) in methods.iter().enumerate() {
+        let color = Palette99::pick(i).to_rgba();
+        let points: Vec<(u32, f64)> = rows
+            .iter()
+            .filter(|r| r.method == method && r.total > 0)
+            .map(|r| (r.bands, r.total as f64))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?
+            .label(method.name())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+        chart.draw_series(PointSeries::of_element(
+            points,
+            3,
+            color.filled(),
+            &|c, s, st| Circle::new(c, s, st),
+        ))?;
+    }
+
+    let snyder: Vec<(u32, f64)> = anchor_points.iter().map(|&(n, m)| (n, m as f64)).collect();
+    let xm: Vec<(u32, f64)> = snyder
+        .iter()
+        .copied()
+        .filter(|&(n, _)| n <= XM_SH_MULTIPLY_MAX_BANDS)
+        .collect();
+    chart
+        .draw_series(DashedLineSeries::new(snyder, 8, 4, BLACK.stroke_width(2)))?
+        .label("Snyder factored product (published, mul only)")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    let hollow = BLACK.stroke_width(1);
+    chart
+        .draw_series(
+            xm.into_iter()
+                .map(|p| EmptyElement::at(p) + Rectangle::new([(-6, -6), (6, 6)], hollow)),
+        )?
+        .label("XMSHMultiply (published, mul only)")
+        .legend(move |(x, y)| Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], hollow));
+
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
