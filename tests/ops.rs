@@ -1,0 +1,145 @@
+//! `shgen ops`: counts agree between the IR and naga, stay within the
+//! published bounds, and the command line writes what it promises.
+
+use std::process::Command;
+
+use shgen::methods::{Method, normal_frame_angles};
+use shgen::report::ops::{self, OpsRow, naga_counts};
+
+const BANDS: [u32; 9] = [1, 2, 3, 4, 5, 6, 7, 8, 9];
+
+fn row(rows: &[OpsRow], method: Method, bands: u32) -> OpsRow {
+    *rows
+        .iter()
+        .find(|r| r.method == method && r.bands == bands)
+        .unwrap_or_else(|| panic!("no row for {} at {bands}", method.name()))
+}
+
+#[test]
+fn naga_counts_calls_once_per_call() {
+    let wgsl = "
+        fn f(a: f32, b: f32) -> f32 { return fma(a, b, a) * b - a; }
+        fn g(a: f32) -> f32 { return f(a, a) + f(a, 2.0); }
+    ";
+    let (module, _) = shgen::backends::parse(wgsl).unwrap();
+    let counts = naga_counts(&module);
+    let f = counts["f"];
+    assert_eq!((f.mul, f.add, f.fma), (1, 1, 1));
+    let g = counts["g"];
+    assert_eq!((g.mul, g.add, g.fma), (2, 3, 2));
+}
+
+#[test]
+fn ir_and_naga_agree_for_every_method_and_band_count() {
+    for fuse_fma in [false, true] {
+        // `count` fails on any function whose IR and naga counts differ.
+        let rows = ops::count(&Method::ALL, &BANDS, fuse_fma).unwrap();
+        assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
+        for r in &rows {
+            assert_eq!(r.total, r.mul + r.add + r.fma);
+            if !fuse_fma {
+                assert_eq!(r.fma, 0, "{r:?}");
+            }
+        }
+        if fuse_fma {
+            assert!(rows.iter().any(|r| r.fma > 0), "no fma fused at all");
+        }
+    }
+}
+
+#[test]
+fn eq11_stays_within_the_non_zeros_of_k_and_the_rotation() {
+    let bands = [3, 5, 7, 9];
+    let k_non_zeros = [19, 77, 191, 377];
+    let zxzxz_muls = [56, 208, 488, 924];
+    let angles = normal_frame_angles().ops;
+    let rows = ops::count(&[Method::Eq11, Method::Eq11Rot], &bands, false).unwrap();
+    for ((n, k), rotation) in bands.into_iter().zip(k_non_zeros).zip(zxzxz_muls) {
+        let eq11 = row(&rows, Method::Eq11, n);
+        assert!(eq11.mul <= k, "eq11 at {n}: {eq11:?}");
+        // The eq11-rot row includes the angles from n; the bound is on mul_cos_world.
+        let eq11_rot = row(&rows, Method::Eq11Rot, n);
+        assert!(
+            eq11_rot.mul - angles.mul <= k + rotation,
+            "eq11-rot at {n}: {eq11_rot:?}"
+        );
+        assert!(eq11_rot.mul > eq11.mul, "eq11-rot at {n} costs no rotation");
+    }
+}
+
+fn shgen(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn json_lists_every_method_and_band_count_and_svg_is_written() {
+    let directory = tempfile::tempdir().unwrap();
+    let svg = directory.path().join("ops.svg");
+    let output = shgen(&["ops", "--format", "json", "--svg", svg.to_str().unwrap()]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let rows: Vec<serde_json::Map<String, serde_json::Value>> =
+        serde_json::from_slice(&output.stdout).unwrap();
+    let keys = ["method", "bands", "mul", "add", "fma", "total"];
+    for r in &rows {
+        let mut got: Vec<&str> = r.keys().map(String::as_str).collect();
+        let mut want = keys.to_vec();
+        got.sort_unstable();
+        want.sort_unstable();
+        assert_eq!(got, want);
+        let number = |key: &str| r[key].as_u64().unwrap();
+        assert_eq!(
+            number("total"),
+            number("mul") + number("add") + number("fma")
+        );
+    }
+    for method in Method::ALL {
+        for n in BANDS {
+            let listed = rows
+                .iter()
+                .filter(|r| r["method"] == method.name() && r["bands"] == n)
+                .count();
+            assert_eq!(listed, 1, "{} at {n}", method.name());
+        }
+    }
+    assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.starts_with("<svg"), "{}", &plot[..plot.len().min(80)]);
+    assert!(plot.contains("eq11-rot") && plot.contains("XMSHMultiply"));
+}
+
+#[test]
+fn bad_band_ranges_fail_with_one_line_and_exit_code_2() {
+    for bands in ["0..=3", "1..=99", "5..3", "4..4", "x"] {
+        let output = shgen(&["ops", "--bands", bands]);
+        assert_eq!(output.status.code(), Some(2), "--bands {bands}");
+        let stderr = String::from_utf8(output.stderr).unwrap();
+        assert_eq!(stderr.lines().count(), 1, "--bands {bands}: {stderr}");
+        assert!(stderr.contains(bands), "--bands {bands}: {stderr}");
+    }
+}
+
+#[test]
+fn band_lists_and_exclusive_ranges_select_those_band_counts() {
+    let output = shgen(&[
+        "ops", "--format", "csv", "--method", "eq11", "--bands", "2..4,7",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = String::from_utf8(output.stdout).unwrap();
+    let bands: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(bands, ["2", "3", "7"]);
+}
