@@ -1,12 +1,10 @@
 //! Emitted WGSL parses and validates with naga, and its arithmetic is the IR's.
 
-mod common;
-
-use common::naga_count::naga_counts;
 use shgen::emit::{self, Options};
 use shgen::ir::OpCount;
 use shgen::methods::{Method, library};
 use shgen::passes::{self, optimize_module};
+use shgen::report::ops::naga_counts;
 
 fn wgsl(bands: u32, include: bool) -> (shgen::ir::Module, String) {
     let module = emit::split_long_functions(&optimize_module(

@@ -19,7 +19,7 @@ mod reference;
 use std::f64::consts::PI;
 use std::process::Command;
 
-use common::naga_count::{naga_counts, reachable_from};
+use common::naga_count::reachable_from;
 use common::random::Random;
 use shgen::backends::{Lang, Output};
 use shgen::exact::coefficient_count;
@@ -28,6 +28,7 @@ use shgen::ir::{Interpreter, OpCount};
 use shgen::methods::Method;
 use shgen::methods::paths::{Path, shading_module};
 use shgen::passes::{Options, optimize_module};
+use shgen::report::ops::naga_counts;
 
 fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
     let module = shading_module(bands, path, method).unwrap();

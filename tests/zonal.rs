@@ -7,7 +7,6 @@ mod reference;
 
 use std::f64::consts::PI;
 
-use common::naga_count::naga_counts;
 use common::random::Random;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -15,6 +14,7 @@ use shgen::exact::{Radical, coefficient_count};
 use shgen::ir::{FunctionBuilder, Interpreter, Module, Op, OpCount, Operand, Ty};
 use shgen::methods::{cap_zh, eval, irradiance_constants, irradiance_rh, phong_zh, zh_rotate};
 use shgen::passes::{Options, optimize, optimize_module};
+use shgen::report::ops::naga_counts;
 
 fn interpreter(functions: Vec<shgen::ir::Function>) -> Interpreter {
     let mut module = Module::default();
