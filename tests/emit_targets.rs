@@ -7,6 +7,7 @@ use common::tools::{glslang_validate, spirv_val};
 use shgen::backends::{self, Lang, Output};
 use shgen::emit::kernel_name;
 use shgen::generate::{self, Request, generate};
+use shgen::methods::paths::Path;
 
 fn text(output: Output) -> String {
     match output {
@@ -95,5 +96,38 @@ fn output_is_identical_across_runs_for_every_language() {
         let first = generate(&request).unwrap();
         let second = generate(&request).unwrap();
         assert_eq!(first.as_bytes(), second.as_bytes(), "{lang:?}");
+    }
+}
+
+#[test]
+fn every_path_emits_in_every_language_and_validates() {
+    for path in Path::ALL {
+        for bands in [3, 5, 7, 9] {
+            if path == Path::Irradiance && bands != 3 {
+                continue;
+            }
+            let mut request = Request::new(bands, Lang::Wgsl);
+            request.path = Some(path);
+            request.methods = Vec::new();
+            let wgsl = generate::wgsl(&request, &generate::module(&request).unwrap()).unwrap();
+            let kernel = Some(kernel_name("sh_", "shade"));
+            let translate = |lang| {
+                let options = backends::Options {
+                    entry_point: kernel.clone(),
+                    ..Default::default()
+                };
+                backends::translate(&wgsl, lang, &options)
+                    .unwrap_or_else(|e| panic!("{path:?} {bands} {lang:?}: {e}"))
+            };
+            spirv_val(translate(Lang::Spirv).as_bytes())
+                .unwrap_or_else(|e| panic!("{path:?} {bands}: {e}"));
+            for lang in [Lang::Glsl, Lang::GlslEs] {
+                glslang_validate(&text(translate(lang)), "comp")
+                    .unwrap_or_else(|e| panic!("{path:?} {bands} {lang:?}: {e}"));
+            }
+            for lang in [Lang::Msl, Lang::Hlsl] {
+                assert!(!text(translate(lang)).is_empty());
+            }
+        }
     }
 }

@@ -1,4 +1,5 @@
-//! `generated/` holds the committed include files for 2..9 bands; this test
+//! `generated/` holds the committed include files for 2..9 bands, and each
+//! Fig. 3 path's shading function at 3, 5, 7 and 9 bands; this test
 //! regenerates them and fails on any byte difference.
 //!
 //! Refresh with `UPDATE_EXPECT=1 cargo test --test generated`.
@@ -7,6 +8,7 @@ use std::path::PathBuf;
 
 use shgen::backends::{Lang, Output};
 use shgen::generate::{Request, generate};
+use shgen::methods::paths::Path;
 
 /// The committed files: (path under generated/, request).
 fn golden_files() -> Vec<(PathBuf, Request)> {
@@ -18,6 +20,29 @@ fn golden_files() -> Vec<(PathBuf, Request)> {
             request.command_line = format!("shgen emit --bands {bands} --lang {dir} --include");
             let path = PathBuf::from(format!("{dir}/sh{bands}.{}", lang.file_extension()));
             files.push((path, request));
+        }
+    }
+    for path_kind in Path::ALL {
+        for bands in [3, 5, 7, 9] {
+            if path_kind == Path::Irradiance && bands != 3 {
+                continue;
+            }
+            for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
+                let mut request = Request::new(bands, lang);
+                request.path = Some(path_kind);
+                request.methods = Vec::new();
+                request.include = true;
+                request.command_line = format!(
+                    "shgen emit --bands {bands} --path {} --lang {dir} --include",
+                    path_kind.name()
+                );
+                let file = format!(
+                    "paths/{dir}/{}{bands}.{}",
+                    path_kind.name(),
+                    lang.file_extension()
+                );
+                files.push((PathBuf::from(file), request));
+            }
         }
     }
     files
