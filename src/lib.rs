@@ -6,6 +6,7 @@
 //! stages in order; [`cli`] is the command line. See ARCHITECTURE.md.
 
 pub mod backends;
+pub mod bench;
 pub mod brackets;
 pub mod cli;
 pub mod emit;

@@ -1,5 +1,6 @@
 //! The `shgen` command line: parsing, dispatch, and one-line errors with exit codes.
 
+mod bench;
 mod coeffs;
 mod emit;
 
@@ -21,6 +22,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Time and measure the error of every method on a built-in scene (Tables 1 and 2).
+    Bench(bench::Args),
     /// List the non-zero entries of a precomputed bracket, exactly.
     Coeffs(coeffs::Args),
     /// Generate shader code: WGSL, GLSL, SPIR-V, MSL or HLSL.
@@ -165,6 +168,7 @@ pub fn main() -> i32 {
         }
     };
     let result = match cli.command {
+        Command::Bench(args) => bench::run(&args),
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Emit(args) => emit::run(&args, command_line()),
     };

@@ -1,0 +1,503 @@
+//! `shgen bench`: renders a built-in analytic scene with every product
+//! method, times it on the GPU and measures its error against a
+//! Monte Carlo reference, as in the paper's Tables 1 and 2.
+//!
+//! Each kernel ray-casts one pixel per invocation and shades it without
+//! visibility: per light, the cap ZH rotated to the light gives L, the
+//! method gives T = P_N[L·cos⁺], diffuse is √(4π)·T_0 (Eq. 9) and specular
+//! Σ_k T_k F_k with F the normalized Phong ZH rotated to the reflection vector.
+
+mod image;
+mod report;
+mod scene;
+mod shader;
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
+use crate::ir::OpCount;
+use crate::methods::Method;
+
+pub use image::Image;
+pub use report::markdown;
+pub use scene::{Scene, phong_zonal};
+
+use shader::Kernel;
+
+/// Reference samples per light and pixel: `REFERENCE_STRATA`² strata in (cos θ, φ).
+pub const REFERENCE_STRATA: u32 = 100;
+
+/// Timed dispatches per kernel, after [`WARM_UP_RUNS`] untimed ones.
+pub const TIMED_RUNS: u32 = 5;
+pub const WARM_UP_RUNS: u32 = 1;
+
+/// Band count of the ringing case (Fig. 5) and of the eq5/eq11 ratio (Table 2).
+pub const PAPER_BANDS: u32 = 9;
+
+/// Table 2: Eq. 5 over Eq. 11 at 9 bands, 836.34 ms / 6.09 ms.
+pub const PAPER_RATIO: f64 = 836.34 / 6.09;
+
+/// How a series computes the diffuse term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Diffuse {
+    /// √(4π)·T_0 from the product (Eq. 9).
+    FromProduct,
+    /// The classical 3-band irradiance map, Σ_{l<3} Â_l·L_lm·Y_lm(n).
+    IrradianceMap,
+}
+
+/// One curve of the benchmark: a product method and a diffuse path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Series {
+    pub method: Method,
+    pub diffuse: Diffuse,
+}
+
+impl Series {
+    /// The paper's traditional path: Eq. 5 for specular, the irradiance map for diffuse.
+    pub const TRADITIONAL: Series = Series {
+        method: Method::Eq5,
+        diffuse: Diffuse::IrradianceMap,
+    };
+
+    /// Every method with diffuse from the product, then [`Series::TRADITIONAL`].
+    pub fn all() -> Vec<Series> {
+        Method::ALL
+            .iter()
+            .map(|&method| Series::product(method))
+            .chain([Series::TRADITIONAL])
+            .collect()
+    }
+
+    pub fn product(method: Method) -> Series {
+        Series {
+            method,
+            diffuse: Diffuse::FromProduct,
+        }
+    }
+
+    /// `eq5`, `eq11-rot`, …, or `eq5+irrmap`.
+    pub fn name(&self) -> String {
+        match self.diffuse {
+            Diffuse::FromProduct => self.method.name().to_string(),
+            Diffuse::IrradianceMap => format!("{}+irrmap", self.method.name()),
+        }
+    }
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub bands: Vec<u32>,
+    pub series: Vec<Series>,
+    pub width: u32,
+    pub height: u32,
+    pub out: PathBuf,
+    pub adapter: AdapterChoice,
+    /// Seed of the reference's jitter.
+    pub seed: u32,
+    /// Also render the reference with this seed and report how far apart the two are.
+    pub check_seed: Option<u32>,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+/// Why the bench failed. Displays as one line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BenchError(pub String);
+
+impl fmt::Display for BenchError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BenchError {}
+
+/// Median, minimum and maximum of the timed runs, in milliseconds.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Timing {
+    pub median_ms: f64,
+    pub min_ms: f64,
+    pub max_ms: f64,
+}
+
+impl Timing {
+    fn of(times_ms: &[f64]) -> Timing {
+        let mut sorted = times_ms.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let middle = sorted.len() / 2;
+        let median_ms = if sorted.len().is_multiple_of(2) {
+            (sorted[middle - 1] + sorted[middle]) / 2.0
+        } else {
+            sorted[middle]
+        };
+        Timing {
+            median_ms,
+            min_ms: sorted[0],
+            max_ms: sorted[sorted.len() - 1],
+        }
+    }
+}
+
+/// One series at one band count.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    pub series: String,
+    pub method: Method,
+    pub diffuse: Diffuse,
+    pub bands: u32,
+    pub timing: Timing,
+    /// Median minus the baseline's median: the cost of the SH shading alone.
+    pub shading_ms: f64,
+    /// RMSE against the reference, ×10².
+    pub rmse_x100: f64,
+    /// Operations of the method's function per call (one call per light and pixel).
+    pub ops: OpCount,
+}
+
+/// Eq. 5 against Eq. 11 at [`PAPER_BANDS`] bands.
+#[derive(Clone, Debug, Serialize)]
+pub struct Ratio {
+    pub bands: u32,
+    pub time: f64,
+    pub shading_time: f64,
+    pub ops: f64,
+    pub paper_time: f64,
+}
+
+/// Fig. 5: one light behind a sphere, Eq. 11 specular at 9 bands, diffuse
+/// from the 3-band irradiance map or from the product.
+#[derive(Clone, Debug, Serialize)]
+pub struct Ringing {
+    pub bands: u32,
+    pub irradiance_map_rmse_x100: f64,
+    pub from_product_rmse_x100: f64,
+}
+
+/// A second reference with another seed, against the first.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReferenceCheck {
+    pub seed: u32,
+    pub rmse_x100: f64,
+}
+
+/// Everything `shgen bench` measured; also written to results.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct Results {
+    pub adapter: String,
+    pub timing_source: &'static str,
+    pub width: u32,
+    pub height: u32,
+    pub lights: usize,
+    pub seed: u32,
+    pub reference_samples_per_light: u32,
+    pub reference_file: String,
+    pub baseline: Timing,
+    pub rows: Vec<Row>,
+    pub ratio: Option<Ratio>,
+    pub ringing: Ringing,
+    pub reference_check: Option<ReferenceCheck>,
+}
+
+/// Runs the benchmark and writes results.json, results.csv, results.md,
+/// speed_vs_error.svg and the images into `options.out`.
+pub fn run(options: &Options) -> Result<Results, BenchError> {
+    if options.width == 0 || options.height == 0 {
+        return Err(BenchError(format!(
+            "the image must not be empty, got {}x{}",
+            options.width, options.height
+        )));
+    }
+    std::fs::create_dir_all(&options.out)
+        .map_err(|e| BenchError(format!("cannot create {}: {e}", options.out.display())))?;
+    let gpu = Gpu::new(&options.adapter).map_err(|e| BenchError(e.to_string()))?;
+    let renderer = Renderer {
+        gpu: &gpu,
+        width: options.width,
+        height: options.height,
+        out: &options.out,
+    };
+    let shaded: Vec<(Series, u32)> = options
+        .bands
+        .iter()
+        .flat_map(|&bands| {
+            options
+                .series
+                .iter()
+                .filter(move |s| bands <= s.method.max_bands())
+                .map(move |&s| (s, bands))
+        })
+        .collect();
+    // Reference, baseline, the shaded series, the ringing case (reference and two), the check.
+    let steps = 2 + shaded.len() + 3 + usize::from(options.check_seed.is_some());
+    let progress = Progress::new(options.progress, steps as u64);
+
+    let scene = Scene::standard();
+    progress.step("reference");
+    let (reference, reference_file) = renderer.reference(&scene, options.seed)?;
+    write(&options.out.join("reference.png"), &reference.to_png()?)?;
+
+    progress.step("baseline");
+    let (_, baseline_times, _) = renderer.timed(&scene, &Kernel::Baseline, 1)?;
+    let baseline = Timing::of(&baseline_times);
+
+    let mut rows = Vec::with_capacity(shaded.len());
+    for &(series, bands) in &shaded {
+        progress.step(&format!("{} at {bands} bands", series.name()));
+        let kernel = Kernel::Shading { series, bands };
+        let (image, times, ops) = renderer.timed(&scene, &kernel, bands)?;
+        let stem = format!("{}-{bands}", series.name());
+        write(&options.out.join(format!("{stem}.png")), &image.to_png()?)?;
+        write(
+            &options.out.join(format!("{stem}-diff.png")),
+            &image.difference_png(&reference)?,
+        )?;
+        let timing = Timing::of(&times);
+        rows.push(Row {
+            series: series.name(),
+            method: series.method,
+            diffuse: series.diffuse,
+            bands,
+            timing,
+            shading_ms: timing.median_ms - baseline.median_ms,
+            rmse_x100: 100.0 * image.rmse(&reference),
+            ops: ops.expect("shading kernels count their operations"),
+        });
+    }
+
+    let ringing = renderer.ringing(&progress, options.seed)?;
+    let reference_check = match options.check_seed {
+        Some(seed) => {
+            progress.step("second reference");
+            let (second, _) = renderer.reference(&scene, seed)?;
+            Some(ReferenceCheck {
+                seed,
+                rmse_x100: 100.0 * second.rmse(&reference),
+            })
+        }
+        None => None,
+    };
+    progress.finish();
+
+    let ratio = eq5_over_eq11(&rows);
+    let results = Results {
+        adapter: gpu.adapter_name(),
+        timing_source: if gpu.has_timestamps() {
+            "gpu-timestamps"
+        } else {
+            "wall-clock"
+        },
+        width: options.width,
+        height: options.height,
+        lights: scene.lights.len(),
+        seed: options.seed,
+        reference_samples_per_light: REFERENCE_STRATA * REFERENCE_STRATA,
+        reference_file,
+        baseline,
+        rows,
+        ratio,
+        ringing,
+        reference_check,
+    };
+    report::write_all(&results, &options.out)?;
+    Ok(results)
+}
+
+fn eq5_over_eq11(rows: &[Row]) -> Option<Ratio> {
+    let find = |method: Method| {
+        rows.iter().find(|r| {
+            r.method == method && r.diffuse == Diffuse::FromProduct && r.bands == PAPER_BANDS
+        })
+    };
+    let (eq5, eq11) = (find(Method::Eq5)?, find(Method::Eq11)?);
+    Some(Ratio {
+        bands: PAPER_BANDS,
+        time: eq5.timing.median_ms / eq11.timing.median_ms,
+        shading_time: eq5.shading_ms / eq11.shading_ms,
+        ops: eq5.ops.total() as f64 / eq11.ops.total() as f64,
+        paper_time: PAPER_RATIO,
+    })
+}
+
+struct Renderer<'a> {
+    gpu: &'a Gpu,
+    width: u32,
+    height: u32,
+    out: &'a Path,
+}
+
+impl Renderer<'_> {
+    /// Dispatches `kernel` `repeats` times; the image of the last dispatch and every time.
+    fn dispatch(
+        &self,
+        scene: &Scene,
+        wgsl: &str,
+        bands: u32,
+        seed: u32,
+        repeats: u32,
+    ) -> Result<(Image, Vec<f64>), BenchError> {
+        let frame = scene.frame_bytes(self.width, self.height, seed, REFERENCE_STRATA);
+        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
+        let (materials, phong) = (scene.material_bytes(), scene.phong_zonal_bytes(bands));
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        let job = Job {
+            wgsl,
+            entry_point: "main",
+            buffers: vec![
+                Buffer::Uniform(&frame),
+                Buffer::Storage(&spheres),
+                Buffer::Storage(&lights),
+                Buffer::Storage(&materials),
+                Buffer::Storage(&phong),
+                Buffer::ReadWrite { size: pixels * 16 },
+            ],
+            workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
+            repeats,
+        };
+        let output = self.gpu.run(&job).map_err(|e| BenchError(e.to_string()))?;
+        let image = Image::from_bytes(self.width, self.height, &output.read_back[0])?;
+        Ok((image, output.times_ms))
+    }
+
+    /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
+    fn timed(
+        &self,
+        scene: &Scene,
+        kernel: &Kernel,
+        bands: u32,
+    ) -> Result<(Image, Vec<f64>, Option<OpCount>), BenchError> {
+        let shader = kernel.shader()?;
+        let (image, times) =
+            self.dispatch(scene, &shader.wgsl, bands, 0, WARM_UP_RUNS + TIMED_RUNS)?;
+        Ok((image, times[WARM_UP_RUNS as usize..].to_vec(), shader.ops))
+    }
+
+    /// The reference of `scene` for `seed`, from the cache file under `out`
+    /// when present, and that file's name.
+    fn reference(&self, scene: &Scene, seed: u32) -> Result<(Image, String), BenchError> {
+        let key = format!(
+            "{}|{}x{}|seed {seed}|strata {REFERENCE_STRATA}",
+            serde_json::to_string(scene).expect("scene serialises"),
+            self.width,
+            self.height
+        );
+        let name = format!("reference-{:016x}.bin", fnv1a(key.as_bytes()));
+        let path = self.out.join(&name);
+        if let Ok(bytes) = std::fs::read(&path)
+            && let Ok(image) = Image::from_bytes(self.width, self.height, &bytes)
+        {
+            return Ok((image, name));
+        }
+        let shader = Kernel::Reference.shader()?;
+        let (image, _) = self.dispatch(scene, &shader.wgsl, 1, seed, 1)?;
+        write(&path, &image.to_bytes())?;
+        Ok((image, name))
+    }
+
+    /// Fig. 5: images of both diffuse paths and their RMSE.
+    fn ringing(&self, progress: &Progress, seed: u32) -> Result<Ringing, BenchError> {
+        let scene = Scene::ringing();
+        progress.step("ringing reference");
+        let (reference, _) = self.reference(&scene, seed)?;
+        write(
+            &self.out.join("ringing-reference.png"),
+            &reference.to_png()?,
+        )?;
+        let mut rmse = Vec::new();
+        for (diffuse, name) in [
+            (Diffuse::IrradianceMap, "ringing-irrmap-3.png"),
+            (Diffuse::FromProduct, "ringing-product-9.png"),
+        ] {
+            progress.step(name);
+            let series = Series {
+                method: Method::Eq11,
+                diffuse,
+            };
+            let kernel = Kernel::Shading {
+                series,
+                bands: PAPER_BANDS,
+            };
+            let shader = kernel.shader()?;
+            let (image, _) = self.dispatch(&scene, &shader.wgsl, PAPER_BANDS, 0, 1)?;
+            write(&self.out.join(name), &image.to_png()?)?;
+            rmse.push(100.0 * image.rmse(&reference));
+        }
+        Ok(Ringing {
+            bands: PAPER_BANDS,
+            irradiance_map_rmse_x100: rmse[0],
+            from_product_rmse_x100: rmse[1],
+        })
+    }
+}
+
+/// 64-bit FNV-1a: a cache key stable across runs and Rust versions.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), BenchError> {
+    std::fs::write(path, bytes)
+        .map_err(|e| BenchError(format!("cannot write {}: {e}", path.display())))
+}
+
+/// An indicatif bar, or nothing at all.
+struct Progress(indicatif::ProgressBar);
+
+impl Progress {
+    fn new(visible: bool, steps: u64) -> Progress {
+        let bar = if visible {
+            let bar = indicatif::ProgressBar::new(steps);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed} {msg}")
+                    .expect("valid progress template"),
+            );
+            bar
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        Progress(bar)
+    }
+
+    /// Marks the previous step done and names the next.
+    fn step(&self, name: &str) {
+        if !self.0.message().is_empty() {
+            self.0.inc(1);
+        }
+        self.0.set_message(name.to_string());
+    }
+
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn timing_takes_the_median() {
+        let t = Timing::of(&[5.0, 1.0, 3.0, 2.0, 4.0]);
+        assert_eq!((t.median_ms, t.min_ms, t.max_ms), (3.0, 1.0, 5.0));
+        assert_eq!(Timing::of(&[1.0, 2.0]).median_ms, 1.5);
+    }
+
+    #[test]
+    fn fnv1a_matches_the_published_vector() {
+        assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+    }
+
+    #[test]
+    fn series_names() {
+        assert_eq!(Series::product(Method::Eq10L3).name(), "eq10-l3");
+        assert_eq!(Series::TRADITIONAL.name(), "eq5+irrmap");
+        assert_eq!(Series::all().len(), Method::ALL.len() + 1);
+    }
+}

@@ -1,0 +1,207 @@
+//! results.json, results.csv, results.md and speed_vs_error.svg.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::{BenchError, Diffuse, Results, Row, write};
+use crate::methods::Method;
+
+pub(super) fn write_all(results: &Results, out: &Path) -> Result<(), BenchError> {
+    let json = serde_json::to_string_pretty(results).expect("results serialise") + "\n";
+    write(&out.join("results.json"), json.as_bytes())?;
+    write(&out.join("results.csv"), csv(results).as_bytes())?;
+    write(&out.join("results.md"), markdown(results).as_bytes())?;
+    write(&out.join("speed_vs_error.svg"), svg(results)?.as_bytes())
+}
+
+fn csv(results: &Results) -> String {
+    let mut text = String::from(
+        "series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,mul,add,fma,adapter\n",
+    );
+    for r in &results.rows {
+        let diffuse = match r.diffuse {
+            Diffuse::FromProduct => "from-product",
+            Diffuse::IrradianceMap => "irradiance-map",
+        };
+        text += &format!(
+            "{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},\"{}\"\n",
+            r.series,
+            r.method.name(),
+            r.bands,
+            r.timing.median_ms,
+            r.timing.min_ms,
+            r.timing.max_ms,
+            r.shading_ms,
+            r.rmse_x100,
+            r.ops.mul,
+            r.ops.add,
+            r.ops.fma,
+            results.adapter.replace('"', "\"\""),
+        );
+    }
+    text
+}
+
+/// The paper's row label of a series.
+fn label(r: &Row) -> String {
+    let method = match r.method {
+        Method::Eq5 => "Eq. 5",
+        Method::Eq10 => "Eq. 10",
+        Method::Eq10L3 => "Eq. 10 (l_j < 3)",
+        Method::Eq11 => "Eq. 11",
+        Method::Eq11Rot => "Eq. 11 (w. rotation)",
+    };
+    match r.diffuse {
+        Diffuse::FromProduct => format!("{method} `{}`", r.series),
+        Diffuse::IrradianceMap => format!("{method} + irradiance map `{}`", r.series),
+    }
+}
+
+/// Series in first-seen order, band counts ascending, and a cell per pair.
+fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
+    let bands: BTreeSet<u32> = results.rows.iter().map(|r| r.bands).collect();
+    let mut series: Vec<&str> = Vec::new();
+    for r in &results.rows {
+        if !series.contains(&r.series.as_str()) {
+            series.push(&r.series);
+        }
+    }
+    let mut text = String::from("| Eq. for SH product |");
+    for b in &bands {
+        text += &format!(" {b} |");
+    }
+    text += "\n|---|";
+    text += &"---:|".repeat(bands.len());
+    text += "\n";
+    for name in series {
+        let rows: Vec<&Row> = results.rows.iter().filter(|r| r.series == name).collect();
+        text += &format!("| {} |", label(rows[0]));
+        for b in &bands {
+            match rows.iter().find(|r| r.bands == *b) {
+                Some(r) => text += &format!(" {} |", cell(r)),
+                None => text += " – |",
+            }
+        }
+        text += "\n";
+    }
+    text
+}
+
+/// The tables of results.md.
+pub fn markdown(results: &Results) -> String {
+    let mut text = format!(
+        "Adapter: {} (timing: {}). Image {}×{}, {} spherical lights, no visibility; \
+         reference: {} stratified samples per light and pixel (seed {}).\n\n",
+        results.adapter,
+        results.timing_source,
+        results.width,
+        results.height,
+        results.lights,
+        results.reference_samples_per_light,
+        results.seed
+    );
+    text += "RMSE (×10²) against the reference, as in Table 1 (one scene, by band count):\n\n";
+    text += &table(results, |r| format!("{:.3}", r.rmse_x100));
+    text += &format!(
+        "\nTime (ms, median of {} runs; min–max in results.csv), as in Table 2. \
+         Baseline (ray cast and light loop, no SH work): {:.3} ms.\n\n",
+        super::TIMED_RUNS,
+        results.baseline.median_ms
+    );
+    text += &table(results, |r| format!("{:.3}", r.timing.median_ms));
+    text += "\nOperations (mul + add + fma) of the method's function, per light and pixel:\n\n";
+    text += &table(results, |r| r.ops.total().to_string());
+    if let Some(ratio) = &results.ratio {
+        text += &format!(
+            "\nEq. 5 / Eq. 11 at {} bands: time {:.1}×, shading time (minus baseline) {:.1}×, \
+             operations {:.1}×; paper (RTX 2080, 1920×968) {:.1}× (836.34/6.09).\n",
+            ratio.bands, ratio.time, ratio.shading_time, ratio.ops, ratio.paper_time
+        );
+    }
+    text += &format!(
+        "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular at {} bands): \
+         RMSE×10² {:.3} with the 3-band irradiance map, {:.3} with diffuse from the product.\n",
+        results.ringing.bands,
+        results.ringing.irradiance_map_rmse_x100,
+        results.ringing.from_product_rmse_x100
+    );
+    if let Some(check) = &results.reference_check {
+        text += &format!(
+            "\nReference convergence: the reference with seed {} differs by RMSE×10² {:.4}.\n",
+            check.seed, check.rmse_x100
+        );
+    }
+    text
+}
+
+/// Median time against RMSE, both logarithmic, one series per line, points
+/// labelled by band count.
+fn svg(results: &Results) -> Result<String, BenchError> {
+    let fail = |e: &dyn std::fmt::Display| BenchError(format!("plotting: {e}"));
+    let times = results.rows.iter().map(|r| r.timing.median_ms);
+    let errors = results.rows.iter().map(|r| r.rmse_x100);
+    let (t_min, t_max) = times.fold((f64::MAX, f64::MIN), |(lo, hi), t| (lo.min(t), hi.max(t)));
+    let (e_min, e_max) = errors.fold((f64::MAX, f64::MIN), |(lo, hi), e| (lo.min(e), hi.max(e)));
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(&e))?;
+        let caption = format!("{}×{}, {}", results.width, results.height, results.adapter);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 18))
+            .margin(20)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                ((t_min * 0.8).max(1e-6)..t_max * 1.25).log_scale(),
+                ((e_min * 0.8).max(1e-6)..e_max * 1.25).log_scale(),
+            )
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("time (ms, median)")
+            .y_desc("RMSE ×10²")
+            .draw()
+            .map_err(|e| fail(&e))?;
+        let mut series: Vec<&str> = Vec::new();
+        for r in &results.rows {
+            if !series.contains(&r.series.as_str()) {
+                series.push(&r.series);
+            }
+        }
+        for (index, name) in series.iter().enumerate() {
+            let colour = Palette99::pick(index).to_rgba();
+            let points: Vec<(f64, f64, u32)> = results
+                .rows
+                .iter()
+                .filter(|r| r.series == *name)
+                .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(
+                    points.iter().map(|&(t, e, _)| (t, e)),
+                    colour.stroke_width(2),
+                ))
+                .map_err(|e| fail(&e))?
+                .label(*name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+            chart
+                .draw_series(points.iter().map(|&(t, e, bands)| {
+                    EmptyElement::at((t, e))
+                        + Circle::new((0, 0), 4, colour.filled())
+                        + Text::new(bands.to_string(), (6, -14), ("sans-serif", 13))
+                }))
+                .map_err(|e| fail(&e))?;
+        }
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.9))
+            .draw()
+            .map_err(|e| fail(&e))?;
+        root.present().map_err(|e| fail(&e))?;
+    }
+    Ok(text)
+}

@@ -1,0 +1,260 @@
+//! The built-in analytic scene and its GPU buffers.
+
+use serde::Serialize;
+
+/// Spheres on the ground plane z = 0 (z is up), lit by spherical lights.
+#[derive(Clone, Debug, Serialize)]
+pub struct Scene {
+    pub eye: [f32; 3],
+    pub target: [f32; 3],
+    /// Vertical field of view in degrees.
+    pub field_of_view: f32,
+    pub spheres: Vec<Sphere>,
+    pub ground_material: u32,
+    pub lights: Vec<Light>,
+    pub materials: Vec<Material>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Sphere {
+    pub center: [f32; 3],
+    pub radius: f32,
+    pub material: u32,
+}
+
+/// A sphere of uniform radiance `colour`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Light {
+    pub position: [f32; 3],
+    pub radius: f32,
+    pub colour: [f32; 3],
+}
+
+/// Lambert `albedo` plus `specular`·normalized Phong of `exponent`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Material {
+    pub albedo: [f32; 3],
+    pub specular: f32,
+    pub exponent: f32,
+}
+
+impl Scene {
+    /// Three spheres, diffuse to glossy (s = 1, 8, 32), on a Lambert ground,
+    /// under three lights of different radius, colour and distance.
+    pub fn standard() -> Scene {
+        Scene {
+            eye: [0.0, -6.5, 3.2],
+            target: [0.0, 0.0, 0.6],
+            field_of_view: 40.0,
+            spheres: vec![
+                sphere([-2.0, 0.3, 0.8], 0.8, 1),
+                sphere([0.0, 0.0, 0.8], 0.8, 2),
+                sphere([2.0, 0.3, 0.8], 0.8, 3),
+            ],
+            ground_material: 0,
+            lights: vec![
+                light([-3.0, -2.5, 4.0], 1.2, [9.8, 7.6, 5.5]),
+                light([3.5, -1.0, 1.6], 0.8, [4.5, 6.7, 10.2]),
+                light([0.5, 3.5, 4.5], 1.8, [3.1, 3.1, 3.6]),
+            ],
+            materials: vec![
+                material([0.55, 0.55, 0.5], 0.0, 1.0),
+                material([0.7, 0.25, 0.2], 0.25, 1.0),
+                material([0.25, 0.6, 0.3], 0.4, 8.0),
+                material([0.3, 0.35, 0.7], 0.5, 32.0),
+            ],
+        }
+    }
+
+    /// The scene of Fig. 5: one light behind the middle sphere, so that its
+    /// visible side is unlit and ringing shows.
+    pub fn ringing() -> Scene {
+        Scene {
+            lights: vec![light([0.0, 2.4, 1.6], 0.5, [40.0, 40.0, 40.0])],
+            ..Scene::standard()
+        }
+    }
+
+    /// The frame uniform (see `Frame` in templates/bench.wgsl).
+    pub(super) fn frame_bytes(&self, width: u32, height: u32, seed: u32, strata: u32) -> Vec<u8> {
+        let forward = normalize(sub(self.target, self.eye));
+        let right = normalize(cross(forward, [0.0, 0.0, 1.0]));
+        let up = cross(right, forward);
+        let half_height = (self.field_of_view.to_radians() / 2.0).tan();
+        let half_width = half_height * width as f32 / height as f32;
+        let mut bytes = Bytes::default();
+        bytes.vec4(self.eye, 0.0);
+        bytes.vec4(forward, 0.0);
+        bytes.vec4(scale(right, half_width), 0.0);
+        bytes.vec4(scale(up, half_height), 0.0);
+        for word in [
+            width,
+            height,
+            self.lights.len() as u32,
+            self.spheres.len() as u32,
+            self.ground_material,
+            seed,
+            strata,
+            0,
+        ] {
+            bytes.u32(word);
+        }
+        bytes.0
+    }
+
+    /// `array<Sphere>`: 32 bytes each under WGSL's storage layout.
+    pub(super) fn sphere_bytes(&self) -> Vec<u8> {
+        let mut bytes = Bytes::default();
+        for s in &self.spheres {
+            bytes.vec4(s.center, s.radius);
+            bytes.u32(s.material);
+            bytes.pad_to(32);
+        }
+        bytes.0
+    }
+
+    /// `array<Light>`: 32 bytes each.
+    pub(super) fn light_bytes(&self) -> Vec<u8> {
+        let mut bytes = Bytes::default();
+        for l in &self.lights {
+            bytes.vec4(l.position, l.radius);
+            bytes.vec4(l.colour, 0.0);
+        }
+        bytes.0
+    }
+
+    /// `array<Material>`: 32 bytes each.
+    pub(super) fn material_bytes(&self) -> Vec<u8> {
+        let mut bytes = Bytes::default();
+        for m in &self.materials {
+            bytes.vec4(m.albedo, m.specular);
+            bytes.f32(m.exponent);
+            bytes.pad_to(32);
+        }
+        bytes.0
+    }
+
+    /// Phong ZH scaled for rotation, k_l = (s+1)·I_l(s) for l < `bands`, per material.
+    pub(super) fn phong_zonal_bytes(&self, bands: u32) -> Vec<u8> {
+        let mut bytes = Bytes::default();
+        for m in &self.materials {
+            for k in phong_zonal(f64::from(m.exponent), bands) {
+                bytes.f32(k as f32);
+            }
+        }
+        bytes.0
+    }
+}
+
+/// k_l = √(4π/(2l+1))·z_l = (s+1)·I_l(s) of the normalized Phong lobe
+/// (s+1)/(2π)·max(0, cos θ)^s, by I_l = (s−l+2)/(s+l+1)·I_{l−2}.
+pub fn phong_zonal(exponent: f64, bands: u32) -> Vec<f64> {
+    let mut integrals: Vec<f64> = Vec::with_capacity(bands as usize);
+    for l in 0..bands as usize {
+        let value = match l {
+            0 => 1.0 / (exponent + 1.0),
+            1 => 1.0 / (exponent + 2.0),
+            _ => {
+                let lf = l as f64;
+                (exponent - lf + 2.0) / (exponent + lf + 1.0) * integrals[l - 2]
+            }
+        };
+        integrals.push(value);
+    }
+    integrals.iter().map(|i| (exponent + 1.0) * i).collect()
+}
+
+fn sphere(center: [f32; 3], radius: f32, material: u32) -> Sphere {
+    Sphere {
+        center,
+        radius,
+        material,
+    }
+}
+
+fn light(position: [f32; 3], radius: f32, colour: [f32; 3]) -> Light {
+    Light {
+        position,
+        radius,
+        colour,
+    }
+}
+
+fn material(albedo: [f32; 3], specular: f32, exponent: f32) -> Material {
+    Material {
+        albedo,
+        specular,
+        exponent,
+    }
+}
+
+/// Little-endian buffer contents.
+#[derive(Default)]
+struct Bytes(Vec<u8>);
+
+impl Bytes {
+    fn f32(&mut self, value: f32) {
+        self.0.extend(value.to_le_bytes());
+    }
+
+    fn u32(&mut self, value: u32) {
+        self.0.extend(value.to_le_bytes());
+    }
+
+    fn vec4(&mut self, xyz: [f32; 3], w: f32) {
+        for value in xyz {
+            self.f32(value);
+        }
+        self.f32(w);
+    }
+
+    /// Zero-pads to the next multiple of `stride`.
+    fn pad_to(&mut self, stride: usize) {
+        self.0.resize(self.0.len().next_multiple_of(stride), 0);
+    }
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn scale(a: [f32; 3], s: f32) -> [f32; 3] {
+    a.map(|x| x * s)
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn normalize(a: [f32; 3]) -> [f32; 3] {
+    let length = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    scale(a, 1.0 / length)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phong_exponent_one_is_the_clamped_cosine_over_pi() {
+        // Â_l/π for l = 0..4: 1, 2/3, 1/4, 0, −1/24.
+        let k = phong_zonal(1.0, 5);
+        let expected = [1.0, 2.0 / 3.0, 0.25, 0.0, -1.0 / 24.0];
+        for (got, want) in k.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-15, "{k:?}");
+        }
+    }
+
+    #[test]
+    fn buffers_follow_the_wgsl_layout() {
+        let scene = Scene::standard();
+        assert_eq!(scene.frame_bytes(4, 2, 0, 1).len(), 96);
+        assert_eq!(scene.sphere_bytes().len(), 32 * scene.spheres.len());
+        assert_eq!(scene.light_bytes().len(), 32 * scene.lights.len());
+        assert_eq!(scene.material_bytes().len(), 32 * scene.materials.len());
+    }
+}

@@ -1,0 +1,95 @@
+//! `shgen bench`: time and error of every method on a built-in scene.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+use crate::bench::{self, Options, Series};
+use crate::gpu::AdapterChoice;
+use crate::methods::Method;
+
+use super::Failure;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Band counts to run, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "3,5,7,9",
+          value_parser = |s: &str| super::parse_bands(s, crate::brackets::MAX_BANDS))]
+    bands: Vec<u32>,
+    /// Series: all, a method, or irrmap (Eq. 5 specular with the 3-band irradiance map for diffuse).
+    #[arg(long, value_delimiter = ',', default_value = "all", value_parser = parse_series)]
+    methods: Vec<Vec<Series>>,
+    /// Image width in pixels (the paper: 1920).
+    #[arg(long, default_value_t = 128)]
+    width: u32,
+    /// Image height in pixels (the paper: 968).
+    #[arg(long, default_value_t = 72)]
+    height: u32,
+    /// Output folder; the reference is cached there.
+    #[arg(long, default_value = "shgen-bench")]
+    out: PathBuf,
+    /// Use the adapter whose name contains this text.
+    #[arg(long)]
+    adapter: Option<String>,
+    /// Seed of the reference's jitter.
+    #[arg(long, default_value_t = 1)]
+    seed: u32,
+    /// Also render the reference with this seed and report its distance to the first.
+    #[arg(long)]
+    check_seed: Option<u32>,
+}
+
+fn parse_series(text: &str) -> Result<Vec<Series>, String> {
+    match text {
+        "all" => Ok(Series::all()),
+        "irrmap" => Ok(vec![Series::TRADITIONAL]),
+        _ => Method::ALL
+            .into_iter()
+            .find(|m| m.name() == text)
+            .map(|m| vec![Series::product(m)])
+            .ok_or_else(|| {
+                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                format!(
+                    "unknown method '{text}': expected all, {}, irrmap",
+                    names.join(", ")
+                )
+            }),
+    }
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let mut series: Vec<Series> = Vec::new();
+    for s in args.methods.iter().flatten() {
+        if !series.contains(s) {
+            series.push(*s);
+        }
+    }
+    let mut bands = args.bands.clone();
+    bands.sort_unstable();
+    bands.dedup();
+    if let Some(&b) = bands
+        .iter()
+        .find(|&&b| series.iter().all(|s| b > s.method.max_bands()))
+    {
+        return Err(Failure::usage(format!(
+            "no selected method supports {b} bands"
+        )));
+    }
+    let options = Options {
+        bands,
+        series,
+        width: args.width,
+        height: args.height,
+        out: args.out.clone(),
+        adapter: match &args.adapter {
+            Some(name) => AdapterChoice::Named(name.clone()),
+            None => AdapterChoice::Auto,
+        },
+        seed: args.seed,
+        check_seed: args.check_seed,
+        progress: std::io::stdout().is_terminal(),
+    };
+    let results = bench::run(&options).map_err(|e| Failure::other(e.0))?;
+    std::io::stdout()
+        .write_all(bench::markdown(&results).as_bytes())
+        .map_err(|e| Failure::other(format!("cannot write to stdout: {e}")))
+}

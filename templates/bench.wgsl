@@ -1,0 +1,239 @@
+// shgen bench: an analytic scene (spheres on a ground plane, spherical lights),
+// ray-cast once per pixel and shaded without visibility (the paper's magenta path).
+{{ functions }}
+{{ frame_angles }}
+
+struct Frame {
+    eye: vec4<f32>,
+    forward: vec4<f32>,
+    right: vec4<f32>,
+    up: vec4<f32>,
+    width: u32,
+    height: u32,
+    light_count: u32,
+    sphere_count: u32,
+    ground_material: u32,
+    seed: u32,
+    strata: u32,
+    pad: u32,
+}
+
+struct Sphere {
+    center: vec3<f32>,
+    radius: f32,
+    material: u32,
+}
+
+struct Light {
+    position: vec3<f32>,
+    radius: f32,
+    colour: vec3<f32>,
+}
+
+// Lambert (albedo) plus normalized Phong (specular, exponent) around the reflection vector.
+struct Material {
+    albedo: vec3<f32>,
+    specular: f32,
+    exponent: f32,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<storage, read> spheres: array<Sphere>;
+@group(0) @binding(2) var<storage, read> lights: array<Light>;
+@group(0) @binding(3) var<storage, read> materials: array<Material>;
+// Phong ZH scaled for rotation, k_l = (s+1)·I_l(s), {{ bands }} per material.
+@group(0) @binding(4) var<storage, read> phong_zonal: array<f32>;
+@group(0) @binding(5) var<storage, read_write> image: array<vec4<f32>>;
+
+const PI: f32 = 3.14159265;
+
+struct Hit {
+    found: bool,
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    material: u32,
+}
+
+fn camera_ray(pixel: vec2<u32>) -> vec3<f32> {
+    let size = vec2<f32>(f32(frame.width), f32(frame.height));
+    let ndc = (vec2<f32>(pixel) + 0.5) / size * 2.0 - 1.0;
+    return normalize(frame.forward.xyz + ndc.x * frame.right.xyz - ndc.y * frame.up.xyz);
+}
+
+// Nearest hit among the spheres and the ground plane z = 0.
+fn trace(origin: vec3<f32>, direction: vec3<f32>) -> Hit {
+    var hit = Hit(false, vec3<f32>(0.0), vec3<f32>(0.0, 0.0, 1.0), 0u);
+    var nearest = 1e30;
+    if direction.z < 0.0 {
+        nearest = -origin.z / direction.z;
+        hit = Hit(true, origin + nearest * direction, vec3<f32>(0.0, 0.0, 1.0), frame.ground_material);
+    }
+    for (var i = 0u; i < frame.sphere_count; i++) {
+        let sphere = spheres[i];
+        let offset = origin - sphere.center;
+        let b = dot(offset, direction);
+        let discriminant = b * b - dot(offset, offset) + sphere.radius * sphere.radius;
+        if discriminant > 0.0 {
+            let distance = -b - sqrt(discriminant);
+            if distance > 0.0 && distance < nearest {
+                nearest = distance;
+                let position = origin + distance * direction;
+                hit = Hit(true, position, (position - sphere.center) / sphere.radius, sphere.material);
+            }
+        }
+    }
+    return hit;
+}
+
+// A sphere light seen from p: a cap around `direction` of half-angle α, sin α = r/d.
+struct Cap {
+    direction: vec3<f32>,
+    cos_half: f32,
+    // 1 − cos α without cancellation: sin²α/(1 + cos α).
+    one_minus_cos: f32,
+}
+
+fn light_cap(light: Light, p: vec3<f32>) -> Cap {
+    let to_light = light.position - p;
+    let distance = length(to_light);
+    let sin_half = min(light.radius / distance, 1.0);
+    let cos_half = sqrt(1.0 - sin_half * sin_half);
+    return Cap(to_light / distance, cos_half, sin_half * sin_half / (1.0 + cos_half));
+}
+{% if let Some(glue) = shading %}
+// d in the normal frame of bench_normal_frame_angles: Ry(β)·Rz(α)·d, as rotate_zxzxz rotates coefficients.
+fn to_normal_frame(angles: vec4<f32>, d: vec3<f32>) -> vec3<f32> {
+    let x = angles.x * d.x - angles.y * d.y;
+    let y = angles.y * d.x + angles.x * d.y;
+    return vec3<f32>(angles.z * x + angles.w * d.z, y, angles.z * d.z - angles.w * x);
+}
+
+// Unit-radiance cap ZH scaled for rotation: k_0 = 2π(1 − t), k_l = 2π/(2l+1)·(P_{l−1}(t) − P_{l+1}(t)).
+fn cap_zonal(t: f32, one_minus_t: f32) -> array<f32, {{ bands }}> {
+    let p0 = 1.0;
+    let p1 = t;
+{%- for step in glue.legendre %}
+    {{ step }}
+{%- endfor %}
+    return array<f32, {{ bands }}>({{ glue.cap_terms|join(", ") }});
+}
+
+// c_lm = k_l·Y_lm(d): a zonal function rotated to the axis d.
+fn zonal_rotated(k: array<f32, {{ bands }}>, d: vec3<f32>) -> array<f32, {{ coefficients }}> {
+    let y = sh_eval(d);
+    return array<f32, {{ coefficients }}>({{ glue.rotated_terms|join(", ") }});
+}
+
+fn phong_lobe(material: u32) -> array<f32, {{ bands }}> {
+    let base = material * {{ bands }}u;
+    return array<f32, {{ bands }}>({{ glue.phong_terms|join(", ") }});
+}
+{%- if let Some(irradiance) = glue.irradiance_map %}
+
+// The classical irradiance map: Σ_{l<3} Â_l·L_lm·Y_lm(n) (Ramamoorthi and Hanrahan 2001).
+fn irradiance_map(l: array<f32, {{ coefficients }}>, n: vec3<f32>) -> f32 {
+    let y = irr3_eval(n);
+    return {{ irradiance|join(" + ") }};
+}
+{%- endif %}
+
+fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
+    let n = hit.normal;
+    let material = materials[hit.material];
+    let angles = bench_normal_frame_angles(n);
+    let reflected = reflect(-view, n);
+    let f = zonal_rotated(phong_lobe(hit.material), {{ glue.lobe_direction }});
+    var radiance = vec3<f32>(0.0);
+    for (var j = 0u; j < frame.light_count; j++) {
+        let cap = light_cap(lights[j], hit.position);
+        let l = zonal_rotated(cap_zonal(cap.cos_half, cap.one_minus_cos), {{ glue.light_direction }});
+        let t = {{ glue.product }};
+        let diffuse = {{ glue.diffuse }};
+        let specular = sh_dot(t, f);
+        radiance += lights[j].colour * (material.albedo / PI * diffuse + material.specular * specular);
+    }
+    return radiance;
+}
+{%- else if reference %}
+
+// PCG hash (Jarzynski and Olano 2020).
+fn hash(value: u32) -> u32 {
+    let state = value * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+fn uniform01(key: u32) -> f32 {
+    return f32(hash(key) >> 8u) * (1.0 / 16777216.0);
+}
+
+// ∫_cap L·(ρ/π + k_s·(s+1)/(2π)·max(0, r·ω)^s)·cos⁺ dω by strata² stratified uniform cone samples.
+fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
+    let n = hit.normal;
+    let material = materials[hit.material];
+    let reflected = reflect(-view, n);
+    let lobe_scale = material.specular * (material.exponent + 1.0) / (2.0 * PI);
+    let strata = frame.strata;
+    var radiance = vec3<f32>(0.0);
+    for (var j = 0u; j < frame.light_count; j++) {
+        let cap = light_cap(lights[j], hit.position);
+        let w = cap.direction;
+        let helper = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), abs(w.x) > 0.5);
+        let u = normalize(cross(helper, w));
+        let v = cross(w, u);
+        // One partial sum per stratum row keeps f32 accumulation error below the noise.
+        var sum = vec3<f32>(0.0);
+        for (var a = 0u; a < strata; a++) {
+            var row = vec3<f32>(0.0);
+            for (var b = 0u; b < strata; b++) {
+                let key = hash(pixel_key ^ hash(j * strata * strata + a * strata + b));
+                let one_minus_cos = cap.one_minus_cos * (f32(a) + uniform01(key)) / f32(strata);
+                let cos_theta = 1.0 - one_minus_cos;
+                let sin_theta = sqrt(max(0.0, one_minus_cos * (2.0 - one_minus_cos)));
+                let phi = 2.0 * PI * (f32(b) + uniform01(key ^ 0x9e3779b9u)) / f32(strata);
+                let omega = cos_theta * w + sin_theta * (cos(phi) * u + sin(phi) * v);
+                let cosine = dot(n, omega);
+                if cosine > 0.0 {
+                    let lobe = lobe_scale * pow(max(0.0, dot(reflected, omega)), material.exponent);
+                    row += (material.albedo / PI + lobe) * cosine;
+                }
+            }
+            sum += row;
+        }
+        let solid_angle = 2.0 * PI * cap.one_minus_cos;
+        radiance += lights[j].colour * sum * (solid_angle / f32(strata * strata));
+    }
+    return radiance;
+}
+{%- else %}
+
+// The same ray cast and light loop with no SH work: n·ω_light per light.
+fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
+    let material = materials[hit.material];
+    var radiance = vec3<f32>(0.0);
+    for (var j = 0u; j < frame.light_count; j++) {
+        let cap = light_cap(lights[j], hit.position);
+        radiance += lights[j].colour * material.albedo * max(0.0, dot(hit.normal, cap.direction)) * cap.one_minus_cos;
+    }
+    return radiance;
+}
+{%- endif %}
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= frame.width || id.y >= frame.height {
+        return;
+    }
+    let index = id.y * frame.width + id.x;
+    let direction = camera_ray(id.xy);
+    let hit = trace(frame.eye.xyz, direction);
+    var colour = vec4<f32>(0.0);
+    if hit.found {
+{%- if reference %}
+        colour = vec4<f32>(shade(hit, -direction, hash(index ^ hash(frame.seed))), 1.0);
+{%- else %}
+        colour = vec4<f32>(shade(hit, -direction), 1.0);
+{%- endif %}
+    }
+    image[index] = colour;
+}
