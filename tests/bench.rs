@@ -1,0 +1,162 @@
+//! `shgen bench` end to end on a small image: the paper's Table 1 ordering,
+//! a converged reference, and every output file.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn shgen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("shgen runs")
+}
+
+/// Runs `shgen bench` at 48×32 into `out` and returns results.json.
+fn bench(out: &Path, extra: &[&str]) -> Value {
+    let mut args = vec![
+        "bench",
+        "--width",
+        "48",
+        "--height",
+        "32",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let output = shgen(&args);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "shgen bench failed: {stderr}");
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    // No progress bar off a terminal: stdout is the results table alone.
+    assert!(stdout.starts_with("Adapter: "), "{stdout}");
+    let json = std::fs::read_to_string(out.join("results.json")).unwrap();
+    serde_json::from_str(&json).unwrap()
+}
+
+fn rmse(results: &Value, series: &str, bands: u64) -> f64 {
+    results["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["series"] == series && r["bands"] == bands)
+        .unwrap_or_else(|| panic!("no row for {series} at {bands} bands"))["rmse_x100"]
+        .as_f64()
+        .unwrap()
+}
+
+fn assert_png(path: &Path) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(
+        bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+        "{} is not a PNG",
+        path.display()
+    );
+}
+
+#[test]
+fn table_1_ordering_and_a_converged_reference() {
+    let out = tempfile::tempdir().unwrap();
+    let results = bench(
+        out.path(),
+        &[
+            "--bands",
+            "9",
+            "--methods",
+            "eq5,eq10,eq10-l3,eq11,irrmap",
+            "--check-seed",
+            "2",
+        ],
+    );
+    let eq11 = rmse(&results, "eq11", 9);
+    let reference_distance = results["reference_check"]["rmse_x100"].as_f64().unwrap();
+    assert!(
+        reference_distance < 0.1 * eq11,
+        "references of two seeds differ by {reference_distance}, eq11 by {eq11}"
+    );
+    assert!(reference_distance > 0.0, "the seed changes the jitter");
+
+    let errors: Vec<(&str, f64)> = ["eq5", "eq10", "eq10-l3", "eq11", "eq5+irrmap"]
+        .iter()
+        .map(|&s| (s, rmse(&results, s, 9)))
+        .collect();
+    let highest = errors.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    assert_eq!(highest.0, "eq10-l3", "{errors:?}");
+    // Below the paper's traditional path (Eq. 5 specular, irradiance-map diffuse) …
+    assert!(eq11 < rmse(&results, "eq5+irrmap", 9), "{errors:?}");
+    // … and, with diffuse from the product, no method is lower by more than the
+    // reference can resolve: Eq. 5 and Eq. 10 have the same T_0 and differ from
+    // Eq. 11 only by ⟨L·F, cos_N − cos⁺⟩ in the specular term.
+    for (series, error) in &errors {
+        assert!(
+            eq11 <= error + reference_distance,
+            "{series} {error} below eq11 {eq11} by more than {reference_distance}"
+        );
+    }
+
+    // The irradiance map removes the ringing of 3-band diffuse (Fig. 5).
+    let ringing = &results["ringing"];
+    assert!(
+        ringing["from_product_rmse_x100"].as_f64().unwrap()
+            < ringing["irradiance_map_rmse_x100"].as_f64().unwrap(),
+        "{ringing}"
+    );
+
+    for file in ["results.csv", "results.md", "speed_vs_error.svg"] {
+        assert!(out.path().join(file).is_file(), "{file} missing");
+    }
+    let csv = std::fs::read_to_string(out.path().join("results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 5);
+    for image in [
+        "reference.png",
+        "eq11-9.png",
+        "eq11-9-diff.png",
+        "ringing-irrmap-3.png",
+        "ringing-product-9.png",
+    ] {
+        assert_png(&out.path().join(image));
+    }
+    let svg = std::fs::read_to_string(out.path().join("speed_vs_error.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("eq10-l3"));
+}
+
+#[test]
+fn irradiance_map_is_eq5_diffuse_at_3_bands() {
+    // At 3 bands √(4π)·(L ⊗ c)_0 = Σ_{l<3} Â_l·L_lm·Y_lm(n): the same image.
+    let out = tempfile::tempdir().unwrap();
+    let results = bench(out.path(), &["--bands", "3", "--methods", "eq5,irrmap"]);
+    let (eq5, irradiance_map) = (rmse(&results, "eq5", 3), rmse(&results, "eq5+irrmap", 3));
+    assert!(
+        (eq5 - irradiance_map).abs() < 1e-3 * eq5,
+        "eq5 {eq5}, eq5+irrmap {irradiance_map}"
+    );
+    let first_reference = results["reference_file"].as_str().unwrap().to_string();
+    // The cached reference is reused; another seed makes another file.
+    let again = bench(
+        out.path(),
+        &["--bands", "3", "--methods", "eq11", "--seed", "7"],
+    );
+    assert_ne!(again["reference_file"].as_str().unwrap(), first_reference);
+    assert!(out.path().join(&first_reference).is_file());
+}
+
+#[test]
+fn bad_arguments_fail_in_one_line() {
+    for (args, needle) in [
+        (&["bench", "--methods", "eq12"][..], "unknown method 'eq12'"),
+        (&["bench", "--bands", "0"][..], "bands must be"),
+        (
+            &["bench", "--bands", "12", "--methods", "eq5"][..],
+            "12 bands",
+        ),
+        (&["bench", "--width", "0"][..], "must not be empty"),
+    ] {
+        let output = shgen(args);
+        let stderr = String::from_utf8(output.stderr).unwrap();
+        assert_ne!(output.status.code(), Some(0), "{args:?}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+}
