@@ -86,6 +86,12 @@ pub fn wgsl(request: &Request, module: &Module) -> Result<String, GenerateError>
 
 /// Generates `request` in its language.
 pub fn generate(request: &Request) -> Result<Output, GenerateError> {
+    check_options(request)?;
+    from_module(request, &module(request)?)
+}
+
+/// The options that only some languages take.
+fn check_options(request: &Request) -> Result<(), GenerateError> {
     if request.include && !matches!(request.lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs) {
         return Err(GenerateError(
             "--include is for wgsl, glsl and glsl-es".to_string(),
@@ -94,8 +100,13 @@ pub fn generate(request: &Request) -> Result<Output, GenerateError> {
     if request.import_path.is_some() && request.lang != Lang::Wgsl {
         return Err(GenerateError("--import-path is for wgsl".to_string()));
     }
-    let module = module(request)?;
-    let text = wgsl(request, &module)?;
+    Ok(())
+}
+
+/// Generates `module`, built for `request` (possibly restricted), in the request's language.
+pub fn from_module(request: &Request, module: &Module) -> Result<Output, GenerateError> {
+    check_options(request)?;
+    let text = wgsl(request, module)?;
     if request.lang == Lang::Wgsl {
         return Ok(Output::Text(text));
     }

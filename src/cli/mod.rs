@@ -2,6 +2,7 @@
 
 mod coeffs;
 mod emit;
+mod scene;
 
 use std::fmt;
 use std::io::Write;
@@ -25,6 +26,8 @@ enum Command {
     Coeffs(coeffs::Args),
     /// Generate shader code: WGSL, GLSL, SPIR-V, MSL or HLSL.
     Emit(emit::Args),
+    /// Generate only what a scene needs, with a report of why.
+    Scene(scene::Args),
 }
 
 /// `--method` values: a method, or `all`.
@@ -167,6 +170,7 @@ pub fn main() -> i32 {
     let result = match cli.command {
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Emit(args) => emit::run(&args, command_line()),
+        Command::Scene(args) => scene::run(&args, command_line()),
     };
     match result {
         Ok(()) => 0,

@@ -1,0 +1,343 @@
+//! The expected error of N-band shading for a scene, on the CPU in f64.
+//!
+//! Shading points sit at the origin (light positions are relative to it),
+//! with normals spread over the sphere (one normal, +z, when the lights are
+//! given in the normal frame), view directions over the normal's hemisphere
+//! and Phong exponents over the scene's range. At each point the lights are
+//! projected in the normal frame and shaded with the Eq. 11 math (K, Eq. 9,
+//! S = Σ T_k F_k); the reference integrates the BRDF·cos⁺ exactly over
+//! stratified rays. Visibility is taken as 1.
+
+use std::f64::consts::PI;
+
+use crate::brackets;
+use crate::exact::{coefficient_count, degree_order};
+use crate::ir::{Interpreter, Module};
+use crate::methods::{self, normal_frame_angles_f64};
+
+use super::description::{Frame, Scene};
+
+/// Shading points in the sample.
+const SAMPLES: usize = 48;
+/// Reference rays per light (and over the hemisphere for the environment): STRATA².
+const STRATA: usize = 100;
+
+/// One shading point, in its normal frame (n = +z).
+struct Sample {
+    /// Coefficients [r, g, b] of all the lights in the normal frame, at the most bands.
+    light: Vec<[f64; 3]>,
+    /// Y_i(r) at the reflected view direction, at the most bands.
+    reflection: Vec<f64>,
+    exponent: f64,
+    /// The reference outgoing radiance.
+    reference: [f64; 3],
+}
+
+/// The samples and the reference of a scene, ready to measure any band count.
+pub struct Accuracy {
+    samples: Vec<Sample>,
+    /// K_ik as (i, k, value), at the most bands.
+    k: Vec<(usize, usize, f64)>,
+    albedo: [f64; 3],
+    specular: [f64; 3],
+}
+
+impl Accuracy {
+    /// Prepares the measurement of `scene` for band counts up to `max_bands`.
+    pub fn new(scene: &Scene, max_bands: u32) -> Self {
+        let albedo = scene.lambert.as_ref().map_or([0.0; 3], |l| l.albedo);
+        let specular = scene.phong.as_ref().map_or([0.0; 3], |p| p.specular);
+        let env_bands = scene.environment.len().isqrt() as u32;
+        let eval_bands = max_bands.max(env_bands);
+        let mut module = Module::default();
+        module.add(methods::eval(eval_bands));
+        if env_bands > 0 {
+            module.add(methods::rotate_zxzxz(env_bands));
+        }
+        let interpreter = Interpreter::new(&module);
+        let eval = |d: [f64; 3]| interpreter.run("eval", &[d.to_vec()]).expect("eval runs");
+        let count = coefficient_count(max_bands);
+        let env_count = scene.environment.len();
+        // Y over the upper hemisphere, for the environment's reference.
+        let hemisphere: Vec<([f64; 3], Vec<f64>)> = if env_count > 0 {
+            stratified(|u, v| {
+                let z = u;
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                let phi = 2.0 * PI * v;
+                let d = [r * phi.cos(), r * phi.sin(), z];
+                (d, eval(d)[..env_count].to_vec())
+            })
+        } else {
+            Vec::new()
+        };
+        let normals = match scene.light_frame {
+            Frame::Local => vec![[0.0, 0.0, 1.0]; SAMPLES],
+            Frame::World => fibonacci_sphere(SAMPLES),
+        };
+        let (min_s, max_s) = scene
+            .phong
+            .as_ref()
+            .map_or((1.0, 1.0), |p| (p.exponent_min, p.exponent_max));
+        let samples = normals
+            .iter()
+            .enumerate()
+            .map(|(j, &normal)| {
+                let angles = normal_frame_angles_f64(normal);
+                let rotation = rotation_matrix(angles);
+                let golden = (j as f64 * 0.618_033_988_749_895).fract();
+                let beta = (j as f64 + 0.5) / SAMPLES as f64 * 75f64.to_radians();
+                let gamma = 2.0 * PI * golden;
+                let view = [
+                    beta.sin() * gamma.cos(),
+                    beta.sin() * gamma.sin(),
+                    beta.cos(),
+                ];
+                let reflected = [-view[0], -view[1], view[2]];
+                let exponent = min_s * (max_s / min_s).powf(golden);
+                let brdf_cos = |w: [f64; 3]| -> [f64; 3] {
+                    let cos = w[2].max(0.0);
+                    let lobe =
+                        (exponent + 1.0) / (2.0 * PI) * dot(reflected, w).max(0.0).powf(exponent);
+                    [0, 1, 2].map(|c| (albedo[c] / PI + specular[c] * lobe) * cos)
+                };
+                let mut light = vec![[0.0; 3]; count];
+                let mut reference = [0.0; 3];
+                for sphere in &scene.spherical {
+                    let d = apply(&rotation, sphere.direction);
+                    let cos_alpha = (1.0 - sphere.sin_half_angle.powi(2)).sqrt();
+                    let y = eval(d);
+                    for (i, coefficient) in light.iter_mut().enumerate() {
+                        let l = degree_order(i).0;
+                        let zh = cap_zonal(l, cos_alpha)
+                            * (4.0 * PI / f64::from(2 * l + 1)).sqrt()
+                            * y[i];
+                        for c in 0..3 {
+                            coefficient[c] += sphere.radiance[c] * zh;
+                        }
+                    }
+                    let (e1, e2) = tangents(d);
+                    let weight = 2.0 * PI * (1.0 - cos_alpha) / (STRATA * STRATA) as f64;
+                    for (_, f) in stratified(|u, v| {
+                        let z = 1.0 - u * (1.0 - cos_alpha);
+                        let r = (1.0 - z * z).max(0.0).sqrt();
+                        let phi = 2.0 * PI * v;
+                        let w = [0, 1, 2]
+                            .map(|a| z * d[a] + r * (phi.cos() * e1[a] + phi.sin() * e2[a]));
+                        ((), brdf_cos(w))
+                    }) {
+                        for c in 0..3 {
+                            reference[c] += sphere.radiance[c] * f[c] * weight;
+                        }
+                    }
+                }
+                for directional in &scene.directional {
+                    let d = apply(&rotation, directional.direction);
+                    let y = eval(d);
+                    let f = brdf_cos(d);
+                    for c in 0..3 {
+                        for (i, coefficient) in light.iter_mut().enumerate() {
+                            coefficient[c] += directional.radiance[c] * y[i];
+                        }
+                        reference[c] += directional.radiance[c] * f[c];
+                    }
+                }
+                if env_count > 0 {
+                    let local: Vec<Vec<f64>> = (0..3)
+                        .map(|c| {
+                            let channel: Vec<f64> =
+                                scene.environment.iter().map(|rgb| rgb[c]).collect();
+                            interpreter
+                                .run("rotate_zxzxz", &[channel, angles.to_vec()])
+                                .expect("rotate_zxzxz runs")
+                        })
+                        .collect();
+                    for (i, coefficient) in light.iter_mut().enumerate().take(env_count) {
+                        for c in 0..3 {
+                            coefficient[c] += local[c][i];
+                        }
+                    }
+                    let weight = 2.0 * PI / (STRATA * STRATA) as f64;
+                    for (w, y) in &hemisphere {
+                        let f = brdf_cos(*w);
+                        for c in 0..3 {
+                            let radiance: f64 = y.iter().zip(&local[c]).map(|(a, b)| a * b).sum();
+                            reference[c] += radiance * f[c] * weight;
+                        }
+                    }
+                }
+                Sample {
+                    light,
+                    reflection: eval(reflected)[..count].to_vec(),
+                    exponent,
+                    reference,
+                }
+            })
+            .collect();
+        let k = brackets::clamped_cosine_local(max_bands)
+            .into_iter()
+            .map(|e| (e.i, e.k, e.value.to_f64()))
+            .collect();
+        Accuracy {
+            samples,
+            k,
+            albedo,
+            specular,
+        }
+    }
+
+    /// The RMSE of the outgoing radiance at `bands` bands, over the sample and the channels.
+    pub fn rmse(&self, bands: u32) -> f64 {
+        let count = coefficient_count(bands);
+        let sqrt_4pi = brackets::diffuse_from_product().to_f64();
+        let mut squares = 0.0;
+        for sample in &self.samples {
+            let mut t = vec![[0.0; 3]; count];
+            for &(i, k, value) in self.k.iter().filter(|e| e.0 < count && e.1 < count) {
+                for c in 0..3 {
+                    t[k][c] += value * sample.light[i][c];
+                }
+            }
+            let lobe = phong_zonal(bands, sample.exponent);
+            for c in 0..3 {
+                let diffuse = sqrt_4pi * t[0][c];
+                let specular: f64 = (0..count)
+                    .map(|i| t[i][c] * lobe[degree_order(i).0 as usize] * sample.reflection[i])
+                    .sum();
+                let shaded = self.albedo[c] / PI * diffuse + self.specular[c] * specular;
+                squares += (shaded - sample.reference[c]).powi(2);
+            }
+        }
+        (squares / (3 * self.samples.len()) as f64).sqrt()
+    }
+}
+
+/// Applies f at the centres of STRATA × STRATA cells of [0, 1]².
+fn stratified<T>(mut f: impl FnMut(f64, f64) -> T) -> Vec<T> {
+    let centre = |a: usize| (a as f64 + 0.5) / STRATA as f64;
+    (0..STRATA * STRATA)
+        .map(|cell| f(centre(cell / STRATA), centre(cell % STRATA)))
+        .collect()
+}
+
+/// R = Ry(β)·Rz(α) from (cos α, sin α, cos β, sin β), as `rotate_zxzxz` takes it.
+fn rotation_matrix([ca, sa, cb, sb]: [f64; 4]) -> [[f64; 3]; 3] {
+    [
+        [cb * ca, -cb * sa, sb],
+        [sa, ca, 0.0],
+        [-sb * ca, sb * sa, cb],
+    ]
+}
+
+fn apply(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    m.map(|row| dot(row, v))
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Two unit vectors that make an orthonormal frame with the unit vector d.
+fn tangents(d: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let helper = if d[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let e1 = cross(d, helper);
+    let length = dot(e1, e1).sqrt();
+    let e1 = e1.map(|c| c / length);
+    (e1, cross(d, e1))
+}
+
+/// `count` points spread evenly over the unit sphere.
+fn fibonacci_sphere(count: usize) -> Vec<[f64; 3]> {
+    let golden_angle = PI * (3.0 - 5f64.sqrt());
+    (0..count)
+        .map(|j| {
+            let z = 1.0 - 2.0 * (j as f64 + 0.5) / count as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden_angle * j as f64;
+            [r * phi.cos(), r * phi.sin(), z]
+        })
+        .collect()
+}
+
+/// Legendre P_0..=P_n at x.
+fn legendre(n: u32, x: f64) -> Vec<f64> {
+    let mut p = vec![1.0, x];
+    for l in 1..n as usize {
+        let lf = l as f64;
+        p.push(((2.0 * lf + 1.0) * x * p[l] - lf * p[l - 1]) / (lf + 1.0));
+    }
+    p.truncate(n as usize + 1);
+    p
+}
+
+/// z_l of a unit-radiance spherical cap about +z with cos α = `cos_alpha` (MATH.md).
+fn cap_zonal(l: u32, cos_alpha: f64) -> f64 {
+    if l == 0 {
+        return PI.sqrt() * (1.0 - cos_alpha);
+    }
+    let p = legendre(l + 1, cos_alpha);
+    (PI / f64::from(2 * l + 1)).sqrt() * (p[l as usize - 1] - p[l as usize + 1])
+}
+
+/// F_lm / Y_lm(r) = √(4π/(2l+1))·z_l = (s+1)·I_l(s) of the normalized Phong lobe, l < bands.
+fn phong_zonal(bands: u32, s: f64) -> Vec<f64> {
+    let mut integrals: Vec<f64> = vec![1.0 / (s + 1.0), 1.0 / (s + 2.0)];
+    for l in 2..bands as usize {
+        let lf = l as f64;
+        integrals.push((s - lf + 2.0) / (s + lf + 1.0) * integrals[l - 2]);
+    }
+    integrals.truncate(bands as usize);
+    integrals.iter().map(|i| (s + 1.0) * i).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_matrix_matches_rotate_zxzxz() {
+        let bands = 4;
+        let mut module = Module::default();
+        module.add(methods::eval(bands));
+        module.add(methods::rotate_zxzxz(bands));
+        let interpreter = Interpreter::new(&module);
+        let d = [0.48, -0.6, 0.64];
+        let world = interpreter.run("eval", &[d.to_vec()]).unwrap();
+        for normal in fibonacci_sphere(7) {
+            let angles = normal_frame_angles_f64(normal);
+            let local = interpreter
+                .run("rotate_zxzxz", &[world.clone(), angles.to_vec()])
+                .unwrap();
+            let direct = interpreter
+                .run("eval", &[apply(&rotation_matrix(angles), d).to_vec()])
+                .unwrap();
+            for (a, b) in local.iter().zip(&direct) {
+                assert!((a - b).abs() < 1e-12, "{a} vs {b} at {normal:?}");
+            }
+            let n = apply(&rotation_matrix(angles), normal);
+            assert!((n[2] - 1.0).abs() < 1e-12, "n maps to +z");
+        }
+    }
+
+    #[test]
+    fn cap_and_phong_zonals_match_closed_forms() {
+        // A hemisphere cap (cos α = 0) has z_1 = √(π/3)·(P_0 − P_2)(0) = √(π/3)·1.5.
+        assert!((cap_zonal(1, 0.0) - (PI / 3.0).sqrt() * 1.5).abs() < 1e-15);
+        // s = 1 is the clamped cosine over π: (s+1)·I_l = Â_l/π.
+        let zonal = phong_zonal(5, 1.0);
+        for (l, value) in zonal.iter().enumerate() {
+            let a = brackets::clamped_cosine_convolution(l as u32).to_f64() / PI;
+            assert!((value - a).abs() < 1e-15, "l = {l}: {value} vs {a}");
+        }
+    }
+}

@@ -1,0 +1,565 @@
+//! The scene file (TOML, or JSON by extension) and its validation into a [`Scene`].
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use serde::Deserialize;
+
+use crate::backends::Lang;
+
+/// Why a scene file was rejected: one line, starting with the file name.
+#[derive(Debug, PartialEq, Eq)]
+pub struct SceneError(pub String);
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The syntax of a scene file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Toml,
+    Json,
+}
+
+impl Format {
+    /// JSON for a `.json` file, TOML otherwise.
+    pub fn of_path(path: &Path) -> Format {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("json") => Format::Json,
+            _ => Format::Toml,
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Description {
+    lights: LightsDescription,
+    #[serde(default)]
+    light_frame: Frame,
+    visibility: Visibility,
+    brdf: BrdfDescription,
+    #[serde(default)]
+    dynamic: DynamicDescription,
+    target: TargetDescription,
+    outputs: OutputsDescription,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightsDescription {
+    #[serde(default)]
+    spherical: Vec<SphericalDescription>,
+    #[serde(default)]
+    directional: Vec<DirectionalLight>,
+    /// A JSON file of [r, g, b] SH coefficients, relative to the scene file.
+    environment: Option<PathBuf>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphericalDescription {
+    position: Option<[f64; 3]>,
+    direction: Option<[f64; 3]>,
+    radius: f64,
+    radiance: [f64; 3],
+}
+
+/// A light at infinity from one direction (world or local, see [`Frame`]).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DirectionalLight {
+    pub direction: [f64; 3],
+    pub radiance: [f64; 3],
+}
+
+/// The frame the lights are given in.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    /// Object space; every shading point has its own normal.
+    #[default]
+    World,
+    /// The normal frame (n = +z) of the shading points.
+    Local,
+}
+
+/// How visibility enters the shading.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Visibility {
+    None,
+    /// Precomputed per vertex.
+    Static,
+    Dynamic,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BrdfDescription {
+    lambert: Option<Lambert>,
+    phong: Option<PhongDescription>,
+}
+
+/// The diffuse lobe ρ_d/π.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Lambert {
+    pub albedo: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PhongDescription {
+    exponent: [f64; 2],
+    #[serde(default = "white")]
+    specular: [f64; 3],
+}
+
+fn white() -> [f64; 3] {
+    [1.0; 3]
+}
+
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DynamicDescription {
+    #[serde(default)]
+    light: bool,
+    /// Defaults to `visibility = "dynamic"`; must agree with it when given.
+    visibility: Option<bool>,
+    #[serde(default)]
+    normal_frame: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetDescription {
+    bands: Option<u32>,
+    max_rmse: Option<f64>,
+    max_bands: Option<u32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OutputsDescription {
+    languages: Vec<String>,
+    #[serde(default = "default_prefix")]
+    prefix: String,
+    import_path: Option<String>,
+    #[serde(default)]
+    include: bool,
+}
+
+fn default_prefix() -> String {
+    "sh_".to_string()
+}
+
+/// A sphere light seen from the shading points, which sit at the origin.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SphericalLight {
+    /// Unit direction to the centre.
+    pub direction: [f64; 3],
+    /// sin α of the cap's half-angle α.
+    pub sin_half_angle: f64,
+    pub radiance: [f64; 3],
+}
+
+/// The normalized Phong lobe (s+1)/(2π)·max(0, r·ω)^s with s over a range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phong {
+    pub exponent_min: f64,
+    pub exponent_max: f64,
+    pub specular: [f64; 3],
+}
+
+/// What is dynamic at run time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Dynamic {
+    pub light: bool,
+    pub visibility: bool,
+    pub normal_frame: bool,
+}
+
+/// The accuracy the generated code must reach.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    Bands(u32),
+    /// The fewest bands up to `max_bands` whose expected RMSE is at most `max_rmse`.
+    MaxRmse {
+        max_rmse: f64,
+        max_bands: u32,
+    },
+}
+
+/// What to write.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outputs {
+    pub languages: Vec<Lang>,
+    pub prefix: String,
+    pub import_path: Option<String>,
+    pub include: bool,
+}
+
+/// A validated scene. Band limits, which depend on the chosen path, are
+/// checked by [`super::decide`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The file it came from, for messages.
+    pub source: PathBuf,
+    pub spherical: Vec<SphericalLight>,
+    pub directional: Vec<DirectionalLight>,
+    /// Environment SH coefficients [r, g, b] in ACN order (a square count).
+    pub environment: Vec<[f64; 3]>,
+    pub light_frame: Frame,
+    pub visibility: Visibility,
+    pub lambert: Option<Lambert>,
+    pub phong: Option<Phong>,
+    pub dynamic: Dynamic,
+    pub target: Target,
+    pub outputs: Outputs,
+}
+
+/// Reads and validates the scene file at `path`.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
+    parse(&text, Format::of_path(path), path)
+}
+
+/// Parses and validates scene `text` that came from `source` (which locates
+/// the environment file and names the scene in messages).
+pub fn parse(text: &str, format: Format, source: &Path) -> Result<Scene, SceneError> {
+    let name = source.display();
+    let description: Description = match format {
+        Format::Toml => toml::from_str(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map_or((1, 1), |span| line_column(text, span.start));
+            SceneError(format!("{name}:{line}:{column}: {}", one_line(e.message())))
+        })?,
+        Format::Json => serde_json::from_str(text).map_err(|e| {
+            let message = e.to_string();
+            let message = message
+                .rsplit_once(" at line ")
+                .map_or(message.as_str(), |(m, _)| m);
+            SceneError(format!(
+                "{name}:{}:{}: {}",
+                e.line(),
+                e.column(),
+                one_line(message)
+            ))
+        })?,
+    };
+    validate(description, source).map_err(|e| SceneError(format!("{name}: {e}")))
+}
+
+/// 1-based line and column (in characters) of byte `offset` of `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..text.floor_char_boundary(offset.min(text.len()))];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+fn validate(d: Description, source: &Path) -> Result<Scene, String> {
+    let spherical = d
+        .lights
+        .spherical
+        .iter()
+        .enumerate()
+        .map(|(i, light)| spherical_light(light, &format!("lights.spherical[{i}]")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let directional = d
+        .lights
+        .directional
+        .iter()
+        .enumerate()
+        .map(|(i, light)| {
+            let key = format!("lights.directional[{i}]");
+            non_negative(&light.radiance, &format!("{key}.radiance"))?;
+            Ok(DirectionalLight {
+                direction: unit(light.direction, &format!("{key}.direction"))?,
+                radiance: light.radiance,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let environment = match &d.lights.environment {
+        Some(file) => environment(&source.parent().unwrap_or(Path::new("")).join(file))?,
+        None => Vec::new(),
+    };
+    if spherical.is_empty() && directional.is_empty() && environment.is_empty() {
+        return Err("lights: the scene has no light".to_string());
+    }
+    let lambert = d.brdf.lambert;
+    if let Some(l) = &lambert {
+        non_negative(&l.albedo, "brdf.lambert.albedo")?;
+    }
+    let phong = d.brdf.phong.map(phong).transpose()?;
+    if lambert.is_none() && phong.is_none() {
+        return Err("brdf: expected lambert, phong or both".to_string());
+    }
+    let is_dynamic = d.visibility == Visibility::Dynamic;
+    if let Some(v) = d.dynamic.visibility
+        && v != is_dynamic
+    {
+        return Err(format!(
+            "dynamic.visibility = {v} contradicts visibility = \"{}\"",
+            if is_dynamic {
+                "dynamic"
+            } else {
+                "none or static"
+            }
+        ));
+    }
+    Ok(Scene {
+        source: source.to_path_buf(),
+        spherical,
+        directional,
+        environment,
+        light_frame: d.light_frame,
+        visibility: d.visibility,
+        lambert,
+        phong,
+        dynamic: Dynamic {
+            light: d.dynamic.light,
+            visibility: is_dynamic,
+            normal_frame: d.dynamic.normal_frame,
+        },
+        target: target(&d.target)?,
+        outputs: outputs(d.outputs)?,
+    })
+}
+
+fn spherical_light(light: &SphericalDescription, key: &str) -> Result<SphericalLight, String> {
+    if !(light.radius.is_finite() && light.radius > 0.0) {
+        return Err(format!(
+            "{key}.radius must be positive, got {}",
+            light.radius
+        ));
+    }
+    non_negative(&light.radiance, &format!("{key}.radiance"))?;
+    let (direction, sin_half_angle) = match (light.position, light.direction) {
+        (Some(position), None) => {
+            let distance = length(position);
+            if !(distance > light.radius) {
+                return Err(format!(
+                    "{key}: the light must not contain the shading point at the origin (radius {} ≥ distance {distance})",
+                    light.radius
+                ));
+            }
+            (
+                unit(position, &format!("{key}.position"))?,
+                light.radius / distance,
+            )
+        }
+        (None, Some(direction)) => {
+            if light.radius >= 1.0 {
+                return Err(format!(
+                    "{key}.radius is the sine of the half-angle with a direction and must be below 1, got {}",
+                    light.radius
+                ));
+            }
+            (unit(direction, &format!("{key}.direction"))?, light.radius)
+        }
+        _ => {
+            return Err(format!(
+                "{key}: expected exactly one of position and direction"
+            ));
+        }
+    };
+    Ok(SphericalLight {
+        direction,
+        sin_half_angle,
+        radiance: light.radiance,
+    })
+}
+
+fn phong(p: PhongDescription) -> Result<Phong, String> {
+    let [min, max] = p.exponent;
+    if !(min.is_finite() && min >= 1.0) {
+        return Err(format!("brdf.phong.exponent must be at least 1, got {min}"));
+    }
+    if !(max.is_finite() && max >= min) {
+        return Err(format!(
+            "brdf.phong.exponent must be [min, max] with max ≥ min, got [{min}, {max}]"
+        ));
+    }
+    non_negative(&p.specular, "brdf.phong.specular")?;
+    Ok(Phong {
+        exponent_min: min,
+        exponent_max: max,
+        specular: p.specular,
+    })
+}
+
+fn target(t: &TargetDescription) -> Result<Target, String> {
+    let positive_bands = |n: u32, key: &str| {
+        if n == 0 {
+            Err(format!("target.{key} must be at least 1, got 0"))
+        } else {
+            Ok(n)
+        }
+    };
+    match (t.bands, t.max_rmse, t.max_bands) {
+        (Some(bands), None, None) => Ok(Target::Bands(positive_bands(bands, "bands")?)),
+        (None, Some(max_rmse), Some(max_bands)) => {
+            if !(max_rmse.is_finite() && max_rmse > 0.0) {
+                return Err(format!("target.max_rmse must be positive, got {max_rmse}"));
+            }
+            Ok(Target::MaxRmse {
+                max_rmse,
+                max_bands: positive_bands(max_bands, "max_bands")?,
+            })
+        }
+        _ => Err("target: expected bands, or max_rmse with max_bands".to_string()),
+    }
+}
+
+fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
+    if o.languages.is_empty() {
+        return Err("outputs.languages is empty".to_string());
+    }
+    let mut languages = Vec::new();
+    for name in &o.languages {
+        let lang = Lang::from_str(name, false).map_err(|_| {
+            let names: Vec<String> = Lang::value_variants()
+                .iter()
+                .filter_map(|l| l.to_possible_value().map(|v| v.get_name().to_string()))
+                .collect();
+            format!(
+                "outputs.languages: unknown language '{name}': expected {}",
+                names.join(", ")
+            )
+        })?;
+        if languages.contains(&lang) {
+            return Err(format!("outputs.languages: '{name}' appears twice"));
+        }
+        languages.push(lang);
+    }
+    Ok(Outputs {
+        languages,
+        prefix: o.prefix,
+        import_path: o.import_path,
+        include: o.include,
+    })
+}
+
+/// Reads an environment file: a JSON array of n² [r, g, b] coefficients, n in 1..=16.
+fn environment(path: &Path) -> Result<Vec<[f64; 3]>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read environment {}: {e}", path.display()))?;
+    let coefficients: Vec<[f64; 3]> = serde_json::from_str(&text).map_err(|e| {
+        format!(
+            "environment {}: expected a JSON array of [r, g, b] SH coefficients: {}",
+            path.display(),
+            one_line(&e.to_string())
+        )
+    })?;
+    let bands = coefficients.len().isqrt();
+    if bands == 0 || bands * bands != coefficients.len() || bands > 16 {
+        return Err(format!(
+            "environment {}: expected n² coefficients for n in 1..=16, got {}",
+            path.display(),
+            coefficients.len()
+        ));
+    }
+    if coefficients.iter().flatten().any(|c| !c.is_finite()) {
+        return Err(format!(
+            "environment {}: coefficients must be finite",
+            path.display()
+        ));
+    }
+    Ok(coefficients)
+}
+
+fn length(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+fn unit(v: [f64; 3], key: &str) -> Result<[f64; 3], String> {
+    let n = length(v);
+    if !(n.is_finite() && n > 0.0) {
+        return Err(format!("{key} must be a finite non-zero vector, got {v:?}"));
+    }
+    Ok(v.map(|c| c / n))
+}
+
+fn non_negative(rgb: &[f64; 3], key: &str) -> Result<(), String> {
+    if rgb.iter().all(|c| c.is_finite() && *c >= 0.0) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{key} must be three finite values ≥ 0, got {rgb:?}"
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+visibility = "none"
+[lights]
+directional = [{ direction = [0, 0, 1], radiance = [1, 1, 1] }]
+[brdf.lambert]
+albedo = [0.5, 0.5, 0.5]
+[target]
+bands = 3
+[outputs]
+languages = ["wgsl"]
+"#;
+
+    fn parse_toml(text: &str) -> Result<Scene, SceneError> {
+        parse(text, Format::Toml, Path::new("s.toml"))
+    }
+
+    #[test]
+    fn minimal_scene_parses_with_defaults() {
+        let scene = parse_toml(MINIMAL).unwrap();
+        assert_eq!(scene.target, Target::Bands(3));
+        assert_eq!(scene.outputs.prefix, "sh_");
+        assert_eq!(scene.light_frame, Frame::World);
+        assert_eq!(scene.dynamic, Dynamic::default());
+    }
+
+    #[test]
+    fn unknown_key_gives_its_line_and_column() {
+        let text = MINIMAL.replace("bands = 3", "bands = 3\ncolour = 1");
+        let error = parse_toml(&text).unwrap_err().0;
+        assert!(
+            error.starts_with("s.toml:10:1: unknown field `colour`"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn line_column_counts_characters() {
+        assert_eq!(line_column("ab\nçd", 5), (2, 2));
+        assert_eq!(line_column("x", 0), (1, 1));
+    }
+
+    #[test]
+    fn json_errors_have_line_and_column() {
+        let error = parse("{\n  \"lights\": 3}", Format::Json, Path::new("s.json"))
+            .unwrap_err()
+            .0;
+        assert!(error.starts_with("s.json:2:"), "{error}");
+        assert!(!error.contains(" at line "), "{error}");
+    }
+
+    #[test]
+    fn contradicting_dynamic_visibility_is_rejected() {
+        let text = format!("{MINIMAL}\n[dynamic]\nvisibility = true\n");
+        let error = parse_toml(&text).unwrap_err().0;
+        assert!(error.contains("contradicts"), "{error}");
+    }
+}

@@ -1,0 +1,184 @@
+//! Generation that models only what a scene needs (`shgen scene`).
+//!
+//! A scene file ([`load`]) says which lights, visibility, BRDF and dynamics
+//! the renderer has, and how accurate the shading must be. [`decide`] picks
+//! the cheapest Fig. 3 path, the Eq. 11 variant and the band count (measured
+//! by [`Accuracy`] when the target is an RMSE); [`generate`] emits only the
+//! functions that shading calls, with `report.md` and `report.json`.
+
+mod accuracy;
+mod decide;
+mod description;
+
+use std::collections::HashMap;
+
+use serde::Serialize;
+
+use crate::backends::Lang;
+use crate::emit;
+use crate::generate::{self, Request};
+use crate::ir::{Module, OpCount};
+use crate::passes;
+
+pub use accuracy::Accuracy;
+pub use decide::{
+    BandError, DIFFUSE_LOCAL, Decision, ShadingPath, choose_method, choose_path, decide,
+    diffuse_local, root_functions,
+};
+pub use description::{
+    DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SceneError,
+    SphericalLight, Target, Visibility, load, parse,
+};
+
+/// One file that `shgen scene` writes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Artifact {
+    /// The file name inside the output directory.
+    pub name: String,
+    pub bytes: Vec<u8>,
+}
+
+/// One emitted function and its op count, callees included.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EmittedFunction {
+    /// The name in the emitted code, prefix included.
+    pub name: String,
+    pub ops: OpCount,
+}
+
+/// `report.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    pub scene: String,
+    #[serde(flatten)]
+    pub decision: Decision,
+    /// The functions the shading calls, prefix included.
+    pub roots: Vec<String>,
+    /// Every emitted function, in module order.
+    pub functions: Vec<EmittedFunction>,
+    pub files: Vec<String>,
+}
+
+/// The shader files of every requested language, then `report.md` and
+/// `report.json`, all in memory: nothing is written on error.
+pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, SceneError> {
+    let decision = decide(scene)?;
+    let roots = root_functions(scene, decision.path, decision.method);
+    let fail = |message: String| SceneError(format!("{}: {message}", scene.source.display()));
+    let request = |lang: Lang| Request {
+        bands: decision.bands,
+        methods: vec![decision.method],
+        lang,
+        prefix: scene.outputs.prefix.clone(),
+        import_path: scene
+            .outputs
+            .import_path
+            .clone()
+            .filter(|_| lang == Lang::Wgsl),
+        include: scene.outputs.include && matches!(lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs),
+        // GLSL holds one entry point: the first root's kernel.
+        kernel: Some(emit::kernel_name(&scene.outputs.prefix, roots[0])),
+        fuse_fma: false,
+        command_line: command_line.to_string(),
+    };
+    let mut full = generate::module(&request(Lang::Wgsl)).map_err(|e| fail(e.0))?;
+    if roots.contains(&DIFFUSE_LOCAL) {
+        full.add(passes::optimize(
+            &diffuse_local(decision.bands),
+            passes::Options::default(),
+        ));
+    }
+    let module = full.reachable_from(&roots);
+    let stem = scene
+        .source
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scene");
+    let mut artifacts = Vec::new();
+    for &lang in &scene.outputs.languages {
+        let output = generate::from_module(&request(lang), &module).map_err(|e| fail(e.0))?;
+        artifacts.push(Artifact {
+            name: format!("{stem}.{}", lang.file_extension()),
+            bytes: output.as_bytes().to_vec(),
+        });
+    }
+    let report = report(scene, decision, &roots, &module, &artifacts);
+    artifacts.push(Artifact {
+        name: "report.md".to_string(),
+        bytes: markdown(&report).into_bytes(),
+    });
+    let mut json = serde_json::to_string_pretty(&report).expect("the report serialises");
+    json.push('\n');
+    artifacts.push(Artifact {
+        name: "report.json".to_string(),
+        bytes: json.into_bytes(),
+    });
+    Ok(artifacts)
+}
+
+fn report(
+    scene: &Scene,
+    decision: Decision,
+    roots: &[&str],
+    module: &Module,
+    shaders: &[Artifact],
+) -> Report {
+    let prefix = &scene.outputs.prefix;
+    let counts: HashMap<String, OpCount> = OpCount::of_module(module);
+    let names = module
+        .natives
+        .iter()
+        .map(|n| &n.name)
+        .chain(module.functions.iter().map(|f| &f.name));
+    Report {
+        scene: scene.source.display().to_string(),
+        decision,
+        roots: roots.iter().map(|r| format!("{prefix}{r}")).collect(),
+        functions: names
+            .map(|name| EmittedFunction {
+                name: format!("{prefix}{name}"),
+                ops: counts[name],
+            })
+            .collect(),
+        files: shaders.iter().map(|a| a.name.clone()).collect(),
+    }
+}
+
+fn markdown(report: &Report) -> String {
+    let d = &report.decision;
+    let mut text = format!(
+        "# Scene {}\n\n\
+         - **Path:** {} — {}.\n\
+         - **Method:** {} — {}.\n\
+         - **Bands:** {} — {}.\n\
+         - **Shading calls:** {}.\n\n\
+         ## Expected error\n\n\
+         RMSE of the outgoing radiance against 10,000 stratified rays per light, \
+         over a sample of shading points (visibility taken as 1).\n\n\
+         | bands | RMSE |\n|---|---|\n",
+        report.scene,
+        d.path.name(),
+        d.path_reason,
+        d.method.name(),
+        d.method_reason,
+        d.bands,
+        d.bands_reason,
+        report.roots.join(", "),
+    );
+    for e in &d.expected_rmse {
+        text += &format!("| {} | {:.4e} |\n", e.bands, e.rmse);
+    }
+    text += "\n## Emitted functions\n\nOps include callees.\n\n| function | mul | add | fma | total |\n|---|---|---|---|---|\n";
+    for f in &report.functions {
+        text += &format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            f.name,
+            f.ops.mul,
+            f.ops.add,
+            f.ops.fma,
+            f.ops.total()
+        );
+    }
+    text += &format!("\nFiles: {}.\n", report.files.join(", "));
+    text
+}

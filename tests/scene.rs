@@ -1,0 +1,284 @@
+//! `shgen scene` end to end: the example scenes' decisions, the emitted
+//! functions, and bad files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use proptest::prelude::*;
+use shgen::scene::{Format, parse};
+
+fn shgen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(args)
+        .output()
+        .expect("shgen runs")
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
+}
+
+/// Runs the scene and returns the parsed report.
+fn run_scene(scene: &Path, out: &Path) -> serde_json::Value {
+    let output = shgen(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let report = std::fs::read_to_string(out.join("report.json")).unwrap();
+    assert!(out.join("report.md").exists());
+    serde_json::from_str(&report).unwrap()
+}
+
+fn strings(value: &serde_json::Value) -> Vec<String> {
+    value
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect()
+}
+
+/// Checks that the WGSL holds exactly the report's functions and that
+/// those are the roots and what they reach.
+fn check_emitted_functions(report: &serde_json::Value, wgsl: &Path) {
+    let text = std::fs::read_to_string(wgsl).unwrap();
+    let (module, _) = shgen::backends::parse(&text).unwrap();
+    let mut emitted: Vec<String> = module
+        .functions
+        .iter()
+        .filter_map(|(_, f)| f.name.clone())
+        .collect();
+    emitted.sort();
+    let mut reported: Vec<String> = report["functions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap().to_string())
+        .collect();
+    reported.sort();
+    assert_eq!(emitted, reported);
+    for root in strings(&report["roots"]) {
+        assert!(emitted.contains(&root), "root {root} is emitted");
+    }
+}
+
+fn decision(report: &serde_json::Value) -> (String, String, u64) {
+    (
+        report["path"].as_str().unwrap().to_string(),
+        report["method"].as_str().unwrap().to_string(),
+        report["bands"].as_u64().unwrap(),
+    )
+}
+
+fn function_ops(report: &serde_json::Value, name: &str) -> u64 {
+    let f = report["functions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["name"] == name)
+        .unwrap_or_else(|| panic!("{name} is reported"));
+    ["mul", "add", "fma"]
+        .iter()
+        .map(|k| f["ops"][k].as_u64().unwrap())
+        .sum()
+}
+
+#[test]
+fn paper_scene_takes_the_magenta_path_at_nine_bands() {
+    let out = tempfile::tempdir().unwrap();
+    let report = run_scene(&example("paper.toml"), out.path());
+    assert_eq!(decision(&report), ("magenta".into(), "eq11-rot".into(), 9));
+    assert_eq!(
+        strings(&report["roots"]),
+        [
+            "sh_mul_cos_world",
+            "sh_normal_frame_angles",
+            "sh_diffuse_from_product",
+            "sh_eval",
+            "sh_dot"
+        ]
+    );
+    check_emitted_functions(&report, &out.path().join("paper.wgsl"));
+    assert!(out.path().join("paper.glsl").exists());
+    // Eq. 11 at 9 bands: 377 non-zero K entries, one multiply each at most.
+    assert!(function_ops(&report, "sh_mul_cos") <= 2 * 377);
+    let errors = report["expected_rmse"].as_array().unwrap();
+    assert_eq!(errors.len(), 1);
+    assert!(errors[0]["rmse"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn diffuse_environment_takes_the_irradiance_path_with_row_zero_of_k() {
+    let out = tempfile::tempdir().unwrap();
+    let report = run_scene(&example("environment.toml"), out.path());
+    let (path, method, bands) = decision(&report);
+    assert_eq!((path.as_str(), method.as_str()), ("irradiance", "eq11-rot"));
+    assert!(bands >= 3);
+    // The RMSE shrinks to the target at the chosen band count.
+    let errors = report["expected_rmse"].as_array().unwrap();
+    assert_eq!(errors.last().unwrap()["bands"].as_u64().unwrap(), bands);
+    assert!(errors.last().unwrap()["rmse"].as_f64().unwrap() <= 0.01);
+    let functions: Vec<&str> = report["functions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        !functions.contains(&"sh_mul_cos"),
+        "no product: {functions:?}"
+    );
+    assert!(!functions.contains(&"sh_triple"));
+    check_emitted_functions(&report, &out.path().join("environment.wgsl"));
+    assert!(out.path().join("environment.spv").exists());
+}
+
+#[test]
+fn static_visibility_takes_the_prt_path() {
+    let out = tempfile::tempdir().unwrap();
+    let report = run_scene(&example("prt.toml"), out.path());
+    assert_eq!(decision(&report).0, "prt");
+    assert_eq!(decision(&report).2, 5);
+    assert_eq!(
+        strings(&report["roots"]),
+        ["prt_dot", "prt_triple", "prt_eval"]
+    );
+    check_emitted_functions(&report, &out.path().join("prt.wgsl"));
+    assert!(out.path().join("prt.metal").exists());
+}
+
+#[test]
+fn fully_dynamic_scene_takes_the_general_path() {
+    let out = tempfile::tempdir().unwrap();
+    let report = run_scene(&example("dynamic.toml"), out.path());
+    assert_eq!(decision(&report), ("general".into(), "eq11-rot".into(), 4));
+    assert!(strings(&report["roots"]).contains(&"sh_triple".to_string()));
+    check_emitted_functions(&report, &out.path().join("dynamic.wgsl"));
+    let wgsl = std::fs::read_to_string(out.path().join("dynamic.wgsl")).unwrap();
+    assert!(wgsl.contains("#define_import_path scene::dynamic"));
+    assert!(out.path().join("dynamic.hlsl").exists());
+}
+
+const GOOD: &str = r#"visibility = "none"
+[[lights.spherical]]
+position = [0, 0, 3]
+radius = 1
+radiance = [1, 1, 1]
+[brdf.lambert]
+albedo = [0.5, 0.5, 0.5]
+[target]
+bands = 3
+[outputs]
+languages = ["wgsl"]
+"#;
+
+/// Runs a bad scene: exit 2, one stderr line, nothing in the output directory.
+fn rejected(text: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("bad.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("out");
+    let output = shgen(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr:?}");
+    assert!(!out.exists(), "nothing written");
+    stderr
+}
+
+#[test]
+fn good_scene_is_accepted() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("good.toml");
+    std::fs::write(&scene, GOOD).unwrap();
+    let report = run_scene(&scene, &dir.path().join("out"));
+    assert_eq!(decision(&report).0, "irradiance");
+}
+
+#[test]
+fn unknown_key_is_rejected_with_its_position() {
+    let stderr = rejected(&GOOD.replace("radius = 1", "radius = 1\nradios = 2"));
+    assert!(
+        stderr.contains("bad.toml:5:1: unknown field `radios`"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn wrong_type_is_rejected_with_its_position() {
+    let stderr = rejected(&GOOD.replace("radius = 1", "radius = \"big\""));
+    assert!(
+        stderr.contains("bad.toml:4:10: invalid type: string"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn impossible_values_are_rejected() {
+    let cases = [
+        (
+            GOOD.replace("radius = 1", "radius = -1"),
+            "radius must be positive",
+        ),
+        (
+            GOOD.replace("[target]", "[brdf.phong]\nexponent = [0.5, 8]\n[target]"),
+            "exponent must be at least 1",
+        ),
+        (
+            GOOD.replace("bands = 3", "bands = 0"),
+            "target.bands must be at least 1",
+        ),
+        (
+            GOOD.replace("bands = 3", "max_rmse = 0\nmax_bands = 4"),
+            "max_rmse must be positive",
+        ),
+        (
+            GOOD.replace("visibility = \"none\"", "visibility = \"dynamic\"")
+                .replace("bands = 3", "bands = 10")
+                .replace("[target]", "[dynamic]\nlight = true\n[target]"),
+            "target.bands must be 1 to 9 for the general path",
+        ),
+    ];
+    for (text, expected) in cases {
+        let stderr = rejected(&text);
+        assert!(stderr.contains(expected), "{expected}: {stderr}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn parser_never_panics_on_strings(text in "\\PC*") {
+        for format in [Format::Toml, Format::Json] {
+            if let Err(e) = parse(&text, format, Path::new("p.toml")) {
+                prop_assert!(!e.0.contains('\n'));
+            }
+        }
+    }
+
+    #[test]
+    fn parser_never_panics_on_mutated_scenes(cut in 0..GOOD.len(), insert in "[\\[\\]=\"a-z0-9., \n-]{0,12}") {
+        let mut text = GOOD.to_string();
+        text.insert_str(text.floor_char_boundary(cut), &insert);
+        for format in [Format::Toml, Format::Json] {
+            if let Err(e) = parse(&text, format, Path::new("p.toml")) {
+                prop_assert!(!e.0.contains('\n'));
+            }
+        }
+    }
+}
