@@ -5,6 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use proptest::prelude::*;
+use shgen::backends::Lang;
+use shgen::generate::{self, Request};
+use shgen::ir::OpCount;
+use shgen::methods::Method;
 use shgen::scene::{Format, parse};
 
 fn shgen(args: &[&str]) -> Output {
@@ -51,6 +55,12 @@ fn strings(value: &serde_json::Value) -> Vec<String> {
 /// those are the roots and what they reach.
 fn check_emitted_functions(report: &serde_json::Value, wgsl: &Path) {
     let text = std::fs::read_to_string(wgsl).unwrap();
+    // naga_oil's directive is no WGSL.
+    let text: String = text
+        .lines()
+        .filter(|line| !line.starts_with("#define_import_path"))
+        .map(|line| format!("{line}\n"))
+        .collect();
     let (module, _) = shgen::backends::parse(&text).unwrap();
     let mut emitted: Vec<String> = module
         .functions
@@ -109,8 +119,18 @@ fn paper_scene_takes_the_magenta_path_at_nine_bands() {
     );
     check_emitted_functions(&report, &out.path().join("paper.wgsl"));
     assert!(out.path().join("paper.glsl").exists());
-    // Eq. 11 at 9 bands: 377 non-zero K entries, one multiply each at most.
-    assert!(function_ops(&report, "sh_mul_cos") <= 2 * 377);
+    // Eq. 11 at 9 bands: one multiply per non-zero entry of K.
+    assert_eq!(report["functions"][4]["ops"]["mul"], 377);
+    // The counts are those of the whole module for the same method and band count.
+    let request = Request {
+        methods: vec![Method::Eq11Rot],
+        ..Request::new(9, Lang::Wgsl)
+    };
+    let counts = OpCount::of_module(&generate::module(&request).unwrap());
+    assert_eq!(
+        function_ops(&report, "sh_mul_cos_world"),
+        counts["mul_cos_world"].total()
+    );
     let errors = report["expected_rmse"].as_array().unwrap();
     assert_eq!(errors.len(), 1);
     assert!(errors[0]["rmse"].as_f64().unwrap() > 0.0);
@@ -126,7 +146,9 @@ fn diffuse_environment_takes_the_irradiance_path_with_row_zero_of_k() {
     // The RMSE shrinks to the target at the chosen band count.
     let errors = report["expected_rmse"].as_array().unwrap();
     assert_eq!(errors.last().unwrap()["bands"].as_u64().unwrap(), bands);
-    assert!(errors.last().unwrap()["rmse"].as_f64().unwrap() <= 0.01);
+    // The environment has 3 bands, so 3-band shading is exact up to the reference's rays.
+    assert!(errors.last().unwrap()["rmse"].as_f64().unwrap() < 1e-4);
+    assert!(errors[0]["rmse"].as_f64().unwrap() > 0.01);
     let functions: Vec<&str> = report["functions"]
         .as_array()
         .unwrap()

@@ -111,19 +111,17 @@ impl Accuracy {
                         let zh = cap_zonal(l, cos_alpha)
                             * (4.0 * PI / f64::from(2 * l + 1)).sqrt()
                             * y[i];
-                        for c in 0..3 {
-                            coefficient[c] += sphere.radiance[c] * zh;
-                        }
+                        add_scaled(coefficient, sphere.radiance, zh);
                     }
                     let (e1, e2) = tangents(d);
                     let weight = 2.0 * PI * (1.0 - cos_alpha) / (STRATA * STRATA) as f64;
-                    for (_, f) in stratified(|u, v| {
+                    for f in stratified(|u, v| {
                         let z = 1.0 - u * (1.0 - cos_alpha);
                         let r = (1.0 - z * z).max(0.0).sqrt();
                         let phi = 2.0 * PI * v;
                         let w = [0, 1, 2]
                             .map(|a| z * d[a] + r * (phi.cos() * e1[a] + phi.sin() * e2[a]));
-                        ((), brdf_cos(w))
+                        brdf_cos(w)
                     }) {
                         for c in 0..3 {
                             reference[c] += sphere.radiance[c] * f[c] * weight;
@@ -134,10 +132,10 @@ impl Accuracy {
                     let d = apply(&rotation, directional.direction);
                     let y = eval(d);
                     let f = brdf_cos(d);
+                    for (coefficient, yi) in light.iter_mut().zip(&y) {
+                        add_scaled(coefficient, directional.radiance, *yi);
+                    }
                     for c in 0..3 {
-                        for (i, coefficient) in light.iter_mut().enumerate() {
-                            coefficient[c] += directional.radiance[c] * y[i];
-                        }
                         reference[c] += directional.radiance[c] * f[c];
                     }
                 }
@@ -193,21 +191,30 @@ impl Accuracy {
         for sample in &self.samples {
             let mut t = vec![[0.0; 3]; count];
             for &(i, k, value) in self.k.iter().filter(|e| e.0 < count && e.1 < count) {
-                for c in 0..3 {
-                    t[k][c] += value * sample.light[i][c];
-                }
+                add_scaled(&mut t[k], sample.light[i], value);
             }
             let lobe = phong_zonal(bands, sample.exponent);
-            for c in 0..3 {
-                let diffuse = sqrt_4pi * t[0][c];
-                let specular: f64 = (0..count)
-                    .map(|i| t[i][c] * lobe[degree_order(i).0 as usize] * sample.reflection[i])
-                    .sum();
-                let shaded = self.albedo[c] / PI * diffuse + self.specular[c] * specular;
-                squares += (shaded - sample.reference[c]).powi(2);
+            let mut specular = [0.0; 3];
+            for (i, ti) in t.iter().enumerate() {
+                let f = lobe[degree_order(i).0 as usize] * sample.reflection[i];
+                add_scaled(&mut specular, *ti, f);
             }
+            squares += (0..3)
+                .map(|c| {
+                    let diffuse = sqrt_4pi * t[0][c];
+                    let shaded = self.albedo[c] / PI * diffuse + self.specular[c] * specular[c];
+                    (shaded - sample.reference[c]).powi(2)
+                })
+                .sum::<f64>();
         }
         (squares / (3 * self.samples.len()) as f64).sqrt()
+    }
+}
+
+/// sum += rgb·scale.
+fn add_scaled(sum: &mut [f64; 3], rgb: [f64; 3], scale: f64) {
+    for (s, c) in sum.iter_mut().zip(rgb) {
+        *s += c * scale;
     }
 }
 

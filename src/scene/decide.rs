@@ -270,3 +270,135 @@ pub fn decide(scene: &Scene) -> Result<Decision, SceneError> {
         expected_rmse,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::ir::{Interpreter, Module, OpCount};
+    use crate::methods;
+    use crate::passes;
+    use crate::scene::description::{Format, parse};
+
+    /// A scene with `extra` top-level keys, `brdf` tables and `dynamic` flags.
+    fn scene(extra: &str, brdf: &str, dynamic: &str) -> Scene {
+        let text = format!(
+            "{extra}\n[[lights.spherical]]\ndirection = [0, 0, 1]\nradius = 0.5\nradiance = [1, 1, 1]\n\
+             {brdf}\n[dynamic]\n{dynamic}\n[target]\nbands = 3\n[outputs]\nlanguages = [\"wgsl\"]\n"
+        );
+        parse(&text, Format::Toml, Path::new("t.toml")).unwrap()
+    }
+
+    const DIFFUSE: &str = "[brdf.lambert]\nalbedo = [1, 1, 1]";
+    const GLOSSY: &str = "[brdf.lambert]\nalbedo = [1, 1, 1]\n[brdf.phong]\nexponent = [2, 8]";
+
+    #[test]
+    fn paths_follow_what_is_dynamic() {
+        let cases = [
+            (
+                "visibility = \"none\"",
+                DIFFUSE,
+                "light = true",
+                ShadingPath::Irradiance,
+            ),
+            (
+                "visibility = \"static\"",
+                GLOSSY,
+                "light = true",
+                ShadingPath::Prt,
+            ),
+            (
+                "visibility = \"dynamic\"",
+                GLOSSY,
+                "",
+                ShadingPath::CosLight,
+            ),
+            ("visibility = \"none\"", GLOSSY, "", ShadingPath::CosLight),
+            (
+                "visibility = \"dynamic\"",
+                GLOSSY,
+                "light = true",
+                ShadingPath::General,
+            ),
+            (
+                "visibility = \"dynamic\"",
+                GLOSSY,
+                "normal_frame = true",
+                ShadingPath::General,
+            ),
+            (
+                "visibility = \"none\"",
+                GLOSSY,
+                "light = true",
+                ShadingPath::Magenta,
+            ),
+        ];
+        for (extra, brdf, dynamic, path) in cases {
+            assert_eq!(
+                choose_path(&scene(extra, brdf, dynamic)).0,
+                path,
+                "{extra} {dynamic}"
+            );
+        }
+    }
+
+    #[test]
+    fn eq11_needs_no_rotation_only_in_a_static_normal_frame() {
+        let method = |extra: &str, dynamic: &str| {
+            choose_method(&scene(
+                &format!("{extra}\nvisibility = \"none\""),
+                GLOSSY,
+                dynamic,
+            ))
+            .0
+        };
+        assert_eq!(
+            method("light_frame = \"local\"", "light = true"),
+            Method::Eq11
+        );
+        assert_eq!(
+            method("light_frame = \"local\"", "normal_frame = true"),
+            Method::Eq11Rot
+        );
+        assert_eq!(method("light_frame = \"world\"", ""), Method::Eq11Rot);
+    }
+
+    #[test]
+    fn diffuse_only_scenes_get_no_product() {
+        let s = scene(
+            "visibility = \"none\"\nlight_frame = \"local\"",
+            DIFFUSE,
+            "",
+        );
+        let (path, _) = choose_path(&s);
+        let (method, _) = choose_method(&s);
+        assert_eq!(root_functions(&s, path, method), [DIFFUSE_LOCAL]);
+        let decision = decide(&s).unwrap();
+        assert_eq!((decision.bands, decision.method), (3, Method::Eq11));
+    }
+
+    #[test]
+    fn diffuse_local_is_row_zero_of_k_times_sqrt_4pi() {
+        let bands = 5;
+        let mut module = Module::default();
+        module.add(methods::mul_cos(bands));
+        module.add(diffuse_local(bands));
+        let interpreter = Interpreter::new(&module);
+        let l: Vec<f64> = (0..25).map(|i| (f64::from(i) * 0.37).sin()).collect();
+        let t = interpreter
+            .run("mul_cos", std::slice::from_ref(&l))
+            .unwrap();
+        let d = interpreter.run(DIFFUSE_LOCAL, &[l]).unwrap();
+        let expected = brackets::diffuse_from_product().to_f64() * t[0];
+        assert!((d[0] - expected).abs() < 1e-12, "{} vs {expected}", d[0]);
+        // At 3 bands: K_00, K_20, K_60, one multiply each (Ramamoorthi and Hanrahan).
+        let mut optimised = Module::default();
+        optimised.add(passes::optimize(
+            &diffuse_local(3),
+            passes::Options::default(),
+        ));
+        let count = OpCount::of_module(&optimised)[DIFFUSE_LOCAL];
+        assert_eq!((count.mul, count.add), (3, 2));
+    }
+}

@@ -349,7 +349,7 @@ fn spherical_light(light: &SphericalDescription, key: &str) -> Result<SphericalL
     let (direction, sin_half_angle) = match (light.position, light.direction) {
         (Some(position), None) => {
             let distance = length(position);
-            if !(distance > light.radius) {
+            if distance.partial_cmp(&light.radius) != Some(std::cmp::Ordering::Greater) {
                 return Err(format!(
                     "{key}: the light must not contain the shading point at the origin (radius {} ≥ distance {distance})",
                     light.radius
@@ -536,7 +536,7 @@ languages = ["wgsl"]
         let text = MINIMAL.replace("bands = 3", "bands = 3\ncolour = 1");
         let error = parse_toml(&text).unwrap_err().0;
         assert!(
-            error.starts_with("s.toml:10:1: unknown field `colour`"),
+            error.starts_with("s.toml:9:1: unknown field `colour`"),
             "{error}"
         );
     }
