@@ -17,3 +17,4 @@ pub mod ir;
 pub mod methods;
 pub mod passes;
 pub mod report;
+pub mod scene;

@@ -4,6 +4,7 @@ mod bench;
 mod coeffs;
 mod emit;
 mod ops;
+mod scene;
 
 use std::fmt;
 use std::io::Write;
@@ -31,6 +32,8 @@ enum Command {
     Emit(emit::Args),
     /// Count the arithmetic of each method per band count (the paper's Fig. 2).
     Ops(ops::Args),
+    /// Generate only what a scene needs, with a report of why.
+    Scene(scene::Args),
 }
 
 /// `--method` values: a method, or `all`.
@@ -175,6 +178,7 @@ pub fn main() -> i32 {
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Emit(args) => emit::run(&args, command_line()),
         Command::Ops(args) => ops::run(&args),
+        Command::Scene(args) => scene::run(&args, command_line()),
     };
     match result {
         Ok(()) => 0,
