@@ -15,3 +15,4 @@ pub mod gpu;
 pub mod ir;
 pub mod methods;
 pub mod passes;
+pub mod validate;

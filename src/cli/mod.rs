@@ -2,6 +2,7 @@
 
 mod coeffs;
 mod emit;
+mod validate;
 
 use std::fmt;
 use std::io::Write;
@@ -25,6 +26,8 @@ enum Command {
     Coeffs(coeffs::Args),
     /// Generate shader code: WGSL, GLSL, SPIR-V, MSL or HLSL.
     Emit(emit::Args),
+    /// Run every generated function on the GPU and check it against the f64 reference.
+    Validate(validate::Args),
 }
 
 /// `--method` values: a method, or `all`.
@@ -167,6 +170,7 @@ pub fn main() -> i32 {
     let result = match cli.command {
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Emit(args) => emit::run(&args, command_line()),
+        Command::Validate(args) => validate::run(&args),
     };
     match result {
         Ok(()) => 0,

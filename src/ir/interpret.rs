@@ -1,7 +1,10 @@
 use std::collections::HashMap;
 use std::fmt;
 
+use num_rational::BigRational;
+
 use super::{Module, Op, Operand};
+use crate::exact::Radical;
 
 /// Why a function could not be run.
 #[derive(Debug, PartialEq, Eq)]
@@ -17,7 +20,26 @@ impl fmt::Display for InterpretError {
 /// Constants are rounded to f64 once, when the interpreter is made.
 pub struct Interpreter {
     functions: HashMap<String, Compiled>,
-    natives: HashMap<String, fn(&[Vec<f64>]) -> Vec<f64>>,
+    natives: HashMap<String, CompiledNative>,
+}
+
+/// Extra roundings allowed to every output of a native, beyond its counted
+/// operations: WGSL lets `inverseSqrt` and `sqrt` err by 2 ULP, up to 4u.
+pub const NATIVE_BUILTIN_ROUNDINGS: u32 = 4;
+
+/// A value computed in f64, with what an f32 evaluation of the same
+/// operations on the same inputs may differ from it by: at most
+/// γ_depth·magnitude, where γ_n = n·u/(1 − n·u) and u = 2⁻²⁴.
+///
+/// `magnitude` is the value the operations would give on |inputs| and
+/// |constants| with every subtraction made an addition; `depth` counts the
+/// roundings along the longest path to the value (one per operation, and
+/// one per constant that f32 cannot hold exactly).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounded {
+    pub value: f64,
+    pub magnitude: f64,
+    pub depth: u32,
 }
 
 struct Compiled {
@@ -26,10 +48,21 @@ struct Compiled {
     outputs: Vec<Source>,
 }
 
+struct CompiledNative {
+    eval: fn(&[Vec<f64>]) -> Vec<f64>,
+    roundings: u32,
+}
+
+#[derive(Clone, Copy)]
+struct Constant {
+    value: f64,
+    exact_in_f32: bool,
+}
+
 #[derive(Clone, Copy)]
 enum Source {
     Param(usize, usize),
-    Const(f64),
+    Const(Constant),
     Value(usize),
     Element(usize, usize),
 }
@@ -39,23 +72,185 @@ enum Step {
     Sub(Source, Source),
     Mul(Source, Source),
     Fma(Source, Source, Source),
-    Linear(Vec<(f64, Source)>),
+    Linear(Vec<(Constant, Source)>),
     Call(String, Vec<Vec<Source>>),
+}
+
+/// The arithmetic an interpretation runs in.
+trait Number: Copy + Default {
+    fn input(value: f64) -> Self;
+    fn constant(c: Constant) -> Self;
+    fn add(self, other: Self) -> Self;
+    fn sub(self, other: Self) -> Self;
+    fn mul(self, other: Self) -> Self;
+    fn fma(self, b: Self, c: Self) -> Self;
+    fn value(self) -> f64;
+    /// The outputs of a native from its f64 `outputs` on these `inputs`.
+    fn native(inputs: &[Vec<Self>], outputs: Vec<f64>, roundings: u32) -> Vec<Self>;
+}
+
+impl Number for f64 {
+    fn input(value: f64) -> Self {
+        value
+    }
+    fn constant(c: Constant) -> Self {
+        c.value
+    }
+    fn add(self, other: Self) -> Self {
+        self + other
+    }
+    fn sub(self, other: Self) -> Self {
+        self - other
+    }
+    fn mul(self, other: Self) -> Self {
+        self * other
+    }
+    fn fma(self, b: Self, c: Self) -> Self {
+        self.mul_add(b, c)
+    }
+    fn value(self) -> f64 {
+        self
+    }
+    fn native(_: &[Vec<Self>], outputs: Vec<f64>, _: u32) -> Vec<Self> {
+        outputs
+    }
+}
+
+/// f64 arithmetic in which a product with an exact zero is zero, even when
+/// the other factor is NaN or infinite.
+#[derive(Clone, Copy, Default)]
+struct ZeroFolding(f64);
+
+impl ZeroFolding {
+    fn product(self, other: Self) -> f64 {
+        if self.0 == 0.0 || other.0 == 0.0 {
+            0.0
+        } else {
+            self.0 * other.0
+        }
+    }
+}
+
+impl Number for ZeroFolding {
+    fn input(value: f64) -> Self {
+        ZeroFolding(value)
+    }
+    fn constant(c: Constant) -> Self {
+        ZeroFolding(c.value)
+    }
+    fn add(self, other: Self) -> Self {
+        ZeroFolding(self.0 + other.0)
+    }
+    fn sub(self, other: Self) -> Self {
+        ZeroFolding(self.0 - other.0)
+    }
+    fn mul(self, other: Self) -> Self {
+        ZeroFolding(self.product(other))
+    }
+    fn fma(self, b: Self, c: Self) -> Self {
+        ZeroFolding(self.product(b) + c.0)
+    }
+    fn value(self) -> f64 {
+        self.0
+    }
+    fn native(_: &[Vec<Self>], outputs: Vec<f64>, _: u32) -> Vec<Self> {
+        outputs.into_iter().map(ZeroFolding).collect()
+    }
+}
+
+impl Default for Bounded {
+    fn default() -> Self {
+        Bounded::input(0.0)
+    }
+}
+
+impl Number for Bounded {
+    fn input(value: f64) -> Self {
+        Bounded {
+            value,
+            magnitude: value.abs(),
+            depth: 0,
+        }
+    }
+    fn constant(c: Constant) -> Self {
+        Bounded {
+            depth: u32::from(!c.exact_in_f32),
+            ..Bounded::input(c.value)
+        }
+    }
+    fn add(self, other: Self) -> Self {
+        Bounded {
+            value: self.value + other.value,
+            magnitude: self.magnitude + other.magnitude,
+            depth: self.depth.max(other.depth) + 1,
+        }
+    }
+    fn sub(self, other: Self) -> Self {
+        Bounded {
+            value: self.value - other.value,
+            ..self.add(other)
+        }
+    }
+    fn mul(self, other: Self) -> Self {
+        Bounded {
+            value: self.value * other.value,
+            magnitude: self.magnitude * other.magnitude,
+            depth: self.depth + other.depth + 1,
+        }
+    }
+    fn fma(self, b: Self, c: Self) -> Self {
+        Bounded {
+            value: self.value.mul_add(b.value, c.value),
+            magnitude: self.magnitude * b.magnitude + c.magnitude,
+            depth: (self.depth + b.depth).max(c.depth) + 1,
+        }
+    }
+    fn value(self) -> f64 {
+        self.value
+    }
+    /// A native is a black box: its outputs get |value| as magnitude and the
+    /// deepest input's depth plus the native's own roundings. This bounds
+    /// the native's error on exact inputs, which is how validation runs it.
+    fn native(inputs: &[Vec<Self>], outputs: Vec<f64>, roundings: u32) -> Vec<Self> {
+        let depth = inputs.iter().flatten().map(|b| b.depth).max().unwrap_or(0) + roundings;
+        outputs
+            .into_iter()
+            .map(|value| Bounded {
+                value,
+                magnitude: value.abs(),
+                depth,
+            })
+            .collect()
+    }
+}
+
+fn compile_constant(c: &Radical) -> Constant {
+    let value = c.to_f64();
+    let exact_in_f32 = c
+        .to_rational()
+        .is_some_and(|q| BigRational::from_float(c.to_f32()) == Some(q));
+    Constant {
+        value,
+        exact_in_f32,
+    }
 }
 
 impl Interpreter {
     pub fn new(module: &Module) -> Self {
         let mut constants = HashMap::new();
-        let mut source = |o: &Operand| match o {
-            Operand::Param { param, component } => Source::Param(*param, *component),
-            Operand::Const(c) => {
-                Source::Const(*constants.entry(c.clone()).or_insert_with(|| c.to_f64()))
-            }
-            Operand::Value(v) => Source::Value(*v),
-            Operand::Element { call, component } => Source::Element(*call, *component),
+        let mut constant = |c: &Radical| {
+            *constants
+                .entry(c.clone())
+                .or_insert_with(|| compile_constant(c))
         };
         let mut functions = HashMap::new();
         for function in &module.functions {
+            let mut source = |o: &Operand| match o {
+                Operand::Param { param, component } => Source::Param(*param, *component),
+                Operand::Const(c) => Source::Const(constant(c)),
+                Operand::Value(v) => Source::Value(*v),
+                Operand::Element { call, component } => Source::Element(*call, *component),
+            };
             let body = function
                 .body
                 .iter()
@@ -64,9 +259,12 @@ impl Interpreter {
                     Op::Sub(a, b) => Step::Sub(source(a), source(b)),
                     Op::Mul(a, b) => Step::Mul(source(a), source(b)),
                     Op::Fma(a, b, c) => Step::Fma(source(a), source(b), source(c)),
-                    Op::Linear(terms) => {
-                        Step::Linear(terms.iter().map(|(c, x)| (c.to_f64(), source(x))).collect())
-                    }
+                    Op::Linear(terms) => Step::Linear(
+                        terms
+                            .iter()
+                            .map(|(c, x)| (compile_constant(c), source(x)))
+                            .collect(),
+                    ),
                     Op::Call { callee, args } => Step::Call(
                         callee.clone(),
                         args.iter()
@@ -89,15 +287,62 @@ impl Interpreter {
         let natives = module
             .natives
             .iter()
-            .map(|n| (n.name.clone(), n.eval))
+            .map(|n| {
+                let compiled = CompiledNative {
+                    eval: n.eval,
+                    roundings: n.ops.total() as u32 + NATIVE_BUILTIN_ROUNDINGS,
+                };
+                (n.name.clone(), compiled)
+            })
             .collect();
         Interpreter { functions, natives }
     }
 
     /// Runs `name`; `args` holds the components of each parameter.
     pub fn run(&self, name: &str, args: &[Vec<f64>]) -> Result<Vec<f64>, InterpretError> {
+        self.execute(name, args)
+    }
+
+    /// Like [`Interpreter::run`], but a product with an exact zero is zero
+    /// even when the other factor is NaN or infinite, as a shader compiler
+    /// that assumes finite values may fold it (WGSL allows that).
+    pub fn run_folding_zero_products(
+        &self,
+        name: &str,
+        args: &[Vec<f64>],
+    ) -> Result<Vec<f64>, InterpretError> {
+        let inputs: Vec<Vec<ZeroFolding>> = args
+            .iter()
+            .map(|arg| arg.iter().copied().map(ZeroFolding).collect())
+            .collect();
+        Ok(self
+            .execute(name, &inputs)?
+            .into_iter()
+            .map(|x| x.0)
+            .collect())
+    }
+
+    /// Runs `name` on exact inputs `args` and bounds what an f32 evaluation
+    /// of the same operations may err by, per output (see [`Bounded`]).
+    pub fn run_bounded(
+        &self,
+        name: &str,
+        args: &[Vec<f64>],
+    ) -> Result<Vec<Bounded>, InterpretError> {
+        let inputs: Vec<Vec<Bounded>> = args
+            .iter()
+            .map(|arg| arg.iter().copied().map(Bounded::input).collect())
+            .collect();
+        self.execute(name, &inputs)
+    }
+
+    fn execute<N: Number>(&self, name: &str, args: &[Vec<N>]) -> Result<Vec<N>, InterpretError> {
         if let Some(native) = self.natives.get(name) {
-            return Ok(native(args));
+            let values: Vec<Vec<f64>> = args
+                .iter()
+                .map(|arg| arg.iter().map(|x| x.value()).collect())
+                .collect();
+            return Ok(N::native(args, (native.eval)(&values), native.roundings));
         }
         let function = self
             .functions
@@ -110,28 +355,34 @@ impl Interpreter {
                 function.shapes
             )));
         }
-        let mut scalars = vec![0.0f64; function.body.len()];
-        let mut aggregates: Vec<Vec<f64>> = vec![Vec::new(); function.body.len()];
-        let read = |s: Source, scalars: &[f64], aggregates: &[Vec<f64>]| match s {
+        let mut scalars = vec![N::default(); function.body.len()];
+        let mut aggregates: Vec<Vec<N>> = vec![Vec::new(); function.body.len()];
+        let read = |s: Source, scalars: &[N], aggregates: &[Vec<N>]| match s {
             Source::Param(p, c) => args[p][c],
-            Source::Const(v) => v,
+            Source::Const(c) => N::constant(c),
             Source::Value(v) => scalars[v],
             Source::Element(call, c) => aggregates[call][c],
         };
         for (id, step) in function.body.iter().enumerate() {
             let r = |s: &Source| read(*s, &scalars, &aggregates);
             match step {
-                Step::Add(a, b) => scalars[id] = r(a) + r(b),
-                Step::Sub(a, b) => scalars[id] = r(a) - r(b),
-                Step::Mul(a, b) => scalars[id] = r(a) * r(b),
-                Step::Fma(a, b, c) => scalars[id] = r(a).mul_add(r(b), r(c)),
-                Step::Linear(terms) => scalars[id] = terms.iter().map(|(c, x)| c * r(x)).sum(),
+                Step::Add(a, b) => scalars[id] = r(a).add(r(b)),
+                Step::Sub(a, b) => scalars[id] = r(a).sub(r(b)),
+                Step::Mul(a, b) => scalars[id] = r(a).mul(r(b)),
+                Step::Fma(a, b, c) => scalars[id] = r(a).fma(r(b), r(c)),
+                Step::Linear(terms) => {
+                    scalars[id] = terms
+                        .iter()
+                        .map(|(c, x)| N::constant(*c).mul(r(x)))
+                        .reduce(N::add)
+                        .unwrap_or_else(|| N::input(0.0))
+                }
                 Step::Call(callee, call_args) => {
-                    let values: Vec<Vec<f64>> = call_args
+                    let values: Vec<Vec<N>> = call_args
                         .iter()
                         .map(|arg| arg.iter().map(r).collect())
                         .collect();
-                    aggregates[id] = self.run(callee, &values)?;
+                    aggregates[id] = self.execute(callee, &values)?;
                 }
             }
         }

@@ -11,7 +11,7 @@ mod interpret;
 use crate::exact::Radical;
 
 pub use count::OpCount;
-pub use interpret::{InterpretError, Interpreter};
+pub use interpret::{Bounded, InterpretError, Interpreter, NATIVE_BUILTIN_ROUNDINGS};
 
 /// Index of an operation in [`Function::body`], and of the value it defines.
 pub type ValueId = usize;

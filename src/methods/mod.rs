@@ -87,17 +87,20 @@ impl Method {
     }
 }
 
-/// The include for `bands` bands: eval, dot, diffuse_from_product, triple,
-/// and the functions of `methods`, in dependency order, unoptimised.
+/// The largest band count of the generic triple product: its size grows like
+/// bands⁶ (at 16 bands it is 19 MB of WGSL), so it goes no further than Eq. 5.
+pub const TRIPLE_MAX_BANDS: u32 = 9;
+
+/// The include for `bands` bands: eval, dot, diffuse_from_product, triple
+/// (up to [`TRIPLE_MAX_BANDS`]), and the functions of `methods`, in
+/// dependency order, unoptimised.
 pub fn library(bands: u32, methods: &[Method]) -> Module {
     let mut module = Module::default();
-    for f in [
-        eval(bands),
-        dot(bands),
-        diffuse_from_product(bands),
-        triple(bands),
-    ] {
+    for f in [eval(bands), dot(bands), diffuse_from_product(bands)] {
         module.add(f);
+    }
+    if bands <= TRIPLE_MAX_BANDS {
+        module.add(triple(bands));
     }
     for method in methods {
         for f in method.functions(bands) {

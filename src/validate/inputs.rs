@@ -1,0 +1,265 @@
+//! Inputs of the validation batches: for each kind of parameter, labelled
+//! hard cases and a seeded random generator.
+//!
+//! Extension point: a new parameter kind (a cap half-angle α in 1e-3..π/2,
+//! a Phong exponent in 1..1e4 for the ZH helpers) is one more
+//! [`ParamKind`] variant, its [`ParamKind::of`] rule, its hard cases and
+//! its random draw.
+
+use std::f64::consts::PI;
+
+use crate::ir::{Param, Ty};
+use crate::methods::normal_frame_angles_f64;
+
+/// Finite records per function, hard cases included.
+pub const RECORDS: usize = 512;
+
+/// One call's arguments, exactly as the GPU receives them, and what they are.
+#[derive(Clone, Debug)]
+pub struct Record {
+    pub label: String,
+    pub args: Vec<Vec<f32>>,
+}
+
+impl Record {
+    /// The arguments widened to f64 (exactly).
+    pub fn args_f64(&self) -> Vec<Vec<f64>> {
+        self.args
+            .iter()
+            .map(|arg| arg.iter().map(|&x| f64::from(x)).collect())
+            .collect()
+    }
+}
+
+/// What a parameter means, which decides its inputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKind {
+    /// A unit direction or normal.
+    Direction,
+    /// (cos α, sin α, cos β, sin β) = `normal_frame_angles(n)` of a unit normal n.
+    FrameAngles,
+    /// SH coefficients at radiance scale, 1e-6 to 1e6.
+    Coefficients(usize),
+}
+
+impl ParamKind {
+    /// The kind of `param`, or `None` when no generator fits it.
+    pub fn of(param: &Param) -> Option<ParamKind> {
+        match (param.name.as_str(), param.ty) {
+            ("angles", Ty::Vec4) => Some(ParamKind::FrameAngles),
+            (_, Ty::Vec3) => Some(ParamKind::Direction),
+            (_, Ty::Array(n)) => Some(ParamKind::Coefficients(n)),
+            _ => None,
+        }
+    }
+
+    /// Labelled hard cases for a parameter called `name`.
+    fn hard_cases(self, name: &str) -> Vec<(String, Vec<f32>)> {
+        match self {
+            ParamKind::Direction => hard_directions()
+                .into_iter()
+                .map(|(label, d)| (format!("{name} {label}"), to_f32(&d)))
+                .collect(),
+            ParamKind::FrameAngles => hard_directions()
+                .into_iter()
+                .map(|(label, n)| (format!("angles of normal {label}"), angles_of(n)))
+                .collect(),
+            ParamKind::Coefficients(count) => {
+                let mut random = Random::new(0x5eed ^ count as u64);
+                MAGNITUDE_DECADES
+                    .iter()
+                    .map(|&decade| {
+                        let scale = 10f64.powi(decade);
+                        let values: Vec<f64> =
+                            (0..count).map(|_| random.signed() * scale).collect();
+                        (format!("{name} magnitude 1e{decade}"), to_f32(&values))
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    /// A random value and its label.
+    fn random(self, name: &str, random: &mut Random) -> (String, Vec<f32>) {
+        match self {
+            ParamKind::Direction => (format!("random {name}"), to_f32(&random.direction())),
+            ParamKind::FrameAngles => (
+                "angles of a random normal".to_string(),
+                angles_of(random.direction()),
+            ),
+            ParamKind::Coefficients(count) => {
+                // Log-uniform over the radiance range; the label names the decade.
+                let exponent = random.uniform() * 12.0 - 6.0;
+                let scale = 10f64.powf(exponent);
+                let values: Vec<f64> = (0..count).map(|_| random.signed() * scale).collect();
+                let label = format!("random {name}, magnitude ~1e{}", exponent.round());
+                (label, to_f32(&values))
+            }
+        }
+    }
+
+    fn components(self) -> usize {
+        match self {
+            ParamKind::Direction => 3,
+            ParamKind::FrameAngles => 4,
+            ParamKind::Coefficients(n) => n,
+        }
+    }
+}
+
+/// Decades of the labelled coefficient magnitudes.
+const MAGNITUDE_DECADES: [i32; 5] = [-6, -3, 0, 3, 6];
+
+/// Axes, and directions within 1e-7 of ±z and ±x (in the two perpendicular
+/// directions and diagonally), and within 1e-16 of ±z, where
+/// `normal_frame_angles` takes its pole branch.
+fn hard_directions() -> Vec<(String, [f64; 3])> {
+    let axes: [(&str, [f64; 3]); 6] = [
+        ("+z", [0.0, 0.0, 1.0]),
+        ("-z", [0.0, 0.0, -1.0]),
+        ("+x", [1.0, 0.0, 0.0]),
+        ("-x", [-1.0, 0.0, 0.0]),
+        ("+y", [0.0, 1.0, 0.0]),
+        ("-y", [0.0, -1.0, 0.0]),
+    ];
+    let mut cases: Vec<(String, [f64; 3])> = axes
+        .iter()
+        .map(|(name, d)| (format!("exactly {name}"), *d))
+        .collect();
+    for (name, axis) in &axes[..4] {
+        let perpendicular: [[f64; 3]; 2] = if axis[2] != 0.0 {
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+        } else {
+            [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+        };
+        let [p, q] = perpendicular;
+        let mut offsets = vec![
+            (1e-7, p),
+            (-1e-7, q),
+            (1e-7, [p[0] + q[0], p[1] + q[1], p[2] + q[2]]),
+        ];
+        if axis[2] != 0.0 {
+            offsets.push((1e-16, p));
+        }
+        for (epsilon, direction) in offsets {
+            let moved = normalise([
+                axis[0] + epsilon * direction[0],
+                axis[1] + epsilon * direction[1],
+                axis[2] + epsilon * direction[2],
+            ]);
+            cases.push((format!("within {:e} of {name}", epsilon.abs()), moved));
+        }
+    }
+    cases
+}
+
+fn normalise(d: [f64; 3]) -> [f64; 3] {
+    let norm = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    d.map(|c| c / norm)
+}
+
+/// The angles of the f32 normal nearest `n`, as the GPU would get them.
+fn angles_of(n: [f64; 3]) -> Vec<f32> {
+    let n32 = n.map(|c| f64::from(c as f32));
+    to_f32(&normal_frame_angles_f64(n32))
+}
+
+fn to_f32(values: &[f64]) -> Vec<f32> {
+    values.iter().map(|&v| v as f32).collect()
+}
+
+/// The finite records of a function with `params`: each hard case of each
+/// parameter with the others random, then random records up to [`RECORDS`].
+/// Deterministic for a given `seed`.
+pub fn finite_records(kinds: &[(String, ParamKind)], seed: u64) -> Vec<Record> {
+    let mut random = Random::new(seed);
+    let draw = |random: &mut Random| -> Vec<(String, Vec<f32>)> {
+        kinds
+            .iter()
+            .map(|(name, kind)| kind.random(name, random))
+            .collect()
+    };
+    let mut records = Vec::with_capacity(RECORDS);
+    for (position, (name, kind)) in kinds.iter().enumerate() {
+        for (label, value) in kind.hard_cases(name) {
+            let mut args: Vec<Vec<f32>> = draw(&mut random).into_iter().map(|(_, v)| v).collect();
+            args[position] = value;
+            records.push(Record { label, args });
+        }
+    }
+    while records.len() < RECORDS {
+        let drawn = draw(&mut random);
+        let label = drawn
+            .iter()
+            .map(|(label, _)| label.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let args = drawn.into_iter().map(|(_, v)| v).collect();
+        records.push(Record { label, args });
+    }
+    records
+}
+
+/// Records with one NaN, +Inf or −Inf in the first or last component of
+/// one parameter, the rest random.
+pub fn non_finite_records(kinds: &[(String, ParamKind)], seed: u64) -> Vec<Record> {
+    let mut random = Random::new(seed ^ 0x0dd);
+    let mut records = Vec::new();
+    for (position, (name, kind)) in kinds.iter().enumerate() {
+        let last = kind.components() - 1;
+        let slots = if last == 0 { vec![0] } else { vec![0, last] };
+        for component in slots {
+            for (special, text) in [
+                (f32::NAN, "NaN"),
+                (f32::INFINITY, "+Inf"),
+                (f32::NEG_INFINITY, "-Inf"),
+            ] {
+                let mut args: Vec<Vec<f32>> = kinds
+                    .iter()
+                    .map(|(name, kind)| kind.random(name, &mut random).1)
+                    .collect();
+                args[position][component] = special;
+                records.push(Record {
+                    label: format!("{text} in {name}[{component}]"),
+                    args,
+                });
+            }
+        }
+    }
+    records
+}
+
+/// SplitMix64: small, seeded and reproducible across platforms.
+struct Random(u64);
+
+impl Random {
+    fn new(seed: u64) -> Self {
+        Random(seed)
+    }
+
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn uniform(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [−1, 1).
+    fn signed(&mut self) -> f64 {
+        2.0 * self.uniform() - 1.0
+    }
+
+    /// Uniform on the unit sphere.
+    fn direction(&mut self) -> [f64; 3] {
+        let z = self.signed();
+        let phi = 2.0 * PI * self.uniform();
+        let rho = (1.0 - z * z).sqrt();
+        [rho * phi.cos(), rho * phi.sin(), z]
+    }
+}

@@ -1,0 +1,375 @@
+//! `shgen validate`: runs every generated function on a GPU in f32 and
+//! checks it against an f64 reference within a proven rounding bound.
+//!
+//! # What is compared
+//!
+//! For each band count, the module is generated exactly as `shgen emit`
+//! generates it (optimised, split, WGSL with batch kernels); each kernel is
+//! compiled once, from the emitted WGSL of its function and callees (the
+//! same text as in the whole module, without the rest for the GPU's
+//! compiler to parse again per pipeline). Every function of the library — eval, dot,
+//! diffuse_from_product, triple, each method's functions and the natives —
+//! runs on a batch of inputs ([`inputs`]): labelled hard cases (axes,
+//! normals within 1e-7 of ±z and ±x, within 1e-16 of ±z, coefficients of
+//! magnitude 1e-6 to 1e6) and seeded random ones.
+//!
+//! The reference is the unoptimised library, straight from the exact
+//! brackets (each constant rounded once to f64), run by the f64
+//! [`Interpreter`] on the same f32 inputs. It shares nothing with the
+//! optimiser, the splitter or the emitter, so a wrong constant or a lost
+//! term in what runs on the GPU shows up as an error.
+//!
+//! # Tolerance
+//!
+//! An output computed in f32 by n sequential roundings (u = 2⁻²⁴) from
+//! exact inputs differs from its exact value by at most
+//! γ_n·M, with γ_n = n·u/(1 − n·u), where M is the same computation on
+//! |inputs| and |constants| with subtractions made additions; for
+//! y = Σ c_t·x_t, M = Σ |c_t·x_t|. [`Interpreter::run_bounded`] computes M
+//! and n per output over the IR that runs on the GPU: an addition takes the
+//! deeper operand's depth plus one, a product the sum of both plus one, a
+//! constant that f32 cannot hold exactly starts at depth one (its rounding
+//! to f32 is the u·|c·x| term). Natives are black boxes: |value|, with
+//! their operation count plus [`crate::ir::NATIVE_BUILTIN_ROUNDINGS`] for the 2-ULP
+//! builtins WGSL allows. The tolerance adds n·2⁻¹²⁶ for GPUs that flush
+//! subnormal results to zero, and the f64 reference's own bound (γ_n at
+//! u = 2⁻⁵³). A function passes iff |gpu − reference| ≤ tolerance for
+//! every output of every record. A fused multiply-add only removes
+//! roundings, so contraction by the shader compiler stays within the bound.
+//!
+//! # NaN and infinity
+//!
+//! Records with one NaN, +Inf or −Inf input are checked apart, not by
+//! tolerance: each output must be NaN, +Inf, −Inf or finite exactly as the
+//! f64 evaluation of the same IR is, so NaN reaches every output that
+//! depends on the NaN input and no other (f64 propagates as f32 does). WGSL
+//! does not promise IEEE behaviour here; a GPU that breaks it fails.
+
+mod check;
+pub mod inputs;
+mod report;
+
+use std::fmt;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::backends::Lang;
+use crate::emit;
+use crate::generate::{self, Request};
+use crate::gpu::{Buffer, Gpu, GpuError, Job};
+use crate::ir::{Interpreter, Module, Param, Ty};
+use crate::methods::{self, Method};
+
+use check::{Errors, NonFinite};
+pub use check::{F32_UNIT_ROUNDOFF, tolerance};
+use inputs::{ParamKind, Record};
+
+/// Why validation could not run (as opposed to running and failing).
+#[derive(Debug)]
+pub enum ValidateError {
+    Gpu(GpuError),
+    Setup(String),
+}
+
+impl ValidateError {
+    /// Process exit code: 3 without an adapter, else 1.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            ValidateError::Gpu(e) => e.exit_code(),
+            ValidateError::Setup(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for ValidateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ValidateError::Gpu(e) => e.fmt(f),
+            ValidateError::Setup(message) => f.write_str(message),
+        }
+    }
+}
+
+impl From<GpuError> for ValidateError {
+    fn from(e: GpuError) -> Self {
+        ValidateError::Gpu(e)
+    }
+}
+
+/// A module under test at one band count, and the reference it must match.
+#[derive(Clone, Debug)]
+pub struct Subject {
+    pub bands: u32,
+    /// The unoptimised library from the exact brackets: what each function means.
+    pub reference: Module,
+    /// What runs on the GPU; normally `generate::module`, which tests may mutate.
+    pub tested: Module,
+}
+
+impl Subject {
+    /// The library of `methods` at `bands`, and the module `shgen emit` makes of it.
+    pub fn new(bands: u32, methods: &[Method]) -> Result<Subject, ValidateError> {
+        let request = Request {
+            methods: methods.to_vec(),
+            ..Request::new(bands, Lang::Wgsl)
+        };
+        let tested = generate::module(&request).map_err(|e| ValidateError::Setup(e.0))?;
+        Ok(Subject {
+            bands,
+            reference: methods::library(bands, methods),
+            tested,
+        })
+    }
+}
+
+/// The result of validating one function at one band count.
+#[derive(Clone, Debug, Serialize)]
+pub struct FunctionReport {
+    pub bands: u32,
+    pub function: String,
+    /// The method whose T this function computes, if any.
+    pub method: Option<&'static str>,
+    pub records: usize,
+    pub components: usize,
+    pub max_abs: f64,
+    pub max_abs_input: String,
+    /// |gpu − reference| / max(|reference|, 2⁻¹²⁶).
+    pub max_rel: f64,
+    pub max_rel_input: String,
+    /// |gpu − reference| / M, M the magnitude bound: the error in units of the computation's scale.
+    pub max_scaled: f64,
+    pub max_scaled_input: String,
+    pub max_tolerance: f64,
+    /// Largest error / tolerance; above 1 fails.
+    pub max_error_over_tolerance: f64,
+    pub worst_input: String,
+    pub out_of_tolerance: usize,
+    pub non_finite_records: usize,
+    pub non_finite_mismatches: usize,
+    pub non_finite_examples: Vec<String>,
+    /// Pipeline compilation, dispatch and read-back, in seconds.
+    pub gpu_seconds: f64,
+    pub pass: bool,
+}
+
+/// A full validation run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub adapter: String,
+    pub functions: Vec<FunctionReport>,
+    pub band_seconds: Vec<BandTime>,
+    pub seconds: f64,
+    pub pass: bool,
+}
+
+/// Wall time of one band count: generation, reference, GPU.
+#[derive(Clone, Debug, Serialize)]
+pub struct BandTime {
+    pub bands: u32,
+    pub seconds: f64,
+}
+
+pub use report::{TABLE_HEADER, table_line};
+
+/// Validates every function of `subject.reference` by running its kernel
+/// from `subject.tested` on `gpu`, calling `progress` as each finishes.
+/// Functions run on as many threads as there are cores, largest first:
+/// pipeline compilation dominates and lavapipe compiles on the calling thread.
+pub fn validate(
+    gpu: &Gpu,
+    subject: &Subject,
+    progress: &(dyn Fn(&FunctionReport) + Sync),
+) -> Result<Vec<FunctionReport>, ValidateError> {
+    let context = Context {
+        gpu,
+        subject,
+        request: Request::new(subject.bands, Lang::Wgsl),
+        reference: Interpreter::new(&subject.reference),
+        tested: Interpreter::new(&subject.tested),
+    };
+    let targets = functions(&subject.reference);
+    let mut order: Vec<usize> = (0..targets.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(statements(&subject.tested, targets[i].0)));
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<FunctionReport, ValidateError>>>> =
+        Mutex::new((0..targets.len()).map(|_| None).collect());
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(targets.len());
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| {
+                while let Some(&index) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let result = context.function(index, targets[index]);
+                    if let Ok(report) = &result {
+                        progress(report);
+                    }
+                    results.lock().expect("no worker panics holding it")[index] = Some(result);
+                }
+            });
+        }
+    });
+    results
+        .into_inner()
+        .expect("workers are done")
+        .into_iter()
+        .map(|r| r.expect("every function ran"))
+        .collect()
+}
+
+/// What every function's validation shares.
+struct Context<'a> {
+    gpu: &'a Gpu,
+    subject: &'a Subject,
+    request: Request,
+    reference: Interpreter,
+    tested: Interpreter,
+}
+
+impl Context<'_> {
+    /// Validates the function `index` of the reference, `(name, params, result)`.
+    fn function(
+        &self,
+        index: usize,
+        (name, params, result): (&str, &[Param], Ty),
+    ) -> Result<FunctionReport, ValidateError> {
+        let kinds = params
+            .iter()
+            .map(|p| {
+                ParamKind::of(p)
+                    .map(|kind| (p.name.clone(), kind))
+                    .ok_or_else(|| {
+                        ValidateError::Setup(format!(
+                            "no input generator for parameter {}: {:?} of {name}",
+                            p.name, p.ty
+                        ))
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let seed = u64::from(self.subject.bands) << 32 | index as u64;
+        let finite = inputs::finite_records(&kinds, seed);
+        let non_finite = inputs::non_finite_records(&kinds, seed);
+        let start = Instant::now();
+        // The emitted WGSL of the function and its callees: the same text as
+        // in the whole module, which each pipeline would otherwise parse again.
+        let wgsl = generate::wgsl(&self.request, &self.subject.tested.reachable_from(&[name]))
+            .map_err(|e| ValidateError::Setup(e.0))?;
+        let kernel = emit::kernel_name(&self.request.prefix, name);
+        let all: Vec<&Record> = finite.iter().chain(&non_finite).collect();
+        let outputs = dispatch(self.gpu, &wgsl, &kernel, &all, result.components())?;
+        let gpu_seconds = start.elapsed().as_secs_f64();
+
+        let run_error = |e: crate::ir::InterpretError| ValidateError::Setup(e.0);
+        let mut errors = Errors::default();
+        for (record, gpu_out) in finite.iter().zip(&outputs) {
+            let args = record.args_f64();
+            let exact = self.reference.run_bounded(name, &args).map_err(run_error)?;
+            let bound = self.tested.run_bounded(name, &args).map_err(run_error)?;
+            for ((&got, exact), bound) in gpu_out.iter().zip(&exact).zip(&bound) {
+                errors.add(&record.label, got, exact, bound);
+            }
+        }
+        let mut nan_check = NonFinite::default();
+        for (record, gpu_out) in non_finite.iter().zip(&outputs[finite.len()..]) {
+            let args = record.args_f64();
+            let ieee = self.tested.run(name, &args).map_err(run_error)?;
+            let folded = self
+                .tested
+                .run_folding_zero_products(name, &args)
+                .map_err(run_error)?;
+            nan_check.add(&record.label, gpu_out, &ieee, &folded);
+        }
+        Ok(FunctionReport {
+            bands: self.subject.bands,
+            function: name.to_string(),
+            method: Method::ALL
+                .iter()
+                .find(|m| m.function_name() == name)
+                .map(|m| m.name()),
+            records: finite.len(),
+            components: errors.components,
+            max_abs: errors.max_abs.value,
+            max_abs_input: errors.max_abs.input,
+            max_rel: errors.max_rel.value,
+            max_rel_input: errors.max_rel.input,
+            max_scaled: errors.max_scaled.value,
+            max_scaled_input: errors.max_scaled.input,
+            max_tolerance: errors.max_tolerance,
+            max_error_over_tolerance: errors.max_ratio.value,
+            worst_input: errors.max_ratio.input,
+            out_of_tolerance: errors.out_of_tolerance,
+            non_finite_records: nan_check.records,
+            non_finite_mismatches: nan_check.mismatches,
+            non_finite_examples: nan_check.described,
+            gpu_seconds,
+            pass: errors.out_of_tolerance == 0 && nan_check.mismatches == 0,
+        })
+    }
+}
+
+/// Operations in `name` and everything it calls: a proxy for compile time.
+fn statements(module: &Module, name: &str) -> usize {
+    module
+        .reachable_from(&[name])
+        .functions
+        .iter()
+        .map(|f| f.body.len())
+        .sum()
+}
+
+/// Every native and function of `module` with its signature, in module order.
+fn functions(module: &Module) -> Vec<(&str, &[Param], Ty)> {
+    let natives = module
+        .natives
+        .iter()
+        .map(|n| (n.name.as_str(), n.params.as_slice(), n.result));
+    let functions = module
+        .functions
+        .iter()
+        .map(|f| (f.name.as_str(), f.params.as_slice(), f.result));
+    natives.chain(functions).collect()
+}
+
+/// Runs `kernel` on `records` and returns each record's outputs.
+fn dispatch(
+    gpu: &Gpu,
+    wgsl: &str,
+    kernel: &str,
+    records: &[&Record],
+    outputs_per_record: usize,
+) -> Result<Vec<Vec<f32>>, ValidateError> {
+    let input: Vec<u8> = records
+        .iter()
+        .flat_map(|r| r.args.iter().flatten())
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    // `{count: u32}`, padded to the 16 bytes of a uniform block.
+    let mut batch = (records.len() as u32).to_le_bytes().to_vec();
+    batch.resize(16, 0);
+    let workgroups = (records.len() as u32).div_ceil(emit::WORKGROUP_SIZE);
+    let job = Job {
+        wgsl,
+        entry_point: kernel,
+        buffers: vec![
+            Buffer::Storage(&input),
+            Buffer::ReadWrite {
+                size: (records.len() * outputs_per_record * 4) as u64,
+            },
+            Buffer::Uniform(&batch),
+        ],
+        workgroups: [workgroups, 1, 1],
+        repeats: 1,
+    };
+    let output = gpu.run(&job)?;
+    let values: Vec<f32> = output.read_back[0]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().expect("4 bytes")))
+        .collect();
+    Ok(values
+        .chunks_exact(outputs_per_record)
+        .map(<[f32]>::to_vec)
+        .collect())
+}

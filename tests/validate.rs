@@ -1,0 +1,338 @@
+//! `shgen validate` on whatever adapter exists (lavapipe on CI): the real
+//! validation passes, mutations of the generated module fail, NaN and Inf
+//! propagate as the IR says, and the command line reports and exits as documented.
+
+mod reference;
+
+use std::process::Command;
+use std::sync::{LazyLock, Mutex};
+use std::time::Instant;
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use shgen::exact::Radical;
+use shgen::gpu::{AdapterChoice, Gpu};
+use shgen::ir::{FunctionBuilder, Interpreter, Module, Native, Op, OpCount, Operand, Param, Ty};
+use shgen::methods::{Method, library};
+use shgen::passes::{Options, optimize_module};
+use shgen::validate::{FunctionReport, Subject, validate};
+
+/// One device for the whole test binary; validations take turns on it so
+/// that their timings are their own.
+static GPU: LazyLock<Mutex<Gpu>> = LazyLock::new(|| {
+    set_runtime_dir();
+    Mutex::new(Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
+});
+
+/// The Vulkan loader warns without XDG_RUNTIME_DIR; scripts/test sets it.
+fn set_runtime_dir() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join("shgen-xdg");
+        std::fs::create_dir_all(&dir).expect("temporary directory");
+        // SAFETY: set once, before any thread of this binary reads the environment.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
+fn run(subject: &Subject) -> Vec<FunctionReport> {
+    let gpu = GPU.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    validate(&gpu, subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn report<'a>(reports: &'a [FunctionReport], function: &str) -> &'a FunctionReport {
+    reports
+        .iter()
+        .find(|r| r.function == function)
+        .unwrap_or_else(|| panic!("no report for {function}"))
+}
+
+#[test]
+fn every_function_passes_at_one_to_nine_bands() {
+    let start = Instant::now();
+    for bands in 1..=9 {
+        let band_start = Instant::now();
+        let subject = Subject::new(bands, &Method::ALL).unwrap();
+        let reports = run(&subject);
+        let expected_functions =
+            subject.reference.natives.len() + subject.reference.functions.len();
+        assert_eq!(reports.len(), expected_functions, "{bands} bands");
+        for r in &reports {
+            assert!(r.pass, "{bands} bands: {r:#?}");
+            assert!(r.records >= shgen::validate::inputs::RECORDS);
+            assert!(r.non_finite_records > 0, "{}", r.function);
+            assert!(r.max_error_over_tolerance <= 1.0);
+        }
+        eprintln!(
+            "{bands} bands: {} functions in {:.1} s",
+            reports.len(),
+            band_start.elapsed().as_secs_f64()
+        );
+    }
+    eprintln!("1..=9 bands: {:.1} s", start.elapsed().as_secs_f64());
+}
+
+/// The first constant multiplied in the optimised mul_cos, scaled by 1 + 1e-4.
+fn perturb_first_constant(module: &mut Module) {
+    let function = module
+        .functions
+        .iter_mut()
+        .find(|f| f.name == "mul_cos")
+        .expect("mul_cos");
+    let factor = Radical::from_rational(BigRational::new(BigInt::from(10001), BigInt::from(10000)));
+    let op = function
+        .body
+        .iter_mut()
+        .find(|op| matches!(op, Op::Mul(_, Operand::Const(c)) if !c.is_one()))
+        .expect("a product by a constant");
+    if let Op::Mul(_, Operand::Const(c)) = op {
+        *c = c.mul(&factor);
+    }
+}
+
+#[test]
+fn a_constant_off_by_one_part_in_ten_thousand_fails() {
+    let mut subject = Subject::new(9, &[Method::Eq11]).unwrap();
+    perturb_first_constant(&mut subject.tested);
+    let reports = run(&subject);
+    let mul_cos = report(&reports, "mul_cos");
+    assert!(!mul_cos.pass, "{mul_cos:#?}");
+    assert!(mul_cos.out_of_tolerance > 0);
+    assert!(mul_cos.max_error_over_tolerance > 1.0);
+    // Functions that do not call mul_cos are unaffected.
+    assert!(report(&reports, "eval").pass);
+}
+
+#[test]
+fn a_dropped_entry_of_k_fails() {
+    let bands = 5;
+    let mut unoptimised = library(bands, &[Method::Eq11]);
+    let function = unoptimised
+        .functions
+        .iter_mut()
+        .find(|f| f.name == "mul_cos")
+        .expect("mul_cos");
+    // T_0 = Σ_i K_i0·L_i: drop its last term.
+    let Some(Op::Linear(terms)) = function.body.first_mut() else {
+        panic!("mul_cos starts with the sum of T_0");
+    };
+    assert!(terms.len() > 1);
+    terms.pop();
+    let subject = Subject {
+        bands,
+        reference: library(bands, &[Method::Eq11]),
+        tested: shgen::emit::split_long_functions(&optimize_module(
+            &unoptimised,
+            Options::default(),
+        )),
+    };
+    let reports = run(&subject);
+    assert!(!report(&reports, "mul_cos").pass);
+    assert!(report(&reports, "dot").pass);
+}
+
+/// `pair(a: array<f32, 2>) -> array<f32, 2>` = (a0·a1, a1 + 1/3).
+fn pair_function() -> shgen::ir::Function {
+    let mut f = FunctionBuilder::new("pair", "(a0·a1, a1 + 1/3).");
+    let a = f.param("a", Ty::Array(2));
+    let product = f.mul(a[0].clone(), a[1].clone());
+    let third = Radical::from_rational(BigRational::new(BigInt::from(1), BigInt::from(3)));
+    let sum = f.add(a[1].clone(), Operand::Const(third));
+    f.finish(Ty::Array(2), vec![product, sum])
+}
+
+#[test]
+fn nan_and_infinity_reach_exactly_the_outputs_that_depend_on_them() {
+    let mut module = Module::default();
+    module.add(pair_function());
+    let subject = Subject {
+        bands: 1,
+        tested: optimize_module(&module, Options::default()),
+        reference: module,
+    };
+    let pair = &run(&subject)[0];
+    // NaN, +Inf, −Inf in a0 and in a1.
+    assert_eq!(pair.non_finite_records, 6);
+    assert_eq!(pair.non_finite_mismatches, 0, "{pair:#?}");
+    assert!(pair.pass);
+
+    let interpreter = Interpreter::new(&subject.tested);
+    let nan_first = interpreter.run("pair", &[vec![f64::NAN, 2.0]]).unwrap();
+    assert!(nan_first[0].is_nan() && nan_first[1].is_finite());
+    let infinite_second = interpreter
+        .run("pair", &[vec![-3.0, f64::INFINITY]])
+        .unwrap();
+    assert_eq!(infinite_second, vec![f64::NEG_INFINITY, f64::INFINITY]);
+}
+
+/// A native whose f64 twin propagates NaN while its WGSL replaces it by 1.
+fn nan_swallowing_native() -> Native {
+    Native {
+        name: "positive_or_one".to_string(),
+        params: vec![Param {
+            name: "x".to_string(),
+            ty: Ty::Array(1),
+        }],
+        result: Ty::Scalar,
+        wgsl: "fn {prefix}positive_or_one(x: array<f32, 1>) -> f32 {\n    return select(1.0, x[0], x[0] > 0.0);\n}\n",
+        ops: OpCount::default(),
+        // Agrees with the WGSL everywhere but at NaN.
+        eval: |args| {
+            let x = args[0][0];
+            vec![if x > 0.0 || x.is_nan() { x } else { 1.0 }]
+        },
+    }
+}
+
+#[test]
+fn a_gpu_result_that_loses_a_nan_fails() {
+    let module = Module {
+        natives: vec![nan_swallowing_native()],
+        functions: Vec::new(),
+    };
+    let subject = Subject {
+        bands: 1,
+        reference: module.clone(),
+        tested: module,
+    };
+    let native = &run(&subject)[0];
+    assert!(native.non_finite_mismatches > 0, "{native:#?}");
+    assert!(!native.pass);
+    assert_eq!(native.out_of_tolerance, 0);
+}
+
+#[test]
+fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
+    let start = Instant::now();
+    let subject = Subject::new(16, &[Method::Eq11, Method::Eq11Rot]).unwrap();
+    assert!(subject.reference.function("triple").is_none());
+    let reports = run(&subject);
+    for r in &reports {
+        assert!(r.pass, "{r:#?}");
+    }
+    for function in ["mul_cos", "rotate_zxzxz", "mul_cos_world", "eval"] {
+        report(&reports, function);
+    }
+    eprintln!(
+        "16 bands, eq11 and eq11-rot: {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+}
+
+#[test]
+fn the_reference_is_the_projection_of_radiance_times_cosine_and_the_gaunt_sum() {
+    let bands = 4;
+    let n = (bands * bands) as usize;
+    let interpreter = Interpreter::new(&Subject::new(bands, &[Method::Eq11]).unwrap().reference);
+    let l: Vec<f64> = (0..n)
+        .map(|i| ((i * 7 + 3) % 11) as f64 / 5.0 - 1.0)
+        .collect();
+    let b: Vec<f64> = (0..n)
+        .map(|i| ((i * 5 + 1) % 13) as f64 / 6.0 - 1.0)
+        .collect();
+
+    let t = interpreter
+        .run("mul_cos", std::slice::from_ref(&l))
+        .unwrap();
+    let radiance = |d: [f64; 3]| -> f64 {
+        reference::sh_eval_f64(bands, d)
+            .iter()
+            .zip(&l)
+            .map(|(y, c)| y * c)
+            .sum::<f64>()
+            * d[2].max(0.0)
+    };
+    let projected = reference::project_f64(bands, radiance, true);
+    for (k, (a, b)) in t.iter().zip(&projected).enumerate() {
+        assert!((a - b).abs() < 1e-12, "T_{k}: {a} vs quadrature {b}");
+    }
+
+    let product = interpreter.run("triple", &[l.clone(), b.clone()]).unwrap();
+    let gaunt = reference::gaunt_f64(bands);
+    for (k, value) in product.iter().enumerate() {
+        let definition: f64 = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| gaunt.get(&[i, j, k]) * l[i] * b[j])
+            .sum();
+        assert!((value - definition).abs() < 1e-12, "(a ⊗ b)_{k}");
+    }
+}
+
+fn shgen() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_shgen"));
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join("shgen-xdg");
+        std::fs::create_dir_all(&dir).expect("temporary directory");
+        command.env("XDG_RUNTIME_DIR", dir);
+    }
+    command
+}
+
+#[test]
+fn the_command_writes_json_and_markdown_and_exits_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let json_path = dir.path().join("validate.json");
+    let markdown_path = dir.path().join("validate.md");
+    let output = shgen()
+        .args(["validate", "--bands", "3", "--json"])
+        .arg(&json_path)
+        .arg("--report")
+        .arg(&markdown_path)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.starts_with("adapter: "), "{stdout}");
+    assert!(stdout.contains("mul_cos_world"), "{stdout}");
+
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    assert!(!json["adapter"].as_str().unwrap().is_empty());
+    assert_eq!(json["pass"], true);
+    let functions = json["functions"].as_array().unwrap();
+    assert_eq!(functions.len(), 11);
+    for f in functions {
+        assert_eq!(f["bands"], 3);
+        assert_eq!(f["pass"], true, "{f}");
+        assert!(f["max_abs"].as_f64().unwrap() <= f["max_tolerance"].as_f64().unwrap());
+    }
+    let markdown = std::fs::read_to_string(&markdown_path).unwrap();
+    assert!(markdown.contains("| mul_cos (eq11) | 3 |"), "{markdown}");
+}
+
+#[test]
+fn an_unknown_adapter_exits_three_with_one_line() {
+    let output = shgen()
+        .args(["validate", "--bands", "1", "--adapter", "no-such"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(3));
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("no-such"), "{stderr}");
+}
+
+#[test]
+fn band_ranges_are_checked() {
+    for (bands, method) in [
+        ("0", "all"),
+        ("3..3", "all"),
+        ("1..=17", "all"),
+        ("9..=10", "eq5"),
+    ] {
+        let output = shgen()
+            .args(["validate", "--bands", bands, "--method", method])
+            .output()
+            .unwrap();
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "--bands {bands} --method {method}"
+        );
+        let stderr = String::from_utf8(output.stderr).unwrap();
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    }
+}
