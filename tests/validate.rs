@@ -15,13 +15,13 @@ use shgen::gpu::{AdapterChoice, Gpu};
 use shgen::ir::{FunctionBuilder, Interpreter, Module, Native, Op, OpCount, Operand, Param, Ty};
 use shgen::methods::{Method, library};
 use shgen::passes::{Options, optimize_module};
-use shgen::validate::{FunctionReport, Subject, validate};
+use shgen::validate::{FunctionReport, Subject, open_devices, validate};
 
-/// One device for the whole test binary; validations take turns on it so
+/// Devices for the whole test binary; validations take turns on them so
 /// that their timings are their own.
-static GPU: LazyLock<Mutex<Gpu>> = LazyLock::new(|| {
+static GPUS: LazyLock<Mutex<Vec<Gpu>>> = LazyLock::new(|| {
     set_runtime_dir();
-    Mutex::new(Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
+    Mutex::new(open_devices(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
 });
 
 /// The Vulkan loader warns without XDG_RUNTIME_DIR; scripts/test sets it.
@@ -35,8 +35,8 @@ fn set_runtime_dir() {
 }
 
 fn run(subject: &Subject) -> Vec<FunctionReport> {
-    let gpu = GPU.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    validate(&gpu, subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"))
+    let gpus = GPUS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    validate(&gpus, subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn report<'a>(reports: &'a [FunctionReport], function: &str) -> &'a FunctionReport {

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::brackets::MAX_BANDS;
-use crate::gpu::{AdapterChoice, Gpu};
+use crate::gpu::AdapterChoice;
 use crate::validate::{self, BandTime, Report, Subject, TABLE_HEADER, table_line};
 
 use super::{Failure, MethodSelection, parse_bands, write_output};
@@ -69,8 +69,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let plan = (args.bands.first..=args.bands.last)
         .map(|bands| Ok((bands, MethodSelection::resolve(&args.method, bands)?)))
         .collect::<Result<Vec<_>, Failure>>()?;
-    let gpu = Gpu::new(&choice).map_err(|e| fail(e.into()))?;
-    let adapter = gpu.adapter_name();
+    let gpus = validate::open_devices(&choice).map_err(|e| fail(e.into()))?;
+    let adapter = gpus[0].adapter_name();
     println!("adapter: {adapter}");
     println!("{TABLE_HEADER}");
     let mut functions = Vec::new();
@@ -78,8 +78,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     for (bands, methods) in plan {
         let band_start = Instant::now();
         let subject = Subject::new(bands, &methods).map_err(fail)?;
-        let reports =
-            validate::validate(&gpu, &subject, &|r| println!("{}", table_line(r))).map_err(fail)?;
+        let reports = validate::validate(&gpus, &subject, &|r| println!("{}", table_line(r)))
+            .map_err(fail)?;
         functions.extend(reports);
         band_seconds.push(BandTime {
             bands,

@@ -59,7 +59,7 @@ use serde::Serialize;
 use crate::backends::Lang;
 use crate::emit;
 use crate::generate::{self, Request};
-use crate::gpu::{Buffer, Gpu, GpuError, Job};
+use crate::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job};
 use crate::ir::{Interpreter, Module, Param, Ty};
 use crate::methods::{self, Method};
 
@@ -174,17 +174,24 @@ pub struct BandTime {
 
 pub use report::{TABLE_HEADER, table_line};
 
+/// One device per core on the adapter `choice` selects. lavapipe compiles
+/// the pipelines of one device one at a time, so [`validate`] compiles on
+/// several devices at once.
+pub fn open_devices(choice: &AdapterChoice) -> Result<Vec<Gpu>, GpuError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (0..cores).map(|_| Gpu::new(choice)).collect()
+}
+
 /// Validates every function of `subject.reference` by running its kernel
-/// from `subject.tested` on `gpu`, calling `progress` as each finishes.
-/// Functions run on as many threads as there are cores, largest first:
-/// pipeline compilation dominates and lavapipe compiles on the calling thread.
+/// from `subject.tested`, calling `progress` as each finishes. Functions
+/// run on one thread per device in `gpus`, largest first: pipeline
+/// compilation dominates.
 pub fn validate(
-    gpu: &Gpu,
+    gpus: &[Gpu],
     subject: &Subject,
     progress: &(dyn Fn(&FunctionReport) + Sync),
 ) -> Result<Vec<FunctionReport>, ValidateError> {
     let context = Context {
-        gpu,
         subject,
         request: Request::new(subject.bands, Lang::Wgsl),
         reference: Interpreter::new(&subject.reference),
@@ -196,14 +203,11 @@ pub fn validate(
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<FunctionReport, ValidateError>>>> =
         Mutex::new((0..targets.len()).map(|_| None).collect());
-    let workers = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(targets.len());
     std::thread::scope(|scope| {
-        for _ in 0..workers {
+        for gpu in gpus {
             scope.spawn(|| {
                 while let Some(&index) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let result = context.function(index, targets[index]);
+                    let result = context.function(gpu, index, targets[index]);
                     if let Ok(report) = &result {
                         progress(report);
                     }
@@ -216,13 +220,12 @@ pub fn validate(
         .into_inner()
         .expect("workers are done")
         .into_iter()
-        .map(|r| r.expect("every function ran"))
+        .map(|r| r.unwrap_or_else(|| Err(ValidateError::Setup("no GPU device given".into()))))
         .collect()
 }
 
 /// What every function's validation shares.
 struct Context<'a> {
-    gpu: &'a Gpu,
     subject: &'a Subject,
     request: Request,
     reference: Interpreter,
@@ -233,6 +236,7 @@ impl Context<'_> {
     /// Validates the function `index` of the reference, `(name, params, result)`.
     fn function(
         &self,
+        gpu: &Gpu,
         index: usize,
         (name, params, result): (&str, &[Param], Ty),
     ) -> Result<FunctionReport, ValidateError> {
@@ -259,7 +263,7 @@ impl Context<'_> {
             .map_err(|e| ValidateError::Setup(e.0))?;
         let kernel = emit::kernel_name(&self.request.prefix, name);
         let all: Vec<&Record> = finite.iter().chain(&non_finite).collect();
-        let outputs = dispatch(self.gpu, &wgsl, &kernel, &all, result.components())?;
+        let outputs = dispatch(gpu, &wgsl, &kernel, &all, result.components())?;
         let gpu_seconds = start.elapsed().as_secs_f64();
 
         let run_error = |e: crate::ir::InterpretError| ValidateError::Setup(e.0);
