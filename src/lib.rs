@@ -18,3 +18,4 @@ pub mod methods;
 pub mod passes;
 pub mod report;
 pub mod scene;
+pub mod validate;

@@ -5,6 +5,7 @@ mod coeffs;
 mod emit;
 mod ops;
 mod scene;
+mod validate;
 
 use std::fmt;
 use std::io::Write;
@@ -34,6 +35,8 @@ enum Command {
     Ops(ops::Args),
     /// Generate only what a scene needs, with a report of why.
     Scene(scene::Args),
+    /// Run every generated function on the GPU and check it against the f64 reference.
+    Validate(validate::Args),
 }
 
 /// `--method` values: a method, or `all`.
@@ -179,6 +182,7 @@ pub fn main() -> i32 {
         Command::Emit(args) => emit::run(&args, command_line()),
         Command::Ops(args) => ops::run(&args),
         Command::Scene(args) => scene::run(&args, command_line()),
+        Command::Validate(args) => validate::run(&args),
     };
     match result {
         Ok(()) => 0,
