@@ -13,7 +13,10 @@ use shgen::methods::{Method, library};
 use shgen::passes::{Options, optimize_module};
 
 fn interpreter(bands: u32) -> Interpreter {
-    Interpreter::new(&optimize_module(&library(bands, &Method::ALL), Options::default()))
+    Interpreter::new(&optimize_module(
+        &library(bands, &Method::ALL),
+        Options::default(),
+    ))
 }
 
 /// P_N[L·cos⁺_n] by quadrature over the hemisphere about n.
@@ -28,9 +31,13 @@ fn exact_projection(bands: u32, l: &[f64], n: [f64; 3]) -> Vec<f64> {
 /// P_N[L·P_M(cos_n)]: the cosine first projected to M bands around n.
 fn truncated_projection(bands: u32, cosine_bands: u32, l: &[f64], n: [f64; 3]) -> Vec<f64> {
     let y_n = sh_eval_f64(cosine_bands, n);
-    let cosine: Vec<f64> = (0..y_n.len()).map(|j| cos_convolution_f64(degree_order(j).0) * y_n[j]).collect();
+    let cosine: Vec<f64> = (0..y_n.len())
+        .map(|j| cos_convolution_f64(degree_order(j).0) * y_n[j])
+        .collect();
     let q = Quadrature::sphere(2 * (bands - 1) + cosine_bands - 1);
-    q.project(bands, |d| dot(&sh_eval_f64(bands, d), l) * dot(&sh_eval_f64(cosine_bands, d), &cosine))
+    q.project(bands, |d| {
+        dot(&sh_eval_f64(bands, d), l) * dot(&sh_eval_f64(cosine_bands, d), &cosine)
+    })
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -38,7 +45,10 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -51,7 +61,10 @@ fn eq11_is_the_exact_projection_of_l_times_the_clamped_cosine() {
             let got = run.run("mul_cos", std::slice::from_ref(&l)).unwrap();
             let want = exact_projection(bands, &l, [0.0, 0.0, 1.0]);
             assert!(max_abs_difference(&got, &want) < 1e-6, "bands {bands}");
-            assert!(max_abs_difference(&got, &want) < 1e-12, "bands {bands}: tighter than required");
+            assert!(
+                max_abs_difference(&got, &want) < 1e-12,
+                "bands {bands}: tighter than required"
+            );
         }
     }
 }
@@ -70,17 +83,29 @@ fn cosine_truncating_methods_differ_from_eq11_by_the_truncation() {
                 (Method::Eq10, bands),
                 (Method::Eq10L3, bands.min(3)),
             ] {
-                let got = run.run(method.function_name(), &[l.clone(), n.to_vec()]).unwrap();
+                let got = run
+                    .run(method.function_name(), &[l.clone(), n.to_vec()])
+                    .unwrap();
                 let own_definition = truncated_projection(bands, cosine_bands, &l, n);
                 assert!(
                     max_abs_difference(&got, &own_definition) < 1e-11,
                     "{method:?} at {bands} bands is not P_N[L·P_{cosine_bands}(cos)]"
                 );
                 // The truncation is visible, so an accidentally exact method fails.
-                let predicted: Vec<f64> = own_definition.iter().zip(&exact).map(|(t, e)| t - e).collect();
+                let predicted: Vec<f64> = own_definition
+                    .iter()
+                    .zip(&exact)
+                    .map(|(t, e)| t - e)
+                    .collect();
                 let actual: Vec<f64> = got.iter().zip(&exact).map(|(t, e)| t - e).collect();
-                assert!(predicted.iter().any(|d| d.abs() > 1e-4), "{method:?} {bands}: no truncation");
-                assert!(max_abs_difference(&actual, &predicted) < 1e-11, "{method:?} {bands}");
+                assert!(
+                    predicted.iter().any(|d| d.abs() > 1e-4),
+                    "{method:?} {bands}: no truncation"
+                );
+                assert!(
+                    max_abs_difference(&actual, &predicted) < 1e-11,
+                    "{method:?} {bands}"
+                );
             }
         }
     }

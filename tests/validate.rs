@@ -13,6 +13,7 @@ use num_rational::BigRational;
 use shgen::exact::Radical;
 use shgen::gpu::{AdapterChoice, Gpu};
 use shgen::ir::{FunctionBuilder, Interpreter, Module, Native, Op, OpCount, Operand, Param, Ty};
+use shgen::methods::paths::Path;
 use shgen::methods::{Method, library};
 use shgen::passes::{Options, optimize_module};
 use shgen::validate::{FunctionReport, Subject, open_devices, validate};
@@ -198,6 +199,23 @@ fn a_gpu_result_that_loses_a_nan_fails() {
     assert!(native.non_finite_mismatches > 0, "{native:#?}");
     assert!(!native.pass);
     assert_eq!(native.out_of_tolerance, 0);
+}
+
+#[test]
+fn every_path_shading_function_passes() {
+    for path in Path::ALL {
+        let bands: Vec<u32> = if path == Path::Irradiance {
+            vec![3]
+        } else {
+            (2..=5).collect()
+        };
+        for bands in bands {
+            let reports = run(&Subject::for_path(bands, path).unwrap());
+            let shade = report(&reports, "shade");
+            assert!(shade.pass, "{path:?} at {bands} bands: {shade:?}");
+            assert!(reports.iter().all(|r| r.pass), "{path:?} at {bands} bands");
+        }
+    }
 }
 
 #[test]

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use crate::brackets::MAX_BANDS;
 use crate::gpu::AdapterChoice;
+use crate::methods::paths::Path;
 use crate::validate::{self, BandTime, Report, Subject, TABLE_HEADER, table_line};
 
 use super::{Failure, MethodSelection, parse_bands, write_output};
@@ -26,6 +27,24 @@ pub struct Args {
     /// Also write a markdown table of the errors to this file.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Also validate the `shade` function of these Fig. 3 paths (or `all`)
+    /// with their default methods, from 2 bands up (irradiance: 3 only).
+    #[arg(long, value_parser = parse_path, value_delimiter = ',')]
+    path: Vec<Vec<Path>>,
+}
+
+fn parse_path(text: &str) -> Result<Vec<Path>, String> {
+    if text == "all" {
+        return Ok(Path::ALL.to_vec());
+    }
+    Path::ALL
+        .into_iter()
+        .find(|p| p.name() == text)
+        .map(|p| vec![p])
+        .ok_or_else(|| {
+            let names: Vec<&str> = Path::ALL.iter().map(|p| p.name()).collect();
+            format!("unknown path '{text}': expected all, {}", names.join(", "))
+        })
 }
 
 /// Band counts from `first` to `last`, both included.
@@ -81,6 +100,21 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         let reports = validate::validate(&gpus, &subject, &|r| println!("{}", table_line(r)))
             .map_err(fail)?;
         functions.extend(reports);
+        let paths = args.path.iter().flatten().filter(|p| match p {
+            Path::Irradiance => bands == 3,
+            _ => bands >= 2,
+        });
+        for &path in paths {
+            let subject = Subject::for_path(bands, path).map_err(fail)?;
+            let mut reports = validate::validate(&gpus, &subject, &|r| {
+                println!("{} [{}]", table_line(r), path.name())
+            })
+            .map_err(fail)?;
+            for r in &mut reports {
+                r.function = format!("{} [{}]", r.function, path.name());
+            }
+            functions.extend(reports);
+        }
         band_seconds.push(BandTime {
             bands,
             seconds: band_start.elapsed().as_secs_f64(),

@@ -40,6 +40,10 @@ pub enum ParamKind {
     FrameAngles,
     /// SH coefficients at radiance scale, 1e-6 to 1e6.
     Coefficients(usize),
+    /// A Phong exponent `s`, 1 to 10⁴.
+    Exponent,
+    /// A weight in [0, 1] (albedo, specular).
+    Weight,
 }
 
 impl ParamKind {
@@ -47,6 +51,8 @@ impl ParamKind {
     pub fn of(param: &Param) -> Option<ParamKind> {
         match (param.name.as_str(), param.ty) {
             ("angles", Ty::Vec4) => Some(ParamKind::FrameAngles),
+            ("s", Ty::Scalar) => Some(ParamKind::Exponent),
+            (_, Ty::Scalar) => Some(ParamKind::Weight),
             (_, Ty::Vec3) => Some(ParamKind::Direction),
             (_, Ty::Array(n)) => Some(ParamKind::Coefficients(n)),
             _ => None,
@@ -76,6 +82,14 @@ impl ParamKind {
                     })
                     .collect()
             }
+            ParamKind::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
+                .iter()
+                .map(|&s: &f64| (format!("{name} = {s}"), vec![s as f32]))
+                .collect(),
+            ParamKind::Weight => [0.0, 0.5, 1.0]
+                .iter()
+                .map(|&w: &f64| (format!("{name} = {w}"), vec![w as f32]))
+                .collect(),
         }
     }
 
@@ -95,6 +109,12 @@ impl ParamKind {
                 let label = format!("random {name}, magnitude ~1e{}", exponent.round());
                 (label, to_f32(&values))
             }
+            ParamKind::Exponent => {
+                // Log-uniform from diffuse-like to mirror-like lobes.
+                let s = 10f64.powf(random.uniform() * 4.0);
+                (format!("random {name} ~{s:.0}"), vec![s as f32])
+            }
+            ParamKind::Weight => (format!("random {name}"), vec![random.uniform() as f32]),
         }
     }
 
@@ -103,6 +123,7 @@ impl ParamKind {
             ParamKind::Direction => 3,
             ParamKind::FrameAngles => 4,
             ParamKind::Coefficients(n) => n,
+            ParamKind::Exponent | ParamKind::Weight => 1,
         }
     }
 }

@@ -61,6 +61,7 @@ use crate::emit;
 use crate::generate::{self, Request};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job};
 use crate::ir::{Interpreter, Module, Param, Ty};
+use crate::methods::paths::Path;
 use crate::methods::{self, Method};
 
 use check::{Errors, NonFinite};
@@ -120,6 +121,23 @@ impl Subject {
         Ok(Subject {
             bands,
             reference: methods::library(bands, methods),
+            tested,
+        })
+    }
+
+    /// The `shade` function of `path` with its default method, and what it calls.
+    pub fn for_path(bands: u32, path: Path) -> Result<Subject, ValidateError> {
+        let request = Request {
+            methods: Vec::new(),
+            path: Some(path),
+            ..Request::new(bands, Lang::Wgsl)
+        };
+        let tested = generate::module(&request).map_err(|e| ValidateError::Setup(e.0))?;
+        let reference = methods::paths::shading_module(bands, path, None)
+            .map_err(|e| ValidateError::Setup(e.0))?;
+        Ok(Subject {
+            bands,
+            reference,
             tested,
         })
     }
