@@ -207,7 +207,7 @@ fn every_path_shading_function_passes() {
         let bands: Vec<u32> = if path == Path::Irradiance {
             vec![3]
         } else {
-            (2..=5).collect()
+            (2..=9).collect()
         };
         for bands in bands {
             let reports = run(&Subject::for_path(bands, path).unwrap());
