@@ -13,6 +13,7 @@ use std::path::Path;
 
 use clap::{Parser, Subcommand};
 
+use crate::brackets::MAX_BANDS;
 use crate::methods::Method;
 
 /// Generates exact spherical-harmonics shading code.
@@ -157,6 +158,39 @@ pub fn parse_bands(text: &str, max: u32) -> Result<u32, String> {
             "bands must be a whole number from 1 to {max}, got '{text}'"
         )),
     }
+}
+
+/// Band counts, in increasing order without repeats.
+#[derive(Clone, Debug)]
+pub struct BandList(pub Vec<u32>);
+
+/// Parses `N`, `A..=B` or `A..B`, or a comma-separated list of them, within 1..=MAX_BANDS.
+pub fn parse_band_list(text: &str) -> Result<BandList, String> {
+    let invalid = || {
+        format!(
+            "bands must be N, A..=B or A..B (or a comma list of them) within 1..={MAX_BANDS}, got '{text}'"
+        )
+    };
+    let number = |s: &str| s.trim().parse::<u32>().map_err(|_| invalid());
+    let mut bands = Vec::new();
+    for item in text.split(',') {
+        let (first, last) = if let Some((a, b)) = item.split_once("..=") {
+            (number(a)?, number(b)?)
+        } else if let Some((a, b)) = item.split_once("..") {
+            let end = number(b)?;
+            (number(a)?, end.checked_sub(1).ok_or_else(invalid)?)
+        } else {
+            let n = number(item)?;
+            (n, n)
+        };
+        if first < 1 || first > last || last > MAX_BANDS {
+            return Err(invalid());
+        }
+        bands.extend(first..=last);
+    }
+    bands.sort_unstable();
+    bands.dedup();
+    Ok(BandList(bands))
 }
 
 /// Runs the command line and returns the exit code.

@@ -3,10 +3,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use crate::brackets::MAX_BANDS;
 use crate::report::ops;
 
-use super::{Failure, MethodSelection, write_output};
+use super::{BandList, Failure, MethodSelection, parse_band_list, write_output};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -16,39 +15,6 @@ enum Format {
     Csv,
     /// An array of {method, bands, mul, add, fma, total}.
     Json,
-}
-
-/// Band counts, in increasing order without repeats.
-#[derive(Clone, Debug)]
-struct BandList(Vec<u32>);
-
-/// Parses `N`, `A..=B` or `A..B`, or a comma-separated list of them, within 1..=MAX_BANDS.
-fn parse_band_list(text: &str) -> Result<BandList, String> {
-    let invalid = || {
-        format!(
-            "bands must be N, A..=B or A..B (or a comma list of them) within 1..={MAX_BANDS}, got '{text}'"
-        )
-    };
-    let number = |s: &str| s.trim().parse::<u32>().map_err(|_| invalid());
-    let mut bands = Vec::new();
-    for item in text.split(',') {
-        let (first, last) = if let Some((a, b)) = item.split_once("..=") {
-            (number(a)?, number(b)?)
-        } else if let Some((a, b)) = item.split_once("..") {
-            let end = number(b)?;
-            (number(a)?, end.checked_sub(1).ok_or_else(invalid)?)
-        } else {
-            let n = number(item)?;
-            (n, n)
-        };
-        if first < 1 || first > last || last > MAX_BANDS {
-            return Err(invalid());
-        }
-        bands.extend(first..=last);
-    }
-    bands.sort_unstable();
-    bands.dedup();
-    Ok(BandList(bands))
 }
 
 #[derive(clap::Args, Debug)]

@@ -3,18 +3,17 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::brackets::MAX_BANDS;
 use crate::gpu::AdapterChoice;
 use crate::methods::paths::Path;
 use crate::validate::{self, BandTime, Report, Subject, TABLE_HEADER, table_line};
 
-use super::{Failure, MethodSelection, parse_bands, write_output};
+use super::{BandList, Failure, MethodSelection, parse_band_list, write_output};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Band counts: `N`, `A..B` (B excluded) or `A..=B`, within 1 to 16.
-    #[arg(long, value_parser = parse_band_range, default_value = "1..=9")]
-    bands: BandRange,
+    /// Band counts: N, A..=B, A..B or a comma list of them, within 1..=16.
+    #[arg(long, value_parser = parse_band_list, default_value = "1..=9")]
+    bands: BandList,
     /// Methods; `all` takes, at each band count, every method that supports it.
     #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',', default_value = "all")]
     method: Vec<MethodSelection>,
@@ -47,34 +46,6 @@ fn parse_path(text: &str) -> Result<Vec<Path>, String> {
         })
 }
 
-/// Band counts from `first` to `last`, both included.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct BandRange {
-    first: u32,
-    last: u32,
-}
-
-/// Parses `N`, `A..B` or `A..=B` into band counts within 1..=16.
-fn parse_band_range(text: &str) -> Result<BandRange, String> {
-    let endpoint = |s: &str| parse_bands(s.trim(), MAX_BANDS);
-    let (first, last) = if let Some((a, b)) = text.split_once("..=") {
-        (endpoint(a)?, endpoint(b)?)
-    } else if let Some((a, b)) = text.split_once("..") {
-        let end = b
-            .trim()
-            .parse::<u32>()
-            .map_err(|_| format!("bands range end must be a whole number, got '{b}'"))?;
-        (endpoint(a)?, endpoint(&end.saturating_sub(1).to_string())?)
-    } else {
-        let n = endpoint(text)?;
-        (n, n)
-    };
-    if first > last {
-        return Err(format!("bands range '{text}' is empty"));
-    }
-    Ok(BandRange { first, last })
-}
-
 pub fn run(args: &Args) -> Result<(), Failure> {
     let start = Instant::now();
     let choice = match &args.adapter {
@@ -85,7 +56,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         code: e.exit_code(),
         message: e.to_string(),
     };
-    let plan = (args.bands.first..=args.bands.last)
+    let plan = args
+        .bands
+        .0
+        .iter()
+        .copied()
         .map(|bands| Ok((bands, MethodSelection::resolve(&args.method, bands)?)))
         .collect::<Result<Vec<_>, Failure>>()?;
     let gpus = validate::open_devices(&choice).map_err(|e| fail(e.into()))?;
