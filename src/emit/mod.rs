@@ -85,17 +85,10 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
     let kernels = if options.include {
         Vec::new()
     } else {
-        let natives = module
-            .natives
-            .iter()
-            .map(|n| (n.name.as_str(), n.params.as_slice(), n.result));
-        let functions = module
-            .functions
-            .iter()
-            .filter(|f| !is_part(f))
-            .map(|f| (f.name.as_str(), f.params.as_slice(), f.result));
-        natives
-            .chain(functions)
+        module
+            .signatures()
+            .into_iter()
+            .filter(|(name, _, _)| !is_part(name))
             .map(|(name, params, result)| render_kernel(name, params, result, &options.prefix))
             .collect()
     };
@@ -120,9 +113,8 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
 }
 
 /// Functions made by [`split_long_functions`] get no kernel of their own.
-fn is_part(f: &Function) -> bool {
-    f.name
-        .rsplit_once("_part")
+fn is_part(name: &str) -> bool {
+    name.rsplit_once("_part")
         .is_some_and(|(_, n)| n.chars().all(|c| c.is_ascii_digit()))
 }
 

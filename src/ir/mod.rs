@@ -188,6 +188,19 @@ impl Module {
         }
     }
 
+    /// Name, parameters and result of every native, then every function.
+    pub fn signatures(&self) -> Vec<(&str, &[Param], Ty)> {
+        let natives = self
+            .natives
+            .iter()
+            .map(|n| (n.name.as_str(), n.params.as_slice(), n.result));
+        let functions = self
+            .functions
+            .iter()
+            .map(|f| (f.name.as_str(), f.params.as_slice(), f.result));
+        natives.chain(functions).collect()
+    }
+
     /// Parameters and result of a function or native called `name`.
     pub fn signature(&self, name: &str) -> Option<(&[Param], Ty)> {
         self.function(name)

@@ -215,7 +215,7 @@ pub fn validate(
         reference: Interpreter::new(&subject.reference),
         tested: Interpreter::new(&subject.tested),
     };
-    let targets = functions(&subject.reference);
+    let targets = subject.reference.signatures();
     let mut order: Vec<usize> = (0..targets.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(statements(&subject.tested, targets[i].0)));
     let next = AtomicUsize::new(0);
@@ -340,19 +340,6 @@ fn statements(module: &Module, name: &str) -> usize {
         .iter()
         .map(|f| f.body.len())
         .sum()
-}
-
-/// Every native and function of `module` with its signature, in module order.
-fn functions(module: &Module) -> Vec<(&str, &[Param], Ty)> {
-    let natives = module
-        .natives
-        .iter()
-        .map(|n| (n.name.as_str(), n.params.as_slice(), n.result));
-    let functions = module
-        .functions
-        .iter()
-        .map(|f| (f.name.as_str(), f.params.as_slice(), f.result));
-    natives.chain(functions).collect()
 }
 
 /// Runs `kernel` on `records` and returns each record's outputs.
