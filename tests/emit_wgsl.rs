@@ -1,10 +1,11 @@
 //! Emitted WGSL parses and validates with naga, and its arithmetic is the IR's.
 
+mod common;
+
+use common::naga_count::assert_counts_agree;
 use shgen::emit::{self, Options};
-use shgen::ir::OpCount;
 use shgen::methods::{Method, library};
 use shgen::passes::{self, optimize_module};
-use shgen::report::ops::naga_counts;
 
 fn wgsl(bands: u32, include: bool) -> (shgen::ir::Module, String) {
     let module = emit::split_long_functions(&optimize_module(
@@ -33,18 +34,6 @@ fn every_band_count_parses_validates_and_counts_the_same() {
         )
         .validate(&parsed)
         .unwrap_or_else(|e| panic!("bands {bands}: {e:?}"));
-        let ir = OpCount::of_module(&module);
-        let naga = naga_counts(&parsed);
-        for f in &module.functions {
-            assert_eq!(
-                ir[&f.name],
-                naga[&format!("sh_{}", f.name)],
-                "bands {bands} {}",
-                f.name
-            );
-        }
-        if bands == 3 {
-            std::fs::write("/tmp/sh3.wgsl", &text).unwrap();
-        }
+        assert_counts_agree(&module, &parsed, &format!("bands {bands}"));
     }
 }

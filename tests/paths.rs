@@ -19,16 +19,15 @@ mod reference;
 use std::f64::consts::PI;
 use std::process::Command;
 
-use common::naga_count::reachable_from;
+use common::naga_count::{assert_counts_agree, reachable_from};
 use common::random::Random;
 use shgen::backends::{Lang, Output};
 use shgen::exact::coefficient_count;
 use shgen::generate::{self, Request};
-use shgen::ir::{Interpreter, OpCount};
+use shgen::ir::Interpreter;
 use shgen::methods::Method;
 use shgen::methods::paths::{Path, shading_module};
 use shgen::passes::{Options, optimize_module};
-use shgen::report::ops::naga_counts;
 
 fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
     let module = shading_module(bands, path, method).unwrap();
@@ -347,16 +346,7 @@ fn every_path_emits_valid_wgsl_of_exactly_what_shade_reaches_with_the_irs_counts
                     "{}",
                     path.name()
                 );
-                let ir = OpCount::of_module(&module);
-                let naga = naga_counts(&parsed);
-                for f in &module.functions {
-                    assert_eq!(
-                        ir[&f.name],
-                        naga[&format!("sh_{}", f.name)],
-                        "{bands} {}",
-                        f.name
-                    );
-                }
+                let ir = assert_counts_agree(&module, &parsed, &format!("{bands}"));
                 let method_name = method.map_or("-", Method::name);
                 let shade = ir["shade"];
                 table.push(format!(

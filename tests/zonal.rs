@@ -7,6 +7,7 @@ mod reference;
 
 use std::f64::consts::PI;
 
+use common::naga_count::assert_counts_agree;
 use common::random::Random;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -14,7 +15,6 @@ use shgen::exact::{Radical, coefficient_count};
 use shgen::ir::{FunctionBuilder, Interpreter, Module, Op, OpCount, Operand, Ty};
 use shgen::methods::{cap_zh, eval, irradiance_constants, irradiance_rh, phong_zh, zh_rotate};
 use shgen::passes::{Options, optimize, optimize_module};
-use shgen::report::ops::naga_counts;
 
 fn interpreter(functions: Vec<shgen::ir::Function>) -> Interpreter {
     let mut module = Module::default();
@@ -306,16 +306,7 @@ fn the_helpers_emit_valid_wgsl_with_the_irs_counts() {
         };
         let text = shgen::emit::wgsl(&module, &options).unwrap();
         let (parsed, _) = shgen::backends::parse(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
-        let ir = OpCount::of_module(&module);
-        let naga = naga_counts(&parsed);
-        for f in &module.functions {
-            assert_eq!(
-                ir[&f.name],
-                naga[&format!("sh_{}", f.name)],
-                "bands {bands} {}",
-                f.name
-            );
-        }
+        let ir = assert_counts_agree(&module, &parsed, &format!("bands {bands}"));
         assert_eq!(ir["phong_zh"].div, bands as u64 - 1);
     }
 }

@@ -35,3 +35,19 @@ pub fn reachable_from(module: &naga::Module, root: &str) -> Vec<String> {
     names.sort();
     names
 }
+
+/// Asserts that every native and function of `module` counts the same
+/// arithmetic in the IR as in `parsed`, its emitted WGSL (prefix `sh_`),
+/// and returns the IR counts.
+pub fn assert_counts_agree(
+    module: &shgen::ir::Module,
+    parsed: &naga::Module,
+    context: &str,
+) -> std::collections::HashMap<String, shgen::ir::OpCount> {
+    let ir = shgen::ir::OpCount::of_module(module);
+    let naga = shgen::report::ops::naga_counts(parsed);
+    for (name, _, _) in module.signatures() {
+        assert_eq!(ir[name], naga[&format!("sh_{name}")], "{context} {name}");
+    }
+    ir
+}
