@@ -84,16 +84,13 @@ fn table_1_ordering_and_a_converged_reference() {
         .collect();
     let highest = errors.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
     assert_eq!(highest.0, "eq10-l3", "{errors:?}");
-    // Below the paper's traditional path (Eq. 5 specular, irradiance-map diffuse) …
-    assert!(eq11 < rmse(&results, "eq5+irrmap", 9), "{errors:?}");
-    // … and, with diffuse from the product, no method is lower by more than the
-    // reference can resolve: Eq. 5 and Eq. 10 have the same T_0 and differ from
-    // Eq. 11 only by ⟨L·F, cos_N − cos⁺⟩ in the specular term.
+    // Table 1: Eq. 11 strictly lowest. Eq. 5 and Eq. 10 share T_0 with it and
+    // differ only by ⟨L_N·F_N, cos_N − cos⁺⟩ in the specular term, which is
+    // deterministic (it does not move with the reference's seed).
     for (series, error) in &errors {
-        assert!(
-            eq11 <= error + reference_distance,
-            "{series} {error} below eq11 {eq11} by more than {reference_distance}"
-        );
+        if *series != "eq11" {
+            assert!(eq11 < *error, "{series} {error} not above eq11 {eq11}");
+        }
     }
 
     // The irradiance map removes the ringing of 3-band diffuse (Fig. 5).
