@@ -125,6 +125,7 @@ fn a_dropped_entry_of_k_fails() {
             &unoptimised,
             Options::default(),
         )),
+        skip: Vec::new(),
     };
     let reports = run(&subject);
     assert!(!report(&reports, "mul_cos").pass);
@@ -149,6 +150,7 @@ fn nan_and_infinity_reach_exactly_the_outputs_that_depend_on_them() {
         bands: 1,
         tested: optimize_module(&module, Options::default()),
         reference: module,
+        skip: Vec::new(),
     };
     let pair = &run(&subject)[0];
     // NaN, +Inf, −Inf in a0 and in a1.
@@ -194,6 +196,7 @@ fn a_gpu_result_that_loses_a_nan_fails() {
         bands: 1,
         reference: module.clone(),
         tested: module,
+        skip: Vec::new(),
     };
     let native = &run(&subject)[0];
     assert!(native.non_finite_mismatches > 0, "{native:#?}");

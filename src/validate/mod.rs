@@ -108,6 +108,9 @@ pub struct Subject {
     pub reference: Module,
     /// What runs on the GPU; normally `generate::module`, which tests may mutate.
     pub tested: Module,
+    /// Functions of `reference` not dispatched here: the subject of the
+    /// methods at the same band count validates them.
+    pub skip: Vec<String>,
 }
 
 impl Subject {
@@ -122,10 +125,14 @@ impl Subject {
             bands,
             reference: methods::library(bands, methods),
             tested,
+            skip: Vec::new(),
         })
     }
 
-    /// The `shade` function of `path` with its default method, and what it calls.
+    /// The `shade` function of `path` with its default method, and what it
+    /// calls but the library of that method (eval, dot, triple, the method's
+    /// functions), which [`Subject::new`] covers: a 9-band triple alone takes
+    /// seconds to compile.
     pub fn for_path(bands: u32, path: Path) -> Result<Subject, ValidateError> {
         let request = Request {
             methods: Vec::new(),
@@ -135,10 +142,19 @@ impl Subject {
         let tested = generate::module(&request).map_err(|e| ValidateError::Setup(e.0))?;
         let reference = methods::paths::shading_module(bands, path, None)
             .map_err(|e| ValidateError::Setup(e.0))?;
+        let method = path
+            .resolve(bands, None)
+            .map_err(|e| ValidateError::Setup(e.0))?;
+        let skip = methods::library(bands, method.as_slice())
+            .signatures()
+            .into_iter()
+            .map(|(name, _, _)| name.to_string())
+            .collect();
         Ok(Subject {
             bands,
             reference,
             tested,
+            skip,
         })
     }
 }
@@ -215,7 +231,12 @@ pub fn validate(
         reference: Interpreter::new(&subject.reference),
         tested: Interpreter::new(&subject.tested),
     };
-    let targets = subject.reference.signatures();
+    let targets: Vec<_> = subject
+        .reference
+        .signatures()
+        .into_iter()
+        .filter(|(name, _, _)| !subject.skip.iter().any(|s| s == name))
+        .collect();
     let mut order: Vec<usize> = (0..targets.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(statements(&subject.tested, targets[i].0)));
     let next = AtomicUsize::new(0);
