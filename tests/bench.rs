@@ -140,6 +140,22 @@ fn irradiance_map_is_eq5_diffuse_at_3_bands() {
 }
 
 #[test]
+fn a_scene_file_replaces_the_lights_and_the_brdf() {
+    let out = tempfile::tempdir().unwrap();
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let results = bench(
+        out.path(),
+        &["--scene", paper, "--bands", "3,9", "--methods", "eq11"],
+    );
+    assert_eq!(results["scene"], paper);
+    assert_eq!(results["lights"], 2, "paper.toml has two spherical lights");
+    let built_in = bench(out.path(), &["--bands", "3", "--methods", "eq11"]);
+    assert_eq!(built_in["scene"], "built-in");
+    assert_ne!(results["reference_file"], built_in["reference_file"]);
+    assert!(rmse(&results, "eq11", 9) < rmse(&results, "eq11", 3));
+}
+
+#[test]
 fn bad_arguments_fail_in_one_line() {
     for (args, needle) in [
         (&["bench", "--methods", "eq12"][..], "unknown method 'eq12'"),
@@ -149,6 +165,14 @@ fn bad_arguments_fail_in_one_line() {
             "12 bands",
         ),
         (&["bench", "--width", "0"][..], "must not be empty"),
+        (
+            &["bench", "--scene", "scenes/prt.toml"][..],
+            "has directional lights",
+        ),
+        (
+            &["bench", "--scene", "missing.toml"][..],
+            "cannot read missing.toml",
+        ),
     ] {
         let output = shgen(args);
         let stderr = String::from_utf8(output.stderr).unwrap();

@@ -104,6 +104,8 @@ pub struct Options {
     pub check_seed: Option<u32>,
     /// Show a progress bar.
     pub progress: bool,
+    /// The scene to render; [`Scene::standard`] when absent.
+    pub scene: Option<Scene>,
 }
 
 /// Why the bench failed. Displays as one line.
@@ -190,6 +192,8 @@ pub struct ReferenceCheck {
 #[derive(Clone, Debug, Serialize)]
 pub struct Results {
     pub adapter: String,
+    /// `built-in` or the scene file.
+    pub scene: String,
     pub timing_source: &'static str,
     pub width: u32,
     pub height: u32,
@@ -237,7 +241,7 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
     let steps = 2 + shaded.len() + 3 + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
 
-    let scene = Scene::standard();
+    let scene = options.scene.clone().unwrap_or_else(Scene::standard);
     progress.step("reference");
     let (reference, reference_file) = renderer.reference(&scene, options.seed)?;
     write(&options.out.join("reference.png"), &reference.to_png()?)?;
@@ -292,6 +296,7 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
         } else {
             "wall-clock"
         },
+        scene: scene.name.clone(),
         width: options.width,
         height: options.height,
         lights: scene.lights.len(),

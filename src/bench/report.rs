@@ -92,10 +92,11 @@ fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let mut text = format!(
-        "Adapter: {} (timing: {}). Image {}×{}, {} spherical lights, no visibility; \
+        "Adapter: {} (timing: {}). Scene {}, image {}×{}, {} spherical lights, no visibility; \
          reference: {} stratified samples per light and pixel (seed {}).\n\n",
         results.adapter,
         results.timing_source,
+        results.scene,
         results.width,
         results.height,
         results.lights,

@@ -1,9 +1,9 @@
-//! `shgen bench`: time and error of every method on a built-in scene.
+//! `shgen bench`: time and error of every method on the built-in scene.
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
-use crate::bench::{self, Options, Series};
+use crate::bench::{self, Options, Scene, Series};
 use crate::gpu::AdapterChoice;
 use crate::methods::Method;
 
@@ -36,6 +36,9 @@ pub struct Args {
     /// Also render the reference with this seed and report its distance to the first.
     #[arg(long)]
     check_seed: Option<u32>,
+    /// A `shgen scene` file whose spherical lights and BRDF replace the built-in ones.
+    #[arg(long)]
+    scene: Option<PathBuf>,
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
@@ -74,6 +77,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             "no selected method supports {b} bands"
         )));
     }
+    let scene = match &args.scene {
+        Some(path) => Some(
+            crate::scene::load(path)
+                .map_err(|e| Failure::usage(e.0))
+                .and_then(|d| Scene::lit_by(&d).map_err(Failure::usage))?,
+        ),
+        None => None,
+    };
     let options = Options {
         bands,
         series,
@@ -87,6 +98,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         seed: args.seed,
         check_seed: args.check_seed,
         progress: std::io::stdout().is_terminal(),
+        scene,
     };
     let results = bench::run(&options).map_err(|e| Failure::other(e.0))?;
     std::io::stdout()
