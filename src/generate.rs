@@ -6,7 +6,7 @@ use std::fmt;
 use crate::backends::{self, Lang, Output};
 use crate::emit;
 use crate::ir::Module;
-use crate::methods::paths::{self, Path};
+use crate::methods::paths::{self, Path, Terms};
 use crate::methods::{self, Method};
 use crate::passes;
 
@@ -19,6 +19,8 @@ pub struct Request {
     /// One shading function `shade` for this path of Fig. 3, instead of
     /// the library of every method.
     pub path: Option<Path>,
+    /// The terms of L_o that the path's `shade` computes.
+    pub terms: Terms,
     pub lang: Lang,
     pub prefix: String,
     pub import_path: Option<String>,
@@ -38,6 +40,7 @@ impl Request {
             bands,
             methods: Method::ALL.to_vec(),
             path: None,
+            terms: Terms::BOTH,
             lang,
             prefix: "sh_".to_string(),
             import_path: None,
@@ -84,7 +87,8 @@ fn path_module(request: &Request, path: Path) -> Result<Module, GenerateError> {
             )));
         }
     };
-    paths::shading_module(request.bands, path, method).map_err(|e| GenerateError(e.0))
+    paths::shading_module_with(request.bands, path, method, request.terms)
+        .map_err(|e| GenerateError(e.0))
 }
 
 fn library_module(request: &Request) -> Result<Module, GenerateError> {

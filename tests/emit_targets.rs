@@ -103,9 +103,6 @@ fn output_is_identical_across_runs_for_every_language() {
 fn every_path_emits_in_every_language_and_validates() {
     for path in Path::ALL {
         for bands in [3, 5, 7, 9] {
-            if path == Path::Irradiance && bands != 3 {
-                continue;
-            }
             let mut request = Request::new(bands, Lang::Wgsl);
             request.path = Some(path);
             request.methods = Vec::new();

@@ -24,9 +24,6 @@ fn golden_files() -> Vec<(PathBuf, Request)> {
     }
     for path_kind in Path::ALL {
         for bands in [3, 5, 7, 9] {
-            if path_kind == Path::Irradiance && bands != 3 {
-                continue;
-            }
             for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
                 let mut request = Request::new(bands, lang);
                 request.path = Some(path_kind);

@@ -26,7 +26,7 @@ use shgen::exact::coefficient_count;
 use shgen::generate::{self, Request};
 use shgen::ir::Interpreter;
 use shgen::methods::Method;
-use shgen::methods::paths::{Path, shading_module};
+use shgen::methods::paths::{Path, Terms, shading_module, shading_module_with};
 use shgen::passes::{Options, optimize_module};
 
 fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
@@ -272,31 +272,152 @@ fn prt_and_cos_light_match_quadrature() {
 }
 
 #[test]
-fn irradiance_matches_quadrature_and_eq9_on_the_eq11_rot_path() {
-    let irradiance = interpreter(3, Path::Irradiance, None);
-    let magenta = interpreter(3, Path::Magenta, Some(Method::Eq11Rot));
+fn irradiance_matches_quadrature_and_eq9_at_every_band_count() {
     let mut random = Random(4);
-    for _ in 0..50 {
-        let point = Point::random(3, &mut random);
-        let l = random.vector(9);
-        let rh = irradiance
-            .run("shade", &[l.clone(), point.n.to_vec(), vec![point.albedo]])
-            .unwrap()[0];
-        let diffuse_only = Point {
-            specular: 0.0,
-            ..point
-        };
-        close(
-            rh,
-            diffuse_only.with_cosine(&l, Cosine::Clamped),
-            "irradiance",
-        );
-        // Eq. 9 from the product with the exact cosine, through the zxzxz rotation.
-        let [s, albedo, specular] = diffuse_only.scalars();
-        let args = [l, point.n.to_vec(), point.r.to_vec(), s, albedo, specular];
-        let eq9 = magenta.run("shade", &args).unwrap()[0];
-        assert!((rh - eq9).abs() < 1e-12, "R&H {rh} vs Eq. 9 {eq9}");
+    for bands in [1, 3, 5, 9] {
+        let world = interpreter(bands, Path::Irradiance, None);
+        let local = interpreter(bands, Path::Irradiance, Some(Method::Eq11));
+        let magenta = interpreter(bands, Path::Magenta, Some(Method::Eq11Rot));
+        let magenta_local = interpreter(bands, Path::Magenta, Some(Method::Eq11));
+        let count = coefficient_count(bands);
+        for _ in 0..10 {
+            let point = Point::random(bands, &mut random);
+            let l = random.vector(count);
+            let e = world
+                .run("shade", &[l.clone(), point.n.to_vec(), vec![point.albedo]])
+                .unwrap()[0];
+            let diffuse_only = Point {
+                specular: 0.0,
+                ..point
+            };
+            let what = format!("irradiance {bands} bands");
+            close(e, diffuse_only.with_cosine(&l, Cosine::Clamped), &what);
+            // Eq. 9 from the product with the exact cosine, through the zxzxz rotation.
+            let [s, albedo, specular] = diffuse_only.scalars();
+            let args = [l.clone(), point.n.to_vec(), point.r.to_vec(), s.clone()];
+            let args = [&args[..], &[albedo.clone(), specular.clone()]].concat();
+            let eq9 = magenta.run("shade", &args).unwrap()[0];
+            assert!((e - eq9).abs() < 1e-12, "{what}: E {e} vs Eq. 9 {eq9}");
+            // In the normal frame: row 0 of K against Eq. 11 without rotation.
+            let d = local.run("shade", &[l.clone(), albedo.clone()]).unwrap()[0];
+            let args = [l, point.r.to_vec(), s, albedo, specular];
+            let eq11 = magenta_local.run("shade", &args).unwrap()[0];
+            assert!((d - eq11).abs() < 1e-12, "{what}: D {d} vs Eq. 11 {eq11}");
+        }
     }
+}
+
+#[test]
+fn transfer_shades_the_precomputed_product() {
+    let mut random = Random(5);
+    for bands in [1, 2, 4, 9] {
+        let run = interpreter(bands, Path::Transfer, None);
+        let count = coefficient_count(bands);
+        let mut one = vec![0.0; count];
+        one[0] = (4.0 * PI).sqrt();
+        for _ in 0..3 {
+            let point = Point::random(bands, &mut random);
+            let t = random.vector(count);
+            let want = point.packed(&t, &one);
+            let [s, albedo, specular] = point.scalars();
+            let got = run
+                .run("shade", &[t, point.r.to_vec(), s, albedo, specular])
+                .unwrap()[0];
+            close(got, want, &format!("transfer {bands} bands"));
+        }
+    }
+}
+
+/// Runs `shade` of `terms` with the named arguments it takes out of `all`.
+fn shade_with(
+    bands: u32,
+    path: Path,
+    method: Option<Method>,
+    terms: Terms,
+    all: &[(&str, Vec<f64>)],
+) -> f64 {
+    let module = shading_module_with(bands, path, method, terms).unwrap();
+    let (params, _) = module.signature("shade").unwrap();
+    let args: Vec<Vec<f64>> = params
+        .iter()
+        .map(|p| {
+            all.iter()
+                .find(|(name, _)| *name == p.name)
+                .unwrap_or_else(|| panic!("no argument {}", p.name))
+                .1
+                .clone()
+        })
+        .collect();
+    Interpreter::new(&optimize_module(&module, Options::default()))
+        .run("shade", &args)
+        .unwrap()[0]
+}
+
+#[test]
+fn one_term_alone_is_the_full_shade_with_the_other_weighted_zero() {
+    let diffuse = Terms {
+        diffuse: true,
+        specular: false,
+    };
+    let specular = Terms {
+        diffuse: false,
+        specular: true,
+    };
+    let mut random = Random(6);
+    for path in Path::ALL.into_iter().filter(|p| *p != Path::Irradiance) {
+        for bands in [1, 3] {
+            let count = coefficient_count(bands);
+            let method = path.default_method();
+            let mut all: Vec<(&str, Vec<f64>)> = ["l", "t", "t_vis", "v"]
+                .into_iter()
+                .map(|name| (name, random.vector(count)))
+                .collect();
+            let point = Point::random(bands, &mut random);
+            all.extend([
+                ("n", point.n.to_vec()),
+                ("r", point.r.to_vec()),
+                ("s", vec![point.s]),
+            ]);
+            let weighted = |albedo: f64, weight: f64| {
+                let mut all = all.clone();
+                all.extend([("albedo", vec![albedo]), ("specular", vec![weight])]);
+                all
+            };
+            let full = |albedo, weight| {
+                shade_with(bands, path, method, Terms::BOTH, &weighted(albedo, weight))
+            };
+            let what = format!("{} {bands} bands", path.name());
+            close(
+                shade_with(bands, path, method, diffuse, &weighted(0.7, 0.0)),
+                full(0.7, 0.0),
+                &format!("{what} diffuse"),
+            );
+            close(
+                shade_with(bands, path, method, specular, &weighted(0.0, 0.4)),
+                full(0.0, 0.4),
+                &format!("{what} specular"),
+            );
+        }
+    }
+    // Without the specular term the packed paths need no product.
+    for path in [Path::Prt, Path::CosLight] {
+        let module = shading_module_with(5, path, None, diffuse).unwrap();
+        assert!(module.function("triple").is_none(), "{}", path.name());
+    }
+    assert_eq!(
+        shading_module_with(
+            3,
+            Path::Magenta,
+            None,
+            Terms {
+                diffuse: false,
+                specular: false
+            }
+        )
+        .unwrap_err()
+        .0,
+        "shade needs the diffuse or the specular term"
+    );
 }
 
 /// The emitted WGSL of `path` (include mode: functions alone) and its IR.
@@ -311,9 +432,10 @@ fn emitted(bands: u32, path: Path, method: Option<Method>) -> (shgen::ir::Module
 }
 
 fn path_methods(path: Path) -> Vec<Option<Method>> {
-    match path.default_method() {
-        Some(_) => Method::ALL.into_iter().map(Some).collect(),
-        None => vec![None],
+    match (path, path.default_method()) {
+        (_, Some(_)) => Method::ALL.into_iter().map(Some).collect(),
+        (Path::Irradiance, None) => vec![None, Some(Method::Eq11)],
+        (_, None) => vec![None],
     }
 }
 
@@ -323,9 +445,7 @@ fn every_path_emits_valid_wgsl_of_exactly_what_shade_reaches_with_the_irs_counts
     for path in Path::ALL {
         for method in path_methods(path) {
             // Every band count of the report for the default method, fewer for the others.
-            let all_bands: &[u32] = if path == Path::Irradiance {
-                &[3]
-            } else if method == path.default_method() {
+            let all_bands: &[u32] = if method == path.default_method() {
                 &[1, 3, 5, 7, 9]
             } else {
                 &[1, 3, 5]
@@ -396,8 +516,16 @@ fn shade_signatures_are_documented_ones() {
         format!("fn sh_shade(l: {k}, v: {k}, n: vec3<f32>, {tail}")
     );
     assert_eq!(
+        signature(Path::Transfer, None),
+        format!("fn sh_shade(t: {k}, {tail}")
+    );
+    assert_eq!(
         signature(Path::Irradiance, None),
         format!("fn sh_shade(l: {k}, n: vec3<f32>, albedo: f32) -> f32 {{")
+    );
+    assert_eq!(
+        signature(Path::Irradiance, Some(Method::Eq11)),
+        format!("fn sh_shade(l: {k}, albedo: f32) -> f32 {{")
     );
 }
 
@@ -407,8 +535,8 @@ fn invalid_combinations_are_one_line_errors() {
         (
             Path::Irradiance,
             None,
-            5,
-            "path irradiance supports 3 bands only, got 5",
+            17,
+            "path irradiance supports 1 to 16 bands, got 17",
         ),
         (
             Path::Prt,
@@ -420,7 +548,7 @@ fn invalid_combinations_are_one_line_errors() {
             Path::Irradiance,
             Some(Method::Eq5),
             3,
-            "path irradiance takes no method, got eq5",
+            "path irradiance takes no method or eq11 (L in the normal frame), got eq5",
         ),
         (
             Path::CosLight,
@@ -482,8 +610,8 @@ fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
     assert!(!library.contains("fn sh_shade("));
     for (args, message) in [
         (
-            vec!["emit", "--bands", "5", "--path", "irradiance"],
-            "shgen: error: path irradiance supports 3 bands only, got 5\n",
+            vec!["emit", "--bands", "10", "--path", "prt"],
+            "shgen: error: path prt supports 1 to 9 bands, got 10\n",
         ),
         (
             vec![

@@ -1,9 +1,12 @@
 //! `shgen scene` end to end: the example scenes' decisions, the emitted
 //! functions, and bad files.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use common::naga_count::reachable_from;
 use proptest::prelude::*;
 use shgen::backends::Lang;
 use shgen::generate::{self, Request};
@@ -14,6 +17,7 @@ use shgen::scene::{Format, parse};
 fn shgen(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_shgen"))
         .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .expect("shgen runs")
 }
@@ -42,17 +46,8 @@ fn run_scene(scene: &Path, out: &Path) -> serde_json::Value {
     serde_json::from_str(&report).unwrap()
 }
 
-fn strings(value: &serde_json::Value) -> Vec<String> {
-    value
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_str().unwrap().to_string())
-        .collect()
-}
-
-/// Checks that the WGSL holds exactly the report's functions and that
-/// those are the roots and what they reach.
+/// Checks that the WGSL holds exactly the report's functions, and that those
+/// are exactly what the shading function reaches.
 fn check_emitted_functions(report: &serde_json::Value, wgsl: &Path) {
     let text = std::fs::read_to_string(wgsl).unwrap();
     // naga_oil's directive is no WGSL.
@@ -68,38 +63,50 @@ fn check_emitted_functions(report: &serde_json::Value, wgsl: &Path) {
         .filter_map(|(_, f)| f.name.clone())
         .collect();
     emitted.sort();
-    let mut reported: Vec<String> = report["functions"]
+    let mut reported = function_names(report);
+    reported.sort();
+    assert_eq!(emitted, reported);
+    let shade = report["shading_function"].as_str().unwrap();
+    let shade = &shade[..shade.find('(').unwrap()];
+    assert_eq!(reachable_from(&module, shade), emitted);
+}
+
+fn function_names(report: &serde_json::Value) -> Vec<String> {
+    report["functions"]
         .as_array()
         .unwrap()
         .iter()
         .map(|f| f["name"].as_str().unwrap().to_string())
-        .collect();
-    reported.sort();
-    assert_eq!(emitted, reported);
-    for root in strings(&report["roots"]) {
-        assert!(emitted.contains(&root), "root {root} is emitted");
-    }
+        .collect()
 }
 
 fn decision(report: &serde_json::Value) -> (String, String, u64) {
     (
         report["path"].as_str().unwrap().to_string(),
-        report["method"].as_str().unwrap().to_string(),
+        report["method"].as_str().unwrap_or("none").to_string(),
         report["bands"].as_u64().unwrap(),
     )
 }
 
-fn function_ops(report: &serde_json::Value, name: &str) -> u64 {
-    let f = report["functions"]
+fn function_ops(report: &serde_json::Value, name: &str) -> serde_json::Value {
+    report["functions"]
         .as_array()
         .unwrap()
         .iter()
         .find(|f| f["name"] == name)
-        .unwrap_or_else(|| panic!("{name} is reported"));
-    ["mul", "add", "fma"]
+        .unwrap_or_else(|| panic!("{name} is reported"))["ops"]
+        .clone()
+}
+
+fn rmse_at(report: &serde_json::Value, bands: u64) -> f64 {
+    report["expected_rmse"]
+        .as_array()
+        .unwrap()
         .iter()
-        .map(|k| f["ops"][k].as_u64().unwrap())
-        .sum()
+        .find(|e| e["bands"] == bands)
+        .unwrap_or_else(|| panic!("no error at {bands} bands"))["rmse"]
+        .as_f64()
+        .unwrap()
 }
 
 #[test]
@@ -108,32 +115,92 @@ fn paper_scene_takes_the_magenta_path_at_nine_bands() {
     let report = run_scene(&example("paper.toml"), out.path());
     assert_eq!(decision(&report), ("magenta".into(), "eq11-rot".into(), 9));
     assert_eq!(
-        strings(&report["roots"]),
-        [
-            "sh_mul_cos_world",
-            "sh_normal_frame_angles",
-            "sh_diffuse_from_product",
-            "sh_eval",
-            "sh_dot"
-        ]
+        report["shading_function"],
+        "sh_shade(l, n, r, s, albedo, specular)"
     );
     check_emitted_functions(&report, &out.path().join("paper.wgsl"));
     assert!(out.path().join("paper.glsl").exists());
     // Eq. 11 at 9 bands: one multiply per non-zero entry of K.
-    assert_eq!(report["functions"][4]["ops"]["mul"], 377);
-    // The counts are those of the whole module for the same method and band count.
+    assert_eq!(function_ops(&report, "sh_mul_cos")["mul"], 377);
+    // The counts are those of `shgen ops` for the same method and band count.
     let request = Request {
         methods: vec![Method::Eq11Rot],
         ..Request::new(9, Lang::Wgsl)
     };
     let counts = OpCount::of_module(&generate::module(&request).unwrap());
-    assert_eq!(
-        function_ops(&report, "sh_mul_cos_world"),
-        counts["mul_cos_world"].total()
+    for name in ["mul_cos_world", "rotate_zxzxz", "mul_cos", "eval", "dot"] {
+        let reported: OpCount =
+            serde_json::from_value(function_ops(&report, &format!("sh_{name}"))).unwrap();
+        assert_eq!(reported, counts[name], "{name}");
+    }
+    assert_eq!(report["expected_rmse"].as_array().unwrap().len(), 1);
+    assert!(rmse_at(&report, 9) > 0.0);
+}
+
+#[test]
+fn paper_scene_with_max_rmse_gets_the_fewest_bands_that_shgen_bench_confirms() {
+    let out = tempfile::tempdir().unwrap();
+    let scene = example("paper-rmse.toml");
+    let report = run_scene(&scene, out.path());
+    let (path, method, bands) = decision(&report);
+    assert_eq!((path.as_str(), method.as_str()), ("magenta", "eq11-rot"));
+    assert!((2..=9).contains(&bands), "{bands}");
+    assert!(
+        report["measured_by"]
+            .as_str()
+            .unwrap()
+            .starts_with("shgen bench --scene")
     );
-    let errors = report["expected_rmse"].as_array().unwrap();
-    assert_eq!(errors.len(), 1);
-    assert!(errors[0]["rmse"].as_f64().unwrap() > 0.0);
+    assert_eq!(report["expected_rmse"].as_array().unwrap().len(), 9);
+    check_emitted_functions(&report, &out.path().join("paper-rmse.wgsl"));
+
+    // shgen bench on the same file, at the chosen band count and one fewer.
+    let bench_out = tempfile::tempdir().unwrap();
+    let band_list = format!("{},{bands}", bands - 1);
+    let output = shgen(&[
+        "bench",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--bands",
+        &band_list,
+        "--methods",
+        "eq11-rot",
+        "--out",
+        bench_out.path().to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(bench_out.path().join("results.json")).unwrap(),
+    )
+    .unwrap();
+    let measured = |b: u64| {
+        results["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["bands"] == b)
+            .unwrap()["rmse_x100"]
+            .as_f64()
+            .unwrap()
+            / 100.0
+    };
+    let max_rmse = 0.0025;
+    assert!(
+        measured(bands) <= max_rmse,
+        "{} at {bands} bands",
+        measured(bands)
+    );
+    assert!(
+        measured(bands - 1) > max_rmse,
+        "{} at {} bands",
+        measured(bands - 1),
+        bands - 1
+    );
+    assert_eq!(measured(bands), rmse_at(&report, bands));
 }
 
 #[test]
@@ -141,25 +208,29 @@ fn diffuse_environment_takes_the_irradiance_path_with_row_zero_of_k() {
     let out = tempfile::tempdir().unwrap();
     let report = run_scene(&example("environment.toml"), out.path());
     let (path, method, bands) = decision(&report);
-    assert_eq!((path.as_str(), method.as_str()), ("irradiance", "eq11-rot"));
-    assert!(bands >= 3);
-    // The RMSE shrinks to the target at the chosen band count.
-    let errors = report["expected_rmse"].as_array().unwrap();
-    assert_eq!(errors.last().unwrap()["bands"].as_u64().unwrap(), bands);
-    // The environment has 3 bands, so 3-band shading is exact up to the reference's rays.
-    assert!(errors.last().unwrap()["rmse"].as_f64().unwrap() < 1e-4);
-    assert!(errors[0]["rmse"].as_f64().unwrap() > 0.01);
-    let functions: Vec<&str> = report["functions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f["name"].as_str().unwrap())
-        .collect();
+    assert_eq!((path.as_str(), method.as_str()), ("irradiance", "none"));
+    assert_eq!(report["shading_function"], "sh_shade(l, n, albedo)");
+    // The fewest bands under max_rmse = 0.01, measured on the CPU (the bench
+    // has no environment light).
     assert!(
-        !functions.contains(&"sh_mul_cos"),
-        "no product: {functions:?}"
+        report["measured_by"]
+            .as_str()
+            .unwrap()
+            .starts_with("the CPU")
     );
-    assert!(!functions.contains(&"sh_triple"));
+    assert!(rmse_at(&report, bands) <= 0.01);
+    if bands > 1 {
+        assert!(rmse_at(&report, bands - 1) > 0.01);
+    }
+    // The environment has 3 bands, so 3-band shading is exact up to the reference's rays.
+    assert!(rmse_at(&report, 3) < 1e-4);
+    let mut functions = function_names(&report);
+    functions.sort();
+    assert_eq!(
+        functions,
+        ["sh_eval", "sh_irradiance", "sh_shade"],
+        "no product"
+    );
     check_emitted_functions(&report, &out.path().join("environment.wgsl"));
     assert!(out.path().join("environment.spv").exists());
 }
@@ -168,12 +239,12 @@ fn diffuse_environment_takes_the_irradiance_path_with_row_zero_of_k() {
 fn static_visibility_takes_the_prt_path() {
     let out = tempfile::tempdir().unwrap();
     let report = run_scene(&example("prt.toml"), out.path());
-    assert_eq!(decision(&report).0, "prt");
-    assert_eq!(decision(&report).2, 5);
+    assert_eq!(decision(&report), ("prt".into(), "none".into(), 5));
     assert_eq!(
-        strings(&report["roots"]),
-        ["prt_dot", "prt_triple", "prt_eval"]
+        report["shading_function"],
+        "prt_shade(l, t_vis, r, s, albedo, specular)"
     );
+    assert!(function_names(&report).contains(&"prt_triple".to_string()));
     check_emitted_functions(&report, &out.path().join("prt.wgsl"));
     assert!(out.path().join("prt.metal").exists());
 }
@@ -183,7 +254,12 @@ fn fully_dynamic_scene_takes_the_general_path() {
     let out = tempfile::tempdir().unwrap();
     let report = run_scene(&example("dynamic.toml"), out.path());
     assert_eq!(decision(&report), ("general".into(), "eq11-rot".into(), 4));
-    assert!(strings(&report["roots"]).contains(&"sh_triple".to_string()));
+    // Phong alone: no albedo and no diffuse term.
+    assert_eq!(
+        report["shading_function"],
+        "sh_shade(l, v, n, r, s, specular)"
+    );
+    assert!(function_names(&report).contains(&"sh_triple".to_string()));
     check_emitted_functions(&report, &out.path().join("dynamic.wgsl"));
     let wgsl = std::fs::read_to_string(out.path().join("dynamic.wgsl")).unwrap();
     assert!(wgsl.contains("#define_import_path scene::dynamic"));

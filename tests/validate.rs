@@ -207,12 +207,7 @@ fn a_gpu_result_that_loses_a_nan_fails() {
 #[test]
 fn every_path_shading_function_passes() {
     for path in Path::ALL {
-        let bands: Vec<u32> = if path == Path::Irradiance {
-            vec![3]
-        } else {
-            (2..=9).collect()
-        };
-        for bands in bands {
+        for bands in 1..=9 {
             let reports = run(&Subject::for_path(bands, path).unwrap());
             let shade = report(&reports, "shade");
             assert!(shade.pass, "{path:?} at {bands} bands: {shade:?}");

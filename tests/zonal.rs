@@ -1,4 +1,4 @@
-//! The run-time zonal helpers (cap, Phong lobe, ZH rotation), R&H irradiance
+//! The run-time zonal helpers (cap, Phong lobe, ZH rotation), the irradiance
 //! and the division they need, run by the f64 interpreter after the exact
 //! passes and compared with independent quadrature.
 
@@ -13,13 +13,19 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use shgen::exact::{Radical, coefficient_count};
 use shgen::ir::{FunctionBuilder, Interpreter, Module, Op, OpCount, Operand, Ty};
-use shgen::methods::{cap_zh, eval, irradiance_constants, irradiance_rh, phong_zh, zh_rotate};
+use shgen::methods::{
+    cap_zh, diffuse_local, eval, irradiance, irradiance_constants, mul_cos, phong_zh, zh_rotate,
+};
 use shgen::passes::{Options, optimize, optimize_module};
 
-fn interpreter(functions: Vec<shgen::ir::Function>) -> Interpreter {
+fn optimised(functions: Vec<shgen::ir::Function>) -> Module {
     let mut module = Module::default();
     functions.into_iter().for_each(|f| module.add(f));
-    Interpreter::new(&optimize_module(&module, Options::default()))
+    optimize_module(&module, Options::default())
+}
+
+fn interpreter(functions: Vec<shgen::ir::Function>) -> Interpreter {
+    Interpreter::new(&optimised(functions))
 }
 
 #[test]
@@ -270,18 +276,56 @@ fn irradiance_constants_are_exact_and_round_to_the_published_ones() {
 }
 
 #[test]
-fn irradiance_rh_is_the_clamped_cosine_integral_at_three_bands() {
-    let run = interpreter(vec![irradiance_rh()]);
+fn irradiance_is_the_clamped_cosine_integral_at_every_band_count() {
     let mut random = Random(9);
+    for bands in [1, 2, 3, 5, 8] {
+        let run = interpreter(vec![eval(bands), irradiance(bands)]);
+        let count = (bands * bands) as usize;
+        for _ in 0..10 {
+            let l = random.vector(count);
+            let n = random.unit();
+            let got = run.run("irradiance", &[l.clone(), n.to_vec()]).unwrap()[0];
+            let want = reference::hemisphere_about(n, bands).integrate(|w| {
+                reference::sh_value_f64(&l, w) * (n[0] * w[0] + n[1] * w[1] + n[2] * w[2])
+            });
+            assert!(
+                (got - want).abs() < 1e-12 * (1.0 + want.abs()),
+                "{bands} bands, n {n:?}: {got} vs {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn irradiance_at_three_bands_is_ramamoorthi_and_hanrahans_quadratic_form() {
+    // E(n) with the published c1…c5 and the Condon–Shortley signs of our basis.
+    let [c1, c2, c3, c4, c5] = [0.429043, 0.511664, 0.743125, 0.886227, 0.247708];
+    let run = interpreter(vec![eval(3), irradiance(3)]);
+    let mut random = Random(10);
     for _ in 0..50 {
         let l = random.vector(9);
-        let n = random.unit();
-        let got = run.run("irradiance_rh", &[l.clone(), n.to_vec()]).unwrap()[0];
-        let want = reference::hemisphere_about(n, 3).integrate(|w| {
-            reference::sh_value_f64(&l, w) * (n[0] * w[0] + n[1] * w[1] + n[2] * w[2])
-        });
-        assert!((got - want).abs() < 1e-13, "n {n:?}: {got} vs {want}");
+        let [x, y, z] = random.unit();
+        let got = run.run("irradiance", &[l.clone(), vec![x, y, z]]).unwrap()[0];
+        let want = c1 * l[8] * (x * x - y * y) + c3 * l[6] * z * z + c4 * l[0] - c5 * l[6]
+            + 2.0 * c1 * (l[4] * x * y - l[7] * x * z - l[5] * y * z)
+            + 2.0 * c2 * (-l[3] * x - l[1] * y + l[2] * z);
+        assert!((got - want).abs() < 5e-5, "{got} vs {want}");
     }
+}
+
+#[test]
+fn diffuse_local_is_row_zero_of_k_times_sqrt_4pi() {
+    let bands = 5;
+    let run = interpreter(vec![mul_cos(bands), diffuse_local(bands)]);
+    let mut random = Random(11);
+    let l = random.vector(25);
+    let t = run.run("mul_cos", std::slice::from_ref(&l)).unwrap();
+    let d = run.run("diffuse_local", &[l]).unwrap()[0];
+    let want = (4.0 * std::f64::consts::PI).sqrt() * t[0];
+    assert!((d - want).abs() < 1e-12, "{d} vs {want}");
+    // At 3 bands: K_00, K_20 and K_60, one multiply each.
+    let count = shgen::ir::OpCount::of_module(&optimised(vec![diffuse_local(3)]))["diffuse_local"];
+    assert_eq!((count.mul, count.add), (3, 2));
 }
 
 #[test]
@@ -293,7 +337,8 @@ fn the_helpers_emit_valid_wgsl_with_the_irs_counts() {
             cap_zh(bands),
             phong_zh(bands),
             zh_rotate(bands),
-            irradiance_rh(),
+            irradiance(bands),
+            diffuse_local(bands),
         ] {
             module.add(f);
         }

@@ -23,7 +23,7 @@ use crate::methods::Method;
 
 pub use image::Image;
 pub use report::markdown;
-pub use scene::{Scene, phong_zonal};
+pub use scene::{Light, Material, Scene, Sphere, phong_zonal};
 
 use shader::Kernel;
 
@@ -106,6 +106,30 @@ pub struct Options {
     pub progress: bool,
     /// The scene to render; [`Scene::standard`] when absent.
     pub scene: Option<Scene>,
+}
+
+/// The default image: small enough for the whole default run to take well
+/// under 3 minutes on lavapipe.
+pub const DEFAULT_WIDTH: u32 = 128;
+pub const DEFAULT_HEIGHT: u32 = 72;
+pub const DEFAULT_SEED: u32 = 1;
+
+impl Default for Options {
+    /// The default run: bands 3, 5, 7, 9, every series, the built-in scene.
+    fn default() -> Self {
+        Options {
+            bands: vec![3, 5, 7, 9],
+            series: Series::all(),
+            width: DEFAULT_WIDTH,
+            height: DEFAULT_HEIGHT,
+            out: PathBuf::from("shgen-bench"),
+            adapter: AdapterChoice::Auto,
+            seed: DEFAULT_SEED,
+            check_seed: None,
+            progress: false,
+            scene: None,
+        }
+    }
 }
 
 /// Why the bench failed. Displays as one line.

@@ -2,11 +2,6 @@
 
 use serde::Serialize;
 
-use crate::scene::{self, Frame};
-
-/// How far from the origin `Scene::lit_by` puts a described light.
-pub const DESCRIPTION_LIGHT_DISTANCE: f64 = 20.0;
-
 /// Spheres on the ground plane z = 0 (z is up), lit by spherical lights.
 #[derive(Clone, Debug, Serialize)]
 pub struct Scene {
@@ -81,79 +76,6 @@ impl Scene {
             lights: vec![light([0.0, 2.4, 1.6], 0.5, [40.0, 40.0, 40.0])],
             ..Scene::standard()
         }
-    }
-
-    /// The built-in geometry under the spherical lights and with the BRDF of
-    /// a `shgen scene` description. Its lights are caps seen from the origin,
-    /// so each one sits at [`DESCRIPTION_LIGHT_DISTANCE`] along its direction
-    /// with the radius that keeps its solid angle there. The spheres take the
-    /// lowest, the geometric mean and the highest Phong exponent, the ground
-    /// the lowest.
-    pub fn lit_by(description: &scene::Scene) -> Result<Scene, String> {
-        let name = description.source.display().to_string();
-        let unsupported = if !description.directional.is_empty() {
-            Some("directional lights")
-        } else if !description.environment.is_empty() {
-            Some("an environment light")
-        } else if description.light_frame == Frame::Local {
-            Some("lights in the normal frame")
-        } else if description.spherical.is_empty() {
-            Some("no spherical light")
-        } else {
-            None
-        };
-        if let Some(what) = unsupported {
-            return Err(format!(
-                "{name}: bench renders world-frame spherical lights only, the scene has {what}"
-            ));
-        }
-        let specular = match &description.phong {
-            Some(p) if p.specular.iter().any(|&c| c != p.specular[0]) => {
-                return Err(format!(
-                    "{name}: bench needs the same Phong specular in every channel, got {:?}",
-                    p.specular
-                ));
-            }
-            Some(p) => p.specular[0] as f32,
-            None => 0.0,
-        };
-        let albedo = description
-            .lambert
-            .as_ref()
-            .map_or([0.0; 3], |l| l.albedo.map(|c| c as f32));
-        let (low, high) = description
-            .phong
-            .as_ref()
-            .map_or((1.0, 1.0), |p| (p.exponent_min, p.exponent_max));
-        let materials = [low, (low * high).sqrt(), high]
-            .map(|s| material(albedo, specular, s as f32))
-            .to_vec();
-        let lights = description
-            .spherical
-            .iter()
-            .map(|l| {
-                light(
-                    l.direction.map(|c| (c * DESCRIPTION_LIGHT_DISTANCE) as f32),
-                    (l.sin_half_angle * DESCRIPTION_LIGHT_DISTANCE) as f32,
-                    l.radiance.map(|c| c as f32),
-                )
-            })
-            .collect();
-        let standard = Scene::standard();
-        let spheres = standard
-            .spheres
-            .into_iter()
-            .zip(0..)
-            .map(|(s, material)| Sphere { material, ..s })
-            .collect();
-        Ok(Scene {
-            name,
-            spheres,
-            ground_material: 0,
-            lights,
-            materials,
-            ..Scene::standard()
-        })
     }
 
     /// The frame uniform (see `Frame` in templates/bench.wgsl).

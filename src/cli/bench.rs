@@ -3,7 +3,7 @@
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
-use crate::bench::{self, Options, Scene, Series};
+use crate::bench::{self, Options, Series};
 use crate::gpu::AdapterChoice;
 use crate::methods::Method;
 
@@ -19,10 +19,10 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_value = "all", value_parser = parse_series)]
     methods: Vec<Vec<Series>>,
     /// Image width in pixels (the paper: 1920).
-    #[arg(long, default_value_t = 128)]
+    #[arg(long, default_value_t = bench::DEFAULT_WIDTH)]
     width: u32,
     /// Image height in pixels (the paper: 968).
-    #[arg(long, default_value_t = 72)]
+    #[arg(long, default_value_t = bench::DEFAULT_HEIGHT)]
     height: u32,
     /// Output folder; the reference is cached there.
     #[arg(long, default_value = "shgen-bench")]
@@ -31,7 +31,7 @@ pub struct Args {
     #[arg(long)]
     adapter: Option<String>,
     /// Seed of the reference's jitter.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = bench::DEFAULT_SEED)]
     seed: u32,
     /// Also render the reference with this seed and report its distance to the first.
     #[arg(long)]
@@ -81,7 +81,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Some(path) => Some(
             crate::scene::load(path)
                 .map_err(|e| Failure::usage(e.0))
-                .and_then(|d| Scene::lit_by(&d).map_err(Failure::usage))?,
+                .and_then(|d| crate::scene::bench_scene(&d).map_err(Failure::usage))?,
         ),
         None => None,
     };

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use crate::backends::{Lang, Output};
 use crate::brackets::MAX_BANDS;
 use crate::generate::{self, Request};
-use crate::methods::paths::Path;
+use crate::methods::paths::{Path, Terms};
 
 use super::{Failure, MethodSelection, parse_bands, write_output};
 
@@ -56,6 +56,7 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
         bands: args.bands,
         methods,
         path: args.path,
+        terms: Terms::BOTH,
         lang: args.lang,
         prefix: args.prefix.clone(),
         import_path: args.import_path.clone(),

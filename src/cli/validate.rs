@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long)]
     report: Option<PathBuf>,
     /// Also validate the `shade` function of these Fig. 3 paths (or `all`)
-    /// with their default methods, from 2 bands up (irradiance: 3 only).
+    /// with their default methods, at the band counts each supports.
     #[arg(long, value_parser = parse_path, value_delimiter = ',')]
     path: Vec<Vec<Path>>,
 }
@@ -75,10 +75,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         let reports = validate::validate(&gpus, &subject, &|r| println!("{}", table_line(r)))
             .map_err(fail)?;
         functions.extend(reports);
-        let paths = args.path.iter().flatten().filter(|p| match p {
-            Path::Irradiance => bands == 3,
-            _ => bands >= 2,
-        });
+        let paths = args
+            .path
+            .iter()
+            .flatten()
+            .filter(|p| bands <= p.max_bands(p.default_method()));
         for &path in paths {
             let subject = Subject::for_path(bands, path).map_err(fail)?;
             let mut reports = validate::validate(&gpus, &subject, &|r| {

@@ -1,5 +1,5 @@
 use std::sync::mpsc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use wgpu::util::DeviceExt;
 
@@ -337,12 +337,17 @@ impl Gpu {
         for staging in &staged {
             let sender = sender.clone();
             staging.map_async(wgpu::MapMode::Read, .., move |result| {
-                // The receiver outlives every callback: they all run inside `wait` below.
+                // After a timeout below the receiver is gone, and the result with it.
                 let _ = sender.send(result);
             });
         }
         self.wait()?;
-        let mapped = receiver.try_iter().filter(Result::is_ok).count();
+        // Another thread's poll on this device may have taken the callbacks
+        // and be about to run them, so wait for each one rather than peek.
+        let mapped = (0..staged.len())
+            .map_while(|_| receiver.recv_timeout(MAP_TIMEOUT).ok())
+            .filter(Result::is_ok)
+            .count();
         if mapped == staged.len() {
             Ok(())
         } else {
@@ -372,6 +377,9 @@ impl Gpu {
             .collect()
     }
 }
+
+/// How long read-back may lag the end of the work before it counts as lost.
+const MAP_TIMEOUT: Duration = Duration::from_secs(60);
 
 fn storage_type(read_only: bool) -> wgpu::BufferBindingType {
     wgpu::BufferBindingType::Storage { read_only }

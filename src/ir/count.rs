@@ -1,12 +1,12 @@
 use std::collections::HashMap;
 use std::ops::{Add, Mul};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{Module, Op};
 
 /// Arithmetic operations of a function, its callees included.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct OpCount {
     pub mul: u64,
     /// Additions and subtractions.
@@ -14,7 +14,7 @@ pub struct OpCount {
     pub fma: u64,
     /// Divisions: only run-time quotients, since constant ones fold exactly.
     /// Left out of JSON when zero, so division-free counts keep their shape.
-    #[serde(skip_serializing_if = "is_zero")]
+    #[serde(default, skip_serializing_if = "is_zero")]
     pub div: u64,
 }
 

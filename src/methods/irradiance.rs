@@ -1,11 +1,12 @@
-//! Ramamoorthi & Hanrahan's irradiance (2001): E(n) = Σ_{l≤2} Â_l·L_lm·Y_lm(n)
-//! as their quadratic form in n, with exact constants.
+//! The diffuse term alone: the irradiance E(n) = Σ_lm Â_l·L_lm·Y_lm(n) at any
+//! band count (Ramamoorthi & Hanrahan 2001 at 3 bands), and row 0 of K in the
+//! normal frame.
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
-use crate::brackets::clamped_cosine_convolution;
-use crate::exact::{Harmonic, Radical, index};
+use crate::brackets::{self, clamped_cosine_convolution};
+use crate::exact::{Harmonic, Radical, coefficient_count, degree_order};
 use crate::ir::{Function, FunctionBuilder, Ty};
 
 /// Â_l times the exact coefficient of x^a·y^b·z^c in Y_lm.
@@ -37,45 +38,53 @@ pub fn irradiance_constants() -> [Radical; 5] {
     ]
 }
 
-/// `irradiance_rh(l: array<f32, 9>, n: vec3) -> f32`: E(n) = ∫ L·max(0, n·ω) dω
-/// for L at 3 bands (world frame) and a unit normal n, as
-/// E = c1·L22·(x²−y²) + c3·L20·z² + c4·L00 − c5·L20
-///   + 2c1·(L2−2·xy − L21·xz − L2−1·yz) + 2c2·(−L11·x − L1−1·y + L10·z).
+/// The name of [`irradiance`].
+pub const IRRADIANCE: &str = "irradiance";
+
+/// The name of [`diffuse_local`].
+pub const DIFFUSE_LOCAL: &str = "diffuse_local";
+
+/// `irradiance(l: array<f32, K>, n: vec3) -> f32`: E(n) = ∫ L·max(0, n·ω) dω
+/// = Σ_lm Â_l·L_lm·Y_lm(n) for L at N bands in the world frame.
 ///
-/// The minus signs on L21, L2−1, L11 and L1−1 are the Condon–Shortley phase
-/// of our harmonics; R&H's basis has none, so theirs read plus.
-pub fn irradiance_rh() -> Function {
-    let [c1, c2, c3, c4, c5] = irradiance_constants();
-    let two = Radical::from_integer(2);
-    let (two_c1, two_c2) = (c1.mul(&two), c2.mul(&two));
+/// This is row 0 of K rotated to n: by the addition theorem the zonal
+/// coefficient l of L in the normal frame is √(4π/(2l+1))·Σ_m L_lm·Y_lm(n).
+/// At 3 bands it is Ramamoorthi and Hanrahan's irradiance, whose c1…c5 are
+/// [`irradiance_constants`].
+pub fn irradiance(bands: u32) -> Function {
     let mut f = FunctionBuilder::new(
-        "irradiance_rh",
-        "Irradiance E(n) = ∫ L·max(0, n·ω) dω at 3 bands (Ramamoorthi & Hanrahan 2001, exact constants).",
+        IRRADIANCE,
+        "Irradiance E(n) = ∫ L·max(0, n·ω) dω = Σ_lm Â_l·L_lm·Y_lm(n) (row 0 of Eq. 11 rotated to n).",
     );
-    let l = f.param("l", Ty::Array(9));
+    let count = coefficient_count(bands);
+    let l = f.param("l", Ty::Array(count));
     let n = f.param("n", Ty::Vec3);
-    let coefficient = |lm: (u32, i32)| l[index(lm.0, lm.1)].clone();
-    let [x, y, z] = [n[0].clone(), n[1].clone(), n[2].clone()];
-    let xx = f.mul(x.clone(), x.clone());
-    let yy = f.mul(y.clone(), y.clone());
-    let zz = f.mul(z.clone(), z.clone());
-    let xy = f.mul(x.clone(), y.clone());
-    let xz = f.mul(x.clone(), z.clone());
-    let yz = f.mul(y.clone(), z.clone());
-    let xx_minus_yy = f.sub(xx, yy);
-    let mut product = |lm: (u32, i32), monomial| f.mul(coefficient(lm), monomial);
-    let terms = vec![
-        (c1, product((2, 2), xx_minus_yy)),
-        (c3, product((2, 0), zz)),
-        (c4, coefficient((0, 0))),
-        (c5.neg(), coefficient((2, 0))),
-        (two_c1.clone(), product((2, -2), xy)),
-        (two_c1.neg(), product((2, 1), xz)),
-        (two_c1.neg(), product((2, -1), yz)),
-        (two_c2.neg(), product((1, 1), x)),
-        (two_c2.neg(), product((1, -1), y)),
-        (two_c2, product((1, 0), z)),
-    ];
+    let y = f.call("eval", vec![n], Ty::Array(count));
+    let mut terms = Vec::new();
+    for i in 0..count {
+        let convolution = clamped_cosine_convolution(degree_order(i).0);
+        if !convolution.is_zero() {
+            terms.push((convolution, f.mul(l[i].clone(), y[i].clone())));
+        }
+    }
     let e = f.linear(terms);
     f.finish(Ty::Scalar, vec![e])
+}
+
+/// `diffuse_local(l: array<f32, K>) -> f32`: D = √(4π)·Σ_i K_i0 L_i for L in
+/// the normal frame, row 0 of K with the factor of Eq. 9 folded in.
+pub fn diffuse_local(bands: u32) -> Function {
+    let mut f = FunctionBuilder::new(
+        DIFFUSE_LOCAL,
+        "D = ∫ L·cos⁺ dω = √(4π)·Σ_i K_i0 L_i in the normal frame (row 0 of Eq. 11, Eq. 9).",
+    );
+    let l = f.param("l", Ty::Array(coefficient_count(bands)));
+    let scale = brackets::diffuse_from_product();
+    let terms = brackets::clamped_cosine_local(bands)
+        .into_iter()
+        .filter(|e| e.k == 0)
+        .map(|e| (e.value.mul(&scale), l[e.i].clone()))
+        .collect();
+    let d = f.linear(terms);
+    f.finish(Ty::Scalar, vec![d])
 }

@@ -12,7 +12,7 @@ use serde::Serialize;
 use crate::ir::{Function, Module};
 
 pub use eval::{emit_eval, eval};
-pub use irradiance::{irradiance_constants, irradiance_rh};
+pub use irradiance::{DIFFUSE_LOCAL, IRRADIANCE, diffuse_local, irradiance, irradiance_constants};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,

@@ -21,7 +21,11 @@
 //! | `prt` | `l, t_vis, r, s, albedo, specular` | L ⊗ t_vis, t_vis = P_N[V·cos⁺] |
 //! | `cos-light` | `t, v, r, s, albedo, specular` | t ⊗ V, t = P_N[L·cos⁺] |
 //! | `general` | `l, v, n, r, s, albedo, specular` (`l, v, r, …` for eq11) | method(L ⊗ V, n) |
-//! | `irradiance` | `l: array<f32, 9>, n, albedo` | none: ρ_d/π·E(n), diffuse only |
+//! | `transfer` | `t, r, s, albedo, specular` | t = P_N[L·cos⁺] precomputed, no visibility |
+//! | `irradiance` | `l, n, albedo` (`l, albedo` for eq11) | none: ρ_d/π·E(n), diffuse only |
+//!
+//! [`Terms`] drops the diffuse or the specular term with its inputs: without
+//! the specular term, prt and cos-light need no product, D = a·b.
 //!
 //! Frames: with eq11-rot, `l` (and `v`) and `r` are in the world frame, and
 //! `shade` rotates both into the normal frame of n. With eq11 everything is
@@ -37,7 +41,7 @@ use crate::brackets;
 use crate::exact::{Radical, coefficient_count};
 use crate::ir::{Function, FunctionBuilder, Module, Ty};
 
-use super::irradiance::irradiance_rh;
+use super::irradiance::{DIFFUSE_LOCAL, IRRADIANCE, diffuse_local, irradiance};
 use super::rotation::{normal_frame_angles, rotate_direction};
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
@@ -57,8 +61,24 @@ pub enum Path {
     CosLight,
     /// L, V and cos all separate.
     General,
-    /// Ramamoorthi & Hanrahan's irradiance: diffuse only, 3 bands.
+    /// The cosine packed with the light and no visibility: T precomputed.
+    Transfer,
+    /// The diffuse term alone, E(n) from row 0 of K (Ramamoorthi & Hanrahan at 3 bands).
     Irradiance,
+}
+
+/// The terms of L_o = ρ_d/π·D + k_s·S that `shade` computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Terms {
+    pub diffuse: bool,
+    pub specular: bool,
+}
+
+impl Terms {
+    pub const BOTH: Terms = Terms {
+        diffuse: true,
+        specular: true,
+    };
 }
 
 /// Why a path cannot be built as asked.
@@ -72,11 +92,12 @@ impl fmt::Display for PathError {
 }
 
 impl Path {
-    pub const ALL: [Path; 5] = [
+    pub const ALL: [Path; 6] = [
         Path::Magenta,
         Path::Prt,
         Path::CosLight,
         Path::General,
+        Path::Transfer,
         Path::Irradiance,
     ];
 
@@ -87,6 +108,7 @@ impl Path {
             Path::Prt => "prt",
             Path::CosLight => "cos-light",
             Path::General => "general",
+            Path::Transfer => "transfer",
             Path::Irradiance => "irradiance",
         }
     }
@@ -94,37 +116,45 @@ impl Path {
     /// The method used when none is given: eq11-rot for the paths that
     /// multiply by the cosine at run time (world-frame input, exact cosine,
     /// the fewest operations of the world-frame methods), none for the others.
+    /// Irradiance takes eq11 alone, for L in the normal frame.
     pub fn default_method(self) -> Option<Method> {
         match self {
             Path::Magenta | Path::General => Some(Method::Eq11Rot),
-            Path::Prt | Path::CosLight | Path::Irradiance => None,
+            Path::Prt | Path::CosLight | Path::Transfer | Path::Irradiance => None,
+        }
+    }
+
+    /// The most bands of this path with `method`.
+    pub fn max_bands(self, method: Option<Method>) -> u32 {
+        match (self, method) {
+            (Path::Magenta | Path::Irradiance, Some(m)) => m.max_bands(),
+            (Path::General, Some(m)) => m.max_bands().min(TRIPLE_MAX_BANDS),
+            (Path::Transfer | Path::Irradiance, None) => brackets::MAX_BANDS,
+            _ => TRIPLE_MAX_BANDS,
         }
     }
 
     /// The method this path runs with at `bands`, after checking that the
     /// combination exists.
     pub fn resolve(self, bands: u32, method: Option<Method>) -> Result<Option<Method>, PathError> {
-        let method = match (self.default_method(), method) {
-            (None, Some(m)) => {
+        let method = match (self, self.default_method(), method) {
+            (Path::Irradiance, _, Some(Method::Eq11)) => Some(Method::Eq11),
+            (Path::Irradiance, _, Some(m)) => {
+                return Err(PathError(format!(
+                    "path irradiance takes no method or eq11 (L in the normal frame), got {}",
+                    m.name()
+                )));
+            }
+            (_, None, Some(m)) => {
                 return Err(PathError(format!(
                     "path {} takes no method, got {}",
                     self.name(),
                     m.name()
                 )));
             }
-            (default, given) => given.or(default),
+            (_, default, given) => given.or(default),
         };
-        let high = match (self, method) {
-            (Path::Irradiance, _) if bands == 3 => return Ok(None),
-            (Path::Irradiance, _) => {
-                return Err(PathError(format!(
-                    "path irradiance supports 3 bands only, got {bands}"
-                )));
-            }
-            (Path::Magenta, Some(m)) => m.max_bands(),
-            (Path::General, Some(m)) => m.max_bands().min(TRIPLE_MAX_BANDS),
-            _ => TRIPLE_MAX_BANDS,
-        };
+        let high = self.max_bands(method);
         if !(1..=high).contains(&bands) {
             let with = method.map_or(String::new(), |m| format!(" with method {}", m.name()));
             return Err(PathError(format!(
@@ -140,46 +170,86 @@ impl Path {
 /// reaches, unoptimised. `method` (for magenta and general) defaults to
 /// [`Path::default_method`].
 pub fn shading_module(bands: u32, path: Path, method: Option<Method>) -> Result<Module, PathError> {
+    shading_module_with(bands, path, method, Terms::BOTH)
+}
+
+/// [`shading_module`] computing only `terms`; irradiance is diffuse only.
+pub fn shading_module_with(
+    bands: u32,
+    path: Path,
+    method: Option<Method>,
+    terms: Terms,
+) -> Result<Module, PathError> {
     let method = path.resolve(bands, method)?;
+    let terms = match (path, terms) {
+        (
+            _,
+            Terms {
+                diffuse: false,
+                specular: false,
+            },
+        ) => {
+            return Err(PathError(
+                "shade needs the diffuse or the specular term".into(),
+            ));
+        }
+        (Path::Irradiance, Terms { specular: true, .. }) => Terms {
+            diffuse: true,
+            specular: false,
+        },
+        _ => terms,
+    };
     let mut module = Module::default();
     for f in [eval(bands), dot(bands), phong_zh(bands), zh_rotate(bands)] {
         module.add(f);
     }
-    if matches!(path, Path::Prt | Path::CosLight | Path::General) {
+    if matches!(path, Path::Prt | Path::CosLight | Path::General) && bands <= TRIPLE_MAX_BANDS {
         module.add(triple(bands));
+    }
+    if path == Path::Irradiance {
+        module.add(irradiance(bands));
+        module.add(diffuse_local(bands));
+    } else {
+        for f in method.map_or_else(Vec::new, |m| m.functions(bands)) {
+            module.add(f);
+        }
     }
     if method == Some(Method::Eq11Rot) {
         module.add_native(normal_frame_angles());
         module.add(rotate_direction());
     }
-    for f in method.map_or_else(Vec::new, |m| m.functions(bands)) {
-        module.add(f);
-    }
-    if path == Path::Irradiance {
-        module.add(irradiance_rh());
-    }
-    module.add(shade(bands, path, method));
+    module.add(shade(bands, path, method, terms));
     Ok(module.reachable_from(&["shade"]))
 }
 
-fn shade(bands: u32, path: Path, method: Option<Method>) -> Function {
-    let mut f = FunctionBuilder::new("shade", doc(path, method));
+fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
+    let mut f = FunctionBuilder::new("shade", doc(path, method, terms));
     let inv_pi = Radical::pi_power(-2);
+    let k = Ty::Array(coefficient_count(bands));
     if path == Path::Irradiance {
-        let l = f.param("l", Ty::Array(9));
-        let n = f.param("n", Ty::Vec3);
-        let albedo = f.param("albedo", Ty::Scalar).remove(0);
-        let e = f.call("irradiance_rh", vec![l, n], Ty::Scalar).remove(0);
-        let diffuse = f.mul(albedo, e);
-        let radiance = f.linear(vec![(inv_pi, diffuse)]);
+        let l = f.param("l", k);
+        let e = match method {
+            Some(_) => {
+                let albedo = f.param("albedo", Ty::Scalar).remove(0);
+                let d = f.call(DIFFUSE_LOCAL, vec![l], Ty::Scalar).remove(0);
+                f.mul(albedo, d)
+            }
+            None => {
+                let n = f.param("n", Ty::Vec3);
+                let albedo = f.param("albedo", Ty::Scalar).remove(0);
+                let e = f.call(IRRADIANCE, vec![l, n], Ty::Scalar).remove(0);
+                f.mul(albedo, e)
+            }
+        };
+        let radiance = f.linear(vec![(inv_pi, e)]);
         return f.finish(Ty::Scalar, vec![radiance]);
     }
-    let k = Ty::Array(coefficient_count(bands));
     let (first, second) = match path {
         Path::Magenta => ("l", None),
         Path::Prt => ("l", Some("t_vis")),
         Path::CosLight => ("t", Some("v")),
         Path::General => ("l", Some("v")),
+        Path::Transfer => ("t", None),
         Path::Irradiance => unreachable!("built above"),
     };
     let first = f.param(first, k);
@@ -187,51 +257,81 @@ fn shade(bands: u32, path: Path, method: Option<Method>) -> Function {
     let normal = method
         .filter(|m| *m != Method::Eq11)
         .map(|_| f.param("n", Ty::Vec3));
-    let r = f.param("r", Ty::Vec3);
-    let s = f.param("s", Ty::Scalar);
-    let albedo = f.param("albedo", Ty::Scalar).remove(0);
-    let weight = f.param("specular", Ty::Scalar).remove(0);
+    let lobe_inputs = terms
+        .specular
+        .then(|| (f.param("r", Ty::Vec3), f.param("s", Ty::Scalar)));
+    let albedo = terms
+        .diffuse
+        .then(|| f.param("albedo", Ty::Scalar).remove(0));
+    let weight = terms
+        .specular
+        .then(|| f.param("specular", Ty::Scalar).remove(0));
+    if let (None, Some(packed), false) = (method, second.clone(), terms.specular) {
+        // D = ∫ a·b dω = a·b, no product (Eq. 4).
+        let d = f.call("dot", vec![first, packed], Ty::Scalar);
+        let diffuse = f.mul(albedo.expect("the diffuse term"), d[0].clone());
+        let radiance = f.linear(vec![(inv_pi, diffuse)]);
+        return f.finish(Ty::Scalar, vec![radiance]);
+    }
     let product = match second {
         Some(second) => f.call("triple", vec![first, second], k),
         None => first,
     };
+    let mut radiance = Vec::new();
     // T, and r in T's frame.
     let (t, r) = match (method, normal) {
-        (None, _) => (product, r),
-        (Some(Method::Eq11), _) => (f.call("mul_cos", vec![product], k), r),
+        (None, _) => (product, lobe_inputs.as_ref().map(|(r, _)| r.clone())),
+        (Some(Method::Eq11), _) => (
+            f.call("mul_cos", vec![product], k),
+            lobe_inputs.as_ref().map(|(r, _)| r.clone()),
+        ),
         (Some(Method::Eq11Rot), Some(n)) => {
             let angles = f.call("normal_frame_angles", vec![n], Ty::Vec4);
             let t = f.call("mul_cos_world", vec![product, angles.clone()], k);
-            (t, f.call("rotate_direction", vec![r, angles], Ty::Vec3))
+            let r = lobe_inputs
+                .as_ref()
+                .map(|(r, _)| f.call("rotate_direction", vec![r.clone(), angles], Ty::Vec3));
+            (t, r)
         }
-        (Some(m), Some(n)) => (f.call(m.function_name(), vec![product, n], k), r),
+        (Some(m), Some(n)) => (
+            f.call(m.function_name(), vec![product, n], k),
+            lobe_inputs.as_ref().map(|(r, _)| r.clone()),
+        ),
         (Some(_), None) => unreachable!("every method but eq11 takes n"),
     };
-    let z = f.call("phong_zh", vec![s], Ty::Array(bands as usize));
-    let lobe = f.call("zh_rotate", vec![z, r], k);
-    let specular = f.call("dot", vec![t.clone(), lobe], Ty::Scalar).remove(0);
-    // Eq. 9: ρ_d/π·D = ρ_d·(√(4π)/π)·T_0.
-    let diffuse = f.mul(albedo, t[0].clone());
-    let weighted = f.mul(weight, specular);
-    let radiance = f.linear(vec![
-        (brackets::diffuse_from_product().mul(&inv_pi), diffuse),
-        (Radical::one(), weighted),
-    ]);
+    if let Some(albedo) = albedo {
+        // Eq. 9: ρ_d/π·D = ρ_d·(√(4π)/π)·T_0.
+        let diffuse = f.mul(albedo, t[0].clone());
+        radiance.push((brackets::diffuse_from_product().mul(&inv_pi), diffuse));
+    }
+    if let (Some((_, s)), Some(r), Some(weight)) = (lobe_inputs, r, weight) {
+        let z = f.call("phong_zh", vec![s], Ty::Array(bands as usize));
+        let lobe = f.call("zh_rotate", vec![z, r], k);
+        let specular = f.call("dot", vec![t, lobe], Ty::Scalar).remove(0);
+        radiance.push((Radical::one(), f.mul(weight, specular)));
+    }
+    let radiance = f.linear(radiance);
     f.finish(Ty::Scalar, vec![radiance])
 }
 
 /// One line for the emitted code: the path, its method and its inputs.
-fn doc(path: Path, method: Option<Method>) -> String {
+fn doc(path: Path, method: Option<Method>, terms: Terms) -> String {
     let with = method.map_or(String::new(), |m| format!(", method {}", m.name()));
     let inputs = match path {
         Path::Magenta => "L (SH of incident radiance) and cos separate, no visibility",
         Path::Prt => "L and t_vis = P_N[V·cos⁺] precomputed per vertex",
         Path::CosLight => "t = P_N[L·cos⁺] precomputed per light and visibility v",
         Path::General => "L, visibility v and cos separate",
-        Path::Irradiance => "L at 3 bands, diffuse only: albedo/π·E(n)",
+        Path::Transfer => "t = P_N[L·cos⁺] precomputed per vertex, no visibility",
+        Path::Irradiance => "L alone, diffuse only: albedo/π·E(n)",
+    };
+    let radiance = match (terms.diffuse, terms.specular) {
+        (true, true) => "L_o = albedo/π·D + specular·S",
+        (true, false) => "L_o = albedo/π·D",
+        _ => "L_o = specular·S",
     };
     format!(
-        "L_o = albedo/π·D + specular·S for one colour channel; path {}{with}: {inputs}.",
+        "{radiance} for one colour channel; path {}{with}: {inputs}.",
         path.name()
     )
 }

@@ -43,6 +43,10 @@ pub struct Accuracy {
 }
 
 impl Accuracy {
+    /// What [`Accuracy::rmse`] measures, for reports.
+    pub const DESCRIPTION: &'static str =
+        "the CPU in f64, over 48 shading points at the origin with normals over the sphere";
+
     /// Prepares the measurement of `scene` for band counts up to `max_bands`.
     pub fn new(scene: &Scene, max_bands: u32) -> Self {
         let albedo = scene.lambert.as_ref().map_or([0.0; 3], |l| l.albedo);

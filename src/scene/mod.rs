@@ -3,12 +3,13 @@
 //! A scene file ([`load`]) says which lights, visibility, BRDF and dynamics
 //! the renderer has, and how accurate the shading must be. [`decide`] picks
 //! the cheapest Fig. 3 path, the Eq. 11 variant and the band count (measured
-//! by [`Accuracy`] when the target is an RMSE); [`generate`] emits only the
-//! functions that shading calls, with `report.md` and `report.json`.
+//! by `shgen bench` or [`Accuracy`] when the target is an RMSE); [`generate`] emits
+//! `shade` and only what it calls, with `report.md` and `report.json`.
 
 mod accuracy;
 mod decide;
 mod description;
+mod measure;
 
 use std::collections::HashMap;
 
@@ -18,17 +19,17 @@ use crate::backends::Lang;
 use crate::emit;
 use crate::generate::{self, Request};
 use crate::ir::{Module, OpCount};
-use crate::passes;
 
 pub use accuracy::Accuracy;
-pub use decide::{
-    BandError, DIFFUSE_LOCAL, Decision, ShadingPath, choose_method, choose_path, decide,
-    diffuse_local, root_functions,
-};
+pub use decide::{BandError, Decision, choose_method, choose_path, decide, terms};
 pub use description::{
     DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SceneError,
     SphericalLight, Target, Visibility, load, parse,
 };
+pub use measure::{LIGHT_DISTANCE, bench_scene};
+
+/// The shading function every scene emits, before the prefix.
+const SHADE: &str = "shade";
 
 /// One file that `shgen scene` writes.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -52,9 +53,9 @@ pub struct Report {
     pub scene: String,
     #[serde(flatten)]
     pub decision: Decision,
-    /// The functions the shading calls, prefix included.
-    pub roots: Vec<String>,
-    /// Every emitted function, in module order.
+    /// The shading function, prefix included, with its parameters.
+    pub shading_function: String,
+    /// Every emitted function: exactly what the shading function reaches.
     pub functions: Vec<EmittedFunction>,
     pub files: Vec<String>,
 }
@@ -63,34 +64,26 @@ pub struct Report {
 /// `report.json`, all in memory: nothing is written on error.
 pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, SceneError> {
     let decision = decide(scene)?;
-    let roots = root_functions(scene, decision.path, decision.method);
     let fail = |message: String| SceneError(format!("{}: {message}", scene.source.display()));
+    let prefix = &scene.outputs.prefix;
     let request = |lang: Lang| Request {
         bands: decision.bands,
-        methods: vec![decision.method],
-        // The module is the include, cut down to the roots below.
-        path: None,
+        methods: decision.method.into_iter().collect(),
+        path: Some(decision.path),
+        terms: decision.terms,
         lang,
-        prefix: scene.outputs.prefix.clone(),
+        prefix: prefix.clone(),
         import_path: scene
             .outputs
             .import_path
             .clone()
             .filter(|_| lang == Lang::Wgsl),
         include: scene.outputs.include && matches!(lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs),
-        // GLSL holds one entry point: the first root's kernel.
-        kernel: Some(emit::kernel_name(&scene.outputs.prefix, roots[0])),
+        kernel: Some(emit::kernel_name(prefix, SHADE)),
         fuse_fma: false,
         command_line: command_line.to_string(),
     };
-    let mut full = generate::module(&request(Lang::Wgsl)).map_err(|e| fail(e.0))?;
-    if roots.contains(&DIFFUSE_LOCAL) {
-        full.add(passes::optimize(
-            &diffuse_local(decision.bands),
-            passes::Options::default(),
-        ));
-    }
-    let module = full.reachable_from(&roots);
+    let module = generate::module(&request(Lang::Wgsl)).map_err(|e| fail(e.0))?;
     let stem = scene
         .source
         .file_stem()
@@ -104,7 +97,7 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, Scen
             bytes: output.as_bytes().to_vec(),
         });
     }
-    let report = report(scene, decision, &roots, &module, &artifacts);
+    let report = report(scene, decision, &module, &artifacts);
     artifacts.push(Artifact {
         name: "report.md".to_string(),
         bytes: markdown(&report).into_bytes(),
@@ -118,13 +111,7 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, Scen
     Ok(artifacts)
 }
 
-fn report(
-    scene: &Scene,
-    decision: Decision,
-    roots: &[&str],
-    module: &Module,
-    shaders: &[Artifact],
-) -> Report {
+fn report(scene: &Scene, decision: Decision, module: &Module, shaders: &[Artifact]) -> Report {
     let prefix = &scene.outputs.prefix;
     let counts: HashMap<String, OpCount> = OpCount::of_module(module);
     let names = module
@@ -132,10 +119,12 @@ fn report(
         .iter()
         .map(|n| &n.name)
         .chain(module.functions.iter().map(|f| &f.name));
+    let (params, _) = module.signature(SHADE).expect("every scene has shade");
+    let params: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
     Report {
         scene: scene.source.display().to_string(),
         decision,
-        roots: roots.iter().map(|r| format!("{prefix}{r}")).collect(),
+        shading_function: format!("{prefix}{SHADE}({})", params.join(", ")),
         functions: names
             .map(|name| EmittedFunction {
                 name: format!("{prefix}{name}"),
@@ -153,31 +142,38 @@ fn markdown(report: &Report) -> String {
          - **Path:** {} — {}.\n\
          - **Method:** {} — {}.\n\
          - **Bands:** {} — {}.\n\
-         - **Shading calls:** {}.\n\n\
+         - **Shading function:** `{}`, L_o = {}.\n\n\
          ## Expected error\n\n\
-         RMSE of the outgoing radiance against 10,000 stratified rays per light, \
-         over a sample of shading points (visibility taken as 1).\n\n\
+         RMSE of the outgoing radiance against 10,000 stratified rays per light \
+         (visibility taken as 1), measured by {}.\n\n\
          | bands | RMSE |\n|---|---|\n",
         report.scene,
         d.path.name(),
         d.path_reason,
-        d.method.name(),
+        d.method.map_or("none", |m| m.name()),
         d.method_reason,
         d.bands,
         d.bands_reason,
-        report.roots.join(", "),
+        report.shading_function,
+        match (d.terms.diffuse, d.terms.specular) {
+            (true, true) => "albedo/π·D + specular·S",
+            (true, false) => "albedo/π·D",
+            _ => "specular·S",
+        },
+        d.measured_by,
     );
     for e in &d.expected_rmse {
         text += &format!("| {} | {:.4e} |\n", e.bands, e.rmse);
     }
-    text += "\n## Emitted functions\n\nOps include callees.\n\n| function | mul | add | fma | total |\n|---|---|---|---|---|\n";
+    text += "\n## Emitted functions\n\nExactly what the shading function reaches; ops include callees.\n\n| function | mul | add | fma | div | total |\n|---|---|---|---|---|---|\n";
     for f in &report.functions {
         text += &format!(
-            "| `{}` | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} |\n",
             f.name,
             f.ops.mul,
             f.ops.add,
             f.ops.fma,
+            f.ops.div,
             f.ops.total()
         );
     }

@@ -276,12 +276,12 @@ float[9] sh_triple(float a_1[9], float b_1[9]) {
 
 float sh_shade(float t[9], float v[9], vec3 r, float s_1, float albedo, float specular) {
     float _e6[9] = sh_triple(t, v);
-    float _e7[3] = sh_phong_zh(s_1);
-    float _e8[9] = sh_zh_rotate(_e7, r);
-    float _e9 = sh_dot(_e6, _e8);
-    float v4_5 = (albedo * _e6[0]);
-    float v5_5 = (specular * _e9);
-    float v6_5 = (v4_5 * 1.1283792);
+    float v1_5 = (albedo * _e6[0]);
+    float _e9[3] = sh_phong_zh(s_1);
+    float _e10[9] = sh_zh_rotate(_e9, r);
+    float _e11 = sh_dot(_e6, _e10);
+    float v5_5 = (specular * _e11);
+    float v6_5 = (v1_5 * 1.1283792);
     float v7_4 = (v6_5 + v5_5);
     return v7_4;
 }

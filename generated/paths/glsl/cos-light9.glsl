@@ -34304,12 +34304,12 @@ float[81] sh_triple(float a_18[81], float b_18[81]) {
 
 float sh_shade(float t[81], float v[81], vec3 r, float s_1, float albedo, float specular) {
     float _e6[81] = sh_triple(t, v);
-    float _e7[9] = sh_phong_zh(s_1);
-    float _e8[81] = sh_zh_rotate(_e7, r);
-    float _e9 = sh_dot(_e6, _e8);
-    float v4_21 = (albedo * _e6[0]);
-    float v5_21 = (specular * _e9);
-    float v6_21 = (v4_21 * 1.1283792);
+    float v1_21 = (albedo * _e6[0]);
+    float _e9[9] = sh_phong_zh(s_1);
+    float _e10[81] = sh_zh_rotate(_e9, r);
+    float _e11 = sh_dot(_e6, _e10);
+    float v5_21 = (specular * _e11);
+    float v6_21 = (v1_21 * 1.1283792);
     float v7_21 = (v6_21 + v5_21);
     return v7_21;
 }

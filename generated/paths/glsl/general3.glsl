@@ -284,36 +284,20 @@ float[9] sh_triple(float a_1[9], float b_1[9]) {
     return float[9](v194_, v107_, v117_, v122_, v159_, v164_, v196_, v191_, v186_);
 }
 
-vec3 sh_rotate_direction(vec3 d_2, vec4 angles) {
-    float v0_4 = (angles.x * d_2.x);
-    float v1_5 = (angles.y * d_2.y);
-    float v2_5 = (angles.y * d_2.x);
-    float v3_5 = (angles.x * d_2.y);
-    float v4_5 = (v0_4 - v1_5);
-    float v5_5 = (v2_5 + v3_5);
-    float v6_5 = (angles.z * d_2.z);
-    float v7_4 = (angles.w * v4_5);
-    float v8_4 = (angles.w * d_2.z);
-    float v9_4 = (angles.z * v4_5);
-    float v10_4 = (v6_5 - v7_4);
-    float v11_3 = (v8_4 + v9_4);
-    return vec3(v11_3, v5_5, v10_4);
-}
-
 float[9] sh_mul_cos(float l[9]) {
-    float v0_5 = (l[0] * 0.25);
-    float v1_6 = (l[2] * 0.28867513);
-    float v2_6 = (l[6] * 0.13975425);
-    float v3_6 = (v0_5 + v1_6);
-    float v4_6 = (v3_6 + v2_6);
-    float v5_6 = (l[1] * 0.1875);
-    float v6_6 = (l[5] * 0.2236068);
-    float v7_5 = (v5_6 + v6_6);
-    float v8_5 = (l[0] * 0.28867513);
-    float v9_5 = (l[2] * 0.375);
-    float v10_5 = (l[6] * 0.2581989);
-    float v11_4 = (v8_5 + v9_5);
-    float v12_3 = (v11_4 + v10_5);
+    float v0_4 = (l[0] * 0.25);
+    float v1_5 = (l[2] * 0.28867513);
+    float v2_5 = (l[6] * 0.13975425);
+    float v3_5 = (v0_4 + v1_5);
+    float v4_5 = (v3_5 + v2_5);
+    float v5_5 = (l[1] * 0.1875);
+    float v6_5 = (l[5] * 0.2236068);
+    float v7_4 = (v5_5 + v6_5);
+    float v8_4 = (l[0] * 0.28867513);
+    float v9_4 = (l[2] * 0.375);
+    float v10_4 = (l[6] * 0.2581989);
+    float v11_3 = (v8_4 + v9_4);
+    float v12_3 = (v11_3 + v10_4);
     float v13_3 = (l[3] * 0.1875);
     float v14_3 = (l[7] * 0.2236068);
     float v15_3 = (v13_3 + v14_3);
@@ -330,36 +314,36 @@ float[9] sh_mul_cos(float l[9]) {
     float v26_1 = (l[7] * 0.3125);
     float v27_1 = (v25_1 + v26_1);
     float v28_1 = (l[8] * 0.15625);
-    return float[9](v4_6, v7_5, v12_3, v15_3, v16_2, v19_1, v24_1, v27_1, v28_1);
+    return float[9](v4_5, v7_4, v12_3, v15_3, v16_2, v19_1, v24_1, v27_1, v28_1);
 }
 
-float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles_1) {
-    float v0_6 = (angles_1.x * angles_1.x);
-    float v1_7 = (angles_1.y * angles_1.y);
-    float v2_7 = (angles_1.x * angles_1.y);
-    float v3_7 = (v0_6 - v1_7);
-    float v4_7 = (v2_7 + v2_7);
-    float v5_7 = (angles_1.z * angles_1.z);
-    float v6_7 = (angles_1.w * angles_1.w);
-    float v7_6 = (angles_1.z * angles_1.w);
-    float v8_6 = (v5_7 - v6_7);
-    float v9_6 = (v7_6 + v7_6);
-    float v10_6 = (l_1[3] * angles_1.x);
-    float v11_5 = (l_1[1] * angles_1.y);
-    float v12_4 = (l_1[3] * angles_1.y);
-    float v13_4 = (l_1[1] * angles_1.x);
-    float v14_4 = (v10_6 - v11_5);
+float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles) {
+    float v0_5 = (angles.x * angles.x);
+    float v1_6 = (angles.y * angles.y);
+    float v2_6 = (angles.x * angles.y);
+    float v3_6 = (v0_5 - v1_6);
+    float v4_6 = (v2_6 + v2_6);
+    float v5_6 = (angles.z * angles.z);
+    float v6_6 = (angles.w * angles.w);
+    float v7_5 = (angles.z * angles.w);
+    float v8_5 = (v5_6 - v6_6);
+    float v9_5 = (v7_5 + v7_5);
+    float v10_5 = (l_1[3] * angles.x);
+    float v11_4 = (l_1[1] * angles.y);
+    float v12_4 = (l_1[3] * angles.y);
+    float v13_4 = (l_1[1] * angles.x);
+    float v14_4 = (v10_5 - v11_4);
     float v15_4 = (v12_4 + v13_4);
-    float v16_3 = (l_1[7] * angles_1.x);
-    float v17_2 = (l_1[5] * angles_1.y);
-    float v18_2 = (l_1[7] * angles_1.y);
-    float v19_2 = (l_1[5] * angles_1.x);
+    float v16_3 = (l_1[7] * angles.x);
+    float v17_2 = (l_1[5] * angles.y);
+    float v18_2 = (l_1[7] * angles.y);
+    float v19_2 = (l_1[5] * angles.x);
     float v20_2 = (v16_3 - v17_2);
     float v21_2 = (v18_2 + v19_2);
-    float v22_2 = (l_1[8] * v3_7);
-    float v23_2 = (l_1[4] * v4_7);
-    float v24_2 = (l_1[8] * v4_7);
-    float v25_2 = (l_1[4] * v3_7);
+    float v22_2 = (l_1[8] * v3_6);
+    float v23_2 = (l_1[4] * v4_6);
+    float v24_2 = (l_1[8] * v4_6);
+    float v25_2 = (l_1[4] * v3_6);
     float v26_2 = (v22_2 - v23_2);
     float v27_2 = (v24_2 + v25_2);
     float v28_2 = (v21_2 * -1.0);
@@ -370,22 +354,22 @@ float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles_1) {
     float v33_1 = (l_1[6] * 0.8660254);
     float v34_1 = (v26_2 * 0.5);
     float v35_1 = (v34_1 - v33_1);
-    float v36_1 = (v14_4 * angles_1.z);
-    float v37_1 = (l_1[2] * angles_1.w);
-    float v38_1 = (v14_4 * angles_1.w);
-    float v39_1 = (l_1[2] * angles_1.z);
+    float v36_1 = (v14_4 * angles.z);
+    float v37_1 = (l_1[2] * angles.w);
+    float v38_1 = (v14_4 * angles.w);
+    float v39_1 = (l_1[2] * angles.z);
     float v40_1 = (v36_1 - v37_1);
     float v41_1 = (v38_1 + v39_1);
-    float v42_1 = (v32_1 * angles_1.z);
-    float v43_1 = (v28_2 * angles_1.w);
-    float v44_1 = (v32_1 * angles_1.w);
-    float v45_1 = (v28_2 * angles_1.z);
+    float v42_1 = (v32_1 * angles.z);
+    float v43_1 = (v28_2 * angles.w);
+    float v44_1 = (v32_1 * angles.w);
+    float v45_1 = (v28_2 * angles.z);
     float v46_1 = (v42_1 - v43_1);
     float v47_1 = (v44_1 + v45_1);
-    float v48_1 = (v35_1 * v8_6);
-    float v49_1 = (v20_2 * v9_6);
-    float v50_1 = (v35_1 * v9_6);
-    float v51_1 = (v20_2 * v8_6);
+    float v48_1 = (v35_1 * v8_5);
+    float v49_1 = (v20_2 * v9_5);
+    float v50_1 = (v35_1 * v9_5);
+    float v51_1 = (v20_2 * v8_5);
     float v52_1 = (v48_1 - v49_1);
     float v53_1 = (v50_1 + v51_1);
     float v54_1 = (v46_1 * -1.0);
@@ -400,10 +384,26 @@ float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles_1) {
     return float[9](l_1[0], v15_4, v41_1, v40_1, v54_1, v55_1, v59_1, v53_1, v62_1);
 }
 
-float[9] sh_mul_cos_world(float l_2[9], vec4 angles_2) {
-    float _e2[9] = sh_rotate_zxzxz(l_2, angles_2);
+float[9] sh_mul_cos_world(float l_2[9], vec4 angles_1) {
+    float _e2[9] = sh_rotate_zxzxz(l_2, angles_1);
     float _e3[9] = sh_mul_cos(_e2);
     return _e3;
+}
+
+vec3 sh_rotate_direction(vec3 d_2, vec4 angles_2) {
+    float v0_6 = (angles_2.x * d_2.x);
+    float v1_7 = (angles_2.y * d_2.y);
+    float v2_7 = (angles_2.y * d_2.x);
+    float v3_7 = (angles_2.x * d_2.y);
+    float v4_7 = (v0_6 - v1_7);
+    float v5_7 = (v2_7 + v3_7);
+    float v6_7 = (angles_2.z * d_2.z);
+    float v7_6 = (angles_2.w * v4_7);
+    float v8_6 = (angles_2.w * d_2.z);
+    float v9_6 = (angles_2.z * v4_7);
+    float v10_6 = (v6_7 - v7_6);
+    float v11_5 = (v8_6 + v9_6);
+    return vec3(v11_5, v5_7, v10_6);
 }
 
 float sh_shade(float l_3[9], float v[9], vec3 n_1, vec3 r, float s_1, float albedo, float specular) {
@@ -411,12 +411,12 @@ float sh_shade(float l_3[9], float v[9], vec3 n_1, vec3 r, float s_1, float albe
     vec4 _e8 = sh_normal_frame_angles(n_1);
     float _e9[9] = sh_mul_cos_world(_e7, _e8);
     vec3 _e10 = sh_rotate_direction(r, _e8);
-    float _e11[3] = sh_phong_zh(s_1);
-    float _e12[9] = sh_zh_rotate(_e11, _e10);
-    float _e13 = sh_dot(_e9, _e12);
-    float v7_7 = (albedo * _e9[0]);
-    float v8_7 = (specular * _e13);
-    float v9_7 = (v7_7 * 1.1283792);
+    float v4_8 = (albedo * _e9[0]);
+    float _e13[3] = sh_phong_zh(s_1);
+    float _e14[9] = sh_zh_rotate(_e13, _e10);
+    float _e15 = sh_dot(_e9, _e14);
+    float v8_7 = (specular * _e15);
+    float v9_7 = (v4_8 * 1.1283792);
     float v10_7 = (v9_7 + v8_7);
     return v10_7;
 }

@@ -6,45 +6,56 @@
 #ifndef SHGEN_SH_3_GLSL
 #define SHGEN_SH_3_GLSL
 
-float sh_irradiance_rh(float l[9], vec3 n) {
-    float v0_ = (n.x * n.x);
-    float v1_ = (n.y * n.y);
-    float v2_ = (n.z * n.z);
-    float v3_ = (n.x * n.y);
-    float v4_ = (n.x * n.z);
-    float v5_ = (n.y * n.z);
-    float v6_ = (v0_ - v1_);
-    float v7_ = (l[8] * v6_);
-    float v8_ = (l[6] * v2_);
-    float v9_ = (l[4] * v3_);
-    float v10_ = (l[7] * v4_);
-    float v11_ = (l[5] * v5_);
-    float v12_ = (l[3] * n.x);
-    float v13_ = (l[1] * n.y);
-    float v14_ = (l[2] * n.z);
-    float v15_ = (v7_ * 0.42904276);
-    float v16_ = (v8_ * 0.7431239);
-    float v17_ = (l[0] * 0.88622695);
-    float v18_ = (l[6] * 0.24770796);
-    float v19_ = (v9_ - v10_);
-    float v20_ = (v19_ - v11_);
-    float v21_ = (v20_ * 0.8580855);
-    float v22_ = (v14_ - v12_);
-    float v23_ = (v22_ - v13_);
-    float v24_ = (v23_ * 1.0233268);
-    float v25_ = (v15_ + v16_);
-    float v26_ = (v25_ + v17_);
-    float v27_ = (v26_ - v18_);
-    float v28_ = (v27_ + v21_);
-    float v29_ = (v28_ + v24_);
-    return v29_;
+float[9] sh_eval(vec3 d) {
+    float v0_ = (d.x * d.x);
+    float v1_ = (d.y * d.y);
+    float v2_ = (d.x * d.y);
+    float v3_ = (v0_ - v1_);
+    float v4_ = (v2_ + v2_);
+    float v5_ = (d.z * 0.48860252);
+    float v6_ = (d.z * v5_);
+    float v7_ = (v6_ * 1.9364917);
+    float v8_ = (v7_ - 0.31539157);
+    float v9_ = (-0.48860252 * d.x);
+    float v10_ = (-0.48860252 * d.y);
+    float v11_ = (d.z * -1.0925485);
+    float v12_ = (v11_ * d.x);
+    float v13_ = (v11_ * d.y);
+    float v14_ = (0.54627424 * v3_);
+    float v15_ = (0.54627424 * v4_);
+    return float[9](0.2820948, v10_, v5_, v9_, v15_, v13_, v8_, v12_, v14_);
+}
+
+float sh_irradiance(float l[9], vec3 n) {
+    float _e2[9] = sh_eval(n);
+    float v1_1 = (l[0] * _e2[0]);
+    float v2_1 = (l[1] * _e2[1]);
+    float v3_1 = (l[2] * _e2[2]);
+    float v4_1 = (l[3] * _e2[3]);
+    float v5_1 = (l[4] * _e2[4]);
+    float v6_1 = (l[5] * _e2[5]);
+    float v7_1 = (l[6] * _e2[6]);
+    float v8_1 = (l[7] * _e2[7]);
+    float v9_1 = (l[8] * _e2[8]);
+    float v10_1 = (v1_1 * 3.1415927);
+    float v11_1 = (v2_1 + v3_1);
+    float v12_1 = (v11_1 + v4_1);
+    float v13_1 = (v12_1 * 2.0943952);
+    float v14_1 = (v5_1 + v6_1);
+    float v15_1 = (v14_1 + v7_1);
+    float v16_ = (v15_1 + v8_1);
+    float v17_ = (v16_ + v9_1);
+    float v18_ = (v17_ * 0.7853982);
+    float v19_ = (v10_1 + v13_1);
+    float v20_ = (v19_ + v18_);
+    return v20_;
 }
 
 float sh_shade(float l_1[9], vec3 n_1, float albedo) {
-    float _e3 = sh_irradiance_rh(l_1, n_1);
-    float v1_1 = (albedo * _e3);
-    float v2_1 = (v1_1 * 0.31830987);
-    return v2_1;
+    float _e3 = sh_irradiance(l_1, n_1);
+    float v1_2 = (albedo * _e3);
+    float v2_2 = (v1_2 * 0.31830987);
+    return v2_2;
 }
 
 #endif // SHGEN_SH_3_GLSL

@@ -83,36 +83,20 @@ float[9] sh_zh_rotate(float z[3], vec3 d_1) {
     return float[9](z[0], v2_3, v3_3, v4_3, v6_3, v7_2, v8_2, v9_2, v10_2);
 }
 
-vec3 sh_rotate_direction(vec3 d_2, vec4 angles) {
-    float v0_3 = (angles.x * d_2.x);
-    float v1_4 = (angles.y * d_2.y);
-    float v2_4 = (angles.y * d_2.x);
-    float v3_4 = (angles.x * d_2.y);
-    float v4_4 = (v0_3 - v1_4);
-    float v5_4 = (v2_4 + v3_4);
-    float v6_4 = (angles.z * d_2.z);
-    float v7_3 = (angles.w * v4_4);
-    float v8_3 = (angles.w * d_2.z);
-    float v9_3 = (angles.z * v4_4);
-    float v10_3 = (v6_4 - v7_3);
-    float v11_2 = (v8_3 + v9_3);
-    return vec3(v11_2, v5_4, v10_3);
-}
-
 float[9] sh_mul_cos(float l[9]) {
-    float v0_4 = (l[0] * 0.25);
-    float v1_5 = (l[2] * 0.28867513);
-    float v2_5 = (l[6] * 0.13975425);
-    float v3_5 = (v0_4 + v1_5);
-    float v4_5 = (v3_5 + v2_5);
-    float v5_5 = (l[1] * 0.1875);
-    float v6_5 = (l[5] * 0.2236068);
-    float v7_4 = (v5_5 + v6_5);
-    float v8_4 = (l[0] * 0.28867513);
-    float v9_4 = (l[2] * 0.375);
-    float v10_4 = (l[6] * 0.2581989);
-    float v11_3 = (v8_4 + v9_4);
-    float v12_2 = (v11_3 + v10_4);
+    float v0_3 = (l[0] * 0.25);
+    float v1_4 = (l[2] * 0.28867513);
+    float v2_4 = (l[6] * 0.13975425);
+    float v3_4 = (v0_3 + v1_4);
+    float v4_4 = (v3_4 + v2_4);
+    float v5_4 = (l[1] * 0.1875);
+    float v6_4 = (l[5] * 0.2236068);
+    float v7_3 = (v5_4 + v6_4);
+    float v8_3 = (l[0] * 0.28867513);
+    float v9_3 = (l[2] * 0.375);
+    float v10_3 = (l[6] * 0.2581989);
+    float v11_2 = (v8_3 + v9_3);
+    float v12_2 = (v11_2 + v10_3);
     float v13_2 = (l[3] * 0.1875);
     float v14_2 = (l[7] * 0.2236068);
     float v15_2 = (v13_2 + v14_2);
@@ -129,36 +113,36 @@ float[9] sh_mul_cos(float l[9]) {
     float v26_ = (l[7] * 0.3125);
     float v27_ = (v25_ + v26_);
     float v28_ = (l[8] * 0.15625);
-    return float[9](v4_5, v7_4, v12_2, v15_2, v16_1, v19_, v24_, v27_, v28_);
+    return float[9](v4_4, v7_3, v12_2, v15_2, v16_1, v19_, v24_, v27_, v28_);
 }
 
-float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles_1) {
-    float v0_5 = (angles_1.x * angles_1.x);
-    float v1_6 = (angles_1.y * angles_1.y);
-    float v2_6 = (angles_1.x * angles_1.y);
-    float v3_6 = (v0_5 - v1_6);
-    float v4_6 = (v2_6 + v2_6);
-    float v5_6 = (angles_1.z * angles_1.z);
-    float v6_6 = (angles_1.w * angles_1.w);
-    float v7_5 = (angles_1.z * angles_1.w);
-    float v8_5 = (v5_6 - v6_6);
-    float v9_5 = (v7_5 + v7_5);
-    float v10_5 = (l_1[3] * angles_1.x);
-    float v11_4 = (l_1[1] * angles_1.y);
-    float v12_3 = (l_1[3] * angles_1.y);
-    float v13_3 = (l_1[1] * angles_1.x);
-    float v14_3 = (v10_5 - v11_4);
+float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles) {
+    float v0_4 = (angles.x * angles.x);
+    float v1_5 = (angles.y * angles.y);
+    float v2_5 = (angles.x * angles.y);
+    float v3_5 = (v0_4 - v1_5);
+    float v4_5 = (v2_5 + v2_5);
+    float v5_5 = (angles.z * angles.z);
+    float v6_5 = (angles.w * angles.w);
+    float v7_4 = (angles.z * angles.w);
+    float v8_4 = (v5_5 - v6_5);
+    float v9_4 = (v7_4 + v7_4);
+    float v10_4 = (l_1[3] * angles.x);
+    float v11_3 = (l_1[1] * angles.y);
+    float v12_3 = (l_1[3] * angles.y);
+    float v13_3 = (l_1[1] * angles.x);
+    float v14_3 = (v10_4 - v11_3);
     float v15_3 = (v12_3 + v13_3);
-    float v16_2 = (l_1[7] * angles_1.x);
-    float v17_1 = (l_1[5] * angles_1.y);
-    float v18_1 = (l_1[7] * angles_1.y);
-    float v19_1 = (l_1[5] * angles_1.x);
+    float v16_2 = (l_1[7] * angles.x);
+    float v17_1 = (l_1[5] * angles.y);
+    float v18_1 = (l_1[7] * angles.y);
+    float v19_1 = (l_1[5] * angles.x);
     float v20_1 = (v16_2 - v17_1);
     float v21_1 = (v18_1 + v19_1);
-    float v22_1 = (l_1[8] * v3_6);
-    float v23_1 = (l_1[4] * v4_6);
-    float v24_1 = (l_1[8] * v4_6);
-    float v25_1 = (l_1[4] * v3_6);
+    float v22_1 = (l_1[8] * v3_5);
+    float v23_1 = (l_1[4] * v4_5);
+    float v24_1 = (l_1[8] * v4_5);
+    float v25_1 = (l_1[4] * v3_5);
     float v26_1 = (v22_1 - v23_1);
     float v27_1 = (v24_1 + v25_1);
     float v28_1 = (v21_1 * -1.0);
@@ -169,22 +153,22 @@ float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles_1) {
     float v33_ = (l_1[6] * 0.8660254);
     float v34_ = (v26_1 * 0.5);
     float v35_ = (v34_ - v33_);
-    float v36_ = (v14_3 * angles_1.z);
-    float v37_ = (l_1[2] * angles_1.w);
-    float v38_ = (v14_3 * angles_1.w);
-    float v39_ = (l_1[2] * angles_1.z);
+    float v36_ = (v14_3 * angles.z);
+    float v37_ = (l_1[2] * angles.w);
+    float v38_ = (v14_3 * angles.w);
+    float v39_ = (l_1[2] * angles.z);
     float v40_ = (v36_ - v37_);
     float v41_ = (v38_ + v39_);
-    float v42_ = (v32_ * angles_1.z);
-    float v43_ = (v28_1 * angles_1.w);
-    float v44_ = (v32_ * angles_1.w);
-    float v45_ = (v28_1 * angles_1.z);
+    float v42_ = (v32_ * angles.z);
+    float v43_ = (v28_1 * angles.w);
+    float v44_ = (v32_ * angles.w);
+    float v45_ = (v28_1 * angles.z);
     float v46_ = (v42_ - v43_);
     float v47_ = (v44_ + v45_);
-    float v48_ = (v35_ * v8_5);
-    float v49_ = (v20_1 * v9_5);
-    float v50_ = (v35_ * v9_5);
-    float v51_ = (v20_1 * v8_5);
+    float v48_ = (v35_ * v8_4);
+    float v49_ = (v20_1 * v9_4);
+    float v50_ = (v35_ * v9_4);
+    float v51_ = (v20_1 * v8_4);
     float v52_ = (v48_ - v49_);
     float v53_ = (v50_ + v51_);
     float v54_ = (v46_ * -1.0);
@@ -199,22 +183,38 @@ float[9] sh_rotate_zxzxz(float l_1[9], vec4 angles_1) {
     return float[9](l_1[0], v15_3, v41_, v40_, v54_, v55_, v59_, v53_, v62_);
 }
 
-float[9] sh_mul_cos_world(float l_2[9], vec4 angles_2) {
-    float _e2[9] = sh_rotate_zxzxz(l_2, angles_2);
+float[9] sh_mul_cos_world(float l_2[9], vec4 angles_1) {
+    float _e2[9] = sh_rotate_zxzxz(l_2, angles_1);
     float _e3[9] = sh_mul_cos(_e2);
     return _e3;
+}
+
+vec3 sh_rotate_direction(vec3 d_2, vec4 angles_2) {
+    float v0_5 = (angles_2.x * d_2.x);
+    float v1_6 = (angles_2.y * d_2.y);
+    float v2_6 = (angles_2.y * d_2.x);
+    float v3_6 = (angles_2.x * d_2.y);
+    float v4_6 = (v0_5 - v1_6);
+    float v5_6 = (v2_6 + v3_6);
+    float v6_6 = (angles_2.z * d_2.z);
+    float v7_5 = (angles_2.w * v4_6);
+    float v8_5 = (angles_2.w * d_2.z);
+    float v9_5 = (angles_2.z * v4_6);
+    float v10_5 = (v6_6 - v7_5);
+    float v11_4 = (v8_5 + v9_5);
+    return vec3(v11_4, v5_6, v10_5);
 }
 
 float sh_shade(float l_3[9], vec3 n_1, vec3 r, float s_1, float albedo, float specular) {
     vec4 _e6 = sh_normal_frame_angles(n_1);
     float _e7[9] = sh_mul_cos_world(l_3, _e6);
     vec3 _e8 = sh_rotate_direction(r, _e6);
-    float _e9[3] = sh_phong_zh(s_1);
-    float _e10[9] = sh_zh_rotate(_e9, _e8);
-    float _e11 = sh_dot(_e7, _e10);
-    float v6_7 = (albedo * _e7[0]);
-    float v7_6 = (specular * _e11);
-    float v8_6 = (v6_7 * 1.1283792);
+    float v3_7 = (albedo * _e7[0]);
+    float _e11[3] = sh_phong_zh(s_1);
+    float _e12[9] = sh_zh_rotate(_e11, _e8);
+    float _e13 = sh_dot(_e7, _e12);
+    float v7_6 = (specular * _e13);
+    float v8_6 = (v3_7 * 1.1283792);
     float v9_6 = (v8_6 + v7_6);
     return v9_6;
 }

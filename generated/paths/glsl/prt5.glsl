@@ -2296,12 +2296,12 @@ float[25] sh_triple(float a_3[25], float b_3[25]) {
 
 float sh_shade(float l[25], float t_vis[25], vec3 r, float s_1, float albedo, float specular) {
     float _e6[25] = sh_triple(l, t_vis);
-    float _e7[5] = sh_phong_zh(s_1);
-    float _e8[25] = sh_zh_rotate(_e7, r);
-    float _e9 = sh_dot(_e6, _e8);
-    float v4_6 = (albedo * _e6[0]);
-    float v5_6 = (specular * _e9);
-    float v6_6 = (v4_6 * 1.1283792);
+    float v1_6 = (albedo * _e6[0]);
+    float _e9[5] = sh_phong_zh(s_1);
+    float _e10[25] = sh_zh_rotate(_e9, r);
+    float _e11 = sh_dot(_e6, _e10);
+    float v5_6 = (specular * _e11);
+    float v6_6 = (v1_6 * 1.1283792);
     float v7_6 = (v6_6 + v5_6);
     return v7_6;
 }

@@ -10497,12 +10497,12 @@ float[49] sh_triple(float a_7[49], float b_7[49]) {
 
 float sh_shade(float l[49], float t_vis[49], vec3 r, float s_1, float albedo, float specular) {
     float _e6[49] = sh_triple(l, t_vis);
-    float _e7[7] = sh_phong_zh(s_1);
-    float _e8[49] = sh_zh_rotate(_e7, r);
-    float _e9 = sh_dot(_e6, _e8);
-    float v4_10 = (albedo * _e6[0]);
-    float v5_10 = (specular * _e9);
-    float v6_10 = (v4_10 * 1.1283792);
+    float v1_10 = (albedo * _e6[0]);
+    float _e9[7] = sh_phong_zh(s_1);
+    float _e10[49] = sh_zh_rotate(_e9, r);
+    float _e11 = sh_dot(_e6, _e10);
+    float v5_10 = (specular * _e11);
+    float v6_10 = (v1_10 * 1.1283792);
     float v7_10 = (v6_10 + v5_10);
     return v7_10;
 }

@@ -34335,23 +34335,6 @@ fn sh_triple(a: array<f32, 81>, b: array<f32, 81>) -> array<f32, 81> {
     return v16;
 }
 
-// R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.
-fn sh_rotate_direction(d: vec3<f32>, angles: vec4<f32>) -> vec3<f32> {
-    let v0 = angles.x * d.x;
-    let v1 = angles.y * d.y;
-    let v2 = angles.y * d.x;
-    let v3 = angles.x * d.y;
-    let v4 = v0 - v1;
-    let v5 = v2 + v3;
-    let v6 = angles.z * d.z;
-    let v7 = angles.w * v4;
-    let v8 = angles.w * d.z;
-    let v9 = angles.z * v4;
-    let v10 = v6 - v7;
-    let v11 = v8 + v9;
-    return vec3<f32>(v11, v5, v10);
-}
-
 // T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).
 fn sh_mul_cos(l: array<f32, 81>) -> array<f32, 81> {
     let v0 = l[0] * 0.25f;
@@ -36393,18 +36376,35 @@ fn sh_mul_cos_world(l: array<f32, 81>, angles: vec4<f32>) -> array<f32, 81> {
     return v1;
 }
 
+// R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.
+fn sh_rotate_direction(d: vec3<f32>, angles: vec4<f32>) -> vec3<f32> {
+    let v0 = angles.x * d.x;
+    let v1 = angles.y * d.y;
+    let v2 = angles.y * d.x;
+    let v3 = angles.x * d.y;
+    let v4 = v0 - v1;
+    let v5 = v2 + v3;
+    let v6 = angles.z * d.z;
+    let v7 = angles.w * v4;
+    let v8 = angles.w * d.z;
+    let v9 = angles.z * v4;
+    let v10 = v6 - v7;
+    let v11 = v8 + v9;
+    return vec3<f32>(v11, v5, v10);
+}
+
 // L_o = albedo/π·D + specular·S for one colour channel; path general, method eq11-rot: L, visibility v and cos separate.
 fn sh_shade(l: array<f32, 81>, v: array<f32, 81>, n: vec3<f32>, r: vec3<f32>, s: f32, albedo: f32, specular: f32) -> f32 {
     let v0 = sh_triple(l, v);
     let v1 = sh_normal_frame_angles(n);
     let v2 = sh_mul_cos_world(v0, v1);
     let v3 = sh_rotate_direction(r, v1);
-    let v4 = sh_phong_zh(s);
-    let v5 = sh_zh_rotate(v4, v3);
-    let v6 = sh_dot(v2, v5);
-    let v7 = albedo * v2[0];
-    let v8 = specular * v6;
-    let v9 = v7 * 1.1283792f;
+    let v4 = albedo * v2[0];
+    let v5 = sh_phong_zh(s);
+    let v6 = sh_zh_rotate(v5, v3);
+    let v7 = sh_dot(v2, v6);
+    let v8 = specular * v7;
+    let v9 = v4 * 1.1283792f;
     let v10 = v9 + v8;
     return v10;
 }

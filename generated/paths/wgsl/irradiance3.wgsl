@@ -4,44 +4,56 @@
 // 3 bands: l = 0..2, 9 coefficients.
 // Local frame: the shading normal is n = +z.
 
-// Irradiance E(n) = ∫ L·max(0, n·ω) dω at 3 bands (Ramamoorthi & Hanrahan 2001, exact constants).
-fn sh_irradiance_rh(l: array<f32, 9>, n: vec3<f32>) -> f32 {
-    let v0 = n.x * n.x;
-    let v1 = n.y * n.y;
-    let v2 = n.z * n.z;
-    let v3 = n.x * n.y;
-    let v4 = n.x * n.z;
-    let v5 = n.y * n.z;
-    let v6 = v0 - v1;
-    let v7 = l[8] * v6;
-    let v8 = l[6] * v2;
-    let v9 = l[4] * v3;
-    let v10 = l[7] * v4;
-    let v11 = l[5] * v5;
-    let v12 = l[3] * n.x;
-    let v13 = l[1] * n.y;
-    let v14 = l[2] * n.z;
-    let v15 = v7 * 0.42904276f;
-    let v16 = v8 * 0.7431239f;
-    let v17 = l[0] * 0.88622695f;
-    let v18 = l[6] * 0.24770796f;
-    let v19 = v9 - v10;
-    let v20 = v19 - v11;
-    let v21 = v20 * 0.8580855f;
-    let v22 = v14 - v12;
-    let v23 = v22 - v13;
-    let v24 = v23 * 1.0233268f;
-    let v25 = v15 + v16;
-    let v26 = v25 + v17;
-    let v27 = v26 - v18;
-    let v28 = v27 + v21;
-    let v29 = v28 + v24;
-    return v29;
+// Y_i(d), i < N² (ACN order), for a unit direction d.
+fn sh_eval(d: vec3<f32>) -> array<f32, 9> {
+    let v0 = d.x * d.x;
+    let v1 = d.y * d.y;
+    let v2 = d.x * d.y;
+    let v3 = v0 - v1;
+    let v4 = v2 + v2;
+    let v5 = d.z * 0.48860252f;
+    let v6 = d.z * v5;
+    let v7 = v6 * 1.9364917f;
+    let v8 = v7 - 0.31539157f;
+    let v9 = -0.48860252f * d.x;
+    let v10 = -0.48860252f * d.y;
+    let v11 = d.z * -1.0925485f;
+    let v12 = v11 * d.x;
+    let v13 = v11 * d.y;
+    let v14 = 0.54627424f * v3;
+    let v15 = 0.54627424f * v4;
+    return array<f32, 9>(0.2820948f, v10, v5, v9, v15, v13, v8, v12, v14);
 }
 
-// L_o = albedo/π·D + specular·S for one colour channel; path irradiance: L at 3 bands, diffuse only: albedo/π·E(n).
+// Irradiance E(n) = ∫ L·max(0, n·ω) dω = Σ_lm Â_l·L_lm·Y_lm(n) (row 0 of Eq. 11 rotated to n).
+fn sh_irradiance(l: array<f32, 9>, n: vec3<f32>) -> f32 {
+    let v0 = sh_eval(n);
+    let v1 = l[0] * v0[0];
+    let v2 = l[1] * v0[1];
+    let v3 = l[2] * v0[2];
+    let v4 = l[3] * v0[3];
+    let v5 = l[4] * v0[4];
+    let v6 = l[5] * v0[5];
+    let v7 = l[6] * v0[6];
+    let v8 = l[7] * v0[7];
+    let v9 = l[8] * v0[8];
+    let v10 = v1 * 3.1415927f;
+    let v11 = v2 + v3;
+    let v12 = v11 + v4;
+    let v13 = v12 * 2.0943952f;
+    let v14 = v5 + v6;
+    let v15 = v14 + v7;
+    let v16 = v15 + v8;
+    let v17 = v16 + v9;
+    let v18 = v17 * 0.7853982f;
+    let v19 = v10 + v13;
+    let v20 = v19 + v18;
+    return v20;
+}
+
+// L_o = albedo/π·D for one colour channel; path irradiance: L alone, diffuse only: albedo/π·E(n).
 fn sh_shade(l: array<f32, 9>, n: vec3<f32>, albedo: f32) -> f32 {
-    let v0 = sh_irradiance_rh(l, n);
+    let v0 = sh_irradiance(l, n);
     let v1 = albedo * v0;
     let v2 = v1 * 0.31830987f;
     return v2;

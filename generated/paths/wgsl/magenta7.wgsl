@@ -348,23 +348,6 @@ fn sh_zh_rotate(z: array<f32, 7>, d: vec3<f32>) -> array<f32, 49> {
     return array<f32, 49>(z[0], v2, v3, v4, v6, v7, v8, v9, v10, v12, v13, v14, v15, v16, v17, v18, v20, v21, v22, v23, v24, v25, v26, v27, v28, v30, v31, v32, v33, v34, v35, v36, v37, v38, v39, v40, v42, v43, v44, v45, v46, v47, v48, v49, v50, v51, v52, v53, v54);
 }
 
-// R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.
-fn sh_rotate_direction(d: vec3<f32>, angles: vec4<f32>) -> vec3<f32> {
-    let v0 = angles.x * d.x;
-    let v1 = angles.y * d.y;
-    let v2 = angles.y * d.x;
-    let v3 = angles.x * d.y;
-    let v4 = v0 - v1;
-    let v5 = v2 + v3;
-    let v6 = angles.z * d.z;
-    let v7 = angles.w * v4;
-    let v8 = angles.w * d.z;
-    let v9 = angles.z * v4;
-    let v10 = v6 - v7;
-    let v11 = v8 + v9;
-    return vec3<f32>(v11, v5, v10);
-}
-
 // T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).
 fn sh_mul_cos(l: array<f32, 49>) -> array<f32, 49> {
     let v0 = l[0] * 0.25f;
@@ -1406,17 +1389,34 @@ fn sh_mul_cos_world(l: array<f32, 49>, angles: vec4<f32>) -> array<f32, 49> {
     return v1;
 }
 
+// R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.
+fn sh_rotate_direction(d: vec3<f32>, angles: vec4<f32>) -> vec3<f32> {
+    let v0 = angles.x * d.x;
+    let v1 = angles.y * d.y;
+    let v2 = angles.y * d.x;
+    let v3 = angles.x * d.y;
+    let v4 = v0 - v1;
+    let v5 = v2 + v3;
+    let v6 = angles.z * d.z;
+    let v7 = angles.w * v4;
+    let v8 = angles.w * d.z;
+    let v9 = angles.z * v4;
+    let v10 = v6 - v7;
+    let v11 = v8 + v9;
+    return vec3<f32>(v11, v5, v10);
+}
+
 // L_o = albedo/π·D + specular·S for one colour channel; path magenta, method eq11-rot: L (SH of incident radiance) and cos separate, no visibility.
 fn sh_shade(l: array<f32, 49>, n: vec3<f32>, r: vec3<f32>, s: f32, albedo: f32, specular: f32) -> f32 {
     let v0 = sh_normal_frame_angles(n);
     let v1 = sh_mul_cos_world(l, v0);
     let v2 = sh_rotate_direction(r, v0);
-    let v3 = sh_phong_zh(s);
-    let v4 = sh_zh_rotate(v3, v2);
-    let v5 = sh_dot(v1, v4);
-    let v6 = albedo * v1[0];
-    let v7 = specular * v5;
-    let v8 = v6 * 1.1283792f;
+    let v3 = albedo * v1[0];
+    let v4 = sh_phong_zh(s);
+    let v5 = sh_zh_rotate(v4, v2);
+    let v6 = sh_dot(v1, v5);
+    let v7 = specular * v6;
+    let v8 = v3 * 1.1283792f;
     let v9 = v8 + v7;
     return v9;
 }

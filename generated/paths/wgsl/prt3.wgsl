@@ -280,12 +280,12 @@ fn sh_triple(a: array<f32, 9>, b: array<f32, 9>) -> array<f32, 9> {
 // L_o = albedo/π·D + specular·S for one colour channel; path prt: L and t_vis = P_N[V·cos⁺] precomputed per vertex.
 fn sh_shade(l: array<f32, 9>, t_vis: array<f32, 9>, r: vec3<f32>, s: f32, albedo: f32, specular: f32) -> f32 {
     let v0 = sh_triple(l, t_vis);
-    let v1 = sh_phong_zh(s);
-    let v2 = sh_zh_rotate(v1, r);
-    let v3 = sh_dot(v0, v2);
-    let v4 = albedo * v0[0];
-    let v5 = specular * v3;
-    let v6 = v4 * 1.1283792f;
+    let v1 = albedo * v0[0];
+    let v2 = sh_phong_zh(s);
+    let v3 = sh_zh_rotate(v2, r);
+    let v4 = sh_dot(v0, v3);
+    let v5 = specular * v4;
+    let v6 = v1 * 1.1283792f;
     let v7 = v6 + v5;
     return v7;
 }
