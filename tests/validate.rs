@@ -352,3 +352,42 @@ fn band_ranges_are_checked() {
         assert_eq!(stderr.lines().count(), 1, "{stderr}");
     }
 }
+
+/// `shgen validate --json` at 6 bands, every method and path, with
+/// `GALLIVM_PERF` set to `perf` and the shader cache off: the functions'
+/// reports without their timings.
+fn validate_json_with_lavapipe_perf(perf: &str) -> Vec<serde_json::Value> {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("report.json");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(["validate", "--bands", "6", "--path", "all", "--json"])
+        .arg(&json)
+        .env("GALLIVM_PERF", perf)
+        .env("MESA_SHADER_CACHE_DISABLE", "true")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    report["functions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            let mut f = f.clone();
+            f.as_object_mut().unwrap().remove("gpu_seconds");
+            f
+        })
+        .collect()
+}
+
+#[test]
+fn llvm_optimisation_on_lavapipe_changes_no_result() {
+    // The CLI turns lavapipe's LLVM passes off ("nopt"); an empty value keeps them.
+    let without = validate_json_with_lavapipe_perf("nopt");
+    let with = validate_json_with_lavapipe_perf("");
+    assert!(without.len() > 20);
+    assert_eq!(without, with);
+}

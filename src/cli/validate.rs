@@ -46,8 +46,19 @@ fn parse_path(text: &str) -> Result<Vec<Path>, String> {
         })
 }
 
+/// Mesa's switch for lavapipe's LLVM passes, read when the first device is made.
+const LAVAPIPE_PERF: &str = "GALLIVM_PERF";
+
 pub fn run(args: &Args) -> Result<(), Failure> {
     let start = Instant::now();
+    // Validation needs the kernels' results, not their speed: lavapipe skips
+    // LLVM's optimisation passes unless the user set the variable. The
+    // results are the same bit for bit (tests/validate.rs), and the cold run
+    // over bands 1..9 takes a third of the time.
+    if std::env::var_os(LAVAPIPE_PERF).is_none() {
+        // SAFETY: nothing has started another thread yet.
+        unsafe { std::env::set_var(LAVAPIPE_PERF, "nopt") };
+    }
     let choice = match &args.adapter {
         Some(name) => AdapterChoice::Named(name.clone()),
         None => AdapterChoice::Auto,
