@@ -309,7 +309,9 @@ fn the_command_writes_json_and_markdown_and_exits_zero() {
     assert!(!json["adapter"].as_str().unwrap().is_empty());
     assert_eq!(json["pass"], true);
     let functions = json["functions"].as_array().unwrap();
-    assert_eq!(functions.len(), 11);
+    // The 11 functions of the library and the 3 zonal helpers.
+    assert_eq!(functions.len(), 14);
+    assert!(functions.iter().any(|f| f["function"] == "cap_zh [zonal]"));
     for f in functions {
         assert_eq!(f["bands"], 3);
         assert_eq!(f["pass"], true, "{f}");
@@ -390,4 +392,22 @@ fn llvm_optimisation_on_lavapipe_changes_no_result() {
     let with = validate_json_with_lavapipe_perf("");
     assert!(without.len() > 20);
     assert_eq!(without, with);
+}
+
+#[test]
+fn zonal_helpers_pass_from_tiny_caps_to_hemispheres() {
+    for bands in [1, 4, 9, 16] {
+        let reports = run(&Subject::zonal(bands));
+        assert_eq!(
+            reports.len(),
+            3,
+            "cap_zh, phong_zh, zh_rotate; eval is skipped"
+        );
+        for r in &reports {
+            assert!(r.pass, "{r:#?}");
+        }
+        // α = 10⁻³: 1 − cos α ≈ 5e-7 is what a small light rests on.
+        let cap = report(&reports, "cap_zh");
+        assert!(cap.records > 6, "{cap:#?}");
+    }
 }

@@ -86,6 +86,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         let reports = validate::validate(&gpus, &subject, &|r| println!("{}", table_line(r)))
             .map_err(fail)?;
         functions.extend(reports);
+        let zonal = validate::validate(&gpus, &Subject::zonal(bands), &|r| {
+            println!("{} [zonal]", table_line(r))
+        })
+        .map_err(fail)?;
+        functions.extend(zonal.into_iter().map(|mut r| {
+            r.function = format!("{} [zonal]", r.function);
+            r
+        }));
         let paths = args
             .path
             .iter()

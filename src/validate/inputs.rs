@@ -6,10 +6,10 @@
 //! [`ParamKind`] variant, its [`ParamKind::of`] rule, its hard cases and
 //! its random draw.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
-use crate::ir::{Param, Ty};
-use crate::methods::normal_frame_angles_f64;
+use crate::ir::{Interpreter, Module, Param, Ty};
+use crate::methods::{self, normal_frame_angles_f64};
 
 /// Finite records per function, hard cases included.
 pub const RECORDS: usize = 512;
@@ -42,6 +42,8 @@ pub enum ParamKind {
     Coefficients(usize),
     /// A Phong exponent `s`, 1 to 10⁴.
     Exponent,
+    /// cos α of a spherical cap, α from 10⁻³ to π/2.
+    CapCosine,
     /// A weight in [0, 1] (albedo, specular).
     Weight,
 }
@@ -52,6 +54,7 @@ impl ParamKind {
         match (param.name.as_str(), param.ty) {
             ("angles", Ty::Vec4) => Some(ParamKind::FrameAngles),
             ("s", Ty::Scalar) => Some(ParamKind::Exponent),
+            ("cos_alpha", Ty::Scalar) => Some(ParamKind::CapCosine),
             (_, Ty::Scalar) => Some(ParamKind::Weight),
             (_, Ty::Vec3) => Some(ParamKind::Direction),
             (_, Ty::Array(n)) => Some(ParamKind::Coefficients(n)),
@@ -72,7 +75,7 @@ impl ParamKind {
                 .collect(),
             ParamKind::Coefficients(count) => {
                 let mut random = Random::new(0x5eed ^ count as u64);
-                MAGNITUDE_DECADES
+                let mut cases: Vec<(String, Vec<f32>)> = MAGNITUDE_DECADES
                     .iter()
                     .map(|&decade| {
                         let scale = 10f64.powi(decade);
@@ -80,7 +83,16 @@ impl ParamKind {
                             (0..count).map(|_| random.signed() * scale).collect();
                         (format!("{name} magnitude 1e{decade}"), to_f32(&values))
                     })
-                    .collect()
+                    .collect();
+                let bands = count.isqrt();
+                if bands * bands == count {
+                    cases.extend(
+                        grazing_caps(bands as u32)
+                            .into_iter()
+                            .map(|(label, values)| (format!("{name} {label}"), to_f32(&values))),
+                    );
+                }
+                cases
             }
             ParamKind::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
                 .iter()
@@ -89,6 +101,10 @@ impl ParamKind {
             ParamKind::Weight => [0.0, 0.5, 1.0]
                 .iter()
                 .map(|&w: &f64| (format!("{name} = {w}"), vec![w as f32]))
+                .collect(),
+            ParamKind::CapCosine => [1e-3, 1e-2, 0.1, 0.5, 1.0, FRAC_PI_2]
+                .iter()
+                .map(|&alpha: &f64| (format!("cap α = {alpha}"), vec![alpha.cos() as f32]))
                 .collect(),
         }
     }
@@ -115,6 +131,14 @@ impl ParamKind {
                 (format!("random {name} ~{s:.0}"), vec![s as f32])
             }
             ParamKind::Weight => (format!("random {name}"), vec![random.uniform() as f32]),
+            ParamKind::CapCosine => {
+                // Log-uniform from tiny lights to a hemisphere.
+                let alpha = 1e-3 * (FRAC_PI_2 / 1e-3).powf(random.uniform());
+                (
+                    format!("random cap α ~{alpha:.1e}"),
+                    vec![alpha.cos() as f32],
+                )
+            }
         }
     }
 
@@ -123,9 +147,39 @@ impl ParamKind {
             ParamKind::Direction => 3,
             ParamKind::FrameAngles => 4,
             ParamKind::Coefficients(n) => n,
-            ParamKind::Exponent | ParamKind::Weight => 1,
+            ParamKind::Exponent | ParamKind::Weight | ParamKind::CapCosine => 1,
         }
     }
+}
+
+/// Unit-radiance caps whose centre sits 5° above the horizon of n = +z,
+/// with half-angles 0.1 and 0.5 rad, so they straddle it, and a cap of
+/// 10⁻³ rad on the horizon itself: the SH of grazing lights at `bands`.
+fn grazing_caps(bands: u32) -> Vec<(String, Vec<f64>)> {
+    let mut module = Module::default();
+    for f in [
+        methods::eval(bands),
+        methods::cap_zh(bands),
+        methods::zh_rotate(bands),
+    ] {
+        module.add(f);
+    }
+    let interpreter = Interpreter::new(&module);
+    let elevation = 5f64.to_radians();
+    [(elevation, 0.1), (elevation, 0.5), (0.0, 1e-3)]
+        .into_iter()
+        .map(|(elevation, alpha): (f64, f64)| {
+            let zonal = interpreter
+                .run("cap_zh", &[vec![alpha.cos()]])
+                .expect("cap_zh runs");
+            let centre = vec![elevation.cos(), 0.0, elevation.sin()];
+            let coefficients = interpreter
+                .run("zh_rotate", &[zonal, centre])
+                .expect("zh_rotate runs");
+            let label = format!("grazing cap α = {alpha} at {:.0}°", elevation.to_degrees());
+            (label, coefficients)
+        })
+        .collect()
 }
 
 /// Decades of the labelled coefficient magnitudes.
@@ -282,5 +336,51 @@ impl Random {
         let phi = 2.0 * PI * self.uniform();
         let rho = (1.0 - z * z).sqrt();
         [rho * phi.cos(), rho * phi.sin(), z]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn caps_span_tiny_lights_to_the_hemisphere() {
+        let param = Param {
+            name: "cos_alpha".to_string(),
+            ty: Ty::Scalar,
+        };
+        assert_eq!(ParamKind::of(&param), Some(ParamKind::CapCosine));
+        let records = finite_records(&[("cos_alpha".to_string(), ParamKind::CapCosine)], 1);
+        let cosine = |label: &str| {
+            records
+                .iter()
+                .find(|r| r.label.contains(label))
+                .unwrap_or_else(|| panic!("no record {label}"))
+                .args[0][0]
+        };
+        assert_eq!(cosine("cap α = 0.001"), (1e-3f64).cos() as f32);
+        assert_eq!(cosine("cap α = 1.5707963267948966"), FRAC_PI_2.cos() as f32);
+        assert!(records.iter().all(|r| (0.0..=1.0).contains(&r.args[0][0])));
+    }
+
+    #[test]
+    fn grazing_caps_put_light_on_both_sides_of_the_horizon() {
+        let records = finite_records(&[("l".to_string(), ParamKind::Coefficients(16))], 1);
+        let cap = records
+            .iter()
+            .find(|r| r.label.contains("grazing cap α = 0.5"))
+            .expect("a grazing cap");
+        // Radiance of the 4-band projection just above and just below the horizon.
+        let l: Vec<f64> = cap.args[0].iter().map(|&x| f64::from(x)).collect();
+        let mut module = Module::default();
+        module.add(methods::eval(4));
+        let eval = Interpreter::new(&module);
+        let radiance = |z: f64| {
+            let y = eval
+                .run("eval", &[vec![(1.0 - z * z).sqrt(), 0.0, z]])
+                .unwrap();
+            y.iter().zip(&l).map(|(a, b)| a * b).sum::<f64>()
+        };
+        assert!(radiance(0.2) > 0.1 && radiance(-0.1) > 0.1);
     }
 }

@@ -63,6 +63,7 @@ use crate::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job};
 use crate::ir::{Interpreter, Module, Param, Ty};
 use crate::methods::paths::Path;
 use crate::methods::{self, Method};
+use crate::passes;
 
 use check::{Errors, NonFinite};
 pub use check::{F32_UNIT_ROUNDOFF, tolerance};
@@ -127,6 +128,31 @@ impl Subject {
             tested,
             skip: Vec::new(),
         })
+    }
+
+    /// The run-time zonal helpers at `bands`: `cap_zh` (caps from α = 10⁻³
+    /// to π/2), `phong_zh` and `zh_rotate`, optimised and split as `emit` does.
+    pub fn zonal(bands: u32) -> Subject {
+        let mut reference = Module::default();
+        for f in [
+            methods::eval(bands),
+            methods::cap_zh(bands),
+            methods::phong_zh(bands),
+            methods::zh_rotate(bands),
+        ] {
+            reference.add(f);
+        }
+        let tested = emit::split_long_functions(&passes::optimize_module(
+            &reference,
+            passes::Options::default(),
+        ));
+        Subject {
+            bands,
+            reference,
+            tested,
+            // zh_rotate calls eval, which Subject::new validates.
+            skip: vec!["eval".to_string()],
+        }
     }
 
     /// The `shade` function of `path` with its default method, and what it
