@@ -597,6 +597,10 @@ fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
         shgen(&["emit", "--bands", "3", "--include", "--path", "magenta"]);
     assert_eq!(code, 0);
     assert!(default_path.contains("fn sh_mul_cos_world("));
+    // GLSL holds one entry point: a path's is the kernel of sh_shade.
+    let (code, glsl, err) = shgen(&["emit", "--bands", "3", "--path", "prt", "--lang", "glsl"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(glsl.contains("void main()") && glsl.contains("sh_shade("));
     let (_, library, _) = shgen(&["emit", "--bands", "3", "--include"]);
     let Output::Text(expected) = generate::generate(&Request {
         include: true,

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use crate::backends::{Lang, Output};
 use crate::brackets::MAX_BANDS;
+use crate::emit;
 use crate::generate::{self, Request};
 use crate::methods::paths::{Path, Terms};
 
@@ -61,7 +62,11 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
         prefix: args.prefix.clone(),
         import_path: args.import_path.clone(),
         include: args.include,
-        kernel: args.kernel.clone(),
+        // A path's GLSL holds the kernel of its one top-level function.
+        kernel: args
+            .kernel
+            .clone()
+            .or_else(|| args.path.map(|_| emit::kernel_name(&args.prefix, "shade"))),
         fuse_fma: args.fma,
         command_line,
     };
