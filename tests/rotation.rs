@@ -348,3 +348,23 @@ fn eq11_rot_is_a_method_with_its_cli_name() {
         "\"eq11-rot\""
     );
 }
+
+#[test]
+fn signs_of_the_x90_matrices_are_absorbed_into_sums() {
+    // x·(−1) from the ±1 entries of X(±90°) moves into subtractions.
+    let minus_one = Radical::from_integer(-1);
+    for bands in 2..=9 {
+        let mut module = Module::default();
+        module.add(rotate_zxzxz(bands));
+        let optimised = optimize_module(&module, Options::default());
+        let body = &optimised.function("rotate_zxzxz").unwrap().body;
+        let negations = body
+            .iter()
+            .filter(|op| match op {
+                shgen::ir::Op::Mul(a, b) => [a, b].iter().any(|o| o.constant() == Some(&minus_one)),
+                _ => false,
+            })
+            .count();
+        assert_eq!(negations, 0, "{bands} bands");
+    }
+}

@@ -1,10 +1,12 @@
 //! Exact passes over the IR: constant folding (quotients included),
 //! elimination of zero and one, grouping of equal coefficients, lowering of
-//! sums, common-subexpression elimination, dead-code elimination, fma
+//! sums, pushing signs into sums, common-subexpression elimination,
+//! dead-code elimination, fma
 //! fusion, and splitting of long functions. No pass ever compares a float: zeros and equal constants are
 //! decided on exact radicals.
 
 mod lower;
+mod negate;
 mod rewrite;
 mod split;
 
@@ -41,6 +43,7 @@ pub fn optimize(function: &Function, options: Options) -> Function {
     let mut f = rewrite(function, simplify);
     f = rewrite(&f, lower::lower_linear);
     f = rewrite(&f, simplify);
+    f = negate::push_negations(&f);
     f = eliminate_common_subexpressions(&f);
     f = eliminate_dead_code(&f);
     if options.fuse_fma {

@@ -1,0 +1,136 @@
+//! Pushing signs outward: x·(−1) factors move through products and
+//! differences until a sum or difference absorbs them (a + (−b) = a − b,
+//! −(a − b) = b − a), so that the zxzxz rotation's ±1 entries cost nothing.
+
+use crate::exact::Radical;
+use crate::ir::{Function, Op, Operand};
+
+use super::rewrite::{Rewriter, rewrite};
+use super::simplify;
+
+/// One forward pass; its result is kept only where it has fewer operations.
+pub fn push_negations(function: &Function) -> Function {
+    let pushed = super::eliminate_dead_code(&rewrite(function, push));
+    if arithmetic(&pushed) < arithmetic(function) {
+        pushed
+    } else {
+        function.clone()
+    }
+}
+
+fn arithmetic(function: &Function) -> usize {
+    function
+        .body
+        .iter()
+        .filter(|op| !matches!(op, Op::Call { .. }))
+        .count()
+}
+
+fn push(rw: &mut Rewriter, op: Op) -> Operand {
+    let quotient = matches!(op, Op::Div(..));
+    let minus_one = Radical::from_integer(-1);
+    match op {
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if c == minus_one => {
+            negate(rw, x)
+        }
+        Op::Mul(a, b) | Op::Div(a, b) if is_negation(rw, &a) || is_negation(rw, &b) => {
+            let (x, negative_x) = strip(rw, a);
+            let (y, negative_y) = strip(rw, b);
+            let magnitude = if quotient {
+                simplify(rw, Op::Div(x, y))
+            } else {
+                simplify(rw, Op::Mul(x, y))
+            };
+            signed(rw, magnitude, negative_x != negative_y)
+        }
+        Op::Add(a, b) if is_negation(rw, &a) && is_negation(rw, &b) => {
+            let ((x, _), (y, _)) = (strip(rw, a), strip(rw, b));
+            let sum = simplify(rw, Op::Add(x, y));
+            negate(rw, sum)
+        }
+        Op::Sub(a, b) if is_negation(rw, &a) => {
+            // −x − b = −(x + b); −x − (−y) = y − x.
+            let (x, _) = strip(rw, a);
+            match strip(rw, b) {
+                (y, true) => simplify(rw, Op::Sub(y, x)),
+                (y, false) => {
+                    let sum = simplify(rw, Op::Add(x, y));
+                    negate(rw, sum)
+                }
+            }
+        }
+        other => simplify(rw, other),
+    }
+}
+
+/// Whether `o` is a value x·(−1).
+fn is_negation(rw: &Rewriter, o: &Operand) -> bool {
+    negated_operand(rw, o).is_some()
+}
+
+fn negated_operand(rw: &Rewriter, o: &Operand) -> Option<Operand> {
+    let Operand::Value(v) = o else {
+        return None;
+    };
+    let minus_one = Radical::from_integer(-1);
+    match rw.op(*v) {
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if *c == minus_one => {
+            Some(x.clone())
+        }
+        _ => None,
+    }
+}
+
+/// (x, c) for o = x·c.
+fn scaled_by_constant(rw: &Rewriter, o: &Operand) -> Option<(Operand, Radical)> {
+    let Operand::Value(v) = o else {
+        return None;
+    };
+    match rw.op(*v) {
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
+            Some((x.clone(), c.clone()))
+        }
+        _ => None,
+    }
+}
+
+/// (x, true) for o = x·(−1), else (o, false).
+fn strip(rw: &Rewriter, o: Operand) -> (Operand, bool) {
+    match negated_operand(rw, &o) {
+        Some(x) => (x, true),
+        None => (o, false),
+    }
+}
+
+fn signed(rw: &mut Rewriter, o: Operand, negative: bool) -> Operand {
+    if negative { negate(rw, o) } else { o }
+}
+
+/// −o, as cheaply as its definition allows.
+fn negate(rw: &mut Rewriter, o: Operand) -> Operand {
+    if let Some(c) = o.constant() {
+        return Operand::Const(c.neg());
+    }
+    if let Some(x) = negated_operand(rw, &o) {
+        return x;
+    }
+    if let Operand::Value(v) = o {
+        match rw.op(v).clone() {
+            Op::Sub(a, b) => return simplify(rw, Op::Sub(b, a)),
+            Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
+                return simplify(rw, Op::Mul(x, Operand::Const(c.neg())));
+            }
+            // −(x·c + b) = x·(−c) − b.
+            Op::Add(a, b) => {
+                for (scaled, other) in [(&a, &b), (&b, &a)] {
+                    if let Some((x, c)) = scaled_by_constant(rw, scaled) {
+                        let flipped = simplify(rw, Op::Mul(x, Operand::Const(c.neg())));
+                        return simplify(rw, Op::Sub(flipped, other.clone()));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    rw.emit(Op::Mul(o, Operand::Const(Radical::from_integer(-1))))
+}
