@@ -163,3 +163,20 @@ fn emit_modes_shape_the_output() {
     let spirv = shgen(&["emit", "--bands", "2", "--lang", "spirv"]).stdout;
     assert_eq!(&spirv[..4], &0x0723_0203u32.to_le_bytes());
 }
+
+#[test]
+fn a_reader_that_stops_early_is_no_error() {
+    use std::io::Read;
+    // 23,621 Gaunt entries: far more than a pipe holds.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .args(["coeffs", "--bracket", "gaunt", "--bands", "9"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(0));
+    assert_eq!(String::from_utf8_lossy(&output.stderr), "");
+}

@@ -1,13 +1,13 @@
 //! `shgen bench`: time and error of every method on the built-in scene.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use crate::bench::{self, Options, Series};
 use crate::gpu::AdapterChoice;
 use crate::methods::Method;
 
-use super::Failure;
+use super::{Failure, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -101,7 +101,5 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         scene,
     };
     let results = bench::run(&options).map_err(|e| Failure::other(e.0))?;
-    std::io::stdout()
-        .write_all(bench::markdown(&results).as_bytes())
-        .map_err(|e| Failure::other(format!("cannot write to stdout: {e}")))
+    write_stdout(bench::markdown(&results).as_bytes())
 }

@@ -1,14 +1,13 @@
 //! `shgen coeffs`: the non-zero entries of a bracket, exact and as f64.
 
 use std::collections::HashMap;
-use std::io::Write;
 
 use serde::Serialize;
 
 use crate::brackets::{self, Bracket, MAX_BANDS};
 use crate::exact::Radical;
 
-use super::{Failure, parse_bands};
+use super::{Failure, parse_bands, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -83,9 +82,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
         Format::Table => table(&entries, &rows),
     };
-    std::io::stdout()
-        .write_all(text.as_bytes())
-        .map_err(|e| Failure::other(format!("cannot write to stdout: {e}")))
+    write_stdout(text.as_bytes())
 }
 
 fn table(entries: &[brackets::Entry], rows: &[Row]) -> String {

@@ -1,6 +1,5 @@
 //! `shgen emit`: shader code for a band count, in one language.
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use crate::backends::{Lang, Output};
@@ -9,7 +8,7 @@ use crate::emit;
 use crate::generate::{self, Request};
 use crate::methods::paths::{Path, Terms};
 
-use super::{Failure, MethodSelection, parse_bands, write_output};
+use super::{Failure, MethodSelection, parse_bands, write_output, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -77,8 +76,6 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
     };
     match &args.output {
         Some(path) => write_output(path, bytes),
-        None => std::io::stdout()
-            .write_all(bytes)
-            .map_err(|e| Failure::other(format!("cannot write to stdout: {e}"))),
+        None => write_stdout(bytes),
     }
 }

@@ -91,6 +91,17 @@ impl MethodSelection {
     }
 }
 
+/// Writes `bytes` to stdout. A reader that stopped early (`| head`) is no
+/// failure: it has what it wanted.
+pub fn write_stdout(bytes: &[u8]) -> Result<(), Failure> {
+    match std::io::stdout().lock().write_all(bytes) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Failure::other(format!("cannot write to stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
 pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     let directory = match path.parent() {

@@ -1,11 +1,10 @@
 //! `shgen ops`: arithmetic operations of each method per band count.
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use crate::report::ops;
 
-use super::{BandList, Failure, MethodSelection, parse_band_list, write_output};
+use super::{BandList, Failure, MethodSelection, parse_band_list, write_output, write_stdout};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -56,7 +55,5 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Format::Csv => ops::csv(&rows),
         Format::Json => ops::json(&rows),
     };
-    std::io::stdout()
-        .write_all(text.as_bytes())
-        .map_err(|e| Failure::other(format!("cannot write to stdout: {e}")))
+    write_stdout(text.as_bytes())
 }

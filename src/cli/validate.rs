@@ -1,5 +1,6 @@
 //! `shgen validate`: every generated function on the GPU against the f64 reference.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -46,6 +47,12 @@ fn parse_path(text: &str) -> Result<Vec<Path>, String> {
         })
 }
 
+/// One line of the table on stdout. A closed pipe (`| head`) is no failure:
+/// validation goes on, and the JSON, the report and the exit code still come.
+fn say(line: &str) {
+    let _ = writeln!(std::io::stdout().lock(), "{line}");
+}
+
 /// Mesa's switch for lavapipe's LLVM passes, read when the first device is made.
 const LAVAPIPE_PERF: &str = "GALLIVM_PERF";
 
@@ -76,18 +83,18 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .collect::<Result<Vec<_>, Failure>>()?;
     let gpus = validate::open_devices(&choice).map_err(|e| fail(e.into()))?;
     let adapter = gpus[0].adapter_name();
-    println!("adapter: {adapter}");
-    println!("{TABLE_HEADER}");
+    say(&format!("adapter: {adapter}"));
+    say(TABLE_HEADER);
     let mut functions = Vec::new();
     let mut band_seconds = Vec::new();
     for (bands, methods) in plan {
         let band_start = Instant::now();
         let subject = Subject::new(bands, &methods).map_err(fail)?;
-        let reports = validate::validate(&gpus, &subject, &|r| println!("{}", table_line(r)))
-            .map_err(fail)?;
+        let reports =
+            validate::validate(&gpus, &subject, &|r| say(&table_line(r))).map_err(fail)?;
         functions.extend(reports);
         let zonal = validate::validate(&gpus, &Subject::zonal(bands), &|r| {
-            println!("{} [zonal]", table_line(r))
+            say(&format!("{} [zonal]", table_line(r)))
         })
         .map_err(fail)?;
         functions.extend(zonal.into_iter().map(|mut r| {
@@ -102,7 +109,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         for &path in paths {
             let subject = Subject::for_path(bands, path).map_err(fail)?;
             let mut reports = validate::validate(&gpus, &subject, &|r| {
-                println!("{} [{}]", table_line(r), path.name())
+                say(&format!("{} [{}]", table_line(r), path.name()))
             })
             .map_err(fail)?;
             for r in &mut reports {
@@ -128,7 +135,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .iter()
         .map(|b| format!("{}: {:.1} s", b.bands, b.seconds))
         .collect();
-    println!("time: {:.1} s ({})", report.seconds, timings.join(", "));
+    say(&format!(
+        "time: {:.1} s ({})",
+        report.seconds,
+        timings.join(", ")
+    ));
     if let Some(path) = &args.json {
         let json = serde_json::to_string_pretty(&report).expect("report serialises") + "\n";
         write_output(path, json.as_bytes())?;
@@ -137,7 +148,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         write_output(path, report.markdown().as_bytes())?;
     }
     if failed == 0 {
-        println!("all {} functions pass", report.functions.len());
+        say(&format!("all {} functions pass", report.functions.len()));
         Ok(())
     } else {
         Err(Failure::other(format!(
