@@ -104,6 +104,26 @@ fn a_constant_off_by_one_part_in_ten_thousand_fails() {
 }
 
 #[test]
+fn a_path_shade_catches_a_constant_of_its_product_off_by_one_part_in_ten_thousand() {
+    // The path subject leaves mul_cos to the method subject: shade alone must
+    // fail. Beyond these band counts the bound of shade, γ_n·M over its
+    // longest chain of roundings, no longer resolves 1e-4 of one term
+    // (error/tolerance 0.85 for magenta at 9 bands, 0.55 for general at 5),
+    // and a_constant_off_by_one_part_in_ten_thousand_fails covers mul_cos.
+    for (path, bands) in [(Path::Magenta, [3, 5, 7]), (Path::General, [2, 3, 4])] {
+        for bands in bands {
+            let mut subject = Subject::for_path(bands, path).unwrap();
+            assert!(subject.skip.iter().any(|s| s == "mul_cos"));
+            perturb_first_constant(&mut subject.tested);
+            let reports = run(&subject);
+            let shade = report(&reports, "shade");
+            assert!(!shade.pass, "{path:?} at {bands} bands: {shade:#?}");
+            assert!(shade.max_error_over_tolerance > 1.0);
+        }
+    }
+}
+
+#[test]
 fn a_dropped_entry_of_k_fails() {
     let bands = 5;
     let mut unoptimised = library(bands, &[Method::Eq11]);
