@@ -133,6 +133,16 @@ fn paper_scene_takes_the_magenta_path_at_nine_bands() {
             serde_json::from_value(function_ops(&report, &format!("sh_{name}"))).unwrap();
         assert_eq!(reported, counts[name], "{name}");
     }
+    // And `shgen ops` itself: eq11-rot is mul_cos_world plus normal_frame_angles.
+    let ops = shgen(&[
+        "ops", "--bands", "9", "--method", "eq11-rot", "--format", "json",
+    ]);
+    let ops: serde_json::Value = serde_json::from_slice(&ops.stdout).unwrap();
+    let part =
+        |name: &str| -> OpCount { serde_json::from_value(function_ops(&report, name)).unwrap() };
+    let eq11_rot = part("sh_mul_cos_world") + part("sh_normal_frame_angles");
+    assert_eq!(ops[0]["mul"], eq11_rot.mul);
+    assert_eq!(ops[0]["add"], eq11_rot.add);
     assert_eq!(report["expected_rmse"].as_array().unwrap().len(), 1);
     assert!(rmse_at(&report, 9) > 0.0);
 }
