@@ -133,18 +133,25 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
     }
 }
 
-/// x when `value` is x·(−1): a sum absorbs the sign as a subtraction.
-fn negated(rw: &Rewriter, value: &Operand) -> Option<Operand> {
+/// (x, c) when `value` is x·c for a constant c.
+fn scaled_by_constant(rw: &Rewriter, value: &Operand) -> Option<(Operand, Radical)> {
     let Operand::Value(v) = value else {
         return None;
     };
-    let minus_one = Radical::from_integer(-1);
     match rw.op(*v) {
-        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if *c == minus_one => {
-            Some(x.clone())
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
+            Some((x.clone(), c.clone()))
         }
         _ => None,
     }
+}
+
+/// x when `value` is x·(−1): a sum absorbs the sign as a subtraction.
+fn negated(rw: &Rewriter, value: &Operand) -> Option<Operand> {
+    let minus_one = Radical::from_integer(-1);
+    scaled_by_constant(rw, value)
+        .filter(|(_, c)| *c == minus_one)
+        .map(|(x, _)| x)
 }
 
 /// (x·c)·d → x·(c·d): for `value` = x·c and `factor` = d, returns (x, c·d).
@@ -154,15 +161,7 @@ fn fold_constant_factor(
     factor: &Operand,
 ) -> Option<(Operand, Radical)> {
     let d = factor.constant()?;
-    let Operand::Value(v) = value else {
-        return None;
-    };
-    match rw.op(*v) {
-        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
-            Some((x.clone(), c.mul(d)))
-        }
-        _ => None,
-    }
+    scaled_by_constant(rw, value).map(|(x, c)| (x, c.mul(d)))
 }
 
 /// Merges constants and repeated operands, drops zero terms.

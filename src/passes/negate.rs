@@ -6,7 +6,7 @@ use crate::exact::Radical;
 use crate::ir::{Function, Op, Operand};
 
 use super::rewrite::{Rewriter, rewrite};
-use super::simplify;
+use super::{negated, scaled_by_constant, simplify};
 
 /// One forward pass; its result is kept only where it has fewer operations.
 pub fn push_negations(function: &Function) -> Function {
@@ -65,38 +65,12 @@ fn push(rw: &mut Rewriter, op: Op) -> Operand {
 
 /// Whether `o` is a value x·(−1).
 fn is_negation(rw: &Rewriter, o: &Operand) -> bool {
-    negated_operand(rw, o).is_some()
-}
-
-fn negated_operand(rw: &Rewriter, o: &Operand) -> Option<Operand> {
-    let Operand::Value(v) = o else {
-        return None;
-    };
-    let minus_one = Radical::from_integer(-1);
-    match rw.op(*v) {
-        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if *c == minus_one => {
-            Some(x.clone())
-        }
-        _ => None,
-    }
-}
-
-/// (x, c) for o = x·c.
-fn scaled_by_constant(rw: &Rewriter, o: &Operand) -> Option<(Operand, Radical)> {
-    let Operand::Value(v) = o else {
-        return None;
-    };
-    match rw.op(*v) {
-        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
-            Some((x.clone(), c.clone()))
-        }
-        _ => None,
-    }
+    negated(rw, o).is_some()
 }
 
 /// (x, true) for o = x·(−1), else (o, false).
 fn strip(rw: &Rewriter, o: Operand) -> (Operand, bool) {
-    match negated_operand(rw, &o) {
+    match negated(rw, &o) {
         Some(x) => (x, true),
         None => (o, false),
     }
@@ -111,21 +85,19 @@ fn negate(rw: &mut Rewriter, o: Operand) -> Operand {
     if let Some(c) = o.constant() {
         return Operand::Const(c.neg());
     }
-    if let Some(x) = negated_operand(rw, &o) {
-        return x;
+    // −(x·c) = x·(−c), which is x itself for c = −1.
+    if let Some((x, c)) = scaled_by_constant(rw, &o) {
+        return simplify(rw, Op::Mul(x, Operand::Const(c.neg())));
     }
     if let Operand::Value(v) = o {
         match rw.op(v).clone() {
             Op::Sub(a, b) => return simplify(rw, Op::Sub(b, a)),
-            Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) => {
-                return simplify(rw, Op::Mul(x, Operand::Const(c.neg())));
-            }
             // −(x·c + b) = x·(−c) − b.
             Op::Add(a, b) => {
-                for (scaled, other) in [(&a, &b), (&b, &a)] {
-                    if let Some((x, c)) = scaled_by_constant(rw, scaled) {
-                        let flipped = simplify(rw, Op::Mul(x, Operand::Const(c.neg())));
-                        return simplify(rw, Op::Sub(flipped, other.clone()));
+                for (scaled, other) in [(a.clone(), b.clone()), (b, a)] {
+                    if scaled_by_constant(rw, &scaled).is_some() {
+                        let flipped = negate(rw, scaled);
+                        return simplify(rw, Op::Sub(flipped, other));
                     }
                 }
             }
