@@ -57,7 +57,7 @@ fn triple_matches_the_gaunt_tensor() {
         let b = pseudo_random(20 + bands as u64, n);
         let got = run.run("triple", &[a.clone(), b.clone()]).unwrap();
         let mut want = vec![0.0; n];
-        for e in brackets::gaunt(bands) {
+        for e in brackets::gaunt(bands).iter() {
             want[e.k] += e.value.to_f64() * a[e.i] * b[e.j];
         }
         for k in 0..n {

@@ -53,11 +53,11 @@ pub fn clamped_cosine_zh(bands: u32, cosine_bands: u32) -> Vec<TripleEntry> {
     let factors: Vec<Radical> = (0..limit).map(clamped_cosine_convolution).collect();
     let lj = |j: usize| crate::exact::degree_order(j).0;
     gaunt(bands)
-        .into_iter()
+        .iter()
         .filter(|e| lj(e.j) < limit && !factors[lj(e.j) as usize].is_zero())
         .map(|e| TripleEntry {
             value: e.value.mul(&factors[lj(e.j) as usize]),
-            ..e
+            ..*e
         })
         .collect()
 }

@@ -1,5 +1,5 @@
 use std::collections::BTreeMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use crate::exact::{Domain, Harmonic, Integrator, Radical, basis};
 
@@ -9,18 +9,16 @@ use super::TripleEntry;
 ///
 /// Each unordered triple is integrated once. Triples that break the parity
 /// or triangle rule of l are skipped: those integrals are exactly zero.
-pub fn gaunt(bands: u32) -> Vec<TripleEntry> {
-    // Every method and test at a band count needs the same tensor.
-    static CACHE: Mutex<BTreeMap<u32, Vec<TripleEntry>>> = Mutex::new(BTreeMap::new());
-    if let Some(cached) = CACHE.lock().unwrap_or_else(|p| p.into_inner()).get(&bands) {
-        return cached.clone();
-    }
-    let entries = compute(bands);
+pub fn gaunt(bands: u32) -> Arc<[TripleEntry]> {
+    // Every method and test at a band count needs the same tensor: computed
+    // once, under the lock, and shared rather than copied.
+    static CACHE: Mutex<BTreeMap<u32, Arc<[TripleEntry]>>> = Mutex::new(BTreeMap::new());
     CACHE
         .lock()
         .unwrap_or_else(|p| p.into_inner())
-        .insert(bands, entries.clone());
-    entries
+        .entry(bands)
+        .or_insert_with(|| compute(bands).into())
+        .clone()
 }
 
 fn compute(bands: u32) -> Vec<TripleEntry> {

@@ -70,7 +70,7 @@ pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
             .collect()
     };
     match bracket {
-        Bracket::Gaunt => triples(gaunt(bands)),
+        Bracket::Gaunt => triples(gaunt(bands).to_vec()),
         Bracket::CosZh => triples(clamped_cosine_zh(bands, bands)),
         Bracket::CosZh3 => triples(clamped_cosine_zh(bands, 3)),
         Bracket::CosLocal => clamped_cosine_local(bands)

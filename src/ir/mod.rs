@@ -215,6 +215,16 @@ impl Module {
         }
     }
 
+    /// Adds what `build` makes, unless a function named `name` is there
+    /// already: then nothing is built.
+    pub fn add_with(&mut self, name: &str, build: impl FnOnce() -> Function) {
+        if self.function(name).is_none() {
+            let function = build();
+            debug_assert_eq!(function.name, name, "the builder makes the named function");
+            self.functions.push(function);
+        }
+    }
+
     /// The module restricted to `roots` and the functions they reach.
     pub fn reachable_from(&self, roots: &[&str]) -> Module {
         let mut keep: Vec<&str> = Vec::new();

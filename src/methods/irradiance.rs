@@ -5,8 +5,8 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
-use crate::brackets::{self, clamped_cosine_convolution};
-use crate::exact::{Harmonic, Radical, coefficient_count, degree_order};
+use crate::brackets::{clamped_cosine_convolution, clamped_cosine_zonal};
+use crate::exact::{Harmonic, Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, Ty};
 
 /// Â_l times the exact coefficient of x^a·y^b·z^c in Y_lm.
@@ -60,11 +60,12 @@ pub fn irradiance(bands: u32) -> Function {
     let l = f.param("l", Ty::Array(count));
     let n = f.param("n", Ty::Vec3);
     let y = f.call("eval", vec![n], Ty::Array(count));
+    let convolution: Vec<Radical> = (0..bands).map(clamped_cosine_convolution).collect();
     let mut terms = Vec::new();
     for i in 0..count {
-        let convolution = clamped_cosine_convolution(degree_order(i).0);
-        if !convolution.is_zero() {
-            terms.push((convolution, f.mul(l[i].clone(), y[i].clone())));
+        let factor = &convolution[degree_order(i).0 as usize];
+        if !factor.is_zero() {
+            terms.push((factor.clone(), f.mul(l[i].clone(), y[i].clone())));
         }
     }
     let e = f.linear(terms);
@@ -79,11 +80,10 @@ pub fn diffuse_local(bands: u32) -> Function {
         "D = ∫ L·cos⁺ dω = √(4π)·Σ_i K_i0 L_i in the normal frame (row 0 of Eq. 11, Eq. 9).",
     );
     let l = f.param("l", Ty::Array(coefficient_count(bands)));
-    let scale = brackets::diffuse_from_product();
-    let terms = brackets::clamped_cosine_local(bands)
-        .into_iter()
-        .filter(|e| e.k == 0)
-        .map(|e| (e.value.mul(&scale), l[e.i].clone()))
+    // √(4π)·K_i0 = √(4π)·Y_00·∫ Y_i z dω⁺: z_l for i = (l, 0), zero for m ≠ 0.
+    let terms = (0..bands)
+        .map(|degree| (clamped_cosine_zonal(degree), l[index(degree, 0)].clone()))
+        .filter(|(z, _)| !z.is_zero())
         .collect();
     let d = f.linear(terms);
     f.finish(Ty::Scalar, vec![d])

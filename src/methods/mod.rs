@@ -84,16 +84,39 @@ impl Method {
         }
     }
 
-    /// The method's function and everything it calls, unoptimised.
-    fn functions(self, bands: u32) -> Vec<Function> {
+    /// The builders of the method's function and everything it calls, by
+    /// name, so that a module holding one already does not build it again.
+    fn functions(self) -> &'static [(&'static str, Builder)] {
         match self {
-            Method::Eq5 => vec![triple(bands), mul_cos_eq5(bands)],
-            Method::Eq10 => vec![mul_cos_eq10(bands, None)],
-            Method::Eq10L3 => vec![mul_cos_eq10(bands, Some(3))],
-            Method::Eq11 => vec![mul_cos(bands)],
-            Method::Eq11Rot => vec![mul_cos(bands), rotate_zxzxz(bands), mul_cos_world(bands)],
+            Method::Eq5 => &[("triple", triple), ("mul_cos_eq5", mul_cos_eq5)],
+            Method::Eq10 => &[("mul_cos_eq10", mul_cos_eq10_all)],
+            Method::Eq10L3 => &[("mul_cos_eq10_l3", mul_cos_eq10_l3)],
+            Method::Eq11 => &[("mul_cos", mul_cos)],
+            Method::Eq11Rot => &[
+                ("mul_cos", mul_cos),
+                ("rotate_zxzxz", rotate_zxzxz),
+                ("mul_cos_world", mul_cos_world),
+            ],
         }
     }
+
+    /// Adds the method's functions, unoptimised, to `module`.
+    fn add_to(self, module: &mut Module, bands: u32) {
+        for &(name, build) in self.functions() {
+            module.add_with(name, || build(bands));
+        }
+    }
+}
+
+/// Builds one function at a band count.
+type Builder = fn(u32) -> Function;
+
+fn mul_cos_eq10_all(bands: u32) -> Function {
+    mul_cos_eq10(bands, None)
+}
+
+fn mul_cos_eq10_l3(bands: u32) -> Function {
+    mul_cos_eq10(bands, Some(3))
 }
 
 /// The include for `bands` bands: eval, dot, diffuse_from_product, triple
@@ -108,9 +131,7 @@ pub fn library(bands: u32, methods: &[Method]) -> Module {
         module.add(triple(bands));
     }
     for method in methods {
-        for f in method.functions(bands) {
-            module.add(f);
-        }
+        method.add_to(&mut module, bands);
     }
     if methods.contains(&Method::Eq11Rot) {
         module.add_native(rotation::normal_frame_angles());

@@ -203,15 +203,15 @@ pub fn shading_module_with(
     for f in [eval(bands), dot(bands), phong_zh(bands), zh_rotate(bands)] {
         module.add(f);
     }
-    if matches!(path, Path::Prt | Path::CosLight | Path::General) && bands <= TRIPLE_MAX_BANDS {
+    if matches!(path, Path::Prt | Path::CosLight | Path::General) {
         module.add(triple(bands));
     }
     if path == Path::Irradiance {
         module.add(irradiance(bands));
         module.add(diffuse_local(bands));
     } else {
-        for f in method.map_or_else(Vec::new, |m| m.functions(bands)) {
-            module.add(f);
+        if let Some(method) = method {
+            method.add_to(&mut module, bands);
         }
     }
     if method == Some(Method::Eq11Rot) {

@@ -57,10 +57,11 @@ pub fn triple(bands: u32) -> Function {
     let b = f.param("b", Ty::Array(n));
     // Γ_ijk = Γ_jik: each unordered pair {i, j} enters as a_i b_j + a_j b_i.
     let mut pairs: BTreeMap<(usize, usize), Vec<(usize, Radical)>> = BTreeMap::new();
-    for TripleEntry { i, j, k, value } in brackets::gaunt(bands) {
-        if i <= j {
-            pairs.entry((i, j)).or_default().push((k, value));
-        }
+    for e in brackets::gaunt(bands).iter().filter(|e| e.i <= e.j) {
+        pairs
+            .entry((e.i, e.j))
+            .or_default()
+            .push((e.k, e.value.clone()));
     }
     let mut scatter = Scatter::new(n);
     for ((i, j), terms) in pairs {
@@ -109,11 +110,14 @@ pub fn mul_cos_eq5(bands: u32) -> Function {
         [normal[0].clone(), normal[1].clone(), normal[2].clone()],
         bands,
     );
+    let convolution: Vec<Radical> = (0..bands)
+        .map(brackets::clamped_cosine_convolution)
+        .collect();
     let cosine: Vec<Operand> = y
         .into_iter()
         .enumerate()
         .map(|(i, yi)| {
-            let factor = brackets::clamped_cosine_convolution(degree_order(i).0);
+            let factor = convolution[degree_order(i).0 as usize].clone();
             f.linear(vec![(factor, yi)])
         })
         .collect();
