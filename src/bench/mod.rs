@@ -232,35 +232,60 @@ pub struct Results {
     pub reference_check: Option<ReferenceCheck>,
 }
 
+impl Options {
+    /// Checks the image size, creates `out` and opens the adapter.
+    fn open(&self) -> Result<Gpu, BenchError> {
+        if self.width == 0 || self.height == 0 {
+            return Err(BenchError(format!(
+                "the image must not be empty, got {}x{}",
+                self.width, self.height
+            )));
+        }
+        std::fs::create_dir_all(&self.out)
+            .map_err(|e| BenchError(format!("cannot create {}: {e}", self.out.display())))?;
+        Gpu::new(&self.adapter).map_err(|e| BenchError(e.to_string()))
+    }
+
+    /// Every (series, bands) that runs, band counts outer.
+    fn shaded(&self) -> Vec<(Series, u32)> {
+        self.bands
+            .iter()
+            .flat_map(|&bands| {
+                self.series
+                    .iter()
+                    .filter(move |s| bands <= s.method.max_bands())
+                    .map(move |&s| (s, bands))
+            })
+            .collect()
+    }
+}
+
+/// The adapter's name and the RMSE×10² of every (series, bands) of
+/// `options`, as [`run`] reports them (each kernel is deterministic), with
+/// none of its timing, images, ringing case or reference check.
+pub fn errors(options: &Options) -> Result<(String, Vec<(Series, u32, f64)>), BenchError> {
+    let gpu = options.open()?;
+    let renderer = Renderer::new(&gpu, options);
+    let scene = options.scene.clone().unwrap_or_else(Scene::standard);
+    let (reference, _) = renderer.reference(&scene, options.seed)?;
+    let rows = options
+        .shaded()
+        .into_iter()
+        .map(|(series, bands)| {
+            let shader = Kernel::Shading { series, bands }.shader()?;
+            let (image, _) = renderer.dispatch(&scene, &shader.wgsl, bands, 0, 1)?;
+            Ok((series, bands, 100.0 * image.rmse(&reference)))
+        })
+        .collect::<Result<_, BenchError>>()?;
+    Ok((gpu.adapter_name(), rows))
+}
+
 /// Runs the benchmark and writes results.json, results.csv, results.md,
 /// speed_vs_error.svg and the images into `options.out`.
 pub fn run(options: &Options) -> Result<Results, BenchError> {
-    if options.width == 0 || options.height == 0 {
-        return Err(BenchError(format!(
-            "the image must not be empty, got {}x{}",
-            options.width, options.height
-        )));
-    }
-    std::fs::create_dir_all(&options.out)
-        .map_err(|e| BenchError(format!("cannot create {}: {e}", options.out.display())))?;
-    let gpu = Gpu::new(&options.adapter).map_err(|e| BenchError(e.to_string()))?;
-    let renderer = Renderer {
-        gpu: &gpu,
-        width: options.width,
-        height: options.height,
-        out: &options.out,
-    };
-    let shaded: Vec<(Series, u32)> = options
-        .bands
-        .iter()
-        .flat_map(|&bands| {
-            options
-                .series
-                .iter()
-                .filter(move |s| bands <= s.method.max_bands())
-                .map(move |&s| (s, bands))
-        })
-        .collect();
+    let gpu = options.open()?;
+    let renderer = Renderer::new(&gpu, options);
+    let shaded = options.shaded();
     // Reference, baseline, the shaded series, the ringing case (reference and two), the check.
     let steps = 2 + shaded.len() + 3 + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
@@ -360,7 +385,16 @@ struct Renderer<'a> {
     out: &'a Path,
 }
 
-impl Renderer<'_> {
+impl<'a> Renderer<'a> {
+    fn new(gpu: &'a Gpu, options: &'a Options) -> Self {
+        Renderer {
+            gpu,
+            width: options.width,
+            height: options.height,
+            out: &options.out,
+        }
+    }
+
     /// Dispatches `kernel` `repeats` times; the image of the last dispatch and every time.
     fn dispatch(
         &self,

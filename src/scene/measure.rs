@@ -3,7 +3,6 @@
 //! bench's 10,000-ray reference.
 
 use crate::bench::{self, Light, Material, Options, Series, Sphere};
-use crate::gpu::AdapterChoice;
 use crate::methods::Method;
 
 use super::decide::BandError;
@@ -96,22 +95,20 @@ pub fn with_bench(scene: bench::Scene, max_bands: u32) -> Result<(String, Vec<Ba
         bands: (1..=max_bands).collect(),
         series: vec![Series::product(Method::Eq11Rot)],
         out: out.path().to_path_buf(),
-        adapter: AdapterChoice::Auto,
         scene: Some(scene),
         ..Options::default()
     };
-    let results = bench::run(&options).map_err(|e| e.0)?;
-    let errors = results
-        .rows
-        .iter()
-        .map(|row| BandError {
-            bands: row.bands,
-            rmse: row.rmse_x100 / 100.0,
+    let (adapter, rows) = bench::errors(&options).map_err(|e| e.0)?;
+    let errors = rows
+        .into_iter()
+        .map(|(_, bands, rmse_x100)| BandError {
+            bands,
+            rmse: rmse_x100 / 100.0,
         })
         .collect();
     let how = format!(
         "shgen bench --scene at {}×{}, seed {}, eq11-rot, on {}",
-        options.width, options.height, options.seed, results.adapter
+        options.width, options.height, options.seed, adapter
     );
     Ok((how, errors))
 }
