@@ -260,10 +260,18 @@ impl Options {
     }
 }
 
+/// The error of one series at one band count, as in [`Row`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeriesError {
+    pub series: Series,
+    pub bands: u32,
+    pub rmse_x100: f64,
+}
+
 /// The adapter's name and the RMSE×10² of every (series, bands) of
 /// `options`, as [`run`] reports them (each kernel is deterministic), with
 /// none of its timing, images, ringing case or reference check.
-pub fn errors(options: &Options) -> Result<(String, Vec<(Series, u32, f64)>), BenchError> {
+pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>), BenchError> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
     let scene = options.scene.clone().unwrap_or_else(Scene::standard);
@@ -274,7 +282,11 @@ pub fn errors(options: &Options) -> Result<(String, Vec<(Series, u32, f64)>), Be
         .map(|(series, bands)| {
             let shader = Kernel::Shading { series, bands }.shader()?;
             let (image, _) = renderer.dispatch(&scene, &shader.wgsl, bands, 0, 1)?;
-            Ok((series, bands, 100.0 * image.rmse(&reference)))
+            Ok(SeriesError {
+                series,
+                bands,
+                rmse_x100: 100.0 * image.rmse(&reference),
+            })
         })
         .collect::<Result<_, BenchError>>()?;
     Ok((gpu.adapter_name(), rows))

@@ -101,9 +101,9 @@ pub fn with_bench(scene: bench::Scene, max_bands: u32) -> Result<(String, Vec<Ba
     let (adapter, rows) = bench::errors(&options).map_err(|e| e.0)?;
     let errors = rows
         .into_iter()
-        .map(|(_, bands, rmse_x100)| BandError {
-            bands,
-            rmse: rmse_x100 / 100.0,
+        .map(|row| BandError {
+            bands: row.bands,
+            rmse: row.rmse_x100 / 100.0,
         })
         .collect();
     let how = format!(
