@@ -10,6 +10,7 @@
 
 use std::f64::consts::PI;
 
+use crate::bench::phong_zonal;
 use crate::brackets;
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module};
@@ -110,11 +111,12 @@ impl Accuracy {
                     let d = apply(&rotation, sphere.direction);
                     let cos_alpha = (1.0 - sphere.sin_half_angle.powi(2)).sqrt();
                     let y = eval(d);
+                    // √(4π/(2l+1))·z_l of the cap, once per band.
+                    let rotated: Vec<f64> = (0..max_bands)
+                        .map(|l| cap_zonal(l, cos_alpha) * (4.0 * PI / f64::from(2 * l + 1)).sqrt())
+                        .collect();
                     for (i, coefficient) in light.iter_mut().enumerate() {
-                        let l = degree_order(i).0;
-                        let zh = cap_zonal(l, cos_alpha)
-                            * (4.0 * PI / f64::from(2 * l + 1)).sqrt()
-                            * y[i];
+                        let zh = rotated[degree_order(i).0 as usize] * y[i];
                         add_scaled(coefficient, sphere.radiance, zh);
                     }
                     let (e1, e2) = tangents(d);
@@ -197,7 +199,7 @@ impl Accuracy {
             for &(i, k, value) in self.k.iter().filter(|e| e.0 < count && e.1 < count) {
                 add_scaled(&mut t[k], sample.light[i], value);
             }
-            let lobe = phong_zonal(bands, sample.exponent);
+            let lobe = phong_zonal(sample.exponent, bands);
             let mut specular = [0.0; 3];
             for (i, ti) in t.iter().enumerate() {
                 let f = lobe[degree_order(i).0 as usize] * sample.reflection[i];
@@ -300,17 +302,6 @@ fn cap_zonal(l: u32, cos_alpha: f64) -> f64 {
     (PI / f64::from(2 * l + 1)).sqrt() * (p[l as usize - 1] - p[l as usize + 1])
 }
 
-/// F_lm / Y_lm(r) = √(4π/(2l+1))·z_l = (s+1)·I_l(s) of the normalized Phong lobe, l < bands.
-fn phong_zonal(bands: u32, s: f64) -> Vec<f64> {
-    let mut integrals: Vec<f64> = vec![1.0 / (s + 1.0), 1.0 / (s + 2.0)];
-    for l in 2..bands as usize {
-        let lf = l as f64;
-        integrals.push((s - lf + 2.0) / (s + lf + 1.0) * integrals[l - 2]);
-    }
-    integrals.truncate(bands as usize);
-    integrals.iter().map(|i| (s + 1.0) * i).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -345,7 +336,7 @@ mod tests {
         // A hemisphere cap (cos α = 0) has z_1 = √(π/3)·(P_0 − P_2)(0) = √(π/3)·1.5.
         assert!((cap_zonal(1, 0.0) - (PI / 3.0).sqrt() * 1.5).abs() < 1e-15);
         // s = 1 is the clamped cosine over π: (s+1)·I_l = Â_l/π.
-        let zonal = phong_zonal(5, 1.0);
+        let zonal = phong_zonal(1.0, 5);
         for (l, value) in zonal.iter().enumerate() {
             let a = brackets::clamped_cosine_convolution(l as u32).to_f64() / PI;
             assert!((value - a).abs() < 1e-15, "l = {l}: {value} vs {a}");
