@@ -21,7 +21,7 @@ use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
 use crate::ir::OpCount;
 use crate::methods::Method;
 
-pub use image::Image;
+use image::Image;
 pub use report::markdown;
 pub use scene::{Light, Material, Scene, Sphere, phong_zonal};
 

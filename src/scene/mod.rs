@@ -21,12 +21,12 @@ use crate::generate::{self, Request};
 use crate::ir::{Module, OpCount};
 
 pub use accuracy::Accuracy;
-pub use decide::{BandError, Decision, choose_method, choose_path, decide, terms};
+pub use decide::{BandError, Decision, decide};
 pub use description::{
     DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SceneError,
     SphericalLight, Target, Visibility, load, parse,
 };
-pub use measure::{LIGHT_DISTANCE, bench_scene};
+pub use measure::bench_scene;
 
 /// The shading function every scene emits, before the prefix.
 const SHADE: &str = "shade";

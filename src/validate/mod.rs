@@ -66,7 +66,6 @@ use crate::methods::{self, Method};
 use crate::passes;
 
 use check::{Errors, NonFinite};
-pub use check::{F32_UNIT_ROUNDOFF, tolerance};
 use inputs::{ParamKind, Record};
 
 /// Why validation could not run (as opposed to running and failing).
