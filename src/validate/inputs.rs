@@ -6,7 +6,9 @@
 //! [`ParamKind`] variant, its [`ParamKind::of`] rule, its hard cases and
 //! its random draw.
 
+use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::{Arc, Mutex};
 
 use crate::ir::{Interpreter, Module, Param, Ty};
 use crate::methods::{self, normal_frame_angles_f64};
@@ -88,8 +90,8 @@ impl ParamKind {
                 if bands * bands == count {
                     cases.extend(
                         grazing_caps(bands as u32)
-                            .into_iter()
-                            .map(|(label, values)| (format!("{name} {label}"), to_f32(&values))),
+                            .iter()
+                            .map(|(label, values)| (format!("{name} {label}"), to_f32(values))),
                     );
                 }
                 cases
@@ -152,10 +154,24 @@ impl ParamKind {
     }
 }
 
+/// A hard case's label and its SH coefficients.
+type LabelledCoefficients = (String, Vec<f64>);
+
 /// Unit-radiance caps whose centre sits 5° above the horizon of n = +z,
 /// with half-angles 0.1 and 0.5 rad, so they straddle it, and a cap of
 /// 10⁻³ rad on the horizon itself: the SH of grazing lights at `bands`.
-fn grazing_caps(bands: u32) -> Vec<(String, Vec<f64>)> {
+fn grazing_caps(bands: u32) -> Arc<[LabelledCoefficients]> {
+    // Every N²-coefficient parameter of every function at a band count asks.
+    static CACHE: Mutex<BTreeMap<u32, Arc<[LabelledCoefficients]>>> = Mutex::new(BTreeMap::new());
+    CACHE
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .entry(bands)
+        .or_insert_with(|| compute_grazing_caps(bands).into())
+        .clone()
+}
+
+fn compute_grazing_caps(bands: u32) -> Vec<LabelledCoefficients> {
     let mut module = Module::default();
     for f in [
         methods::eval(bands),
