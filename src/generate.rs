@@ -63,16 +63,30 @@ impl fmt::Display for GenerateError {
 
 /// The optimised and split IR module of `request`.
 pub fn module(request: &Request) -> Result<Module, GenerateError> {
+    Ok(optimised(request, &unoptimised(request)?))
+}
+
+/// The module of `request` straight from the exact brackets: what each
+/// function means, before any pass.
+pub fn unoptimised(request: &Request) -> Result<Module, GenerateError> {
+    match request.path {
+        Some(path) => path_module(request, path),
+        None => library_module(request),
+    }
+}
+
+/// `module`, built for `request`, through the passes and the split that
+/// `emit` applies.
+pub fn optimised(request: &Request, module: &Module) -> Module {
     let options = passes::Options {
         fuse_fma: request.fuse_fma,
     };
-    let optimised = match request.path {
+    let mut optimised = passes::optimize_module(module, options);
+    if request.path.is_some() {
         // The passes may drop calls (e.g. to eval at 1 band): prune again.
-        Some(path) => passes::optimize_module(&path_module(request, path)?, options)
-            .reachable_from(&["shade"]),
-        None => passes::optimize_module(&library_module(request)?, options),
-    };
-    Ok(emit::split_long_functions(&optimised))
+        optimised = optimised.reachable_from(&["shade"]);
+    }
+    emit::split_long_functions(&optimised)
 }
 
 fn path_module(request: &Request, path: Path) -> Result<Module, GenerateError> {

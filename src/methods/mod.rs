@@ -124,17 +124,43 @@ fn mul_cos_eq10_l3(bands: u32) -> Function {
 /// dependency order, unoptimised.
 pub fn library(bands: u32, methods: &[Method]) -> Module {
     let mut module = Module::default();
-    for f in [eval(bands), dot(bands), diffuse_from_product(bands)] {
-        module.add(f);
-    }
-    if bands <= TRIPLE_MAX_BANDS {
-        module.add(triple(bands));
-    }
-    for method in methods {
-        method.add_to(&mut module, bands);
+    for (name, build) in library_parts(bands, methods) {
+        module.add_with(name, || build(bands));
     }
     if methods.contains(&Method::Eq11Rot) {
         module.add_native(rotation::normal_frame_angles());
     }
     module
+}
+
+/// The names of [`library`]'s functions and natives, without building them.
+pub fn library_names(bands: u32, methods: &[Method]) -> Vec<&'static str> {
+    let mut names: Vec<&'static str> = library_parts(bands, methods)
+        .into_iter()
+        .map(|(name, _)| name)
+        .collect();
+    if methods.contains(&Method::Eq11Rot) {
+        names.push(rotation::NORMAL_FRAME_ANGLES);
+    }
+    names
+}
+
+/// The functions of [`library`] by name, in dependency order, each once.
+fn library_parts(bands: u32, methods: &[Method]) -> Vec<(&'static str, Builder)> {
+    let mut parts: Vec<(&'static str, Builder)> = vec![
+        ("eval", eval),
+        ("dot", dot),
+        ("diffuse_from_product", diffuse_from_product),
+    ];
+    if bands <= TRIPLE_MAX_BANDS {
+        parts.push(("triple", triple));
+    }
+    for method in methods {
+        for &part in method.functions() {
+            if !parts.iter().any(|(name, _)| *name == part.0) {
+                parts.push(part);
+            }
+        }
+    }
+    parts
 }

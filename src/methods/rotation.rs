@@ -51,10 +51,13 @@ fn {prefix}normal_frame_angles(n: vec3<f32>) -> vec4<f32> {
 }
 ";
 
+/// The name of [`normal_frame_angles`].
+pub const NORMAL_FRAME_ANGLES: &str = "normal_frame_angles";
+
 /// `normal_frame_angles(n: vec3) -> vec4`, the native of [`NORMAL_FRAME_ANGLES_WGSL`].
 pub fn normal_frame_angles() -> Native {
     Native {
-        name: "normal_frame_angles".to_string(),
+        name: NORMAL_FRAME_ANGLES.to_string(),
         params: vec![Param {
             name: "n".to_string(),
             ty: Ty::Vec3,

@@ -63,7 +63,6 @@ use crate::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job};
 use crate::ir::{Interpreter, Module, Param, Ty};
 use crate::methods::paths::Path;
 use crate::methods::{self, Method};
-use crate::passes;
 
 use check::{Errors, NonFinite};
 use inputs::{ParamKind, Record};
@@ -120,13 +119,7 @@ impl Subject {
             methods: methods.to_vec(),
             ..Request::new(bands, Lang::Wgsl)
         };
-        let tested = generate::module(&request).map_err(|e| ValidateError::Setup(e.0))?;
-        Ok(Subject {
-            bands,
-            reference: methods::library(bands, methods),
-            tested,
-            skip: Vec::new(),
-        })
+        Subject::of(&request, Vec::new())
     }
 
     /// The run-time zonal helpers at `bands`: `cap_zh` (caps from α = 10⁻³
@@ -141,10 +134,7 @@ impl Subject {
         ] {
             reference.add(f);
         }
-        let tested = emit::split_long_functions(&passes::optimize_module(
-            &reference,
-            passes::Options::default(),
-        ));
+        let tested = generate::optimised(&Request::new(bands, Lang::Wgsl), &reference);
         Subject {
             bands,
             reference,
@@ -164,21 +154,24 @@ impl Subject {
             path: Some(path),
             ..Request::new(bands, Lang::Wgsl)
         };
-        let tested = generate::module(&request).map_err(|e| ValidateError::Setup(e.0))?;
-        let reference = methods::paths::shading_module(bands, path, None)
-            .map_err(|e| ValidateError::Setup(e.0))?;
         let method = path
             .resolve(bands, None)
             .map_err(|e| ValidateError::Setup(e.0))?;
-        let skip = methods::library(bands, method.as_slice())
-            .signatures()
+        let skip = methods::library_names(bands, method.as_slice())
             .into_iter()
-            .map(|(name, _, _)| name.to_string())
+            .map(str::to_string)
             .collect();
+        Subject::of(&request, skip)
+    }
+
+    /// `request`'s unoptimised module as the reference, and what `emit`
+    /// makes of that same module as the tested one.
+    fn of(request: &Request, skip: Vec<String>) -> Result<Subject, ValidateError> {
+        let reference = generate::unoptimised(request).map_err(|e| ValidateError::Setup(e.0))?;
         Ok(Subject {
-            bands,
+            bands: request.bands,
+            tested: generate::optimised(request, &reference),
             reference,
-            tested,
             skip,
         })
     }
