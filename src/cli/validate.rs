@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use crate::gpu::AdapterChoice;
 use crate::methods::paths::Path;
-use crate::validate::{self, BandTime, Report, Subject, TABLE_HEADER, table_line};
+use crate::validate::{self, BandTime, FunctionReport, Report, Subject, TABLE_HEADER, table_line};
 
 use super::{BandList, Failure, MethodSelection, parse_band_list, write_output};
 
@@ -85,22 +85,23 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let adapter = gpus[0].adapter_name();
     say(&format!("adapter: {adapter}"));
     say(TABLE_HEADER);
+    // Validates `subject`; `suffix` tags its lines and its function names.
+    let run = |subject: &Subject, suffix: &str| -> Result<Vec<FunctionReport>, Failure> {
+        let mut reports = validate::validate(&gpus, subject, &|r| {
+            say(&format!("{}{suffix}", table_line(r)))
+        })
+        .map_err(fail)?;
+        for r in &mut reports {
+            r.function.push_str(suffix);
+        }
+        Ok(reports)
+    };
     let mut functions = Vec::new();
     let mut band_seconds = Vec::new();
     for (bands, methods) in plan {
         let band_start = Instant::now();
-        let subject = Subject::new(bands, &methods).map_err(fail)?;
-        let reports =
-            validate::validate(&gpus, &subject, &|r| say(&table_line(r))).map_err(fail)?;
-        functions.extend(reports);
-        let zonal = validate::validate(&gpus, &Subject::zonal(bands), &|r| {
-            say(&format!("{} [zonal]", table_line(r)))
-        })
-        .map_err(fail)?;
-        functions.extend(zonal.into_iter().map(|mut r| {
-            r.function = format!("{} [zonal]", r.function);
-            r
-        }));
+        functions.extend(run(&Subject::new(bands, &methods).map_err(fail)?, "")?);
+        functions.extend(run(&Subject::zonal(bands), " [zonal]")?);
         let paths = args
             .path
             .iter()
@@ -108,14 +109,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .filter(|p| bands <= p.max_bands(p.default_method()));
         for &path in paths {
             let subject = Subject::for_path(bands, path).map_err(fail)?;
-            let mut reports = validate::validate(&gpus, &subject, &|r| {
-                say(&format!("{} [{}]", table_line(r), path.name()))
-            })
-            .map_err(fail)?;
-            for r in &mut reports {
-                r.function = format!("{} [{}]", r.function, path.name());
-            }
-            functions.extend(reports);
+            functions.extend(run(&subject, &format!(" [{}]", path.name()))?);
         }
         band_seconds.push(BandTime {
             bands,
