@@ -5,9 +5,8 @@ use std::path::PathBuf;
 
 use crate::bench::{self, Options, Series};
 use crate::gpu::AdapterChoice;
-use crate::methods::Method;
 
-use super::{Failure, write_stdout};
+use super::{Failure, MethodSelection, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -42,20 +41,12 @@ pub struct Args {
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
-    match text {
-        "all" => Ok(Series::all()),
-        "irrmap" => Ok(vec![Series::TRADITIONAL]),
-        _ => Method::ALL
-            .into_iter()
-            .find(|m| m.name() == text)
-            .map(|m| vec![Series::product(m)])
-            .ok_or_else(|| {
-                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-                format!(
-                    "unknown method '{text}': expected all, {}, irrmap",
-                    names.join(", ")
-                )
-            }),
+    if text == "irrmap" {
+        return Ok(vec![Series::TRADITIONAL]);
+    }
+    match MethodSelection::parse(text).map_err(|e| e + ", irrmap")? {
+        MethodSelection::All => Ok(Series::all()),
+        MethodSelection::One(method) => Ok(vec![Series::product(method)]),
     }
 }
 
