@@ -252,13 +252,7 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
         .iter()
         .map(|p| format!("{}: {}", p.name, type_name(p.ty)))
         .collect();
-    let returned = match passed_whole(f, &f.outputs, &callee_result) {
-        Some(name) => name,
-        None => match f.result {
-            Ty::Scalar => operand(&f.outputs[0]),
-            ty => constructor(ty, &f.outputs.iter().map(&operand).collect::<Vec<_>>()),
-        },
-    };
+    let returned = argument(f.result, &f.outputs);
     RenderedFunction {
         name: format!("{prefix}{}", f.name),
         doc: f.doc.clone(),
@@ -320,11 +314,7 @@ fn render_kernel(name: &str, params: &[Param], result: Ty, prefix: &str) -> Rend
     let stores = (0..result.components())
         .map(|c| Store {
             offset: c,
-            access: match result {
-                Ty::Scalar => String::new(),
-                Ty::Vec3 | Ty::Vec4 => format!(".{}", VECTOR_COMPONENTS[c]),
-                Ty::Array(_) => format!("[{c}]"),
-            },
+            access: component("", result, c),
         })
         .collect();
     RenderedKernel {
