@@ -165,6 +165,11 @@ fn bad_arguments_fail_in_one_line() {
             "12 bands",
         ),
         (&["bench", "--width", "0"][..], "must not be empty"),
+        // The irradiance map needs the 9 coefficients of 3 bands.
+        (
+            &["bench", "--bands", "2", "--methods", "irrmap"][..],
+            "2 bands",
+        ),
         (
             &["bench", "--scene", "scenes/prt.toml"][..],
             "has directional lights",

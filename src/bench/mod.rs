@@ -80,6 +80,16 @@ impl Series {
         }
     }
 
+    /// Whether the series runs at `bands`: its method's range, and the
+    /// irradiance map reads the 9 coefficients of 3 bands.
+    pub fn supports(&self, bands: u32) -> bool {
+        let lowest = match self.diffuse {
+            Diffuse::FromProduct => 1,
+            Diffuse::IrradianceMap => 3,
+        };
+        (lowest..=self.method.max_bands()).contains(&bands)
+    }
+
     /// `eq5`, `eq11-rot`, …, or `eq5+irrmap`.
     pub fn name(&self) -> String {
         match self.diffuse {
@@ -253,7 +263,7 @@ impl Options {
             .flat_map(|&bands| {
                 self.series
                     .iter()
-                    .filter(move |s| bands <= s.method.max_bands())
+                    .filter(move |s| s.supports(bands))
                     .map(move |&s| (s, bands))
             })
             .collect()

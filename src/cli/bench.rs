@@ -62,7 +62,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     bands.dedup();
     if let Some(&b) = bands
         .iter()
-        .find(|&&b| series.iter().all(|s| b > s.method.max_bands()))
+        .find(|&&b| series.iter().all(|s| !s.supports(b)))
     {
         return Err(Failure::usage(format!(
             "no selected method supports {b} bands"
