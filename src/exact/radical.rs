@@ -4,7 +4,9 @@
 //! stay in the form; a sum does only when both terms share √r up to a
 //! rational factor and the same power of π.
 
+use std::cmp::Ordering;
 use std::fmt;
+use std::hash::{Hash, Hasher};
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -12,12 +14,48 @@ use num_traits::{One, Signed, Zero};
 
 use super::rounding::{self, Format};
 
-/// sign·√square·π^(pi_half/2). Canonical: zero has square 0 and pi_half 0.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// sign·√square·π^(pi_half/2). Canonical: zero has square 0 and pi_half 0,
+/// and `square` is in lowest terms, so equal values have equal fields.
+#[derive(Clone, Debug)]
 pub struct Radical {
     sign: i8,
     square: BigRational,
     pi_half: i32,
+}
+
+// `BigRational`'s own `PartialEq` and `Hash` allow unreduced fractions and so
+// divide; the passes compare and hash constants constantly, and a reduced
+// fraction is equal exactly when its numerator and denominator are.
+impl PartialEq for Radical {
+    fn eq(&self, other: &Self) -> bool {
+        self.sign == other.sign
+            && self.pi_half == other.pi_half
+            && self.square.numer() == other.square.numer()
+            && self.square.denom() == other.square.denom()
+    }
+}
+
+impl Eq for Radical {}
+
+impl Hash for Radical {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.sign.hash(state);
+        self.pi_half.hash(state);
+        self.square.numer().hash(state);
+        self.square.denom().hash(state);
+    }
+}
+
+impl Ord for Radical {
+    fn cmp(&self, other: &Self) -> Ordering {
+        (self.sign, &self.square, self.pi_half).cmp(&(other.sign, &other.square, other.pi_half))
+    }
+}
+
+impl PartialOrd for Radical {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
 }
 
 impl Radical {

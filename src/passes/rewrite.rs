@@ -83,8 +83,11 @@ pub fn rewrite_live(
     }
     let outputs = function.outputs.iter().map(|o| rw.remap(o)).collect();
     Function {
+        name: function.name.clone(),
+        doc: function.doc.clone(),
+        params: function.params.clone(),
+        result: function.result,
         body: rw.body,
         outputs,
-        ..function.clone()
     }
 }
