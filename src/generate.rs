@@ -1,7 +1,10 @@
 //! The whole pipeline from a band count and a selection of methods to
-//! shader code in one language: build, optimise, split, emit, translate.
+//! shader code in each requested language: build, optimise, split, emit,
+//! translate.
 
 use std::fmt;
+
+use rayon::prelude::*;
 
 use crate::backends::{self, Lang, Output};
 use crate::emit;
@@ -21,10 +24,9 @@ pub struct Request {
     pub path: Option<Path>,
     /// The terms of L_o that the path's `shade` computes.
     pub terms: Terms,
-    pub lang: Lang,
     pub prefix: String,
     pub import_path: Option<String>,
-    /// Functions alone (WGSL and GLSL only).
+    /// Functions alone, in the languages that have an include mode.
     pub include: bool,
     /// The GLSL kernel to write when the module has several.
     pub kernel: Option<String>,
@@ -34,14 +36,13 @@ pub struct Request {
 }
 
 impl Request {
-    /// The default selection at `bands`: every method, WGSL include, prefix `sh_`.
-    pub fn new(bands: u32, lang: Lang) -> Self {
+    /// The default selection at `bands`: every method with kernels, prefix `sh_`.
+    pub fn new(bands: u32) -> Self {
         Request {
             bands,
             methods: Method::ALL.to_vec(),
             path: None,
             terms: Terms::BOTH,
-            lang,
             prefix: "sh_".to_string(),
             import_path: None,
             include: false,
@@ -119,58 +120,102 @@ fn library_module(request: &Request) -> Result<Module, GenerateError> {
     Ok(methods::library(request.bands, &request.methods))
 }
 
-/// The WGSL text of `request` (the input of every other language).
+/// The WGSL text of `request`: an include (`request.include`) or the module
+/// with its batch kernels, under `request.import_path` when set.
 pub fn wgsl(request: &Request, module: &Module) -> Result<String, GenerateError> {
-    let include = request.include && request.lang == Lang::Wgsl;
+    wgsl_with(
+        request,
+        module,
+        request.include,
+        request.import_path.clone(),
+    )
+}
+
+fn wgsl_with(
+    request: &Request,
+    module: &Module,
+    include: bool,
+    import_path: Option<String>,
+) -> Result<String, GenerateError> {
     let options = emit::Options {
         prefix: request.prefix.clone(),
-        import_path: request.import_path.clone(),
+        import_path,
         include,
         header: emit::header(&request.command_line, request.bands),
     };
     emit::wgsl(module, &options).map_err(|e| GenerateError(e.0))
 }
 
-/// Generates `request` in its language.
-pub fn generate(request: &Request) -> Result<Output, GenerateError> {
-    check_options(request)?;
-    from_module(request, &module(request)?)
+/// Generates `request` in `lang`.
+pub fn generate(request: &Request, lang: Lang) -> Result<Output, GenerateError> {
+    let mut outputs = generate_each(request, &[lang])?;
+    Ok(outputs.pop().expect("one output per language"))
 }
 
-/// The options that only some languages take.
-fn check_options(request: &Request) -> Result<(), GenerateError> {
-    if request.include && !matches!(request.lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs) {
+/// Generates `request` in every language of `langs`, in that order, from one
+/// module and one naga parse.
+pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>, GenerateError> {
+    check_options(request, langs)?;
+    from_module(request, &module(request)?, langs)
+}
+
+/// The options that only some languages take, each for at least one of `langs`.
+fn check_options(request: &Request, langs: &[Lang]) -> Result<(), GenerateError> {
+    if request.include && !langs.iter().any(|lang| lang.has_include_mode()) {
         return Err(GenerateError(
             "--include is for wgsl, glsl and glsl-es".to_string(),
         ));
     }
-    if request.import_path.is_some() && request.lang != Lang::Wgsl {
+    if request.import_path.is_some() && !langs.contains(&Lang::Wgsl) {
         return Err(GenerateError("--import-path is for wgsl".to_string()));
     }
     Ok(())
 }
 
-/// Generates `module`, built for `request` (possibly restricted), in the request's language.
-pub fn from_module(request: &Request, module: &Module) -> Result<Output, GenerateError> {
-    check_options(request)?;
-    let text = wgsl(request, module)?;
-    if request.lang == Lang::Wgsl {
-        return Ok(Output::Text(text));
-    }
-    let options = backends::Options {
-        entry_point: request.kernel.clone(),
-        include: request.include,
-        guard: Some(format!("{}{}", request.prefix, request.bands)),
+/// Generates `module`, built for `request` (possibly restricted), in every
+/// language of `langs`. `request.include` applies to the languages that have
+/// an include mode, `request.import_path` to WGSL. Every language but WGSL is
+/// written from one naga parse of the WGSL with kernels, the writers in parallel.
+pub fn from_module(
+    request: &Request,
+    module: &Module,
+    langs: &[Lang],
+) -> Result<Vec<Output>, GenerateError> {
+    check_options(request, langs)?;
+    let source = if langs.iter().any(|lang| *lang != Lang::Wgsl) {
+        let text = wgsl_with(request, module, false, None)?;
+        let parsed = backends::parse(&text).map_err(|e| GenerateError(e.to_string()))?;
+        Some((text, parsed))
+    } else {
+        None
     };
-    let output = backends::translate(&text, request.lang, &options)
-        .map_err(|e| GenerateError(e.to_string()))?;
-    Ok(match output {
+    langs
+        .par_iter()
+        .map(|&lang| match (&source, lang) {
+            (_, Lang::Wgsl) => wgsl(request, module).map(Output::Text),
+            (Some((text, (parsed, info))), lang) => {
+                let options = backends::Options {
+                    entry_point: request.kernel.clone(),
+                    include: request.include && lang.has_include_mode(),
+                    guard: Some(format!("{}{}", request.prefix, request.bands)),
+                };
+                let output = backends::write(parsed, info, text, lang, &options)
+                    .map_err(|e| GenerateError(e.to_string()))?;
+                Ok(with_header(request, output))
+            }
+            (None, _) => unreachable!("parsed for every language but WGSL"),
+        })
+        .collect()
+}
+
+/// `output` under the header comment; `#version` stays the first line.
+fn with_header(request: &Request, output: Output) -> Output {
+    match output {
         Output::Text(body) => {
             let header: String = emit::header(&request.command_line, request.bands)
                 .iter()
                 .map(|line| format!("// {line}\n"))
                 .collect();
-            // `#version` must stay the first line.
             match body.split_once('\n') {
                 Some((version, rest)) if version.starts_with("#version") => {
                     Output::Text(format!("{version}\n{header}{rest}"))
@@ -179,5 +224,5 @@ pub fn from_module(request: &Request, module: &Module) -> Result<Output, Generat
             }
         }
         binary => binary,
-    })
+    }
 }

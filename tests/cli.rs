@@ -130,6 +130,208 @@ fn emit_rejects_bad_input_with_exit_code_two() {
     }
 }
 
+/// `bytes` without the `// Command:` header line of a text output, which
+/// records the arguments; binary output (SPIR-V) has no header.
+fn without_command_line(bytes: &[u8]) -> Vec<u8> {
+    match std::str::from_utf8(bytes) {
+        Ok(text) => text
+            .lines()
+            .filter(|line| !line.starts_with("// Command: "))
+            .collect::<Vec<_>>()
+            .join("\n")
+            .into_bytes(),
+        Err(_) => bytes.to_vec(),
+    }
+}
+
+#[test]
+fn emit_writes_every_band_count_and_language_of_one_run_into_a_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("out");
+    let out_text = out_dir.to_str().unwrap();
+    let langs = "wgsl,glsl,spirv,msl";
+    let args = [
+        "emit",
+        "--bands",
+        "2..=3",
+        "--lang",
+        langs,
+        "--include",
+        "--out-dir",
+        out_text,
+    ];
+    let out = shgen(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "sh2.glsl",
+            "sh2.metal",
+            "sh2.spv",
+            "sh2.wgsl",
+            "sh3.glsl",
+            "sh3.metal",
+            "sh3.spv",
+            "sh3.wgsl"
+        ]
+    );
+    // Each file is what a run of that band count and language alone writes:
+    // include mode where the language has one, kernels in the others.
+    for bands in ["2", "3"] {
+        for (lang, extension, include) in [
+            ("wgsl", "wgsl", true),
+            ("glsl", "glsl", true),
+            ("spirv", "spv", false),
+            ("msl", "metal", false),
+        ] {
+            let mut alone = vec!["emit", "--bands", bands, "--lang", lang];
+            if include {
+                alone.push("--include");
+            }
+            let expected = shgen(&alone);
+            assert!(expected.status.success());
+            let written = std::fs::read(out_dir.join(format!("sh{bands}.{extension}"))).unwrap();
+            assert_eq!(
+                without_command_line(&written),
+                without_command_line(&expected.stdout),
+                "{bands} bands, {lang}"
+            );
+        }
+    }
+    // The header records the one command that wrote them all.
+    let wgsl = std::fs::read_to_string(out_dir.join("sh3.wgsl")).unwrap();
+    assert!(
+        wgsl.contains(&format!("// Command: shgen {}", args.join(" "))),
+        "{wgsl}"
+    );
+}
+
+#[test]
+fn emit_output_does_not_depend_on_the_number_of_threads() {
+    // The same relative --out-dir, so that the recorded command lines agree.
+    let run = |threads: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_shgen"))
+            .args([
+                "emit",
+                "--bands",
+                "1..=5",
+                "--lang",
+                "all",
+                "--kernel",
+                "sh_mul_cos_kernel",
+            ])
+            .args(["--out-dir", "out"])
+            .current_dir(dir.path())
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut files: Vec<(std::ffi::OsString, Vec<u8>)> =
+            std::fs::read_dir(dir.path().join("out"))
+                .unwrap()
+                .map(|e| {
+                    let e = e.unwrap();
+                    (e.file_name(), std::fs::read(e.path()).unwrap())
+                })
+                .collect();
+        files.sort();
+        files
+    };
+    let one = run("1");
+    assert_eq!(one.len(), 5 * 6);
+    let three = run("3");
+    for ((name, a), (other, b)) in one.iter().zip(&three) {
+        assert_eq!(name, other);
+        assert!(a == b, "{name:?} differs between 1 and 3 threads");
+    }
+}
+
+#[test]
+fn emit_of_several_outputs_fails_before_writing_any() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("out");
+    let out_text = out_dir.to_str().unwrap();
+    let cases: &[&[&str]] = &[
+        // Several outputs need a directory.
+        &["emit", "--bands", "2,3"],
+        &[
+            "emit",
+            "--bands",
+            "2",
+            "--lang",
+            "wgsl,glsl",
+            "-o",
+            "x.wgsl",
+        ],
+        &[
+            "emit",
+            "--bands",
+            "2",
+            "--lang",
+            "wgsl,cobol",
+            "--out-dir",
+            out_text,
+        ],
+        // eq5 stops at 9 bands: the whole run fails, 8 and 9 included.
+        &[
+            "emit",
+            "--bands",
+            "8..=10",
+            "--method",
+            "eq5",
+            "--out-dir",
+            out_text,
+        ],
+        // No language of the list has an include mode.
+        &[
+            "emit",
+            "--bands",
+            "2",
+            "--lang",
+            "spirv,msl",
+            "--include",
+            "--out-dir",
+            out_text,
+        ],
+        &[
+            "emit",
+            "--bands",
+            "2,3",
+            "--lang",
+            "wgsl,spirv",
+            "--import-path",
+            "a b",
+            "--out-dir",
+            out_text,
+        ],
+    ];
+    for args in cases {
+        let out = shgen(args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        stderr_line(&out);
+        assert!(!out_dir.exists(), "{args:?} wrote {out_dir:?}");
+    }
+}
+
 #[test]
 fn emit_modes_shape_the_output() {
     let text = |args: &[&str]| String::from_utf8(shgen(args).stdout).unwrap();

@@ -17,7 +17,7 @@ fn text(output: Output) -> String {
 }
 
 fn kernels(bands: u32) -> Vec<String> {
-    let request = Request::new(bands, Lang::Wgsl);
+    let request = Request::new(bands);
     let module = generate::module(&request).unwrap();
     let natives = module.natives.iter().map(|n| n.name.clone());
     let functions = module
@@ -34,7 +34,7 @@ fn kernels(bands: u32) -> Vec<String> {
 #[test]
 fn spirv_passes_spirv_val_at_every_band_count() {
     for bands in 1..=9 {
-        let bytes = match generate(&Request::new(bands, Lang::Spirv)).unwrap() {
+        let bytes = match generate(&Request::new(bands), Lang::Spirv).unwrap() {
             Output::Binary(b) => b,
             Output::Text(_) => panic!("SPIR-V is binary"),
         };
@@ -46,7 +46,7 @@ fn spirv_passes_spirv_val_at_every_band_count() {
 fn every_glsl_kernel_compiles_with_glslang() {
     for bands in 1..=9 {
         // One WGSL text per band count, translated once per kernel.
-        let request = Request::new(bands, Lang::Wgsl);
+        let request = Request::new(bands);
         let wgsl = generate::wgsl(&request, &generate::module(&request).unwrap()).unwrap();
         for kernel in kernels(bands) {
             for lang in [Lang::Glsl, Lang::GlslEs] {
@@ -68,9 +68,9 @@ fn every_glsl_kernel_compiles_with_glslang() {
 #[test]
 fn glsl_includes_compile_inside_a_shader() {
     for bands in 1..=9 {
-        let mut request = Request::new(bands, Lang::Glsl);
+        let mut request = Request::new(bands);
         request.include = true;
-        let include = text(generate(&request).unwrap());
+        let include = text(generate(&request, Lang::Glsl).unwrap());
         assert!(!include.contains("#version"));
         let n = bands * bands;
         let shader = format!(
@@ -91,10 +91,10 @@ fn output_is_identical_across_runs_for_every_language() {
         Lang::Msl,
         Lang::Hlsl,
     ] {
-        let mut request = Request::new(4, lang);
+        let mut request = Request::new(4);
         request.kernel = Some("sh_mul_cos_kernel".to_string());
-        let first = generate(&request).unwrap();
-        let second = generate(&request).unwrap();
+        let first = generate(&request, lang).unwrap();
+        let second = generate(&request, lang).unwrap();
         assert_eq!(first.as_bytes(), second.as_bytes(), "{lang:?}");
     }
 }
@@ -103,7 +103,7 @@ fn output_is_identical_across_runs_for_every_language() {
 fn every_path_emits_in_every_language_and_validates() {
     for path in Path::ALL {
         for bands in [3, 5, 7, 9] {
-            let mut request = Request::new(bands, Lang::Wgsl);
+            let mut request = Request::new(bands);
             request.path = Some(path);
             request.methods = Vec::new();
             let wgsl = generate::wgsl(&request, &generate::module(&request).unwrap()).unwrap();

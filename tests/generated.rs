@@ -10,22 +10,22 @@ use shgen::backends::{Lang, Output};
 use shgen::generate::{Request, generate};
 use shgen::methods::paths::Path;
 
-/// The committed files: (path under generated/, request).
-fn golden_files() -> Vec<(PathBuf, Request)> {
+/// The committed files: (path under generated/, request, language).
+fn golden_files() -> Vec<(PathBuf, Request, Lang)> {
     let mut files = Vec::new();
     for bands in 2..=9 {
         for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
-            let mut request = Request::new(bands, lang);
+            let mut request = Request::new(bands);
             request.include = true;
             request.command_line = format!("shgen emit --bands {bands} --lang {dir} --include");
             let path = PathBuf::from(format!("{dir}/sh{bands}.{}", lang.file_extension()));
-            files.push((path, request));
+            files.push((path, request, lang));
         }
     }
     for path_kind in Path::ALL {
         for bands in [3, 5, 7, 9] {
             for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
-                let mut request = Request::new(bands, lang);
+                let mut request = Request::new(bands);
                 request.path = Some(path_kind);
                 request.methods = Vec::new();
                 request.include = true;
@@ -38,7 +38,7 @@ fn golden_files() -> Vec<(PathBuf, Request)> {
                     path_kind.name(),
                     lang.file_extension()
                 );
-                files.push((PathBuf::from(file), request));
+                files.push((PathBuf::from(file), request, lang));
             }
         }
     }
@@ -50,8 +50,8 @@ fn generated_files_are_up_to_date() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("generated");
     let update = std::env::var_os("UPDATE_EXPECT").is_some();
     let mut stale = Vec::new();
-    for (path, request) in golden_files() {
-        let Output::Text(text) = generate(&request).unwrap() else {
+    for (path, request, lang) in golden_files() {
+        let Output::Text(text) = generate(&request, lang).unwrap() else {
             panic!("text output")
         };
         let full = root.join(&path);

@@ -422,7 +422,7 @@ fn one_term_alone_is_the_full_shade_with_the_other_weighted_zero() {
 
 /// The emitted WGSL of `path` (include mode: functions alone) and its IR.
 fn emitted(bands: u32, path: Path, method: Option<Method>) -> (shgen::ir::Module, String) {
-    let mut request = Request::new(bands, Lang::Wgsl);
+    let mut request = Request::new(bands);
     request.path = Some(path);
     request.methods = method.into_iter().collect();
     request.include = true;
@@ -602,11 +602,14 @@ fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
     assert_eq!(code, 0, "{err}");
     assert!(glsl.contains("void main()") && glsl.contains("sh_shade("));
     let (_, library, _) = shgen(&["emit", "--bands", "3", "--include"]);
-    let Output::Text(expected) = generate::generate(&Request {
-        include: true,
-        command_line: "shgen emit --bands 3 --include".to_string(),
-        ..Request::new(3, Lang::Wgsl)
-    })
+    let Output::Text(expected) = generate::generate(
+        &Request {
+            include: true,
+            command_line: "shgen emit --bands 3 --include".to_string(),
+            ..Request::new(3)
+        },
+        Lang::Wgsl,
+    )
     .unwrap() else {
         panic!("WGSL is text");
     };

@@ -8,7 +8,6 @@ use std::process::{Command, Output};
 
 use common::naga_count::reachable_from;
 use proptest::prelude::*;
-use shgen::backends::Lang;
 use shgen::generate::{self, Request};
 use shgen::ir::OpCount;
 use shgen::methods::Method;
@@ -125,7 +124,7 @@ fn paper_scene_takes_the_magenta_path_at_nine_bands() {
     // The counts are those of `shgen ops` for the same method and band count.
     let request = Request {
         methods: vec![Method::Eq11Rot],
-        ..Request::new(9, Lang::Wgsl)
+        ..Request::new(9)
     };
     let counts = OpCount::of_module(&generate::module(&request).unwrap());
     for name in ["mul_cos_world", "rotate_zxzxz", "mul_cos", "eval", "dot"] {
@@ -359,6 +358,14 @@ fn impossible_values_are_rejected() {
                 .replace("bands = 3", "bands = 10")
                 .replace("[target]", "[dynamic]\nlight = true\n[target]"),
             "target.bands must be 1 to 9 for the general path",
+        ),
+        (
+            GOOD.replace(r#"["wgsl"]"#, "[\"spirv\"]\nimport_path = \"my::sh\""),
+            "outputs.import_path is for wgsl, which outputs.languages lacks",
+        ),
+        (
+            GOOD.replace(r#"["wgsl"]"#, "[\"spirv\", \"msl\"]\ninclude = true"),
+            "outputs.include is for wgsl, glsl and glsl-es, which outputs.languages lacks",
         ),
     ];
     for (text, expected) in cases {

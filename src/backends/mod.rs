@@ -48,6 +48,12 @@ pub enum Lang {
 }
 
 impl Lang {
+    /// Whether the language can hold the functions alone, as an include; the
+    /// others always get the batch kernels.
+    pub fn has_include_mode(self) -> bool {
+        matches!(self, Lang::Wgsl | Lang::Glsl | Lang::GlslEs)
+    }
+
     /// File extension (without the dot) for output in this language.
     ///
     /// GLSL ES gets `es.glsl` so that both GLSL flavours of one shader can sit in the
@@ -189,14 +195,25 @@ fn validate(module: &Module, source: &str) -> Result<ModuleInfo, BackendError> {
         })
 }
 
-/// Translates a WGSL module into `lang`.
+/// Translates a WGSL module into `lang`: [`parse`], then [`write`].
+pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, BackendError> {
+    let (module, info) = parse(wgsl)?;
+    write(&module, &info, wgsl, lang, options)
+}
+
+/// Writes `module`, parsed from `wgsl` and validated as `info`, in `lang`.
 ///
 /// GLSL has two modes. Full mode writes one entry point as a complete shader, with
 /// `#version`, resource blocks and `main`. Include mode writes only the functions that
 /// touch no global variable, wrapped in an include guard, to be pasted or `#include`d
 /// after the `#version` line (and, for ES, the precision statements) of another shader.
-pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, BackendError> {
-    let (module, info) = parse(wgsl)?;
+pub fn write(
+    module: &Module,
+    info: &ModuleInfo,
+    wgsl: &str,
+    lang: Lang,
+    options: &Options,
+) -> Result<Output, BackendError> {
     if options.include && !matches!(lang, Lang::Glsl | Lang::GlslEs) {
         return Err(BackendError(format!(
             "include mode is only for GLSL, not {lang:?}"
@@ -205,7 +222,7 @@ pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, Ba
     let entry_point = options
         .entry_point
         .as_deref()
-        .map(|name| find_entry_point(&module, name))
+        .map(|name| find_entry_point(module, name))
         .transpose()?;
     match lang {
         Lang::Wgsl => Ok(Output::Text(wgsl.to_string())),
@@ -215,19 +232,19 @@ pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, Ba
                 _ => naga::back::glsl::Version::new_gles(310),
             };
             let text = if options.include {
-                glsl::write_include(&module, &info, version, options.guard.as_deref())?
+                glsl::write_include(module, info, version, options.guard.as_deref())?
             } else {
                 let entry_point = match entry_point {
                     Some(entry_point) => entry_point,
-                    None => sole_entry_point(&module)?,
+                    None => sole_entry_point(module)?,
                 };
-                glsl::write_shader(&module, &info, version, entry_point)?
+                glsl::write_shader(module, info, version, entry_point)?
             };
             Ok(Output::Text(text))
         }
-        Lang::Spirv => write_spirv(&module, &info, entry_point).map(Output::Binary),
-        Lang::Msl => write_msl(&module, &info, entry_point).map(Output::Text),
-        Lang::Hlsl => write_hlsl(&module, &info, entry_point).map(Output::Text),
+        Lang::Spirv => write_spirv(module, info, entry_point).map(Output::Binary),
+        Lang::Msl => write_msl(module, info, entry_point).map(Output::Text),
+        Lang::Hlsl => write_hlsl(module, info, entry_point).map(Output::Text),
     }
 }
 

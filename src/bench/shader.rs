@@ -2,7 +2,6 @@
 
 use askama::Template;
 
-use crate::backends::Lang;
 use crate::brackets;
 use crate::emit;
 use crate::exact::degree_order;
@@ -77,7 +76,7 @@ impl Kernel {
                     include: true,
                     prefix: PREFIX.to_string(),
                     command_line: "shgen bench".to_string(),
-                    ..Request::new(bands, Lang::Wgsl)
+                    ..Request::new(bands)
                 };
                 let module = generate::module(&request).map_err(|e| BenchError(e.0))?;
                 let mut functions =

@@ -1,20 +1,51 @@
-//! `shgen emit`: shader code for a band count, in one language.
+//! `shgen emit`: shader code for band counts, in languages.
 
-use std::path::PathBuf;
+use std::path::{Path as FilePath, PathBuf};
+
+use clap::ValueEnum;
+use rayon::prelude::*;
 
 use crate::backends::{Lang, Output};
-use crate::brackets::MAX_BANDS;
 use crate::emit;
 use crate::generate::{self, Request};
 use crate::methods::paths::{Path, Terms};
 
-use super::{Failure, MethodSelection, parse_bands, write_output, write_stdout};
+use super::{BandList, Failure, MethodSelection, parse_band_list, write_output, write_stdout};
+
+/// `--lang` values: languages in the order given, without repeats.
+#[derive(Clone, Debug)]
+pub struct Languages(Vec<Lang>);
+
+/// Parses `all` or a comma-separated list of language names.
+fn parse_languages(text: &str) -> Result<Languages, String> {
+    if text == "all" {
+        return Ok(Languages(Lang::value_variants().to_vec()));
+    }
+    let mut langs = Vec::new();
+    for name in text.split(',') {
+        let lang = Lang::from_str(name.trim(), false).map_err(|_| {
+            let names: Vec<String> = Lang::value_variants()
+                .iter()
+                .filter_map(|l| l.to_possible_value().map(|v| v.get_name().to_string()))
+                .collect();
+            format!(
+                "unknown language '{name}': expected all or a comma list of {}",
+                names.join(", ")
+            )
+        })?;
+        if !langs.contains(&lang) {
+            langs.push(lang);
+        }
+    }
+    Ok(Languages(langs))
+}
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Number of bands N (l = 0..N-1), 1 to 16.
-    #[arg(long, allow_hyphen_values = true, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
-    bands: u32,
+    /// Number of bands N (l = 0..N-1), 1 to 16; a list or range (`3,5`, `1..=9`)
+    /// writes one file per band count into --out-dir.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_band_list)]
+    bands: BandList,
     /// Methods for T = P_N[L·cos⁺]; `all` (the default) takes every method that supports
     /// the band count. With --path, one method (default: the path's own, eq11-rot).
     #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',')]
@@ -23,19 +54,25 @@ pub struct Args {
     /// the library.
     #[arg(long, value_enum)]
     path: Option<Path>,
-    /// Target language.
-    #[arg(long, value_enum, default_value_t = Lang::Wgsl)]
-    lang: Lang,
+    /// Target language: wgsl, glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
+    /// writes one file per language into --out-dir.
+    #[arg(long, default_value = "wgsl", value_parser = parse_languages)]
+    lang: Languages,
     /// Output file, replaced atomically; standard output when absent.
-    #[arg(short, long)]
+    #[arg(short, long, conflicts_with = "out_dir")]
     output: Option<PathBuf>,
+    /// Directory for one file per band count and language, `sh<N>.<ext>` (the path's
+    /// name instead of `sh` with --path), each replaced atomically.
+    #[arg(long)]
+    out_dir: Option<PathBuf>,
     /// Prefix of every function name, so that several band counts can share a shader.
     #[arg(long, default_value = "sh_")]
     prefix: String,
     /// naga_oil's `#define_import_path` (WGSL, for Bevy).
     #[arg(long)]
     import_path: Option<String>,
-    /// The functions alone, without batch kernels (WGSL and GLSL).
+    /// The functions alone, without batch kernels, in the languages that have an
+    /// include mode (WGSL and GLSL); the others keep their kernels.
     #[arg(long)]
     include: bool,
     /// The batch kernel to write in GLSL, which holds one entry point per shader.
@@ -47,17 +84,59 @@ pub struct Args {
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
+    let bands = &args.bands.0;
+    let langs = &args.lang.0;
+    let several = bands.len() > 1 || langs.len() > 1;
+    if several && args.out_dir.is_none() {
+        return Err(Failure::usage(
+            "several band counts or languages need --out-dir DIR",
+        ));
+    }
+    let requests = bands
+        .iter()
+        .map(|&bands| request(args, bands, &command_line))
+        .collect::<Result<Vec<_>, _>>()?;
+    // Largest first, so that the longest chain of work starts at once.
+    let outputs: Vec<Vec<Output>> = requests
+        .par_iter()
+        .rev()
+        .map(|request| generate::generate_each(request, langs))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| Failure::usage(e.0))?
+        .into_iter()
+        .rev()
+        .collect();
+    let Some(directory) = &args.out_dir else {
+        let bytes = outputs[0][0].as_bytes();
+        return match &args.output {
+            Some(path) => write_output(path, bytes),
+            None => write_stdout(bytes),
+        };
+    };
+    std::fs::create_dir_all(directory)
+        .map_err(|e| Failure::usage(format!("cannot create {}: {e}", directory.display())))?;
+    let stem = args.path.map_or("sh", Path::name);
+    for (request, outputs) in requests.iter().zip(&outputs) {
+        for (lang, output) in langs.iter().zip(outputs) {
+            let name = format!("{stem}{}.{}", request.bands, lang.file_extension());
+            write_output(&FilePath::new(directory).join(name), output.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// What `args` asks for at `bands`.
+fn request(args: &Args, bands: u32, command_line: &str) -> Result<Request, Failure> {
     let methods = match (args.path, args.method.is_empty()) {
         (Some(_), true) => Vec::new(),
-        (None, true) => MethodSelection::resolve(&[MethodSelection::All], args.bands)?,
-        (_, false) => MethodSelection::resolve(&args.method, args.bands)?,
+        (None, true) => MethodSelection::resolve(&[MethodSelection::All], bands)?,
+        (_, false) => MethodSelection::resolve(&args.method, bands)?,
     };
-    let request = Request {
-        bands: args.bands,
+    Ok(Request {
+        bands,
         methods,
         path: args.path,
         terms: Terms::BOTH,
-        lang: args.lang,
         prefix: args.prefix.clone(),
         import_path: args.import_path.clone(),
         include: args.include,
@@ -67,15 +146,6 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
             .clone()
             .or_else(|| args.path.map(|_| emit::kernel_name(&args.prefix, "shade"))),
         fuse_fma: args.fma,
-        command_line,
-    };
-    let output = generate::generate(&request).map_err(|e| Failure::usage(e.0))?;
-    let bytes = match &output {
-        Output::Text(text) => text.as_bytes(),
-        Output::Binary(bytes) => bytes.as_slice(),
-    };
-    match &args.output {
-        Some(path) => write_output(path, bytes),
-        None => write_stdout(bytes),
-    }
+        command_line: command_line.to_string(),
+    })
 }

@@ -3,10 +3,13 @@
 
 mod names;
 
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 
 use askama::Template;
+use rayon::prelude::*;
 
+use crate::exact::Radical;
 use crate::ir::{Function, Module, Op, Operand, Param, Ty};
 use crate::passes;
 
@@ -77,10 +80,11 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
         .iter()
         .map(|n| n.wgsl.replace("{prefix}", &options.prefix))
         .collect();
+    let literals = literals(module);
     let functions = module
         .functions
-        .iter()
-        .map(|f| render_function(f, module, &options.prefix))
+        .par_iter()
+        .map(|f| render_function(f, module, &literals, &options.prefix))
         .collect();
     let kernels = if options.include {
         Vec::new()
@@ -185,15 +189,32 @@ fn component(base: &str, ty: Ty, c: usize) -> String {
     }
 }
 
+/// The literal of every distinct constant of `module`: rounding is exact
+/// arithmetic, and a constant recurs across a module.
+fn literals(module: &Module) -> HashMap<&Radical, String> {
+    let constants: HashSet<&Radical> = module
+        .functions
+        .iter()
+        .flat_map(|f| f.body.iter().flat_map(Op::operands).chain(&f.outputs))
+        .filter_map(Operand::constant)
+        .collect();
+    constants.into_par_iter().map(|c| (c, literal(c))).collect()
+}
+
 /// An f32 literal, correctly rounded from the exact value, printed with
 /// the shortest digits that round-trip.
-fn literal(c: &crate::exact::Radical) -> String {
+fn literal(c: &Radical) -> String {
     let value = c.to_f32();
     let text = format!("{value:?}");
     format!("{text}f")
 }
 
-fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunction {
+fn render_function(
+    f: &Function,
+    module: &Module,
+    literals: &HashMap<&Radical, String>,
+    prefix: &str,
+) -> RenderedFunction {
     let callee_result = |call: usize| -> Ty {
         match &f.body[call] {
             Op::Call { callee, .. } => module.signature(callee).expect("callee is in the module").1,
@@ -206,7 +227,7 @@ fn render_function(f: &Function, module: &Module, prefix: &str) -> RenderedFunct
                 param,
                 component: c,
             } => component(&f.params[*param].name, f.params[*param].ty, *c),
-            Operand::Const(k) => literal(k),
+            Operand::Const(k) => literals[k].clone(),
             Operand::Value(v) => format!("v{v}"),
             Operand::Element { call, component: c } => {
                 component(&format!("v{call}"), callee_result(*call), *c)

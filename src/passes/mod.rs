@@ -12,6 +12,8 @@ mod split;
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use crate::exact::Radical;
 use crate::ir::{Function, Module, Op, Operand};
 
@@ -32,7 +34,7 @@ pub fn optimize_module(module: &Module, options: Options) -> Module {
         natives: module.natives.clone(),
         functions: module
             .functions
-            .iter()
+            .par_iter()
             .map(|f| optimize(f, options))
             .collect(),
     }
@@ -197,7 +199,7 @@ fn simplify_linear(rw: &mut Rewriter, terms: Vec<(Radical, Operand)>) -> Operand
 /// Shares identical operations; sums and products are keyed up to the
 /// order of their operands.
 fn eliminate_common_subexpressions(function: &Function) -> Function {
-    let mut seen: HashMap<Op, Operand> = HashMap::new();
+    let mut seen: HashMap<Op, Operand> = HashMap::with_capacity(function.body.len());
     rewrite(function, |rw, op| {
         let key = match op.clone() {
             Op::Add(a, b) if b < a => Op::Add(b, a),

@@ -10,7 +10,7 @@ use std::fmt;
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::backends::{self, Lang};
+use crate::backends;
 use crate::generate::{self, Request};
 use crate::ir::{Module, OpCount};
 use crate::methods::{self, Method};
@@ -174,7 +174,7 @@ fn checked_counts(
         include: true,
         fuse_fma,
         command_line: "shgen ops".to_string(),
-        ..Request::new(bands, Lang::Wgsl)
+        ..Request::new(bands)
     };
     let fail = |e: &dyn fmt::Display| OpsError(format!("{bands} bands: {e}"));
     let module: Module = generate::module(&request).map_err(|e| fail(&e))?;

@@ -444,6 +444,15 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
         }
         languages.push(lang);
     }
+    if o.import_path.is_some() && !languages.contains(&Lang::Wgsl) {
+        return Err("outputs.import_path is for wgsl, which outputs.languages lacks".to_string());
+    }
+    if o.include && !languages.iter().any(|lang| lang.has_include_mode()) {
+        return Err(
+            "outputs.include is for wgsl, glsl and glsl-es, which outputs.languages lacks"
+                .to_string(),
+        );
+    }
     Ok(Outputs {
         languages,
         prefix: o.prefix,

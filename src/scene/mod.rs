@@ -15,7 +15,6 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use crate::backends::Lang;
 use crate::emit;
 use crate::generate::{self, Request};
 use crate::ir::{Module, OpCount};
@@ -66,37 +65,34 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, Scen
     let decision = decide(scene)?;
     let fail = |message: String| SceneError(format!("{}: {message}", scene.source.display()));
     let prefix = &scene.outputs.prefix;
-    let request = |lang: Lang| Request {
+    let request = Request {
         bands: decision.bands,
         methods: decision.method.into_iter().collect(),
         path: Some(decision.path),
         terms: decision.terms,
-        lang,
         prefix: prefix.clone(),
-        import_path: scene
-            .outputs
-            .import_path
-            .clone()
-            .filter(|_| lang == Lang::Wgsl),
-        include: scene.outputs.include && matches!(lang, Lang::Wgsl | Lang::Glsl | Lang::GlslEs),
+        import_path: scene.outputs.import_path.clone(),
+        include: scene.outputs.include,
         kernel: Some(emit::kernel_name(prefix, SHADE)),
         fuse_fma: false,
         command_line: command_line.to_string(),
     };
-    let module = generate::module(&request(Lang::Wgsl)).map_err(|e| fail(e.0))?;
+    let module = generate::module(&request).map_err(|e| fail(e.0))?;
     let stem = scene
         .source
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene");
-    let mut artifacts = Vec::new();
-    for &lang in &scene.outputs.languages {
-        let output = generate::from_module(&request(lang), &module).map_err(|e| fail(e.0))?;
-        artifacts.push(Artifact {
+    let languages = &scene.outputs.languages;
+    let outputs = generate::from_module(&request, &module, languages).map_err(|e| fail(e.0))?;
+    let mut artifacts: Vec<Artifact> = languages
+        .iter()
+        .zip(outputs)
+        .map(|(lang, output)| Artifact {
             name: format!("{stem}.{}", lang.file_extension()),
             bytes: output.as_bytes().to_vec(),
-        });
-    }
+        })
+        .collect();
     let report = report(scene, decision, &module, &artifacts);
     artifacts.push(Artifact {
         name: "report.md".to_string(),

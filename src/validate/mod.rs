@@ -56,7 +56,6 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::backends::Lang;
 use crate::emit;
 use crate::generate::{self, Request};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job};
@@ -117,7 +116,7 @@ impl Subject {
     pub fn new(bands: u32, methods: &[Method]) -> Result<Subject, ValidateError> {
         let request = Request {
             methods: methods.to_vec(),
-            ..Request::new(bands, Lang::Wgsl)
+            ..Request::new(bands)
         };
         Subject::of(&request, Vec::new())
     }
@@ -134,7 +133,7 @@ impl Subject {
         ] {
             reference.add(f);
         }
-        let tested = generate::optimised(&Request::new(bands, Lang::Wgsl), &reference);
+        let tested = generate::optimised(&Request::new(bands), &reference);
         Subject {
             bands,
             reference,
@@ -152,7 +151,7 @@ impl Subject {
         let request = Request {
             methods: Vec::new(),
             path: Some(path),
-            ..Request::new(bands, Lang::Wgsl)
+            ..Request::new(bands)
         };
         let method = path
             .resolve(bands, None)
@@ -245,7 +244,7 @@ pub fn validate(
 ) -> Result<Vec<FunctionReport>, ValidateError> {
     let context = Context {
         subject,
-        request: Request::new(subject.bands, Lang::Wgsl),
+        request: Request::new(subject.bands),
         reference: Interpreter::new(&subject.reference),
         tested: Interpreter::new(&subject.tested),
     };
