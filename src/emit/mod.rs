@@ -13,9 +13,10 @@ use crate::exact::Radical;
 use crate::ir::{Function, Module, Op, Operand, Param, Ty};
 use crate::passes;
 
-/// Longest function body emitted before splitting; naga's WGSL parser is
-/// quadratic in the length of one function.
-pub const MAX_STATEMENTS: usize = 2000;
+/// Longest function body emitted before splitting. naga's WGSL front end
+/// (type resolution) and its MSL writer are quadratic in the length of one
+/// function; emitting bands 1..9 in every language is fastest near 1,000.
+pub const MAX_STATEMENTS: usize = 1000;
 
 /// Invocations per workgroup of the batch kernels.
 pub const WORKGROUP_SIZE: u32 = 64;
