@@ -15,6 +15,20 @@ fn stderr_line(output: &Output) -> String {
     text
 }
 
+/// Runs `args`, which must fail as bad input: exit code 2, one line on
+/// stderr, nothing on stdout.
+fn rejected(args: &[&str]) {
+    let out = shgen(args);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stderr_line(&out);
+    assert!(out.stdout.is_empty(), "{args:?}");
+}
+
 #[test]
 fn coeffs_json_has_the_documented_shape() {
     let out = shgen(&[
@@ -118,15 +132,7 @@ fn emit_rejects_bad_input_with_exit_code_two() {
         &["emit", "--bands", "3", "--prefix", ""],
     ];
     for args in cases {
-        let out = shgen(args);
-        assert_eq!(
-            out.status.code(),
-            Some(2),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        stderr_line(&out);
-        assert!(out.stdout.is_empty(), "{args:?}");
+        rejected(args);
     }
 }
 
@@ -320,14 +326,7 @@ fn emit_of_several_outputs_fails_before_writing_any() {
         ],
     ];
     for args in cases {
-        let out = shgen(args);
-        assert_eq!(
-            out.status.code(),
-            Some(2),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        stderr_line(&out);
+        rejected(args);
         assert!(!out_dir.exists(), "{args:?} wrote {out_dir:?}");
     }
 }

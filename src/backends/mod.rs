@@ -48,6 +48,18 @@ pub enum Lang {
 }
 
 impl Lang {
+    /// The language of a `--lang` name; the error lists the names.
+    pub fn from_name(name: &str) -> Result<Lang, String> {
+        use clap::ValueEnum;
+        Lang::from_str(name, false).map_err(|_| {
+            let names: Vec<String> = Lang::value_variants()
+                .iter()
+                .filter_map(|l| l.to_possible_value().map(|v| v.get_name().to_string()))
+                .collect();
+            format!("unknown language '{name}': expected {}", names.join(", "))
+        })
+    }
+
     /// Whether the language can hold the functions alone, as an include; the
     /// others always get the batch kernels.
     pub fn has_include_mode(self) -> bool {

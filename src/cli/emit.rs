@@ -23,16 +23,7 @@ fn parse_languages(text: &str) -> Result<Languages, String> {
     }
     let mut langs = Vec::new();
     for name in text.split(',') {
-        let lang = Lang::from_str(name.trim(), false).map_err(|_| {
-            let names: Vec<String> = Lang::value_variants()
-                .iter()
-                .filter_map(|l| l.to_possible_value().map(|v| v.get_name().to_string()))
-                .collect();
-            format!(
-                "unknown language '{name}': expected all or a comma list of {}",
-                names.join(", ")
-            )
-        })?;
+        let lang = Lang::from_name(name.trim()).map_err(|e| format!("{e}, or all"))?;
         if !langs.contains(&lang) {
             langs.push(lang);
         }

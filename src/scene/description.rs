@@ -3,7 +3,6 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use clap::ValueEnum;
 use serde::Deserialize;
 
 use crate::backends::Lang;
@@ -429,16 +428,7 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
     }
     let mut languages = Vec::new();
     for name in &o.languages {
-        let lang = Lang::from_str(name, false).map_err(|_| {
-            let names: Vec<String> = Lang::value_variants()
-                .iter()
-                .filter_map(|l| l.to_possible_value().map(|v| v.get_name().to_string()))
-                .collect();
-            format!(
-                "outputs.languages: unknown language '{name}': expected {}",
-                names.join(", ")
-            )
-        })?;
+        let lang = Lang::from_name(name).map_err(|e| format!("outputs.languages: {e}"))?;
         if languages.contains(&lang) {
             return Err(format!("outputs.languages: '{name}' appears twice"));
         }
