@@ -170,6 +170,11 @@ fn bad_arguments_fail_in_one_line() {
             &["bench", "--bands", "2", "--methods", "irrmap"][..],
             "2 bands",
         ),
+        // A range expands: its first count is the one refused.
+        (
+            &["bench", "--bands", "1..=3", "--methods", "irrmap"][..],
+            "supports 1 bands",
+        ),
         (
             &["bench", "--scene", "scenes/prt.toml"][..],
             "has directional lights",

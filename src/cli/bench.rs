@@ -6,14 +6,13 @@ use std::path::PathBuf;
 use crate::bench::{self, Options, Series};
 use crate::gpu::AdapterChoice;
 
-use super::{Failure, MethodSelection, write_stdout};
+use super::{BandList, Failure, MethodSelection, parse_band_list, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Band counts to run, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "3,5,7,9",
-          value_parser = |s: &str| super::parse_bands(s, crate::brackets::MAX_BANDS))]
-    bands: Vec<u32>,
+    /// Band counts to run: a comma list of counts and ranges (`3,5,7,9`, `2..=9`).
+    #[arg(long, default_value = "3,5,7,9", value_parser = parse_band_list)]
+    bands: BandList,
     /// Series: all, a method, or irrmap (Eq. 5 specular with the 3-band irradiance map for diffuse).
     #[arg(long, value_delimiter = ',', default_value = "all", value_parser = parse_series)]
     methods: Vec<Vec<Series>>,
@@ -57,9 +56,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             series.push(*s);
         }
     }
-    let mut bands = args.bands.clone();
-    bands.sort_unstable();
-    bands.dedup();
+    let bands = args.bands.0.clone();
     if let Some(&b) = bands
         .iter()
         .find(|&&b| series.iter().all(|s| !s.supports(b)))
