@@ -42,6 +42,8 @@ pub enum ParamKind {
     FrameAngles,
     /// SH coefficients at radiance scale, 1e-6 to 1e6.
     Coefficients(usize),
+    /// Zonal coefficients z_l, one per band (`zh_rotate`'s `z`).
+    Zonal(usize),
     /// A Phong exponent `s`, 1 to 10⁴.
     Exponent,
     /// cos α of a spherical cap, α from 10⁻³ to π/2.
@@ -57,6 +59,7 @@ impl ParamKind {
             ("angles", Ty::Vec4) => Some(ParamKind::FrameAngles),
             ("s", Ty::Scalar) => Some(ParamKind::Exponent),
             ("cos_alpha", Ty::Scalar) => Some(ParamKind::CapCosine),
+            ("z", Ty::Array(n)) => Some(ParamKind::Zonal(n)),
             (_, Ty::Scalar) => Some(ParamKind::Weight),
             (_, Ty::Vec3) => Some(ParamKind::Direction),
             (_, Ty::Array(n)) => Some(ParamKind::Coefficients(n)),
@@ -76,16 +79,7 @@ impl ParamKind {
                 .map(|(label, n)| (format!("angles of normal {label}"), angles_of(n)))
                 .collect(),
             ParamKind::Coefficients(count) => {
-                let mut random = Random::new(0x5eed ^ count as u64);
-                let mut cases: Vec<(String, Vec<f32>)> = MAGNITUDE_DECADES
-                    .iter()
-                    .map(|&decade| {
-                        let scale = 10f64.powi(decade);
-                        let values: Vec<f64> =
-                            (0..count).map(|_| random.signed() * scale).collect();
-                        (format!("{name} magnitude 1e{decade}"), to_f32(&values))
-                    })
-                    .collect();
+                let mut cases = magnitudes(name, count);
                 let bands = count.isqrt();
                 if bands * bands == count {
                     cases.extend(
@@ -94,6 +88,15 @@ impl ParamKind {
                             .map(|(label, values)| (format!("{name} {label}"), to_f32(values))),
                     );
                 }
+                cases
+            }
+            ParamKind::Zonal(bands) => {
+                let mut cases = magnitudes(name, bands);
+                cases.extend(
+                    zonal_lobes(bands as u32)
+                        .iter()
+                        .map(|(label, values)| (format!("{name} of {label}"), to_f32(values))),
+                );
                 cases
             }
             ParamKind::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
@@ -119,7 +122,7 @@ impl ParamKind {
                 "angles of a random normal".to_string(),
                 angles_of(random.direction()),
             ),
-            ParamKind::Coefficients(count) => {
+            ParamKind::Coefficients(count) | ParamKind::Zonal(count) => {
                 // Log-uniform over the radiance range; the label names the decade.
                 let exponent = random.uniform() * 12.0 - 6.0;
                 let scale = 10f64.powf(exponent);
@@ -148,7 +151,7 @@ impl ParamKind {
         match self {
             ParamKind::Direction => 3,
             ParamKind::FrameAngles => 4,
-            ParamKind::Coefficients(n) => n,
+            ParamKind::Coefficients(n) | ParamKind::Zonal(n) => n,
             ParamKind::Exponent | ParamKind::Weight | ParamKind::CapCosine => 1,
         }
     }
@@ -156,6 +159,47 @@ impl ParamKind {
 
 /// A hard case's label and its SH coefficients.
 type LabelledCoefficients = (String, Vec<f64>);
+
+/// `count` random signed values at each decade of [`MAGNITUDE_DECADES`].
+fn magnitudes(name: &str, count: usize) -> Vec<(String, Vec<f32>)> {
+    let mut random = Random::new(0x5eed ^ count as u64);
+    MAGNITUDE_DECADES
+        .iter()
+        .map(|&decade| {
+            let scale = 10f64.powi(decade);
+            let values: Vec<f64> = (0..count).map(|_| random.signed() * scale).collect();
+            (format!("{name} magnitude 1e{decade}"), to_f32(&values))
+        })
+        .collect()
+}
+
+/// The zonal coefficients of real lobes at `bands`: unit caps from 10⁻³ rad
+/// to a hemisphere, and normalised Phong lobes from s = 1 to 10⁴.
+fn zonal_lobes(bands: u32) -> Arc<[LabelledCoefficients]> {
+    static CACHE: Mutex<BTreeMap<u32, Arc<[LabelledCoefficients]>>> = Mutex::new(BTreeMap::new());
+    CACHE
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .entry(bands)
+        .or_insert_with(|| compute_zonal_lobes(bands).into())
+        .clone()
+}
+
+fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
+    let mut module = Module::default();
+    module.add(methods::cap_zh(bands));
+    module.add(methods::phong_zh(bands));
+    let interpreter = Interpreter::new(&module);
+    let caps = [1e-3, 0.1, 0.5, FRAC_PI_2].into_iter().map(|alpha: f64| {
+        let zonal = interpreter.run("cap_zh", &[vec![alpha.cos()]]);
+        (format!("cap α = {alpha}"), zonal.expect("cap_zh runs"))
+    });
+    let lobes = [1.0, 100.0, 1e4].into_iter().map(|s: f64| {
+        let zonal = interpreter.run("phong_zh", &[vec![s]]);
+        (format!("Phong lobe s = {s}"), zonal.expect("phong_zh runs"))
+    });
+    caps.chain(lobes).collect()
+}
 
 /// Unit-radiance caps whose centre sits 5° above the horizon of n = +z,
 /// with half-angles 0.1 and 0.5 rad, so they straddle it, and a cap of
@@ -377,6 +421,29 @@ mod tests {
         assert_eq!(cosine("cap α = 0.001"), (1e-3f64).cos() as f32);
         assert_eq!(cosine("cap α = 1.5707963267948966"), FRAC_PI_2.cos() as f32);
         assert!(records.iter().all(|r| (0.0..=1.0).contains(&r.args[0][0])));
+    }
+
+    #[test]
+    fn zonal_vectors_get_zonal_lobes_even_when_their_length_is_a_square() {
+        // 4 bands: z has 4 components, which would also be 2 bands of SH.
+        let z = Param {
+            name: "z".to_string(),
+            ty: Ty::Array(4),
+        };
+        assert_eq!(ParamKind::of(&z), Some(ParamKind::Zonal(4)));
+        let records = finite_records(&[("z".to_string(), ParamKind::Zonal(4))], 1);
+        assert!(records.iter().all(|r| !r.label.contains("grazing")));
+        let hemisphere = records
+            .iter()
+            .find(|r| r.label == format!("z of cap α = {FRAC_PI_2}"))
+            .expect("the hemisphere's zonal coefficients");
+        // z_0 = 2π(1 − cos α)/√(4π) = √π for α = π/2.
+        assert!((f64::from(hemisphere.args[0][0]) - PI.sqrt()).abs() < 1e-6);
+        assert!(
+            records
+                .iter()
+                .any(|r| r.label == "z of Phong lobe s = 10000")
+        );
     }
 
     #[test]
