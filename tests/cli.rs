@@ -222,6 +222,37 @@ fn emit_writes_every_band_count_and_language_of_one_run_into_a_directory() {
 }
 
 #[test]
+fn emit_names_a_paths_files_after_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = shgen(&[
+        "emit",
+        "--bands",
+        "3,5",
+        "--path",
+        "prt",
+        "--lang",
+        "wgsl,glsl",
+        "--out-dir",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for bands in [3, 5] {
+        let wgsl = std::fs::read_to_string(dir.path().join(format!("prt{bands}.wgsl"))).unwrap();
+        assert!(wgsl.contains("fn sh_shade("), "{bands} bands");
+        // GLSL holds one entry point: the path's defaults to the kernel of sh_shade.
+        let glsl = std::fs::read_to_string(dir.path().join(format!("prt{bands}.glsl"))).unwrap();
+        assert!(
+            glsl.contains("void main()") && glsl.contains("sh_shade("),
+            "{bands} bands"
+        );
+    }
+}
+
+#[test]
 fn emit_output_does_not_depend_on_the_number_of_threads() {
     // The same relative --out-dir, so that the recorded command lines agree.
     let run = |threads: &str| {
