@@ -9,6 +9,7 @@ use std::fmt;
 use std::hash::{Hash, Hasher};
 
 use num_bigint::BigInt;
+use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
@@ -102,6 +103,11 @@ impl Radical {
         if sign == 0 || square.is_zero() {
             return Self::zero();
         }
+        // Equality and hashing compare fields (see `PartialEq`).
+        debug_assert!(
+            square.denom().is_positive() && square.numer().gcd(square.denom()).is_one(),
+            "radicand {square} not in lowest terms"
+        );
         Radical {
             sign: sign.signum(),
             square,

@@ -176,13 +176,8 @@ fn magnitudes(name: &str, count: usize) -> Vec<(String, Vec<f32>)> {
 /// The zonal coefficients of real lobes at `bands`: unit caps from 10⁻³ rad
 /// to a hemisphere, and normalised Phong lobes from s = 1 to 10⁴.
 fn zonal_lobes(bands: u32) -> Arc<[LabelledCoefficients]> {
-    static CACHE: Mutex<BTreeMap<u32, Arc<[LabelledCoefficients]>>> = Mutex::new(BTreeMap::new());
-    CACHE
-        .lock()
-        .unwrap_or_else(|p| p.into_inner())
-        .entry(bands)
-        .or_insert_with(|| compute_zonal_lobes(bands).into())
-        .clone()
+    static CACHE: Cache = Mutex::new(BTreeMap::new());
+    cached(&CACHE, bands, compute_zonal_lobes)
 }
 
 fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
@@ -206,12 +201,23 @@ fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
 /// 10⁻³ rad on the horizon itself: the SH of grazing lights at `bands`.
 fn grazing_caps(bands: u32) -> Arc<[LabelledCoefficients]> {
     // Every N²-coefficient parameter of every function at a band count asks.
-    static CACHE: Mutex<BTreeMap<u32, Arc<[LabelledCoefficients]>>> = Mutex::new(BTreeMap::new());
-    CACHE
+    static CACHE: Cache = Mutex::new(BTreeMap::new());
+    cached(&CACHE, bands, compute_grazing_caps)
+}
+
+/// Labelled inputs per band count, computed once.
+type Cache = Mutex<BTreeMap<u32, Arc<[LabelledCoefficients]>>>;
+
+fn cached(
+    cache: &Cache,
+    bands: u32,
+    compute: fn(u32) -> Vec<LabelledCoefficients>,
+) -> Arc<[LabelledCoefficients]> {
+    cache
         .lock()
         .unwrap_or_else(|p| p.into_inner())
         .entry(bands)
-        .or_insert_with(|| compute_grazing_caps(bands).into())
+        .or_insert_with(|| compute(bands).into())
         .clone()
 }
 
