@@ -28,7 +28,8 @@ pub struct Request {
     pub import_path: Option<String>,
     /// Functions alone, in the languages that have an include mode.
     pub include: bool,
-    /// The GLSL kernel to write when the module has several.
+    /// The one batch kernel to write, in every language that has kernels
+    /// (GLSL needs one when the module has several).
     pub kernel: Option<String>,
     pub fuse_fma: bool,
     /// Recorded in the header.
@@ -189,9 +190,12 @@ pub fn from_module(
     } else {
         None
     };
-    langs
+    // The parsed text is the WGSL output too when neither option changes it.
+    let wgsl_is_parsed = !request.include && request.import_path.is_none();
+    let outputs: Vec<Result<Output, GenerateError>> = langs
         .par_iter()
         .map(|&lang| match (&source, lang) {
+            (Some((text, _)), Lang::Wgsl) if wgsl_is_parsed => Ok(Output::Text(text.clone())),
             (_, Lang::Wgsl) => wgsl(request, module).map(Output::Text),
             (Some((text, (parsed, info))), lang) => {
                 let options = backends::Options {
@@ -204,6 +208,15 @@ pub fn from_module(
                 Ok(with_header(request, output))
             }
             (None, _) => unreachable!("parsed for every language but WGSL"),
+        })
+        .collect();
+    // The first failure in the order of `langs`, whichever thread met one first.
+    outputs
+        .into_iter()
+        .zip(langs)
+        .map(|(output, lang)| match output {
+            Err(e) if langs.len() > 1 => Err(GenerateError(format!("{}: {}", lang.name(), e.0))),
+            output => output,
         })
         .collect()
 }

@@ -222,6 +222,51 @@ fn emit_writes_every_band_count_and_language_of_one_run_into_a_directory() {
 }
 
 #[test]
+fn emit_reports_the_first_failure_in_band_and_language_order() {
+    // Every output fails: GLSL needs one kernel and the library has several.
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().to_str().unwrap();
+    let args = [
+        "emit",
+        "--bands",
+        "9,10",
+        "--lang",
+        "glsl-es,glsl",
+        "--out-dir",
+        out_dir,
+    ];
+    let first = stderr_line(&shgen(&args));
+    assert!(
+        first.starts_with("shgen: error: 9 bands: glsl-es: GLSL writes one entry point"),
+        "{first}"
+    );
+    for _ in 0..3 {
+        assert_eq!(stderr_line(&shgen(&args)), first);
+    }
+}
+
+#[test]
+fn emit_takes_all_within_a_list_of_languages_once_each() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = shgen(&[
+        "emit",
+        "--bands",
+        "2",
+        "--lang",
+        "msl,all,wgsl",
+        "--include",
+        "--out-dir",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 6);
+}
+
+#[test]
 fn emit_names_a_paths_files_after_the_path() {
     let dir = tempfile::tempdir().unwrap();
     let out = shgen(&[
@@ -291,6 +336,7 @@ fn emit_output_does_not_depend_on_the_number_of_threads() {
     let one = run("1");
     assert_eq!(one.len(), 5 * 6);
     let three = run("3");
+    assert_eq!(one.len(), three.len());
     for ((name, a), (other, b)) in one.iter().zip(&three) {
         assert_eq!(name, other);
         assert!(a == b, "{name:?} differs between 1 and 3 threads");
@@ -320,6 +366,19 @@ fn emit_of_several_outputs_fails_before_writing_any() {
             "2",
             "--lang",
             "wgsl,cobol",
+            "--out-dir",
+            out_text,
+        ],
+        // The eq5 kernel exists at 9 bands but not at 10: 9 generates, then 10
+        // fails, and nothing is written.
+        &[
+            "emit",
+            "--bands",
+            "9,10",
+            "--lang",
+            "glsl",
+            "--kernel",
+            "sh_mul_cos_eq5_kernel",
             "--out-dir",
             out_text,
         ],

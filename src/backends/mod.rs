@@ -24,6 +24,7 @@ mod glsl;
 
 use std::fmt;
 
+use clap::ValueEnum;
 use naga::back::{hlsl, msl, spv};
 use naga::proc::{BoundsCheckPolicies, BoundsCheckPolicy};
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
@@ -50,14 +51,18 @@ pub enum Lang {
 impl Lang {
     /// The language of a `--lang` name; the error lists the names.
     pub fn from_name(name: &str) -> Result<Lang, String> {
-        use clap::ValueEnum;
         Lang::from_str(name, false).map_err(|_| {
-            let names: Vec<String> = Lang::value_variants()
-                .iter()
-                .filter_map(|l| l.to_possible_value().map(|v| v.get_name().to_string()))
-                .collect();
+            let names: Vec<String> = Lang::value_variants().iter().map(|l| l.name()).collect();
             format!("unknown language '{name}': expected {}", names.join(", "))
         })
+    }
+
+    /// The `--lang` name of the language.
+    pub fn name(self) -> String {
+        self.to_possible_value()
+            .expect("every language has a name")
+            .get_name()
+            .to_string()
     }
 
     /// Whether the language can hold the functions alone, as an include; the

@@ -1,6 +1,6 @@
 //! `shgen emit`: shader code for band counts, in languages.
 
-use std::path::{Path as FilePath, PathBuf};
+use std::path::PathBuf;
 
 use clap::ValueEnum;
 use rayon::prelude::*;
@@ -10,22 +10,26 @@ use crate::emit;
 use crate::generate::{self, Request};
 use crate::methods::paths::{Path, Terms};
 
-use super::{BandList, Failure, MethodSelection, parse_band_list, write_output, write_stdout};
+use super::{
+    BandList, Failure, MethodSelection, parse_band_list, write_output, write_outputs, write_stdout,
+};
 
 /// `--lang` values: languages in the order given, without repeats.
 #[derive(Clone, Debug)]
 pub struct Languages(Vec<Lang>);
 
-/// Parses `all` or a comma-separated list of language names.
+/// Parses a comma-separated list of language names and `all`.
 fn parse_languages(text: &str) -> Result<Languages, String> {
-    if text == "all" {
-        return Ok(Languages(Lang::value_variants().to_vec()));
-    }
     let mut langs = Vec::new();
-    for name in text.split(',') {
-        let lang = Lang::from_name(name.trim()).map_err(|e| format!("{e}, or all"))?;
-        if !langs.contains(&lang) {
-            langs.push(lang);
+    for name in text.split(',').map(str::trim) {
+        let named = match name {
+            "all" => Lang::value_variants().to_vec(),
+            name => vec![Lang::from_name(name).map_err(|e| format!("{e}, or all"))?],
+        };
+        for lang in named {
+            if !langs.contains(&lang) {
+                langs.push(lang);
+            }
         }
     }
     Ok(Languages(langs))
@@ -66,7 +70,9 @@ pub struct Args {
     /// include mode (WGSL and GLSL); the others keep their kernels.
     #[arg(long)]
     include: bool,
-    /// The batch kernel to write in GLSL, which holds one entry point per shader.
+    /// The one batch kernel to write. GLSL holds one entry point per shader and
+    /// needs it (or --include) when the module has several; SPIR-V, MSL and HLSL
+    /// then hold that kernel alone too. With --path, `<prefix>shade_kernel`.
     #[arg(long)]
     kernel: Option<String>,
     /// Fuse a·b + c into fma.
@@ -88,15 +94,21 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
         .map(|&bands| request(args, bands, &command_line))
         .collect::<Result<Vec<_>, _>>()?;
     // Largest first, so that the longest chain of work starts at once.
-    let outputs: Vec<Vec<Output>> = requests
+    let mut outputs: Vec<Result<Vec<Output>, _>> = requests
         .par_iter()
         .rev()
         .map(|request| generate::generate_each(request, langs))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| Failure::usage(e.0))?
-        .into_iter()
-        .rev()
         .collect();
+    outputs.reverse();
+    // The first failure in band order, whichever thread met one first.
+    let outputs = outputs
+        .into_iter()
+        .zip(bands)
+        .map(|(output, bands)| match output {
+            Err(e) if several => Err(Failure::usage(format!("{bands} bands: {}", e.0))),
+            output => output.map_err(|e| Failure::usage(e.0)),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let Some(directory) = &args.out_dir else {
         let bytes = outputs[0][0].as_bytes();
         return match &args.output {
@@ -107,13 +119,17 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
     std::fs::create_dir_all(directory)
         .map_err(|e| Failure::usage(format!("cannot create {}: {e}", directory.display())))?;
     let stem = args.path.map_or("sh", Path::name);
-    for (request, outputs) in requests.iter().zip(&outputs) {
-        for (lang, output) in langs.iter().zip(outputs) {
-            let name = format!("{stem}{}.{}", request.bands, lang.file_extension());
-            write_output(&FilePath::new(directory).join(name), output.as_bytes())?;
-        }
-    }
-    Ok(())
+    let files: Vec<(PathBuf, &[u8])> = requests
+        .iter()
+        .zip(&outputs)
+        .flat_map(|(request, outputs)| {
+            langs.iter().zip(outputs).map(move |(lang, output)| {
+                let name = format!("{stem}{}.{}", request.bands, lang.file_extension());
+                (directory.join(name), output.as_bytes())
+            })
+        })
+        .collect();
+    write_outputs(&files)
 }
 
 /// What `args` asks for at `bands`.

@@ -9,7 +9,7 @@ mod validate;
 
 use std::fmt;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand};
 
@@ -104,14 +104,29 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), Failure> {
 
 /// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
 pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    let directory = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
+    write_outputs(&[(path.to_path_buf(), bytes)])
+}
+
+/// Writes every file atomically, and none unless all could be written: each
+/// goes to a temporary file beside its path first, and only then is every
+/// temporary renamed into place.
+pub fn write_outputs(files: &[(PathBuf, &[u8])]) -> Result<(), Failure> {
+    let fail = |path: &Path, e: std::io::Error| {
+        Failure::usage(format!("cannot write {}: {e}", path.display()))
     };
-    let fail = |e: std::io::Error| Failure::usage(format!("cannot write {}: {e}", path.display()));
-    let mut file = tempfile::NamedTempFile::new_in(directory).map_err(fail)?;
-    file.write_all(bytes).map_err(fail)?;
-    file.persist(path).map_err(|e| fail(e.error))?;
+    let mut written = Vec::with_capacity(files.len());
+    for (path, bytes) in files {
+        let directory = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let mut file = tempfile::NamedTempFile::new_in(directory).map_err(|e| fail(path, e))?;
+        file.write_all(bytes).map_err(|e| fail(path, e))?;
+        written.push((file, path));
+    }
+    for (file, path) in written {
+        file.persist(path).map_err(|e| fail(path, e.error))?;
+    }
     Ok(())
 }
 
