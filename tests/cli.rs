@@ -136,6 +136,22 @@ fn emit_rejects_bad_input_with_exit_code_two() {
     }
 }
 
+/// Runs `shgen emit ARGS --out-dir DIR`, which must succeed.
+fn emit_into(dir: &std::path::Path, args: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_shgen"))
+        .arg("emit")
+        .args(args)
+        .arg("--out-dir")
+        .arg(dir)
+        .output()
+        .expect("shgen runs");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// `bytes` without the `// Command:` header line of a text output, which
 /// records the arguments; binary output (SPIR-V) has no header.
 fn without_command_line(bytes: &[u8]) -> Vec<u8> {
@@ -248,20 +264,9 @@ fn emit_reports_the_first_failure_in_band_and_language_order() {
 #[test]
 fn emit_takes_all_within_a_list_of_languages_once_each() {
     let dir = tempfile::tempdir().unwrap();
-    let out = shgen(&[
-        "emit",
-        "--bands",
-        "2",
-        "--lang",
-        "msl,all,wgsl",
-        "--include",
-        "--out-dir",
-        dir.path().to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    emit_into(
+        dir.path(),
+        &["--bands", "2", "--lang", "msl,all,wgsl", "--include"],
     );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 6);
 }
@@ -269,21 +274,9 @@ fn emit_takes_all_within_a_list_of_languages_once_each() {
 #[test]
 fn emit_names_a_paths_files_after_the_path() {
     let dir = tempfile::tempdir().unwrap();
-    let out = shgen(&[
-        "emit",
-        "--bands",
-        "3,5",
-        "--path",
-        "prt",
-        "--lang",
-        "wgsl,glsl",
-        "--out-dir",
-        dir.path().to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    emit_into(
+        dir.path(),
+        &["--bands", "3,5", "--path", "prt", "--lang", "wgsl,glsl"],
     );
     for bands in [3, 5] {
         let wgsl = std::fs::read_to_string(dir.path().join(format!("prt{bands}.wgsl"))).unwrap();
