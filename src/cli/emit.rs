@@ -57,7 +57,7 @@ pub struct Args {
     #[arg(short, long, conflicts_with = "out_dir")]
     output: Option<PathBuf>,
     /// Directory for one file per band count and language, `sh<N>.<ext>` (the path's
-    /// name instead of `sh` with --path), each replaced atomically.
+    /// name instead of `sh` with --path); none is replaced until all are written.
     #[arg(long)]
     out_dir: Option<PathBuf>,
     /// Prefix of every function name, so that several band counts can share a shader.
