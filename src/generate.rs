@@ -157,7 +157,7 @@ pub fn generate(request: &Request, lang: Lang) -> Result<Output, GenerateError> 
 /// module and one naga parse.
 pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>, GenerateError> {
     check_options(request, langs)?;
-    from_module(request, &module(request)?, langs)
+    write_languages(request, &module(request)?, langs)
 }
 
 /// The options that only some languages take, each for at least one of `langs`.
@@ -183,6 +183,15 @@ pub fn from_module(
     langs: &[Lang],
 ) -> Result<Vec<Output>, GenerateError> {
     check_options(request, langs)?;
+    write_languages(request, module, langs)
+}
+
+/// [`from_module`] once the options are checked.
+fn write_languages(
+    request: &Request,
+    module: &Module,
+    langs: &[Lang],
+) -> Result<Vec<Output>, GenerateError> {
     let source = if langs.iter().any(|lang| *lang != Lang::Wgsl) {
         let text = wgsl_with(request, module, false, None)?;
         let parsed = backends::parse(&text).map_err(|e| GenerateError(e.to_string()))?;
