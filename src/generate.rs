@@ -29,7 +29,8 @@ pub struct Request {
     /// Functions alone, in the languages that have an include mode.
     pub include: bool,
     /// The one batch kernel to write, in every language that has kernels
-    /// (GLSL needs one when the module has several).
+    /// (GLSL needs one when the module has several). A path defaults to the
+    /// kernel of `shade`.
     pub kernel: Option<String>,
     pub fuse_fma: bool,
     /// Recorded in the header.
@@ -86,7 +87,7 @@ pub fn optimised(request: &Request, module: &Module) -> Module {
     let mut optimised = passes::optimize_module(module, options);
     if request.path.is_some() {
         // The passes may drop calls (e.g. to eval at 1 band): prune again.
-        optimised = optimised.reachable_from(&["shade"]);
+        optimised = optimised.reachable_from(&[paths::SHADE]);
     }
     emit::split_long_functions(&optimised)
 }
@@ -208,7 +209,12 @@ fn write_languages(
             (_, Lang::Wgsl) => wgsl(request, module).map(Output::Text),
             (Some((text, (parsed, info))), lang) => {
                 let options = backends::Options {
-                    entry_point: request.kernel.clone(),
+                    entry_point: request.kernel.clone().or_else(|| {
+                        // A path's GLSL holds the kernel of its one top-level function.
+                        request
+                            .path
+                            .map(|_| emit::kernel_name(&request.prefix, paths::SHADE))
+                    }),
                     include: request.include && lang.has_include_mode(),
                     guard: Some(format!("{}{}", request.prefix, request.bands)),
                 };

@@ -6,7 +6,6 @@ use clap::ValueEnum;
 use rayon::prelude::*;
 
 use crate::backends::{Lang, Output};
-use crate::emit;
 use crate::generate::{self, Request};
 use crate::methods::paths::{Path, Terms};
 
@@ -147,11 +146,7 @@ fn request(args: &Args, bands: u32, command_line: &str) -> Result<Request, Failu
         prefix: args.prefix.clone(),
         import_path: args.import_path.clone(),
         include: args.include,
-        // A path's GLSL holds the kernel of its one top-level function.
-        kernel: args
-            .kernel
-            .clone()
-            .or_else(|| args.path.map(|_| emit::kernel_name(&args.prefix, "shade"))),
+        kernel: args.kernel.clone(),
         fuse_fma: args.fma,
         command_line: command_line.to_string(),
     })

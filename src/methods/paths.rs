@@ -46,6 +46,9 @@ use super::rotation::{normal_frame_angles, rotate_direction};
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
 
+/// The one top-level function of a path's module.
+pub const SHADE: &str = "shade";
+
 /// A path of Fig. 3: which functions are separate SH inputs at run time.
 #[derive(
     Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize,
@@ -219,11 +222,11 @@ pub fn shading_module_with(
         module.add(rotate_direction());
     }
     module.add(shade(bands, path, method, terms));
-    Ok(module.reachable_from(&["shade"]))
+    Ok(module.reachable_from(&[SHADE]))
 }
 
 fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
-    let mut f = FunctionBuilder::new("shade", doc(path, method, terms));
+    let mut f = FunctionBuilder::new(SHADE, doc(path, method, terms));
     let inv_pi = Radical::pi_power(-2);
     let k = Ty::Array(coefficient_count(bands));
     if path == Path::Irradiance {

@@ -15,9 +15,9 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use crate::emit;
 use crate::generate::{self, Request};
 use crate::ir::{Module, OpCount};
+use crate::methods::paths::SHADE;
 
 pub use accuracy::Accuracy;
 pub use decide::{BandError, Decision, decide};
@@ -26,9 +26,6 @@ pub use description::{
     SphericalLight, Target, Visibility, load, parse,
 };
 pub use measure::bench_scene;
-
-/// The shading function every scene emits, before the prefix.
-const SHADE: &str = "shade";
 
 /// One file that `shgen scene` writes.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -73,7 +70,7 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, Scen
         prefix: prefix.clone(),
         import_path: scene.outputs.import_path.clone(),
         include: scene.outputs.include,
-        kernel: Some(emit::kernel_name(prefix, SHADE)),
+        kernel: None,
         fuse_fma: false,
         command_line: command_line.to_string(),
     };
