@@ -10,7 +10,7 @@ use crate::generate::{self, Request};
 use crate::methods::paths::{Path, Terms};
 
 use super::{
-    BandList, Failure, MethodSelection, parse_band_list, write_output, write_outputs, write_stdout,
+    BandList, Failure, MethodSelection, parse_band_list, write_into, write_output, write_stdout,
 };
 
 /// `--lang` values: languages in the order given, without repeats.
@@ -115,20 +115,18 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
             None => write_stdout(bytes),
         };
     };
-    std::fs::create_dir_all(directory)
-        .map_err(|e| Failure::usage(format!("cannot create {}: {e}", directory.display())))?;
     let stem = args.path.map_or("sh", Path::name);
-    let files: Vec<(PathBuf, &[u8])> = requests
+    let files: Vec<(String, &[u8])> = requests
         .iter()
         .zip(&outputs)
         .flat_map(|(request, outputs)| {
             langs.iter().zip(outputs).map(move |(lang, output)| {
                 let name = format!("{stem}{}.{}", request.bands, lang.file_extension());
-                (directory.join(name), output.as_bytes())
+                (name, output.as_bytes())
             })
         })
         .collect();
-    write_outputs(&files)
+    write_into(directory, &files)
 }
 
 /// What `args` asks for at `bands`.

@@ -107,6 +107,18 @@ pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     write_outputs(&[(path.to_path_buf(), bytes)])
 }
 
+/// Writes the named files into `directory`, created when missing, as
+/// [`write_outputs`] does.
+pub fn write_into(directory: &Path, files: &[(String, &[u8])]) -> Result<(), Failure> {
+    std::fs::create_dir_all(directory)
+        .map_err(|e| Failure::usage(format!("cannot create {}: {e}", directory.display())))?;
+    let paths: Vec<(PathBuf, &[u8])> = files
+        .iter()
+        .map(|(name, bytes)| (directory.join(name), *bytes))
+        .collect();
+    write_outputs(&paths)
+}
+
 /// Writes every file atomically, and none unless all could be written: each
 /// goes to a temporary file beside its path first, and only then is every
 /// temporary renamed into place.
