@@ -123,6 +123,8 @@ pub struct Options {
 pub const DEFAULT_WIDTH: u32 = 128;
 pub const DEFAULT_HEIGHT: u32 = 72;
 pub const DEFAULT_SEED: u32 = 1;
+/// The default output folder, which also caches the reference.
+pub const DEFAULT_OUT: &str = "shgen-bench";
 
 impl Default for Options {
     /// The default run: bands 3, 5, 7, 9, every series, the built-in scene.
@@ -132,7 +134,7 @@ impl Default for Options {
             series: Series::all(),
             width: DEFAULT_WIDTH,
             height: DEFAULT_HEIGHT,
-            out: PathBuf::from("shgen-bench"),
+            out: PathBuf::from(DEFAULT_OUT),
             adapter: AdapterChoice::Auto,
             seed: DEFAULT_SEED,
             check_seed: None,
@@ -256,6 +258,11 @@ impl Options {
         Gpu::new(&self.adapter).map_err(|e| BenchError(e.to_string()))
     }
 
+    /// The scene to render: the given one, or the built-in one.
+    fn scene(&self) -> Scene {
+        self.scene.clone().unwrap_or_else(Scene::standard)
+    }
+
     /// Every (series, bands) that runs, band counts outer.
     fn shaded(&self) -> Vec<(Series, u32)> {
         self.bands
@@ -284,14 +291,13 @@ pub struct SeriesError {
 pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>), BenchError> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
-    let scene = options.scene.clone().unwrap_or_else(Scene::standard);
+    let scene = options.scene();
     let (reference, _) = renderer.reference(&scene, options.seed)?;
     let rows = options
         .shaded()
         .into_iter()
         .map(|(series, bands)| {
-            let shader = Kernel::Shading { series, bands }.shader()?;
-            let (image, _) = renderer.dispatch(&scene, &shader.wgsl, bands, 0, 1)?;
+            let image = renderer.image(&scene, &Kernel::Shading { series, bands }, bands)?;
             Ok(SeriesError {
                 series,
                 bands,
@@ -312,7 +318,7 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
     let steps = 2 + shaded.len() + 3 + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
 
-    let scene = options.scene.clone().unwrap_or_else(Scene::standard);
+    let scene = options.scene();
     progress.step("reference");
     let (reference, reference_file) = renderer.reference(&scene, options.seed)?;
     write(&options.out.join("reference.png"), &reference.to_png()?)?;
@@ -450,6 +456,13 @@ impl<'a> Renderer<'a> {
     }
 
     /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
+    /// One untimed render of `kernel`.
+    fn image(&self, scene: &Scene, kernel: &Kernel, bands: u32) -> Result<Image, BenchError> {
+        let shader = kernel.shader()?;
+        let (image, _) = self.dispatch(scene, &shader.wgsl, bands, 0, 1)?;
+        Ok(image)
+    }
+
     fn timed(
         &self,
         scene: &Scene,
@@ -507,8 +520,7 @@ impl<'a> Renderer<'a> {
                 series,
                 bands: PAPER_BANDS,
             };
-            let shader = kernel.shader()?;
-            let (image, _) = self.dispatch(&scene, &shader.wgsl, PAPER_BANDS, 0, 1)?;
+            let image = self.image(&scene, &kernel, PAPER_BANDS)?;
             write(&self.out.join(name), &image.to_png()?)?;
             rmse.push(100.0 * image.rmse(&reference));
         }

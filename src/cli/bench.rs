@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, default_value_t = bench::DEFAULT_HEIGHT)]
     height: u32,
     /// Output folder; the reference is cached there.
-    #[arg(long, default_value = "shgen-bench")]
+    #[arg(long, default_value = bench::DEFAULT_OUT)]
     out: PathBuf,
     /// Use the adapter whose name contains this text.
     #[arg(long)]
@@ -65,14 +65,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             "no selected method supports {b} bands"
         )));
     }
-    let scene = match &args.scene {
-        Some(path) => Some(
-            crate::scene::load(path)
-                .map_err(|e| Failure::usage(e.0))
-                .and_then(|d| crate::scene::bench_scene(&d).map_err(Failure::usage))?,
-        ),
-        None => None,
-    };
+    let scene = args
+        .scene
+        .as_deref()
+        .map(|path| {
+            let description = crate::scene::load(path).map_err(|e| Failure::usage(e.0))?;
+            crate::scene::bench_scene(&description).map_err(Failure::usage)
+        })
+        .transpose()?;
     let options = Options {
         bands,
         series,
