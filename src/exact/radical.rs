@@ -123,6 +123,10 @@ impl Radical {
         self.sign == 1 && self.pi_half == 0 && self.square.is_one()
     }
 
+    pub fn is_minus_one(&self) -> bool {
+        self.sign == -1 && self.pi_half == 0 && self.square.is_one()
+    }
+
     /// -1, 0 or +1.
     pub fn signum(&self) -> i8 {
         self.sign

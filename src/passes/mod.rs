@@ -150,9 +150,8 @@ fn scaled_by_constant(rw: &Rewriter, value: &Operand) -> Option<(Operand, Radica
 
 /// x when `value` is x·(−1): a sum absorbs the sign as a subtraction.
 fn negated(rw: &Rewriter, value: &Operand) -> Option<Operand> {
-    let minus_one = Radical::from_integer(-1);
     scaled_by_constant(rw, value)
-        .filter(|(_, c)| *c == minus_one)
+        .filter(|(_, c)| c.is_minus_one())
         .map(|(x, _)| x)
 }
 

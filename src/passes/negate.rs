@@ -10,6 +10,12 @@ use super::{negated, scaled_by_constant, simplify};
 
 /// One forward pass; its result is kept only where it has fewer operations.
 pub fn push_negations(function: &Function) -> Function {
+    let has_negation = function.body.iter().any(|op| {
+        matches!(op, Op::Mul(_, Operand::Const(c)) | Op::Mul(Operand::Const(c), _) if c.is_minus_one())
+    });
+    if !has_negation {
+        return function.clone();
+    }
     let pushed = super::eliminate_dead_code(&rewrite(function, push));
     if arithmetic(&pushed) < arithmetic(function) {
         pushed
@@ -28,12 +34,11 @@ fn arithmetic(function: &Function) -> usize {
 
 fn push(rw: &mut Rewriter, op: Op) -> Operand {
     let quotient = matches!(op, Op::Div(..));
-    let minus_one = Radical::from_integer(-1);
     match op {
-        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if c == minus_one => {
+        Op::Mul(x, Operand::Const(c)) | Op::Mul(Operand::Const(c), x) if c.is_minus_one() => {
             negate(rw, x)
         }
-        Op::Mul(a, b) | Op::Div(a, b) if is_negation(rw, &a) || is_negation(rw, &b) => {
+        Op::Mul(a, b) | Op::Div(a, b) => {
             let (x, negative_x) = strip(rw, a);
             let (y, negative_y) = strip(rw, b);
             let magnitude = if quotient {
