@@ -133,6 +133,21 @@ pub fn library(bands: u32, methods: &[Method]) -> Module {
     module
 }
 
+/// The run-time zonal helpers at `bands`, unoptimised: `cap_zh`, `phong_zh`
+/// and `zh_rotate` with the `eval` it calls.
+pub fn zonal_module(bands: u32) -> Module {
+    let mut module = Module::default();
+    for f in [
+        eval(bands),
+        cap_zh(bands),
+        phong_zh(bands),
+        zh_rotate(bands),
+    ] {
+        module.add(f);
+    }
+    module
+}
+
 /// The names of [`library`]'s functions and natives, without building them.
 pub fn library_names(bands: u32, methods: &[Method]) -> Vec<&'static str> {
     let mut names: Vec<&'static str> = library_parts(bands, methods)

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::{Arc, Mutex};
 
-use crate::ir::{Interpreter, Module, Param, Ty};
+use crate::ir::{Interpreter, Param, Ty};
 use crate::methods::{self, normal_frame_angles_f64};
 
 /// Finite records per function, hard cases included.
@@ -181,9 +181,7 @@ fn zonal_lobes(bands: u32) -> Arc<[LabelledCoefficients]> {
 }
 
 fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
-    let mut module = Module::default();
-    module.add(methods::cap_zh(bands));
-    module.add(methods::phong_zh(bands));
+    let module = methods::zonal_module(bands);
     let interpreter = Interpreter::new(&module);
     let caps = [1e-3, 0.1, 0.5, FRAC_PI_2].into_iter().map(|alpha: f64| {
         let zonal = interpreter.run("cap_zh", &[vec![alpha.cos()]]);
@@ -222,14 +220,7 @@ fn cached(
 }
 
 fn compute_grazing_caps(bands: u32) -> Vec<LabelledCoefficients> {
-    let mut module = Module::default();
-    for f in [
-        methods::eval(bands),
-        methods::cap_zh(bands),
-        methods::zh_rotate(bands),
-    ] {
-        module.add(f);
-    }
+    let module = methods::zonal_module(bands);
     let interpreter = Interpreter::new(&module);
     let elevation = 5f64.to_radians();
     [(elevation, 0.1), (elevation, 0.5), (0.0, 1e-3)]
@@ -408,6 +399,7 @@ impl Random {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ir::Module;
 
     #[test]
     fn caps_span_tiny_lights_to_the_hemisphere() {

@@ -124,15 +124,7 @@ impl Subject {
     /// The run-time zonal helpers at `bands`: `cap_zh` (caps from α = 10⁻³
     /// to π/2), `phong_zh` and `zh_rotate`, optimised and split as `emit` does.
     pub fn zonal(bands: u32) -> Subject {
-        let mut reference = Module::default();
-        for f in [
-            methods::eval(bands),
-            methods::cap_zh(bands),
-            methods::phong_zh(bands),
-            methods::zh_rotate(bands),
-        ] {
-            reference.add(f);
-        }
+        let reference = methods::zonal_module(bands);
         let tested = generate::optimised(&Request::new(bands), &reference);
         Subject {
             bands,
