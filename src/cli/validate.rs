@@ -1,6 +1,5 @@
 //! `shgen validate`: every generated function on the GPU against the f64 reference.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -8,7 +7,7 @@ use crate::gpu::AdapterChoice;
 use crate::methods::paths::Path;
 use crate::validate::{self, BandTime, FunctionReport, Report, Subject, TABLE_HEADER, table_line};
 
-use super::{BandList, Failure, MethodSelection, parse_band_list, write_output};
+use super::{BandList, Failure, MethodSelection, parse_band_list, write_output, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -50,7 +49,7 @@ fn parse_path(text: &str) -> Result<Vec<Path>, String> {
 /// One line of the table on stdout. A closed pipe (`| head`) is no failure:
 /// validation goes on, and the JSON, the report and the exit code still come.
 fn say(line: &str) {
-    let _ = writeln!(std::io::stdout().lock(), "{line}");
+    let _ = write_stdout(format!("{line}\n").as_bytes());
 }
 
 /// Mesa's switch for lavapipe's LLVM passes, read when the first device is made.
@@ -106,7 +105,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .path
             .iter()
             .flatten()
-            .filter(|p| bands <= p.max_bands(p.default_method()));
+            .filter(|p| p.resolve(bands, None).is_ok());
         for &path in paths {
             let subject = Subject::for_path(bands, path).map_err(fail)?;
             functions.extend(run(&subject, &format!(" [{}]", path.name()))?);

@@ -341,6 +341,8 @@ impl Gpu {
                 let _ = sender.send(result);
             });
         }
+        // Only the callbacks hold senders now: one dropped uncalled closes the channel.
+        drop(sender);
         self.wait()?;
         // Another thread's poll on this device may have taken the callbacks
         // and be about to run them, so wait for each one rather than peek.
