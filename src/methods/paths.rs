@@ -184,38 +184,35 @@ pub fn shading_module_with(
     terms: Terms,
 ) -> Result<Module, PathError> {
     let method = path.resolve(bands, method)?;
-    let terms = match (path, terms) {
-        (
-            _,
-            Terms {
-                diffuse: false,
-                specular: false,
-            },
-        ) => {
-            return Err(PathError(
-                "shade needs the diffuse or the specular term".into(),
-            ));
-        }
-        (Path::Irradiance, Terms { specular: true, .. }) => Terms {
+    if !terms.diffuse && !terms.specular {
+        return Err(PathError(
+            "shade needs the diffuse or the specular term".into(),
+        ));
+    }
+    let terms = if path == Path::Irradiance {
+        Terms {
             diffuse: true,
             specular: false,
-        },
-        _ => terms,
+        }
+    } else {
+        terms
     };
+    // What `shade` calls, in dependency order; reachable_from drops the rest.
     let mut module = Module::default();
-    for f in [eval(bands), dot(bands), phong_zh(bands), zh_rotate(bands)] {
-        module.add(f);
+    module.add(eval(bands));
+    module.add(dot(bands));
+    if terms.specular {
+        module.add(phong_zh(bands));
+        module.add(zh_rotate(bands));
     }
-    if matches!(path, Path::Prt | Path::CosLight | Path::General) {
+    if takes_triple(path, method, terms) {
         module.add(triple(bands));
     }
-    if path == Path::Irradiance {
-        module.add(irradiance(bands));
-        module.add(diffuse_local(bands));
-    } else {
-        if let Some(method) = method {
-            method.add_to(&mut module, bands);
-        }
+    match (path, method) {
+        (Path::Irradiance, Some(_)) => module.add(diffuse_local(bands)),
+        (Path::Irradiance, None) => module.add(irradiance(bands)),
+        (_, Some(method)) => method.add_to(&mut module, bands),
+        (_, None) => {}
     }
     if method == Some(Method::Eq11Rot) {
         module.add_native(normal_frame_angles());
@@ -223,6 +220,13 @@ pub fn shading_module_with(
     }
     module.add(shade(bands, path, method, terms));
     Ok(module.reachable_from(&[SHADE]))
+}
+
+/// Whether `shade` forms the product L·V (or L·t_vis, t·v): not when a
+/// precomputed path without a method needs only the diffuse term, D = a·b.
+fn takes_triple(path: Path, method: Option<Method>, terms: Terms) -> bool {
+    matches!(path, Path::Prt | Path::CosLight | Path::General)
+        && (method.is_some() || terms.specular)
 }
 
 fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
@@ -260,16 +264,17 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
     let normal = method
         .filter(|m| *m != Method::Eq11)
         .map(|_| f.param("n", Ty::Vec3));
-    let lobe_inputs = terms
+    let (r, s) = terms
         .specular
-        .then(|| (f.param("r", Ty::Vec3), f.param("s", Ty::Scalar)));
+        .then(|| (f.param("r", Ty::Vec3), f.param("s", Ty::Scalar)))
+        .unzip();
     let albedo = terms
         .diffuse
         .then(|| f.param("albedo", Ty::Scalar).remove(0));
     let weight = terms
         .specular
         .then(|| f.param("specular", Ty::Scalar).remove(0));
-    if let (None, Some(packed), false) = (method, second.clone(), terms.specular) {
+    if let (Some(packed), false) = (second.clone(), takes_triple(path, method, terms)) {
         // D = ∫ a·b dω = a·b, no product (Eq. 4).
         let d = f.call("dot", vec![first, packed], Ty::Scalar);
         let diffuse = f.mul(albedo.expect("the diffuse term"), d[0].clone());
@@ -283,23 +288,15 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
     let mut radiance = Vec::new();
     // T, and r in T's frame.
     let (t, r) = match (method, normal) {
-        (None, _) => (product, lobe_inputs.as_ref().map(|(r, _)| r.clone())),
-        (Some(Method::Eq11), _) => (
-            f.call("mul_cos", vec![product], k),
-            lobe_inputs.as_ref().map(|(r, _)| r.clone()),
-        ),
+        (None, _) => (product, r),
+        (Some(Method::Eq11), _) => (f.call("mul_cos", vec![product], k), r),
         (Some(Method::Eq11Rot), Some(n)) => {
             let angles = f.call("normal_frame_angles", vec![n], Ty::Vec4);
             let t = f.call("mul_cos_world", vec![product, angles.clone()], k);
-            let r = lobe_inputs
-                .as_ref()
-                .map(|(r, _)| f.call("rotate_direction", vec![r.clone(), angles], Ty::Vec3));
+            let r = r.map(|r| f.call("rotate_direction", vec![r, angles], Ty::Vec3));
             (t, r)
         }
-        (Some(m), Some(n)) => (
-            f.call(m.function_name(), vec![product, n], k),
-            lobe_inputs.as_ref().map(|(r, _)| r.clone()),
-        ),
+        (Some(m), Some(n)) => (f.call(m.function_name(), vec![product, n], k), r),
         (Some(_), None) => unreachable!("every method but eq11 takes n"),
     };
     if let Some(albedo) = albedo {
@@ -307,7 +304,7 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
         let diffuse = f.mul(albedo, t[0].clone());
         radiance.push((brackets::diffuse_from_product().mul(&inv_pi), diffuse));
     }
-    if let (Some((_, s)), Some(r), Some(weight)) = (lobe_inputs, r, weight) {
+    if let (Some(s), Some(r), Some(weight)) = (s, r, weight) {
         let z = f.call("phong_zh", vec![s], Ty::Array(bands as usize));
         let lobe = f.call("zh_rotate", vec![z, r], k);
         let specular = f.call("dot", vec![t, lobe], Ty::Scalar).remove(0);
