@@ -82,6 +82,15 @@ impl Terms {
         diffuse: true,
         specular: true,
     };
+
+    /// L_o in the names of `shade`'s inputs.
+    pub fn radiance(self) -> &'static str {
+        match (self.diffuse, self.specular) {
+            (true, true) => "albedo/π·D + specular·S",
+            (true, false) => "albedo/π·D",
+            _ => "specular·S",
+        }
+    }
 }
 
 /// Why a path cannot be built as asked.
@@ -325,13 +334,9 @@ fn doc(path: Path, method: Option<Method>, terms: Terms) -> String {
         Path::Transfer => "t = P_N[L·cos⁺] precomputed per vertex, no visibility",
         Path::Irradiance => "L alone, diffuse only: albedo/π·E(n)",
     };
-    let radiance = match (terms.diffuse, terms.specular) {
-        (true, true) => "L_o = albedo/π·D + specular·S",
-        (true, false) => "L_o = albedo/π·D",
-        _ => "L_o = specular·S",
-    };
     format!(
-        "{radiance} for one colour channel; path {}{with}: {inputs}.",
+        "L_o = {} for one colour channel; path {}{with}: {inputs}.",
+        terms.radiance(),
         path.name()
     )
 }

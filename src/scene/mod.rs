@@ -148,11 +148,7 @@ fn markdown(report: &Report) -> String {
         d.bands,
         d.bands_reason,
         report.shading_function,
-        match (d.terms.diffuse, d.terms.specular) {
-            (true, true) => "albedo/π·D + specular·S",
-            (true, false) => "albedo/π·D",
-            _ => "specular·S",
-        },
+        d.terms.radiance(),
         d.measured_by,
     );
     for e in &d.expected_rmse {
