@@ -61,18 +61,18 @@ pub struct Entry {
 
 /// The non-zero entries of `bracket` at `bands` bands, in index order.
 pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
-    let triples = |t: Vec<TripleEntry>| -> Vec<Entry> {
-        t.into_iter()
+    let triples = |t: &[TripleEntry]| -> Vec<Entry> {
+        t.iter()
             .map(|e| Entry {
                 indices: vec![("i", e.i), ("j", e.j), ("k", e.k)],
-                value: e.value,
+                value: e.value.clone(),
             })
             .collect()
     };
     match bracket {
-        Bracket::Gaunt => triples(gaunt(bands).to_vec()),
-        Bracket::CosZh => triples(clamped_cosine_zh(bands, bands)),
-        Bracket::CosZh3 => triples(clamped_cosine_zh(bands, 3)),
+        Bracket::Gaunt => triples(&gaunt(bands)),
+        Bracket::CosZh => triples(&clamped_cosine_zh(bands, bands)),
+        Bracket::CosZh3 => triples(&clamped_cosine_zh(bands, 3)),
         Bracket::CosLocal => clamped_cosine_local(bands)
             .into_iter()
             .map(|e| Entry {

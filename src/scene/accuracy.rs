@@ -83,6 +83,18 @@ impl Accuracy {
             .phong
             .as_ref()
             .map_or((1.0, 1.0), |p| (p.exponent_min, p.exponent_max));
+        // Per sphere: cos α and √(4π/(2l+1))·z_l of its cap, once per band.
+        let caps: Vec<(f64, Vec<f64>)> = scene
+            .spherical
+            .iter()
+            .map(|sphere| {
+                let cos_alpha = (1.0 - sphere.sin_half_angle.powi(2)).sqrt();
+                let rotated = (0..max_bands)
+                    .map(|l| cap_zonal(l, cos_alpha) * (4.0 * PI / f64::from(2 * l + 1)).sqrt())
+                    .collect();
+                (cos_alpha, rotated)
+            })
+            .collect();
         let samples = normals
             .iter()
             .enumerate()
@@ -107,14 +119,10 @@ impl Accuracy {
                 };
                 let mut light = vec![[0.0; 3]; count];
                 let mut reference = [0.0; 3];
-                for sphere in &scene.spherical {
+                for (sphere, (cos_alpha, rotated)) in scene.spherical.iter().zip(&caps) {
+                    let cos_alpha = *cos_alpha;
                     let d = apply(&rotation, sphere.direction);
-                    let cos_alpha = (1.0 - sphere.sin_half_angle.powi(2)).sqrt();
                     let y = eval(d);
-                    // √(4π/(2l+1))·z_l of the cap, once per band.
-                    let rotated: Vec<f64> = (0..max_bands)
-                        .map(|l| cap_zonal(l, cos_alpha) * (4.0 * PI / f64::from(2 * l + 1)).sqrt())
-                        .collect();
                     for (i, coefficient) in light.iter_mut().enumerate() {
                         let zh = rotated[degree_order(i).0 as usize] * y[i];
                         add_scaled(coefficient, sphere.radiance, zh);
