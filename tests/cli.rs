@@ -138,13 +138,8 @@ fn emit_rejects_bad_input_with_exit_code_two() {
 
 /// Runs `shgen emit ARGS --out-dir DIR`, which must succeed.
 fn emit_into(dir: &std::path::Path, args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_shgen"))
-        .arg("emit")
-        .args(args)
-        .arg("--out-dir")
-        .arg(dir)
-        .output()
-        .expect("shgen runs");
+    let dir = dir.to_str().expect("a UTF-8 temporary path");
+    let out = shgen(&[&["emit"], args, &["--out-dir", dir]].concat());
     assert!(
         out.status.success(),
         "{args:?}: {}",

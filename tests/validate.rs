@@ -381,12 +381,11 @@ fn band_ranges_are_checked() {
 fn validate_json_with_lavapipe_perf(perf: &str) -> Vec<serde_json::Value> {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("report.json");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_shgen"))
+    let status = shgen()
         .args(["validate", "--bands", "6", "--path", "all", "--json"])
         .arg(&json)
         .env("GALLIVM_PERF", perf)
         .env("MESA_SHADER_CACHE_DISABLE", "true")
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .stdout(std::process::Stdio::null())
         .status()
         .unwrap();

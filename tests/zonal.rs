@@ -280,7 +280,7 @@ fn irradiance_is_the_clamped_cosine_integral_at_every_band_count() {
     let mut random = Random(9);
     for bands in [1, 2, 3, 5, 8] {
         let run = interpreter(vec![eval(bands), irradiance(bands)]);
-        let count = (bands * bands) as usize;
+        let count = coefficient_count(bands);
         for _ in 0..10 {
             let l = random.vector(count);
             let n = random.unit();
@@ -324,7 +324,7 @@ fn diffuse_local_is_row_zero_of_k_times_sqrt_4pi() {
     let want = (4.0 * std::f64::consts::PI).sqrt() * t[0];
     assert!((d - want).abs() < 1e-12, "{d} vs {want}");
     // At 3 bands: K_00, K_20 and K_60, one multiply each.
-    let count = shgen::ir::OpCount::of_module(&optimised(vec![diffuse_local(3)]))["diffuse_local"];
+    let count = OpCount::of_module(&optimised(vec![diffuse_local(3)]))["diffuse_local"];
     assert_eq!((count.mul, count.add), (3, 2));
 }
 
