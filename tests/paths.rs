@@ -30,8 +30,13 @@ use shgen::methods::paths::{Path, Terms, shading_module, shading_module_with};
 use shgen::passes::{Options, optimize_module};
 
 fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
-    let module = shading_module(bands, path, method).unwrap();
-    Interpreter::new(&optimize_module(&module, Options::default()))
+    Interpreter::new(&optimised(bands, path, method, Terms::BOTH))
+}
+
+/// The path's module of `terms`, through the passes.
+fn optimised(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> shgen::ir::Module {
+    let module = shading_module_with(bands, path, method, terms).unwrap();
+    optimize_module(&module, Options::default())
 }
 
 /// The cosine a method multiplies by.
@@ -336,7 +341,7 @@ fn shade_with(
     terms: Terms,
     all: &[(&str, Vec<f64>)],
 ) -> f64 {
-    let module = shading_module_with(bands, path, method, terms).unwrap();
+    let module = optimised(bands, path, method, terms);
     let (params, _) = module.signature("shade").unwrap();
     let args: Vec<Vec<f64>> = params
         .iter()
@@ -348,9 +353,7 @@ fn shade_with(
                 .clone()
         })
         .collect();
-    Interpreter::new(&optimize_module(&module, Options::default()))
-        .run("shade", &args)
-        .unwrap()[0]
+    Interpreter::new(&module).run("shade", &args).unwrap()[0]
 }
 
 #[test]
