@@ -125,27 +125,33 @@ fn library_module(request: &Request) -> Result<Module, GenerateError> {
 /// The WGSL text of `request`: an include (`request.include`) or the module
 /// with its batch kernels, under `request.import_path` when set.
 pub fn wgsl(request: &Request, module: &Module) -> Result<String, GenerateError> {
-    wgsl_with(
+    wgsl_text(request, &render(request, module)?)
+}
+
+fn render(request: &Request, module: &Module) -> Result<emit::Rendered, GenerateError> {
+    emit::render(module, &request.prefix).map_err(|e| GenerateError(e.0))
+}
+
+/// `request`'s WGSL from `rendered`.
+fn wgsl_text(request: &Request, rendered: &emit::Rendered) -> Result<String, GenerateError> {
+    text_of(
         request,
-        module,
+        rendered,
         request.include,
-        request.import_path.clone(),
+        request.import_path.as_deref(),
     )
 }
 
-fn wgsl_with(
+fn text_of(
     request: &Request,
-    module: &Module,
+    rendered: &emit::Rendered,
     include: bool,
-    import_path: Option<String>,
+    import_path: Option<&str>,
 ) -> Result<String, GenerateError> {
-    let options = emit::Options {
-        prefix: request.prefix.clone(),
-        import_path,
-        include,
-        header: emit::header(&request.command_line, request.bands),
-    };
-    emit::wgsl(module, &options).map_err(|e| GenerateError(e.0))
+    let header = emit::header(&request.command_line, request.bands);
+    rendered
+        .text(import_path, include, &header)
+        .map_err(|e| GenerateError(e.0))
 }
 
 /// Generates `request` in `lang`.
@@ -193,8 +199,9 @@ fn write_languages(
     module: &Module,
     langs: &[Lang],
 ) -> Result<Vec<Output>, GenerateError> {
+    let rendered = render(request, module)?;
     let source = if langs.iter().any(|lang| *lang != Lang::Wgsl) {
-        let text = wgsl_with(request, module, false, None)?;
+        let text = text_of(request, &rendered, false, None)?;
         let parsed = backends::parse(&text).map_err(|e| GenerateError(e.to_string()))?;
         Some((text, parsed))
     } else {
@@ -206,7 +213,7 @@ fn write_languages(
         .par_iter()
         .map(|&lang| match (&source, lang) {
             (Some((text, _)), Lang::Wgsl) if wgsl_is_parsed => Ok(Output::Text(text.clone())),
-            (_, Lang::Wgsl) => wgsl(request, module).map(Output::Text),
+            (_, Lang::Wgsl) => wgsl_text(request, &rendered).map(Output::Text),
             (Some((text, (parsed, info))), lang) => {
                 let options = backends::Options {
                     entry_point: request.kernel.clone().or_else(|| {

@@ -72,49 +72,81 @@ pub fn split_long_functions(module: &Module) -> Module {
 
 /// Emits `module` (optimised and split) as WGSL.
 pub fn wgsl(module: &Module, options: &Options) -> Result<String, EmitError> {
-    names::check_prefix(&options.prefix, module)?;
-    if let Some(path) = &options.import_path {
-        names::check_import_path(path)?;
-    }
+    render(module, &options.prefix)?.text(
+        options.import_path.as_deref(),
+        options.include,
+        &options.header,
+    )
+}
+
+/// A module's functions and kernels rendered once under one prefix, for any
+/// number of texts (the include, and the module with kernels).
+pub struct Rendered {
+    natives: Vec<String>,
+    functions: Vec<RenderedFunction>,
+    kernels: Vec<RenderedKernel>,
+    globals: Globals,
+}
+
+/// Renders `module` (optimised and split) under `prefix`.
+pub fn render(module: &Module, prefix: &str) -> Result<Rendered, EmitError> {
+    names::check_prefix(prefix, module)?;
     let natives = module
         .natives
         .iter()
-        .map(|n| n.wgsl.replace("{prefix}", &options.prefix))
+        .map(|n| n.wgsl.replace("{prefix}", prefix))
         .collect();
     let literals = literals(module);
     let functions = module
         .functions
         .par_iter()
-        .map(|f| render_function(f, module, &literals, &options.prefix))
+        .map(|f| render_function(f, module, &literals, prefix))
         .collect();
-    let kernels = if options.include {
-        Vec::new()
-    } else {
-        module
-            .signatures()
-            .into_iter()
-            .filter(|(name, _, _)| !is_part(name))
-            .map(|(name, params, result)| render_kernel(name, params, result, &options.prefix))
-            .collect()
-    };
+    let kernels = module
+        .signatures()
+        .into_iter()
+        .filter(|(name, _, _)| !is_part(name))
+        .map(|(name, params, result)| render_kernel(name, params, result, prefix))
+        .collect();
     let globals = Globals {
-        input: format!("{}batch_input", options.prefix),
-        output: format!("{}batch_output", options.prefix),
-        batch: format!("{}batch", options.prefix),
-        batch_type: format!("{}Batch", options.prefix),
+        input: format!("{prefix}batch_input"),
+        output: format!("{prefix}batch_output"),
+        batch: format!("{prefix}batch"),
+        batch_type: format!("{prefix}Batch"),
     };
-    let template = ModuleTemplate {
-        import_path: options.import_path.as_deref(),
-        header: &options.header,
+    Ok(Rendered {
         natives,
         functions,
         kernels,
         globals,
-        workgroup_size: WORKGROUP_SIZE,
-    };
-    template
-        .render()
-        .map_err(|e| EmitError(format!("template: {e}")))
+    })
+}
+
+impl Rendered {
+    /// The WGSL text: under naga_oil's `import_path` when given, the
+    /// functions alone when `include`, after the `header` comment lines.
+    pub fn text(
+        &self,
+        import_path: Option<&str>,
+        include: bool,
+        header: &[String],
+    ) -> Result<String, EmitError> {
+        if let Some(path) = import_path {
+            names::check_import_path(path)?;
+        }
+        let template = ModuleTemplate {
+            import_path,
+            header,
+            natives: &self.natives,
+            functions: &self.functions,
+            kernels: if include { &[] } else { &self.kernels },
+            globals: &self.globals,
+            workgroup_size: WORKGROUP_SIZE,
+        };
+        template
+            .render()
+            .map_err(|e| EmitError(format!("template: {e}")))
+    }
 }
 
 /// Functions made by [`split_long_functions`] get no kernel of their own.
@@ -128,10 +160,10 @@ fn is_part(name: &str) -> bool {
 struct ModuleTemplate<'a> {
     import_path: Option<&'a str>,
     header: &'a [String],
-    natives: Vec<String>,
-    functions: Vec<RenderedFunction>,
-    kernels: Vec<RenderedKernel>,
-    globals: Globals,
+    natives: &'a [String],
+    functions: &'a [RenderedFunction],
+    kernels: &'a [RenderedKernel],
+    globals: &'a Globals,
     workgroup_size: u32,
 }
 
