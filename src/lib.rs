@@ -8,6 +8,7 @@
 pub mod backends;
 pub mod bench;
 pub mod brackets;
+mod cache;
 pub mod cli;
 pub mod emit;
 pub mod exact;

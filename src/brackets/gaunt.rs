@@ -1,6 +1,7 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
+use crate::cache::{PerKey, shared};
 use crate::exact::{Domain, Harmonic, Integrator, Radical, basis};
 
 use super::TripleEntry;
@@ -12,13 +13,8 @@ use super::TripleEntry;
 pub fn gaunt(bands: u32) -> Arc<[TripleEntry]> {
     // Every method and test at a band count needs the same tensor: computed
     // once, under the lock, and shared rather than copied.
-    static CACHE: Mutex<BTreeMap<u32, Arc<[TripleEntry]>>> = Mutex::new(BTreeMap::new());
-    CACHE
-        .lock()
-        .unwrap_or_else(|p| p.into_inner())
-        .entry(bands)
-        .or_insert_with(|| compute(bands).into())
-        .clone()
+    static CACHE: PerKey<TripleEntry> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bands, compute)
 }
 
 fn compute(bands: u32) -> Vec<TripleEntry> {

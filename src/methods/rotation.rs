@@ -18,6 +18,7 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
+use crate::cache::{PerKey, shared};
 use crate::exact::{
     Domain, Harmonic, Polynomial, Radical, coefficient_count, index, integrate_polynomial,
 };
@@ -126,14 +127,8 @@ const X_MINUS_90: [(usize, bool); 3] = [(0, false), (2, false), (1, true)];
 /// Band `l` of the rotation of coefficients by X(+90°) (row-major, as
 /// [`signed_permutation_band`]), computed once per band.
 pub fn x90_band(l: u32) -> Arc<[Radical]> {
-    static CACHE: Mutex<BTreeMap<u32, Arc<[Radical]>>> = Mutex::new(BTreeMap::new());
-    let mut cache = CACHE
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    cache
-        .entry(l)
-        .or_insert_with(|| signed_permutation_band(l, X_MINUS_90).into())
-        .clone()
+    static CACHE: PerKey<Radical> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, l, |l| signed_permutation_band(l, X_MINUS_90))
 }
 
 /// `rotate_zxzxz(l, angles) -> array<f32, N²>`: the coefficients of

@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::{Arc, Mutex};
 
+use crate::cache::{PerKey, shared};
 use crate::ir::{Interpreter, Param, Ty};
 use crate::methods::{self, normal_frame_angles_f64};
 
@@ -176,8 +177,8 @@ fn magnitudes(name: &str, count: usize) -> Vec<(String, Vec<f32>)> {
 /// The zonal coefficients of real lobes at `bands`: unit caps from 10⁻³ rad
 /// to a hemisphere, and normalised Phong lobes from s = 1 to 10⁴.
 fn zonal_lobes(bands: u32) -> Arc<[LabelledCoefficients]> {
-    static CACHE: Cache = Mutex::new(BTreeMap::new());
-    cached(&CACHE, bands, compute_zonal_lobes)
+    static CACHE: PerKey<LabelledCoefficients> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bands, compute_zonal_lobes)
 }
 
 fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
@@ -199,24 +200,8 @@ fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
 /// 10⁻³ rad on the horizon itself: the SH of grazing lights at `bands`.
 fn grazing_caps(bands: u32) -> Arc<[LabelledCoefficients]> {
     // Every N²-coefficient parameter of every function at a band count asks.
-    static CACHE: Cache = Mutex::new(BTreeMap::new());
-    cached(&CACHE, bands, compute_grazing_caps)
-}
-
-/// Labelled inputs per band count, computed once.
-type Cache = Mutex<BTreeMap<u32, Arc<[LabelledCoefficients]>>>;
-
-fn cached(
-    cache: &Cache,
-    bands: u32,
-    compute: fn(u32) -> Vec<LabelledCoefficients>,
-) -> Arc<[LabelledCoefficients]> {
-    cache
-        .lock()
-        .unwrap_or_else(|p| p.into_inner())
-        .entry(bands)
-        .or_insert_with(|| compute(bands).into())
-        .clone()
+    static CACHE: PerKey<LabelledCoefficients> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bands, compute_grazing_caps)
 }
 
 fn compute_grazing_caps(bands: u32) -> Vec<LabelledCoefficients> {
