@@ -1,10 +1,9 @@
 //! Inputs of the validation batches: for each kind of parameter, labelled
 //! hard cases and a seeded random generator.
 //!
-//! Extension point: a new parameter kind (a cap half-angle α in 1e-3..π/2,
-//! a Phong exponent in 1..1e4 for the ZH helpers) is one more
-//! [`ParamKind`] variant, its [`ParamKind::of`] rule, its hard cases and
-//! its random draw.
+//! Extension point: a new parameter kind (as `CapCosine`, `Exponent` and
+//! `Zonal` were) is one more [`ParamKind`] variant, its [`ParamKind::of`]
+//! rule, its hard cases and its random draw.
 
 use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
