@@ -212,7 +212,7 @@ fn validate(module: &Module, source: &str) -> Result<ModuleInfo, BackendError> {
         })
 }
 
-/// Translates a WGSL module into `lang`: [`parse`], then [`write`].
+/// Translates a WGSL module into `lang`: [`parse`], then [`write()`].
 pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, BackendError> {
     let (module, info) = parse(wgsl)?;
     write(&module, &info, wgsl, lang, options)

@@ -13,7 +13,7 @@ pub const LIGHT_DISTANCE: f64 = 20.0;
 
 /// The built-in geometry under the spherical lights and with the BRDF of
 /// `scene`, or why the bench cannot render it. The lights are caps seen
-/// from the origin, so each one sits [`LIGHT_DISTANCE`] out along its
+/// from the origin, so each one sits `LIGHT_DISTANCE` out along its
 /// direction with the radius that keeps its solid angle there. The spheres
 /// take the lowest, the geometric-mean and the highest Phong exponent, the
 /// ground the lowest.
