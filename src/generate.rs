@@ -2,28 +2,22 @@
 //! shader code in each requested language: build, optimise, split, emit,
 //! translate.
 
-use std::fmt;
-
 use rayon::prelude::*;
 
 use crate::backends::{self, Lang, Output};
+use crate::bands::Bands;
 use crate::emit;
-use crate::ir::Module;
-use crate::methods::paths::{self, Path, Terms};
+use crate::error::{Error, Result};
+use crate::ir::{FunctionId, Module, Name};
+use crate::methods::paths::{Path, Shading, Terms};
 use crate::methods::{self, Method};
 use crate::passes;
 
-/// What to generate.
+/// What to generate: one module, checked once where the request is made
+/// (the command line, a scene file, a library caller) and passed down unchanged.
 #[derive(Clone, Debug)]
 pub struct Request {
-    pub bands: u32,
-    /// With a path, at most one method (none: the path's default).
-    pub methods: Vec<Method>,
-    /// One shading function `shade` for this path of Fig. 3, instead of
-    /// the library of every method.
-    pub path: Option<Path>,
-    /// The terms of L_o that the path's `shade` computes.
-    pub terms: Terms,
+    pub contents: Contents,
     pub prefix: String,
     pub import_path: Option<String>,
     /// Functions alone, in the languages that have an include mode.
@@ -37,15 +31,47 @@ pub struct Request {
     pub command_line: String,
 }
 
+/// Which module a request generates.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Contents {
+    /// The include of every function: eval, dot, Eq. 9, the triple product
+    /// and the functions of these methods, each supporting the band count.
+    Library { bands: Bands, methods: Vec<Method> },
+    /// One `shade` for a path of Fig. 3 (what `shgen scene` decides too).
+    Path(Shading),
+}
+
+impl Contents {
+    /// The library of `methods` at `bands`, or the first method that does
+    /// not support that band count.
+    pub fn library(bands: Bands, methods: &[Method]) -> Result<Contents> {
+        if let Some(method) = methods.iter().find(|m| bands.get() > m.max_bands()) {
+            return Err(Error::usage(format!(
+                "method {} supports 1 to {} bands, got {bands}",
+                method.name(),
+                method.max_bands()
+            )));
+        }
+        let mut methods = methods.to_vec();
+        methods.sort();
+        methods.dedup();
+        Ok(Contents::Library { bands, methods })
+    }
+
+    pub fn bands(&self) -> Bands {
+        match self {
+            Contents::Library { bands, .. } => *bands,
+            Contents::Path(shading) => shading.bands(),
+        }
+    }
+}
+
 impl Request {
-    /// The default selection at `bands`: every method with kernels, prefix `sh_`.
-    pub fn new(bands: u32) -> Self {
+    /// `contents` with kernels, prefix [`emit::DEFAULT_PREFIX`], no fma.
+    pub fn new(contents: Contents) -> Self {
         Request {
-            bands,
-            methods: Method::ALL.to_vec(),
-            path: None,
-            terms: Terms::BOTH,
-            prefix: "sh_".to_string(),
+            contents,
+            prefix: emit::DEFAULT_PREFIX.to_string(),
             import_path: None,
             include: false,
             kernel: None,
@@ -53,28 +79,47 @@ impl Request {
             command_line: String::new(),
         }
     }
-}
 
-#[derive(Debug, PartialEq, Eq)]
-pub struct GenerateError(pub String);
+    /// The library of every method that supports `bands`.
+    pub fn library(bands: Bands) -> Self {
+        let methods: Vec<Method> = Method::ALL
+            .into_iter()
+            .filter(|m| bands.get() <= m.max_bands())
+            .collect();
+        Request::new(Contents::Library { bands, methods })
+    }
 
-impl fmt::Display for GenerateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+    /// The `shade` of `path` with its default method and both terms, or
+    /// why `path` does not run at `bands`.
+    pub fn path(bands: Bands, path: Path) -> Result<Self> {
+        let shading = Shading::new(bands, path, None, Terms::BOTH)?;
+        Ok(Request::new(Contents::Path(shading)))
+    }
+
+    pub fn bands(&self) -> Bands {
+        self.contents.bands()
+    }
+
+    /// The kernel GLSL writes when none is named: a path's `shade`.
+    fn default_kernel(&self) -> Option<String> {
+        match self.contents {
+            Contents::Path(_) => Some(emit::kernel_name(&self.prefix, Name::Shade.into())),
+            Contents::Library { .. } => None,
+        }
     }
 }
 
 /// The optimised and split IR module of `request`.
-pub fn module(request: &Request) -> Result<Module, GenerateError> {
-    Ok(optimised(request, &unoptimised(request)?))
+pub fn module(request: &Request) -> Module {
+    optimised(request, &unoptimised(request))
 }
 
 /// The module of `request` straight from the exact brackets: what each
 /// function means, before any pass.
-pub fn unoptimised(request: &Request) -> Result<Module, GenerateError> {
-    match request.path {
-        Some(path) => path_module(request, path),
-        None => library_module(request),
+pub fn unoptimised(request: &Request) -> Module {
+    match &request.contents {
+        Contents::Path(shading) => shading.module(),
+        Contents::Library { bands, methods } => methods::library(bands.get(), methods),
     }
 }
 
@@ -85,55 +130,25 @@ pub fn optimised(request: &Request, module: &Module) -> Module {
         fuse_fma: request.fuse_fma,
     };
     let mut optimised = passes::optimize_module(module, options);
-    if request.path.is_some() {
+    if let Contents::Path(_) = request.contents {
         // The passes may drop calls (e.g. to eval at 1 band): prune again.
-        optimised = optimised.reachable_from(&[paths::SHADE]);
+        optimised = optimised.reachable_from(&[Name::Shade.into()]);
     }
     emit::split_long_functions(&optimised)
 }
 
-fn path_module(request: &Request, path: Path) -> Result<Module, GenerateError> {
-    let method = match request.methods.as_slice() {
-        [] => None,
-        [method] => Some(*method),
-        _ => {
-            return Err(GenerateError(format!(
-                "path {} takes one method, got {}",
-                path.name(),
-                request.methods.len()
-            )));
-        }
-    };
-    paths::shading_module_with(request.bands, path, method, request.terms)
-        .map_err(|e| GenerateError(e.0))
-}
-
-fn library_module(request: &Request) -> Result<Module, GenerateError> {
-    for method in &request.methods {
-        if request.bands > method.max_bands() {
-            return Err(GenerateError(format!(
-                "method {} supports 1 to {} bands, got {}",
-                method.name(),
-                method.max_bands(),
-                request.bands
-            )));
-        }
-    }
-    Ok(methods::library(request.bands, &request.methods))
-}
-
 /// The WGSL text of `request`: an include (`request.include`) or the module
 /// with its batch kernels, under `request.import_path` when set.
-pub fn wgsl(request: &Request, module: &Module) -> Result<String, GenerateError> {
+pub fn wgsl(request: &Request, module: &Module) -> Result<String> {
     wgsl_text(request, &render(request, module)?)
 }
 
-fn render(request: &Request, module: &Module) -> Result<emit::Rendered, GenerateError> {
-    emit::render(module, &request.prefix).map_err(|e| GenerateError(e.0))
+fn render(request: &Request, module: &Module) -> Result<emit::Rendered> {
+    emit::render(module, &request.prefix)
 }
 
 /// `request`'s WGSL from `rendered`.
-fn wgsl_text(request: &Request, rendered: &emit::Rendered) -> Result<String, GenerateError> {
+fn wgsl_text(request: &Request, rendered: &emit::Rendered) -> Result<String> {
     text_of(
         request,
         rendered,
@@ -147,86 +162,91 @@ fn text_of(
     rendered: &emit::Rendered,
     include: bool,
     import_path: Option<&str>,
-) -> Result<String, GenerateError> {
-    let header = emit::header(&request.command_line, request.bands);
-    rendered
-        .text(import_path, include, &header)
-        .map_err(|e| GenerateError(e.0))
+) -> Result<String> {
+    let header = emit::header(&request.command_line, request.bands());
+    rendered.text(import_path, include, &header)
 }
 
 /// Generates `request` in `lang`.
-pub fn generate(request: &Request, lang: Lang) -> Result<Output, GenerateError> {
+pub fn generate(request: &Request, lang: Lang) -> Result<Output> {
     let mut outputs = generate_each(request, &[lang])?;
     Ok(outputs.pop().expect("one output per language"))
 }
 
 /// Generates `request` in every language of `langs`, in that order, from one
 /// module and one naga parse.
-pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>, GenerateError> {
+pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>> {
     check_options(request, langs)?;
-    write_languages(request, &module(request)?, langs)
+    let module = module(request);
+    check_kernel(request, &module)?;
+    write_languages(request, &module, langs)
 }
 
 /// The options that only some languages take, each for at least one of `langs`.
-fn check_options(request: &Request, langs: &[Lang]) -> Result<(), GenerateError> {
+fn check_options(request: &Request, langs: &[Lang]) -> Result<()> {
     if request.include && !langs.iter().any(|lang| lang.has_include_mode()) {
-        return Err(GenerateError(
-            "--include is for wgsl, glsl and glsl-es".to_string(),
-        ));
+        return Err(Error::usage("--include is for wgsl, glsl and glsl-es"));
     }
     if request.import_path.is_some() && !langs.contains(&Lang::Wgsl) {
-        return Err(GenerateError("--import-path is for wgsl".to_string()));
+        return Err(Error::usage("--import-path is for wgsl"));
     }
     Ok(())
+}
+
+/// A named kernel must be one of `module`'s, whatever the language.
+fn check_kernel(request: &Request, module: &Module) -> Result<()> {
+    let Some(kernel) = &request.kernel else {
+        return Ok(());
+    };
+    let kernels: Vec<String> = module
+        .ids()
+        .filter(|id| !id.is_part())
+        .map(|id: FunctionId| emit::kernel_name(&request.prefix, id))
+        .collect();
+    if kernels.contains(kernel) {
+        Ok(())
+    } else {
+        Err(Error::usage(format!(
+            "no kernel named `{kernel}`; the module has: {}",
+            kernels.join(", ")
+        )))
+    }
 }
 
 /// Generates `module`, built for `request` (possibly restricted), in every
 /// language of `langs`. `request.include` applies to the languages that have
 /// an include mode, `request.import_path` to WGSL. Every language but WGSL is
 /// written from one naga parse of the WGSL with kernels, the writers in parallel.
-pub fn from_module(
-    request: &Request,
-    module: &Module,
-    langs: &[Lang],
-) -> Result<Vec<Output>, GenerateError> {
+pub fn from_module(request: &Request, module: &Module, langs: &[Lang]) -> Result<Vec<Output>> {
     check_options(request, langs)?;
+    check_kernel(request, module)?;
     write_languages(request, module, langs)
 }
 
 /// [`from_module`] once the options are checked.
-fn write_languages(
-    request: &Request,
-    module: &Module,
-    langs: &[Lang],
-) -> Result<Vec<Output>, GenerateError> {
+fn write_languages(request: &Request, module: &Module, langs: &[Lang]) -> Result<Vec<Output>> {
     let rendered = render(request, module)?;
     let source = if langs.iter().any(|lang| *lang != Lang::Wgsl) {
         let text = text_of(request, &rendered, false, None)?;
-        let parsed = backends::parse(&text).map_err(|e| GenerateError(e.to_string()))?;
+        let parsed = backends::parse(&text)?;
         Some((text, parsed))
     } else {
         None
     };
     // The parsed text is the WGSL output too when neither option changes it.
     let wgsl_is_parsed = !request.include && request.import_path.is_none();
-    let outputs: Vec<Result<Output, GenerateError>> = langs
+    let outputs: Vec<Result<Output>> = langs
         .par_iter()
         .map(|&lang| match (&source, lang) {
             (Some((text, _)), Lang::Wgsl) if wgsl_is_parsed => Ok(Output::Text(text.clone())),
             (_, Lang::Wgsl) => wgsl_text(request, &rendered).map(Output::Text),
             (Some((text, (parsed, info))), lang) => {
                 let options = backends::Options {
-                    entry_point: request.kernel.clone().or_else(|| {
-                        // A path's GLSL holds the kernel of its one top-level function.
-                        request
-                            .path
-                            .map(|_| emit::kernel_name(&request.prefix, paths::SHADE))
-                    }),
+                    entry_point: request.kernel.clone().or_else(|| request.default_kernel()),
                     include: request.include && lang.has_include_mode(),
-                    guard: Some(format!("{}{}", request.prefix, request.bands)),
+                    guard: Some(format!("{}{}", request.prefix, request.bands())),
                 };
-                let output = backends::write(parsed, info, text, lang, &options)
-                    .map_err(|e| GenerateError(e.to_string()))?;
+                let output = backends::write(parsed, info, text, lang, &options)?;
                 Ok(with_header(request, output))
             }
             (None, _) => unreachable!("parsed for every language but WGSL"),
@@ -237,7 +257,7 @@ fn write_languages(
         .into_iter()
         .zip(langs)
         .map(|(output, lang)| match output {
-            Err(e) if langs.len() > 1 => Err(GenerateError(format!("{}: {}", lang.name(), e.0))),
+            Err(e) if langs.len() > 1 => Err(e.context(lang.name())),
             output => output,
         })
         .collect()
@@ -247,7 +267,7 @@ fn write_languages(
 fn with_header(request: &Request, output: Output) -> Output {
     match output {
         Output::Text(body) => {
-            let header: String = emit::header(&request.command_line, request.bands)
+            let header: String = emit::header(&request.command_line, request.bands())
                 .iter()
                 .map(|line| format!("// {line}\n"))
                 .collect();

@@ -6,16 +6,20 @@
 //! stages in order; [`cli`] is the command line. See ARCHITECTURE.md.
 
 pub mod backends;
+pub mod bands;
 pub mod bench;
 pub mod brackets;
 mod cache;
+pub mod checks;
 pub mod cli;
 pub mod emit;
+pub mod error;
 pub mod exact;
 pub mod generate;
 pub mod gpu;
 pub mod ir;
 pub mod methods;
+pub mod output;
 pub mod passes;
 pub mod report;
 pub mod scene;

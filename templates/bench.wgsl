@@ -1,7 +1,6 @@
 // shgen bench: an analytic scene (spheres on a ground plane, spherical lights),
 // ray-cast once per pixel and shaded without visibility (the paper's magenta path).
 {{ functions }}
-{{ frame_angles }}
 
 struct Frame {
     eye: vec4<f32>,
@@ -101,7 +100,7 @@ fn light_cap(light: Light, p: vec3<f32>) -> Cap {
     return Cap(to_light / distance, cos_half, sin_half * sin_half / (1.0 + cos_half));
 }
 {% if let Some(glue) = shading %}
-// d in the normal frame of bench_normal_frame_angles: Ry(β)·Rz(α)·d, as rotate_zxzxz rotates coefficients.
+// d in the normal frame of {{ glue.frame_angles }}: Ry(β)·Rz(α)·d, as rotate_zxzxz rotates coefficients.
 fn to_normal_frame(angles: vec4<f32>, d: vec3<f32>) -> vec3<f32> {
     let x = angles.x * d.x - angles.y * d.y;
     let y = angles.y * d.x + angles.x * d.y;
@@ -120,7 +119,7 @@ fn cap_zonal(t: f32, one_minus_t: f32) -> array<f32, {{ bands }}> {
 
 // c_lm = k_l·Y_lm(d): a zonal function rotated to the axis d.
 fn zonal_rotated(k: array<f32, {{ bands }}>, d: vec3<f32>) -> array<f32, {{ coefficients }}> {
-    let y = sh_eval(d);
+    let y = {{ glue.eval }}(d);
     return array<f32, {{ coefficients }}>({{ glue.rotated_terms|join(", ") }});
 }
 
@@ -132,7 +131,7 @@ fn phong_lobe(material: u32) -> array<f32, {{ bands }}> {
 
 // The classical irradiance map: Σ_{l<3} Â_l·L_lm·Y_lm(n) (Ramamoorthi and Hanrahan 2001).
 fn irradiance_map(l: array<f32, {{ coefficients }}>, n: vec3<f32>) -> f32 {
-    let y = irr3_eval(n);
+    let y = {{ glue.irradiance_eval }}(n);
     return {{ irradiance|join(" + ") }};
 }
 {%- endif %}
@@ -140,7 +139,7 @@ fn irradiance_map(l: array<f32, {{ coefficients }}>, n: vec3<f32>) -> f32 {
 fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
     let n = hit.normal;
     let material = materials[hit.material];
-    let angles = bench_normal_frame_angles(n);
+    let angles = {{ glue.frame_angles }}(n);
     let reflected = reflect(-view, n);
     let f = zonal_rotated(phong_lobe(hit.material), {{ glue.lobe_direction }});
     var radiance = vec3<f32>(0.0);
@@ -149,7 +148,7 @@ fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
         let l = zonal_rotated(cap_zonal(cap.cos_half, cap.one_minus_cos), {{ glue.light_direction }});
         let t = {{ glue.product }};
         let diffuse = {{ glue.diffuse }};
-        let specular = sh_dot(t, f);
+        let specular = {{ glue.dot }}(t, f);
         radiance += lights[j].colour * (material.albedo / PI * diffuse + material.specular * specular);
     }
     return radiance;

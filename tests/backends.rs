@@ -152,6 +152,36 @@ fn every_language_translates() {
     }
 }
 
+/// naga has no MSL or HLSL front end, so the two are checked for what they
+/// must hold: the kernel as an entry point, and every function it calls.
+#[test]
+fn msl_and_hlsl_hold_the_kernel_and_every_function() {
+    let functions = ["sh_dot", "sh_eval", "sh_scale", "sh_dominant_direction"];
+    let msl = text(translate(MODULE, Lang::Msl, &Options::default()).unwrap());
+    assert!(msl.contains("kernel void sh_dot_kernel("), "{msl}");
+    let hlsl = text(translate(MODULE, Lang::Hlsl, &Options::default()).unwrap());
+    assert!(hlsl.contains("[numthreads(64, 1, 1)]"), "{hlsl}");
+    assert!(hlsl.contains("void sh_dot_kernel("), "{hlsl}");
+    for output in [&msl, &hlsl] {
+        for function in functions {
+            assert!(
+                output.contains(&format!(" {function}(")),
+                "{function} missing:\n{output}"
+            );
+        }
+    }
+    // Two kernels, one chosen: the other is gone from both.
+    let chosen = Options {
+        entry_point: Some("sh_eval_kernel".to_string()),
+        ..Options::default()
+    };
+    for lang in [Lang::Msl, Lang::Hlsl] {
+        let output = text(translate(&two_kernels(), lang, &chosen).unwrap());
+        assert!(output.contains("sh_eval_kernel("), "{lang:?}");
+        assert!(!output.contains("sh_dot_kernel("), "{lang:?}");
+    }
+}
+
 #[test]
 fn wgsl_passes_through_unchanged() {
     let output = translate(MODULE, Lang::Wgsl, &Options::default()).unwrap();
@@ -400,13 +430,20 @@ fn translating_twice_gives_identical_bytes() {
         ..Options::default()
     };
     let all = Options::default();
+    let glsl = |lang| matches!(lang, Lang::Glsl | Lang::GlslEs);
     for lang in ALL_LANGS {
-        for options in [&all, &chosen, &include] {
-            let Ok(first) = translate(&wgsl, lang, options) else {
-                continue;
-            };
-            let second = translate(&wgsl, lang, options).unwrap();
-            assert_eq!(first.as_bytes(), second.as_bytes(), "{lang:?} {options:?}");
+        // GLSL writes one of the two kernels only when chosen; only GLSL has an include.
+        for (options, fails) in [
+            (&all, glsl(lang)),
+            (&chosen, false),
+            (&include, !glsl(lang)),
+        ] {
+            let first = translate(&wgsl, lang, options);
+            assert_eq!(first.is_err(), fails, "{lang:?} {options:?}: {first:?}");
+            if let Ok(first) = first {
+                let second = translate(&wgsl, lang, options).unwrap();
+                assert_eq!(first.as_bytes(), second.as_bytes(), "{lang:?} {options:?}");
+            }
         }
     }
 }

@@ -1,18 +1,13 @@
 //! `shgen bench` end to end on a small image: the paper's Table 1 ordering,
 //! a converged reference, and every output file.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn shgen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shgen"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("shgen runs")
-}
+use common::binary::shgen;
 
 /// Runs `shgen bench` at 48×32 into `out` and returns results.json.
 fn bench(out: &Path, extra: &[&str]) -> Value {
@@ -184,10 +179,8 @@ fn bad_arguments_fail_in_one_line() {
             "cannot read missing.toml",
         ),
     ] {
-        let output = shgen(args);
-        let stderr = String::from_utf8(output.stderr).unwrap();
-        assert_ne!(output.status.code(), Some(0), "{args:?}");
-        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        let (code, stderr) = common::binary::failure(&shgen(args));
+        assert_eq!(code, 2, "{args:?}: {stderr}");
         assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
 }

@@ -1,18 +1,13 @@
 //! End-to-end tests of the real binary.
 
+mod common;
+
 use std::process::{Command, Output};
 
-fn shgen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shgen"))
-        .args(args)
-        .output()
-        .expect("shgen runs")
-}
+use common::binary::{command, failure, shgen};
 
 fn stderr_line(output: &Output) -> String {
-    let text = String::from_utf8_lossy(&output.stderr).to_string();
-    assert_eq!(text.lines().count(), 1, "one line of error, got {text:?}");
-    text
+    common::binary::failure(output).1
 }
 
 /// Runs `args`, which must fail as bad input: exit code 2, one line on
@@ -458,4 +453,133 @@ fn a_reader_that_stops_early_is_no_error() {
     let output = child.wait_with_output().unwrap();
     assert_eq!(output.status.code(), Some(0));
     assert_eq!(String::from_utf8_lossy(&output.stderr), "");
+}
+
+#[test]
+fn bench_refuses_an_empty_image_and_a_missing_adapter_with_their_codes() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_str().unwrap();
+    let (code, line) = failure(&shgen(&["bench", "--width", "0", "--out", dir]));
+    assert_eq!(code, 2, "{line}");
+    assert!(line.contains("must not be empty"), "{line}");
+    let (code, line) = failure(&shgen(&[
+        "bench",
+        "--bands",
+        "3",
+        "--adapter",
+        "no-such-adapter",
+        "--out",
+        dir,
+    ]));
+    assert_eq!(code, 3, "{line}");
+    assert!(line.contains("no GPU adapter"), "{line}");
+    // No Vulkan driver at all: the same code.
+    let output = command()
+        .args(["bench", "--bands", "3", "--out", dir])
+        .env("VK_ICD_FILENAMES", "/nonexistent.json")
+        .env("VK_DRIVER_FILES", "/nonexistent.json")
+        .output()
+        .unwrap();
+    let (code, line) = failure(&output);
+    assert_eq!(code, 3, "{line}");
+    assert_eq!(
+        std::fs::read_dir(dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+}
+
+#[test]
+fn an_unknown_kernel_is_refused_in_every_language() {
+    for lang in ["wgsl", "glsl", "glsl-es", "spirv", "msl", "hlsl"] {
+        let (code, line) = failure(&shgen(&[
+            "emit", "--bands", "3", "--lang", lang, "--kernel", "nosuch",
+        ]));
+        assert_eq!(code, 2, "{lang}: {line}");
+        assert!(line.contains("no kernel named `nosuch`"), "{lang}: {line}");
+        assert!(line.contains("sh_mul_cos_kernel"), "{lang}: {line}");
+    }
+    let known = shgen(&[
+        "emit",
+        "--bands",
+        "3",
+        "--lang",
+        "wgsl",
+        "--kernel",
+        "sh_mul_cos_kernel",
+    ]);
+    assert!(known.status.success());
+}
+
+/// Runs `shgen args…` under `umask 022`.
+fn with_umask_022(args: &[&str]) -> std::process::Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg("umask 022 && exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_shgen"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[cfg(unix)]
+#[test]
+fn written_files_get_the_mode_of_a_plain_create_and_replaced_ones_keep_theirs() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let mode =
+        |path: &std::path::Path| std::fs::metadata(path).unwrap().permissions().mode() & 0o777;
+    let file = dir.path().join("sh3.wgsl");
+    let file_arg = file.to_str().unwrap();
+    assert!(
+        with_umask_022(&["emit", "--bands", "3", "-o", file_arg])
+            .status
+            .success()
+    );
+    assert_eq!(mode(&file), 0o644);
+    std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o640)).unwrap();
+    assert!(
+        with_umask_022(&["emit", "--bands", "2", "-o", file_arg])
+            .status
+            .success()
+    );
+    assert_eq!(mode(&file), 0o640, "a replaced file keeps its mode");
+    assert!(std::fs::read_to_string(&file).unwrap().contains("2 bands"));
+    // The same writer serves every output directory.
+    let out = dir.path().join("out");
+    let out_arg = out.to_str().unwrap();
+    let run = with_umask_022(&["emit", "--bands", "2,3", "--out-dir", out_arg]);
+    assert!(run.status.success());
+    for name in ["sh2.wgsl", "sh3.wgsl"] {
+        assert_eq!(mode(&out.join(name)), 0o644, "{name}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn an_argument_that_is_not_utf8_is_a_usage_error() {
+    use std::ffi::OsStr;
+    use std::os::unix::ffi::OsStrExt;
+    let odd = OsStr::from_bytes(b"--prefix=\xff");
+    let output = shgen(&[
+        OsStr::new("emit"),
+        OsStr::new("--bands"),
+        OsStr::new("3"),
+        odd,
+    ]);
+    let (code, line) = failure(&output);
+    assert_eq!(code, 2, "{line}");
+    // A file name that is not UTF-8 is fine, and the header records it lossily.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join(OsStr::from_bytes(b"sh-\xff.wgsl"));
+    let output = shgen(&[
+        OsStr::new("emit"),
+        OsStr::new("--bands"),
+        OsStr::new("2"),
+        OsStr::new("-o"),
+        file.as_os_str(),
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("sh-\u{fffd}.wgsl"), "{}", &text[..300]);
 }

@@ -5,8 +5,10 @@ mod common;
 
 use common::tools::{glslang_validate, spirv_val};
 use shgen::backends::{self, Lang, Output};
+use shgen::bands::Bands;
 use shgen::emit::kernel_name;
 use shgen::generate::{self, Request, generate};
+use shgen::ir::Name;
 use shgen::methods::paths::Path;
 
 fn text(output: Output) -> String {
@@ -17,24 +19,19 @@ fn text(output: Output) -> String {
 }
 
 fn kernels(bands: u32) -> Vec<String> {
-    let request = Request::new(bands);
-    let module = generate::module(&request).unwrap();
-    let natives = module.natives.iter().map(|n| n.name.clone());
-    let functions = module
-        .functions
-        .iter()
-        .map(|f| f.name.clone())
-        .filter(|n| !n.contains("_part"));
-    natives
-        .chain(functions)
-        .map(|n| kernel_name("sh_", &n))
+    let request = Request::library(Bands::of(bands));
+    let module = generate::module(&request);
+    module
+        .ids()
+        .filter(|id| !id.is_part())
+        .map(|id| kernel_name("sh_", id))
         .collect()
 }
 
 #[test]
 fn spirv_passes_spirv_val_at_every_band_count() {
     for bands in 1..=9 {
-        let bytes = match generate(&Request::new(bands), Lang::Spirv).unwrap() {
+        let bytes = match generate(&Request::library(Bands::of(bands)), Lang::Spirv).unwrap() {
             Output::Binary(b) => b,
             Output::Text(_) => panic!("SPIR-V is binary"),
         };
@@ -46,8 +43,8 @@ fn spirv_passes_spirv_val_at_every_band_count() {
 fn every_glsl_kernel_compiles_with_glslang() {
     for bands in 1..=9 {
         // One WGSL text per band count, translated once per kernel.
-        let request = Request::new(bands);
-        let wgsl = generate::wgsl(&request, &generate::module(&request).unwrap()).unwrap();
+        let request = Request::library(Bands::of(bands));
+        let wgsl = generate::wgsl(&request, &generate::module(&request)).unwrap();
         for kernel in kernels(bands) {
             for lang in [Lang::Glsl, Lang::GlslEs] {
                 if lang == Lang::GlslEs && ![3, 9].contains(&bands) {
@@ -68,7 +65,7 @@ fn every_glsl_kernel_compiles_with_glslang() {
 #[test]
 fn glsl_includes_compile_inside_a_shader() {
     for bands in 1..=9 {
-        let mut request = Request::new(bands);
+        let mut request = Request::library(Bands::of(bands));
         request.include = true;
         let include = text(generate(&request, Lang::Glsl).unwrap());
         assert!(!include.contains("#version"));
@@ -91,7 +88,7 @@ fn output_is_identical_across_runs_for_every_language() {
         Lang::Msl,
         Lang::Hlsl,
     ] {
-        let mut request = Request::new(4);
+        let mut request = Request::library(Bands::of(4));
         request.kernel = Some("sh_mul_cos_kernel".to_string());
         let first = generate(&request, lang).unwrap();
         let second = generate(&request, lang).unwrap();
@@ -103,11 +100,9 @@ fn output_is_identical_across_runs_for_every_language() {
 fn every_path_emits_in_every_language_and_validates() {
     for path in Path::ALL {
         for bands in [3, 5, 7, 9] {
-            let mut request = Request::new(bands);
-            request.path = Some(path);
-            request.methods = Vec::new();
-            let wgsl = generate::wgsl(&request, &generate::module(&request).unwrap()).unwrap();
-            let kernel = Some(kernel_name("sh_", "shade"));
+            let request = Request::path(Bands::of(bands), path).unwrap();
+            let wgsl = generate::wgsl(&request, &generate::module(&request)).unwrap();
+            let kernel = Some(kernel_name("sh_", Name::Shade.into()));
             let translate = |lang| {
                 let options = backends::Options {
                     entry_point: kernel.clone(),

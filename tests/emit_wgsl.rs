@@ -16,7 +16,7 @@ fn wgsl(bands: u32, include: bool) -> (shgen::ir::Module, String) {
         prefix: "sh_".to_string(),
         import_path: None,
         include,
-        header: emit::header("test", bands),
+        header: emit::header("test", shgen::bands::Bands::of(bands)),
     };
     let text = emit::wgsl(&module, &options).unwrap();
     (module, text)

@@ -7,6 +7,7 @@
 use std::path::PathBuf;
 
 use shgen::backends::{Lang, Output};
+use shgen::bands::Bands;
 use shgen::generate::{Request, generate};
 use shgen::methods::paths::Path;
 
@@ -15,7 +16,7 @@ fn golden_files() -> Vec<(PathBuf, Request, Lang)> {
     let mut files = Vec::new();
     for bands in 2..=9 {
         for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
-            let mut request = Request::new(bands);
+            let mut request = Request::library(Bands::of(bands));
             request.include = true;
             request.command_line = format!("shgen emit --bands {bands} --lang {dir} --include");
             let path = PathBuf::from(format!("{dir}/sh{bands}.{}", lang.file_extension()));
@@ -25,9 +26,7 @@ fn golden_files() -> Vec<(PathBuf, Request, Lang)> {
     for path_kind in Path::ALL {
         for bands in [3, 5, 7, 9] {
             for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
-                let mut request = Request::new(bands);
-                request.path = Some(path_kind);
-                request.methods = Vec::new();
+                let mut request = Request::path(Bands::of(bands), path_kind).unwrap();
                 request.include = true;
                 request.command_line = format!(
                     "shgen emit --bands {bands} --path {} --lang {dir} --include",

@@ -3,7 +3,8 @@
 
 use std::sync::LazyLock;
 
-use shgen::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job, MAX_REPEATS, TimingSource};
+use shgen::error::ErrorKind;
+use shgen::gpu::{AdapterChoice, Buffer, Gpu, Job, MAX_REPEATS, TimingSource};
 
 static GPU: LazyLock<Gpu> =
     LazyLock::new(|| Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")));
@@ -49,7 +50,9 @@ fn affine_job<'a>(input: &'a [u8], count: usize, repeats: u32) -> Job<'a> {
 
 fn shader_error(job: &Job) -> String {
     match GPU.run(job) {
-        Err(GpuError::Shader(message)) => message,
+        Err(e) if e.kind == ErrorKind::Internal && e.message.starts_with("shader error: ") => {
+            e.message["shader error: ".len()..].to_string()
+        }
         other => panic!("expected a shader error, got {other:?}"),
     }
 }
@@ -215,12 +218,15 @@ fn bad_job_shapes_are_device_errors() {
     let input = f32_bytes(&[1.0]);
     for repeats in [0, MAX_REPEATS + 1] {
         let result = GPU.run(&affine_job(&input, 1, repeats));
-        assert!(matches!(result, Err(GpuError::Device(_))), "{result:?}");
+        assert!(
+            matches!(&result, Err(e) if e.kind == ErrorKind::Device),
+            "{result:?}"
+        );
     }
     let mut job = affine_job(&input, 1, 1);
     job.workgroups = [u32::MAX, 1, 1];
     let error = GPU.run(&job).unwrap_err();
-    assert!(matches!(error, GpuError::Device(_)), "{error:?}");
+    assert_eq!(error.kind, ErrorKind::Device, "{error:?}");
     assert_eq!(error.exit_code(), 1);
     assert!(!error.to_string().contains('\n'), "{error}");
 }
@@ -235,7 +241,7 @@ fn named_adapter_selection() {
     let error = Gpu::new(&AdapterChoice::Named("no-such-adapter".into()))
         .err()
         .expect("no adapter is called no-such-adapter");
-    assert!(matches!(error, GpuError::NoAdapter(_)), "{error:?}");
+    assert_eq!(error.kind, ErrorKind::NoAdapter, "{error:?}");
     assert_eq!(error.exit_code(), 3);
     let message = error.to_string();
     assert!(message.contains("no-such-adapter"), "{message}");

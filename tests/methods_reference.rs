@@ -8,7 +8,7 @@ mod reference;
 use common::random::Random;
 use reference::{Quadrature, cos_convolution_f64, hemisphere_about, sh_eval_f64};
 use shgen::exact::{coefficient_count, degree_order};
-use shgen::ir::Interpreter;
+use shgen::ir::{Interpreter, Name};
 use shgen::methods::{Method, library};
 use shgen::passes::{Options, optimize_module};
 
@@ -58,7 +58,7 @@ fn eq11_is_the_exact_projection_of_l_times_the_clamped_cosine() {
         let run = interpreter(bands);
         for _ in 0..4 {
             let l = random.vector(coefficient_count(bands));
-            let got = run.run("mul_cos", std::slice::from_ref(&l)).unwrap();
+            let got = run.run(Name::MulCos, std::slice::from_ref(&l)).unwrap();
             let want = exact_projection(bands, &l, [0.0, 0.0, 1.0]);
             assert!(max_abs_difference(&got, &want) < 1e-6, "bands {bands}");
             assert!(
@@ -84,7 +84,7 @@ fn cosine_truncating_methods_differ_from_eq11_by_the_truncation() {
                 (Method::Eq10L3, bands.min(3)),
             ] {
                 let got = run
-                    .run(method.function_name(), &[l.clone(), n.to_vec()])
+                    .run(method.function(), &[l.clone(), n.to_vec()])
                     .unwrap();
                 let own_definition = truncated_projection(bands, cosine_bands, &l, n);
                 assert!(

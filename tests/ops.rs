@@ -1,8 +1,9 @@
 //! `shgen ops`: counts agree between the IR and naga, stay within the
 //! published bounds, and the command line writes what it promises.
 
-use std::process::Command;
+mod common;
 
+use shgen::bands::Bands;
 use shgen::methods::{Method, normal_frame_angles};
 use shgen::report::ops::{self, OpsRow, naga_counts};
 
@@ -33,7 +34,7 @@ fn naga_counts_calls_once_per_call() {
 fn ir_and_naga_agree_for_every_method_and_band_count() {
     for fuse_fma in [false, true] {
         // `count` fails on any function whose IR and naga counts differ.
-        let rows = ops::count(&Method::ALL, &BANDS, fuse_fma).unwrap();
+        let rows = ops::count(&Method::ALL, &BANDS.map(Bands::of), fuse_fma).unwrap();
         assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
         for r in &rows {
             assert_eq!(r.total, r.mul + r.add + r.fma);
@@ -53,7 +54,12 @@ fn eq11_stays_within_the_non_zeros_of_k_and_the_rotation() {
     let k_non_zeros = [19, 77, 191, 377];
     let zxzxz_muls = [56, 208, 488, 924];
     let angles = normal_frame_angles().ops;
-    let rows = ops::count(&[Method::Eq11, Method::Eq11Rot], &bands, false).unwrap();
+    let rows = ops::count(
+        &[Method::Eq11, Method::Eq11Rot],
+        &bands.map(Bands::of),
+        false,
+    )
+    .unwrap();
     for ((n, k), rotation) in bands.into_iter().zip(k_non_zeros).zip(zxzxz_muls) {
         let eq11 = row(&rows, Method::Eq11, n);
         assert!(eq11.mul <= k, "eq11 at {n}: {eq11:?}");
@@ -67,12 +73,7 @@ fn eq11_stays_within_the_non_zeros_of_k_and_the_rotation() {
     }
 }
 
-fn shgen(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_shgen"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::binary::shgen;
 
 #[test]
 fn json_lists_every_method_and_band_count_and_svg_is_written() {

@@ -17,16 +17,16 @@ mod common;
 mod reference;
 
 use std::f64::consts::PI;
-use std::process::Command;
 
 use common::naga_count::{assert_counts_agree, reachable_from};
 use common::random::Random;
 use shgen::backends::{Lang, Output};
+use shgen::bands::Bands;
 use shgen::exact::coefficient_count;
-use shgen::generate::{self, Request};
-use shgen::ir::Interpreter;
+use shgen::generate::{self, Contents, Request};
+use shgen::ir::{Interpreter, Name};
 use shgen::methods::Method;
-use shgen::methods::paths::{Path, Terms, shading_module, shading_module_with};
+use shgen::methods::paths::{Path, Shading, Terms};
 use shgen::passes::{Options, optimize_module};
 
 fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
@@ -35,8 +35,17 @@ fn interpreter(bands: u32, path: Path, method: Option<Method>) -> Interpreter {
 
 /// The path's module of `terms`, through the passes.
 fn optimised(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> shgen::ir::Module {
-    let module = shading_module_with(bands, path, method, terms).unwrap();
+    let module = shading(bands, path, method, terms).unwrap().module();
     optimize_module(&module, Options::default())
+}
+
+fn shading(
+    bands: u32,
+    path: Path,
+    method: Option<Method>,
+    terms: Terms,
+) -> shgen::error::Result<Shading> {
+    Shading::new(Bands::of(bands), path, method, terms)
 }
 
 /// The cosine a method multiplies by.
@@ -224,7 +233,7 @@ fn check_cosine_path(path: Path, method: Method, bands: u32, random: &mut Random
         };
         let mut args = inputs;
         args.extend([r, s, albedo, specular]);
-        let got = run.run("shade", &args).unwrap()[0];
+        let got = run.run(Name::Shade, &args).unwrap()[0];
         close(
             got,
             want,
@@ -269,7 +278,7 @@ fn prt_and_cos_light_match_quadrature() {
                 let want = point.packed(&a, &b);
                 let [s, albedo, specular] = point.scalars();
                 let args = [a, b, point.r.to_vec(), s, albedo, specular];
-                let got = run.run("shade", &args).unwrap()[0];
+                let got = run.run(Name::Shade, &args).unwrap()[0];
                 close(got, want, &format!("{} {bands} bands", path.name()));
             }
         }
@@ -289,7 +298,10 @@ fn irradiance_matches_quadrature_and_eq9_at_every_band_count() {
             let point = Point::random(bands, &mut random);
             let l = random.vector(count);
             let e = world
-                .run("shade", &[l.clone(), point.n.to_vec(), vec![point.albedo]])
+                .run(
+                    Name::Shade,
+                    &[l.clone(), point.n.to_vec(), vec![point.albedo]],
+                )
                 .unwrap()[0];
             let diffuse_only = Point {
                 specular: 0.0,
@@ -301,12 +313,14 @@ fn irradiance_matches_quadrature_and_eq9_at_every_band_count() {
             let [s, albedo, specular] = diffuse_only.scalars();
             let args = [l.clone(), point.n.to_vec(), point.r.to_vec(), s.clone()];
             let args = [&args[..], &[albedo.clone(), specular.clone()]].concat();
-            let eq9 = magenta.run("shade", &args).unwrap()[0];
+            let eq9 = magenta.run(Name::Shade, &args).unwrap()[0];
             assert!((e - eq9).abs() < 1e-12, "{what}: E {e} vs Eq. 9 {eq9}");
             // In the normal frame: row 0 of K against Eq. 11 without rotation.
-            let d = local.run("shade", &[l.clone(), albedo.clone()]).unwrap()[0];
+            let d = local
+                .run(Name::Shade, &[l.clone(), albedo.clone()])
+                .unwrap()[0];
             let args = [l, point.r.to_vec(), s, albedo, specular];
-            let eq11 = magenta_local.run("shade", &args).unwrap()[0];
+            let eq11 = magenta_local.run(Name::Shade, &args).unwrap()[0];
             assert!((d - eq11).abs() < 1e-12, "{what}: D {d} vs Eq. 11 {eq11}");
         }
     }
@@ -326,7 +340,7 @@ fn transfer_shades_the_precomputed_product() {
             let want = point.packed(&t, &one);
             let [s, albedo, specular] = point.scalars();
             let got = run
-                .run("shade", &[t, point.r.to_vec(), s, albedo, specular])
+                .run(Name::Shade, &[t, point.r.to_vec(), s, albedo, specular])
                 .unwrap()[0];
             close(got, want, &format!("transfer {bands} bands"));
         }
@@ -342,7 +356,7 @@ fn shade_with(
     all: &[(&str, Vec<f64>)],
 ) -> f64 {
     let module = optimised(bands, path, method, terms);
-    let (params, _) = module.signature("shade").unwrap();
+    let (params, _) = module.signature(Name::Shade).unwrap();
     let args: Vec<Vec<f64>> = params
         .iter()
         .map(|p| {
@@ -353,7 +367,7 @@ fn shade_with(
                 .clone()
         })
         .collect();
-    Interpreter::new(&module).run("shade", &args).unwrap()[0]
+    Interpreter::new(&module).run(Name::Shade, &args).unwrap()[0]
 }
 
 #[test]
@@ -404,11 +418,11 @@ fn one_term_alone_is_the_full_shade_with_the_other_weighted_zero() {
     }
     // Without the specular term the packed paths need no product.
     for path in [Path::Prt, Path::CosLight] {
-        let module = shading_module_with(5, path, None, diffuse).unwrap();
-        assert!(module.function("triple").is_none(), "{}", path.name());
+        let module = shading(5, path, None, diffuse).unwrap().module();
+        assert!(module.function(Name::Triple).is_none(), "{}", path.name());
     }
     assert_eq!(
-        shading_module_with(
+        shading(
             3,
             Path::Magenta,
             None,
@@ -418,18 +432,17 @@ fn one_term_alone_is_the_full_shade_with_the_other_weighted_zero() {
             }
         )
         .unwrap_err()
-        .0,
+        .message,
         "shade needs the diffuse or the specular term"
     );
 }
 
 /// The emitted WGSL of `path` (include mode: functions alone) and its IR.
 fn emitted(bands: u32, path: Path, method: Option<Method>) -> (shgen::ir::Module, String) {
-    let mut request = Request::new(bands);
-    request.path = Some(path);
-    request.methods = method.into_iter().collect();
+    let shading = shading(bands, path, method, Terms::BOTH).unwrap();
+    let mut request = Request::new(Contents::Path(shading));
     request.include = true;
-    let module = generate::module(&request).unwrap();
+    let module = generate::module(&request);
     let text = generate::wgsl(&request, &module).unwrap();
     (module, text)
 }
@@ -471,7 +484,7 @@ fn every_path_emits_valid_wgsl_of_exactly_what_shade_reaches_with_the_irs_counts
                 );
                 let ir = assert_counts_agree(&module, &parsed, &format!("{bands}"));
                 let method_name = method.map_or("-", Method::name);
-                let shade = ir["shade"];
+                let shade = ir[&Name::Shade.into()];
                 table.push(format!(
                     "{:<10} {:<8} N={bands}: mul {} add {} div {} total {}",
                     path.name(),
@@ -536,12 +549,6 @@ fn shade_signatures_are_documented_ones() {
 fn invalid_combinations_are_one_line_errors() {
     let cases = [
         (
-            Path::Irradiance,
-            None,
-            17,
-            "path irradiance supports 1 to 16 bands, got 17",
-        ),
-        (
             Path::Prt,
             Some(Method::Eq11),
             3,
@@ -573,16 +580,15 @@ fn invalid_combinations_are_one_line_errors() {
         ),
     ];
     for (path, method, bands, message) in cases {
-        assert_eq!(shading_module(bands, path, method).unwrap_err().0, message);
+        let error = shading(bands, path, method, Terms::BOTH).unwrap_err();
+        assert_eq!(error.message, message);
     }
-    assert!(shading_module(16, Path::Magenta, None).is_ok());
+    assert!(shading(16, Path::Magenta, None, Terms::BOTH).is_ok());
 }
 
+/// Exit code, stdout and stderr of `shgen args…`.
 fn shgen(args: &[&str]) -> (i32, String, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_shgen"))
-        .args(args)
-        .output()
-        .unwrap();
+    let output = common::binary::shgen(args);
     (
         output.status.code().unwrap(),
         String::from_utf8(output.stdout).unwrap(),
@@ -609,7 +615,7 @@ fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
         &Request {
             include: true,
             command_line: "shgen emit --bands 3 --include".to_string(),
-            ..Request::new(3)
+            ..Request::library(Bands::of(3))
         },
         Lang::Wgsl,
     )

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use shgen::exact::{Radical, coefficient_count};
-use shgen::ir::{Interpreter, Module, OpCount};
+use shgen::ir::{Interpreter, Module, Name, OpCount};
 use shgen::methods::{
     Method, NORMAL_FRAME_ANGLES_WGSL, library, mul_cos, mul_cos_world, normal_frame_angles_f64,
     rotate_zxzxz, signed_permutation_band, x90_band,
@@ -123,7 +123,7 @@ fn check_rotation(
     let angles = normal_frame_angles_f64(n);
     assert!(angles.iter().all(|a| a.is_finite()), "angles of {n:?}");
     let normal = interpreter
-        .run("rotate_zxzxz", &[world.clone(), angles.to_vec()])
+        .run(Name::RotateZxzxz, &[world.clone(), angles.to_vec()])
         .unwrap();
     assert!(normal.iter().all(|c| c.is_finite()));
     let mut directions: Vec<[f64; 3]> = (0..8).map(|_| random.unit()).collect();
@@ -281,11 +281,11 @@ fn world_frame_eq11_at_three_bands_is_ramamoorthi_hanrahan_irradiance() {
         let n = random.unit();
         let t = interpreter
             .run(
-                "mul_cos_world",
+                Name::MulCosWorld,
                 &[l.clone(), normal_frame_angles_f64(n).to_vec()],
             )
             .unwrap();
-        let diffuse = interpreter.run("diffuse_from_product", &[t]).unwrap()[0];
+        let diffuse = interpreter.run(Name::DiffuseFromProduct, &[t]).unwrap()[0];
         // R&H's real SH drop the Condon–Shortley phase: their Y_11, Y_1,−1,
         // Y_21, Y_2,−1 are the negatives of ours, so those coefficients flip.
         let [l00, l1m1, l10, l11, l2m2, l2m1, l20, l21, l22] =
@@ -312,7 +312,10 @@ fn multiplies_stay_within_k_plus_the_zxzxz_budget() {
         let module = rotation_module(bands);
         let elapsed = start.elapsed();
         let counts = OpCount::of_module(&module);
-        let (total, rotation) = (counts["mul_cos_world"], counts["rotate_zxzxz"]);
+        let (total, rotation) = (
+            counts[&Name::MulCosWorld.into()],
+            counts[&Name::RotateZxzxz.into()],
+        );
         report.push(format!(
             "N={bands}: mul_cos_world mul {} add {} (rotation mul {} add {}), built in {elapsed:.2?}",
             total.mul, total.add, rotation.mul, rotation.add
@@ -326,7 +329,8 @@ fn multiplies_stay_within_k_plus_the_zxzxz_budget() {
 
 #[test]
 fn the_wgsl_prelude_is_valid_wgsl() {
-    let source = NORMAL_FRAME_ANGLES_WGSL.replace("{prefix}", "sh_");
+    let name = format!("sh_{}", Name::NormalFrameAngles);
+    let source = NORMAL_FRAME_ANGLES_WGSL.replace("{name}", &name);
     let module = naga::front::wgsl::parse_str(&source).expect("prelude parses");
     naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -334,14 +338,14 @@ fn the_wgsl_prelude_is_valid_wgsl() {
     )
     .validate(&module)
     .expect("prelude validates");
-    assert!(source.contains("fn sh_normal_frame_angles(n: vec3<f32>) -> vec4<f32>"));
+    assert!(source.contains(&format!("fn {name}(n: vec3<f32>) -> vec4<f32>")));
 }
 
 #[test]
 fn eq11_rot_is_a_method_with_its_cli_name() {
     assert!(Method::ALL.contains(&Method::Eq11Rot));
     assert_eq!(Method::Eq11Rot.name(), "eq11-rot");
-    assert_eq!(Method::Eq11Rot.function_name(), "mul_cos_world");
+    assert_eq!(Method::Eq11Rot.function(), Name::MulCosWorld);
     assert_eq!(Method::Eq11Rot.max_bands(), 16);
     assert_eq!(
         serde_json::to_string(&Method::Eq11Rot).unwrap(),
@@ -357,7 +361,7 @@ fn signs_of_the_x90_matrices_are_absorbed_into_sums() {
         let mut module = Module::default();
         module.add(rotate_zxzxz(bands));
         let optimised = optimize_module(&module, Options::default());
-        let body = &optimised.function("rotate_zxzxz").unwrap().body;
+        let body = &optimised.function(Name::RotateZxzxz).unwrap().body;
         let negations = body
             .iter()
             .filter(|op| match op {

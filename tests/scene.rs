@@ -4,22 +4,16 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use common::naga_count::reachable_from;
 use proptest::prelude::*;
-use shgen::generate::{self, Request};
-use shgen::ir::OpCount;
+use shgen::bands::Bands;
+use shgen::generate::{self, Contents, Request};
+use shgen::ir::{Name, OpCount};
 use shgen::methods::Method;
 use shgen::scene::{Format, parse};
 
-fn shgen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shgen"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("shgen runs")
-}
+use common::binary::shgen;
 
 fn example(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -122,15 +116,18 @@ fn paper_scene_takes_the_magenta_path_at_nine_bands() {
     // Eq. 11 at 9 bands: one multiply per non-zero entry of K.
     assert_eq!(function_ops(&report, "sh_mul_cos")["mul"], 377);
     // The counts are those of `shgen ops` for the same method and band count.
-    let request = Request {
-        methods: vec![Method::Eq11Rot],
-        ..Request::new(9)
-    };
-    let counts = OpCount::of_module(&generate::module(&request).unwrap());
-    for name in ["mul_cos_world", "rotate_zxzxz", "mul_cos", "eval", "dot"] {
+    let request = Request::new(Contents::library(Bands::of(9), &[Method::Eq11Rot]).unwrap());
+    let counts = OpCount::of_module(&generate::module(&request));
+    for name in [
+        Name::MulCosWorld,
+        Name::RotateZxzxz,
+        Name::MulCos,
+        Name::Eval,
+        Name::Dot,
+    ] {
         let reported: OpCount =
             serde_json::from_value(function_ops(&report, &format!("sh_{name}"))).unwrap();
-        assert_eq!(reported, counts[name], "{name}");
+        assert_eq!(reported, counts[&name.into()], "{name}");
     }
     // And `shgen ops` itself: eq11-rot is mul_cos_world plus normal_frame_angles.
     let ops = shgen(&[
@@ -381,7 +378,7 @@ proptest! {
     fn parser_never_panics_on_strings(text in "\\PC*") {
         for format in [Format::Toml, Format::Json] {
             if let Err(e) = parse(&text, format, Path::new("p.toml")) {
-                prop_assert!(!e.0.contains('\n'));
+                prop_assert!(!e.message.contains('\n'));
             }
         }
     }
@@ -392,7 +389,7 @@ proptest! {
         text.insert_str(text.floor_char_boundary(cut), &insert);
         for format in [Format::Toml, Format::Json] {
             if let Err(e) = parse(&text, format, Path::new("p.toml")) {
-                prop_assert!(!e.0.contains('\n'));
+                prop_assert!(!e.message.contains('\n'));
             }
         }
     }

@@ -2,18 +2,23 @@
 //! validation passes, mutations of the generated module fail, NaN and Inf
 //! propagate as the IR says, and the command line reports and exits as documented.
 
+mod common;
+
 mod reference;
 
-use std::process::Command;
 use std::sync::{LazyLock, Mutex};
 use std::time::Instant;
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
+use shgen::bands::Bands;
 use shgen::exact::Radical;
+use shgen::generate::Contents;
 use shgen::gpu::{AdapterChoice, Gpu};
-use shgen::ir::{FunctionBuilder, Interpreter, Module, Native, Op, OpCount, Operand, Param, Ty};
-use shgen::methods::paths::Path;
+use shgen::ir::{
+    FunctionBuilder, Interpreter, Module, Name, Native, Op, OpCount, Operand, Param, Role, Ty,
+};
+use shgen::methods::paths::{Path, Shading, Terms};
 use shgen::methods::{Method, library};
 use shgen::passes::{Options, optimize_module};
 use shgen::validate::{FunctionReport, Subject, open_devices, validate};
@@ -40,11 +45,20 @@ fn run(subject: &Subject) -> Vec<FunctionReport> {
     validate(&gpus, subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn report<'a>(reports: &'a [FunctionReport], function: &str) -> &'a FunctionReport {
+fn report(reports: &[FunctionReport], function: Name) -> &FunctionReport {
     reports
         .iter()
-        .find(|r| r.function == function)
+        .find(|r| r.function == function.as_str())
         .unwrap_or_else(|| panic!("no report for {function}"))
+}
+
+fn library_subject(bands: u32, methods: &[Method]) -> Subject {
+    Subject::new(Contents::library(Bands::of(bands), methods).unwrap())
+}
+
+fn path_subject(bands: u32, path: Path) -> Subject {
+    let shading = Shading::new(Bands::of(bands), path, None, Terms::BOTH).unwrap();
+    Subject::new(Contents::Path(shading))
 }
 
 #[test]
@@ -52,7 +66,7 @@ fn every_function_passes_at_one_to_nine_bands() {
     let start = Instant::now();
     for bands in 1..=9 {
         let band_start = Instant::now();
-        let subject = Subject::new(bands, &Method::ALL).unwrap();
+        let subject = library_subject(bands, &Method::ALL);
         let reports = run(&subject);
         let expected_functions =
             subject.reference.natives.len() + subject.reference.functions.len();
@@ -77,7 +91,7 @@ fn perturb_first_constant(module: &mut Module) {
     let function = module
         .functions
         .iter_mut()
-        .find(|f| f.name == "mul_cos")
+        .find(|f| f.id == Name::MulCos)
         .expect("mul_cos");
     let factor = Radical::from_rational(BigRational::new(BigInt::from(10001), BigInt::from(10000)));
     let op = function
@@ -92,15 +106,15 @@ fn perturb_first_constant(module: &mut Module) {
 
 #[test]
 fn a_constant_off_by_one_part_in_ten_thousand_fails() {
-    let mut subject = Subject::new(9, &[Method::Eq11]).unwrap();
+    let mut subject = library_subject(9, &[Method::Eq11]);
     perturb_first_constant(&mut subject.tested);
     let reports = run(&subject);
-    let mul_cos = report(&reports, "mul_cos");
+    let mul_cos = report(&reports, Name::MulCos);
     assert!(!mul_cos.pass, "{mul_cos:#?}");
     assert!(mul_cos.out_of_tolerance > 0);
     assert!(mul_cos.max_error_over_tolerance > 1.0);
     // Functions that do not call mul_cos are unaffected.
-    assert!(report(&reports, "eval").pass);
+    assert!(report(&reports, Name::Eval).pass);
 }
 
 #[test]
@@ -112,11 +126,11 @@ fn a_path_shade_catches_a_constant_of_its_product_off_by_one_part_in_ten_thousan
     // and a_constant_off_by_one_part_in_ten_thousand_fails covers mul_cos.
     for (path, bands) in [(Path::Magenta, [3, 5, 7]), (Path::General, [2, 3, 4])] {
         for bands in bands {
-            let mut subject = Subject::for_path(bands, path).unwrap();
-            assert!(subject.skip.iter().any(|s| s == "mul_cos"));
+            let mut subject = path_subject(bands, path);
+            assert!(subject.skip.contains(&Name::MulCos.into()));
             perturb_first_constant(&mut subject.tested);
             let reports = run(&subject);
-            let shade = report(&reports, "shade");
+            let shade = report(&reports, Name::Shade);
             assert!(!shade.pass, "{path:?} at {bands} bands: {shade:#?}");
             assert!(shade.max_error_over_tolerance > 1.0);
         }
@@ -130,7 +144,7 @@ fn a_dropped_entry_of_k_fails() {
     let function = unoptimised
         .functions
         .iter_mut()
-        .find(|f| f.name == "mul_cos")
+        .find(|f| f.id == Name::MulCos)
         .expect("mul_cos");
     // T_0 = Σ_i K_i0·L_i: drop its last term.
     let Some(Op::Linear(terms)) = function.body.first_mut() else {
@@ -139,7 +153,7 @@ fn a_dropped_entry_of_k_fails() {
     assert!(terms.len() > 1);
     terms.pop();
     let subject = Subject {
-        bands,
+        bands: Bands::of(bands),
         reference: library(bands, &[Method::Eq11]),
         tested: shgen::emit::split_long_functions(&optimize_module(
             &unoptimised,
@@ -148,14 +162,15 @@ fn a_dropped_entry_of_k_fails() {
         skip: Vec::new(),
     };
     let reports = run(&subject);
-    assert!(!report(&reports, "mul_cos").pass);
-    assert!(report(&reports, "dot").pass);
+    assert!(!report(&reports, Name::MulCos).pass);
+    assert!(report(&reports, Name::Dot).pass);
 }
 
 /// `pair(a: array<f32, 2>) -> array<f32, 2>` = (a0·a1, a1 + 1/3).
 fn pair_function() -> shgen::ir::Function {
-    let mut f = FunctionBuilder::new("pair", "(a0·a1, a1 + 1/3).");
-    let a = f.param("a", Ty::Array(2));
+    // A function of its own, under a name the test borrows.
+    let mut f = FunctionBuilder::new(Name::Dot, "(a0·a1, a1 + 1/3).");
+    let a = f.param("a", Role::Carried { count: 2 });
     let product = f.mul(a[0].clone(), a[1].clone());
     let third = Radical::from_rational(BigRational::new(BigInt::from(1), BigInt::from(3)));
     let sum = f.add(a[1].clone(), Operand::Const(third));
@@ -167,7 +182,7 @@ fn nan_and_infinity_reach_exactly_the_outputs_that_depend_on_them() {
     let mut module = Module::default();
     module.add(pair_function());
     let subject = Subject {
-        bands: 1,
+        bands: Bands::of(1),
         tested: optimize_module(&module, Options::default()),
         reference: module,
         skip: Vec::new(),
@@ -179,10 +194,10 @@ fn nan_and_infinity_reach_exactly_the_outputs_that_depend_on_them() {
     assert!(pair.pass);
 
     let interpreter = Interpreter::new(&subject.tested);
-    let nan_first = interpreter.run("pair", &[vec![f64::NAN, 2.0]]).unwrap();
+    let nan_first = interpreter.run(Name::Dot, &[vec![f64::NAN, 2.0]]).unwrap();
     assert!(nan_first[0].is_nan() && nan_first[1].is_finite());
     let infinite_second = interpreter
-        .run("pair", &[vec![-3.0, f64::INFINITY]])
+        .run(Name::Dot, &[vec![-3.0, f64::INFINITY]])
         .unwrap();
     assert_eq!(infinite_second, vec![f64::NEG_INFINITY, f64::INFINITY]);
 }
@@ -190,13 +205,14 @@ fn nan_and_infinity_reach_exactly_the_outputs_that_depend_on_them() {
 /// A native whose f64 twin propagates NaN while its WGSL replaces it by 1.
 fn nan_swallowing_native() -> Native {
     Native {
-        name: "positive_or_one".to_string(),
+        // A native of its own, under a name the test borrows.
+        id: Name::NormalFrameAngles.into(),
         params: vec![Param {
             name: "x".to_string(),
-            ty: Ty::Array(1),
+            role: Role::Carried { count: 1 },
         }],
         result: Ty::Scalar,
-        wgsl: "fn {prefix}positive_or_one(x: array<f32, 1>) -> f32 {\n    return select(1.0, x[0], x[0] > 0.0);\n}\n",
+        wgsl: "fn {name}(x: array<f32, 1>) -> f32 {\n    return select(1.0, x[0], x[0] > 0.0);\n}\n",
         ops: OpCount::default(),
         // Agrees with the WGSL everywhere but at NaN.
         eval: |args| {
@@ -213,7 +229,7 @@ fn a_gpu_result_that_loses_a_nan_fails() {
         functions: Vec::new(),
     };
     let subject = Subject {
-        bands: 1,
+        bands: Bands::of(1),
         reference: module.clone(),
         tested: module,
         skip: Vec::new(),
@@ -228,8 +244,8 @@ fn a_gpu_result_that_loses_a_nan_fails() {
 fn every_path_shading_function_passes() {
     for path in Path::ALL {
         for bands in 1..=9 {
-            let reports = run(&Subject::for_path(bands, path).unwrap());
-            let shade = report(&reports, "shade");
+            let reports = run(&path_subject(bands, path));
+            let shade = report(&reports, Name::Shade);
             assert!(shade.pass, "{path:?} at {bands} bands: {shade:?}");
             assert!(reports.iter().all(|r| r.pass), "{path:?} at {bands} bands");
         }
@@ -239,13 +255,18 @@ fn every_path_shading_function_passes() {
 #[test]
 fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
     let start = Instant::now();
-    let subject = Subject::new(16, &[Method::Eq11, Method::Eq11Rot]).unwrap();
-    assert!(subject.reference.function("triple").is_none());
+    let subject = library_subject(16, &[Method::Eq11, Method::Eq11Rot]);
+    assert!(subject.reference.function(Name::Triple).is_none());
     let reports = run(&subject);
     for r in &reports {
         assert!(r.pass, "{r:#?}");
     }
-    for function in ["mul_cos", "rotate_zxzxz", "mul_cos_world", "eval"] {
+    for function in [
+        Name::MulCos,
+        Name::RotateZxzxz,
+        Name::MulCosWorld,
+        Name::Eval,
+    ] {
         report(&reports, function);
     }
     eprintln!(
@@ -258,7 +279,7 @@ fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
 fn the_reference_is_the_projection_of_radiance_times_cosine_and_the_gaunt_sum() {
     let bands = 4;
     let n = (bands * bands) as usize;
-    let interpreter = Interpreter::new(&Subject::new(bands, &[Method::Eq11]).unwrap().reference);
+    let interpreter = Interpreter::new(&library_subject(bands, &[Method::Eq11]).reference);
     let l: Vec<f64> = (0..n)
         .map(|i| ((i * 7 + 3) % 11) as f64 / 5.0 - 1.0)
         .collect();
@@ -267,7 +288,7 @@ fn the_reference_is_the_projection_of_radiance_times_cosine_and_the_gaunt_sum() 
         .collect();
 
     let t = interpreter
-        .run("mul_cos", std::slice::from_ref(&l))
+        .run(Name::MulCos, std::slice::from_ref(&l))
         .unwrap();
     let radiance = |d: [f64; 3]| -> f64 {
         reference::sh_eval_f64(bands, d)
@@ -282,7 +303,9 @@ fn the_reference_is_the_projection_of_radiance_times_cosine_and_the_gaunt_sum() 
         assert!((a - b).abs() < 1e-12, "T_{k}: {a} vs quadrature {b}");
     }
 
-    let product = interpreter.run("triple", &[l.clone(), b.clone()]).unwrap();
+    let product = interpreter
+        .run(Name::Triple, &[l.clone(), b.clone()])
+        .unwrap();
     let gaunt = reference::gaunt_f64(bands);
     for (k, value) in product.iter().enumerate() {
         let definition: f64 = (0..n)
@@ -293,15 +316,7 @@ fn the_reference_is_the_projection_of_radiance_times_cosine_and_the_gaunt_sum() 
     }
 }
 
-fn shgen() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_shgen"));
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir = std::env::temp_dir().join("shgen-xdg");
-        std::fs::create_dir_all(&dir).expect("temporary directory");
-        command.env("XDG_RUNTIME_DIR", dir);
-    }
-    command
-}
+use common::binary::command as shgen;
 
 #[test]
 fn the_command_writes_json_and_markdown_and_exits_zero() {
@@ -416,7 +431,7 @@ fn llvm_optimisation_on_lavapipe_changes_no_result() {
 #[test]
 fn zonal_helpers_pass_from_tiny_caps_to_hemispheres() {
     for bands in [1, 4, 9, 16] {
-        let reports = run(&Subject::zonal(bands));
+        let reports = run(&Subject::zonal(Bands::of(bands)));
         assert_eq!(
             reports.len(),
             3,
@@ -426,7 +441,7 @@ fn zonal_helpers_pass_from_tiny_caps_to_hemispheres() {
             assert!(r.pass, "{r:#?}");
         }
         // α = 10⁻³: 1 − cos α ≈ 5e-7 is what a small light rests on.
-        let cap = report(&reports, "cap_zh");
+        let cap = report(&reports, Name::CapZh);
         assert!(cap.records > 6, "{cap:#?}");
     }
 }

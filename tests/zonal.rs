@@ -12,7 +12,7 @@ use common::random::Random;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use shgen::exact::{Radical, coefficient_count};
-use shgen::ir::{FunctionBuilder, Interpreter, Module, Op, OpCount, Operand, Ty};
+use shgen::ir::{FunctionBuilder, Interpreter, Module, Name, Op, OpCount, Operand, Role, Ty};
 use shgen::methods::{
     cap_zh, diffuse_local, eval, irradiance, irradiance_constants, mul_cos, phong_zh, zh_rotate,
 };
@@ -30,8 +30,9 @@ fn interpreter(functions: Vec<shgen::ir::Function>) -> Interpreter {
 
 #[test]
 fn constant_quotients_fold_exactly_and_run_time_ones_stay() {
-    let mut f = FunctionBuilder::new("quotients", "test");
-    let x = f.param("x", Ty::Scalar).remove(0);
+    // A function of its own, under a name the test borrows.
+    let mut f = FunctionBuilder::new(Name::PhongZh, "test");
+    let x = f.param("x", Role::Exponent).remove(0);
     let third = Radical::from_rational(BigRational::new(BigInt::from(1), BigInt::from(3)));
     let folded = f.div(
         Operand::Const(Radical::from_integer(2)),
@@ -41,6 +42,7 @@ fn constant_quotients_fold_exactly_and_run_time_ones_stay() {
     let kept = f.div(Operand::Const(Radical::one()), x);
     let function = optimize(
         &f.finish(Ty::Array(3), vec![folded, by_one, kept]),
+        &Module::default(),
         Options::default(),
     );
     assert_eq!(function.outputs[0], Operand::Const(third));
@@ -55,11 +57,11 @@ fn constant_quotients_fold_exactly_and_run_time_ones_stay() {
     assert!(matches!(function.body[0], Op::Div(..)));
     let mut module = Module::default();
     module.add(function);
-    let count = OpCount::of_module(&module)["quotients"];
+    let count = OpCount::of_module(&module)[&Name::PhongZh.into()];
     assert_eq!((count.div, count.total()), (1, 1));
     assert_eq!(
         Interpreter::new(&module)
-            .run("quotients", &[vec![4.0]])
+            .run(Name::PhongZh, &[vec![4.0]])
             .unwrap(),
         vec![1.0 / 3.0, 4.0, 0.25]
     );
@@ -105,7 +107,7 @@ fn cap_zh_matches_quadrature_from_tiny_caps_to_the_hemisphere() {
         let mut worst_seen: f64 = 0.0;
         for alpha in [1e-3, 3e-3, 0.01, 0.1, 0.5, 1.0, 1.3, PI / 2.0] {
             let c = f64::cos(alpha);
-            let got = run.run("cap_zh", &[vec![c]]).unwrap();
+            let got = run.run(Name::CapZh, &[vec![c]]).unwrap();
             let want = reference::cap_zonal_f64(bands, alpha);
             // The input cos α itself carries 1/2 ulp, which is relative
             // 2^-54/(1 − cos α) of every z_l (all are ∝ 1 − cos α for small α).
@@ -127,7 +129,7 @@ fn cap_zh_matches_quadrature_from_tiny_caps_to_the_hemisphere() {
 fn cap_zh_of_the_whole_sphere_is_the_constant() {
     // α = π: the indicator of the sphere has only z_0 = √(4π).
     let got = interpreter(vec![cap_zh(9)])
-        .run("cap_zh", &[vec![-1.0]])
+        .run(Name::CapZh, &[vec![-1.0]])
         .unwrap();
     assert!((got[0] - (4.0 * PI).sqrt()).abs() < 1e-14);
     assert!(got[1..].iter().all(|z| *z == 0.0), "{got:?}");
@@ -138,7 +140,7 @@ fn phong_zh_matches_quadrature_for_exponents_from_1_to_10000() {
     for bands in [1, 3, 9, 16] {
         let run = interpreter(vec![phong_zh(bands)]);
         for s in [0.0, 1.0, 2.5, 7.0, 37.3, 100.0, 1000.0, 1e4] {
-            let got = run.run("phong_zh", &[vec![s]]).unwrap();
+            let got = run.run(Name::PhongZh, &[vec![s]]).unwrap();
             let want = reference::phong_zonal_f64(bands, s);
             // The quadrature of the oscillating t^s·P_l is good to about 1e-16 absolute.
             let error = worst(&got, &want, 1e-13, 1e-15);
@@ -183,7 +185,7 @@ fn phong_zh_at_integer_exponents_is_within_a_few_ulps_per_band() {
     let run = interpreter(vec![phong_zh(bands)]);
     let mut worst_ulps: Vec<f64> = vec![0.0; bands as usize];
     for s in [1u64, 2, 7, 30, 100, 1000, 10000] {
-        let got = run.run("phong_zh", &[vec![s as f64]]).unwrap();
+        let got = run.run(Name::PhongZh, &[vec![s as f64]]).unwrap();
         for (l, g) in got.iter().enumerate() {
             let scale = Radical::new(
                 1,
@@ -212,7 +214,7 @@ fn phong_zh_at_integer_exponents_is_within_a_few_ulps_per_band() {
 #[test]
 fn phong_with_exponent_one_is_the_clamped_cosine_over_pi() {
     let got = interpreter(vec![phong_zh(9)])
-        .run("phong_zh", &[vec![1.0]])
+        .run(Name::PhongZh, &[vec![1.0]])
         .unwrap();
     for (l, z) in got.iter().enumerate() {
         let want = reference::cos_zonal_f64(l as u32) / PI;
@@ -230,7 +232,7 @@ fn zh_rotate_matches_the_projection_of_the_rotated_function() {
         for _ in 0..4 {
             let z = random.vector(bands as usize);
             let d = random.unit();
-            let got = run.run("zh_rotate", &[z.clone(), d.to_vec()]).unwrap();
+            let got = run.run(Name::ZhRotate, &[z.clone(), d.to_vec()]).unwrap();
             let want = reference::rotated_zonal_f64(&z, d);
             assert_eq!(got.len(), coefficient_count(bands));
             for (i, (g, w)) in got.iter().zip(&want).enumerate() {
@@ -284,7 +286,7 @@ fn irradiance_is_the_clamped_cosine_integral_at_every_band_count() {
         for _ in 0..10 {
             let l = random.vector(count);
             let n = random.unit();
-            let got = run.run("irradiance", &[l.clone(), n.to_vec()]).unwrap()[0];
+            let got = run.run(Name::Irradiance, &[l.clone(), n.to_vec()]).unwrap()[0];
             let want = reference::hemisphere_about(n, bands).integrate(|w| {
                 reference::sh_value_f64(&l, w) * (n[0] * w[0] + n[1] * w[1] + n[2] * w[2])
             });
@@ -305,7 +307,9 @@ fn irradiance_at_three_bands_is_ramamoorthi_and_hanrahans_quadratic_form() {
     for _ in 0..50 {
         let l = random.vector(9);
         let [x, y, z] = random.unit();
-        let got = run.run("irradiance", &[l.clone(), vec![x, y, z]]).unwrap()[0];
+        let got = run
+            .run(Name::Irradiance, &[l.clone(), vec![x, y, z]])
+            .unwrap()[0];
         let want = c1 * l[8] * (x * x - y * y) + c3 * l[6] * z * z + c4 * l[0] - c5 * l[6]
             + 2.0 * c1 * (l[4] * x * y - l[7] * x * z - l[5] * y * z)
             + 2.0 * c2 * (-l[3] * x - l[1] * y + l[2] * z);
@@ -319,12 +323,12 @@ fn diffuse_local_is_row_zero_of_k_times_sqrt_4pi() {
     let run = interpreter(vec![mul_cos(bands), diffuse_local(bands)]);
     let mut random = Random(11);
     let l = random.vector(25);
-    let t = run.run("mul_cos", std::slice::from_ref(&l)).unwrap();
-    let d = run.run("diffuse_local", &[l]).unwrap()[0];
+    let t = run.run(Name::MulCos, std::slice::from_ref(&l)).unwrap();
+    let d = run.run(Name::DiffuseLocal, &[l]).unwrap()[0];
     let want = (4.0 * std::f64::consts::PI).sqrt() * t[0];
     assert!((d - want).abs() < 1e-12, "{d} vs {want}");
     // At 3 bands: K_00, K_20 and K_60, one multiply each.
-    let count = OpCount::of_module(&optimised(vec![diffuse_local(3)]))["diffuse_local"];
+    let count = OpCount::of_module(&optimised(vec![diffuse_local(3)]))[&Name::DiffuseLocal.into()];
     assert_eq!((count.mul, count.add), (3, 2));
 }
 
@@ -347,11 +351,11 @@ fn the_helpers_emit_valid_wgsl_with_the_irs_counts() {
             prefix: "sh_".to_string(),
             import_path: None,
             include: false,
-            header: shgen::emit::header("test", bands),
+            header: shgen::emit::header("test", shgen::bands::Bands::of(bands)),
         };
         let text = shgen::emit::wgsl(&module, &options).unwrap();
         let (parsed, _) = shgen::backends::parse(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
         let ir = assert_counts_agree(&module, &parsed, &format!("bands {bands}"));
-        assert_eq!(ir["phong_zh"].div, bands as u64 - 1);
+        assert_eq!(ir[&Name::PhongZh.into()].div, bands as u64 - 1);
     }
 }

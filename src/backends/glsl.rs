@@ -25,7 +25,8 @@ use naga::{
     EntryPoint, Expression, Function, Handle, Module, ShaderStage, Span, Statement, TypeInner,
 };
 
-use super::{BOUNDS_CHECKS, BackendError, resource_slots, validate};
+use super::{BOUNDS_CHECKS, chain, resource_slots, validate};
+use crate::error::{Error, Result};
 
 const ANCHOR_NAME: &str = "shgen_include_anchor";
 const ANCHOR_LAYOUT_LINE: &str =
@@ -40,7 +41,7 @@ pub(super) fn write_shader(
     info: &ModuleInfo,
     version: Version,
     entry_point: &EntryPoint,
-) -> Result<String, BackendError> {
+) -> Result<String> {
     let binding_map = resource_slots(module)?.into_iter().collect();
     let options = glsl::Options {
         version,
@@ -56,7 +57,7 @@ pub(super) fn write_shader(
     let mut text = String::new();
     glsl::Writer::new(&mut text, module, info, &options, &pipeline, BOUNDS_CHECKS)
         .and_then(|mut writer| writer.write())
-        .map_err(|error| BackendError::chain("GLSL output", &error))?;
+        .map_err(|error| chain("GLSL output", &error))?;
     Ok(text)
 }
 
@@ -66,7 +67,7 @@ pub(super) fn write_include(
     info: &ModuleInfo,
     version: Version,
     guard: Option<&str>,
-) -> Result<String, BackendError> {
+) -> Result<String> {
     let (library, library_info) = library_module(module, info)?;
     let shader = write_shader(&library, &library_info, version, &library.entry_points[0])?;
     let (header, body) = split_anchored(&shader)?;
@@ -76,7 +77,7 @@ pub(super) fn write_include(
             .lines()
             .filter(|line| !bare_header.lines().any(|bare| bare == *line))
             .collect();
-        return Err(BackendError(format!(
+        return Err(Error::internal(format!(
             "GLSL include: the functions need a header an include cannot carry: {}",
             extra.join(" ")
         )));
@@ -101,7 +102,7 @@ pub(super) fn write_include(
 }
 
 /// The header naga writes for the anchor alone, in a module with nothing else.
-fn bare_anchor_header(version: Version) -> Result<String, BackendError> {
+fn bare_anchor_header(version: Version) -> Result<String> {
     let bare = Module {
         entry_points: vec![anchor_entry_point(Function::default())],
         ..Module::default()
@@ -113,10 +114,7 @@ fn bare_anchor_header(version: Version) -> Result<String, BackendError> {
 
 /// The module's functions that use no global variable, kept alive by an anchor entry
 /// point that calls them; everything else is compacted away.
-fn library_module(
-    module: &Module,
-    info: &ModuleInfo,
-) -> Result<(Module, ModuleInfo), BackendError> {
+fn library_module(module: &Module, info: &ModuleInfo) -> Result<(Module, ModuleInfo)> {
     let mut anchor = Function::default();
     for (handle, function) in module.functions.iter() {
         let uses_globals = module
@@ -130,7 +128,7 @@ fn library_module(
             .arguments
             .iter()
             .map(|argument| match module.types[argument.ty].inner {
-                TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. } => Err(BackendError(
+                TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. } => Err(Error::internal(
                     format!(
                         "GLSL include: function `{}` takes a pointer; only functions taking values can be included",
                         function.name.as_deref().unwrap_or("?")
@@ -153,14 +151,14 @@ fn library_module(
         );
     }
     if anchor.body.is_empty() {
-        return Err(BackendError(
+        return Err(Error::internal(
             "GLSL include: the module has no function free of global variables".to_string(),
         ));
     }
     let mut library = module.clone();
     library.entry_points = vec![anchor_entry_point(anchor)];
     // `compact` may panic on an invalid module, so check the anchor first.
-    let in_library = |error: BackendError| BackendError(format!("GLSL include library: {error}"));
+    let in_library = |error: Error| error.context("GLSL include library");
     validate(&library, "").map_err(in_library)?;
     compact(&mut library, KeepUnused::No);
     let library_info = validate(&library, "").map_err(in_library)?;
@@ -187,8 +185,9 @@ fn append(function: &mut Function, expression: Expression) -> Handle<Expression>
 
 /// Splits an anchor shader into its header (up to the anchor's layout line) and the
 /// body between that line and `main`.
-fn split_anchored(shader: &str) -> Result<(&str, &str), BackendError> {
-    let unexpected = || BackendError("GLSL include: unexpected layout of naga's GLSL".to_string());
+fn split_anchored(shader: &str) -> Result<(&str, &str)> {
+    let unexpected =
+        || Error::internal("GLSL include: unexpected layout of naga's GLSL".to_string());
     let (header, rest) = shader
         .split_once(ANCHOR_LAYOUT_LINE)
         .ok_or_else(unexpected)?;

@@ -22,13 +22,13 @@
 
 mod glsl;
 
-use std::fmt;
-
 use clap::ValueEnum;
 use naga::back::{hlsl, msl, spv};
 use naga::proc::{BoundsCheckPolicies, BoundsCheckPolicy};
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 use naga::{EntryPoint, Module, ResourceBinding};
+
+use crate::error::{Error, Result};
 
 /// A target shading language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
@@ -122,29 +122,15 @@ impl Output {
     }
 }
 
-/// A failure to parse, validate or translate a module; displays as one line.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct BackendError(String);
-
-impl fmt::Display for BackendError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+/// `context: error: its source: ...`, all on one line: a bug in what shgen wrote.
+fn chain(context: &str, error: &dyn std::error::Error) -> Error {
+    let mut message = format!("{context}: {error}");
+    let mut source = error.source();
+    while let Some(cause) = source {
+        message.push_str(&format!(": {cause}"));
+        source = cause.source();
     }
-}
-
-impl std::error::Error for BackendError {}
-
-impl BackendError {
-    /// `context: error: its source: ...`, all on one line.
-    fn chain(context: &str, error: &dyn std::error::Error) -> Self {
-        let mut message = format!("{context}: {error}");
-        let mut source = error.source();
-        while let Some(cause) = source {
-            message.push_str(&format!(": {cause}"));
-            source = cause.source();
-        }
-        BackendError(message.replace('\n', " "))
-    }
+    Error::internal(message.replace('\n', " "))
 }
 
 const BOUNDS_CHECKS: BoundsCheckPolicies = BoundsCheckPolicies {
@@ -156,7 +142,7 @@ const BOUNDS_CHECKS: BoundsCheckPolicies = BoundsCheckPolicies {
 
 /// Numbers the module's resource bindings `0, 1, …` in `(group, binding)` order, for
 /// targets with one flat slot space. At most 255, so one `u8` slot remains after them.
-fn resource_slots(module: &Module) -> Result<Vec<(ResourceBinding, u8)>, BackendError> {
+fn resource_slots(module: &Module) -> Result<Vec<(ResourceBinding, u8)>> {
     let mut bindings: Vec<ResourceBinding> = module
         .global_variables
         .iter()
@@ -165,7 +151,7 @@ fn resource_slots(module: &Module) -> Result<Vec<(ResourceBinding, u8)>, Backend
     bindings.sort_unstable_by_key(|b| (b.group, b.binding));
     bindings.dedup();
     if bindings.len() > usize::from(u8::MAX) {
-        return Err(BackendError(format!(
+        return Err(Error::internal(format!(
             "{} resource bindings; at most 255 are supported",
             bindings.len()
         )));
@@ -174,7 +160,7 @@ fn resource_slots(module: &Module) -> Result<Vec<(ResourceBinding, u8)>, Backend
 }
 
 /// Parses and validates WGSL with naga's default capabilities.
-pub fn parse(wgsl: &str) -> Result<(Module, ModuleInfo), BackendError> {
+pub fn parse(wgsl: &str) -> Result<(Module, ModuleInfo)> {
     let module = naga::front::wgsl::parse_str(wgsl).map_err(|error| {
         let at = error
             .location(wgsl)
@@ -190,14 +176,14 @@ pub fn parse(wgsl: &str) -> Result<(Module, ModuleInfo), BackendError> {
         } else {
             format!(" ({})", labels.join("; "))
         };
-        BackendError(format!("WGSL parse error{at}: {}{detail}", error.message()))
+        Error::internal(format!("WGSL parse error{at}: {}{detail}", error.message()))
     })?;
     let info = validate(&module, wgsl)?;
     Ok((module, info))
 }
 
 /// Validates a module; `source` locates errors in modules parsed from text.
-fn validate(module: &Module, source: &str) -> Result<ModuleInfo, BackendError> {
+fn validate(module: &Module, source: &str) -> Result<ModuleInfo> {
     Validator::new(ValidationFlags::all(), Capabilities::default())
         .validate(module)
         .map_err(|error| {
@@ -208,12 +194,12 @@ fn validate(module: &Module, source: &str) -> Result<ModuleInfo, BackendError> {
                 ),
                 None => "WGSL validation error".to_string(),
             };
-            BackendError::chain(&context, error.as_inner())
+            chain(&context, error.as_inner())
         })
 }
 
 /// Translates a WGSL module into `lang`: [`parse`], then [`write()`].
-pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output, BackendError> {
+pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output> {
     let (module, info) = parse(wgsl)?;
     write(&module, &info, wgsl, lang, options)
 }
@@ -230,9 +216,9 @@ pub fn write(
     wgsl: &str,
     lang: Lang,
     options: &Options,
-) -> Result<Output, BackendError> {
+) -> Result<Output> {
     if options.include && !matches!(lang, Lang::Glsl | Lang::GlslEs) {
-        return Err(BackendError(format!(
+        return Err(Error::internal(format!(
             "include mode is only for GLSL, not {lang:?}"
         )));
     }
@@ -274,14 +260,14 @@ fn entry_point_names(module: &Module) -> String {
     names.join(", ")
 }
 
-fn find_entry_point<'m>(module: &'m Module, name: &str) -> Result<&'m EntryPoint, BackendError> {
+fn find_entry_point<'m>(module: &'m Module, name: &str) -> Result<&'m EntryPoint> {
     module
         .entry_points
         .iter()
         .find(|ep| ep.name == name)
         .ok_or_else(|| {
-            BackendError(format!(
-                "no entry point named `{name}`; the module has: {}",
+            Error::usage(format!(
+                "no kernel named `{name}`; the module has: {}",
                 match module.entry_points.len() {
                     0 => "none".to_string(),
                     _ => entry_point_names(module),
@@ -290,13 +276,13 @@ fn find_entry_point<'m>(module: &'m Module, name: &str) -> Result<&'m EntryPoint
         })
 }
 
-fn sole_entry_point(module: &Module) -> Result<&EntryPoint, BackendError> {
+fn sole_entry_point(module: &Module) -> Result<&EntryPoint> {
     match module.entry_points.as_slice() {
         [only] => Ok(only),
-        [] => Err(BackendError(
+        [] => Err(Error::usage(
             "a GLSL shader needs an entry point and the module has none; use include mode for functions alone".to_string(),
         )),
-        _ => Err(BackendError(format!(
+        _ => Err(Error::usage(format!(
             "GLSL writes one entry point per shader; choose one of: {}",
             entry_point_names(module)
         ))),
@@ -307,9 +293,9 @@ fn write_spirv(
     module: &Module,
     info: &ModuleInfo,
     entry_point: Option<&EntryPoint>,
-) -> Result<Vec<u8>, BackendError> {
+) -> Result<Vec<u8>> {
     if module.entry_points.is_empty() {
-        return Err(BackendError(
+        return Err(Error::internal(
             "SPIR-V output needs a kernel (entry point); a module of functions alone would need the Linkage capability".to_string(),
         ));
     }
@@ -325,7 +311,7 @@ fn write_spirv(
         entry_point: ep.name.clone(),
     });
     let words = spv::write_vec(module, info, &options, pipeline.as_ref())
-        .map_err(|error| BackendError::chain("SPIR-V output", &error))?;
+        .map_err(|error| chain("SPIR-V output", &error))?;
     Ok(words.iter().flat_map(|word| word.to_le_bytes()).collect())
 }
 
@@ -333,7 +319,7 @@ fn write_msl(
     module: &Module,
     info: &ModuleInfo,
     entry_point: Option<&EntryPoint>,
-) -> Result<String, BackendError> {
+) -> Result<String> {
     let slots = resource_slots(module)?;
     let resources = msl::EntryPointResources {
         resources: slots
@@ -367,14 +353,14 @@ fn write_msl(
     };
     msl::write_string(module, info, &options, &pipeline)
         .map(|(text, _)| text)
-        .map_err(|error| BackendError::chain("MSL output", &error))
+        .map_err(|error| chain("MSL output", &error))
 }
 
 fn write_hlsl(
     module: &Module,
     info: &ModuleInfo,
     entry_point: Option<&EntryPoint>,
-) -> Result<String, BackendError> {
+) -> Result<String> {
     let options = hlsl::Options {
         shader_model: hlsl::ShaderModel::V6_0,
         fake_missing_bindings: true,
@@ -387,6 +373,6 @@ fn write_hlsl(
     let mut text = String::new();
     hlsl::Writer::new(&mut text, &options, &pipeline)
         .write(module, info, None)
-        .map_err(|error| BackendError::chain("HLSL output", &error))?;
+        .map_err(|error| chain("HLSL output", &error))?;
     Ok(text)
 }

@@ -1,6 +1,6 @@
 //! Linear HDR images: error against the reference, and PNG output.
 
-use super::BenchError;
+use crate::error::{Error, Result};
 
 /// Error at which the difference heat-map saturates, in linear radiance.
 const HEAT_MAP_FULL_SCALE: f32 = 0.1;
@@ -17,10 +17,10 @@ pub struct Image {
 
 impl Image {
     /// The image from a `array<vec4<f32>>` read back from the GPU.
-    pub fn from_bytes(width: u32, height: u32, bytes: &[u8]) -> Result<Image, BenchError> {
+    pub fn from_bytes(width: u32, height: u32, bytes: &[u8]) -> Result<Image> {
         let expected = width as usize * height as usize * 16;
         if bytes.len() != expected {
-            return Err(BenchError(format!(
+            return Err(Error::internal(format!(
                 "image of {width}x{height} needs {expected} bytes, got {}",
                 bytes.len()
             )));
@@ -65,7 +65,7 @@ impl Image {
     }
 
     /// Clamped to [0, 1] and sRGB-encoded, as an 8-bit RGB PNG.
-    pub fn to_png(&self) -> Result<Vec<u8>, BenchError> {
+    pub fn to_png(&self) -> Result<Vec<u8>> {
         let data: Vec<u8> = self
             .pixels
             .iter()
@@ -76,7 +76,7 @@ impl Image {
 
     /// |self − reference| averaged over channels, mapped black → red →
     /// yellow → white up to [`HEAT_MAP_FULL_SCALE`].
-    pub fn difference_png(&self, reference: &Image) -> Result<Vec<u8>, BenchError> {
+    pub fn difference_png(&self, reference: &Image) -> Result<Vec<u8>> {
         let data: Vec<u8> = self
             .pixels
             .iter()
@@ -108,7 +108,7 @@ fn srgb_byte(linear: f32) -> u8 {
     (encoded * 255.0).round() as u8
 }
 
-fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, BenchError> {
+fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     let mut encoder = png::Encoder::new(&mut bytes, width, height);
     encoder.set_color(png::ColorType::Rgb);
@@ -116,7 +116,7 @@ fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, BenchError
     encoder
         .write_header()
         .and_then(|mut writer| writer.write_image_data(rgb))
-        .map_err(|e| BenchError(format!("encoding PNG: {e}")))?;
+        .map_err(|e| Error::internal(format!("encoding PNG: {e}")))?;
     Ok(bytes)
 }
 

@@ -12,14 +12,16 @@ mod report;
 mod scene;
 mod shader;
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::bands::Bands;
+use crate::error::{Error, Result};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
 use crate::ir::OpCount;
 use crate::methods::Method;
+use crate::output::{write_output, write_outputs};
 
 use image::Image;
 pub use report::markdown;
@@ -35,7 +37,7 @@ pub const TIMED_RUNS: u32 = 5;
 pub const WARM_UP_RUNS: u32 = 1;
 
 /// Band count of the ringing case (Fig. 5) and of the eq5/eq11 ratio (Table 2).
-pub const PAPER_BANDS: u32 = 9;
+pub const PAPER_BANDS: Bands = Bands::of(9);
 
 /// Table 2: Eq. 5 over Eq. 11 at 9 bands, 836.34 ms / 6.09 ms.
 pub const PAPER_RATIO: f64 = 836.34 / 6.09;
@@ -82,12 +84,12 @@ impl Series {
 
     /// Whether the series runs at `bands`: its method's range, and the
     /// irradiance map reads the 9 coefficients of 3 bands.
-    pub fn supports(&self, bands: u32) -> bool {
+    pub fn supports(&self, bands: Bands) -> bool {
         let lowest = match self.diffuse {
             Diffuse::FromProduct => 1,
             Diffuse::IrradianceMap => 3,
         };
-        (lowest..=self.method.max_bands()).contains(&bands)
+        (lowest..=self.method.max_bands()).contains(&bands.get())
     }
 
     /// `eq5`, `eq11-rot`, …, or `eq5+irrmap`.
@@ -102,7 +104,7 @@ impl Series {
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct Options {
-    pub bands: Vec<u32>,
+    pub bands: Vec<Bands>,
     pub series: Vec<Series>,
     pub width: u32,
     pub height: u32,
@@ -130,7 +132,7 @@ impl Default for Options {
     /// The default run: bands 3, 5, 7, 9, every series, the built-in scene.
     fn default() -> Self {
         Options {
-            bands: vec![3, 5, 7, 9],
+            bands: [3, 5, 7, 9].map(Bands::of).to_vec(),
             series: Series::all(),
             width: DEFAULT_WIDTH,
             height: DEFAULT_HEIGHT,
@@ -143,18 +145,6 @@ impl Default for Options {
         }
     }
 }
-
-/// Why the bench failed. Displays as one line.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct BenchError(pub String);
-
-impl fmt::Display for BenchError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for BenchError {}
 
 /// Median, minimum and maximum of the timed runs, in milliseconds.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -188,7 +178,7 @@ pub struct Row {
     pub series: String,
     pub method: Method,
     pub diffuse: Diffuse,
-    pub bands: u32,
+    pub bands: Bands,
     pub timing: Timing,
     /// Median minus the baseline's median: the cost of the SH shading alone.
     pub shading_ms: f64,
@@ -201,7 +191,7 @@ pub struct Row {
 /// Eq. 5 against Eq. 11 at [`PAPER_BANDS`] bands.
 #[derive(Clone, Debug, Serialize)]
 pub struct Ratio {
-    pub bands: u32,
+    pub bands: Bands,
     pub time: f64,
     pub shading_time: f64,
     pub ops: f64,
@@ -212,7 +202,7 @@ pub struct Ratio {
 /// from the 3-band irradiance map or from the product.
 #[derive(Clone, Debug, Serialize)]
 pub struct Ringing {
-    pub bands: u32,
+    pub bands: Bands,
     pub irradiance_map_rmse_x100: f64,
     pub from_product_rmse_x100: f64,
 }
@@ -246,16 +236,25 @@ pub struct Results {
 
 impl Options {
     /// Checks the image size, creates `out` and opens the adapter.
-    fn open(&self) -> Result<Gpu, BenchError> {
+    fn open(&self) -> Result<Gpu> {
         if self.width == 0 || self.height == 0 {
-            return Err(BenchError(format!(
+            return Err(Error::usage(format!(
                 "the image must not be empty, got {}x{}",
                 self.width, self.height
             )));
         }
+        if let Some(&bands) = self
+            .bands
+            .iter()
+            .find(|&&b| self.series.iter().all(|s| !s.supports(b)))
+        {
+            return Err(Error::usage(format!(
+                "no selected method supports {bands} bands"
+            )));
+        }
         std::fs::create_dir_all(&self.out)
-            .map_err(|e| BenchError(format!("cannot create {}: {e}", self.out.display())))?;
-        Gpu::new(&self.adapter).map_err(|e| BenchError(e.to_string()))
+            .map_err(|e| Error::usage(format!("cannot create {}: {e}", self.out.display())))?;
+        Gpu::new(&self.adapter)
     }
 
     /// The scene to render: the given one, or the built-in one.
@@ -264,7 +263,7 @@ impl Options {
     }
 
     /// Every (series, bands) that runs, band counts outer.
-    fn shaded(&self) -> Vec<(Series, u32)> {
+    fn shaded(&self) -> Vec<(Series, Bands)> {
         self.bands
             .iter()
             .flat_map(|&bands| {
@@ -281,14 +280,14 @@ impl Options {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SeriesError {
     pub series: Series,
-    pub bands: u32,
+    pub bands: Bands,
     pub rmse_x100: f64,
 }
 
 /// The adapter's name and the RMSE×10² of every (series, bands) of
 /// `options`, as [`run`] reports them (each kernel is deterministic), with
 /// none of its timing, images, ringing case or reference check.
-pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>), BenchError> {
+pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
     let scene = options.scene();
@@ -304,13 +303,49 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>), BenchErro
                 rmse_x100: 100.0 * image.rmse(&reference),
             })
         })
-        .collect::<Result<_, BenchError>>()?;
+        .collect::<Result<_>>()?;
     Ok((gpu.adapter_name(), rows))
 }
 
+/// RMSE of the outgoing radiance, one band count's.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BandError {
+    pub bands: Bands,
+    pub rmse: f64,
+}
+
+/// The RMSE of Eq. 11 with rotation (the exact cosine: the error of the
+/// band limit alone) at each of `bands`, as `shgen bench --scene` reports it
+/// at its default size and seed, and a line that says how it was measured.
+pub fn band_errors(scene: Scene, bands: &[Bands]) -> Result<(String, Vec<BandError>)> {
+    let out = tempfile::tempdir()
+        .map_err(|e| Error::device(format!("cannot make a bench folder: {e}")))?;
+    let options = Options {
+        bands: bands.to_vec(),
+        series: vec![Series::product(Method::Eq11Rot)],
+        out: out.path().to_path_buf(),
+        scene: Some(scene),
+        ..Options::default()
+    };
+    let (adapter, rows) = errors(&options)?;
+    let how = format!(
+        "shgen bench --scene at {}×{}, seed {}, eq11-rot, on {adapter}",
+        options.width, options.height, options.seed
+    );
+    let errors = rows
+        .into_iter()
+        .map(|row| BandError {
+            bands: row.bands,
+            rmse: row.rmse_x100 / 100.0,
+        })
+        .collect();
+    Ok((how, errors))
+}
+
 /// Runs the benchmark and writes results.json, results.csv, results.md,
-/// speed_vs_error.svg and the images into `options.out`.
-pub fn run(options: &Options) -> Result<Results, BenchError> {
+/// speed_vs_error.svg and the images into `options.out`, all at the end and
+/// all or none (the reference cache apart).
+pub fn run(options: &Options) -> Result<Results> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
     let shaded = options.shaded();
@@ -321,10 +356,10 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
     let scene = options.scene();
     progress.step("reference");
     let (reference, reference_file) = renderer.reference(&scene, options.seed)?;
-    write(&options.out.join("reference.png"), &reference.to_png()?)?;
+    let mut files = vec![("reference.png".to_string(), reference.to_png()?)];
 
     progress.step("baseline");
-    let (_, baseline_times, _) = renderer.timed(&scene, &Kernel::Baseline, 1)?;
+    let (_, baseline_times, _) = renderer.timed(&scene, &Kernel::Baseline, Bands::of(1))?;
     let baseline = Timing::of(&baseline_times);
 
     let mut rows = Vec::with_capacity(shaded.len());
@@ -333,11 +368,11 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
         let kernel = Kernel::Shading { series, bands };
         let (image, times, ops) = renderer.timed(&scene, &kernel, bands)?;
         let stem = format!("{}-{bands}", series.name());
-        write(&options.out.join(format!("{stem}.png")), &image.to_png()?)?;
-        write(
-            &options.out.join(format!("{stem}-diff.png")),
-            &image.difference_png(&reference)?,
-        )?;
+        files.push((format!("{stem}.png"), image.to_png()?));
+        files.push((
+            format!("{stem}-diff.png"),
+            image.difference_png(&reference)?,
+        ));
         let timing = Timing::of(&times);
         rows.push(Row {
             series: series.name(),
@@ -351,7 +386,7 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
         });
     }
 
-    let ringing = renderer.ringing(&progress, options.seed)?;
+    let ringing = renderer.ringing(&progress, options.seed, &mut files)?;
     let reference_check = match options.check_seed {
         Some(seed) => {
             progress.step("second reference");
@@ -386,7 +421,12 @@ pub fn run(options: &Options) -> Result<Results, BenchError> {
         ringing,
         reference_check,
     };
-    report::write_all(&results, &options.out)?;
+    files.extend(report::files(&results)?);
+    let paths: Vec<(PathBuf, &[u8])> = files
+        .iter()
+        .map(|(name, bytes)| (options.out.join(name), bytes.as_slice()))
+        .collect();
+    write_outputs(&paths)?;
     Ok(results)
 }
 
@@ -428,13 +468,13 @@ impl<'a> Renderer<'a> {
         &self,
         scene: &Scene,
         wgsl: &str,
-        bands: u32,
+        bands: Bands,
         seed: u32,
         repeats: u32,
-    ) -> Result<(Image, Vec<f64>), BenchError> {
+    ) -> Result<(Image, Vec<f64>)> {
         let frame = scene.frame_bytes(self.width, self.height, seed, REFERENCE_STRATA);
         let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
-        let (materials, phong) = (scene.material_bytes(), scene.phong_zonal_bytes(bands));
+        let (materials, phong) = (scene.material_bytes(), scene.phong_zonal_bytes(bands.get()));
         let pixels = u64::from(self.width) * u64::from(self.height);
         let job = Job {
             wgsl,
@@ -450,14 +490,14 @@ impl<'a> Renderer<'a> {
             workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
             repeats,
         };
-        let output = self.gpu.run(&job).map_err(|e| BenchError(e.to_string()))?;
+        let output = self.gpu.run(&job)?;
         let image = Image::from_bytes(self.width, self.height, &output.read_back[0])?;
         Ok((image, output.times_ms))
     }
 
     /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
     /// One untimed render of `kernel`.
-    fn image(&self, scene: &Scene, kernel: &Kernel, bands: u32) -> Result<Image, BenchError> {
+    fn image(&self, scene: &Scene, kernel: &Kernel, bands: Bands) -> Result<Image> {
         let shader = kernel.shader()?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, bands, 0, 1)?;
         Ok(image)
@@ -467,8 +507,8 @@ impl<'a> Renderer<'a> {
         &self,
         scene: &Scene,
         kernel: &Kernel,
-        bands: u32,
-    ) -> Result<(Image, Vec<f64>, Option<OpCount>), BenchError> {
+        bands: Bands,
+    ) -> Result<(Image, Vec<f64>, Option<OpCount>)> {
         let shader = kernel.shader()?;
         let (image, times) =
             self.dispatch(scene, &shader.wgsl, bands, 0, WARM_UP_RUNS + TIMED_RUNS)?;
@@ -477,7 +517,7 @@ impl<'a> Renderer<'a> {
 
     /// The reference of `scene` for `seed`, from the cache file under `out`
     /// when present, and that file's name.
-    fn reference(&self, scene: &Scene, seed: u32) -> Result<(Image, String), BenchError> {
+    fn reference(&self, scene: &Scene, seed: u32) -> Result<(Image, String)> {
         let key = format!(
             "{}|{}x{}|seed {seed}|strata {REFERENCE_STRATA}",
             serde_json::to_string(scene).expect("scene serialises"),
@@ -492,20 +532,22 @@ impl<'a> Renderer<'a> {
             return Ok((image, name));
         }
         let shader = Kernel::Reference.shader()?;
-        let (image, _) = self.dispatch(scene, &shader.wgsl, 1, seed, 1)?;
-        write(&path, &image.to_bytes())?;
+        let (image, _) = self.dispatch(scene, &shader.wgsl, Bands::of(1), seed, 1)?;
+        write_output(&path, &image.to_bytes())?;
         Ok((image, name))
     }
 
     /// Fig. 5: images of both diffuse paths and their RMSE.
-    fn ringing(&self, progress: &Progress, seed: u32) -> Result<Ringing, BenchError> {
+    fn ringing(
+        &self,
+        progress: &Progress,
+        seed: u32,
+        files: &mut Vec<(String, Vec<u8>)>,
+    ) -> Result<Ringing> {
         let scene = Scene::ringing();
         progress.step("ringing reference");
         let (reference, _) = self.reference(&scene, seed)?;
-        write(
-            &self.out.join("ringing-reference.png"),
-            &reference.to_png()?,
-        )?;
+        files.push(("ringing-reference.png".to_string(), reference.to_png()?));
         let mut rmse = Vec::new();
         for (diffuse, name) in [
             (Diffuse::IrradianceMap, "ringing-irrmap-3.png"),
@@ -521,7 +563,7 @@ impl<'a> Renderer<'a> {
                 bands: PAPER_BANDS,
             };
             let image = self.image(&scene, &kernel, PAPER_BANDS)?;
-            write(&self.out.join(name), &image.to_png()?)?;
+            files.push((name.to_string(), image.to_png()?));
             rmse.push(100.0 * image.rmse(&reference));
         }
         Ok(Ringing {
@@ -537,11 +579,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &byte| {
         (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3)
     })
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<(), BenchError> {
-    std::fs::write(path, bytes)
-        .map_err(|e| BenchError(format!("cannot write {}: {e}", path.display())))
 }
 
 /// An indicatif bar, or nothing at all.

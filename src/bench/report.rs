@@ -1,19 +1,23 @@
 //! results.json, results.csv, results.md and speed_vs_error.svg.
 
 use std::collections::BTreeSet;
-use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{BenchError, Diffuse, Results, Row, write};
+use super::{Diffuse, Results, Row};
+use crate::bands::Bands;
+use crate::error::{Error, Result};
 use crate::methods::Method;
 
-pub(super) fn write_all(results: &Results, out: &Path) -> Result<(), BenchError> {
+/// results.json, results.csv, results.md and speed_vs_error.svg, by name.
+pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
     let json = serde_json::to_string_pretty(results).expect("results serialise") + "\n";
-    write(&out.join("results.json"), json.as_bytes())?;
-    write(&out.join("results.csv"), csv(results).as_bytes())?;
-    write(&out.join("results.md"), markdown(results).as_bytes())?;
-    write(&out.join("speed_vs_error.svg"), svg(results)?.as_bytes())
+    Ok(vec![
+        ("results.json".to_string(), json.into_bytes()),
+        ("results.csv".to_string(), csv(results).into_bytes()),
+        ("results.md".to_string(), markdown(results).into_bytes()),
+        ("speed_vs_error.svg".to_string(), svg(results)?.into_bytes()),
+    ])
 }
 
 fn csv(results: &Results) -> String {
@@ -61,7 +65,7 @@ fn label(r: &Row) -> String {
 
 /// Series in first-seen order, band counts ascending, and a cell per pair.
 fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
-    let bands: BTreeSet<u32> = results.rows.iter().map(|r| r.bands).collect();
+    let bands: BTreeSet<Bands> = results.rows.iter().map(|r| r.bands).collect();
     let mut series: Vec<&str> = Vec::new();
     for r in &results.rows {
         if !series.contains(&r.series.as_str()) {
@@ -139,8 +143,8 @@ pub fn markdown(results: &Results) -> String {
 
 /// Median time against RMSE, both logarithmic, one series per line, points
 /// labelled by band count.
-fn svg(results: &Results) -> Result<String, BenchError> {
-    let fail = |e: &dyn std::fmt::Display| BenchError(format!("plotting: {e}"));
+fn svg(results: &Results) -> Result<String> {
+    let fail = |e: &dyn std::fmt::Display| Error::internal(format!("plotting: {e}"));
     let times = results.rows.iter().map(|r| r.timing.median_ms);
     let errors = results.rows.iter().map(|r| r.rmse_x100);
     let (t_min, t_max) = times.fold((f64::MAX, f64::MIN), |(lo, hi), t| (lo.min(t), hi.max(t)));
@@ -178,7 +182,7 @@ fn svg(results: &Results) -> Result<String, BenchError> {
                 .rows
                 .iter()
                 .filter(|r| r.series == *name)
-                .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands))
+                .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands.get()))
                 .collect();
             chart
                 .draw_series(LineSeries::new(

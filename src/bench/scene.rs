@@ -41,6 +41,29 @@ pub struct Material {
 }
 
 impl Scene {
+    /// The built-in geometry under `lights`, named `name`: sphere k (of the
+    /// three) takes material k and the ground material 0.
+    pub fn built_in_geometry(name: String, lights: Vec<Light>, materials: Vec<Material>) -> Scene {
+        let standard = Scene::standard();
+        let spheres = standard
+            .spheres
+            .iter()
+            .zip(0..)
+            .map(|(s, material)| Sphere {
+                material,
+                ..s.clone()
+            })
+            .collect();
+        Scene {
+            name,
+            spheres,
+            ground_material: 0,
+            lights,
+            materials,
+            ..standard
+        }
+    }
+
     /// Three spheres, diffuse to glossy (s = 1, 8, 32), on a Lambert ground,
     /// under three lights of different radius, colour and distance.
     pub fn standard() -> Scene {

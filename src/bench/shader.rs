@@ -2,18 +2,20 @@
 
 use askama::Template;
 
+use crate::bands::Bands;
 use crate::brackets;
-use crate::emit;
+use crate::emit::{self, DEFAULT_PREFIX as PREFIX};
+use crate::error::{Error, Result};
 use crate::exact::degree_order;
-use crate::generate::{self, Request};
-use crate::ir::{Module, OpCount};
-use crate::methods::{self, Method, NORMAL_FRAME_ANGLES_WGSL};
+use crate::generate::{self, Contents, Request};
+use crate::ir::{Module, Name, OpCount};
+use crate::methods::{self, Method};
 use crate::passes;
 
-use super::{BenchError, Diffuse, Series};
+use super::{Diffuse, Series};
 
-/// Prefix of the generated SH functions inside the bench shader.
-const PREFIX: &str = "sh_";
+/// Prefix of the 3-band harmonics of the irradiance map.
+const IRRADIANCE_PREFIX: &str = "irr3_";
 
 /// What one kernel computes per hit pixel.
 pub(super) enum Kernel {
@@ -22,14 +24,13 @@ pub(super) enum Kernel {
     /// The stratified Monte Carlo reference.
     Reference,
     /// One series at a band count.
-    Shading { series: Series, bands: u32 },
+    Shading { series: Series, bands: Bands },
 }
 
 #[derive(Template)]
 #[template(path = "bench.wgsl")]
 struct BenchTemplate {
     functions: String,
-    frame_angles: String,
     bands: u32,
     coefficients: usize,
     shading: Option<Glue>,
@@ -38,6 +39,10 @@ struct BenchTemplate {
 
 /// The method-dependent lines of `shade`, and the unrolled helper bodies.
 struct Glue {
+    eval: String,
+    dot: String,
+    frame_angles: String,
+    irradiance_eval: String,
     legendre: Vec<String>,
     cap_terms: Vec<String>,
     rotated_terms: Vec<String>,
@@ -57,10 +62,9 @@ pub(super) struct Shader {
 }
 
 impl Kernel {
-    pub(super) fn shader(&self) -> Result<Shader, BenchError> {
+    pub(super) fn shader(&self) -> Result<Shader> {
         let mut template = BenchTemplate {
             functions: String::new(),
-            frame_angles: NORMAL_FRAME_ANGLES_WGSL.replace("{prefix}", "bench_"),
             bands: 1,
             coefficients: 1,
             shading: None,
@@ -72,28 +76,27 @@ impl Kernel {
             Kernel::Reference => template.reference = true,
             Kernel::Shading { series, bands } => {
                 let request = Request {
-                    methods: vec![series.method],
                     include: true,
-                    prefix: PREFIX.to_string(),
                     command_line: "shgen bench".to_string(),
-                    ..Request::new(bands)
+                    ..Request::new(Contents::library(bands, &[series.method])?)
                 };
-                let module = generate::module(&request).map_err(|e| BenchError(e.0))?;
-                let mut functions =
-                    generate::wgsl(&request, &module).map_err(|e| BenchError(e.0))?;
+                let mut module = generate::module(&request);
+                // The light loop takes the frame angles of every normal.
+                module.add_native(methods::normal_frame_angles());
+                let mut functions = generate::wgsl(&request, &module)?;
                 if series.diffuse == Diffuse::IrradianceMap {
                     functions += &three_band_eval()?;
                 }
-                ops = Some(OpCount::of_module(&module)[series.method.function_name()]);
+                ops = Some(OpCount::of_module(&module)[&series.method.function().into()]);
                 template.functions = functions;
-                template.bands = bands;
-                template.coefficients = (bands * bands) as usize;
-                template.shading = Some(glue(series, bands));
+                template.bands = bands.get();
+                template.coefficients = bands.coefficients();
+                template.shading = Some(glue(series, bands.get()));
             }
         }
         let wgsl = template
             .render()
-            .map_err(|e| BenchError(format!("bench template: {e}")))?;
+            .map_err(|e| Error::internal(format!("bench template: {e}")))?;
         Ok(Shader { wgsl, ops })
     }
 }
@@ -107,17 +110,17 @@ fn glue(series: Series, bands: u32) -> Glue {
         Method::Eq11 => (
             in_normal_frame("cap.direction"),
             in_normal_frame("reflected"),
-            format!("{PREFIX}mul_cos(l)"),
+            format!("{PREFIX}{}(l)", Name::MulCos),
         ),
         Method::Eq11Rot => (
             "cap.direction".to_string(),
             in_normal_frame("reflected"),
-            format!("{PREFIX}mul_cos_world(l, angles)"),
+            format!("{PREFIX}{}(l, angles)", Name::MulCosWorld),
         ),
         world => (
             "cap.direction".to_string(),
             "reflected".to_string(),
-            format!("{PREFIX}{}(l, n)", world.function_name()),
+            format!("{PREFIX}{}(l, n)", world.function()),
         ),
     };
     let frame_normal = if series.method == Method::Eq11 {
@@ -126,13 +129,17 @@ fn glue(series: Series, bands: u32) -> Glue {
         "n"
     };
     let (diffuse, irradiance_map) = match series.diffuse {
-        Diffuse::FromProduct => (format!("{PREFIX}diffuse_from_product(t)"), None),
+        Diffuse::FromProduct => (format!("{PREFIX}{}(t)", Name::DiffuseFromProduct), None),
         Diffuse::IrradianceMap => (
             format!("irradiance_map(l, {frame_normal})"),
             Some(irradiance_terms()),
         ),
     };
     Glue {
+        eval: format!("{PREFIX}{}", Name::Eval),
+        dot: format!("{PREFIX}{}", Name::Dot),
+        frame_angles: format!("{PREFIX}{}", Name::NormalFrameAngles),
+        irradiance_eval: format!("{IRRADIANCE_PREFIX}{}", Name::Eval),
         legendre: (1..bands)
             .map(|l| {
                 // (l+1)·P_{l+1} = (2l+1)·t·P_l − l·P_{l−1}.
@@ -184,11 +191,11 @@ fn irradiance_terms() -> Vec<String> {
 
 /// `irr3_eval(d)`, the 3-band harmonics for the irradiance map, generated
 /// like every other SH function.
-fn three_band_eval() -> Result<String, BenchError> {
+fn three_band_eval() -> Result<String> {
     let mut module = Module::default();
     module.add(methods::eval(3));
     let options = emit::Options {
-        prefix: "irr3_".to_string(),
+        prefix: IRRADIANCE_PREFIX.to_string(),
         import_path: None,
         include: true,
         header: Vec::new(),
@@ -197,7 +204,6 @@ fn three_band_eval() -> Result<String, BenchError> {
         &passes::optimize_module(&module, passes::Options::default()),
         &options,
     )
-    .map_err(|e| BenchError(e.0))
 }
 
 /// A WGSL f32 literal.

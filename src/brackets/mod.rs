@@ -15,9 +15,6 @@ pub use cosine::{
 };
 pub use gaunt::gaunt;
 
-/// The largest band count every bracket supports.
-pub const MAX_BANDS: u32 = 16;
-
 /// Γ_ijk or a bracket with the same three indices.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TripleEntry {

@@ -4,9 +4,10 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use crate::bench::{self, Options, Series};
+use crate::error::Result;
 use crate::gpu::AdapterChoice;
 
-use super::{BandList, Failure, MethodSelection, parse_band_list, write_stdout};
+use super::{BandList, MethodSelection, parse_band_list, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -49,7 +50,7 @@ fn parse_series(text: &str) -> Result<Vec<Series>, String> {
     }
 }
 
-pub fn run(args: &Args) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<()> {
     let mut series: Vec<Series> = Vec::new();
     for s in args.methods.iter().flatten() {
         if !series.contains(s) {
@@ -57,21 +58,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
     }
     let bands = args.bands.0.clone();
-    if let Some(&b) = bands
-        .iter()
-        .find(|&&b| series.iter().all(|s| !s.supports(b)))
-    {
-        return Err(Failure::usage(format!(
-            "no selected method supports {b} bands"
-        )));
-    }
     let scene = args
         .scene
         .as_deref()
-        .map(|path| {
-            let description = crate::scene::load(path).map_err(|e| Failure::usage(e.0))?;
-            crate::scene::bench_scene(&description).map_err(Failure::usage)
-        })
+        .map(|path| crate::scene::bench_scene(&crate::scene::load(path)?))
         .transpose()?;
     let options = Options {
         bands,
@@ -88,6 +78,6 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         progress: std::io::stdout().is_terminal(),
         scene,
     };
-    let results = bench::run(&options).map_err(|e| Failure::other(e.0))?;
+    let results = bench::run(&options)?;
     write_stdout(bench::markdown(&results).as_bytes())
 }

@@ -4,10 +4,12 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use crate::brackets::{self, Bracket, MAX_BANDS};
+use crate::bands::Bands;
+use crate::brackets::{self, Bracket};
+use crate::error::Result;
 use crate::exact::Radical;
 
-use super::{Failure, parse_bands, write_stdout};
+use super::{parse_bands, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -15,8 +17,8 @@ pub struct Args {
     #[arg(long, value_enum)]
     bracket: Bracket,
     /// Number of bands N (l = 0..N-1), 1 to 16.
-    #[arg(long, allow_hyphen_values = true, value_parser = |s: &str| parse_bands(s, MAX_BANDS))]
-    bands: u32,
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_bands)]
+    bands: Bands,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -31,7 +33,7 @@ enum Format {
 #[derive(Serialize)]
 struct Listing {
     bracket: Bracket,
-    bands: u32,
+    bands: Bands,
     entries: Vec<Row>,
 }
 
@@ -49,8 +51,8 @@ struct Row {
     value: f64,
 }
 
-pub fn run(args: &Args) -> Result<(), Failure> {
-    let entries = brackets::entries(args.bracket, args.bands);
+pub fn run(args: &Args) -> Result<()> {
+    let entries = brackets::entries(args.bracket, args.bands.get());
     // Symmetric brackets repeat each value up to six times: round it once.
     let mut printed: HashMap<&Radical, (String, f64)> = HashMap::new();
     let rows: Vec<Row> = entries

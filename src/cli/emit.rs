@@ -6,12 +6,15 @@ use clap::ValueEnum;
 use rayon::prelude::*;
 
 use crate::backends::{Lang, Output};
-use crate::generate::{self, Request};
-use crate::methods::paths::{Path, Terms};
+use crate::bands::Bands;
+use crate::emit::DEFAULT_PREFIX;
+use crate::error::{Error, Result};
+use crate::generate::{self, Contents, Request};
+use crate::methods::paths::{Path, Shading, Terms};
 
-use super::{
-    BandList, Failure, MethodSelection, parse_band_list, write_into, write_output, write_stdout,
-};
+use crate::output::{write_into, write_output};
+
+use super::{BandList, MethodSelection, parse_band_list, write_stdout};
 
 /// `--lang` values: languages in the order given, without repeats.
 #[derive(Clone, Debug)]
@@ -34,6 +37,22 @@ fn parse_languages(text: &str) -> Result<Languages, String> {
     Ok(Languages(langs))
 }
 
+/// Parses `--terms`: a comma list of `diffuse` and `specular`.
+fn parse_terms(text: &str) -> Result<Terms, String> {
+    let mut terms = Terms {
+        diffuse: false,
+        specular: false,
+    };
+    for name in text.split(',').map(str::trim) {
+        match name {
+            "diffuse" => terms.diffuse = true,
+            "specular" => terms.specular = true,
+            _ => return Err(format!("unknown term '{name}': expected diffuse, specular")),
+        }
+    }
+    Ok(terms)
+}
+
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Number of bands N (l = 0..N-1), 1 to 16; a list or range (`3,5`, `1..=9`)
@@ -48,6 +67,9 @@ pub struct Args {
     /// the library.
     #[arg(long, value_enum)]
     path: Option<Path>,
+    /// With --path, the terms of L_o that `shade` computes: diffuse, specular or both.
+    #[arg(long, requires = "path", default_value = "diffuse,specular", value_parser = parse_terms)]
+    terms: Terms,
     /// Target language: wgsl, glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
     /// writes one file per language into --out-dir.
     #[arg(long, default_value = "wgsl", value_parser = parse_languages)]
@@ -60,7 +82,7 @@ pub struct Args {
     #[arg(long)]
     out_dir: Option<PathBuf>,
     /// Prefix of every function name, so that several band counts can share a shader.
-    #[arg(long, default_value = "sh_")]
+    #[arg(long, default_value = DEFAULT_PREFIX)]
     prefix: String,
     /// naga_oil's `#define_import_path` (WGSL, for Bevy).
     #[arg(long)]
@@ -79,12 +101,12 @@ pub struct Args {
     fma: bool,
 }
 
-pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
+pub fn run(args: &Args, command_line: String) -> Result<()> {
     let bands = &args.bands.0;
     let langs = &args.lang.0;
     let several = bands.len() > 1 || langs.len() > 1;
     if several && args.out_dir.is_none() {
-        return Err(Failure::usage(
+        return Err(Error::usage(
             "several band counts or languages need --out-dir DIR",
         ));
     }
@@ -93,7 +115,7 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
         .map(|&bands| request(args, bands, &command_line))
         .collect::<Result<Vec<_>, _>>()?;
     // Largest first, so that the longest chain of work starts at once.
-    let mut outputs: Vec<Result<Vec<Output>, _>> = requests
+    let mut outputs: Vec<Result<Vec<Output>>> = requests
         .par_iter()
         .rev()
         .map(|request| generate::generate_each(request, langs))
@@ -104,8 +126,8 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
         .into_iter()
         .zip(bands)
         .map(|(output, bands)| match output {
-            Err(e) if several => Err(Failure::usage(format!("{bands} bands: {}", e.0))),
-            output => output.map_err(|e| Failure::usage(e.0)),
+            Err(e) if several => Err(e.context(format!("{bands} bands"))),
+            output => output,
         })
         .collect::<Result<Vec<_>, _>>()?;
     let Some(directory) = &args.out_dir else {
@@ -121,7 +143,7 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
         .zip(&outputs)
         .flat_map(|(request, outputs)| {
             langs.iter().zip(outputs).map(move |(lang, output)| {
-                let name = format!("{stem}{}.{}", request.bands, lang.file_extension());
+                let name = format!("{stem}{}.{}", request.bands(), lang.file_extension());
                 (name, output.as_bytes())
             })
         })
@@ -129,18 +151,31 @@ pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
     write_into(directory, &files)
 }
 
-/// What `args` asks for at `bands`.
-fn request(args: &Args, bands: u32, command_line: &str) -> Result<Request, Failure> {
-    let methods = match (args.path, args.method.is_empty()) {
-        (Some(_), true) => Vec::new(),
-        (None, true) => MethodSelection::resolve(&[MethodSelection::All], bands)?,
-        (_, false) => MethodSelection::resolve(&args.method, bands)?,
+/// What `args` asks for at `bands`, checked.
+fn request(args: &Args, bands: Bands, command_line: &str) -> Result<Request> {
+    let contents = match args.path {
+        Some(path) => {
+            let method = match MethodSelection::resolve(&args.method, bands).as_slice() {
+                [] => None,
+                [method] => Some(*method),
+                several => {
+                    return Err(Error::usage(format!(
+                        "path {} takes one method, got {}",
+                        path.name(),
+                        several.len()
+                    )));
+                }
+            };
+            Contents::Path(Shading::new(bands, path, method, args.terms)?)
+        }
+        None if args.method.is_empty() => Contents::library(
+            bands,
+            &MethodSelection::resolve(&[MethodSelection::All], bands),
+        )?,
+        None => Contents::library(bands, &MethodSelection::resolve(&args.method, bands))?,
     };
     Ok(Request {
-        bands,
-        methods,
-        path: args.path,
-        terms: Terms::BOTH,
+        contents,
         prefix: args.prefix.clone(),
         import_path: args.import_path.clone(),
         include: args.include,

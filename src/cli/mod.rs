@@ -7,13 +7,13 @@ mod ops;
 mod scene;
 mod validate;
 
-use std::fmt;
+use std::ffi::OsString;
 use std::io::Write;
-use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand};
 
-use crate::brackets::MAX_BANDS;
+use crate::bands::{Bands, MAX_BANDS};
+use crate::error::{Error, Result};
 use crate::methods::Method;
 
 /// Generates exact spherical-harmonics shading code.
@@ -67,140 +67,63 @@ impl MethodSelection {
     }
 
     /// The methods selected at `bands`: `all` keeps those that support it,
-    /// a named method must.
-    pub fn resolve(selection: &[MethodSelection], bands: u32) -> Result<Vec<Method>, Failure> {
+    /// a named method stays, for the request to check.
+    pub fn resolve(selection: &[MethodSelection], bands: Bands) -> Vec<Method> {
         let mut methods = Vec::new();
         for s in selection {
             match s {
                 MethodSelection::All => {
-                    methods.extend(Method::ALL.iter().filter(|m| bands <= m.max_bands()))
-                }
-                MethodSelection::One(m) if bands > m.max_bands() => {
-                    return Err(Failure::usage(format!(
-                        "method {} supports 1 to {} bands, got {bands}",
-                        m.name(),
-                        m.max_bands()
-                    )));
+                    methods.extend(Method::ALL.iter().filter(|m| bands.get() <= m.max_bands()))
                 }
                 MethodSelection::One(m) => methods.push(*m),
             }
         }
         methods.sort();
         methods.dedup();
-        Ok(methods)
+        methods
     }
 }
 
 /// Writes `bytes` to stdout. A reader that stopped early (`| head`) is no
 /// failure: it has what it wanted.
-pub fn write_stdout(bytes: &[u8]) -> Result<(), Failure> {
+pub fn write_stdout(bytes: &[u8]) -> Result<()> {
     match std::io::stdout().lock().write_all(bytes) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(Failure::other(format!("cannot write to stdout: {e}")))
+            Err(Error::usage(format!("cannot write to stdout: {e}")))
         }
         _ => Ok(()),
     }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
-pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    write_outputs(&[(path.to_path_buf(), bytes)])
-}
-
-/// Writes the named files into `directory`, created when missing, as
-/// [`write_outputs`] does.
-pub fn write_into(directory: &Path, files: &[(String, &[u8])]) -> Result<(), Failure> {
-    std::fs::create_dir_all(directory)
-        .map_err(|e| Failure::usage(format!("cannot create {}: {e}", directory.display())))?;
-    let paths: Vec<(PathBuf, &[u8])> = files
+/// The command line as recorded in generated headers: every argument as
+/// given, quoted when it holds whitespace, and lossy where it is not UTF-8.
+fn command_line(args: &[OsString]) -> String {
+    let args: Vec<String> = args
         .iter()
-        .map(|(name, bytes)| (directory.join(name), *bytes))
-        .collect();
-    write_outputs(&paths)
-}
-
-/// Writes every file atomically, and none unless all could be written: each
-/// goes to a temporary file beside its path first, and only then is every
-/// temporary renamed into place.
-pub fn write_outputs(files: &[(PathBuf, &[u8])]) -> Result<(), Failure> {
-    let fail = |path: &Path, e: std::io::Error| {
-        Failure::usage(format!("cannot write {}: {e}", path.display()))
-    };
-    let mut written = Vec::with_capacity(files.len());
-    for (path, bytes) in files {
-        let directory = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        let mut file = tempfile::NamedTempFile::new_in(directory).map_err(|e| fail(path, e))?;
-        file.write_all(bytes).map_err(|e| fail(path, e))?;
-        written.push((file, path));
-    }
-    for (file, path) in written {
-        file.persist(path).map_err(|e| fail(path, e.error))?;
-    }
-    Ok(())
-}
-
-/// The command line as recorded in generated headers.
-fn command_line() -> String {
-    let args: Vec<String> = std::env::args()
         .skip(1)
         .map(|a| {
+            let a = a.to_string_lossy();
             if a.contains(char::is_whitespace) {
                 format!("'{a}'")
             } else {
-                a
+                a.into_owned()
             }
         })
         .collect();
     format!("shgen {}", args.join(" "))
 }
 
-/// A failure that ends the program with a one-line message and an exit code.
-#[derive(Debug)]
-pub struct Failure {
-    pub code: i32,
-    pub message: String,
-}
-
-impl Failure {
-    /// Bad arguments or input: exit code 2.
-    pub fn usage(message: impl Into<String>) -> Self {
-        Failure {
-            code: 2,
-            message: message.into(),
-        }
-    }
-
-    /// Anything else that went wrong: exit code 1.
-    pub fn other(message: impl Into<String>) -> Self {
-        Failure {
-            code: 1,
-            message: message.into(),
-        }
-    }
-}
-
-impl fmt::Display for Failure {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-/// Parses `--bands`: a whole number in 1..=max.
-pub fn parse_bands(text: &str, max: u32) -> Result<u32, String> {
-    match text.parse::<u32>() {
-        Ok(n) if (1..=max).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "bands must be a whole number from 1 to {max}, got '{text}'"
-        )),
-    }
+/// Parses `--bands`: a whole number in 1..=[`MAX_BANDS`].
+pub fn parse_bands(text: &str) -> Result<Bands, String> {
+    text.parse::<u32>()
+        .ok()
+        .and_then(|n| Bands::new(n).ok())
+        .ok_or_else(|| format!("bands must be a whole number from 1 to {MAX_BANDS}, got '{text}'"))
 }
 
 /// Band counts, in increasing order without repeats.
 #[derive(Clone, Debug)]
-pub struct BandList(pub Vec<u32>);
+pub struct BandList(pub Vec<Bands>);
 
 /// Parses `N`, `A..=B` or `A..B`, or a comma-separated list of them, within 1..=MAX_BANDS.
 pub fn parse_band_list(text: &str) -> Result<BandList, String> {
@@ -224,7 +147,7 @@ pub fn parse_band_list(text: &str) -> Result<BandList, String> {
         if first < 1 || first > last || last > MAX_BANDS {
             return Err(invalid());
         }
-        bands.extend(first..=last);
+        bands.extend((first..=last).map(Bands::of));
     }
     bands.sort_unstable();
     bands.dedup();
@@ -233,7 +156,8 @@ pub fn parse_band_list(text: &str) -> Result<BandList, String> {
 
 /// Runs the command line and returns the exit code.
 pub fn main() -> i32 {
-    let cli = match Cli::try_parse() {
+    let args: Vec<OsString> = std::env::args_os().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
         Err(error) if !error.use_stderr() => {
             // --help and --version.
@@ -251,16 +175,16 @@ pub fn main() -> i32 {
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
         Command::Coeffs(args) => coeffs::run(&args),
-        Command::Emit(args) => emit::run(&args, command_line()),
+        Command::Emit(emit) => emit::run(&emit, command_line(&args)),
         Command::Ops(args) => ops::run(&args),
-        Command::Scene(args) => scene::run(&args, command_line()),
+        Command::Scene(scene) => scene::run(&scene, command_line(&args)),
         Command::Validate(args) => validate::run(&args),
     };
     match result {
         Ok(()) => 0,
-        Err(failure) => {
-            eprintln!("shgen: error: {failure}");
-            failure.code
+        Err(error) => {
+            eprintln!("shgen: error: {error}");
+            error.exit_code()
         }
     }
 }

@@ -4,7 +4,12 @@ use std::path::PathBuf;
 
 use crate::report::ops;
 
-use super::{BandList, Failure, MethodSelection, parse_band_list, write_output, write_stdout};
+use crate::bands::Bands;
+use crate::error::{Error, Result};
+
+use crate::output::write_output;
+
+use super::{BandList, MethodSelection, parse_band_list, write_stdout};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -36,18 +41,17 @@ pub struct Args {
     fma: bool,
 }
 
-pub fn run(args: &Args) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<()> {
     // Every method supports one band, so this is the whole selection.
-    let methods = MethodSelection::resolve(&args.method, 1)?;
-    let rows = ops::count(&methods, &args.bands.0, args.fma)
-        .map_err(|e| Failure::other(format!("internal error: {e}")))?;
+    let methods = MethodSelection::resolve(&args.method, Bands::of(1));
+    let rows = ops::count(&methods, &args.bands.0, args.fma)?;
     if rows.is_empty() {
-        return Err(Failure::usage(
+        return Err(Error::usage(
             "no selected method supports the selected band counts",
         ));
     }
     if let Some(path) = &args.svg {
-        let svg = ops::svg(&rows).map_err(|e| Failure::other(e.0))?;
+        let svg = ops::svg(&rows)?;
         write_output(path, svg.as_bytes())?;
     }
     let text = match args.format {

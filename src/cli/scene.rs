@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use crate::scene;
 
-use super::{Failure, write_into};
+use crate::error::Result;
+use crate::output::write_into;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -16,10 +17,10 @@ pub struct Args {
     output: PathBuf,
 }
 
-pub fn run(args: &Args, command_line: String) -> Result<(), Failure> {
-    let scene = scene::load(&args.file).map_err(|e| Failure::usage(e.0))?;
+pub fn run(args: &Args, command_line: String) -> Result<()> {
+    let scene = scene::load(&args.file)?;
     // Everything is generated before the first file is written.
-    let artifacts = scene::generate(&scene, &command_line).map_err(|e| Failure::usage(e.0))?;
+    let artifacts = scene::generate(&scene, &command_line)?;
     let files: Vec<(String, &[u8])> = artifacts
         .iter()
         .map(|artifact| (artifact.name.clone(), artifact.bytes.as_slice()))

@@ -3,11 +3,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::error::{Error, Result};
+use crate::generate::Contents;
 use crate::gpu::AdapterChoice;
-use crate::methods::paths::Path;
+use crate::methods::paths::{Path, Shading, Terms};
+use crate::output::write_output;
 use crate::validate::{self, BandTime, FunctionReport, Report, Subject, TABLE_HEADER, table_line};
 
-use super::{BandList, Failure, MethodSelection, parse_band_list, write_output, write_stdout};
+use super::{BandList, MethodSelection, parse_band_list, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -55,7 +58,7 @@ fn say(line: &str) {
 /// Mesa's switch for lavapipe's LLVM passes, read when the first device is made.
 const LAVAPIPE_PERF: &str = "GALLIVM_PERF";
 
-pub fn run(args: &Args) -> Result<(), Failure> {
+pub fn run(args: &Args) -> Result<()> {
     let start = Instant::now();
     // Validation needs the kernels' results, not their speed: lavapipe skips
     // LLVM's optimisation passes unless the user set the variable. The
@@ -69,27 +72,32 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Some(name) => AdapterChoice::Named(name.clone()),
         None => AdapterChoice::Auto,
     };
-    let fail = |e: validate::ValidateError| Failure {
-        code: e.exit_code(),
-        message: e.to_string(),
-    };
+    // Every request is checked before the first device opens.
     let plan = args
         .bands
         .0
         .iter()
-        .copied()
-        .map(|bands| Ok((bands, MethodSelection::resolve(&args.method, bands)?)))
-        .collect::<Result<Vec<_>, Failure>>()?;
-    let gpus = validate::open_devices(&choice).map_err(|e| fail(e.into()))?;
+        .map(|&bands| {
+            let methods = MethodSelection::resolve(&args.method, bands);
+            let paths: Vec<Shading> = args
+                .path
+                .iter()
+                .flatten()
+                .filter(|p| p.supports(bands))
+                .map(|&p| Shading::new(bands, p, None, Terms::BOTH))
+                .collect::<Result<_>>()?;
+            Ok((bands, Contents::library(bands, &methods)?, paths))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let gpus = validate::open_devices(&choice)?;
     let adapter = gpus[0].adapter_name();
     say(&format!("adapter: {adapter}"));
     say(TABLE_HEADER);
     // Validates `subject`; `suffix` tags its lines and its function names.
-    let run = |subject: &Subject, suffix: &str| -> Result<Vec<FunctionReport>, Failure> {
+    let run = |subject: &Subject, suffix: &str| -> Result<Vec<FunctionReport>> {
         let mut reports = validate::validate(&gpus, subject, &|r| {
             say(&format!("{}{suffix}", table_line(r)))
-        })
-        .map_err(fail)?;
+        })?;
         for r in &mut reports {
             r.function.push_str(suffix);
         }
@@ -97,18 +105,13 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let mut functions = Vec::new();
     let mut band_seconds = Vec::new();
-    for (bands, methods) in plan {
+    for (bands, library, paths) in plan {
         let band_start = Instant::now();
-        functions.extend(run(&Subject::new(bands, &methods).map_err(fail)?, "")?);
+        functions.extend(run(&Subject::new(library), "")?);
         functions.extend(run(&Subject::zonal(bands), " [zonal]")?);
-        let paths = args
-            .path
-            .iter()
-            .flatten()
-            .filter(|p| p.resolve(bands, None).is_ok());
-        for &path in paths {
-            let subject = Subject::for_path(bands, path).map_err(fail)?;
-            functions.extend(run(&subject, &format!(" [{}]", path.name()))?);
+        for shading in paths {
+            let name = format!(" [{}]", shading.path().name());
+            functions.extend(run(&Subject::new(Contents::Path(shading)), &name)?);
         }
         band_seconds.push(BandTime {
             bands,
@@ -144,7 +147,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         say(&format!("all {} functions pass", report.functions.len()));
         Ok(())
     } else {
-        Err(Failure::other(format!(
+        Err(Error::device(format!(
             "{failed} of {} functions FAIL",
             report.functions.len()
         )))

@@ -2,7 +2,7 @@
 
 use crate::ir::Module;
 
-use super::EmitError;
+use crate::error::{Error, Result};
 
 /// WGSL keywords, reserved words and predeclared names that a generated
 /// function could collide with.
@@ -117,11 +117,11 @@ fn is_identifier(name: &str) -> bool {
 }
 
 /// Rejects a prefix that makes an invalid or colliding function name.
-pub fn check_prefix(prefix: &str, module: &Module) -> Result<(), EmitError> {
-    for f in &module.functions {
-        let name = format!("{prefix}{}", f.name);
+pub fn check_prefix(prefix: &str, module: &Module) -> Result<()> {
+    for id in module.ids() {
+        let name = format!("{prefix}{id}");
         if !is_identifier(&name) || RESERVED.contains(&name.as_str()) {
-            return Err(EmitError(format!(
+            return Err(Error::usage(format!(
                 "prefix '{prefix}' makes the function name '{name}', which is not a free WGSL identifier"
             )));
         }
@@ -130,11 +130,11 @@ pub fn check_prefix(prefix: &str, module: &Module) -> Result<(), EmitError> {
 }
 
 /// An import path is identifiers joined by `::`.
-pub fn check_import_path(path: &str) -> Result<(), EmitError> {
+pub fn check_import_path(path: &str) -> Result<()> {
     if path.split("::").all(is_identifier) {
         Ok(())
     } else {
-        Err(EmitError(format!(
+        Err(Error::usage(format!(
             "import path '{path}' is not identifiers joined by '::'"
         )))
     }

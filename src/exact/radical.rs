@@ -104,8 +104,9 @@ impl Radical {
             return Self::zero();
         }
         // Equality and hashing compare fields (see `PartialEq`).
-        debug_assert!(
-            square.denom().is_positive() && square.numer().gcd(square.denom()).is_one(),
+        assert!(
+            !crate::checks::enabled()
+                || square.denom().is_positive() && square.numer().gcd(square.denom()).is_one(),
             "radicand {square} not in lowest terms"
         );
         Radical {

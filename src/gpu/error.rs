@@ -1,37 +1,22 @@
 use std::fmt;
 
-/// Why a GPU operation failed. Displays as one line.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum GpuError {
-    /// No usable adapter, or none matching the requested name.
-    NoAdapter(String),
-    /// The WGSL failed to parse or validate, or does not fit the job's bindings.
-    Shader(String),
-    /// Device creation, buffer allocation, dispatch or read-back failed.
-    Device(String),
+use crate::error::Error;
+
+/// No usable adapter, or none matching the requested name.
+pub(super) fn no_adapter(message: impl fmt::Display) -> Error {
+    Error::no_adapter(format!("no GPU adapter: {message}"))
 }
 
-impl GpuError {
-    /// Process exit code for the CLI: 3 when no adapter is available, 1 otherwise.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            GpuError::NoAdapter(_) => 3,
-            GpuError::Shader(_) | GpuError::Device(_) => 1,
-        }
-    }
+/// The WGSL failed to parse or validate, or does not fit the job's bindings:
+/// shgen wrote it, so this is a bug.
+pub(super) fn shader(message: impl fmt::Display) -> Error {
+    Error::internal(format!("shader error: {message}"))
 }
 
-impl fmt::Display for GpuError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            GpuError::NoAdapter(message) => write!(f, "no GPU adapter: {message}"),
-            GpuError::Shader(message) => write!(f, "shader error: {message}"),
-            GpuError::Device(message) => write!(f, "GPU device error: {message}"),
-        }
-    }
+/// Device creation, buffer allocation, dispatch or read-back failed.
+pub(super) fn device(message: impl fmt::Display) -> Error {
+    Error::device(format!("GPU device error: {message}"))
 }
-
-impl std::error::Error for GpuError {}
 
 /// A wgpu error as one line. Its own Display is a multi-line tree of the same
 /// cause chain, so the chain is walked instead.

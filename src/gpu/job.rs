@@ -3,8 +3,9 @@ use std::time::{Duration, Instant};
 
 use wgpu::util::DeviceExt;
 
-use super::error::{naga_diagnostic, one_line};
-use super::{Gpu, GpuError};
+use super::Gpu;
+use super::error::{self, naga_diagnostic, one_line};
+use crate::error::Result;
 
 /// Most dispatches one job may time: two timestamps each must fit one query set.
 pub const MAX_REPEATS: u32 = wgpu::QUERY_SET_MAX_QUERIES / 2;
@@ -75,7 +76,7 @@ struct TimestampQueries {
 impl Gpu {
     /// Compiles `job.wgsl`, dispatches `job.entry_point` `job.repeats` times and reads
     /// back every [`Buffer::ReadWrite`] as left by the last dispatch.
-    pub fn run(&self, job: &Job) -> Result<RunOutput, GpuError> {
+    pub fn run(&self, job: &Job) -> Result<RunOutput> {
         check_shape(job)?;
         let (bindings, queries) = self
             .capture(|| {
@@ -84,11 +85,11 @@ impl Gpu {
                     .then(|| self.create_queries(job.repeats));
                 (self.create_bindings(&job.buffers), queries)
             })
-            .map_err(|e| GpuError::Device(one_line(&e)))?;
+            .map_err(|e| error::device(one_line(&e)))?;
         let pipeline = self
             .capture(|| self.create_pipeline(job, &bindings.layout))
             .map_err(|e| {
-                GpuError::Shader(naga_diagnostic(job.wgsl).unwrap_or_else(|| one_line(&e)))
+                error::shader(naga_diagnostic(job.wgsl).unwrap_or_else(|| one_line(&e)))
             })?;
         let wall_times_ms = self
             .capture(|| {
@@ -96,7 +97,7 @@ impl Gpu {
                 self.copy_results(&bindings.outputs, queries.as_ref())?;
                 Ok(times_ms)
             })
-            .map_err(|e| GpuError::Device(one_line(&e)))??;
+            .map_err(|e| error::device(one_line(&e)))??;
 
         let read_back = bindings
             .outputs
@@ -280,7 +281,7 @@ impl Gpu {
         pipeline: &wgpu::ComputePipeline,
         bindings: &Bindings,
         queries: Option<&TimestampQueries>,
-    ) -> Result<Vec<f64>, GpuError> {
+    ) -> Result<Vec<f64>> {
         let encode = |repeat: u32| {
             let mut encoder = self.device.create_command_encoder(&Default::default());
             {
@@ -316,11 +317,7 @@ impl Gpu {
     }
 
     /// Copies outputs (and resolved timestamps) into their staging buffers and maps them.
-    fn copy_results(
-        &self,
-        outputs: &[Output],
-        queries: Option<&TimestampQueries>,
-    ) -> Result<(), GpuError> {
+    fn copy_results(&self, outputs: &[Output], queries: Option<&TimestampQueries>) -> Result<()> {
         let mut encoder = self.device.create_command_encoder(&Default::default());
         let mut staged = Vec::new();
         for output in outputs {
@@ -353,18 +350,18 @@ impl Gpu {
         if mapped == staged.len() {
             Ok(())
         } else {
-            Err(GpuError::Device(format!(
+            Err(error::device(format!(
                 "mapped only {mapped} of {} read-back buffers",
                 staged.len()
             )))
         }
     }
 
-    fn wait(&self) -> Result<(), GpuError> {
+    fn wait(&self) -> Result<()> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map(drop)
-            .map_err(|e| GpuError::Device(format!("waiting for the GPU: {e}")))
+            .map_err(|e| error::device(format!("waiting for the GPU: {e}")))
     }
 
     fn ticks_to_ms(&self, ticks: &[u8]) -> Vec<f64> {
@@ -388,9 +385,9 @@ fn storage_type(read_only: bool) -> wgpu::BufferBindingType {
 }
 
 /// Rejects malformed jobs up front, with clearer messages than wgpu would give.
-fn check_shape(job: &Job) -> Result<(), GpuError> {
+fn check_shape(job: &Job) -> Result<()> {
     if !(1..=MAX_REPEATS).contains(&job.repeats) {
-        return Err(GpuError::Device(format!(
+        return Err(error::device(format!(
             "repeats must be 1 to {MAX_REPEATS}, got {}",
             job.repeats
         )));
@@ -401,18 +398,18 @@ fn check_shape(job: &Job) -> Result<(), GpuError> {
             Buffer::ReadWrite { size } => *size == 0,
         };
         if empty {
-            return Err(GpuError::Device(format!("buffer {index} is empty")));
+            return Err(error::device(format!("buffer {index} is empty")));
         }
     }
     Ok(())
 }
 
 /// First `size` bytes of a mapped staging buffer, which is then unmapped.
-fn read_mapped(staging: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+fn read_mapped(staging: &wgpu::Buffer, size: u64) -> Result<Vec<u8>> {
     let bytes = {
         let view = staging
             .get_mapped_range(..)
-            .map_err(|e| GpuError::Device(format!("reading back results: {e}")))?;
+            .map_err(|e| error::device(format!("reading back results: {e}")))?;
         view[..size as usize].to_vec()
     };
     staging.unmap();

@@ -8,7 +8,8 @@
 mod error;
 mod job;
 
-pub use error::GpuError;
+use crate::error::Result;
+
 pub use job::{Buffer, Job, MAX_REPEATS, RunOutput, TimingSource};
 
 /// Backends we accept; GL is excluded so its llvmpipe adapter can never be chosen.
@@ -36,7 +37,7 @@ pub struct Gpu {
 impl Gpu {
     /// Opens the adapter selected by `choice`, enabling timestamp queries when the
     /// adapter supports them and requesting the adapter's full limits (large storage buffers).
-    pub fn new(choice: &AdapterChoice) -> Result<Gpu, GpuError> {
+    pub fn new(choice: &AdapterChoice) -> Result<Gpu> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends: BACKENDS,
             // Validation layers only on request (WGPU_VALIDATION / WGPU_DEBUG): they slow every job.
@@ -53,7 +54,7 @@ impl Gpu {
             required_limits: adapter.limits(),
             ..Default::default()
         }))
-        .map_err(|e| GpuError::Device(format!("cannot open {}: {e}", info.name)))?;
+        .map_err(|e| error::device(format!("cannot open {}: {e}", info.name)))?;
         Ok(Gpu {
             device,
             queue,
@@ -89,10 +90,7 @@ fn preference_rank(device_type: wgpu::DeviceType) -> u8 {
     }
 }
 
-fn choose_adapter(
-    adapters: Vec<wgpu::Adapter>,
-    choice: &AdapterChoice,
-) -> Result<wgpu::Adapter, GpuError> {
+fn choose_adapter(adapters: Vec<wgpu::Adapter>, choice: &AdapterChoice) -> Result<wgpu::Adapter> {
     let wanted = match choice {
         AdapterChoice::Auto => None,
         AdapterChoice::Named(name) => Some(name.as_str()),
@@ -110,11 +108,11 @@ fn choose_adapter(
         .min_by_key(|a| preference_rank(a.get_info().device_type))
     {
         Some(adapter) => Ok(adapter),
-        None if available.is_empty() => Err(GpuError::NoAdapter(
+        None if available.is_empty() => Err(error::no_adapter(
             "no Vulkan/Metal/DX12 adapter found: install mesa-vulkan-drivers (lavapipe) or a GPU driver"
                 .to_string(),
         )),
-        None => Err(GpuError::NoAdapter(format!(
+        None => Err(error::no_adapter(format!(
             "no adapter name contains \"{}\"; available: {}",
             wanted.unwrap_or_default(),
             available.join(", ")

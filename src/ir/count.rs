@@ -3,7 +3,7 @@ use std::ops::{Add, Mul};
 
 use serde::{Deserialize, Serialize};
 
-use super::{Module, Op};
+use super::{FunctionId, Module, Op};
 
 /// Arithmetic operations of a function, its callees included.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -40,23 +40,20 @@ impl OpCount {
 
     /// Counts of every function of `module`, each with the callees it calls
     /// (once per call). [`Op::Linear`] must be lowered first.
-    pub fn of_module(module: &Module) -> HashMap<String, OpCount> {
-        let mut counts: HashMap<String, OpCount> = module
-            .natives
-            .iter()
-            .map(|n| (n.name.clone(), n.ops))
-            .collect();
+    pub fn of_module(module: &Module) -> HashMap<FunctionId, OpCount> {
+        let mut counts: HashMap<FunctionId, OpCount> =
+            module.natives.iter().map(|n| (n.id, n.ops)).collect();
         for function in &module.functions {
             let mut count = OpCount::default();
             for op in &function.body {
                 count = count
                     + match op {
-                        Op::Call { callee, .. } => counts[callee.as_str()],
-                        Op::Linear(_) => panic!("count after lowering Linear in {}", function.name),
+                        Op::Call { callee, .. } => counts[callee],
+                        Op::Linear(_) => panic!("count after lowering Linear in {}", function.id),
                         arithmetic => OpCount::one(arithmetic),
                     };
             }
-            counts.insert(function.name.clone(), count);
+            counts.insert(function.id, count);
         }
         counts
     }

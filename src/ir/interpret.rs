@@ -1,26 +1,16 @@
 use std::collections::HashMap;
-use std::fmt;
 
 use num_rational::BigRational;
 
-use super::{Module, Op, Operand};
+use super::{FunctionId, Module, Op, Operand};
+use crate::error::Error;
 use crate::exact::Radical;
-
-/// Why a function could not be run.
-#[derive(Debug, PartialEq, Eq)]
-pub struct InterpretError(pub String);
-
-impl fmt::Display for InterpretError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
 
 /// Runs the functions of a module in f64, for tests and references.
 /// Constants are rounded to f64 once, when the interpreter is made.
 pub struct Interpreter {
-    functions: HashMap<String, Compiled>,
-    natives: HashMap<String, CompiledNative>,
+    functions: HashMap<FunctionId, Compiled>,
+    natives: HashMap<FunctionId, CompiledNative>,
 }
 
 /// Extra roundings allowed to every output of a native, beyond its counted
@@ -74,7 +64,7 @@ enum Step {
     Div(Source, Source),
     Fma(Source, Source, Source),
     Linear(Vec<(Constant, Source)>),
-    Call(String, Vec<Vec<Source>>),
+    Call(FunctionId, Vec<Vec<Source>>),
 }
 
 /// The arithmetic an interpretation runs in.
@@ -284,7 +274,7 @@ impl Interpreter {
                             .collect(),
                     ),
                     Op::Call { callee, args } => Step::Call(
-                        callee.clone(),
+                        *callee,
                         args.iter()
                             .map(|arg| arg.iter().map(&mut source).collect())
                             .collect(),
@@ -292,9 +282,13 @@ impl Interpreter {
                 })
                 .collect();
             let outputs = function.outputs.iter().map(&mut source).collect();
-            let shapes = function.params.iter().map(|p| p.ty.components()).collect();
+            let shapes = function
+                .params
+                .iter()
+                .map(|p| p.ty().components())
+                .collect();
             functions.insert(
-                function.name.clone(),
+                function.id,
                 Compiled {
                     shapes,
                     body,
@@ -310,15 +304,15 @@ impl Interpreter {
                     eval: n.eval,
                     roundings: n.ops.total() as u32 + NATIVE_BUILTIN_ROUNDINGS,
                 };
-                (n.name.clone(), compiled)
+                (n.id, compiled)
             })
             .collect();
         Interpreter { functions, natives }
     }
 
-    /// Runs `name`; `args` holds the components of each parameter.
-    pub fn run(&self, name: &str, args: &[Vec<f64>]) -> Result<Vec<f64>, InterpretError> {
-        self.execute(name, args)
+    /// Runs `id`; `args` holds the components of each parameter.
+    pub fn run(&self, id: impl Into<FunctionId>, args: &[Vec<f64>]) -> Result<Vec<f64>, Error> {
+        self.execute(id.into(), args)
     }
 
     /// Like [`Interpreter::run`], but a product with an exact zero is zero
@@ -326,36 +320,36 @@ impl Interpreter {
     /// that assumes finite values may fold it (WGSL allows that).
     pub fn run_folding_zero_products(
         &self,
-        name: &str,
+        id: impl Into<FunctionId>,
         args: &[Vec<f64>],
-    ) -> Result<Vec<f64>, InterpretError> {
+    ) -> Result<Vec<f64>, Error> {
         let inputs: Vec<Vec<ZeroFolding>> = args
             .iter()
             .map(|arg| arg.iter().copied().map(ZeroFolding).collect())
             .collect();
         Ok(self
-            .execute(name, &inputs)?
+            .execute(id.into(), &inputs)?
             .into_iter()
             .map(|x| x.0)
             .collect())
     }
 
-    /// Runs `name` on exact inputs `args` and bounds what an f32 evaluation
+    /// Runs `id` on exact inputs `args` and bounds what an f32 evaluation
     /// of the same operations may err by, per output (see [`Bounded`]).
     pub fn run_bounded(
         &self,
-        name: &str,
+        id: impl Into<FunctionId>,
         args: &[Vec<f64>],
-    ) -> Result<Vec<Bounded>, InterpretError> {
+    ) -> Result<Vec<Bounded>, Error> {
         let inputs: Vec<Vec<Bounded>> = args
             .iter()
             .map(|arg| arg.iter().copied().map(Bounded::input).collect())
             .collect();
-        self.execute(name, &inputs)
+        self.execute(id.into(), &inputs)
     }
 
-    fn execute<N: Number>(&self, name: &str, args: &[Vec<N>]) -> Result<Vec<N>, InterpretError> {
-        if let Some(native) = self.natives.get(name) {
+    fn execute<N: Number>(&self, id: FunctionId, args: &[Vec<N>]) -> Result<Vec<N>, Error> {
+        if let Some(native) = self.natives.get(&id) {
             let values: Vec<Vec<f64>> = args
                 .iter()
                 .map(|arg| arg.iter().map(|x| x.value()).collect())
@@ -364,12 +358,12 @@ impl Interpreter {
         }
         let function = self
             .functions
-            .get(name)
-            .ok_or_else(|| InterpretError(format!("no function named {name}")))?;
+            .get(&id)
+            .ok_or_else(|| Error::internal(format!("no function {id}")))?;
         let shapes: Vec<usize> = args.iter().map(Vec::len).collect();
         if shapes != function.shapes {
-            return Err(InterpretError(format!(
-                "{name} takes parameters of sizes {:?}, got {shapes:?}",
+            return Err(Error::internal(format!(
+                "{id} takes parameters of sizes {:?}, got {shapes:?}",
                 function.shapes
             )));
         }
@@ -401,7 +395,7 @@ impl Interpreter {
                         .iter()
                         .map(|arg| arg.iter().map(r).collect())
                         .collect();
-                    aggregates[id] = self.execute(callee, &values)?;
+                    aggregates[id] = self.execute(*callee, &values)?;
                 }
             }
         }

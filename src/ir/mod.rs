@@ -5,13 +5,17 @@
 //! elements of an earlier call's result. [`Op::Linear`] is a sum of exact
 //! coefficients times operands; the passes lower it to binary operations.
 
+mod check;
 mod count;
 mod interpret;
+mod name;
 
 use crate::exact::Radical;
 
+pub use check::{check_function, check_module};
 pub use count::OpCount;
-pub use interpret::{Bounded, InterpretError, Interpreter, NATIVE_BUILTIN_ROUNDINGS};
+pub use interpret::{Bounded, Interpreter, NATIVE_BUILTIN_ROUNDINGS};
+pub use name::{FunctionId, Name};
 
 /// Index of an operation in [`Function::body`], and of the value it defines.
 pub type ValueId = usize;
@@ -38,10 +42,52 @@ impl Ty {
     }
 }
 
+/// What a parameter means: its shape, and the inputs that make sense for
+/// it (validation draws its hard cases from the role).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The N² SH coefficients of N bands, at radiance scale.
+    Sh { bands: u32 },
+    /// One zonal coefficient z_l per band.
+    Zonal { bands: u32 },
+    /// A unit direction or normal.
+    Direction,
+    /// (cos α, sin α, cos β, sin β) = `normal_frame_angles(n)` of a unit normal.
+    FrameAngles,
+    /// A Phong exponent s > −1.
+    Exponent,
+    /// cos α of a spherical cap of half-angle α.
+    CapCosine,
+    /// A weight in [0, 1]: albedo, specular.
+    Weight,
+    /// Values that one part of a split function hands to the next.
+    Carried { count: usize },
+}
+
+impl Role {
+    /// The shape of a parameter with this role.
+    pub fn ty(self) -> Ty {
+        match self {
+            Role::Sh { bands } => Ty::Array((bands * bands) as usize),
+            Role::Zonal { bands } => Ty::Array(bands as usize),
+            Role::Direction => Ty::Vec3,
+            Role::FrameAngles => Ty::Vec4,
+            Role::Exponent | Role::CapCosine | Role::Weight => Ty::Scalar,
+            Role::Carried { count } => Ty::Array(count),
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Param {
     pub name: String,
-    pub ty: Ty,
+    pub role: Role,
+}
+
+impl Param {
+    pub fn ty(&self) -> Ty {
+        self.role.ty()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -84,7 +130,7 @@ pub enum Op {
     /// Calls another function of the module; each argument lists the
     /// components of one parameter.
     Call {
-        callee: String,
+        callee: FunctionId,
         args: Vec<Vec<Operand>>,
     },
 }
@@ -109,7 +155,7 @@ impl Op {
             Op::Fma(a, b, c) => Op::Fma(f(a), f(b), f(c)),
             Op::Linear(terms) => Op::Linear(terms.iter().map(|(c, x)| (c.clone(), f(x))).collect()),
             Op::Call { callee, args } => Op::Call {
-                callee: callee.clone(),
+                callee: *callee,
                 args: args
                     .iter()
                     .map(|arg| arg.iter().map(&mut f).collect())
@@ -121,8 +167,7 @@ impl Op {
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Function {
-    /// The name without the emitter's prefix.
-    pub name: String,
+    pub id: FunctionId,
     /// One line of documentation for the emitted code.
     pub doc: String,
     pub params: Vec<Param>,
@@ -133,17 +178,17 @@ pub struct Function {
 }
 
 impl Function {
-    /// Names of the functions this one calls, in first-call order.
-    pub fn callees(&self) -> Vec<&str> {
-        let mut names: Vec<&str> = Vec::new();
+    /// The functions this one calls, in first-call order.
+    pub fn callees(&self) -> Vec<FunctionId> {
+        let mut ids: Vec<FunctionId> = Vec::new();
         for op in &self.body {
             if let Op::Call { callee, .. } = op
-                && !names.contains(&callee.as_str())
+                && !ids.contains(callee)
             {
-                names.push(callee);
+                ids.push(*callee);
             }
         }
-        names
+        ids
     }
 }
 
@@ -155,7 +200,7 @@ pub type NativeEval = fn(&[Vec<f64>]) -> Vec<f64>;
 /// hand and checked against naga's count of the emitted module.
 #[derive(Clone, Debug)]
 pub struct Native {
-    pub name: String,
+    pub id: FunctionId,
     pub params: Vec<Param>,
     pub result: Ty,
     /// The WGSL definition, with `{prefix}` where the prefix goes.
@@ -173,84 +218,95 @@ pub struct Module {
 }
 
 impl Module {
-    pub fn function(&self, name: &str) -> Option<&Function> {
-        self.functions.iter().find(|f| f.name == name)
+    pub fn function(&self, id: impl Into<FunctionId>) -> Option<&Function> {
+        let id = id.into();
+        self.functions.iter().find(|f| f.id == id)
     }
 
-    pub fn native(&self, name: &str) -> Option<&Native> {
-        self.natives.iter().find(|f| f.name == name)
+    pub fn native(&self, id: impl Into<FunctionId>) -> Option<&Native> {
+        let id = id.into();
+        self.natives.iter().find(|f| f.id == id)
     }
 
-    /// Adds `native` unless one of that name is already present.
+    /// Adds `native` unless it is already present.
     pub fn add_native(&mut self, native: Native) {
-        if self.native(&native.name).is_none() {
+        if self.native(native.id).is_none() {
             self.natives.push(native);
         }
     }
 
-    /// Name, parameters and result of every native, then every function.
-    pub fn signatures(&self) -> Vec<(&str, &[Param], Ty)> {
+    /// Id, parameters and result of every native, then every function.
+    pub fn signatures(&self) -> Vec<(FunctionId, &[Param], Ty)> {
         let natives = self
             .natives
             .iter()
-            .map(|n| (n.name.as_str(), n.params.as_slice(), n.result));
+            .map(|n| (n.id, n.params.as_slice(), n.result));
         let functions = self
             .functions
             .iter()
-            .map(|f| (f.name.as_str(), f.params.as_slice(), f.result));
+            .map(|f| (f.id, f.params.as_slice(), f.result));
         natives.chain(functions).collect()
     }
 
-    /// Parameters and result of a function or native called `name`.
-    pub fn signature(&self, name: &str) -> Option<(&[Param], Ty)> {
-        self.function(name)
+    /// Parameters and result of the function or native `id`.
+    pub fn signature(&self, id: impl Into<FunctionId>) -> Option<(&[Param], Ty)> {
+        let id = id.into();
+        self.function(id)
             .map(|f| (f.params.as_slice(), f.result))
-            .or_else(|| self.native(name).map(|n| (n.params.as_slice(), n.result)))
+            .or_else(|| self.native(id).map(|n| (n.params.as_slice(), n.result)))
     }
 
-    /// Adds `function` unless a function of that name is already present.
+    /// Every id, natives first: what the module defines.
+    pub fn ids(&self) -> impl Iterator<Item = FunctionId> + '_ {
+        self.natives
+            .iter()
+            .map(|n| n.id)
+            .chain(self.functions.iter().map(|f| f.id))
+    }
+
+    /// Adds `function` unless a function of that id is already present.
     pub fn add(&mut self, function: Function) {
-        if self.function(&function.name).is_none() {
+        if self.function(function.id).is_none() {
             self.functions.push(function);
         }
     }
 
-    /// Adds what `build` makes, unless a function named `name` is there
+    /// Adds what `build` makes, unless the function `name` is there
     /// already: then nothing is built.
-    pub fn add_with(&mut self, name: &str, build: impl FnOnce() -> Function) {
+    pub fn add_with(&mut self, name: Name, build: impl FnOnce() -> Function) {
         if self.function(name).is_none() {
             let function = build();
-            debug_assert_eq!(function.name, name, "the builder makes the named function");
+            debug_assert_eq!(function.id, name, "the builder makes the named function");
             self.functions.push(function);
         }
     }
 
     /// The module restricted to `roots` and the functions they reach.
-    pub fn reachable_from(&self, roots: &[&str]) -> Module {
-        let mut keep: Vec<&str> = Vec::new();
-        let mut stack: Vec<&str> = roots.to_vec();
-        while let Some(name) = stack.pop() {
-            if keep.contains(&name) {
+    pub fn reachable_from(&self, roots: &[FunctionId]) -> Module {
+        let mut keep: Vec<FunctionId> = Vec::new();
+        let mut stack: Vec<FunctionId> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if keep.contains(&id) {
                 continue;
             }
-            keep.push(name);
-            if let Some(function) = self.function(name) {
+            keep.push(id);
+            if let Some(function) = self.function(id) {
                 stack.extend(function.callees());
             } else {
-                assert!(self.native(name).is_some(), "unknown function {name}");
+                assert!(self.native(id).is_some(), "unknown function {id}");
             }
         }
         Module {
             natives: self
                 .natives
                 .iter()
-                .filter(|n| keep.contains(&n.name.as_str()))
+                .filter(|n| keep.contains(&n.id))
                 .cloned()
                 .collect(),
             functions: self
                 .functions
                 .iter()
-                .filter(|f| keep.contains(&f.name.as_str()))
+                .filter(|f| keep.contains(&f.id))
                 .cloned()
                 .collect(),
         }
@@ -263,10 +319,10 @@ pub struct FunctionBuilder {
 }
 
 impl FunctionBuilder {
-    pub fn new(name: impl Into<String>, doc: impl Into<String>) -> Self {
+    pub fn new(name: Name, doc: impl Into<String>) -> Self {
         FunctionBuilder {
             function: Function {
-                name: name.into(),
+                id: name.into(),
                 doc: doc.into(),
                 params: Vec::new(),
                 result: Ty::Scalar,
@@ -277,13 +333,13 @@ impl FunctionBuilder {
     }
 
     /// Declares a parameter and returns its components.
-    pub fn param(&mut self, name: &str, ty: Ty) -> Vec<Operand> {
+    pub fn param(&mut self, name: &str, role: Role) -> Vec<Operand> {
         let param = self.function.params.len();
         self.function.params.push(Param {
             name: name.to_string(),
-            ty,
+            role,
         });
-        (0..ty.components())
+        (0..role.ty().components())
             .map(|component| Operand::Param { param, component })
             .collect()
     }
@@ -314,9 +370,9 @@ impl FunctionBuilder {
     }
 
     /// Calls `callee` (whose result has `result` shape) and returns the result's components.
-    pub fn call(&mut self, callee: &str, args: Vec<Vec<Operand>>, result: Ty) -> Vec<Operand> {
+    pub fn call(&mut self, callee: Name, args: Vec<Vec<Operand>>, result: Ty) -> Vec<Operand> {
         let call = self.push(Op::Call {
-            callee: callee.to_string(),
+            callee: callee.into(),
             args,
         });
         (0..result.components())
@@ -329,7 +385,7 @@ impl FunctionBuilder {
             result.components(),
             outputs.len(),
             "result shape of {}",
-            self.function.name
+            self.function.id
         );
         self.function.result = result;
         self.function.outputs = outputs;

@@ -4,15 +4,15 @@ use num_rational::BigRational;
 use num_traits::Zero;
 
 use crate::exact::{Harmonic, Radical, coefficient_count};
-use crate::ir::{FunctionBuilder, Operand, Ty};
+use crate::ir::{FunctionBuilder, Name, Operand, Role, Ty};
 
 /// `eval(d: vec3) -> array<f32, N²>`: Y_i(d) for a unit direction d.
 pub fn eval(bands: u32) -> crate::ir::Function {
     let mut f = FunctionBuilder::new(
-        "eval",
+        Name::Eval,
         "Y_i(d), i < N² (ACN order), for a unit direction d.",
     );
-    let d = f.param("d", Ty::Vec3);
+    let d = f.param("d", Role::Direction);
     let y = emit_eval(&mut f, [d[0].clone(), d[1].clone(), d[2].clone()], bands);
     f.finish(Ty::Array(coefficient_count(bands)), y)
 }

@@ -7,7 +7,7 @@ use num_rational::BigRational;
 
 use crate::brackets::{clamped_cosine_convolution, clamped_cosine_zonal};
 use crate::exact::{Harmonic, Radical, coefficient_count, degree_order, index};
-use crate::ir::{Function, FunctionBuilder, Ty};
+use crate::ir::{Function, FunctionBuilder, Name, Role, Ty};
 
 /// Â_l times the exact coefficient of x^a·y^b·z^c in Y_lm.
 fn convolved_coefficient(l: u32, m: i32, exponents: [u32; 3]) -> Radical {
@@ -38,12 +38,6 @@ pub fn irradiance_constants() -> [Radical; 5] {
     ]
 }
 
-/// The name of [`irradiance`].
-pub const IRRADIANCE: &str = "irradiance";
-
-/// The name of [`diffuse_local`].
-pub const DIFFUSE_LOCAL: &str = "diffuse_local";
-
 /// `irradiance(l: array<f32, K>, n: vec3) -> f32`: E(n) = ∫ L·max(0, n·ω) dω
 /// = Σ_lm Â_l·L_lm·Y_lm(n) for L at N bands in the world frame.
 ///
@@ -53,13 +47,13 @@ pub const DIFFUSE_LOCAL: &str = "diffuse_local";
 /// [`irradiance_constants`].
 pub fn irradiance(bands: u32) -> Function {
     let mut f = FunctionBuilder::new(
-        IRRADIANCE,
+        Name::Irradiance,
         "Irradiance E(n) = ∫ L·max(0, n·ω) dω = Σ_lm Â_l·L_lm·Y_lm(n) (row 0 of Eq. 11 rotated to n).",
     );
     let count = coefficient_count(bands);
-    let l = f.param("l", Ty::Array(count));
-    let n = f.param("n", Ty::Vec3);
-    let y = f.call("eval", vec![n], Ty::Array(count));
+    let l = f.param("l", Role::Sh { bands });
+    let n = f.param("n", Role::Direction);
+    let y = f.call(Name::Eval, vec![n], Ty::Array(count));
     let convolution: Vec<Radical> = (0..bands).map(clamped_cosine_convolution).collect();
     let mut terms = Vec::new();
     for i in 0..count {
@@ -76,10 +70,10 @@ pub fn irradiance(bands: u32) -> Function {
 /// the normal frame, row 0 of K with the factor of Eq. 9 folded in.
 pub fn diffuse_local(bands: u32) -> Function {
     let mut f = FunctionBuilder::new(
-        DIFFUSE_LOCAL,
+        Name::DiffuseLocal,
         "D = ∫ L·cos⁺ dω = √(4π)·Σ_i K_i0 L_i in the normal frame (row 0 of Eq. 11, Eq. 9).",
     );
-    let l = f.param("l", Ty::Array(coefficient_count(bands)));
+    let l = f.param("l", Role::Sh { bands });
     // √(4π)·K_i0 = √(4π)·Y_00·∫ Y_i z dω⁺: z_l for i = (l, 0), zero for m ≠ 0.
     let terms = (0..bands)
         .map(|degree| (clamped_cosine_zonal(degree), l[index(degree, 0)].clone()))

@@ -9,10 +9,10 @@ mod zonal;
 
 use serde::Serialize;
 
-use crate::ir::{Function, Module};
+use crate::ir::{Function, Module, Name};
 
 pub use eval::{emit_eval, eval};
-pub use irradiance::{DIFFUSE_LOCAL, IRRADIANCE, diffuse_local, irradiance, irradiance_constants};
+pub use irradiance::{diffuse_local, irradiance, irradiance_constants};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
@@ -54,14 +54,14 @@ impl Method {
         Method::Eq11Rot,
     ];
 
-    /// Name of the function that computes T, before the prefix.
-    pub fn function_name(self) -> &'static str {
+    /// The function that computes T.
+    pub fn function(self) -> Name {
         match self {
-            Method::Eq5 => "mul_cos_eq5",
-            Method::Eq10 => "mul_cos_eq10",
-            Method::Eq10L3 => "mul_cos_eq10_l3",
-            Method::Eq11 => "mul_cos",
-            Method::Eq11Rot => "mul_cos_world",
+            Method::Eq5 => Name::MulCosEq5,
+            Method::Eq10 => Name::MulCosEq10,
+            Method::Eq10L3 => Name::MulCosEq10L3,
+            Method::Eq11 => Name::MulCos,
+            Method::Eq11Rot => Name::MulCosWorld,
         }
     }
 
@@ -79,23 +79,23 @@ impl Method {
     /// The largest band count this method is generated for.
     pub fn max_bands(self) -> u32 {
         match self {
-            Method::Eq11 | Method::Eq11Rot => crate::brackets::MAX_BANDS,
+            Method::Eq11 | Method::Eq11Rot => crate::bands::MAX_BANDS,
             _ => TRIPLE_MAX_BANDS,
         }
     }
 
     /// The builders of the method's function and everything it calls, by
     /// name, so that a module holding one already does not build it again.
-    fn functions(self) -> &'static [(&'static str, Builder)] {
+    fn functions(self) -> &'static [(Name, Builder)] {
         match self {
-            Method::Eq5 => &[("triple", triple), ("mul_cos_eq5", mul_cos_eq5)],
-            Method::Eq10 => &[("mul_cos_eq10", mul_cos_eq10_all)],
-            Method::Eq10L3 => &[("mul_cos_eq10_l3", mul_cos_eq10_l3)],
-            Method::Eq11 => &[("mul_cos", mul_cos)],
+            Method::Eq5 => &[(Name::Triple, triple), (Name::MulCosEq5, mul_cos_eq5)],
+            Method::Eq10 => &[(Name::MulCosEq10, mul_cos_eq10_all)],
+            Method::Eq10L3 => &[(Name::MulCosEq10L3, mul_cos_eq10_l3)],
+            Method::Eq11 => &[(Name::MulCos, mul_cos)],
             Method::Eq11Rot => &[
-                ("mul_cos", mul_cos),
-                ("rotate_zxzxz", rotate_zxzxz),
-                ("mul_cos_world", mul_cos_world),
+                (Name::MulCos, mul_cos),
+                (Name::RotateZxzxz, rotate_zxzxz),
+                (Name::MulCosWorld, mul_cos_world),
             ],
         }
     }
@@ -149,26 +149,26 @@ pub fn zonal_module(bands: u32) -> Module {
 }
 
 /// The names of [`library`]'s functions and natives, without building them.
-pub fn library_names(bands: u32, methods: &[Method]) -> Vec<&'static str> {
-    let mut names: Vec<&'static str> = library_parts(bands, methods)
+pub fn library_names(bands: u32, methods: &[Method]) -> Vec<Name> {
+    let mut names: Vec<Name> = library_parts(bands, methods)
         .into_iter()
         .map(|(name, _)| name)
         .collect();
     if methods.contains(&Method::Eq11Rot) {
-        names.push(rotation::NORMAL_FRAME_ANGLES);
+        names.push(Name::NormalFrameAngles);
     }
     names
 }
 
 /// The functions of [`library`] by name, in dependency order, each once.
-fn library_parts(bands: u32, methods: &[Method]) -> Vec<(&'static str, Builder)> {
-    let mut parts: Vec<(&'static str, Builder)> = vec![
-        ("eval", eval),
-        ("dot", dot),
-        ("diffuse_from_product", diffuse_from_product),
+fn library_parts(bands: u32, methods: &[Method]) -> Vec<(Name, Builder)> {
+    let mut parts: Vec<(Name, Builder)> = vec![
+        (Name::Eval, eval),
+        (Name::Dot, dot),
+        (Name::DiffuseFromProduct, diffuse_from_product),
     ];
     if bands <= TRIPLE_MAX_BANDS {
-        parts.push(("triple", triple));
+        parts.push((Name::Triple, triple));
     }
     for method in methods {
         for &part in method.functions() {

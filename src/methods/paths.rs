@@ -33,21 +33,18 @@
 //! and eq10-l3 everything is in the world frame. For prt and cos-light all
 //! inputs share whatever frame the precomputation used.
 
-use std::fmt;
-
 use serde::Serialize;
 
+use crate::bands::{Bands, MAX_BANDS};
 use crate::brackets;
+use crate::error::{Error, Result};
 use crate::exact::{Radical, coefficient_count};
-use crate::ir::{Function, FunctionBuilder, Module, Ty};
+use crate::ir::{Function, FunctionBuilder, Module, Name, Role, Ty};
 
-use super::irradiance::{DIFFUSE_LOCAL, IRRADIANCE, diffuse_local, irradiance};
+use super::irradiance::{diffuse_local, irradiance};
 use super::rotation::{normal_frame_angles, rotate_direction};
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
-
-/// The one top-level function of a path's module.
-pub const SHADE: &str = "shade";
 
 /// A path of Fig. 3: which functions are separate SH inputs at run time.
 #[derive(
@@ -83,6 +80,11 @@ impl Terms {
         specular: true,
     };
 
+    pub const DIFFUSE: Terms = Terms {
+        diffuse: true,
+        specular: false,
+    };
+
     /// L_o in the names of `shade`'s inputs.
     pub fn radiance(self) -> &'static str {
         match (self.diffuse, self.specular) {
@@ -90,16 +92,6 @@ impl Terms {
             (true, false) => "albedo/π·D",
             _ => "specular·S",
         }
-    }
-}
-
-/// Why a path cannot be built as asked.
-#[derive(Debug, PartialEq, Eq)]
-pub struct PathError(pub String);
-
-impl fmt::Display for PathError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
     }
 }
 
@@ -141,94 +133,123 @@ impl Path {
         match (self, method) {
             (Path::Magenta | Path::Irradiance, Some(m)) => m.max_bands(),
             (Path::General, Some(m)) => m.max_bands().min(TRIPLE_MAX_BANDS),
-            (Path::Transfer | Path::Irradiance, None) => brackets::MAX_BANDS,
+            (Path::Transfer | Path::Irradiance, None) => MAX_BANDS,
             _ => TRIPLE_MAX_BANDS,
         }
     }
 
-    /// The method this path runs with at `bands`, after checking that the
-    /// combination exists.
-    pub fn resolve(self, bands: u32, method: Option<Method>) -> Result<Option<Method>, PathError> {
-        let method = match (self, self.default_method(), method) {
+    /// Whether this path runs at `bands` with its default method.
+    pub fn supports(self, bands: Bands) -> bool {
+        bands.get() <= self.max_bands(self.default_method())
+    }
+}
+
+/// A path with its method and terms, checked to exist at a band count:
+/// what a path's module is built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shading {
+    bands: Bands,
+    path: Path,
+    method: Option<Method>,
+    terms: Terms,
+}
+
+impl Shading {
+    /// `path` at `bands` with `method` (none: [`Path::default_method`]),
+    /// computing `terms`, or why that combination does not exist.
+    /// Irradiance computes the diffuse term alone whatever `terms` say.
+    pub fn new(bands: Bands, path: Path, method: Option<Method>, terms: Terms) -> Result<Shading> {
+        let method = match (path, path.default_method(), method) {
             (Path::Irradiance, _, Some(Method::Eq11)) => Some(Method::Eq11),
             (Path::Irradiance, _, Some(m)) => {
-                return Err(PathError(format!(
+                return Err(Error::usage(format!(
                     "path irradiance takes no method or eq11 (L in the normal frame), got {}",
                     m.name()
                 )));
             }
             (_, None, Some(m)) => {
-                return Err(PathError(format!(
+                return Err(Error::usage(format!(
                     "path {} takes no method, got {}",
-                    self.name(),
+                    path.name(),
                     m.name()
                 )));
             }
             (_, default, given) => given.or(default),
         };
-        let high = self.max_bands(method);
-        if !(1..=high).contains(&bands) {
+        let high = path.max_bands(method);
+        if bands.get() > high {
             let with = method.map_or(String::new(), |m| format!(" with method {}", m.name()));
-            return Err(PathError(format!(
+            return Err(Error::usage(format!(
                 "path {}{with} supports 1 to {high} bands, got {bands}",
-                self.name()
+                path.name()
             )));
         }
-        Ok(method)
-    }
-}
-
-/// The module of `path` at `bands`: `shade` and exactly the functions it
-/// reaches, unoptimised. `method` (for magenta and general) defaults to
-/// [`Path::default_method`].
-pub fn shading_module(bands: u32, path: Path, method: Option<Method>) -> Result<Module, PathError> {
-    shading_module_with(bands, path, method, Terms::BOTH)
-}
-
-/// [`shading_module`] computing only `terms`; irradiance is diffuse only.
-pub fn shading_module_with(
-    bands: u32,
-    path: Path,
-    method: Option<Method>,
-    terms: Terms,
-) -> Result<Module, PathError> {
-    let method = path.resolve(bands, method)?;
-    if !terms.diffuse && !terms.specular {
-        return Err(PathError(
-            "shade needs the diffuse or the specular term".into(),
-        ));
-    }
-    let terms = if path == Path::Irradiance {
-        Terms {
-            diffuse: true,
-            specular: false,
+        if !terms.diffuse && !terms.specular {
+            return Err(Error::usage("shade needs the diffuse or the specular term"));
         }
-    } else {
-        terms
-    };
-    // What `shade` calls, in dependency order; reachable_from drops the rest.
-    let mut module = Module::default();
-    module.add(eval(bands));
-    module.add(dot(bands));
-    if terms.specular {
-        module.add(phong_zh(bands));
-        module.add(zh_rotate(bands));
+        let terms = if path == Path::Irradiance {
+            Terms::DIFFUSE
+        } else {
+            terms
+        };
+        Ok(Shading {
+            bands,
+            path,
+            method,
+            terms,
+        })
     }
-    if takes_triple(path, method, terms) {
-        module.add(triple(bands));
+
+    pub fn bands(self) -> Bands {
+        self.bands
     }
-    match (path, method) {
-        (Path::Irradiance, Some(_)) => module.add(diffuse_local(bands)),
-        (Path::Irradiance, None) => module.add(irradiance(bands)),
-        (_, Some(method)) => method.add_to(&mut module, bands),
-        (_, None) => {}
+
+    pub fn path(self) -> Path {
+        self.path
     }
-    if method == Some(Method::Eq11Rot) {
-        module.add_native(normal_frame_angles());
-        module.add(rotate_direction());
+
+    /// The method, after the path's default.
+    pub fn method(self) -> Option<Method> {
+        self.method
     }
-    module.add(shade(bands, path, method, terms));
-    Ok(module.reachable_from(&[SHADE]))
+
+    pub fn terms(self) -> Terms {
+        self.terms
+    }
+
+    /// The module: `shade` and exactly the functions it reaches, unoptimised.
+    pub fn module(self) -> Module {
+        let Shading {
+            bands,
+            path,
+            method,
+            terms,
+        } = self;
+        let bands = bands.get();
+        // What `shade` calls, in dependency order; reachable_from drops the rest.
+        let mut module = Module::default();
+        module.add(eval(bands));
+        module.add(dot(bands));
+        if terms.specular {
+            module.add(phong_zh(bands));
+            module.add(zh_rotate(bands));
+        }
+        if takes_triple(path, method, terms) {
+            module.add(triple(bands));
+        }
+        match (path, method) {
+            (Path::Irradiance, Some(_)) => module.add(diffuse_local(bands)),
+            (Path::Irradiance, None) => module.add(irradiance(bands)),
+            (_, Some(method)) => method.add_to(&mut module, bands),
+            (_, None) => {}
+        }
+        if method == Some(Method::Eq11Rot) {
+            module.add_native(normal_frame_angles());
+            module.add(rotate_direction());
+        }
+        module.add(shade(bands, path, method, terms));
+        module.reachable_from(&[Name::Shade.into()])
+    }
 }
 
 /// Whether `shade` forms the product L·V (or L·t_vis, t·v): not when a
@@ -239,21 +260,22 @@ fn takes_triple(path: Path, method: Option<Method>, terms: Terms) -> bool {
 }
 
 fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
-    let mut f = FunctionBuilder::new(SHADE, doc(path, method, terms));
+    let mut f = FunctionBuilder::new(Name::Shade, doc(path, method, terms));
     let inv_pi = Radical::pi_power(-2);
     let k = Ty::Array(coefficient_count(bands));
+    let sh = Role::Sh { bands };
     if path == Path::Irradiance {
-        let l = f.param("l", k);
+        let l = f.param("l", sh);
         let e = match method {
             Some(_) => {
-                let albedo = f.param("albedo", Ty::Scalar).remove(0);
-                let d = f.call(DIFFUSE_LOCAL, vec![l], Ty::Scalar).remove(0);
+                let albedo = f.param("albedo", Role::Weight).remove(0);
+                let d = f.call(Name::DiffuseLocal, vec![l], Ty::Scalar).remove(0);
                 f.mul(albedo, d)
             }
             None => {
-                let n = f.param("n", Ty::Vec3);
-                let albedo = f.param("albedo", Ty::Scalar).remove(0);
-                let e = f.call(IRRADIANCE, vec![l, n], Ty::Scalar).remove(0);
+                let n = f.param("n", Role::Direction);
+                let albedo = f.param("albedo", Role::Weight).remove(0);
+                let e = f.call(Name::Irradiance, vec![l, n], Ty::Scalar).remove(0);
                 f.mul(albedo, e)
             }
         };
@@ -268,44 +290,44 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
         Path::Transfer => ("t", None),
         Path::Irradiance => unreachable!("built above"),
     };
-    let first = f.param(first, k);
-    let second = second.map(|name| f.param(name, k));
+    let first = f.param(first, sh);
+    let second = second.map(|name| f.param(name, sh));
     let normal = method
         .filter(|m| *m != Method::Eq11)
-        .map(|_| f.param("n", Ty::Vec3));
+        .map(|_| f.param("n", Role::Direction));
     let (r, s) = terms
         .specular
-        .then(|| (f.param("r", Ty::Vec3), f.param("s", Ty::Scalar)))
+        .then(|| (f.param("r", Role::Direction), f.param("s", Role::Exponent)))
         .unzip();
     let albedo = terms
         .diffuse
-        .then(|| f.param("albedo", Ty::Scalar).remove(0));
+        .then(|| f.param("albedo", Role::Weight).remove(0));
     let weight = terms
         .specular
-        .then(|| f.param("specular", Ty::Scalar).remove(0));
+        .then(|| f.param("specular", Role::Weight).remove(0));
     if let (Some(packed), false) = (second.clone(), takes_triple(path, method, terms)) {
         // D = ∫ a·b dω = a·b, no product (Eq. 4).
-        let d = f.call("dot", vec![first, packed], Ty::Scalar);
+        let d = f.call(Name::Dot, vec![first, packed], Ty::Scalar);
         let diffuse = f.mul(albedo.expect("the diffuse term"), d[0].clone());
         let radiance = f.linear(vec![(inv_pi, diffuse)]);
         return f.finish(Ty::Scalar, vec![radiance]);
     }
     let product = match second {
-        Some(second) => f.call("triple", vec![first, second], k),
+        Some(second) => f.call(Name::Triple, vec![first, second], k),
         None => first,
     };
     let mut radiance = Vec::new();
     // T, and r in T's frame.
     let (t, r) = match (method, normal) {
         (None, _) => (product, r),
-        (Some(Method::Eq11), _) => (f.call("mul_cos", vec![product], k), r),
+        (Some(Method::Eq11), _) => (f.call(Name::MulCos, vec![product], k), r),
         (Some(Method::Eq11Rot), Some(n)) => {
-            let angles = f.call("normal_frame_angles", vec![n], Ty::Vec4);
-            let t = f.call("mul_cos_world", vec![product, angles.clone()], k);
-            let r = r.map(|r| f.call("rotate_direction", vec![r, angles], Ty::Vec3));
+            let angles = f.call(Name::NormalFrameAngles, vec![n], Ty::Vec4);
+            let t = f.call(Name::MulCosWorld, vec![product, angles.clone()], k);
+            let r = r.map(|r| f.call(Name::RotateDirection, vec![r, angles], Ty::Vec3));
             (t, r)
         }
-        (Some(m), Some(n)) => (f.call(m.function_name(), vec![product, n], k), r),
+        (Some(m), Some(n)) => (f.call(m.function(), vec![product, n], k), r),
         (Some(_), None) => unreachable!("every method but eq11 takes n"),
     };
     if let Some(albedo) = albedo {
@@ -314,9 +336,9 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
         radiance.push((brackets::diffuse_from_product().mul(&inv_pi), diffuse));
     }
     if let (Some(s), Some(r), Some(weight)) = (s, r, weight) {
-        let z = f.call("phong_zh", vec![s], Ty::Array(bands as usize));
-        let lobe = f.call("zh_rotate", vec![z, r], k);
-        let specular = f.call("dot", vec![t, lobe], Ty::Scalar).remove(0);
+        let z = f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize));
+        let lobe = f.call(Name::ZhRotate, vec![z, r], k);
+        let specular = f.call(Name::Dot, vec![t, lobe], Ty::Scalar).remove(0);
         radiance.push((Radical::one(), f.mul(weight, specular)));
     }
     let radiance = f.linear(radiance);

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use crate::brackets::{self, TripleEntry};
 use crate::exact::{Radical, coefficient_count, degree_order};
-use crate::ir::{Function, FunctionBuilder, Operand, Ty};
+use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
 use super::eval::emit_eval;
 
@@ -50,11 +50,11 @@ impl Scatter {
 pub fn triple(bands: u32) -> Function {
     let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "triple",
+        Name::Triple,
         "(a ⊗ b)_k = Σ_ij Γ_ijk a_i b_j (Eq. 5), truncated to N bands.",
     );
-    let a = f.param("a", Ty::Array(n));
-    let b = f.param("b", Ty::Array(n));
+    let a = f.param("a", Role::Sh { bands });
+    let b = f.param("b", Role::Sh { bands });
     // Γ_ijk = Γ_jik: each unordered pair {i, j} enters as a_i b_j + a_j b_i.
     let mut pairs: BTreeMap<(usize, usize), Vec<(usize, Radical)>> = BTreeMap::new();
     for e in brackets::gaunt(bands).iter().filter(|e| e.i <= e.j) {
@@ -83,10 +83,10 @@ pub fn triple(bands: u32) -> Function {
 pub fn mul_cos(bands: u32) -> Function {
     let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "mul_cos",
+        Name::MulCos,
         "T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).",
     );
-    let l = f.param("l", Ty::Array(n));
+    let l = f.param("l", Role::Sh { bands });
     let mut rows: Vec<Vec<(Radical, Operand)>> = vec![Vec::new(); n];
     for e in brackets::clamped_cosine_local(bands) {
         rows[e.k].push((e.value, l[e.i].clone()));
@@ -100,11 +100,11 @@ pub fn mul_cos(bands: u32) -> Function {
 pub fn mul_cos_eq5(bands: u32) -> Function {
     let count = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "mul_cos_eq5",
+        Name::MulCosEq5,
         "T = L ⊗ c with c_lm = √(4π/(2l+1))·z_l·Y_lm(n), the cosine projected to N bands (Eq. 5).",
     );
-    let l = f.param("l", Ty::Array(count));
-    let normal = f.param("n", Ty::Vec3);
+    let l = f.param("l", Role::Sh { bands });
+    let normal = f.param("n", Role::Direction);
     let y = emit_eval(
         &mut f,
         [normal[0].clone(), normal[1].clone(), normal[2].clone()],
@@ -121,7 +121,7 @@ pub fn mul_cos_eq5(bands: u32) -> Function {
             f.linear(vec![(factor, yi)])
         })
         .collect();
-    let t = f.call("triple", vec![l, cosine], Ty::Array(count));
+    let t = f.call(Name::Triple, vec![l, cosine], Ty::Array(count));
     f.finish(Ty::Array(count), t)
 }
 
@@ -133,18 +133,18 @@ pub fn mul_cos_eq10(bands: u32, cosine_limit: Option<u32>) -> Function {
     let cosine_bands = cosine_limit.unwrap_or(bands);
     let (name, doc) = if cosine_limit.is_some() {
         (
-            "mul_cos_eq10_l3",
+            Name::MulCosEq10L3,
             "Eq. 10 with the cosine limited to l_j < 3.",
         )
     } else {
         (
-            "mul_cos_eq10",
+            Name::MulCosEq10,
             "T_k = Σ_ij [Γ_ijk·√(4π/(2l_j+1))·z_{l_j}]·L_i·Y_j(n) (Eq. 10).",
         )
     };
     let mut f = FunctionBuilder::new(name, doc);
-    let l = f.param("l", Ty::Array(count));
-    let normal = f.param("n", Ty::Vec3);
+    let l = f.param("l", Role::Sh { bands });
+    let normal = f.param("n", Role::Direction);
     let y = emit_eval(
         &mut f,
         [normal[0].clone(), normal[1].clone(), normal[2].clone()],
@@ -167,9 +167,9 @@ pub fn mul_cos_eq10(bands: u32, cosine_limit: Option<u32>) -> Function {
 /// `dot(a, b) -> f32`: ∫ f g dω = Σ_i a_i b_i (Eq. 4).
 pub fn dot(bands: u32) -> Function {
     let n = coefficient_count(bands);
-    let mut f = FunctionBuilder::new("dot", "∫ f g dω = Σ_i a_i b_i (Eq. 4).");
-    let a = f.param("a", Ty::Array(n));
-    let b = f.param("b", Ty::Array(n));
+    let mut f = FunctionBuilder::new(Name::Dot, "∫ f g dω = Σ_i a_i b_i (Eq. 4).");
+    let a = f.param("a", Role::Sh { bands });
+    let b = f.param("b", Role::Sh { bands });
     let terms = (0..n)
         .map(|i| (Radical::one(), f.mul(a[i].clone(), b[i].clone())))
         .collect();
@@ -179,12 +179,11 @@ pub fn dot(bands: u32) -> Function {
 
 /// `diffuse_from_product(t) -> f32`: D = √(4π)·t_0 (Eq. 9).
 pub fn diffuse_from_product(bands: u32) -> Function {
-    let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "diffuse_from_product",
+        Name::DiffuseFromProduct,
         "D = ∫ L·cos⁺ dω = √(4π)·T_0 from T = L ⊗ cos (Eq. 9).",
     );
-    let t = f.param("t", Ty::Array(n));
+    let t = f.param("t", Role::Sh { bands });
     let d = f.linear(vec![(brackets::diffuse_from_product(), t[0].clone())]);
     f.finish(Ty::Scalar, vec![d])
 }

@@ -22,7 +22,7 @@ use crate::cache::{PerKey, shared};
 use crate::exact::{
     Domain, Harmonic, Polynomial, Radical, coefficient_count, index, integrate_polynomial,
 };
-use crate::ir::{Function, FunctionBuilder, Native, OpCount, Operand, Param, Ty};
+use crate::ir::{Function, FunctionBuilder, Name, Native, OpCount, Operand, Param, Role, Ty};
 
 use super::eval::emit_complex_powers;
 
@@ -41,7 +41,7 @@ pub const NORMAL_FRAME_ANGLES_WGSL: &str = "\
 // (cos α, sin α, cos β, sin β) of the rotation Ry(β)·Rz(α) that maps the unit
 // normal n = (sin θ cos φ, sin θ sin φ, cos θ) onto +z: α = −φ, β = −θ.
 // Where n is ±z to within 1e-15, φ = 0.
-fn {prefix}normal_frame_angles(n: vec3<f32>) -> vec4<f32> {
+fn {name}(n: vec3<f32>) -> vec4<f32> {
     let rho2 = n.x * n.x + n.y * n.y;
     let off_axis = rho2 > 1e-30;
     let inv_rho = inverseSqrt(select(1.0, rho2, off_axis));
@@ -52,16 +52,13 @@ fn {prefix}normal_frame_angles(n: vec3<f32>) -> vec4<f32> {
 }
 ";
 
-/// The name of [`normal_frame_angles`].
-pub const NORMAL_FRAME_ANGLES: &str = "normal_frame_angles";
-
 /// `normal_frame_angles(n: vec3) -> vec4`, the native of [`NORMAL_FRAME_ANGLES_WGSL`].
 pub fn normal_frame_angles() -> Native {
     Native {
-        name: NORMAL_FRAME_ANGLES.to_string(),
+        id: Name::NormalFrameAngles.into(),
         params: vec![Param {
             name: "n".to_string(),
-            ty: Ty::Vec3,
+            role: Role::Direction,
         }],
         result: Ty::Vec4,
         wgsl: NORMAL_FRAME_ANGLES_WGSL,
@@ -136,11 +133,11 @@ pub fn x90_band(l: u32) -> Arc<[Radical]> {
 pub fn rotate_zxzxz(bands: u32) -> Function {
     let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "rotate_zxzxz",
+        Name::RotateZxzxz,
         "SH coefficients rotated by Ry(β)·Rz(α) = X(−90°)·Z(β)·X(+90°)·Z(α), angles = (cos α, sin α, cos β, sin β).",
     );
-    let l = f.param("l", Ty::Array(n));
-    let angles = f.param("angles", Ty::Vec4);
+    let l = f.param("l", Role::Sh { bands });
+    let angles = f.param("angles", Role::FrameAngles);
     let alpha = emit_complex_powers(&mut f, angles[0].clone(), angles[1].clone(), bands);
     let beta = emit_complex_powers(&mut f, angles[2].clone(), angles[3].clone(), bands);
     let mut v = emit_z_rotation(&mut f, l, &alpha, bands);
@@ -155,13 +152,18 @@ pub fn rotate_zxzxz(bands: u32) -> Function {
 pub fn mul_cos_world(bands: u32) -> Function {
     let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "mul_cos_world",
-        "T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: mul_cos(rotate_zxzxz(l, normal_frame_angles(n))).",
+        Name::MulCosWorld,
+        format!(
+            "T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: {}({}(l, {}(n))).",
+            Name::MulCos,
+            Name::RotateZxzxz,
+            Name::NormalFrameAngles
+        ),
     );
-    let l = f.param("l", Ty::Array(n));
-    let angles = f.param("angles", Ty::Vec4);
-    let local = f.call("rotate_zxzxz", vec![l, angles], Ty::Array(n));
-    let t = f.call("mul_cos", vec![local], Ty::Array(n));
+    let l = f.param("l", Role::Sh { bands });
+    let angles = f.param("angles", Role::FrameAngles);
+    let local = f.call(Name::RotateZxzxz, vec![l, angles], Ty::Array(n));
+    let t = f.call(Name::MulCos, vec![local], Ty::Array(n));
     f.finish(Ty::Array(n), t)
 }
 
@@ -170,11 +172,14 @@ pub fn mul_cos_world(bands: u32) -> Function {
 /// follows the coefficients into the normal frame.
 pub fn rotate_direction() -> Function {
     let mut f = FunctionBuilder::new(
-        "rotate_direction",
-        "R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.",
+        Name::RotateDirection,
+        format!(
+            "R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of {}.",
+            Name::RotateZxzxz
+        ),
     );
-    let d = f.param("d", Ty::Vec3);
-    let a = f.param("angles", Ty::Vec4);
+    let d = f.param("d", Role::Direction);
+    let a = f.param("angles", Role::FrameAngles);
     let (cos_a, sin_a, cos_b, sin_b) = (&a[0], &a[1], &a[2], &a[3]);
     let turn = |f: &mut FunctionBuilder, c: &Operand, s: &Operand, u: &Operand, v: &Operand| {
         // (u, v) ↦ (c·u − s·v, s·u + c·v).

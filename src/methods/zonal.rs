@@ -8,7 +8,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 
 use crate::exact::{Radical, coefficient_count, index};
-use crate::ir::{Function, FunctionBuilder, Operand, Ty};
+use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
 fn rational(numerator: u32, denominator: u32) -> Radical {
     Radical::from_rational(BigRational::new(
@@ -42,10 +42,10 @@ fn constant(value: u32) -> Operand {
 /// at distance d has sin α = ρ/d.
 pub fn cap_zh(bands: u32) -> Function {
     let mut f = FunctionBuilder::new(
-        "cap_zh",
+        Name::CapZh,
         "z_l of a spherical cap of half-angle α about +z with unit radiance, from cos α.",
     );
-    let c = f.param("cos_alpha", Ty::Scalar).remove(0);
+    let c = f.param("cos_alpha", Role::CapCosine).remove(0);
     let one_minus = f.sub(constant(1), c.clone());
     let one_plus = f.add(constant(1), c.clone());
     let sin2 = f.mul(one_minus.clone(), one_plus);
@@ -86,10 +86,10 @@ pub fn cap_zh(bands: u32) -> Function {
 /// s = 1 gives the clamped cosine divided by π.
 pub fn phong_zh(bands: u32) -> Function {
     let mut f = FunctionBuilder::new(
-        "phong_zh",
+        Name::PhongZh,
         "z_l of the normalized Phong lobe (s+1)/(2π)·max(0, cos θ)^s about +z.",
     );
-    let s = f.param("s", Ty::Scalar).remove(0);
+    let s = f.param("s", Role::Exponent).remove(0);
     let mut j = vec![constant(1)];
     for l in 1..bands {
         // s − l + 2 and s + l + 1.
@@ -121,12 +121,12 @@ pub fn phong_zh(bands: u32) -> Function {
 pub fn zh_rotate(bands: u32) -> Function {
     let count = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        "zh_rotate",
+        Name::ZhRotate,
         "Zonal coefficients z about +z rotated to the axis d: c_lm = √(4π/(2l+1))·z_l·Y_lm(d).",
     );
-    let z = f.param("z", Ty::Array(bands as usize));
-    let d = f.param("d", Ty::Vec3);
-    let y = f.call("eval", vec![d], Ty::Array(count));
+    let z = f.param("z", Role::Zonal { bands });
+    let d = f.param("d", Role::Direction);
+    let y = f.call(Name::Eval, vec![d], Ty::Array(count));
     // Y_00 = 1/√(4π), so c_00 = z_0 exactly.
     let mut c = vec![z[0].clone(); count];
     for l in 1..bands {

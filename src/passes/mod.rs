@@ -14,8 +14,9 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use crate::checks;
 use crate::exact::Radical;
-use crate::ir::{Function, Module, Op, Operand};
+use crate::ir::{Function, Module, Op, Operand, check_function, check_module};
 
 use rewrite::{Rewriter, rewrite, rewrite_live};
 
@@ -30,28 +31,58 @@ pub struct Options {
 
 /// Runs the whole pipeline on every function of `module`.
 pub fn optimize_module(module: &Module, options: Options) -> Module {
-    Module {
+    checked_module(module, "building");
+    let optimised = Module {
         natives: module.natives.clone(),
         functions: module
             .functions
             .par_iter()
-            .map(|f| optimize(f, options))
+            .map(|f| optimize(f, module, options))
             .collect(),
-    }
+    };
+    checked_module(&optimised, "the passes");
+    optimised
 }
 
-/// Folds, lowers every [`Op::Linear`], shares common subexpressions and drops dead code.
-pub fn optimize(function: &Function, options: Options) -> Function {
-    let mut f = rewrite(function, simplify);
-    f = rewrite(&f, lower::lower_linear);
-    f = rewrite(&f, simplify);
-    f = negate::push_negations(&f);
-    f = eliminate_common_subexpressions(&f);
-    f = eliminate_dead_code(&f);
+/// Folds, lowers every [`Op::Linear`], shares common subexpressions and
+/// drops dead code in `function`, whose callees are in `module`.
+pub fn optimize(function: &Function, module: &Module, options: Options) -> Function {
+    let check = |f: Function, pass: &str| checked(f, module, pass);
+    let mut f = check(rewrite(function, simplify), "simplify");
+    f = check(rewrite(&f, lower::lower_linear), "lower_linear");
+    f = check(rewrite(&f, simplify), "simplify");
+    f = check(negate::push_negations(&f), "push_negations");
+    f = check(eliminate_common_subexpressions(&f), "CSE");
+    f = check(eliminate_dead_code(&f), "DCE");
     if options.fuse_fma {
-        f = eliminate_dead_code(&fuse_fma(&f));
+        f = check(eliminate_dead_code(&fuse_fma(&f)), "fuse_fma");
     }
     f
+}
+
+/// `function` after `pass`, checked when [`checks::enabled`].
+///
+/// # Panics
+/// When the pass left the function malformed: a bug in the pass.
+fn checked(function: Function, module: &Module, pass: &str) -> Function {
+    if checks::enabled()
+        && let Err(e) = check_function(&function, &|id| module.signature(id))
+    {
+        panic!("after {pass}: {e}");
+    }
+    function
+}
+
+/// Checks `module` after `stage` when [`checks::enabled`].
+///
+/// # Panics
+/// When `stage` left the module malformed: a bug in that stage.
+pub fn checked_module(module: &Module, stage: &str) {
+    if checks::enabled()
+        && let Err(e) = check_module(module)
+    {
+        panic!("after {stage}: {e}");
+    }
 }
 
 fn is_zero(o: &Operand) -> bool {

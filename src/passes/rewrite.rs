@@ -83,7 +83,7 @@ pub fn rewrite_live(
     }
     let outputs = function.outputs.iter().map(|o| rw.remap(o)).collect();
     Function {
-        name: function.name.clone(),
+        id: function.id,
         doc: function.doc.clone(),
         params: function.params.clone(),
         result: function.result,

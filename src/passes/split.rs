@@ -1,6 +1,6 @@
 use std::collections::HashMap;
 
-use crate::ir::{Function, Op, Operand, Param, Ty, ValueId};
+use crate::ir::{Function, Op, Operand, Param, Role, Ty, ValueId};
 
 /// Splits a function longer than `max_ops` operations into consecutive
 /// parts, so that no emitted function is long (naga's WGSL parser is
@@ -44,7 +44,7 @@ pub fn split(function: &Function, max_ops: usize) -> Vec<Function> {
         .iter()
         .enumerate()
         .map(|(param, p)| {
-            (0..p.ty.components())
+            (0..p.ty().components())
                 .map(|component| Operand::Param { param, component })
                 .collect()
         })
@@ -72,7 +72,7 @@ pub fn split(function: &Function, max_ops: usize) -> Vec<Function> {
             );
         }
         outer_body.push(Op::Call {
-            callee: part.name.clone(),
+            callee: part.id,
             args,
         });
         parts.push(part);
@@ -119,7 +119,9 @@ fn extract(
     if !live_in.is_empty() {
         params.push(Param {
             name: "carried".to_string(),
-            ty: Ty::Array(live_in.len()),
+            role: Role::Carried {
+                count: live_in.len(),
+            },
         });
     }
     let position: HashMap<&Operand, usize> =
@@ -145,8 +147,8 @@ fn extract(
         .map(|op| op.map_operands(&local))
         .collect();
     Function {
-        name: format!("{}_part{index}", function.name),
-        doc: format!("Part {index} of {}.", function.name),
+        id: function.id.part(index as u32),
+        doc: format!("Part {index} of {}.", function.id),
         params,
         result: Ty::Array(live_out.len()),
         body,

@@ -5,18 +5,19 @@
 //! of the emitted WGSL, so the figures are those of the shipped code.
 
 use std::collections::HashMap;
-use std::fmt;
 
 use plotters::prelude::*;
 use serde::Serialize;
 
 use crate::backends;
-use crate::generate::{self, Request};
-use crate::ir::{Module, OpCount};
+use crate::bands::Bands;
+use crate::error::{Error, Result};
+use crate::generate::{self, Contents, Request};
+use crate::ir::{FunctionId, Module, Name, OpCount};
 use crate::methods::{self, Method};
 
 /// Published multiply counts of the factored general SH product (Snyder
-/// 2006), N = 2..9; see MATH.md, "Reference numbers".
+/// 2006), N = 2..9; see docs/math.md, "Reference numbers".
 pub const SNYDER_FACTORED_MULS: [(u32, u64); 8] = [
     (2, 20),
     (3, 120),
@@ -56,19 +57,6 @@ impl OpsRow {
         }
     }
 }
-
-/// A failure to generate, parse or count the code; always an internal error.
-#[derive(Debug, PartialEq, Eq)]
-pub struct OpsError(pub String);
-
-impl fmt::Display for OpsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-/// The name of the native that turns n into the angles eq11-rot takes.
-const ANGLES: &str = "normal_frame_angles";
 
 /// Binary add/sub/mul and `fma` expressions of each function of `module`, by
 /// name, with each callee's count added once per call. Calls are looked up in
@@ -117,8 +105,8 @@ pub fn naga_counts(module: &naga::Module) -> HashMap<String, OpCount> {
 /// Counts of every method of `methods` at every band count of `bands` that
 /// it supports, ordered by method then band count. `fuse_fma` counts the
 /// code generated with a·b + c fused. Band counts are generated in parallel.
-pub fn count(methods: &[Method], bands: &[u32], fuse_fma: bool) -> Result<Vec<OpsRow>, OpsError> {
-    let per_band: Vec<Result<Vec<OpsRow>, OpsError>> = std::thread::scope(|scope| {
+pub fn count(methods: &[Method], bands: &[Bands], fuse_fma: bool) -> Result<Vec<OpsRow>> {
+    let per_band: Vec<Result<Vec<OpsRow>>> = std::thread::scope(|scope| {
         let workers: Vec<_> = bands
             .iter()
             .map(|&n| scope.spawn(move || rows_at(n, methods, fuse_fma)))
@@ -140,11 +128,11 @@ pub fn count(methods: &[Method], bands: &[u32], fuse_fma: bool) -> Result<Vec<Op
 }
 
 /// The rows at `bands` of the methods of `methods` that support it.
-fn rows_at(bands: u32, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRow>, OpsError> {
+fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRow>> {
     let supported: Vec<Method> = methods
         .iter()
         .copied()
-        .filter(|m| bands <= m.max_bands())
+        .filter(|m| bands.get() <= m.max_bands())
         .collect();
     if supported.is_empty() {
         return Ok(Vec::new());
@@ -153,11 +141,11 @@ fn rows_at(bands: u32, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRow>
     Ok(supported
         .into_iter()
         .map(|method| {
-            let mut ops = counts[method.function_name()];
+            let mut ops = counts[&method.function().into()];
             if method == Method::Eq11Rot {
-                ops = ops + counts[ANGLES];
+                ops = ops + counts[&Name::NormalFrameAngles.into()];
             }
-            OpsRow::new(method, bands, ops)
+            OpsRow::new(method, bands.get(), ops)
         })
         .collect())
 }
@@ -165,27 +153,26 @@ fn rows_at(bands: u32, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRow>
 /// IR counts of the functions generated for `methods` at `bands`, after
 /// checking that naga counts the same in the emitted WGSL.
 fn checked_counts(
-    bands: u32,
+    bands: Bands,
     methods: &[Method],
     fuse_fma: bool,
-) -> Result<HashMap<String, OpCount>, OpsError> {
+) -> Result<HashMap<FunctionId, OpCount>> {
     let request = Request {
-        methods: methods.to_vec(),
         include: true,
         fuse_fma,
         command_line: "shgen ops".to_string(),
-        ..Request::new(bands)
+        ..Request::new(Contents::library(bands, methods)?)
     };
-    let fail = |e: &dyn fmt::Display| OpsError(format!("{bands} bands: {e}"));
-    let module: Module = generate::module(&request).map_err(|e| fail(&e))?;
-    let text = generate::wgsl(&request, &module).map_err(|e| fail(&e))?;
-    let (parsed, _) = backends::parse(&text).map_err(|e| fail(&e))?;
+    let fail = |e: Error| e.context(format!("{bands} bands"));
+    let module: Module = generate::module(&request);
+    let text = generate::wgsl(&request, &module).map_err(fail)?;
+    let (parsed, _) = backends::parse(&text).map_err(fail)?;
     let ir = OpCount::of_module(&module);
     let naga = naga_counts(&parsed);
     for (name, ir_count) in &ir {
         let emitted = format!("{}{name}", request.prefix);
         if naga.get(&emitted) != Some(ir_count) {
-            return Err(OpsError(format!(
+            return Err(Error::internal(format!(
                 "{bands} bands: {name} counts {ir_count:?} in the IR but {:?} in naga's parse of the WGSL",
                 naga.get(&emitted)
             )));
@@ -229,11 +216,13 @@ fn footer(rows: &[OpsRow]) -> Vec<String> {
     if rows.iter().any(|r| r.method == Method::Eq11Rot) {
         let angles = methods::normal_frame_angles().ops;
         lines.push(format!(
-            "eq11-rot: mul_cos_world(l, angles) plus {ANGLES}(n) ({} mul, {} add; inverseSqrt and selects not counted), the full cost from (L world, n) to T.",
+            "eq11-rot: {}(l, angles) plus {}(n) ({} mul, {} add; inverseSqrt and selects not counted), the full cost from (L world, n) to T.",
+            Name::MulCosWorld,
+            Name::NormalFrameAngles,
             angles.mul, angles.add
         ));
     }
-    lines.push("† Published anchor figures, not computed here, multiplies only (MATH.md): Snyder 2006, factored general SH product (published at N=3 and N=7; the rest by the same method); DirectXMath XMSHMultiply, defined for N=2..6.".to_string());
+    lines.push("† Published anchor figures, not computed here, multiplies only (docs/math.md): Snyder 2006, factored general SH product (published at N=3 and N=7; the rest by the same method); DirectXMath XMSHMultiply, defined for N=2..6.".to_string());
     lines
 }
 
@@ -334,9 +323,9 @@ pub fn json(rows: &[OpsRow]) -> String {
 /// A plot of total operations against band count on a logarithmic axis: one
 /// line per method and the anchors, with a legend. Zero totals, which a
 /// logarithmic axis cannot show, are left out.
-pub fn svg(rows: &[OpsRow]) -> Result<String, OpsError> {
+pub fn svg(rows: &[OpsRow]) -> Result<String> {
     let mut text = String::new();
-    draw(rows, &mut text).map_err(|e| OpsError(format!("cannot draw the plot: {e}")))?;
+    draw(rows, &mut text).map_err(|e| Error::internal(format!("cannot draw the plot: {e}")))?;
     Ok(text)
 }
 

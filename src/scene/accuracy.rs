@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use crate::bench::phong_zonal;
 use crate::brackets;
 use crate::exact::{coefficient_count, degree_order};
-use crate::ir::{Interpreter, Module};
+use crate::ir::{Interpreter, Module, Name};
 use crate::methods::{self, normal_frame_angles_f64};
 
 use super::description::{Frame, Scene};
@@ -60,7 +60,11 @@ impl Accuracy {
             module.add(methods::rotate_zxzxz(env_bands));
         }
         let interpreter = Interpreter::new(&module);
-        let eval = |d: [f64; 3]| interpreter.run("eval", &[d.to_vec()]).expect("eval runs");
+        let eval = |d: [f64; 3]| {
+            interpreter
+                .run(Name::Eval, &[d.to_vec()])
+                .expect("the interpreter runs the IR")
+        };
         let count = coefficient_count(max_bands);
         let env_count = scene.environment.len();
         // Y over the upper hemisphere, for the environment's reference.
@@ -159,8 +163,8 @@ impl Accuracy {
                             let channel: Vec<f64> =
                                 scene.environment.iter().map(|rgb| rgb[c]).collect();
                             interpreter
-                                .run("rotate_zxzxz", &[channel, angles.to_vec()])
-                                .expect("rotate_zxzxz runs")
+                                .run(Name::RotateZxzxz, &[channel, angles.to_vec()])
+                                .expect("the interpreter runs the IR")
                         })
                         .collect();
                     for (i, coefficient) in light.iter_mut().enumerate().take(env_count) {
@@ -322,14 +326,14 @@ mod tests {
         module.add(methods::rotate_zxzxz(bands));
         let interpreter = Interpreter::new(&module);
         let d = [0.48, -0.6, 0.64];
-        let world = interpreter.run("eval", &[d.to_vec()]).unwrap();
+        let world = interpreter.run(Name::Eval, &[d.to_vec()]).unwrap();
         for normal in fibonacci_sphere(7) {
             let angles = normal_frame_angles_f64(normal);
             let local = interpreter
-                .run("rotate_zxzxz", &[world.clone(), angles.to_vec()])
+                .run(Name::RotateZxzxz, &[world.clone(), angles.to_vec()])
                 .unwrap();
             let direct = interpreter
-                .run("eval", &[apply(&rotation_matrix(angles), d).to_vec()])
+                .run(Name::Eval, &[apply(&rotation_matrix(angles), d).to_vec()])
                 .unwrap();
             for (a, b) in local.iter().zip(&direct) {
                 assert!((a - b).abs() < 1e-12, "{a} vs {b} at {normal:?}");

@@ -2,19 +2,15 @@
 
 use serde::Serialize;
 
+use crate::bands::Bands;
+use crate::bench::{self, BandError};
+use crate::error::{Error, Result};
 use crate::methods::Method;
 use crate::methods::paths::{Path, Terms};
 
 use super::accuracy::Accuracy;
-use super::description::{Frame, Scene, SceneError, Target, Visibility};
+use super::description::{Frame, Scene, Target, Visibility};
 use super::measure;
-
-/// The expected RMSE at one band count.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct BandError {
-    pub bands: u32,
-    pub rmse: f64,
-}
 
 /// What to generate for a scene, and why.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -25,7 +21,7 @@ pub struct Decision {
     pub method_reason: &'static str,
     /// The terms of L_o the BRDF has.
     pub terms: Terms,
-    pub bands: u32,
+    pub bands: Bands,
     pub bands_reason: String,
     /// How `expected_rmse` was measured.
     pub measured_by: String,
@@ -110,11 +106,11 @@ pub fn terms(scene: &Scene) -> Terms {
 }
 
 /// Chooses the path, the method and the band count of `scene`.
-pub fn decide(scene: &Scene) -> Result<Decision, SceneError> {
+pub fn decide(scene: &Scene) -> Result<Decision> {
     let (path, path_reason) = choose_path(scene);
     let (method, method_reason) = choose_method(scene, path);
     let limit = path.max_bands(method);
-    let fail = |message: String| SceneError(format!("{}: {message}", scene.source.display()));
+    let fail = |message: String| Error::usage(format!("{}: {message}", scene.source.display()));
     let (bands, bands_reason, measured_by, expected_rmse) = match scene.target {
         Target::Bands(bands) => {
             if bands > limit {
@@ -123,7 +119,8 @@ pub fn decide(scene: &Scene) -> Result<Decision, SceneError> {
                     path.name()
                 )));
             }
-            let rmse = Accuracy::new(scene, bands).rmse(bands);
+            let bands = Bands::of(bands);
+            let rmse = Accuracy::new(scene, bands.get()).rmse(bands.get());
             (
                 bands,
                 "given by target.bands".to_string(),
@@ -141,15 +138,20 @@ pub fn decide(scene: &Scene) -> Result<Decision, SceneError> {
                     path.name()
                 )));
             }
+            let max_bands = Bands::of(max_bands);
             let (measured_by, tried) = match measure::bench_scene(scene) {
                 // What `shgen bench --scene` measures, so that it agrees.
-                Ok(bench_scene) => measure::with_bench(bench_scene, max_bands).map_err(fail)?,
+                Ok(bench_scene) => {
+                    let bands: Vec<Bands> = Bands::up_to(max_bands).collect();
+                    bench::band_errors(bench_scene, &bands)
+                        .map_err(|e| e.context(scene.source.display()))?
+                }
                 Err(_) => {
-                    let accuracy = Accuracy::new(scene, max_bands);
-                    let tried = (1..=max_bands)
+                    let accuracy = Accuracy::new(scene, max_bands.get());
+                    let tried = Bands::up_to(max_bands)
                         .map(|bands| BandError {
                             bands,
-                            rmse: accuracy.rmse(bands),
+                            rmse: accuracy.rmse(bands.get()),
                         })
                         .collect();
                     (Accuracy::DESCRIPTION.to_string(), tried)
@@ -273,7 +275,7 @@ mod tests {
             ..s
         };
         assert_eq!(
-            decide(&too_many).unwrap_err().0,
+            decide(&too_many).unwrap_err().message,
             "t.toml: target.bands must be 1 to 9 for the prt path, got 10"
         );
     }

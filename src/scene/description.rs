@@ -1,21 +1,12 @@
 //! The scene file (TOML, or JSON by extension) and its validation into a [`Scene`].
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
 use crate::backends::Lang;
-
-/// Why a scene file was rejected: one line, starting with the file name.
-#[derive(Debug, PartialEq, Eq)]
-pub struct SceneError(pub String);
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
+use crate::emit::DEFAULT_PREFIX;
+use crate::error::{Error, Result};
 
 /// The syntax of a scene file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -154,7 +145,7 @@ struct OutputsDescription {
 }
 
 fn default_prefix() -> String {
-    "sh_".to_string()
+    DEFAULT_PREFIX.to_string()
 }
 
 /// A sphere light seen from the shading points, which sit at the origin.
@@ -223,29 +214,29 @@ pub struct Scene {
 }
 
 /// Reads and validates the scene file at `path`.
-pub fn load(path: &Path) -> Result<Scene, SceneError> {
+pub fn load(path: &Path) -> Result<Scene> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError(format!("cannot read {}: {e}", path.display())))?;
+        .map_err(|e| Error::usage(format!("cannot read {}: {e}", path.display())))?;
     parse(&text, Format::of_path(path), path)
 }
 
 /// Parses and validates scene `text` that came from `source` (which locates
 /// the environment file and names the scene in messages).
-pub fn parse(text: &str, format: Format, source: &Path) -> Result<Scene, SceneError> {
+pub fn parse(text: &str, format: Format, source: &Path) -> Result<Scene> {
     let name = source.display();
     let description: Description = match format {
         Format::Toml => toml::from_str(text).map_err(|e| {
             let (line, column) = e
                 .span()
                 .map_or((1, 1), |span| line_column(text, span.start));
-            SceneError(format!("{name}:{line}:{column}: {}", one_line(e.message())))
+            Error::usage(format!("{name}:{line}:{column}: {}", one_line(e.message())))
         })?,
         Format::Json => serde_json::from_str(text).map_err(|e| {
             let message = e.to_string();
             let message = message
                 .rsplit_once(" at line ")
                 .map_or(message.as_str(), |(m, _)| m);
-            SceneError(format!(
+            Error::usage(format!(
                 "{name}:{}:{}: {}",
                 e.line(),
                 e.column(),
@@ -253,7 +244,7 @@ pub fn parse(text: &str, format: Format, source: &Path) -> Result<Scene, SceneEr
             ))
         })?,
     };
-    validate(description, source).map_err(|e| SceneError(format!("{name}: {e}")))
+    validate(description, source).map_err(|e| Error::usage(format!("{name}: {e}")))
 }
 
 /// 1-based line and column (in characters) of byte `offset` of `text`.
@@ -338,7 +329,8 @@ fn validate(d: Description, source: &Path) -> Result<Scene, String> {
 }
 
 fn spherical_light(light: &SphericalDescription, key: &str) -> Result<SphericalLight, String> {
-    if !(light.radius.is_finite() && light.radius > 0.0) {
+    within_f32(&[light.radius], &format!("{key}.radius"))?;
+    if light.radius <= 0.0 {
         return Err(format!(
             "{key}.radius must be positive, got {}",
             light.radius
@@ -347,6 +339,7 @@ fn spherical_light(light: &SphericalDescription, key: &str) -> Result<SphericalL
     non_negative(&light.radiance, &format!("{key}.radiance"))?;
     let (direction, sin_half_angle) = match (light.position, light.direction) {
         (Some(position), None) => {
+            within_f32(&position, &format!("{key}.position"))?;
             let distance = length(position);
             if distance.partial_cmp(&light.radius) != Some(std::cmp::Ordering::Greater) {
                 return Err(format!(
@@ -383,10 +376,11 @@ fn spherical_light(light: &SphericalDescription, key: &str) -> Result<SphericalL
 
 fn phong(p: PhongDescription) -> Result<Phong, String> {
     let [min, max] = p.exponent;
-    if !(min.is_finite() && min >= 1.0) {
+    within_f32(&p.exponent, "brdf.phong.exponent")?;
+    if min < 1.0 {
         return Err(format!("brdf.phong.exponent must be at least 1, got {min}"));
     }
-    if !(max.is_finite() && max >= min) {
+    if max < min {
         return Err(format!(
             "brdf.phong.exponent must be [min, max] with max ≥ min, got [{min}, {max}]"
         ));
@@ -410,7 +404,8 @@ fn target(t: &TargetDescription) -> Result<Target, String> {
     match (t.bands, t.max_rmse, t.max_bands) {
         (Some(bands), None, None) => Ok(Target::Bands(positive_bands(bands, "bands")?)),
         (None, Some(max_rmse), Some(max_bands)) => {
-            if !(max_rmse.is_finite() && max_rmse > 0.0) {
+            within_f32(&[max_rmse], "target.max_rmse")?;
+            if max_rmse <= 0.0 {
                 return Err(format!("target.max_rmse must be positive, got {max_rmse}"));
             }
             Ok(Target::MaxRmse {
@@ -470,9 +465,13 @@ fn environment(path: &Path) -> Result<Vec<[f64; 3]>, String> {
             coefficients.len()
         ));
     }
-    if coefficients.iter().flatten().any(|c| !c.is_finite()) {
+    if coefficients
+        .iter()
+        .flatten()
+        .any(|c| !(c.is_finite() && c.abs() <= f64::from(f32::MAX)))
+    {
         return Err(format!(
-            "environment {}: coefficients must be finite",
+            "environment {}: coefficients must be finite and within f32",
             path.display()
         ));
     }
@@ -483,7 +482,22 @@ fn length(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// Every value finite and within f32's range: the shaders take f32.
+fn within_f32(values: &[f64], key: &str) -> Result<(), String> {
+    match values
+        .iter()
+        .find(|v| !(v.is_finite() && v.abs() <= f64::from(f32::MAX)))
+    {
+        Some(v) => Err(format!(
+            "{key} must be finite and within f32 (at most {:e} in magnitude), got {v}",
+            f32::MAX
+        )),
+        None => Ok(()),
+    }
+}
+
 fn unit(v: [f64; 3], key: &str) -> Result<[f64; 3], String> {
+    within_f32(&v, key)?;
     let n = length(v);
     if !(n.is_finite() && n > 0.0) {
         return Err(format!("{key} must be a finite non-zero vector, got {v:?}"));
@@ -492,7 +506,8 @@ fn unit(v: [f64; 3], key: &str) -> Result<[f64; 3], String> {
 }
 
 fn non_negative(rgb: &[f64; 3], key: &str) -> Result<(), String> {
-    if rgb.iter().all(|c| c.is_finite() && *c >= 0.0) {
+    within_f32(rgb, key)?;
+    if rgb.iter().all(|c| *c >= 0.0) {
         Ok(())
     } else {
         Err(format!(
@@ -517,7 +532,7 @@ bands = 3
 languages = ["wgsl"]
 "#;
 
-    fn parse_toml(text: &str) -> Result<Scene, SceneError> {
+    fn parse_toml(text: &str) -> Result<Scene> {
         parse(text, Format::Toml, Path::new("s.toml"))
     }
 
@@ -525,7 +540,7 @@ languages = ["wgsl"]
     fn minimal_scene_parses_with_defaults() {
         let scene = parse_toml(MINIMAL).unwrap();
         assert_eq!(scene.target, Target::Bands(3));
-        assert_eq!(scene.outputs.prefix, "sh_");
+        assert_eq!(scene.outputs.prefix, DEFAULT_PREFIX);
         assert_eq!(scene.light_frame, Frame::World);
         assert_eq!(scene.dynamic, Dynamic::default());
     }
@@ -533,7 +548,7 @@ languages = ["wgsl"]
     #[test]
     fn unknown_key_gives_its_line_and_column() {
         let text = MINIMAL.replace("bands = 3", "bands = 3\ncolour = 1");
-        let error = parse_toml(&text).unwrap_err().0;
+        let error = parse_toml(&text).unwrap_err().message;
         assert!(
             error.starts_with("s.toml:9:1: unknown field `colour`"),
             "{error}"
@@ -550,7 +565,7 @@ languages = ["wgsl"]
     fn json_errors_have_line_and_column() {
         let error = parse("{\n  \"lights\": 3}", Format::Json, Path::new("s.json"))
             .unwrap_err()
-            .0;
+            .message;
         assert!(error.starts_with("s.json:2:"), "{error}");
         assert!(!error.contains(" at line "), "{error}");
     }
@@ -558,7 +573,46 @@ languages = ["wgsl"]
     #[test]
     fn contradicting_dynamic_visibility_is_rejected() {
         let text = format!("{MINIMAL}\n[dynamic]\nvisibility = true\n");
-        let error = parse_toml(&text).unwrap_err().0;
+        let error = parse_toml(&text).unwrap_err().message;
         assert!(error.contains("contradicts"), "{error}");
+    }
+
+    #[test]
+    fn numbers_beyond_f32_or_not_finite_are_refused_by_field() {
+        let spherical = |light: &str| {
+            MINIMAL.replace(
+                "directional = [{ direction = [0, 0, 1], radiance = [1, 1, 1] }]",
+                &format!("spherical = [{light}]"),
+            )
+        };
+        let cases = [
+            (
+                spherical("{ position = [nan, 0, 5], radius = 0.5, radiance = [1, 1, 1] }"),
+                "lights.spherical[0].position must be finite and within f32",
+            ),
+            (
+                spherical("{ position = [0, 0, 5], radius = 0.5, radiance = [1e39, 1, 1] }"),
+                "lights.spherical[0].radiance must be finite and within f32",
+            ),
+            (
+                spherical("{ direction = [0, 0, 1], radius = inf, radiance = [1, 1, 1] }"),
+                "lights.spherical[0].radius must be finite and within f32",
+            ),
+            (
+                MINIMAL.replace("radiance = [1, 1, 1]", "radiance = [1, -inf, 1]"),
+                "lights.directional[0].radiance must be finite and within f32",
+            ),
+            (
+                MINIMAL.replace("albedo = [0.5, 0.5, 0.5]", "albedo = [0.5, 1e300, 0.5]"),
+                "brdf.lambert.albedo must be finite and within f32",
+            ),
+        ];
+        for (text, reason) in cases {
+            let error = parse_toml(&text).unwrap_err().message;
+            assert!(error.contains(reason), "{error}");
+        }
+        // The largest f32 itself is accepted.
+        let largest = MINIMAL.replace("radiance = [1, 1, 1]", "radiance = [3.4028234e38, 1, 1]");
+        assert!(parse_toml(&largest).is_ok());
     }
 }

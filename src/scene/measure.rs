@@ -1,11 +1,10 @@
-//! The error of a scene measured by `shgen bench`: the built-in geometry
-//! under the scene's lights and BRDF, rendered on the GPU against the
-//! bench's 10,000-ray reference.
+//! A scene as `shgen bench` renders it: the built-in geometry under the
+//! scene's lights and BRDF, which [`bench::band_errors`] measures on the
+//! GPU against the bench's 10,000-ray reference.
 
-use crate::bench::{self, Light, Material, Options, Series, Sphere};
-use crate::methods::Method;
+use crate::bench::{self, Light, Material};
+use crate::error::{Error, Result};
 
-use super::decide::BandError;
 use super::description::{Frame, Scene};
 
 /// How far from the origin [`bench_scene`] puts a described light.
@@ -17,7 +16,7 @@ pub const LIGHT_DISTANCE: f64 = 20.0;
 /// direction with the radius that keeps its solid angle there. The spheres
 /// take the lowest, the geometric-mean and the highest Phong exponent, the
 /// ground the lowest.
-pub fn bench_scene(scene: &Scene) -> Result<bench::Scene, String> {
+pub fn bench_scene(scene: &Scene) -> Result<bench::Scene> {
     let name = scene.source.display().to_string();
     let unsupported = if !scene.directional.is_empty() {
         Some("directional lights")
@@ -31,16 +30,16 @@ pub fn bench_scene(scene: &Scene) -> Result<bench::Scene, String> {
         None
     };
     if let Some(what) = unsupported {
-        return Err(format!(
+        return Err(Error::usage(format!(
             "{name}: bench renders world-frame spherical lights only, the scene has {what}"
-        ));
+        )));
     }
     let specular = match &scene.phong {
         Some(p) if p.specular.iter().any(|&c| c != p.specular[0]) => {
-            return Err(format!(
+            return Err(Error::usage(format!(
                 "{name}: bench needs the same Phong specular in every channel, got {:?}",
                 p.specular
-            ));
+            )));
         }
         Some(p) => p.specular[0] as f32,
         None => 0.0,
@@ -69,46 +68,5 @@ pub fn bench_scene(scene: &Scene) -> Result<bench::Scene, String> {
             colour: l.radiance.map(|c| c as f32),
         })
         .collect();
-    let standard = bench::Scene::standard();
-    let spheres = standard
-        .spheres
-        .iter()
-        .zip(0..)
-        .map(|(s, material)| Sphere { material, ..*s })
-        .collect();
-    Ok(bench::Scene {
-        name,
-        spheres,
-        ground_material: 0,
-        lights,
-        materials,
-        ..standard
-    })
-}
-
-/// The RMSE of Eq. 11 (exact cosine, the error of the band limit alone) at
-/// 1..=`max_bands` bands, as `shgen bench --scene` reports it at its default
-/// size and seed, and a line saying so.
-pub fn with_bench(scene: bench::Scene, max_bands: u32) -> Result<(String, Vec<BandError>), String> {
-    let out = tempfile::tempdir().map_err(|e| format!("cannot make a bench folder: {e}"))?;
-    let options = Options {
-        bands: (1..=max_bands).collect(),
-        series: vec![Series::product(Method::Eq11Rot)],
-        out: out.path().to_path_buf(),
-        scene: Some(scene),
-        ..Options::default()
-    };
-    let (adapter, rows) = bench::errors(&options).map_err(|e| e.0)?;
-    let errors = rows
-        .into_iter()
-        .map(|row| BandError {
-            bands: row.bands,
-            rmse: row.rmse_x100 / 100.0,
-        })
-        .collect();
-    let how = format!(
-        "shgen bench --scene at {}×{}, seed {}, eq11-rot, on {}",
-        options.width, options.height, options.seed, adapter
-    );
-    Ok((how, errors))
+    Ok(bench::Scene::built_in_geometry(name, lights, materials))
 }

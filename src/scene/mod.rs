@@ -11,19 +11,18 @@ mod decide;
 mod description;
 mod measure;
 
-use std::collections::HashMap;
-
 use serde::Serialize;
 
-use crate::generate::{self, Request};
-use crate::ir::{Module, OpCount};
-use crate::methods::paths::SHADE;
+use crate::error::Result;
+use crate::generate::{self, Contents, Request};
+use crate::ir::{Module, Name, OpCount};
+use crate::methods::paths::Shading;
 
 pub use accuracy::Accuracy;
-pub use decide::{BandError, Decision, decide};
+pub use decide::{Decision, decide};
 pub use description::{
-    DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SceneError,
-    SphericalLight, Target, Visibility, load, parse,
+    DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SphericalLight,
+    Target, Visibility, load, parse,
 };
 pub use measure::bench_scene;
 
@@ -58,15 +57,19 @@ pub struct Report {
 
 /// The shader files of every requested language, then `report.md` and
 /// `report.json`, all in memory: nothing is written on error.
-pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, SceneError> {
+pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
     let decision = decide(scene)?;
-    let fail = |message: String| SceneError(format!("{}: {message}", scene.source.display()));
+    let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let prefix = &scene.outputs.prefix;
+    let shading = Shading::new(
+        decision.bands,
+        decision.path,
+        decision.method,
+        decision.terms,
+    )
+    .map_err(in_scene)?;
     let request = Request {
-        bands: decision.bands,
-        methods: decision.method.into_iter().collect(),
-        path: Some(decision.path),
-        terms: decision.terms,
+        contents: Contents::Path(shading),
         prefix: prefix.clone(),
         import_path: scene.outputs.import_path.clone(),
         include: scene.outputs.include,
@@ -74,14 +77,14 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, Scen
         fuse_fma: false,
         command_line: command_line.to_string(),
     };
-    let module = generate::module(&request).map_err(|e| fail(e.0))?;
+    let module = generate::module(&request);
     let stem = scene
         .source
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("scene");
     let languages = &scene.outputs.languages;
-    let outputs = generate::from_module(&request, &module, languages).map_err(|e| fail(e.0))?;
+    let outputs = generate::from_module(&request, &module, languages).map_err(in_scene)?;
     let mut artifacts: Vec<Artifact> = languages
         .iter()
         .zip(outputs)
@@ -106,22 +109,20 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>, Scen
 
 fn report(scene: &Scene, decision: Decision, module: &Module, shaders: &[Artifact]) -> Report {
     let prefix = &scene.outputs.prefix;
-    let counts: HashMap<String, OpCount> = OpCount::of_module(module);
-    let names = module
-        .natives
-        .iter()
-        .map(|n| &n.name)
-        .chain(module.functions.iter().map(|f| &f.name));
-    let (params, _) = module.signature(SHADE).expect("every scene has shade");
+    let counts = OpCount::of_module(module);
+    let (params, _) = module
+        .signature(Name::Shade)
+        .expect("every scene has its shading function");
     let params: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
     Report {
         scene: scene.source.display().to_string(),
         decision,
-        shading_function: format!("{prefix}{SHADE}({})", params.join(", ")),
-        functions: names
-            .map(|name| EmittedFunction {
-                name: format!("{prefix}{name}"),
-                ops: counts[name],
+        shading_function: format!("{prefix}{}({})", Name::Shade, params.join(", ")),
+        functions: module
+            .ids()
+            .map(|id| EmittedFunction {
+                name: format!("{prefix}{id}"),
+                ops: counts[&id],
             })
             .collect(),
         files: shaders.iter().map(|a| a.name.clone()).collect(),

@@ -1,16 +1,16 @@
-//! Inputs of the validation batches: for each kind of parameter, labelled
+//! Inputs of the validation batches: for each parameter [`Role`], labelled
 //! hard cases and a seeded random generator.
 //!
-//! Extension point: a new parameter kind (as `CapCosine`, `Exponent` and
-//! `Zonal` were) is one more [`ParamKind`] variant, its [`ParamKind::of`]
-//! rule, its hard cases and its random draw.
+//! Extension point: a new kind of parameter (as `CapCosine`, `Exponent` and
+//! `Zonal` were) is one more [`Role`] variant, given by the builder that
+//! declares the parameter, with its hard cases and its random draw here.
 
 use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::{Arc, Mutex};
 
 use crate::cache::{PerKey, shared};
-use crate::ir::{Interpreter, Param, Ty};
+use crate::ir::{Interpreter, Name, Role};
 use crate::methods::{self, normal_frame_angles_f64};
 
 /// Finite records per function, hard cases included.
@@ -33,126 +33,82 @@ impl Record {
     }
 }
 
-/// What a parameter means, which decides its inputs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ParamKind {
-    /// A unit direction or normal.
-    Direction,
-    /// (cos α, sin α, cos β, sin β) = `normal_frame_angles(n)` of a unit normal n.
-    FrameAngles,
-    /// SH coefficients at radiance scale, 1e-6 to 1e6.
-    Coefficients(usize),
-    /// Zonal coefficients z_l, one per band (`zh_rotate`'s `z`).
-    Zonal(usize),
-    /// A Phong exponent `s`, 1 to 10⁴.
-    Exponent,
-    /// cos α of a spherical cap, α from 10⁻³ to π/2.
-    CapCosine,
-    /// A weight in [0, 1] (albedo, specular).
-    Weight,
+/// Labelled hard cases for a parameter called `name` of role `role`.
+fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
+    match role {
+        Role::Direction => hard_directions()
+            .into_iter()
+            .map(|(label, d)| (format!("{name} {label}"), to_f32(&d)))
+            .collect(),
+        Role::FrameAngles => hard_directions()
+            .into_iter()
+            .map(|(label, n)| (format!("angles of normal {label}"), angles_of(n)))
+            .collect(),
+        Role::Sh { bands } => {
+            let mut cases = magnitudes(name, role.ty().components());
+            cases.extend(
+                grazing_caps(bands)
+                    .iter()
+                    .map(|(label, values)| (format!("{name} {label}"), to_f32(values))),
+            );
+            cases
+        }
+        Role::Zonal { bands } => {
+            let mut cases = magnitudes(name, role.ty().components());
+            cases.extend(
+                zonal_lobes(bands)
+                    .iter()
+                    .map(|(label, values)| (format!("{name} of {label}"), to_f32(values))),
+            );
+            cases
+        }
+        Role::Carried { count } => magnitudes(name, count),
+        Role::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
+            .iter()
+            .map(|&s: &f64| (format!("{name} = {s}"), vec![s as f32]))
+            .collect(),
+        Role::Weight => [0.0, 0.5, 1.0]
+            .iter()
+            .map(|&w: &f64| (format!("{name} = {w}"), vec![w as f32]))
+            .collect(),
+        Role::CapCosine => [1e-3, 1e-2, 0.1, 0.5, 1.0, FRAC_PI_2]
+            .iter()
+            .map(|&alpha: &f64| (format!("cap α = {alpha}"), vec![alpha.cos() as f32]))
+            .collect(),
+    }
 }
 
-impl ParamKind {
-    /// The kind of `param`, or `None` when no generator fits it.
-    pub fn of(param: &Param) -> Option<ParamKind> {
-        match (param.name.as_str(), param.ty) {
-            ("angles", Ty::Vec4) => Some(ParamKind::FrameAngles),
-            ("s", Ty::Scalar) => Some(ParamKind::Exponent),
-            ("cos_alpha", Ty::Scalar) => Some(ParamKind::CapCosine),
-            ("z", Ty::Array(n)) => Some(ParamKind::Zonal(n)),
-            (_, Ty::Scalar) => Some(ParamKind::Weight),
-            (_, Ty::Vec3) => Some(ParamKind::Direction),
-            (_, Ty::Array(n)) => Some(ParamKind::Coefficients(n)),
-            _ => None,
+/// A random value for a parameter called `name` of role `role`, and its label.
+fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32>) {
+    match role {
+        Role::Direction => (format!("random {name}"), to_f32(&random.direction())),
+        Role::FrameAngles => (
+            "angles of a random normal".to_string(),
+            angles_of(random.direction()),
+        ),
+        Role::Sh { .. } | Role::Zonal { .. } | Role::Carried { .. } => {
+            // Log-uniform over the radiance range; the label names the decade.
+            let exponent = random.uniform() * 12.0 - 6.0;
+            let scale = 10f64.powf(exponent);
+            let values: Vec<f64> = (0..role.ty().components())
+                .map(|_| random.signed() * scale)
+                .collect();
+            let label = format!("random {name}, magnitude ~1e{}", exponent.round());
+            (label, to_f32(&values))
         }
-    }
-
-    /// Labelled hard cases for a parameter called `name`.
-    fn hard_cases(self, name: &str) -> Vec<(String, Vec<f32>)> {
-        match self {
-            ParamKind::Direction => hard_directions()
-                .into_iter()
-                .map(|(label, d)| (format!("{name} {label}"), to_f32(&d)))
-                .collect(),
-            ParamKind::FrameAngles => hard_directions()
-                .into_iter()
-                .map(|(label, n)| (format!("angles of normal {label}"), angles_of(n)))
-                .collect(),
-            ParamKind::Coefficients(count) => {
-                let mut cases = magnitudes(name, count);
-                let bands = count.isqrt();
-                if bands * bands == count {
-                    cases.extend(
-                        grazing_caps(bands as u32)
-                            .iter()
-                            .map(|(label, values)| (format!("{name} {label}"), to_f32(values))),
-                    );
-                }
-                cases
-            }
-            ParamKind::Zonal(bands) => {
-                let mut cases = magnitudes(name, bands);
-                cases.extend(
-                    zonal_lobes(bands as u32)
-                        .iter()
-                        .map(|(label, values)| (format!("{name} of {label}"), to_f32(values))),
-                );
-                cases
-            }
-            ParamKind::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
-                .iter()
-                .map(|&s: &f64| (format!("{name} = {s}"), vec![s as f32]))
-                .collect(),
-            ParamKind::Weight => [0.0, 0.5, 1.0]
-                .iter()
-                .map(|&w: &f64| (format!("{name} = {w}"), vec![w as f32]))
-                .collect(),
-            ParamKind::CapCosine => [1e-3, 1e-2, 0.1, 0.5, 1.0, FRAC_PI_2]
-                .iter()
-                .map(|&alpha: &f64| (format!("cap α = {alpha}"), vec![alpha.cos() as f32]))
-                .collect(),
+        Role::Exponent => {
+            // Log-uniform from diffuse-like to mirror-like lobes.
+            let s = 10f64.powf(random.uniform() * 4.0);
+            (format!("random {name} ~{s:.0}"), vec![s as f32])
         }
-    }
-
-    /// A random value and its label.
-    fn random(self, name: &str, random: &mut Random) -> (String, Vec<f32>) {
-        match self {
-            ParamKind::Direction => (format!("random {name}"), to_f32(&random.direction())),
-            ParamKind::FrameAngles => (
-                "angles of a random normal".to_string(),
-                angles_of(random.direction()),
-            ),
-            ParamKind::Coefficients(count) | ParamKind::Zonal(count) => {
-                // Log-uniform over the radiance range; the label names the decade.
-                let exponent = random.uniform() * 12.0 - 6.0;
-                let scale = 10f64.powf(exponent);
-                let values: Vec<f64> = (0..count).map(|_| random.signed() * scale).collect();
-                let label = format!("random {name}, magnitude ~1e{}", exponent.round());
-                (label, to_f32(&values))
-            }
-            ParamKind::Exponent => {
-                // Log-uniform from diffuse-like to mirror-like lobes.
-                let s = 10f64.powf(random.uniform() * 4.0);
-                (format!("random {name} ~{s:.0}"), vec![s as f32])
-            }
-            ParamKind::Weight => (format!("random {name}"), vec![random.uniform() as f32]),
-            ParamKind::CapCosine => {
-                // Log-uniform from tiny lights to a hemisphere.
-                let alpha = 1e-3 * (FRAC_PI_2 / 1e-3).powf(random.uniform());
-                (
-                    format!("random cap α ~{alpha:.1e}"),
-                    vec![alpha.cos() as f32],
-                )
-            }
-        }
-    }
-
-    fn components(self) -> usize {
-        match self {
-            ParamKind::Direction => 3,
-            ParamKind::FrameAngles => 4,
-            ParamKind::Coefficients(n) | ParamKind::Zonal(n) => n,
-            ParamKind::Exponent | ParamKind::Weight | ParamKind::CapCosine => 1,
+        Role::Weight => (format!("random {name}"), vec![random.uniform() as f32]),
+        Role::CapCosine => {
+            // Log-uniform from tiny lights to a hemisphere.
+            let alpha = 1e-3 * (FRAC_PI_2 / 1e-3).powf(random.uniform());
+            (
+                format!("random cap α ~{alpha:.1e}"),
+                vec![alpha.cos() as f32],
+            )
         }
     }
 }
@@ -184,12 +140,18 @@ fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
     let module = methods::zonal_module(bands);
     let interpreter = Interpreter::new(&module);
     let caps = [1e-3, 0.1, 0.5, FRAC_PI_2].into_iter().map(|alpha: f64| {
-        let zonal = interpreter.run("cap_zh", &[vec![alpha.cos()]]);
-        (format!("cap α = {alpha}"), zonal.expect("cap_zh runs"))
+        let zonal = interpreter.run(Name::CapZh, &[vec![alpha.cos()]]);
+        (
+            format!("cap α = {alpha}"),
+            zonal.expect("the interpreter runs the IR"),
+        )
     });
     let lobes = [1.0, 100.0, 1e4].into_iter().map(|s: f64| {
-        let zonal = interpreter.run("phong_zh", &[vec![s]]);
-        (format!("Phong lobe s = {s}"), zonal.expect("phong_zh runs"))
+        let zonal = interpreter.run(Name::PhongZh, &[vec![s]]);
+        (
+            format!("Phong lobe s = {s}"),
+            zonal.expect("the interpreter runs the IR"),
+        )
     });
     caps.chain(lobes).collect()
 }
@@ -211,12 +173,12 @@ fn compute_grazing_caps(bands: u32) -> Vec<LabelledCoefficients> {
         .into_iter()
         .map(|(elevation, alpha): (f64, f64)| {
             let zonal = interpreter
-                .run("cap_zh", &[vec![alpha.cos()]])
-                .expect("cap_zh runs");
+                .run(Name::CapZh, &[vec![alpha.cos()]])
+                .expect("the interpreter runs the IR");
             let centre = vec![elevation.cos(), 0.0, elevation.sin()];
             let coefficients = interpreter
-                .run("zh_rotate", &[zonal, centre])
-                .expect("zh_rotate runs");
+                .run(Name::ZhRotate, &[zonal, centre])
+                .expect("the interpreter runs the IR");
             let label = format!("grazing cap α = {alpha} at {:.0}°", elevation.to_degrees());
             (label, coefficients)
         })
@@ -287,17 +249,17 @@ fn to_f32(values: &[f64]) -> Vec<f32> {
 /// The finite records of a function with `params`: each hard case of each
 /// parameter with the others random, then random records up to [`RECORDS`].
 /// Deterministic for a given `seed`.
-pub fn finite_records(kinds: &[(String, ParamKind)], seed: u64) -> Vec<Record> {
+pub fn finite_records(kinds: &[(String, Role)], seed: u64) -> Vec<Record> {
     let mut random = Random::new(seed);
     let draw = |random: &mut Random| -> Vec<(String, Vec<f32>)> {
         kinds
             .iter()
-            .map(|(name, kind)| kind.random(name, random))
+            .map(|(name, role)| random_value(*role, name, random))
             .collect()
     };
     let mut records = Vec::with_capacity(RECORDS);
     for (position, (name, kind)) in kinds.iter().enumerate() {
-        for (label, value) in kind.hard_cases(name) {
+        for (label, value) in hard_cases(*kind, name) {
             let mut args: Vec<Vec<f32>> = draw(&mut random).into_iter().map(|(_, v)| v).collect();
             args[position] = value;
             records.push(Record { label, args });
@@ -318,11 +280,11 @@ pub fn finite_records(kinds: &[(String, ParamKind)], seed: u64) -> Vec<Record> {
 
 /// Records with one NaN, +Inf or −Inf in the first or last component of
 /// one parameter, the rest random.
-pub fn non_finite_records(kinds: &[(String, ParamKind)], seed: u64) -> Vec<Record> {
+pub fn non_finite_records(kinds: &[(String, Role)], seed: u64) -> Vec<Record> {
     let mut random = Random::new(seed ^ 0x0dd);
     let mut records = Vec::new();
     for (position, (name, kind)) in kinds.iter().enumerate() {
-        let last = kind.components() - 1;
+        let last = kind.ty().components() - 1;
         let slots = if last == 0 { vec![0] } else { vec![0, last] };
         for component in slots {
             for (special, text) in [
@@ -332,7 +294,7 @@ pub fn non_finite_records(kinds: &[(String, ParamKind)], seed: u64) -> Vec<Recor
             ] {
                 let mut args: Vec<Vec<f32>> = kinds
                     .iter()
-                    .map(|(name, kind)| kind.random(name, &mut random).1)
+                    .map(|(name, role)| random_value(*role, name, &mut random).1)
                     .collect();
                 args[position][component] = special;
                 records.push(Record {
@@ -387,12 +349,7 @@ mod tests {
 
     #[test]
     fn caps_span_tiny_lights_to_the_hemisphere() {
-        let param = Param {
-            name: "cos_alpha".to_string(),
-            ty: Ty::Scalar,
-        };
-        assert_eq!(ParamKind::of(&param), Some(ParamKind::CapCosine));
-        let records = finite_records(&[("cos_alpha".to_string(), ParamKind::CapCosine)], 1);
+        let records = finite_records(&[("cos_alpha".to_string(), Role::CapCosine)], 1);
         let cosine = |label: &str| {
             records
                 .iter()
@@ -408,12 +365,7 @@ mod tests {
     #[test]
     fn zonal_vectors_get_zonal_lobes_even_when_their_length_is_a_square() {
         // 4 bands: z has 4 components, which would also be 2 bands of SH.
-        let z = Param {
-            name: "z".to_string(),
-            ty: Ty::Array(4),
-        };
-        assert_eq!(ParamKind::of(&z), Some(ParamKind::Zonal(4)));
-        let records = finite_records(&[("z".to_string(), ParamKind::Zonal(4))], 1);
+        let records = finite_records(&[("z".to_string(), Role::Zonal { bands: 4 })], 1);
         assert!(records.iter().all(|r| !r.label.contains("grazing")));
         let hemisphere = records
             .iter()
@@ -430,7 +382,7 @@ mod tests {
 
     #[test]
     fn grazing_caps_put_light_on_both_sides_of_the_horizon() {
-        let records = finite_records(&[("l".to_string(), ParamKind::Coefficients(16))], 1);
+        let records = finite_records(&[("l".to_string(), Role::Sh { bands: 4 })], 1);
         let cap = records
             .iter()
             .find(|r| r.label.contains("grazing cap α = 0.5"))
@@ -442,7 +394,7 @@ mod tests {
         let eval = Interpreter::new(&module);
         let radiance = |z: f64| {
             let y = eval
-                .run("eval", &[vec![(1.0 - z * z).sqrt(), 0.0, z]])
+                .run(Name::Eval, &[vec![(1.0 - z * z).sqrt(), 0.0, z]])
                 .unwrap();
             y.iter().zip(&l).map(|(a, b)| a * b).sum::<f64>()
         };

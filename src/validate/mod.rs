@@ -49,129 +49,81 @@ mod check;
 pub mod inputs;
 mod report;
 
-use std::fmt;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::bands::Bands;
 use crate::emit;
-use crate::generate::{self, Request};
-use crate::gpu::{AdapterChoice, Buffer, Gpu, GpuError, Job};
-use crate::ir::{Interpreter, Module, Param, Ty};
-use crate::methods::paths::Path;
+use crate::error::{Error, Result};
+use crate::generate::{self, Contents, Request};
+use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
+use crate::ir::{FunctionId, Interpreter, Module, Param, Role, Ty};
 use crate::methods::{self, Method};
 
 use check::{Errors, NonFinite};
-use inputs::{ParamKind, Record};
-
-/// Why validation could not run (as opposed to running and failing).
-#[derive(Debug)]
-pub enum ValidateError {
-    Gpu(GpuError),
-    Setup(String),
-}
-
-impl ValidateError {
-    /// Process exit code: 3 without an adapter, else 1.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            ValidateError::Gpu(e) => e.exit_code(),
-            ValidateError::Setup(_) => 1,
-        }
-    }
-}
-
-impl fmt::Display for ValidateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ValidateError::Gpu(e) => e.fmt(f),
-            ValidateError::Setup(message) => f.write_str(message),
-        }
-    }
-}
-
-impl From<GpuError> for ValidateError {
-    fn from(e: GpuError) -> Self {
-        ValidateError::Gpu(e)
-    }
-}
+use inputs::Record;
 
 /// A module under test at one band count, and the reference it must match.
 #[derive(Clone, Debug)]
 pub struct Subject {
-    pub bands: u32,
+    pub bands: Bands,
     /// The unoptimised library from the exact brackets: what each function means.
     pub reference: Module,
     /// What runs on the GPU; normally `generate::module`, which tests may mutate.
     pub tested: Module,
     /// Functions of `reference` not dispatched here: the subject of the
     /// methods at the same band count validates them.
-    pub skip: Vec<String>,
+    pub skip: Vec<FunctionId>,
 }
 
 impl Subject {
-    /// The library of `methods` at `bands`, and the module `shgen emit` makes of it.
-    pub fn new(bands: u32, methods: &[Method]) -> Result<Subject, ValidateError> {
-        let request = Request {
-            methods: methods.to_vec(),
-            ..Request::new(bands)
+    /// `contents`'s unoptimised module as the reference, and what `emit`
+    /// makes of that same module as the tested one. A path's subject skips
+    /// what the library of its method holds (eval, dot, triple, the
+    /// method's functions), which that library's subject covers: a 9-band
+    /// triple alone takes seconds to compile.
+    pub fn new(contents: Contents) -> Subject {
+        let skip = match &contents {
+            Contents::Path(shading) => {
+                methods::library_names(shading.bands().get(), shading.method().as_slice())
+                    .into_iter()
+                    .map(FunctionId::from)
+                    .collect()
+            }
+            Contents::Library { .. } => Vec::new(),
         };
-        Subject::of(&request, Vec::new())
+        let request = Request::new(contents);
+        let reference = generate::unoptimised(&request);
+        Subject {
+            bands: request.bands(),
+            tested: generate::optimised(&request, &reference),
+            reference,
+            skip,
+        }
     }
 
     /// The run-time zonal helpers at `bands`: `cap_zh` (caps from α = 10⁻³
     /// to π/2), `phong_zh` and `zh_rotate`, optimised and split as `emit` does.
-    pub fn zonal(bands: u32) -> Subject {
-        let reference = methods::zonal_module(bands);
-        let tested = generate::optimised(&Request::new(bands), &reference);
+    pub fn zonal(bands: Bands) -> Subject {
+        let reference = methods::zonal_module(bands.get());
+        let tested = generate::optimised(&Request::library(bands), &reference);
         Subject {
             bands,
             reference,
             tested,
-            // zh_rotate calls eval, which Subject::new validates.
-            skip: vec!["eval".to_string()],
+            // zh_rotate calls eval, which the library's subject validates.
+            skip: vec![crate::ir::Name::Eval.into()],
         }
-    }
-
-    /// The `shade` function of `path` with its default method, and what it
-    /// calls but the library of that method (eval, dot, triple, the method's
-    /// functions), which [`Subject::new`] covers: a 9-band triple alone takes
-    /// seconds to compile.
-    pub fn for_path(bands: u32, path: Path) -> Result<Subject, ValidateError> {
-        let request = Request {
-            methods: Vec::new(),
-            path: Some(path),
-            ..Request::new(bands)
-        };
-        let method = path
-            .resolve(bands, None)
-            .map_err(|e| ValidateError::Setup(e.0))?;
-        let skip = methods::library_names(bands, method.as_slice())
-            .into_iter()
-            .map(str::to_string)
-            .collect();
-        Subject::of(&request, skip)
-    }
-
-    /// `request`'s unoptimised module as the reference, and what `emit`
-    /// makes of that same module as the tested one.
-    fn of(request: &Request, skip: Vec<String>) -> Result<Subject, ValidateError> {
-        let reference = generate::unoptimised(request).map_err(|e| ValidateError::Setup(e.0))?;
-        Ok(Subject {
-            bands: request.bands,
-            tested: generate::optimised(request, &reference),
-            reference,
-            skip,
-        })
     }
 }
 
 /// The result of validating one function at one band count.
 #[derive(Clone, Debug, Serialize)]
 pub struct FunctionReport {
-    pub bands: u32,
+    pub bands: Bands,
     pub function: String,
     /// The method whose T this function computes, if any.
     pub method: Option<&'static str>,
@@ -211,7 +163,7 @@ pub struct Report {
 /// Wall time of one band count: generation, reference, GPU.
 #[derive(Clone, Debug, Serialize)]
 pub struct BandTime {
-    pub bands: u32,
+    pub bands: Bands,
     pub seconds: f64,
 }
 
@@ -220,7 +172,7 @@ pub use report::{TABLE_HEADER, table_line};
 /// One device per core on the adapter `choice` selects. lavapipe compiles
 /// the pipelines of one device one at a time, so [`validate`] compiles on
 /// several devices at once.
-pub fn open_devices(choice: &AdapterChoice) -> Result<Vec<Gpu>, GpuError> {
+pub fn open_devices(choice: &AdapterChoice) -> Result<Vec<Gpu>> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     (0..cores).map(|_| Gpu::new(choice)).collect()
 }
@@ -233,10 +185,10 @@ pub fn validate(
     gpus: &[Gpu],
     subject: &Subject,
     progress: &(dyn Fn(&FunctionReport) + Sync),
-) -> Result<Vec<FunctionReport>, ValidateError> {
+) -> Result<Vec<FunctionReport>> {
     let context = Context {
         subject,
-        request: Request::new(subject.bands),
+        request: Request::library(subject.bands),
         reference: Interpreter::new(&subject.reference),
         tested: Interpreter::new(&subject.tested),
     };
@@ -244,12 +196,12 @@ pub fn validate(
         .reference
         .signatures()
         .into_iter()
-        .filter(|(name, _, _)| !subject.skip.iter().any(|s| s == name))
+        .filter(|(id, _, _)| !subject.skip.contains(id))
         .collect();
     let mut order: Vec<usize> = (0..targets.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(statements(&subject.tested, targets[i].0)));
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<FunctionReport, ValidateError>>>> =
+    let results: Mutex<Vec<Option<Result<FunctionReport>>>> =
         Mutex::new((0..targets.len()).map(|_| None).collect());
     std::thread::scope(|scope| {
         for gpu in gpus {
@@ -268,7 +220,7 @@ pub fn validate(
         .into_inner()
         .expect("workers are done")
         .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err(ValidateError::Setup("no GPU device given".into()))))
+        .map(|r| r.unwrap_or_else(|| Err(Error::internal("no GPU device given"))))
         .collect()
 }
 
@@ -281,45 +233,31 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
-    /// Validates the function `index` of the reference, `(name, params, result)`.
+    /// Validates the function `index` of the reference, `(id, params, result)`.
     fn function(
         &self,
         gpu: &Gpu,
         index: usize,
-        (name, params, result): (&str, &[Param], Ty),
-    ) -> Result<FunctionReport, ValidateError> {
-        let kinds = params
-            .iter()
-            .map(|p| {
-                ParamKind::of(p)
-                    .map(|kind| (p.name.clone(), kind))
-                    .ok_or_else(|| {
-                        ValidateError::Setup(format!(
-                            "no input generator for parameter {}: {:?} of {name}",
-                            p.name, p.ty
-                        ))
-                    })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let seed = u64::from(self.subject.bands) << 32 | index as u64;
+        (name, params, result): (FunctionId, &[Param], Ty),
+    ) -> Result<FunctionReport> {
+        let kinds: Vec<(String, Role)> = params.iter().map(|p| (p.name.clone(), p.role)).collect();
+        let seed = u64::from(self.subject.bands.get()) << 32 | index as u64;
         let finite = inputs::finite_records(&kinds, seed);
         let non_finite = inputs::non_finite_records(&kinds, seed);
         let start = Instant::now();
         // The emitted WGSL of the function and its callees: the same text as
         // in the whole module, which each pipeline would otherwise parse again.
-        let wgsl = generate::wgsl(&self.request, &self.subject.tested.reachable_from(&[name]))
-            .map_err(|e| ValidateError::Setup(e.0))?;
+        let wgsl = generate::wgsl(&self.request, &self.subject.tested.reachable_from(&[name]))?;
         let kernel = emit::kernel_name(&self.request.prefix, name);
         let all: Vec<&Record> = finite.iter().chain(&non_finite).collect();
         let outputs = dispatch(gpu, &wgsl, &kernel, &all, result.components())?;
         let gpu_seconds = start.elapsed().as_secs_f64();
 
-        let run_error = |e: crate::ir::InterpretError| ValidateError::Setup(e.0);
         let mut errors = Errors::default();
         for (record, gpu_out) in finite.iter().zip(&outputs) {
             let args = record.args_f64();
-            let exact = self.reference.run_bounded(name, &args).map_err(run_error)?;
-            let bound = self.tested.run_bounded(name, &args).map_err(run_error)?;
+            let exact = self.reference.run_bounded(name, &args)?;
+            let bound = self.tested.run_bounded(name, &args)?;
             for ((&got, exact), bound) in gpu_out.iter().zip(&exact).zip(&bound) {
                 errors.add(&record.label, got, exact, bound);
             }
@@ -327,11 +265,8 @@ impl Context<'_> {
         let mut nan_check = NonFinite::default();
         for (record, gpu_out) in non_finite.iter().zip(&outputs[finite.len()..]) {
             let args = record.args_f64();
-            let ieee = self.tested.run(name, &args).map_err(run_error)?;
-            let folded = self
-                .tested
-                .run_folding_zero_products(name, &args)
-                .map_err(run_error)?;
+            let ieee = self.tested.run(name, &args)?;
+            let folded = self.tested.run_folding_zero_products(name, &args)?;
             nan_check.add(&record.label, gpu_out, &ieee, &folded);
         }
         Ok(FunctionReport {
@@ -339,7 +274,7 @@ impl Context<'_> {
             function: name.to_string(),
             method: Method::ALL
                 .iter()
-                .find(|m| m.function_name() == name)
+                .find(|m| name == m.function())
                 .map(|m| m.name()),
             records: finite.len(),
             components: errors.components,
@@ -363,7 +298,7 @@ impl Context<'_> {
 }
 
 /// Operations in `name` and everything it calls: a proxy for compile time.
-fn statements(module: &Module, name: &str) -> usize {
+fn statements(module: &Module, name: FunctionId) -> usize {
     module
         .reachable_from(&[name])
         .functions
@@ -379,7 +314,7 @@ fn dispatch(
     kernel: &str,
     records: &[&Record],
     outputs_per_record: usize,
-) -> Result<Vec<Vec<f32>>, ValidateError> {
+) -> Result<Vec<Vec<f32>>> {
     let input: Vec<u8> = records
         .iter()
         .flat_map(|r| r.args.iter().flatten())

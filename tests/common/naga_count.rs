@@ -43,11 +43,11 @@ pub fn assert_counts_agree(
     module: &shgen::ir::Module,
     parsed: &naga::Module,
     context: &str,
-) -> std::collections::HashMap<String, shgen::ir::OpCount> {
+) -> std::collections::HashMap<shgen::ir::FunctionId, shgen::ir::OpCount> {
     let ir = shgen::ir::OpCount::of_module(module);
     let naga = shgen::report::ops::naga_counts(parsed);
-    for (name, _, _) in module.signatures() {
-        assert_eq!(ir[name], naga[&format!("sh_{name}")], "{context} {name}");
+    for (id, _, _) in module.signatures() {
+        assert_eq!(ir[&id], naga[&format!("sh_{id}")], "{context} {id}");
     }
     ir
 }

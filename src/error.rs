@@ -1,0 +1,82 @@
+//! The one error type of shgen: a one-line message and a kind. The kind
+//! alone decides the process exit code, in [`ErrorKind::exit_code`].
+
+use std::fmt;
+
+/// What went wrong, as far as the caller can act on it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ErrorKind {
+    /// Bad arguments, options, files or scenes: the caller can fix the request.
+    Usage,
+    /// No GPU adapter, or none matching the requested name.
+    NoAdapter,
+    /// The device failed: creation, allocation, compilation, dispatch or read-back.
+    Device,
+    /// A bug in shgen: generated code that does not parse, a broken invariant.
+    Internal,
+}
+
+impl ErrorKind {
+    /// The process exit code of a failure of this kind: 2, 3, 1 and 1.
+    pub fn exit_code(self) -> i32 {
+        match self {
+            ErrorKind::Usage => 2,
+            ErrorKind::NoAdapter => 3,
+            ErrorKind::Device | ErrorKind::Internal => 1,
+        }
+    }
+}
+
+/// A failure with a one-line message.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Error {
+    pub kind: ErrorKind,
+    pub message: String,
+}
+
+/// shgen's results.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    pub fn new(kind: ErrorKind, message: impl Into<String>) -> Error {
+        let message = message.into();
+        debug_assert!(!message.contains('\n'), "one line: {message:?}");
+        Error { kind, message }
+    }
+
+    pub fn usage(message: impl Into<String>) -> Error {
+        Error::new(ErrorKind::Usage, message)
+    }
+
+    pub fn no_adapter(message: impl Into<String>) -> Error {
+        Error::new(ErrorKind::NoAdapter, message)
+    }
+
+    pub fn device(message: impl Into<String>) -> Error {
+        Error::new(ErrorKind::Device, message)
+    }
+
+    pub fn internal(message: impl Into<String>) -> Error {
+        Error::new(ErrorKind::Internal, message)
+    }
+
+    /// The same failure, its message after `context` and ": ".
+    pub fn context(self, context: impl fmt::Display) -> Error {
+        Error {
+            message: format!("{context}: {}", self.message),
+            ..self
+        }
+    }
+
+    pub fn exit_code(&self) -> i32 {
+        self.kind.exit_code()
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Error {}

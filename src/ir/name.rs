@@ -1,0 +1,123 @@
+//! Which function a [`Function`](super::Function), a [`Native`](super::Native)
+//! or a call means: an identity, not a string. Each function's text name is
+//! written here once; the emitter puts the prefix before it.
+
+use std::fmt;
+
+/// Every function shgen generates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Name {
+    /// Y_i(d).
+    Eval,
+    /// Σ a_i b_i (Eq. 4).
+    Dot,
+    /// √(4π)·t_0 (Eq. 9).
+    DiffuseFromProduct,
+    /// The truncated triple product (Eq. 5).
+    Triple,
+    /// Eq. 11: K·L in the normal frame.
+    MulCos,
+    /// The cosine projected around n, then the triple product.
+    MulCosEq5,
+    /// Eq. 10.
+    MulCosEq10,
+    /// Eq. 10 with l_j < 3.
+    MulCosEq10L3,
+    /// zxzxz rotation of a world-frame SH vector into the normal frame.
+    RotateZxzxz,
+    /// Eq. 11 for a world-frame L.
+    MulCosWorld,
+    /// The angles of the rotation that takes n to +z (a native).
+    NormalFrameAngles,
+    /// A direction rotated into the normal frame.
+    RotateDirection,
+    /// The ZH of a spherical cap.
+    CapZh,
+    /// The ZH of a normalised Phong lobe.
+    PhongZh,
+    /// A zonal vector rotated to a direction.
+    ZhRotate,
+    /// E(n) from world-frame L.
+    Irradiance,
+    /// Row 0 of K: the diffuse term in the normal frame.
+    DiffuseLocal,
+    /// The one top-level function of a path's module.
+    Shade,
+}
+
+impl Name {
+    /// The name in shader code, before the prefix.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Name::Eval => "eval",
+            Name::Dot => "dot",
+            Name::DiffuseFromProduct => "diffuse_from_product",
+            Name::Triple => "triple",
+            Name::MulCos => "mul_cos",
+            Name::MulCosEq5 => "mul_cos_eq5",
+            Name::MulCosEq10 => "mul_cos_eq10",
+            Name::MulCosEq10L3 => "mul_cos_eq10_l3",
+            Name::RotateZxzxz => "rotate_zxzxz",
+            Name::MulCosWorld => "mul_cos_world",
+            Name::NormalFrameAngles => "normal_frame_angles",
+            Name::RotateDirection => "rotate_direction",
+            Name::CapZh => "cap_zh",
+            Name::PhongZh => "phong_zh",
+            Name::ZhRotate => "zh_rotate",
+            Name::Irradiance => "irradiance",
+            Name::DiffuseLocal => "diffuse_local",
+            Name::Shade => "shade",
+        }
+    }
+}
+
+impl fmt::Display for Name {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A function of a module: a generated function whole, or one part of it
+/// cut by `passes::split`. Parts get no batch kernel of their own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct FunctionId {
+    pub name: Name,
+    /// Which part, for the pieces of a split function.
+    pub part: Option<u32>,
+}
+
+impl FunctionId {
+    /// Part `index` of `self`.
+    pub fn part(self, index: u32) -> FunctionId {
+        debug_assert!(self.part.is_none(), "parts are not split again");
+        FunctionId {
+            part: Some(index),
+            ..self
+        }
+    }
+
+    pub fn is_part(self) -> bool {
+        self.part.is_some()
+    }
+}
+
+impl From<Name> for FunctionId {
+    fn from(name: Name) -> FunctionId {
+        FunctionId { name, part: None }
+    }
+}
+
+impl PartialEq<Name> for FunctionId {
+    fn eq(&self, name: &Name) -> bool {
+        self.part.is_none() && self.name == *name
+    }
+}
+
+impl fmt::Display for FunctionId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.part {
+            None => write!(f, "{}", self.name),
+            Some(index) => write!(f, "{}_part{index}", self.name),
+        }
+    }
+}
