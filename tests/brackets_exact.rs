@@ -1,4 +1,4 @@
-//! The exact brackets against the reference numbers of MATH.md, and the
+//! The exact brackets against the reference numbers of docs/math.md, and the
 //! exact identities they must satisfy.
 
 use num_bigint::BigInt;
@@ -11,7 +11,7 @@ fn rational(n: i64, d: i64) -> BigRational {
 }
 
 #[test]
-fn gaunt_non_zero_counts_match_math_md() {
+fn gaunt_non_zero_counts_match_the_documented_values() {
     let expected = [10, 83, 353, 1158, 2907, 6460, 12868, 23621];
     for (bands, want) in (2..=9).zip(expected) {
         assert_eq!(brackets::gaunt(bands).len(), want, "bands {bands}");
@@ -19,7 +19,7 @@ fn gaunt_non_zero_counts_match_math_md() {
 }
 
 #[test]
-fn cosine_matrix_non_zero_counts_match_math_md() {
+fn cosine_matrix_non_zero_counts_match_the_documented_values() {
     let expected = [6, 19, 42, 77, 126, 191, 274, 377];
     for (bands, want) in (2..=9).zip(expected) {
         assert_eq!(
@@ -31,7 +31,7 @@ fn cosine_matrix_non_zero_counts_match_math_md() {
 }
 
 #[test]
-fn cosine_matrix_at_three_bands_matches_math_md() {
+fn cosine_matrix_at_three_bands_matches_the_documented_values() {
     let expected: &[((usize, usize), f64)] = &[
         ((0, 0), 0.25),
         ((0, 2), 0.2886751),
@@ -80,7 +80,7 @@ fn cosine_matrix_at_three_bands_matches_math_md() {
 }
 
 #[test]
-fn clamped_cosine_zonal_coefficients_match_math_md() {
+fn clamped_cosine_zonal_coefficients_match_the_documented_values() {
     let expected = [
         0.886227, 1.023327, 0.495416, 0.0, -0.110778, 0.0, 0.049927, 0.0, -0.028547,
     ];

@@ -85,7 +85,7 @@ fn zonal_table(bands: u32) -> Table {
     }
 }
 
-/// Non-zeros of Γ and K at bands 1..=9: MATH.md's counts, with 1 for one band.
+/// Non-zeros of Γ and K at bands 1..=9: the counts of docs/math.md, with 1 for one band.
 const GAUNT_COUNTS: [usize; 9] = [1, 10, 83, 353, 1158, 2907, 6460, 12868, 23621];
 const COSINE_MATRIX_COUNTS: [usize; 9] = [1, 6, 19, 42, 77, 126, 191, 274, 377];
 
@@ -150,7 +150,7 @@ fn convolution_factors_match_reference() {
 }
 
 #[test]
-fn reference_cosine_matrix_at_three_bands_matches_math_md() {
+fn reference_cosine_matrix_at_three_bands_matches_the_documented_values() {
     let expected: &[((usize, usize), f64)] = &[
         ((0, 0), 0.25),
         ((0, 2), 0.2886751),
@@ -189,7 +189,7 @@ fn reference_cosine_matrix_at_three_bands_matches_math_md() {
 }
 
 #[test]
-fn reference_zonal_coefficients_match_math_md() {
+fn reference_zonal_coefficients_match_the_documented_values() {
     let expected = [
         0.886227, 1.023327, 0.495416, 0.0, -0.110778, 0.0, 0.049927, 0.0, -0.028547,
     ];
@@ -202,7 +202,7 @@ fn reference_zonal_coefficients_match_math_md() {
     }
 }
 
-/// Â_l against MATH.md's closed form for the clamped cosine.
+/// Â_l against the closed form of docs/math.md for the clamped cosine.
 #[test]
 fn reference_convolution_factors_follow_the_closed_form() {
     for l in 0..16u32 {
@@ -226,7 +226,7 @@ fn reference_convolution_factors_follow_the_closed_form() {
 }
 
 #[test]
-fn sh_matches_math_md_check_values() {
+fn sh_matches_the_documented_values_check_values() {
     let d = [0.48, -0.6, 0.64];
     let [x, y, z] = d;
     let wanted = [

@@ -46,7 +46,7 @@ fn double_factorial(n: i64) -> BigInt {
     acc
 }
 
-/// (1/π) ∫ x^a y^b z^c dω, by the closed forms of MATH.md.
+/// (1/π) ∫ x^a y^b z^c dω, by the closed forms of docs/math.md, "Exactness".
 pub fn monomial_integral(a: u32, b: u32, c: u32, domain: Domain) -> BigRational {
     let df = |n: u32| double_factorial(n as i64 - 1);
     match domain {

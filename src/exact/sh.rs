@@ -1,4 +1,4 @@
-//! Exact real spherical harmonics in the convention of MATH.md: ACN order,
+//! Exact real spherical harmonics in the convention of docs/math.md ("Conventions"): ACN order,
 //! orthonormal, Condon–Shortley phase.
 //!
 //! Y_lm = √(q/π) · A_m(x, y) · Q_lm(z), where A_m is Re (x+iy)^m for m > 0,

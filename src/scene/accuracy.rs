@@ -305,7 +305,7 @@ fn legendre(n: u32, x: f64) -> Vec<f64> {
     p
 }
 
-/// z_l of a unit-radiance spherical cap about +z with cos α = `cos_alpha` (MATH.md).
+/// z_l of a unit-radiance spherical cap about +z with cos α = `cos_alpha` (docs/math.md, "Spherical cap").
 fn cap_zonal(l: u32, cos_alpha: f64) -> f64 {
     if l == 0 {
         return PI.sqrt() * (1.0 - cos_alpha);

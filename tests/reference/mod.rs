@@ -2,7 +2,7 @@
 //! spherical harmonics by stable recurrences and integrals by Gauss–Legendre
 //! × uniform-φ quadrature. Only the ACN indexing comes from the crate.
 //!
-//! Directions are unit vectors; the convention is MATH.md's (real,
+//! Directions are unit vectors; the convention is that of docs/math.md (real,
 //! orthonormal, Condon–Shortley phase, ACN order).
 
 // Each test crate that includes this module uses only part of it.
