@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 use shgen::backends::{Lang, Output};
 use shgen::bands::Bands;
-use shgen::generate::{Request, generate};
+use shgen::generate::{Contents, Request, generate};
+use shgen::methods::Method;
 use shgen::methods::paths::Path;
 
 /// The committed files: (path under generated/, request, language).
@@ -16,7 +17,8 @@ fn golden_files() -> Vec<(PathBuf, Request, Lang)> {
     let mut files = Vec::new();
     for bands in 2..=9 {
         for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
-            let mut request = Request::library(Bands::of(bands));
+            let contents = Contents::library(Bands::of(bands), &Method::DEFAULT).unwrap();
+            let mut request = Request::new(contents);
             request.include = true;
             request.command_line = format!("shgen emit --bands {bands} --lang {dir} --include");
             let path = PathBuf::from(format!("{dir}/sh{bands}.{}", lang.file_extension()));

@@ -615,7 +615,7 @@ fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
         &Request {
             include: true,
             command_line: "shgen emit --bands 3 --include".to_string(),
-            ..Request::library(Bands::of(3))
+            ..Request::new(Contents::library(Bands::of(3), &Method::DEFAULT).unwrap())
         },
         Lang::Wgsl,
     )

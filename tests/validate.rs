@@ -68,9 +68,14 @@ fn every_function_passes_at_one_to_nine_bands() {
         let band_start = Instant::now();
         let subject = library_subject(bands, &Method::ALL);
         let reports = run(&subject);
-        let expected_functions =
-            subject.reference.natives.len() + subject.reference.functions.len();
+        let expected_functions = subject
+            .reference
+            .ids()
+            .filter(|id| !subject.skip.contains(id))
+            .count();
         assert_eq!(reports.len(), expected_functions, "{bands} bands");
+        // The light composites, held to today's per-channel magenta path.
+        report(&reports, Name::ShadeEnvironment);
         for r in &reports {
             assert!(r.pass, "{bands} bands: {r:#?}");
             assert!(r.records >= shgen::validate::inputs::RECORDS);
@@ -122,10 +127,10 @@ fn a_path_shade_catches_a_constant_of_its_product_off_by_one_part_in_ten_thousan
     // The path subject leaves mul_cos to the method subject: shade alone must
     // fail. Beyond these band counts the bound of shade, γ_n·M over its
     // longest chain of roundings, no longer resolves 1e-4 of one term
-    // (error/tolerance 0.85 for magenta at 9 bands, 0.55 for general at 5),
+    // (error/tolerance 0.62 for magenta at 7 bands),
     // and a_constant_off_by_one_part_in_ten_thousand_fails covers mul_cos.
-    for (path, bands) in [(Path::Magenta, [3, 5, 7]), (Path::General, [2, 3, 4])] {
-        for bands in bands {
+    for (path, bands) in [(Path::Magenta, &[3, 5][..]), (Path::General, &[2, 3, 4])] {
+        for &bands in bands {
             let mut subject = path_subject(bands, path);
             assert!(subject.skip.contains(&Name::MulCos.into()));
             perturb_first_constant(&mut subject.tested);
@@ -279,7 +284,8 @@ fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
 fn the_reference_is_the_projection_of_radiance_times_cosine_and_the_gaunt_sum() {
     let bands = 4;
     let n = (bands * bands) as usize;
-    let interpreter = Interpreter::new(&library_subject(bands, &[Method::Eq11]).reference);
+    let interpreter =
+        Interpreter::new(&library_subject(bands, &[Method::Eq5, Method::Eq11]).reference);
     let l: Vec<f64> = (0..n)
         .map(|i| ((i * 7 + 3) % 11) as f64 / 5.0 - 1.0)
         .collect();
@@ -344,9 +350,15 @@ fn the_command_writes_json_and_markdown_and_exits_zero() {
     assert!(!json["adapter"].as_str().unwrap().is_empty());
     assert_eq!(json["pass"], true);
     let functions = json["functions"].as_array().unwrap();
-    // The 11 functions of the library and the 3 zonal helpers.
-    assert_eq!(functions.len(), 14);
-    assert!(functions.iter().any(|f| f["function"] == "cap_zh [zonal]"));
+    // The 11 functions of the library, and with eq11-rot the ZH helpers,
+    // the light-list functions and their composites.
+    assert_eq!(functions.len(), 23);
+    assert!(functions.iter().any(|f| f["function"] == "cap_zh"));
+    assert!(
+        functions
+            .iter()
+            .any(|f| f["function"] == "shade_environment")
+    );
     for f in functions {
         assert_eq!(f["bands"], 3);
         assert_eq!(f["pass"], true, "{f}");

@@ -39,131 +39,248 @@ float sh_diffuse_from_product(float t[4]) {
     return v0_2;
 }
 
-float[4] sh_triple(float a_1[4], float b_1[4]) {
-    float v0_3 = (a_1[0] * b_1[0]);
-    float v1_2 = (v0_3 * 0.2820948);
-    float v2_2 = (a_1[0] * b_1[1]);
-    float v3_1 = (a_1[1] * b_1[0]);
-    float v4_1 = (v2_2 + v3_1);
-    float v5_1 = (v4_1 * 0.2820948);
-    float v6_1 = (a_1[0] * b_1[2]);
-    float v7_ = (a_1[2] * b_1[0]);
-    float v8_ = (v6_1 + v7_);
-    float v9_ = (v8_ * 0.2820948);
-    float v10_ = (a_1[0] * b_1[3]);
-    float v11_ = (a_1[3] * b_1[0]);
-    float v12_ = (v10_ + v11_);
-    float v13_ = (v12_ * 0.2820948);
-    float v14_ = (a_1[1] * b_1[1]);
-    float v15_ = (v14_ * 0.2820948);
-    float v16_ = (v1_2 + v15_);
-    float v17_ = (a_1[2] * b_1[2]);
-    float v18_ = (v17_ * 0.2820948);
-    float v19_ = (v16_ + v18_);
-    float v20_ = (a_1[3] * b_1[3]);
-    float v21_ = (v20_ * 0.2820948);
-    float v22_ = (v19_ + v21_);
-    return float[4](v22_, v5_1, v9_, v13_);
+float[4] sh_mul_cos(float l[4]) {
+    float v0_3 = (l[0] * 0.25);
+    float v1_2 = (l[2] * 0.28867513);
+    float v2_2 = (v0_3 + v1_2);
+    float v3_1 = (l[1] * 0.1875);
+    float v4_1 = (l[0] * 0.28867513);
+    float v5_1 = (l[2] * 0.375);
+    float v6_1 = (v4_1 + v5_1);
+    float v7_ = (l[3] * 0.1875);
+    return float[4](v2_2, v3_1, v6_1, v7_);
 }
 
-float[4] sh_mul_cos_eq5_(float l[4], vec3 n_1) {
-    float v0_4 = (n_1.y * -1.0233268);
-    float v1_3 = (n_1.z * 1.0233268);
-    float v2_3 = (n_1.x * -1.0233268);
-    float _e13[4] = sh_triple(l, float[4](0.88622695, v0_4, v1_3, v2_3));
-    return _e13;
+float[4] sh_rotate_zxzxz(float l_1[4], vec4 angles) {
+    float v0_4 = (l_1[3] * angles.x);
+    float v1_3 = (l_1[1] * angles.y);
+    float v2_3 = (l_1[3] * angles.y);
+    float v3_2 = (l_1[1] * angles.x);
+    float v4_2 = (v0_4 - v1_3);
+    float v5_2 = (v2_3 + v3_2);
+    float v6_2 = (v4_2 * angles.z);
+    float v7_1 = (l_1[2] * angles.w);
+    float v8_ = (v4_2 * angles.w);
+    float v9_ = (l_1[2] * angles.z);
+    float v10_ = (v6_2 - v7_1);
+    float v11_ = (v8_ + v9_);
+    return float[4](l_1[0], v5_2, v11_, v10_);
 }
 
-float[4] sh_mul_cos_eq10_(float l_1[4], vec3 n_2) {
-    float v0_5 = (n_2.z * 0.48860252);
-    float v1_4 = (-0.48860252 * n_2.x);
-    float v2_4 = (-0.48860252 * n_2.y);
-    float v3_2 = (l_1[0] * 0.25);
-    float v4_2 = (l_1[0] * v2_4);
-    float v5_2 = (v4_2 * 0.5908179);
-    float v6_2 = (l_1[0] * v0_5);
-    float v7_1 = (v6_2 * 0.5908179);
-    float v8_1 = (l_1[0] * v1_4);
-    float v9_1 = (v8_1 * 0.5908179);
-    float v10_1 = (l_1[1] * 0.25);
-    float v11_1 = (v5_2 + v10_1);
-    float v12_1 = (l_1[1] * v2_4);
-    float v13_1 = (v12_1 * 0.5908179);
-    float v14_1 = (v3_2 + v13_1);
-    float v15_1 = (l_1[2] * 0.25);
-    float v16_1 = (v7_1 + v15_1);
-    float v17_1 = (l_1[2] * v0_5);
-    float v18_1 = (v17_1 * 0.5908179);
-    float v19_1 = (v14_1 + v18_1);
-    float v20_1 = (l_1[3] * 0.25);
-    float v21_1 = (v9_1 + v20_1);
-    float v22_1 = (l_1[3] * v1_4);
-    float v23_ = (v22_1 * 0.5908179);
-    float v24_ = (v19_1 + v23_);
-    return float[4](v24_, v11_1, v16_1, v21_1);
-}
-
-float[4] sh_mul_cos_eq10_l3_(float l_2[4], vec3 n_3) {
-    float v0_6 = (n_3.z * 0.48860252);
-    float v1_5 = (-0.48860252 * n_3.x);
-    float v2_5 = (-0.48860252 * n_3.y);
-    float v3_3 = (l_2[0] * 0.25);
-    float v4_3 = (l_2[0] * v2_5);
-    float v5_3 = (v4_3 * 0.5908179);
-    float v6_3 = (l_2[0] * v0_6);
-    float v7_2 = (v6_3 * 0.5908179);
-    float v8_2 = (l_2[0] * v1_5);
-    float v9_2 = (v8_2 * 0.5908179);
-    float v10_2 = (l_2[1] * 0.25);
-    float v11_2 = (v5_3 + v10_2);
-    float v12_2 = (l_2[1] * v2_5);
-    float v13_2 = (v12_2 * 0.5908179);
-    float v14_2 = (v3_3 + v13_2);
-    float v15_2 = (l_2[2] * 0.25);
-    float v16_2 = (v7_2 + v15_2);
-    float v17_2 = (l_2[2] * v0_6);
-    float v18_2 = (v17_2 * 0.5908179);
-    float v19_2 = (v14_2 + v18_2);
-    float v20_2 = (l_2[3] * 0.25);
-    float v21_2 = (v9_2 + v20_2);
-    float v22_2 = (l_2[3] * v1_5);
-    float v23_1 = (v22_2 * 0.5908179);
-    float v24_1 = (v19_2 + v23_1);
-    return float[4](v24_1, v11_2, v16_2, v21_2);
-}
-
-float[4] sh_mul_cos(float l_3[4]) {
-    float v0_7 = (l_3[0] * 0.25);
-    float v1_6 = (l_3[2] * 0.28867513);
-    float v2_6 = (v0_7 + v1_6);
-    float v3_4 = (l_3[1] * 0.1875);
-    float v4_4 = (l_3[0] * 0.28867513);
-    float v5_4 = (l_3[2] * 0.375);
-    float v6_4 = (v4_4 + v5_4);
-    float v7_3 = (l_3[3] * 0.1875);
-    return float[4](v2_6, v3_4, v6_4, v7_3);
-}
-
-float[4] sh_rotate_zxzxz(float l_4[4], vec4 angles) {
-    float v0_8 = (l_4[3] * angles.x);
-    float v1_7 = (l_4[1] * angles.y);
-    float v2_7 = (l_4[3] * angles.y);
-    float v3_5 = (l_4[1] * angles.x);
-    float v4_5 = (v0_8 - v1_7);
-    float v5_5 = (v2_7 + v3_5);
-    float v6_5 = (v4_5 * angles.z);
-    float v7_4 = (l_4[2] * angles.w);
-    float v8_3 = (v4_5 * angles.w);
-    float v9_3 = (l_4[2] * angles.z);
-    float v10_3 = (v6_5 - v7_4);
-    float v11_3 = (v8_3 + v9_3);
-    return float[4](l_4[0], v5_5, v11_3, v10_3);
-}
-
-float[4] sh_mul_cos_world(float l_5[4], vec4 angles_1) {
-    float _e2[4] = sh_rotate_zxzxz(l_5, angles_1);
+float[4] sh_mul_cos_world(float l_2[4], vec4 angles_1) {
+    float _e2[4] = sh_rotate_zxzxz(l_2, angles_1);
     float _e3[4] = sh_mul_cos(_e2);
     return _e3;
+}
+
+vec3 sh_rotate_direction(vec3 d_1, vec4 angles_2) {
+    float v0_5 = (angles_2.x * d_1.x);
+    float v1_4 = (angles_2.y * d_1.y);
+    float v2_4 = (angles_2.y * d_1.x);
+    float v3_3 = (angles_2.x * d_1.y);
+    float v4_3 = (v0_5 - v1_4);
+    float v5_3 = (v2_4 + v3_3);
+    float v6_3 = (angles_2.z * d_1.z);
+    float v7_2 = (angles_2.w * v4_3);
+    float v8_1 = (angles_2.w * d_1.z);
+    float v9_1 = (angles_2.z * v4_3);
+    float v10_1 = (v6_3 - v7_2);
+    float v11_1 = (v8_1 + v9_1);
+    return vec3(v11_1, v5_3, v10_1);
+}
+
+float[2] sh_cap_zh(float cos_alpha) {
+    float v0_6 = (1.0 - cos_alpha);
+    float v1_5 = (1.0 + cos_alpha);
+    float v2_5 = (v0_6 * v1_5);
+    float v3_4 = (v0_6 * 1.7724539);
+    float v4_4 = (v2_5 * 1.5349901);
+    return float[2](v3_4, v4_4);
+}
+
+float[2] sh_phong_zh(float s) {
+    float v0_7 = (s + 1.0);
+    float v1_6 = (s + 2.0);
+    float v2_6 = (v0_7 / v1_6);
+    float v3_5 = (v2_6 * 0.48860252);
+    return float[2](0.2820948, v3_5);
+}
+
+float[4] sh_zh_rotate(float z[2], vec3 d_2) {
+    float _e2[4] = sh_eval(d_2);
+    float v1_7 = (z[1] * 2.0466535);
+    float v2_7 = (v1_7 * _e2[1]);
+    float v3_6 = (v1_7 * _e2[2]);
+    float v4_5 = (v1_7 * _e2[3]);
+    return float[4](z[0], v2_7, v3_6, v4_5);
+}
+
+float[4] sh_rotate_to_world(float l_3[4], vec4 angles_3) {
+    float v0_8 = (l_3[3] * angles_3.z);
+    float v1_8 = (l_3[2] * angles_3.w);
+    float v2_8 = (l_3[3] * angles_3.w);
+    float v3_7 = (l_3[2] * angles_3.z);
+    float v4_6 = (v0_8 + v1_8);
+    float v5_4 = (v3_7 - v2_8);
+    float v6_4 = (v4_6 * angles_3.x);
+    float v7_3 = (l_3[1] * angles_3.y);
+    float v8_2 = (v4_6 * angles_3.y);
+    float v9_2 = (l_3[1] * angles_3.x);
+    float v10_2 = (v6_4 + v7_3);
+    float v11_2 = (v9_2 - v8_2);
+    return float[4](l_3[0], v11_2, v5_4, v10_2);
+}
+
+float[11] sh_shading_point(vec3 n_1, vec3 r, float s_1, vec3 albedo, float specular) {
+    vec4 _e5 = sh_normal_frame_angles(n_1);
+    vec3 _e6 = sh_rotate_direction(r, _e5);
+    float _e7[2] = sh_phong_zh(s_1);
+    float v3_8 = (specular * _e7[0]);
+    float v4_7 = (specular * _e7[1]);
+    float _e13[4] = sh_zh_rotate(float[2](v3_8, v4_7), _e6);
+    float _e14[4] = sh_mul_cos(_e13);
+    float v7_4 = (albedo.x * 0.31830987);
+    float v8_3 = (albedo.y * 0.31830987);
+    float v9_3 = (albedo.z * 0.31830987);
+    return float[11](_e14[0], _e14[1], _e14[2], _e14[3], v7_4, v8_3, v9_3, _e5.x, _e5.y, _e5.z, _e5.w);
+}
+
+vec3 sh_sphere_light(float point[11], vec3 direction, float cos_half, vec3 radiance) {
+    vec3 _e9 = sh_rotate_direction(direction, vec4(point[7], point[8], point[9], point[10]));
+    float _e10[2] = sh_cap_zh(cos_half);
+    float _e11[4] = sh_eval(_e9);
+    float v3_9 = (point[0] * _e11[0]);
+    float v4_8 = (_e10[0] * v3_9);
+    float v5_5 = (_e10[0] * _e11[0]);
+    float v6_5 = (point[1] * _e11[1]);
+    float v7_5 = (point[2] * _e11[2]);
+    float v8_4 = (point[3] * _e11[3]);
+    float v9_4 = (v6_5 + v7_5);
+    float v10_3 = (v9_4 + v8_4);
+    float v11_3 = (_e10[1] * v10_3);
+    float v12_ = (_e10[1] * _e11[2]);
+    float v13_ = (v5_5 * 3.1415927);
+    float v14_ = (v12_ * 2.0943952);
+    float v15_ = (v13_ + v14_);
+    float v16_ = (v4_8 * 3.5449078);
+    float v17_ = (v11_3 * 2.0466535);
+    float v18_ = (v16_ + v17_);
+    float v19_ = (point[4] * v15_);
+    float v20_ = (v19_ + v18_);
+    float v21_ = (radiance.x * v20_);
+    float v22_ = (point[5] * v15_);
+    float v23_ = (v22_ + v18_);
+    float v24_ = (radiance.y * v23_);
+    float v25_ = (point[6] * v15_);
+    float v26_ = (v25_ + v18_);
+    float v27_ = (radiance.z * v26_);
+    return vec3(v21_, v24_, v27_);
+}
+
+vec3 sh_directional_light(float point_1[11], vec3 direction_1, vec3 radiance_1) {
+    vec3 _e8 = sh_rotate_direction(direction_1, vec4(point_1[7], point_1[8], point_1[9], point_1[10]));
+    float _e9[4] = sh_eval(_e8);
+    float v2_9 = (point_1[0] * _e9[0]);
+    float v3_10 = (point_1[1] * _e9[1]);
+    float v4_9 = (point_1[2] * _e9[2]);
+    float v5_6 = (point_1[3] * _e9[3]);
+    float v6_6 = (v3_10 + v4_9);
+    float v7_6 = (v6_6 + v5_6);
+    float v8_5 = (_e9[0] * 0.88622695);
+    float v9_5 = (_e9[2] * 1.0233268);
+    float v10_4 = (v8_5 + v9_5);
+    float v11_4 = (v2_9 + v7_6);
+    float v12_1 = (point_1[4] * v10_4);
+    float v13_1 = (v12_1 + v11_4);
+    float v14_1 = (radiance_1.x * v13_1);
+    float v15_1 = (point_1[5] * v10_4);
+    float v16_1 = (v15_1 + v11_4);
+    float v17_1 = (radiance_1.y * v16_1);
+    float v18_1 = (point_1[6] * v10_4);
+    float v19_1 = (v18_1 + v11_4);
+    float v20_1 = (radiance_1.z * v19_1);
+    return vec3(v14_1, v17_1, v20_1);
+}
+
+vec3 sh_environment_light(float point_2[11], vec3 l_4[4]) {
+    float _e12[4] = sh_rotate_to_world(float[4](point_2[0], point_2[1], point_2[2], point_2[3]), vec4(point_2[7], point_2[8], point_2[9], point_2[10]));
+    float v1_9 = (point_2[10] * point_2[7]);
+    float v2_10 = (v1_9 * -1.0);
+    float v3_11 = (point_2[10] * point_2[8]);
+    float _e23[4] = sh_eval(vec3(v2_10, v3_11, point_2[9]));
+    float v5_7 = (_e12[0] * l_4[0].x);
+    float v6_7 = (_e12[1] * l_4[1].x);
+    float v7_7 = (_e12[2] * l_4[2].x);
+    float v8_6 = (_e12[3] * l_4[3].x);
+    float v9_6 = (v5_7 + v6_7);
+    float v10_5 = (v9_6 + v7_7);
+    float v11_5 = (v10_5 + v8_6);
+    float v12_2 = (l_4[0].x * _e23[0]);
+    float v13_2 = (l_4[1].x * _e23[1]);
+    float v14_2 = (l_4[2].x * _e23[2]);
+    float v15_2 = (l_4[3].x * _e23[3]);
+    float v16_2 = (v13_2 + v14_2);
+    float v17_2 = (v16_2 + v15_2);
+    float v18_2 = (v12_2 * 3.1415927);
+    float v19_2 = (v17_2 * 2.0943952);
+    float v20_2 = (v18_2 + v19_2);
+    float v21_1 = (point_2[4] * v20_2);
+    float v22_1 = (v21_1 + v11_5);
+    float v23_1 = (_e12[0] * l_4[0].y);
+    float v24_1 = (_e12[1] * l_4[1].y);
+    float v25_1 = (_e12[2] * l_4[2].y);
+    float v26_1 = (_e12[3] * l_4[3].y);
+    float v27_1 = (v23_1 + v24_1);
+    float v28_ = (v27_1 + v25_1);
+    float v29_ = (v28_ + v26_1);
+    float v30_ = (l_4[0].y * _e23[0]);
+    float v31_ = (l_4[1].y * _e23[1]);
+    float v32_ = (l_4[2].y * _e23[2]);
+    float v33_ = (l_4[3].y * _e23[3]);
+    float v34_ = (v31_ + v32_);
+    float v35_ = (v34_ + v33_);
+    float v36_ = (v30_ * 3.1415927);
+    float v37_ = (v35_ * 2.0943952);
+    float v38_ = (v36_ + v37_);
+    float v39_ = (point_2[5] * v38_);
+    float v40_ = (v39_ + v29_);
+    float v41_ = (_e12[0] * l_4[0].z);
+    float v42_ = (_e12[1] * l_4[1].z);
+    float v43_ = (_e12[2] * l_4[2].z);
+    float v44_ = (_e12[3] * l_4[3].z);
+    float v45_ = (v41_ + v42_);
+    float v46_ = (v45_ + v43_);
+    float v47_ = (v46_ + v44_);
+    float v48_ = (l_4[0].z * _e23[0]);
+    float v49_ = (l_4[1].z * _e23[1]);
+    float v50_ = (l_4[2].z * _e23[2]);
+    float v51_ = (l_4[3].z * _e23[3]);
+    float v52_ = (v49_ + v50_);
+    float v53_ = (v52_ + v51_);
+    float v54_ = (v48_ * 3.1415927);
+    float v55_ = (v53_ * 2.0943952);
+    float v56_ = (v54_ + v55_);
+    float v57_ = (point_2[6] * v56_);
+    float v58_ = (v57_ + v47_);
+    return vec3(v22_1, v40_, v58_);
+}
+
+vec3 sh_shade_sphere_light(vec3 n_2, vec3 r_1, float s_2, vec3 albedo_1, float specular_1, vec3 direction_2, float cos_half_1, vec3 radiance_2) {
+    float _e8[11] = sh_shading_point(n_2, r_1, s_2, albedo_1, specular_1);
+    vec3 _e9 = sh_sphere_light(_e8, direction_2, cos_half_1, radiance_2);
+    return _e9;
+}
+
+vec3 sh_shade_directional_light(vec3 n_3, vec3 r_2, float s_3, vec3 albedo_2, float specular_2, vec3 direction_3, vec3 radiance_3) {
+    float _e7[11] = sh_shading_point(n_3, r_2, s_3, albedo_2, specular_2);
+    vec3 _e8 = sh_directional_light(_e7, direction_3, radiance_3);
+    return _e8;
+}
+
+vec3 sh_shade_environment(vec3 n_4, vec3 r_3, float s_4, vec3 albedo_3, float specular_3, vec3 l_5[4]) {
+    float _e6[11] = sh_shading_point(n_4, r_3, s_4, albedo_3, specular_3);
+    vec3 _e7 = sh_environment_light(_e6, l_5);
+    return _e7;
 }
 
 #endif // SHGEN_SH_2_GLSL

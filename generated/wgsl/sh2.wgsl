@@ -43,103 +43,6 @@ fn sh_diffuse_from_product(t: array<f32, 4>) -> f32 {
     return v0;
 }
 
-// (a ⊗ b)_k = Σ_ij Γ_ijk a_i b_j (Eq. 5), truncated to N bands.
-fn sh_triple(a: array<f32, 4>, b: array<f32, 4>) -> array<f32, 4> {
-    let v0 = a[0] * b[0];
-    let v1 = v0 * 0.2820948f;
-    let v2 = a[0] * b[1];
-    let v3 = a[1] * b[0];
-    let v4 = v2 + v3;
-    let v5 = v4 * 0.2820948f;
-    let v6 = a[0] * b[2];
-    let v7 = a[2] * b[0];
-    let v8 = v6 + v7;
-    let v9 = v8 * 0.2820948f;
-    let v10 = a[0] * b[3];
-    let v11 = a[3] * b[0];
-    let v12 = v10 + v11;
-    let v13 = v12 * 0.2820948f;
-    let v14 = a[1] * b[1];
-    let v15 = v14 * 0.2820948f;
-    let v16 = v1 + v15;
-    let v17 = a[2] * b[2];
-    let v18 = v17 * 0.2820948f;
-    let v19 = v16 + v18;
-    let v20 = a[3] * b[3];
-    let v21 = v20 * 0.2820948f;
-    let v22 = v19 + v21;
-    return array<f32, 4>(v22, v5, v9, v13);
-}
-
-// T = L ⊗ c with c_lm = √(4π/(2l+1))·z_l·Y_lm(n), the cosine projected to N bands (Eq. 5).
-fn sh_mul_cos_eq5(l: array<f32, 4>, n: vec3<f32>) -> array<f32, 4> {
-    let v0 = n.y * -1.0233268f;
-    let v1 = n.z * 1.0233268f;
-    let v2 = n.x * -1.0233268f;
-    let v3 = sh_triple(l, array<f32, 4>(0.88622695f, v0, v1, v2));
-    return v3;
-}
-
-// T_k = Σ_ij [Γ_ijk·√(4π/(2l_j+1))·z_{l_j}]·L_i·Y_j(n) (Eq. 10).
-fn sh_mul_cos_eq10(l: array<f32, 4>, n: vec3<f32>) -> array<f32, 4> {
-    let v0 = n.z * 0.48860252f;
-    let v1 = -0.48860252f * n.x;
-    let v2 = -0.48860252f * n.y;
-    let v3 = l[0] * 0.25f;
-    let v4 = l[0] * v2;
-    let v5 = v4 * 0.5908179f;
-    let v6 = l[0] * v0;
-    let v7 = v6 * 0.5908179f;
-    let v8 = l[0] * v1;
-    let v9 = v8 * 0.5908179f;
-    let v10 = l[1] * 0.25f;
-    let v11 = v5 + v10;
-    let v12 = l[1] * v2;
-    let v13 = v12 * 0.5908179f;
-    let v14 = v3 + v13;
-    let v15 = l[2] * 0.25f;
-    let v16 = v7 + v15;
-    let v17 = l[2] * v0;
-    let v18 = v17 * 0.5908179f;
-    let v19 = v14 + v18;
-    let v20 = l[3] * 0.25f;
-    let v21 = v9 + v20;
-    let v22 = l[3] * v1;
-    let v23 = v22 * 0.5908179f;
-    let v24 = v19 + v23;
-    return array<f32, 4>(v24, v11, v16, v21);
-}
-
-// Eq. 10 with the cosine limited to l_j < 3.
-fn sh_mul_cos_eq10_l3(l: array<f32, 4>, n: vec3<f32>) -> array<f32, 4> {
-    let v0 = n.z * 0.48860252f;
-    let v1 = -0.48860252f * n.x;
-    let v2 = -0.48860252f * n.y;
-    let v3 = l[0] * 0.25f;
-    let v4 = l[0] * v2;
-    let v5 = v4 * 0.5908179f;
-    let v6 = l[0] * v0;
-    let v7 = v6 * 0.5908179f;
-    let v8 = l[0] * v1;
-    let v9 = v8 * 0.5908179f;
-    let v10 = l[1] * 0.25f;
-    let v11 = v5 + v10;
-    let v12 = l[1] * v2;
-    let v13 = v12 * 0.5908179f;
-    let v14 = v3 + v13;
-    let v15 = l[2] * 0.25f;
-    let v16 = v7 + v15;
-    let v17 = l[2] * v0;
-    let v18 = v17 * 0.5908179f;
-    let v19 = v14 + v18;
-    let v20 = l[3] * 0.25f;
-    let v21 = v9 + v20;
-    let v22 = l[3] * v1;
-    let v23 = v22 * 0.5908179f;
-    let v24 = v19 + v23;
-    return array<f32, 4>(v24, v11, v16, v21);
-}
-
 // T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).
 fn sh_mul_cos(l: array<f32, 4>) -> array<f32, 4> {
     let v0 = l[0] * 0.25f;
@@ -174,5 +77,227 @@ fn sh_rotate_zxzxz(l: array<f32, 4>, angles: vec4<f32>) -> array<f32, 4> {
 fn sh_mul_cos_world(l: array<f32, 4>, angles: vec4<f32>) -> array<f32, 4> {
     let v0 = sh_rotate_zxzxz(l, angles);
     let v1 = sh_mul_cos(v0);
+    return v1;
+}
+
+// R·d for R = Ry(β)·Rz(α), angles = (cos α, sin α, cos β, sin β): a direction into the frame of rotate_zxzxz.
+fn sh_rotate_direction(d: vec3<f32>, angles: vec4<f32>) -> vec3<f32> {
+    let v0 = angles.x * d.x;
+    let v1 = angles.y * d.y;
+    let v2 = angles.y * d.x;
+    let v3 = angles.x * d.y;
+    let v4 = v0 - v1;
+    let v5 = v2 + v3;
+    let v6 = angles.z * d.z;
+    let v7 = angles.w * v4;
+    let v8 = angles.w * d.z;
+    let v9 = angles.z * v4;
+    let v10 = v6 - v7;
+    let v11 = v8 + v9;
+    return vec3<f32>(v11, v5, v10);
+}
+
+// z_l of a spherical cap of half-angle α about +z with unit radiance, from cos α.
+fn sh_cap_zh(cos_alpha: f32) -> array<f32, 2> {
+    let v0 = 1.0f - cos_alpha;
+    let v1 = 1.0f + cos_alpha;
+    let v2 = v0 * v1;
+    let v3 = v0 * 1.7724539f;
+    let v4 = v2 * 1.5349901f;
+    return array<f32, 2>(v3, v4);
+}
+
+// z_l of the normalized Phong lobe (s+1)/(2π)·max(0, cos θ)^s about +z.
+fn sh_phong_zh(s: f32) -> array<f32, 2> {
+    let v0 = s + 1.0f;
+    let v1 = s + 2.0f;
+    let v2 = v0 / v1;
+    let v3 = v2 * 0.48860252f;
+    return array<f32, 2>(0.2820948f, v3);
+}
+
+// Zonal coefficients z about +z rotated to the axis d: c_lm = √(4π/(2l+1))·z_l·Y_lm(d).
+fn sh_zh_rotate(z: array<f32, 2>, d: vec3<f32>) -> array<f32, 4> {
+    let v0 = sh_eval(d);
+    let v1 = z[1] * 2.0466535f;
+    let v2 = v1 * v0[1];
+    let v3 = v1 * v0[2];
+    let v4 = v1 * v0[3];
+    return array<f32, 4>(z[0], v2, v3, v4);
+}
+
+// SH coefficients rotated by Rz(−α)·Ry(−β), the inverse of rotate_zxzxz: from the normal frame to the world frame.
+fn sh_rotate_to_world(l: array<f32, 4>, angles: vec4<f32>) -> array<f32, 4> {
+    let v0 = l[3] * angles.z;
+    let v1 = l[2] * angles.w;
+    let v2 = l[3] * angles.w;
+    let v3 = l[2] * angles.z;
+    let v4 = v0 + v1;
+    let v5 = v3 - v2;
+    let v6 = v4 * angles.x;
+    let v7 = l[1] * angles.y;
+    let v8 = v4 * angles.y;
+    let v9 = l[1] * angles.x;
+    let v10 = v6 + v7;
+    let v11 = v9 - v8;
+    return array<f32, 4>(l[0], v11, v5, v10);
+}
+
+// Once per shading point: G = specular·K·F_N (Phong lobe of exponent s about r, normal frame of n), albedo/π, and normal_frame_angles(n); array<f32, 4 + 7>.
+fn sh_shading_point(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, specular: f32) -> array<f32, 11> {
+    let v0 = sh_normal_frame_angles(n);
+    let v1 = sh_rotate_direction(r, v0);
+    let v2 = sh_phong_zh(s);
+    let v3 = specular * v2[0];
+    let v4 = specular * v2[1];
+    let v5 = sh_zh_rotate(array<f32, 2>(v3, v4), v1);
+    let v6 = sh_mul_cos(v5);
+    let v7 = albedo.x * 0.31830987f;
+    let v8 = albedo.y * 0.31830987f;
+    let v9 = albedo.z * 0.31830987f;
+    return array<f32, 11>(v6[0], v6[1], v6[2], v6[3], v7, v8, v9, v0.x, v0.y, v0.z, v0.w);
+}
+
+// RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by cap_zh.
+fn sh_sphere_light(point: array<f32, 11>, direction: vec3<f32>, cos_half: f32, radiance: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_rotate_direction(direction, vec4<f32>(point[7], point[8], point[9], point[10]));
+    let v1 = sh_cap_zh(cos_half);
+    let v2 = sh_eval(v0);
+    let v3 = point[0] * v2[0];
+    let v4 = v1[0] * v3;
+    let v5 = v1[0] * v2[0];
+    let v6 = point[1] * v2[1];
+    let v7 = point[2] * v2[2];
+    let v8 = point[3] * v2[3];
+    let v9 = v6 + v7;
+    let v10 = v9 + v8;
+    let v11 = v1[1] * v10;
+    let v12 = v1[1] * v2[2];
+    let v13 = v5 * 3.1415927f;
+    let v14 = v12 * 2.0943952f;
+    let v15 = v13 + v14;
+    let v16 = v4 * 3.5449078f;
+    let v17 = v11 * 2.0466535f;
+    let v18 = v16 + v17;
+    let v19 = point[4] * v15;
+    let v20 = v19 + v18;
+    let v21 = radiance.x * v20;
+    let v22 = point[5] * v15;
+    let v23 = v22 + v18;
+    let v24 = radiance.y * v23;
+    let v25 = point[6] * v15;
+    let v26 = v25 + v18;
+    let v27 = radiance.z * v26;
+    return vec3<f32>(v21, v24, v27);
+}
+
+// RGB radiance from a directional light: world direction d and RGB irradiance, the N-band projection of a delta.
+fn sh_directional_light(point: array<f32, 11>, direction: vec3<f32>, radiance: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_rotate_direction(direction, vec4<f32>(point[7], point[8], point[9], point[10]));
+    let v1 = sh_eval(v0);
+    let v2 = point[0] * v1[0];
+    let v3 = point[1] * v1[1];
+    let v4 = point[2] * v1[2];
+    let v5 = point[3] * v1[3];
+    let v6 = v3 + v4;
+    let v7 = v6 + v5;
+    let v8 = v1[0] * 0.88622695f;
+    let v9 = v1[2] * 1.0233268f;
+    let v10 = v8 + v9;
+    let v11 = v2 + v7;
+    let v12 = point[4] * v10;
+    let v13 = v12 + v11;
+    let v14 = radiance.x * v13;
+    let v15 = point[5] * v10;
+    let v16 = v15 + v11;
+    let v17 = radiance.y * v16;
+    let v18 = point[6] * v10;
+    let v19 = v18 + v11;
+    let v20 = radiance.z * v19;
+    return vec3<f32>(v14, v17, v20);
+}
+
+// RGB radiance from an RGB SH environment in the world frame: ⟨Rᵀ·G, L⟩ per channel, and D from the zonal coefficients of L about n.
+fn sh_environment_light(point: array<f32, 11>, l: array<vec3<f32>, 4>) -> vec3<f32> {
+    let v0 = sh_rotate_to_world(array<f32, 4>(point[0], point[1], point[2], point[3]), vec4<f32>(point[7], point[8], point[9], point[10]));
+    let v1 = point[10] * point[7];
+    let v2 = v1 * -1.0f;
+    let v3 = point[10] * point[8];
+    let v4 = sh_eval(vec3<f32>(v2, v3, point[9]));
+    let v5 = v0[0] * l[0].x;
+    let v6 = v0[1] * l[1].x;
+    let v7 = v0[2] * l[2].x;
+    let v8 = v0[3] * l[3].x;
+    let v9 = v5 + v6;
+    let v10 = v9 + v7;
+    let v11 = v10 + v8;
+    let v12 = l[0].x * v4[0];
+    let v13 = l[1].x * v4[1];
+    let v14 = l[2].x * v4[2];
+    let v15 = l[3].x * v4[3];
+    let v16 = v13 + v14;
+    let v17 = v16 + v15;
+    let v18 = v12 * 3.1415927f;
+    let v19 = v17 * 2.0943952f;
+    let v20 = v18 + v19;
+    let v21 = point[4] * v20;
+    let v22 = v21 + v11;
+    let v23 = v0[0] * l[0].y;
+    let v24 = v0[1] * l[1].y;
+    let v25 = v0[2] * l[2].y;
+    let v26 = v0[3] * l[3].y;
+    let v27 = v23 + v24;
+    let v28 = v27 + v25;
+    let v29 = v28 + v26;
+    let v30 = l[0].y * v4[0];
+    let v31 = l[1].y * v4[1];
+    let v32 = l[2].y * v4[2];
+    let v33 = l[3].y * v4[3];
+    let v34 = v31 + v32;
+    let v35 = v34 + v33;
+    let v36 = v30 * 3.1415927f;
+    let v37 = v35 * 2.0943952f;
+    let v38 = v36 + v37;
+    let v39 = point[5] * v38;
+    let v40 = v39 + v29;
+    let v41 = v0[0] * l[0].z;
+    let v42 = v0[1] * l[1].z;
+    let v43 = v0[2] * l[2].z;
+    let v44 = v0[3] * l[3].z;
+    let v45 = v41 + v42;
+    let v46 = v45 + v43;
+    let v47 = v46 + v44;
+    let v48 = l[0].z * v4[0];
+    let v49 = l[1].z * v4[1];
+    let v50 = l[2].z * v4[2];
+    let v51 = l[3].z * v4[3];
+    let v52 = v49 + v50;
+    let v53 = v52 + v51;
+    let v54 = v48 * 3.1415927f;
+    let v55 = v53 * 2.0943952f;
+    let v56 = v54 + v55;
+    let v57 = point[6] * v56;
+    let v58 = v57 + v47;
+    return vec3<f32>(v22, v40, v58);
+}
+
+// L_o (RGB) of one light: sphere_light(shading_point(n, r, s, albedo, specular), …).
+fn sh_shade_sphere_light(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, specular: f32, direction: vec3<f32>, cos_half: f32, radiance: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_shading_point(n, r, s, albedo, specular);
+    let v1 = sh_sphere_light(v0, direction, cos_half, radiance);
+    return v1;
+}
+
+// L_o (RGB) of one light: directional_light(shading_point(n, r, s, albedo, specular), …).
+fn sh_shade_directional_light(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, specular: f32, direction: vec3<f32>, radiance: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_shading_point(n, r, s, albedo, specular);
+    let v1 = sh_directional_light(v0, direction, radiance);
+    return v1;
+}
+
+// L_o (RGB) of one light: environment_light(shading_point(n, r, s, albedo, specular), …).
+fn sh_shade_environment(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, specular: f32, l: array<vec3<f32>, 4>) -> vec3<f32> {
+    let v0 = sh_shading_point(n, r, s, albedo, specular);
+    let v1 = sh_environment_light(v0, l);
     return v1;
 }

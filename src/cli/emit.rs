@@ -10,6 +10,7 @@ use crate::bands::Bands;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
+use crate::methods::Method;
 use crate::methods::paths::{Path, Shading, Terms};
 
 use crate::output::{write_into, write_output};
@@ -59,8 +60,9 @@ pub struct Args {
     /// writes one file per band count into --out-dir.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_band_list)]
     bands: BandList,
-    /// Methods for T = P_N[L·cos⁺]; `all` (the default) takes every method that supports
-    /// the band count. With --path, one method (default: the path's own, eq11-rot).
+    /// Methods for T = P_N[L·cos⁺]; `all` takes every method that supports the band
+    /// count. The default is what an engine uses, eq11 and eq11-rot, with the light-list
+    /// functions. With --path, one method (default: the path's own, eq11-rot).
     #[arg(long, value_parser = MethodSelection::parse, value_delimiter = ',')]
     method: Vec<MethodSelection>,
     /// Emit one shading function `shade` for this path of the paper's Fig. 3 instead of
@@ -168,10 +170,8 @@ fn request(args: &Args, bands: Bands, command_line: &str) -> Result<Request> {
             };
             Contents::Path(Shading::new(bands, path, method, args.terms)?)
         }
-        None if args.method.is_empty() => Contents::library(
-            bands,
-            &MethodSelection::resolve(&[MethodSelection::All], bands),
-        )?,
+        // What an engine uses; the comparison methods when asked for.
+        None if args.method.is_empty() => Contents::library(bands, &Method::DEFAULT)?,
         None => Contents::library(bands, &MethodSelection::resolve(&args.method, bands))?,
     };
     Ok(Request {

@@ -6,6 +6,7 @@ use std::time::Instant;
 use crate::error::{Error, Result};
 use crate::generate::Contents;
 use crate::gpu::AdapterChoice;
+use crate::ir::Name;
 use crate::methods::paths::{Path, Shading, Terms};
 use crate::output::write_output;
 use crate::validate::{self, BandTime, FunctionReport, Report, Subject, TABLE_HEADER, table_line};
@@ -107,8 +108,13 @@ pub fn run(args: &Args) -> Result<()> {
     let mut band_seconds = Vec::new();
     for (bands, library, paths) in plan {
         let band_start = Instant::now();
-        functions.extend(run(&Subject::new(library), "")?);
-        functions.extend(run(&Subject::zonal(bands), " [zonal]")?);
+        let library = Subject::new(library);
+        // The zonal helpers come with eq11-rot's light functions; else alone.
+        let has_zonal = library.tested.function(Name::CapZh).is_some();
+        functions.extend(run(&library, "")?);
+        if !has_zonal {
+            functions.extend(run(&Subject::zonal(bands), " [zonal]")?);
+        }
         for shading in paths {
             let name = format!(" [{}]", shading.path().name());
             functions.extend(run(&Subject::new(Contents::Path(shading)), &name)?);

@@ -203,6 +203,7 @@ fn type_name(ty: Ty) -> String {
         Ty::Vec3 => "vec3<f32>".to_string(),
         Ty::Vec4 => "vec4<f32>".to_string(),
         Ty::Array(n) => format!("array<f32, {n}>"),
+        Ty::RgbArray(n) => format!("array<vec3<f32>, {n}>"),
     }
 }
 
@@ -214,6 +215,7 @@ fn component(base: &str, ty: Ty, c: usize) -> String {
         Ty::Scalar => base.to_string(),
         Ty::Vec3 | Ty::Vec4 => format!("{base}.{}", VECTOR_COMPONENTS[c]),
         Ty::Array(_) => format!("{base}[{c}]"),
+        Ty::RgbArray(_) => format!("{base}[{}].{}", c / 3, VECTOR_COMPONENTS[c % 3]),
     }
 }
 
@@ -268,7 +270,7 @@ fn render_function(
         }
     };
     let argument = |ty: Ty, components: &[Operand]| -> String {
-        if let Some(name) = passed_whole(f, components, &callee_result) {
+        if let Some(name) = passed_whole(f, ty, components, &callee_result) {
             return name;
         }
         match ty {
@@ -317,9 +319,11 @@ fn render_function(
     }
 }
 
-/// The name of a parameter or call result when `components` are all of it, in order.
+/// The name of a parameter or call result of type `ty` when `components`
+/// are all of it, in order.
 fn passed_whole(
     f: &Function,
+    ty: Ty,
     components: &[Operand],
     callee_result: &dyn Fn(usize) -> Ty,
 ) -> Option<String> {
@@ -332,13 +336,15 @@ fn passed_whole(
     match components.first()? {
         Operand::Param { param, .. } => {
             let param = *param;
-            (f.params[param].ty().components() == components.len()
+            (f.params[param].ty() == ty
+                && ty.components() == components.len()
                 && all(&|component| Operand::Param { param, component }))
             .then(|| f.params[param].name.clone())
         }
         Operand::Element { call, .. } => {
             let call = *call;
-            (callee_result(call).components() == components.len()
+            (callee_result(call) == ty
+                && ty.components() == components.len()
                 && all(&|component| Operand::Element { call, component }))
             .then(|| format!("v{call}"))
         }
@@ -347,7 +353,16 @@ fn passed_whole(
 }
 
 fn constructor(ty: Ty, parts: &[String]) -> String {
-    format!("{}({})", type_name(ty), parts.join(", "))
+    match ty {
+        Ty::RgbArray(_) => {
+            let entries: Vec<String> = parts
+                .chunks(3)
+                .map(|rgb| constructor(Ty::Vec3, rgb))
+                .collect();
+            format!("{}({})", type_name(ty), entries.join(", "))
+        }
+        _ => format!("{}({})", type_name(ty), parts.join(", ")),
+    }
 }
 
 fn render_kernel(id: FunctionId, params: &[Param], result: Ty, prefix: &str) -> RenderedKernel {

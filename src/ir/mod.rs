@@ -28,6 +28,8 @@ pub enum Ty {
     /// Four packed scalars, e.g. the angles (cos α, sin α, cos β, sin β) of a rotation.
     Vec4,
     Array(usize),
+    /// RGB values, one vec3 per entry: component 3i + c is channel c of entry i.
+    RgbArray(usize),
 }
 
 impl Ty {
@@ -38,6 +40,7 @@ impl Ty {
             Ty::Vec3 => 3,
             Ty::Vec4 => 4,
             Ty::Array(n) => n,
+            Ty::RgbArray(n) => 3 * n,
         }
     }
 }
@@ -48,6 +51,15 @@ impl Ty {
 pub enum Role {
     /// The N² SH coefficients of N bands, at radiance scale.
     Sh { bands: u32 },
+    /// The N² RGB SH coefficients of N bands, one vec3 per coefficient.
+    ShRgb { bands: u32 },
+    /// RGB radiance, each channel ≥ 0.
+    Radiance,
+    /// RGB reflectance, each channel in [0, 1].
+    Albedo,
+    /// What a shading point holds for its lights: G = K·F_N (N²), albedo/π (3)
+    /// and the normal frame's angles (4), as `shading_point` packs them.
+    ShadingPoint { bands: u32 },
     /// One zonal coefficient z_l per band.
     Zonal { bands: u32 },
     /// A unit direction or normal.
@@ -69,6 +81,9 @@ impl Role {
     pub fn ty(self) -> Ty {
         match self {
             Role::Sh { bands } => Ty::Array((bands * bands) as usize),
+            Role::ShRgb { bands } => Ty::RgbArray((bands * bands) as usize),
+            Role::Radiance | Role::Albedo => Ty::Vec3,
+            Role::ShadingPoint { bands } => Ty::Array((bands * bands) as usize + 7),
             Role::Zonal { bands } => Ty::Array(bands as usize),
             Role::Direction => Ty::Vec3,
             Role::FrameAngles => Ty::Vec4,

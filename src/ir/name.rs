@@ -43,6 +43,22 @@ pub enum Name {
     DiffuseLocal,
     /// The one top-level function of a path's module.
     Shade,
+    /// SH coefficients rotated from the normal frame back to the world frame.
+    RotateToWorld,
+    /// What a shading point holds for every light: G = K·F_N, albedo/π, angles.
+    ShadingPoint,
+    /// RGB radiance from a spherical light at a shading point.
+    SphereLight,
+    /// RGB radiance from a directional light at a shading point.
+    DirectionalLight,
+    /// RGB radiance from an RGB SH environment in the world frame.
+    EnvironmentLight,
+    /// One spherical light from (n, r, s, albedo, specular): point and light.
+    ShadeSphereLight,
+    /// One directional light from (n, r, s, albedo, specular).
+    ShadeDirectionalLight,
+    /// An RGB SH environment from (n, r, s, albedo, specular).
+    ShadeEnvironment,
 }
 
 impl Name {
@@ -67,6 +83,14 @@ impl Name {
             Name::Irradiance => "irradiance",
             Name::DiffuseLocal => "diffuse_local",
             Name::Shade => "shade",
+            Name::RotateToWorld => "rotate_to_world",
+            Name::ShadingPoint => "shading_point",
+            Name::SphereLight => "sphere_light",
+            Name::DirectionalLight => "directional_light",
+            Name::EnvironmentLight => "environment_light",
+            Name::ShadeSphereLight => "shade_sphere_light",
+            Name::ShadeDirectionalLight => "shade_directional_light",
+            Name::ShadeEnvironment => "shade_environment",
         }
     }
 }

@@ -2,6 +2,7 @@
 
 mod eval;
 mod irradiance;
+pub mod lights;
 pub mod paths;
 mod products;
 mod rotation;
@@ -16,7 +17,7 @@ pub use irradiance::{diffuse_local, irradiance, irradiance_constants};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
-    rotate_direction, rotate_zxzxz, signed_permutation_band, x90_band,
+    rotate_direction, rotate_to_world, rotate_zxzxz, signed_permutation_band, x90_band,
 };
 pub use zonal::{cap_zh, phong_zh, zh_rotate};
 
@@ -46,6 +47,10 @@ pub enum Method {
 }
 
 impl Method {
+    /// What an engine uses: Eq. 11, in the normal frame and with rotation.
+    /// The others are comparison methods, emitted when asked for.
+    pub const DEFAULT: [Method; 2] = [Method::Eq11, Method::Eq11Rot];
+
     pub const ALL: [Method; 5] = [
         Method::Eq5,
         Method::Eq10,
@@ -109,7 +114,7 @@ impl Method {
 }
 
 /// Builds one function at a band count.
-type Builder = fn(u32) -> Function;
+pub(crate) type Builder = fn(u32) -> Function;
 
 fn mul_cos_eq10_all(bands: u32) -> Function {
     mul_cos_eq10(bands, None)
@@ -119,12 +124,13 @@ fn mul_cos_eq10_l3(bands: u32) -> Function {
     mul_cos_eq10(bands, Some(3))
 }
 
-/// The include for `bands` bands: eval, dot, diffuse_from_product, triple
-/// (up to [`TRIPLE_MAX_BANDS`]), and the functions of `methods`, in
-/// dependency order, unoptimised.
+/// The include for `bands` bands: eval, dot, diffuse_from_product, and the
+/// functions of `methods` (the triple product with eq5), in dependency
+/// order, unoptimised. With eq11-rot come the ZH helpers and the light-list
+/// functions of [`lights`].
 pub fn library(bands: u32, methods: &[Method]) -> Module {
     let mut module = Module::default();
-    for (name, build) in library_parts(bands, methods) {
+    for (name, build) in library_parts(methods) {
         module.add_with(name, || build(bands));
     }
     if methods.contains(&Method::Eq11Rot) {
@@ -149,8 +155,8 @@ pub fn zonal_module(bands: u32) -> Module {
 }
 
 /// The names of [`library`]'s functions and natives, without building them.
-pub fn library_names(bands: u32, methods: &[Method]) -> Vec<Name> {
-    let mut names: Vec<Name> = library_parts(bands, methods)
+pub fn library_names(methods: &[Method]) -> Vec<Name> {
+    let mut names: Vec<Name> = library_parts(methods)
         .into_iter()
         .map(|(name, _)| name)
         .collect();
@@ -161,17 +167,18 @@ pub fn library_names(bands: u32, methods: &[Method]) -> Vec<Name> {
 }
 
 /// The functions of [`library`] by name, in dependency order, each once.
-fn library_parts(bands: u32, methods: &[Method]) -> Vec<(Name, Builder)> {
+fn library_parts(methods: &[Method]) -> Vec<(Name, Builder)> {
     let mut parts: Vec<(Name, Builder)> = vec![
         (Name::Eval, eval),
         (Name::Dot, dot),
         (Name::DiffuseFromProduct, diffuse_from_product),
     ];
-    if bands <= TRIPLE_MAX_BANDS {
-        parts.push((Name::Triple, triple));
-    }
     for method in methods {
-        for &part in method.functions() {
+        let mut method_parts = method.functions().to_vec();
+        if *method == Method::Eq11Rot {
+            method_parts.extend(lights::parts());
+        }
+        for part in method_parts {
             if !parts.iter().any(|(name, _)| *name == part.0) {
                 parts.push(part);
             }

@@ -140,10 +140,33 @@ pub fn rotate_zxzxz(bands: u32) -> Function {
     let angles = f.param("angles", Role::FrameAngles);
     let alpha = emit_complex_powers(&mut f, angles[0].clone(), angles[1].clone(), bands);
     let beta = emit_complex_powers(&mut f, angles[2].clone(), angles[3].clone(), bands);
-    let mut v = emit_z_rotation(&mut f, l, &alpha, bands);
+    let mut v = emit_z_rotation(&mut f, l, &alpha, bands, false);
     v = emit_x90(&mut f, &v, bands, false);
-    v = emit_z_rotation(&mut f, v, &beta, bands);
+    v = emit_z_rotation(&mut f, v, &beta, bands, false);
     v = emit_x90(&mut f, &v, bands, true);
+    f.finish(Ty::Array(n), v)
+}
+
+/// `rotate_to_world(l, angles) -> array<f32, N²>`: the inverse of
+/// [`rotate_zxzxz`], coefficients in the normal frame back to the world
+/// frame: R⁻¹ = Z(−α)·X(−90°)·Z(−β)·X(+90°).
+pub fn rotate_to_world(bands: u32) -> Function {
+    let n = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        Name::RotateToWorld,
+        format!(
+            "SH coefficients rotated by Rz(−α)·Ry(−β), the inverse of {}: from the normal frame to the world frame.",
+            Name::RotateZxzxz
+        ),
+    );
+    let l = f.param("l", Role::Sh { bands });
+    let angles = f.param("angles", Role::FrameAngles);
+    let alpha = emit_complex_powers(&mut f, angles[0].clone(), angles[1].clone(), bands);
+    let beta = emit_complex_powers(&mut f, angles[2].clone(), angles[3].clone(), bands);
+    let mut v = emit_x90(&mut f, &l, bands, false);
+    v = emit_z_rotation(&mut f, v, &beta, bands, true);
+    v = emit_x90(&mut f, &v, bands, true);
+    v = emit_z_rotation(&mut f, v, &alpha, bands, true);
     f.finish(Ty::Array(n), v)
 }
 
@@ -195,13 +218,14 @@ pub fn rotate_direction() -> Function {
     f.finish(Ty::Vec3, vec![x, y, z])
 }
 
-/// Rotates by Z(α) given (cos mα, sin mα): within each band, the pair
-/// (c_l,m, c_l,−m) turns by the angle mα.
+/// Rotates by Z(α) given (cos mα, sin mα), or by Z(−α) when `inverse`:
+/// within each band, the pair (c_l,m, c_l,−m) turns by the angle ±mα.
 fn emit_z_rotation(
     f: &mut FunctionBuilder,
     mut v: Vec<Operand>,
     (cos_m, sin_m): &(Vec<Operand>, Vec<Operand>),
     bands: u32,
+    inverse: bool,
 ) -> Vec<Operand> {
     for l in 0..bands {
         for m in 1..=l as usize {
@@ -211,8 +235,13 @@ fn emit_z_rotation(
             let bs = f.mul(b.clone(), sin_m[m].clone());
             let as_ = f.mul(a, sin_m[m].clone());
             let bc = f.mul(b, cos_m[m].clone());
-            v[cos_i] = f.sub(ac, bs);
-            v[sin_i] = f.add(as_, bc);
+            if inverse {
+                v[cos_i] = f.add(ac, bs);
+                v[sin_i] = f.sub(bc, as_);
+            } else {
+                v[cos_i] = f.sub(ac, bs);
+                v[sin_i] = f.add(as_, bc);
+            }
         }
     }
     v

@@ -62,6 +62,27 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             );
             cases
         }
+        Role::ShRgb { bands } => {
+            let mut cases = magnitudes(name, role.ty().components());
+            // Grazing caps, tinted differently per channel.
+            cases.extend(grazing_caps(bands).iter().map(|(label, values)| {
+                let rgb: Vec<f64> = values.iter().flat_map(|&v| TINT.map(|t| t * v)).collect();
+                (format!("{name} tinted {label}"), to_f32(&rgb))
+            }));
+            cases
+        }
+        Role::Radiance => [[0.0; 3], [1.0; 3], [1e-6; 3], [1e6, 1.0, 1e-6], TINT]
+            .iter()
+            .map(|rgb| (format!("{name} = {rgb:?}"), to_f32(rgb)))
+            .collect(),
+        Role::Albedo => [[0.0; 3], [1.0; 3], [0.6, 0.5, 0.4]]
+            .iter()
+            .map(|rgb| (format!("{name} = {rgb:?}"), to_f32(rgb)))
+            .collect(),
+        Role::ShadingPoint { bands } => shading_points(bands)
+            .iter()
+            .map(|(label, values)| (format!("{name} of {label}"), to_f32(values)))
+            .collect(),
         Role::Carried { count } => magnitudes(name, count),
         Role::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
             .iter()
@@ -86,7 +107,7 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
             "angles of a random normal".to_string(),
             angles_of(random.direction()),
         ),
-        Role::Sh { .. } | Role::Zonal { .. } | Role::Carried { .. } => {
+        Role::Sh { .. } | Role::ShRgb { .. } | Role::Zonal { .. } | Role::Carried { .. } => {
             // Log-uniform over the radiance range; the label names the decade.
             let exponent = random.uniform() * 12.0 - 6.0;
             let scale = 10f64.powf(exponent);
@@ -102,6 +123,19 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
             (format!("random {name} ~{s:.0}"), vec![s as f32])
         }
         Role::Weight => (format!("random {name}"), vec![random.uniform() as f32]),
+        Role::Albedo => (
+            format!("random {name}"),
+            to_f32(&[random.uniform(), random.uniform(), random.uniform()]),
+        ),
+        Role::Radiance => {
+            // Log-uniform per channel over the radiance range.
+            let rgb = [(); 3].map(|_| 10f64.powf(random.uniform() * 12.0 - 6.0));
+            (format!("random {name}"), to_f32(&rgb))
+        }
+        Role::ShadingPoint { bands } => {
+            let (label, values) = random_shading_point(bands, random);
+            (format!("{name} of {label}"), to_f32(&values))
+        }
         Role::CapCosine => {
             // Log-uniform from tiny lights to a hemisphere.
             let alpha = 1e-3 * (FRAC_PI_2 / 1e-3).powf(random.uniform());
@@ -115,6 +149,61 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
 
 /// A hard case's label and its SH coefficients.
 type LabelledCoefficients = (String, Vec<f64>);
+
+/// A colour whose channels differ by orders of magnitude.
+const TINT: [f64; 3] = [1.0, 0.25, 4.0];
+
+/// Shading points of `shading_point` at `bands`: every hard normal, with a
+/// reflection vector near it and far from it, glossy and broad lobes.
+fn shading_points(bands: u32) -> Arc<[LabelledCoefficients]> {
+    static CACHE: PerKey<LabelledCoefficients> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bands, compute_shading_points)
+}
+
+fn compute_shading_points(bands: u32) -> Vec<LabelledCoefficients> {
+    let interpreter = Interpreter::new(&methods::lights::lights_module(bands));
+    let mut points = Vec::new();
+    for (label, n) in hard_directions() {
+        for (s, r) in [(1.0, [0.6, 0.0, 0.8]), (1e4, n)] {
+            let args = [
+                n.to_vec(),
+                r.to_vec(),
+                vec![s],
+                vec![0.6, 0.5, 0.4],
+                vec![1.0],
+            ];
+            let point = interpreter
+                .run(Name::ShadingPoint, &args)
+                .expect("the interpreter runs the IR");
+            points.push((format!("normal {label}, s = {s}"), point));
+        }
+    }
+    points
+}
+
+/// A shading point of a random normal, reflection vector, exponent, albedo
+/// and specular weight.
+fn random_shading_point(bands: u32, random: &mut Random) -> LabelledCoefficients {
+    static INTERPRETERS: Mutex<BTreeMap<u32, Arc<Interpreter>>> = Mutex::new(BTreeMap::new());
+    let interpreter = INTERPRETERS
+        .lock()
+        .expect("no panic holds it")
+        .entry(bands)
+        .or_insert_with(|| Arc::new(Interpreter::new(&methods::lights::lights_module(bands))))
+        .clone();
+    let s = 10f64.powf(random.uniform() * 4.0);
+    let args = [
+        random.direction().to_vec(),
+        random.direction().to_vec(),
+        vec![s],
+        vec![random.uniform(), random.uniform(), random.uniform()],
+        vec![random.uniform()],
+    ];
+    let point = interpreter
+        .run(Name::ShadingPoint, &args)
+        .expect("the interpreter runs the IR");
+    (format!("a random point, s ~{s:.0}"), point)
+}
 
 /// `count` random signed values at each decade of [`MAGNITUDE_DECADES`].
 fn magnitudes(name: &str, count: usize) -> Vec<(String, Vec<f32>)> {

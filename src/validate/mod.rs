@@ -60,7 +60,7 @@ use crate::emit;
 use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
-use crate::ir::{FunctionId, Interpreter, Module, Param, Role, Ty};
+use crate::ir::{FunctionId, Interpreter, Module, Name, Param, Role, Ty};
 use crate::methods::{self, Method};
 
 use check::{Errors, NonFinite};
@@ -86,20 +86,33 @@ impl Subject {
     /// method's functions), which that library's subject covers: a 9-band
     /// triple alone takes seconds to compile.
     pub fn new(contents: Contents) -> Subject {
-        let skip = match &contents {
+        let mut skip: Vec<FunctionId> = match &contents {
             Contents::Path(shading) => {
-                methods::library_names(shading.bands().get(), shading.method().as_slice())
-                    .into_iter()
-                    .map(FunctionId::from)
-                    .collect()
+                // The triple product too: the library of eq5 validates it.
+                let mut names = methods::library_names(shading.method().as_slice());
+                names.push(Name::Triple);
+                names.into_iter().map(FunctionId::from).collect()
             }
             Contents::Library { .. } => Vec::new(),
         };
         let request = Request::new(contents);
-        let reference = generate::unoptimised(&request);
+        let meaning = generate::unoptimised(&request);
+        let tested = generate::optimised(&request, &meaning);
+        // The light composites mean today's per-channel magenta path.
+        let reference = if meaning.function(Name::ShadeSphereLight).is_some() {
+            methods::lights::per_channel_reference(&meaning, request.bands().get())
+        } else {
+            meaning
+        };
+        // What only the reference needs is not dispatched.
+        skip.extend(
+            reference
+                .ids()
+                .filter(|id| tested.function(*id).is_none() && tested.native(*id).is_none()),
+        );
         Subject {
             bands: request.bands(),
-            tested: generate::optimised(&request, &reference),
+            tested,
             reference,
             skip,
         }
@@ -115,7 +128,7 @@ impl Subject {
             reference,
             tested,
             // zh_rotate calls eval, which the library's subject validates.
-            skip: vec![crate::ir::Name::Eval.into()],
+            skip: vec![Name::Eval.into()],
         }
     }
 }
@@ -192,14 +205,17 @@ pub fn validate(
         reference: Interpreter::new(&subject.reference),
         tested: Interpreter::new(&subject.tested),
     };
+    // Each function keeps its position among all of the reference's, which
+    // seeds its inputs whatever the subject skips.
     let targets: Vec<_> = subject
         .reference
         .signatures()
         .into_iter()
-        .filter(|(id, _, _)| !subject.skip.contains(id))
+        .enumerate()
+        .filter(|(_, (id, _, _))| !subject.skip.contains(id))
         .collect();
     let mut order: Vec<usize> = (0..targets.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(statements(&subject.tested, targets[i].0)));
+    order.sort_by_key(|&i| std::cmp::Reverse(statements(&subject.tested, targets[i].1.0)));
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<FunctionReport>>>> =
         Mutex::new((0..targets.len()).map(|_| None).collect());
@@ -207,7 +223,8 @@ pub fn validate(
         for gpu in gpus {
             scope.spawn(|| {
                 while let Some(&index) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let result = context.function(gpu, index, targets[index]);
+                    let (position, signature) = targets[index];
+                    let result = context.function(gpu, position, signature);
                     if let Ok(report) = &result {
                         progress(report);
                     }
@@ -233,7 +250,7 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
-    /// Validates the function `index` of the reference, `(id, params, result)`.
+    /// Validates the function at `index` among the reference's, `(id, params, result)`.
     fn function(
         &self,
         gpu: &Gpu,

@@ -1,0 +1,466 @@
+//! Engine-grade shading on the magenta path: RGB lights, each product on the
+//! side that varies neither with the colour channel nor with the light
+//! (docs/math.md, "Shading many lights and channels").
+//!
+//! K is symmetric, so the specular term S = ⟨F_N, K·L_N⟩ = ⟨K·F_N, L_N⟩:
+//! `shading_point` computes G = K·F_N once per point from the lobe, which is
+//! scalar, and every light and channel then costs one dot product. The
+//! diffuse term D = Σ_l z_l^cos·(L_N)_l0 needs only the zonal coefficients of
+//! the light in the normal frame.
+//!
+//! - A spherical or directional light is zonal about its direction d:
+//!   L_lm = ẑ_l·Y_lm(d_N) with ẑ_l = √(4π/(2l+1))·z_l (z_l from `cap_zh`, and
+//!   ẑ_l = 1 for the N-band projection of a delta). Its direction is rotated
+//!   into the normal frame, not its N² coefficients.
+//! - An RGB environment in the world frame: ⟨G_N, R·L⟩ = ⟨Rᵀ·G_N, L⟩, so G,
+//!   which is scalar, is rotated back to the world frame once instead of L
+//!   once per channel; (L_N)_l0 = √(4π/(2l+1))·Σ_m L_lm·Y_lm(n) by the
+//!   addition theorem.
+//!
+//! A shading point is `array<f32, N² + 7>`: G (N²; the specular weight is
+//! folded in), albedo/π (3), then the normal frame's angles (cos α, sin α,
+//! cos β, sin β) (4).
+
+use crate::brackets::clamped_cosine_zonal;
+use crate::exact::{Radical, coefficient_count, index};
+use crate::ir::{Function, FunctionBuilder, Module, Name, Operand, Role, Ty};
+
+use super::paths::{Path, Shading, Terms};
+use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
+use super::zonal::{cap_zh, phong_zh, zh_rotate};
+use super::{Builder, Method, eval, mul_cos};
+
+/// The parts of a shading point, by offset.
+struct Point {
+    g: Vec<Operand>,
+    albedo_over_pi: Vec<Operand>,
+    angles: Vec<Operand>,
+}
+
+impl Point {
+    fn split(point: Vec<Operand>, bands: u32) -> Point {
+        let count = coefficient_count(bands);
+        Point {
+            g: point[..count].to_vec(),
+            albedo_over_pi: point[count..count + 3].to_vec(),
+            angles: point[count + 3..].to_vec(),
+        }
+    }
+}
+
+/// √(4π/(2l+1)): ẑ_l = √(4π/(2l+1))·z_l rotates a zonal function.
+fn rotation_factor(l: u32) -> Radical {
+    Radical::sqrt(num_rational::BigRational::new(4.into(), (2 * l + 1).into()))
+        .mul(&Radical::pi_power(1))
+}
+
+/// `shading_point(n, r, s, albedo, specular) -> array<f32, N² + 7>`: G =
+/// specular·K·F_N with F_N the normalised Phong lobe of exponent s about
+/// the reflection vector r, in the normal frame of n; albedo/π; the angles.
+pub fn shading_point(bands: u32) -> Function {
+    let count = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        Name::ShadingPoint,
+        format!(
+            "Once per shading point: G = specular·K·F_N (Phong lobe of exponent s about r, normal frame of n), albedo/π, and {}(n); array<f32, {count} + 7>.",
+            Name::NormalFrameAngles
+        ),
+    );
+    let n = f.param("n", Role::Direction);
+    let r = f.param("r", Role::Direction);
+    let s = f.param("s", Role::Exponent);
+    let albedo = f.param("albedo", Role::Albedo);
+    let specular = f.param("specular", Role::Weight).remove(0);
+    let angles = f.call(Name::NormalFrameAngles, vec![n], Ty::Vec4);
+    let r_local = f.call(Name::RotateDirection, vec![r, angles.clone()], Ty::Vec3);
+    let zonal = f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize));
+    // The specular weight on the N zonal coefficients, not on the N² of G.
+    let weighted = zonal
+        .into_iter()
+        .map(|z| f.mul(specular.clone(), z))
+        .collect();
+    let lobe = f.call(Name::ZhRotate, vec![weighted, r_local], Ty::Array(count));
+    let g = f.call(Name::MulCos, vec![lobe], Ty::Array(count));
+    let inv_pi = Radical::pi_power(-2);
+    let albedo_over_pi: Vec<Operand> = albedo
+        .into_iter()
+        .map(|a| f.linear(vec![(inv_pi.clone(), a)]))
+        .collect();
+    let outputs = g.into_iter().chain(albedo_over_pi).chain(angles).collect();
+    f.finish(Ty::Array(count + 7), outputs)
+}
+
+/// (D, S) of a light zonal about the normal-frame direction whose
+/// harmonics are `y`, with ẑ_l = √(4π/(2l+1))·z_l from `zonal` (None: a
+/// delta, ẑ_l = 1), against G.
+fn zonal_light(
+    f: &mut FunctionBuilder,
+    bands: u32,
+    g: &[Operand],
+    y: &[Operand],
+    zonal: Option<&[Operand]>,
+) -> (Operand, Operand) {
+    let mut specular = Vec::new();
+    let mut diffuse = Vec::new();
+    for l in 0..bands {
+        let band: Vec<(Radical, Operand)> = (-(l as i32)..=l as i32)
+            .map(|m| {
+                let i = index(l, m);
+                (Radical::one(), f.mul(g[i].clone(), y[i].clone()))
+            })
+            .collect();
+        let sum = f.linear(band);
+        let cosine = clamped_cosine_zonal(l);
+        let y_l0 = y[index(l, 0)].clone();
+        match zonal {
+            Some(z) => {
+                let z = z[l as usize].clone();
+                specular.push((rotation_factor(l), f.mul(z.clone(), sum)));
+                if !cosine.is_zero() {
+                    diffuse.push((cosine.mul(&rotation_factor(l)), f.mul(z, y_l0)));
+                }
+            }
+            None => {
+                specular.push((Radical::one(), sum));
+                if !cosine.is_zero() {
+                    diffuse.push((cosine, y_l0));
+                }
+            }
+        }
+    }
+    (f.linear(diffuse), f.linear(specular))
+}
+
+/// radiance ⊙ (albedo/π·D + S), per channel.
+fn rgb(
+    f: &mut FunctionBuilder,
+    albedo_over_pi: &[Operand],
+    d: &Operand,
+    s: &Operand,
+    radiance: &[Operand],
+) -> Vec<Operand> {
+    (0..3)
+        .map(|c| {
+            let diffuse = f.mul(albedo_over_pi[c].clone(), d.clone());
+            let sum = f.add(diffuse, s.clone());
+            f.mul(radiance[c].clone(), sum)
+        })
+        .collect()
+}
+
+/// `sphere_light(point, direction, cos_half, radiance) -> vec3`: a sphere of
+/// uniform RGB radiance seen under the half-angle α (cos α = `cos_half`)
+/// in the world direction `direction`.
+pub fn sphere_light(bands: u32) -> Function {
+    let count = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        Name::SphereLight,
+        "RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by cap_zh.",
+    );
+    let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
+    let direction = f.param("direction", Role::Direction);
+    let cos_half = f.param("cos_half", Role::CapCosine);
+    let radiance = f.param("radiance", Role::Radiance);
+    let local = f.call(
+        Name::RotateDirection,
+        vec![direction, point.angles.clone()],
+        Ty::Vec3,
+    );
+    let zonal = f.call(Name::CapZh, vec![cos_half], Ty::Array(bands as usize));
+    let y = f.call(Name::Eval, vec![local], Ty::Array(count));
+    let (d, s) = zonal_light(&mut f, bands, &point.g, &y, Some(&zonal));
+    let out = rgb(&mut f, &point.albedo_over_pi, &d, &s, &radiance);
+    f.finish(Ty::Vec3, out)
+}
+
+/// `directional_light(point, direction, radiance) -> vec3`: the N-band
+/// projection of a delta of RGB irradiance `radiance` from `direction`.
+pub fn directional_light(bands: u32) -> Function {
+    let count = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        Name::DirectionalLight,
+        "RGB radiance from a directional light: world direction d and RGB irradiance, the N-band projection of a delta.",
+    );
+    let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
+    let direction = f.param("direction", Role::Direction);
+    let radiance = f.param("radiance", Role::Radiance);
+    let local = f.call(
+        Name::RotateDirection,
+        vec![direction, point.angles.clone()],
+        Ty::Vec3,
+    );
+    let y = f.call(Name::Eval, vec![local], Ty::Array(count));
+    let (d, s) = zonal_light(&mut f, bands, &point.g, &y, None);
+    let out = rgb(&mut f, &point.albedo_over_pi, &d, &s, &radiance);
+    f.finish(Ty::Vec3, out)
+}
+
+/// `environment_light(point, l: array<vec3<f32>, N²>) -> vec3`: an RGB SH
+/// environment in the world frame. G is rotated back to the world frame
+/// once, and D reads the zonal coefficients of L about n.
+pub fn environment_light(bands: u32) -> Function {
+    let count = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        Name::EnvironmentLight,
+        "RGB radiance from an RGB SH environment in the world frame: ⟨Rᵀ·G, L⟩ per channel, and D from the zonal coefficients of L about n.",
+    );
+    let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
+    let l = f.param("l", Role::ShRgb { bands });
+    let world = f.call(
+        Name::RotateToWorld,
+        vec![point.g.clone(), point.angles.clone()],
+        Ty::Array(count),
+    );
+    // n = (sin θ cos φ, sin θ sin φ, cos θ) from α = −φ, β = −θ.
+    let [cos_a, sin_a, cos_b, sin_b] = [0, 1, 2, 3].map(|i| point.angles[i].clone());
+    let x = f.mul(sin_b.clone(), cos_a);
+    let x = f.linear(vec![(Radical::from_integer((-1).into()), x)]);
+    let y_axis = f.mul(sin_b, sin_a);
+    let y = f.call(Name::Eval, vec![vec![x, y_axis, cos_b]], Ty::Array(count));
+    let out = (0..3)
+        .map(|c| {
+            let channel = |i: usize| l[3 * i + c].clone();
+            let specular = (0..count)
+                .map(|i| (Radical::one(), f.mul(world[i].clone(), channel(i))))
+                .collect();
+            let s = f.linear(specular);
+            let mut diffuse = Vec::new();
+            for degree in 0..bands {
+                let cosine = clamped_cosine_zonal(degree);
+                if cosine.is_zero() {
+                    continue;
+                }
+                let band = (-(degree as i32)..=degree as i32)
+                    .map(|m| {
+                        let i = index(degree, m);
+                        (Radical::one(), f.mul(channel(i), y[i].clone()))
+                    })
+                    .collect();
+                let zonal = f.linear(band);
+                diffuse.push((cosine.mul(&rotation_factor(degree)), zonal));
+            }
+            let d = f.linear(diffuse);
+            let diffuse = f.mul(point.albedo_over_pi[c].clone(), d);
+            f.add(diffuse, s)
+        })
+        .collect();
+    f.finish(Ty::Vec3, out)
+}
+
+/// The parameters of one shading point, as `shading_point` takes them.
+fn point_params(f: &mut FunctionBuilder) -> Vec<Vec<Operand>> {
+    vec![
+        f.param("n", Role::Direction),
+        f.param("r", Role::Direction),
+        f.param("s", Role::Exponent),
+        f.param("albedo", Role::Albedo),
+        f.param("specular", Role::Weight),
+    ]
+}
+
+/// What a light function takes after the point, for the composites.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Light {
+    Sphere,
+    Directional,
+    Environment,
+}
+
+impl Light {
+    const ALL: [Light; 3] = [Light::Sphere, Light::Directional, Light::Environment];
+
+    fn function(self) -> Name {
+        match self {
+            Light::Sphere => Name::SphereLight,
+            Light::Directional => Name::DirectionalLight,
+            Light::Environment => Name::EnvironmentLight,
+        }
+    }
+
+    fn composite(self) -> Name {
+        match self {
+            Light::Sphere => Name::ShadeSphereLight,
+            Light::Directional => Name::ShadeDirectionalLight,
+            Light::Environment => Name::ShadeEnvironment,
+        }
+    }
+
+    fn params(self, f: &mut FunctionBuilder, bands: u32) -> Vec<Vec<Operand>> {
+        match self {
+            Light::Sphere => vec![
+                f.param("direction", Role::Direction),
+                f.param("cos_half", Role::CapCosine),
+                f.param("radiance", Role::Radiance),
+            ],
+            Light::Directional => vec![
+                f.param("direction", Role::Direction),
+                f.param("radiance", Role::Radiance),
+            ],
+            Light::Environment => vec![f.param("l", Role::ShRgb { bands })],
+        }
+    }
+}
+
+/// `shade_<light>(n, r, s, albedo, specular, light…) -> vec3`: one light at
+/// one point, the point's setup and the light's function together.
+fn composite(bands: u32, light: Light) -> Function {
+    let count = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        light.composite(),
+        format!(
+            "L_o (RGB) of one light: {}({}(n, r, s, albedo, specular), …).",
+            light.function(),
+            Name::ShadingPoint
+        ),
+    );
+    let point_args = point_params(&mut f);
+    let light_args = light.params(&mut f, bands);
+    let point = f.call(Name::ShadingPoint, point_args, Ty::Array(count + 7));
+    let args = std::iter::once(point).chain(light_args).collect();
+    let out = f.call(light.function(), args, Ty::Vec3);
+    f.finish(Ty::Vec3, out)
+}
+
+/// The same composite computed the old way: today's magenta `shade`
+/// (eq11-rot, world frame) once per colour channel, on the light's SH.
+fn per_channel(bands: u32, light: Light) -> Function {
+    let count = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(
+        light.composite(),
+        "The light shaded per channel by the magenta path with eq11-rot.",
+    );
+    let [n, r, s, albedo, specular]: [Vec<Operand>; 5] =
+        point_params(&mut f).try_into().expect("five parameters");
+    let light_args = light.params(&mut f, bands);
+    // The light's SH in the world frame, per channel.
+    let channels: Vec<Vec<Operand>> = match light {
+        Light::Environment => (0..3)
+            .map(|c| {
+                (0..count)
+                    .map(|i| light_args[0][3 * i + c].clone())
+                    .collect()
+            })
+            .collect(),
+        Light::Sphere | Light::Directional => {
+            let shape = match light {
+                Light::Sphere => {
+                    let z = f.call(
+                        Name::CapZh,
+                        vec![light_args[1].clone()],
+                        Ty::Array(bands as usize),
+                    );
+                    f.call(
+                        Name::ZhRotate,
+                        vec![z, light_args[0].clone()],
+                        Ty::Array(count),
+                    )
+                }
+                _ => f.call(Name::Eval, vec![light_args[0].clone()], Ty::Array(count)),
+            };
+            let radiance = light_args.last().expect("a radiance");
+            (0..3)
+                .map(|c| {
+                    shape
+                        .iter()
+                        .map(|x| f.mul(radiance[c].clone(), x.clone()))
+                        .collect()
+                })
+                .collect()
+        }
+    };
+    let out = channels
+        .into_iter()
+        .enumerate()
+        .map(|(c, l)| {
+            let args = vec![
+                l,
+                n.clone(),
+                r.clone(),
+                s.clone(),
+                vec![albedo[c].clone()],
+                specular.clone(),
+            ];
+            f.call(Name::Shade, args, Ty::Scalar).remove(0)
+        })
+        .collect();
+    f.finish(Ty::Vec3, out)
+}
+
+fn shade_sphere_light(bands: u32) -> Function {
+    composite(bands, Light::Sphere)
+}
+
+fn shade_directional_light(bands: u32) -> Function {
+    composite(bands, Light::Directional)
+}
+
+fn shade_environment(bands: u32) -> Function {
+    composite(bands, Light::Environment)
+}
+
+/// The builders of the light-list functions, after eval and mul_cos, in
+/// dependency order: the ZH helpers, the rotations, `shading_point`, the
+/// three lights and their composites.
+pub(super) fn parts() -> Vec<(Name, Builder)> {
+    vec![
+        (Name::RotateDirection, |_| rotate_direction()),
+        (Name::CapZh, cap_zh),
+        (Name::PhongZh, phong_zh),
+        (Name::ZhRotate, zh_rotate),
+        (Name::RotateToWorld, rotate_to_world),
+        (Name::ShadingPoint, shading_point),
+        (Name::SphereLight, sphere_light),
+        (Name::DirectionalLight, directional_light),
+        (Name::EnvironmentLight, environment_light),
+        (Name::ShadeSphereLight, shade_sphere_light),
+        (Name::ShadeDirectionalLight, shade_directional_light),
+        (Name::ShadeEnvironment, shade_environment),
+    ]
+}
+
+/// The light-list functions at `bands`, unoptimised, with what they call.
+pub fn lights_module(bands: u32) -> Module {
+    let mut module = Module::default();
+    module.add_native(normal_frame_angles());
+    module.add(eval(bands));
+    module.add(mul_cos(bands));
+    for (name, build) in parts() {
+        module.add_with(name, || build(bands));
+    }
+    module
+}
+
+/// [`lights_module`] with each composite computed the old way, per channel
+/// by the magenta path with eq11-rot: the reference that validation holds
+/// the new functions to. The magenta path's functions come along.
+pub fn per_channel_module(bands: u32) -> Module {
+    per_channel_reference(&lights_module(bands), bands)
+}
+
+/// `module` (holding the light-list functions at `bands`) with each
+/// composite replaced by its per-channel computation, and the magenta
+/// path's functions that those call.
+pub fn per_channel_reference(module: &Module, bands: u32) -> Module {
+    let mut module = module.clone();
+    module
+        .functions
+        .retain(|f| Light::ALL.iter().all(|light| f.id != light.composite()));
+    let magenta = Shading::new(
+        crate::bands::Bands::of(bands),
+        Path::Magenta,
+        Some(Method::Eq11Rot),
+        Terms::BOTH,
+    )
+    .expect("magenta with eq11-rot runs at every band count")
+    .module();
+    for native in magenta.natives {
+        module.add_native(native);
+    }
+    for function in magenta.functions {
+        module.add(function);
+    }
+    for light in Light::ALL {
+        module.add(per_channel(bands, light));
+    }
+    module
+}

@@ -1,0 +1,113 @@
+//! The light-list functions against the per-channel magenta path, in f64,
+//! and their op counts at 9 bands.
+
+mod common;
+
+use common::random::Random;
+use shgen::ir::{Interpreter, Module, Name, OpCount};
+use shgen::methods::lights::{lights_module, per_channel_module};
+use shgen::methods::{rotate_to_world, rotate_zxzxz};
+use shgen::passes::{Options, optimize_module};
+
+fn optimised(module: &Module) -> Module {
+    optimize_module(module, Options::default())
+}
+
+/// (n, r, s, albedo, specular) of a random shading point.
+fn point_args(random: &mut Random) -> Vec<Vec<f64>> {
+    vec![
+        random.unit().to_vec(),
+        random.unit().to_vec(),
+        vec![1.0 + 200.0 * random.next().abs()],
+        vec![0.6, 0.5, 0.4],
+        vec![0.3 + 0.5 * random.next().abs()],
+    ]
+}
+
+fn assert_close(got: &[f64], expected: &[f64], what: &str) {
+    let scale = expected.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
+    for (g, e) in got.iter().zip(expected) {
+        assert!(
+            (g - e).abs() <= 1e-10 * scale,
+            "{what}: {got:?} vs {expected:?}"
+        );
+    }
+}
+
+#[test]
+fn every_light_equals_the_per_channel_magenta_path() {
+    let mut random = Random(7);
+    for bands in [1, 2, 3, 5, 9] {
+        let new = Interpreter::new(&optimised(&lights_module(bands)));
+        let old = Interpreter::new(&per_channel_module(bands));
+        let count = (bands * bands) as usize;
+        for trial in 0..8 {
+            let point = point_args(&mut random);
+            let radiance = vec![4.0, 3.8, 3.5];
+            let direction = random.unit().to_vec();
+            let cases: [(Name, Vec<Vec<f64>>); 3] = [
+                (
+                    Name::ShadeSphereLight,
+                    vec![
+                        direction.clone(),
+                        vec![0.2 + 0.7 * random.next().abs()],
+                        radiance.clone(),
+                    ],
+                ),
+                (Name::ShadeDirectionalLight, vec![direction, radiance]),
+                (
+                    Name::ShadeEnvironment,
+                    vec![(0..3 * count).map(|_| random.next()).collect()],
+                ),
+            ];
+            for (name, light) in cases {
+                let args: Vec<Vec<f64>> = point.iter().cloned().chain(light).collect();
+                let got = new.run(name, &args).unwrap();
+                let expected = old.run(name, &args).unwrap();
+                assert_close(
+                    &got,
+                    &expected,
+                    &format!("{name} at {bands} bands, trial {trial}"),
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn rotating_to_the_world_undoes_the_rotation_into_the_normal_frame() {
+    let mut random = Random(3);
+    for bands in [2, 4, 9] {
+        let mut module = Module::default();
+        module.add(rotate_zxzxz(bands));
+        module.add(rotate_to_world(bands));
+        let interpreter = Interpreter::new(&module);
+        let l: Vec<f64> = (0..bands * bands).map(|_| random.next()).collect();
+        let theta = 0.3 + random.next().abs();
+        let phi = 2.0 * random.next();
+        let angles = vec![phi.cos(), -phi.sin(), theta.cos(), -theta.sin()];
+        let local = interpreter
+            .run(Name::RotateZxzxz, &[l.clone(), angles.clone()])
+            .unwrap();
+        let back = interpreter
+            .run(Name::RotateToWorld, &[local, angles])
+            .unwrap();
+        assert_close(&back, &l, &format!("{bands} bands"));
+    }
+}
+
+#[test]
+fn the_light_functions_stay_within_their_budgets_at_nine_bands() {
+    let counts = OpCount::of_module(&optimised(&lights_module(9)));
+    let total = |name: Name| counts[&name.into()].total();
+    let budgets = [
+        (Name::ShadingPoint, 1_100),
+        (Name::SphereLight, 500),
+        (Name::DirectionalLight, 450),
+        (Name::EnvironmentLight, 2_600),
+    ];
+    for (name, budget) in budgets {
+        eprintln!("{name}: {} ops", total(name));
+        assert!(total(name) <= budget, "{name}: {} > {budget}", total(name));
+    }
+}
