@@ -40,9 +40,7 @@ struct Material {
 @group(0) @binding(1) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(2) var<storage, read> lights: array<Light>;
 @group(0) @binding(3) var<storage, read> materials: array<Material>;
-// Phong ZH scaled for rotation, k_l = (s+1)·I_l(s), {{ bands }} per material.
-@group(0) @binding(4) var<storage, read> phong_zonal: array<f32>;
-@group(0) @binding(5) var<storage, read_write> image: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> image: array<vec4<f32>>;
 
 const PI: f32 = 3.14159265;
 
@@ -100,56 +98,20 @@ fn light_cap(light: Light, p: vec3<f32>) -> Cap {
     return Cap(to_light / distance, cos_half, sin_half * sin_half / (1.0 + cos_half));
 }
 {% if let Some(glue) = shading %}
-// d in the normal frame of {{ glue.frame_angles }}: Ry(β)·Rz(α)·d, as rotate_zxzxz rotates coefficients.
-fn to_normal_frame(angles: vec4<f32>, d: vec3<f32>) -> vec3<f32> {
-    let x = angles.x * d.x - angles.y * d.y;
-    let y = angles.y * d.x + angles.x * d.y;
-    return vec3<f32>(angles.z * x + angles.w * d.z, y, angles.z * d.z - angles.w * x);
-}
-
-// Unit-radiance cap ZH scaled for rotation: k_0 = 2π(1 − t), k_l = 2π/(2l+1)·(P_{l−1}(t) − P_{l+1}(t)).
-fn cap_zonal(t: f32, one_minus_t: f32) -> array<f32, {{ bands }}> {
-    let p0 = 1.0;
-    let p1 = t;
-{%- for step in glue.legendre %}
-    {{ step }}
-{%- endfor %}
-    return array<f32, {{ bands }}>({{ glue.cap_terms|join(", ") }});
-}
-
-// c_lm = k_l·Y_lm(d): a zonal function rotated to the axis d.
-fn zonal_rotated(k: array<f32, {{ bands }}>, d: vec3<f32>) -> array<f32, {{ coefficients }}> {
-    let y = {{ glue.eval }}(d);
-    return array<f32, {{ coefficients }}>({{ glue.rotated_terms|join(", ") }});
-}
-
-fn phong_lobe(material: u32) -> array<f32, {{ bands }}> {
-    let base = material * {{ bands }}u;
-    return array<f32, {{ bands }}>({{ glue.phong_terms|join(", ") }});
-}
-{%- if let Some(irradiance) = glue.irradiance_map %}
-
-// The classical irradiance map: Σ_{l<3} Â_l·L_lm·Y_lm(n) (Ramamoorthi and Hanrahan 2001).
-fn irradiance_map(l: array<f32, {{ coefficients }}>, n: vec3<f32>) -> f32 {
-    let y = {{ glue.irradiance_eval }}(n);
-    return {{ irradiance|join(" + ") }};
-}
-{%- endif %}
-
+// Every piece of SH work is a call to the generated functions above.
 fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
     let n = hit.normal;
     let material = materials[hit.material];
-    let angles = {{ glue.frame_angles }}(n);
     let reflected = reflect(-view, n);
-    let f = zonal_rotated(phong_lobe(hit.material), {{ glue.lobe_direction }});
+{%- for line in glue.setup %}
+    {{ line }}
+{%- endfor %}
     var radiance = vec3<f32>(0.0);
     for (var j = 0u; j < frame.light_count; j++) {
         let cap = light_cap(lights[j], hit.position);
-        let l = zonal_rotated(cap_zonal(cap.cos_half, cap.one_minus_cos), {{ glue.light_direction }});
-        let t = {{ glue.product }};
-        let diffuse = {{ glue.diffuse }};
-        let specular = {{ glue.dot }}(t, f);
-        radiance += lights[j].colour * (material.albedo / PI * diffuse + material.specular * specular);
+{%- for line in glue.per_light %}
+        {{ line }}
+{%- endfor %}
     }
     return radiance;
 }

@@ -184,3 +184,59 @@ fn bad_arguments_fail_in_one_line() {
         assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn the_light_list_matches_eq11_and_costs_less_per_pixel() {
+    let out = tempfile::tempdir().unwrap();
+    let results = bench(
+        out.path(),
+        &["--bands", "3,9", "--methods", "eq11,eq11-rot,lights"],
+    );
+    for bands in [3, 9] {
+        // The same quantity as Eq. 11, computed on the shared side: the same
+        // RMSE up to f32 rounding, far below the reference's noise.
+        let (lights, eq11) = (
+            rmse(&results, "lights", bands),
+            rmse(&results, "eq11", bands),
+        );
+        assert!(
+            (lights - eq11).abs() < 1e-3 * eq11,
+            "{lights} vs {eq11} at {bands}"
+        );
+    }
+    let row = |series: &str| {
+        results["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["series"] == series && r["bands"] == 9)
+            .unwrap()
+            .clone()
+    };
+    let total = |r: &Value| {
+        let ops = &r["ops_per_pixel"];
+        ["mul", "add", "fma", "div"]
+            .iter()
+            .map(|k| ops[k].as_u64().unwrap_or(0))
+            .sum::<u64>()
+    };
+    let (lights, per_channel) = (row("lights"), row("eq11-rot"));
+    assert!(lights["method"].is_null());
+    assert!(
+        3 * total(&lights) < total(&per_channel),
+        "{} vs {}",
+        total(&lights),
+        total(&per_channel)
+    );
+    // Three lights: the setup once and a sphere light each.
+    assert!(total(&lights) <= 1_100 + 3 * 500, "{}", total(&lights));
+    let template =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/bench.wgsl"))
+            .unwrap();
+    for sh_math in ["Y_lm", "legendre", "zonal", "rotat", "phong"] {
+        assert!(
+            !template.contains(sh_math),
+            "the template holds SH math: {sh_math}"
+        );
+    }
+}

@@ -3,9 +3,10 @@
 //! Monte Carlo reference, as in the paper's Tables 1 and 2.
 //!
 //! Each kernel ray-casts one pixel per invocation and shades it without
-//! visibility: per light, the cap ZH rotated to the light gives L, the
-//! method gives T = P_N[L·cos⁺], diffuse is √(4π)·T_0 (Eq. 9) and specular
-//! Σ_k T_k F_k with F the normalized Phong ZH rotated to the reflection vector.
+//! visibility by calling the generated functions. A per-channel series
+//! projects each light by `cap_zh` and `zh_rotate` and calls the magenta
+//! path's `shade` of its method once per colour channel; the light list
+//! calls `shading_point` once and `sphere_light` per light.
 
 mod image;
 mod report;
@@ -25,7 +26,7 @@ use crate::output::{write_output, write_outputs};
 
 use image::Image;
 pub use report::markdown;
-pub use scene::{Light, Material, Scene, Sphere, phong_zonal};
+pub use scene::{Light, Material, Scene, Sphere};
 
 use shader::Kernel;
 
@@ -52,51 +53,85 @@ pub enum Diffuse {
     IrradianceMap,
 }
 
-/// One curve of the benchmark: a product method and a diffuse path.
+/// One curve of the benchmark.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Series {
-    pub method: Method,
-    pub diffuse: Diffuse,
+pub enum Series {
+    /// A method's magenta `shade`, once per colour channel and light, with
+    /// the diffuse term of `diffuse`: a per-channel engine.
+    PerChannel { method: Method, diffuse: Diffuse },
+    /// `shading_point` once per pixel, then `sphere_light` per light: RGB,
+    /// with every product on the side shared by the lights and channels.
+    Lights,
 }
 
 impl Series {
     /// The paper's traditional path: Eq. 5 for specular, the irradiance map for diffuse.
-    pub const TRADITIONAL: Series = Series {
+    pub const TRADITIONAL: Series = Series::PerChannel {
         method: Method::Eq5,
         diffuse: Diffuse::IrradianceMap,
     };
 
-    /// Every method with diffuse from the product, then [`Series::TRADITIONAL`].
+    /// Every method with diffuse from the product, [`Series::TRADITIONAL`],
+    /// then the light list.
     pub fn all() -> Vec<Series> {
         Method::ALL
             .iter()
             .map(|&method| Series::product(method))
-            .chain([Series::TRADITIONAL])
+            .chain([Series::TRADITIONAL, Series::Lights])
             .collect()
     }
 
     pub fn product(method: Method) -> Series {
-        Series {
+        Series::PerChannel {
             method,
             diffuse: Diffuse::FromProduct,
+        }
+    }
+
+    /// The per-channel series' method.
+    pub fn method(&self) -> Option<Method> {
+        match self {
+            Series::PerChannel { method, .. } => Some(*method),
+            Series::Lights => None,
+        }
+    }
+
+    /// How the series computes D: the light list reads it from row 0 of K,
+    /// which is Eq. 9's √(4π)·T_0.
+    pub fn diffuse(&self) -> Diffuse {
+        match self {
+            Series::PerChannel { diffuse, .. } => *diffuse,
+            Series::Lights => Diffuse::FromProduct,
         }
     }
 
     /// Whether the series runs at `bands`: its method's range, and the
     /// irradiance map reads the 9 coefficients of 3 bands.
     pub fn supports(&self, bands: Bands) -> bool {
-        let lowest = match self.diffuse {
-            Diffuse::FromProduct => 1,
-            Diffuse::IrradianceMap => 3,
-        };
-        (lowest..=self.method.max_bands()).contains(&bands.get())
+        match self {
+            Series::PerChannel { method, diffuse } => {
+                let lowest = match diffuse {
+                    Diffuse::FromProduct => 1,
+                    Diffuse::IrradianceMap => 3,
+                };
+                (lowest..=method.max_bands()).contains(&bands.get())
+            }
+            Series::Lights => true,
+        }
     }
 
-    /// `eq5`, `eq11-rot`, …, or `eq5+irrmap`.
+    /// `eq5`, `eq11-rot`, …, `eq5+irrmap`, or `lights`.
     pub fn name(&self) -> String {
-        match self.diffuse {
-            Diffuse::FromProduct => self.method.name().to_string(),
-            Diffuse::IrradianceMap => format!("{}+irrmap", self.method.name()),
+        match self {
+            Series::PerChannel {
+                method,
+                diffuse: Diffuse::FromProduct,
+            } => method.name().to_string(),
+            Series::PerChannel {
+                method,
+                diffuse: Diffuse::IrradianceMap,
+            } => format!("{}+irrmap", method.name()),
+            Series::Lights => "lights".to_string(),
         }
     }
 }
@@ -176,7 +211,8 @@ impl Timing {
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
     pub series: String,
-    pub method: Method,
+    /// None for the light list.
+    pub method: Option<Method>,
     pub diffuse: Diffuse,
     pub bands: Bands,
     pub timing: Timing,
@@ -184,8 +220,12 @@ pub struct Row {
     pub shading_ms: f64,
     /// RMSE against the reference, ×10².
     pub rmse_x100: f64,
-    /// Operations of the method's function per call (one call per light and pixel).
+    /// Operations of the series' product per light: the method's function
+    /// (one call per light, channel and pixel), or `sphere_light`.
     pub ops: OpCount,
+    /// Operations per pixel for the scene's lights, every channel included:
+    /// what runs once per pixel, plus the lights times what runs per light.
+    pub ops_per_pixel: OpCount,
 }
 
 /// Eq. 5 against Eq. 11 at [`PAPER_BANDS`] bands.
@@ -296,7 +336,7 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
         .shaded()
         .into_iter()
         .map(|(series, bands)| {
-            let image = renderer.image(&scene, &Kernel::Shading { series, bands }, bands)?;
+            let image = renderer.image(&scene, &Kernel::Shading { series, bands })?;
             Ok(SeriesError {
                 series,
                 bands,
@@ -359,14 +399,14 @@ pub fn run(options: &Options) -> Result<Results> {
     let mut files = vec![("reference.png".to_string(), reference.to_png()?)];
 
     progress.step("baseline");
-    let (_, baseline_times, _) = renderer.timed(&scene, &Kernel::Baseline, Bands::of(1))?;
+    let (_, baseline_times, _) = renderer.timed(&scene, &Kernel::Baseline)?;
     let baseline = Timing::of(&baseline_times);
 
     let mut rows = Vec::with_capacity(shaded.len());
     for &(series, bands) in &shaded {
         progress.step(&format!("{} at {bands} bands", series.name()));
         let kernel = Kernel::Shading { series, bands };
-        let (image, times, ops) = renderer.timed(&scene, &kernel, bands)?;
+        let (image, times, ops) = renderer.timed(&scene, &kernel)?;
         let stem = format!("{}-{bands}", series.name());
         files.push((format!("{stem}.png"), image.to_png()?));
         files.push((
@@ -376,13 +416,17 @@ pub fn run(options: &Options) -> Result<Results> {
         let timing = Timing::of(&times);
         rows.push(Row {
             series: series.name(),
-            method: series.method,
-            diffuse: series.diffuse,
+            method: series.method(),
+            diffuse: series.diffuse(),
             bands,
             timing,
             shading_ms: timing.median_ms - baseline.median_ms,
             rmse_x100: 100.0 * image.rmse(&reference),
-            ops: ops.expect("shading kernels count their operations"),
+            ops: ops.expect("shading kernels count their operations").product,
+            ops_per_pixel: {
+                let ops = ops.expect("shading kernels count their operations");
+                ops.setup + ops.per_light * scene.lights.len() as u64
+            },
         });
     }
 
@@ -433,7 +477,7 @@ pub fn run(options: &Options) -> Result<Results> {
 fn eq5_over_eq11(rows: &[Row]) -> Option<Ratio> {
     let find = |method: Method| {
         rows.iter().find(|r| {
-            r.method == method && r.diffuse == Diffuse::FromProduct && r.bands == PAPER_BANDS
+            r.method == Some(method) && r.diffuse == Diffuse::FromProduct && r.bands == PAPER_BANDS
         })
     };
     let (eq5, eq11) = (find(Method::Eq5)?, find(Method::Eq11)?);
@@ -468,13 +512,12 @@ impl<'a> Renderer<'a> {
         &self,
         scene: &Scene,
         wgsl: &str,
-        bands: Bands,
         seed: u32,
         repeats: u32,
     ) -> Result<(Image, Vec<f64>)> {
         let frame = scene.frame_bytes(self.width, self.height, seed, REFERENCE_STRATA);
         let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
-        let (materials, phong) = (scene.material_bytes(), scene.phong_zonal_bytes(bands.get()));
+        let materials = scene.material_bytes();
         let pixels = u64::from(self.width) * u64::from(self.height);
         let job = Job {
             wgsl,
@@ -484,7 +527,6 @@ impl<'a> Renderer<'a> {
                 Buffer::Storage(&spheres),
                 Buffer::Storage(&lights),
                 Buffer::Storage(&materials),
-                Buffer::Storage(&phong),
                 Buffer::ReadWrite { size: pixels * 16 },
             ],
             workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
@@ -497,9 +539,9 @@ impl<'a> Renderer<'a> {
 
     /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
     /// One untimed render of `kernel`.
-    fn image(&self, scene: &Scene, kernel: &Kernel, bands: Bands) -> Result<Image> {
+    fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
         let shader = kernel.shader()?;
-        let (image, _) = self.dispatch(scene, &shader.wgsl, bands, 0, 1)?;
+        let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 1)?;
         Ok(image)
     }
 
@@ -507,11 +549,9 @@ impl<'a> Renderer<'a> {
         &self,
         scene: &Scene,
         kernel: &Kernel,
-        bands: Bands,
-    ) -> Result<(Image, Vec<f64>, Option<OpCount>)> {
+    ) -> Result<(Image, Vec<f64>, Option<shader::Ops>)> {
         let shader = kernel.shader()?;
-        let (image, times) =
-            self.dispatch(scene, &shader.wgsl, bands, 0, WARM_UP_RUNS + TIMED_RUNS)?;
+        let (image, times) = self.dispatch(scene, &shader.wgsl, 0, WARM_UP_RUNS + TIMED_RUNS)?;
         Ok((image, times[WARM_UP_RUNS as usize..].to_vec(), shader.ops))
     }
 
@@ -532,7 +572,7 @@ impl<'a> Renderer<'a> {
             return Ok((image, name));
         }
         let shader = Kernel::Reference.shader()?;
-        let (image, _) = self.dispatch(scene, &shader.wgsl, Bands::of(1), seed, 1)?;
+        let (image, _) = self.dispatch(scene, &shader.wgsl, seed, 1)?;
         write_output(&path, &image.to_bytes())?;
         Ok((image, name))
     }
@@ -554,7 +594,7 @@ impl<'a> Renderer<'a> {
             (Diffuse::FromProduct, "ringing-product-9.png"),
         ] {
             progress.step(name);
-            let series = Series {
+            let series = Series::PerChannel {
                 method: Method::Eq11,
                 diffuse,
             };
@@ -562,7 +602,7 @@ impl<'a> Renderer<'a> {
                 series,
                 bands: PAPER_BANDS,
             };
-            let image = self.image(&scene, &kernel, PAPER_BANDS)?;
+            let image = self.image(&scene, &kernel)?;
             files.push((name.to_string(), image.to_png()?));
             rmse.push(100.0 * image.rmse(&reference));
         }
@@ -632,6 +672,7 @@ mod tests {
     fn series_names() {
         assert_eq!(Series::product(Method::Eq10L3).name(), "eq10-l3");
         assert_eq!(Series::TRADITIONAL.name(), "eq5+irrmap");
-        assert_eq!(Series::all().len(), Method::ALL.len() + 1);
+        assert_eq!(Series::Lights.name(), "lights");
+        assert_eq!(Series::all().len(), Method::ALL.len() + 2);
     }
 }

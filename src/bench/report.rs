@@ -22,7 +22,7 @@ pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
 
 fn csv(results: &Results) -> String {
     let mut text = String::from(
-        "series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,mul,add,fma,adapter\n",
+        "series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,mul,add,fma,ops_per_pixel,adapter\n",
     );
     for r in &results.rows {
         let diffuse = match r.diffuse {
@@ -30,9 +30,9 @@ fn csv(results: &Results) -> String {
             Diffuse::IrradianceMap => "irradiance-map",
         };
         text += &format!(
-            "{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},\"{}\"\n",
+            "{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},\"{}\"\n",
             r.series,
-            r.method.name(),
+            r.method.map_or("none", Method::name),
             r.bands,
             r.timing.median_ms,
             r.timing.min_ms,
@@ -42,6 +42,7 @@ fn csv(results: &Results) -> String {
             r.ops.mul,
             r.ops.add,
             r.ops.fma,
+            r.ops_per_pixel.total(),
             results.adapter.replace('"', "\"\""),
         );
     }
@@ -51,11 +52,12 @@ fn csv(results: &Results) -> String {
 /// The paper's row label of a series.
 fn label(r: &Row) -> String {
     let method = match r.method {
-        Method::Eq5 => "Eq. 5",
-        Method::Eq10 => "Eq. 10",
-        Method::Eq10L3 => "Eq. 10 (l_j < 3)",
-        Method::Eq11 => "Eq. 11",
-        Method::Eq11Rot => "Eq. 11 (w. rotation)",
+        Some(Method::Eq5) => "Eq. 5",
+        Some(Method::Eq10) => "Eq. 10",
+        Some(Method::Eq10L3) => "Eq. 10 (l_j < 3)",
+        Some(Method::Eq11) => "Eq. 11",
+        Some(Method::Eq11Rot) => "Eq. 11 (w. rotation)",
+        None => "Eq. 11, light list (RGB)",
     };
     match r.diffuse {
         Diffuse::FromProduct => format!("{method} `{}`", r.series),
@@ -116,8 +118,15 @@ pub fn markdown(results: &Results) -> String {
         results.baseline.median_ms
     );
     text += &table(results, |r| format!("{:.3}", r.timing.median_ms));
-    text += "\nOperations (mul + add + fma) of the method's function, per light and pixel:\n\n";
+    text += "\nOperations (mul + add + fma) of the series' product, per light and pixel \
+             (per channel too for the per-channel series):\n\n";
     text += &table(results, |r| r.ops.total().to_string());
+    text += &format!(
+        "\nOperations per pixel for the scene's {} lights, RGB: per-channel series shade each \
+         light three times; the light list sets up the point once:\n\n",
+        results.lights
+    );
+    text += &table(results, |r| r.ops_per_pixel.total().to_string());
     if let Some(ratio) = &results.ratio {
         text += &format!(
             "\nEq. 5 / Eq. 11 at {} bands: time {:.1}×, shading time (minus baseline) {:.1}×, \

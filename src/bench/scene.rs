@@ -159,35 +159,6 @@ impl Scene {
         }
         bytes.0
     }
-
-    /// Phong ZH scaled for rotation, k_l = (s+1)·I_l(s) for l < `bands`, per material.
-    pub(super) fn phong_zonal_bytes(&self, bands: u32) -> Vec<u8> {
-        let mut bytes = Bytes::default();
-        for m in &self.materials {
-            for k in phong_zonal(f64::from(m.exponent), bands) {
-                bytes.f32(k as f32);
-            }
-        }
-        bytes.0
-    }
-}
-
-/// k_l = √(4π/(2l+1))·z_l = (s+1)·I_l(s) of the normalized Phong lobe
-/// (s+1)/(2π)·max(0, cos θ)^s, by I_l = (s−l+2)/(s+l+1)·I_{l−2}.
-pub fn phong_zonal(exponent: f64, bands: u32) -> Vec<f64> {
-    let mut integrals: Vec<f64> = Vec::with_capacity(bands as usize);
-    for l in 0..bands as usize {
-        let value = match l {
-            0 => 1.0 / (exponent + 1.0),
-            1 => 1.0 / (exponent + 2.0),
-            _ => {
-                let lf = l as f64;
-                (exponent - lf + 2.0) / (exponent + lf + 1.0) * integrals[l - 2]
-            }
-        };
-        integrals.push(value);
-    }
-    integrals.iter().map(|i| (exponent + 1.0) * i).collect()
 }
 
 fn sphere(center: [f32; 3], radius: f32, material: u32) -> Sphere {
@@ -264,16 +235,6 @@ fn normalize(a: [f32; 3]) -> [f32; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn phong_exponent_one_is_the_clamped_cosine_over_pi() {
-        // Â_l/π for l = 0..4: 1, 2/3, 1/4, 0, −1/24.
-        let k = phong_zonal(1.0, 5);
-        let expected = [1.0, 2.0 / 3.0, 0.25, 0.0, -1.0 / 24.0];
-        for (got, want) in k.iter().zip(expected) {
-            assert!((got - want).abs() < 1e-15, "{k:?}");
-        }
-    }
 
     #[test]
     fn buffers_follow_the_wgsl_layout() {

@@ -1,20 +1,23 @@
-//! The bench kernels: templates/bench.wgsl around the generated functions.
+//! The bench kernels: templates/bench.wgsl (the ray cast, the light loop
+//! and the reference) around the generated functions, which do every piece
+//! of SH work. The glue here only names which functions a series calls.
+
+use std::collections::HashMap;
 
 use askama::Template;
 
 use crate::bands::Bands;
-use crate::brackets;
 use crate::emit::{self, DEFAULT_PREFIX as PREFIX};
 use crate::error::{Error, Result};
-use crate::exact::degree_order;
-use crate::generate::{self, Contents, Request};
-use crate::ir::{Module, Name, OpCount};
-use crate::methods::{self, Method};
+use crate::ir::{FunctionId, Module, Name, OpCount};
+use crate::methods::lights::lights_module;
+use crate::methods::paths::{Path, Shading, Terms};
+use crate::methods::{Method, cap_zh, normal_frame_angles, rotate_direction};
 use crate::passes;
 
 use super::{Diffuse, Series};
 
-/// Prefix of the 3-band harmonics of the irradiance map.
+/// Prefix of the 3-band irradiance path of the irradiance-map series.
 const IRRADIANCE_PREFIX: &str = "irr3_";
 
 /// What one kernel computes per hit pixel.
@@ -31,42 +34,39 @@ pub(super) enum Kernel {
 #[template(path = "bench.wgsl")]
 struct BenchTemplate {
     functions: String,
-    bands: u32,
-    coefficients: usize,
     shading: Option<Glue>,
     reference: bool,
 }
 
-/// The method-dependent lines of `shade`, and the unrolled helper bodies.
+/// The lines of `shade` that call the generated functions: once per pixel
+/// (`setup`) and once per light (`per_light`, with `cap` the light's cap).
 struct Glue {
-    eval: String,
-    dot: String,
-    frame_angles: String,
-    irradiance_eval: String,
-    legendre: Vec<String>,
-    cap_terms: Vec<String>,
-    rotated_terms: Vec<String>,
-    phong_terms: Vec<String>,
-    irradiance_map: Option<Vec<String>>,
-    light_direction: String,
-    lobe_direction: String,
-    product: String,
-    diffuse: String,
+    setup: Vec<String>,
+    per_light: Vec<String>,
 }
 
-/// A kernel's WGSL (entry point `main`) and, for shading kernels, the
-/// operation count of the method's function.
+/// A kernel's WGSL (entry point `main`) and, for shading kernels, what its
+/// generated functions cost.
 pub(super) struct Shader {
     pub wgsl: String,
-    pub ops: Option<OpCount>,
+    pub ops: Option<Ops>,
+}
+
+/// Operations of a shading kernel's generated functions.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Ops {
+    /// The series' product per light: the method's function, or `sphere_light`.
+    pub product: OpCount,
+    /// What runs once per pixel.
+    pub setup: OpCount,
+    /// What runs once per light.
+    pub per_light: OpCount,
 }
 
 impl Kernel {
     pub(super) fn shader(&self) -> Result<Shader> {
         let mut template = BenchTemplate {
             functions: String::new(),
-            bands: 1,
-            coefficients: 1,
             shading: None,
             reference: false,
         };
@@ -75,23 +75,15 @@ impl Kernel {
             Kernel::Baseline => {}
             Kernel::Reference => template.reference = true,
             Kernel::Shading { series, bands } => {
-                let request = Request {
-                    include: true,
-                    command_line: "shgen bench".to_string(),
-                    ..Request::new(Contents::library(bands, &[series.method])?)
-                };
-                let mut module = generate::module(&request);
-                // The light loop takes the frame angles of every normal.
-                module.add_native(methods::normal_frame_angles());
-                let mut functions = generate::wgsl(&request, &module)?;
-                if series.diffuse == Diffuse::IrradianceMap {
-                    functions += &three_band_eval()?;
+                let calls = Calls::of(series, bands)?;
+                let mut counts = Vec::new();
+                for (prefix, module) in &calls.modules {
+                    let optimised = passes::optimize_module(module, passes::Options::default());
+                    template.functions += &emitted(&optimised, prefix)?;
+                    counts.push(OpCount::of_module(&optimised));
                 }
-                ops = Some(OpCount::of_module(&module)[&series.method.function().into()]);
-                template.functions = functions;
-                template.bands = bands.get();
-                template.coefficients = bands.coefficients();
-                template.shading = Some(glue(series, bands.get()));
+                ops = Some(calls.ops(&counts));
+                template.shading = Some(calls.glue);
             }
         }
         let wgsl = template
@@ -101,112 +93,179 @@ impl Kernel {
     }
 }
 
-fn glue(series: Series, bands: u32) -> Glue {
-    let coefficients = bands * bands;
-    let in_normal_frame = |direction: &str| format!("to_normal_frame(angles, {direction})");
-    // Eq. 11 takes L in the normal frame; its rotated variant rotates world L there.
-    // F always lives in the frame of T.
-    let (light_direction, lobe_direction, product) = match series.method {
-        Method::Eq11 => (
-            in_normal_frame("cap.direction"),
-            in_normal_frame("reflected"),
-            format!("{PREFIX}{}(l)", Name::MulCos),
-        ),
-        Method::Eq11Rot => (
-            "cap.direction".to_string(),
-            in_normal_frame("reflected"),
-            format!("{PREFIX}{}(l, angles)", Name::MulCosWorld),
-        ),
-        world => (
-            "cap.direction".to_string(),
-            "reflected".to_string(),
-            format!("{PREFIX}{}(l, n)", world.function()),
-        ),
-    };
-    let frame_normal = if series.method == Method::Eq11 {
-        "vec3<f32>(0.0, 0.0, 1.0)"
-    } else {
-        "n"
-    };
-    let (diffuse, irradiance_map) = match series.diffuse {
-        Diffuse::FromProduct => (format!("{PREFIX}{}(t)", Name::DiffuseFromProduct), None),
-        Diffuse::IrradianceMap => (
-            format!("irradiance_map(l, {frame_normal})"),
-            Some(irradiance_terms()),
-        ),
-    };
-    Glue {
-        eval: format!("{PREFIX}{}", Name::Eval),
-        dot: format!("{PREFIX}{}", Name::Dot),
-        frame_angles: format!("{PREFIX}{}", Name::NormalFrameAngles),
-        irradiance_eval: format!("{IRRADIANCE_PREFIX}{}", Name::Eval),
-        legendre: (1..bands)
-            .map(|l| {
-                // (l+1)·P_{l+1} = (2l+1)·t·P_l − l·P_{l−1}.
-                let next = f64::from(l + 1);
-                let a = f64::from(2 * l + 1) / next;
-                let b = f64::from(l) / next;
-                format!(
-                    "let p{} = {} * t * p{l} - {} * p{};",
-                    l + 1,
-                    float(a),
-                    float(b),
-                    l - 1
-                )
-            })
-            .collect(),
-        cap_terms: (0..bands)
-            .map(|l| {
-                if l == 0 {
-                    format!("{} * one_minus_t", float(2.0 * std::f64::consts::PI))
-                } else {
-                    let factor = 2.0 * std::f64::consts::PI / f64::from(2 * l + 1);
-                    format!("{} * (p{} - p{})", float(factor), l - 1, l + 1)
-                }
-            })
-            .collect(),
-        rotated_terms: (0..coefficients as usize)
-            .map(|i| format!("y[{i}] * k[{}]", degree_order(i).0))
-            .collect(),
-        phong_terms: (0..bands)
-            .map(|l| format!("phong_zonal[base + {l}u]"))
-            .collect(),
-        irradiance_map,
-        light_direction,
-        lobe_direction,
-        product,
-        diffuse,
-    }
-}
-
-/// Â_l·L_i·Y_i(n) for the 9 coefficients of 3 bands.
-fn irradiance_terms() -> Vec<String> {
-    (0..9)
-        .map(|i| {
-            let convolution = brackets::clamped_cosine_convolution(degree_order(i).0);
-            format!("{} * l[{i}] * y[{i}]", float(convolution.to_f64()))
-        })
-        .collect()
-}
-
-/// `irr3_eval(d)`, the 3-band harmonics for the irradiance map, generated
-/// like every other SH function.
-fn three_band_eval() -> Result<String> {
-    let mut module = Module::default();
-    module.add(methods::eval(3));
+/// `optimised`, split and emitted as an include under `prefix`.
+fn emitted(optimised: &Module, prefix: &str) -> Result<String> {
     let options = emit::Options {
-        prefix: IRRADIANCE_PREFIX.to_string(),
+        prefix: prefix.to_string(),
         import_path: None,
         include: true,
         header: Vec::new(),
     };
-    emit::wgsl(
-        &passes::optimize_module(&module, passes::Options::default()),
-        &options,
-    )
+    emit::wgsl(&emit::split_long_functions(optimised), &options)
 }
 
-/// A WGSL f32 literal.
-fn float(value: f64) -> String {
-    format!("{:?}f", value as f32)
+/// A function's call under its prefix.
+fn call(prefix: &str, name: Name, args: &str) -> String {
+    format!("{prefix}{name}({args})")
+}
+
+/// What a series emits and calls.
+struct Calls {
+    /// Unoptimised modules with their prefixes.
+    modules: Vec<(&'static str, Module)>,
+    glue: Glue,
+    /// The product's function, and the calls per pixel and per light, each
+    /// with its prefix's module.
+    product: (usize, Name),
+    setup: Vec<(usize, Name)>,
+    per_light: Vec<(usize, Name)>,
+}
+
+impl Calls {
+    fn of(series: Series, bands: Bands) -> Result<Calls> {
+        match series {
+            Series::Lights => Ok(Calls::lights(bands)),
+            Series::PerChannel { method, diffuse } => Calls::per_channel(method, diffuse, bands),
+        }
+    }
+
+    /// `shading_point` once, `sphere_light` per light.
+    fn lights(bands: Bands) -> Calls {
+        let module = lights_module(bands.get())
+            .reachable_from(&[Name::ShadingPoint.into(), Name::SphereLight.into()]);
+        let setup = format!(
+            "let point = {};",
+            call(
+                PREFIX,
+                Name::ShadingPoint,
+                "n, reflected, material.exponent, material.albedo, material.specular"
+            )
+        );
+        let per_light = format!(
+            "radiance += {};",
+            call(
+                PREFIX,
+                Name::SphereLight,
+                "point, cap.direction, cap.cos_half, lights[j].colour"
+            )
+        );
+        Calls {
+            modules: vec![(PREFIX, module)],
+            glue: Glue {
+                setup: vec![setup],
+                per_light: vec![per_light],
+            },
+            product: (0, Name::SphereLight),
+            setup: vec![(0, Name::ShadingPoint)],
+            per_light: vec![(0, Name::SphereLight)],
+        }
+    }
+
+    /// The magenta path's `shade` of `method` per colour channel and light,
+    /// on the light's SH from `cap_zh` and `zh_rotate`; with the irradiance
+    /// map, its specular term only, and the 3-band irradiance path for D.
+    fn per_channel(method: Method, diffuse: Diffuse, bands: Bands) -> Result<Calls> {
+        let local = method == Method::Eq11;
+        let terms = match diffuse {
+            Diffuse::FromProduct => Terms::BOTH,
+            Diffuse::IrradianceMap => Terms::SPECULAR,
+        };
+        let mut module = Shading::new(bands, Path::Magenta, Some(method), terms)?.module();
+        module.add(cap_zh(bands.get()));
+        let mut setup_lines = Vec::new();
+        let mut setup = Vec::new();
+        let mut per_light = vec![(0, Name::CapZh), (0, Name::ZhRotate)];
+        let (direction, reflected) = if local {
+            module.add_native(normal_frame_angles());
+            module.add(rotate_direction());
+            let angles = call(PREFIX, Name::NormalFrameAngles, "n");
+            setup_lines.push(format!("let angles = {angles};"));
+            let r = call(PREFIX, Name::RotateDirection, "reflected, angles");
+            setup_lines.push(format!("let r_local = {r};"));
+            setup.extend([(0, Name::NormalFrameAngles), (0, Name::RotateDirection)]);
+            per_light.push((0, Name::RotateDirection));
+            (
+                call(PREFIX, Name::RotateDirection, "cap.direction, angles"),
+                "r_local",
+            )
+        } else {
+            ("cap.direction".to_string(), "reflected")
+        };
+        let zonal = call(PREFIX, Name::CapZh, "cap.cos_half");
+        let mut lines = vec![format!(
+            "let l = {};",
+            call(PREFIX, Name::ZhRotate, &format!("{zonal}, {direction}"))
+        )];
+        let normal = if local { "" } else { "n, " };
+        let mut modules = vec![(PREFIX, module)];
+        let channel = |c: &str| {
+            let specular = call(
+                PREFIX,
+                Name::Shade,
+                &match diffuse {
+                    Diffuse::FromProduct => format!(
+                        "l, {normal}{reflected}, material.exponent, material.albedo.{c}, material.specular"
+                    ),
+                    Diffuse::IrradianceMap => {
+                        format!("l, {normal}{reflected}, material.exponent, material.specular")
+                    }
+                },
+            );
+            match diffuse {
+                Diffuse::FromProduct => specular,
+                Diffuse::IrradianceMap => {
+                    let irradiance = call(
+                        IRRADIANCE_PREFIX,
+                        Name::Shade,
+                        &format!("l3, {normal}material.albedo.{c}"),
+                    );
+                    format!("{irradiance} + {specular}")
+                }
+            }
+        };
+        let channels: Vec<String> = ["x", "y", "z"].into_iter().map(channel).collect();
+        per_light.extend([(0, Name::Shade); 3]);
+        if diffuse == Diffuse::IrradianceMap {
+            // Ramamoorthi and Hanrahan's map reads the 9 coefficients of 3 bands.
+            let irradiance = Shading::new(
+                Bands::of(3),
+                Path::Irradiance,
+                local.then_some(Method::Eq11),
+                Terms::DIFFUSE,
+            )?;
+            modules.push((IRRADIANCE_PREFIX, irradiance.module()));
+            let first: Vec<String> = (0..9).map(|i| format!("l[{i}]")).collect();
+            lines.push(format!("let l3 = array<f32, 9>({});", first.join(", ")));
+            per_light.extend([(1, Name::Shade); 3]);
+        }
+        lines.push(format!(
+            "radiance += lights[j].colour * vec3<f32>({});",
+            channels.join(", ")
+        ));
+        Ok(Calls {
+            modules,
+            glue: Glue {
+                setup: setup_lines,
+                per_light: lines,
+            },
+            product: (0, method.function()),
+            setup,
+            per_light,
+        })
+    }
+
+    /// The costs, from the op counts of each optimised module.
+    fn ops(&self, counts: &[HashMap<FunctionId, OpCount>]) -> Ops {
+        let sum = |calls: &[(usize, Name)]| {
+            calls
+                .iter()
+                .map(|&(module, name)| counts[module][&FunctionId::from(name)])
+                .fold(OpCount::default(), |a, b| a + b)
+        };
+        Ops {
+            product: sum(&[self.product]),
+            setup: sum(&self.setup),
+            per_light: sum(&self.per_light),
+        }
+    }
 }

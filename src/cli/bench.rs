@@ -14,7 +14,8 @@ pub struct Args {
     /// Band counts to run: a comma list of counts and ranges (`3,5,7,9`, `2..=9`).
     #[arg(long, default_value = "3,5,7,9", value_parser = parse_band_list)]
     bands: BandList,
-    /// Series: all, a method, or irrmap (Eq. 5 specular with the 3-band irradiance map for diffuse).
+    /// Series: all, a method (shaded per colour channel), irrmap (Eq. 5 specular with the
+    /// 3-band irradiance map for diffuse), or lights (the RGB light-list functions).
     #[arg(long, value_delimiter = ',', default_value = "all", value_parser = parse_series)]
     methods: Vec<Vec<Series>>,
     /// Image width in pixels (the paper: 1920).
@@ -41,10 +42,12 @@ pub struct Args {
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
-    if text == "irrmap" {
-        return Ok(vec![Series::TRADITIONAL]);
+    match text {
+        "irrmap" => return Ok(vec![Series::TRADITIONAL]),
+        "lights" => return Ok(vec![Series::Lights]),
+        _ => {}
     }
-    match MethodSelection::parse(text).map_err(|e| e + ", irrmap")? {
+    match MethodSelection::parse(text).map_err(|e| e + ", irrmap, lights")? {
         MethodSelection::All => Ok(Series::all()),
         MethodSelection::One(method) => Ok(vec![Series::product(method)]),
     }

@@ -85,6 +85,11 @@ impl Terms {
         specular: false,
     };
 
+    pub const SPECULAR: Terms = Terms {
+        diffuse: false,
+        specular: true,
+    };
+
     /// L_o in the names of `shade`'s inputs.
     pub fn radiance(self) -> &'static str {
         match (self.diffuse, self.specular) {

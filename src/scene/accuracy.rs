@@ -10,7 +10,6 @@
 
 use std::f64::consts::PI;
 
-use crate::bench::phong_zonal;
 use crate::brackets;
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module, Name};
@@ -314,6 +313,24 @@ fn cap_zonal(l: u32, cos_alpha: f64) -> f64 {
     (PI / f64::from(2 * l + 1)).sqrt() * (p[l as usize - 1] - p[l as usize + 1])
 }
 
+/// k_l = √(4π/(2l+1))·z_l = (s+1)·I_l(s) of the normalized Phong lobe
+/// (s+1)/(2π)·max(0, cos θ)^s, by I_l = (s−l+2)/(s+l+1)·I_{l−2}.
+fn phong_zonal(exponent: f64, bands: u32) -> Vec<f64> {
+    let mut integrals: Vec<f64> = Vec::with_capacity(bands as usize);
+    for l in 0..bands as usize {
+        let value = match l {
+            0 => 1.0 / (exponent + 1.0),
+            1 => 1.0 / (exponent + 2.0),
+            _ => {
+                let lf = l as f64;
+                (exponent - lf + 2.0) / (exponent + lf + 1.0) * integrals[l - 2]
+            }
+        };
+        integrals.push(value);
+    }
+    integrals.iter().map(|i| (exponent + 1.0) * i).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -340,6 +357,16 @@ mod tests {
             }
             let n = apply(&rotation_matrix(angles), normal);
             assert!((n[2] - 1.0).abs() < 1e-12, "n maps to +z");
+        }
+    }
+
+    #[test]
+    fn phong_exponent_one_is_the_clamped_cosine_over_pi() {
+        // Â_l/π for l = 0..4: 1, 2/3, 1/4, 0, −1/24.
+        let k = phong_zonal(1.0, 5);
+        let expected = [1.0, 2.0 / 3.0, 0.25, 0.0, -1.0 / 24.0];
+        for (got, want) in k.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-15, "{k:?}");
         }
     }
 
