@@ -9,6 +9,7 @@ use crate::bands::Bands;
 use crate::emit;
 use crate::error::{Error, Result};
 use crate::ir::{FunctionId, Module, Name};
+use crate::methods::lights::LightSet;
 use crate::methods::paths::{Path, Shading, Terms};
 use crate::methods::{self, Method};
 use crate::passes;
@@ -39,6 +40,9 @@ pub enum Contents {
     Library { bands: Bands, methods: Vec<Method> },
     /// One `shade` for a path of Fig. 3 (what `shgen scene` decides too).
     Path(Shading),
+    /// One RGB `shade` over a fixed set of lights, by the light-list
+    /// functions (what `shgen scene` emits for lobe and environment lights).
+    Lights(LightSet),
 }
 
 impl Contents {
@@ -62,6 +66,7 @@ impl Contents {
         match self {
             Contents::Library { bands, .. } => *bands,
             Contents::Path(shading) => shading.bands(),
+            Contents::Lights(set) => set.bands(),
         }
     }
 }
@@ -103,7 +108,9 @@ impl Request {
     /// The kernel GLSL writes when none is named: a path's `shade`.
     fn default_kernel(&self) -> Option<String> {
         match self.contents {
-            Contents::Path(_) => Some(emit::kernel_name(&self.prefix, Name::Shade.into())),
+            Contents::Path(_) | Contents::Lights(_) => {
+                Some(emit::kernel_name(&self.prefix, Name::Shade.into()))
+            }
             Contents::Library { .. } => None,
         }
     }
@@ -119,6 +126,7 @@ pub fn module(request: &Request) -> Module {
 pub fn unoptimised(request: &Request) -> Module {
     match &request.contents {
         Contents::Path(shading) => shading.module(),
+        Contents::Lights(set) => set.module(),
         Contents::Library { bands, methods } => methods::library(bands.get(), methods),
     }
 }
@@ -130,7 +138,7 @@ pub fn optimised(request: &Request, module: &Module) -> Module {
         fuse_fma: request.fuse_fma,
     };
     let mut optimised = passes::optimize_module(module, options);
-    if let Contents::Path(_) = request.contents {
+    if let Contents::Path(_) | Contents::Lights(_) = request.contents {
         // The passes may drop calls (e.g. to eval at 1 band): prune again.
         optimised = optimised.reachable_from(&[Name::Shade.into()]);
     }

@@ -111,3 +111,85 @@ fn the_light_functions_stay_within_their_budgets_at_nine_bands() {
         assert!(total(name) <= budget, "{name}: {} > {budget}", total(name));
     }
 }
+
+#[test]
+fn a_light_set_shades_the_sum_of_its_lights() {
+    use shgen::bands::Bands;
+    use shgen::methods::lights::{Light, LightSet};
+    use shgen::methods::paths::Terms;
+    let mut random = Random(11);
+    let bands = 4;
+    let lights = vec![
+        Light::Sphere,
+        Light::Directional,
+        Light::Sphere,
+        Light::Environment,
+    ];
+    let set = LightSet::new(Bands::of(bands), lights.clone(), Terms::BOTH).unwrap();
+    let shade = Interpreter::new(&optimised(&set.module()));
+    let old = Interpreter::new(&per_channel_module(bands));
+    let point = point_args(&mut random);
+    let mut args = point.clone();
+    let mut expected = [0.0; 3];
+    for light in lights {
+        let (name, light_args) = match light {
+            Light::Sphere => (
+                Name::ShadeSphereLight,
+                vec![random.unit().to_vec(), vec![0.9], vec![1.0, 2.0, 3.0]],
+            ),
+            Light::Directional => (
+                Name::ShadeDirectionalLight,
+                vec![random.unit().to_vec(), vec![0.5, 0.5, 0.25]],
+            ),
+            Light::Environment => (
+                Name::ShadeEnvironment,
+                vec![random.vector(3 * (bands * bands) as usize)],
+            ),
+        };
+        let one: Vec<Vec<f64>> = point.iter().cloned().chain(light_args.clone()).collect();
+        for (sum, c) in expected.iter_mut().zip(old.run(name, &one).unwrap()) {
+            *sum += c;
+        }
+        args.extend(light_args);
+    }
+    assert_close(
+        &shade.run(Name::Shade, &args).unwrap(),
+        &expected,
+        "the set",
+    );
+    // Without Lambert the albedo goes, and the diffuse term with it.
+    let specular = LightSet::new(Bands::of(bands), vec![Light::Sphere], Terms::SPECULAR).unwrap();
+    let module = specular.module();
+    let (params, _) = module.signature(Name::Shade).unwrap();
+    let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "n",
+            "r",
+            "s",
+            "specular",
+            "sphere0_direction",
+            "sphere0_cos_half",
+            "sphere0_radiance"
+        ]
+    );
+    assert!(LightSet::new(Bands::of(bands), vec![], Terms::BOTH).is_err());
+    assert!(LightSet::new(Bands::of(bands), vec![Light::Sphere], Terms::DIFFUSE).is_err());
+}
+
+#[test]
+fn per_pixel_the_light_list_costs_a_fraction_of_the_per_channel_path() {
+    use shgen::bands::Bands;
+    use shgen::methods::lights::{Light, LightSet};
+    use shgen::methods::paths::Terms;
+    for count in [1, 2, 4, 8] {
+        for light in [Light::Sphere, Light::Directional] {
+            let set = LightSet::new(Bands::of(9), vec![light; count], Terms::BOTH).unwrap();
+            let ops = set.ops_per_pixel();
+            let (new, old) = (ops.light_list.total(), ops.per_channel.total());
+            eprintln!("9 bands, {count} × {light:?}: light list {new}, per channel {old}");
+            assert!(new * 5 < old, "{count} {light:?}: {new} vs {old}");
+        }
+    }
+}

@@ -103,42 +103,56 @@ fn rmse_at(report: &serde_json::Value, bands: u64) -> f64 {
 }
 
 #[test]
-fn paper_scene_takes_the_magenta_path_at_nine_bands() {
+fn paper_scene_takes_the_light_list_of_the_magenta_path_at_nine_bands() {
     let out = tempfile::tempdir().unwrap();
     let report = run_scene(&example("paper.toml"), out.path());
     assert_eq!(decision(&report), ("magenta".into(), "eq11-rot".into(), 9));
+    assert_eq!(report["light_list"], true);
     assert_eq!(
         report["shading_function"],
-        "sh_shade(l, n, r, s, albedo, specular)"
+        "sh_shade(n, r, s, albedo, specular, sphere0_direction, sphere0_cos_half, \
+         sphere0_radiance, sphere1_direction, sphere1_cos_half, sphere1_radiance)"
     );
     check_emitted_functions(&report, &out.path().join("paper.wgsl"));
     assert!(out.path().join("paper.glsl").exists());
-    // Eq. 11 at 9 bands: one multiply per non-zero entry of K.
+    // Eq. 11 at 9 bands: one multiply per non-zero entry of K, once per point.
     assert_eq!(function_ops(&report, "sh_mul_cos")["mul"], 377);
-    // The counts are those of `shgen ops` for the same method and band count.
+    // The counts are those of the library's same functions.
     let request = Request::new(Contents::library(Bands::of(9), &[Method::Eq11Rot]).unwrap());
     let counts = OpCount::of_module(&generate::module(&request));
+    let reported = |name: Name| -> OpCount {
+        serde_json::from_value(function_ops(&report, &format!("sh_{name}"))).unwrap()
+    };
     for name in [
-        Name::MulCosWorld,
-        Name::RotateZxzxz,
+        Name::ShadingPoint,
+        Name::SphereLight,
         Name::MulCos,
         Name::Eval,
-        Name::Dot,
     ] {
-        let reported: OpCount =
-            serde_json::from_value(function_ops(&report, &format!("sh_{name}"))).unwrap();
-        assert_eq!(reported, counts[&name.into()], "{name}");
+        assert_eq!(reported(name), counts[&name.into()], "{name}");
     }
-    // And `shgen ops` itself: eq11-rot is mul_cos_world plus normal_frame_angles.
-    let ops = shgen(&[
-        "ops", "--bands", "9", "--method", "eq11-rot", "--format", "json",
-    ]);
-    let ops: serde_json::Value = serde_json::from_slice(&ops.stdout).unwrap();
-    let part =
-        |name: &str| -> OpCount { serde_json::from_value(function_ops(&report, name)).unwrap() };
-    let eq11_rot = part("sh_mul_cos_world") + part("sh_normal_frame_angles");
-    assert_eq!(ops[0]["mul"], eq11_rot.mul);
-    assert_eq!(ops[0]["add"], eq11_rot.add);
+    // Two RGB sphere lights: the point once, each light once.
+    let total = |ops: &serde_json::Value| -> u64 {
+        serde_json::from_value::<OpCount>(ops.clone())
+            .unwrap()
+            .total()
+    };
+    let per_pixel = &report["ops_per_pixel"];
+    let light_list = total(&per_pixel["light_list"]);
+    assert_eq!(
+        light_list,
+        reported(Name::Shade).total(),
+        "the shading function is the light list"
+    );
+    assert!(light_list <= 2_100, "{light_list}");
+    assert_eq!(
+        light_list,
+        (reported(Name::ShadingPoint) + reported(Name::SphereLight) * 2).total() + 3,
+        "the point, two lights and the three adds of their sum"
+    );
+    assert!(total(&per_pixel["per_channel"]) > 7 * light_list);
+    let markdown = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    assert!(markdown.contains("| light list |") && markdown.contains("| per channel |"));
     assert_eq!(report["expected_rmse"].as_array().unwrap().len(), 1);
     assert!(rmse_at(&report, 9) > 0.0);
 }

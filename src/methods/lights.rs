@@ -21,14 +21,19 @@
 //! folded in), albedo/π (3), then the normal frame's angles (cos α, sin α,
 //! cos β, sin β) (4).
 
+use serde::Serialize;
+
+use crate::bands::Bands;
 use crate::brackets::clamped_cosine_zonal;
+use crate::error::{Error, Result};
 use crate::exact::{Radical, coefficient_count, index};
-use crate::ir::{Function, FunctionBuilder, Module, Name, Operand, Role, Ty};
+use crate::ir::{Function, FunctionBuilder, Module, Name, OpCount, Operand, Role, Ty};
 
 use super::paths::{Path, Shading, Terms};
 use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
 use super::zonal::{cap_zh, phong_zh, zh_rotate};
 use super::{Builder, Method, eval, mul_cos};
+use crate::passes;
 
 /// The parts of a shading point, by offset.
 struct Point {
@@ -258,16 +263,26 @@ fn point_params(f: &mut FunctionBuilder) -> Vec<Vec<Operand>> {
     ]
 }
 
-/// What a light function takes after the point, for the composites.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Light {
+/// A kind of light of the light list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Light {
     Sphere,
     Directional,
     Environment,
 }
 
 impl Light {
-    const ALL: [Light; 3] = [Light::Sphere, Light::Directional, Light::Environment];
+    pub const ALL: [Light; 3] = [Light::Sphere, Light::Directional, Light::Environment];
+
+    /// The prefix of its parameters in a light set's `shade`.
+    fn name(self) -> &'static str {
+        match self {
+            Light::Sphere => "sphere",
+            Light::Directional => "directional",
+            Light::Environment => "environment",
+        }
+    }
 
     fn function(self) -> Name {
         match self {
@@ -286,17 +301,23 @@ impl Light {
     }
 
     fn params(self, f: &mut FunctionBuilder, bands: u32) -> Vec<Vec<Operand>> {
+        self.params_named(f, bands, "")
+    }
+
+    /// Its parameters, each name after `prefix`.
+    fn params_named(self, f: &mut FunctionBuilder, bands: u32, prefix: &str) -> Vec<Vec<Operand>> {
+        let mut param = |name: &str, role| f.param(&format!("{prefix}{name}"), role);
         match self {
             Light::Sphere => vec![
-                f.param("direction", Role::Direction),
-                f.param("cos_half", Role::CapCosine),
-                f.param("radiance", Role::Radiance),
+                param("direction", Role::Direction),
+                param("cos_half", Role::CapCosine),
+                param("radiance", Role::Radiance),
             ],
             Light::Directional => vec![
-                f.param("direction", Role::Direction),
-                f.param("radiance", Role::Radiance),
+                param("direction", Role::Direction),
+                param("radiance", Role::Radiance),
             ],
-            Light::Environment => vec![f.param("l", Role::ShRgb { bands })],
+            Light::Environment => vec![param("l", Role::ShRgb { bands })],
         }
     }
 }
@@ -446,7 +467,7 @@ pub fn per_channel_reference(module: &Module, bands: u32) -> Module {
         .functions
         .retain(|f| Light::ALL.iter().all(|light| f.id != light.composite()));
     let magenta = Shading::new(
-        crate::bands::Bands::of(bands),
+        Bands::of(bands),
         Path::Magenta,
         Some(Method::Eq11Rot),
         Terms::BOTH,
@@ -463,4 +484,141 @@ pub fn per_channel_reference(module: &Module, bands: u32) -> Module {
         module.add(per_channel(bands, light));
     }
     module
+}
+
+/// A fixed set of lights at a shading point: what `shgen scene` emits for
+/// a scene's lights, one `shade(n, r, s[, albedo], specular, lights…) -> vec3`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LightSet {
+    bands: Bands,
+    lights: Vec<Light>,
+    diffuse: bool,
+}
+
+/// Operations per shading point, every channel included.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct PerPixel {
+    /// `shading_point` once and each light's function.
+    pub light_list: OpCount,
+    /// Today's magenta path with eq11-rot once per light and colour channel,
+    /// after projecting each lobe light to SH (its shape once, then scaled
+    /// by each channel's radiance).
+    pub per_channel: OpCount,
+}
+
+impl LightSet {
+    /// `lights` at `bands`, with the diffuse term or not (the specular lobe
+    /// is what `shading_point` is built on), or why not.
+    pub fn new(bands: Bands, lights: Vec<Light>, terms: Terms) -> Result<LightSet> {
+        if lights.is_empty() {
+            return Err(Error::usage("a light set needs at least one light"));
+        }
+        if !terms.specular {
+            return Err(Error::usage(
+                "a light set needs the specular term; the irradiance path serves diffuse-only BRDFs",
+            ));
+        }
+        Ok(LightSet {
+            bands,
+            lights,
+            diffuse: terms.diffuse,
+        })
+    }
+
+    pub fn bands(&self) -> Bands {
+        self.bands
+    }
+
+    pub fn lights(&self) -> &[Light] {
+        &self.lights
+    }
+
+    /// `shade` and exactly the functions it reaches, unoptimised.
+    pub fn module(&self) -> Module {
+        let mut module = lights_module(self.bands.get());
+        module.add(self.shade());
+        module.reachable_from(&[Name::Shade.into()])
+    }
+
+    fn shade(&self) -> Function {
+        let bands = self.bands.get();
+        let count = coefficient_count(bands);
+        let kinds: Vec<&str> = self.lights.iter().map(|l| l.name()).collect();
+        let mut f = FunctionBuilder::new(
+            Name::Shade,
+            format!(
+                "L_o (RGB) at a shading point lit by {}: {} once, then each light.",
+                kinds.join(", "),
+                Name::ShadingPoint
+            ),
+        );
+        let n = f.param("n", Role::Direction);
+        let r = f.param("r", Role::Direction);
+        let s = f.param("s", Role::Exponent);
+        let albedo = if self.diffuse {
+            f.param("albedo", Role::Albedo)
+        } else {
+            vec![Operand::Const(Radical::zero()); 3]
+        };
+        let specular = f.param("specular", Role::Weight);
+        let mut seen = Vec::new();
+        let light_args: Vec<(Light, Vec<Vec<Operand>>)> = self
+            .lights
+            .iter()
+            .map(|&light| {
+                let k = seen.iter().filter(|&&l| l == light).count();
+                seen.push(light);
+                let prefix = format!("{}{k}_", light.name());
+                (light, light.params_named(&mut f, bands, &prefix))
+            })
+            .collect();
+        let point = f.call(
+            Name::ShadingPoint,
+            vec![n, r, s, albedo, specular],
+            Ty::Array(count + 7),
+        );
+        let mut total: Option<Vec<Operand>> = None;
+        for (light, args) in light_args {
+            let args = std::iter::once(point.clone()).chain(args).collect();
+            let rgb = f.call(light.function(), args, Ty::Vec3);
+            total = Some(match total {
+                None => rgb,
+                Some(sum) => sum.into_iter().zip(rgb).map(|(a, b)| f.add(a, b)).collect(),
+            });
+        }
+        f.finish(Ty::Vec3, total.expect("at least one light"))
+    }
+
+    /// The operations per shading point of this set, and of the same lights
+    /// shaded per channel by the magenta path with eq11-rot.
+    pub fn ops_per_pixel(&self) -> PerPixel {
+        let bands = self.bands.get();
+        let optimised = |module: &Module| {
+            OpCount::of_module(&passes::optimize_module(module, passes::Options::default()))
+        };
+        let light_list = optimised(&self.module())[&Name::Shade.into()];
+        let reference = optimised(&per_channel_module(bands));
+        let ops = |name: Name| reference[&name.into()];
+        // A lobe light's shape once, scaled by each channel's radiance.
+        let colour = OpCount {
+            mul: 3 * coefficient_count(bands) as u64,
+            ..OpCount::default()
+        };
+        let per_channel = self
+            .lights
+            .iter()
+            .map(|light| {
+                let projection = match light {
+                    Light::Sphere => ops(Name::CapZh) + ops(Name::ZhRotate) + colour,
+                    Light::Directional => ops(Name::Eval) + colour,
+                    Light::Environment => OpCount::default(),
+                };
+                projection + ops(Name::Shade) * 3
+            })
+            .fold(OpCount::default(), |a, b| a + b);
+        PerPixel {
+            light_list,
+            per_channel,
+        }
+    }
 }

@@ -21,6 +21,10 @@ pub struct Decision {
     pub method_reason: &'static str,
     /// The terms of L_o the BRDF has.
     pub terms: Terms,
+    /// The light-list functions over the scene's lights, RGB in one call,
+    /// instead of the path's per-channel `shade`.
+    pub light_list: bool,
+    pub light_list_reason: &'static str,
     pub bands: Bands,
     pub bands_reason: String,
     /// How `expected_rmse` was measured.
@@ -94,6 +98,28 @@ pub fn choose_method(scene: &Scene, path: Path) -> (Option<Method>, &'static str
             Some(Method::Eq11Rot),
             "lights are given in the world frame: they are rotated into the normal frame by zxzxz",
         ),
+    }
+}
+
+/// Whether the light-list functions serve the scene, and why: on the
+/// magenta path with world-frame lights, each light costs one dot product
+/// against G = K·F_N, RGB included.
+pub fn choose_light_list(scene: &Scene, path: Path) -> (bool, &'static str) {
+    if path != Path::Magenta {
+        (
+            false,
+            "only the magenta path has a light list: the other paths take precomputed SH",
+        )
+    } else if scene.light_frame != Frame::World {
+        (
+            false,
+            "the lights are given in the normal frame: the per-channel path takes them as they are",
+        )
+    } else {
+        (
+            true,
+            "spherical, directional and environment lights in the world frame: G = K·F_N once per point, then one dot product per light, RGB",
+        )
     }
 }
 
@@ -175,12 +201,15 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
             )
         }
     };
+    let (light_list, light_list_reason) = choose_light_list(scene, path);
     Ok(Decision {
         path,
         path_reason,
         method,
         method_reason,
         terms: terms(scene),
+        light_list,
+        light_list_reason,
         bands,
         bands_reason,
         measured_by,

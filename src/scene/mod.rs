@@ -16,6 +16,7 @@ use serde::Serialize;
 use crate::error::Result;
 use crate::generate::{self, Contents, Request};
 use crate::ir::{Module, Name, OpCount};
+use crate::methods::lights::{Light, LightSet, PerPixel};
 use crate::methods::paths::Shading;
 
 pub use accuracy::Accuracy;
@@ -48,6 +49,10 @@ pub struct Report {
     pub scene: String,
     #[serde(flatten)]
     pub decision: Decision,
+    /// With the light list: its operations per pixel for the scene's lights,
+    /// and those of the per-channel path for the same lights.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ops_per_pixel: Option<PerPixel>,
     /// The shading function, prefix included, with its parameters.
     pub shading_function: String,
     /// Every emitted function: exactly what the shading function reaches.
@@ -61,15 +66,22 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
     let decision = decide(scene)?;
     let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let prefix = &scene.outputs.prefix;
-    let shading = Shading::new(
-        decision.bands,
-        decision.path,
-        decision.method,
-        decision.terms,
-    )
-    .map_err(in_scene)?;
+    let (contents, ops_per_pixel) = if decision.light_list {
+        let set = LightSet::new(decision.bands, lights(scene), decision.terms).map_err(in_scene)?;
+        let ops = set.ops_per_pixel();
+        (Contents::Lights(set), Some(ops))
+    } else {
+        let shading = Shading::new(
+            decision.bands,
+            decision.path,
+            decision.method,
+            decision.terms,
+        )
+        .map_err(in_scene)?;
+        (Contents::Path(shading), None)
+    };
     let request = Request {
-        contents: Contents::Path(shading),
+        contents,
         prefix: prefix.clone(),
         import_path: scene.outputs.import_path.clone(),
         include: scene.outputs.include,
@@ -93,7 +105,7 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
             bytes: output.as_bytes().to_vec(),
         })
         .collect();
-    let report = report(scene, decision, &module, &artifacts);
+    let report = report(scene, decision, ops_per_pixel, &module, &artifacts);
     artifacts.push(Artifact {
         name: "report.md".to_string(),
         bytes: markdown(&report).into_bytes(),
@@ -107,7 +119,21 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
     Ok(artifacts)
 }
 
-fn report(scene: &Scene, decision: Decision, module: &Module, shaders: &[Artifact]) -> Report {
+/// The scene's lights, in the order `shade` takes them.
+fn lights(scene: &Scene) -> Vec<Light> {
+    let spheres = scene.spherical.iter().map(|_| Light::Sphere);
+    let directional = scene.directional.iter().map(|_| Light::Directional);
+    let environment = (!scene.environment.is_empty()).then_some(Light::Environment);
+    spheres.chain(directional).chain(environment).collect()
+}
+
+fn report(
+    scene: &Scene,
+    decision: Decision,
+    ops_per_pixel: Option<PerPixel>,
+    module: &Module,
+    shaders: &[Artifact],
+) -> Report {
     let prefix = &scene.outputs.prefix;
     let counts = OpCount::of_module(module);
     let (params, _) = module
@@ -117,6 +143,7 @@ fn report(scene: &Scene, decision: Decision, module: &Module, shaders: &[Artifac
     Report {
         scene: scene.source.display().to_string(),
         decision,
+        ops_per_pixel,
         shading_function: format!("{prefix}{}({})", Name::Shade, params.join(", ")),
         functions: module
             .ids()
@@ -135,6 +162,7 @@ fn markdown(report: &Report) -> String {
         "# Scene {}\n\n\
          - **Path:** {} — {}.\n\
          - **Method:** {} — {}.\n\
+         - **Light list:** {} — {}.\n\
          - **Bands:** {} — {}.\n\
          - **Shading function:** `{}`, L_o = {}.\n\n\
          ## Expected error\n\n\
@@ -146,6 +174,8 @@ fn markdown(report: &Report) -> String {
         d.path_reason,
         d.method.map_or("none", |m| m.name()),
         d.method_reason,
+        if d.light_list { "yes" } else { "no" },
+        d.light_list_reason,
         d.bands,
         d.bands_reason,
         report.shading_function,
@@ -154,6 +184,26 @@ fn markdown(report: &Report) -> String {
     );
     for e in &d.expected_rmse {
         text += &format!("| {} | {:.4e} |\n", e.bands, e.rmse);
+    }
+    if let Some(ops) = &report.ops_per_pixel {
+        text += &format!(
+            "\n## Operations per pixel\n\n\
+             For the scene's lights, RGB: the light list against the magenta path with eq11-rot \
+             once per light and colour channel.\n\n\
+             | | mul | add | fma | div | total |\n|---|---|---|---|---|---|\n\
+             | light list | {} | {} | {} | {} | {} |\n\
+             | per channel | {} | {} | {} | {} | {} |\n",
+            ops.light_list.mul,
+            ops.light_list.add,
+            ops.light_list.fma,
+            ops.light_list.div,
+            ops.light_list.total(),
+            ops.per_channel.mul,
+            ops.per_channel.add,
+            ops.per_channel.fma,
+            ops.per_channel.div,
+            ops.per_channel.total(),
+        );
     }
     text += "\n## Emitted functions\n\nExactly what the shading function reaches; ops include callees.\n\n| function | mul | add | fma | div | total |\n|---|---|---|---|---|---|\n";
     for f in &report.functions {

@@ -93,6 +93,11 @@ impl Subject {
                 names.push(Name::Triple);
                 names.into_iter().map(FunctionId::from).collect()
             }
+            // The light functions: the library of eq11-rot validates them.
+            Contents::Lights(_) => methods::library_names(&[Method::Eq11Rot])
+                .into_iter()
+                .map(FunctionId::from)
+                .collect(),
             Contents::Library { .. } => Vec::new(),
         };
         let request = Request::new(contents);
