@@ -37,3 +37,28 @@ fn every_band_count_parses_validates_and_counts_the_same() {
         assert_counts_agree(&module, &parsed, &format!("bands {bands}"));
     }
 }
+
+/// The README's fragment-shader example compiles against the 9-band include.
+#[test]
+fn the_readme_light_list_example_compiles() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme
+        .find("A fragment shader with two sphere lights")
+        .expect("the example is in the README");
+    let block = &readme[start..];
+    let code = block
+        .split("```wgsl\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("a wgsl block");
+    let request = shgen::generate::Request {
+        include: true,
+        ..shgen::generate::Request::new(
+            shgen::generate::Contents::library(shgen::bands::Bands::of(9), &Method::DEFAULT)
+                .unwrap(),
+        )
+    };
+    let include = shgen::generate::wgsl(&request, &shgen::generate::module(&request)).unwrap();
+    shgen::backends::parse(&format!("{include}\n{code}")).unwrap_or_else(|e| panic!("{e}"));
+}
