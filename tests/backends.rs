@@ -276,13 +276,12 @@ fn glsl_kernels_pass_glslang() {
 #[test]
 fn glsl_keeps_function_names_and_numbers_bindings() {
     let glsl = text(translate(MODULE, Lang::Glsl, &Options::default()).unwrap());
-    for name in [
-        "float sh_dot(",
-        "sh_scale(",
-        "sh_eval(",
-        "load_coefficients(",
-    ] {
+    // What the kernel reaches keeps its name; the rest is not written.
+    for name in ["float sh_dot(", "sh_scale(", "load_coefficients("] {
         assert!(glsl.contains(name), "{name} missing:\n{glsl}");
+    }
+    for name in ["sh_eval(", "sh_dominant_direction("] {
+        assert!(!glsl.contains(name), "{name} written:\n{glsl}");
     }
     for binding in ["binding = 0", "binding = 1", "binding = 2"] {
         assert!(glsl.contains(binding), "{binding} missing:\n{glsl}");

@@ -42,9 +42,10 @@ fn spirv_passes_spirv_val_at_every_band_count() {
 #[test]
 fn every_glsl_kernel_compiles_with_glslang() {
     for bands in 1..=9 {
-        // One WGSL text per band count, translated once per kernel.
+        // One WGSL text and one parse per band count, written once per kernel.
         let request = Request::library(Bands::of(bands));
         let wgsl = generate::wgsl(&request, &generate::module(&request)).unwrap();
+        let (parsed, info) = backends::parse(&wgsl).unwrap();
         for kernel in kernels(bands) {
             for lang in [Lang::Glsl, Lang::GlslEs] {
                 if lang == Lang::GlslEs && ![3, 9].contains(&bands) {
@@ -54,7 +55,8 @@ fn every_glsl_kernel_compiles_with_glslang() {
                     entry_point: Some(kernel.clone()),
                     ..Default::default()
                 };
-                let source = text(backends::translate(&wgsl, lang, &options).unwrap());
+                let output = backends::write(&parsed, &info, &wgsl, lang, &options).unwrap();
+                let source = text(output);
                 glslang_validate(&source, "comp")
                     .unwrap_or_else(|e| panic!("bands {bands} {kernel} {lang:?}: {e}"));
             }

@@ -193,3 +193,49 @@ fn per_pixel_the_light_list_costs_a_fraction_of_the_per_channel_path() {
         }
     }
 }
+
+#[test]
+fn rgb_forms_are_their_function_per_channel_with_shared_work_once() {
+    use shgen::ir::FunctionId;
+    use shgen::methods::{Method, RGB_FORMS, library};
+    let mut random = Random(5);
+    for bands in [1, 3, 6] {
+        let unoptimised = library(bands, &Method::DEFAULT);
+        let module = optimised(&unoptimised);
+        let interpreter = Interpreter::new(&module);
+        let counts = OpCount::of_module(&module);
+        for name in RGB_FORMS {
+            let rgb = FunctionId::from(name).rgb();
+            let form = module.function(rgb).unwrap_or_else(|| panic!("{rgb}"));
+            // Inlined: what runs is arithmetic, no call to the scalar function.
+            assert!(form.callees().iter().all(|c| c.name != name), "{rgb}");
+            let args: Vec<Vec<f64>> = form
+                .params
+                .iter()
+                .map(|p| random.vector(p.ty().components()))
+                .collect();
+            let got = interpreter.run(rgb, &args).unwrap();
+            for c in 0..3 {
+                let mut channel = args.clone();
+                channel[0] = args[0].iter().skip(c).step_by(3).copied().collect();
+                let expected = interpreter.run(name, &channel).unwrap();
+                let mine: Vec<f64> = got.iter().skip(c).step_by(3).copied().collect();
+                assert_close(
+                    &mine,
+                    &expected,
+                    &format!("{rgb} channel {c} at {bands} bands"),
+                );
+            }
+            assert!(
+                counts[&rgb].total() <= 3 * counts[&name.into()].total(),
+                "{rgb}"
+            );
+        }
+        if bands > 1 {
+            // The rotation's cos mα and sin mα are computed once, not per channel.
+            let world = |id: FunctionId| counts[&id].total();
+            let scalar = FunctionId::from(Name::RotateZxzxz);
+            assert!(world(scalar.rgb()) < 3 * world(scalar), "{bands} bands");
+        }
+    }
+}

@@ -350,9 +350,14 @@ fn the_command_writes_json_and_markdown_and_exits_zero() {
     assert!(!json["adapter"].as_str().unwrap().is_empty());
     assert_eq!(json["pass"], true);
     let functions = json["functions"].as_array().unwrap();
-    // The 11 functions of the library, and with eq11-rot the ZH helpers,
-    // the light-list functions and their composites.
-    assert_eq!(functions.len(), 23);
+    // The 11 functions of the library, with eq11-rot the ZH helpers, the
+    // light-list functions and their composites, and 6 RGB forms.
+    assert_eq!(functions.len(), 29);
+    assert!(
+        functions
+            .iter()
+            .any(|f| f["function"] == "mul_cos_world_rgb")
+    );
     assert!(functions.iter().any(|f| f["function"] == "cap_zh"));
     assert!(
         functions

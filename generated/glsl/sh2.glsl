@@ -283,4 +283,208 @@ vec3 sh_shade_environment(vec3 n_4, vec3 r_3, float s_4, vec3 albedo_3, float sp
     return _e7;
 }
 
+vec3 sh_dot_rgb(vec3 a_1[4], float b_1[4]) {
+    float v0_9 = (a_1[0].x * b_1[0]);
+    float v1_10 = (a_1[1].x * b_1[1]);
+    float v2_11 = (a_1[2].x * b_1[2]);
+    float v3_12 = (a_1[3].x * b_1[3]);
+    float v4_10 = (v0_9 + v1_10);
+    float v5_8 = (v4_10 + v2_11);
+    float v6_8 = (v5_8 + v3_12);
+    float v7_8 = (a_1[0].y * b_1[0]);
+    float v8_7 = (a_1[1].y * b_1[1]);
+    float v9_7 = (a_1[2].y * b_1[2]);
+    float v10_6 = (a_1[3].y * b_1[3]);
+    float v11_6 = (v7_8 + v8_7);
+    float v12_3 = (v11_6 + v9_7);
+    float v13_3 = (v12_3 + v10_6);
+    float v14_3 = (a_1[0].z * b_1[0]);
+    float v15_3 = (a_1[1].z * b_1[1]);
+    float v16_3 = (a_1[2].z * b_1[2]);
+    float v17_3 = (a_1[3].z * b_1[3]);
+    float v18_3 = (v14_3 + v15_3);
+    float v19_3 = (v18_3 + v16_3);
+    float v20_3 = (v19_3 + v17_3);
+    return vec3(v6_8, v13_3, v20_3);
+}
+
+vec3 sh_diffuse_from_product_rgb(vec3 t_1[4]) {
+    float v0_10 = (t_1[0].x * 3.5449078);
+    float v1_11 = (t_1[0].y * 3.5449078);
+    float v2_12 = (t_1[0].z * 3.5449078);
+    return vec3(v0_10, v1_11, v2_12);
+}
+
+vec3[4] sh_mul_cos_rgb(vec3 l_6[4]) {
+    float v0_11 = (l_6[0].x * 0.25);
+    float v1_12 = (l_6[2].x * 0.28867513);
+    float v2_13 = (v0_11 + v1_12);
+    float v3_13 = (l_6[1].x * 0.1875);
+    float v4_11 = (l_6[0].x * 0.28867513);
+    float v5_9 = (l_6[2].x * 0.375);
+    float v6_9 = (v4_11 + v5_9);
+    float v7_9 = (l_6[3].x * 0.1875);
+    float v8_8 = (l_6[0].y * 0.25);
+    float v9_8 = (l_6[2].y * 0.28867513);
+    float v10_7 = (v8_8 + v9_8);
+    float v11_7 = (l_6[1].y * 0.1875);
+    float v12_4 = (l_6[0].y * 0.28867513);
+    float v13_4 = (l_6[2].y * 0.375);
+    float v14_4 = (v12_4 + v13_4);
+    float v15_4 = (l_6[3].y * 0.1875);
+    float v16_4 = (l_6[0].z * 0.25);
+    float v17_4 = (l_6[2].z * 0.28867513);
+    float v18_4 = (v16_4 + v17_4);
+    float v19_4 = (l_6[1].z * 0.1875);
+    float v20_4 = (l_6[0].z * 0.28867513);
+    float v21_2 = (l_6[2].z * 0.375);
+    float v22_2 = (v20_4 + v21_2);
+    float v23_2 = (l_6[3].z * 0.1875);
+    return vec3[4](vec3(v2_13, v10_7, v18_4), vec3(v3_13, v11_7, v19_4), vec3(v6_9, v14_4, v22_2), vec3(v7_9, v15_4, v23_2));
+}
+
+vec3[4] sh_rotate_zxzxz_rgb(vec3 l_7[4], vec4 angles_4) {
+    float v0_12 = (l_7[3].x * angles_4.x);
+    float v1_13 = (l_7[1].x * angles_4.y);
+    float v2_14 = (l_7[3].x * angles_4.y);
+    float v3_14 = (l_7[1].x * angles_4.x);
+    float v4_12 = (v0_12 - v1_13);
+    float v5_10 = (v2_14 + v3_14);
+    float v6_10 = (v4_12 * angles_4.z);
+    float v7_10 = (l_7[2].x * angles_4.w);
+    float v8_9 = (v4_12 * angles_4.w);
+    float v9_9 = (l_7[2].x * angles_4.z);
+    float v10_8 = (v6_10 - v7_10);
+    float v11_8 = (v8_9 + v9_9);
+    float v12_5 = (l_7[3].y * angles_4.x);
+    float v13_5 = (l_7[1].y * angles_4.y);
+    float v14_5 = (l_7[3].y * angles_4.y);
+    float v15_5 = (l_7[1].y * angles_4.x);
+    float v16_5 = (v12_5 - v13_5);
+    float v17_5 = (v14_5 + v15_5);
+    float v18_5 = (v16_5 * angles_4.z);
+    float v19_5 = (l_7[2].y * angles_4.w);
+    float v20_5 = (v16_5 * angles_4.w);
+    float v21_3 = (l_7[2].y * angles_4.z);
+    float v22_3 = (v18_5 - v19_5);
+    float v23_3 = (v20_5 + v21_3);
+    float v24_2 = (l_7[3].z * angles_4.x);
+    float v25_2 = (l_7[1].z * angles_4.y);
+    float v26_2 = (l_7[3].z * angles_4.y);
+    float v27_2 = (l_7[1].z * angles_4.x);
+    float v28_1 = (v24_2 - v25_2);
+    float v29_1 = (v26_2 + v27_2);
+    float v30_1 = (v28_1 * angles_4.z);
+    float v31_1 = (l_7[2].z * angles_4.w);
+    float v32_1 = (v28_1 * angles_4.w);
+    float v33_1 = (l_7[2].z * angles_4.z);
+    float v34_1 = (v30_1 - v31_1);
+    float v35_1 = (v32_1 + v33_1);
+    return vec3[4](vec3(l_7[0].x, l_7[0].y, l_7[0].z), vec3(v5_10, v17_5, v29_1), vec3(v11_8, v23_3, v35_1), vec3(v10_8, v22_3, v34_1));
+}
+
+vec3[4] sh_mul_cos_world_rgb(vec3 l_8[4], vec4 angles_5) {
+    float v0_13 = (l_8[3].x * angles_5.x);
+    float v1_14 = (l_8[1].x * angles_5.y);
+    float v2_15 = (l_8[3].x * angles_5.y);
+    float v3_15 = (l_8[1].x * angles_5.x);
+    float v4_13 = (v0_13 - v1_14);
+    float v5_11 = (v2_15 + v3_15);
+    float v6_11 = (v4_13 * angles_5.z);
+    float v7_11 = (l_8[2].x * angles_5.w);
+    float v8_10 = (v4_13 * angles_5.w);
+    float v9_10 = (l_8[2].x * angles_5.z);
+    float v10_9 = (v6_11 - v7_11);
+    float v11_9 = (v8_10 + v9_10);
+    float v12_6 = (l_8[0].x * 0.25);
+    float v13_6 = (v11_9 * 0.28867513);
+    float v14_6 = (v12_6 + v13_6);
+    float v15_6 = (v5_11 * 0.1875);
+    float v16_6 = (l_8[0].x * 0.28867513);
+    float v17_6 = (v11_9 * 0.375);
+    float v18_6 = (v16_6 + v17_6);
+    float v19_6 = (v10_9 * 0.1875);
+    float v20_6 = (l_8[3].y * angles_5.x);
+    float v21_4 = (l_8[1].y * angles_5.y);
+    float v22_4 = (l_8[3].y * angles_5.y);
+    float v23_4 = (l_8[1].y * angles_5.x);
+    float v24_3 = (v20_6 - v21_4);
+    float v25_3 = (v22_4 + v23_4);
+    float v26_3 = (v24_3 * angles_5.z);
+    float v27_3 = (l_8[2].y * angles_5.w);
+    float v28_2 = (v24_3 * angles_5.w);
+    float v29_2 = (l_8[2].y * angles_5.z);
+    float v30_2 = (v26_3 - v27_3);
+    float v31_2 = (v28_2 + v29_2);
+    float v32_2 = (l_8[0].y * 0.25);
+    float v33_2 = (v31_2 * 0.28867513);
+    float v34_2 = (v32_2 + v33_2);
+    float v35_2 = (v25_3 * 0.1875);
+    float v36_1 = (l_8[0].y * 0.28867513);
+    float v37_1 = (v31_2 * 0.375);
+    float v38_1 = (v36_1 + v37_1);
+    float v39_1 = (v30_2 * 0.1875);
+    float v40_1 = (l_8[3].z * angles_5.x);
+    float v41_1 = (l_8[1].z * angles_5.y);
+    float v42_1 = (l_8[3].z * angles_5.y);
+    float v43_1 = (l_8[1].z * angles_5.x);
+    float v44_1 = (v40_1 - v41_1);
+    float v45_1 = (v42_1 + v43_1);
+    float v46_1 = (v44_1 * angles_5.z);
+    float v47_1 = (l_8[2].z * angles_5.w);
+    float v48_1 = (v44_1 * angles_5.w);
+    float v49_1 = (l_8[2].z * angles_5.z);
+    float v50_1 = (v46_1 - v47_1);
+    float v51_1 = (v48_1 + v49_1);
+    float v52_1 = (l_8[0].z * 0.25);
+    float v53_1 = (v51_1 * 0.28867513);
+    float v54_1 = (v52_1 + v53_1);
+    float v55_1 = (v45_1 * 0.1875);
+    float v56_1 = (l_8[0].z * 0.28867513);
+    float v57_1 = (v51_1 * 0.375);
+    float v58_1 = (v56_1 + v57_1);
+    float v59_ = (v50_1 * 0.1875);
+    return vec3[4](vec3(v14_6, v34_2, v54_1), vec3(v15_6, v35_2, v55_1), vec3(v18_6, v38_1, v58_1), vec3(v19_6, v39_1, v59_));
+}
+
+vec3[4] sh_rotate_to_world_rgb(vec3 l_9[4], vec4 angles_6) {
+    float v0_14 = (l_9[3].x * angles_6.z);
+    float v1_15 = (l_9[2].x * angles_6.w);
+    float v2_16 = (l_9[3].x * angles_6.w);
+    float v3_16 = (l_9[2].x * angles_6.z);
+    float v4_14 = (v0_14 + v1_15);
+    float v5_12 = (v3_16 - v2_16);
+    float v6_12 = (v4_14 * angles_6.x);
+    float v7_12 = (l_9[1].x * angles_6.y);
+    float v8_11 = (v4_14 * angles_6.y);
+    float v9_11 = (l_9[1].x * angles_6.x);
+    float v10_10 = (v6_12 + v7_12);
+    float v11_10 = (v9_11 - v8_11);
+    float v12_7 = (l_9[3].y * angles_6.z);
+    float v13_7 = (l_9[2].y * angles_6.w);
+    float v14_7 = (l_9[3].y * angles_6.w);
+    float v15_7 = (l_9[2].y * angles_6.z);
+    float v16_7 = (v12_7 + v13_7);
+    float v17_7 = (v15_7 - v14_7);
+    float v18_7 = (v16_7 * angles_6.x);
+    float v19_7 = (l_9[1].y * angles_6.y);
+    float v20_7 = (v16_7 * angles_6.y);
+    float v21_5 = (l_9[1].y * angles_6.x);
+    float v22_5 = (v18_7 + v19_7);
+    float v23_5 = (v21_5 - v20_7);
+    float v24_4 = (l_9[3].z * angles_6.z);
+    float v25_4 = (l_9[2].z * angles_6.w);
+    float v26_4 = (l_9[3].z * angles_6.w);
+    float v27_4 = (l_9[2].z * angles_6.z);
+    float v28_3 = (v24_4 + v25_4);
+    float v29_3 = (v27_4 - v26_4);
+    float v30_3 = (v28_3 * angles_6.x);
+    float v31_3 = (l_9[1].z * angles_6.y);
+    float v32_3 = (v28_3 * angles_6.y);
+    float v33_3 = (l_9[1].z * angles_6.x);
+    float v34_3 = (v30_3 + v31_3);
+    float v35_3 = (v33_3 - v32_3);
+    return vec3[4](vec3(l_9[0].x, l_9[0].y, l_9[0].z), vec3(v11_10, v23_5, v35_3), vec3(v5_12, v17_7, v29_3), vec3(v10_10, v22_5, v34_3));
+}
+
 #endif // SHGEN_SH_2_GLSL

@@ -301,3 +301,213 @@ fn sh_shade_environment(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, s
     let v1 = sh_environment_light(v0, l);
     return v1;
 }
+
+// ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient.
+fn sh_dot_rgb(a: array<vec3<f32>, 4>, b: array<f32, 4>) -> vec3<f32> {
+    let v0 = a[0].x * b[0];
+    let v1 = a[1].x * b[1];
+    let v2 = a[2].x * b[2];
+    let v3 = a[3].x * b[3];
+    let v4 = v0 + v1;
+    let v5 = v4 + v2;
+    let v6 = v5 + v3;
+    let v7 = a[0].y * b[0];
+    let v8 = a[1].y * b[1];
+    let v9 = a[2].y * b[2];
+    let v10 = a[3].y * b[3];
+    let v11 = v7 + v8;
+    let v12 = v11 + v9;
+    let v13 = v12 + v10;
+    let v14 = a[0].z * b[0];
+    let v15 = a[1].z * b[1];
+    let v16 = a[2].z * b[2];
+    let v17 = a[3].z * b[3];
+    let v18 = v14 + v15;
+    let v19 = v18 + v16;
+    let v20 = v19 + v17;
+    return vec3<f32>(v6, v13, v20);
+}
+
+// D = ∫ L·cos⁺ dω = √(4π)·T_0 from T = L ⊗ cos (Eq. 9). Per channel: one vec3 per SH coefficient.
+fn sh_diffuse_from_product_rgb(t: array<vec3<f32>, 4>) -> vec3<f32> {
+    let v0 = t[0].x * 3.5449078f;
+    let v1 = t[0].y * 3.5449078f;
+    let v2 = t[0].z * 3.5449078f;
+    return vec3<f32>(v0, v1, v2);
+}
+
+// T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11). Per channel: one vec3 per SH coefficient.
+fn sh_mul_cos_rgb(l: array<vec3<f32>, 4>) -> array<vec3<f32>, 4> {
+    let v0 = l[0].x * 0.25f;
+    let v1 = l[2].x * 0.28867513f;
+    let v2 = v0 + v1;
+    let v3 = l[1].x * 0.1875f;
+    let v4 = l[0].x * 0.28867513f;
+    let v5 = l[2].x * 0.375f;
+    let v6 = v4 + v5;
+    let v7 = l[3].x * 0.1875f;
+    let v8 = l[0].y * 0.25f;
+    let v9 = l[2].y * 0.28867513f;
+    let v10 = v8 + v9;
+    let v11 = l[1].y * 0.1875f;
+    let v12 = l[0].y * 0.28867513f;
+    let v13 = l[2].y * 0.375f;
+    let v14 = v12 + v13;
+    let v15 = l[3].y * 0.1875f;
+    let v16 = l[0].z * 0.25f;
+    let v17 = l[2].z * 0.28867513f;
+    let v18 = v16 + v17;
+    let v19 = l[1].z * 0.1875f;
+    let v20 = l[0].z * 0.28867513f;
+    let v21 = l[2].z * 0.375f;
+    let v22 = v20 + v21;
+    let v23 = l[3].z * 0.1875f;
+    return array<vec3<f32>, 4>(vec3<f32>(v2, v10, v18), vec3<f32>(v3, v11, v19), vec3<f32>(v6, v14, v22), vec3<f32>(v7, v15, v23));
+}
+
+// SH coefficients rotated by Ry(β)·Rz(α) = X(−90°)·Z(β)·X(+90°)·Z(α), angles = (cos α, sin α, cos β, sin β). Per channel: one vec3 per SH coefficient.
+fn sh_rotate_zxzxz_rgb(l: array<vec3<f32>, 4>, angles: vec4<f32>) -> array<vec3<f32>, 4> {
+    let v0 = l[3].x * angles.x;
+    let v1 = l[1].x * angles.y;
+    let v2 = l[3].x * angles.y;
+    let v3 = l[1].x * angles.x;
+    let v4 = v0 - v1;
+    let v5 = v2 + v3;
+    let v6 = v4 * angles.z;
+    let v7 = l[2].x * angles.w;
+    let v8 = v4 * angles.w;
+    let v9 = l[2].x * angles.z;
+    let v10 = v6 - v7;
+    let v11 = v8 + v9;
+    let v12 = l[3].y * angles.x;
+    let v13 = l[1].y * angles.y;
+    let v14 = l[3].y * angles.y;
+    let v15 = l[1].y * angles.x;
+    let v16 = v12 - v13;
+    let v17 = v14 + v15;
+    let v18 = v16 * angles.z;
+    let v19 = l[2].y * angles.w;
+    let v20 = v16 * angles.w;
+    let v21 = l[2].y * angles.z;
+    let v22 = v18 - v19;
+    let v23 = v20 + v21;
+    let v24 = l[3].z * angles.x;
+    let v25 = l[1].z * angles.y;
+    let v26 = l[3].z * angles.y;
+    let v27 = l[1].z * angles.x;
+    let v28 = v24 - v25;
+    let v29 = v26 + v27;
+    let v30 = v28 * angles.z;
+    let v31 = l[2].z * angles.w;
+    let v32 = v28 * angles.w;
+    let v33 = l[2].z * angles.z;
+    let v34 = v30 - v31;
+    let v35 = v32 + v33;
+    return array<vec3<f32>, 4>(vec3<f32>(l[0].x, l[0].y, l[0].z), vec3<f32>(v5, v17, v29), vec3<f32>(v11, v23, v35), vec3<f32>(v10, v22, v34));
+}
+
+// T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: mul_cos(rotate_zxzxz(l, normal_frame_angles(n))). Per channel: one vec3 per SH coefficient.
+fn sh_mul_cos_world_rgb(l: array<vec3<f32>, 4>, angles: vec4<f32>) -> array<vec3<f32>, 4> {
+    let v0 = l[3].x * angles.x;
+    let v1 = l[1].x * angles.y;
+    let v2 = l[3].x * angles.y;
+    let v3 = l[1].x * angles.x;
+    let v4 = v0 - v1;
+    let v5 = v2 + v3;
+    let v6 = v4 * angles.z;
+    let v7 = l[2].x * angles.w;
+    let v8 = v4 * angles.w;
+    let v9 = l[2].x * angles.z;
+    let v10 = v6 - v7;
+    let v11 = v8 + v9;
+    let v12 = l[0].x * 0.25f;
+    let v13 = v11 * 0.28867513f;
+    let v14 = v12 + v13;
+    let v15 = v5 * 0.1875f;
+    let v16 = l[0].x * 0.28867513f;
+    let v17 = v11 * 0.375f;
+    let v18 = v16 + v17;
+    let v19 = v10 * 0.1875f;
+    let v20 = l[3].y * angles.x;
+    let v21 = l[1].y * angles.y;
+    let v22 = l[3].y * angles.y;
+    let v23 = l[1].y * angles.x;
+    let v24 = v20 - v21;
+    let v25 = v22 + v23;
+    let v26 = v24 * angles.z;
+    let v27 = l[2].y * angles.w;
+    let v28 = v24 * angles.w;
+    let v29 = l[2].y * angles.z;
+    let v30 = v26 - v27;
+    let v31 = v28 + v29;
+    let v32 = l[0].y * 0.25f;
+    let v33 = v31 * 0.28867513f;
+    let v34 = v32 + v33;
+    let v35 = v25 * 0.1875f;
+    let v36 = l[0].y * 0.28867513f;
+    let v37 = v31 * 0.375f;
+    let v38 = v36 + v37;
+    let v39 = v30 * 0.1875f;
+    let v40 = l[3].z * angles.x;
+    let v41 = l[1].z * angles.y;
+    let v42 = l[3].z * angles.y;
+    let v43 = l[1].z * angles.x;
+    let v44 = v40 - v41;
+    let v45 = v42 + v43;
+    let v46 = v44 * angles.z;
+    let v47 = l[2].z * angles.w;
+    let v48 = v44 * angles.w;
+    let v49 = l[2].z * angles.z;
+    let v50 = v46 - v47;
+    let v51 = v48 + v49;
+    let v52 = l[0].z * 0.25f;
+    let v53 = v51 * 0.28867513f;
+    let v54 = v52 + v53;
+    let v55 = v45 * 0.1875f;
+    let v56 = l[0].z * 0.28867513f;
+    let v57 = v51 * 0.375f;
+    let v58 = v56 + v57;
+    let v59 = v50 * 0.1875f;
+    return array<vec3<f32>, 4>(vec3<f32>(v14, v34, v54), vec3<f32>(v15, v35, v55), vec3<f32>(v18, v38, v58), vec3<f32>(v19, v39, v59));
+}
+
+// SH coefficients rotated by Rz(−α)·Ry(−β), the inverse of rotate_zxzxz: from the normal frame to the world frame. Per channel: one vec3 per SH coefficient.
+fn sh_rotate_to_world_rgb(l: array<vec3<f32>, 4>, angles: vec4<f32>) -> array<vec3<f32>, 4> {
+    let v0 = l[3].x * angles.z;
+    let v1 = l[2].x * angles.w;
+    let v2 = l[3].x * angles.w;
+    let v3 = l[2].x * angles.z;
+    let v4 = v0 + v1;
+    let v5 = v3 - v2;
+    let v6 = v4 * angles.x;
+    let v7 = l[1].x * angles.y;
+    let v8 = v4 * angles.y;
+    let v9 = l[1].x * angles.x;
+    let v10 = v6 + v7;
+    let v11 = v9 - v8;
+    let v12 = l[3].y * angles.z;
+    let v13 = l[2].y * angles.w;
+    let v14 = l[3].y * angles.w;
+    let v15 = l[2].y * angles.z;
+    let v16 = v12 + v13;
+    let v17 = v15 - v14;
+    let v18 = v16 * angles.x;
+    let v19 = l[1].y * angles.y;
+    let v20 = v16 * angles.y;
+    let v21 = l[1].y * angles.x;
+    let v22 = v18 + v19;
+    let v23 = v21 - v20;
+    let v24 = l[3].z * angles.z;
+    let v25 = l[2].z * angles.w;
+    let v26 = l[3].z * angles.w;
+    let v27 = l[2].z * angles.z;
+    let v28 = v24 + v25;
+    let v29 = v27 - v26;
+    let v30 = v28 * angles.x;
+    let v31 = l[1].z * angles.y;
+    let v32 = v28 * angles.y;
+    let v33 = l[1].z * angles.x;
+    let v34 = v30 + v31;
+    let v35 = v33 - v32;
+    return array<vec3<f32>, 4>(vec3<f32>(l[0].x, l[0].y, l[0].z), vec3<f32>(v11, v23, v35), vec3<f32>(v5, v17, v29), vec3<f32>(v10, v22, v34));
+}

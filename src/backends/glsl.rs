@@ -33,16 +33,43 @@ const ANCHOR_LAYOUT_LINE: &str =
     "\nlayout(local_size_x = 1, local_size_y = 1, local_size_z = 1) in;\n";
 const MAIN_LINE: &str = "\nvoid main() {\n";
 
+/// Writes `entry_point` as a complete GLSL shader with only the functions
+/// it reaches: a shader holds one entry point, and the others' functions
+/// would only make it larger. Resources keep the slots they have in the
+/// whole module, so that every kernel's bindings are the same.
+pub(super) fn write_kernel(
+    module: &Module,
+    version: Version,
+    entry_point: &EntryPoint,
+) -> Result<String> {
+    let mut alone = module.clone();
+    alone.entry_points.retain(|ep| ep.name == entry_point.name);
+    compact(&mut alone, KeepUnused::No);
+    let info = validate(&alone, "").map_err(|e| e.context("GLSL shader"))?;
+    let binding_map = resource_slots(module)?.into_iter().collect();
+    write_with(&alone, &info, version, &alone.entry_points[0], binding_map)
+}
+
 /// Writes `entry_point` as a complete GLSL shader.
 ///
 /// Resources get `binding = ` their [`resource_slots`] slot.
-pub(super) fn write_shader(
+fn write_shader(
     module: &Module,
     info: &ModuleInfo,
     version: Version,
     entry_point: &EntryPoint,
 ) -> Result<String> {
     let binding_map = resource_slots(module)?.into_iter().collect();
+    write_with(module, info, version, entry_point, binding_map)
+}
+
+fn write_with(
+    module: &Module,
+    info: &ModuleInfo,
+    version: Version,
+    entry_point: &EntryPoint,
+    binding_map: naga::back::glsl::BindingMap,
+) -> Result<String> {
     let options = glsl::Options {
         version,
         writer_flags: WriterFlags::empty(),

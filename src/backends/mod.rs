@@ -241,7 +241,7 @@ pub fn write(
                     Some(entry_point) => entry_point,
                     None => sole_entry_point(module)?,
                 };
-                glsl::write_shader(module, info, version, entry_point)?
+                glsl::write_kernel(module, version, entry_point)?
             };
             Ok(Output::Text(text))
         }

@@ -334,10 +334,10 @@ pub struct FunctionBuilder {
 }
 
 impl FunctionBuilder {
-    pub fn new(name: Name, doc: impl Into<String>) -> Self {
+    pub fn new(id: impl Into<FunctionId>, doc: impl Into<String>) -> Self {
         FunctionBuilder {
             function: Function {
-                id: name.into(),
+                id: id.into(),
                 doc: doc.into(),
                 params: Vec::new(),
                 result: Ty::Scalar,
@@ -385,7 +385,12 @@ impl FunctionBuilder {
     }
 
     /// Calls `callee` (whose result has `result` shape) and returns the result's components.
-    pub fn call(&mut self, callee: Name, args: Vec<Vec<Operand>>, result: Ty) -> Vec<Operand> {
+    pub fn call(
+        &mut self,
+        callee: impl Into<FunctionId>,
+        args: Vec<Vec<Operand>>,
+        result: Ty,
+    ) -> Vec<Operand> {
         let call = self.push(Op::Call {
             callee: callee.into(),
             args,

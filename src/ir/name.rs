@@ -101,16 +101,28 @@ impl fmt::Display for Name {
     }
 }
 
-/// A function of a module: a generated function whole, or one part of it
-/// cut by `passes::split`. Parts get no batch kernel of their own.
+/// A function of a module: a generated function whole, its RGB form, or
+/// one part of either cut by `passes::split`. Parts get no batch kernel of
+/// their own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct FunctionId {
     pub name: Name,
+    /// The RGB form: the function on one vec3 per SH coefficient.
+    pub rgb: bool,
     /// Which part, for the pieces of a split function.
     pub part: Option<u32>,
 }
 
 impl FunctionId {
+    /// The RGB form of `self`.
+    pub fn rgb(self) -> FunctionId {
+        debug_assert!(
+            !self.rgb && self.part.is_none(),
+            "an RGB form of a whole function"
+        );
+        FunctionId { rgb: true, ..self }
+    }
+
     /// Part `index` of `self`.
     pub fn part(self, index: u32) -> FunctionId {
         debug_assert!(self.part.is_none(), "parts are not split again");
@@ -127,21 +139,29 @@ impl FunctionId {
 
 impl From<Name> for FunctionId {
     fn from(name: Name) -> FunctionId {
-        FunctionId { name, part: None }
+        FunctionId {
+            name,
+            rgb: false,
+            part: None,
+        }
     }
 }
 
 impl PartialEq<Name> for FunctionId {
     fn eq(&self, name: &Name) -> bool {
-        self.part.is_none() && self.name == *name
+        !self.rgb && self.part.is_none() && self.name == *name
     }
 }
 
 impl fmt::Display for FunctionId {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.name)?;
+        if self.rgb {
+            f.write_str("_rgb")?;
+        }
         match self.part {
-            None => write!(f, "{}", self.name),
-            Some(index) => write!(f, "{}_part{index}", self.name),
+            None => Ok(()),
+            Some(index) => write!(f, "_part{index}"),
         }
     }
 }

@@ -5,6 +5,7 @@ mod irradiance;
 pub mod lights;
 pub mod paths;
 mod products;
+mod rgb;
 mod rotation;
 mod zonal;
 
@@ -15,6 +16,7 @@ use crate::ir::{Function, Module, Name};
 pub use eval::{emit_eval, eval};
 pub use irradiance::{diffuse_local, irradiance, irradiance_constants};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
+pub use rgb::rgb_form;
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
     rotate_direction, rotate_to_world, rotate_zxzxz, signed_permutation_band, x90_band,
@@ -127,7 +129,8 @@ fn mul_cos_eq10_l3(bands: u32) -> Function {
 /// The include for `bands` bands: eval, dot, diffuse_from_product, and the
 /// functions of `methods` (the triple product with eq5), in dependency
 /// order, unoptimised. With eq11-rot come the ZH helpers and the light-list
-/// functions of [`lights`].
+/// functions of [`lights`]. The engine functions linear in SH
+/// ([`RGB_FORMS`]) also come in their RGB form.
 pub fn library(bands: u32, methods: &[Method]) -> Module {
     let mut module = Module::default();
     for (name, build) in library_parts(methods) {
@@ -136,8 +139,27 @@ pub fn library(bands: u32, methods: &[Method]) -> Module {
     if methods.contains(&Method::Eq11Rot) {
         module.add_native(rotation::normal_frame_angles());
     }
+    let forms: Vec<Function> = RGB_FORMS
+        .iter()
+        .filter_map(|&name| module.function(name).map(rgb_form))
+        .collect();
+    for form in forms {
+        module.add(form);
+    }
     module
 }
+
+/// The functions linear in an SH input that engines call on RGB
+/// coefficients; the comparison methods (eq5, eq10, eq10-l3) have no RGB
+/// form.
+pub const RGB_FORMS: [Name; 6] = [
+    Name::Dot,
+    Name::DiffuseFromProduct,
+    Name::MulCos,
+    Name::RotateZxzxz,
+    Name::MulCosWorld,
+    Name::RotateToWorld,
+];
 
 /// The run-time zonal helpers at `bands`, unoptimised: `cap_zh`, `phong_zh`
 /// and `zh_rotate` with the `eval` it calls.

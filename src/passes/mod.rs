@@ -5,6 +5,7 @@
 //! fusion, and splitting of long functions. No pass ever compares a float: zeros and equal constants are
 //! decided on exact radicals.
 
+mod inline;
 mod lower;
 mod negate;
 mod rewrite;
@@ -29,7 +30,9 @@ pub struct Options {
     pub fuse_fma: bool,
 }
 
-/// Runs the whole pipeline on every function of `module`.
+/// Runs the whole pipeline on every function of `module`. The RGB forms
+/// are inlined first, so that CSE computes their channel-independent work
+/// once.
 pub fn optimize_module(module: &Module, options: Options) -> Module {
     checked_module(module, "building");
     let optimised = Module {
@@ -37,7 +40,14 @@ pub fn optimize_module(module: &Module, options: Options) -> Module {
         functions: module
             .functions
             .par_iter()
-            .map(|f| optimize(f, module, options))
+            .map(|f| {
+                if f.id.rgb {
+                    let inlined = checked(inline::inline(f, module), module, "inline");
+                    optimize(&inlined, module, options)
+                } else {
+                    optimize(f, module, options)
+                }
+            })
             .collect(),
     };
     checked_module(&optimised, "the passes");

@@ -1,0 +1,58 @@
+//! RGB forms: a function linear in an SH input, on one vec3 per coefficient
+//! (`array<vec3<f32>, N²>`, as Filament, three.js and Godot hold SH).
+//!
+//! The form is built as what it means, the function called once per colour
+//! channel; `passes::optimize_module` inlines those calls, and CSE then
+//! computes what does not depend on the channel (the rotation's cos mα,
+//! Y(n)) once.
+
+use crate::ir::{Function, FunctionBuilder, Operand, Role, Ty};
+
+/// The RGB form of `f`: its first SH parameter takes one vec3 per
+/// coefficient (the others stay scalar: `dot_rgb(l, lobe)`), and an array
+/// or scalar result becomes RGB the same way.
+///
+/// # Panics
+/// When `f` has no SH parameter, or a result that is neither an array nor
+/// a scalar.
+pub fn rgb_form(f: &Function) -> Function {
+    let sh = f
+        .params
+        .iter()
+        .position(|p| matches!(p.role, Role::Sh { .. }))
+        .unwrap_or_else(|| panic!("{} has no SH parameter", f.id));
+    let mut g = FunctionBuilder::new(
+        f.id.rgb(),
+        format!("{} Per channel: one vec3 per SH coefficient.", f.doc),
+    );
+    let args: Vec<Vec<Operand>> = f
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match p.role {
+            Role::Sh { bands } if i == sh => g.param(&p.name, Role::ShRgb { bands }),
+            role => g.param(&p.name, role),
+        })
+        .collect();
+    let channels: Vec<Vec<Operand>> = (0..3)
+        .map(|c| {
+            let mut channel_args = args.clone();
+            channel_args[sh] = args[sh].iter().skip(c).step_by(3).cloned().collect();
+            g.call(f.id, channel_args, f.result)
+        })
+        .collect();
+    let (result, outputs) = match f.result {
+        Ty::Array(n) => (
+            Ty::RgbArray(n),
+            (0..n)
+                .flat_map(|i| channels.iter().map(move |channel| channel[i].clone()))
+                .collect(),
+        ),
+        Ty::Scalar => (
+            Ty::Vec3,
+            channels.iter().map(|channel| channel[0].clone()).collect(),
+        ),
+        other => panic!("{} returns {other:?}, which has no RGB form", f.id),
+    };
+    g.finish(result, outputs)
+}
