@@ -140,7 +140,11 @@ pub fn optimised(request: &Request, module: &Module) -> Module {
     let mut optimised = passes::optimize_module(module, options);
     if let Contents::Path(_) | Contents::Lights(_) = request.contents {
         // The passes may drop calls (e.g. to eval at 1 band): prune again.
-        optimised = optimised.reachable_from(&[Name::Shade.into()]);
+        let roots: Vec<FunctionId> = optimised
+            .ids()
+            .filter(|id| id.name == Name::Shade && !id.is_part())
+            .collect();
+        optimised = optimised.reachable_from(&roots);
     }
     emit::split_long_functions(&optimised)
 }

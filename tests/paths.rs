@@ -476,12 +476,12 @@ fn every_path_emits_valid_wgsl_of_exactly_what_shade_reaches_with_the_irs_counts
                     .collect();
                 names.sort();
                 assert!(parsed.entry_points.is_empty());
-                assert_eq!(
-                    reachable_from(&parsed, "sh_shade"),
-                    names,
-                    "{}",
-                    path.name()
-                );
+                // The comparison methods have no RGB shade.
+                let roots: Vec<&str> = ["sh_shade", "sh_shade_rgb"]
+                    .into_iter()
+                    .filter(|root| names.iter().any(|n| n == root))
+                    .collect();
+                assert_eq!(reachable_from(&parsed, &roots), names, "{}", path.name());
                 let ir = assert_counts_agree(&module, &parsed, &format!("{bands}"));
                 let method_name = method.map_or("-", Method::name);
                 let shade = ir[&Name::Shade.into()];
@@ -650,4 +650,77 @@ fn paths_have_their_cli_and_json_names() {
         assert_eq!(value, path);
     }
     assert_eq!(Path::default(), Path::Magenta);
+}
+
+#[test]
+fn every_rgb_shade_is_its_shade_per_channel_with_each_product_once() {
+    use shgen::ir::{FunctionId, OpCount};
+    let mut random = Random(17);
+    let rgb = FunctionId::from(Name::Shade).rgb();
+    for path in Path::ALL {
+        let methods: &[Option<Method>] = match path {
+            Path::Magenta | Path::General | Path::Irradiance => &[None, Some(Method::Eq11)],
+            _ => &[None],
+        };
+        for &method in methods {
+            for terms in [Terms::BOTH, Terms::DIFFUSE, Terms::SPECULAR] {
+                for bands in [1, 2, 4] {
+                    let Ok(shading) = shading(bands, path, method, terms) else {
+                        continue;
+                    };
+                    let what = format!("{path:?} {method:?} {terms:?} {bands}");
+                    let tested = optimize_module(&shading.module(), Options::default());
+                    let reference = Interpreter::new(&shading.reference_module());
+                    let (params, _) = tested.signature(rgb).unwrap_or_else(|| panic!("{what}"));
+                    let args: Vec<Vec<f64>> = params
+                        .iter()
+                        .map(|p| match p.ty() {
+                            shgen::ir::Ty::Vec3 => random.unit().to_vec(),
+                            ty => random.vector(ty.components()),
+                        })
+                        .collect();
+                    let args: Vec<Vec<f64>> = params
+                        .iter()
+                        .zip(args)
+                        .map(|(p, a)| {
+                            if p.name == "s" {
+                                vec![5.0 + 20.0 * a[0].abs()]
+                            } else {
+                                a
+                            }
+                        })
+                        .collect();
+                    let got = Interpreter::new(&tested).run(rgb, &args).unwrap();
+                    let expected = reference.run(rgb, &args).unwrap();
+                    let scale = expected.iter().fold(1e-12f64, |m, x| m.max(x.abs()));
+                    for (g, e) in got.iter().zip(&expected) {
+                        assert!(
+                            (g - e).abs() <= 1e-10 * scale,
+                            "{what}: {got:?} vs {expected:?}"
+                        );
+                    }
+                    // The product once: never more than three channels of shade.
+                    let counts = OpCount::of_module(&tested);
+                    let per_channel = counts[&Name::Shade.into()].total() * 3;
+                    assert!(counts[&rgb].total() <= per_channel, "{what}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn at_nine_bands_rgb_shades_cost_a_fraction_of_three_channels() {
+    use shgen::ir::{FunctionId, OpCount};
+    let rgb = FunctionId::from(Name::Shade).rgb();
+    for path in Path::ALL {
+        let shading = shading(9, path, None, Terms::BOTH).unwrap();
+        let counts = OpCount::of_module(&optimize_module(&shading.module(), Options::default()));
+        let (one, three) = (
+            counts[&rgb].total(),
+            3 * counts[&Name::Shade.into()].total(),
+        );
+        eprintln!("{}: shade_rgb {one}, three shades {three}", path.name());
+        assert!(one < three, "{path:?}: {one} vs {three}");
+    }
 }

@@ -61,7 +61,13 @@ fn check_emitted_functions(report: &serde_json::Value, wgsl: &Path) {
     assert_eq!(emitted, reported);
     let shade = report["shading_function"].as_str().unwrap();
     let shade = &shade[..shade.find('(').unwrap()];
-    assert_eq!(reachable_from(&module, shade), emitted);
+    // A path's module holds its RGB shade too; a light set's shade is RGB.
+    let rgb = format!("{shade}_rgb");
+    let roots: Vec<&str> = [shade, rgb.as_str()]
+        .into_iter()
+        .filter(|name| emitted.iter().any(|e| e == name))
+        .collect();
+    assert_eq!(reachable_from(&module, &roots), emitted);
 }
 
 fn function_names(report: &serde_json::Value) -> Vec<String> {
@@ -248,7 +254,7 @@ fn diffuse_environment_takes_the_irradiance_path_with_row_zero_of_k() {
     functions.sort();
     assert_eq!(
         functions,
-        ["sh_eval", "sh_irradiance", "sh_shade"],
+        ["sh_eval", "sh_irradiance", "sh_shade", "sh_shade_rgb"],
         "no product"
     );
     check_emitted_functions(&report, &out.path().join("environment.wgsl"));

@@ -37,12 +37,13 @@ use serde::Serialize;
 
 use crate::bands::{Bands, MAX_BANDS};
 use crate::brackets;
+use crate::brackets::{clamped_cosine_convolution, clamped_cosine_zonal};
 use crate::error::{Error, Result};
-use crate::exact::{Radical, coefficient_count};
-use crate::ir::{Function, FunctionBuilder, Module, Name, Role, Ty};
+use crate::exact::{Radical, coefficient_count, degree_order, index};
+use crate::ir::{Function, FunctionBuilder, FunctionId, Module, Name, Operand, Role, Ty};
 
 use super::irradiance::{diffuse_local, irradiance};
-use super::rotation::{normal_frame_angles, rotate_direction};
+use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
 
@@ -251,9 +252,31 @@ impl Shading {
         if method == Some(Method::Eq11Rot) {
             module.add_native(normal_frame_angles());
             module.add(rotate_direction());
+            module.add(rotate_to_world(bands));
+            // shade_rgb rotates row 0 of K to n.
+            module.add(zh_rotate(bands));
         }
-        module.add(shade(bands, path, method, terms));
-        module.reachable_from(&[Name::Shade.into()])
+        let shade = shade(bands, path, method, terms);
+        let rgb = has_rgb_shade(method).then(|| shade_rgb(bands, path, method, terms));
+        module.add(shade);
+        let mut roots = vec![FunctionId::from(Name::Shade)];
+        if let Some(rgb) = rgb {
+            roots.push(rgb.id);
+            module.add(rgb);
+        }
+        module.reachable_from(&roots)
+    }
+
+    /// [`Shading::module`] with `shade_rgb` computed the old way, `shade`
+    /// once per colour channel: what validation holds `shade_rgb` to.
+    pub fn reference_module(self) -> Module {
+        let mut module = self.module();
+        let rgb = FunctionId::from(Name::Shade).rgb();
+        if let Some(position) = module.functions.iter().position(|f| f.id == rgb) {
+            let shade = module.function(Name::Shade).expect("a path has shade");
+            module.functions[position] = shade_per_channel(shade);
+        }
+        module
     }
 }
 
@@ -366,4 +389,213 @@ fn doc(path: Path, method: Option<Method>, terms: Terms) -> String {
         terms.radiance(),
         path.name()
     )
+}
+
+/// Whether `path` with `method` has an RGB `shade_rgb`: every path whose
+/// product can move to the side shared by the channels, that is all but
+/// the comparison methods eq5, eq10 and eq10-l3.
+fn has_rgb_shade(method: Option<Method>) -> bool {
+    matches!(method, None | Some(Method::Eq11) | Some(Method::Eq11Rot))
+}
+
+/// `shade_rgb`: `shade` on RGB coefficients, one vec3 each, with an RGB
+/// albedo, every product applied once to the side that the three channels
+/// share (docs/math.md, "Shading many lights and channels").
+///
+/// L_o,c = albedo_c/π·⟨first_c, d⟩ + specular·⟨first_c, g⟩, with the
+/// channel-independent vectors d and g:
+/// - transfer: g = F, d = √(4π)·e_0;
+/// - prt and cos-light: g = F ⊗ b (Γ is symmetric: ⟨F, a⊗b⟩ = ⟨a, F⊗b⟩), d = b;
+/// - magenta with eq11: g = K·F_N, d = row 0 of K (√(4π)·K_i0);
+/// - magenta with eq11-rot: both rotated back to the world frame (Rᵀ);
+/// - general: b ⊗ the magenta vectors.
+///
+/// Irradiance: L_o,c = albedo_c/π·E_c(n), Y(n) once.
+fn shade_rgb(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
+    let count = coefficient_count(bands);
+    let k = Ty::Array(count);
+    let mut f = FunctionBuilder::new(
+        FunctionId::from(Name::Shade).rgb(),
+        format!(
+            "{} RGB: one vec3 per coefficient, albedo per channel, each product once for the three channels.",
+            doc(path, method, terms).replace(" for one colour channel", "")
+        ),
+    );
+    let inv_pi = Radical::pi_power(-2);
+    let rgb = Role::ShRgb { bands };
+    let cosine_row = || -> Vec<Operand> {
+        // √(4π)·K_i0: z_l of the clamped cosine at i = (l, 0).
+        let mut row = vec![Operand::Const(Radical::zero()); count];
+        for l in 0..bands {
+            row[index(l, 0)] = Operand::Const(clamped_cosine_zonal(l));
+        }
+        row
+    };
+    let channel_dot = |f: &mut FunctionBuilder, first: &[Operand], c: usize, w: &[Operand]| {
+        let terms = (0..count)
+            .map(|i| {
+                (
+                    Radical::one(),
+                    f.mul(first[3 * i + c].clone(), w[i].clone()),
+                )
+            })
+            .collect();
+        f.linear(terms)
+    };
+    if path == Path::Irradiance {
+        let l = f.param("l", rgb);
+        let weights: Vec<Operand> = match method {
+            Some(_) => cosine_row(),
+            None => {
+                let n = f.param("n", Role::Direction);
+                let y = f.call(Name::Eval, vec![n], k);
+                (0..count)
+                    .map(|i| {
+                        let convolution = clamped_cosine_convolution(degree_order(i).0);
+                        f.linear(vec![(convolution, y[i].clone())])
+                    })
+                    .collect()
+            }
+        };
+        let albedo = f.param("albedo", Role::Albedo);
+        let out = (0..3)
+            .map(|c| {
+                let e = channel_dot(&mut f, &l, c, &weights);
+                let diffuse = f.mul(albedo[c].clone(), e);
+                f.linear(vec![(inv_pi.clone(), diffuse)])
+            })
+            .collect();
+        return f.finish(Ty::Vec3, out);
+    }
+    let (first_name, second_name) = inputs(path);
+    let first = f.param(first_name, rgb);
+    let second = second_name.map(|name| f.param(name, Role::Sh { bands }));
+    let normal = method
+        .filter(|m| *m != Method::Eq11)
+        .map(|_| f.param("n", Role::Direction));
+    let (r, s) = terms
+        .specular
+        .then(|| (f.param("r", Role::Direction), f.param("s", Role::Exponent)))
+        .unzip();
+    let albedo = terms.diffuse.then(|| f.param("albedo", Role::Albedo));
+    let weight = terms
+        .specular
+        .then(|| f.param("specular", Role::Weight).remove(0));
+    let angles = normal
+        .clone()
+        .map(|n| f.call(Name::NormalFrameAngles, vec![n], Ty::Vec4));
+    // The lobe in T's frame, once.
+    let lobe = r.zip(s).map(|(r, s)| {
+        let r = match &angles {
+            Some(angles) => f.call(Name::RotateDirection, vec![r, angles.clone()], Ty::Vec3),
+            None => r,
+        };
+        let z = f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize));
+        f.call(Name::ZhRotate, vec![z, r], k)
+    });
+    // The vectors that T's cosine product leaves on the lobe's side; D is
+    // ⟨first, d⟩ times `d_scale`.
+    let mut d_scale = Radical::one();
+    let (mut g, mut d) = match method {
+        None => {
+            let mut e0 = vec![Operand::Const(Radical::zero()); count];
+            e0[0] = Operand::Const(Radical::one());
+            d_scale = brackets::diffuse_from_product();
+            (lobe, e0)
+        }
+        Some(_) => {
+            let g = lobe.map(|lobe| f.call(Name::MulCos, vec![lobe], k));
+            match (&angles, &normal) {
+                (Some(angles), Some(n)) => {
+                    let g = g.map(|g| f.call(Name::RotateToWorld, vec![g, angles.clone()], k));
+                    let zonal = (0..bands)
+                        .map(|l| Operand::Const(clamped_cosine_zonal(l)))
+                        .collect();
+                    let d = f.call(Name::ZhRotate, vec![zonal, n.clone()], k);
+                    (g, d)
+                }
+                _ => (g, cosine_row()),
+            }
+        }
+    };
+    if let Some(b) = second {
+        match method {
+            // prt, cos-light: D = a·b exactly (Eq. 9), S against F ⊗ b.
+            None => {
+                g = g.map(|g| f.call(Name::Triple, vec![g, b.clone()], k));
+                d = b;
+                d_scale = Radical::one();
+            }
+            // general: V ⊗ both vectors.
+            Some(_) => {
+                g = g.map(|g| f.call(Name::Triple, vec![b.clone(), g], k));
+                if terms.diffuse {
+                    d = f.call(Name::Triple, vec![b, d], k);
+                }
+            }
+        }
+    }
+    let out = (0..3)
+        .map(|c| {
+            let mut radiance = Vec::new();
+            if let Some(albedo) = &albedo {
+                let diffuse = channel_dot(&mut f, &first, c, &d);
+                let scale = inv_pi.mul(&d_scale);
+                radiance.push((scale, f.mul(albedo[c].clone(), diffuse)));
+            }
+            if let (Some(g), Some(weight)) = (&g, &weight) {
+                let specular = channel_dot(&mut f, &first, c, g);
+                radiance.push((Radical::one(), f.mul(weight.clone(), specular)));
+            }
+            f.linear(radiance)
+        })
+        .collect();
+    f.finish(Ty::Vec3, out)
+}
+
+/// The names of `shade`'s SH inputs: the first, and the second one
+/// (visibility or transfer) that the paths with a product take.
+fn inputs(path: Path) -> (&'static str, Option<&'static str>) {
+    match path {
+        Path::Magenta => ("l", None),
+        Path::Prt => ("l", Some("t_vis")),
+        Path::CosLight => ("t", Some("v")),
+        Path::General => ("l", Some("v")),
+        Path::Transfer => ("t", None),
+        Path::Irradiance => ("l", None),
+    }
+}
+
+/// `shade_rgb` computed the old way, `shade` once per colour channel: the
+/// reference that validation holds `shade_rgb` to.
+fn shade_per_channel(shade: &Function) -> Function {
+    let mut f = FunctionBuilder::new(
+        FunctionId::from(Name::Shade).rgb(),
+        "shade once per colour channel.",
+    );
+    let args: Vec<(bool, Vec<Operand>)> = shade
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match p.role {
+            // The first SH input and the albedo are per channel.
+            Role::Sh { bands } if i == 0 => (true, f.param(&p.name, Role::ShRgb { bands })),
+            Role::Weight if p.name == "albedo" => (true, f.param(&p.name, Role::Albedo)),
+            role => (false, f.param(&p.name, role)),
+        })
+        .collect();
+    let out = (0..3)
+        .map(|c| {
+            let channel = args
+                .iter()
+                .map(|(per_channel, arg)| match (per_channel, arg.len()) {
+                    (true, 3) => vec![arg[c].clone()],
+                    (true, _) => arg.iter().skip(c).step_by(3).cloned().collect(),
+                    (false, _) => arg.clone(),
+                })
+                .collect();
+            f.call(Name::Shade, channel, Ty::Scalar).remove(0)
+        })
+        .collect();
+    f.finish(Ty::Vec3, out)
 }

@@ -103,6 +103,11 @@ impl Subject {
         let request = Request::new(contents);
         let meaning = generate::unoptimised(&request);
         let tested = generate::optimised(&request, &meaning);
+        // A path's shade_rgb means its shade once per colour channel.
+        let meaning = match &request.contents {
+            Contents::Path(shading) => shading.reference_module(),
+            _ => meaning,
+        };
         // The light composites mean today's per-channel magenta path.
         let reference = if meaning.function(Name::ShadeSphereLight).is_some() {
             methods::lights::per_channel_reference(&meaning, request.bands().get())

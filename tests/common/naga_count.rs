@@ -11,15 +11,21 @@ fn calls(block: &naga::Block) -> Vec<naga::Handle<naga::Function>> {
         .collect()
 }
 
-/// Names of the functions reachable from `root` by calls, `root` included.
-pub fn reachable_from(module: &naga::Module, root: &str) -> Vec<String> {
-    let (start, _) = module
-        .functions
+/// Names of the functions reachable from `roots` by calls, the roots included.
+pub fn reachable_from(module: &naga::Module, roots: &[&str]) -> Vec<String> {
+    let starts: Vec<_> = roots
         .iter()
-        .find(|(_, f)| f.name.as_deref() == Some(root))
-        .unwrap_or_else(|| panic!("no function {root}"));
-    let mut seen = vec![start];
-    let mut stack = vec![start];
+        .map(|root| {
+            module
+                .functions
+                .iter()
+                .find(|(_, f)| f.name.as_deref() == Some(*root))
+                .unwrap_or_else(|| panic!("no function {root}"))
+                .0
+        })
+        .collect();
+    let mut seen = starts.clone();
+    let mut stack = starts;
     while let Some(handle) = stack.pop() {
         for callee in calls(&module.functions[handle].body) {
             if !seen.contains(&callee) {
