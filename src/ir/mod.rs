@@ -193,6 +193,19 @@ pub struct Function {
 }
 
 impl Function {
+    /// The components of every parameter, as a call passes them.
+    pub fn param_operands(&self) -> Vec<Vec<Operand>> {
+        self.params
+            .iter()
+            .enumerate()
+            .map(|(param, p)| {
+                (0..p.ty().components())
+                    .map(|component| Operand::Param { param, component })
+                    .collect()
+            })
+            .collect()
+    }
+
     /// The functions this one calls, in first-call order.
     pub fn callees(&self) -> Vec<FunctionId> {
         let mut ids: Vec<FunctionId> = Vec::new();

@@ -310,29 +310,16 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
         let radiance = f.linear(vec![(inv_pi, e)]);
         return f.finish(Ty::Scalar, vec![radiance]);
     }
-    let (first, second) = match path {
-        Path::Magenta => ("l", None),
-        Path::Prt => ("l", Some("t_vis")),
-        Path::CosLight => ("t", Some("v")),
-        Path::General => ("l", Some("v")),
-        Path::Transfer => ("t", None),
-        Path::Irradiance => unreachable!("built above"),
-    };
-    let first = f.param(first, sh);
-    let second = second.map(|name| f.param(name, sh));
-    let normal = method
-        .filter(|m| *m != Method::Eq11)
-        .map(|_| f.param("n", Role::Direction));
-    let (r, s) = terms
-        .specular
-        .then(|| (f.param("r", Role::Direction), f.param("s", Role::Exponent)))
-        .unzip();
-    let albedo = terms
-        .diffuse
-        .then(|| f.param("albedo", Role::Weight).remove(0));
-    let weight = terms
-        .specular
-        .then(|| f.param("specular", Role::Weight).remove(0));
+    let Inputs {
+        first,
+        second,
+        normal,
+        r,
+        s,
+        albedo,
+        weight,
+    } = Inputs::declare(&mut f, bands, path, method, terms, false);
+    let albedo = albedo.map(|mut a| a.remove(0));
     if let (Some(packed), false) = (second.clone(), takes_triple(path, method, terms)) {
         // D = ∫ a·b dω = a·b, no product (Eq. 4).
         let d = f.call(Name::Dot, vec![first, packed], Ty::Scalar);
@@ -467,20 +454,15 @@ fn shade_rgb(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Fu
             .collect();
         return f.finish(Ty::Vec3, out);
     }
-    let (first_name, second_name) = inputs(path);
-    let first = f.param(first_name, rgb);
-    let second = second_name.map(|name| f.param(name, Role::Sh { bands }));
-    let normal = method
-        .filter(|m| *m != Method::Eq11)
-        .map(|_| f.param("n", Role::Direction));
-    let (r, s) = terms
-        .specular
-        .then(|| (f.param("r", Role::Direction), f.param("s", Role::Exponent)))
-        .unzip();
-    let albedo = terms.diffuse.then(|| f.param("albedo", Role::Albedo));
-    let weight = terms
-        .specular
-        .then(|| f.param("specular", Role::Weight).remove(0));
+    let Inputs {
+        first,
+        second,
+        normal,
+        r,
+        s,
+        albedo,
+        weight,
+    } = Inputs::declare(&mut f, bands, path, method, terms, true);
     let angles = normal
         .clone()
         .map(|n| f.call(Name::NormalFrameAngles, vec![n], Ty::Vec4));
@@ -553,16 +535,61 @@ fn shade_rgb(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Fu
     f.finish(Ty::Vec3, out)
 }
 
-/// The names of `shade`'s SH inputs: the first, and the second one
-/// (visibility or transfer) that the paths with a product take.
-fn inputs(path: Path) -> (&'static str, Option<&'static str>) {
-    match path {
-        Path::Magenta => ("l", None),
-        Path::Prt => ("l", Some("t_vis")),
-        Path::CosLight => ("t", Some("v")),
-        Path::General => ("l", Some("v")),
-        Path::Transfer => ("t", None),
-        Path::Irradiance => ("l", None),
+/// The parameters of `shade` and `shade_rgb` on every path but irradiance,
+/// in their order.
+struct Inputs {
+    /// The SH input, RGB in `shade_rgb`.
+    first: Vec<Operand>,
+    /// The visibility or transfer of prt, cos-light and general.
+    second: Option<Vec<Operand>>,
+    normal: Option<Vec<Operand>>,
+    r: Option<Vec<Operand>>,
+    s: Option<Vec<Operand>>,
+    /// One component, or three in `shade_rgb`.
+    albedo: Option<Vec<Operand>>,
+    weight: Option<Operand>,
+}
+
+impl Inputs {
+    fn declare(
+        f: &mut FunctionBuilder,
+        bands: u32,
+        path: Path,
+        method: Option<Method>,
+        terms: Terms,
+        rgb: bool,
+    ) -> Inputs {
+        let (first, second) = match path {
+            Path::Magenta | Path::Irradiance => ("l", None),
+            Path::Prt => ("l", Some("t_vis")),
+            Path::CosLight => ("t", Some("v")),
+            Path::General => ("l", Some("v")),
+            Path::Transfer => ("t", None),
+        };
+        let sh = Role::Sh { bands };
+        let first = f.param(first, if rgb { Role::ShRgb { bands } } else { sh });
+        let second = second.map(|name| f.param(name, sh));
+        let normal = method
+            .filter(|m| *m != Method::Eq11)
+            .map(|_| f.param("n", Role::Direction));
+        let (r, s) = terms
+            .specular
+            .then(|| (f.param("r", Role::Direction), f.param("s", Role::Exponent)))
+            .unzip();
+        let albedo_role = if rgb { Role::Albedo } else { Role::Weight };
+        let albedo = terms.diffuse.then(|| f.param("albedo", albedo_role));
+        let weight = terms
+            .specular
+            .then(|| f.param("specular", Role::Weight).remove(0));
+        Inputs {
+            first,
+            second,
+            normal,
+            r,
+            s,
+            albedo,
+            weight,
+        }
     }
 }
 

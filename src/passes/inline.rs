@@ -7,16 +7,7 @@ use crate::ir::{Function, Module, Op, Operand};
 
 /// `function` with its calls, and theirs, inlined from `module`.
 pub fn inline(function: &Function, module: &Module) -> Function {
-    let args: Vec<Vec<Operand>> = function
-        .params
-        .iter()
-        .enumerate()
-        .map(|(param, p)| {
-            (0..p.ty().components())
-                .map(|component| Operand::Param { param, component })
-                .collect()
-        })
-        .collect();
+    let args = function.param_operands();
     let mut body = Vec::new();
     let outputs = expand(&mut body, function, &args, module);
     Function {

@@ -39,16 +39,7 @@ pub fn split(function: &Function, max_ops: usize) -> Vec<Function> {
     };
     let mut parts = Vec::new();
     let mut outer_body: Vec<Op> = Vec::new();
-    let outer_args: Vec<Vec<Operand>> = function
-        .params
-        .iter()
-        .enumerate()
-        .map(|(param, p)| {
-            (0..p.ty().components())
-                .map(|component| Operand::Param { param, component })
-                .collect()
-        })
-        .collect();
+    let outer_args = function.param_operands();
     let mut live_in: Vec<Operand> = Vec::new();
     for (index, window) in cuts.windows(2).enumerate() {
         let (start, end) = (window[0], window[1]);
