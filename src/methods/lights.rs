@@ -160,7 +160,10 @@ pub fn sphere_light(bands: u32) -> Function {
     let count = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
         Name::SphereLight,
-        "RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by cap_zh.",
+        format!(
+            "RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by {}.",
+            Name::CapZh
+        ),
     );
     let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
     let direction = f.param("direction", Role::Direction);

@@ -191,7 +191,10 @@ impl Shading {
             )));
         }
         if !terms.diffuse && !terms.specular {
-            return Err(Error::usage("shade needs the diffuse or the specular term"));
+            return Err(Error::usage(format!(
+                "{} needs the diffuse or the specular term",
+                Name::Shade
+            )));
         }
         let terms = if path == Path::Irradiance {
             Terms::DIFFUSE
@@ -273,7 +276,9 @@ impl Shading {
         let mut module = self.module();
         let rgb = FunctionId::from(Name::Shade).rgb();
         if let Some(position) = module.functions.iter().position(|f| f.id == rgb) {
-            let shade = module.function(Name::Shade).expect("a path has shade");
+            let shade = module
+                .function(Name::Shade)
+                .expect("a path has its shading function");
             module.functions[position] = shade_per_channel(shade);
         }
         module
@@ -598,7 +603,7 @@ impl Inputs {
 fn shade_per_channel(shade: &Function) -> Function {
     let mut f = FunctionBuilder::new(
         FunctionId::from(Name::Shade).rgb(),
-        "shade once per colour channel.",
+        format!("{} once per colour channel.", Name::Shade),
     );
     let args: Vec<(bool, Vec<Operand>)> = shade
         .params
