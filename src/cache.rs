@@ -1,5 +1,6 @@
-//! Exact tables computed once per band count (or band) and shared: every
-//! function, method and test at that count asks for the same one.
+//! Tables computed once per band count (or band) and shared: every
+//! function, method and test at that count asks for the same one (exact
+//! brackets, validation's inputs, the interpreter that draws them).
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};

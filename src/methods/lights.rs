@@ -532,10 +532,6 @@ impl LightSet {
         self.bands
     }
 
-    pub fn lights(&self) -> &[Light] {
-        &self.lights
-    }
-
     /// `shade` and exactly the functions it reaches, unoptimised.
     pub fn module(&self) -> Module {
         let mut module = lights_module(self.bands.get());

@@ -160,8 +160,16 @@ fn shading_points(bands: u32) -> Arc<[LabelledCoefficients]> {
     shared(&CACHE, bands, compute_shading_points)
 }
 
+/// The f64 interpreter of the light-list functions at `bands`, made once.
+fn light_interpreter(bands: u32) -> Arc<[Interpreter]> {
+    static CACHE: PerKey<Interpreter> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bands, |bands| {
+        vec![Interpreter::new(&methods::lights::lights_module(bands))]
+    })
+}
+
 fn compute_shading_points(bands: u32) -> Vec<LabelledCoefficients> {
-    let interpreter = Interpreter::new(&methods::lights::lights_module(bands));
+    let interpreter = &light_interpreter(bands)[0];
     let mut points = Vec::new();
     for (label, n) in hard_directions() {
         for (s, r) in [(1.0, [0.6, 0.0, 0.8]), (1e4, n)] {
@@ -184,13 +192,7 @@ fn compute_shading_points(bands: u32) -> Vec<LabelledCoefficients> {
 /// A shading point of a random normal, reflection vector, exponent, albedo
 /// and specular weight.
 fn random_shading_point(bands: u32, random: &mut Random) -> LabelledCoefficients {
-    static INTERPRETERS: Mutex<BTreeMap<u32, Arc<Interpreter>>> = Mutex::new(BTreeMap::new());
-    let interpreter = INTERPRETERS
-        .lock()
-        .expect("no panic holds it")
-        .entry(bands)
-        .or_insert_with(|| Arc::new(Interpreter::new(&methods::lights::lights_module(bands))))
-        .clone();
+    let interpreter = &light_interpreter(bands)[0];
     let s = 10f64.powf(random.uniform() * 4.0);
     let args = [
         random.direction().to_vec(),
