@@ -7,15 +7,18 @@
 
 pub mod backends;
 pub mod bands;
+#[cfg(feature = "gpu")]
 pub mod bench;
 pub mod brackets;
 mod cache;
 pub mod checks;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod emit;
 pub mod error;
 pub mod exact;
 pub mod generate;
+#[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod ir;
 pub mod methods;
@@ -23,4 +26,5 @@ pub mod output;
 pub mod passes;
 pub mod report;
 pub mod scene;
+#[cfg(feature = "gpu")]
 pub mod validate;

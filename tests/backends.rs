@@ -3,7 +3,6 @@
 
 mod common;
 
-use clap::ValueEnum;
 use common::tools::{glslang_validate, spirv_val};
 use shgen::backends::{Lang, Options, Output, parse, translate};
 
@@ -469,13 +468,13 @@ fn invalid_wgsl_is_a_one_line_error() {
 
 #[test]
 fn language_names_match_between_cli_and_json() {
+    assert_eq!(Lang::ALL, ALL_LANGS);
     for lang in ALL_LANGS {
-        let cli = lang.to_possible_value().unwrap().get_name().to_string();
+        let cli = lang.name();
         assert_eq!(serde_json::to_string(&lang).unwrap(), format!("\"{cli}\""));
+        assert_eq!(Lang::from_name(cli), Ok(lang));
     }
-    assert_eq!(
-        Lang::GlslEs.to_possible_value().unwrap().get_name(),
-        "glsl-es"
-    );
+    assert_eq!(Lang::GlslEs.name(), "glsl-es");
+    assert!(Lang::from_name("glsl_es").unwrap_err().contains("glsl-es"));
     assert_eq!(Lang::Spirv.file_extension(), "spv");
 }

@@ -22,7 +22,6 @@
 
 mod glsl;
 
-use clap::ValueEnum;
 use naga::back::{hlsl, msl, spv};
 use naga::proc::{BoundsCheckPolicies, BoundsCheckPolicy};
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
@@ -31,7 +30,7 @@ use naga::{EntryPoint, Module, ResourceBinding};
 use crate::error::{Error, Result};
 
 /// A target shading language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Lang {
     /// WGSL, passed through unchanged after validation.
@@ -49,20 +48,36 @@ pub enum Lang {
 }
 
 impl Lang {
+    pub const ALL: [Lang; 6] = [
+        Lang::Wgsl,
+        Lang::Glsl,
+        Lang::GlslEs,
+        Lang::Spirv,
+        Lang::Msl,
+        Lang::Hlsl,
+    ];
+
     /// The language of a `--lang` name; the error lists the names.
     pub fn from_name(name: &str) -> Result<Lang, String> {
-        Lang::from_str(name, false).map_err(|_| {
-            let names: Vec<String> = Lang::value_variants().iter().map(|l| l.name()).collect();
-            format!("unknown language '{name}': expected {}", names.join(", "))
-        })
+        Lang::ALL
+            .into_iter()
+            .find(|lang| lang.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Lang::ALL.iter().map(|l| l.name()).collect();
+                format!("unknown language '{name}': expected {}", names.join(", "))
+            })
     }
 
     /// The `--lang` name of the language.
-    pub fn name(self) -> String {
-        self.to_possible_value()
-            .expect("every language has a name")
-            .get_name()
-            .to_string()
+    pub fn name(self) -> &'static str {
+        match self {
+            Lang::Wgsl => "wgsl",
+            Lang::Glsl => "glsl",
+            Lang::GlslEs => "glsl-es",
+            Lang::Spirv => "spirv",
+            Lang::Msl => "msl",
+            Lang::Hlsl => "hlsl",
+        }
     }
 
     /// Whether the language can hold the functions alone, as an include; the

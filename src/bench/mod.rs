@@ -23,6 +23,7 @@ use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
 use crate::ir::OpCount;
 use crate::methods::Method;
 use crate::output::{write_output, write_outputs};
+use crate::report::BandError;
 
 use image::Image;
 pub use report::markdown;
@@ -345,13 +346,6 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
         })
         .collect::<Result<_>>()?;
     Ok((gpu.adapter_name(), rows))
-}
-
-/// RMSE of the outgoing radiance, one band count's.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct BandError {
-    pub bands: Bands,
-    pub rmse: f64,
 }
 
 /// The RMSE of Eq. 11 with rotation (the exact cosine: the error of the

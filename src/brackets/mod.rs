@@ -33,7 +33,8 @@ pub struct PairEntry {
 }
 
 /// The brackets that `shgen coeffs` lists.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Bracket {
     /// Γ_ijk = ∫ Y_i Y_j Y_k dω (Eq. 5).

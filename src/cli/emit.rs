@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use clap::ValueEnum;
 use rayon::prelude::*;
 
 use crate::backends::{Lang, Output};
@@ -26,7 +25,7 @@ fn parse_languages(text: &str) -> Result<Languages, String> {
     let mut langs = Vec::new();
     for name in text.split(',').map(str::trim) {
         let named = match name {
-            "all" => Lang::value_variants().to_vec(),
+            "all" => Lang::ALL.to_vec(),
             name => vec![Lang::from_name(name).map_err(|e| format!("{e}, or all"))?],
         };
         for lang in named {

@@ -28,7 +28,8 @@ pub use zonal::{cap_zh, phong_zh, zh_rotate};
 pub const TRIPLE_MAX_BANDS: u32 = 9;
 
 /// The ways to compute T = P_N[L·cos⁺].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// Cosine projected to N bands around n, then the generic triple product.
@@ -36,14 +37,14 @@ pub enum Method {
     /// Constant brackets Γ·Â_{l_j}, with Y(n) evaluated at run time.
     Eq10,
     /// Eq. 10 with the cosine limited to l_j < 3.
-    #[value(name = "eq10-l3")]
+    #[cfg_attr(feature = "cli", value(name = "eq10-l3"))]
     #[serde(rename = "eq10-l3")]
     Eq10L3,
     /// The constant matrix K in the normal frame.
     Eq11,
     /// Eq. 11 for world-frame L, rotated into the normal frame by zxzxz.
     /// Takes (l, angles: vec4) with angles = `normal_frame_angles(n)`.
-    #[value(name = "eq11-rot")]
+    #[cfg_attr(feature = "cli", value(name = "eq11-rot"))]
     #[serde(rename = "eq11-rot")]
     Eq11Rot,
 }

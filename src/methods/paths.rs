@@ -48,9 +48,8 @@ use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
 
 /// A path of Fig. 3: which functions are separate SH inputs at run time.
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum, Serialize,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Path {
     /// The paper's evaluation path: L and cos separate, no visibility.

@@ -6,6 +6,7 @@
 
 use std::collections::HashMap;
 
+#[cfg(feature = "gpu")]
 use plotters::prelude::*;
 use serde::Serialize;
 
@@ -323,14 +324,17 @@ pub fn json(rows: &[OpsRow]) -> String {
 /// A plot of total operations against band count on a logarithmic axis: one
 /// line per method and the anchors, with a legend. Zero totals, which a
 /// logarithmic axis cannot show, are left out.
+#[cfg(feature = "gpu")]
 pub fn svg(rows: &[OpsRow]) -> Result<String> {
     let mut text = String::new();
     draw(rows, &mut text).map_err(|e| Error::internal(format!("cannot draw the plot: {e}")))?;
     Ok(text)
 }
 
+#[cfg(feature = "gpu")]
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
+#[cfg(feature = "gpu")]
 fn draw(rows: &[OpsRow], text: &mut String) -> DrawResult {
     let bands = sorted_bands(rows);
     let (first, last) = (bands[0], bands[bands.len() - 1]);

@@ -3,14 +3,13 @@
 use serde::Serialize;
 
 use crate::bands::Bands;
-use crate::bench::{self, BandError};
 use crate::error::{Error, Result};
 use crate::methods::Method;
 use crate::methods::paths::{Path, Terms};
+use crate::report::BandError;
 
 use super::accuracy::Accuracy;
 use super::description::{Frame, Scene, Target, Visibility};
-use super::measure;
 
 /// What to generate for a scene, and why.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -131,6 +130,26 @@ pub fn terms(scene: &Scene) -> Terms {
     }
 }
 
+/// The RMSE at 1..=`max_bands` bands as `shgen bench --scene` measures it,
+/// so that both agree, and a line saying so; none when the bench cannot
+/// render the scene.
+#[cfg(feature = "gpu")]
+fn bench_errors(scene: &Scene, max_bands: Bands) -> Result<Option<(String, Vec<BandError>)>> {
+    let Ok(bench_scene) = super::measure::bench_scene(scene) else {
+        return Ok(None);
+    };
+    let bands: Vec<Bands> = Bands::up_to(max_bands).collect();
+    crate::bench::band_errors(bench_scene, &bands)
+        .map(Some)
+        .map_err(|e| e.context(scene.source.display()))
+}
+
+/// Without the `gpu` feature there is no bench: the CPU measures instead.
+#[cfg(not(feature = "gpu"))]
+fn bench_errors(_scene: &Scene, _max_bands: Bands) -> Result<Option<(String, Vec<BandError>)>> {
+    Ok(None)
+}
+
 /// Chooses the path, the method and the band count of `scene`.
 pub fn decide(scene: &Scene) -> Result<Decision> {
     let (path, path_reason) = choose_path(scene);
@@ -165,14 +184,9 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
                 )));
             }
             let max_bands = Bands::of(max_bands);
-            let (measured_by, tried) = match measure::bench_scene(scene) {
-                // What `shgen bench --scene` measures, so that it agrees.
-                Ok(bench_scene) => {
-                    let bands: Vec<Bands> = Bands::up_to(max_bands).collect();
-                    bench::band_errors(bench_scene, &bands)
-                        .map_err(|e| e.context(scene.source.display()))?
-                }
-                Err(_) => {
+            let (measured_by, tried) = match bench_errors(scene, max_bands)? {
+                Some(measured) => measured,
+                None => {
                     let accuracy = Accuracy::new(scene, max_bands.get());
                     let tried = Bands::up_to(max_bands)
                         .map(|bands| BandError {

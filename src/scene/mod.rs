@@ -9,6 +9,7 @@
 mod accuracy;
 mod decide;
 mod description;
+#[cfg(feature = "gpu")]
 mod measure;
 
 use serde::Serialize;
@@ -25,6 +26,7 @@ pub use description::{
     DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SphericalLight,
     Target, Visibility, load, parse,
 };
+#[cfg(feature = "gpu")]
 pub use measure::bench_scene;
 
 /// One file that `shgen scene` writes.
