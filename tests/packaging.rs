@@ -3,6 +3,12 @@
 
 use std::process::Command;
 
+/// The build-script example, compiled into this test too.
+#[allow(dead_code)]
+mod example {
+    include!("../examples/build_script.rs");
+}
+
 /// `cargo ARGS` in this package, with its stdout.
 fn cargo(args: &[&str]) -> String {
     let output = Command::new(env!("CARGO"))
@@ -71,16 +77,9 @@ fn the_build_script_example_is_the_readme_s_and_writes_the_include() {
         readme.contains(&example),
         "README shows examples/build_script.rs as it is"
     );
-    // The example as cargo built it, run into a temporary OUT_DIR.
-    let example_binary = std::path::Path::new(env!("CARGO_BIN_EXE_shgen"))
-        .with_file_name("examples")
-        .join("build_script");
+    // The example's own code, into a temporary directory as its OUT_DIR.
     let out = tempfile::tempdir().unwrap();
-    let status = Command::new(&example_binary)
-        .env("OUT_DIR", out.path())
-        .status()
-        .unwrap_or_else(|e| panic!("{}: {e}", example_binary.display()));
-    assert!(status.success());
+    example::write_includes(out.path()).unwrap();
     let wgsl = std::fs::read_to_string(out.path().join("sh9.wgsl")).unwrap();
     assert!(wgsl.contains("fn sh_shading_point("));
     let glsl = std::fs::read_to_string(out.path().join("sh9.glsl")).unwrap();
