@@ -43,6 +43,7 @@ use crate::exact::{Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, FunctionId, Module, Name, Operand, Role, Ty};
 
 use super::irradiance::{diffuse_local, irradiance};
+use super::rgb::per_channel;
 use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
@@ -278,7 +279,7 @@ impl Shading {
             let shade = module
                 .function(Name::Shade)
                 .expect("a path has its shading function");
-            module.functions[position] = shade_per_channel(shade);
+            module.functions[position] = per_channel(shade, &["albedo"]);
         }
         module
     }
@@ -595,38 +596,4 @@ impl Inputs {
             weight,
         }
     }
-}
-
-/// `shade_rgb` computed the old way, `shade` once per colour channel: the
-/// reference that validation holds `shade_rgb` to.
-fn shade_per_channel(shade: &Function) -> Function {
-    let mut f = FunctionBuilder::new(
-        FunctionId::from(Name::Shade).rgb(),
-        format!("{} once per colour channel.", Name::Shade),
-    );
-    let args: Vec<(bool, Vec<Operand>)> = shade
-        .params
-        .iter()
-        .enumerate()
-        .map(|(i, p)| match p.role {
-            // The first SH input and the albedo are per channel.
-            Role::Sh { bands } if i == 0 => (true, f.param(&p.name, Role::ShRgb { bands })),
-            Role::Weight if p.name == "albedo" => (true, f.param(&p.name, Role::Albedo)),
-            role => (false, f.param(&p.name, role)),
-        })
-        .collect();
-    let out = (0..3)
-        .map(|c| {
-            let channel = args
-                .iter()
-                .map(|(per_channel, arg)| match (per_channel, arg.len()) {
-                    (true, 3) => vec![arg[c].clone()],
-                    (true, _) => arg.iter().skip(c).step_by(3).cloned().collect(),
-                    (false, _) => arg.clone(),
-                })
-                .collect();
-            f.call(Name::Shade, channel, Ty::Scalar).remove(0)
-        })
-        .collect();
-    f.finish(Ty::Vec3, out)
 }

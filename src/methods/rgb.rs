@@ -16,6 +16,12 @@ use crate::ir::{Function, FunctionBuilder, Operand, Role, Ty};
 /// When `f` has no SH parameter, or a result that is neither an array nor
 /// a scalar.
 pub fn rgb_form(f: &Function) -> Function {
+    per_channel(f, &[])
+}
+
+/// [`rgb_form`] in which the scalar parameters named in `per_channel_scalars`
+/// (a path's `albedo`) become RGB too, one channel to each call.
+pub fn per_channel(f: &Function, per_channel_scalars: &[&str]) -> Function {
     let sh = f
         .params
         .iter()
@@ -25,19 +31,28 @@ pub fn rgb_form(f: &Function) -> Function {
         f.id.rgb(),
         format!("{} Per channel: one vec3 per SH coefficient.", f.doc),
     );
-    let args: Vec<Vec<Operand>> = f
+    // Each parameter, and whether its components are interleaved by channel.
+    let args: Vec<(bool, Vec<Operand>)> = f
         .params
         .iter()
         .enumerate()
         .map(|(i, p)| match p.role {
-            Role::Sh { bands } if i == sh => g.param(&p.name, Role::ShRgb { bands }),
-            role => g.param(&p.name, role),
+            Role::Sh { bands } if i == sh => (true, g.param(&p.name, Role::ShRgb { bands })),
+            role if role.ty() == Ty::Scalar && per_channel_scalars.contains(&p.name.as_str()) => {
+                (true, g.param(&p.name, Role::Albedo))
+            }
+            role => (false, g.param(&p.name, role)),
         })
         .collect();
     let channels: Vec<Vec<Operand>> = (0..3)
         .map(|c| {
-            let mut channel_args = args.clone();
-            channel_args[sh] = args[sh].iter().skip(c).step_by(3).cloned().collect();
+            let channel_args = args
+                .iter()
+                .map(|(interleaved, arg)| match interleaved {
+                    true => arg.iter().skip(c).step_by(3).cloned().collect(),
+                    false => arg.clone(),
+                })
+                .collect();
             g.call(f.id, channel_args, f.result)
         })
         .collect();
