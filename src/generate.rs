@@ -28,8 +28,48 @@ pub struct Request {
     /// kernel of `shade`.
     pub kernel: Option<String>,
     pub fuse_fma: bool,
+    /// Which forms of the functions that have an RGB form to keep.
+    pub channels: Channels,
     /// Recorded in the header.
     pub command_line: String,
+}
+
+/// The forms kept of each function that comes both per channel and in an
+/// RGB form (`<name>_rgb`, one vec3 per coefficient). A function with one
+/// form only, such as eval or the light-list functions, is always kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Channels {
+    /// Both forms.
+    #[default]
+    Both,
+    /// The per-channel form, for engines that hold SH one channel at a
+    /// time (Unity, Unreal).
+    Scalar,
+    /// The RGB form, for engines that hold one RGB value per coefficient
+    /// (Filament, three.js, Godot).
+    Rgb,
+}
+
+impl Channels {
+    pub const ALL: [Channels; 3] = [Channels::Both, Channels::Scalar, Channels::Rgb];
+
+    /// The `--channels` name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Channels::Both => "both",
+            Channels::Scalar => "scalar",
+            Channels::Rgb => "rgb",
+        }
+    }
+
+    /// Whether `id`, a whole function of `module`, is kept.
+    fn keeps(self, id: FunctionId, module: &Module) -> bool {
+        match self {
+            Channels::Both => true,
+            Channels::Scalar => !id.rgb,
+            Channels::Rgb => id.rgb || module.function(id.rgb()).is_none(),
+        }
+    }
 }
 
 /// Which module a request generates.
@@ -81,6 +121,7 @@ impl Request {
             include: false,
             kernel: None,
             fuse_fma: false,
+            channels: Channels::Both,
             command_line: String::new(),
         }
     }
@@ -105,11 +146,17 @@ impl Request {
         self.contents.bands()
     }
 
-    /// The kernel GLSL writes when none is named: a path's `shade`.
+    /// The kernel GLSL writes when none is named: a path's `shade`, in its
+    /// RGB form when only that is kept.
     fn default_kernel(&self) -> Option<String> {
         match self.contents {
             Contents::Path(_) | Contents::Lights(_) => {
-                Some(emit::kernel_name(&self.prefix, Name::Shade.into()))
+                let shade = FunctionId::from(Name::Shade);
+                let id = match self.channels {
+                    Channels::Rgb => shade.rgb(),
+                    Channels::Both | Channels::Scalar => shade,
+                };
+                Some(emit::kernel_name(&self.prefix, id))
             }
             Contents::Library { .. } => None,
         }
@@ -137,16 +184,19 @@ pub fn optimised(request: &Request, module: &Module) -> Module {
     let options = passes::Options {
         fuse_fma: request.fuse_fma,
     };
-    let mut optimised = passes::optimize_module(module, options);
-    if let Contents::Path(_) | Contents::Lights(_) = request.contents {
-        // The passes may drop calls (e.g. to eval at 1 band): prune again.
-        let roots: Vec<FunctionId> = optimised
-            .ids()
-            .filter(|id| id.name == Name::Shade && !id.is_part())
-            .collect();
-        optimised = optimised.reachable_from(&roots);
-    }
-    emit::split_long_functions(&optimised)
+    let optimised = passes::optimize_module(module, options);
+    // A path keeps its `shade`; the passes may drop calls (e.g. to eval at
+    // 1 band), and the RGB forms are inlined: prune from what is kept.
+    let shade_alone = !matches!(request.contents, Contents::Library { .. });
+    let roots: Vec<FunctionId> = optimised
+        .ids()
+        .filter(|&id| {
+            !id.is_part()
+                && (!shade_alone || id.name == Name::Shade)
+                && request.channels.keeps(id, &optimised)
+        })
+        .collect();
+    emit::split_long_functions(&optimised.reachable_from(&roots))
 }
 
 /// The WGSL text of `request`: an include (`request.include`) or the module
@@ -197,7 +247,9 @@ pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>> {
 /// The options that only some languages take, each for at least one of `langs`.
 fn check_options(request: &Request, langs: &[Lang]) -> Result<()> {
     if request.include && !langs.iter().any(|lang| lang.has_include_mode()) {
-        return Err(Error::usage("--include is for wgsl, glsl and glsl-es"));
+        return Err(Error::usage(
+            "--include is for wgsl, wesl, glsl and glsl-es",
+        ));
     }
     if request.import_path.is_some() && !langs.contains(&Lang::Wgsl) {
         return Err(Error::usage("--import-path is for wgsl"));
@@ -227,7 +279,7 @@ fn check_kernel(request: &Request, module: &Module) -> Result<()> {
 
 /// Generates `module`, built for `request` (possibly restricted), in every
 /// language of `langs`. `request.include` applies to the languages that have
-/// an include mode, `request.import_path` to WGSL. Every language but WGSL is
+/// an include mode, `request.import_path` to WGSL. Every language but WGSL and WESL is
 /// written from one naga parse of the WGSL with kernels, the writers in parallel.
 pub fn from_module(request: &Request, module: &Module, langs: &[Lang]) -> Result<Vec<Output>> {
     check_options(request, langs)?;
@@ -238,7 +290,10 @@ pub fn from_module(request: &Request, module: &Module, langs: &[Lang]) -> Result
 /// [`from_module`] once the options are checked.
 fn write_languages(request: &Request, module: &Module, langs: &[Lang]) -> Result<Vec<Output>> {
     let rendered = render(request, module)?;
-    let source = if langs.iter().any(|lang| *lang != Lang::Wgsl) {
+    let source = if langs
+        .iter()
+        .any(|lang| !matches!(lang, Lang::Wgsl | Lang::Wesl))
+    {
         let text = text_of(request, &rendered, false, None)?;
         let parsed = backends::parse(&text)?;
         Some((text, parsed))
@@ -252,6 +307,7 @@ fn write_languages(request: &Request, module: &Module, langs: &[Lang]) -> Result
         .map(|&lang| match (&source, lang) {
             (Some((text, _)), Lang::Wgsl) if wgsl_is_parsed => Ok(Output::Text(text.clone())),
             (_, Lang::Wgsl) => wgsl_text(request, &rendered).map(Output::Text),
+            (_, Lang::Wesl) => text_of(request, &rendered, true, None).map(Output::Text),
             (Some((text, (parsed, info))), lang) => {
                 let options = backends::Options {
                     entry_point: request.kernel.clone().or_else(|| request.default_kernel()),
@@ -261,7 +317,7 @@ fn write_languages(request: &Request, module: &Module, langs: &[Lang]) -> Result
                 let output = backends::write(parsed, info, text, lang, &options)?;
                 Ok(with_header(request, output))
             }
-            (None, _) => unreachable!("parsed for every language but WGSL"),
+            (None, _) => unreachable!("parsed for every language but WGSL and WESL"),
         })
         .collect();
     // The first failure in the order of `langs`, whichever thread met one first.

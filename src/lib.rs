@@ -10,6 +10,7 @@ pub mod bands;
 #[cfg(feature = "gpu")]
 pub mod bench;
 pub mod brackets;
+pub mod builder;
 mod cache;
 pub mod checks;
 #[cfg(feature = "cli")]
@@ -28,3 +29,10 @@ pub mod report;
 pub mod scene;
 #[cfg(feature = "gpu")]
 pub mod validate;
+
+pub use backends::{Lang, Output};
+pub use builder::{Builder, Generated, GeneratedFile};
+pub use error::{Error, ErrorKind, Result};
+pub use generate::Channels;
+pub use methods::Method;
+pub use methods::paths::{Path, Terms};

@@ -468,8 +468,11 @@ fn invalid_wgsl_is_a_one_line_error() {
 
 #[test]
 fn language_names_match_between_cli_and_json() {
-    assert_eq!(Lang::ALL, ALL_LANGS);
-    for lang in ALL_LANGS {
+    // Every language naga writes, and WESL, which generate writes as WGSL.
+    let mut translated = Lang::ALL.to_vec();
+    translated.retain(|&lang| lang != Lang::Wesl);
+    assert_eq!(translated, ALL_LANGS);
+    for lang in Lang::ALL {
         let cli = lang.name();
         assert_eq!(serde_json::to_string(&lang).unwrap(), format!("\"{cli}\""));
         assert_eq!(Lang::from_name(cli), Ok(lang));

@@ -2,6 +2,7 @@
 
 mod common;
 
+use shgen::Lang;
 use std::process::{Command, Output};
 
 use common::binary::{command, failure, shgen};
@@ -258,7 +259,7 @@ fn emit_takes_all_within_a_list_of_languages_once_each() {
         dir.path(),
         &["--bands", "2", "--lang", "msl,all,wgsl", "--include"],
     );
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 6);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 7);
 }
 
 #[test]
@@ -317,7 +318,7 @@ fn emit_output_does_not_depend_on_the_number_of_threads() {
         files
     };
     let one = run("1");
-    assert_eq!(one.len(), 5 * 6);
+    assert_eq!(one.len(), 5 * Lang::ALL.len());
     let three = run("3");
     assert_eq!(one.len(), three.len());
     for ((name, a), (other, b)) in one.iter().zip(&three) {

@@ -382,7 +382,7 @@ fn impossible_values_are_rejected() {
         ),
         (
             GOOD.replace(r#"["wgsl"]"#, "[\"spirv\", \"msl\"]\ninclude = true"),
-            "outputs.include is for wgsl, glsl and glsl-es, which outputs.languages lacks",
+            "outputs.include is for wgsl, wesl, glsl and glsl-es, which outputs.languages lacks",
         ),
     ];
     for (text, expected) in cases {

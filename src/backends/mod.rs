@@ -35,6 +35,9 @@ use crate::error::{Error, Result};
 pub enum Lang {
     /// WGSL, passed through unchanged after validation.
     Wgsl,
+    /// WGSL's functions alone as a WESL module, to `import` from (WGSL is
+    /// valid WESL); no kernels and no `#define_import_path`.
+    Wesl,
     /// Desktop GLSL 450 core.
     Glsl,
     /// GLSL ES 310 (the first ES version with compute shaders).
@@ -48,8 +51,9 @@ pub enum Lang {
 }
 
 impl Lang {
-    pub const ALL: [Lang; 6] = [
+    pub const ALL: [Lang; 7] = [
         Lang::Wgsl,
+        Lang::Wesl,
         Lang::Glsl,
         Lang::GlslEs,
         Lang::Spirv,
@@ -72,6 +76,7 @@ impl Lang {
     pub fn name(self) -> &'static str {
         match self {
             Lang::Wgsl => "wgsl",
+            Lang::Wesl => "wesl",
             Lang::Glsl => "glsl",
             Lang::GlslEs => "glsl-es",
             Lang::Spirv => "spirv",
@@ -81,9 +86,9 @@ impl Lang {
     }
 
     /// Whether the language can hold the functions alone, as an include; the
-    /// others always get the batch kernels.
+    /// others always get the batch kernels. WESL always holds them alone.
     pub fn has_include_mode(self) -> bool {
-        matches!(self, Lang::Wgsl | Lang::Glsl | Lang::GlslEs)
+        matches!(self, Lang::Wgsl | Lang::Wesl | Lang::Glsl | Lang::GlslEs)
     }
 
     /// File extension (without the dot) for output in this language.
@@ -94,6 +99,7 @@ impl Lang {
     pub fn file_extension(self) -> &'static str {
         match self {
             Lang::Wgsl => "wgsl",
+            Lang::Wesl => "wesl",
             Lang::Glsl => "glsl",
             Lang::GlslEs => "es.glsl",
             Lang::Spirv => "spv",
@@ -244,6 +250,9 @@ pub fn write(
         .transpose()?;
     match lang {
         Lang::Wgsl => Ok(Output::Text(wgsl.to_string())),
+        Lang::Wesl => Err(Error::internal(
+            "WESL is WGSL's include text, which generate writes",
+        )),
         Lang::Glsl | Lang::GlslEs => {
             let version = match lang {
                 Lang::Glsl => naga::back::glsl::Version::Desktop(450),

@@ -2,17 +2,14 @@
 
 use std::path::PathBuf;
 
-use rayon::prelude::*;
-
-use crate::backends::{Lang, Output};
+use crate::backends::Lang;
 use crate::bands::Bands;
+use crate::builder::Builder;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
-use crate::generate::{self, Contents, Request};
-use crate::methods::Method;
-use crate::methods::paths::{Path, Shading, Terms};
-
-use crate::output::{write_into, write_output};
+use crate::generate::Channels;
+use crate::methods::paths::{Path, Terms};
+use crate::output::write_output;
 
 use super::{BandList, MethodSelection, parse_band_list, write_stdout};
 
@@ -35,6 +32,13 @@ fn parse_languages(text: &str) -> Result<Languages, String> {
         }
     }
     Ok(Languages(langs))
+}
+
+fn parse_channels(text: &str) -> Result<Channels, String> {
+    Channels::ALL
+        .into_iter()
+        .find(|channels| channels.name() == text)
+        .ok_or_else(|| format!("unknown channels '{text}': expected both, scalar, rgb"))
 }
 
 /// Parses `--terms`: a comma list of `diffuse` and `specular`.
@@ -71,7 +75,8 @@ pub struct Args {
     /// With --path, the terms of L_o that `shade` computes: diffuse, specular or both.
     #[arg(long, requires = "path", default_value = "diffuse,specular", value_parser = parse_terms)]
     terms: Terms,
-    /// Target language: wgsl, glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
+    /// Target language: wgsl, wesl (the functions alone, to import from a WESL
+    /// package), glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
     /// writes one file per language into --out-dir.
     #[arg(long, default_value = "wgsl", value_parser = parse_languages)]
     lang: Languages,
@@ -89,7 +94,7 @@ pub struct Args {
     #[arg(long)]
     import_path: Option<String>,
     /// The functions alone, without batch kernels, in the languages that have an
-    /// include mode (WGSL and GLSL); the others keep their kernels.
+    /// include mode (WGSL and GLSL; WESL always is one); the others keep their kernels.
     #[arg(long)]
     include: bool,
     /// The one batch kernel to write. GLSL holds one entry point per shader and
@@ -100,86 +105,51 @@ pub struct Args {
     /// Fuse a·b + c into fma.
     #[arg(long)]
     fma: bool,
+    /// The forms of the functions that come in two: `scalar` (one channel at
+    /// a time, as Unity and Unreal hold SH), `rgb` (the `_rgb` forms, one
+    /// vec3 per coefficient) or `both`.
+    #[arg(long, default_value = "both", value_parser = parse_channels)]
+    channels: Channels,
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<()> {
     let bands = &args.bands.0;
     let langs = &args.lang.0;
-    let several = bands.len() > 1 || langs.len() > 1;
-    if several && args.out_dir.is_none() {
+    if (bands.len() > 1 || langs.len() > 1) && args.out_dir.is_none() {
         return Err(Error::usage(
             "several band counts or languages need --out-dir DIR",
         ));
     }
-    let requests = bands
+    let builders: Vec<Builder> = bands
         .iter()
-        .map(|&bands| request(args, bands, &command_line))
-        .collect::<Result<Vec<_>, _>>()?;
-    // Largest first, so that the longest chain of work starts at once.
-    let mut outputs: Vec<Result<Vec<Output>>> = requests
-        .par_iter()
-        .rev()
-        .map(|request| generate::generate_each(request, langs))
+        .map(|&bands| builder(args, bands, &command_line))
         .collect();
-    outputs.reverse();
-    // The first failure in band order, whichever thread met one first.
-    let outputs = outputs
-        .into_iter()
-        .zip(bands)
-        .map(|(output, bands)| match output {
-            Err(e) if several => Err(e.context(format!("{bands} bands"))),
-            output => output,
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let Some(directory) = &args.out_dir else {
-        let bytes = outputs[0][0].as_bytes();
-        return match &args.output {
-            Some(path) => write_output(path, bytes),
-            None => write_stdout(bytes),
-        };
-    };
-    let stem = args.path.map_or("sh", Path::name);
-    let files: Vec<(String, &[u8])> = requests
-        .iter()
-        .zip(&outputs)
-        .flat_map(|(request, outputs)| {
-            langs.iter().zip(outputs).map(move |(lang, output)| {
-                let name = format!("{stem}{}.{}", request.bands(), lang.file_extension());
-                (name, output.as_bytes())
-            })
-        })
-        .collect();
-    write_into(directory, &files)
+    let generated = Builder::generate_all(&builders)?;
+    match (&args.out_dir, &args.output) {
+        (Some(directory), _) => generated.write_to(directory),
+        (None, Some(path)) => write_output(path, generated.files[0].output.as_bytes()),
+        (None, None) => write_stdout(generated.files[0].output.as_bytes()),
+    }
 }
 
-/// What `args` asks for at `bands`, checked.
-fn request(args: &Args, bands: Bands, command_line: &str) -> Result<Request> {
-    let contents = match args.path {
-        Some(path) => {
-            let method = match MethodSelection::resolve(&args.method, bands).as_slice() {
-                [] => None,
-                [method] => Some(*method),
-                several => {
-                    return Err(Error::usage(format!(
-                        "path {} takes one method, got {}",
-                        path.name(),
-                        several.len()
-                    )));
-                }
-            };
-            Contents::Path(Shading::new(bands, path, method, args.terms)?)
-        }
-        // What an engine uses; the comparison methods when asked for.
-        None if args.method.is_empty() => Contents::library(bands, &Method::DEFAULT)?,
-        None => Contents::library(bands, &MethodSelection::resolve(&args.method, bands))?,
-    };
-    Ok(Request {
-        contents,
-        prefix: args.prefix.clone(),
-        import_path: args.import_path.clone(),
-        include: args.include,
-        kernel: args.kernel.clone(),
-        fuse_fma: args.fma,
-        command_line: command_line.to_string(),
-    })
+/// What `args` asks for at `bands`.
+fn builder(args: &Args, bands: Bands, command_line: &str) -> Builder {
+    let mut builder = Builder::new(bands.get())
+        .methods(&MethodSelection::resolve(&args.method, bands))
+        .channels(args.channels)
+        .languages(&args.lang.0)
+        .prefix(&args.prefix)
+        .include(args.include)
+        .fma(args.fma)
+        .command_line(command_line);
+    if let Some(path) = args.path {
+        builder = builder.path(path).terms(args.terms);
+    }
+    if let Some(import_path) = &args.import_path {
+        builder = builder.import_path(import_path);
+    }
+    if let Some(kernel) = &args.kernel {
+        builder = builder.kernel(kernel);
+    }
+    builder
 }

@@ -91,6 +91,15 @@ impl Terms {
         specular: true,
     };
 
+    /// The `--terms` value.
+    pub fn names(self) -> &'static str {
+        match (self.diffuse, self.specular) {
+            (true, true) => "diffuse,specular",
+            (true, false) => "diffuse",
+            _ => "specular",
+        }
+    }
+
     /// L_o in the names of `shade`'s inputs.
     pub fn radiance(self) -> &'static str {
         match (self.diffuse, self.specular) {

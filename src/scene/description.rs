@@ -434,7 +434,7 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
     }
     if o.include && !languages.iter().any(|lang| lang.has_include_mode()) {
         return Err(
-            "outputs.include is for wgsl, glsl and glsl-es, which outputs.languages lacks"
+            "outputs.include is for wgsl, wesl, glsl and glsl-es, which outputs.languages lacks"
                 .to_string(),
         );
     }

@@ -83,13 +83,11 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
         (Contents::Path(shading), None)
     };
     let request = Request {
-        contents,
         prefix: prefix.clone(),
         import_path: scene.outputs.import_path.clone(),
         include: scene.outputs.include,
-        kernel: None,
-        fuse_fma: false,
         command_line: command_line.to_string(),
+        ..Request::new(contents)
     };
     let module = generate::module(&request);
     let stem = scene

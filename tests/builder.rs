@@ -1,0 +1,133 @@
+//! The library API: each Builder writes what the `shgen emit` command in
+//! its headers writes, and refuses what the command line refuses.
+
+mod common;
+
+use common::binary::shgen;
+use shgen::{Builder, Channels, ErrorKind, Lang, Method, Path, Terms};
+
+/// `text`'s header command, and `text` without that line.
+fn split_command(text: &str) -> (String, String) {
+    let command = text
+        .lines()
+        .find_map(|line| line.strip_prefix("// Command: "))
+        .expect("a command in the header")
+        .to_string();
+    let rest: Vec<&str> = text
+        .lines()
+        .filter(|line| !line.starts_with("// Command: "))
+        .collect();
+    (command, rest.join("\n"))
+}
+
+fn assert_the_recorded_command_writes_the_same(builder: Builder, names: &[&str]) {
+    let generated = builder.generate().unwrap();
+    let written: Vec<&str> = generated.files.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(written, names);
+    let first = std::str::from_utf8(generated.files[0].output.as_bytes()).unwrap();
+    let (command, _) = split_command(first);
+    let dir = tempfile::tempdir().unwrap();
+    let mut args: Vec<&str> = command.split(' ').skip(1).collect();
+    args.extend(["--out-dir", dir.path().to_str().unwrap()]);
+    let output = shgen(&args);
+    assert!(
+        output.status.success(),
+        "{command}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    for file in &generated.files {
+        let ours = std::str::from_utf8(file.output.as_bytes()).unwrap();
+        let theirs = std::fs::read_to_string(dir.path().join(&file.name)).unwrap();
+        assert_eq!(
+            split_command(ours).1,
+            split_command(&theirs).1,
+            "{}",
+            file.name
+        );
+    }
+}
+
+#[test]
+fn a_library_builder_writes_what_its_command_writes() {
+    let builder = Builder::new(3)
+        .languages(&[Lang::Wgsl, Lang::Glsl, Lang::Wesl])
+        .channels(Channels::Rgb)
+        .include(true);
+    let generated = builder.clone().generate().unwrap();
+    let wgsl = std::str::from_utf8(generated.get(Lang::Wgsl).unwrap().as_bytes()).unwrap();
+    assert_eq!(
+        split_command(wgsl).0,
+        "shgen emit --bands 3 --channels rgb --lang wgsl,glsl,wesl --include"
+    );
+    // RGB forms only, where a function has two.
+    assert!(wgsl.contains("fn sh_mul_cos_rgb(") && !wgsl.contains("fn sh_dot("));
+    assert_the_recorded_command_writes_the_same(builder, &["sh3.wgsl", "sh3.glsl", "sh3.wesl"]);
+}
+
+#[test]
+fn a_path_builder_writes_what_its_command_writes() {
+    let builder = Builder::new(5)
+        .path(Path::Magenta)
+        .methods(&[Method::Eq11])
+        .terms(Terms::DIFFUSE)
+        .channels(Channels::Scalar)
+        .languages(&[Lang::Wgsl, Lang::Glsl])
+        .prefix("sh5_");
+    let generated = builder.clone().generate().unwrap();
+    let glsl = std::str::from_utf8(generated.get(Lang::Glsl).unwrap().as_bytes()).unwrap();
+    // The per-channel shade is the GLSL kernel's, and no RGB form is left.
+    assert!(glsl.contains("sh5_shade(") && !glsl.contains("shade_rgb"));
+    assert_the_recorded_command_writes_the_same(builder, &["magenta5.wgsl", "magenta5.glsl"]);
+}
+
+#[test]
+fn write_to_writes_every_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("nested/out");
+    Builder::new(2)
+        .languages(&[Lang::Wgsl, Lang::Spirv])
+        .kernel("sh_eval_kernel")
+        .generate()
+        .unwrap()
+        .write_to(&out)
+        .unwrap();
+    assert!(
+        std::fs::read_to_string(out.join("sh2.wgsl"))
+            .unwrap()
+            .contains("fn sh_eval(")
+    );
+    assert!(!std::fs::read(out.join("sh2.spv")).unwrap().is_empty());
+}
+
+#[test]
+fn a_builder_refuses_what_the_command_line_refuses() {
+    let refused = [
+        (Builder::new(0), "bands"),
+        (Builder::new(17), "bands"),
+        (
+            Builder::new(3).terms(Terms::DIFFUSE),
+            "terms are chosen for a path",
+        ),
+        (
+            Builder::new(3)
+                .path(Path::Magenta)
+                .methods(&[Method::Eq11, Method::Eq5]),
+            "takes one method",
+        ),
+        (Builder::new(3).languages(&[]), "no language"),
+        (Builder::new(3).kernel("nope"), "no kernel named `nope`"),
+        (
+            Builder::new(3).languages(&[Lang::Glsl]),
+            "GLSL writes one entry point",
+        ),
+        (
+            Builder::new(3).languages(&[Lang::Wesl]).import_path("a::b"),
+            "--import-path is for wgsl",
+        ),
+    ];
+    for (builder, message) in refused {
+        let error = builder.generate().unwrap_err();
+        assert_eq!(error.kind, ErrorKind::Usage, "{error}");
+        assert!(error.to_string().contains(message), "{error}");
+    }
+}
