@@ -4,7 +4,7 @@
 use std::sync::LazyLock;
 
 use shgen::error::ErrorKind;
-use shgen::gpu::{AdapterChoice, Buffer, Gpu, Job, MAX_REPEATS, TimingSource};
+use shgen::gpu::{AdapterChoice, Buffer, Gpu, Job, MAX_REPEATS, Shader, TimingSource};
 
 static GPU: LazyLock<Gpu> =
     LazyLock::new(|| Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")));
@@ -35,7 +35,7 @@ fn f32s(bytes: &[u8]) -> Vec<f32> {
 
 fn affine_job<'a>(input: &'a [u8], count: usize, repeats: u32) -> Job<'a> {
     Job {
-        wgsl: AFFINE,
+        shader: Shader::Wgsl(AFFINE),
         entry_point: "main",
         buffers: vec![
             Buffer::Storage(input),
@@ -90,7 +90,7 @@ fn uniform_parameters_reach_the_shader() {
     params.extend(0u32.to_le_bytes());
     // One more slot than `count`: it must stay zero.
     let job = Job {
-        wgsl,
+        shader: Shader::Wgsl(wgsl),
         entry_point: "fill",
         buffers: vec![
             Buffer::Uniform(&params),
@@ -125,7 +125,7 @@ fn read_write_buffers_come_back_in_binding_order_with_exact_sizes() {
     "#;
     let input = [0u8; 4];
     let job = Job {
-        wgsl,
+        shader: Shader::Wgsl(wgsl),
         entry_point: "main",
         // 6 bytes: not a multiple of 4, so the read-back must be trimmed.
         buffers: vec![
@@ -173,7 +173,7 @@ fn one_time_per_repeat_from_the_advertised_source() {
 #[test]
 fn invalid_wgsl_is_a_one_line_shader_error_with_position() {
     let job = Job {
-        wgsl: "@compute @workgroup_size(1)\nfn main() {\n    let x = ;\n}\n",
+        shader: Shader::Wgsl("@compute @workgroup_size(1)\nfn main() {\n    let x = ;\n}\n"),
         entry_point: "main",
         buffers: vec![],
         workgroups: [1, 1, 1],
@@ -187,7 +187,9 @@ fn invalid_wgsl_is_a_one_line_shader_error_with_position() {
 #[test]
 fn type_errors_are_shader_errors() {
     let job = Job {
-        wgsl: "@compute @workgroup_size(1)\nfn main() {\n    let x: u32 = 1.5;\n}\n",
+        shader: Shader::Wgsl(
+            "@compute @workgroup_size(1)\nfn main() {\n    let x: u32 = 1.5;\n}\n",
+        ),
         entry_point: "main",
         buffers: vec![],
         workgroups: [1, 1, 1],

@@ -19,7 +19,7 @@ use serde::Serialize;
 
 use crate::bands::Bands;
 use crate::error::{Error, Result};
-use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
+use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use crate::ir::OpCount;
 use crate::methods::Method;
 use crate::output::{write_output, write_outputs};
@@ -514,7 +514,7 @@ impl<'a> Renderer<'a> {
         let materials = scene.material_bytes();
         let pixels = u64::from(self.width) * u64::from(self.height);
         let job = Job {
-            wgsl,
+            shader: Shader::Wgsl(wgsl),
             entry_point: "main",
             buffers: vec![
                 Buffer::Uniform(&frame),

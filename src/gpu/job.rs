@@ -22,10 +22,32 @@ pub enum Buffer<'a> {
     Uniform(&'a [u8]),
 }
 
+/// The code of a [`Job`].
+#[derive(Debug, Clone, Copy)]
+pub enum Shader<'a> {
+    Wgsl(&'a str),
+    /// SPIR-V, handed to the driver untranslated (a Vulkan device with
+    /// `PASSTHROUGH_SHADERS`).
+    SpirV(SpirV<'a>),
+}
+
+/// SPIR-V words that wgpu cannot check.
+#[derive(Debug, Clone, Copy)]
+pub struct SpirV<'a>(&'a [u32]);
+
+impl<'a> SpirV<'a> {
+    /// # Safety
+    /// `words` must be valid SPIR-V for Vulkan 1.1 (as `spirv-val` checks),
+    /// and its bindings those of the job that runs it.
+    pub unsafe fn new(words: &'a [u32]) -> SpirV<'a> {
+        SpirV(words)
+    }
+}
+
 /// A compute dispatch to run [`Job::repeats`] times.
 #[derive(Debug, Clone)]
 pub struct Job<'a> {
-    pub wgsl: &'a str,
+    pub shader: Shader<'a>,
     pub entry_point: &'a str,
     pub buffers: Vec<Buffer<'a>>,
     /// Workgroup counts per dimension (at most the device limit, usually 65535).
@@ -74,7 +96,7 @@ struct TimestampQueries {
 }
 
 impl Gpu {
-    /// Compiles `job.wgsl`, dispatches `job.entry_point` `job.repeats` times and reads
+    /// Compiles `job.shader`, dispatches `job.entry_point` `job.repeats` times and reads
     /// back every [`Buffer::ReadWrite`] as left by the last dispatch.
     pub fn run(&self, job: &Job) -> Result<RunOutput> {
         check_shape(job)?;
@@ -89,7 +111,11 @@ impl Gpu {
         let pipeline = self
             .capture(|| self.create_pipeline(job, &bindings.layout))
             .map_err(|e| {
-                error::shader(naga_diagnostic(job.wgsl).unwrap_or_else(|| one_line(&e)))
+                let diagnostic = match job.shader {
+                    Shader::Wgsl(wgsl) => naga_diagnostic(wgsl),
+                    Shader::SpirV(_) => None,
+                };
+                error::shader(diagnostic.unwrap_or_else(|| one_line(&e)))
             })?;
         let wall_times_ms = self
             .capture(|| {
@@ -228,12 +254,29 @@ impl Gpu {
     }
 
     fn create_pipeline(&self, job: &Job, layout: &wgpu::BindGroupLayout) -> wgpu::ComputePipeline {
-        let module = self
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(job.entry_point),
-                source: wgpu::ShaderSource::Wgsl(job.wgsl.into()),
-            });
+        let module = match job.shader {
+            Shader::Wgsl(wgsl) => self
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(job.entry_point),
+                    source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+                }),
+            // SAFETY: `SpirV::new`'s contract.
+            Shader::SpirV(SpirV(words)) => unsafe {
+                self.device.create_shader_module_passthrough(
+                    wgpu::ShaderModuleDescriptorPassthrough {
+                        label: Some(job.entry_point),
+                        entry_points: vec![wgpu::PassthroughShaderEntryPoint {
+                            name: job.entry_point.into(),
+                            workgroup_size: (1, 1, 1),
+                        }]
+                        .into(),
+                        spirv: Some(words.into()),
+                        ..Default::default()
+                    },
+                )
+            },
+        };
         let pipeline_layout = self
             .device
             .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

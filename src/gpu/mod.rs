@@ -10,7 +10,7 @@ mod job;
 
 use crate::error::Result;
 
-pub use job::{Buffer, Job, MAX_REPEATS, RunOutput, TimingSource};
+pub use job::{Buffer, Job, MAX_REPEATS, RunOutput, Shader, SpirV, TimingSource};
 
 /// Backends we accept; GL is excluded so its llvmpipe adapter can never be chosen.
 const BACKENDS: wgpu::Backends = wgpu::Backends::VULKAN
@@ -48,9 +48,11 @@ impl Gpu {
         let adapter = choose_adapter(adapters, choice)?;
         let info = adapter.get_info();
         let timestamp_features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
+        // SPIR-V jobs go to the driver as they are (Vulkan only).
+        let passthrough = adapter.features() & wgpu::Features::PASSTHROUGH_SHADERS;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("shgen"),
-            required_features: timestamp_features,
+            required_features: timestamp_features | passthrough,
             required_limits: adapter.limits(),
             ..Default::default()
         }))

@@ -59,7 +59,7 @@ use crate::bands::Bands;
 use crate::emit;
 use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
-use crate::gpu::{AdapterChoice, Buffer, Gpu, Job};
+use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use crate::ir::{FunctionId, Interpreter, Module, Name, Param, Role, Ty};
 use crate::methods::{self, Method};
 
@@ -209,12 +209,7 @@ pub fn validate(
     subject: &Subject,
     progress: &(dyn Fn(&FunctionReport) + Sync),
 ) -> Result<Vec<FunctionReport>> {
-    let context = Context {
-        subject,
-        request: Request::library(subject.bands),
-        reference: Interpreter::new(&subject.reference),
-        tested: Interpreter::new(&subject.tested),
-    };
+    let context = Context::new(subject);
     // Each function keeps its position among all of the reference's, which
     // seeds its inputs whatever the subject skips.
     let targets: Vec<_> = subject
@@ -251,6 +246,32 @@ pub fn validate(
         .collect()
 }
 
+/// Validates `function` of `subject` as a shader of the caller's own runs
+/// it: `entry_point` of `shader`, composed from shgen's output by a shader
+/// composer, must read the records and write the outputs as shgen's batch
+/// kernels do (binding 0 the parameters flattened, binding 1 the results,
+/// binding 2 the record count in a uniform `vec4<u32>`'s x, workgroups of
+/// [`emit::WORKGROUP_SIZE`]). The inputs, reference and tolerance are
+/// `validate`'s for that function.
+pub fn validate_composed(
+    gpu: &Gpu,
+    subject: &Subject,
+    function: FunctionId,
+    shader: Shader,
+    entry_point: &str,
+) -> Result<FunctionReport> {
+    let (index, signature) = subject
+        .reference
+        .signatures()
+        .into_iter()
+        .enumerate()
+        .find(|(_, (id, _, _))| *id == function)
+        .ok_or_else(|| Error::usage(format!("no function {function} to validate")))?;
+    Context::new(subject).check(index, signature, |records, components| {
+        dispatch(gpu, shader, entry_point, records, components)
+    })
+}
+
 /// What every function's validation shares.
 struct Context<'a> {
     subject: &'a Subject,
@@ -260,24 +281,48 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
-    /// Validates the function at `index` among the reference's, `(id, params, result)`.
+    fn new(subject: &Subject) -> Context<'_> {
+        Context {
+            subject,
+            request: Request::library(subject.bands),
+            reference: Interpreter::new(&subject.reference),
+            tested: Interpreter::new(&subject.tested),
+        }
+    }
+
+    /// Validates the function at `index` among the reference's, `(id, params, result)`,
+    /// by its own batch kernel.
     fn function(
         &self,
         gpu: &Gpu,
         index: usize,
+        signature: (FunctionId, &[Param], Ty),
+    ) -> Result<FunctionReport> {
+        let name = signature.0;
+        // The emitted WGSL of the function and its callees: the same text as
+        // in the whole module, which each pipeline would otherwise parse again.
+        let wgsl = generate::wgsl(&self.request, &self.subject.tested.reachable_from(&[name]))?;
+        let kernel = emit::kernel_name(&self.request.prefix, name);
+        self.check(index, signature, |records, components| {
+            dispatch(gpu, Shader::Wgsl(&wgsl), &kernel, records, components)
+        })
+    }
+
+    /// Runs `run` on the function's inputs, `(records, outputs per record)`
+    /// to outputs per record, and compares them with the reference.
+    fn check(
+        &self,
+        index: usize,
         (name, params, result): (FunctionId, &[Param], Ty),
+        run: impl FnOnce(&[&Record], usize) -> Result<Vec<Vec<f32>>>,
     ) -> Result<FunctionReport> {
         let kinds: Vec<(String, Role)> = params.iter().map(|p| (p.name.clone(), p.role)).collect();
         let seed = u64::from(self.subject.bands.get()) << 32 | index as u64;
         let finite = inputs::finite_records(&kinds, seed);
         let non_finite = inputs::non_finite_records(&kinds, seed);
         let start = Instant::now();
-        // The emitted WGSL of the function and its callees: the same text as
-        // in the whole module, which each pipeline would otherwise parse again.
-        let wgsl = generate::wgsl(&self.request, &self.subject.tested.reachable_from(&[name]))?;
-        let kernel = emit::kernel_name(&self.request.prefix, name);
         let all: Vec<&Record> = finite.iter().chain(&non_finite).collect();
-        let outputs = dispatch(gpu, &wgsl, &kernel, &all, result.components())?;
+        let outputs = run(&all, result.components())?;
         let gpu_seconds = start.elapsed().as_secs_f64();
 
         let mut errors = Errors::default();
@@ -334,10 +379,10 @@ fn statements(module: &Module, name: FunctionId) -> usize {
         .sum()
 }
 
-/// Runs `kernel` on `records` and returns each record's outputs.
+/// Runs `kernel` of `shader` on `records` and returns each record's outputs.
 fn dispatch(
     gpu: &Gpu,
-    wgsl: &str,
+    shader: Shader,
     kernel: &str,
     records: &[&Record],
     outputs_per_record: usize,
@@ -352,7 +397,7 @@ fn dispatch(
     batch.resize(16, 0);
     let workgroups = (records.len() as u32).div_ceil(emit::WORKGROUP_SIZE);
     let job = Job {
-        wgsl,
+        shader,
         entry_point: kernel,
         buffers: vec![
             Buffer::Storage(&input),
