@@ -3,12 +3,6 @@
 
 use std::process::Command;
 
-/// The build-script example, compiled into this test too.
-#[allow(dead_code)]
-mod example {
-    include!("../examples/build_script.rs");
-}
-
 /// `cargo ARGS` in this package, with its stdout.
 fn cargo(args: &[&str]) -> String {
     let output = Command::new(env!("CARGO"))
@@ -65,23 +59,72 @@ fn a_release_holds_the_sources_and_not_the_generated_tree() {
 }
 
 #[test]
-fn the_build_script_example_is_the_readme_s_and_writes_the_include() {
-    let example = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/build_script.rs"
-    ))
-    .unwrap();
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+fn the_build_script_example_is_the_readme_s_and_builds_and_runs() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
+    for file in ["build.rs", "src/main.rs", "Cargo.toml"] {
+        let text = std::fs::read_to_string(format!("{root}/examples/build-script/{file}")).unwrap();
+        assert!(
+            readme.contains(&text),
+            "README shows examples/build-script/{file} as it is"
+        );
+    }
+    // Its build script generates the include; its main composes and validates.
+    let run = cargo(&[
+        "run",
+        "--release",
+        "--offline",
+        "--quiet",
+        "-p",
+        "shgen-build-script-example",
+    ]);
+    let (functions, _) = run.split_once(" functions, ").expect("the example's line");
+    assert!(functions.parse::<usize>().unwrap() > 10, "{run}");
+}
+
+#[test]
+fn cargo_install_gives_a_working_shgen() {
+    let root = tempfile::tempdir().unwrap();
+    // The release build's target directory, which the install then reuses.
+    let target = std::env::var("CARGO_TARGET_DIR")
+        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/target").to_string());
+    cargo(&[
+        "install",
+        "--path",
+        ".",
+        "--offline",
+        "--locked",
+        "--quiet",
+        "--root",
+        root.path().to_str().unwrap(),
+        "--target-dir",
+        &target,
+    ]);
+    let output = Command::new(root.path().join("bin/shgen"))
+        .args(["emit", "--bands", "2", "--include"])
+        .output()
+        .expect("the installed shgen runs");
+    assert!(output.status.success());
+    assert!(String::from_utf8_lossy(&output.stdout).contains("fn sh_eval("));
+}
+
+#[test]
+fn the_stated_msrv_is_the_toolchain_that_ci_runs() {
+    let manifest =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml")).unwrap();
+    let msrv = manifest
+        .lines()
+        .find_map(|line| line.strip_prefix("rust-version = \""))
+        .and_then(|rest| rest.strip_suffix('"'))
+        .expect("rust-version in Cargo.toml");
+    let rustc = Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_string()))
+        .arg("--version")
+        .output()
+        .expect("rustc runs");
+    let version = String::from_utf8(rustc.stdout).unwrap();
+    // CI builds with this toolchain, so the MSRV is checked only while the two agree.
     assert!(
-        readme.contains(&example),
-        "README shows examples/build_script.rs as it is"
+        version.starts_with(&format!("rustc {msrv}.")),
+        "rust-version {msrv}, but the tests run on {version}"
     );
-    // The example's own code, into a temporary directory as its OUT_DIR.
-    let out = tempfile::tempdir().unwrap();
-    example::write_includes(out.path()).unwrap();
-    let wgsl = std::fs::read_to_string(out.path().join("sh9.wgsl")).unwrap();
-    assert!(wgsl.contains("fn sh_shading_point("));
-    let glsl = std::fs::read_to_string(out.path().join("sh9.glsl")).unwrap();
-    assert!(glsl.contains("#ifndef"));
 }
