@@ -24,15 +24,10 @@ use shgen::ir::Name;
 use shgen::validate::{Subject, validate_composed};
 use shgen::{Lang, Method};
 
-static GPU: LazyLock<Mutex<Gpu>> = LazyLock::new(|| {
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir = std::env::temp_dir().join("shgen-xdg");
-        std::fs::create_dir_all(&dir).expect("temporary directory");
-        // SAFETY: set once, before any thread of this binary reads the environment.
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
-    }
-    Mutex::new(Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
-});
+/// One device; scripts/test sets XDG_RUNTIME_DIR, which the tests here
+/// leave alone since they run commands on other threads meanwhile.
+static GPU: LazyLock<Mutex<Gpu>> =
+    LazyLock::new(|| Mutex::new(Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}"))));
 
 const BANDS: [u32; 2] = [3, 9];
 
