@@ -215,7 +215,7 @@ fn separable_integration_agrees_with_monomial_integration() {
 #[test]
 fn every_bracket_supports_sixteen_bands() {
     for bracket in [Bracket::CosLocal, Bracket::CosZonal, Bracket::CosZh3] {
-        assert!(!brackets::entries(bracket, 16).is_empty());
+        assert!(!brackets::entries(bracket, 16, None).unwrap().is_empty());
     }
 }
 

@@ -9,9 +9,9 @@ use std::f64::consts::PI;
 use proptest::prelude::*;
 use reference::{
     Quadrature, Table, cos_convolution_f64, cos_local_f64, cos_zh_f64, cos_zonal_f64, gaunt_f64,
-    legendre, project_f64, sh_eval_f64,
+    legendre, project_f64, sh_eval_f64, zonal_local_f64,
 };
-use shgen::brackets::{self, Bracket};
+use shgen::brackets::{self, Bracket, ZonalKernel};
 use shgen::exact::{Radical, index};
 
 /// Largest |exact − reference| accepted.
@@ -34,9 +34,20 @@ fn assert_matches_reference(
     names: &[&str],
     reference: &Table,
 ) -> usize {
+    assert_lists_reference(bracket, None, bands, names, reference)
+}
+
+/// [`assert_matches_reference`] for `bracket` of the zonal function `zonal`.
+fn assert_lists_reference(
+    bracket: Bracket,
+    zonal: Option<ZonalKernel>,
+    bands: u32,
+    names: &[&str],
+    reference: &Table,
+) -> usize {
     let mut listed = vec![false; reference.values.len()];
     let mut previous: Option<Vec<usize>> = None;
-    let entries = brackets::entries(bracket, bands);
+    let entries = brackets::entries(bracket, bands, zonal).unwrap();
     // Correct rounding is slow and most values repeat across permutations.
     let mut rounded: HashMap<&Radical, f64> = HashMap::new();
     for entry in &entries {
@@ -329,5 +340,35 @@ proptest! {
             let wanted = f64::from(2 * l + 1) / (4.0 * PI) * legendre(l, cosine);
             prop_assert!((sum - wanted).abs() < 1e-13, "l = {}: {} vs {}", l, sum, wanted);
         }
+    }
+}
+
+#[test]
+fn zonal_matrices_match_an_independent_quadrature() {
+    // (spec, lower end of the cap, degree of f there, f).
+    type F = fn(f64) -> f64;
+    let kernels: [(&str, f64, u32, F); 8] = [
+        ("cos", 0.0, 1, |z| z),
+        ("cos-pow:0", 0.0, 0, |_| 1.0),
+        ("cos-pow:2", 0.0, 2, |z| z * z),
+        ("phong:8", 0.0, 8, |z| 9.0 / (2.0 * PI) * z.powi(8)),
+        ("cap:0", 0.0, 0, |_| 1.0),
+        ("cap:-1/3", -1.0 / 3.0, 0, |_| 1.0),
+        ("cos-cap:1/2", 0.5, 1, |z| z),
+        ("cos-cap:0.25", 0.25, 1, |z| z),
+    ];
+    for (spec, lower, degree, f) in kernels {
+        let kernel = ZonalKernel::parse(spec).unwrap();
+        for bands in [3, 6, 9] {
+            let reference = zonal_local_f64(bands, lower, degree, f);
+            assert_lists_reference(Bracket::Zonal, Some(kernel), bands, &["i", "k"], &reference);
+        }
+    }
+    // cos is Eq. 11's K, entry for entry.
+    for bands in [3, 6, 9] {
+        assert_eq!(
+            brackets::entries(Bracket::Zonal, bands, ZonalKernel::parse("cos").ok()).unwrap(),
+            brackets::entries(Bracket::CosLocal, bands, None).unwrap()
+        );
     }
 }

@@ -7,7 +7,7 @@ use super::{PairEntry, TripleEntry, gaunt};
 
 /// z_l = ∫_{z≥0} Y_l0 · z dω, the zonal coefficients of the clamped cosine.
 pub fn clamped_cosine_zonal(l: u32) -> Radical {
-    Integrator::new(Domain::UpperHemisphere).product(&[&Harmonic::new(l, 0)], 1)
+    Integrator::new(Domain::UPPER_HEMISPHERE).product(&[&Harmonic::new(l, 0)], 1)
 }
 
 /// Â_l = √(4π/(2l+1))·z_l, the convolution factor of the clamped cosine.
@@ -29,7 +29,7 @@ pub fn diffuse_from_product() -> Radical {
 /// The non-zero K_ik = ∫_{z≥0} Y_i Y_k z dω, sorted by (i, k).
 pub fn clamped_cosine_local(bands: u32) -> Vec<PairEntry> {
     let harmonics = basis(bands);
-    let mut integrator = Integrator::new(Domain::UpperHemisphere);
+    let mut integrator = Integrator::new(Domain::UPPER_HEMISPHERE);
     let mut entries = Vec::new();
     for (i, hi) in harmonics.iter().enumerate() {
         for (k, hk) in harmonics.iter().enumerate() {

@@ -4,6 +4,7 @@
 
 mod cosine;
 mod gaunt;
+mod zonal;
 
 use serde::Serialize;
 
@@ -14,6 +15,7 @@ pub use cosine::{
     diffuse_from_product,
 };
 pub use gaunt::gaunt;
+pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -47,6 +49,8 @@ pub enum Bracket {
     CosZh3,
     /// z_l of the clamped cosine.
     CosZonal,
+    /// K^f_ik = ∫ Y_i Y_k f(z) dω for a zonal function f (`--zonal`).
+    Zonal,
 }
 
 /// One non-zero entry of any bracket, with the indices it has.
@@ -57,8 +61,34 @@ pub struct Entry {
     pub value: Radical,
 }
 
-/// The non-zero entries of `bracket` at `bands` bands, in index order.
-pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
+/// The non-zero entries of `bracket` at `bands` bands, in index order;
+/// `zonal` is the function of [`Bracket::Zonal`], and only of it.
+pub fn entries(
+    bracket: Bracket,
+    bands: u32,
+    zonal: Option<ZonalKernel>,
+) -> Result<Vec<Entry>, String> {
+    let pairs = |p: Vec<PairEntry>| -> Vec<Entry> {
+        p.into_iter()
+            .map(|e| Entry {
+                indices: vec![("i", e.i), ("k", e.k)],
+                value: e.value,
+            })
+            .collect()
+    };
+    match (bracket, zonal) {
+        (Bracket::Zonal, Some(kernel)) => Ok(pairs(zonal_local(kernel, bands))),
+        (Bracket::Zonal, None) => Err("--bracket zonal needs --zonal SPEC".to_string()),
+        (_, Some(_)) => Err("--zonal is for --bracket zonal".to_string()),
+        (bracket, None) => Ok(fixed_entries(bracket, bands, pairs)),
+    }
+}
+
+fn fixed_entries(
+    bracket: Bracket,
+    bands: u32,
+    pairs: impl Fn(Vec<PairEntry>) -> Vec<Entry>,
+) -> Vec<Entry> {
     let triples = |t: &[TripleEntry]| -> Vec<Entry> {
         t.iter()
             .map(|e| Entry {
@@ -71,13 +101,7 @@ pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
         Bracket::Gaunt => triples(&gaunt(bands)),
         Bracket::CosZh => triples(&clamped_cosine_zh(bands, bands)),
         Bracket::CosZh3 => triples(&clamped_cosine_zh(bands, 3)),
-        Bracket::CosLocal => clamped_cosine_local(bands)
-            .into_iter()
-            .map(|e| Entry {
-                indices: vec![("i", e.i), ("k", e.k)],
-                value: e.value,
-            })
-            .collect(),
+        Bracket::CosLocal => pairs(clamped_cosine_local(bands)),
         Bracket::CosZonal => (0..bands)
             .map(|l| (l, clamped_cosine_zonal(l)))
             .filter(|(_, z)| !z.is_zero())
@@ -86,5 +110,6 @@ pub fn entries(bracket: Bracket, bands: u32) -> Vec<Entry> {
                 value,
             })
             .collect(),
+        Bracket::Zonal => unreachable!("entries passes the zonal kernel"),
     }
 }

@@ -5,8 +5,8 @@ use std::collections::HashMap;
 use serde::Serialize;
 
 use crate::bands::Bands;
-use crate::brackets::{self, Bracket};
-use crate::error::Result;
+use crate::brackets::{self, Bracket, ZonalKernel};
+use crate::error::{Error, Result};
 use crate::exact::Radical;
 
 use super::{parse_bands, write_stdout};
@@ -19,6 +19,10 @@ pub struct Args {
     /// Number of bands N (l = 0..N-1), 1 to 16.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_bands)]
     bands: Bands,
+    /// With `--bracket zonal`, the zonal function f(z) about +z: `cos`,
+    /// `cos-pow:K`, `phong:S`, `cap:C` or `cos-cap:C` (C rational: `1/2`, `0.25`).
+    #[arg(long, allow_hyphen_values = true, value_parser = ZonalKernel::parse)]
+    zonal: Option<ZonalKernel>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -33,6 +37,8 @@ enum Format {
 #[derive(Serialize)]
 struct Listing {
     bracket: Bracket,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    zonal: Option<String>,
     bands: Bands,
     entries: Vec<Row>,
 }
@@ -52,7 +58,8 @@ struct Row {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let entries = brackets::entries(args.bracket, args.bands.get());
+    let entries =
+        brackets::entries(args.bracket, args.bands.get(), args.zonal).map_err(Error::usage)?;
     // Symmetric brackets repeat each value up to six times: round it once.
     let mut printed: HashMap<&Radical, (String, f64)> = HashMap::new();
     let rows: Vec<Row> = entries
@@ -77,6 +84,7 @@ pub fn run(args: &Args) -> Result<()> {
         Format::Json => {
             let listing = Listing {
                 bracket: args.bracket,
+                zonal: args.zonal.map(|kernel| kernel.to_string()),
                 bands: args.bands,
                 entries: rows,
             };

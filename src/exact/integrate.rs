@@ -1,4 +1,5 @@
-//! Exact integrals over the unit sphere and the upper hemisphere z ≥ 0.
+//! Exact integrals over the unit sphere and the caps z ≥ C of rational C
+//! (the upper hemisphere is C = 0).
 //!
 //! All results are a rational multiple of π, returned as that rational.
 
@@ -8,6 +9,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 
+use super::cut::Cut;
 use super::radical::Radical;
 use super::sh::{Harmonic, Polynomial, binomial};
 
@@ -15,25 +17,32 @@ use super::sh::{Harmonic, Polynomial, binomial};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Domain {
     Sphere,
-    UpperHemisphere,
+    /// The cap z ≥ C, for C in [−1, 1].
+    Above(Cut),
 }
 
-/// ∫ z^n (1−z²)^s dz over [−1, 1] (sphere) or [0, 1] (hemisphere).
+impl Domain {
+    /// z ≥ 0.
+    pub const UPPER_HEMISPHERE: Domain = Domain::Above(Cut::ZERO);
+}
+
+/// ∫ z^n (1−z²)^s dz over [−1, 1] (sphere) or [C, 1] (the cap z ≥ C).
 pub fn z_moment(n: u32, s: u32, domain: Domain) -> BigRational {
-    if domain == Domain::Sphere && n % 2 == 1 {
-        return BigRational::zero();
-    }
-    let half: BigRational = (0..=s)
+    let lower = match domain {
+        Domain::Sphere if n % 2 == 1 => return BigRational::zero(),
+        Domain::Sphere => BigRational::from(BigInt::from(-1)),
+        Domain::Above(cut) => cut.value(),
+    };
+    // (1−z²)^s = Σ_k (−1)^k C(s, k) z^2k, and ∫_C^1 z^e dz = (1 − C^(e+1))/(e+1).
+    (0..=s)
         .map(|k| {
             let c = binomial(s, k);
             let c = if k % 2 == 0 { c } else { -c };
-            BigRational::new(c, BigInt::from(n + 2 * k + 1))
+            let e = n + 2 * k + 1;
+            (BigRational::one() - num_traits::pow(lower.clone(), e as usize))
+                * BigRational::new(c, BigInt::from(e))
         })
-        .sum();
-    match domain {
-        Domain::Sphere => half * BigInt::from(2),
-        Domain::UpperHemisphere => half,
-    }
+        .sum()
 }
 
 fn double_factorial(n: i64) -> BigInt {
@@ -59,14 +68,14 @@ pub fn monomial_integral(a: u32, b: u32, c: u32, domain: Domain) -> BigRational 
                 double_factorial((a + b + c + 1) as i64),
             )
         }
-        Domain::UpperHemisphere => {
+        Domain::Above(_) => {
             if a % 2 == 1 || b % 2 == 1 {
                 return BigRational::zero();
             }
             BigRational::new(
                 BigInt::from(2) * df(a) * df(b),
                 double_factorial((a + b) as i64),
-            ) * z_moment(c, (a + b) / 2, Domain::UpperHemisphere)
+            ) * z_moment(c, (a + b) / 2, domain)
         }
     }
 }

@@ -1,11 +1,13 @@
 //! Exact arithmetic: radicals ±√r·π^(h/2), exact real spherical harmonics,
 //! exact integrals, and correct rounding to f32 and f64.
 
+mod cut;
 mod integrate;
 mod radical;
 mod rounding;
 mod sh;
 
+pub use cut::Cut;
 pub use integrate::{
     Domain, Integrator, azimuthal_integral, integrate_polynomial, monomial_integral, z_moment,
 };

@@ -108,6 +108,19 @@ impl Quadrature {
         )
     }
 
+    /// Exact on the cap z ≥ `lower` for polynomials of total degree ≤ `degree`.
+    pub fn cap(degree: u32, lower: f64) -> Self {
+        let half = (1.0 - lower) / 2.0;
+        let on_unit = gauss_legendre(degree as usize / 2 + 1);
+        Self::product(
+            degree,
+            on_unit
+                .into_iter()
+                .map(|(t, w)| (lower + (t + 1.0) * half, w * half))
+                .collect(),
+        )
+    }
+
     /// x^a y^b z^c = ρ^(a+b)·trig·z^c: a uniform rule of degree+1 points in φ
     /// integrates every trig term of order ≤ a+b exactly, and what remains
     /// after it, (1−z²)^((a+b)/2)·z^c, has degree ≤ `degree` in z.
@@ -241,6 +254,26 @@ pub fn cos_local_f64(bands: u32) -> Table {
     let quadrature = Quadrature::upper_hemisphere(2 * bands.saturating_sub(1) + 1);
     let plain = quadrature.weighted_rows(bands, |_, _| 1.0);
     let weighted = quadrature.weighted_rows(bands, |d, w| w * d[2]);
+    let values = (0..n)
+        .flat_map(|i| {
+            (0..n)
+                .map(|k| dot(&weighted[i], &plain[k]))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    Table {
+        dims: vec![n, n],
+        values,
+    }
+}
+
+/// ∫_{z ≥ lower} Y_i Y_k f(z) dω for i, k below bands², dims [n, n], for f
+/// a polynomial of degree ≤ `f_degree` on the cap.
+pub fn zonal_local_f64(bands: u32, lower: f64, f_degree: u32, f: impl Fn(f64) -> f64) -> Table {
+    let n = (bands * bands) as usize;
+    let quadrature = Quadrature::cap(2 * bands.saturating_sub(1) + f_degree, lower);
+    let plain = quadrature.weighted_rows(bands, |_, _| 1.0);
+    let weighted = quadrature.weighted_rows(bands, |d, w| w * f(d[2]));
     let values = (0..n)
         .flat_map(|i| {
             (0..n)

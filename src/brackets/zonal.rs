@@ -1,0 +1,258 @@
+//! Eq. 11 for any zonal function: K^f_ik = ∫ Y_i Y_k f(z) dω for an f(z)
+//! about +z that is one monomial on a cap, exactly (the paper's future work).
+
+use std::fmt;
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+
+use crate::exact::{Cut, Domain, Integrator, Radical, basis};
+
+use super::PairEntry;
+
+/// Largest exponent of `cos-pow` and `phong`: the exact integrals stay
+/// quick, and f32 holds (S+1)/(2π) and its products.
+pub const MAX_EXPONENT: u32 = 4096;
+
+/// A zonal function f(z) about +z: in the normal frame, f·L is the
+/// constant sparse matrix K^f applied to L, as K is for the cosine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ZonalKernel {
+    /// `cos`: max(0, z), the clamped cosine; K^f is Eq. 11's K.
+    Cos,
+    /// `cos-pow:K`: max(0, z)^K; K = 0 is the hemisphere.
+    CosPow(u32),
+    /// `phong:S`: (S+1)/(2π)·max(0, z)^S, the normalised Phong lobe.
+    Phong(u32),
+    /// `cap:C`: the indicator of z ≥ C, C in [−1, 1].
+    Cap(Cut),
+    /// `cos-cap:C`: z·[z ≥ C], 0 ≤ C < 1, the cosine seen through a
+    /// visibility cone of half-angle acos C around the normal.
+    CosCap(Cut),
+}
+
+impl ZonalKernel {
+    /// Reads a spec: `cos`, `cos-pow:K`, `phong:S`, `cap:C` or `cos-cap:C`.
+    pub fn parse(spec: &str) -> Result<ZonalKernel, String> {
+        let (kind, argument) = match spec.split_once(':') {
+            Some((kind, argument)) => (kind, Some(argument)),
+            None => (spec, None),
+        };
+        let exponent = |what: &str| -> Result<u32, String> {
+            let text = argument.ok_or_else(|| format!("{kind} needs :{what}"))?;
+            match text.parse::<u32>() {
+                Ok(k) if k <= MAX_EXPONENT => Ok(k),
+                _ => Err(format!(
+                    "{kind}:{text}: {what} must be an integer from 0 to {MAX_EXPONENT}"
+                )),
+            }
+        };
+        let cut = || -> Result<Cut, String> {
+            let text = argument.ok_or_else(|| format!("{kind} needs :C"))?;
+            Cut::parse(text).map_err(|e| format!("{kind}:{text}: {e}"))
+        };
+        let in_range = |c: Cut, lowest: i64, below_one: bool| -> Result<Cut, String> {
+            let v = c.value();
+            let low = BigRational::from(BigInt::from(lowest));
+            let one = BigRational::from(BigInt::from(1));
+            if v < low || v > one || (below_one && v == one) {
+                let high = if below_one { "1)" } else { "1]" };
+                return Err(format!("{kind}:{c}: C must be in [{lowest}, {high}"));
+            }
+            Ok(c)
+        };
+        match kind {
+            "cos" if argument.is_none() => Ok(ZonalKernel::Cos),
+            "cos-pow" => Ok(ZonalKernel::CosPow(exponent("K")?)),
+            "phong" => Ok(ZonalKernel::Phong(exponent("S")?)),
+            "cap" => Ok(ZonalKernel::Cap(in_range(cut()?, -1, false)?)),
+            "cos-cap" => Ok(ZonalKernel::CosCap(in_range(cut()?, 0, true)?)),
+            _ => Err(format!(
+                "unknown zonal function '{spec}': expected cos, cos-pow:K, phong:S, cap:C or cos-cap:C"
+            )),
+        }
+    }
+
+    /// The part of the function names after `mul_`: one name per kernel,
+    /// and no two kernels share one. C = p/q is `p_q` (`m` before a
+    /// negative p), an integer C is `p`.
+    pub fn function_suffix(self) -> String {
+        let cut = |c: Cut| {
+            let sign = if c.numer() < 0 { "m" } else { "" };
+            match c.denom() {
+                1 => format!("{sign}{}", c.numer().unsigned_abs()),
+                q => format!("{sign}{}_{q}", c.numer().unsigned_abs()),
+            }
+        };
+        match self {
+            ZonalKernel::Cos => "zonal_cos".to_string(),
+            ZonalKernel::CosPow(k) => format!("zonal_cos_pow{k}"),
+            ZonalKernel::Phong(s) => format!("zonal_phong{s}"),
+            ZonalKernel::Cap(c) => format!("zonal_cap_{}", cut(c)),
+            ZonalKernel::CosCap(c) => format!("zonal_cos_cap_{}", cut(c)),
+        }
+    }
+
+    /// f as scale·z^power on the cap z ≥ lower.
+    fn monomial(self) -> (Radical, u32, Cut) {
+        let one = Radical::from_integer(1);
+        match self {
+            ZonalKernel::Cos => (one, 1, Cut::ZERO),
+            ZonalKernel::CosPow(k) => (one, k, Cut::ZERO),
+            ZonalKernel::Phong(s) => {
+                let half = BigRational::new(BigInt::from(s + 1), BigInt::from(2));
+                (
+                    Radical::from_rational(half).mul(&Radical::pi_power(-2)),
+                    s,
+                    Cut::ZERO,
+                )
+            }
+            ZonalKernel::Cap(c) => (one, 0, c),
+            ZonalKernel::CosCap(c) => (one, 1, c),
+        }
+    }
+
+    /// In words, for doc comments: `max(0, z)^2`.
+    pub fn formula(self) -> String {
+        match self {
+            ZonalKernel::Cos => "max(0, z)".to_string(),
+            ZonalKernel::CosPow(k) => format!("max(0, z)^{k}"),
+            ZonalKernel::Phong(s) => format!("({}/(2π))·max(0, z)^{s}", s + 1),
+            ZonalKernel::Cap(c) => format!("[z ≥ {c}]"),
+            ZonalKernel::CosCap(c) => format!("z·[z ≥ {c}]"),
+        }
+    }
+}
+
+impl fmt::Display for ZonalKernel {
+    /// The spec, as `parse` reads it.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ZonalKernel::Cos => write!(f, "cos"),
+            ZonalKernel::CosPow(k) => write!(f, "cos-pow:{k}"),
+            ZonalKernel::Phong(s) => write!(f, "phong:{s}"),
+            ZonalKernel::Cap(c) => write!(f, "cap:{c}"),
+            ZonalKernel::CosCap(c) => write!(f, "cos-cap:{c}"),
+        }
+    }
+}
+
+/// The non-zero K^f_ik = ∫ Y_i Y_k f(z) dω, sorted by (i, k). Only
+/// m_i = m_k survive the azimuthal integral; the rest are decided exactly.
+pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
+    let (scale, power, lower) = kernel.monomial();
+    let harmonics = basis(bands);
+    let mut integrator = Integrator::new(Domain::Above(lower));
+    let mut entries = Vec::new();
+    for (i, hi) in harmonics.iter().enumerate() {
+        for (k, hk) in harmonics.iter().enumerate() {
+            if hi.m != hk.m {
+                continue;
+            }
+            let value = integrator.product(&[hi, hk], power);
+            if !value.is_zero() {
+                entries.push(PairEntry {
+                    i,
+                    k,
+                    value: value.mul(&scale),
+                });
+            }
+        }
+    }
+    entries
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specs_read_back_as_written() {
+        for spec in [
+            "cos",
+            "cos-pow:0",
+            "cos-pow:2",
+            "phong:8",
+            "cap:0",
+            "cap:-1/3",
+            "cap:1",
+            "cos-cap:1/2",
+        ] {
+            assert_eq!(ZonalKernel::parse(spec).unwrap().to_string(), spec);
+        }
+        assert_eq!(
+            ZonalKernel::parse("cap:0.25").unwrap(),
+            ZonalKernel::Cap(Cut::new(1, 4).unwrap())
+        );
+    }
+
+    #[test]
+    fn bad_specs_say_why() {
+        for (spec, says) in [
+            ("cap:2", "C must be in [-1, 1]"),
+            ("cap:-3/2", "C must be in [-1, 1]"),
+            ("cos-cap:1", "C must be in [0, 1)"),
+            ("cos-cap:-1/2", "C must be in [0, 1)"),
+            ("cos-pow:1.5", "K must be an integer"),
+            ("phong:-1", "S must be an integer"),
+            ("phong", "phong needs :S"),
+            ("cap:x", "is not a rational number"),
+            ("cos:2", "unknown zonal function"),
+            ("sin", "unknown zonal function"),
+        ] {
+            let error = ZonalKernel::parse(spec).unwrap_err();
+            assert!(error.contains(says), "{spec}: {error}");
+            assert!(!error.contains('\n'));
+        }
+    }
+
+    #[test]
+    fn function_names_are_distinct() {
+        let kernels = [
+            "cos",
+            "cos-pow:1",
+            "cos-pow:12",
+            "phong:1",
+            "phong:12",
+            "cap:1/2",
+            "cap:-1/2",
+            "cap:1",
+            "cap:-1",
+            "cap:0",
+            "cap:1/12",
+            "cap:-1/12",
+            "cos-cap:1/2",
+            "cos-cap:0",
+        ]
+        .map(|s| ZonalKernel::parse(s).unwrap().function_suffix());
+        let mut sorted = kernels.to_vec();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), kernels.len(), "{kernels:?}");
+    }
+
+    #[test]
+    fn cos_is_eq11s_k_and_cos_cap_0_is_cos() {
+        for bands in [1, 3, 6] {
+            let k = super::super::clamped_cosine_local(bands);
+            assert_eq!(zonal_local(ZonalKernel::Cos, bands), k);
+            assert_eq!(
+                zonal_local(ZonalKernel::CosCap(Cut::ZERO), bands),
+                k,
+                "{bands} bands"
+            );
+            assert_eq!(zonal_local(ZonalKernel::CosPow(1), bands), k);
+        }
+    }
+
+    #[test]
+    fn the_full_cap_is_the_identity() {
+        // [z ≥ −1] = 1, and the basis is orthonormal.
+        let entries = zonal_local(ZonalKernel::Cap(Cut::new(-1, 1).unwrap()), 4);
+        assert_eq!(entries.len(), 16);
+        for e in entries {
+            assert_eq!(e.i, e.k);
+            assert_eq!(e.value, Radical::from_integer(1));
+        }
+    }
+}

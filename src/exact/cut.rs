@@ -1,0 +1,115 @@
+//! A rational bound on z, small enough to live in an identity (`Copy`).
+
+use std::fmt;
+
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+
+/// A rational number p/q in lowest terms, q > 0: the lower end C of a cap
+/// z ≥ C, written by users like `1/2`, `-1/3` or `0.25`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Cut {
+    numer: i64,
+    denom: u64,
+}
+
+/// Digits accepted in each part of a written cut: its value stays exact in i64.
+const MAX_DIGITS: usize = 12;
+
+impl Cut {
+    pub const ZERO: Cut = Cut { numer: 0, denom: 1 };
+
+    /// p/q in lowest terms; `None` for q = 0.
+    pub fn new(numer: i64, denom: u64) -> Option<Cut> {
+        if denom == 0 {
+            return None;
+        }
+        let g = numer.unsigned_abs().gcd(&denom);
+        let (p, q) = (numer / g as i64, denom / g);
+        Some(Cut { numer: p, denom: q })
+    }
+
+    /// Reads `p/q`, an integer or a decimal (`0.25`, `-.5`), exactly.
+    pub fn parse(text: &str) -> Result<Cut, String> {
+        let bad = || format!("'{text}' is not a rational number such as 1/2 or 0.25");
+        let digits = |s: &str| -> Result<i64, String> {
+            if s.is_empty() || s.len() > MAX_DIGITS || !s.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(bad());
+            }
+            s.parse::<i64>().map_err(|_| bad())
+        };
+        let (negative, magnitude) = match text.strip_prefix('-') {
+            Some(rest) => (true, rest),
+            None => (false, text),
+        };
+        let (numer, denom) = if let Some((p, q)) = magnitude.split_once('/') {
+            (digits(p)?, digits(q)? as u64)
+        } else if let Some((whole, fraction)) = magnitude.split_once('.') {
+            let whole = if whole.is_empty() { 0 } else { digits(whole)? };
+            let scale = 10i64.pow(fraction.len() as u32);
+            (whole * scale + digits(fraction)?, scale as u64)
+        } else {
+            (digits(magnitude)?, 1)
+        };
+        let numer = if negative { -numer } else { numer };
+        Cut::new(numer, denom).ok_or_else(bad)
+    }
+
+    pub fn value(self) -> BigRational {
+        BigRational::new(BigInt::from(self.numer), BigInt::from(self.denom))
+    }
+
+    pub fn numer(self) -> i64 {
+        self.numer
+    }
+
+    pub fn denom(self) -> u64 {
+        self.denom
+    }
+}
+
+impl fmt::Display for Cut {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.denom {
+            1 => write!(f, "{}", self.numer),
+            q => write!(f, "{}/{q}", self.numer),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn written_cuts_are_read_exactly_in_lowest_terms() {
+        for (text, p, q) in [
+            ("1/2", 1, 2),
+            ("2/4", 1, 2),
+            ("-1/3", -1, 3),
+            ("0.25", 1, 4),
+            ("-.5", -1, 2),
+            ("1", 1, 1),
+            ("0", 0, 1),
+            ("-0", 0, 1),
+            ("0.1", 1, 10),
+        ] {
+            assert_eq!(Cut::parse(text), Ok(Cut::new(p, q).unwrap()), "{text}");
+        }
+        for bad in [
+            "",
+            "1/0",
+            "a",
+            "1/2/3",
+            "--1",
+            "1e3",
+            "0.1234567890123",
+            "+1",
+            " 1",
+        ] {
+            assert!(Cut::parse(bad).is_err(), "{bad}");
+        }
+        assert_eq!(Cut::parse("-2/6").unwrap().to_string(), "-1/3");
+    }
+}
