@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use crate::backends::{Lang, Output};
 use crate::bands::Bands;
+use crate::brackets::ZonalKernel;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::generate::{self, Channels, Contents, Request};
@@ -47,6 +48,7 @@ use crate::methods::paths::{Path, Shading, Terms};
 pub struct Builder {
     bands: u32,
     methods: Vec<Method>,
+    zonal: Vec<ZonalKernel>,
     path: Option<Path>,
     terms: Terms,
     channels: Channels,
@@ -65,6 +67,7 @@ impl Builder {
         Builder {
             bands,
             methods: Vec::new(),
+            zonal: Vec::new(),
             path: None,
             terms: Terms::BOTH,
             channels: Channels::Both,
@@ -82,6 +85,14 @@ impl Builder {
     /// method of a [`path`](Builder::path) (default: the path's own).
     pub fn methods(mut self, methods: &[Method]) -> Builder {
         self.methods = methods.to_vec();
+        self
+    }
+
+    /// Adds to the library `mul_<kernel>(l)` (T = K^f·L in the normal frame)
+    /// and `mul_<kernel>_world(l, angles)` for each zonal function, in both
+    /// channel forms.
+    pub fn zonal(mut self, kernels: &[ZonalKernel]) -> Builder {
+        self.zonal = kernels.to_vec();
         self
     }
 
@@ -164,13 +175,20 @@ impl Builder {
                         )));
                     }
                 };
+                if !self.zonal.is_empty() {
+                    return Err(Error::usage(
+                        "zonal products are for the library, not a path",
+                    ));
+                }
                 Contents::Path(Shading::new(bands, path, method, self.terms)?)
             }
             None if self.terms != Terms::BOTH => {
                 return Err(Error::usage("terms are chosen for a path"));
             }
-            None if self.methods.is_empty() => Contents::library(bands, &Method::DEFAULT)?,
-            None => Contents::library(bands, &self.methods)?,
+            None if self.methods.is_empty() => {
+                Contents::library_with_zonal(bands, &Method::DEFAULT, &self.zonal)?
+            }
+            None => Contents::library_with_zonal(bands, &self.methods, &self.zonal)?,
         };
         if self.languages.is_empty() {
             return Err(Error::usage("no language to generate"));
@@ -243,6 +261,10 @@ impl Builder {
         if !self.methods.is_empty() {
             let names: Vec<&str> = self.methods.iter().map(|m| m.name()).collect();
             words.push(format!("--method {}", names.join(",")));
+        }
+        if !self.zonal.is_empty() {
+            let specs: Vec<String> = self.zonal.iter().map(ZonalKernel::to_string).collect();
+            words.push(format!("--zonal {}", specs.join(",")));
         }
         if self.channels != Channels::Both {
             words.push(format!("--channels {}", self.channels.name()));

@@ -6,6 +6,7 @@ use rayon::prelude::*;
 
 use crate::backends::{self, Lang, Output};
 use crate::bands::Bands;
+use crate::brackets::ZonalKernel;
 use crate::emit;
 use crate::error::{Error, Result};
 use crate::ir::{FunctionId, Module, Name};
@@ -76,8 +77,13 @@ impl Channels {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Contents {
     /// The include of every function: eval, dot, Eq. 9, the triple product
-    /// and the functions of these methods, each supporting the band count.
-    Library { bands: Bands, methods: Vec<Method> },
+    /// and the functions of these methods, each supporting the band count,
+    /// with the products by the zonal functions of `zonal`.
+    Library {
+        bands: Bands,
+        methods: Vec<Method>,
+        zonal: Vec<ZonalKernel>,
+    },
     /// One `shade` for a path of Fig. 3 (what `shgen scene` decides too).
     Path(Shading),
     /// One RGB `shade` over a fixed set of lights, by the light-list
@@ -99,7 +105,26 @@ impl Contents {
         let mut methods = methods.to_vec();
         methods.sort();
         methods.dedup();
-        Ok(Contents::Library { bands, methods })
+        Ok(Contents::Library {
+            bands,
+            methods,
+            zonal: Vec::new(),
+        })
+    }
+
+    /// [`Contents::library`] with the products by `zonal`'s functions.
+    pub fn library_with_zonal(
+        bands: Bands,
+        methods: &[Method],
+        zonal: &[ZonalKernel],
+    ) -> Result<Contents> {
+        let mut contents = Contents::library(bands, methods)?;
+        if let Contents::Library { zonal: kernels, .. } = &mut contents {
+            kernels.extend(zonal);
+            kernels.sort();
+            kernels.dedup();
+        }
+        Ok(contents)
     }
 
     pub fn bands(&self) -> Bands {
@@ -132,7 +157,11 @@ impl Request {
             .into_iter()
             .filter(|m| bands.get() <= m.max_bands())
             .collect();
-        Request::new(Contents::Library { bands, methods })
+        Request::new(Contents::Library {
+            bands,
+            methods,
+            zonal: Vec::new(),
+        })
     }
 
     /// The `shade` of `path` with its default method and both terms, or
@@ -174,7 +203,11 @@ pub fn unoptimised(request: &Request) -> Module {
     match &request.contents {
         Contents::Path(shading) => shading.module(),
         Contents::Lights(set) => set.module(),
-        Contents::Library { bands, methods } => methods::library(bands.get(), methods),
+        Contents::Library {
+            bands,
+            methods,
+            zonal,
+        } => methods::library_with_zonal(bands.get(), methods, zonal),
     }
 }
 

@@ -48,7 +48,7 @@ fn run(subject: &Subject) -> Vec<FunctionReport> {
 fn report(reports: &[FunctionReport], function: Name) -> &FunctionReport {
     reports
         .iter()
-        .find(|r| r.function == function.as_str())
+        .find(|r| r.function == function.to_string())
         .unwrap_or_else(|| panic!("no report for {function}"))
 }
 

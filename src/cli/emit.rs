@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use crate::backends::Lang;
 use crate::bands::Bands;
+use crate::brackets::ZonalKernel;
 use crate::builder::Builder;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
@@ -72,6 +73,11 @@ pub struct Args {
     /// the library.
     #[arg(long, value_enum)]
     path: Option<Path>,
+    /// Zonal functions f(z) about the normal, each adding `mul_<name>(l)`
+    /// (T = K^f·L, exact) and `mul_<name>_world(l, angles)` to the library:
+    /// cos, cos-pow:K, phong:S, cap:C, cos-cap:C (C rational, `1/2` or `0.25`).
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse)]
+    zonal: Vec<ZonalKernel>,
     /// With --path, the terms of L_o that `shade` computes: diffuse, specular or both.
     #[arg(long, requires = "path", default_value = "diffuse,specular", value_parser = parse_terms)]
     terms: Terms,
@@ -136,6 +142,7 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
 fn builder(args: &Args, bands: Bands, command_line: &str) -> Builder {
     let mut builder = Builder::new(bands.get())
         .methods(&MethodSelection::resolve(&args.method, bands))
+        .zonal(&args.zonal)
         .channels(args.channels)
         .languages(&args.lang.0)
         .prefix(&args.prefix)

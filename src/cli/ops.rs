@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use crate::report::ops;
 
 use crate::bands::Bands;
+use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
 
 use crate::output::write_output;
@@ -39,9 +40,22 @@ pub struct Args {
     /// Count the code generated with a·b + c fused into fma.
     #[arg(long)]
     fma: bool,
+    /// Count the products by these zonal functions instead (see `emit
+    /// --zonal`), beside eq11 and the triple product; table, csv or json.
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse, conflicts_with = "svg")]
+    zonal: Vec<ZonalKernel>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if !args.zonal.is_empty() {
+        let rows = ops::zonal_count(&args.zonal, &args.bands.0, args.fma)?;
+        let text = match args.format {
+            Format::Table => ops::zonal_table(&rows),
+            Format::Csv => ops::zonal_csv(&rows),
+            Format::Json => ops::zonal_json(&rows),
+        };
+        return write_stdout(text.as_bytes());
+    }
     // Every method supports one band, so this is the whole selection.
     let methods = MethodSelection::resolve(&args.method, Bands::of(1));
     let rows = ops::count(&methods, &args.bands.0, args.fma)?;

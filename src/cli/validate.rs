@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
 use crate::generate::Contents;
 use crate::gpu::AdapterChoice;
@@ -34,6 +35,9 @@ pub struct Args {
     /// with their default methods, at the band counts each supports.
     #[arg(long, value_parser = parse_path, value_delimiter = ',')]
     path: Vec<Vec<Path>>,
+    /// Also validate the products by these zonal functions (see `emit --zonal`).
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse)]
+    zonal: Vec<ZonalKernel>,
 }
 
 fn parse_path(text: &str) -> Result<Vec<Path>, String> {
@@ -87,7 +91,8 @@ pub fn run(args: &Args) -> Result<()> {
                 .filter(|p| p.supports(bands))
                 .map(|&p| Shading::new(bands, p, None, Terms::BOTH))
                 .collect::<Result<_>>()?;
-            Ok((bands, Contents::library(bands, &methods)?, paths))
+            let library = Contents::library_with_zonal(bands, &methods, &args.zonal)?;
+            Ok((bands, library, paths))
         })
         .collect::<Result<Vec<_>>>()?;
     let gpus = validate::open_devices(&choice)?;

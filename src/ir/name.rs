@@ -4,6 +4,8 @@
 
 use std::fmt;
 
+use crate::brackets::ZonalKernel;
+
 /// Every function shgen generates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Name {
@@ -59,12 +61,16 @@ pub enum Name {
     ShadeDirectionalLight,
     /// An RGB SH environment from (n, r, s, albedo, specular).
     ShadeEnvironment,
+    /// Eq. 11 for a zonal function f: K^f·L in the normal frame.
+    MulZonal(ZonalKernel),
+    /// K^f·L for a world-frame L.
+    MulZonalWorld(ZonalKernel),
 }
 
-impl Name {
+impl fmt::Display for Name {
     /// The name in shader code, before the prefix.
-    pub const fn as_str(self) -> &'static str {
-        match self {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let text = match self {
             Name::Eval => "eval",
             Name::Dot => "dot",
             Name::DiffuseFromProduct => "diffuse_from_product",
@@ -91,13 +97,12 @@ impl Name {
             Name::ShadeSphereLight => "shade_sphere_light",
             Name::ShadeDirectionalLight => "shade_directional_light",
             Name::ShadeEnvironment => "shade_environment",
-        }
-    }
-}
-
-impl fmt::Display for Name {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+            Name::MulZonal(kernel) => return write!(f, "mul_{}", kernel.function_suffix()),
+            Name::MulZonalWorld(kernel) => {
+                return write!(f, "mul_{}_world", kernel.function_suffix());
+            }
+        };
+        f.write_str(text)
     }
 }
 

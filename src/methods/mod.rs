@@ -11,6 +11,7 @@ mod zonal;
 
 use serde::Serialize;
 
+use crate::brackets::ZonalKernel;
 use crate::ir::{Function, Module, Name};
 
 pub use eval::{emit_eval, eval};
@@ -133,16 +134,33 @@ fn mul_cos_eq10_l3(bands: u32) -> Function {
 /// functions of [`lights`]. The engine functions linear in SH
 /// ([`RGB_FORMS`]) also come in their RGB form.
 pub fn library(bands: u32, methods: &[Method]) -> Module {
+    library_with_zonal(bands, methods, &[])
+}
+
+/// [`library`] with the products by the zonal functions of `zonal`,
+/// `mul_<kernel>` and `mul_<kernel>_world`, in both channel forms.
+pub fn library_with_zonal(bands: u32, methods: &[Method], zonal: &[ZonalKernel]) -> Module {
     let mut module = Module::default();
     for (name, build) in library_parts(methods) {
         module.add_with(name, || build(bands));
     }
-    if methods.contains(&Method::Eq11Rot) {
+    if methods.contains(&Method::Eq11Rot) || !zonal.is_empty() {
         module.add_native(rotation::normal_frame_angles());
     }
-    let forms: Vec<Function> = RGB_FORMS
+    if !zonal.is_empty() {
+        module.add_with(Name::RotateZxzxz, || rotate_zxzxz(bands));
+    }
+    for &kernel in zonal {
+        module.add(products::mul_zonal(kernel, bands));
+        module.add(rotation::mul_zonal_world(kernel, bands));
+    }
+    let zonal_names = zonal
         .iter()
-        .filter_map(|&name| module.function(name).map(rgb_form))
+        .flat_map(|&kernel| [Name::MulZonal(kernel), Name::MulZonalWorld(kernel)]);
+    let forms: Vec<Function> = RGB_FORMS
+        .into_iter()
+        .chain(zonal_names)
+        .filter_map(|name| module.function(name).map(rgb_form))
         .collect();
     for form in forms {
         module.add(form);

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::brackets::{self, TripleEntry};
+use crate::brackets::{self, PairEntry, TripleEntry, ZonalKernel};
 use crate::exact::{Radical, coefficient_count, degree_order};
 use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
@@ -81,14 +81,38 @@ pub fn triple(bands: u32) -> Function {
 
 /// `mul_cos(l) -> array<f32, N²>`: T_k = Σ_i K_ik l_i (Eq. 11), with L in the normal frame (n = +z).
 pub fn mul_cos(bands: u32) -> Function {
-    let n = coefficient_count(bands);
-    let mut f = FunctionBuilder::new(
+    let doc = "T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).";
+    local_product(
         Name::MulCos,
-        "T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).",
+        doc,
+        brackets::clamped_cosine_local(bands),
+        bands,
+    )
+}
+
+/// `mul_<kernel>(l) -> array<f32, N²>`: T_k = Σ_i K^f_ik l_i, Eq. 11 for the
+/// zonal function f of `kernel`, with L in the normal frame.
+pub fn mul_zonal(kernel: ZonalKernel, bands: u32) -> Function {
+    let doc = format!(
+        "T = P_N[L·f] in the normal frame n = +z for f(z) = {}: T_k = Σ_i K^f_ik L_i.",
+        kernel.formula()
     );
+    let entries = brackets::zonal_local(kernel, bands);
+    local_product(Name::MulZonal(kernel), doc, entries, bands)
+}
+
+/// T_k = Σ_i M_ik l_i for the sparse `matrix`.
+fn local_product(
+    name: Name,
+    doc: impl Into<String>,
+    matrix: Vec<PairEntry>,
+    bands: u32,
+) -> Function {
+    let n = coefficient_count(bands);
+    let mut f = FunctionBuilder::new(name, doc);
     let l = f.param("l", Role::Sh { bands });
     let mut rows: Vec<Vec<(Radical, Operand)>> = vec![Vec::new(); n];
-    for e in brackets::clamped_cosine_local(bands) {
+    for e in matrix {
         rows[e.k].push((e.value, l[e.i].clone()));
     }
     let outputs = rows.into_iter().map(|terms| f.linear(terms)).collect();

@@ -18,6 +18,7 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
+use crate::brackets::ZonalKernel;
 use crate::cache::{PerKey, shared};
 use crate::exact::{
     Domain, Harmonic, Polynomial, Radical, coefficient_count, index, integrate_polynomial,
@@ -173,20 +174,37 @@ pub fn rotate_to_world(bands: u32) -> Function {
 /// `mul_cos_world(l, angles) -> array<f32, N²>`: Eq. 11 for world-frame L,
 /// with `angles` from `normal_frame_angles(n)`.
 pub fn mul_cos_world(bands: u32) -> Function {
+    world_form(Name::MulCosWorld, Name::MulCos, "cos⁺", bands)
+}
+
+/// `mul_<kernel>_world(l, angles)`: K^f·L for world-frame L, in the normal
+/// frame of n.
+pub fn mul_zonal_world(kernel: ZonalKernel, bands: u32) -> Function {
+    let f = kernel.formula();
+    world_form(
+        Name::MulZonalWorld(kernel),
+        Name::MulZonal(kernel),
+        &f,
+        bands,
+    )
+}
+
+/// `name(l, angles)`: `local(rotate_zxzxz(l, angles))`, the product with
+/// the zonal function `function` for world-frame L.
+fn world_form(name: Name, local: Name, function: &str, bands: u32) -> Function {
     let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
-        Name::MulCosWorld,
+        name,
         format!(
-            "T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: {}({}(l, {}(n))).",
-            Name::MulCos,
+            "T = P_N[L·{function}] for world-frame L, in the normal frame of n: {local}({}(l, {}(n))).",
             Name::RotateZxzxz,
             Name::NormalFrameAngles
         ),
     );
     let l = f.param("l", Role::Sh { bands });
     let angles = f.param("angles", Role::FrameAngles);
-    let local = f.call(Name::RotateZxzxz, vec![l, angles], Ty::Array(n));
-    let t = f.call(Name::MulCos, vec![local], Ty::Array(n));
+    let l_local = f.call(Name::RotateZxzxz, vec![l, angles], Ty::Array(n));
+    let t = f.call(local, vec![l_local], Ty::Array(n));
     f.finish(Ty::Array(n), t)
 }
 

@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use crate::backends;
 use crate::bands::Bands;
+use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
 use crate::ir::{FunctionId, Module, Name, OpCount};
@@ -158,11 +159,20 @@ fn checked_counts(
     methods: &[Method],
     fuse_fma: bool,
 ) -> Result<HashMap<FunctionId, OpCount>> {
+    checked_library_counts(Contents::library(bands, methods)?, fuse_fma)
+}
+
+/// [`checked_counts`] of any library.
+fn checked_library_counts(
+    contents: Contents,
+    fuse_fma: bool,
+) -> Result<HashMap<FunctionId, OpCount>> {
+    let bands = contents.bands();
     let request = Request {
         include: true,
         fuse_fma,
         command_line: "shgen ops".to_string(),
-        ..Request::new(Contents::library(bands, methods)?)
+        ..Request::new(contents)
     };
     let fail = |e: Error| e.context(format!("{bands} bands"));
     let module: Module = generate::module(&request);
@@ -180,6 +190,152 @@ fn checked_counts(
         }
     }
     Ok(ir)
+}
+
+/// The cost of one product at one band count in the zonal table.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ZonalRow {
+    /// `mul_cos (eq11)`, `triple (eq5)`, a zonal spec, or the spec and `world`.
+    pub product: String,
+    pub bands: u32,
+    pub mul: u64,
+    pub add: u64,
+    pub fma: u64,
+    pub total: u64,
+}
+
+/// The products by each zonal function of `kernels` at each band count:
+/// `mul_<k>` in the normal frame and `mul_<k>_world` with
+/// `normal_frame_angles`, beside eq11's `mul_cos` and the triple product
+/// (Eq. 5, up to its 9 bands) that a product by cos·V takes otherwise.
+pub fn zonal_count(
+    kernels: &[ZonalKernel],
+    bands: &[Bands],
+    fuse_fma: bool,
+) -> Result<Vec<ZonalRow>> {
+    let mut rows = Vec::new();
+    for &n in bands {
+        let mut methods = vec![Method::Eq11];
+        if n.get() <= Method::Eq5.max_bands() {
+            methods.push(Method::Eq5);
+        }
+        let counts = checked_library_counts(
+            Contents::library_with_zonal(n, &methods, kernels)?,
+            fuse_fma,
+        )?;
+        let angles = counts[&Name::NormalFrameAngles.into()];
+        let mut row = |product: String, ops: OpCount| {
+            rows.push(ZonalRow {
+                product,
+                bands: n.get(),
+                mul: ops.mul,
+                add: ops.add,
+                fma: ops.fma,
+                total: ops.total(),
+            })
+        };
+        row(
+            format!("{} (eq11)", Name::MulCos),
+            counts[&Name::MulCos.into()],
+        );
+        if let Some(&triple) = counts.get(&Name::Triple.into()) {
+            row(format!("{} (eq5)", Name::Triple), triple);
+        }
+        for &kernel in kernels {
+            row(kernel.to_string(), counts[&Name::MulZonal(kernel).into()]);
+            let world = counts[&Name::MulZonalWorld(kernel).into()] + angles;
+            row(format!("{kernel} world"), world);
+        }
+    }
+    Ok(rows)
+}
+
+/// The zonal table: one line per band count, one column of total
+/// operations per product.
+pub fn zonal_table(rows: &[ZonalRow]) -> String {
+    let products = distinct(rows.iter().map(|r| r.product.as_str()));
+    let fused = rows.iter().any(|r| r.fma > 0);
+    let mut bands = distinct(rows.iter().map(|r| r.bands));
+    bands.sort_unstable();
+    let mut header = vec!["N".to_string()];
+    header.extend(products.iter().map(|p| p.to_string()));
+    let lines: Vec<Vec<String>> = bands
+        .into_iter()
+        .map(|n| {
+            let mut line = vec![n.to_string()];
+            line.extend(products.iter().map(|p| {
+                rows.iter()
+                    .find(|r| r.product == *p && r.bands == n)
+                    .map_or("-".to_string(), |r| r.total.to_string())
+            }));
+            line
+        })
+        .collect();
+    let operations = if fused {
+        "mul + add + fma"
+    } else {
+        "mul + add"
+    };
+    let mut out = format!(
+        "Operations ({operations}) of T = P_N[L·f] per band count N, f zonal about the normal\n\n"
+    );
+    out += &aligned(&header, &lines);
+    out += "\nCounted on the optimised IR and checked against naga's parse of the emitted WGSL.\n";
+    out += &format!(
+        "A spec alone is its product in the normal frame, mul_zonal_<name>(l); `world` adds the zxzxz rotation and {}(n).\n",
+        Name::NormalFrameAngles
+    );
+    out
+}
+
+/// One CSV line per product and band count, with the columns of [`zonal_json`].
+pub fn zonal_csv(rows: &[ZonalRow]) -> String {
+    let mut out = "product,bands,mul,add,fma,total\n".to_string();
+    for r in rows {
+        out += &format!(
+            "{},{},{},{},{},{}\n",
+            r.product, r.bands, r.mul, r.add, r.fma, r.total
+        );
+    }
+    out
+}
+
+/// `[{"product":…,"bands":…,"mul":…,"add":…,"fma":…,"total":…}, …]`.
+pub fn zonal_json(rows: &[ZonalRow]) -> String {
+    let objects: Vec<String> = rows
+        .iter()
+        .map(|r| serde_json::to_string(r).expect("rows serialise"))
+        .collect();
+    format!("[\n{}\n]\n", objects.join(",\n"))
+}
+
+/// Right-aligned columns under `header`, ` | ` between them.
+fn aligned(header: &[String], lines: &[Vec<String>]) -> String {
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| {
+            std::iter::once(header)
+                .chain(lines.iter().map(Vec::as_slice))
+                .map(|l| l[c].chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let format_line = |cells: &[String]| {
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, &w)| format!("{}{c}", " ".repeat(w - c.chars().count())))
+            .collect();
+        padded.join(" | ").trim_end().to_string() + "\n"
+    };
+    let rule: Vec<String> = widths.iter().map(|&w| "-".repeat(w)).collect();
+    let mut out = format_line(header);
+    out += &rule.join("-+-");
+    out += "\n";
+    for line in lines {
+        out += &format_line(line);
+    }
+    out
 }
 
 /// The published anchors at `bands`: Snyder's factored product and
@@ -254,24 +410,6 @@ pub fn table(rows: &[OpsRow]) -> String {
             line
         })
         .collect();
-    let widths: Vec<usize> = (0..header.len())
-        .map(|c| {
-            std::iter::once(&header)
-                .chain(&lines)
-                .map(|l| l[c].chars().count())
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let format_line = |cells: &[String]| {
-        let padded: Vec<String> = cells
-            .iter()
-            .zip(&widths)
-            .map(|(c, &w)| format!("{}{c}", " ".repeat(w - c.chars().count())))
-            .collect();
-        padded.join(" | ").trim_end().to_string() + "\n"
-    };
-    let rule: Vec<String> = widths.iter().map(|&w| "-".repeat(w)).collect();
     let operations = if fused {
         "mul + add + fma"
     } else {
@@ -280,12 +418,7 @@ pub fn table(rows: &[OpsRow]) -> String {
     let mut out = format!(
         "Operations ({operations}) of T = P_N[L·cos⁺] per band count N (the paper's Fig. 2)\n\n"
     );
-    out += &format_line(&header);
-    out += &rule.join("-+-");
-    out += "\n";
-    for line in &lines {
-        out += &format_line(line);
-    }
+    out += &aligned(&header, &lines);
     out += "\n";
     for line in footer(rows) {
         out += &line;

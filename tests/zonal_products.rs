@@ -1,0 +1,251 @@
+//! Products by zonal functions (`--zonal`): the specs, the emitted
+//! functions, their op counts, and their validation on the GPU.
+
+mod common;
+
+use std::sync::{LazyLock, Mutex};
+
+use common::binary::{failure, shgen};
+use shgen::bands::Bands;
+use shgen::brackets::ZonalKernel;
+use shgen::generate::Contents;
+use shgen::gpu::AdapterChoice;
+use shgen::ir::{FunctionId, Name};
+use shgen::report::ops;
+use shgen::validate::{Subject, open_devices, validate};
+use shgen::{Builder, Lang, Method};
+
+/// The kinds the README's op table lists.
+const SPECS: [&str; 4] = ["cos-cap:1/2", "cap:0", "cos-pow:2", "phong:8"];
+
+fn kernels() -> Vec<ZonalKernel> {
+    SPECS.map(|s| ZonalKernel::parse(s).unwrap()).to_vec()
+}
+
+fn stdout(args: &[&str]) -> String {
+    let output = shgen(args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).unwrap()
+}
+
+#[test]
+fn bad_specs_exit_2_with_one_line() {
+    for (args, says) in [
+        (
+            vec![
+                "coeffs",
+                "--bracket",
+                "zonal",
+                "--bands",
+                "3",
+                "--zonal",
+                "cap:2",
+            ],
+            "C must be in [-1, 1]",
+        ),
+        (
+            vec![
+                "coeffs",
+                "--bracket",
+                "zonal",
+                "--bands",
+                "3",
+                "--zonal",
+                "cos-cap:1",
+            ],
+            "C must be in [0, 1)",
+        ),
+        (
+            vec![
+                "coeffs",
+                "--bracket",
+                "zonal",
+                "--bands",
+                "3",
+                "--zonal",
+                "cos-pow:1.5",
+            ],
+            "K must be an integer",
+        ),
+        (
+            vec![
+                "coeffs",
+                "--bracket",
+                "zonal",
+                "--bands",
+                "3",
+                "--zonal",
+                "phong:-2",
+            ],
+            "S must be an integer",
+        ),
+        (
+            vec!["coeffs", "--bracket", "zonal", "--bands", "3"],
+            "--bracket zonal needs --zonal SPEC",
+        ),
+        (
+            vec![
+                "coeffs",
+                "--bracket",
+                "gaunt",
+                "--bands",
+                "3",
+                "--zonal",
+                "cos",
+            ],
+            "--zonal is for --bracket zonal",
+        ),
+        (
+            vec!["emit", "--bands", "3", "--zonal", "cap:x"],
+            "is not a rational number",
+        ),
+        (
+            vec![
+                "emit", "--bands", "3", "--path", "magenta", "--zonal", "cap:0",
+            ],
+            "zonal products are for the library",
+        ),
+    ] {
+        let (code, line) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{args:?}");
+        assert!(line.contains(says), "{args:?}: {line}");
+    }
+}
+
+#[test]
+fn coeffs_lists_the_exact_entries() {
+    let table = stdout(&[
+        "coeffs",
+        "--bracket",
+        "zonal",
+        "--zonal",
+        "cos-cap:1/2",
+        "--bands",
+        "2",
+    ]);
+    // K^f_00 = ∫_{z≥1/2} z/(4π) dω = (1/2)(1 − 1/4)/2 = 3/16.
+    assert!(
+        table
+            .lines()
+            .any(|l| l.split_whitespace().collect::<Vec<_>>() == ["0", "0", "3/16", "1.875e-1"]),
+        "{table}"
+    );
+    let json = stdout(&[
+        "coeffs",
+        "--bracket",
+        "zonal",
+        "--zonal",
+        "phong:8",
+        "--bands",
+        "2",
+        "--format",
+        "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(json["zonal"], "phong:8");
+    // The normalised lobe integrates to 1: K^f_00 = 1/(4π).
+    assert_eq!(json["entries"][0]["exact"], "1/(4*pi)");
+}
+
+#[test]
+fn emit_adds_each_product_in_both_frames_and_channel_forms() {
+    let generated = Builder::new(3)
+        .methods(&[Method::Eq11])
+        .zonal(&kernels())
+        .include(true)
+        .generate()
+        .unwrap();
+    let wgsl = String::from_utf8(generated.get(Lang::Wgsl).unwrap().as_bytes().to_vec()).unwrap();
+    for name in [
+        "zonal_cos_cap_1_2",
+        "zonal_cap_0",
+        "zonal_cos_pow2",
+        "zonal_phong8",
+    ] {
+        for form in ["", "_rgb", "_world", "_world_rgb"] {
+            assert!(
+                wgsl.contains(&format!("fn sh_mul_{name}{form}(")),
+                "{name}{form}"
+            );
+        }
+    }
+    // The header records the specs as given.
+    assert!(wgsl.contains("--zonal cos-cap:1/2,cap:0,cos-pow:2,phong:8 "));
+    // `cos` is Eq. 11: the same body as mul_cos.
+    let with_cos = Builder::new(5)
+        .methods(&[Method::Eq11])
+        .zonal(&[ZonalKernel::Cos])
+        .include(true)
+        .generate()
+        .unwrap();
+    let text = String::from_utf8(with_cos.get(Lang::Wgsl).unwrap().as_bytes().to_vec()).unwrap();
+    let body = |name: &str| {
+        let start = text.find(&format!("fn {name}(")).unwrap();
+        let open = start + text[start..].find('{').unwrap();
+        let close = open + text[open..].find("\n}\n").unwrap();
+        text[open..close].to_string()
+    };
+    assert_eq!(body("sh_mul_zonal_cos"), body("sh_mul_cos"));
+}
+
+#[test]
+fn ops_counts_each_product_beside_eq11_and_the_triple_product() {
+    let bands: Vec<Bands> = [3, 9].map(Bands::of).to_vec();
+    let mut with_cos = kernels();
+    with_cos.push(ZonalKernel::Cos);
+    let rows = ops::zonal_count(&with_cos, &bands, false).unwrap();
+    let total = |product: &str, n: u32| {
+        rows.iter()
+            .find(|r| r.product == product && r.bands == n)
+            .unwrap_or_else(|| panic!("{product} at {n}"))
+            .total
+    };
+    for n in [3, 9] {
+        assert_eq!(total("cos", n), total("mul_cos (eq11)", n), "{n} bands");
+        for spec in SPECS {
+            // A constant sparse matrix: far below the triple product.
+            let margin = if n == 9 { 30 } else { 5 };
+            assert!(
+                total(spec, n) * margin < total("triple (eq5)", n),
+                "{spec} at {n}"
+            );
+            assert!(total(&format!("{spec} world"), n) > total(spec, n));
+        }
+    }
+    let table = ops::zonal_table(&rows);
+    assert!(table.contains("| cos-cap:1/2 |"), "{table}");
+}
+
+static GPUS: LazyLock<Mutex<Vec<shgen::gpu::Gpu>>> = LazyLock::new(|| {
+    Mutex::new(open_devices(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
+});
+
+#[test]
+fn the_products_pass_validation_at_3_and_9_bands() {
+    let gpus = GPUS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    for bands in [3, 9] {
+        let contents =
+            Contents::library_with_zonal(Bands::of(bands), &[Method::Eq11], &kernels()).unwrap();
+        let mut subject = Subject::new(contents);
+        // The library's own functions are validate.rs's.
+        let is_zonal =
+            |id: &FunctionId| matches!(id.name, Name::MulZonal(_) | Name::MulZonalWorld(_));
+        subject
+            .skip
+            .extend(subject.reference.ids().filter(|id| !is_zonal(id)));
+        let reports = validate(&gpus, &subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(reports.len(), SPECS.len() * 4, "{bands} bands");
+        for r in reports {
+            assert!(
+                r.pass && r.records > 0,
+                "{} at {bands} bands: {}",
+                r.function,
+                r.max_error_over_tolerance
+            );
+        }
+    }
+}
