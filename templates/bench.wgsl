@@ -14,7 +14,8 @@ struct Frame {
     ground_material: u32,
     seed: u32,
     strata: u32,
-    pad: u32,
+    // The visibility cone's C: light arrives from n·ω > C (0: the hemisphere).
+    cone_cos: f32,
 }
 
 struct Sphere {
@@ -128,7 +129,8 @@ fn uniform01(key: u32) -> f32 {
     return f32(hash(key) >> 8u) * (1.0 / 16777216.0);
 }
 
-// ∫_cap L·(ρ/π + k_s·(s+1)/(2π)·max(0, r·ω)^s)·cos⁺ dω by strata² stratified uniform cone samples.
+// ∫_cap L·(ρ/π + k_s·(s+1)/(2π)·max(0, r·ω)^s)·cos⁺·V dω by strata² stratified uniform cone
+// samples, with V = [n·ω > cone_cos].
 fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
     let n = hit.normal;
     let material = materials[hit.material];
@@ -154,7 +156,7 @@ fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
                 let phi = 2.0 * PI * (f32(b) + uniform01(key ^ 0x9e3779b9u)) / f32(strata);
                 let omega = cos_theta * w + sin_theta * (cos(phi) * u + sin(phi) * v);
                 let cosine = dot(n, omega);
-                if cosine > 0.0 {
+                if cosine > frame.cone_cos {
                     let lobe = lobe_scale * pow(max(0.0, dot(reflected, omega)), material.exponent);
                     row += (material.albedo / PI + lobe) * cosine;
                 }

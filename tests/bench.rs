@@ -240,3 +240,33 @@ fn the_light_list_matches_eq11_and_costs_less_per_pixel() {
         );
     }
 }
+
+#[test]
+fn a_visibility_cone_is_rendered_against_a_reference_restricted_to_it() {
+    let out = tempfile::tempdir().unwrap();
+    let cone = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cone.toml");
+    let results = bench(out.path(), &["--scene", cone, "--bands", "3,9"]);
+    // Only Eq. 11 with diffuse from the product takes the cone's matrix.
+    let series: Vec<&str> = results["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["series"].as_str().unwrap())
+        .collect();
+    assert!(
+        series.iter().all(|s| ["eq11", "eq11-rot"].contains(s)),
+        "{series:?}"
+    );
+    // The same lights and BRDF without the cone: another reference, which
+    // differs from the cone's by about 1.2 (RMSE×10²); shading through the
+    // cone stays far closer to its own.
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let open = bench(
+        out.path(),
+        &["--scene", paper, "--bands", "9", "--methods", "eq11-rot"],
+    );
+    assert_ne!(results["reference_file"], open["reference_file"]);
+    let at_9 = rmse(&results, "eq11-rot", 9);
+    assert!(at_9 < rmse(&results, "eq11-rot", 3));
+    assert!(at_9 < 0.4, "{at_9}");
+}

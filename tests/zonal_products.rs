@@ -8,12 +8,14 @@ use std::sync::{LazyLock, Mutex};
 use common::binary::{failure, shgen};
 use shgen::bands::Bands;
 use shgen::brackets::ZonalKernel;
+use shgen::exact::Cut;
 use shgen::generate::Contents;
 use shgen::gpu::AdapterChoice;
 use shgen::ir::{FunctionId, Name};
+use shgen::methods::paths::Shading;
 use shgen::report::ops;
 use shgen::validate::{Subject, open_devices, validate};
-use shgen::{Builder, Lang, Method};
+use shgen::{Builder, Lang, Method, Path, Terms};
 
 /// The kinds the README's op table lists.
 const SPECS: [&str; 4] = ["cos-cap:1/2", "cap:0", "cos-pow:2", "phong:8"];
@@ -248,4 +250,86 @@ fn the_products_pass_validation_at_3_and_9_bands() {
             );
         }
     }
+}
+
+#[test]
+fn a_shading_through_a_visibility_cone_passes_validation() {
+    let gpus = GPUS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    for (bands, method) in [(3, Method::Eq11), (9, Method::Eq11Rot)] {
+        let shading = Shading::new(Bands::of(bands), Path::Magenta, Some(method), Terms::BOTH)
+            .unwrap()
+            .with_cone(Cut::new(1, 2).unwrap())
+            .unwrap();
+        let kernel = ZonalKernel::CosCap(Cut::new(1, 2).unwrap());
+        let product = match method {
+            Method::Eq11 => Name::MulZonal(kernel),
+            _ => Name::MulZonalWorld(kernel),
+        };
+        assert_eq!(shading.product(), Some(product));
+        assert!(shading.module().function(product).is_some());
+        // shade, and shade_rgb against shade per channel.
+        let reports = validate(&gpus, &Subject::new(Contents::Path(shading)), &|_| {})
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(reports.iter().any(|r| r.function == "shade_rgb"));
+        for r in reports {
+            assert!(
+                r.pass,
+                "{} at {bands} bands: {}",
+                r.function, r.max_error_over_tolerance
+            );
+        }
+    }
+    // Only the magenta path with Eq. 11 takes a cone.
+    let prt = Shading::new(Bands::of(3), Path::Prt, None, Terms::BOTH).unwrap();
+    assert!(prt.with_cone(Cut::new(1, 2).unwrap()).is_err());
+}
+
+#[test]
+fn a_scene_with_a_cone_emits_the_cos_cap_product() {
+    let dir = tempfile::tempdir().unwrap();
+    let cone = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cone.toml");
+    let output = shgen(&["scene", cone, "-o", dir.path().to_str().unwrap()]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let wgsl = std::fs::read_to_string(dir.path().join("cone.wgsl")).unwrap();
+    assert!(wgsl.contains("fn sh_mul_zonal_cos_cap_1_2_world("));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["path"], "magenta");
+    assert_eq!(report["light_list"], false);
+    // A cone outside [0, 1) is refused with one line.
+    let text = std::fs::read_to_string(cone).unwrap();
+    for (written, says) in [
+        ("1.5", "C must be in [0, 1)"),
+        ("\"x\"", "not a rational number"),
+    ] {
+        let bad = dir.path().join("bad.toml");
+        std::fs::write(&bad, text.replace("\"1/2\"", written)).unwrap();
+        let (code, line) = failure(&shgen(&[
+            "scene",
+            bad.to_str().unwrap(),
+            "-o",
+            dir.path().to_str().unwrap(),
+        ]));
+        assert_eq!(code, 2);
+        assert!(line.contains(says), "{line}");
+    }
+    // A number is read by its decimal digits: 0.5 is 1/2.
+    let half = dir.path().join("half.toml");
+    std::fs::write(&half, text.replace("\"1/2\"", "0.5")).unwrap();
+    let out = dir.path().join("half");
+    assert!(
+        shgen(&["scene", half.to_str().unwrap(), "-o", out.to_str().unwrap()])
+            .status
+            .success()
+    );
+    assert!(
+        std::fs::read_to_string(out.join("half.wgsl"))
+            .unwrap()
+            .contains("mul_zonal_cos_cap_1_2")
+    );
 }

@@ -121,6 +121,19 @@ impl Series {
         }
     }
 
+    /// Whether the series shades through a visibility cone: Eq. 11 with the
+    /// cone's cos-cap matrix and D from the product; the comparison
+    /// methods, the irradiance map and the light list have no cone.
+    pub fn takes_cone(&self) -> bool {
+        matches!(
+            self,
+            Series::PerChannel {
+                method: Method::Eq11 | Method::Eq11Rot,
+                diffuse: Diffuse::FromProduct,
+            }
+        )
+    }
+
     /// `eq5`, `eq11-rot`, …, `eq5+irrmap`, or `lights`.
     pub fn name(&self) -> String {
         match self {
@@ -304,13 +317,15 @@ impl Options {
     }
 
     /// Every (series, bands) that runs, band counts outer.
+    /// Under a visibility cone, only the series that take one.
     fn shaded(&self) -> Vec<(Series, Bands)> {
+        let cone = self.scene.as_ref().is_some_and(|s| s.cone.is_some());
         self.bands
             .iter()
             .flat_map(|&bands| {
                 self.series
                     .iter()
-                    .filter(move |s| s.supports(bands))
+                    .filter(move |s| s.supports(bands) && (!cone || s.takes_cone()))
                     .map(move |&s| (s, bands))
             })
             .collect()
@@ -337,7 +352,12 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
         .shaded()
         .into_iter()
         .map(|(series, bands)| {
-            let image = renderer.image(&scene, &Kernel::Shading { series, bands })?;
+            let kernel = Kernel::Shading {
+                series,
+                bands,
+                cone: scene.cone,
+            };
+            let image = renderer.image(&scene, &kernel)?;
             Ok(SeriesError {
                 series,
                 bands,
@@ -399,7 +419,11 @@ pub fn run(options: &Options) -> Result<Results> {
     let mut rows = Vec::with_capacity(shaded.len());
     for &(series, bands) in &shaded {
         progress.step(&format!("{} at {bands} bands", series.name()));
-        let kernel = Kernel::Shading { series, bands };
+        let kernel = Kernel::Shading {
+            series,
+            bands,
+            cone: scene.cone,
+        };
         let (image, times, ops) = renderer.timed(&scene, &kernel)?;
         let stem = format!("{}-{bands}", series.name());
         files.push((format!("{stem}.png"), image.to_png()?));
@@ -595,6 +619,7 @@ impl<'a> Renderer<'a> {
             let kernel = Kernel::Shading {
                 series,
                 bands: PAPER_BANDS,
+                cone: scene.cone,
             };
             let image = self.image(&scene, &kernel)?;
             files.push((name.to_string(), image.to_png()?));

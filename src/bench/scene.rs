@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use crate::exact::Cut;
+
 /// Spheres on the ground plane z = 0 (z is up), lit by spherical lights.
 #[derive(Clone, Debug, Serialize)]
 pub struct Scene {
@@ -15,6 +17,10 @@ pub struct Scene {
     pub ground_material: u32,
     pub lights: Vec<Light>,
     pub materials: Vec<Material>,
+    /// Visibility a cone of half-angle acos C about each normal: light
+    /// reaches a point from the directions ω with n·ω > C only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cone: Option<Cut>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -89,6 +95,7 @@ impl Scene {
                 material([0.25, 0.6, 0.3], 0.4, 8.0),
                 material([0.3, 0.35, 0.7], 0.5, 32.0),
             ],
+            cone: None,
         }
     }
 
@@ -121,7 +128,7 @@ impl Scene {
             self.ground_material,
             seed,
             strata,
-            0,
+            (self.cone.map_or(0.0, Cut::to_f64) as f32).to_bits(),
         ] {
             bytes.u32(word);
         }

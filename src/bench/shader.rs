@@ -9,6 +9,7 @@ use askama::Template;
 use crate::bands::Bands;
 use crate::emit::{self, DEFAULT_PREFIX as PREFIX};
 use crate::error::{Error, Result};
+use crate::exact::Cut;
 use crate::ir::{FunctionId, Module, Name, OpCount};
 use crate::methods::lights::lights_module;
 use crate::methods::paths::{Path, Shading, Terms};
@@ -26,8 +27,12 @@ pub(super) enum Kernel {
     Baseline,
     /// The stratified Monte Carlo reference.
     Reference,
-    /// One series at a band count.
-    Shading { series: Series, bands: Bands },
+    /// One series at a band count, with the scene's visibility cone.
+    Shading {
+        series: Series,
+        bands: Bands,
+        cone: Option<Cut>,
+    },
 }
 
 #[derive(Template)]
@@ -74,8 +79,12 @@ impl Kernel {
         match *self {
             Kernel::Baseline => {}
             Kernel::Reference => template.reference = true,
-            Kernel::Shading { series, bands } => {
-                let calls = Calls::of(series, bands)?;
+            Kernel::Shading {
+                series,
+                bands,
+                cone,
+            } => {
+                let calls = Calls::of(series, bands, cone)?;
                 let mut counts = Vec::new();
                 for (prefix, module) in &calls.modules {
                     let optimised = passes::optimize_module(module, passes::Options::default());
@@ -122,10 +131,15 @@ struct Calls {
 }
 
 impl Calls {
-    fn of(series: Series, bands: Bands) -> Result<Calls> {
-        match series {
-            Series::Lights => Ok(Calls::lights(bands)),
-            Series::PerChannel { method, diffuse } => Calls::per_channel(method, diffuse, bands),
+    fn of(series: Series, bands: Bands, cone: Option<Cut>) -> Result<Calls> {
+        match (series, cone) {
+            (Series::Lights, None) => Ok(Calls::lights(bands)),
+            (Series::PerChannel { method, diffuse }, _) => {
+                Calls::per_channel(method, diffuse, bands, cone)
+            }
+            (Series::Lights, Some(_)) => Err(Error::usage(
+                "the light list has no visibility cone; the eq11 and eq11-rot series have",
+            )),
         }
     }
 
@@ -164,13 +178,22 @@ impl Calls {
     /// The magenta path's `shade` of `method` per colour channel and light,
     /// on the light's SH from `cap_zh` and `zh_rotate`; with the irradiance
     /// map, its specular term only, and the 3-band irradiance path for D.
-    fn per_channel(method: Method, diffuse: Diffuse, bands: Bands) -> Result<Calls> {
+    fn per_channel(
+        method: Method,
+        diffuse: Diffuse,
+        bands: Bands,
+        cone: Option<Cut>,
+    ) -> Result<Calls> {
         let local = method == Method::Eq11;
         let terms = match diffuse {
             Diffuse::FromProduct => Terms::BOTH,
             Diffuse::IrradianceMap => Terms::SPECULAR,
         };
-        let mut module = Shading::new(bands, Path::Magenta, Some(method), terms)?.module();
+        let mut shading = Shading::new(bands, Path::Magenta, Some(method), terms)?;
+        if let Some(cone) = cone {
+            shading = shading.with_cone(cone)?;
+        }
+        let mut module = shading.module();
         module.add(cap_zh(bands.get()));
         let mut setup_lines = Vec::new();
         let mut setup = Vec::new();
@@ -248,7 +271,7 @@ impl Calls {
                 setup: setup_lines,
                 per_light: lines,
             },
-            product: (0, method.function()),
+            product: (0, shading.product().expect("a method forms T")),
             setup,
             per_light,
         })

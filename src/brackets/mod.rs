@@ -15,7 +15,7 @@ pub use cosine::{
     diffuse_from_product,
 };
 pub use gaunt::gaunt;
-pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_local};
+pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -6,7 +6,7 @@ use std::fmt;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
-use crate::exact::{Cut, Domain, Integrator, Radical, basis};
+use crate::exact::{Cut, Domain, Harmonic, Integrator, Radical, basis};
 
 use super::PairEntry;
 
@@ -137,6 +137,14 @@ impl fmt::Display for ZonalKernel {
     }
 }
 
+/// f_l = ∫ Y_l0 f(z) dω, the zonal coefficients of f: √(4π)·K^f_{(l,0),0}.
+pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
+    let (scale, power, lower) = kernel.monomial();
+    Integrator::new(Domain::Above(lower))
+        .product(&[&Harmonic::new(l, 0)], power)
+        .mul(&scale)
+}
+
 /// The non-zero K^f_ik = ∫ Y_i Y_k f(z) dω, sorted by (i, k). Only
 /// m_i = m_k survive the azimuthal integral; the rest are decided exactly.
 pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
@@ -243,6 +251,25 @@ mod tests {
             );
             assert_eq!(zonal_local(ZonalKernel::CosPow(1), bands), k);
         }
+    }
+
+    #[test]
+    fn zonal_coefficients_are_row_0_of_the_matrix() {
+        let kernel = ZonalKernel::parse("cos-cap:1/3").unwrap();
+        let matrix = zonal_local(kernel, 5);
+        let sqrt_4pi = super::super::diffuse_from_product();
+        for l in 0..5 {
+            let i = crate::exact::index(l, 0);
+            let k0 = matrix
+                .iter()
+                .find(|e| e.i == i && e.k == 0)
+                .map_or(Radical::zero(), |e| e.value.clone());
+            assert_eq!(zonal_coefficient(kernel, l), k0.mul(&sqrt_4pi), "l = {l}");
+        }
+        assert_eq!(
+            zonal_coefficient(ZonalKernel::Cos, 4),
+            super::super::clamped_cosine_zonal(4)
+        );
     }
 
     #[test]

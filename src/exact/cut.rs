@@ -8,7 +8,7 @@ use num_rational::BigRational;
 
 /// A rational number p/q in lowest terms, q > 0: the lower end C of a cap
 /// z ≥ C, written by users like `1/2`, `-1/3` or `0.25`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 pub struct Cut {
     numer: i64,
     denom: u64,
@@ -66,6 +66,11 @@ impl Cut {
 
     pub fn denom(self) -> u64 {
         self.denom
+    }
+
+    /// The f64 nearest p/q (for the f32 a shader compares against).
+    pub fn to_f64(self) -> f64 {
+        self.numer as f64 / self.denom as f64
     }
 }
 

@@ -37,14 +37,15 @@ use serde::Serialize;
 
 use crate::bands::{Bands, MAX_BANDS};
 use crate::brackets;
-use crate::brackets::{clamped_cosine_convolution, clamped_cosine_zonal};
+use crate::brackets::{ZonalKernel, clamped_cosine_convolution, zonal_coefficient};
 use crate::error::{Error, Result};
-use crate::exact::{Radical, coefficient_count, degree_order, index};
+use crate::exact::{Cut, Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, FunctionId, Module, Name, Operand, Role, Ty};
 
 use super::irradiance::{diffuse_local, irradiance};
+use super::products::mul_zonal;
 use super::rgb::per_channel;
-use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
+use super::rotation::{mul_zonal_world, normal_frame_angles, rotate_direction, rotate_to_world};
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
 
@@ -167,6 +168,9 @@ pub struct Shading {
     path: Path,
     method: Option<Method>,
     terms: Terms,
+    /// What the light is multiplied by: the clamped cosine, or the cosine
+    /// through a visibility cone.
+    kernel: ZonalKernel,
 }
 
 impl Shading {
@@ -215,6 +219,35 @@ impl Shading {
             path,
             method,
             terms,
+            kernel: ZonalKernel::Cos,
+        })
+    }
+
+    /// The magenta path with visibility a cone of half-angle acos `cone`
+    /// around the normal: T = K^f·L for f = cos⁺·[z ≥ cone] (`cos-cap`), D
+    /// from T_0 by Eq. 9 and S = ⟨T, F⟩ as for the cosine.
+    pub fn with_cone(self, cone: Cut) -> Result<Shading> {
+        let kernel = ZonalKernel::parse(&format!("cos-cap:{cone}")).map_err(Error::usage)?;
+        if self.path != Path::Magenta || !has_rgb_shade(self.method) || self.method.is_none() {
+            return Err(Error::usage(
+                "a visibility cone is for the magenta path with eq11 or eq11-rot",
+            ));
+        }
+        Ok(Shading { kernel, ..self })
+    }
+
+    /// The function the light is multiplied by.
+    pub fn kernel(self) -> ZonalKernel {
+        self.kernel
+    }
+
+    /// The function that forms T, if the path forms it at run time.
+    pub fn product(self) -> Option<Name> {
+        let (local, world) = products(self.kernel);
+        self.method.map(|method| match method {
+            Method::Eq11 => local,
+            Method::Eq11Rot => world,
+            other => other.function(),
         })
     }
 
@@ -242,6 +275,7 @@ impl Shading {
             path,
             method,
             terms,
+            kernel,
         } = self;
         let bands = bands.get();
         // What `shade` calls, in dependency order; reachable_from drops the rest.
@@ -261,6 +295,10 @@ impl Shading {
             (_, Some(method)) => method.add_to(&mut module, bands),
             (_, None) => {}
         }
+        if kernel != ZonalKernel::Cos {
+            module.add(mul_zonal(kernel, bands));
+            module.add(mul_zonal_world(kernel, bands));
+        }
         if method == Some(Method::Eq11Rot) {
             module.add_native(normal_frame_angles());
             module.add(rotate_direction());
@@ -268,8 +306,8 @@ impl Shading {
             // shade_rgb rotates row 0 of K to n.
             module.add(zh_rotate(bands));
         }
-        let shade = shade(bands, path, method, terms);
-        let rgb = has_rgb_shade(method).then(|| shade_rgb(bands, path, method, terms));
+        let shade = shade(bands, path, method, terms, kernel);
+        let rgb = has_rgb_shade(method).then(|| shade_rgb(bands, path, method, terms, kernel));
         module.add(shade);
         let mut roots = vec![FunctionId::from(Name::Shade)];
         if let Some(rgb) = rgb {
@@ -301,8 +339,23 @@ fn takes_triple(path: Path, method: Option<Method>, terms: Terms) -> bool {
         && (method.is_some() || terms.specular)
 }
 
-fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
-    let mut f = FunctionBuilder::new(Name::Shade, doc(path, method, terms));
+/// The product by `kernel` in the normal frame, and for world-frame L.
+fn products(kernel: ZonalKernel) -> (Name, Name) {
+    match kernel {
+        ZonalKernel::Cos => (Name::MulCos, Name::MulCosWorld),
+        kernel => (Name::MulZonal(kernel), Name::MulZonalWorld(kernel)),
+    }
+}
+
+fn shade(
+    bands: u32,
+    path: Path,
+    method: Option<Method>,
+    terms: Terms,
+    kernel: ZonalKernel,
+) -> Function {
+    let mut f = FunctionBuilder::new(Name::Shade, doc(path, method, terms, kernel));
+    let (local, world) = products(kernel);
     let inv_pi = Radical::pi_power(-2);
     let k = Ty::Array(coefficient_count(bands));
     let sh = Role::Sh { bands };
@@ -349,10 +402,10 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
     // T, and r in T's frame.
     let (t, r) = match (method, normal) {
         (None, _) => (product, r),
-        (Some(Method::Eq11), _) => (f.call(Name::MulCos, vec![product], k), r),
+        (Some(Method::Eq11), _) => (f.call(local, vec![product], k), r),
         (Some(Method::Eq11Rot), Some(n)) => {
             let angles = f.call(Name::NormalFrameAngles, vec![n], Ty::Vec4);
-            let t = f.call(Name::MulCosWorld, vec![product, angles.clone()], k);
+            let t = f.call(world, vec![product, angles.clone()], k);
             let r = r.map(|r| f.call(Name::RotateDirection, vec![r, angles], Ty::Vec3));
             (t, r)
         }
@@ -375,9 +428,17 @@ fn shade(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Functi
 }
 
 /// One line for the emitted code: the path, its method and its inputs.
-fn doc(path: Path, method: Option<Method>, terms: Terms) -> String {
+fn doc(path: Path, method: Option<Method>, terms: Terms, kernel: ZonalKernel) -> String {
     let with = method.map_or(String::new(), |m| format!(", method {}", m.name()));
+    let cone;
     let inputs = match path {
+        Path::Magenta if kernel != ZonalKernel::Cos => {
+            cone = format!(
+                "L and cos separate, visibility the cone of the normal f = {}",
+                kernel.formula()
+            );
+            &cone
+        }
         Path::Magenta => "L (SH of incident radiance) and cos separate, no visibility",
         Path::Prt => "L and t_vis = P_N[V·cos⁺] precomputed per vertex",
         Path::CosLight => "t = P_N[L·cos⁺] precomputed per light and visibility v",
@@ -412,23 +473,30 @@ fn has_rgb_shade(method: Option<Method>) -> bool {
 /// - general: b ⊗ the magenta vectors.
 ///
 /// Irradiance: L_o,c = albedo_c/π·E_c(n), Y(n) once.
-fn shade_rgb(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Function {
+fn shade_rgb(
+    bands: u32,
+    path: Path,
+    method: Option<Method>,
+    terms: Terms,
+    kernel: ZonalKernel,
+) -> Function {
     let count = coefficient_count(bands);
     let k = Ty::Array(count);
     let mut f = FunctionBuilder::new(
         FunctionId::from(Name::Shade).rgb(),
         format!(
             "{} RGB: one vec3 per coefficient, albedo per channel, each product once for the three channels.",
-            doc(path, method, terms).replace(" for one colour channel", "")
+            doc(path, method, terms, kernel).replace(" for one colour channel", "")
         ),
     );
+    let (local, _) = products(kernel);
     let inv_pi = Radical::pi_power(-2);
     let rgb = Role::ShRgb { bands };
     let cosine_row = || -> Vec<Operand> {
-        // √(4π)·K_i0: z_l of the clamped cosine at i = (l, 0).
+        // √(4π)·K_i0: z_l of the clamped cosine (or f_l of the kernel) at i = (l, 0).
         let mut row = vec![Operand::Const(Radical::zero()); count];
         for l in 0..bands {
-            row[index(l, 0)] = Operand::Const(clamped_cosine_zonal(l));
+            row[index(l, 0)] = Operand::Const(zonal_coefficient(kernel, l));
         }
         row
     };
@@ -500,12 +568,12 @@ fn shade_rgb(bands: u32, path: Path, method: Option<Method>, terms: Terms) -> Fu
             (lobe, e0)
         }
         Some(_) => {
-            let g = lobe.map(|lobe| f.call(Name::MulCos, vec![lobe], k));
+            let g = lobe.map(|lobe| f.call(local, vec![lobe], k));
             match (&angles, &normal) {
                 (Some(angles), Some(n)) => {
                     let g = g.map(|g| f.call(Name::RotateToWorld, vec![g, angles.clone()], k));
                     let zonal = (0..bands)
-                        .map(|l| Operand::Const(clamped_cosine_zonal(l)))
+                        .map(|l| Operand::Const(zonal_coefficient(kernel, l)))
                         .collect();
                     let d = f.call(Name::ZhRotate, vec![zonal, n.clone()], k);
                     (g, d)

@@ -6,16 +6,17 @@
 //! and Phong exponents over the scene's range. At each point the lights are
 //! projected in the normal frame and shaded with the Eq. 11 math (K, Eq. 9,
 //! S = Σ T_k F_k); the reference integrates the BRDF·cos⁺ exactly over
-//! stratified rays. Visibility is taken as 1.
+//! stratified rays. Visibility is taken as 1, or as the scene's cone
+//! n·ω > C, with K^f of cos-cap:C in place of K.
 
 use std::f64::consts::PI;
 
-use crate::brackets;
+use crate::brackets::{self, ZonalKernel};
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module, Name};
 use crate::methods::{self, normal_frame_angles_f64};
 
-use super::description::{Frame, Scene};
+use super::description::{Frame, Scene, Visibility};
 
 /// Shading points in the sample.
 const SAMPLES: usize = 48;
@@ -49,6 +50,10 @@ impl Accuracy {
 
     /// Prepares the measurement of `scene` for band counts up to `max_bands`.
     pub fn new(scene: &Scene, max_bands: u32) -> Self {
+        let (kernel, cone_cos) = match scene.visibility {
+            Visibility::Cone(cut) => (ZonalKernel::CosCap(cut), cut.to_f64()),
+            _ => (ZonalKernel::Cos, 0.0),
+        };
         let albedo = scene.lambert.as_ref().map_or([0.0; 3], |l| l.albedo);
         let specular = scene.phong.as_ref().map_or([0.0; 3], |p| p.specular);
         let env_bands = scene.environment.len().isqrt() as u32;
@@ -115,7 +120,7 @@ impl Accuracy {
                 let reflected = [-view[0], -view[1], view[2]];
                 let exponent = min_s * (max_s / min_s).powf(golden);
                 let brdf_cos = |w: [f64; 3]| -> [f64; 3] {
-                    let cos = w[2].max(0.0);
+                    let cos = if w[2] > cone_cos { w[2] } else { 0.0 };
                     let lobe =
                         (exponent + 1.0) / (2.0 * PI) * dot(reflected, w).max(0.0).powf(exponent);
                     [0, 1, 2].map(|c| (albedo[c] / PI + specular[c] * lobe) * cos)
@@ -188,7 +193,7 @@ impl Accuracy {
                 }
             })
             .collect();
-        let k = brackets::clamped_cosine_local(max_bands)
+        let k = brackets::zonal_local(kernel, max_bands)
             .into_iter()
             .map(|e| (e.i, e.k, e.value.to_f64()))
             .collect();

@@ -28,6 +28,8 @@ pub struct Decision {
     pub bands_reason: String,
     /// How `expected_rmse` was measured.
     pub measured_by: String,
+    /// The visibility of the reference rays.
+    pub reference_visibility: String,
     /// Every band count tried, in order.
     pub expected_rmse: Vec<BandError>,
 }
@@ -64,6 +66,10 @@ pub fn choose_path(scene: &Scene) -> (Path, &'static str) {
         Visibility::None => (
             Path::Magenta,
             "no visibility and a light that moves in the normal frame: T = L·cos⁺ at run time",
+        ),
+        Visibility::Cone(_) => (
+            Path::Magenta,
+            "visibility is a cone about the normal: cos⁺·V is zonal, so T = K^f·L is one constant sparse matrix (cos-cap), and D follows from T_0 by Eq. 9",
         ),
     }
 }
@@ -108,6 +114,11 @@ pub fn choose_light_list(scene: &Scene, path: Path) -> (bool, &'static str) {
         (
             false,
             "only the magenta path has a light list: the other paths take precomputed SH",
+        )
+    } else if let Visibility::Cone(_) = scene.visibility {
+        (
+            false,
+            "the light list's G = K·F_N has no visibility: the per-channel path takes the cone's matrix",
         )
     } else if scene.light_frame != Frame::World {
         (
@@ -227,6 +238,10 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
         bands,
         bands_reason,
         measured_by,
+        reference_visibility: match scene.visibility {
+            Visibility::Cone(cut) => format!("visibility the cone n·ω > {cut}"),
+            _ => "visibility taken as 1".to_string(),
+        },
         expected_rmse,
     })
 }

@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::backends::Lang;
+use crate::brackets::ZonalKernel;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
+use crate::exact::Cut;
 
 /// The syntax of a scene file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,6 +88,32 @@ pub enum Visibility {
     /// Precomputed per vertex.
     Static,
     Dynamic,
+    /// `{ cone_cos = C }`: light arrives from within the cone n·ω > C about
+    /// each normal (cone ambient occlusion, a height field's horizon), with
+    /// C rational in [0, 1), a number or a string such as "1/2".
+    #[serde(rename = "cone_cos", deserialize_with = "cone_cos")]
+    Cone(Cut),
+}
+
+/// C of a visibility cone, exact: a number by its shortest decimal, or a
+/// string read as `cos-cap:C` is.
+fn cone_cos<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Cut, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Written {
+        Number(f64),
+        Text(String),
+    }
+    let text = match Written::deserialize(deserializer)? {
+        Written::Number(x) => format!("{x}"),
+        Written::Text(text) => text,
+    };
+    let kernel =
+        ZonalKernel::parse(&format!("cos-cap:{text}")).map_err(serde::de::Error::custom)?;
+    match kernel {
+        ZonalKernel::CosCap(cut) => Ok(cut),
+        _ => unreachable!("a cos-cap spec reads as cos-cap"),
+    }
 }
 
 #[derive(Deserialize)]

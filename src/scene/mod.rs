@@ -73,13 +73,16 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
         let ops = set.ops_per_pixel();
         (Contents::Lights(set), Some(ops))
     } else {
-        let shading = Shading::new(
+        let mut shading = Shading::new(
             decision.bands,
             decision.path,
             decision.method,
             decision.terms,
         )
         .map_err(in_scene)?;
+        if let Visibility::Cone(cone) = scene.visibility {
+            shading = shading.with_cone(cone).map_err(in_scene)?;
+        }
         (Contents::Path(shading), None)
     };
     let request = Request {
@@ -167,7 +170,7 @@ fn markdown(report: &Report) -> String {
          - **Shading function:** `{}`, L_o = {}.\n\n\
          ## Expected error\n\n\
          RMSE of the outgoing radiance against 10,000 stratified rays per light \
-         (visibility taken as 1), measured by {}.\n\n\
+         ({}), measured by {}.\n\n\
          | bands | RMSE |\n|---|---|\n",
         report.scene,
         d.path.name(),
@@ -180,6 +183,7 @@ fn markdown(report: &Report) -> String {
         d.bands_reason,
         report.shading_function,
         d.terms.radiance(),
+        d.reference_visibility,
         d.measured_by,
     );
     for e in &d.expected_rmse {
