@@ -278,6 +278,8 @@ pub struct Results {
     pub width: u32,
     pub height: u32,
     pub lights: usize,
+    /// `no visibility`, or the cone's `visibility n·ω > C`.
+    pub visibility: String,
     pub seed: u32,
     pub reference_samples_per_light: u32,
     pub reference_file: String,
@@ -474,6 +476,9 @@ pub fn run(options: &Options) -> Result<Results> {
         width: options.width,
         height: options.height,
         lights: scene.lights.len(),
+        visibility: scene
+            .cone
+            .map_or("no visibility".to_string(), |c| format!("visibility n·ω > {c}")),
         seed: options.seed,
         reference_samples_per_light: REFERENCE_STRATA * REFERENCE_STRATA,
         reference_file,

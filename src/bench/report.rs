@@ -98,7 +98,7 @@ fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let mut text = format!(
-        "Adapter: {} (timing: {}). Scene {}, image {}×{}, {} spherical lights, no visibility; \
+        "Adapter: {} (timing: {}). Scene {}, image {}×{}, {} spherical lights, {}; \
          reference: {} stratified samples per light and pixel (seed {}).\n\n",
         results.adapter,
         results.timing_source,
@@ -106,6 +106,7 @@ pub fn markdown(results: &Results) -> String {
         results.width,
         results.height,
         results.lights,
+        results.visibility,
         results.reference_samples_per_light,
         results.seed
     );
