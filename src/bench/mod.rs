@@ -476,9 +476,9 @@ pub fn run(options: &Options) -> Result<Results> {
         width: options.width,
         height: options.height,
         lights: scene.lights.len(),
-        visibility: scene
-            .cone
-            .map_or("no visibility".to_string(), |c| format!("visibility n·ω > {c}")),
+        visibility: scene.cone.map_or("no visibility".to_string(), |c| {
+            format!("visibility n·ω > {c}")
+        }),
         seed: options.seed,
         reference_samples_per_light: REFERENCE_STRATA * REFERENCE_STRATA,
         reference_file,

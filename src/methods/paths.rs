@@ -241,6 +241,17 @@ impl Shading {
         self.kernel
     }
 
+    /// Bands as a count, path, method, terms and kernel.
+    fn parts(self) -> (u32, Path, Option<Method>, Terms, ZonalKernel) {
+        (
+            self.bands.get(),
+            self.path,
+            self.method,
+            self.terms,
+            self.kernel,
+        )
+    }
+
     /// The function that forms T, if the path forms it at run time.
     pub fn product(self) -> Option<Name> {
         let (local, world) = products(self.kernel);
@@ -306,8 +317,8 @@ impl Shading {
             // shade_rgb rotates row 0 of K to n.
             module.add(zh_rotate(bands));
         }
-        let shade = shade(bands, path, method, terms, kernel);
-        let rgb = has_rgb_shade(method).then(|| shade_rgb(bands, path, method, terms, kernel));
+        let shade = shade(self);
+        let rgb = has_rgb_shade(method).then(|| shade_rgb(self));
         module.add(shade);
         let mut roots = vec![FunctionId::from(Name::Shade)];
         if let Some(rgb) = rgb {
@@ -347,13 +358,8 @@ fn products(kernel: ZonalKernel) -> (Name, Name) {
     }
 }
 
-fn shade(
-    bands: u32,
-    path: Path,
-    method: Option<Method>,
-    terms: Terms,
-    kernel: ZonalKernel,
-) -> Function {
+fn shade(shading: Shading) -> Function {
+    let (bands, path, method, terms, kernel) = shading.parts();
     let mut f = FunctionBuilder::new(Name::Shade, doc(path, method, terms, kernel));
     let (local, world) = products(kernel);
     let inv_pi = Radical::pi_power(-2);
@@ -473,13 +479,8 @@ fn has_rgb_shade(method: Option<Method>) -> bool {
 /// - general: b ⊗ the magenta vectors.
 ///
 /// Irradiance: L_o,c = albedo_c/π·E_c(n), Y(n) once.
-fn shade_rgb(
-    bands: u32,
-    path: Path,
-    method: Option<Method>,
-    terms: Terms,
-    kernel: ZonalKernel,
-) -> Function {
+fn shade_rgb(shading: Shading) -> Function {
+    let (bands, path, method, terms, kernel) = shading.parts();
     let count = coefficient_count(bands);
     let k = Ty::Array(count);
     let mut f = FunctionBuilder::new(

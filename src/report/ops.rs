@@ -271,16 +271,12 @@ pub fn zonal_table(rows: &[ZonalRow]) -> String {
             line
         })
         .collect();
-    let operations = if fused {
-        "mul + add + fma"
-    } else {
-        "mul + add"
-    };
-    let mut out = format!(
-        "Operations ({operations}) of T = P_N[L·f] per band count N, f zonal about the normal\n\n"
+    let mut out = title(
+        fused,
+        "T = P_N[L·f] per band count N, f zonal about the normal",
     );
     out += &aligned(&header, &lines);
-    out += "\nCounted on the optimised IR and checked against naga's parse of the emitted WGSL.\n";
+    out += &format!("\n{COUNTED}\n");
     out += &format!(
         "A spec alone is its product in the normal frame, mul_zonal_<name>(l); `world` adds the zxzxz rotation and {}(n).\n",
         Name::NormalFrameAngles
@@ -302,11 +298,7 @@ pub fn zonal_csv(rows: &[ZonalRow]) -> String {
 
 /// `[{"product":…,"bands":…,"mul":…,"add":…,"fma":…,"total":…}, …]`.
 pub fn zonal_json(rows: &[ZonalRow]) -> String {
-    let objects: Vec<String> = rows
-        .iter()
-        .map(|r| serde_json::to_string(r).expect("rows serialise"))
-        .collect();
-    format!("[\n{}\n]\n", objects.join(",\n"))
+    json_lines(rows)
 }
 
 /// Right-aligned columns under `header`, ` | ` between them.
@@ -366,10 +358,7 @@ fn sorted_bands(rows: &[OpsRow]) -> Vec<u32> {
 }
 
 fn footer(rows: &[OpsRow]) -> Vec<String> {
-    let mut lines = vec![
-        "Counted on the optimised IR and checked against naga's parse of the emitted WGSL."
-            .to_string(),
-    ];
+    let mut lines = vec![COUNTED.to_string()];
     if rows.iter().any(|r| r.method == Method::Eq11Rot) {
         let angles = methods::normal_frame_angles().ops;
         lines.push(format!(
@@ -410,13 +399,9 @@ pub fn table(rows: &[OpsRow]) -> String {
             line
         })
         .collect();
-    let operations = if fused {
-        "mul + add + fma"
-    } else {
-        "mul + add"
-    };
-    let mut out = format!(
-        "Operations ({operations}) of T = P_N[L·cos⁺] per band count N (the paper's Fig. 2)\n\n"
+    let mut out = title(
+        fused,
+        "T = P_N[L·cos⁺] per band count N (the paper's Fig. 2)",
     );
     out += &aligned(&header, &lines);
     out += "\n";
@@ -447,11 +432,30 @@ pub fn csv(rows: &[OpsRow]) -> String {
 /// `[{"method":"eq11","bands":9,"mul":…,"add":…,"fma":…,"total":…}, …]`, one
 /// object per line: computed rows only, the anchors are not in it.
 pub fn json(rows: &[OpsRow]) -> String {
+    json_lines(rows)
+}
+
+/// A JSON array of `rows`, one object per line.
+fn json_lines<T: Serialize>(rows: &[T]) -> String {
     let objects: Vec<String> = rows
         .iter()
         .map(|r| serde_json::to_string(r).expect("rows serialise"))
         .collect();
     format!("[\n{}\n]\n", objects.join(",\n"))
+}
+
+/// Where the counts come from, under each table.
+const COUNTED: &str =
+    "Counted on the optimised IR and checked against naga's parse of the emitted WGSL.";
+
+/// The first line of a table of the operations of `what`, and a blank line.
+fn title(fused: bool, what: &str) -> String {
+    let operations = if fused {
+        "mul + add + fma"
+    } else {
+        "mul + add"
+    };
+    format!("Operations ({operations}) of {what}\n\n")
 }
 
 /// A plot of total operations against band count on a logarithmic axis: one
