@@ -250,21 +250,7 @@ pub fn gaunt_f64(bands: u32) -> Table {
 
 /// K_ik = ∫_{z≥0} Y_i Y_k z dω for i, k below bands², dims [n, n].
 pub fn cos_local_f64(bands: u32) -> Table {
-    let n = (bands * bands) as usize;
-    let quadrature = Quadrature::upper_hemisphere(2 * bands.saturating_sub(1) + 1);
-    let plain = quadrature.weighted_rows(bands, |_, _| 1.0);
-    let weighted = quadrature.weighted_rows(bands, |d, w| w * d[2]);
-    let values = (0..n)
-        .flat_map(|i| {
-            (0..n)
-                .map(|k| dot(&weighted[i], &plain[k]))
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    Table {
-        dims: vec![n, n],
-        values,
-    }
+    zonal_local_f64(bands, 0.0, 1, |z| z)
 }
 
 /// ∫_{z ≥ lower} Y_i Y_k f(z) dω for i, k below bands², dims [n, n], for f
