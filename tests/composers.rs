@@ -14,9 +14,6 @@ use std::sync::{LazyLock, Mutex};
 
 use common::binary::shgen;
 use common::tools::spirv_val;
-use naga_oil::compose::{
-    ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderLanguage, ShaderType,
-};
 use shgen::bands::Bands;
 use shgen::generate::Contents;
 use shgen::gpu::{AdapterChoice, Gpu, Shader, SpirV};
@@ -235,34 +232,35 @@ fn naga_oil_composes_the_include_by_its_import_path() {
     for bands in BANDS {
         let dir = tempfile::tempdir().unwrap();
         let file = NAGA_OIL.emit(bands, dir.path());
-        let include = std::fs::read_to_string(dir.path().join(&file)).unwrap();
-        let mut composer = Composer::default();
-        composer
-            .add_composable_module(ComposableModuleDescriptor {
-                source: &include,
-                file_path: &file,
-                language: ShaderLanguage::Wgsl,
-                ..Default::default()
-            })
-            .unwrap_or_else(|e| panic!("{bands} bands: {e:?}"));
-        let user = format!("{}{WGSL_KERNEL}", NAGA_OIL.snippet_at(bands));
-        let module = composer
-            .make_naga_module(NagaModuleDescriptor {
-                source: &user,
-                file_path: "user.wgsl",
-                shader_type: ShaderType::Wgsl,
-                ..Default::default()
-            })
-            .unwrap_or_else(|e| panic!("{bands} bands: {e:?}"));
-        let info = naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::default(),
+        let user = dir.path().join("user.wgsl");
+        std::fs::write(
+            &user,
+            format!("{}{WGSL_KERNEL}", NAGA_OIL.snippet_at(bands)),
         )
-        .validate(&module)
         .unwrap();
-        let wgsl =
-            naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
-                .unwrap();
+        // naga_oil 0.23 (the release for naga 30) in a crate of its own,
+        // tests/naga-oil, so that its dependencies leave the main build alone.
+        let output = Command::new(env!("CARGO"))
+            .args([
+                "run",
+                "--release",
+                "--offline",
+                "--quiet",
+                "-p",
+                "shgen-naga-oil-compose",
+                "--",
+            ])
+            .arg(dir.path().join(&file))
+            .arg(&user)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("cargo runs");
+        assert!(
+            output.status.success(),
+            "{bands} bands: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let wgsl = String::from_utf8(output.stdout).unwrap();
         check(bands, Shader::Wgsl(&wgsl), "lit_kernel", "naga_oil");
     }
 }
