@@ -364,6 +364,23 @@ fn zonal_matrices_match_an_independent_quadrature() {
             assert_lists_reference(Bracket::Zonal, Some(kernel), bands, &["i", "k"], &reference);
         }
     }
+    // zh: f = Σ f_l·Y_l0 from a file, over the whole sphere.
+    let coefficients = [0.9, -0.4, 0.7, 0.0, 0.25, -0.125];
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("lobe.json");
+    std::fs::write(&file, serde_json::to_string(&coefficients).unwrap()).unwrap();
+    let kernel = ZonalKernel::parse(&format!("zh:{}", file.display())).unwrap();
+    let f = move |z: f64| -> f64 {
+        coefficients
+            .iter()
+            .enumerate()
+            .map(|(l, c)| c * ((2 * l + 1) as f64 / (4.0 * PI)).sqrt() * legendre(l as u32, z))
+            .sum()
+    };
+    for bands in [3, 6, 9] {
+        let reference = zonal_local_f64(bands, -1.0, coefficients.len() as u32 - 1, f);
+        assert_lists_reference(Bracket::Zonal, Some(kernel), bands, &["i", "k"], &reference);
+    }
     // cos is Eq. 11's K, entry for entry.
     for bands in [3, 6, 9] {
         assert_eq!(

@@ -119,6 +119,59 @@ fn bad_specs_exit_2_with_one_line() {
 }
 
 #[test]
+fn zh_files_are_read_or_refused_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        format!("zh:{}", path.display())
+    };
+    let too_many = format!("[{}]", vec!["1"; 32].join(","));
+    for (spec, says) in [
+        (
+            write("words.json", "[1, \"a\"]"),
+            "expected a JSON array of numbers",
+        ),
+        (
+            write("empty.json", "[]"),
+            "expected 1 to 31 coefficients, got 0",
+        ),
+        (write("many.json", &too_many), "got 32"),
+        ("zh:/no/such/file.json".to_string(), "No such file"),
+    ] {
+        let (code, line) = failure(&shgen(&[
+            "coeffs",
+            "--bracket",
+            "zonal",
+            "--bands",
+            "3",
+            "--zonal",
+            &spec,
+        ]));
+        assert_eq!(code, 2, "{spec}");
+        assert!(line.contains(says), "{spec}: {line}");
+    }
+    // The same numbers in two files give one name; other numbers another.
+    let a = ZonalKernel::parse(&write("a.json", "[1, 0.5]")).unwrap();
+    let b = ZonalKernel::parse(&write("b.json", "[1.0, 0.5]")).unwrap();
+    let c = ZonalKernel::parse(&write("c.json", "[1, 0.25]")).unwrap();
+    assert_eq!(a.function_suffix(), b.function_suffix());
+    assert_ne!(a.function_suffix(), c.function_suffix());
+    // The emitted doc says where exactness ends.
+    let wgsl = stdout(&[
+        "emit",
+        "--bands",
+        "2",
+        "--include",
+        "--method",
+        "eq11",
+        "--zonal",
+        &write("d.json", "[1, 0.5]"),
+    ]);
+    assert!(wgsl.contains("exact only from that input on"), "{wgsl}");
+}
+
+#[test]
 fn coeffs_lists_the_exact_entries() {
     let table = stdout(&[
         "coeffs",

@@ -1,7 +1,9 @@
 //! Eq. 11 for any zonal function: K^f_ik = ∫ Y_i Y_k f(z) dω for an f(z)
 //! about +z that is one monomial on a cap, exactly (the paper's future work).
 
+use std::collections::HashMap;
 use std::fmt;
+use std::sync::{Arc, Mutex};
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -29,6 +31,66 @@ pub enum ZonalKernel {
     /// `cos-cap:C`: z·[z ≥ C], 0 ≤ C < 1, the cosine seen through a
     /// visibility cone of half-angle acos C around the normal.
     CosCap(Cut),
+    /// `zh:FILE`: f = Σ_l f_l·Y_l0 for the user's numbers f_l, a JSON array.
+    /// Exactness ends at that input: K^f = Σ_l f_l·B_l with exact B_l, each
+    /// entry's sum taken in f64.
+    Zh(ZhTable),
+}
+
+/// The coefficients of a `zh:FILE`, by a handle that fits an identity:
+/// the FNV-1a hash of their bits, which also names the functions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ZhTable(u64);
+
+/// The tables read so far: the file as written, and its coefficients.
+type ZhTables = HashMap<ZhTable, (String, Arc<[f64]>)>;
+
+static ZH_TABLES: Mutex<Option<ZhTables>> = Mutex::new(None);
+
+/// Most zonal coefficients a file may hold: l = 0..=30, all that a product
+/// at 16 bands can see (l ≤ 2·15).
+pub const MAX_ZH_COEFFICIENTS: usize = 31;
+
+impl ZhTable {
+    /// Reads the JSON array of finite numbers in `path`.
+    fn read(path: &str) -> Result<ZhTable, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("zh:{path}: {e}"))?;
+        let values: Vec<f64> = serde_json::from_str(&text)
+            .map_err(|e| format!("zh:{path}: expected a JSON array of numbers: {e}"))?;
+        if values.is_empty() || values.len() > MAX_ZH_COEFFICIENTS {
+            return Err(format!(
+                "zh:{path}: expected 1 to {MAX_ZH_COEFFICIENTS} coefficients, got {}",
+                values.len()
+            ));
+        }
+        if let Some(l) = values.iter().position(|v| !v.is_finite()) {
+            return Err(format!("zh:{path}: coefficient {l} is not finite"));
+        }
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for byte in values.iter().flat_map(|v| v.to_bits().to_le_bytes()) {
+            hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+        }
+        let table = ZhTable(hash);
+        let mut tables = ZH_TABLES.lock().expect("no reader panics holding it");
+        tables
+            .get_or_insert_with(HashMap::new)
+            .insert(table, (path.to_string(), values.into()));
+        Ok(table)
+    }
+
+    fn entry(self) -> (String, Arc<[f64]>) {
+        let tables = ZH_TABLES.lock().expect("no reader panics holding it");
+        tables
+            .as_ref()
+            .and_then(|t| t.get(&self))
+            .cloned()
+            .expect("a table is read before it is named")
+    }
+
+    /// f_0, f_1, … as read.
+    pub fn coefficients(self) -> Arc<[f64]> {
+        self.entry().1
+    }
 }
 
 impl ZonalKernel {
@@ -67,8 +129,12 @@ impl ZonalKernel {
             "phong" => Ok(ZonalKernel::Phong(exponent("S")?)),
             "cap" => Ok(ZonalKernel::Cap(in_range(cut()?, -1, false)?)),
             "cos-cap" => Ok(ZonalKernel::CosCap(in_range(cut()?, 0, true)?)),
+            "zh" => {
+                let path = argument.ok_or_else(|| "zh needs :FILE".to_string())?;
+                Ok(ZonalKernel::Zh(ZhTable::read(path)?))
+            }
             _ => Err(format!(
-                "unknown zonal function '{spec}': expected cos, cos-pow:K, phong:S, cap:C or cos-cap:C"
+                "unknown zonal function '{spec}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C or zh:FILE"
             )),
         }
     }
@@ -90,13 +156,14 @@ impl ZonalKernel {
             ZonalKernel::Phong(s) => format!("zonal_phong{s}"),
             ZonalKernel::Cap(c) => format!("zonal_cap_{}", cut(c)),
             ZonalKernel::CosCap(c) => format!("zonal_cos_cap_{}", cut(c)),
+            ZonalKernel::Zh(table) => format!("zonal_zh_{:016x}", table.0),
         }
     }
 
-    /// f as scale·z^power on the cap z ≥ lower.
-    fn monomial(self) -> (Radical, u32, Cut) {
+    /// f as scale·z^power on the cap z ≥ lower; `None` for `zh`.
+    fn monomial(self) -> Option<(Radical, u32, Cut)> {
         let one = Radical::from_integer(1);
-        match self {
+        Some(match self {
             ZonalKernel::Cos => (one, 1, Cut::ZERO),
             ZonalKernel::CosPow(k) => (one, k, Cut::ZERO),
             ZonalKernel::Phong(s) => {
@@ -109,7 +176,8 @@ impl ZonalKernel {
             }
             ZonalKernel::Cap(c) => (one, 0, c),
             ZonalKernel::CosCap(c) => (one, 1, c),
-        }
+            ZonalKernel::Zh(_) => return None,
+        })
     }
 
     /// In words, for doc comments: `max(0, z)^2`.
@@ -120,6 +188,10 @@ impl ZonalKernel {
             ZonalKernel::Phong(s) => format!("({}/(2π))·max(0, z)^{s}", s + 1),
             ZonalKernel::Cap(c) => format!("[z ≥ {c}]"),
             ZonalKernel::CosCap(c) => format!("z·[z ≥ {c}]"),
+            ZonalKernel::Zh(table) => format!(
+                "Σ_l f_l·Y_l0 with the f_l of {} (exact only from that input on)",
+                table.entry().0
+            ),
         }
     }
 }
@@ -133,13 +205,22 @@ impl fmt::Display for ZonalKernel {
             ZonalKernel::Phong(s) => write!(f, "phong:{s}"),
             ZonalKernel::Cap(c) => write!(f, "cap:{c}"),
             ZonalKernel::CosCap(c) => write!(f, "cos-cap:{c}"),
+            ZonalKernel::Zh(table) => write!(f, "zh:{}", table.entry().0),
         }
     }
 }
 
 /// f_l = ∫ Y_l0 f(z) dω, the zonal coefficients of f: √(4π)·K^f_{(l,0),0}.
 pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
-    let (scale, power, lower) = kernel.monomial();
+    let Some((scale, power, lower)) = kernel.monomial() else {
+        let table = match kernel {
+            ZonalKernel::Zh(table) => table.coefficients(),
+            _ => unreachable!("only zh has no monomial"),
+        };
+        return table
+            .get(l as usize)
+            .map_or(Radical::zero(), |&f| from_f64(f));
+    };
     Integrator::new(Domain::Above(lower))
         .product(&[&Harmonic::new(l, 0)], power)
         .mul(&scale)
@@ -148,7 +229,9 @@ pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
 /// The non-zero K^f_ik = ∫ Y_i Y_k f(z) dω, sorted by (i, k). Only
 /// m_i = m_k survive the azimuthal integral; the rest are decided exactly.
 pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
-    let (scale, power, lower) = kernel.monomial();
+    let Some((scale, power, lower)) = kernel.monomial() else {
+        return zh_local(kernel, bands);
+    };
     let harmonics = basis(bands);
     let mut integrator = Integrator::new(Domain::Above(lower));
     let mut entries = Vec::new();
@@ -163,6 +246,52 @@ pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
                     i,
                     k,
                     value: value.mul(&scale),
+                });
+            }
+        }
+    }
+    entries
+}
+
+/// The exact rational value of `x`, a finite f64.
+fn from_f64(x: f64) -> Radical {
+    Radical::from_rational(BigRational::from_float(x).expect("a finite coefficient"))
+}
+
+/// K^f_ik = Σ_l f_l·∫ Y_i Y_k Y_l0 dω for `zh`: each B_l entry exact, the
+/// sum over l in f64 from their roundings. An entry is zero exactly when
+/// every term is (f_l = 0 or an exact zero of B_l).
+fn zh_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
+    let ZonalKernel::Zh(table) = kernel else {
+        unreachable!("only zh has no monomial")
+    };
+    let f = table.coefficients();
+    let harmonics = basis(bands);
+    let zonal: Vec<Harmonic> = (0..f.len() as u32).map(|l| Harmonic::new(l, 0)).collect();
+    let mut integrator = Integrator::new(Domain::Sphere);
+    let mut entries = Vec::new();
+    for (i, hi) in harmonics.iter().enumerate() {
+        for (k, hk) in harmonics.iter().enumerate() {
+            if hi.m != hk.m {
+                continue;
+            }
+            let mut sum = 0.0;
+            let mut any = false;
+            for (fl, yl) in f.iter().zip(&zonal) {
+                if *fl == 0.0 {
+                    continue;
+                }
+                let b = integrator.product(&[hi, yl, hk], 0);
+                if !b.is_zero() {
+                    any = true;
+                    sum += fl * b.to_f64();
+                }
+            }
+            if any {
+                entries.push(PairEntry {
+                    i,
+                    k,
+                    value: from_f64(sum),
                 });
             }
         }

@@ -20,7 +20,8 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true, value_parser = parse_bands)]
     bands: Bands,
     /// With `--bracket zonal`, the zonal function f(z) about +z: `cos`,
-    /// `cos-pow:K`, `phong:S`, `cap:C` or `cos-cap:C` (C rational: `1/2`, `0.25`).
+    /// `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C` (C rational: `1/2`,
+    /// `0.25`) or `zh:FILE` (a JSON array of zonal coefficients f_l).
     #[arg(long, allow_hyphen_values = true, value_parser = ZonalKernel::parse)]
     zonal: Option<ZonalKernel>,
     /// Output format.
