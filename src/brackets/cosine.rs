@@ -1,9 +1,9 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
-use crate::exact::{Domain, Harmonic, Integrator, Radical, basis};
+use crate::exact::{Domain, Harmonic, Integrator, Radical};
 
-use super::{PairEntry, TripleEntry, gaunt};
+use super::{PairEntry, TripleEntry, ZonalKernel, gaunt, zonal_local};
 
 /// z_l = ∫_{z≥0} Y_l0 · z dω, the zonal coefficients of the clamped cosine.
 pub fn clamped_cosine_zonal(l: u32) -> Radical {
@@ -26,24 +26,10 @@ pub fn diffuse_from_product() -> Radical {
     Radical::from_integer(2).mul(&Radical::pi_power(1))
 }
 
-/// The non-zero K_ik = ∫_{z≥0} Y_i Y_k z dω, sorted by (i, k).
+/// The non-zero K_ik = ∫_{z≥0} Y_i Y_k z dω, sorted by (i, k): the
+/// zonal matrix of the clamped cosine.
 pub fn clamped_cosine_local(bands: u32) -> Vec<PairEntry> {
-    let harmonics = basis(bands);
-    let mut integrator = Integrator::new(Domain::UPPER_HEMISPHERE);
-    let mut entries = Vec::new();
-    for (i, hi) in harmonics.iter().enumerate() {
-        for (k, hk) in harmonics.iter().enumerate() {
-            // The azimuthal integral vanishes unless m_i = m_k.
-            if hi.m != hk.m {
-                continue;
-            }
-            let value = integrator.product(&[hi, hk], 1);
-            if !value.is_zero() {
-                entries.push(PairEntry { i, k, value });
-            }
-        }
-    }
-    entries
+    zonal_local(ZonalKernel::Cos, bands)
 }
 
 /// The Eq. 10 brackets Γ_{i,j,k}·√(4π/(2l_j+1))·z_{l_j} for all i, k below

@@ -232,21 +232,27 @@ pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
     let Some((scale, power, lower)) = kernel.monomial() else {
         return zh_local(kernel, bands);
     };
-    let harmonics = basis(bands);
     let mut integrator = Integrator::new(Domain::Above(lower));
+    equal_order_pairs(bands, |hi, hk| {
+        let value = integrator.product(&[hi, hk], power);
+        (!value.is_zero()).then(|| value.mul(&scale))
+    })
+}
+
+/// The entries `entry(Y_i, Y_k)` gives for the pairs with m_i = m_k (the
+/// others vanish in the azimuthal integral), sorted by (i, k).
+fn equal_order_pairs(
+    bands: u32,
+    mut entry: impl FnMut(&Harmonic, &Harmonic) -> Option<Radical>,
+) -> Vec<PairEntry> {
+    let harmonics = basis(bands);
     let mut entries = Vec::new();
     for (i, hi) in harmonics.iter().enumerate() {
         for (k, hk) in harmonics.iter().enumerate() {
-            if hi.m != hk.m {
-                continue;
-            }
-            let value = integrator.product(&[hi, hk], power);
-            if !value.is_zero() {
-                entries.push(PairEntry {
-                    i,
-                    k,
-                    value: value.mul(&scale),
-                });
+            if hi.m == hk.m
+                && let Some(value) = entry(hi, hk)
+            {
+                entries.push(PairEntry { i, k, value });
             }
         }
     }
@@ -266,37 +272,19 @@ fn zh_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
         unreachable!("only zh has no monomial")
     };
     let f = table.coefficients();
-    let harmonics = basis(bands);
     let zonal: Vec<Harmonic> = (0..f.len() as u32).map(|l| Harmonic::new(l, 0)).collect();
     let mut integrator = Integrator::new(Domain::Sphere);
-    let mut entries = Vec::new();
-    for (i, hi) in harmonics.iter().enumerate() {
-        for (k, hk) in harmonics.iter().enumerate() {
-            if hi.m != hk.m {
-                continue;
-            }
-            let mut sum = 0.0;
-            let mut any = false;
-            for (fl, yl) in f.iter().zip(&zonal) {
-                if *fl == 0.0 {
-                    continue;
-                }
-                let b = integrator.product(&[hi, yl, hk], 0);
-                if !b.is_zero() {
-                    any = true;
-                    sum += fl * b.to_f64();
-                }
-            }
-            if any {
-                entries.push(PairEntry {
-                    i,
-                    k,
-                    value: from_f64(sum),
-                });
-            }
-        }
-    }
-    entries
+    equal_order_pairs(bands, |hi, hk| {
+        let terms: Vec<f64> = f
+            .iter()
+            .zip(&zonal)
+            .filter(|(fl, _)| **fl != 0.0)
+            .map(|(fl, yl)| (fl, integrator.product(&[hi, yl, hk], 0)))
+            .filter(|(_, b)| !b.is_zero())
+            .map(|(fl, b)| fl * b.to_f64())
+            .collect();
+        (!terms.is_empty()).then(|| from_f64(terms.iter().sum()))
+    })
 }
 
 #[cfg(test)]
@@ -369,10 +357,9 @@ mod tests {
     }
 
     #[test]
-    fn cos_is_eq11s_k_and_cos_cap_0_is_cos() {
+    fn the_same_function_written_three_ways_gives_one_matrix() {
         for bands in [1, 3, 6] {
-            let k = super::super::clamped_cosine_local(bands);
-            assert_eq!(zonal_local(ZonalKernel::Cos, bands), k);
+            let k = zonal_local(ZonalKernel::Cos, bands);
             assert_eq!(
                 zonal_local(ZonalKernel::CosCap(Cut::ZERO), bands),
                 k,
