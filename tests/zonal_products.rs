@@ -311,7 +311,7 @@ fn a_shading_through_a_visibility_cone_passes_validation() {
     for (bands, method) in [(3, Method::Eq11), (9, Method::Eq11Rot)] {
         let shading = Shading::new(Bands::of(bands), Path::Magenta, Some(method), Terms::BOTH)
             .unwrap()
-            .with_cone(Cut::new(1, 2).unwrap())
+            .with_cone(Cut::new(1, 2))
             .unwrap();
         let kernel = ZonalKernel::CosCap(Cut::new(1, 2).unwrap());
         let product = match method {
@@ -334,7 +334,7 @@ fn a_shading_through_a_visibility_cone_passes_validation() {
     }
     // Only the magenta path with Eq. 11 takes a cone.
     let prt = Shading::new(Bands::of(3), Path::Prt, None, Terms::BOTH).unwrap();
-    assert!(prt.with_cone(Cut::new(1, 2).unwrap()).is_err());
+    assert!(prt.with_cone(Cut::new(1, 2)).is_err());
 }
 
 #[test]

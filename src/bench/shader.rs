@@ -189,10 +189,7 @@ impl Calls {
             Diffuse::FromProduct => Terms::BOTH,
             Diffuse::IrradianceMap => Terms::SPECULAR,
         };
-        let mut shading = Shading::new(bands, Path::Magenta, Some(method), terms)?;
-        if let Some(cone) = cone {
-            shading = shading.with_cone(cone)?;
-        }
+        let shading = Shading::new(bands, Path::Magenta, Some(method), terms)?.with_cone(cone)?;
         let mut module = shading.module();
         module.add(cap_zh(bands.get()));
         let mut setup_lines = Vec::new();

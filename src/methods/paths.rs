@@ -225,8 +225,12 @@ impl Shading {
 
     /// The magenta path with visibility a cone of half-angle acos `cone`
     /// around the normal: T = K^f·L for f = cos⁺·[z ≥ cone] (`cos-cap`), D
-    /// from T_0 by Eq. 9 and S = ⟨T, F⟩ as for the cosine.
-    pub fn with_cone(self, cone: Cut) -> Result<Shading> {
+    /// from T_0 by Eq. 9 and S = ⟨T, F⟩ as for the cosine. No cone leaves
+    /// the shading as it is.
+    pub fn with_cone(self, cone: Option<Cut>) -> Result<Shading> {
+        let Some(cone) = cone else {
+            return Ok(self);
+        };
         let kernel = ZonalKernel::parse(&format!("cos-cap:{cone}")).map_err(Error::usage)?;
         if self.path != Path::Magenta || !has_rgb_shade(self.method) || self.method.is_none() {
             return Err(Error::usage(

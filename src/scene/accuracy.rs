@@ -12,11 +12,12 @@
 use std::f64::consts::PI;
 
 use crate::brackets::{self, ZonalKernel};
+use crate::exact::Cut;
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module, Name};
 use crate::methods::{self, normal_frame_angles_f64};
 
-use super::description::{Frame, Scene, Visibility};
+use super::description::{Frame, Scene};
 
 /// Shading points in the sample.
 const SAMPLES: usize = 48;
@@ -50,10 +51,9 @@ impl Accuracy {
 
     /// Prepares the measurement of `scene` for band counts up to `max_bands`.
     pub fn new(scene: &Scene, max_bands: u32) -> Self {
-        let (kernel, cone_cos) = match scene.visibility {
-            Visibility::Cone(cut) => (ZonalKernel::CosCap(cut), cut.to_f64()),
-            _ => (ZonalKernel::Cos, 0.0),
-        };
+        let cone = scene.visibility.cone();
+        let kernel = cone.map_or(ZonalKernel::Cos, ZonalKernel::CosCap);
+        let cone_cos = cone.map_or(0.0, Cut::to_f64);
         let albedo = scene.lambert.as_ref().map_or([0.0; 3], |l| l.albedo);
         let specular = scene.phong.as_ref().map_or([0.0; 3], |p| p.specular);
         let env_bands = scene.environment.len().isqrt() as u32;

@@ -238,10 +238,12 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
         bands,
         bands_reason,
         measured_by,
-        reference_visibility: match scene.visibility {
-            Visibility::Cone(cut) => format!("visibility the cone n·ω > {cut}"),
-            _ => "visibility taken as 1".to_string(),
-        },
+        reference_visibility: scene
+            .visibility
+            .cone()
+            .map_or("visibility taken as 1".to_string(), |cut| {
+                format!("visibility the cone n·ω > {cut}")
+            }),
         expected_rmse,
     })
 }

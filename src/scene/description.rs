@@ -95,6 +95,16 @@ pub enum Visibility {
     Cone(Cut),
 }
 
+impl Visibility {
+    /// C of the cone, if visibility is one.
+    pub fn cone(self) -> Option<Cut> {
+        match self {
+            Visibility::Cone(cut) => Some(cut),
+            _ => None,
+        }
+    }
+}
+
 /// C of a visibility cone, exact: a number by its shortest decimal, or a
 /// string read as `cos-cap:C` is.
 fn cone_cos<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Cut, D::Error> {

@@ -5,7 +5,7 @@
 use crate::bench::{self, Light, Material};
 use crate::error::{Error, Result};
 
-use super::description::{Frame, Scene, Visibility};
+use super::description::{Frame, Scene};
 
 /// How far from the origin [`bench_scene`] puts a described light.
 pub const LIGHT_DISTANCE: f64 = 20.0;
@@ -68,12 +68,8 @@ pub fn bench_scene(scene: &Scene) -> Result<bench::Scene> {
             colour: l.radiance.map(|c| c as f32),
         })
         .collect();
-    let cone = match scene.visibility {
-        Visibility::Cone(cut) => Some(cut),
-        _ => None,
-    };
     Ok(bench::Scene {
-        cone,
+        cone: scene.visibility.cone(),
         ..bench::Scene::built_in_geometry(name, lights, materials)
     })
 }

@@ -73,16 +73,14 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
         let ops = set.ops_per_pixel();
         (Contents::Lights(set), Some(ops))
     } else {
-        let mut shading = Shading::new(
+        let shading = Shading::new(
             decision.bands,
             decision.path,
             decision.method,
             decision.terms,
         )
+        .and_then(|shading| shading.with_cone(scene.visibility.cone()))
         .map_err(in_scene)?;
-        if let Visibility::Cone(cone) = scene.visibility {
-            shading = shading.with_cone(cone).map_err(in_scene)?;
-        }
         (Contents::Path(shading), None)
     };
     let request = Request {
