@@ -79,7 +79,7 @@ fn compute(bands: u32) -> Vec<TripleEntry> {
 
 /// Parity (Y_lm(−ω) = (−1)^l Y_lm(ω)), the triangle rule of l, and the
 /// azimuthal rule |m_c| = |m_a| ± |m_b|.
-fn selection_rules_allow(a: &Harmonic, b: &Harmonic, c: &Harmonic) -> bool {
+pub(super) fn selection_rules_allow(a: &Harmonic, b: &Harmonic, c: &Harmonic) -> bool {
     let (la, lb, lc) = (a.l, b.l, c.l);
     let (ma, mb, mc) = (a.m.unsigned_abs(), b.m.unsigned_abs(), c.m.unsigned_abs());
     (la + lb + lc) % 2 == 0

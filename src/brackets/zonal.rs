@@ -11,6 +11,7 @@ use num_rational::BigRational;
 use crate::exact::{Cut, Domain, Harmonic, Integrator, Radical, basis};
 
 use super::PairEntry;
+use super::gaunt::selection_rules_allow;
 
 /// Largest exponent of `cos-pow` and `phong`: the exact integrals stay
 /// quick, and f32 holds (S+1)/(2π) and its products.
@@ -278,7 +279,7 @@ fn zh_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
         let terms: Vec<f64> = f
             .iter()
             .zip(&zonal)
-            .filter(|(fl, _)| **fl != 0.0)
+            .filter(|(fl, yl)| **fl != 0.0 && selection_rules_allow(hi, yl, hk))
             .map(|(fl, yl)| (fl, integrator.product(&[hi, yl, hk], 0)))
             .filter(|(_, b)| !b.is_zero())
             .map(|(fl, b)| fl * b.to_f64())
