@@ -210,8 +210,12 @@ impl Builder {
 
     /// Generates every language from one module.
     pub fn generate(&self) -> Result<Generated> {
-        let request = self.request()?;
-        let outputs = generate::generate_each(&request, &self.languages)?;
+        self.generate_request(&self.request()?)
+    }
+
+    /// `request`, this builder's, in every language.
+    fn generate_request(&self, request: &Request) -> Result<Generated> {
+        let outputs = generate::generate_each(request, &self.languages)?;
         let stem = self.path.map_or("sh", Path::name);
         let files = self
             .languages
@@ -226,25 +230,33 @@ impl Builder {
         Ok(Generated { files })
     }
 
-    /// Generates every builder of `builders`, largest band count first so
-    /// that the longest work starts at once, as one set of files; the first
-    /// failure in the order given.
+    /// Generates every builder of `builders` as one set of files: every
+    /// request is checked before any work starts, then the largest band
+    /// count goes first, so that the longest work starts at once. The first
+    /// failure is reported in the order given.
     pub fn generate_all(builders: &[Builder]) -> Result<Generated> {
+        let several = builders.len() > 1;
+        let in_context = |builder: &Builder, e: Error| {
+            if several {
+                e.context(format!("{} bands", builder.bands))
+            } else {
+                e
+            }
+        };
+        let requests = builders
+            .iter()
+            .map(|b| b.request().map_err(|e| in_context(b, e)))
+            .collect::<Result<Vec<_>>>()?;
         let mut order: Vec<usize> = (0..builders.len()).collect();
         order.sort_by_key(|&i| std::cmp::Reverse(builders[i].bands));
         let mut results: Vec<(usize, Result<Generated>)> = order
             .into_par_iter()
-            .map(|i| (i, builders[i].generate()))
+            .map(|i| (i, builders[i].generate_request(&requests[i])))
             .collect();
         results.sort_by_key(|(i, _)| *i);
-        let several = builders.len() > 1;
         let mut files = Vec::new();
         for ((_, result), builder) in results.into_iter().zip(builders) {
-            match result {
-                Ok(generated) => files.extend(generated.files),
-                Err(e) if several => return Err(e.context(format!("{} bands", builder.bands))),
-                Err(e) => return Err(e),
-            }
+            files.extend(result.map_err(|e| in_context(builder, e))?.files);
         }
         Ok(Generated { files })
     }
