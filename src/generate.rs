@@ -39,6 +39,7 @@ pub struct Request {
 /// RGB form (`<name>_rgb`, one vec3 per coefficient). A function with one
 /// form only, such as eval or the light-list functions, is always kept.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Channels {
     /// Both forms.
     #[default]
@@ -52,8 +53,6 @@ pub enum Channels {
 }
 
 impl Channels {
-    pub const ALL: [Channels; 3] = [Channels::Both, Channels::Scalar, Channels::Rgb];
-
     /// The `--channels` name.
     pub fn name(self) -> &'static str {
         match self {

@@ -35,13 +35,6 @@ fn parse_languages(text: &str) -> Result<Languages, String> {
     Ok(Languages(langs))
 }
 
-fn parse_channels(text: &str) -> Result<Channels, String> {
-    Channels::ALL
-        .into_iter()
-        .find(|channels| channels.name() == text)
-        .ok_or_else(|| format!("unknown channels '{text}': expected both, scalar, rgb"))
-}
-
 /// Parses `--terms`: a comma list of `diffuse` and `specular`.
 fn parse_terms(text: &str) -> Result<Terms, String> {
     let mut terms = Terms {
@@ -115,7 +108,7 @@ pub struct Args {
     /// The forms of the functions that come in two: `scalar` (one channel at
     /// a time, as Unity and Unreal hold SH), `rgb` (the `_rgb` forms, one
     /// vec3 per coefficient) or `both`.
-    #[arg(long, default_value = "both", value_parser = parse_channels)]
+    #[arg(long, value_enum, default_value_t = Channels::Both)]
     channels: Channels,
 }
 

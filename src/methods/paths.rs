@@ -232,7 +232,9 @@ impl Shading {
             return Ok(self);
         };
         let kernel = ZonalKernel::parse(&format!("cos-cap:{cone}")).map_err(Error::usage)?;
-        if self.path != Path::Magenta || !has_rgb_shade(self.method) || self.method.is_none() {
+        if self.path != Path::Magenta
+            || !matches!(self.method, Some(Method::Eq11 | Method::Eq11Rot))
+        {
             return Err(Error::usage(
                 "a visibility cone is for the magenta path with eq11 or eq11-rot",
             ));
