@@ -354,12 +354,7 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
         .shaded()
         .into_iter()
         .map(|(series, bands)| {
-            let kernel = Kernel::Shading {
-                series,
-                bands,
-                cone: scene.cone,
-            };
-            let image = renderer.image(&scene, &kernel)?;
+            let image = renderer.image(&scene, &Kernel::Shading { series, bands })?;
             Ok(SeriesError {
                 series,
                 bands,
@@ -421,11 +416,7 @@ pub fn run(options: &Options) -> Result<Results> {
     let mut rows = Vec::with_capacity(shaded.len());
     for &(series, bands) in &shaded {
         progress.step(&format!("{} at {bands} bands", series.name()));
-        let kernel = Kernel::Shading {
-            series,
-            bands,
-            cone: scene.cone,
-        };
+        let kernel = Kernel::Shading { series, bands };
         let (image, times, ops) = renderer.timed(&scene, &kernel)?;
         let stem = format!("{}-{bands}", series.name());
         files.push((format!("{stem}.png"), image.to_png()?));
@@ -563,7 +554,7 @@ impl<'a> Renderer<'a> {
     /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
     /// One untimed render of `kernel`.
     fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
-        let shader = kernel.shader()?;
+        let shader = kernel.shader(scene.cone)?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 1)?;
         Ok(image)
     }
@@ -573,7 +564,7 @@ impl<'a> Renderer<'a> {
         scene: &Scene,
         kernel: &Kernel,
     ) -> Result<(Image, Vec<f64>, Option<shader::Ops>)> {
-        let shader = kernel.shader()?;
+        let shader = kernel.shader(scene.cone)?;
         let (image, times) = self.dispatch(scene, &shader.wgsl, 0, WARM_UP_RUNS + TIMED_RUNS)?;
         Ok((image, times[WARM_UP_RUNS as usize..].to_vec(), shader.ops))
     }
@@ -594,7 +585,7 @@ impl<'a> Renderer<'a> {
         {
             return Ok((image, name));
         }
-        let shader = Kernel::Reference.shader()?;
+        let shader = Kernel::Reference.shader(scene.cone)?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, seed, 1)?;
         write_output(&path, &image.to_bytes())?;
         Ok((image, name))
@@ -624,7 +615,6 @@ impl<'a> Renderer<'a> {
             let kernel = Kernel::Shading {
                 series,
                 bands: PAPER_BANDS,
-                cone: scene.cone,
             };
             let image = self.image(&scene, &kernel)?;
             files.push((name.to_string(), image.to_png()?));

@@ -27,12 +27,8 @@ pub(super) enum Kernel {
     Baseline,
     /// The stratified Monte Carlo reference.
     Reference,
-    /// One series at a band count, with the scene's visibility cone.
-    Shading {
-        series: Series,
-        bands: Bands,
-        cone: Option<Cut>,
-    },
+    /// One series at a band count.
+    Shading { series: Series, bands: Bands },
 }
 
 #[derive(Template)]
@@ -69,7 +65,9 @@ pub(super) struct Ops {
 }
 
 impl Kernel {
-    pub(super) fn shader(&self) -> Result<Shader> {
+    /// The kernel's WGSL, shading through the visibility cone `cone` of the
+    /// scene it renders.
+    pub(super) fn shader(&self, cone: Option<Cut>) -> Result<Shader> {
         let mut template = BenchTemplate {
             functions: String::new(),
             shading: None,
@@ -79,11 +77,7 @@ impl Kernel {
         match *self {
             Kernel::Baseline => {}
             Kernel::Reference => template.reference = true,
-            Kernel::Shading {
-                series,
-                bands,
-                cone,
-            } => {
+            Kernel::Shading { series, bands } => {
                 let calls = Calls::of(series, bands, cone)?;
                 let mut counts = Vec::new();
                 for (prefix, module) in &calls.modules {

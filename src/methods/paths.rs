@@ -314,7 +314,9 @@ impl Shading {
         }
         if kernel != ZonalKernel::Cos {
             module.add(mul_zonal(kernel, bands));
-            module.add(mul_zonal_world(kernel, bands));
+            if method == Some(Method::Eq11Rot) {
+                module.add(mul_zonal_world(kernel, bands));
+            }
         }
         if method == Some(Method::Eq11Rot) {
             module.add_native(normal_frame_angles());
