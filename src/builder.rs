@@ -11,8 +11,8 @@ use crate::brackets::ZonalKernel;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::generate::{self, Channels, Contents, Request};
-use crate::methods::Method;
 use crate::methods::paths::{Path, Shading, Terms};
+use crate::methods::{Method, TripleProduct};
 
 /// What to generate at one band count, and in which languages.
 ///
@@ -58,6 +58,7 @@ pub struct Builder {
     import_path: Option<String>,
     kernel: Option<String>,
     fuse_fma: bool,
+    triple: Option<TripleProduct>,
     command_line: Option<String>,
 }
 
@@ -77,6 +78,7 @@ impl Builder {
             import_path: None,
             kernel: None,
             fuse_fma: false,
+            triple: None,
             command_line: None,
         }
     }
@@ -152,6 +154,13 @@ impl Builder {
         self
     }
 
+    /// The algorithm of the triple product (default: the band count's
+    /// [`TripleProduct::default_for`]), for eq5 and the paths that take it.
+    pub fn triple(mut self, triple: TripleProduct) -> Builder {
+        self.triple = Some(triple);
+        self
+    }
+
     /// The command recorded in each file's header; by default the
     /// `shgen emit` command that writes the same files.
     pub fn command_line(mut self, command_line: &str) -> Builder {
@@ -193,6 +202,12 @@ impl Builder {
         if self.languages.is_empty() {
             return Err(Error::usage("no language to generate"));
         }
+        if let (Some(triple), false) = (self.triple, contents.has_triple()) {
+            return Err(Error::usage(format!(
+                "--triple {} needs the triple product: method eq5, or a path that takes it (prt, cos-light, general)",
+                triple.name()
+            )));
+        }
         Ok(Request {
             contents,
             prefix: self.prefix.clone(),
@@ -200,6 +215,7 @@ impl Builder {
             include: self.include,
             kernel: self.kernel.clone(),
             fuse_fma: self.fuse_fma,
+            triple: self.triple,
             channels: self.channels,
             command_line: self
                 .command_line
@@ -297,6 +313,9 @@ impl Builder {
         }
         if self.fuse_fma {
             words.push("--fma".to_string());
+        }
+        if let Some(triple) = self.triple {
+            words.push(format!("--triple {}", triple.name()));
         }
         words.join(" ")
     }

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::ir::{FunctionId, Module, Name};
 use crate::methods::lights::LightSet;
 use crate::methods::paths::{Path, Shading, Terms};
-use crate::methods::{self, Method};
+use crate::methods::{self, Method, TripleProduct};
 use crate::passes;
 
 /// What to generate: one module, checked once where the request is made
@@ -29,6 +29,9 @@ pub struct Request {
     /// kernel of `shade`.
     pub kernel: Option<String>,
     pub fuse_fma: bool,
+    /// The algorithm of the triple product; `None` takes each band count's
+    /// default ([`TripleProduct::default_for`]).
+    pub triple: Option<TripleProduct>,
     /// Which forms of the functions that have an RGB form to keep.
     pub channels: Channels,
     /// Recorded in the header.
@@ -126,6 +129,15 @@ impl Contents {
         Ok(contents)
     }
 
+    /// Whether the module holds the triple product.
+    pub fn has_triple(&self) -> bool {
+        match self {
+            Contents::Library { methods, .. } => methods.contains(&Method::Eq5),
+            Contents::Path(shading) => shading.has_triple(),
+            Contents::Lights(_) => false,
+        }
+    }
+
     pub fn bands(&self) -> Bands {
         match self {
             Contents::Library { bands, .. } => *bands,
@@ -145,6 +157,7 @@ impl Request {
             include: false,
             kernel: None,
             fuse_fma: false,
+            triple: None,
             channels: Channels::Both,
             command_line: String::new(),
         }
@@ -199,7 +212,7 @@ pub fn module(request: &Request) -> Module {
 /// The module of `request` straight from the exact brackets: what each
 /// function means, before any pass.
 pub fn unoptimised(request: &Request) -> Module {
-    match &request.contents {
+    let mut module = match &request.contents {
         Contents::Path(shading) => shading.module(),
         Contents::Lights(set) => set.module(),
         Contents::Library {
@@ -207,7 +220,11 @@ pub fn unoptimised(request: &Request) -> Module {
             methods,
             zonal,
         } => methods::library_with_zonal(bands.get(), methods, zonal),
+    };
+    if let Some(triple) = request.triple {
+        module.replace(triple.build(request.bands().get()));
     }
+    module
 }
 
 /// `module`, built for `request`, through the passes and the split that

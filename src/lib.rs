@@ -34,5 +34,5 @@ pub use backends::{Lang, Output};
 pub use builder::{Builder, Generated, GeneratedFile};
 pub use error::{Error, ErrorKind, Result};
 pub use generate::Channels;
-pub use methods::Method;
 pub use methods::paths::{Path, Terms};
+pub use methods::{Method, TripleProduct};

@@ -88,6 +88,23 @@ fn table_1_ordering_and_a_converged_reference() {
         }
     }
 
+    // Eq. 5 runs on the default triple product; the ratio also counts it by each other.
+    let ratio = &results["ratio"];
+    assert_eq!(ratio["triple"], "rings", "{ratio}");
+    let by_triple: Vec<(&str, f64)> = ratio["ops_by_triple"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|pair| (pair[0].as_str().unwrap(), pair[1].as_f64().unwrap()))
+        .collect();
+    assert_eq!(by_triple.len(), 3, "{ratio}");
+    let of = |name: &str| by_triple.iter().find(|(t, _)| *t == name).unwrap().1;
+    assert_eq!(of("rings"), ratio["ops"].as_f64().unwrap());
+    assert!(
+        of("gaunt") > of("factored") && of("factored") > of("rings"),
+        "{by_triple:?}"
+    );
+
     // The irradiance map removes the ringing of 3-band diffuse (Fig. 5).
     let ringing = &results["ringing"];
     assert!(
@@ -112,6 +129,40 @@ fn table_1_ordering_and_a_converged_reference() {
     }
     let svg = std::fs::read_to_string(out.path().join("speed_vs_error.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("eq10-l3"));
+}
+
+#[test]
+fn the_triple_product_changes_eq5s_cost_and_not_its_image() {
+    let rows = |triple: Option<&str>| {
+        let out = tempfile::tempdir().unwrap();
+        let mut args = vec!["--bands", "3,5", "--methods", "eq5"];
+        args.extend(triple.map(|t| ["--triple", t]).into_iter().flatten());
+        let results = bench(out.path(), &args);
+        [3, 5].map(|n| {
+            let row = results["rows"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|r| r["bands"] == n)
+                .unwrap()
+                .clone();
+            (
+                row["rmse_x100"].as_f64().unwrap(),
+                row["ops"]["mul"].as_u64().unwrap(),
+            )
+        })
+    };
+    let (default, gaunt) = (rows(None), rows(Some("gaunt")));
+    for ((rmse, mul), (gaunt_rmse, gaunt_mul)) in default.into_iter().zip(gaunt) {
+        assert!(
+            (rmse - gaunt_rmse).abs() < 1e-4 * gaunt_rmse,
+            "{rmse} against {gaunt_rmse}"
+        );
+        assert!(
+            mul < gaunt_mul,
+            "{mul} multiplies against Gaunt's {gaunt_mul}"
+        );
+    }
 }
 
 #[test]

@@ -4,7 +4,7 @@
 mod common;
 
 use common::binary::shgen;
-use shgen::{Builder, Channels, ErrorKind, Lang, Method, Path, Terms};
+use shgen::{Builder, Channels, ErrorKind, Lang, Method, Path, Terms, TripleProduct};
 
 /// `text`'s header command, and `text` without that line.
 fn split_command(text: &str) -> (String, String) {
@@ -81,6 +81,21 @@ fn a_path_builder_writes_what_its_command_writes() {
 }
 
 #[test]
+fn a_triple_product_builder_writes_what_its_command_writes() {
+    let builder = Builder::new(4)
+        .path(Path::General)
+        .triple(TripleProduct::Rings)
+        .fma(true);
+    let generated = builder.clone().generate().unwrap();
+    let wgsl = std::str::from_utf8(generated.files[0].output.as_bytes()).unwrap();
+    assert!(
+        wgsl.contains("ring by ring in z"),
+        "the rings product's doc comment"
+    );
+    assert_the_recorded_command_writes_the_same(builder, &["general4.wgsl"]);
+}
+
+#[test]
 fn write_to_writes_every_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("nested/out");
@@ -115,6 +130,10 @@ fn a_builder_refuses_what_the_command_line_refuses() {
             "takes one method",
         ),
         (Builder::new(3).languages(&[]), "no language"),
+        (
+            Builder::new(3).triple(TripleProduct::Gaunt),
+            "needs the triple product",
+        ),
         (Builder::new(3).kernel("nope"), "no kernel named `nope`"),
         (
             Builder::new(3).languages(&[Lang::Glsl]),

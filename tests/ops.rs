@@ -3,7 +3,9 @@
 
 mod common;
 
+use common::tools::spirv_opt;
 use shgen::bands::Bands;
+use shgen::ir::Name;
 use shgen::methods::{Method, normal_frame_angles};
 use shgen::report::ops::{self, OpsRow, naga_counts};
 
@@ -32,20 +34,22 @@ fn naga_counts_calls_once_per_call() {
 
 #[test]
 fn ir_and_naga_agree_for_every_method_and_band_count() {
-    for fuse_fma in [false, true] {
-        // `count` fails on any function whose IR and naga counts differ.
-        let rows = ops::count(&Method::ALL, &BANDS.map(Bands::of), fuse_fma).unwrap();
-        assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
-        for r in &rows {
-            assert_eq!(r.total, r.mul + r.add + r.fma);
-            if !fuse_fma {
-                assert_eq!(r.fma, 0, "{r:?}");
-            }
-        }
-        if fuse_fma {
-            assert!(rows.iter().any(|r| r.fma > 0), "no fma fused at all");
-        }
+    // `count` fails on any function whose IR and naga counts differ, as
+    // generated and fused.
+    let rows = ops::count(&Method::ALL, &BANDS.map(Bands::of), false).unwrap();
+    assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
+    for r in &rows {
+        assert_eq!(r.total, r.mul + r.add + r.fma + r.div);
+        assert_eq!(r.fma, 0, "{r:?}");
+        assert!(r.fused <= r.total, "{r:?}");
     }
+    assert!(
+        rows.iter().any(|r| r.fused < r.total),
+        "no fma fused at all"
+    );
+    let fused = ops::count(&[Method::Eq11], &[Bands::of(9)], true).unwrap();
+    assert_eq!(fused[0].fused, fused[0].total, "{:?}", fused[0]);
+    assert!(fused[0].fma > 0, "{:?}", fused[0]);
 }
 
 #[test]
@@ -87,7 +91,9 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
     );
     let rows: Vec<serde_json::Map<String, serde_json::Value>> =
         serde_json::from_slice(&output.stdout).unwrap();
-    let keys = ["method", "bands", "mul", "add", "fma", "total"];
+    let keys = [
+        "method", "bands", "mul", "add", "fma", "div", "total", "fused",
+    ];
     for r in &rows {
         let mut got: Vec<&str> = r.keys().map(String::as_str).collect();
         let mut want = keys.to_vec();
@@ -97,8 +103,9 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
         let number = |key: &str| r[key].as_u64().unwrap();
         assert_eq!(
             number("total"),
-            number("mul") + number("add") + number("fma")
+            number("mul") + number("add") + number("fma") + number("div")
         );
+        assert!(number("fused") <= number("total"), "{r:?}");
     }
     for method in Method::ALL {
         for n in BANDS {
@@ -143,4 +150,92 @@ fn band_lists_and_exclusive_ranges_select_those_band_counts() {
         .map(|l| l.split(',').nth(1).unwrap())
         .collect();
     assert_eq!(bands, ["2", "3", "7"]);
+}
+
+/// The float arithmetic instructions of a SPIR-V binary: OpFAdd, OpFSub,
+/// OpFMul, OpFDiv and GLSL.std.450 Fma (negations are source modifiers).
+fn float_instructions(spirv: &[u8]) -> u64 {
+    const EXT_INST: u32 = 12;
+    const GLSL_FMA: u32 = 50;
+    let words: Vec<u32> = spirv
+        .chunks_exact(4)
+        .map(|b| u32::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    let mut count = 0;
+    let mut at = 5; // after the header
+    while at < words.len() {
+        let (length, opcode) = ((words[at] >> 16) as usize, words[at] & 0xffff);
+        match opcode {
+            129 | 131 | 133 | 136 => count += 1,
+            EXT_INST if words[at + 4] == GLSL_FMA => count += 1,
+            _ => {}
+        }
+        at += length.max(1);
+    }
+    count
+}
+
+/// The SPIR-V of `builder`'s one kernel, fused, after `spirv-opt -O`.
+fn optimised_kernel(builder: shgen::Builder, function: Name) -> Vec<u8> {
+    let kernel = shgen::emit::kernel_name(shgen::emit::DEFAULT_PREFIX, function.into());
+    let generated = builder
+        .languages(&[shgen::Lang::Spirv])
+        .kernel(&kernel)
+        .fma(true)
+        .generate()
+        .unwrap();
+    spirv_opt(generated.files[0].output.as_bytes()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn fused_counts_are_what_spirv_opt_leaves_for_every_method() {
+    let bands = [3, 5, 7, 9].map(Bands::of);
+    let rows = ops::count(&Method::ALL, &bands, false).unwrap();
+    let angles = normal_frame_angles().ops.total();
+    // (what, shgen's fused count, the builder of its kernel, the function)
+    let mut jobs: Vec<(String, u64, shgen::Builder, Name)> = Vec::new();
+    for r in &rows {
+        // The kernel takes the angles; the row adds normal_frame_angles.
+        let own = r.fused
+            - if r.method == Method::Eq11Rot {
+                angles
+            } else {
+                0
+            };
+        let builder = shgen::Builder::new(r.bands).methods(&[r.method]);
+        jobs.push((
+            format!("{} at {}", r.method.name(), r.bands),
+            own,
+            builder,
+            r.method.function(),
+        ));
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..2 {
+            scope.spawn(|| {
+                while let Some((what, ours, builder, function)) =
+                    jobs.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+                {
+                    let theirs = float_instructions(&optimised_kernel(builder.clone(), *function));
+                    results.lock().unwrap().push((what.clone(), *ours, theirs));
+                }
+            });
+        }
+    });
+    let results = results.into_inner().unwrap();
+    assert_eq!(results.len(), jobs.len());
+    for (what, ours, theirs) in &results {
+        let gap = ours.abs_diff(*theirs) as f64 / *theirs as f64;
+        assert!(
+            gap <= 0.02,
+            "{what}: shgen counts {ours} fused instructions, spirv-opt -O leaves {theirs}"
+        );
+    }
+    let eq5 = results
+        .iter()
+        .find(|(what, ..)| what == "eq5 at 9")
+        .unwrap();
+    assert!(eq5.1 <= 13_576, "eq5 at 9 bands: {eq5:?}");
 }

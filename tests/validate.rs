@@ -19,24 +19,30 @@ use shgen::ir::{
     FunctionBuilder, Interpreter, Module, Name, Native, Op, OpCount, Operand, Param, Role, Ty,
 };
 use shgen::methods::paths::{Path, Shading, Terms};
-use shgen::methods::{Method, library};
+use shgen::methods::{Method, TripleProduct, library};
 use shgen::passes::{Options, optimize_module};
 use shgen::validate::{FunctionReport, Subject, open_devices, validate};
 
 /// Devices for the whole test binary; validations take turns on them so
 /// that their timings are their own.
 static GPUS: LazyLock<Mutex<Vec<Gpu>>> = LazyLock::new(|| {
-    set_runtime_dir();
+    set_environment();
     Mutex::new(open_devices(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
 });
 
 /// The Vulkan loader warns without XDG_RUNTIME_DIR; scripts/test sets it.
-fn set_runtime_dir() {
+/// lavapipe compiles without LLVM's passes, as `shgen validate` has it
+/// (the results are the same: `llvm_optimisation_on_lavapipe_changes_no_result`).
+fn set_environment() {
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         let dir = std::env::temp_dir().join("shgen-xdg");
         std::fs::create_dir_all(&dir).expect("temporary directory");
         // SAFETY: set once, before any thread of this binary reads the environment.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+    if std::env::var_os("GALLIVM_PERF").is_none() {
+        // SAFETY: as above, before the first device reads it.
+        unsafe { std::env::set_var("GALLIVM_PERF", "nopt") };
     }
 }
 
@@ -460,5 +466,31 @@ fn zonal_helpers_pass_from_tiny_caps_to_hemispheres() {
         // α = 10⁻³: 1 − cos α ≈ 5e-7 is what a small light rests on.
         let cap = report(&reports, Name::CapZh);
         assert!(cap.records > 6, "{cap:#?}");
+    }
+}
+
+#[test]
+fn every_triple_product_passes_against_gaunt_and_the_default_stays_within_four_times_its_error() {
+    for bands in [3, 9] {
+        let worst = |algorithm: TripleProduct| {
+            let reports = run(&Subject::triple(Bands::of(bands), algorithm));
+            let r = report(&reports, Name::Triple);
+            assert!(r.pass, "{} at {bands} bands: {r:#?}", algorithm.name());
+            assert!(r.non_finite_records > 0);
+            r.max_scaled
+        };
+        let errors: Vec<(TripleProduct, f64)> = TripleProduct::ALL.map(|a| (a, worst(a))).to_vec();
+        let gaunt = errors[0].1;
+        assert_eq!(errors[0].0, TripleProduct::Gaunt);
+        for (algorithm, error) in errors {
+            eprintln!(
+                "{bands} bands: {} worst scaled error {error:.3e} ({:.2}× Gaunt's)",
+                algorithm.name(),
+                error / gaunt
+            );
+            if algorithm == TripleProduct::default_for(bands) {
+                assert!(error <= 4.0 * gaunt, "{} at {bands}", algorithm.name());
+            }
+        }
     }
 }

@@ -263,7 +263,7 @@ fn ops_counts_each_product_beside_eq11_and_the_triple_product() {
         assert_eq!(total("cos", n), total("mul_cos (eq11)", n), "{n} bands");
         for spec in SPECS {
             // A constant sparse matrix: far below the triple product.
-            let margin = if n == 9 { 30 } else { 5 };
+            let margin = if n == 9 { 15 } else { 5 };
             assert!(
                 total(spec, n) * margin < total("triple (eq5)", n),
                 "{spec} at {n}"

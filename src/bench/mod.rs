@@ -21,7 +21,7 @@ use crate::bands::Bands;
 use crate::error::{Error, Result};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use crate::ir::OpCount;
-use crate::methods::Method;
+use crate::methods::{Method, TripleProduct};
 use crate::output::{write_output, write_outputs};
 use crate::report::BandError;
 
@@ -167,6 +167,9 @@ pub struct Options {
     pub progress: bool,
     /// The scene to render; [`Scene::standard`] when absent.
     pub scene: Option<Scene>,
+    /// The triple product of the eq5 series (and irrmap's); each band
+    /// count's default when absent.
+    pub triple: Option<TripleProduct>,
 }
 
 /// The default image: small enough for the whole default run to take well
@@ -191,6 +194,7 @@ impl Default for Options {
             check_seed: None,
             progress: false,
             scene: None,
+            triple: None,
         }
     }
 }
@@ -246,9 +250,13 @@ pub struct Row {
 #[derive(Clone, Debug, Serialize)]
 pub struct Ratio {
     pub bands: Bands,
+    /// The triple product of the timed eq5 series.
+    pub triple: TripleProduct,
     pub time: f64,
     pub shading_time: f64,
     pub ops: f64,
+    /// The operations ratio with each triple product, the timed one included.
+    pub ops_by_triple: Vec<(TripleProduct, f64)>,
     pub paper_time: f64,
 }
 
@@ -455,7 +463,7 @@ pub fn run(options: &Options) -> Result<Results> {
     };
     progress.finish();
 
-    let ratio = eq5_over_eq11(&rows);
+    let ratio = eq5_over_eq11(&rows, options.triple);
     let results = Results {
         adapter: gpu.adapter_name(),
         timing_source: if gpu.has_timestamps() {
@@ -488,18 +496,25 @@ pub fn run(options: &Options) -> Result<Results> {
     Ok(results)
 }
 
-fn eq5_over_eq11(rows: &[Row]) -> Option<Ratio> {
+fn eq5_over_eq11(rows: &[Row], triple: Option<TripleProduct>) -> Option<Ratio> {
     let find = |method: Method| {
         rows.iter().find(|r| {
             r.method == Some(method) && r.diffuse == Diffuse::FromProduct && r.bands == PAPER_BANDS
         })
     };
     let (eq5, eq11) = (find(Method::Eq5)?, find(Method::Eq11)?);
+    let eq11_ops = eq11.ops.total() as f64;
+    let ops_by_triple = TripleProduct::ALL
+        .into_iter()
+        .map(|t| (t, shader::eq5_ops(PAPER_BANDS, t).total() as f64 / eq11_ops))
+        .collect();
     Some(Ratio {
         bands: PAPER_BANDS,
+        triple: triple.unwrap_or(TripleProduct::default_for(PAPER_BANDS.get())),
         time: eq5.timing.median_ms / eq11.timing.median_ms,
         shading_time: eq5.shading_ms / eq11.shading_ms,
-        ops: eq5.ops.total() as f64 / eq11.ops.total() as f64,
+        ops: eq5.ops.total() as f64 / eq11_ops,
+        ops_by_triple,
         paper_time: PAPER_RATIO,
     })
 }
@@ -509,6 +524,7 @@ struct Renderer<'a> {
     width: u32,
     height: u32,
     out: &'a Path,
+    triple: Option<TripleProduct>,
 }
 
 impl<'a> Renderer<'a> {
@@ -518,6 +534,7 @@ impl<'a> Renderer<'a> {
             width: options.width,
             height: options.height,
             out: &options.out,
+            triple: options.triple,
         }
     }
 
@@ -554,7 +571,7 @@ impl<'a> Renderer<'a> {
     /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
     /// One untimed render of `kernel`.
     fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
-        let shader = kernel.shader(scene.cone)?;
+        let shader = kernel.shader(scene.cone, self.triple)?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 1)?;
         Ok(image)
     }
@@ -564,7 +581,7 @@ impl<'a> Renderer<'a> {
         scene: &Scene,
         kernel: &Kernel,
     ) -> Result<(Image, Vec<f64>, Option<shader::Ops>)> {
-        let shader = kernel.shader(scene.cone)?;
+        let shader = kernel.shader(scene.cone, self.triple)?;
         let (image, times) = self.dispatch(scene, &shader.wgsl, 0, WARM_UP_RUNS + TIMED_RUNS)?;
         Ok((image, times[WARM_UP_RUNS as usize..].to_vec(), shader.ops))
     }
@@ -585,7 +602,7 @@ impl<'a> Renderer<'a> {
         {
             return Ok((image, name));
         }
-        let shader = Kernel::Reference.shader(scene.cone)?;
+        let shader = Kernel::Reference.shader(scene.cone, None)?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, seed, 1)?;
         write_output(&path, &image.to_bytes())?;
         Ok((image, name))

@@ -129,10 +129,22 @@ pub fn markdown(results: &Results) -> String {
     );
     text += &table(results, |r| r.ops_per_pixel.total().to_string());
     if let Some(ratio) = &results.ratio {
+        let by_triple: Vec<String> = ratio
+            .ops_by_triple
+            .iter()
+            .map(|(t, r)| format!("{r:.1}× with {}", t.name()))
+            .collect();
         text += &format!(
-            "\nEq. 5 / Eq. 11 at {} bands: time {:.1}×, shading time (minus baseline) {:.1}×, \
-             operations {:.1}×; paper (RTX 2080, 1920×968) {:.1}× (836.34/6.09).\n",
-            ratio.bands, ratio.time, ratio.shading_time, ratio.ops, ratio.paper_time
+            "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: time {:.1}×, shading time \
+             (minus baseline) {:.1}×, operations {:.1}× ({}); paper (RTX 2080, 1920×968) {:.1}× \
+             (836.34/6.09), against a naive Eq. 5.\n",
+            ratio.bands,
+            ratio.triple.name(),
+            ratio.time,
+            ratio.shading_time,
+            ratio.ops,
+            by_triple.join(", "),
+            ratio.paper_time
         );
     }
     text += &format!(

@@ -13,7 +13,7 @@ use crate::exact::Cut;
 use crate::ir::{FunctionId, Module, Name, OpCount};
 use crate::methods::lights::lights_module;
 use crate::methods::paths::{Path, Shading, Terms};
-use crate::methods::{Method, cap_zh, normal_frame_angles, rotate_direction};
+use crate::methods::{self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction};
 use crate::passes;
 
 use super::{Diffuse, Series};
@@ -67,7 +67,12 @@ pub(super) struct Ops {
 impl Kernel {
     /// The kernel's WGSL, shading through the visibility cone `cone` of the
     /// scene it renders.
-    pub(super) fn shader(&self, cone: Option<Cut>) -> Result<Shader> {
+    /// `triple`, when given, replaces each band count's default triple product.
+    pub(super) fn shader(
+        &self,
+        cone: Option<Cut>,
+        triple: Option<TripleProduct>,
+    ) -> Result<Shader> {
         let mut template = BenchTemplate {
             functions: String::new(),
             shading: None,
@@ -78,7 +83,7 @@ impl Kernel {
             Kernel::Baseline => {}
             Kernel::Reference => template.reference = true,
             Kernel::Shading { series, bands } => {
-                let calls = Calls::of(series, bands, cone)?;
+                let calls = Calls::of(series, bands, cone, triple)?;
                 let mut counts = Vec::new();
                 for (prefix, module) in &calls.modules {
                     let optimised = passes::optimize_module(module, passes::Options::default());
@@ -94,6 +99,15 @@ impl Kernel {
             .map_err(|e| Error::internal(format!("bench template: {e}")))?;
         Ok(Shader { wgsl, ops })
     }
+}
+
+/// The operations of eq5's product, `mul_cos_eq5`, at `bands` by `triple`,
+/// as a shading kernel counts them.
+pub(super) fn eq5_ops(bands: Bands, triple: TripleProduct) -> OpCount {
+    let mut module = methods::library(bands.get(), &[Method::Eq5]);
+    module.replace(triple.build(bands.get()));
+    let optimised = passes::optimize_module(&module, passes::Options::default());
+    OpCount::of_module(&optimised)[&Name::MulCosEq5.into()]
 }
 
 /// `optimised`, split and emitted as an include under `prefix`.
@@ -125,11 +139,16 @@ struct Calls {
 }
 
 impl Calls {
-    fn of(series: Series, bands: Bands, cone: Option<Cut>) -> Result<Calls> {
+    fn of(
+        series: Series,
+        bands: Bands,
+        cone: Option<Cut>,
+        triple: Option<TripleProduct>,
+    ) -> Result<Calls> {
         match (series, cone) {
             (Series::Lights, None) => Ok(Calls::lights(bands)),
             (Series::PerChannel { method, diffuse }, _) => {
-                Calls::per_channel(method, diffuse, bands, cone)
+                Calls::per_channel(method, diffuse, bands, cone, triple)
             }
             (Series::Lights, Some(_)) => Err(Error::usage(
                 "the light list has no visibility cone; the eq11 and eq11-rot series have",
@@ -177,6 +196,7 @@ impl Calls {
         diffuse: Diffuse,
         bands: Bands,
         cone: Option<Cut>,
+        triple: Option<TripleProduct>,
     ) -> Result<Calls> {
         let local = method == Method::Eq11;
         let terms = match diffuse {
@@ -185,6 +205,9 @@ impl Calls {
         };
         let shading = Shading::new(bands, Path::Magenta, Some(method), terms)?.with_cone(cone)?;
         let mut module = shading.module();
+        if let Some(triple) = triple {
+            module.replace(triple.build(bands.get()));
+        }
         module.add(cap_zh(bands.get()));
         let mut setup_lines = Vec::new();
         let mut setup = Vec::new();

@@ -4,6 +4,7 @@
 
 mod cosine;
 mod gaunt;
+mod rings;
 mod zonal;
 
 use serde::Serialize;
@@ -15,6 +16,7 @@ pub use cosine::{
     diffuse_from_product,
 };
 pub use gaunt::gaunt;
+pub use rings::{RingRule, ring_rule};
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.

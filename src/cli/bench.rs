@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use crate::bench::{self, Options, Series};
 use crate::error::Result;
 use crate::gpu::AdapterChoice;
+use crate::methods::TripleProduct;
 
 use super::{BandList, MethodSelection, parse_band_list, write_stdout};
 
@@ -39,6 +40,10 @@ pub struct Args {
     /// A `shgen scene` file whose spherical lights and BRDF replace the built-in ones.
     #[arg(long)]
     scene: Option<PathBuf>,
+    /// The triple product of the eq5 and irrmap series (see `emit --triple`);
+    /// by default, the fewest operations at each band count.
+    #[arg(long, value_enum)]
+    triple: Option<TripleProduct>,
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
@@ -80,6 +85,7 @@ pub fn run(args: &Args) -> Result<()> {
         check_seed: args.check_seed,
         progress: std::io::stdout().is_terminal(),
         scene,
+        triple: args.triple,
     };
     let results = bench::run(&options)?;
     write_stdout(bench::markdown(&results).as_bytes())

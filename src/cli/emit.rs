@@ -9,6 +9,7 @@ use crate::builder::Builder;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::generate::Channels;
+use crate::methods::TripleProduct;
 use crate::methods::paths::{Path, Terms};
 use crate::output::write_output;
 
@@ -105,6 +106,12 @@ pub struct Args {
     /// Fuse a·b + c into fma.
     #[arg(long)]
     fma: bool,
+    /// The algorithm of the triple product (eq5, and the prt, cos-light and
+    /// general paths): `gaunt` (each Γ_ijk once), `factored` (pairs sharing
+    /// |Γ| summed first) or `rings` (exact convolution ring by ring). By
+    /// default, the fewest operations at each band count.
+    #[arg(long, value_enum)]
+    triple: Option<TripleProduct>,
     /// The forms of the functions that come in two: `scalar` (one channel at
     /// a time, as Unity and Unreal hold SH), `rgb` (the `_rgb` forms, one
     /// vec3 per coefficient) or `both`.
@@ -143,6 +150,9 @@ fn builder(args: &Args, bands: Bands, command_line: &str) -> Builder {
         .include(args.include)
         .fma(args.fma)
         .command_line(command_line);
+    if let Some(triple) = args.triple {
+        builder = builder.triple(triple);
+    }
     if let Some(path) = args.path {
         builder = builder.path(path).terms(args.terms);
     }

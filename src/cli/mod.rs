@@ -14,7 +14,7 @@ use clap::{Parser, Subcommand};
 
 use crate::bands::{Bands, MAX_BANDS};
 use crate::error::{Error, Result};
-use crate::methods::Method;
+use crate::methods::{Method, TripleProduct};
 
 /// Generates exact spherical-harmonics shading code.
 #[derive(Parser, Debug)]
@@ -82,6 +82,32 @@ impl MethodSelection {
         methods.dedup();
         methods
     }
+}
+
+/// The algorithms of `--triple`.
+#[derive(Clone, Debug)]
+pub struct TripleProducts(pub Vec<TripleProduct>);
+
+/// `all` or a comma list of algorithm names.
+pub fn parse_triple_products(text: &str) -> std::result::Result<TripleProducts, String> {
+    if text == "all" {
+        return Ok(TripleProducts(TripleProduct::ALL.to_vec()));
+    }
+    text.split(',')
+        .map(|name| {
+            TripleProduct::ALL
+                .into_iter()
+                .find(|t| t.name() == name)
+                .ok_or_else(|| {
+                    let names: Vec<&str> = TripleProduct::ALL.iter().map(|t| t.name()).collect();
+                    format!(
+                        "unknown triple product '{name}': expected all, {}",
+                        names.join(", ")
+                    )
+                })
+        })
+        .collect::<std::result::Result<_, _>>()
+        .map(TripleProducts)
 }
 
 /// Writes `bytes` to stdout. A reader that stopped early (`| head`) is no

@@ -7,10 +7,13 @@ use crate::report::ops;
 use crate::bands::Bands;
 use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
+use crate::methods;
 
 use crate::output::write_output;
 
-use super::{BandList, MethodSelection, parse_band_list, write_stdout};
+use super::{
+    BandList, MethodSelection, TripleProducts, parse_band_list, parse_triple_products, write_stdout,
+};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -18,7 +21,7 @@ enum Format {
     Table,
     /// One row per method and band count.
     Csv,
-    /// An array of {method, bands, mul, add, fma, total}.
+    /// An array of {method, bands, mul, add, fma, div, total, fused}.
     Json,
 }
 
@@ -44,17 +47,26 @@ pub struct Args {
     /// --zonal`), beside eq11 and the triple product; table, csv or json.
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse, conflicts_with = "svg")]
     zonal: Vec<ZonalKernel>,
+    /// Count the triple product instead, by these algorithms (`all`, or a
+    /// list of gaunt, factored, rings), beside Snyder's published counts.
+    #[arg(long, value_parser = parse_triple_products, conflicts_with_all = ["svg", "zonal"])]
+    triple: Option<TripleProducts>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(TripleProducts(algorithms)) = &args.triple {
+        let rows = ops::triple_count(algorithms, &args.bands.0, args.fma)?;
+        if rows.is_empty() {
+            return Err(Error::usage(format!(
+                "the triple product is generated for 1 to {} bands",
+                methods::TRIPLE_MAX_BANDS
+            )));
+        }
+        return write_products(args.format, &rows, ops::triple_table);
+    }
     if !args.zonal.is_empty() {
         let rows = ops::zonal_count(&args.zonal, &args.bands.0, args.fma)?;
-        let text = match args.format {
-            Format::Table => ops::zonal_table(&rows),
-            Format::Csv => ops::zonal_csv(&rows),
-            Format::Json => ops::zonal_json(&rows),
-        };
-        return write_stdout(text.as_bytes());
+        return write_products(args.format, &rows, ops::zonal_table);
     }
     // Every method supports one band, so this is the whole selection.
     let methods = MethodSelection::resolve(&args.method, Bands::of(1));
@@ -72,6 +84,19 @@ pub fn run(args: &Args) -> Result<()> {
         Format::Table => ops::table(&rows),
         Format::Csv => ops::csv(&rows),
         Format::Json => ops::json(&rows),
+    };
+    write_stdout(text.as_bytes())
+}
+
+fn write_products(
+    format: Format,
+    rows: &[ops::ProductRow],
+    table: fn(&[ops::ProductRow]) -> String,
+) -> Result<()> {
+    let text = match format {
+        Format::Table => table(rows),
+        Format::Csv => ops::product_csv(rows),
+        Format::Json => ops::product_json(rows),
     };
     write_stdout(text.as_bytes())
 }

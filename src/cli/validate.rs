@@ -8,11 +8,14 @@ use crate::error::{Error, Result};
 use crate::generate::Contents;
 use crate::gpu::AdapterChoice;
 use crate::ir::Name;
+use crate::methods::TRIPLE_MAX_BANDS;
 use crate::methods::paths::{Path, Shading, Terms};
 use crate::output::write_output;
 use crate::validate::{self, BandTime, FunctionReport, Report, Subject, TABLE_HEADER, table_line};
 
-use super::{BandList, MethodSelection, parse_band_list, write_stdout};
+use super::{
+    BandList, MethodSelection, TripleProducts, parse_band_list, parse_triple_products, write_stdout,
+};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -38,6 +41,11 @@ pub struct Args {
     /// Also validate the products by these zonal functions (see `emit --zonal`).
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse)]
     zonal: Vec<ZonalKernel>,
+    /// Also validate the triple product by these algorithms (`all`, or a
+    /// list of gaunt, factored, rings) against the Gaunt reference, at the
+    /// band counts up to 9.
+    #[arg(long, value_parser = parse_triple_products)]
+    triple: Option<TripleProducts>,
 }
 
 fn parse_path(text: &str) -> Result<Vec<Path>, String> {
@@ -123,6 +131,14 @@ pub fn run(args: &Args) -> Result<()> {
         for shading in paths {
             let name = format!(" [{}]", shading.path().name());
             functions.extend(run(&Subject::new(Contents::Path(shading)), &name)?);
+        }
+        let algorithms = args.triple.as_ref().map_or(&[][..], |t| t.0.as_slice());
+        for &algorithm in algorithms
+            .iter()
+            .filter(|_| bands.get() <= TRIPLE_MAX_BANDS)
+        {
+            let subject = Subject::triple(bands, algorithm);
+            functions.extend(run(&subject, &validate::triple_suffix(algorithm))?);
         }
         band_seconds.push(BandTime {
             bands,

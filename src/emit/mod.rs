@@ -290,6 +290,10 @@ fn render_function(
                 Op::Mul(a, b) => format!("{} * {}", operand(a), operand(b)),
                 Op::Div(a, b) => format!("{} / {}", operand(a), operand(b)),
                 Op::Fma(a, b, c) => format!("fma({}, {}, {})", operand(a), operand(b), operand(c)),
+                Op::Fms(a, b, c) => format!("fma({}, {}, -{})", operand(a), operand(b), operand(c)),
+                Op::Fnma(a, b, c) => {
+                    format!("fma(-{}, {}, {})", operand(a), operand(b), operand(c))
+                }
                 Op::Linear(_) => panic!("emit after lowering Linear in {}", f.id),
                 Op::Call { callee, args } => {
                     let (params, _) = module.signature(*callee).expect("callee is in the module");

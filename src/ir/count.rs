@@ -3,7 +3,7 @@ use std::ops::{Add, Mul};
 
 use serde::{Deserialize, Serialize};
 
-use super::{FunctionId, Module, Op};
+use super::{Function, FunctionId, Module, Op};
 
 /// Arithmetic operations of a function, its callees included.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -32,7 +32,7 @@ impl OpCount {
         match op {
             Op::Mul(..) => OpCount { mul: 1, ..unit },
             Op::Add(..) | Op::Sub(..) => OpCount { add: 1, ..unit },
-            Op::Fma(..) => OpCount { fma: 1, ..unit },
+            Op::Fma(..) | Op::Fms(..) | Op::Fnma(..) => OpCount { fma: 1, ..unit },
             Op::Div(..) => OpCount { div: 1, ..unit },
             Op::Linear(_) | Op::Call { .. } => unreachable!("not a single operation"),
         }
@@ -44,18 +44,24 @@ impl OpCount {
         let mut counts: HashMap<FunctionId, OpCount> =
             module.natives.iter().map(|n| (n.id, n.ops)).collect();
         for function in &module.functions {
-            let mut count = OpCount::default();
-            for op in &function.body {
-                count = count
-                    + match op {
-                        Op::Call { callee, .. } => counts[callee],
-                        Op::Linear(_) => panic!("count after lowering Linear in {}", function.id),
-                        arithmetic => OpCount::one(arithmetic),
-                    };
-            }
+            let count = OpCount::of_function(function, &counts);
             counts.insert(function.id, count);
         }
         counts
+    }
+
+    /// The count of `function` with its callees' counts from `callees`.
+    /// [`Op::Linear`] must be lowered first.
+    pub fn of_function(function: &Function, callees: &HashMap<FunctionId, OpCount>) -> OpCount {
+        function
+            .body
+            .iter()
+            .map(|op| match op {
+                Op::Call { callee, .. } => callees[callee],
+                Op::Linear(_) => panic!("count after lowering Linear in {}", function.id),
+                arithmetic => OpCount::one(arithmetic),
+            })
+            .fold(OpCount::default(), |a, b| a + b)
     }
 }
 

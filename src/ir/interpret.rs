@@ -63,6 +63,8 @@ enum Step {
     Mul(Source, Source),
     Div(Source, Source),
     Fma(Source, Source, Source),
+    Fms(Source, Source, Source),
+    Fnma(Source, Source, Source),
     Linear(Vec<(Constant, Source)>),
     Call(FunctionId, Vec<Vec<Source>>),
 }
@@ -76,6 +78,7 @@ trait Number: Copy + Default {
     fn mul(self, other: Self) -> Self;
     fn div(self, other: Self) -> Self;
     fn fma(self, b: Self, c: Self) -> Self;
+    fn neg(self) -> Self;
     fn value(self) -> f64;
     /// The outputs of a native from its f64 `outputs` on these `inputs`.
     fn native(inputs: &[Vec<Self>], outputs: Vec<f64>, roundings: u32) -> Vec<Self>;
@@ -102,6 +105,9 @@ impl Number for f64 {
     }
     fn fma(self, b: Self, c: Self) -> Self {
         self.mul_add(b, c)
+    }
+    fn neg(self) -> Self {
+        -self
     }
     fn value(self) -> f64 {
         self
@@ -147,6 +153,9 @@ impl Number for ZeroFolding {
     }
     fn fma(self, b: Self, c: Self) -> Self {
         ZeroFolding(self.product(b) + c.0)
+    }
+    fn neg(self) -> Self {
+        ZeroFolding(-self.0)
     }
     fn value(self) -> f64 {
         self.0
@@ -203,6 +212,13 @@ impl Number for Bounded {
             value: self.value / other.value,
             magnitude: self.magnitude * other.magnitude / (other.value * other.value),
             depth: self.depth + other.depth + 1,
+        }
+    }
+    /// Exact: a sign flip neither rounds nor deepens.
+    fn neg(self) -> Self {
+        Bounded {
+            value: -self.value,
+            ..self
         }
     }
     fn fma(self, b: Self, c: Self) -> Self {
@@ -267,6 +283,8 @@ impl Interpreter {
                     Op::Mul(a, b) => Step::Mul(source(a), source(b)),
                     Op::Div(a, b) => Step::Div(source(a), source(b)),
                     Op::Fma(a, b, c) => Step::Fma(source(a), source(b), source(c)),
+                    Op::Fms(a, b, c) => Step::Fms(source(a), source(b), source(c)),
+                    Op::Fnma(a, b, c) => Step::Fnma(source(a), source(b), source(c)),
                     Op::Linear(terms) => Step::Linear(
                         terms
                             .iter()
@@ -383,6 +401,8 @@ impl Interpreter {
                 Step::Mul(a, b) => scalars[id] = r(a).mul(r(b)),
                 Step::Div(a, b) => scalars[id] = r(a).div(r(b)),
                 Step::Fma(a, b, c) => scalars[id] = r(a).fma(r(b), r(c)),
+                Step::Fms(a, b, c) => scalars[id] = r(a).fma(r(b), r(c).neg()),
+                Step::Fnma(a, b, c) => scalars[id] = r(a).neg().fma(r(b), r(c)),
                 Step::Linear(terms) => {
                     scalars[id] = terms
                         .iter()

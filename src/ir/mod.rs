@@ -140,6 +140,11 @@ pub enum Op {
     Div(Operand, Operand),
     /// a·b + c.
     Fma(Operand, Operand, Operand),
+    /// a·b − c, one fused instruction: the negation is a free source
+    /// modifier (`fma(a, b, -c)`).
+    Fms(Operand, Operand, Operand),
+    /// c − a·b, one fused instruction (`fma(-a, b, c)`).
+    Fnma(Operand, Operand, Operand),
     /// Σ coefficient·operand.
     Linear(Vec<(Radical, Operand)>),
     /// Calls another function of the module; each argument lists the
@@ -154,7 +159,7 @@ impl Op {
     pub fn operands(&self) -> Vec<&Operand> {
         match self {
             Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
-            Op::Fma(a, b, c) => vec![a, b, c],
+            Op::Fma(a, b, c) | Op::Fms(a, b, c) | Op::Fnma(a, b, c) => vec![a, b, c],
             Op::Linear(terms) => terms.iter().map(|(_, x)| x).collect(),
             Op::Call { args, .. } => args.iter().flatten().collect(),
         }
@@ -168,6 +173,8 @@ impl Op {
             Op::Mul(a, b) => Op::Mul(f(a), f(b)),
             Op::Div(a, b) => Op::Div(f(a), f(b)),
             Op::Fma(a, b, c) => Op::Fma(f(a), f(b), f(c)),
+            Op::Fms(a, b, c) => Op::Fms(f(a), f(b), f(c)),
+            Op::Fnma(a, b, c) => Op::Fnma(f(a), f(b), f(c)),
             Op::Linear(terms) => Op::Linear(terms.iter().map(|(c, x)| (c.clone(), f(x))).collect()),
             Op::Call { callee, args } => Op::Call {
                 callee: *callee,
@@ -296,6 +303,13 @@ impl Module {
     pub fn add(&mut self, function: Function) {
         if self.function(function.id).is_none() {
             self.functions.push(function);
+        }
+    }
+
+    /// Puts `function` in place of the function of its id, if there is one.
+    pub fn replace(&mut self, function: Function) {
+        if let Some(slot) = self.functions.iter_mut().find(|f| f.id == function.id) {
+            *slot = function;
         }
     }
 

@@ -7,6 +7,7 @@ pub mod paths;
 mod products;
 mod rgb;
 mod rotation;
+mod triple;
 mod zonal;
 
 use serde::Serialize;
@@ -16,12 +17,13 @@ use crate::ir::{Function, Module, Name};
 
 pub use eval::{emit_eval, eval};
 pub use irradiance::{diffuse_local, irradiance, irradiance_constants};
-pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10, triple};
+pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10};
 pub use rgb::rgb_form;
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
     rotate_direction, rotate_to_world, rotate_zxzxz, signed_permutation_band, x90_band,
 };
+pub use triple::{TripleProduct, triple};
 pub use zonal::{cap_zh, phong_zh, zh_rotate};
 
 /// The most bands of what is built on the Gaunt tensor Γ (the triple

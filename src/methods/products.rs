@@ -1,5 +1,5 @@
-//! SH products: the generic triple product (Eq. 5) and the products with the
-//! clamped cosine (Eq. 5 after ZH projection, Eq. 10, Eq. 11).
+//! SH products with the clamped cosine (Eq. 5 after ZH projection, Eq. 10,
+//! Eq. 11) and by zonal functions; the triple product is in `triple`.
 
 use std::collections::BTreeMap;
 
@@ -12,18 +12,18 @@ use super::eval::emit_eval;
 /// Accumulates Σ c·p into outputs in the order terms arrive, so that only
 /// the partial sums stay live (long bodies split cheaply). Products by the
 /// same constant are shared by common-subexpression elimination.
-struct Scatter {
+pub(super) struct Scatter {
     sums: Vec<Option<Operand>>,
 }
 
 impl Scatter {
-    fn new(outputs: usize) -> Self {
+    pub(super) fn new(outputs: usize) -> Self {
         Scatter {
             sums: vec![None; outputs],
         }
     }
 
-    fn add(&mut self, f: &mut FunctionBuilder, k: usize, c: &Radical, p: &Operand) {
+    pub(super) fn add(&mut self, f: &mut FunctionBuilder, k: usize, c: &Radical, p: &Operand) {
         let scaled = if c.abs().is_one() {
             p.clone()
         } else {
@@ -38,45 +38,12 @@ impl Scatter {
         });
     }
 
-    fn finish(self) -> Vec<Operand> {
+    pub(super) fn finish(self) -> Vec<Operand> {
         self.sums
             .into_iter()
             .map(|s| s.unwrap_or(Operand::Const(Radical::zero())))
             .collect()
     }
-}
-
-/// `triple(a, b) -> array<f32, N²>`: (a ⊗ b)_k = Σ_ij Γ_ijk a_i b_j, truncated to N bands.
-pub fn triple(bands: u32) -> Function {
-    let n = coefficient_count(bands);
-    let mut f = FunctionBuilder::new(
-        Name::Triple,
-        "(a ⊗ b)_k = Σ_ij Γ_ijk a_i b_j (Eq. 5), truncated to N bands.",
-    );
-    let a = f.param("a", Role::Sh { bands });
-    let b = f.param("b", Role::Sh { bands });
-    // Γ_ijk = Γ_jik: each unordered pair {i, j} enters as a_i b_j + a_j b_i.
-    let mut pairs: BTreeMap<(usize, usize), Vec<(usize, Radical)>> = BTreeMap::new();
-    for e in brackets::gaunt(bands).iter().filter(|e| e.i <= e.j) {
-        pairs
-            .entry((e.i, e.j))
-            .or_default()
-            .push((e.k, e.value.clone()));
-    }
-    let mut scatter = Scatter::new(n);
-    for ((i, j), terms) in pairs {
-        let p = if i == j {
-            f.mul(a[i].clone(), b[i].clone())
-        } else {
-            let ab = f.mul(a[i].clone(), b[j].clone());
-            let ba = f.mul(a[j].clone(), b[i].clone());
-            f.add(ab, ba)
-        };
-        for (k, c) in &terms {
-            scatter.add(&mut f, *k, c, &p);
-        }
-    }
-    f.finish(Ty::Array(n), scatter.finish())
 }
 
 /// `mul_cos(l) -> array<f32, N²>`: T_k = Σ_i K_ik l_i (Eq. 11), with L in the normal frame (n = +z).

@@ -1,15 +1,24 @@
-//! Inlining: every call to a function of the module replaced by the
-//! callee's body, so that CSE sees across what were separate calls (the
-//! RGB forms compute their channel-independent work once this way).
-//! Calls to natives stay.
+//! Inlining: calls to functions of the module replaced by the callee's
+//! body, so that CSE sees across what were separate calls (the RGB forms
+//! compute their channel-independent work once this way) and folding sees
+//! a callee's constant arguments. Calls to natives stay.
 
-use crate::ir::{Function, Module, Op, Operand};
+use crate::ir::{Function, FunctionId, Module, Op, Operand};
+
+/// Whether to inline a call to a function of the module, given its arguments.
+pub type Selection<'a> = &'a (dyn Fn(FunctionId, &[Vec<Operand>]) -> bool + Sync);
 
 /// `function` with its calls, and theirs, inlined from `module`.
 pub fn inline(function: &Function, module: &Module) -> Function {
+    inline_where(function, module, &|_, _| true)
+}
+
+/// `function` with the calls that `select` picks inlined from `module`,
+/// and the calls in their bodies that it picks once their arguments are bound.
+pub fn inline_where(function: &Function, module: &Module, select: Selection) -> Function {
     let args = function.param_operands();
     let mut body = Vec::new();
-    let outputs = expand(&mut body, function, &args, module);
+    let outputs = expand(&mut body, function, &args, module, select);
     Function {
         body,
         outputs,
@@ -24,6 +33,7 @@ fn expand(
     f: &Function,
     args: &[Vec<Operand>],
     module: &Module,
+    select: Selection,
 ) -> Vec<Operand> {
     // What each operation of `f` became: its value, or its call's components.
     let mut mapped: Vec<Vec<Operand>> = Vec::with_capacity(f.body.len());
@@ -41,10 +51,12 @@ fn expand(
                     .map(|arg| arg.iter().map(|o| map(o, &mapped)).collect())
                     .collect();
                 match module.function(*callee) {
-                    Some(callee) => expand(body, callee, &args, module),
-                    None => {
+                    Some(function) if select(*callee, &args) => {
+                        expand(body, function, &args, module, select)
+                    }
+                    _ => {
                         let (_, result) =
-                            module.signature(*callee).expect("a native of the module");
+                            module.signature(*callee).expect("a callee of the module");
                         body.push(Op::Call {
                             callee: *callee,
                             args,

@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::checks;
 use crate::exact::Radical;
-use crate::ir::{Function, Module, Op, Operand, check_function, check_module};
+use crate::ir::{Function, FunctionId, Module, Op, OpCount, Operand, check_function, check_module};
 
 use rewrite::{Rewriter, rewrite, rewrite_live};
 
@@ -51,7 +51,48 @@ pub fn optimize_module(module: &Module, options: Options) -> Module {
             .collect(),
     };
     checked_module(&optimised, "the passes");
-    optimised
+    let inlined = inline_constant_calls(&optimised, options);
+    checked_module(&inlined, "inlining constant calls");
+    inlined
+}
+
+/// Each function that passes a constant to a function of `module`, with
+/// those calls inlined and optimised again when that lowers its count
+/// (callees included): folding then crosses the call, so that a zero
+/// argument removes the callee's products by it, as an optimising compiler
+/// does after inlining.
+fn inline_constant_calls(module: &Module, options: Options) -> Module {
+    let counts = OpCount::of_module(module);
+    let passes_constant = |callee: FunctionId, args: &[Vec<Operand>]| {
+        module.function(callee).is_some() && args.iter().flatten().any(|o| o.constant().is_some())
+    };
+    let functions = module
+        .functions
+        .par_iter()
+        .map(|f| {
+            let calls_with_constants = f.body.iter().any(
+                |op| matches!(op, Op::Call { callee, args } if passes_constant(*callee, args)),
+            );
+            if !calls_with_constants {
+                return f.clone();
+            }
+            let inlined = checked(
+                inline::inline_where(f, module, &passes_constant),
+                module,
+                "inline",
+            );
+            let inlined = optimize(&inlined, module, options);
+            if OpCount::of_function(&inlined, &counts).total() < counts[&f.id].total() {
+                inlined
+            } else {
+                f.clone()
+            }
+        })
+        .collect();
+    Module {
+        natives: module.natives.clone(),
+        functions,
+    }
 }
 
 /// Folds, lowers every [`Op::Linear`], shares common subexpressions and
@@ -171,6 +212,14 @@ fn simplify(rw: &mut Rewriter, op: Op) -> Operand {
             let product = simplify(rw, Op::Mul(a, b));
             simplify(rw, Op::Add(product, c))
         }
+        Op::Fms(a, b, c) => {
+            let product = simplify(rw, Op::Mul(a, b));
+            simplify(rw, Op::Sub(product, c))
+        }
+        Op::Fnma(a, b, c) => {
+            let product = simplify(rw, Op::Mul(a, b));
+            simplify(rw, Op::Sub(c, product))
+        }
         Op::Linear(terms) => simplify_linear(rw, terms),
         Op::Call { .. } => unreachable!("calls are copied by the rewriter"),
     }
@@ -245,6 +294,8 @@ fn eliminate_common_subexpressions(function: &Function) -> Function {
             Op::Add(a, b) if b < a => Op::Add(b, a),
             Op::Mul(a, b) if b < a => Op::Mul(b, a),
             Op::Fma(a, b, c) if b < a => Op::Fma(b, a, c),
+            Op::Fms(a, b, c) if b < a => Op::Fms(b, a, c),
+            Op::Fnma(a, b, c) if b < a => Op::Fnma(b, a, c),
             other => other,
         };
         if let Some(existing) = seen.get(&key) {
@@ -275,35 +326,70 @@ fn eliminate_dead_code(function: &Function) -> Function {
     rewrite_live(function, &live, |rw, op| rw.emit(op))
 }
 
-/// a·b + c → fma(a, b, c) where the product has no other use.
+/// a·b ± c and c − a·b → one fused instruction, for every product whose
+/// uses are all sums that can take it: the multiply then disappears. A
+/// product with another use stays, so fusing it anywhere would only trade
+/// an add for an fma.
 fn fuse_fma(function: &Function) -> Function {
-    let mut uses = vec![0usize; function.body.len()];
-    for o in function
-        .body
-        .iter()
-        .flat_map(Op::operands)
-        .chain(&function.outputs)
-    {
-        if let Operand::Value(v) = o {
-            uses[*v] += 1;
+    // For each value, the (op, operand position) of each use; outputs block fusion.
+    let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); function.body.len()];
+    let mut blocked = vec![false; function.body.len()];
+    for (id, op) in function.body.iter().enumerate() {
+        for (position, o) in op.operands().into_iter().enumerate() {
+            if let Operand::Value(v) = o {
+                uses[*v].push((id, position));
+            }
         }
     }
-    let single_product = |o: &Operand| match o {
-        Operand::Value(v) if uses[*v] == 1 => match &function.body[*v] {
-            Op::Mul(a, b) => Some((a.clone(), b.clone())),
-            _ => None,
-        },
-        _ => None,
+    for o in &function.outputs {
+        if let Operand::Value(v) = o {
+            blocked[*v] = true;
+        }
+    }
+    // The sum each product fuses into, by the sum's index: (product, position).
+    let mut claims: HashMap<usize, (usize, usize)> = HashMap::new();
+    for (v, op) in function.body.iter().enumerate() {
+        if !matches!(op, Op::Mul(..)) || blocked[v] || uses[v].is_empty() {
+            continue;
+        }
+        let fusable = uses[v].iter().all(|&(sum, _)| {
+            matches!(function.body[sum], Op::Add(..) | Op::Sub(..))
+                && !claims.contains_key(&sum)
+                && uses[v].iter().filter(|(s, _)| *s == sum).count() == 1
+        });
+        if fusable {
+            for &(sum, position) in &uses[v] {
+                claims.insert(sum, (v, position));
+            }
+        }
+    }
+    let factors = |v: usize| match &function.body[v] {
+        Op::Mul(a, b) => (a.clone(), b.clone()),
+        _ => unreachable!("only products are claimed"),
+    };
+    // A constant takes a sign for free; a negated value is a source modifier.
+    let subtracted = |(a, b): (Operand, Operand), x: &Operand| match (a.constant(), b.constant()) {
+        (_, Some(c)) => Op::Fma(a.clone(), Operand::Const(c.neg()), x.clone()),
+        (Some(c), _) => Op::Fma(Operand::Const(c.neg()), b.clone(), x.clone()),
+        _ => Op::Fnma(a, b, x.clone()),
     };
     let fused: Vec<Op> = function
         .body
         .iter()
-        .map(|op| match op {
-            Op::Add(x, y) => match (single_product(x), single_product(y)) {
-                (Some((a, b)), _) => Op::Fma(a, b, y.clone()),
-                (None, Some((a, b))) => Op::Fma(a, b, x.clone()),
-                _ => op.clone(),
-            },
+        .enumerate()
+        .map(|(id, op)| match (op, claims.get(&id)) {
+            (Op::Add(x, y), Some(&(v, position))) => {
+                let (a, b) = factors(v);
+                Op::Fma(a, b, if position == 0 { y.clone() } else { x.clone() })
+            }
+            (Op::Sub(x, _), Some(&(v, 1))) => subtracted(factors(v), x),
+            (Op::Sub(_, y), Some(&(v, _))) => {
+                let (a, b) = factors(v);
+                match y.constant() {
+                    Some(c) => Op::Fma(a, b, Operand::Const(c.neg())),
+                    None => Op::Fms(a, b, y.clone()),
+                }
+            }
             _ => op.clone(),
         })
         .collect();

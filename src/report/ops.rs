@@ -16,7 +16,7 @@ use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
 use crate::ir::{FunctionId, Module, Name, OpCount};
-use crate::methods::{self, Method};
+use crate::methods::{self, Method, TripleProduct};
 
 /// Published multiply counts of the factored general SH product (Snyder
 /// 2006), N = 2..9; see docs/math.md, "Reference numbers".
@@ -42,20 +42,28 @@ pub struct OpsRow {
     pub method: Method,
     pub bands: u32,
     pub mul: u64,
+    /// Additions and subtractions.
     pub add: u64,
     pub fma: u64,
+    pub div: u64,
+    /// mul + add + fma + div.
     pub total: u64,
+    /// The instructions left when a·b ± c is fused: the total of the code
+    /// `--fma` emits, what an optimising shader compiler executes.
+    pub fused: u64,
 }
 
 impl OpsRow {
-    fn new(method: Method, bands: u32, ops: OpCount) -> Self {
+    fn new(method: Method, bands: u32, ops: OpCount, fused: OpCount) -> Self {
         OpsRow {
             method,
             bands,
             mul: ops.mul,
             add: ops.add,
             fma: ops.fma,
+            div: ops.div,
             total: ops.total(),
+            fused: fused.total(),
         }
     }
 }
@@ -139,38 +147,57 @@ fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRo
     if supported.is_empty() {
         return Ok(Vec::new());
     }
-    let counts = checked_counts(bands, &supported, fuse_fma)?;
+    let contents = Contents::library(bands, &supported)?;
+    let (counts, fused) = plain_and_fused(&contents, fuse_fma, None)?;
+    let cost = |counts: &HashMap<FunctionId, OpCount>, method: Method| {
+        let ops = counts[&method.function().into()];
+        match method {
+            Method::Eq11Rot => ops + counts[&Name::NormalFrameAngles.into()],
+            _ => ops,
+        }
+    };
     Ok(supported
         .into_iter()
         .map(|method| {
-            let mut ops = counts[&method.function().into()];
-            if method == Method::Eq11Rot {
-                ops = ops + counts[&Name::NormalFrameAngles.into()];
-            }
-            OpsRow::new(method, bands.get(), ops)
+            OpsRow::new(
+                method,
+                bands.get(),
+                cost(&counts, method),
+                cost(&fused, method),
+            )
         })
         .collect())
 }
 
-/// IR counts of the functions generated for `methods` at `bands`, after
-/// checking that naga counts the same in the emitted WGSL.
-fn checked_counts(
-    bands: Bands,
-    methods: &[Method],
+type Counts = HashMap<FunctionId, OpCount>;
+
+/// The checked counts of `contents` as asked (fused when `fuse_fma`), and
+/// fused.
+fn plain_and_fused(
+    contents: &Contents,
     fuse_fma: bool,
-) -> Result<HashMap<FunctionId, OpCount>> {
-    checked_library_counts(Contents::library(bands, methods)?, fuse_fma)
+    triple: Option<TripleProduct>,
+) -> Result<(Counts, Counts)> {
+    let fused = checked_counts(contents.clone(), true, triple)?;
+    let plain = match fuse_fma {
+        true => fused.clone(),
+        false => checked_counts(contents.clone(), false, triple)?,
+    };
+    Ok((plain, fused))
 }
 
-/// [`checked_counts`] of any library.
-fn checked_library_counts(
+/// IR counts of the functions generated for `contents`, after checking
+/// that naga counts the same in the emitted WGSL.
+fn checked_counts(
     contents: Contents,
     fuse_fma: bool,
-) -> Result<HashMap<FunctionId, OpCount>> {
+    triple: Option<TripleProduct>,
+) -> Result<Counts> {
     let bands = contents.bands();
     let request = Request {
         include: true,
         fuse_fma,
+        triple,
         command_line: "shgen ops".to_string(),
         ..Request::new(contents)
     };
@@ -192,16 +219,35 @@ fn checked_library_counts(
     Ok(ir)
 }
 
-/// The cost of one product at one band count in the zonal table.
+/// The cost of one product at one band count in the zonal and triple tables.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct ZonalRow {
-    /// `mul_cos (eq11)`, `triple (eq5)`, a zonal spec, or the spec and `world`.
+pub struct ProductRow {
+    /// `mul_cos (eq11)`, `triple (eq5)`, a zonal spec, the spec and
+    /// `world`, or a triple-product algorithm.
     pub product: String,
     pub bands: u32,
     pub mul: u64,
     pub add: u64,
     pub fma: u64,
+    pub div: u64,
     pub total: u64,
+    /// As [`OpsRow::fused`].
+    pub fused: u64,
+}
+
+impl ProductRow {
+    fn new(product: String, bands: u32, ops: OpCount, fused: OpCount) -> Self {
+        ProductRow {
+            product,
+            bands,
+            mul: ops.mul,
+            add: ops.add,
+            fma: ops.fma,
+            div: ops.div,
+            total: ops.total(),
+            fused: fused.total(),
+        }
+    }
 }
 
 /// The products by each zonal function of `kernels` at each band count:
@@ -212,47 +258,105 @@ pub fn zonal_count(
     kernels: &[ZonalKernel],
     bands: &[Bands],
     fuse_fma: bool,
-) -> Result<Vec<ZonalRow>> {
+) -> Result<Vec<ProductRow>> {
     let mut rows = Vec::new();
     for &n in bands {
         let mut methods = vec![Method::Eq11];
         if n.get() <= Method::Eq5.max_bands() {
             methods.push(Method::Eq5);
         }
-        let counts = checked_library_counts(
-            Contents::library_with_zonal(n, &methods, kernels)?,
-            fuse_fma,
-        )?;
-        let angles = counts[&Name::NormalFrameAngles.into()];
-        let mut row = |product: String, ops: OpCount| {
-            rows.push(ZonalRow {
+        let contents = Contents::library_with_zonal(n, &methods, kernels)?;
+        let (counts, fused) = plain_and_fused(&contents, fuse_fma, None)?;
+        let mut row = |product: String, cost: &dyn Fn(&Counts) -> OpCount| {
+            rows.push(ProductRow::new(
                 product,
-                bands: n.get(),
-                mul: ops.mul,
-                add: ops.add,
-                fma: ops.fma,
-                total: ops.total(),
-            })
+                n.get(),
+                cost(&counts),
+                cost(&fused),
+            ))
         };
-        row(
-            format!("{} (eq11)", Name::MulCos),
-            counts[&Name::MulCos.into()],
-        );
-        if let Some(&triple) = counts.get(&Name::Triple.into()) {
-            row(format!("{} (eq5)", Name::Triple), triple);
+        row(format!("{} (eq11)", Name::MulCos), &|c| {
+            c[&Name::MulCos.into()]
+        });
+        if counts.contains_key(&Name::Triple.into()) {
+            row(format!("{} (eq5)", Name::Triple), &|c| {
+                c[&Name::Triple.into()]
+            });
         }
         for &kernel in kernels {
-            row(kernel.to_string(), counts[&Name::MulZonal(kernel).into()]);
-            let world = counts[&Name::MulZonalWorld(kernel).into()] + angles;
-            row(format!("{kernel} world"), world);
+            row(kernel.to_string(), &|c| c[&Name::MulZonal(kernel).into()]);
+            row(format!("{kernel} world"), &|c| {
+                c[&Name::MulZonalWorld(kernel).into()] + c[&Name::NormalFrameAngles.into()]
+            });
         }
     }
     Ok(rows)
 }
 
+/// The triple product by each algorithm of `algorithms` at each band count
+/// of `bands` up to [`methods::TRIPLE_MAX_BANDS`], as eq5's library holds it.
+pub fn triple_count(
+    algorithms: &[TripleProduct],
+    bands: &[Bands],
+    fuse_fma: bool,
+) -> Result<Vec<ProductRow>> {
+    let mut rows = Vec::new();
+    for &n in bands
+        .iter()
+        .filter(|n| n.get() <= methods::TRIPLE_MAX_BANDS)
+    {
+        let contents = Contents::library(n, &[Method::Eq5])?;
+        for &algorithm in algorithms {
+            let (counts, fused) = plain_and_fused(&contents, fuse_fma, Some(algorithm))?;
+            let triple = Name::Triple.into();
+            rows.push(ProductRow::new(
+                algorithm.name().to_string(),
+                n.get(),
+                counts[&triple],
+                fused[&triple],
+            ));
+        }
+    }
+    Ok(rows)
+}
+
+/// The triple table: one line per band count, one column per algorithm
+/// (multiplies / total / fused), the default, and Snyder's published multiplies.
+pub fn triple_table(rows: &[ProductRow]) -> String {
+    let algorithms = distinct(rows.iter().map(|r| r.product.as_str()));
+    let mut bands = distinct(rows.iter().map(|r| r.bands));
+    bands.sort_unstable();
+    let mut header = vec!["N".to_string()];
+    header.extend(algorithms.iter().map(|a| a.to_string()));
+    header.push("default".to_string());
+    header.push("Snyder factored†".to_string());
+    let lines: Vec<Vec<String>> = bands
+        .into_iter()
+        .map(|n| {
+            let mut line = vec![n.to_string()];
+            line.extend(algorithms.iter().map(|a| {
+                rows.iter()
+                    .find(|r| r.product == *a && r.bands == n)
+                    .map_or("-".to_string(), |r| {
+                        format!("{} / {} / {}", r.mul, r.total, r.fused)
+                    })
+            }));
+            line.push(TripleProduct::default_for(n).name().to_string());
+            line.push(anchors(n).0.map_or("-".to_string(), |m| m.to_string()));
+            line
+        })
+        .collect();
+    let mut out = "Operations of the triple product a ⊗ b (Eq. 5) per band count N: multiplies / total / fused\n\n".to_string();
+    out += &aligned(&header, &lines);
+    out += &format!("\n{COUNTED}\n");
+    out += "total: mul + add + fma + div as generated; fused: the instructions left once a·b ± c is fused into fma (what --fma emits, and what spirv-opt -O leaves).\n";
+    out += "† Published multiplies of Snyder 2006's factored product (docs/math.md), not computed here.\n";
+    out
+}
+
 /// The zonal table: one line per band count, one column of total
 /// operations per product.
-pub fn zonal_table(rows: &[ZonalRow]) -> String {
+pub fn zonal_table(rows: &[ProductRow]) -> String {
     let products = distinct(rows.iter().map(|r| r.product.as_str()));
     let fused = rows.iter().any(|r| r.fma > 0);
     let mut bands = distinct(rows.iter().map(|r| r.bands));
@@ -284,20 +388,20 @@ pub fn zonal_table(rows: &[ZonalRow]) -> String {
     out
 }
 
-/// One CSV line per product and band count, with the columns of [`zonal_json`].
-pub fn zonal_csv(rows: &[ZonalRow]) -> String {
-    let mut out = "product,bands,mul,add,fma,total\n".to_string();
+/// One CSV line per product and band count, with the columns of [`product_json`].
+pub fn product_csv(rows: &[ProductRow]) -> String {
+    let mut out = "product,bands,mul,add,fma,div,total,fused\n".to_string();
     for r in rows {
         out += &format!(
-            "{},{},{},{},{},{}\n",
-            r.product, r.bands, r.mul, r.add, r.fma, r.total
+            "{},{},{},{},{},{},{},{}\n",
+            r.product, r.bands, r.mul, r.add, r.fma, r.div, r.total, r.fused
         );
     }
     out
 }
 
-/// `[{"product":…,"bands":…,"mul":…,"add":…,"fma":…,"total":…}, …]`.
-pub fn zonal_json(rows: &[ZonalRow]) -> String {
+/// `[{"product":…,"bands":…,"mul":…,"add":…,"fma":…,"div":…,"total":…,"fused":…}, …]`.
+pub fn product_json(rows: &[ProductRow]) -> String {
     json_lines(rows)
 }
 
@@ -358,7 +462,7 @@ fn sorted_bands(rows: &[OpsRow]) -> Vec<u32> {
 }
 
 fn footer(rows: &[OpsRow]) -> Vec<String> {
-    let mut lines = vec![COUNTED.to_string()];
+    let mut lines = vec![COUNTED.to_string(), FUSED.to_string()];
     if rows.iter().any(|r| r.method == Method::Eq11Rot) {
         let angles = methods::normal_frame_angles().ops;
         lines.push(format!(
@@ -387,11 +491,9 @@ pub fn table(rows: &[OpsRow]) -> String {
         .map(|n| {
             let mut line = vec![n.to_string()];
             line.extend(methods.iter().map(|&m| {
-                cell(
-                    rows.iter()
-                        .find(|r| r.method == m && r.bands == n)
-                        .map(|r| r.total),
-                )
+                rows.iter()
+                    .find(|r| r.method == m && r.bands == n)
+                    .map_or("-".to_string(), |r| format!("{} / {}", r.total, r.fused))
             }));
             let (snyder, xm) = anchors(n);
             line.push(cell(snyder));
@@ -414,22 +516,24 @@ pub fn table(rows: &[OpsRow]) -> String {
 
 /// One CSV line per method and band count, with the columns of [`json`].
 pub fn csv(rows: &[OpsRow]) -> String {
-    let mut out = "method,bands,mul,add,fma,total\n".to_string();
+    let mut out = "method,bands,mul,add,fma,div,total,fused\n".to_string();
     for r in rows {
         out += &format!(
-            "{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{}\n",
             r.method.name(),
             r.bands,
             r.mul,
             r.add,
             r.fma,
-            r.total
+            r.div,
+            r.total,
+            r.fused
         );
     }
     out
 }
 
-/// `[{"method":"eq11","bands":9,"mul":…,"add":…,"fma":…,"total":…}, …]`, one
+/// `[{"method":"eq11","bands":9,"mul":…,"add":…,"fma":…,"div":…,"total":…,"fused":…}, …]`, one
 /// object per line: computed rows only, the anchors are not in it.
 pub fn json(rows: &[OpsRow]) -> String {
     json_lines(rows)
@@ -443,6 +547,9 @@ fn json_lines<T: Serialize>(rows: &[T]) -> String {
         .collect();
     format!("[\n{}\n]\n", objects.join(",\n"))
 }
+
+/// What the second figure of a cell is.
+const FUSED: &str = "a / b: a the operations as generated, b the instructions left once a·b ± c is fused into fma (what --fma emits, and what spirv-opt -O leaves).";
 
 /// Where the counts come from, under each table.
 const COUNTED: &str =

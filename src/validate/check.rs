@@ -40,8 +40,10 @@ pub struct Errors {
     pub components: usize,
     pub max_abs: Worst,
     pub max_rel: Worst,
-    /// Largest error / magnitude bound: the error in units of the
-    /// computation's scale, comparable with u = 2⁻²⁴.
+    /// Largest error / the reference's magnitude bound: the error in units
+    /// of the scale of what the function means (Σ|terms| of the
+    /// unoptimised reference, the same for every algorithm of one
+    /// function), comparable with u = 2⁻²⁴.
     pub max_scaled: Worst,
     /// Largest error / tolerance: above 1 fails.
     pub max_ratio: Worst,
@@ -76,8 +78,8 @@ impl Errors {
         self.max_abs.offer(error, input);
         self.max_rel
             .offer(error / reference.value.abs().max(RELATIVE_FLOOR), input);
-        if tested.magnitude >= SCALED_FLOOR {
-            self.max_scaled.offer(error / tested.magnitude, input);
+        if reference.magnitude >= SCALED_FLOOR {
+            self.max_scaled.offer(error / reference.magnitude, input);
         }
         let ratio = if error == 0.0 { 0.0 } else { error / tolerance };
         self.max_ratio.offer(ratio, input);

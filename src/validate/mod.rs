@@ -61,7 +61,7 @@ use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use crate::ir::{FunctionId, Interpreter, Module, Name, Param, Role, Ty};
-use crate::methods::{self, Method};
+use crate::methods::{self, Method, TripleProduct};
 
 use check::{Errors, NonFinite};
 use inputs::Record;
@@ -128,6 +128,23 @@ impl Subject {
         }
     }
 
+    /// `triple` by `algorithm`, optimised and split as `emit --triple`
+    /// makes it, against the unoptimised Gaunt product: every algorithm
+    /// is held to the same meaning, on the same inputs.
+    pub fn triple(bands: Bands, algorithm: TripleProduct) -> Subject {
+        let alone = |algorithm: TripleProduct| {
+            let mut module = Module::default();
+            module.add(algorithm.build(bands.get()));
+            module
+        };
+        Subject {
+            bands,
+            reference: alone(TripleProduct::Gaunt),
+            tested: generate::optimised(&Request::library(bands), &alone(algorithm)),
+            skip: Vec::new(),
+        }
+    }
+
     /// The run-time zonal helpers at `bands`: `cap_zh` (caps from α = 10⁻³
     /// to π/2), `phong_zh` and `zh_rotate`, optimised and split as `emit` does.
     pub fn zonal(bands: Bands) -> Subject {
@@ -191,6 +208,12 @@ pub struct BandTime {
 }
 
 pub use report::{TABLE_HEADER, table_line};
+
+/// What `shgen validate --triple` appends to the name of `triple` by
+/// `algorithm` in its reports.
+pub fn triple_suffix(algorithm: TripleProduct) -> String {
+    format!(" [triple {}]", algorithm.name())
+}
 
 /// One device per core on the adapter `choice` selects. lavapipe compiles
 /// the pipelines of one device one at a time, so [`validate`] compiles on

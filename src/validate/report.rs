@@ -1,6 +1,9 @@
 //! Text renderings of validation results: one line per function, and markdown.
 
-use super::{FunctionReport, Report};
+use super::check::F32_UNIT_ROUNDOFF;
+use super::{FunctionReport, Report, triple_suffix};
+use crate::ir::Name;
+use crate::methods::TripleProduct;
 
 /// Column titles of [`table_line`].
 pub const TABLE_HEADER: &str =
@@ -61,6 +64,45 @@ impl Report {
                 },
                 if r.pass { "pass" } else { "**FAIL**" },
             );
+        }
+        out + &self.triple_markdown()
+    }
+
+    /// The worst scaled error of `triple` per algorithm and band count, when
+    /// `validate --triple` ran them, with each one's ratio to Gaunt's.
+    fn triple_markdown(&self) -> String {
+        let worst = |algorithm: TripleProduct, bands: u32| {
+            let name = format!("{}{}", Name::Triple, triple_suffix(algorithm));
+            self.functions
+                .iter()
+                .find(|r| r.function == name && r.bands.get() == bands)
+                .map(|r| r.max_scaled)
+        };
+        let mut bands: Vec<u32> = self.functions.iter().map(|r| r.bands.get()).collect();
+        bands.dedup();
+        bands.retain(|&n| TripleProduct::ALL.iter().any(|&a| worst(a, n).is_some()));
+        if bands.is_empty() {
+            return String::new();
+        }
+        let names: Vec<&str> = TripleProduct::ALL.iter().map(|a| a.name()).collect();
+        let mut out = format!(
+            "\n## Triple-product algorithms\n\nWorst scaled error of `triple` by each algorithm, against the unoptimised Gaunt product on the same inputs, in units of u = 2⁻²⁴, with the ratio to Gaunt's:\n\n| bands | {} |\n|---|{}\n",
+            names.join(" | "),
+            "---|".repeat(names.len())
+        );
+        for n in bands {
+            let gaunt = worst(TripleProduct::Gaunt, n);
+            let cells: Vec<String> = TripleProduct::ALL
+                .iter()
+                .map(|&a| match (worst(a, n), gaunt) {
+                    (Some(e), Some(g)) if g > 0.0 => {
+                        format!("{:.2} u (×{:.2})", e / F32_UNIT_ROUNDOFF, e / g)
+                    }
+                    (Some(e), _) => format!("{:.2} u", e / F32_UNIT_ROUNDOFF),
+                    (None, _) => "-".to_string(),
+                })
+                .collect();
+            out += &format!("| {n} | {} |\n", cells.join(" | "));
         }
         out
     }

@@ -54,3 +54,24 @@ fn run(tool: &str, package: &str, args: &[&str], file: &Path) -> Result<(), Stri
         report.trim()
     ))
 }
+
+/// `spirv-opt -O` on a SPIR-V binary: the optimised binary.
+pub fn spirv_opt(bytes: &[u8]) -> Result<Vec<u8>, String> {
+    let input = temp_file("spv", bytes)?;
+    let output = tempfile::Builder::new()
+        .prefix("shgen-")
+        .suffix(".opt.spv")
+        .tempfile()
+        .map_err(|e| format!("cannot create a temporary file: {e}"))?;
+    run(
+        "spirv-opt",
+        "spirv-tools",
+        &[
+            "-O",
+            "-o",
+            output.path().to_str().expect("a UTF-8 temporary path"),
+        ],
+        input.path(),
+    )?;
+    std::fs::read(output.path()).map_err(|e| format!("cannot read spirv-opt's output: {e}"))
+}
