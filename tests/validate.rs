@@ -471,24 +471,29 @@ fn zonal_helpers_pass_from_tiny_caps_to_hemispheres() {
 
 #[test]
 fn every_triple_product_passes_against_gaunt_and_the_default_stays_within_four_times_its_error() {
-    for bands in [3, 9] {
-        let worst = |algorithm: TripleProduct| {
-            let reports = run(&Subject::triple(Bands::of(bands), algorithm));
-            let r = report(&reports, Name::Triple);
-            assert!(r.pass, "{} at {bands} bands: {r:#?}", algorithm.name());
-            assert!(r.non_finite_records > 0);
-            r.max_scaled
-        };
-        let errors: Vec<(TripleProduct, f64)> = TripleProduct::ALL.map(|a| (a, worst(a))).to_vec();
-        let gaunt = errors[0].1;
-        assert_eq!(errors[0].0, TripleProduct::Gaunt);
-        for (algorithm, error) in errors {
+    let worst = |algorithm: TripleProduct, bands: u32| {
+        let reports = run(&Subject::triple(Bands::of(bands), algorithm));
+        let r = report(&reports, Name::Triple);
+        assert!(r.pass, "{} at {bands} bands: {r:#?}", algorithm.name());
+        assert!(r.non_finite_records > 0);
+        r.max_scaled
+    };
+    for bands in [3, 7, 8, 9] {
+        let gaunt = worst(TripleProduct::Gaunt, bands);
+        let default = TripleProduct::default_for(bands);
+        // Every algorithm at 3 and 9 bands; the default alone in between.
+        let others: Vec<TripleProduct> = TripleProduct::ALL
+            .into_iter()
+            .filter(|&a| a != TripleProduct::Gaunt && ([3, 9].contains(&bands) || a == default))
+            .collect();
+        for algorithm in others {
+            let error = worst(algorithm, bands);
             eprintln!(
                 "{bands} bands: {} worst scaled error {error:.3e} ({:.2}× Gaunt's)",
                 algorithm.name(),
                 error / gaunt
             );
-            if algorithm == TripleProduct::default_for(bands) {
+            if algorithm == default {
                 assert!(error <= 4.0 * gaunt, "{} at {bands}", algorithm.name());
             }
         }

@@ -5,9 +5,11 @@
 //! exact convolution in the azimuthal order m. Projecting the product back
 //! on the harmonics of order m integrates (1−z²)^m times a polynomial of
 //! degree 3(N−1) − 2m in z, so each order m has its own interpolatory rule
-//! R_m with n_m = 3(N−1) − 2m + 1 rational nodes, exact for that weight and
-//! degree. The nodes of every R_m are drawn from one symmetric set, so that
-//! the inputs are synthesised once per ring.
+//! R_m, exact for that weight and degree: 3(N−1) − 2m + 1 rational nodes,
+//! or one more where that count is even, so that z = 0 is always a node
+//! (without it, even band counts lose up to 3× more in f32:
+//! docs/stability.md). The nodes of every R_m are drawn from one symmetric
+//! set, so that the inputs are synthesised once per ring.
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -38,10 +40,12 @@ impl RingRule {
 pub fn ring_rule(bands: u32) -> RingRule {
     assert!(bands >= 1, "a triple product has at least one band");
     let degree = 3 * (bands - 1);
-    let nodes = half_targets(degree + 1);
+    // The least odd count: z = 0 is a node.
+    let odd = |n: u32| n | 1;
+    let nodes = half_targets(odd(degree + 1));
     let weights = (0..bands)
         .map(|m| {
-            let count = degree + 1 - 2 * m;
+            let count = odd(degree + 1 - 2 * m);
             let chosen = nearest_nodes(&nodes, &half_targets(count));
             let symmetric: Vec<BigRational> = chosen
                 .iter()
