@@ -39,17 +39,20 @@ fn ir_and_naga_agree_for_every_method_and_band_count() {
     let rows = ops::count(&Method::ALL, &BANDS.map(Bands::of), false).unwrap();
     assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
     for r in &rows {
-        assert_eq!(r.total, r.mul + r.add + r.fma + r.div);
-        assert_eq!(r.fma, 0, "{r:?}");
-        assert!(r.fused <= r.total, "{r:?}");
+        assert_eq!(
+            r.cost.total,
+            r.cost.mul + r.cost.add + r.cost.fma + r.cost.div
+        );
+        assert_eq!(r.cost.fma, 0, "{r:?}");
+        assert!(r.cost.fused <= r.cost.total, "{r:?}");
     }
     assert!(
-        rows.iter().any(|r| r.fused < r.total),
+        rows.iter().any(|r| r.cost.fused < r.cost.total),
         "no fma fused at all"
     );
     let fused = ops::count(&[Method::Eq11], &[Bands::of(9)], true).unwrap();
-    assert_eq!(fused[0].fused, fused[0].total, "{:?}", fused[0]);
-    assert!(fused[0].fma > 0, "{:?}", fused[0]);
+    assert_eq!(fused[0].cost.fused, fused[0].cost.total, "{:?}", fused[0]);
+    assert!(fused[0].cost.fma > 0, "{:?}", fused[0]);
 }
 
 #[test]
@@ -66,14 +69,17 @@ fn eq11_stays_within_the_non_zeros_of_k_and_the_rotation() {
     .unwrap();
     for ((n, k), rotation) in bands.into_iter().zip(k_non_zeros).zip(zxzxz_muls) {
         let eq11 = row(&rows, Method::Eq11, n);
-        assert!(eq11.mul <= k, "eq11 at {n}: {eq11:?}");
+        assert!(eq11.cost.mul <= k, "eq11 at {n}: {eq11:?}");
         // The eq11-rot row includes the angles from n; the bound is on mul_cos_world.
         let eq11_rot = row(&rows, Method::Eq11Rot, n);
         assert!(
-            eq11_rot.mul - angles.mul <= k + rotation,
+            eq11_rot.cost.mul - angles.mul <= k + rotation,
             "eq11-rot at {n}: {eq11_rot:?}"
         );
-        assert!(eq11_rot.mul > eq11.mul, "eq11-rot at {n} costs no rotation");
+        assert!(
+            eq11_rot.cost.mul > eq11.cost.mul,
+            "eq11-rot at {n} costs no rotation"
+        );
     }
 }
 
@@ -196,7 +202,7 @@ fn fused_counts_are_what_spirv_opt_leaves_for_every_method() {
     let mut jobs: Vec<(String, u64, shgen::Builder, Name)> = Vec::new();
     for r in &rows {
         // The kernel takes the angles; the row adds normal_frame_angles.
-        let own = r.fused
+        let own = r.cost.fused
             - if r.method == Method::Eq11Rot {
                 angles
             } else {

@@ -257,6 +257,7 @@ fn ops_counts_each_product_beside_eq11_and_the_triple_product() {
         rows.iter()
             .find(|r| r.product == product && r.bands == n)
             .unwrap_or_else(|| panic!("{product} at {n}"))
+            .cost
             .total
     };
     for n in [3, 9] {

@@ -34,13 +34,9 @@ pub const SNYDER_FACTORED_MULS: [(u32, u64); 8] = [
 /// DirectXMath's `XMSHMultiply`, defined for N = 2..6 only, carries the same counts.
 pub const XM_SH_MULTIPLY_MAX_BANDS: u32 = 6;
 
-/// The cost of one method at one band count. For eq11-rot it includes
-/// `normal_frame_angles`, so that the row is the whole cost from
-/// (L in world frame, n) to T.
+/// What a function costs: its operations as generated, and fused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct OpsRow {
-    pub method: Method,
-    pub bands: u32,
+pub struct Cost {
     pub mul: u64,
     /// Additions and subtractions.
     pub add: u64,
@@ -53,11 +49,9 @@ pub struct OpsRow {
     pub fused: u64,
 }
 
-impl OpsRow {
-    fn new(method: Method, bands: u32, ops: OpCount, fused: OpCount) -> Self {
-        OpsRow {
-            method,
-            bands,
+impl Cost {
+    fn new(ops: OpCount, fused: OpCount) -> Cost {
+        Cost {
             mul: ops.mul,
             add: ops.add,
             fma: ops.fma,
@@ -66,6 +60,31 @@ impl OpsRow {
             fused: fused.total(),
         }
     }
+
+    const CSV_COLUMNS: &str = "mul,add,fma,div,total,fused";
+
+    fn csv(&self) -> String {
+        let Cost {
+            mul,
+            add,
+            fma,
+            div,
+            total,
+            fused,
+        } = self;
+        format!("{mul},{add},{fma},{div},{total},{fused}")
+    }
+}
+
+/// The cost of one method at one band count. For eq11-rot it includes
+/// `normal_frame_angles`, so that the row is the whole cost from
+/// (L in world frame, n) to T.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct OpsRow {
+    pub method: Method,
+    pub bands: u32,
+    #[serde(flatten)]
+    pub cost: Cost,
 }
 
 /// Binary add/sub/mul and `fma` expressions of each function of `module`, by
@@ -158,13 +177,10 @@ fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRo
     };
     Ok(supported
         .into_iter()
-        .map(|method| {
-            OpsRow::new(
-                method,
-                bands.get(),
-                cost(&counts, method),
-                cost(&fused, method),
-            )
+        .map(|method| OpsRow {
+            method,
+            bands: bands.get(),
+            cost: Cost::new(cost(&counts, method), cost(&fused, method)),
         })
         .collect())
 }
@@ -226,28 +242,8 @@ pub struct ProductRow {
     /// `world`, or a triple-product algorithm.
     pub product: String,
     pub bands: u32,
-    pub mul: u64,
-    pub add: u64,
-    pub fma: u64,
-    pub div: u64,
-    pub total: u64,
-    /// As [`OpsRow::fused`].
-    pub fused: u64,
-}
-
-impl ProductRow {
-    fn new(product: String, bands: u32, ops: OpCount, fused: OpCount) -> Self {
-        ProductRow {
-            product,
-            bands,
-            mul: ops.mul,
-            add: ops.add,
-            fma: ops.fma,
-            div: ops.div,
-            total: ops.total(),
-            fused: fused.total(),
-        }
-    }
+    #[serde(flatten)]
+    pub cost: Cost,
 }
 
 /// The products by each zonal function of `kernels` at each band count:
@@ -268,12 +264,11 @@ pub fn zonal_count(
         let contents = Contents::library_with_zonal(n, &methods, kernels)?;
         let (counts, fused) = plain_and_fused(&contents, fuse_fma, None)?;
         let mut row = |product: String, cost: &dyn Fn(&Counts) -> OpCount| {
-            rows.push(ProductRow::new(
+            rows.push(ProductRow {
                 product,
-                n.get(),
-                cost(&counts),
-                cost(&fused),
-            ))
+                bands: n.get(),
+                cost: Cost::new(cost(&counts), cost(&fused)),
+            })
         };
         row(format!("{} (eq11)", Name::MulCos), &|c| {
             c[&Name::MulCos.into()]
@@ -309,12 +304,11 @@ pub fn triple_count(
         for &algorithm in algorithms {
             let (counts, fused) = plain_and_fused(&contents, fuse_fma, Some(algorithm))?;
             let triple = Name::Triple.into();
-            rows.push(ProductRow::new(
-                algorithm.name().to_string(),
-                n.get(),
-                counts[&triple],
-                fused[&triple],
-            ));
+            rows.push(ProductRow {
+                product: algorithm.name().to_string(),
+                bands: n.get(),
+                cost: Cost::new(counts[&triple], fused[&triple]),
+            });
         }
     }
     Ok(rows)
@@ -338,7 +332,7 @@ pub fn triple_table(rows: &[ProductRow]) -> String {
                 rows.iter()
                     .find(|r| r.product == *a && r.bands == n)
                     .map_or("-".to_string(), |r| {
-                        format!("{} / {} / {}", r.mul, r.total, r.fused)
+                        format!("{} / {} / {}", r.cost.mul, r.cost.total, r.cost.fused)
                     })
             }));
             line.push(TripleProduct::default_for(n).name().to_string());
@@ -358,7 +352,7 @@ pub fn triple_table(rows: &[ProductRow]) -> String {
 /// operations per product.
 pub fn zonal_table(rows: &[ProductRow]) -> String {
     let products = distinct(rows.iter().map(|r| r.product.as_str()));
-    let fused = rows.iter().any(|r| r.fma > 0);
+    let fused = rows.iter().any(|r| r.cost.fma > 0);
     let mut bands = distinct(rows.iter().map(|r| r.bands));
     bands.sort_unstable();
     let mut header = vec!["N".to_string()];
@@ -370,7 +364,7 @@ pub fn zonal_table(rows: &[ProductRow]) -> String {
             line.extend(products.iter().map(|p| {
                 rows.iter()
                     .find(|r| r.product == *p && r.bands == n)
-                    .map_or("-".to_string(), |r| r.total.to_string())
+                    .map_or("-".to_string(), |r| r.cost.total.to_string())
             }));
             line
         })
@@ -390,14 +384,8 @@ pub fn zonal_table(rows: &[ProductRow]) -> String {
 
 /// One CSV line per product and band count, with the columns of [`product_json`].
 pub fn product_csv(rows: &[ProductRow]) -> String {
-    let mut out = "product,bands,mul,add,fma,div,total,fused\n".to_string();
-    for r in rows {
-        out += &format!(
-            "{},{},{},{},{},{},{},{}\n",
-            r.product, r.bands, r.mul, r.add, r.fma, r.div, r.total, r.fused
-        );
-    }
-    out
+    let lines = rows.iter().map(|r| format!("{},{}", r.product, r.bands));
+    csv_of("product", lines, rows.iter().map(|r| r.cost))
 }
 
 /// `[{"product":…,"bands":…,"mul":…,"add":…,"fma":…,"div":…,"total":…,"fused":…}, …]`.
@@ -480,7 +468,7 @@ fn footer(rows: &[OpsRow]) -> Vec<String> {
 /// per method, then the two anchor columns.
 pub fn table(rows: &[OpsRow]) -> String {
     let methods = distinct(rows.iter().map(|r| r.method));
-    let fused = rows.iter().any(|r| r.fma > 0);
+    let fused = rows.iter().any(|r| r.cost.fma > 0);
     let mut header = vec!["N".to_string()];
     header.extend(methods.iter().map(|m| m.name().to_string()));
     header.push("Snyder factored†".to_string());
@@ -493,7 +481,9 @@ pub fn table(rows: &[OpsRow]) -> String {
             line.extend(methods.iter().map(|&m| {
                 rows.iter()
                     .find(|r| r.method == m && r.bands == n)
-                    .map_or("-".to_string(), |r| format!("{} / {}", r.total, r.fused))
+                    .map_or("-".to_string(), |r| {
+                        format!("{} / {}", r.cost.total, r.cost.fused)
+                    })
             }));
             let (snyder, xm) = anchors(n);
             line.push(cell(snyder));
@@ -516,19 +506,21 @@ pub fn table(rows: &[OpsRow]) -> String {
 
 /// One CSV line per method and band count, with the columns of [`json`].
 pub fn csv(rows: &[OpsRow]) -> String {
-    let mut out = "method,bands,mul,add,fma,div,total,fused\n".to_string();
-    for r in rows {
-        out += &format!(
-            "{},{},{},{},{},{},{},{}\n",
-            r.method.name(),
-            r.bands,
-            r.mul,
-            r.add,
-            r.fma,
-            r.div,
-            r.total,
-            r.fused
-        );
+    let lines = rows
+        .iter()
+        .map(|r| format!("{},{}", r.method.name(), r.bands));
+    csv_of("method", lines, rows.iter().map(|r| r.cost))
+}
+
+/// A CSV of `what,bands` then the cost columns, one line per row.
+fn csv_of(
+    what: &str,
+    keys: impl Iterator<Item = String>,
+    costs: impl Iterator<Item = Cost>,
+) -> String {
+    let mut out = format!("{what},bands,{}\n", Cost::CSV_COLUMNS);
+    for (key, cost) in keys.zip(costs) {
+        out += &format!("{key},{}\n", cost.csv());
     }
     out
 }
@@ -588,7 +580,7 @@ fn draw(rows: &[OpsRow], text: &mut String) -> DrawResult {
         .collect();
     let values = rows
         .iter()
-        .map(|r| r.total)
+        .map(|r| r.cost.total)
         .chain(anchor_points.iter().map(|&(_, m)| m));
     let top = values.max().unwrap_or(1).max(1) as f64;
     let y_range = 1.0..10f64.powf(top.log10().ceil().max(1.0));
@@ -618,8 +610,8 @@ fn draw(rows: &[OpsRow], text: &mut String) -> DrawResult {
         let color = Palette99::pick(i).to_rgba();
         let points: Vec<(u32, f64)> = rows
             .iter()
-            .filter(|r| r.method == method && r.total > 0)
-            .map(|r| (r.bands, r.total as f64))
+            .filter(|r| r.method == method && r.cost.total > 0)
+            .map(|r| (r.bands, r.cost.total as f64))
             .collect();
         chart
             .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?
