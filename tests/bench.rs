@@ -42,6 +42,30 @@ fn rmse(results: &Value, series: &str, bands: u64) -> f64 {
         .unwrap()
 }
 
+/// The series at `bands`, lowest RMSE first, in groups whose neighbours'
+/// gaps are not resolved; each group sorted by name.
+fn ordered_groups(results: &Value, bands: u64) -> Vec<Vec<String>> {
+    let mut groups: Vec<Vec<String>> = Vec::new();
+    for o in results["orderings"].as_array().unwrap() {
+        if o["bands"] != bands {
+            continue;
+        }
+        let name = |key: &str| o[key].as_str().unwrap().to_string();
+        if groups.is_empty() {
+            groups.push(vec![name("lower")]);
+        }
+        if o["resolved"].as_bool().unwrap() {
+            groups.push(vec![name("higher")]);
+        } else {
+            groups.last_mut().unwrap().push(name("higher"));
+        }
+    }
+    for group in &mut groups {
+        group.sort();
+    }
+    groups
+}
+
 fn assert_png(path: &Path) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert!(
@@ -58,13 +82,35 @@ fn table_1_ordering_and_a_converged_reference() {
         out.path(),
         &[
             "--bands",
-            "9",
+            "3,9",
             "--methods",
             "eq5,eq10,eq10-l3,eq11,irrmap",
             "--check-seed",
             "2",
         ],
     );
+    // Every ordering resolved beyond the references' noise, whichever way it
+    // goes: the series in groups of ties, lowest RMSE first.
+    assert_eq!(
+        ordered_groups(&results, 3),
+        [vec!["eq10", "eq10-l3", "eq5", "eq5+irrmap"], vec!["eq11"]],
+        "3 bands: Eq. 5 and Eq. 10 below Eq. 11"
+    );
+    assert_eq!(
+        ordered_groups(&results, 9),
+        [
+            vec!["eq11"],
+            vec!["eq10", "eq5"],
+            vec!["eq5+irrmap"],
+            vec!["eq10-l3"]
+        ],
+        "9 bands"
+    );
+    for row in results["rows"].as_array().unwrap() {
+        assert_eq!(row["rmse_by_reference_x100"].as_array().unwrap().len(), 4);
+        let uncertainty = row["rmse_uncertainty_x100"].as_f64().unwrap();
+        assert!(uncertainty > 0.0 && uncertainty < 0.01, "{row}");
+    }
     let eq11 = rmse(&results, "eq11", 9);
     let reference_distance = results["reference_check"]["rmse_x100"].as_f64().unwrap();
     assert!(
@@ -117,7 +163,7 @@ fn table_1_ordering_and_a_converged_reference() {
         assert!(out.path().join(file).is_file(), "{file} missing");
     }
     let csv = std::fs::read_to_string(out.path().join("results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 5);
+    assert_eq!(csv.lines().count(), 1 + 2 * 5);
     for image in [
         "reference.png",
         "eq11-9.png",
@@ -211,6 +257,10 @@ fn bad_arguments_fail_in_one_line() {
             "12 bands",
         ),
         (&["bench", "--width", "0"][..], "must not be empty"),
+        (
+            &["bench", "--references", "0"][..],
+            "at least one reference",
+        ),
         // The irradiance map needs the 9 coefficients of 3 bands.
         (
             &["bench", "--bands", "2", "--methods", "irrmap"][..],

@@ -163,6 +163,9 @@ pub struct Options {
     pub seed: u32,
     /// Also render the reference with this seed and report how far apart the two are.
     pub check_seed: Option<u32>,
+    /// How many references, with seeds `seed`, `seed + 1`, …, each RMSE is
+    /// measured against: their spread gives its uncertainty.
+    pub references: u32,
     /// Show a progress bar.
     pub progress: bool,
     /// The scene to render; [`Scene::standard`] when absent.
@@ -177,6 +180,15 @@ pub struct Options {
 pub const DEFAULT_WIDTH: u32 = 128;
 pub const DEFAULT_HEIGHT: u32 = 72;
 pub const DEFAULT_SEED: u32 = 1;
+/// References of the default run: enough seeds to estimate each RMSE's spread.
+pub const DEFAULT_REFERENCES: u32 = 4;
+/// How many standard errors a gap must exceed before an ordering is claimed:
+/// with 4 references, Student's t at 3 degrees of freedom is 3.18 for 95%.
+pub const RESOLVED_STANDARD_ERRORS: f64 = 3.2;
+/// The smallest gap (RMSE×10²) that is claimed: below it two series are one
+/// image up to f32 rounding (eq5 and eq10, the same product by two
+/// formulas, differ by under 10⁻⁵).
+pub const RESOLUTION_X100: f64 = 1e-4;
 /// The default output folder, which also caches the reference.
 pub const DEFAULT_OUT: &str = "shgen-bench";
 
@@ -192,6 +204,7 @@ impl Default for Options {
             adapter: AdapterChoice::Auto,
             seed: DEFAULT_SEED,
             check_seed: None,
+            references: DEFAULT_REFERENCES,
             progress: false,
             scene: None,
             triple: None,
@@ -236,14 +249,34 @@ pub struct Row {
     pub timing: Timing,
     /// Median minus the baseline's median: the cost of the SH shading alone.
     pub shading_ms: f64,
-    /// RMSE against the reference, ×10².
+    /// RMSE against the references, ×10²: their mean.
     pub rmse_x100: f64,
+    /// The standard error of that mean over the references, ×10².
+    pub rmse_uncertainty_x100: f64,
+    /// RMSE against each reference, ×10², in seed order.
+    pub rmse_by_reference_x100: Vec<f64>,
     /// Operations of the series' product per light: the method's function
     /// (one call per light, channel and pixel), or `sphere_light`.
     pub ops: OpCount,
     /// Operations per pixel for the scene's lights, every channel included:
     /// what runs once per pixel, plus the lights times what runs per light.
     pub ops_per_pixel: OpCount,
+}
+
+/// Two series at one band count, the lower RMSE first: the gap between
+/// them as a paired difference against the same references.
+#[derive(Clone, Debug, Serialize)]
+pub struct Ordering {
+    pub bands: Bands,
+    pub lower: String,
+    pub higher: String,
+    /// Mean over the references of RMSE(higher) − RMSE(lower), ×10².
+    pub gap_x100: f64,
+    /// Its standard error, ×10²: far below each RMSE's, since both share the reference's noise.
+    pub uncertainty_x100: f64,
+    /// Whether the gap exceeds [`RESOLVED_STANDARD_ERRORS`] standard errors
+    /// and [`RESOLUTION_X100`].
+    pub resolved: bool,
 }
 
 /// Eq. 5 against Eq. 11 at [`PAPER_BANDS`] bands.
@@ -293,6 +326,10 @@ pub struct Results {
     pub reference_file: String,
     pub baseline: Timing,
     pub rows: Vec<Row>,
+    /// The seeds of the references each RMSE is measured against.
+    pub reference_seeds: Vec<u32>,
+    /// Each pair of series next to each other in RMSE, per band count.
+    pub orderings: Vec<Ordering>,
     pub ratio: Option<Ratio>,
     pub ringing: Ringing,
     pub reference_check: Option<ReferenceCheck>,
@@ -306,6 +343,9 @@ impl Options {
                 "the image must not be empty, got {}x{}",
                 self.width, self.height
             )));
+        }
+        if self.references == 0 {
+            return Err(Error::usage("at least one reference is needed"));
         }
         if let Some(&bands) = self
             .bands
@@ -408,13 +448,24 @@ pub fn run(options: &Options) -> Result<Results> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
     let shaded = options.shaded();
-    // Reference, baseline, the shaded series, the ringing case (reference and two), the check.
-    let steps = 2 + shaded.len() + 3 + usize::from(options.check_seed.is_some());
+    // References, baseline, the shaded series, the ringing case (reference and two), the check.
+    let steps = options.references as usize
+        + 1
+        + shaded.len()
+        + 3
+        + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
 
     let scene = options.scene();
-    progress.step("reference");
-    let (reference, reference_file) = renderer.reference(&scene, options.seed)?;
+    let reference_seeds: Vec<u32> = (0..options.references)
+        .map(|k| options.seed.wrapping_add(k))
+        .collect();
+    let mut references = Vec::with_capacity(reference_seeds.len());
+    for &seed in &reference_seeds {
+        progress.step(&format!("reference, seed {seed}"));
+        references.push(renderer.reference(&scene, seed)?);
+    }
+    let (reference, reference_file) = references[0].clone();
     let mut files = vec![("reference.png".to_string(), reference.to_png()?)];
 
     progress.step("baseline");
@@ -433,6 +484,11 @@ pub fn run(options: &Options) -> Result<Results> {
             image.difference_png(&reference)?,
         ));
         let timing = Timing::of(&times);
+        let rmse_by_reference_x100: Vec<f64> = references
+            .iter()
+            .map(|(r, _)| 100.0 * image.rmse(r))
+            .collect();
+        let (rmse_x100, rmse_uncertainty_x100) = mean_and_standard_error(&rmse_by_reference_x100);
         rows.push(Row {
             series: series.name(),
             method: series.method(),
@@ -440,7 +496,9 @@ pub fn run(options: &Options) -> Result<Results> {
             bands,
             timing,
             shading_ms: timing.median_ms - baseline.median_ms,
-            rmse_x100: 100.0 * image.rmse(&reference),
+            rmse_x100,
+            rmse_uncertainty_x100,
+            rmse_by_reference_x100,
             ops: ops.expect("shading kernels count their operations").product,
             ops_per_pixel: {
                 let ops = ops.expect("shading kernels count their operations");
@@ -464,6 +522,7 @@ pub fn run(options: &Options) -> Result<Results> {
     progress.finish();
 
     let ratio = eq5_over_eq11(&rows, options.triple);
+    let orderings = orderings(&rows);
     let results = Results {
         adapter: gpu.adapter_name(),
         timing_source: if gpu.has_timestamps() {
@@ -483,6 +542,8 @@ pub fn run(options: &Options) -> Result<Results> {
         reference_file,
         baseline,
         rows,
+        reference_seeds,
+        orderings,
         ratio,
         ringing,
         reference_check,
@@ -494,6 +555,51 @@ pub fn run(options: &Options) -> Result<Results> {
         .collect();
     write_outputs(&paths)?;
     Ok(results)
+}
+
+/// The mean of `values` and its standard error (0 for one value).
+fn mean_and_standard_error(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    if values.len() < 2 {
+        return (mean, 0.0);
+    }
+    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (variance / n).sqrt())
+}
+
+/// At each band count, the series by mean RMSE, and each neighbouring
+/// pair's gap as a paired difference over the same references.
+fn orderings(rows: &[Row]) -> Vec<Ordering> {
+    let mut bands: Vec<Bands> = rows.iter().map(|r| r.bands).collect();
+    bands.sort();
+    bands.dedup();
+    let mut out = Vec::new();
+    for b in bands {
+        let mut ranked: Vec<&Row> = rows.iter().filter(|r| r.bands == b).collect();
+        ranked.sort_by(|x, y| x.rmse_x100.total_cmp(&y.rmse_x100));
+        for pair in ranked.windows(2) {
+            let (lower, higher) = (pair[0], pair[1]);
+            let gaps: Vec<f64> = higher
+                .rmse_by_reference_x100
+                .iter()
+                .zip(&lower.rmse_by_reference_x100)
+                .map(|(h, l)| h - l)
+                .collect();
+            let (gap_x100, uncertainty_x100) = mean_and_standard_error(&gaps);
+            out.push(Ordering {
+                bands: b,
+                lower: lower.series.clone(),
+                higher: higher.series.clone(),
+                gap_x100,
+                uncertainty_x100,
+                resolved: gaps.len() > 1
+                    && gap_x100 > RESOLVED_STANDARD_ERRORS * uncertainty_x100
+                    && gap_x100 > RESOLUTION_X100,
+            });
+        }
+    }
+    out
 }
 
 fn eq5_over_eq11(rows: &[Row], triple: Option<TripleProduct>) -> Option<Ratio> {

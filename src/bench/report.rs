@@ -22,7 +22,7 @@ pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
 
 fn csv(results: &Results) -> String {
     let mut text = String::from(
-        "series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,mul,add,fma,ops_per_pixel,adapter\n",
+        "series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,mul,add,fma,ops_per_pixel,adapter\n",
     );
     for r in &results.rows {
         let diffuse = match r.diffuse {
@@ -30,7 +30,7 @@ fn csv(results: &Results) -> String {
             Diffuse::IrradianceMap => "irradiance-map",
         };
         text += &format!(
-            "{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},\"{}\"\n",
+            "{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},\"{}\"\n",
             r.series,
             r.method.map_or("none", Method::name),
             r.bands,
@@ -39,6 +39,7 @@ fn csv(results: &Results) -> String {
             r.timing.max_ms,
             r.shading_ms,
             r.rmse_x100,
+            r.rmse_uncertainty_x100,
             r.ops.mul,
             r.ops.add,
             r.ops.fma,
@@ -95,11 +96,43 @@ fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
     text
 }
 
+/// "3, 4 and 5", or the one seed.
+fn seeds(seeds: &[u32]) -> String {
+    let names: Vec<String> = seeds.iter().map(u32::to_string).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => names.join(""),
+    }
+}
+
+/// One line per band count: the series from lowest RMSE to highest, with
+/// each gap ± its uncertainty.
+fn orderings(results: &Results) -> String {
+    let mut bands: Vec<Bands> = results.orderings.iter().map(|o| o.bands).collect();
+    bands.dedup();
+    let mut text = String::new();
+    for b in bands {
+        let pairs: Vec<&super::Ordering> =
+            results.orderings.iter().filter(|o| o.bands == b).collect();
+        let mut line = format!("- {b} bands: `{}`", pairs[0].lower);
+        for o in pairs {
+            let relation = if o.resolved { "<" } else { "≈" };
+            line += &format!(
+                " {relation} `{}` (+{:.1e} ± {:.1e})",
+                o.higher, o.gap_x100, o.uncertainty_x100
+            );
+        }
+        text += &line;
+        text += "\n";
+    }
+    text
+}
+
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let mut text = format!(
         "Adapter: {} (timing: {}). Scene {}, image {}×{}, {} spherical lights, {}; \
-         reference: {} stratified samples per light and pixel (seed {}).\n\n",
+         references: {} stratified samples per light and pixel (seeds {}).\n\n",
         results.adapter,
         results.timing_source,
         results.scene,
@@ -108,10 +141,24 @@ pub fn markdown(results: &Results) -> String {
         results.lights,
         results.visibility,
         results.reference_samples_per_light,
-        results.seed
+        seeds(&results.reference_seeds)
     );
-    text += "RMSE (×10²) against the reference, as in Table 1 (one scene, by band count):\n\n";
-    text += &table(results, |r| format!("{:.3}", r.rmse_x100));
+    text += &format!(
+        "RMSE (×10²) against the references, as in Table 1 (one scene, by band count): the mean over \
+         the {} references ± its standard error:\n\n",
+        results.reference_seeds.len()
+    );
+    text += &table(results, |r| {
+        format!("{:.3} ± {:.3}", r.rmse_x100, r.rmse_uncertainty_x100)
+    });
+    text += &format!(
+        "\nOrder by RMSE at each band count. Each gap is a paired difference against the same \
+         references, so the reference's noise largely cancels; `<` is claimed where the gap exceeds \
+         {} standard errors and {:e}, `≈` where it does not:\n\n",
+        super::RESOLVED_STANDARD_ERRORS,
+        super::RESOLUTION_X100
+    );
+    text += &orderings(results);
     text += &format!(
         "\nTime (ms, median of {} runs; min–max in results.csv), as in Table 2. \
          Baseline (ray cast and light loop, no SH work): {:.3} ms.\n\n",

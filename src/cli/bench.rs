@@ -37,6 +37,11 @@ pub struct Args {
     /// Also render the reference with this seed and report its distance to the first.
     #[arg(long)]
     check_seed: Option<u32>,
+    /// Measure each RMSE against this many references (seeds `--seed`,
+    /// `--seed` + 1, …): their spread gives each RMSE's and each gap's
+    /// uncertainty.
+    #[arg(long, default_value_t = bench::DEFAULT_REFERENCES)]
+    references: u32,
     /// A `shgen scene` file whose spherical lights and BRDF replace the built-in ones.
     #[arg(long)]
     scene: Option<PathBuf>,
@@ -83,6 +88,7 @@ pub fn run(args: &Args) -> Result<()> {
         },
         seed: args.seed,
         check_seed: args.check_seed,
+        references: args.references,
         progress: std::io::stdout().is_terminal(),
         scene,
         triple: args.triple,
