@@ -20,6 +20,10 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
         "--out",
         out.to_str().unwrap(),
     ];
+    // One scene unless the test names them: every built-in scene takes four times as long.
+    if !extra.iter().any(|a| a.starts_with("--scene")) {
+        args.extend(["--scenes", "mixed"]);
+    }
     args.extend(extra);
     let output = shgen(&args);
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -32,7 +36,7 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
 }
 
 fn rmse(results: &Value, series: &str, bands: u64) -> f64 {
-    results["rows"]
+    results["scenes"][0]["rows"]
         .as_array()
         .unwrap()
         .iter()
@@ -44,9 +48,9 @@ fn rmse(results: &Value, series: &str, bands: u64) -> f64 {
 
 /// The series at `bands`, lowest RMSE first, in groups whose neighbours'
 /// gaps are not resolved; each group sorted by name.
-fn ordered_groups(results: &Value, bands: u64) -> Vec<Vec<String>> {
+fn ordered_groups(scene: &Value, bands: u64) -> Vec<Vec<String>> {
     let mut groups: Vec<Vec<String>> = Vec::new();
-    for o in results["orderings"].as_array().unwrap() {
+    for o in scene["orderings"].as_array().unwrap() {
         if o["bands"] != bands {
             continue;
         }
@@ -87,29 +91,73 @@ fn table_1_ordering_and_a_converged_reference() {
             "eq5,eq10,eq10-l3,eq11,irrmap",
             "--check-seed",
             "2",
+            "--scenes",
+            "mixed,diffuse,glossy,horizon",
         ],
     );
     // Every ordering resolved beyond the references' noise, whichever way it
-    // goes: the series in groups of ties, lowest RMSE first.
+    // goes, in every scene: the series in groups of ties, lowest RMSE first.
+    let groups = |scene: usize, bands: u64| ordered_groups(&results["scenes"][scene], bands);
+    let names = |group: &[&str]| group.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let eq5_group = names(&["eq10", "eq10-l3", "eq5", "eq5+irrmap"]);
     assert_eq!(
-        ordered_groups(&results, 3),
-        [vec!["eq10", "eq10-l3", "eq5", "eq5+irrmap"], vec!["eq11"]],
-        "3 bands: Eq. 5 and Eq. 10 below Eq. 11"
+        groups(0, 3),
+        [eq5_group.clone(), names(&["eq11"])],
+        "mixed, 3 bands"
+    );
+    let mut all = eq5_group.clone();
+    all.push("eq11".to_string());
+    all.sort();
+    assert_eq!(groups(1, 3), [all], "diffuse, 3 bands");
+    for scene in [2, 3] {
+        assert_eq!(
+            groups(scene, 3),
+            [names(&["eq11"]), eq5_group.clone()],
+            "scene {scene}, 3 bands"
+        );
+    }
+    let (eq11, eq5, irrmap, l3) = (
+        names(&["eq11"]),
+        names(&["eq10", "eq5"]),
+        names(&["eq5+irrmap"]),
+        names(&["eq10-l3"]),
+    );
+    for scene in [0, 3] {
+        assert_eq!(
+            groups(scene, 9),
+            [eq11.clone(), eq5.clone(), irrmap.clone(), l3.clone()],
+            "scene {scene}, 9 bands"
+        );
+    }
+    assert_eq!(
+        groups(1, 9),
+        [names(&["eq10", "eq11", "eq5"]), irrmap.clone(), l3.clone()],
+        "diffuse, 9 bands"
     );
     assert_eq!(
-        ordered_groups(&results, 9),
-        [
-            vec!["eq11"],
-            vec!["eq10", "eq5"],
-            vec!["eq5+irrmap"],
-            vec!["eq10-l3"]
-        ],
-        "9 bands"
+        groups(2, 9),
+        [eq11.clone(), irrmap, eq5, l3],
+        "glossy, 9 bands"
     );
-    for row in results["rows"].as_array().unwrap() {
+    for scene in results["scenes"].as_array().unwrap() {
+        let ranked: Vec<String> = ordered_groups(scene, 9).concat();
+        assert_eq!(
+            ranked.last().unwrap(),
+            "eq10-l3",
+            "{}: eq10-l3 highest at 9 bands",
+            scene["scene"]
+        );
+    }
+    for row in results["scenes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|scene| scene["rows"].as_array().unwrap())
+    {
         assert_eq!(row["rmse_by_reference_x100"].as_array().unwrap().len(), 4);
         let uncertainty = row["rmse_uncertainty_x100"].as_f64().unwrap();
-        assert!(uncertainty > 0.0 && uncertainty < 0.01, "{row}");
+        let rmse = row["rmse_x100"].as_f64().unwrap();
+        assert!(uncertainty > 0.0 && uncertainty < 0.01 * rmse, "{row}");
     }
     let eq11 = rmse(&results, "eq11", 9);
     let reference_distance = results["reference_check"]["rmse_x100"].as_f64().unwrap();
@@ -135,7 +183,7 @@ fn table_1_ordering_and_a_converged_reference() {
     }
 
     // Eq. 5 runs on the default triple product; the ratio also counts it by each other.
-    let ratio = &results["ratio"];
+    let ratio = &results["scenes"][0]["ratio"];
     assert_eq!(ratio["triple"], "rings", "{ratio}");
     let by_triple: Vec<(&str, f64)> = ratio["ops_by_triple"]
         .as_array()
@@ -163,11 +211,11 @@ fn table_1_ordering_and_a_converged_reference() {
         assert!(out.path().join(file).is_file(), "{file} missing");
     }
     let csv = std::fs::read_to_string(out.path().join("results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 2 * 5);
+    assert_eq!(csv.lines().count(), 1 + 4 * 2 * 5);
     for image in [
-        "reference.png",
-        "eq11-9.png",
-        "eq11-9-diff.png",
+        "mixed-reference.png",
+        "glossy-eq11-9.png",
+        "horizon-eq11-9-diff.png",
         "ringing-irrmap-3.png",
         "ringing-product-9.png",
     ] {
@@ -185,7 +233,7 @@ fn the_triple_product_changes_eq5s_cost_and_not_its_image() {
         args.extend(triple.map(|t| ["--triple", t]).into_iter().flatten());
         let results = bench(out.path(), &args);
         [3, 5].map(|n| {
-            let row = results["rows"]
+            let row = results["scenes"][0]["rows"]
                 .as_array()
                 .unwrap()
                 .iter()
@@ -221,13 +269,19 @@ fn irradiance_map_is_eq5_diffuse_at_3_bands() {
         (eq5 - irradiance_map).abs() < 1e-3 * eq5,
         "eq5 {eq5}, eq5+irrmap {irradiance_map}"
     );
-    let first_reference = results["reference_file"].as_str().unwrap().to_string();
+    let first_reference = results["scenes"][0]["reference_file"]
+        .as_str()
+        .unwrap()
+        .to_string();
     // The cached reference is reused; another seed makes another file.
     let again = bench(
         out.path(),
         &["--bands", "3", "--methods", "eq11", "--seed", "7"],
     );
-    assert_ne!(again["reference_file"].as_str().unwrap(), first_reference);
+    assert_ne!(
+        again["scenes"][0]["reference_file"].as_str().unwrap(),
+        first_reference
+    );
     assert!(out.path().join(&first_reference).is_file());
 }
 
@@ -239,11 +293,17 @@ fn a_scene_file_replaces_the_lights_and_the_brdf() {
         out.path(),
         &["--scene", paper, "--bands", "3,9", "--methods", "eq11"],
     );
-    assert_eq!(results["scene"], paper);
-    assert_eq!(results["lights"], 2, "paper.toml has two spherical lights");
+    assert_eq!(results["scenes"][0]["scene"], paper);
+    assert_eq!(
+        results["scenes"][0]["lights"], 2,
+        "paper.toml has two spherical lights"
+    );
     let built_in = bench(out.path(), &["--bands", "3", "--methods", "eq11"]);
-    assert_eq!(built_in["scene"], "built-in");
-    assert_ne!(results["reference_file"], built_in["reference_file"]);
+    assert_eq!(built_in["scenes"][0]["scene"], "mixed");
+    assert_ne!(
+        results["scenes"][0]["reference_file"],
+        built_in["scenes"][0]["reference_file"]
+    );
     assert!(rmse(&results, "eq11", 9) < rmse(&results, "eq11", 3));
 }
 
@@ -306,7 +366,7 @@ fn the_light_list_matches_eq11_and_costs_less_per_pixel() {
         );
     }
     let row = |series: &str| {
-        results["rows"]
+        results["scenes"][0]["rows"]
             .as_array()
             .unwrap()
             .iter()
@@ -348,7 +408,7 @@ fn a_visibility_cone_is_rendered_against_a_reference_restricted_to_it() {
     let cone = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cone.toml");
     let results = bench(out.path(), &["--scene", cone, "--bands", "3,9"]);
     // Only Eq. 11 with diffuse from the product takes the cone's matrix.
-    let series: Vec<&str> = results["rows"]
+    let series: Vec<&str> = results["scenes"][0]["rows"]
         .as_array()
         .unwrap()
         .iter()
@@ -366,7 +426,10 @@ fn a_visibility_cone_is_rendered_against_a_reference_restricted_to_it() {
         out.path(),
         &["--scene", paper, "--bands", "9", "--methods", "eq11-rot"],
     );
-    assert_ne!(results["reference_file"], open["reference_file"]);
+    assert_ne!(
+        results["scenes"][0]["reference_file"],
+        open["scenes"][0]["reference_file"]
+    );
     let at_9 = rmse(&results, "eq11-rot", 9);
     assert!(at_9 < rmse(&results, "eq11-rot", 3));
     assert!(at_9 < 0.4, "{at_9}");

@@ -204,7 +204,7 @@ fn paper_scene_with_max_rmse_gets_the_fewest_bands_that_shgen_bench_confirms() {
     )
     .unwrap();
     let measured = |b: u64| {
-        results["rows"]
+        results["scenes"][0]["rows"]
             .as_array()
             .unwrap()
             .iter()

@@ -27,7 +27,7 @@ use crate::report::BandError;
 
 use image::Image;
 pub use report::markdown;
-pub use scene::{Light, Material, Scene, Sphere};
+pub use scene::{Light, Material, Scene, Sphere, TableScene};
 
 use shader::Kernel;
 
@@ -163,13 +163,14 @@ pub struct Options {
     pub seed: u32,
     /// Also render the reference with this seed and report how far apart the two are.
     pub check_seed: Option<u32>,
-    /// How many references, with seeds `seed`, `seed + 1`, …, each RMSE is
-    /// measured against: their spread gives its uncertainty.
+    /// How many references, with seeds `seed`, `seed + 1`, …: the spread of
+    /// each RMSE over them gives its uncertainty, and each gap is their
+    /// mean paired difference.
     pub references: u32,
     /// Show a progress bar.
     pub progress: bool,
-    /// The scene to render; [`Scene::standard`] when absent.
-    pub scene: Option<Scene>,
+    /// The scenes to render, each a column of Table 1.
+    pub scenes: Vec<Scene>,
     /// The triple product of the eq5 series (and irrmap's); each band
     /// count's default when absent.
     pub triple: Option<TripleProduct>,
@@ -206,7 +207,7 @@ impl Default for Options {
             check_seed: None,
             references: DEFAULT_REFERENCES,
             progress: false,
-            scene: None,
+            scenes: TableScene::ALL.map(TableScene::scene).to_vec(),
             triple: None,
         }
     }
@@ -249,9 +250,11 @@ pub struct Row {
     pub timing: Timing,
     /// Median minus the baseline's median: the cost of the SH shading alone.
     pub shading_ms: f64,
-    /// RMSE against the references, ×10²: their mean.
+    /// RMSE against the first reference (seed `--seed`), ×10²: what
+    /// `shgen scene` measures.
     pub rmse_x100: f64,
-    /// The standard error of that mean over the references, ×10².
+    /// Its uncertainty from the reference's noise, ×10²: the standard
+    /// deviation of the RMSE over the references.
     pub rmse_uncertainty_x100: f64,
     /// RMSE against each reference, ×10², in seed order.
     pub rmse_by_reference_x100: Vec<f64>,
@@ -313,26 +316,35 @@ pub struct ReferenceCheck {
 #[derive(Clone, Debug, Serialize)]
 pub struct Results {
     pub adapter: String,
-    /// `built-in` or the scene file.
-    pub scene: String,
     pub timing_source: &'static str,
     pub width: u32,
     pub height: u32,
+    pub seed: u32,
+    pub reference_samples_per_light: u32,
+    /// The seeds of the references each RMSE is measured against.
+    pub reference_seeds: Vec<u32>,
+    /// Each scene rendered, in order: Table 1's columns.
+    pub scenes: Vec<SceneResults>,
+    pub ringing: Ringing,
+    /// The first scene's reference with another seed.
+    pub reference_check: Option<ReferenceCheck>,
+}
+
+/// What one scene measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneResults {
+    /// A built-in scene's name, or the scene file.
+    pub scene: String,
     pub lights: usize,
     /// `no visibility`, or the cone's `visibility n·ω > C`.
     pub visibility: String,
-    pub seed: u32,
-    pub reference_samples_per_light: u32,
+    /// The first reference's cache file.
     pub reference_file: String,
     pub baseline: Timing,
     pub rows: Vec<Row>,
-    /// The seeds of the references each RMSE is measured against.
-    pub reference_seeds: Vec<u32>,
     /// Each pair of series next to each other in RMSE, per band count.
     pub orderings: Vec<Ordering>,
     pub ratio: Option<Ratio>,
-    pub ringing: Ringing,
-    pub reference_check: Option<ReferenceCheck>,
 }
 
 impl Options {
@@ -346,6 +358,9 @@ impl Options {
         }
         if self.references == 0 {
             return Err(Error::usage("at least one reference is needed"));
+        }
+        if self.scenes.is_empty() {
+            return Err(Error::usage("no scene to render"));
         }
         if let Some(&bands) = self
             .bands
@@ -361,15 +376,10 @@ impl Options {
         Gpu::new(&self.adapter)
     }
 
-    /// The scene to render: the given one, or the built-in one.
-    fn scene(&self) -> Scene {
-        self.scene.clone().unwrap_or_else(Scene::standard)
-    }
-
-    /// Every (series, bands) that runs, band counts outer.
+    /// Every (series, bands) that runs on `scene`, band counts outer.
     /// Under a visibility cone, only the series that take one.
-    fn shaded(&self) -> Vec<(Series, Bands)> {
-        let cone = self.scene.as_ref().is_some_and(|s| s.cone.is_some());
+    fn shaded(&self, scene: &Scene) -> Vec<(Series, Bands)> {
+        let cone = scene.cone.is_some();
         self.bands
             .iter()
             .flat_map(|&bands| {
@@ -396,13 +406,13 @@ pub struct SeriesError {
 pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
-    let scene = options.scene();
-    let (reference, _) = renderer.reference(&scene, options.seed)?;
+    let scene = &options.scenes[0];
+    let (reference, _) = renderer.reference(scene, options.seed)?;
     let rows = options
-        .shaded()
+        .shaded(scene)
         .into_iter()
         .map(|(series, bands)| {
-            let image = renderer.image(&scene, &Kernel::Shading { series, bands })?;
+            let image = renderer.image(scene, &Kernel::Shading { series, bands })?;
             Ok(SeriesError {
                 series,
                 bands,
@@ -423,7 +433,7 @@ pub fn band_errors(scene: Scene, bands: &[Bands]) -> Result<(String, Vec<BandErr
         bands: bands.to_vec(),
         series: vec![Series::product(Method::Eq11Rot)],
         out: out.path().to_path_buf(),
-        scene: Some(scene),
+        scenes: vec![scene],
         ..Options::default()
     };
     let (adapter, rows) = errors(&options)?;
@@ -447,82 +457,42 @@ pub fn band_errors(scene: Scene, bands: &[Bands]) -> Result<(String, Vec<BandErr
 pub fn run(options: &Options) -> Result<Results> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
-    let shaded = options.shaded();
-    // References, baseline, the shaded series, the ringing case (reference and two), the check.
-    let steps = options.references as usize
-        + 1
-        + shaded.len()
-        + 3
-        + usize::from(options.check_seed.is_some());
+    // Per scene its references, baseline and series; then the ringing case
+    // (reference and two) and the check.
+    let per_scene: usize = options
+        .scenes
+        .iter()
+        .map(|s| options.references as usize + 1 + options.shaded(s).len())
+        .sum();
+    let steps = per_scene + 3 + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
-
-    let scene = options.scene();
     let reference_seeds: Vec<u32> = (0..options.references)
         .map(|k| options.seed.wrapping_add(k))
         .collect();
-    let mut references = Vec::with_capacity(reference_seeds.len());
-    for &seed in &reference_seeds {
-        progress.step(&format!("reference, seed {seed}"));
-        references.push(renderer.reference(&scene, seed)?);
-    }
-    let (reference, reference_file) = references[0].clone();
-    let mut files = vec![("reference.png".to_string(), reference.to_png()?)];
 
-    progress.step("baseline");
-    let (_, baseline_times, _) = renderer.timed(&scene, &Kernel::Baseline)?;
-    let baseline = Timing::of(&baseline_times);
-
-    let mut rows = Vec::with_capacity(shaded.len());
-    for &(series, bands) in &shaded {
-        progress.step(&format!("{} at {bands} bands", series.name()));
-        let kernel = Kernel::Shading { series, bands };
-        let (image, times, ops) = renderer.timed(&scene, &kernel)?;
-        let stem = format!("{}-{bands}", series.name());
-        files.push((format!("{stem}.png"), image.to_png()?));
-        files.push((
-            format!("{stem}-diff.png"),
-            image.difference_png(&reference)?,
-        ));
-        let timing = Timing::of(&times);
-        let rmse_by_reference_x100: Vec<f64> = references
-            .iter()
-            .map(|(r, _)| 100.0 * image.rmse(r))
-            .collect();
-        let (rmse_x100, rmse_uncertainty_x100) = mean_and_standard_error(&rmse_by_reference_x100);
-        rows.push(Row {
-            series: series.name(),
-            method: series.method(),
-            diffuse: series.diffuse(),
-            bands,
-            timing,
-            shading_ms: timing.median_ms - baseline.median_ms,
-            rmse_x100,
-            rmse_uncertainty_x100,
-            rmse_by_reference_x100,
-            ops: ops.expect("shading kernels count their operations").product,
-            ops_per_pixel: {
-                let ops = ops.expect("shading kernels count their operations");
-                ops.setup + ops.per_light * scene.lights.len() as u64
-            },
-        });
+    let mut files = Vec::new();
+    let mut scenes = Vec::with_capacity(options.scenes.len());
+    let mut first_reference = None;
+    for scene in &options.scenes {
+        let measured = renderer.scene(scene, options, &reference_seeds, &progress, &mut files)?;
+        first_reference.get_or_insert(measured.1);
+        scenes.push(measured.0);
     }
 
     let ringing = renderer.ringing(&progress, options.seed, &mut files)?;
-    let reference_check = match options.check_seed {
-        Some(seed) => {
+    let reference_check = match (options.check_seed, first_reference) {
+        (Some(seed), Some(reference)) => {
             progress.step("second reference");
-            let (second, _) = renderer.reference(&scene, seed)?;
+            let (second, _) = renderer.reference(&options.scenes[0], seed)?;
             Some(ReferenceCheck {
                 seed,
                 rmse_x100: 100.0 * second.rmse(&reference),
             })
         }
-        None => None,
+        _ => None,
     };
     progress.finish();
 
-    let ratio = eq5_over_eq11(&rows, options.triple);
-    let orderings = orderings(&rows);
     let results = Results {
         adapter: gpu.adapter_name(),
         timing_source: if gpu.has_timestamps() {
@@ -530,21 +500,12 @@ pub fn run(options: &Options) -> Result<Results> {
         } else {
             "wall-clock"
         },
-        scene: scene.name.clone(),
         width: options.width,
         height: options.height,
-        lights: scene.lights.len(),
-        visibility: scene.cone.map_or("no visibility".to_string(), |c| {
-            format!("visibility n·ω > {c}")
-        }),
         seed: options.seed,
         reference_samples_per_light: REFERENCE_STRATA * REFERENCE_STRATA,
-        reference_file,
-        baseline,
-        rows,
         reference_seeds,
-        orderings,
-        ratio,
+        scenes,
         ringing,
         reference_check,
     };
@@ -568,7 +529,7 @@ fn mean_and_standard_error(values: &[f64]) -> (f64, f64) {
     (mean, (variance / n).sqrt())
 }
 
-/// At each band count, the series by mean RMSE, and each neighbouring
+/// At each band count, the series by their mean RMSE over the references, and each neighbouring
 /// pair's gap as a paired difference over the same references.
 fn orderings(rows: &[Row]) -> Vec<Ordering> {
     let mut bands: Vec<Bands> = rows.iter().map(|r| r.bands).collect();
@@ -577,7 +538,8 @@ fn orderings(rows: &[Row]) -> Vec<Ordering> {
     let mut out = Vec::new();
     for b in bands {
         let mut ranked: Vec<&Row> = rows.iter().filter(|r| r.bands == b).collect();
-        ranked.sort_by(|x, y| x.rmse_x100.total_cmp(&y.rmse_x100));
+        let mean = |r: &Row| mean_and_standard_error(&r.rmse_by_reference_x100).0;
+        ranked.sort_by(|x, y| mean(x).total_cmp(&mean(y)));
         for pair in ranked.windows(2) {
             let (lower, higher) = (pair[0], pair[1]);
             let gaps: Vec<f64> = higher
@@ -672,6 +634,86 @@ impl<'a> Renderer<'a> {
         let output = self.gpu.run(&job)?;
         let image = Image::from_bytes(self.width, self.height, &output.read_back[0])?;
         Ok((image, output.times_ms))
+    }
+
+    /// One scene: its references, baseline and every series, with the
+    /// images into `files` under the scene's name; and its first reference.
+    fn scene(
+        &self,
+        scene: &Scene,
+        options: &Options,
+        seeds: &[u32],
+        progress: &Progress,
+        files: &mut Vec<(String, Vec<u8>)>,
+    ) -> Result<(SceneResults, Image)> {
+        let stem: String = scene
+            .name
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+            .collect();
+        let mut references = Vec::with_capacity(seeds.len());
+        for &seed in seeds {
+            progress.step(&format!("{}: reference, seed {seed}", scene.name));
+            references.push(self.reference(scene, seed)?);
+        }
+        let (reference, reference_file) = references[0].clone();
+        files.push((format!("{stem}-reference.png"), reference.to_png()?));
+
+        progress.step(&format!("{}: baseline", scene.name));
+        let (_, baseline_times, _) = self.timed(scene, &Kernel::Baseline)?;
+        let baseline = Timing::of(&baseline_times);
+
+        let shaded = options.shaded(scene);
+        let mut rows = Vec::with_capacity(shaded.len());
+        for (series, bands) in shaded {
+            progress.step(&format!(
+                "{}: {} at {bands} bands",
+                scene.name,
+                series.name()
+            ));
+            let kernel = Kernel::Shading { series, bands };
+            let (image, times, ops) = self.timed(scene, &kernel)?;
+            let ops = ops.expect("shading kernels count their operations");
+            let name = format!("{stem}-{}-{bands}", series.name());
+            files.push((format!("{name}.png"), image.to_png()?));
+            files.push((
+                format!("{name}-diff.png"),
+                image.difference_png(&reference)?,
+            ));
+            let timing = Timing::of(&times);
+            let rmse_by_reference_x100: Vec<f64> = references
+                .iter()
+                .map(|(r, _)| 100.0 * image.rmse(r))
+                .collect();
+            let (_, standard_error) = mean_and_standard_error(&rmse_by_reference_x100);
+            let references_used = rmse_by_reference_x100.len() as f64;
+            rows.push(Row {
+                series: series.name(),
+                method: series.method(),
+                diffuse: series.diffuse(),
+                bands,
+                timing,
+                shading_ms: timing.median_ms - baseline.median_ms,
+                rmse_x100: rmse_by_reference_x100[0],
+                rmse_uncertainty_x100: standard_error * references_used.sqrt(),
+                rmse_by_reference_x100,
+                ops: ops.product,
+                ops_per_pixel: ops.setup + ops.per_light * scene.lights.len() as u64,
+            });
+        }
+        let measured = SceneResults {
+            scene: scene.name.clone(),
+            lights: scene.lights.len(),
+            visibility: scene.cone.map_or("no visibility".to_string(), |c| {
+                format!("visibility n·ω > {c}")
+            }),
+            reference_file,
+            baseline,
+            ratio: eq5_over_eq11(&rows, options.triple),
+            orderings: orderings(&rows),
+            rows,
+        };
+        Ok((measured, reference))
     }
 
     /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.

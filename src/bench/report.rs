@@ -4,7 +4,7 @@ use std::collections::BTreeSet;
 
 use plotters::prelude::*;
 
-use super::{Diffuse, Results, Row};
+use super::{Diffuse, Results, Row, SceneResults};
 use crate::bands::Bands;
 use crate::error::{Error, Result};
 use crate::methods::Method;
@@ -22,30 +22,33 @@ pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
 
 fn csv(results: &Results) -> String {
     let mut text = String::from(
-        "series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,mul,add,fma,ops_per_pixel,adapter\n",
+        "scene,series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,mul,add,fma,ops_per_pixel,adapter\n",
     );
-    for r in &results.rows {
-        let diffuse = match r.diffuse {
-            Diffuse::FromProduct => "from-product",
-            Diffuse::IrradianceMap => "irradiance-map",
-        };
-        text += &format!(
-            "{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},\"{}\"\n",
-            r.series,
-            r.method.map_or("none", Method::name),
-            r.bands,
-            r.timing.median_ms,
-            r.timing.min_ms,
-            r.timing.max_ms,
-            r.shading_ms,
-            r.rmse_x100,
-            r.rmse_uncertainty_x100,
-            r.ops.mul,
-            r.ops.add,
-            r.ops.fma,
-            r.ops_per_pixel.total(),
-            results.adapter.replace('"', "\"\""),
-        );
+    for scene in &results.scenes {
+        for r in &scene.rows {
+            let diffuse = match r.diffuse {
+                Diffuse::FromProduct => "from-product",
+                Diffuse::IrradianceMap => "irradiance-map",
+            };
+            text += &format!(
+                "\"{}\",{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},\"{}\"\n",
+                scene.scene.replace('"', "\"\""),
+                r.series,
+                r.method.map_or("none", Method::name),
+                r.bands,
+                r.timing.median_ms,
+                r.timing.min_ms,
+                r.timing.max_ms,
+                r.shading_ms,
+                r.rmse_x100,
+                r.rmse_uncertainty_x100,
+                r.ops.mul,
+                r.ops.add,
+                r.ops.fma,
+                r.ops_per_pixel.total(),
+                results.adapter.replace('"', "\"\""),
+            );
+        }
     }
     text
 }
@@ -66,15 +69,20 @@ fn label(r: &Row) -> String {
     }
 }
 
-/// Series in first-seen order, band counts ascending, and a cell per pair.
-fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
-    let bands: BTreeSet<Bands> = results.rows.iter().map(|r| r.bands).collect();
+/// The series of `rows` in first-seen order.
+fn series_of(rows: &[Row]) -> Vec<&str> {
     let mut series: Vec<&str> = Vec::new();
-    for r in &results.rows {
+    for r in rows {
         if !series.contains(&r.series.as_str()) {
             series.push(&r.series);
         }
     }
+    series
+}
+
+/// Series in first-seen order, band counts ascending, and a cell per pair.
+fn table(rows: &[Row], cell: impl Fn(&Row) -> String) -> String {
+    let bands: BTreeSet<Bands> = rows.iter().map(|r| r.bands).collect();
     let mut text = String::from("| Eq. for SH product |");
     for b in &bands {
         text += &format!(" {b} |");
@@ -82,8 +90,8 @@ fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
     text += "\n|---|";
     text += &"---:|".repeat(bands.len());
     text += "\n";
-    for name in series {
-        let rows: Vec<&Row> = results.rows.iter().filter(|r| r.series == name).collect();
+    for name in series_of(rows) {
+        let rows: Vec<&Row> = rows.iter().filter(|r| r.series == name).collect();
         text += &format!("| {} |", label(rows[0]));
         for b in &bands {
             match rows.iter().find(|r| r.bands == *b) {
@@ -92,6 +100,45 @@ fn table(results: &Results, cell: impl Fn(&Row) -> String) -> String {
             }
         }
         text += "\n";
+    }
+    text
+}
+
+/// Table 1: a row per series and band count, a column per scene, each cell
+/// the RMSE ×10² ± its standard error.
+fn table_1(results: &Results) -> String {
+    let all: Vec<&Row> = results.scenes.iter().flat_map(|s| &s.rows).collect();
+    let bands: BTreeSet<Bands> = all.iter().map(|r| r.bands).collect();
+    let mut series: Vec<&Row> = Vec::new();
+    for r in &all {
+        if !series.iter().any(|s| s.series == r.series) {
+            series.push(r);
+        }
+    }
+    let mut text = String::from("| Eq. for SH product | N |");
+    for scene in &results.scenes {
+        text += &format!(" {} |", scene.scene);
+    }
+    text += "\n|---|---:|";
+    text += &"---:|".repeat(results.scenes.len());
+    text += "\n";
+    for b in &bands {
+        for first in &series {
+            text += &format!("| {} | {b} |", label(first));
+            for scene in &results.scenes {
+                match scene
+                    .rows
+                    .iter()
+                    .find(|r| r.series == first.series && r.bands == *b)
+                {
+                    Some(r) => {
+                        text += &format!(" {:.3} ± {:.3} |", r.rmse_x100, r.rmse_uncertainty_x100)
+                    }
+                    None => text += " – |",
+                }
+            }
+            text += "\n";
+        }
     }
     text
 }
@@ -107,13 +154,13 @@ fn seeds(seeds: &[u32]) -> String {
 
 /// One line per band count: the series from lowest RMSE to highest, with
 /// each gap ± its uncertainty.
-fn orderings(results: &Results) -> String {
-    let mut bands: Vec<Bands> = results.orderings.iter().map(|o| o.bands).collect();
+fn orderings(scene: &SceneResults) -> String {
+    let mut bands: Vec<Bands> = scene.orderings.iter().map(|o| o.bands).collect();
     bands.dedup();
     let mut text = String::new();
     for b in bands {
         let pairs: Vec<&super::Ordering> =
-            results.orderings.iter().filter(|o| o.bands == b).collect();
+            scene.orderings.iter().filter(|o| o.bands == b).collect();
         let mut line = format!("- {b} bands: `{}`", pairs[0].lower);
         for o in pairs {
             let relation = if o.resolved { "<" } else { "≈" };
@@ -131,68 +178,77 @@ fn orderings(results: &Results) -> String {
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let mut text = format!(
-        "Adapter: {} (timing: {}). Scene {}, image {}×{}, {} spherical lights, {}; \
-         references: {} stratified samples per light and pixel (seeds {}).\n\n",
+        "Adapter: {} (timing: {}). Image {}×{}; references: {} stratified samples per light and \
+         pixel (seeds {}).\n\n",
         results.adapter,
         results.timing_source,
-        results.scene,
         results.width,
         results.height,
-        results.lights,
-        results.visibility,
         results.reference_samples_per_light,
         seeds(&results.reference_seeds)
     );
     text += &format!(
-        "RMSE (×10²) against the references, as in Table 1 (one scene, by band count): the mean over \
-         the {} references ± its standard error:\n\n",
+        "RMSE (×10²) against the reference of seed {}, as in Table 1, one column per scene, ± the \
+         standard deviation of the RMSE over the {} references:\n\n",
+        results.seed,
         results.reference_seeds.len()
     );
-    text += &table(results, |r| {
-        format!("{:.3} ± {:.3}", r.rmse_x100, r.rmse_uncertainty_x100)
-    });
+    text += &table_1(results);
     text += &format!(
-        "\nOrder by RMSE at each band count. Each gap is a paired difference against the same \
-         references, so the reference's noise largely cancels; `<` is claimed where the gap exceeds \
-         {} standard errors and {:e}, `≈` where it does not:\n\n",
+        "\nOrder by RMSE at each band count. Each gap is the mean paired difference against the \
+         same references ± its standard error, so the reference's noise largely cancels; `<` is claimed where the gap exceeds \
+         {} standard errors and {:e}, `≈` where it does not.\n",
         super::RESOLVED_STANDARD_ERRORS,
         super::RESOLUTION_X100
     );
-    text += &orderings(results);
-    text += &format!(
-        "\nTime (ms, median of {} runs; min–max in results.csv), as in Table 2. \
-         Baseline (ray cast and light loop, no SH work): {:.3} ms.\n\n",
-        super::TIMED_RUNS,
-        results.baseline.median_ms
-    );
-    text += &table(results, |r| format!("{:.3}", r.timing.median_ms));
-    text += "\nOperations (mul + add + fma) of the series' product, per light and pixel \
-             (per channel too for the per-channel series):\n\n";
-    text += &table(results, |r| r.ops.total().to_string());
-    text += &format!(
-        "\nOperations per pixel for the scene's {} lights, RGB: per-channel series shade each \
-         light three times; the light list sets up the point once:\n\n",
-        results.lights
-    );
-    text += &table(results, |r| r.ops_per_pixel.total().to_string());
-    if let Some(ratio) = &results.ratio {
-        let by_triple: Vec<String> = ratio
-            .ops_by_triple
-            .iter()
-            .map(|(t, r)| format!("{r:.1}× with {}", t.name()))
-            .collect();
+    for scene in &results.scenes {
         text += &format!(
-            "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: time {:.1}×, shading time \
-             (minus baseline) {:.1}×, operations {:.1}× ({}); paper (RTX 2080, 1920×968) {:.1}× \
-             (836.34/6.09), against a naive Eq. 5.\n",
-            ratio.bands,
-            ratio.triple.name(),
-            ratio.time,
-            ratio.shading_time,
-            ratio.ops,
-            by_triple.join(", "),
-            ratio.paper_time
+            "\nScene {} ({} spherical lights, {}):\n\n",
+            scene.scene, scene.lights, scene.visibility
         );
+        text += &orderings(scene);
+    }
+    for scene in &results.scenes {
+        text += &format!(
+            "\nTime on scene {} (ms, median of {} runs; min–max in results.csv), as in Table 2. \
+             Baseline (ray cast and light loop, no SH work): {:.3} ms.\n\n",
+            scene.scene,
+            super::TIMED_RUNS,
+            scene.baseline.median_ms
+        );
+        text += &table(&scene.rows, |r| format!("{:.3}", r.timing.median_ms));
+        if let Some(ratio) = &scene.ratio {
+            let by_triple: Vec<String> = ratio
+                .ops_by_triple
+                .iter()
+                .map(|(t, r)| format!("{r:.1}× with {}", t.name()))
+                .collect();
+            text += &format!(
+                "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: time {:.1}×, shading \
+                 time (minus baseline) {:.1}×, operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
+                 {:.1}× (836.34/6.09), against a naive Eq. 5.\n",
+                ratio.bands,
+                ratio.triple.name(),
+                ratio.time,
+                ratio.shading_time,
+                ratio.ops,
+                by_triple.join(", "),
+                ratio.paper_time
+            );
+        }
+    }
+    if let Some(first) = results.scenes.first() {
+        text += "\nOperations (mul + add + fma) of the series' product, per light and pixel \
+                 (per channel too for the per-channel series):\n\n";
+        text += &table(&first.rows, |r| r.ops.total().to_string());
+        for scene in &results.scenes {
+            text += &format!(
+                "\nOperations per pixel for scene {}'s {} lights, RGB: per-channel series shade each \
+                 light three times; the light list sets up the point once:\n\n",
+                scene.scene, scene.lights
+            );
+            text += &table(&scene.rows, |r| r.ops_per_pixel.total().to_string());
+        }
     }
     text += &format!(
         "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular at {} bands): \
@@ -203,79 +259,132 @@ pub fn markdown(results: &Results) -> String {
     );
     if let Some(check) = &results.reference_check {
         text += &format!(
-            "\nReference convergence: the reference with seed {} differs by RMSE×10² {:.4}.\n",
-            check.seed, check.rmse_x100
+            "\nReference convergence: scene {}'s reference with seed {} differs by RMSE×10² {:.4}.\n",
+            results.scenes[0].scene, check.seed, check.rmse_x100
         );
     }
     text
 }
 
-/// Median time against RMSE, both logarithmic, one series per line, points
-/// labelled by band count.
+/// Median time against RMSE, both logarithmic: one panel per scene, one
+/// line per series with points labelled by band count, and the panel's
+/// Pareto front (no other point both faster and more accurate) dashed.
 fn svg(results: &Results) -> Result<String> {
     let fail = |e: &dyn std::fmt::Display| Error::internal(format!("plotting: {e}"));
-    let times = results.rows.iter().map(|r| r.timing.median_ms);
-    let errors = results.rows.iter().map(|r| r.rmse_x100);
-    let (t_min, t_max) = times.fold((f64::MAX, f64::MIN), |(lo, hi), t| (lo.min(t), hi.max(t)));
-    let (e_min, e_max) = errors.fold((f64::MAX, f64::MIN), |(lo, hi), e| (lo.min(e), hi.max(e)));
-    let mut text = String::new();
-    {
-        let root = SVGBackend::with_string(&mut text, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(&e))?;
-        let caption = format!("{}×{}, {}", results.width, results.height, results.adapter);
-        let mut chart = ChartBuilder::on(&root)
-            .caption(caption, ("sans-serif", 18))
-            .margin(20)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                ((t_min * 0.8).max(1e-6)..t_max * 1.25).log_scale(),
-                ((e_min * 0.8).max(1e-6)..e_max * 1.25).log_scale(),
-            )
-            .map_err(|e| fail(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc("time (ms, median)")
-            .y_desc("RMSE ×10²")
-            .draw()
-            .map_err(|e| fail(&e))?;
-        let mut series: Vec<&str> = Vec::new();
-        for r in &results.rows {
-            if !series.contains(&r.series.as_str()) {
-                series.push(&r.series);
+    let all: Vec<&Row> = results.scenes.iter().flat_map(|s| &s.rows).collect();
+    let series: Vec<&str> = {
+        let mut names: Vec<&str> = Vec::new();
+        for r in &all {
+            if !names.contains(&r.series.as_str()) {
+                names.push(&r.series);
             }
         }
-        for (index, name) in series.iter().enumerate() {
-            let colour = Palette99::pick(index).to_rgba();
-            let points: Vec<(f64, f64, u32)> = results
-                .rows
-                .iter()
-                .filter(|r| r.series == *name)
-                .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands.get()))
-                .collect();
+        names
+    };
+    let panels = results.scenes.len().max(1);
+    let (rows, columns) = if panels == 1 {
+        (1, 1)
+    } else {
+        (panels.div_ceil(2), 2)
+    };
+    let mut text = String::new();
+    {
+        let size = if panels == 1 {
+            (900, 600)
+        } else {
+            (1400, 500 * rows as u32)
+        };
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(&e))?;
+        let title = format!("{}×{}, {}", results.width, results.height, results.adapter);
+        let root = root
+            .titled(&title, ("sans-serif", 18))
+            .map_err(|e| fail(&e))?;
+        for (scene, area) in results
+            .scenes
+            .iter()
+            .zip(root.split_evenly((rows, columns)))
+        {
+            let times = scene.rows.iter().map(|r| r.timing.median_ms);
+            let errors = scene.rows.iter().map(|r| r.rmse_x100);
+            let (t_min, t_max) =
+                times.fold((f64::MAX, f64::MIN), |(lo, hi), t| (lo.min(t), hi.max(t)));
+            let (e_min, e_max) =
+                errors.fold((f64::MAX, f64::MIN), |(lo, hi), e| (lo.min(e), hi.max(e)));
+            let mut chart = ChartBuilder::on(&area)
+                .caption(format!("scene {}", scene.scene), ("sans-serif", 16))
+                .margin(16)
+                .x_label_area_size(40)
+                .y_label_area_size(56)
+                .build_cartesian_2d(
+                    ((t_min * 0.8).max(1e-6)..t_max * 1.25).log_scale(),
+                    ((e_min * 0.8).max(1e-6)..e_max * 1.25).log_scale(),
+                )
+                .map_err(|e| fail(&e))?;
             chart
-                .draw_series(LineSeries::new(
-                    points.iter().map(|&(t, e, _)| (t, e)),
-                    colour.stroke_width(2),
+                .configure_mesh()
+                .x_desc("time (ms, median)")
+                .y_desc("RMSE ×10²")
+                .draw()
+                .map_err(|e| fail(&e))?;
+            for (index, name) in series.iter().enumerate() {
+                let colour = Palette99::pick(index).to_rgba();
+                let points: Vec<(f64, f64, u32)> = scene
+                    .rows
+                    .iter()
+                    .filter(|r| r.series == *name)
+                    .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands.get()))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(
+                        points.iter().map(|&(t, e, _)| (t, e)),
+                        colour.stroke_width(2),
+                    ))
+                    .map_err(|e| fail(&e))?
+                    .label(*name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+                chart
+                    .draw_series(points.iter().map(|&(t, e, bands)| {
+                        EmptyElement::at((t, e))
+                            + Circle::new((0, 0), 4, colour.filled())
+                            + Text::new(bands.to_string(), (6, -14), ("sans-serif", 13))
+                    }))
+                    .map_err(|e| fail(&e))?;
+            }
+            chart
+                .draw_series(DashedLineSeries::new(
+                    pareto_front(&scene.rows),
+                    6,
+                    4,
+                    BLACK.stroke_width(1),
                 ))
                 .map_err(|e| fail(&e))?
-                .label(*name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+                .label("Pareto front")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
             chart
-                .draw_series(points.iter().map(|&(t, e, bands)| {
-                    EmptyElement::at((t, e))
-                        + Circle::new((0, 0), 4, colour.filled())
-                        + Text::new(bands.to_string(), (6, -14), ("sans-serif", 13))
-                }))
+                .configure_series_labels()
+                .border_style(BLACK)
+                .background_style(WHITE.mix(0.9))
+                .draw()
                 .map_err(|e| fail(&e))?;
         }
-        chart
-            .configure_series_labels()
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.9))
-            .draw()
-            .map_err(|e| fail(&e))?;
         root.present().map_err(|e| fail(&e))?;
     }
     Ok(text)
+}
+
+/// The (time, RMSE) points that no other point beats in both, by time.
+fn pareto_front(rows: &[Row]) -> Vec<(f64, f64)> {
+    let mut points: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.timing.median_ms, r.rmse_x100))
+        .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front: Vec<(f64, f64)> = Vec::new();
+    for p in points {
+        if front.last().is_none_or(|last| p.1 < last.1) {
+            front.push(p);
+        }
+    }
+    front
 }

@@ -4,10 +4,52 @@ use serde::Serialize;
 
 use crate::exact::Cut;
 
+/// The built-in scenes of Table 1's columns (`shgen bench --scenes`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum TableScene {
+    /// Diffuse to glossy spheres under lights of 20° to 40° (Fig. 1a).
+    Mixed,
+    /// Nearly Lambert materials under large soft lights (Fig. 1b).
+    Diffuse,
+    /// Phong exponents up to 256 under small bright lights (Fig. 1c).
+    Glossy,
+    /// Lights straddling the horizon of most shading points.
+    Horizon,
+}
+
+impl TableScene {
+    pub const ALL: [TableScene; 4] = [
+        TableScene::Mixed,
+        TableScene::Diffuse,
+        TableScene::Glossy,
+        TableScene::Horizon,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TableScene::Mixed => "mixed",
+            TableScene::Diffuse => "diffuse",
+            TableScene::Glossy => "glossy",
+            TableScene::Horizon => "horizon",
+        }
+    }
+
+    pub fn scene(self) -> Scene {
+        match self {
+            TableScene::Mixed => Scene::standard(),
+            TableScene::Diffuse => Scene::diffuse(),
+            TableScene::Glossy => Scene::glossy(),
+            TableScene::Horizon => Scene::horizon(),
+        }
+    }
+}
+
 /// Spheres on the ground plane z = 0 (z is up), lit by spherical lights.
 #[derive(Clone, Debug, Serialize)]
 pub struct Scene {
-    /// `built-in`, or the scene file whose lights and BRDF it has.
+    /// A [`TableScene`]'s name, or the scene file whose lights and BRDF it has.
     pub name: String,
     pub eye: [f32; 3],
     pub target: [f32; 3],
@@ -71,10 +113,11 @@ impl Scene {
     }
 
     /// Three spheres, diffuse to glossy (s = 1, 8, 32), on a Lambert ground,
-    /// under three lights of different radius, colour and distance.
+    /// under three lights of different radius, colour and distance: the
+    /// mixed scene, like the paper's Fig. 1a.
     pub fn standard() -> Scene {
         Scene {
-            name: "built-in".to_string(),
+            name: TableScene::Mixed.name().to_string(),
             eye: [0.0, -6.5, 3.2],
             target: [0.0, 0.0, 0.6],
             field_of_view: 40.0,
@@ -96,6 +139,60 @@ impl Scene {
                 material([0.3, 0.35, 0.7], 0.5, 32.0),
             ],
             cone: None,
+        }
+    }
+
+    /// Mainly diffuse, like Fig. 1b: nearly Lambert materials (s ≤ 4, weak
+    /// specular) under three large soft lights.
+    pub fn diffuse() -> Scene {
+        Scene {
+            name: TableScene::Diffuse.name().to_string(),
+            lights: vec![
+                light([-4.0, -3.0, 5.0], 3.2, [3.6, 3.0, 2.4]),
+                light([4.5, -1.5, 3.0], 2.6, [2.0, 2.6, 3.6]),
+                light([0.0, 4.5, 5.5], 3.6, [1.8, 1.8, 2.0]),
+            ],
+            materials: vec![
+                material([0.6, 0.6, 0.55], 0.0, 1.0),
+                material([0.75, 0.3, 0.25], 0.05, 1.0),
+                material([0.3, 0.65, 0.35], 0.05, 2.0),
+                material([0.35, 0.4, 0.75], 0.1, 4.0),
+            ],
+            ..Scene::standard()
+        }
+    }
+
+    /// Glossy, like Fig. 1c: Phong exponents 64, 128 and 256 on the spheres
+    /// and 16 on the ground, under small bright lights.
+    pub fn glossy() -> Scene {
+        Scene {
+            name: TableScene::Glossy.name().to_string(),
+            lights: vec![
+                light([-3.0, -2.5, 4.0], 0.45, [160.0, 125.0, 90.0]),
+                light([3.5, -1.0, 1.6], 0.3, [110.0, 160.0, 240.0]),
+                light([0.5, 3.5, 4.5], 0.6, [60.0, 60.0, 70.0]),
+            ],
+            materials: vec![
+                material([0.45, 0.45, 0.4], 0.2, 16.0),
+                material([0.5, 0.15, 0.1], 0.7, 64.0),
+                material([0.1, 0.4, 0.15], 0.8, 128.0),
+                material([0.1, 0.15, 0.5], 0.9, 256.0),
+            ],
+            ..Scene::standard()
+        }
+    }
+
+    /// Lights low over the ground, straddling the horizon of the ground's
+    /// points and grazing much of each sphere, where the projected cosine rings.
+    pub fn horizon() -> Scene {
+        Scene {
+            name: TableScene::Horizon.name().to_string(),
+            lights: vec![
+                light([-5.0, -1.5, 0.5], 1.6, [9.8, 7.6, 5.5]),
+                light([5.0, -0.5, 0.3], 1.4, [4.5, 6.7, 10.2]),
+                light([0.5, 5.0, 0.6], 1.8, [3.1, 3.1, 3.6]),
+            ],
+            ..Scene::standard()
         }
     }
 

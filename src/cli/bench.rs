@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use crate::bench::{self, Options, Series};
+use crate::bench::{self, Options, Series, TableScene};
 use crate::error::Result;
 use crate::gpu::AdapterChoice;
 use crate::methods::TripleProduct;
@@ -42,6 +42,16 @@ pub struct Args {
     /// uncertainty.
     #[arg(long, default_value_t = bench::DEFAULT_REFERENCES)]
     references: u32,
+    /// The built-in scenes to render, each a column of Table 1: mixed
+    /// (Fig. 1a), diffuse (1b), glossy (1c) and horizon (lights straddling it).
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "mixed,diffuse,glossy,horizon",
+        conflicts_with = "scene"
+    )]
+    scenes: Vec<TableScene>,
     /// A `shgen scene` file whose spherical lights and BRDF replace the built-in ones.
     #[arg(long)]
     scene: Option<PathBuf>,
@@ -71,11 +81,10 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     let bands = args.bands.0.clone();
-    let scene = args
-        .scene
-        .as_deref()
-        .map(|path| crate::scene::bench_scene(&crate::scene::load(path)?))
-        .transpose()?;
+    let scenes = match &args.scene {
+        Some(path) => vec![crate::scene::bench_scene(&crate::scene::load(path)?)?],
+        None => args.scenes.iter().map(|s| s.scene()).collect(),
+    };
     let options = Options {
         bands,
         series,
@@ -90,7 +99,7 @@ pub fn run(args: &Args) -> Result<()> {
         check_seed: args.check_seed,
         references: args.references,
         progress: std::io::stdout().is_terminal(),
-        scene,
+        scenes,
         triple: args.triple,
     };
     let results = bench::run(&options)?;
