@@ -200,7 +200,18 @@ fn table_1_ordering_and_a_converged_reference() {
     );
 
     // The irradiance map removes the ringing of 3-band diffuse (Fig. 5).
-    let ringing = &results["ringing"];
+    let ringing_cases = results["ringing"].as_array().unwrap();
+    assert_eq!(ringing_cases.len(), 2, "one case per band count from 3");
+    for case in ringing_cases {
+        for share in [
+            "irradiance_map_negative_share",
+            "from_product_negative_share",
+        ] {
+            let share = case[share].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&share), "{case}");
+        }
+    }
+    let ringing = ringing_cases.iter().find(|r| r["bands"] == 9).unwrap();
     assert!(
         ringing["from_product_rmse_x100"].as_f64().unwrap()
             < ringing["irradiance_map_rmse_x100"].as_f64().unwrap(),

@@ -47,6 +47,25 @@ impl Image {
             .collect()
     }
 
+    /// Ringing: the share of the pixels `reference` covers where some
+    /// channel's radiance is negative, and the most negative value (0 when none is).
+    pub fn negative_radiance(&self, reference: &Image) -> (f64, f64) {
+        let mut covered = 0usize;
+        let mut negative = 0usize;
+        let mut lowest = 0.0f32;
+        for (pixel, truth) in self.pixels.iter().zip(&reference.pixels) {
+            if truth[3] > 0.0 {
+                covered += 1;
+                let least = pixel[..3].iter().copied().fold(f32::INFINITY, f32::min);
+                if least < 0.0 {
+                    negative += 1;
+                    lowest = lowest.min(least);
+                }
+            }
+        }
+        (negative as f64 / covered.max(1) as f64, f64::from(lowest))
+    }
+
     /// Root-mean-square error of the radiance, clamped at zero as displayed,
     /// over every colour channel of the pixels `reference` covers.
     pub fn rmse(&self, reference: &Image) -> f64 {

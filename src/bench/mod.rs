@@ -258,6 +258,10 @@ pub struct Row {
     pub rmse_uncertainty_x100: f64,
     /// RMSE against each reference, ×10², in seed order.
     pub rmse_by_reference_x100: Vec<f64>,
+    /// Ringing: the share of covered pixels with a negative channel.
+    pub negative_share: f64,
+    /// The most negative radiance of any channel (0 when none is).
+    pub most_negative: f64,
     /// Operations of the series' product per light: the method's function
     /// (one call per light, channel and pixel), or `sphere_light`.
     pub ops: OpCount,
@@ -296,13 +300,16 @@ pub struct Ratio {
     pub paper_time: f64,
 }
 
-/// Fig. 5: one light behind a sphere, Eq. 11 specular at 9 bands, diffuse
-/// from the 3-band irradiance map or from the product.
+/// Fig. 5 at one band count: one light behind a sphere, Eq. 11 specular,
+/// diffuse from the 3-band irradiance map or from the product.
 #[derive(Clone, Debug, Serialize)]
 pub struct Ringing {
     pub bands: Bands,
     pub irradiance_map_rmse_x100: f64,
     pub from_product_rmse_x100: f64,
+    /// The share of covered pixels with a negative channel, with each diffuse.
+    pub irradiance_map_negative_share: f64,
+    pub from_product_negative_share: f64,
 }
 
 /// A second reference with another seed, against the first.
@@ -325,7 +332,8 @@ pub struct Results {
     pub reference_seeds: Vec<u32>,
     /// Each scene rendered, in order: Table 1's columns.
     pub scenes: Vec<SceneResults>,
-    pub ringing: Ringing,
+    /// Fig. 5 at each band count of the run from 3 up.
+    pub ringing: Vec<Ringing>,
     /// The first scene's reference with another seed.
     pub reference_check: Option<ReferenceCheck>,
 }
@@ -458,13 +466,14 @@ pub fn run(options: &Options) -> Result<Results> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
     // Per scene its references, baseline and series; then the ringing case
-    // (reference and two) and the check.
+    // (a reference and two per band count from 3) and the check.
     let per_scene: usize = options
         .scenes
         .iter()
         .map(|s| options.references as usize + 1 + options.shaded(s).len())
         .sum();
-    let steps = per_scene + 3 + usize::from(options.check_seed.is_some());
+    let ringing_steps = 1 + 2 * options.bands.iter().filter(|b| b.get() >= 3).count();
+    let steps = per_scene + ringing_steps + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
     let reference_seeds: Vec<u32> = (0..options.references)
         .map(|k| options.seed.wrapping_add(k))
@@ -479,7 +488,7 @@ pub fn run(options: &Options) -> Result<Results> {
         scenes.push(measured.0);
     }
 
-    let ringing = renderer.ringing(&progress, options.seed, &mut files)?;
+    let ringing = renderer.ringing(&options.bands, &progress, options.seed, &mut files)?;
     let reference_check = match (options.check_seed, first_reference) {
         (Some(seed), Some(reference)) => {
             progress.step("second reference");
@@ -686,6 +695,7 @@ impl<'a> Renderer<'a> {
                 .map(|(r, _)| 100.0 * image.rmse(r))
                 .collect();
             let (_, standard_error) = mean_and_standard_error(&rmse_by_reference_x100);
+            let (negative_share, most_negative) = image.negative_radiance(&reference);
             let references_used = rmse_by_reference_x100.len() as f64;
             rows.push(Row {
                 series: series.name(),
@@ -697,6 +707,8 @@ impl<'a> Renderer<'a> {
                 rmse_x100: rmse_by_reference_x100[0],
                 rmse_uncertainty_x100: standard_error * references_used.sqrt(),
                 rmse_by_reference_x100,
+                negative_share,
+                most_negative,
                 ops: ops.product,
                 ops_per_pixel: ops.setup + ops.per_light * scene.lights.len() as u64,
             });
@@ -759,37 +771,44 @@ impl<'a> Renderer<'a> {
     /// Fig. 5: images of both diffuse paths and their RMSE.
     fn ringing(
         &self,
+        bands: &[Bands],
         progress: &Progress,
         seed: u32,
         files: &mut Vec<(String, Vec<u8>)>,
-    ) -> Result<Ringing> {
+    ) -> Result<Vec<Ringing>> {
         let scene = Scene::ringing();
         progress.step("ringing reference");
         let (reference, _) = self.reference(&scene, seed)?;
         files.push(("ringing-reference.png".to_string(), reference.to_png()?));
-        let mut rmse = Vec::new();
-        for (diffuse, name) in [
-            (Diffuse::IrradianceMap, "ringing-irrmap-3.png"),
-            (Diffuse::FromProduct, "ringing-product-9.png"),
-        ] {
-            progress.step(name);
-            let series = Series::PerChannel {
-                method: Method::Eq11,
-                diffuse,
-            };
-            let kernel = Kernel::Shading {
-                series,
-                bands: PAPER_BANDS,
-            };
-            let image = self.image(&scene, &kernel)?;
-            files.push((name.to_string(), image.to_png()?));
-            rmse.push(100.0 * image.rmse(&reference));
+        let mut out = Vec::new();
+        for &bands in bands.iter().filter(|b| b.get() >= 3) {
+            let mut measured = Vec::new();
+            for (diffuse, name) in [
+                (Diffuse::IrradianceMap, "irrmap"),
+                (Diffuse::FromProduct, "product"),
+            ] {
+                let name = format!("ringing-{name}-{bands}.png");
+                progress.step(&name);
+                let series = Series::PerChannel {
+                    method: Method::Eq11,
+                    diffuse,
+                };
+                let image = self.image(&scene, &Kernel::Shading { series, bands })?;
+                files.push((name, image.to_png()?));
+                measured.push((
+                    100.0 * image.rmse(&reference),
+                    image.negative_radiance(&reference).0,
+                ));
+            }
+            out.push(Ringing {
+                bands,
+                irradiance_map_rmse_x100: measured[0].0,
+                from_product_rmse_x100: measured[1].0,
+                irradiance_map_negative_share: measured[0].1,
+                from_product_negative_share: measured[1].1,
+            });
         }
-        Ok(Ringing {
-            bands: PAPER_BANDS,
-            irradiance_map_rmse_x100: rmse[0],
-            from_product_rmse_x100: rmse[1],
-        })
+        Ok(out)
     }
 }
 

@@ -22,7 +22,7 @@ pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
 
 fn csv(results: &Results) -> String {
     let mut text = String::from(
-        "scene,series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,mul,add,fma,ops_per_pixel,adapter\n",
+        "scene,series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,negative_share,most_negative,mul,add,fma,ops_per_pixel,adapter\n",
     );
     for scene in &results.scenes {
         for r in &scene.rows {
@@ -31,7 +31,7 @@ fn csv(results: &Results) -> String {
                 Diffuse::IrradianceMap => "irradiance-map",
             };
             text += &format!(
-                "\"{}\",{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},\"{}\"\n",
+                "\"{}\",{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{},{},{},{},\"{}\"\n",
                 scene.scene.replace('"', "\"\""),
                 r.series,
                 r.method.map_or("none", Method::name),
@@ -42,6 +42,8 @@ fn csv(results: &Results) -> String {
                 r.shading_ms,
                 r.rmse_x100,
                 r.rmse_uncertainty_x100,
+                r.negative_share,
+                r.most_negative,
                 r.ops.mul,
                 r.ops.add,
                 r.ops.fma,
@@ -217,6 +219,14 @@ pub fn markdown(results: &Results) -> String {
             scene.baseline.median_ms
         );
         text += &table(&scene.rows, |r| format!("{:.3}", r.timing.median_ms));
+        text += &format!(
+            "\nRinging on scene {}: the share of covered pixels with a negative channel, and the \
+             most negative radiance:\n\n",
+            scene.scene
+        );
+        text += &table(&scene.rows, |r| {
+            format!("{:.1}% ({:.3})", 100.0 * r.negative_share, r.most_negative)
+        });
         if let Some(ratio) = &scene.ratio {
             let by_triple: Vec<String> = ratio
                 .ops_by_triple
@@ -250,13 +260,23 @@ pub fn markdown(results: &Results) -> String {
             text += &table(&scene.rows, |r| r.ops_per_pixel.total().to_string());
         }
     }
-    text += &format!(
-        "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular at {} bands): \
-         RMSE×10² {:.3} with the 3-band irradiance map, {:.3} with diffuse from the product.\n",
-        results.ringing.bands,
-        results.ringing.irradiance_map_rmse_x100,
-        results.ringing.from_product_rmse_x100
-    );
+    if !results.ringing.is_empty() {
+        text += "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular): RMSE×10² and the \
+                 share of covered pixels with negative radiance, with diffuse from the 3-band \
+                 irradiance map or from the product:\n\n\
+                 | N | irradiance map: RMSE×10² | negative | from the product: RMSE×10² | negative |\n\
+                 |---:|---:|---:|---:|---:|\n";
+        for r in &results.ringing {
+            text += &format!(
+                "| {} | {:.3} | {:.1}% | {:.3} | {:.1}% |\n",
+                r.bands,
+                r.irradiance_map_rmse_x100,
+                100.0 * r.irradiance_map_negative_share,
+                r.from_product_rmse_x100,
+                100.0 * r.from_product_negative_share
+            );
+        }
+    }
     if let Some(check) = &results.reference_check {
         text += &format!(
             "\nReference convergence: scene {}'s reference with seed {} differs by RMSE×10² {:.4}.\n",
