@@ -499,3 +499,37 @@ fn every_triple_product_passes_against_gaunt_and_the_default_stays_within_four_t
         }
     }
 }
+
+#[test]
+fn a_library_fused_into_fma_passes_at_three_and_nine_bands() {
+    for bands in [3, 9] {
+        let contents = Contents::library(Bands::of(bands), &Method::ALL).unwrap();
+        let request = shgen::generate::Request {
+            fuse_fma: true,
+            ..shgen::generate::Request::new(contents.clone())
+        };
+        let mut subject = Subject::new(contents);
+        subject.tested =
+            shgen::generate::optimised(&request, &shgen::generate::unoptimised(&request));
+        let fused: usize = subject
+            .tested
+            .functions
+            .iter()
+            .flat_map(|f| &f.body)
+            .filter(|op| matches!(op, Op::Fma(..) | Op::Fms(..) | Op::Fnma(..)))
+            .count();
+        let negated = subject
+            .tested
+            .functions
+            .iter()
+            .flat_map(|f| &f.body)
+            .any(|op| matches!(op, Op::Fms(..) | Op::Fnma(..)));
+        assert!(
+            fused > 0 && negated,
+            "{bands} bands: nothing fused with a sign"
+        );
+        for r in run(&subject) {
+            assert!(r.pass, "{bands} bands, fused: {r:#?}");
+        }
+    }
+}
