@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use crate::backends::{Lang, Output};
 use crate::bands::Bands;
-use crate::brackets::ZonalKernel;
+use crate::brackets::{Window, ZonalKernel};
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::generate::{self, Channels, Contents, Request};
@@ -59,6 +59,7 @@ pub struct Builder {
     kernel: Option<String>,
     fuse_fma: bool,
     triple: Option<TripleProduct>,
+    window: Window,
     command_line: Option<String>,
 }
 
@@ -79,6 +80,7 @@ impl Builder {
             kernel: None,
             fuse_fma: false,
             triple: None,
+            window: Window::NONE,
             command_line: None,
         }
     }
@@ -161,6 +163,13 @@ impl Builder {
         self
     }
 
+    /// The window that scales the ZH of lights (`cap_zh`) and lobes
+    /// (`phong_zh`) per band, against ringing (default none).
+    pub fn window(mut self, window: Window) -> Builder {
+        self.window = window;
+        self
+    }
+
     /// The command recorded in each file's header; by default the
     /// `shgen emit` command that writes the same files.
     pub fn command_line(mut self, command_line: &str) -> Builder {
@@ -216,6 +225,7 @@ impl Builder {
             kernel: self.kernel.clone(),
             fuse_fma: self.fuse_fma,
             triple: self.triple,
+            window: self.window,
             channels: self.channels,
             command_line: self
                 .command_line
@@ -316,6 +326,9 @@ impl Builder {
         }
         if let Some(triple) = self.triple {
             words.push(format!("--triple {}", triple.name()));
+        }
+        if !self.window.is_none() {
+            words.push(format!("--window {}", self.window));
         }
         words.join(" ")
     }

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use crate::backends::{self, Lang, Output};
 use crate::bands::Bands;
-use crate::brackets::ZonalKernel;
+use crate::brackets::{Window, ZonalKernel};
 use crate::emit;
 use crate::error::{Error, Result};
 use crate::ir::{FunctionId, Module, Name};
@@ -32,6 +32,9 @@ pub struct Request {
     /// The algorithm of the triple product; `None` takes each band count's
     /// default ([`TripleProduct::default_for`]).
     pub triple: Option<TripleProduct>,
+    /// The window that scales the light's and the lobe's ZH (`cap_zh`,
+    /// `phong_zh`) per band, against ringing.
+    pub window: Window,
     /// Which forms of the functions that have an RGB form to keep.
     pub channels: Channels,
     /// Recorded in the header.
@@ -158,6 +161,7 @@ impl Request {
             kernel: None,
             fuse_fma: false,
             triple: None,
+            window: Window::NONE,
             channels: Channels::Both,
             command_line: String::new(),
         }
@@ -221,8 +225,13 @@ pub fn unoptimised(request: &Request) -> Module {
             zonal,
         } => methods::library_with_zonal(bands.get(), methods, zonal),
     };
+    let bands = request.bands().get();
     if let Some(triple) = request.triple {
-        module.replace(triple.build(request.bands().get()));
+        module.replace(triple.build(bands));
+    }
+    if !request.window.is_none() {
+        module.replace(methods::windowed_cap_zh(bands, request.window));
+        module.replace(methods::windowed_phong_zh(bands, request.window));
     }
     module
 }
@@ -288,7 +297,9 @@ pub fn generate(request: &Request, lang: Lang) -> Result<Output> {
 /// module and one naga parse.
 pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>> {
     check_options(request, langs)?;
-    let module = module(request);
+    let meaning = unoptimised(request);
+    check_window(request, &meaning)?;
+    let module = optimised(request, &meaning);
     check_kernel(request, &module)?;
     write_languages(request, &module, langs)
 }
@@ -304,6 +315,20 @@ fn check_options(request: &Request, langs: &[Lang]) -> Result<()> {
         return Err(Error::usage("--import-path is for wgsl"));
     }
     Ok(())
+}
+
+/// A window needs a ZH helper to scale.
+fn check_window(request: &Request, meaning: &Module) -> Result<()> {
+    let scaled = [Name::CapZh, Name::PhongZh]
+        .into_iter()
+        .any(|name| meaning.function(name).is_some());
+    if request.window.is_none() || scaled {
+        return Ok(());
+    }
+    Err(Error::usage(format!(
+        "--window {} scales cap_zh and phong_zh, which this module does not hold (the default methods and the paths with a lobe do)",
+        request.window
+    )))
 }
 
 /// A named kernel must be one of `module`'s, whatever the language.

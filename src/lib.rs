@@ -31,6 +31,7 @@ pub mod scene;
 pub mod validate;
 
 pub use backends::{Lang, Output};
+pub use brackets::Window;
 pub use builder::{Builder, Generated, GeneratedFile};
 pub use error::{Error, ErrorKind, Result};
 pub use generate::Channels;

@@ -5,6 +5,7 @@
 mod cosine;
 mod gaunt;
 mod rings;
+mod window;
 mod zonal;
 
 use serde::Serialize;
@@ -17,6 +18,7 @@ pub use cosine::{
 };
 pub use gaunt::gaunt;
 pub use rings::{RingRule, ring_rule};
+pub use window::{Window, WindowKind};
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use crate::backends::Lang;
 use crate::bands::Bands;
-use crate::brackets::ZonalKernel;
+use crate::brackets::{Window, ZonalKernel};
 use crate::builder::Builder;
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
@@ -112,6 +112,11 @@ pub struct Args {
     /// default, the fewest operations at each band count.
     #[arg(long, value_enum)]
     triple: Option<TripleProduct>,
+    /// Scale the ZH of lights (`cap_zh`) and lobes (`phong_zh`) per band
+    /// against ringing: none, hann:W, lanczos:W or sinc4:W, with W the
+    /// cutoff in bands. The weights fold into the constants.
+    #[arg(long, default_value = "none", value_parser = Window::parse)]
+    window: Window,
     /// The forms of the functions that come in two: `scalar` (one channel at
     /// a time, as Unity and Unreal hold SH), `rgb` (the `_rgb` forms, one
     /// vec3 per coefficient) or `both`.
@@ -149,6 +154,7 @@ fn builder(args: &Args, bands: Bands, command_line: &str) -> Builder {
         .prefix(&args.prefix)
         .include(args.include)
         .fma(args.fma)
+        .window(args.window)
         .command_line(command_line);
     if let Some(triple) = args.triple {
         builder = builder.triple(triple);

@@ -12,7 +12,7 @@ pub use integrate::{
     Domain, Integrator, azimuthal_integral, integrate_polynomial, monomial_integral, z_moment,
 };
 pub use radical::{Radical, rational_sqrt};
-pub use rounding::{Format, round_rational};
+pub use rounding::{Format, pi_interval, round_enclosed, round_rational};
 pub use sh::{
     Harmonic, Polynomial, basis, binomial, coefficient_count, degree_order, factorial, index,
 };

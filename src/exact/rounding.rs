@@ -137,6 +137,32 @@ fn compute_pi_bounds(bits: u64) -> (BigUint, BigUint) {
     (lo, hi)
 }
 
+/// Rational bounds lo ≤ π ≤ hi, about 2^-bits apart.
+pub fn pi_interval(bits: u64) -> (BigRational, BigRational) {
+    let (lo, hi) = pi_bounds(bits);
+    let scale = BigInt::one() << bits;
+    (
+        BigRational::new(lo.into(), scale.clone()),
+        BigRational::new(hi.into(), scale),
+    )
+}
+
+/// Rounds to `format`, once, an irrational number known by `bounds(bits)`:
+/// rational lo ≤ x ≤ hi that shrink as `bits` grows. Ziv's strategy: the
+/// precision doubles until both bounds round to the same float.
+pub fn round_enclosed(format: Format, bounds: impl Fn(u64) -> (BigRational, BigRational)) -> f64 {
+    let mut bits = 96;
+    loop {
+        let (lo, hi) = bounds(bits);
+        let (a, b) = (round_rational(&lo, format), round_rational(&hi, format));
+        if a == b {
+            return a;
+        }
+        assert!(bits < 1 << 16, "bounds that do not shrink");
+        bits *= 2;
+    }
+}
+
 /// Rounds ±√(square·π^pi_half) to `format`, once, from the exact value.
 ///
 /// Bounds on the value are dyadic (m/2^k) and shrink as the precision

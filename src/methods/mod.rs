@@ -24,7 +24,7 @@ pub use rotation::{
     rotate_direction, rotate_to_world, rotate_zxzxz, signed_permutation_band, x90_band,
 };
 pub use triple::{TripleProduct, triple};
-pub use zonal::{cap_zh, phong_zh, zh_rotate};
+pub use zonal::{cap_zh, phong_zh, windowed_cap_zh, windowed_phong_zh, zh_rotate};
 
 /// The most bands of what is built on the Gaunt tensor Γ (the triple
 /// product, Eq. 5, Eq. 10), whose non-zeros grow as about N⁵.

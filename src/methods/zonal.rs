@@ -7,6 +7,7 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
+use crate::brackets::Window;
 use crate::exact::{Radical, coefficient_count, index};
 use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
@@ -41,9 +42,26 @@ fn constant(value: u32) -> Operand {
 /// rational constants) is near l(l+1)/2 there. A sphere light of radius ρ
 /// at distance d has sin α = ρ/d.
 pub fn cap_zh(bands: u32) -> Function {
+    windowed_cap_zh(bands, Window::NONE)
+}
+
+/// The doc comment of a ZH helper under `window`.
+fn under(doc: &str, window: Window) -> String {
+    match window.is_none() {
+        true => doc.to_string(),
+        false => format!("{doc} Windowed by {window}: z_l scaled by w_l."),
+    }
+}
+
+/// [`cap_zh`] with each z_l scaled by `window`'s w_l, folded into its constant.
+pub fn windowed_cap_zh(bands: u32, window: Window) -> Function {
+    let w = window.weights(bands);
     let mut f = FunctionBuilder::new(
         Name::CapZh,
-        "z_l of a spherical cap of half-angle α about +z with unit radiance, from cos α.",
+        under(
+            "z_l of a spherical cap of half-angle α about +z with unit radiance, from cos α.",
+            window,
+        ),
     );
     let c = f.param("cos_alpha", Role::CapCosine).remove(0);
     let one_minus = f.sub(constant(1), c.clone());
@@ -66,10 +84,13 @@ pub fn cap_zh(bands: u32) -> Function {
         ]);
         dp.push(next_derivative);
     }
-    let mut z = vec![f.linear(vec![(Radical::pi_power(1), one_minus)])];
+    let weight = |l: u32| Radical::from_rational(w[l as usize].clone());
+    let mut z = vec![f.linear(vec![(Radical::pi_power(1).mul(&weight(0)), one_minus)])];
     for l in 1..bands {
         // √(π/(2l+1))·(2l+1)/(l(l+1)) = √((2l+1)π)/(l(l+1)).
-        let factor = root(2 * l + 1, 1, 1).div(&Radical::from_integer((l * (l + 1)).into()));
+        let factor = root(2 * l + 1, 1, 1)
+            .div(&Radical::from_integer((l * (l + 1)).into()))
+            .mul(&weight(l));
         let scaled = f.mul(sin2.clone(), dp[l as usize].clone());
         z.push(f.linear(vec![(factor, scaled)]));
     }
@@ -85,9 +106,18 @@ pub fn cap_zh(bands: u32) -> Function {
 /// at every s (the factors are positive for s > l − 2 and cannot cancel).
 /// s = 1 gives the clamped cosine divided by π.
 pub fn phong_zh(bands: u32) -> Function {
+    windowed_phong_zh(bands, Window::NONE)
+}
+
+/// [`phong_zh`] with each z_l scaled by `window`'s w_l, folded into its constant.
+pub fn windowed_phong_zh(bands: u32, window: Window) -> Function {
+    let w = window.weights(bands);
     let mut f = FunctionBuilder::new(
         Name::PhongZh,
-        "z_l of the normalized Phong lobe (s+1)/(2π)·max(0, cos θ)^s about +z.",
+        under(
+            "z_l of the normalized Phong lobe (s+1)/(2π)·max(0, cos θ)^s about +z.",
+            window,
+        ),
     );
     let s = f.param("s", Role::Exponent).remove(0);
     let mut j = vec![constant(1)];
@@ -110,7 +140,10 @@ pub fn phong_zh(bands: u32) -> Function {
     let z = j
         .into_iter()
         .enumerate()
-        .map(|(l, jl)| f.linear(vec![(root(2 * l as u32 + 1, 4, -1), jl)]))
+        .map(|(l, jl)| {
+            let factor = root(2 * l as u32 + 1, 4, -1).mul(&Radical::from_rational(w[l].clone()));
+            f.linear(vec![(factor, jl)])
+        })
         .collect();
     f.finish(Ty::Array(bands as usize), z)
 }

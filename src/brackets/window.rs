@@ -1,0 +1,272 @@
+//! Windows against ringing: per-band weights w_l that scale the ZH of the
+//! light and of the lobe (docs/math.md, "Windowing").
+//!
+//! hann: w_l = (1 + cos(πl/W))/2; lanczos: w_l = sinc(πl/W); sinc4: w_l =
+//! sinc(πl/W)⁴; each 1 at l = 0 and 0 for l ≥ W. A weight that is rational
+//! (every weight of `none`, hann's at l/W = 1/3, 1/2, 2/3) is exact; the
+//! others are rounded once to the nearest f64 from certified bounds, and
+//! then fold exactly into the constants they scale.
+
+use std::fmt;
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+
+use crate::exact::{Format, pi_interval, round_enclosed};
+
+/// The shape of a window.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum WindowKind {
+    Hann,
+    Lanczos,
+    Sinc4,
+}
+
+/// A window with its cutoff W in bands, a positive integer or p/q; `None`
+/// keeps every band.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Window(Option<(WindowKind, u32, u32)>);
+
+impl Window {
+    pub const NONE: Window = Window(None);
+
+    /// `none`, `hann:W`, `lanczos:W` or `sinc4:W`, W an integer or p/q > 0.
+    pub fn parse(text: &str) -> Result<Window, String> {
+        if text == "none" {
+            return Ok(Window::NONE);
+        }
+        let (kind, cutoff) = text.split_once(':').ok_or_else(|| {
+            format!("window '{text}': expected none, hann:W, lanczos:W or sinc4:W")
+        })?;
+        let kind = match kind {
+            "hann" => WindowKind::Hann,
+            "lanczos" => WindowKind::Lanczos,
+            "sinc4" => WindowKind::Sinc4,
+            _ => {
+                return Err(format!(
+                    "unknown window '{kind}': expected none, hann, lanczos or sinc4"
+                ));
+            }
+        };
+        let (numer, denom) = cutoff.split_once('/').unwrap_or((cutoff, "1"));
+        let parse = |t: &str| {
+            t.parse::<u32>()
+                .ok()
+                .filter(|&n| (1..=1 << 20).contains(&n))
+        };
+        let (Some(p), Some(q)) = (parse(numer), parse(denom)) else {
+            return Err(format!(
+                "window cutoff '{cutoff}': expected a positive integer or p/q in bands"
+            ));
+        };
+        let g = num_integer::gcd(p, q);
+        Ok(Window(Some((kind, p / g, q / g))))
+    }
+
+    pub fn is_none(self) -> bool {
+        self.0.is_none()
+    }
+
+    /// w_l as an exact rational: exact where the weight is rational, else
+    /// the nearest f64.
+    pub fn weight(self, l: u32) -> BigRational {
+        let Some((kind, p, q)) = self.0 else {
+            return BigRational::one();
+        };
+        // x = l/W = l·q/p.
+        let x = BigRational::new(BigInt::from(l) * q, BigInt::from(p));
+        if x.is_zero() {
+            return BigRational::one();
+        }
+        if x >= BigRational::one() {
+            return BigRational::zero();
+        }
+        if kind == WindowKind::Hann
+            && let Some(cos) = rational_cos_pi(&x)
+        {
+            return (BigRational::one() + cos) / BigInt::from(2);
+        }
+        let rounded = round_enclosed(Format::F64, |bits| weight_bounds(kind, &x, bits));
+        BigRational::from_float(rounded).expect("a finite weight")
+    }
+
+    /// w_l in f64 by the closed form, for tests and reports.
+    pub fn closed_form(self, l: u32) -> f64 {
+        let Some((kind, p, q)) = self.0 else {
+            return 1.0;
+        };
+        let x = f64::from(l) * f64::from(q) / f64::from(p);
+        if l == 0 {
+            return 1.0;
+        }
+        if x >= 1.0 {
+            return 0.0;
+        }
+        let theta = std::f64::consts::PI * x;
+        let sinc = theta.sin() / theta;
+        match kind {
+            WindowKind::Hann => (1.0 + theta.cos()) / 2.0,
+            WindowKind::Lanczos => sinc,
+            WindowKind::Sinc4 => sinc.powi(4),
+        }
+    }
+
+    /// The weight rounded to f64.
+    pub fn weight_f64(self, l: u32) -> f64 {
+        self.weight(l).to_f64().expect("a finite weight")
+    }
+
+    /// The weights of bands 0..bands.
+    pub fn weights(self, bands: u32) -> Vec<BigRational> {
+        (0..bands).map(|l| self.weight(l)).collect()
+    }
+}
+
+impl fmt::Display for Window {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Some((kind, p, q)) = self.0 else {
+            return f.write_str("none");
+        };
+        let name = match kind {
+            WindowKind::Hann => "hann",
+            WindowKind::Lanczos => "lanczos",
+            WindowKind::Sinc4 => "sinc4",
+        };
+        match q {
+            1 => write!(f, "{name}:{p}"),
+            _ => write!(f, "{name}:{p}/{q}"),
+        }
+    }
+}
+
+/// cos(πx) where it is rational, for 0 < x < 1.
+fn rational_cos_pi(x: &BigRational) -> Option<BigRational> {
+    let half = BigRational::new(1.into(), 2.into());
+    let third = BigRational::new(1.into(), 3.into());
+    if *x == half {
+        Some(BigRational::zero())
+    } else if *x == third {
+        Some(half)
+    } else if *x == BigRational::one() - third {
+        Some(-half)
+    } else {
+        None
+    }
+}
+
+/// Bounds on w(πx) for 0 < x < 1, where every window is decreasing in θ = πx.
+fn weight_bounds(kind: WindowKind, x: &BigRational, bits: u64) -> (BigRational, BigRational) {
+    let (pi_lo, pi_hi) = pi_interval(bits);
+    let tolerance = BigRational::new(BigInt::one(), BigInt::one() << (bits + 8));
+    let at = |theta: &BigRational, upper: bool| {
+        let (lo, hi) = match kind {
+            WindowKind::Hann => {
+                let (lo, hi) = alternating_series(theta, 0, &tolerance);
+                let two = BigInt::from(2);
+                (
+                    (BigRational::one() + lo) / two.clone(),
+                    (BigRational::one() + hi) / two,
+                )
+            }
+            WindowKind::Lanczos => alternating_series(theta, 1, &tolerance),
+            WindowKind::Sinc4 => {
+                let (lo, hi) = alternating_series(theta, 1, &tolerance);
+                let fourth = |v: BigRational| {
+                    let v = if v.is_negative() {
+                        BigRational::zero()
+                    } else {
+                        v
+                    };
+                    let square = &v * &v;
+                    &square * &square
+                };
+                (fourth(lo), fourth(hi))
+            }
+        };
+        if upper { hi } else { lo }
+    };
+    // Decreasing in θ: the largest θ gives the lower bound.
+    (at(&(x * &pi_hi), false), at(&(x * &pi_lo), true))
+}
+
+/// Bounds on Σ_k (−1)^k θ^(2k)/(2k + shift)!: cos θ (shift 0) or sin θ/θ
+/// (shift 1), for 0 ≤ θ ≤ π, truncated once the terms fall below
+/// `tolerance` and decrease, so that the omitted tail is smaller than the
+/// next term.
+fn alternating_series(
+    theta: &BigRational,
+    shift: u32,
+    tolerance: &BigRational,
+) -> (BigRational, BigRational) {
+    let square = theta * theta;
+    let mut term = BigRational::one();
+    let mut sum = BigRational::zero();
+    let mut k = 0u32;
+    loop {
+        let sign_positive = k.is_multiple_of(2);
+        sum = if sign_positive {
+            sum + &term
+        } else {
+            sum - &term
+        };
+        let (a, b) = (2 * k + shift + 1, 2 * k + shift + 2);
+        let next = &term * &square / BigInt::from(u64::from(a) * u64::from(b));
+        // Past the peak of the terms (θ² < a·b) and below the tolerance.
+        if next < term && next < *tolerance && k >= 2 {
+            return if sign_positive {
+                (&sum - &next, sum)
+            } else {
+                (sum.clone(), &sum + &next)
+            };
+        }
+        term = next;
+        k += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_match_the_closed_forms_and_are_exact_where_rational() {
+        for spec in [
+            "hann:6",
+            "hann:9",
+            "lanczos:9",
+            "sinc4:9",
+            "sinc4:7/2",
+            "hann:3",
+        ] {
+            let window = Window::parse(spec).unwrap();
+            assert_eq!(window.to_string(), spec);
+            for l in 0..16 {
+                let (ours, closed) = (window.weight_f64(l), window.closed_form(l));
+                assert!(
+                    (ours - closed).abs() <= 4.0 * f64::EPSILON,
+                    "{spec} l = {l}: {ours} against {closed}"
+                );
+            }
+        }
+        let hann = Window::parse("hann:6").unwrap();
+        assert_eq!(hann.weight(2), BigRational::new(3.into(), 4.into()));
+        assert_eq!(hann.weight(3), BigRational::new(1.into(), 2.into()));
+        assert_eq!(hann.weight(6), BigRational::zero());
+        assert_eq!(Window::NONE.weight(5), BigRational::one());
+    }
+
+    #[test]
+    fn bad_windows_are_refused() {
+        for bad in [
+            "hann",
+            "box:3",
+            "hann:0",
+            "hann:-2",
+            "lanczos:x",
+            "sinc4:1/0",
+        ] {
+            assert!(Window::parse(bad).is_err(), "{bad}");
+        }
+    }
+}
