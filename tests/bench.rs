@@ -271,6 +271,27 @@ fn the_triple_product_changes_eq5s_cost_and_not_its_image() {
 }
 
 #[test]
+fn a_window_renders_eq11_again_and_the_ringing_case_under_it() {
+    let out = tempfile::tempdir().unwrap();
+    let results = bench(
+        out.path(),
+        &["--bands", "9", "--methods", "eq11", "--window", "hann:9"],
+    );
+    let (plain, windowed) = (rmse(&results, "eq11", 9), rmse(&results, "eq11+hann:9", 9));
+    // Windowing the light and the lobe smooths the highlights: a larger error here.
+    assert!(windowed > plain, "{windowed} against {plain}");
+    let cases: Vec<&str> = results["ringing"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["window"].as_str().unwrap())
+        .collect();
+    assert_eq!(cases, ["none", "hann:9"]);
+    assert_png(&out.path().join("mixed-eq11+hann-9-9.png"));
+    assert_png(&out.path().join("ringing-product+hann-9-9.png"));
+}
+
+#[test]
 fn irradiance_map_is_eq5_diffuse_at_3_bands() {
     // At 3 bands √(4π)·(L ⊗ c)_0 = Σ_{l<3} Â_l·L_lm·Y_lm(n): the same image.
     let out = tempfile::tempdir().unwrap();
@@ -332,6 +353,7 @@ fn bad_arguments_fail_in_one_line() {
             &["bench", "--references", "0"][..],
             "at least one reference",
         ),
+        (&["bench", "--window", "box:3"][..], "unknown window 'box'"),
         // The irradiance map needs the 9 coefficients of 3 bands.
         (
             &["bench", "--bands", "2", "--methods", "irrmap"][..],

@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::bands::Bands;
+use crate::brackets::Window;
 use crate::error::{Error, Result};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use crate::ir::OpCount;
@@ -174,6 +175,9 @@ pub struct Options {
     /// The triple product of the eq5 series (and irrmap's); each band
     /// count's default when absent.
     pub triple: Option<TripleProduct>,
+    /// Windows against ringing: each renders the eq11 series again, and the
+    /// Fig. 5 case, with the lights' and lobes' ZH under it.
+    pub windows: Vec<Window>,
 }
 
 /// The default image: small enough for the whole default run to take well
@@ -209,6 +213,7 @@ impl Default for Options {
             progress: false,
             scenes: TableScene::ALL.map(TableScene::scene).to_vec(),
             triple: None,
+            windows: Vec::new(),
         }
     }
 }
@@ -305,6 +310,8 @@ pub struct Ratio {
 #[derive(Clone, Debug, Serialize)]
 pub struct Ringing {
     pub bands: Bands,
+    /// The window of the lights' and lobes' ZH: `none`, `hann:9`, ….
+    pub window: String,
     pub irradiance_map_rmse_x100: f64,
     pub from_product_rmse_x100: f64,
     /// The share of covered pixels with a negative channel, with each diffuse.
@@ -332,7 +339,7 @@ pub struct Results {
     pub reference_seeds: Vec<u32>,
     /// Each scene rendered, in order: Table 1's columns.
     pub scenes: Vec<SceneResults>,
-    /// Fig. 5 at each band count of the run from 3 up.
+    /// Fig. 5 at each band count of the run from 3 up, unwindowed then under each window.
     pub ringing: Vec<Ringing>,
     /// The first scene's reference with another seed.
     pub reference_check: Option<ReferenceCheck>,
@@ -386,15 +393,25 @@ impl Options {
 
     /// Every (series, bands) that runs on `scene`, band counts outer.
     /// Under a visibility cone, only the series that take one.
-    fn shaded(&self, scene: &Scene) -> Vec<(Series, Bands)> {
+    /// The eq11 series comes again under each of `windows`.
+    fn shaded(&self, scene: &Scene) -> Vec<(Series, Bands, Window)> {
         let cone = scene.cone.is_some();
+        let windowed = self
+            .windows
+            .iter()
+            .map(|&w| (Series::product(Method::Eq11), w));
+        let all: Vec<(Series, Window)> = self
+            .series
+            .iter()
+            .map(|&s| (s, Window::NONE))
+            .chain(windowed)
+            .collect();
         self.bands
             .iter()
             .flat_map(|&bands| {
-                self.series
-                    .iter()
-                    .filter(move |s| s.supports(bands) && (!cone || s.takes_cone()))
-                    .map(move |&s| (s, bands))
+                all.iter()
+                    .filter(move |(s, _)| s.supports(bands) && (!cone || s.takes_cone()))
+                    .map(move |&(s, w)| (s, bands, w))
             })
             .collect()
     }
@@ -419,8 +436,14 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     let rows = options
         .shaded(scene)
         .into_iter()
-        .map(|(series, bands)| {
-            let image = renderer.image(scene, &Kernel::Shading { series, bands })?;
+        .filter(|(_, _, window)| window.is_none())
+        .map(|(series, bands, window)| {
+            let kernel = Kernel::Shading {
+                series,
+                bands,
+                window,
+            };
+            let image = renderer.image(scene, &kernel)?;
             Ok(SeriesError {
                 series,
                 bands,
@@ -472,7 +495,8 @@ pub fn run(options: &Options) -> Result<Results> {
         .iter()
         .map(|s| options.references as usize + 1 + options.shaded(s).len())
         .sum();
-    let ringing_steps = 1 + 2 * options.bands.iter().filter(|b| b.get() >= 3).count();
+    let ringing_steps =
+        1 + 2 * (1 + options.windows.len()) * options.bands.iter().filter(|b| b.get() >= 3).count();
     let steps = per_scene + ringing_steps + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
     let reference_seeds: Vec<u32> = (0..options.references)
@@ -488,7 +512,13 @@ pub fn run(options: &Options) -> Result<Results> {
         scenes.push(measured.0);
     }
 
-    let ringing = renderer.ringing(&options.bands, &progress, options.seed, &mut files)?;
+    let ringing = renderer.ringing(
+        &options.bands,
+        &options.windows,
+        &progress,
+        options.seed,
+        &mut files,
+    )?;
     let reference_check = match (options.check_seed, first_reference) {
         (Some(seed), Some(reference)) => {
             progress.step("second reference");
@@ -655,11 +685,7 @@ impl<'a> Renderer<'a> {
         progress: &Progress,
         files: &mut Vec<(String, Vec<u8>)>,
     ) -> Result<(SceneResults, Image)> {
-        let stem: String = scene
-            .name
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
-            .collect();
+        let stem = file_stem(&scene.name);
         let mut references = Vec::with_capacity(seeds.len());
         for &seed in seeds {
             progress.step(&format!("{}: reference, seed {seed}", scene.name));
@@ -674,16 +700,21 @@ impl<'a> Renderer<'a> {
 
         let shaded = options.shaded(scene);
         let mut rows = Vec::with_capacity(shaded.len());
-        for (series, bands) in shaded {
-            progress.step(&format!(
-                "{}: {} at {bands} bands",
-                scene.name,
-                series.name()
-            ));
-            let kernel = Kernel::Shading { series, bands };
+        for (series, bands, window) in shaded {
+            // A windowed series is named after its window: `eq11+hann:9`.
+            let series_name = match window.is_none() {
+                true => series.name(),
+                false => format!("{}+{window}", series.name()),
+            };
+            progress.step(&format!("{}: {series_name} at {bands} bands", scene.name));
+            let kernel = Kernel::Shading {
+                series,
+                bands,
+                window,
+            };
             let (image, times, ops) = self.timed(scene, &kernel)?;
             let ops = ops.expect("shading kernels count their operations");
-            let name = format!("{stem}-{}-{bands}", series.name());
+            let name = file_stem(&format!("{stem}-{series_name}-{bands}"));
             files.push((format!("{name}.png"), image.to_png()?));
             files.push((
                 format!("{name}-diff.png"),
@@ -698,7 +729,7 @@ impl<'a> Renderer<'a> {
             let (negative_share, most_negative) = image.negative_radiance(&reference);
             let references_used = rmse_by_reference_x100.len() as f64;
             rows.push(Row {
-                series: series.name(),
+                series: series_name,
                 method: series.method(),
                 diffuse: series.diffuse(),
                 bands,
@@ -772,6 +803,7 @@ impl<'a> Renderer<'a> {
     fn ringing(
         &self,
         bands: &[Bands],
+        windows: &[Window],
         progress: &Progress,
         seed: u32,
         files: &mut Vec<(String, Vec<u8>)>,
@@ -781,35 +813,57 @@ impl<'a> Renderer<'a> {
         let (reference, _) = self.reference(&scene, seed)?;
         files.push(("ringing-reference.png".to_string(), reference.to_png()?));
         let mut out = Vec::new();
-        for &bands in bands.iter().filter(|b| b.get() >= 3) {
-            let mut measured = Vec::new();
-            for (diffuse, name) in [
-                (Diffuse::IrradianceMap, "irrmap"),
-                (Diffuse::FromProduct, "product"),
-            ] {
-                let name = format!("ringing-{name}-{bands}.png");
-                progress.step(&name);
-                let series = Series::PerChannel {
-                    method: Method::Eq11,
-                    diffuse,
-                };
-                let image = self.image(&scene, &Kernel::Shading { series, bands })?;
-                files.push((name, image.to_png()?));
-                measured.push((
-                    100.0 * image.rmse(&reference),
-                    image.negative_radiance(&reference).0,
-                ));
+        for window in std::iter::once(Window::NONE).chain(windows.iter().copied()) {
+            for &bands in bands.iter().filter(|b| b.get() >= 3) {
+                let mut measured = Vec::new();
+                for (diffuse, name) in [
+                    (Diffuse::IrradianceMap, "irrmap"),
+                    (Diffuse::FromProduct, "product"),
+                ] {
+                    let name = match window.is_none() {
+                        true => format!("ringing-{name}-{bands}.png"),
+                        false => file_stem(&format!("ringing-{name}+{window}-{bands}")) + ".png",
+                    };
+                    progress.step(&name);
+                    let series = Series::PerChannel {
+                        method: Method::Eq11,
+                        diffuse,
+                    };
+                    let kernel = Kernel::Shading {
+                        series,
+                        bands,
+                        window,
+                    };
+                    let image = self.image(&scene, &kernel)?;
+                    files.push((name, image.to_png()?));
+                    measured.push((
+                        100.0 * image.rmse(&reference),
+                        image.negative_radiance(&reference).0,
+                    ));
+                }
+                out.push(Ringing {
+                    bands,
+                    window: window.to_string(),
+                    irradiance_map_rmse_x100: measured[0].0,
+                    from_product_rmse_x100: measured[1].0,
+                    irradiance_map_negative_share: measured[0].1,
+                    from_product_negative_share: measured[1].1,
+                });
             }
-            out.push(Ringing {
-                bands,
-                irradiance_map_rmse_x100: measured[0].0,
-                from_product_rmse_x100: measured[1].0,
-                irradiance_map_negative_share: measured[0].1,
-                from_product_negative_share: measured[1].1,
-            });
         }
         Ok(out)
     }
+}
+
+/// `name` with every character but letters, digits, `-` and `+` made `-`,
+/// for a file name.
+fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| match c {
+            'a'..='z' | 'A'..='Z' | '0'..='9' | '-' | '+' => c,
+            _ => '-',
+        })
+        .collect()
 }
 
 /// 64-bit FNV-1a: a cache key stable across runs and Rust versions.

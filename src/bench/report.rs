@@ -264,12 +264,13 @@ pub fn markdown(results: &Results) -> String {
         text += "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular): RMSE×10² and the \
                  share of covered pixels with negative radiance, with diffuse from the 3-band \
                  irradiance map or from the product:\n\n\
-                 | N | irradiance map: RMSE×10² | negative | from the product: RMSE×10² | negative |\n\
-                 |---:|---:|---:|---:|---:|\n";
+                 | N | window | irradiance map: RMSE×10² | negative | from the product: RMSE×10² | negative |\n\
+                 |---:|---|---:|---:|---:|---:|\n";
         for r in &results.ringing {
             text += &format!(
-                "| {} | {:.3} | {:.1}% | {:.3} | {:.1}% |\n",
+                "| {} | {} | {:.3} | {:.1}% | {:.3} | {:.1}% |\n",
                 r.bands,
+                r.window,
                 r.irradiance_map_rmse_x100,
                 100.0 * r.irradiance_map_negative_share,
                 r.from_product_rmse_x100,

@@ -7,13 +7,17 @@ use std::collections::HashMap;
 use askama::Template;
 
 use crate::bands::Bands;
+use crate::brackets::Window;
 use crate::emit::{self, DEFAULT_PREFIX as PREFIX};
 use crate::error::{Error, Result};
 use crate::exact::Cut;
 use crate::ir::{FunctionId, Module, Name, OpCount};
 use crate::methods::lights::lights_module;
 use crate::methods::paths::{Path, Shading, Terms};
-use crate::methods::{self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction};
+use crate::methods::{
+    self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction, windowed_cap_zh,
+    windowed_phong_zh,
+};
 use crate::passes;
 
 use super::{Diffuse, Series};
@@ -27,8 +31,12 @@ pub(super) enum Kernel {
     Baseline,
     /// The stratified Monte Carlo reference.
     Reference,
-    /// One series at a band count.
-    Shading { series: Series, bands: Bands },
+    /// One series at a band count, its lights' and lobes' ZH under `window`.
+    Shading {
+        series: Series,
+        bands: Bands,
+        window: Window,
+    },
 }
 
 #[derive(Template)]
@@ -82,8 +90,18 @@ impl Kernel {
         match *self {
             Kernel::Baseline => {}
             Kernel::Reference => template.reference = true,
-            Kernel::Shading { series, bands } => {
-                let calls = Calls::of(series, bands, cone, triple)?;
+            Kernel::Shading {
+                series,
+                bands,
+                window,
+            } => {
+                let mut calls = Calls::of(series, bands, cone, triple)?;
+                if !window.is_none() {
+                    for (_, module) in &mut calls.modules {
+                        module.replace(windowed_cap_zh(bands.get(), window));
+                        module.replace(windowed_phong_zh(bands.get(), window));
+                    }
+                }
                 let mut counts = Vec::new();
                 for (prefix, module) in &calls.modules {
                     let optimised = passes::optimize_module(module, passes::Options::default());

@@ -4,6 +4,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use crate::bench::{self, Options, Series, TableScene};
+use crate::brackets::Window;
 use crate::error::Result;
 use crate::gpu::AdapterChoice;
 use crate::methods::TripleProduct;
@@ -59,6 +60,10 @@ pub struct Args {
     /// by default, the fewest operations at each band count.
     #[arg(long, value_enum)]
     triple: Option<TripleProduct>,
+    /// Windows against ringing (see `emit --window`), a comma list: each
+    /// renders the eq11 series again, and the Fig. 5 case, under it.
+    #[arg(long, value_delimiter = ',', value_parser = Window::parse)]
+    window: Vec<Window>,
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
@@ -101,6 +106,7 @@ pub fn run(args: &Args) -> Result<()> {
         progress: std::io::stdout().is_terminal(),
         scenes,
         triple: args.triple,
+        windows: args.window.clone(),
     };
     let results = bench::run(&options)?;
     write_stdout(bench::markdown(&results).as_bytes())
