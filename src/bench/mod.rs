@@ -557,15 +557,15 @@ pub fn run(options: &Options) -> Result<Results> {
     Ok(results)
 }
 
-/// The mean of `values` and its standard error (0 for one value).
-fn mean_and_standard_error(values: &[f64]) -> (f64, f64) {
+/// The mean of `values` and their sample standard deviation (0 for one value).
+fn mean_and_deviation(values: &[f64]) -> (f64, f64) {
     let n = values.len() as f64;
     let mean = values.iter().sum::<f64>() / n;
     if values.len() < 2 {
         return (mean, 0.0);
     }
     let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, (variance / n).sqrt())
+    (mean, variance.sqrt())
 }
 
 /// At each band count, the series by their mean RMSE over the references, and each neighbouring
@@ -577,7 +577,7 @@ fn orderings(rows: &[Row]) -> Vec<Ordering> {
     let mut out = Vec::new();
     for b in bands {
         let mut ranked: Vec<&Row> = rows.iter().filter(|r| r.bands == b).collect();
-        let mean = |r: &Row| mean_and_standard_error(&r.rmse_by_reference_x100).0;
+        let mean = |r: &Row| mean_and_deviation(&r.rmse_by_reference_x100).0;
         ranked.sort_by(|x, y| mean(x).total_cmp(&mean(y)));
         for pair in ranked.windows(2) {
             let (lower, higher) = (pair[0], pair[1]);
@@ -587,7 +587,9 @@ fn orderings(rows: &[Row]) -> Vec<Ordering> {
                 .zip(&lower.rmse_by_reference_x100)
                 .map(|(h, l)| h - l)
                 .collect();
-            let (gap_x100, uncertainty_x100) = mean_and_standard_error(&gaps);
+            let (gap_x100, deviation) = mean_and_deviation(&gaps);
+            // The standard error of the mean gap.
+            let uncertainty_x100 = deviation / (gaps.len() as f64).sqrt();
             out.push(Ordering {
                 bands: b,
                 lower: lower.series.clone(),
@@ -725,9 +727,8 @@ impl<'a> Renderer<'a> {
                 .iter()
                 .map(|(r, _)| 100.0 * image.rmse(r))
                 .collect();
-            let (_, standard_error) = mean_and_standard_error(&rmse_by_reference_x100);
+            let (_, rmse_uncertainty_x100) = mean_and_deviation(&rmse_by_reference_x100);
             let (negative_share, most_negative) = image.negative_radiance(&reference);
-            let references_used = rmse_by_reference_x100.len() as f64;
             rows.push(Row {
                 series: series_name,
                 method: series.method(),
@@ -736,7 +737,7 @@ impl<'a> Renderer<'a> {
                 timing,
                 shading_ms: timing.median_ms - baseline.median_ms,
                 rmse_x100: rmse_by_reference_x100[0],
-                rmse_uncertainty_x100: standard_error * references_used.sqrt(),
+                rmse_uncertainty_x100,
                 rmse_by_reference_x100,
                 negative_share,
                 most_negative,

@@ -72,11 +72,12 @@ fn label(r: &Row) -> String {
 }
 
 /// The series of `rows` in first-seen order.
-fn series_of(rows: &[Row]) -> Vec<&str> {
-    let mut series: Vec<&str> = Vec::new();
+/// The first row of each series, in first-seen order.
+fn series_of<'a>(rows: impl IntoIterator<Item = &'a Row>) -> Vec<&'a Row> {
+    let mut series: Vec<&Row> = Vec::new();
     for r in rows {
-        if !series.contains(&r.series.as_str()) {
-            series.push(&r.series);
+        if !series.iter().any(|s| s.series == r.series) {
+            series.push(r);
         }
     }
     series
@@ -92,8 +93,8 @@ fn table(rows: &[Row], cell: impl Fn(&Row) -> String) -> String {
     text += "\n|---|";
     text += &"---:|".repeat(bands.len());
     text += "\n";
-    for name in series_of(rows) {
-        let rows: Vec<&Row> = rows.iter().filter(|r| r.series == name).collect();
+    for first in series_of(rows) {
+        let rows: Vec<&Row> = rows.iter().filter(|r| r.series == first.series).collect();
         text += &format!("| {} |", label(rows[0]));
         for b in &bands {
             match rows.iter().find(|r| r.bands == *b) {
@@ -109,14 +110,9 @@ fn table(rows: &[Row], cell: impl Fn(&Row) -> String) -> String {
 /// Table 1: a row per series and band count, a column per scene, each cell
 /// the RMSE ×10² ± its standard error.
 fn table_1(results: &Results) -> String {
-    let all: Vec<&Row> = results.scenes.iter().flat_map(|s| &s.rows).collect();
-    let bands: BTreeSet<Bands> = all.iter().map(|r| r.bands).collect();
-    let mut series: Vec<&Row> = Vec::new();
-    for r in &all {
-        if !series.iter().any(|s| s.series == r.series) {
-            series.push(r);
-        }
-    }
+    let all = || results.scenes.iter().flat_map(|s| &s.rows);
+    let bands: BTreeSet<Bands> = all().map(|r| r.bands).collect();
+    let series = series_of(all());
     let mut text = String::from("| Eq. for SH product | N |");
     for scene in &results.scenes {
         text += &format!(" {} |", scene.scene);
@@ -292,16 +288,10 @@ pub fn markdown(results: &Results) -> String {
 /// Pareto front (no other point both faster and more accurate) dashed.
 fn svg(results: &Results) -> Result<String> {
     let fail = |e: &dyn std::fmt::Display| Error::internal(format!("plotting: {e}"));
-    let all: Vec<&Row> = results.scenes.iter().flat_map(|s| &s.rows).collect();
-    let series: Vec<&str> = {
-        let mut names: Vec<&str> = Vec::new();
-        for r in &all {
-            if !names.contains(&r.series.as_str()) {
-                names.push(&r.series);
-            }
-        }
-        names
-    };
+    let series: Vec<&str> = series_of(results.scenes.iter().flat_map(|s| &s.rows))
+        .into_iter()
+        .map(|r| r.series.as_str())
+        .collect();
     let panels = results.scenes.len().max(1);
     let (rows, columns) = if panels == 1 {
         (1, 1)
