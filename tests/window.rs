@@ -4,9 +4,56 @@
 mod common;
 
 use common::binary::shgen;
+use num_traits::ToPrimitive;
 use shgen::brackets::Window;
 use shgen::ir::{Interpreter, Module, Name};
 use shgen::methods::{cap_zh, phong_zh, windowed_cap_zh, windowed_phong_zh};
+
+/// w_l by its closed form in f64, from the spec `kind:W`: the independent reference.
+fn closed_form(spec: &str, l: u32) -> f64 {
+    let (kind, cutoff) = spec.split_once(':').unwrap();
+    let cutoff: f64 = match cutoff.split_once('/') {
+        Some((p, q)) => p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap(),
+        None => cutoff.parse().unwrap(),
+    };
+    let x = f64::from(l) / cutoff;
+    if l == 0 {
+        return 1.0;
+    }
+    if x >= 1.0 {
+        return 0.0;
+    }
+    let theta = std::f64::consts::PI * x;
+    let sinc = theta.sin() / theta;
+    match kind {
+        "hann" => (1.0 + theta.cos()) / 2.0,
+        "lanczos" => sinc,
+        "sinc4" => sinc.powi(4),
+        _ => unreachable!("{kind}"),
+    }
+}
+
+#[test]
+fn the_weights_follow_their_closed_forms() {
+    for spec in [
+        "hann:6",
+        "hann:9",
+        "lanczos:9",
+        "sinc4:9",
+        "sinc4:7/2",
+        "hann:3",
+    ] {
+        let window = Window::parse(spec).unwrap();
+        for l in 0..16 {
+            let ours = window.weight(l).to_f64().unwrap();
+            let closed = closed_form(spec, l);
+            assert!(
+                (ours - closed).abs() <= 4.0 * f64::EPSILON,
+                "{spec} l = {l}: {ours} against {closed}"
+            );
+        }
+    }
+}
 
 fn run(function: shgen::ir::Function, input: f64) -> Vec<f64> {
     let mut module = Module::default();
@@ -26,7 +73,7 @@ fn each_band_of_the_zh_helpers_is_scaled_by_the_closed_form_weight() {
         ] {
             let (ours, theirs) = (run(windowed, input), run(plain, input));
             for l in 0..bands {
-                let want = window.closed_form(l) * theirs[l as usize];
+                let want = closed_form(spec, l) * theirs[l as usize];
                 let got = ours[l as usize];
                 assert!(
                     (got - want).abs() <= 1e-13 * theirs[l as usize].abs(),

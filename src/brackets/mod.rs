@@ -18,7 +18,7 @@ pub use cosine::{
 };
 pub use gaunt::gaunt;
 pub use rings::{RingRule, ring_rule};
-pub use window::{Window, WindowKind};
+pub use window::Window;
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.

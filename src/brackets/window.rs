@@ -11,7 +11,7 @@ use std::fmt;
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{One, Signed, Zero};
 
 use crate::exact::{Format, pi_interval, round_enclosed};
 
@@ -21,6 +21,19 @@ pub enum WindowKind {
     Hann,
     Lanczos,
     Sinc4,
+}
+
+impl WindowKind {
+    const ALL: [WindowKind; 3] = [WindowKind::Hann, WindowKind::Lanczos, WindowKind::Sinc4];
+
+    /// The name in a spec (`hann:9`).
+    fn name(self) -> &'static str {
+        match self {
+            WindowKind::Hann => "hann",
+            WindowKind::Lanczos => "lanczos",
+            WindowKind::Sinc4 => "sinc4",
+        }
+    }
 }
 
 /// A window with its cutoff W in bands, a positive integer or p/q; `None`
@@ -39,16 +52,12 @@ impl Window {
         let (kind, cutoff) = text.split_once(':').ok_or_else(|| {
             format!("window '{text}': expected none, hann:W, lanczos:W or sinc4:W")
         })?;
-        let kind = match kind {
-            "hann" => WindowKind::Hann,
-            "lanczos" => WindowKind::Lanczos,
-            "sinc4" => WindowKind::Sinc4,
-            _ => {
-                return Err(format!(
-                    "unknown window '{kind}': expected none, hann, lanczos or sinc4"
-                ));
-            }
-        };
+        let kind = WindowKind::ALL
+            .into_iter()
+            .find(|k| k.name() == kind)
+            .ok_or_else(|| {
+                format!("unknown window '{kind}': expected none, hann, lanczos or sinc4")
+            })?;
         let (numer, denom) = cutoff.split_once('/').unwrap_or((cutoff, "1"));
         let parse = |t: &str| {
             t.parse::<u32>()
@@ -91,32 +100,6 @@ impl Window {
         BigRational::from_float(rounded).expect("a finite weight")
     }
 
-    /// w_l in f64 by the closed form, for tests and reports.
-    pub fn closed_form(self, l: u32) -> f64 {
-        let Some((kind, p, q)) = self.0 else {
-            return 1.0;
-        };
-        let x = f64::from(l) * f64::from(q) / f64::from(p);
-        if l == 0 {
-            return 1.0;
-        }
-        if x >= 1.0 {
-            return 0.0;
-        }
-        let theta = std::f64::consts::PI * x;
-        let sinc = theta.sin() / theta;
-        match kind {
-            WindowKind::Hann => (1.0 + theta.cos()) / 2.0,
-            WindowKind::Lanczos => sinc,
-            WindowKind::Sinc4 => sinc.powi(4),
-        }
-    }
-
-    /// The weight rounded to f64.
-    pub fn weight_f64(self, l: u32) -> f64 {
-        self.weight(l).to_f64().expect("a finite weight")
-    }
-
     /// The weights of bands 0..bands.
     pub fn weights(self, bands: u32) -> Vec<BigRational> {
         (0..bands).map(|l| self.weight(l)).collect()
@@ -128,11 +111,7 @@ impl fmt::Display for Window {
         let Some((kind, p, q)) = self.0 else {
             return f.write_str("none");
         };
-        let name = match kind {
-            WindowKind::Hann => "hann",
-            WindowKind::Lanczos => "lanczos",
-            WindowKind::Sinc4 => "sinc4",
-        };
+        let name = kind.name();
         match q {
             1 => write!(f, "{name}:{p}"),
             _ => write!(f, "{name}:{p}/{q}"),
@@ -230,7 +209,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn weights_match_the_closed_forms_and_are_exact_where_rational() {
+    fn specs_read_back_and_rational_weights_are_exact() {
         for spec in [
             "hann:6",
             "hann:9",
@@ -239,15 +218,7 @@ mod tests {
             "sinc4:7/2",
             "hann:3",
         ] {
-            let window = Window::parse(spec).unwrap();
-            assert_eq!(window.to_string(), spec);
-            for l in 0..16 {
-                let (ours, closed) = (window.weight_f64(l), window.closed_form(l));
-                assert!(
-                    (ours - closed).abs() <= 4.0 * f64::EPSILON,
-                    "{spec} l = {l}: {ours} against {closed}"
-                );
-            }
+            assert_eq!(Window::parse(spec).unwrap().to_string(), spec);
         }
         let hann = Window::parse("hann:6").unwrap();
         assert_eq!(hann.weight(2), BigRational::new(3.into(), 4.into()));
