@@ -511,19 +511,11 @@ fn a_library_fused_into_fma_passes_at_three_and_nine_bands() {
         let mut subject = Subject::new(contents);
         subject.tested =
             shgen::generate::optimised(&request, &shgen::generate::unoptimised(&request));
-        let fused: usize = subject
-            .tested
-            .functions
-            .iter()
-            .flat_map(|f| &f.body)
+        let body = || subject.tested.functions.iter().flat_map(|f| &f.body);
+        let fused = body()
             .filter(|op| matches!(op, Op::Fma(..) | Op::Fms(..) | Op::Fnma(..)))
             .count();
-        let negated = subject
-            .tested
-            .functions
-            .iter()
-            .flat_map(|f| &f.body)
-            .any(|op| matches!(op, Op::Fms(..) | Op::Fnma(..)));
+        let negated = body().any(|op| matches!(op, Op::Fms(..) | Op::Fnma(..)));
         assert!(
             fused > 0 && negated,
             "{bands} bands: nothing fused with a sign"
