@@ -20,9 +20,13 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
         "--out",
         out.to_str().unwrap(),
     ];
-    // One scene unless the test names them: every built-in scene takes four times as long.
+    // One scene and no window unless the test names them: every built-in
+    // scene takes four times as long, and every window renders eq11 again.
     if !extra.iter().any(|a| a.starts_with("--scene")) {
         args.extend(["--scenes", "mixed"]);
+    }
+    if !extra.contains(&"--window") {
+        args.extend(["--window", "none"]);
     }
     args.extend(extra);
     let output = shgen(&args);
@@ -86,7 +90,7 @@ fn table_1_ordering_and_a_converged_reference() {
         out.path(),
         &[
             "--bands",
-            "3,9",
+            "3,5,7,9",
             "--methods",
             "eq5,eq10,eq10-l3,eq11,irrmap",
             "--check-seed",
@@ -96,49 +100,53 @@ fn table_1_ordering_and_a_converged_reference() {
         ],
     );
     // Every ordering resolved beyond the references' noise, whichever way it
-    // goes, in every scene: the series in groups of ties, lowest RMSE first.
-    let groups = |scene: usize, bands: u64| ordered_groups(&results["scenes"][scene], bands);
-    let names = |group: &[&str]| group.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-    let eq5_group = names(&["eq10", "eq10-l3", "eq5", "eq5+irrmap"]);
-    assert_eq!(
-        groups(0, 3),
-        [eq5_group.clone(), names(&["eq11"])],
-        "mixed, 3 bands"
-    );
-    let mut all = eq5_group.clone();
-    all.push("eq11".to_string());
-    all.sort();
-    assert_eq!(groups(1, 3), [all], "diffuse, 3 bands");
-    for scene in [2, 3] {
-        assert_eq!(
-            groups(scene, 3),
-            [names(&["eq11"]), eq5_group.clone()],
-            "scene {scene}, 3 bands"
-        );
+    // goes, in every scene and at every band count: `<` between groups of
+    // ties (`=`), lowest RMSE first. At 3 bands eq5, eq10 and eq10-l3 are
+    // one product, and the irradiance map is the same diffuse.
+    let eq5_at_3 = "eq10=eq10-l3=eq5=eq5+irrmap";
+    let expected = [
+        ("mixed", 3, format!("{eq5_at_3} < eq11")),
+        ("mixed", 5, "eq11 < eq10=eq5 < eq5+irrmap < eq10-l3".into()),
+        ("mixed", 7, "eq10=eq5 < eq11 < eq5+irrmap < eq10-l3".into()),
+        ("mixed", 9, "eq11 < eq10=eq5 < eq5+irrmap < eq10-l3".into()),
+        ("diffuse", 3, format!("{eq5_at_3}=eq11")),
+        ("diffuse", 5, "eq10=eq11=eq5 < eq5+irrmap < eq10-l3".into()),
+        ("diffuse", 7, "eq10=eq11=eq5 < eq5+irrmap < eq10-l3".into()),
+        ("diffuse", 9, "eq10=eq11=eq5 < eq5+irrmap < eq10-l3".into()),
+        ("glossy", 3, format!("eq11 < {eq5_at_3}")),
+        ("glossy", 5, "eq10=eq5 < eq5+irrmap < eq11 < eq10-l3".into()),
+        ("glossy", 7, "eq5+irrmap < eq10=eq5 < eq11 < eq10-l3".into()),
+        ("glossy", 9, "eq11 < eq5+irrmap < eq10=eq5 < eq10-l3".into()),
+        ("horizon", 3, format!("eq11 < {eq5_at_3}")),
+        (
+            "horizon",
+            5,
+            "eq10=eq5 < eq11 < eq5+irrmap < eq10-l3".into(),
+        ),
+        (
+            "horizon",
+            7,
+            "eq11 < eq10=eq5 < eq5+irrmap < eq10-l3".into(),
+        ),
+        (
+            "horizon",
+            9,
+            "eq11 < eq10=eq5 < eq5+irrmap < eq10-l3".into(),
+        ),
+    ];
+    let scenes = results["scenes"].as_array().unwrap();
+    for (name, bands, order) in expected {
+        let scene = scenes.iter().find(|s| s["scene"] == name).unwrap();
+        let want: Vec<Vec<String>> = order
+            .split(" < ")
+            .map(|group| {
+                let mut group: Vec<String> = group.split('=').map(str::to_string).collect();
+                group.sort();
+                group
+            })
+            .collect();
+        assert_eq!(ordered_groups(scene, bands), want, "{name}, {bands} bands");
     }
-    let (eq11, eq5, irrmap, l3) = (
-        names(&["eq11"]),
-        names(&["eq10", "eq5"]),
-        names(&["eq5+irrmap"]),
-        names(&["eq10-l3"]),
-    );
-    for scene in [0, 3] {
-        assert_eq!(
-            groups(scene, 9),
-            [eq11.clone(), eq5.clone(), irrmap.clone(), l3.clone()],
-            "scene {scene}, 9 bands"
-        );
-    }
-    assert_eq!(
-        groups(1, 9),
-        [names(&["eq10", "eq11", "eq5"]), irrmap.clone(), l3.clone()],
-        "diffuse, 9 bands"
-    );
-    assert_eq!(
-        groups(2, 9),
-        [eq11.clone(), irrmap, eq5, l3],
-        "glossy, 9 bands"
-    );
     for scene in results["scenes"].as_array().unwrap() {
         let ranked: Vec<String> = ordered_groups(scene, 9).concat();
         assert_eq!(
@@ -201,20 +209,17 @@ fn table_1_ordering_and_a_converged_reference() {
 
     // The irradiance map removes the ringing of 3-band diffuse (Fig. 5).
     let ringing_cases = results["ringing"].as_array().unwrap();
-    assert_eq!(ringing_cases.len(), 2, "one case per band count from 3");
+    assert_eq!(ringing_cases.len(), 4, "one case per band count from 3");
     for case in ringing_cases {
-        for share in [
-            "irradiance_map_negative_share",
-            "from_product_negative_share",
-        ] {
-            let share = case[share].as_f64().unwrap();
+        for diffuse in ["irradiance_map", "from_product"] {
+            let share = case[diffuse]["negative_share"].as_f64().unwrap();
             assert!((0.0..=1.0).contains(&share), "{case}");
         }
     }
     let ringing = ringing_cases.iter().find(|r| r["bands"] == 9).unwrap();
     assert!(
-        ringing["from_product_rmse_x100"].as_f64().unwrap()
-            < ringing["irradiance_map_rmse_x100"].as_f64().unwrap(),
+        ringing["from_product"]["rmse_x100"].as_f64().unwrap()
+            < ringing["irradiance_map"]["rmse_x100"].as_f64().unwrap(),
         "{ringing}"
     );
 
@@ -222,7 +227,7 @@ fn table_1_ordering_and_a_converged_reference() {
         assert!(out.path().join(file).is_file(), "{file} missing");
     }
     let csv = std::fs::read_to_string(out.path().join("results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 4 * 2 * 5);
+    assert_eq!(csv.lines().count(), 1 + 4 * 4 * 5);
     for image in [
         "mixed-reference.png",
         "glossy-eq11-9.png",
@@ -275,20 +280,45 @@ fn a_window_renders_eq11_again_and_the_ringing_case_under_it() {
     let out = tempfile::tempdir().unwrap();
     let results = bench(
         out.path(),
-        &["--bands", "9", "--methods", "eq11", "--window", "hann:9"],
+        &[
+            "--bands",
+            "9",
+            "--methods",
+            "eq11",
+            "--window",
+            "hann:9,sinc4",
+        ],
     );
-    let (plain, windowed) = (rmse(&results, "eq11", 9), rmse(&results, "eq11+hann:9", 9));
-    // Windowing the light and the lobe smooths the highlights: a larger error here.
-    assert!(windowed > plain, "{windowed} against {plain}");
-    let cases: Vec<&str> = results["ringing"]
-        .as_array()
-        .unwrap()
+    let plain = rmse(&results, "eq11", 9);
+    for series in ["eq11+hann:9", "eq11+sinc4"] {
+        // Windowing the light and the lobe smooths the highlights: a larger error here.
+        let windowed = rmse(&results, series, 9);
+        assert!(windowed > plain, "{series}: {windowed} against {plain}");
+    }
+    let cases = results["ringing"].as_array().unwrap();
+    let windows: Vec<&str> = cases
         .iter()
         .map(|r| r["window"].as_str().unwrap())
         .collect();
-    assert_eq!(cases, ["none", "hann:9"]);
+    assert_eq!(windows, ["none", "hann:9", "sinc4"]);
+    // Behind the horizon the windows shrink the ringing of diffuse from the
+    // product: its most negative radiance is several times smaller.
+    let most_negative = |case: &Value| case["from_product"]["most_negative"].as_f64().unwrap();
+    for case in &cases[1..] {
+        assert!(
+            most_negative(case) > 0.5 * most_negative(&cases[0]),
+            "{case} against {}",
+            cases[0]
+        );
+    }
     assert_png(&out.path().join("mixed-eq11+hann-9-9.png"));
+    assert_png(&out.path().join("mixed-eq11+sinc4-9.png"));
     assert_png(&out.path().join("ringing-product+hann-9-9.png"));
+    let svg = std::fs::read_to_string(out.path().join("speed_vs_error.svg")).unwrap();
+    assert!(
+        svg.contains("eq11+sinc4 (windowed)"),
+        "the windowed series are marked"
+    );
 }
 
 #[test]

@@ -9,10 +9,12 @@ use shgen::brackets::Window;
 use shgen::ir::{Interpreter, Module, Name};
 use shgen::methods::{cap_zh, phong_zh, windowed_cap_zh, windowed_phong_zh};
 
-/// w_l by its closed form in f64, from the spec `kind:W`: the independent reference.
-fn closed_form(spec: &str, l: u32) -> f64 {
-    let (kind, cutoff) = spec.split_once(':').unwrap();
+/// w_l at `bands` bands by its closed form in f64, from the spec `kind:W`
+/// or `kind` (W = bands): the independent reference.
+fn closed_form(spec: &str, l: u32, bands: u32) -> f64 {
+    let (kind, cutoff) = spec.split_once(':').unwrap_or((spec, ""));
     let cutoff: f64 = match cutoff.split_once('/') {
+        _ if cutoff.is_empty() => f64::from(bands),
         Some((p, q)) => p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap(),
         None => cutoff.parse().unwrap(),
     };
@@ -42,15 +44,20 @@ fn the_weights_follow_their_closed_forms() {
         "sinc4:9",
         "sinc4:7/2",
         "hann:3",
+        "hann",
+        "lanczos",
+        "sinc4",
     ] {
         let window = Window::parse(spec).unwrap();
-        for l in 0..16 {
-            let ours = window.weight(l).to_f64().unwrap();
-            let closed = closed_form(spec, l);
-            assert!(
-                (ours - closed).abs() <= 4.0 * f64::EPSILON,
-                "{spec} l = {l}: {ours} against {closed}"
-            );
+        for bands in [1, 3, 9, 16] {
+            for (l, ours) in (0..).zip(window.weights(bands)) {
+                let ours = ours.to_f64().unwrap();
+                let closed = closed_form(spec, l, bands);
+                assert!(
+                    (ours - closed).abs() <= 4.0 * f64::EPSILON,
+                    "{spec} at {bands} bands, l = {l}: {ours} against {closed}"
+                );
+            }
         }
     }
 }
@@ -65,7 +72,14 @@ fn run(function: shgen::ir::Function, input: f64) -> Vec<f64> {
 #[test]
 fn each_band_of_the_zh_helpers_is_scaled_by_the_closed_form_weight() {
     let bands = 9;
-    for spec in ["hann:9", "hann:6", "lanczos:9", "sinc4:9", "sinc4:11/2"] {
+    for spec in [
+        "hann:9",
+        "hann:6",
+        "lanczos:9",
+        "sinc4:9",
+        "sinc4:11/2",
+        "hann",
+    ] {
         let window = Window::parse(spec).unwrap();
         for (windowed, plain, input) in [
             (windowed_cap_zh(bands, window), cap_zh(bands), 0.3),
@@ -73,7 +87,7 @@ fn each_band_of_the_zh_helpers_is_scaled_by_the_closed_form_weight() {
         ] {
             let (ours, theirs) = (run(windowed, input), run(plain, input));
             for l in 0..bands {
-                let want = closed_form(spec, l) * theirs[l as usize];
+                let want = closed_form(spec, l, bands) * theirs[l as usize];
                 let got = ours[l as usize];
                 assert!(
                     (got - want).abs() <= 1e-13 * theirs[l as usize].abs(),

@@ -194,6 +194,8 @@ pub const RESOLVED_STANDARD_ERRORS: f64 = 3.2;
 /// image up to f32 rounding (eq5 and eq10, the same product by two
 /// formulas, differ by under 10⁻⁵).
 pub const RESOLUTION_X100: f64 = 1e-4;
+/// The windows of the default run, each with its cutoff at the band count.
+pub const DEFAULT_WINDOWS: &str = "hann,lanczos,sinc4";
 /// The default output folder, which also caches the reference.
 pub const DEFAULT_OUT: &str = "shgen-bench";
 
@@ -213,7 +215,10 @@ impl Default for Options {
             progress: false,
             scenes: TableScene::ALL.map(TableScene::scene).to_vec(),
             triple: None,
-            windows: Vec::new(),
+            windows: DEFAULT_WINDOWS
+                .split(',')
+                .map(|w| Window::parse(w).expect("the default windows parse"))
+                .collect(),
         }
     }
 }
@@ -251,6 +256,8 @@ pub struct Row {
     /// None for the light list.
     pub method: Option<Method>,
     pub diffuse: Diffuse,
+    /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
+    pub window: String,
     pub bands: Bands,
     pub timing: Timing,
     /// Median minus the baseline's median: the cost of the SH shading alone.
@@ -310,13 +317,20 @@ pub struct Ratio {
 #[derive(Clone, Debug, Serialize)]
 pub struct Ringing {
     pub bands: Bands,
-    /// The window of the lights' and lobes' ZH: `none`, `hann:9`, ….
+    /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
     pub window: String,
-    pub irradiance_map_rmse_x100: f64,
-    pub from_product_rmse_x100: f64,
-    /// The share of covered pixels with a negative channel, with each diffuse.
-    pub irradiance_map_negative_share: f64,
-    pub from_product_negative_share: f64,
+    pub irradiance_map: RingingImage,
+    pub from_product: RingingImage,
+}
+
+/// One diffuse path of the Fig. 5 case.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct RingingImage {
+    pub rmse_x100: f64,
+    /// The share of covered pixels with a negative channel.
+    pub negative_share: f64,
+    /// The most negative radiance of any channel (0 when none is).
+    pub most_negative: f64,
 }
 
 /// A second reference with another seed, against the first.
@@ -733,6 +747,7 @@ impl<'a> Renderer<'a> {
                 series: series_name,
                 method: series.method(),
                 diffuse: series.diffuse(),
+                window: window.to_string(),
                 bands,
                 timing,
                 shading_ms: timing.median_ms - baseline.median_ms,
@@ -837,18 +852,18 @@ impl<'a> Renderer<'a> {
                     };
                     let image = self.image(&scene, &kernel)?;
                     files.push((name, image.to_png()?));
-                    measured.push((
-                        100.0 * image.rmse(&reference),
-                        image.negative_radiance(&reference).0,
-                    ));
+                    let (negative_share, most_negative) = image.negative_radiance(&reference);
+                    measured.push(RingingImage {
+                        rmse_x100: 100.0 * image.rmse(&reference),
+                        negative_share,
+                        most_negative,
+                    });
                 }
                 out.push(Ringing {
                     bands,
                     window: window.to_string(),
-                    irradiance_map_rmse_x100: measured[0].0,
-                    from_product_rmse_x100: measured[1].0,
-                    irradiance_map_negative_share: measured[0].1,
-                    from_product_negative_share: measured[1].1,
+                    irradiance_map: measured[0],
+                    from_product: measured[1],
                 });
             }
         }

@@ -22,7 +22,7 @@ pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
 
 fn csv(results: &Results) -> String {
     let mut text = String::from(
-        "scene,series,method,diffuse,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,negative_share,most_negative,mul,add,fma,ops_per_pixel,adapter\n",
+        "scene,series,method,diffuse,window,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,negative_share,most_negative,mul,add,fma,ops_per_pixel,adapter\n",
     );
     for scene in &results.scenes {
         for r in &scene.rows {
@@ -31,10 +31,11 @@ fn csv(results: &Results) -> String {
                 Diffuse::IrradianceMap => "irradiance-map",
             };
             text += &format!(
-                "\"{}\",{},{},{diffuse},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{},{},{},{},\"{}\"\n",
+                "\"{}\",{},{},{diffuse},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{},{},{},{},\"{}\"\n",
                 scene.scene.replace('"', "\"\""),
                 r.series,
                 r.method.map_or("none", Method::name),
+                r.window,
                 r.bands,
                 r.timing.median_ms,
                 r.timing.min_ms,
@@ -257,20 +258,27 @@ pub fn markdown(results: &Results) -> String {
         }
     }
     if !results.ringing.is_empty() {
-        text += "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular): RMSE×10² and the \
-                 share of covered pixels with negative radiance, with diffuse from the 3-band \
-                 irradiance map or from the product:\n\n\
-                 | N | window | irradiance map: RMSE×10² | negative | from the product: RMSE×10² | negative |\n\
-                 |---:|---|---:|---:|---:|---:|\n";
+        text += "\nRinging (Fig. 5, one light behind a sphere, Eq. 11 specular): RMSE×10², the \
+                 share of covered pixels with negative radiance and the most negative radiance, \
+                 with diffuse from the 3-band irradiance map or from the product, per window \
+                 (`hann` alone has W = N):\n\n\
+                 | N | window | irradiance map: RMSE×10² | negative | most negative | from the product: RMSE×10² | negative | most negative |\n\
+                 |---:|---|---:|---:|---:|---:|---:|---:|\n";
         for r in &results.ringing {
+            let cells = |i: &super::RingingImage| {
+                format!(
+                    "{:.3} | {:.1}% | {:.4}",
+                    i.rmse_x100,
+                    100.0 * i.negative_share,
+                    i.most_negative
+                )
+            };
             text += &format!(
-                "| {} | {} | {:.3} | {:.1}% | {:.3} | {:.1}% |\n",
+                "| {} | {} | {} | {} |\n",
                 r.bands,
                 r.window,
-                r.irradiance_map_rmse_x100,
-                100.0 * r.irradiance_map_negative_share,
-                r.from_product_rmse_x100,
-                100.0 * r.from_product_negative_share
+                cells(&r.irradiance_map),
+                cells(&r.from_product)
             );
         }
     }
@@ -284,13 +292,14 @@ pub fn markdown(results: &Results) -> String {
 }
 
 /// Median time against RMSE, both logarithmic: one panel per scene, one
-/// line per series with points labelled by band count, and the panel's
-/// Pareto front (no other point both faster and more accurate) dashed.
+/// line per series with points labelled by band count (a windowed series
+/// dotted, with hollow squares), and the panel's Pareto front (no other
+/// point both faster and more accurate) dashed in black.
 fn svg(results: &Results) -> Result<String> {
     let fail = |e: &dyn std::fmt::Display| Error::internal(format!("plotting: {e}"));
-    let series: Vec<&str> = series_of(results.scenes.iter().flat_map(|s| &s.rows))
+    let series: Vec<(&str, bool)> = series_of(results.scenes.iter().flat_map(|s| &s.rows))
         .into_iter()
-        .map(|r| r.series.as_str())
+        .map(|r| (r.series.as_str(), r.window != "none"))
         .collect();
     let panels = results.scenes.len().max(1);
     let (rows, columns) = if panels == 1 {
@@ -338,26 +347,38 @@ fn svg(results: &Results) -> Result<String> {
                 .y_desc("RMSE ×10²")
                 .draw()
                 .map_err(|e| fail(&e))?;
-            for (index, name) in series.iter().enumerate() {
+            for (index, &(name, windowed)) in series.iter().enumerate() {
                 let colour = Palette99::pick(index).to_rgba();
                 let points: Vec<(f64, f64, u32)> = scene
                     .rows
                     .iter()
-                    .filter(|r| r.series == *name)
+                    .filter(|r| r.series == name)
                     .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands.get()))
                     .collect();
-                chart
-                    .draw_series(LineSeries::new(
-                        points.iter().map(|&(t, e, _)| (t, e)),
-                        colour.stroke_width(2),
-                    ))
+                let line = points.iter().map(|&(t, e, _)| (t, e));
+                let drawn = match windowed {
+                    false => chart.draw_series(LineSeries::new(line, colour.stroke_width(2))),
+                    true => {
+                        chart.draw_series(DashedLineSeries::new(line, 2, 4, colour.stroke_width(2)))
+                    }
+                };
+                let label = match windowed {
+                    false => name.to_string(),
+                    true => format!("{name} (windowed)"),
+                };
+                drawn
                     .map_err(|e| fail(&e))?
-                    .label(*name)
+                    .label(label)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
                 chart
                     .draw_series(points.iter().map(|&(t, e, bands)| {
+                        let marker: DynElement<_, _> = match windowed {
+                            false => Circle::new((0, 0), 4, colour.filled()).into_dyn(),
+                            true => Rectangle::new([(-4, -4), (4, 4)], colour.stroke_width(2))
+                                .into_dyn(),
+                        };
                         EmptyElement::at((t, e))
-                            + Circle::new((0, 0), 4, colour.filled())
+                            + marker
                             + Text::new(bands.to_string(), (6, -14), ("sans-serif", 13))
                     }))
                     .map_err(|e| fail(&e))?;

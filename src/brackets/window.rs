@@ -2,7 +2,8 @@
 //! light and of the lobe (docs/math.md, "Windowing").
 //!
 //! hann: w_l = (1 + cos(πl/W))/2; lanczos: w_l = sinc(πl/W); sinc4: w_l =
-//! sinc(πl/W)⁴; each 1 at l = 0 and 0 for l ≥ W. A weight that is rational
+//! sinc(πl/W)⁴; each 1 at l = 0 and 0 for l ≥ W. W is fixed (`hann:9`) or
+//! follows the band count (`hann`: W = N). A weight that is rational
 //! (every weight of `none`, hann's at l/W = 1/3, 1/2, 2/3) is exact; the
 //! others are rounded once to the nearest f64 from certified bounds, and
 //! then fold exactly into the constants they scale.
@@ -36,28 +37,41 @@ impl WindowKind {
     }
 }
 
-/// A window with its cutoff W in bands, a positive integer or p/q; `None`
-/// keeps every band.
+/// The cutoff W in bands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Cutoff {
+    /// W = N, the band count the window is applied at.
+    BandCount,
+    /// W = p/q in lowest terms.
+    Fixed(u32, u32),
+}
+
+/// A window with its cutoff; `None` keeps every band.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Window(Option<(WindowKind, u32, u32)>);
+pub struct Window(Option<(WindowKind, Cutoff)>);
 
 impl Window {
     pub const NONE: Window = Window(None);
 
-    /// `none`, `hann:W`, `lanczos:W` or `sinc4:W`, W an integer or p/q > 0.
+    /// `none`, or `hann`, `lanczos` or `sinc4`, alone (W = N) or with
+    /// `:W`, W an integer or p/q > 0.
     pub fn parse(text: &str) -> Result<Window, String> {
         if text == "none" {
             return Ok(Window::NONE);
         }
-        let (kind, cutoff) = text.split_once(':').ok_or_else(|| {
-            format!("window '{text}': expected none, hann:W, lanczos:W or sinc4:W")
-        })?;
+        let (kind, cutoff) = match text.split_once(':') {
+            Some((kind, cutoff)) => (kind, Some(cutoff)),
+            None => (text, None),
+        };
         let kind = WindowKind::ALL
             .into_iter()
             .find(|k| k.name() == kind)
             .ok_or_else(|| {
                 format!("unknown window '{kind}': expected none, hann, lanczos or sinc4")
             })?;
+        let Some(cutoff) = cutoff else {
+            return Ok(Window(Some((kind, Cutoff::BandCount))));
+        };
         let (numer, denom) = cutoff.split_once('/').unwrap_or((cutoff, "1"));
         let parse = |t: &str| {
             t.parse::<u32>()
@@ -70,18 +84,22 @@ impl Window {
             ));
         };
         let g = num_integer::gcd(p, q);
-        Ok(Window(Some((kind, p / g, q / g))))
+        Ok(Window(Some((kind, Cutoff::Fixed(p / g, q / g)))))
     }
 
     pub fn is_none(self) -> bool {
         self.0.is_none()
     }
 
-    /// w_l as an exact rational: exact where the weight is rational, else
-    /// the nearest f64.
-    pub fn weight(self, l: u32) -> BigRational {
-        let Some((kind, p, q)) = self.0 else {
+    /// w_l at `bands` bands as an exact rational: exact where the weight is
+    /// rational, else the nearest f64.
+    fn weight(self, l: u32, bands: u32) -> BigRational {
+        let Some((kind, cutoff)) = self.0 else {
             return BigRational::one();
+        };
+        let (p, q) = match cutoff {
+            Cutoff::BandCount => (bands, 1),
+            Cutoff::Fixed(p, q) => (p, q),
         };
         // x = l/W = l·q/p.
         let x = BigRational::new(BigInt::from(l) * q, BigInt::from(p));
@@ -100,21 +118,22 @@ impl Window {
         BigRational::from_float(rounded).expect("a finite weight")
     }
 
-    /// The weights of bands 0..bands.
+    /// The weights of bands 0..bands, applied at `bands` bands.
     pub fn weights(self, bands: u32) -> Vec<BigRational> {
-        (0..bands).map(|l| self.weight(l)).collect()
+        (0..bands).map(|l| self.weight(l, bands)).collect()
     }
 }
 
 impl fmt::Display for Window {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let Some((kind, p, q)) = self.0 else {
+        let Some((kind, cutoff)) = self.0 else {
             return f.write_str("none");
         };
         let name = kind.name();
-        match q {
-            1 => write!(f, "{name}:{p}"),
-            _ => write!(f, "{name}:{p}/{q}"),
+        match cutoff {
+            Cutoff::BandCount => f.write_str(name),
+            Cutoff::Fixed(p, 1) => write!(f, "{name}:{p}"),
+            Cutoff::Fixed(p, q) => write!(f, "{name}:{p}/{q}"),
         }
     }
 }
@@ -217,20 +236,27 @@ mod tests {
             "sinc4:9",
             "sinc4:7/2",
             "hann:3",
+            "hann",
+            "sinc4",
         ] {
             assert_eq!(Window::parse(spec).unwrap().to_string(), spec);
         }
-        let hann = Window::parse("hann:6").unwrap();
-        assert_eq!(hann.weight(2), BigRational::new(3.into(), 4.into()));
-        assert_eq!(hann.weight(3), BigRational::new(1.into(), 2.into()));
-        assert_eq!(hann.weight(6), BigRational::zero());
-        assert_eq!(Window::NONE.weight(5), BigRational::one());
+        let quarter = |n: i32| BigRational::new(n.into(), 4.into());
+        let hann = Window::parse("hann:6").unwrap().weights(7);
+        assert_eq!(hann[2..5], [quarter(3), quarter(2), quarter(1)]);
+        assert_eq!(hann[6], quarter(0));
+        // W = N: at 3 bands 1, 3/4, 1/4; at 2 bands 1, 1/2.
+        let following = Window::parse("hann").unwrap();
+        assert_eq!(following.weights(3), [quarter(4), quarter(3), quarter(1)]);
+        assert_eq!(following.weights(2), [quarter(4), quarter(2)]);
+        assert_eq!(Window::NONE.weights(6)[5], BigRational::one());
     }
 
     #[test]
     fn bad_windows_are_refused() {
         for bad in [
-            "hann",
+            "hann:",
+            "box",
             "box:3",
             "hann:0",
             "hann:-2",

@@ -62,7 +62,8 @@ pub struct Args {
     triple: Option<TripleProduct>,
     /// Windows against ringing (see `emit --window`), a comma list: each
     /// renders the eq11 series again, and the Fig. 5 case, under it.
-    #[arg(long, value_delimiter = ',', value_parser = Window::parse)]
+    /// `none` renders no window.
+    #[arg(long, value_delimiter = ',', value_parser = Window::parse, default_value = bench::DEFAULT_WINDOWS)]
     window: Vec<Window>,
 }
 
@@ -106,7 +107,12 @@ pub fn run(args: &Args) -> Result<()> {
         progress: std::io::stdout().is_terminal(),
         scenes,
         triple: args.triple,
-        windows: args.window.clone(),
+        windows: args
+            .window
+            .iter()
+            .copied()
+            .filter(|w| !w.is_none())
+            .collect(),
     };
     let results = bench::run(&options)?;
     write_stdout(bench::markdown(&results).as_bytes())

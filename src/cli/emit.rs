@@ -113,8 +113,9 @@ pub struct Args {
     #[arg(long, value_enum)]
     triple: Option<TripleProduct>,
     /// Scale the ZH of lights (`cap_zh`) and lobes (`phong_zh`) per band
-    /// against ringing: none, hann:W, lanczos:W or sinc4:W, with W the
-    /// cutoff in bands. The weights fold into the constants.
+    /// against ringing: none, or hann, lanczos or sinc4 with the cutoff W in
+    /// bands as `hann:W` (W an integer or p/q), or alone for W = the band
+    /// count. The weights fold into the constants.
     #[arg(long, default_value = "none", value_parser = Window::parse)]
     window: Window,
     /// The forms of the functions that come in two: `scalar` (one channel at
