@@ -108,6 +108,14 @@ fn rmse_at(report: &serde_json::Value, bands: u64) -> f64 {
         .unwrap()
 }
 
+/// `text` as a scene file named `name` in a new folder, with the folder.
+fn scene_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
 #[test]
 fn paper_scene_takes_the_light_list_of_the_magenta_path_at_nine_bands() {
     let out = tempfile::tempdir().unwrap();
@@ -190,7 +198,9 @@ fn paper_scene_with_max_rmse_gets_the_fewest_bands_that_shgen_bench_confirms() {
         "--bands",
         &band_list,
         "--methods",
-        "eq11-rot",
+        "eq11",
+        "--window",
+        "none",
         "--out",
         bench_out.path().to_str().unwrap(),
     ]);
@@ -227,6 +237,104 @@ fn paper_scene_with_max_rmse_gets_the_fewest_bands_that_shgen_bench_confirms() {
         bands - 1
     );
     assert_eq!(measured(bands), rmse_at(&report, bands));
+}
+
+#[test]
+fn max_rmse_tries_the_windows_in_order_as_shgen_bench_measures_them() {
+    let text = std::fs::read_to_string(example("paper-rmse.toml"))
+        .unwrap()
+        .replace(
+            "max_bands = 9",
+            "max_bands = 9\nwindow = [\"sinc4\", \"none\"]",
+        );
+    let (dir, scene) = scene_file("paper-rmse.toml", &text);
+    let report = run_scene(&scene, &dir.path().join("out"));
+    let tried = report["expected_rmse"].as_array().unwrap();
+    assert_eq!(tried.len(), 2 * 9, "every band count under both windows");
+    let at = |bands: u64, window: &str| {
+        tried
+            .iter()
+            .find(|e| e["bands"] == bands && e["window"] == window)
+            .unwrap()["rmse"]
+            .as_f64()
+            .unwrap()
+    };
+    // The first (bands, window), band counts outer, that reaches max_rmse.
+    let max_rmse = 0.0025;
+    let chosen = tried
+        .iter()
+        .find(|e| e["rmse"].as_f64().unwrap() <= max_rmse)
+        .unwrap();
+    let (bands, window) = (
+        report["bands"].as_u64().unwrap(),
+        report["window"].as_str().unwrap(),
+    );
+    assert_eq!(
+        (
+            chosen["bands"].as_u64().unwrap(),
+            chosen["window"].as_str().unwrap()
+        ),
+        (bands, window)
+    );
+    // sinc4 blurs the highlights: it costs accuracy at every band count from 2.
+    for b in 2..=9 {
+        assert!(at(b, "sinc4") > at(b, "none"), "{b} bands");
+    }
+    let wgsl = std::fs::read_to_string(dir.path().join("out/paper-rmse.wgsl")).unwrap();
+    assert_eq!(wgsl.contains("Windowed by sinc4"), window == "sinc4");
+
+    // shgen bench renders the same numbers.
+    let bench_out = tempfile::tempdir().unwrap();
+    let output = shgen(&[
+        "bench",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--bands",
+        &bands.to_string(),
+        "--methods",
+        "eq11",
+        "--window",
+        "sinc4",
+        "--out",
+        bench_out.path().to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(bench_out.path().join("results.json")).unwrap(),
+    )
+    .unwrap();
+    for row in results["scenes"][0]["rows"].as_array().unwrap() {
+        let window = row["window"].as_str().unwrap();
+        assert_eq!(
+            row["rmse_x100"].as_f64().unwrap() / 100.0,
+            at(bands, window),
+            "{window}"
+        );
+    }
+}
+
+#[test]
+fn a_window_scales_the_lobe_of_a_path_and_changes_its_expected_error() {
+    let plain = std::fs::read_to_string(example("prt.toml")).unwrap();
+    let (dir, scene) = scene_file(
+        "prt.toml",
+        &plain.replace("[target]", "[target]\nwindow = \"hann\""),
+    );
+    let report = run_scene(&scene, &dir.path().join("out"));
+    assert_eq!(report["window"], "hann");
+    assert_eq!(report["window_reason"], "given by target.window");
+    let plain_report = run_scene(&example("prt.toml"), &dir.path().join("plain"));
+    assert_eq!(plain_report["window"], "none");
+    let bands = report["bands"].as_u64().unwrap();
+    let (windowed, unwindowed) = (rmse_at(&report, bands), rmse_at(&plain_report, bands));
+    assert!(windowed != unwindowed, "{windowed} against {unwindowed}");
+    let wgsl = std::fs::read_to_string(dir.path().join("out/prt.wgsl")).unwrap();
+    assert!(wgsl.contains("Windowed by hann"));
+    check_emitted_functions(&report, &dir.path().join("out/prt.wgsl"));
 }
 
 #[test]
@@ -375,6 +483,29 @@ fn impossible_values_are_rejected() {
                 .replace("bands = 3", "bands = 10")
                 .replace("[target]", "[dynamic]\nlight = true\n[target]"),
             "target.bands must be 1 to 9 for the general path",
+        ),
+        (
+            GOOD.replace("bands = 3", "bands = 3\nwindow = \"box:3\""),
+            "target.window: unknown window 'box'",
+        ),
+        (
+            GOOD.replace("bands = 3", "bands = 3\nwindow = [\"hann\", \"none\"]"),
+            "target.window: with target.bands, one window",
+        ),
+        (
+            GOOD.replace("bands = 3", "max_rmse = 0.1\nmax_bands = 4\nwindow = []"),
+            "target.window is an empty list",
+        ),
+        (
+            GOOD.replace(
+                "bands = 3",
+                "max_rmse = 0.1\nmax_bands = 4\nwindow = [\"hann\", \"hann\"]",
+            ),
+            "target.window: 'hann' appears twice",
+        ),
+        (
+            GOOD.replace("bands = 3", "bands = 3\nwindow = \"hann\""),
+            "this scene's code has neither",
         ),
         (
             GOOD.replace(r#"["wgsl"]"#, "[\"spirv\"]\nimport_path = \"my::sh\""),

@@ -436,6 +436,7 @@ impl Options {
 pub struct SeriesError {
     pub series: Series,
     pub bands: Bands,
+    pub window: Window,
     pub rmse_x100: f64,
 }
 
@@ -450,7 +451,6 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     let rows = options
         .shaded(scene)
         .into_iter()
-        .filter(|(_, _, window)| window.is_none())
         .map(|(series, bands, window)| {
             let kernel = Kernel::Shading {
                 series,
@@ -461,6 +461,7 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
             Ok(SeriesError {
                 series,
                 bands,
+                window,
                 rmse_x100: 100.0 * image.rmse(&reference),
             })
         })
@@ -468,29 +469,43 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     Ok((gpu.adapter_name(), rows))
 }
 
-/// The RMSE of Eq. 11 with rotation (the exact cosine: the error of the
-/// band limit alone) at each of `bands`, as `shgen bench --scene` reports it
-/// at its default size and seed, and a line that says how it was measured.
-pub fn band_errors(scene: Scene, bands: &[Bands]) -> Result<(String, Vec<BandError>)> {
+/// The RMSE of Eq. 11 (the exact cosine: the error of the band limit
+/// alone) at each of `bands` under each of `windows`, band counts outer, as
+/// `shgen bench --scene --methods eq11 --window` reports it at its default
+/// size and seed, and a line that says how it was measured.
+pub fn band_errors(
+    scene: Scene,
+    bands: &[Bands],
+    windows: &[Window],
+) -> Result<(String, Vec<BandError>)> {
     let out = tempfile::tempdir()
         .map_err(|e| Error::device(format!("cannot make a bench folder: {e}")))?;
     let options = Options {
         bands: bands.to_vec(),
-        series: vec![Series::product(Method::Eq11Rot)],
+        series: vec![Series::product(Method::Eq11)],
         out: out.path().to_path_buf(),
         scenes: vec![scene],
+        windows: windows.iter().copied().filter(|w| !w.is_none()).collect(),
         ..Options::default()
     };
     let (adapter, rows) = errors(&options)?;
     let how = format!(
-        "shgen bench --scene at {}×{}, seed {}, eq11-rot, on {adapter}",
+        "shgen bench --scene at {}×{}, seed {}, eq11, on {adapter}",
         options.width, options.height, options.seed
     );
-    let errors = rows
-        .into_iter()
-        .map(|row| BandError {
-            bands: row.bands,
-            rmse: row.rmse_x100 / 100.0,
+    let errors = bands
+        .iter()
+        .flat_map(|&bands| windows.iter().map(move |&window| (bands, window)))
+        .map(|(bands, window)| {
+            let row = rows
+                .iter()
+                .find(|r| r.bands == bands && r.window == window)
+                .expect("every band count and window is rendered");
+            BandError {
+                bands,
+                window,
+                rmse: row.rmse_x100 / 100.0,
+            }
         })
         .collect();
     Ok((how, errors))

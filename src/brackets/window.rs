@@ -124,6 +124,13 @@ impl Window {
     }
 }
 
+/// As its spec: `none`, `hann`, `sinc4:7/2`.
+impl serde::Serialize for Window {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
 impl fmt::Display for Window {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let Some((kind, cutoff)) = self.0 else {

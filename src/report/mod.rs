@@ -5,10 +5,12 @@ pub mod ops;
 use serde::Serialize;
 
 use crate::bands::Bands;
+use crate::brackets::Window;
 
-/// RMSE of the outgoing radiance, one band count's.
+/// RMSE of the outgoing radiance at one band count under one window.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct BandError {
     pub bands: Bands,
+    pub window: Window,
     pub rmse: f64,
 }

@@ -7,11 +7,13 @@
 //! projected in the normal frame and shaded with the Eq. 11 math (K, Eq. 9,
 //! S = Σ T_k F_k); the reference integrates the BRDF·cos⁺ exactly over
 //! stratified rays. Visibility is taken as 1, or as the scene's cone
-//! n·ω > C, with K^f of cos-cap:C in place of K.
+//! n·ω > C, with K^f of cos-cap:C in place of K. A window scales the lobe's
+//! ZH per band, and the sphere lights' where the generated code projects
+//! them (`cap_zh`); lights the renderer projects itself stay as they are.
 
 use std::f64::consts::PI;
 
-use crate::brackets::{self, ZonalKernel};
+use crate::brackets::{self, Window, ZonalKernel};
 use crate::exact::Cut;
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module, Name};
@@ -26,8 +28,12 @@ const STRATA: usize = 100;
 
 /// One shading point, in its normal frame (n = +z).
 struct Sample {
-    /// Coefficients [r, g, b] of all the lights in the normal frame, at the most bands.
+    /// Coefficients [r, g, b] in the normal frame, at the most bands, of the
+    /// lights that no window scales.
     light: Vec<[f64; 3]>,
+    /// Those of the sphere lights that the generated code projects, which a
+    /// window scales.
+    spheres: Vec<[f64; 3]>,
     /// Y_i(r) at the reflected view direction, at the most bands.
     reflection: Vec<f64>,
     exponent: f64,
@@ -49,8 +55,10 @@ impl Accuracy {
     pub const DESCRIPTION: &'static str =
         "the CPU in f64, over 48 shading points at the origin with normals over the sphere";
 
-    /// Prepares the measurement of `scene` for band counts up to `max_bands`.
-    pub fn new(scene: &Scene, max_bands: u32) -> Self {
+    /// Prepares the measurement of `scene` for band counts up to
+    /// `max_bands`, with the sphere lights projected by the generated code
+    /// (so under its window) when `projects_spheres`.
+    pub fn new(scene: &Scene, max_bands: u32, projects_spheres: bool) -> Self {
         let cone = scene.visibility.cone();
         let kernel = cone.map_or(ZonalKernel::Cos, ZonalKernel::CosCap);
         let cone_cos = cone.map_or(0.0, Cut::to_f64);
@@ -126,12 +134,17 @@ impl Accuracy {
                     [0, 1, 2].map(|c| (albedo[c] / PI + specular[c] * lobe) * cos)
                 };
                 let mut light = vec![[0.0; 3]; count];
+                let mut spheres = vec![[0.0; 3]; count];
                 let mut reference = [0.0; 3];
                 for (sphere, (cos_alpha, rotated)) in scene.spherical.iter().zip(&caps) {
                     let cos_alpha = *cos_alpha;
                     let d = apply(&rotation, sphere.direction);
                     let y = eval(d);
-                    for (i, coefficient) in light.iter_mut().enumerate() {
+                    let projected = match projects_spheres {
+                        true => &mut spheres,
+                        false => &mut light,
+                    };
+                    for (i, coefficient) in projected.iter_mut().enumerate() {
                         let zh = rotated[degree_order(i).0 as usize] * y[i];
                         add_scaled(coefficient, sphere.radiance, zh);
                     }
@@ -187,6 +200,7 @@ impl Accuracy {
                 }
                 Sample {
                     light,
+                    spheres,
                     reflection: eval(reflected)[..count].to_vec(),
                     exponent,
                     reference,
@@ -205,20 +219,30 @@ impl Accuracy {
         }
     }
 
-    /// The RMSE of the outgoing radiance at `bands` bands, over the sample and the channels.
-    pub fn rmse(&self, bands: u32) -> f64 {
+    /// The RMSE of the outgoing radiance at `bands` bands under `window`,
+    /// over the sample and the channels.
+    pub fn rmse(&self, bands: u32, window: Window) -> f64 {
         let count = coefficient_count(bands);
+        let weights: Vec<f64> = window.weights(bands).iter().map(to_f64).collect();
+        let weight = |i: usize| weights[degree_order(i).0 as usize];
         let sqrt_4pi = brackets::diffuse_from_product().to_f64();
         let mut squares = 0.0;
         for sample in &self.samples {
+            let light: Vec<[f64; 3]> = (0..count)
+                .map(|i| {
+                    let mut l = sample.light[i];
+                    add_scaled(&mut l, sample.spheres[i], weight(i));
+                    l
+                })
+                .collect();
             let mut t = vec![[0.0; 3]; count];
             for &(i, k, value) in self.k.iter().filter(|e| e.0 < count && e.1 < count) {
-                add_scaled(&mut t[k], sample.light[i], value);
+                add_scaled(&mut t[k], light[i], value);
             }
             let lobe = phong_zonal(sample.exponent, bands);
             let mut specular = [0.0; 3];
             for (i, ti) in t.iter().enumerate() {
-                let f = lobe[degree_order(i).0 as usize] * sample.reflection[i];
+                let f = weight(i) * lobe[degree_order(i).0 as usize] * sample.reflection[i];
                 add_scaled(&mut specular, *ti, f);
             }
             squares += (0..3)
@@ -231,6 +255,10 @@ impl Accuracy {
         }
         (squares / (3 * self.samples.len()) as f64).sqrt()
     }
+}
+
+fn to_f64(value: &num_rational::BigRational) -> f64 {
+    num_traits::ToPrimitive::to_f64(value).expect("a window weight is in [0, 1]")
 }
 
 /// sum += rgb·scale.

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use crate::bands::Bands;
+use crate::brackets::Window;
 use crate::error::{Error, Result};
 use crate::methods::Method;
 use crate::methods::paths::{Path, Terms};
@@ -26,11 +27,14 @@ pub struct Decision {
     pub light_list_reason: &'static str,
     pub bands: Bands,
     pub bands_reason: String,
+    /// The window of the lobe's and the projected sphere lights' ZH.
+    pub window: Window,
+    pub window_reason: String,
     /// How `expected_rmse` was measured.
     pub measured_by: String,
     /// The visibility of the reference rays.
     pub reference_visibility: String,
-    /// Every band count tried, in order.
+    /// Every band count and window tried, in order.
     pub expected_rmse: Vec<BandError>,
 }
 
@@ -141,102 +145,164 @@ pub fn terms(scene: &Scene) -> Terms {
     }
 }
 
-/// The RMSE at 1..=`max_bands` bands as `shgen bench --scene` measures it,
-/// so that both agree, and a line saying so; none when the bench cannot
-/// render the scene.
+/// The RMSE at each of `bands` under each of `windows` as `shgen bench
+/// --scene` measures it, so that both agree, and a line saying so; none
+/// when the bench cannot render the scene.
 #[cfg(feature = "gpu")]
-fn bench_errors(scene: &Scene, max_bands: Bands) -> Result<Option<(String, Vec<BandError>)>> {
+fn bench_errors(
+    scene: &Scene,
+    bands: &[Bands],
+    windows: &[Window],
+) -> Result<Option<(String, Vec<BandError>)>> {
     let Ok(bench_scene) = super::measure::bench_scene(scene) else {
         return Ok(None);
     };
-    let bands: Vec<Bands> = Bands::up_to(max_bands).collect();
-    crate::bench::band_errors(bench_scene, &bands)
+    crate::bench::band_errors(bench_scene, bands, windows)
         .map(Some)
         .map_err(|e| e.context(scene.source.display()))
 }
 
 /// Without the `gpu` feature there is no bench: the CPU measures instead.
 #[cfg(not(feature = "gpu"))]
-fn bench_errors(_scene: &Scene, _max_bands: Bands) -> Result<Option<(String, Vec<BandError>)>> {
+fn bench_errors(
+    _scene: &Scene,
+    _bands: &[Bands],
+    _windows: &[Window],
+) -> Result<Option<(String, Vec<BandError>)>> {
     Ok(None)
 }
 
-/// Chooses the path, the method and the band count of `scene`.
+/// The RMSE at each of `bands` under each of `windows`, band counts outer,
+/// and how it was measured: by the bench when `by_bench` and it can render
+/// the scene, else on the CPU.
+fn measure(
+    scene: &Scene,
+    bands: &[Bands],
+    windows: &[Window],
+    light_list: bool,
+    by_bench: bool,
+) -> Result<(String, Vec<BandError>)> {
+    // The bench projects every sphere light by cap_zh, and so under the
+    // window, as the light list does; the paths take the lights as given.
+    let bench_agrees = light_list || windows.iter().all(|w| w.is_none());
+    if by_bench
+        && bench_agrees
+        && let Some(measured) = bench_errors(scene, bands, windows)?
+    {
+        return Ok(measured);
+    }
+    let max_bands = bands.iter().map(|b| b.get()).max().unwrap_or(1);
+    let accuracy = Accuracy::new(scene, max_bands, light_list);
+    let errors = bands
+        .iter()
+        .flat_map(|&bands| windows.iter().map(move |&window| (bands, window)))
+        .map(|(bands, window)| BandError {
+            bands,
+            window,
+            rmse: accuracy.rmse(bands.get(), window),
+        })
+        .collect();
+    Ok((Accuracy::DESCRIPTION.to_string(), errors))
+}
+
+/// Chooses the path, the method, the band count and the window of `scene`.
 pub fn decide(scene: &Scene) -> Result<Decision> {
     let (path, path_reason) = choose_path(scene);
     let (method, method_reason) = choose_method(scene, path);
+    let (light_list, light_list_reason) = choose_light_list(scene, path);
+    let terms = terms(scene);
     let limit = path.max_bands(method);
     let fail = |message: String| Error::usage(format!("{}: {message}", scene.source.display()));
-    let (bands, bands_reason, measured_by, expected_rmse) = match scene.target {
-        Target::Bands(bands) => {
-            if bands > limit {
-                return Err(fail(format!(
-                    "target.bands must be 1 to {limit} for the {} path, got {bands}",
-                    path.name()
-                )));
-            }
+    let (max_bands, windows) = match &scene.target {
+        Target::Bands { bands, window } => (*bands, std::slice::from_ref(window)),
+        Target::MaxRmse {
+            max_bands, windows, ..
+        } => (*max_bands, windows.as_slice()),
+    };
+    let key = match scene.target {
+        Target::Bands { .. } => "bands",
+        Target::MaxRmse { .. } => "max_bands",
+    };
+    if max_bands > limit {
+        return Err(fail(format!(
+            "target.{key} must be 1 to {limit} for the {} path, got {max_bands}",
+            path.name()
+        )));
+    }
+    let projects_spheres = light_list && !scene.spherical.is_empty();
+    if let Some(window) = windows.iter().find(|w| !w.is_none())
+        && !(terms.specular || projects_spheres)
+    {
+        return Err(fail(format!(
+            "target.window = \"{window}\" scales the ZH of a Phong lobe or of sphere lights the light list projects, and this scene's code has neither"
+        )));
+    }
+    let (bands, window, bands_reason, window_reason, measured_by, expected_rmse) = match scene
+        .target
+    {
+        Target::Bands { bands, window } => {
             let bands = Bands::of(bands);
-            let rmse = Accuracy::new(scene, bands.get()).rmse(bands.get());
+            let (measured_by, expected) = measure(scene, &[bands], &[window], light_list, false)?;
+            let window_reason = match window.is_none() {
+                true => "no target.window",
+                false => "given by target.window",
+            };
             (
                 bands,
+                window,
                 "given by target.bands".to_string(),
-                Accuracy::DESCRIPTION.to_string(),
-                vec![BandError { bands, rmse }],
+                window_reason.to_string(),
+                measured_by,
+                expected,
             )
         }
-        Target::MaxRmse {
-            max_rmse,
-            max_bands,
-        } => {
-            if max_bands > limit {
-                return Err(fail(format!(
-                    "target.max_bands must be 1 to {limit} for the {} path, got {max_bands}",
-                    path.name()
-                )));
-            }
-            let max_bands = Bands::of(max_bands);
-            let (measured_by, tried) = match bench_errors(scene, max_bands)? {
-                Some(measured) => measured,
-                None => {
-                    let accuracy = Accuracy::new(scene, max_bands.get());
-                    let tried = Bands::up_to(max_bands)
-                        .map(|bands| BandError {
-                            bands,
-                            rmse: accuracy.rmse(bands.get()),
-                        })
-                        .collect();
-                    (Accuracy::DESCRIPTION.to_string(), tried)
-                }
-            };
+        Target::MaxRmse { max_rmse, .. } => {
+            let all: Vec<Bands> = Bands::up_to(Bands::of(max_bands)).collect();
+            let (measured_by, tried) = measure(scene, &all, windows, light_list, true)?;
             let Some(chosen) = tried.iter().find(|e| e.rmse <= max_rmse) else {
                 let best = tried
                     .iter()
                     .min_by(|a, b| a.rmse.total_cmp(&b.rmse))
                     .expect("at least one band count");
+                let under = match windows {
+                    [window] if window.is_none() => String::new(),
+                    _ => format!(" under any of target.window (best under {})", best.window),
+                };
                 return Err(fail(format!(
-                    "no band count up to {max_bands} reaches max_rmse = {max_rmse} (best {:.3e} at {} bands)",
+                    "no band count up to {max_bands} reaches max_rmse = {max_rmse}{under} (best {:.3e} at {} bands)",
                     best.rmse, best.bands
                 )));
             };
+            let window_reason = match windows {
+                [window] if window.is_none() => "no target.window".to_string(),
+                [_] => "given by target.window".to_string(),
+                _ => format!(
+                    "the first of target.window that reaches max_rmse = {max_rmse} at {} bands",
+                    chosen.bands
+                ),
+            };
             (
                 chosen.bands,
+                chosen.window,
                 format!("the fewest bands whose measured RMSE is at most max_rmse = {max_rmse}"),
+                window_reason,
                 measured_by,
                 tried,
             )
         }
     };
-    let (light_list, light_list_reason) = choose_light_list(scene, path);
     Ok(Decision {
         path,
         path_reason,
         method,
         method_reason,
-        terms: terms(scene),
+        terms,
         light_list,
         light_list_reason,
         bands,
         bands_reason,
+        window,
+        window_reason,
         measured_by,
         reference_visibility: scene
             .visibility
@@ -331,7 +397,10 @@ mod tests {
     fn bands_beyond_the_path_are_rejected() {
         let s = scene("visibility = \"static\"", GLOSSY, "").clone();
         let too_many = Scene {
-            target: Target::Bands(10),
+            target: Target::Bands {
+                bands: 10,
+                window: Window::NONE,
+            },
             ..s
         };
         assert_eq!(

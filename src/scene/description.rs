@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::backends::Lang;
-use crate::brackets::ZonalKernel;
+use crate::brackets::{Window, ZonalKernel};
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::exact::Cut;
@@ -169,6 +169,15 @@ struct TargetDescription {
     bands: Option<u32>,
     max_rmse: Option<f64>,
     max_bands: Option<u32>,
+    window: Option<WindowDescription>,
+}
+
+/// One window, or with `max_rmse` a list to try.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum WindowDescription {
+    One(String),
+    List(Vec<String>),
 }
 
 #[derive(Deserialize)]
@@ -213,13 +222,18 @@ pub struct Dynamic {
 }
 
 /// The accuracy the generated code must reach.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Target {
-    Bands(u32),
-    /// The fewest bands up to `max_bands` whose expected RMSE is at most `max_rmse`.
+    Bands {
+        bands: u32,
+        window: Window,
+    },
+    /// The fewest bands up to `max_bands` at which one of `windows` (the
+    /// first in their order) gives an expected RMSE of at most `max_rmse`.
     MaxRmse {
         max_rmse: f64,
         max_bands: u32,
+        windows: Vec<Window>,
     },
 }
 
@@ -439,8 +453,39 @@ fn target(t: &TargetDescription) -> Result<Target, String> {
             Ok(n)
         }
     };
+    let windows = match &t.window {
+        None => vec![Window::NONE],
+        Some(WindowDescription::One(spec)) => vec![window(spec)?],
+        Some(WindowDescription::List(specs)) if specs.is_empty() => {
+            return Err("target.window is an empty list".to_string());
+        }
+        Some(WindowDescription::List(specs)) => {
+            let windows = specs
+                .iter()
+                .map(|s| window(s))
+                .collect::<Result<Vec<_>, _>>()?;
+            if let Some(twice) = windows
+                .iter()
+                .find(|w| windows.iter().filter(|v| v == w).count() > 1)
+            {
+                return Err(format!("target.window: '{twice}' appears twice"));
+            }
+            windows
+        }
+    };
     match (t.bands, t.max_rmse, t.max_bands) {
-        (Some(bands), None, None) => Ok(Target::Bands(positive_bands(bands, "bands")?)),
+        (Some(bands), None, None) => {
+            let [window] = windows[..] else {
+                return Err(
+                    "target.window: with target.bands, one window; a list is tried with max_rmse"
+                        .to_string(),
+                );
+            };
+            Ok(Target::Bands {
+                bands: positive_bands(bands, "bands")?,
+                window,
+            })
+        }
         (None, Some(max_rmse), Some(max_bands)) => {
             within_f32(&[max_rmse], "target.max_rmse")?;
             if max_rmse <= 0.0 {
@@ -449,10 +494,15 @@ fn target(t: &TargetDescription) -> Result<Target, String> {
             Ok(Target::MaxRmse {
                 max_rmse,
                 max_bands: positive_bands(max_bands, "max_bands")?,
+                windows,
             })
         }
         _ => Err("target: expected bands, or max_rmse with max_bands".to_string()),
     }
+}
+
+fn window(spec: &str) -> Result<Window, String> {
+    Window::parse(spec).map_err(|e| format!("target.window: {e}"))
 }
 
 fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
@@ -577,7 +627,13 @@ languages = ["wgsl"]
     #[test]
     fn minimal_scene_parses_with_defaults() {
         let scene = parse_toml(MINIMAL).unwrap();
-        assert_eq!(scene.target, Target::Bands(3));
+        assert_eq!(
+            scene.target,
+            Target::Bands {
+                bands: 3,
+                window: Window::NONE
+            }
+        );
         assert_eq!(scene.outputs.prefix, DEFAULT_PREFIX);
         assert_eq!(scene.light_frame, Frame::World);
         assert_eq!(scene.dynamic, Dynamic::default());

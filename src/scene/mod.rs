@@ -88,6 +88,7 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
         import_path: scene.outputs.import_path.clone(),
         include: scene.outputs.include,
         command_line: command_line.to_string(),
+        window: decision.window,
         ..Request::new(contents)
     };
     let module = generate::module(&request);
@@ -165,11 +166,12 @@ fn markdown(report: &Report) -> String {
          - **Method:** {} — {}.\n\
          - **Light list:** {} — {}.\n\
          - **Bands:** {} — {}.\n\
+         - **Window:** {} — {}.\n\
          - **Shading function:** `{}`, L_o = {}.\n\n\
          ## Expected error\n\n\
          RMSE of the outgoing radiance against 10,000 stratified rays per light \
          ({}), measured by {}.\n\n\
-         | bands | RMSE |\n|---|---|\n",
+         | bands | window | RMSE |\n|---|---|---|\n",
         report.scene,
         d.path.name(),
         d.path_reason,
@@ -179,13 +181,15 @@ fn markdown(report: &Report) -> String {
         d.light_list_reason,
         d.bands,
         d.bands_reason,
+        d.window,
+        d.window_reason,
         report.shading_function,
         d.terms.radiance(),
         d.reference_visibility,
         d.measured_by,
     );
     for e in &d.expected_rmse {
-        text += &format!("| {} | {:.4e} |\n", e.bands, e.rmse);
+        text += &format!("| {} | {} | {:.4e} |\n", e.bands, e.window, e.rmse);
     }
     if let Some(ops) = &report.ops_per_pixel {
         text += &format!(
