@@ -258,3 +258,31 @@ fn adapter_is_never_gl() {
     let name = GPU.adapter_name();
     assert!(!name.contains("[Gl,"), "{name}");
 }
+
+#[test]
+fn kept_pipelines_serve_only_their_own_shader_entry_point_and_bindings() {
+    let gpu = Gpu::new(&AdapterChoice::Auto)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .keeping_pipelines();
+    // Two entry points in one source, and a second source.
+    let two_entries = format!(
+        "{AFFINE}\n@compute @workgroup_size(64)\nfn negate(@builtin(global_invocation_id) id: vec3<u32>) {{\n    if id.x < arrayLength(&xs) {{\n        ys[id.x] = -xs[id.x];\n    }}\n}}\n"
+    );
+    let squares = AFFINE.replace("2.0 * xs[i] + 1.0", "xs[i] * xs[i]");
+    let xs = [1.5f32, -2.0, 3.0];
+    let input = f32_bytes(&xs);
+    let run = |wgsl: &str, entry_point: &str| {
+        let job = Job {
+            shader: Shader::Wgsl(wgsl),
+            entry_point,
+            ..affine_job(&input, xs.len(), 1)
+        };
+        f32s(&gpu.run(&job).unwrap().read_back[0])
+    };
+    for _ in 0..2 {
+        assert_eq!(run(AFFINE, "main"), [4.0, -3.0, 7.0]);
+        assert_eq!(run(&two_entries, "main"), [4.0, -3.0, 7.0]);
+        assert_eq!(run(&two_entries, "negate"), [-1.5, 2.0, -3.0]);
+        assert_eq!(run(&squares, "main"), [2.25, 4.0, 9.0]);
+    }
+}

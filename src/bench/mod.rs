@@ -402,7 +402,8 @@ impl Options {
         }
         std::fs::create_dir_all(&self.out)
             .map_err(|e| Error::usage(format!("cannot create {}: {e}", self.out.display())))?;
-        Gpu::new(&self.adapter)
+        // Every scene runs the same shaders: each is compiled once.
+        Gpu::new(&self.adapter).map(Gpu::keeping_pipelines)
     }
 
     /// Every (series, bands) that runs on `scene`, band counts outer.

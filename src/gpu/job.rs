@@ -1,3 +1,4 @@
+use std::collections::HashMap;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -83,10 +84,20 @@ struct Output {
 }
 
 struct Bindings {
-    layout: wgpu::BindGroupLayout,
     group: wgpu::BindGroup,
     outputs: Vec<Output>,
 }
+
+/// A pipeline and the layout of its bindings.
+#[derive(Clone)]
+pub(super) struct Compiled {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+}
+
+/// Kept pipelines: by WGSL source, then by entry point and binding layout.
+pub(super) type Pipelines =
+    HashMap<String, Vec<(String, Vec<wgpu::BindGroupLayoutEntry>, Compiled)>>;
 
 struct TimestampQueries {
     set: wgpu::QuerySet,
@@ -100,26 +111,22 @@ impl Gpu {
     /// back every [`Buffer::ReadWrite`] as left by the last dispatch.
     pub fn run(&self, job: &Job) -> Result<RunOutput> {
         check_shape(job)?;
+        let compiled = self.compiled(job)?;
         let (bindings, queries) = self
             .capture(|| {
                 let queries = self
                     .has_timestamps
                     .then(|| self.create_queries(job.repeats));
-                (self.create_bindings(&job.buffers), queries)
+                (
+                    self.create_bindings(&job.buffers, &compiled.layout),
+                    queries,
+                )
             })
             .map_err(|e| error::device(one_line(&e)))?;
-        let pipeline = self
-            .capture(|| self.create_pipeline(job, &bindings.layout))
-            .map_err(|e| {
-                let diagnostic = match job.shader {
-                    Shader::Wgsl(wgsl) => naga_diagnostic(wgsl),
-                    Shader::SpirV(_) => None,
-                };
-                error::shader(diagnostic.unwrap_or_else(|| one_line(&e)))
-            })?;
         let wall_times_ms = self
             .capture(|| {
-                let times_ms = self.dispatch(job, &pipeline, &bindings, queries.as_ref())?;
+                let times_ms =
+                    self.dispatch(job, &compiled.pipeline, &bindings, queries.as_ref())?;
                 self.copy_results(&bindings.outputs, queries.as_ref())?;
                 Ok(times_ms)
             })
@@ -165,20 +172,61 @@ impl Gpu {
         }
     }
 
-    fn create_bindings(&self, buffers: &[Buffer]) -> Bindings {
-        let mut layout_entries = Vec::with_capacity(buffers.len());
+    /// The pipeline of `job` and its binding layout: kept from an earlier
+    /// job when the [`Gpu`] keeps pipelines, else compiled.
+    fn compiled(&self, job: &Job) -> Result<Compiled> {
+        let entries = layout_entries(&job.buffers);
+        let kept = match (&self.pipelines, job.shader) {
+            (Some(pipelines), Shader::Wgsl(wgsl)) => Some((pipelines, wgsl)),
+            _ => None,
+        };
+        if let Some((pipelines, wgsl)) = kept {
+            let pipelines = pipelines
+                .lock()
+                .expect("no job panics holding the pipelines");
+            let same = |(entry, layout, _): &&(String, _, _)| {
+                entry == job.entry_point && *layout == entries
+            };
+            if let Some((_, _, compiled)) = pipelines.get(wgsl).and_then(|v| v.iter().find(same)) {
+                return Ok(compiled.clone());
+            }
+        }
+        let compiled = self
+            .capture(|| {
+                let layout =
+                    self.device
+                        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                            label: Some("job bindings"),
+                            entries: &entries,
+                        });
+                let pipeline = self.create_pipeline(job, &layout);
+                Compiled { layout, pipeline }
+            })
+            .map_err(|e| {
+                let diagnostic = match job.shader {
+                    Shader::Wgsl(wgsl) => naga_diagnostic(wgsl),
+                    Shader::SpirV(_) => None,
+                };
+                error::shader(diagnostic.unwrap_or_else(|| one_line(&e)))
+            })?;
+        if let Some((pipelines, wgsl)) = kept {
+            pipelines
+                .lock()
+                .expect("no job panics holding the pipelines")
+                .entry(wgsl.to_string())
+                .or_default()
+                .push((job.entry_point.to_string(), entries, compiled.clone()));
+        }
+        Ok(compiled)
+    }
+
+    fn create_bindings(&self, buffers: &[Buffer], layout: &wgpu::BindGroupLayout) -> Bindings {
         let mut bound = Vec::with_capacity(buffers.len());
         let mut outputs = Vec::new();
-        for (index, spec) in buffers.iter().enumerate() {
-            let (ty, buffer) = match *spec {
-                Buffer::Storage(bytes) => (
-                    storage_type(true),
-                    self.init_buffer(bytes, wgpu::BufferUsages::STORAGE),
-                ),
-                Buffer::Uniform(bytes) => (
-                    wgpu::BufferBindingType::Uniform,
-                    self.init_buffer(bytes, wgpu::BufferUsages::UNIFORM),
-                ),
+        for spec in buffers {
+            let buffer = match *spec {
+                Buffer::Storage(bytes) => self.init_buffer(bytes, wgpu::BufferUsages::STORAGE),
+                Buffer::Uniform(bytes) => self.init_buffer(bytes, wgpu::BufferUsages::UNIFORM),
                 Buffer::ReadWrite { size } => {
                     let padded = size.next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
                     let buffer = self.empty_buffer(
@@ -194,27 +242,11 @@ impl Gpu {
                         staging,
                         size,
                     });
-                    (storage_type(false), buffer)
+                    buffer
                 }
             };
-            layout_entries.push(wgpu::BindGroupLayoutEntry {
-                binding: index as u32,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            });
             bound.push(buffer);
         }
-        let layout = self
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("job bindings"),
-                entries: &layout_entries,
-            });
         let entries: Vec<wgpu::BindGroupEntry> = bound
             .iter()
             .enumerate()
@@ -225,14 +257,10 @@ impl Gpu {
             .collect();
         let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("job bindings"),
-            layout: &layout,
+            layout,
             entries: &entries,
         });
-        Bindings {
-            layout,
-            group,
-            outputs,
-        }
+        Bindings { group, outputs }
     }
 
     fn init_buffer(&self, contents: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -457,4 +485,25 @@ fn read_mapped(staging: &wgpu::Buffer, size: u64) -> Result<Vec<u8>> {
     };
     staging.unmap();
     Ok(bytes)
+}
+
+/// The layout of `buffers` at `@group(0) @binding(i)`.
+fn layout_entries(buffers: &[Buffer]) -> Vec<wgpu::BindGroupLayoutEntry> {
+    (0u32..)
+        .zip(buffers)
+        .map(|(binding, spec)| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: match spec {
+                    Buffer::Storage(_) => storage_type(true),
+                    Buffer::Uniform(_) => wgpu::BufferBindingType::Uniform,
+                    Buffer::ReadWrite { .. } => storage_type(false),
+                },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        })
+        .collect()
 }

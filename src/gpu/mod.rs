@@ -32,6 +32,8 @@ pub struct Gpu {
     queue: wgpu::Queue,
     adapter_name: String,
     has_timestamps: bool,
+    /// With [`Gpu::keeping_pipelines`], every compiled WGSL pipeline by its source.
+    pipelines: Option<std::sync::Mutex<job::Pipelines>>,
 }
 
 impl Gpu {
@@ -62,7 +64,19 @@ impl Gpu {
             queue,
             adapter_name: describe(&info),
             has_timestamps: !timestamp_features.is_empty(),
+            pipelines: None,
         })
+    }
+
+    /// Keeps every WGSL pipeline compiled from now on, so that a job whose
+    /// shader, entry point and bindings were seen before skips compilation:
+    /// for callers that run one shader many times, such as the bench over
+    /// its scenes. Kept pipelines are never freed.
+    pub fn keeping_pipelines(self) -> Gpu {
+        Gpu {
+            pipelines: Some(Default::default()),
+            ..self
+        }
     }
 
     /// Adapter name with backend and device type, e.g.
