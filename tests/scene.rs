@@ -108,6 +108,33 @@ fn rmse_at(report: &serde_json::Value, bands: u64) -> f64 {
         .unwrap()
 }
 
+/// The rows of `shgen bench --scene SCENE --methods eq11` at `bands` under `window`.
+fn bench_eq11(scene: &Path, bands: &str, window: &str) -> Vec<serde_json::Value> {
+    let out = tempfile::tempdir().unwrap();
+    let output = shgen(&[
+        "bench",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--bands",
+        bands,
+        "--methods",
+        "eq11",
+        "--window",
+        window,
+        "--out",
+        out.path().to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("results.json")).unwrap())
+            .unwrap();
+    results["scenes"][0]["rows"].as_array().unwrap().clone()
+}
+
 /// `text` as a scene file named `name` in a new folder, with the folder.
 fn scene_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
@@ -189,37 +216,9 @@ fn paper_scene_with_max_rmse_gets_the_fewest_bands_that_shgen_bench_confirms() {
     check_emitted_functions(&report, &out.path().join("paper-rmse.wgsl"));
 
     // shgen bench on the same file, at the chosen band count and one fewer.
-    let bench_out = tempfile::tempdir().unwrap();
-    let band_list = format!("{},{bands}", bands - 1);
-    let output = shgen(&[
-        "bench",
-        "--scene",
-        scene.to_str().unwrap(),
-        "--bands",
-        &band_list,
-        "--methods",
-        "eq11",
-        "--window",
-        "none",
-        "--out",
-        bench_out.path().to_str().unwrap(),
-    ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let results: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(bench_out.path().join("results.json")).unwrap(),
-    )
-    .unwrap();
+    let rows = bench_eq11(&scene, &format!("{},{bands}", bands - 1), "none");
     let measured = |b: u64| {
-        results["scenes"][0]["rows"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|r| r["bands"] == b)
-            .unwrap()["rmse_x100"]
+        rows.iter().find(|r| r["bands"] == b).unwrap()["rmse_x100"]
             .as_f64()
             .unwrap()
             / 100.0
@@ -284,30 +283,7 @@ fn max_rmse_tries_the_windows_in_order_as_shgen_bench_measures_them() {
     assert_eq!(wgsl.contains("Windowed by sinc4"), window == "sinc4");
 
     // shgen bench renders the same numbers.
-    let bench_out = tempfile::tempdir().unwrap();
-    let output = shgen(&[
-        "bench",
-        "--scene",
-        scene.to_str().unwrap(),
-        "--bands",
-        &bands.to_string(),
-        "--methods",
-        "eq11",
-        "--window",
-        "sinc4",
-        "--out",
-        bench_out.path().to_str().unwrap(),
-    ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let results: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(bench_out.path().join("results.json")).unwrap(),
-    )
-    .unwrap();
-    for row in results["scenes"][0]["rows"].as_array().unwrap() {
+    for row in bench_eq11(&scene, &bands.to_string(), "sinc4") {
         let window = row["window"].as_str().unwrap();
         assert_eq!(
             row["rmse_x100"].as_f64().unwrap() / 100.0,

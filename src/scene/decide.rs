@@ -213,15 +213,11 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
     let terms = terms(scene);
     let limit = path.max_bands(method);
     let fail = |message: String| Error::usage(format!("{}: {message}", scene.source.display()));
-    let (max_bands, windows) = match &scene.target {
-        Target::Bands { bands, window } => (*bands, std::slice::from_ref(window)),
+    let (key, max_bands, windows) = match &scene.target {
+        Target::Bands { bands, window } => ("bands", *bands, std::slice::from_ref(window)),
         Target::MaxRmse {
             max_bands, windows, ..
-        } => (*max_bands, windows.as_slice()),
-    };
-    let key = match scene.target {
-        Target::Bands { .. } => "bands",
-        Target::MaxRmse { .. } => "max_bands",
+        } => ("max_bands", *max_bands, windows.as_slice()),
     };
     if max_bands > limit {
         return Err(fail(format!(
@@ -237,21 +233,14 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
             "target.window = \"{window}\" scales the ZH of a Phong lobe or of sphere lights the light list projects, and this scene's code has neither"
         )));
     }
-    let (bands, window, bands_reason, window_reason, measured_by, expected_rmse) = match scene
-        .target
-    {
+    let (bands, window, bands_reason, measured_by, expected_rmse) = match scene.target {
         Target::Bands { bands, window } => {
             let bands = Bands::of(bands);
             let (measured_by, expected) = measure(scene, &[bands], &[window], light_list, false)?;
-            let window_reason = match window.is_none() {
-                true => "no target.window",
-                false => "given by target.window",
-            };
             (
                 bands,
                 window,
                 "given by target.bands".to_string(),
-                window_reason.to_string(),
                 measured_by,
                 expected,
             )
@@ -273,23 +262,19 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
                     best.rmse, best.bands
                 )));
             };
-            let window_reason = match windows {
-                [window] if window.is_none() => "no target.window".to_string(),
-                [_] => "given by target.window".to_string(),
-                _ => format!(
-                    "the first of target.window that reaches max_rmse = {max_rmse} at {} bands",
-                    chosen.bands
-                ),
-            };
             (
                 chosen.bands,
                 chosen.window,
                 format!("the fewest bands whose measured RMSE is at most max_rmse = {max_rmse}"),
-                window_reason,
                 measured_by,
                 tried,
             )
         }
+    };
+    let window_reason = match windows {
+        [window] if window.is_none() => "no target.window".to_string(),
+        [_] => "given by target.window".to_string(),
+        _ => format!("the first of target.window that reaches max_rmse at {bands} bands"),
     };
     Ok(Decision {
         path,
