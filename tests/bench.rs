@@ -97,12 +97,15 @@ fn table_1_ordering_and_a_converged_reference() {
             "2",
             "--scenes",
             "mixed,diffuse,glossy,horizon",
+            "--window",
+            "hann,lanczos,sinc4",
         ],
     );
     // Every ordering resolved beyond the references' noise, whichever way it
     // goes, in every scene and at every band count: `<` between groups of
     // ties (`=`), lowest RMSE first. At 3 bands eq5, eq10 and eq10-l3 are
-    // one product, and the irradiance map is the same diffuse.
+    // one product, and the irradiance map is the same diffuse. The windows
+    // (W = N) cost the most, lanczos least and sinc4 most, everywhere.
     let eq5_at_3 = "eq10=eq10-l3=eq5=eq5+irrmap";
     let expected = [
         ("mixed", 3, format!("{eq5_at_3} < eq11")),
@@ -137,6 +140,7 @@ fn table_1_ordering_and_a_converged_reference() {
     let scenes = results["scenes"].as_array().unwrap();
     for (name, bands, order) in expected {
         let scene = scenes.iter().find(|s| s["scene"] == name).unwrap();
+        let order = format!("{order} < eq11+lanczos < eq11+hann < eq11+sinc4");
         let want: Vec<Vec<String>> = order
             .split(" < ")
             .map(|group| {
@@ -149,10 +153,11 @@ fn table_1_ordering_and_a_converged_reference() {
     }
     for scene in results["scenes"].as_array().unwrap() {
         let ranked: Vec<String> = ordered_groups(scene, 9).concat();
+        let unwindowed: Vec<&String> = ranked.iter().filter(|s| !s.contains("eq11+")).collect();
         assert_eq!(
-            ranked.last().unwrap(),
+            unwindowed.last().unwrap().as_str(),
             "eq10-l3",
-            "{}: eq10-l3 highest at 9 bands",
+            "{}: eq10-l3 highest of the unwindowed at 9 bands",
             scene["scene"]
         );
     }
@@ -209,14 +214,21 @@ fn table_1_ordering_and_a_converged_reference() {
 
     // The irradiance map removes the ringing of 3-band diffuse (Fig. 5).
     let ringing_cases = results["ringing"].as_array().unwrap();
-    assert_eq!(ringing_cases.len(), 4, "one case per band count from 3");
+    assert_eq!(
+        ringing_cases.len(),
+        4 * 4,
+        "one case per band count from 3 and window"
+    );
     for case in ringing_cases {
         for diffuse in ["irradiance_map", "from_product"] {
             let share = case[diffuse]["negative_share"].as_f64().unwrap();
             assert!((0.0..=1.0).contains(&share), "{case}");
         }
     }
-    let ringing = ringing_cases.iter().find(|r| r["bands"] == 9).unwrap();
+    let ringing = ringing_cases
+        .iter()
+        .find(|r| r["bands"] == 9 && r["window"] == "none")
+        .unwrap();
     assert!(
         ringing["from_product"]["rmse_x100"].as_f64().unwrap()
             < ringing["irradiance_map"]["rmse_x100"].as_f64().unwrap(),
@@ -227,7 +239,7 @@ fn table_1_ordering_and_a_converged_reference() {
         assert!(out.path().join(file).is_file(), "{file} missing");
     }
     let csv = std::fs::read_to_string(out.path().join("results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 4 * 4 * 5);
+    assert_eq!(csv.lines().count(), 1 + 4 * 4 * (5 + 3));
     for image in [
         "mixed-reference.png",
         "glossy-eq11-9.png",
