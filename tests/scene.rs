@@ -465,6 +465,14 @@ fn impossible_values_are_rejected() {
             "target.window: unknown window 'box'",
         ),
         (
+            GOOD.replace("bands = 3", "bands = 3\nwindow = 3"),
+            "bad.toml:10:10: a window such as \"hann\" or \"sinc4:9\", or a list of them",
+        ),
+        (
+            GOOD.replace("visibility = \"none\"", "visibility = { cone_cos = true }"),
+            "bad.toml:1:14: a number or a fraction such as \"1/2\"",
+        ),
+        (
             GOOD.replace("bands = 3", "bands = 3\nwindow = [\"hann\", \"none\"]"),
             "target.window: with target.bands, one window",
         ),

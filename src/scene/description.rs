@@ -109,7 +109,7 @@ impl Visibility {
 /// string read as `cos-cap:C` is.
 fn cone_cos<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Cut, D::Error> {
     #[derive(Deserialize)]
-    #[serde(untagged)]
+    #[serde(untagged, expecting = "a number or a fraction such as \"1/2\"")]
     enum Written {
         Number(f64),
         Text(String),
@@ -174,7 +174,10 @@ struct TargetDescription {
 
 /// One window, or with `max_rmse` a list to try.
 #[derive(Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "a window such as \"hann\" or \"sinc4:9\", or a list of them"
+)]
 enum WindowDescription {
     One(String),
     List(Vec<String>),
