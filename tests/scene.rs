@@ -250,14 +250,13 @@ fn max_rmse_tries_the_windows_in_order_as_shgen_bench_measures_them() {
     let report = run_scene(&scene, &dir.path().join("out"));
     let tried = report["expected_rmse"].as_array().unwrap();
     assert_eq!(tried.len(), 2 * 9, "every band count under both windows");
-    let at = |bands: u64, window: &str| {
+    let entry = |bands: u64, window: &str| {
         tried
             .iter()
             .find(|e| e["bands"] == bands && e["window"] == window)
-            .unwrap()["rmse"]
-            .as_f64()
             .unwrap()
     };
+    let at = |bands: u64, window: &str| entry(bands, window)["rmse"].as_f64().unwrap();
     // The first (bands, window), band counts outer, that reaches max_rmse.
     let max_rmse = 0.0025;
     let chosen = tried
@@ -290,6 +289,9 @@ fn max_rmse_tries_the_windows_in_order_as_shgen_bench_measures_them() {
             at(bands, window),
             "{window}"
         );
+        for ringing in ["negative_share", "most_negative"] {
+            assert_eq!(row[ringing], entry(bands, window)[ringing], "{window}");
+        }
     }
 }
 
@@ -308,6 +310,18 @@ fn a_window_scales_the_lobe_of_a_path_and_changes_its_expected_error() {
     let bands = report["bands"].as_u64().unwrap();
     let (windowed, unwindowed) = (rmse_at(&report, bands), rmse_at(&plain_report, bands));
     assert!(windowed != unwindowed, "{windowed} against {unwindowed}");
+    // The windowed lobe rings less deep over the same shading points.
+    let most_negative = |report: &serde_json::Value| {
+        report["expected_rmse"][0]["most_negative"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        most_negative(&plain_report) < 0.0 && most_negative(&report) > most_negative(&plain_report),
+        "{} against {}",
+        most_negative(&report),
+        most_negative(&plain_report)
+    );
     let wgsl = std::fs::read_to_string(dir.path().join("out/prt.wgsl")).unwrap();
     assert!(wgsl.contains("Windowed by hann"));
     check_emitted_functions(&report, &dir.path().join("out/prt.wgsl"));

@@ -439,6 +439,8 @@ pub struct SeriesError {
     pub bands: Bands,
     pub window: Window,
     pub rmse_x100: f64,
+    pub negative_share: f64,
+    pub most_negative: f64,
 }
 
 /// The adapter's name and the RMSE×10² of every (series, bands) of
@@ -459,11 +461,14 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
                 window,
             };
             let image = renderer.image(scene, &kernel)?;
+            let (negative_share, most_negative) = image.negative_radiance(&reference);
             Ok(SeriesError {
                 series,
                 bands,
                 window,
                 rmse_x100: 100.0 * image.rmse(&reference),
+                negative_share,
+                most_negative,
             })
         })
         .collect::<Result<_>>()?;
@@ -506,6 +511,8 @@ pub fn band_errors(
                 bands,
                 window,
                 rmse: row.rmse_x100 / 100.0,
+                negative_share: row.negative_share,
+                most_negative: row.most_negative,
             }
         })
         .collect();

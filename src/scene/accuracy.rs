@@ -13,11 +13,13 @@
 
 use std::f64::consts::PI;
 
+use crate::bands::Bands;
 use crate::brackets::{self, Window, ZonalKernel};
 use crate::exact::Cut;
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module, Name};
 use crate::methods::{self, normal_frame_angles_f64};
+use crate::report::BandError;
 
 use super::description::{Frame, Scene};
 
@@ -51,7 +53,7 @@ pub struct Accuracy {
 }
 
 impl Accuracy {
-    /// What [`Accuracy::rmse`] measures, for reports.
+    /// What [`Accuracy::error`] measures, for reports.
     pub const DESCRIPTION: &'static str =
         "the CPU in f64, over 48 shading points at the origin with normals over the sphere";
 
@@ -220,13 +222,15 @@ impl Accuracy {
     }
 
     /// The RMSE of the outgoing radiance at `bands` bands under `window`,
-    /// over the sample and the channels.
-    pub fn rmse(&self, bands: u32, window: Window) -> f64 {
-        let count = coefficient_count(bands);
-        let weights: Vec<f64> = window.weights(bands).iter().map(to_f64).collect();
+    /// over the sample and the channels, and its ringing over the sample.
+    pub fn error(&self, bands: Bands, window: Window) -> BandError {
+        let count = coefficient_count(bands.get());
+        let weights: Vec<f64> = window.weights(bands.get()).iter().map(to_f64).collect();
         let weight = |i: usize| weights[degree_order(i).0 as usize];
         let sqrt_4pi = brackets::diffuse_from_product().to_f64();
         let mut squares = 0.0;
+        let mut negative = 0usize;
+        let mut most_negative = 0.0f64;
         for sample in &self.samples {
             let light: Vec<[f64; 3]> = (0..count)
                 .map(|i| {
@@ -239,21 +243,33 @@ impl Accuracy {
             for &(i, k, value) in self.k.iter().filter(|e| e.0 < count && e.1 < count) {
                 add_scaled(&mut t[k], light[i], value);
             }
-            let lobe = phong_zonal(sample.exponent, bands);
+            let lobe = phong_zonal(sample.exponent, bands.get());
             let mut specular = [0.0; 3];
             for (i, ti) in t.iter().enumerate() {
                 let f = weight(i) * lobe[degree_order(i).0 as usize] * sample.reflection[i];
                 add_scaled(&mut specular, *ti, f);
             }
+            let shaded = [0, 1, 2].map(|c| {
+                let diffuse = sqrt_4pi * t[0][c];
+                self.albedo[c] / PI * diffuse + self.specular[c] * specular[c]
+            });
             squares += (0..3)
-                .map(|c| {
-                    let diffuse = sqrt_4pi * t[0][c];
-                    let shaded = self.albedo[c] / PI * diffuse + self.specular[c] * specular[c];
-                    (shaded - sample.reference[c]).powi(2)
-                })
+                .map(|c| (shaded[c] - sample.reference[c]).powi(2))
                 .sum::<f64>();
+            let least = shaded.into_iter().fold(f64::INFINITY, f64::min);
+            if least < 0.0 {
+                negative += 1;
+                most_negative = most_negative.min(least);
+            }
         }
-        (squares / (3 * self.samples.len()) as f64).sqrt()
+        let points = self.samples.len();
+        BandError {
+            bands,
+            window,
+            rmse: (squares / (3 * points) as f64).sqrt(),
+            negative_share: negative as f64 / points as f64,
+            most_negative,
+        }
     }
 }
 

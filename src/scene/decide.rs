@@ -196,11 +196,7 @@ fn measure(
     let errors = bands
         .iter()
         .flat_map(|&bands| windows.iter().map(move |&window| (bands, window)))
-        .map(|(bands, window)| BandError {
-            bands,
-            window,
-            rmse: accuracy.rmse(bands.get(), window),
-        })
+        .map(|(bands, window)| accuracy.error(bands, window))
         .collect();
     Ok((Accuracy::DESCRIPTION.to_string(), errors))
 }

@@ -170,8 +170,10 @@ fn markdown(report: &Report) -> String {
          - **Shading function:** `{}`, L_o = {}.\n\n\
          ## Expected error\n\n\
          RMSE of the outgoing radiance against 10,000 stratified rays per light \
-         ({}), measured by {}.\n\n\
-         | bands | window | RMSE |\n|---|---|---|\n",
+         ({}), measured by {}; and its ringing, the share of shading points (pixels, \
+         when the bench measures) with a negative channel and the most negative \
+         radiance.\n\n\
+         | bands | window | RMSE | negative | most negative |\n|---|---|---|---|---|\n",
         report.scene,
         d.path.name(),
         d.path_reason,
@@ -189,7 +191,14 @@ fn markdown(report: &Report) -> String {
         d.measured_by,
     );
     for e in &d.expected_rmse {
-        text += &format!("| {} | {} | {:.4e} |\n", e.bands, e.window, e.rmse);
+        text += &format!(
+            "| {} | {} | {:.4e} | {:.1}% | {:.3e} |\n",
+            e.bands,
+            e.window,
+            e.rmse,
+            100.0 * e.negative_share,
+            e.most_negative
+        );
     }
     if let Some(ops) = &report.ops_per_pixel {
         text += &format!(
