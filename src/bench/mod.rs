@@ -176,7 +176,8 @@ pub struct Options {
     /// count's default when absent.
     pub triple: Option<TripleProduct>,
     /// Windows against ringing: each renders the eq11 series again, and the
-    /// Fig. 5 case, with the lights' and lobes' ZH under it.
+    /// Fig. 5 case, with the lights' and lobes' ZH under it (`none`, which
+    /// every series is rendered under anyway, adds nothing).
     pub windows: Vec<Window>,
 }
 
@@ -257,7 +258,7 @@ pub struct Row {
     pub method: Option<Method>,
     pub diffuse: Diffuse,
     /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
-    pub window: String,
+    pub window: Window,
     pub bands: Bands,
     pub timing: Timing,
     /// Median minus the baseline's median: the cost of the SH shading alone.
@@ -318,7 +319,7 @@ pub struct Ratio {
 pub struct Ringing {
     pub bands: Bands,
     /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
-    pub window: String,
+    pub window: Window,
     pub irradiance_map: RingingImage,
     pub from_product: RingingImage,
 }
@@ -411,15 +412,13 @@ impl Options {
     /// The eq11 series comes again under each of `windows`.
     fn shaded(&self, scene: &Scene) -> Vec<(Series, Bands, Window)> {
         let cone = scene.cone.is_some();
-        let windowed = self
-            .windows
-            .iter()
-            .map(|&w| (Series::product(Method::Eq11), w));
         let all: Vec<(Series, Window)> = self
-            .series
-            .iter()
-            .map(|&s| (s, Window::NONE))
-            .chain(windowed)
+            .rendered_windows()
+            .into_iter()
+            .flat_map(|window| match window.is_none() {
+                true => self.series.iter().map(|&s| (s, window)).collect(),
+                false => vec![(Series::product(Method::Eq11), window)],
+            })
             .collect();
         self.bands
             .iter()
@@ -429,6 +428,18 @@ impl Options {
                     .map(move |&(s, w)| (s, bands, w))
             })
             .collect()
+    }
+
+    /// `none`, then each of `windows` once: what the series and the Fig. 5
+    /// case are rendered under.
+    fn rendered_windows(&self) -> Vec<Window> {
+        let mut windows = vec![Window::NONE];
+        for &window in &self.windows {
+            if !windows.contains(&window) {
+                windows.push(window);
+            }
+        }
+        windows
     }
 }
 
@@ -491,7 +502,7 @@ pub fn band_errors(
         series: vec![Series::product(Method::Eq11)],
         out: out.path().to_path_buf(),
         scenes: vec![scene],
-        windows: windows.iter().copied().filter(|w| !w.is_none()).collect(),
+        windows: windows.to_vec(),
         ..Options::default()
     };
     let (adapter, rows) = errors(&options)?;
@@ -532,8 +543,9 @@ pub fn run(options: &Options) -> Result<Results> {
         .iter()
         .map(|s| options.references as usize + 1 + options.shaded(s).len())
         .sum();
-    let ringing_steps =
-        1 + 2 * (1 + options.windows.len()) * options.bands.iter().filter(|b| b.get() >= 3).count();
+    let ringing_steps = 1 + 2
+        * options.rendered_windows().len()
+        * options.bands.iter().filter(|b| b.get() >= 3).count();
     let steps = per_scene + ringing_steps + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
     let reference_seeds: Vec<u32> = (0..options.references)
@@ -551,7 +563,7 @@ pub fn run(options: &Options) -> Result<Results> {
 
     let ringing = renderer.ringing(
         &options.bands,
-        &options.windows,
+        &options.rendered_windows(),
         &progress,
         options.seed,
         &mut files,
@@ -770,7 +782,7 @@ impl<'a> Renderer<'a> {
                 series: series_name,
                 method: series.method(),
                 diffuse: series.diffuse(),
-                window: window.to_string(),
+                window,
                 bands,
                 timing,
                 shading_ms: timing.median_ms - baseline.median_ms,
@@ -838,7 +850,7 @@ impl<'a> Renderer<'a> {
         Ok((image, name))
     }
 
-    /// Fig. 5: images of both diffuse paths and their RMSE.
+    /// Fig. 5: images of both diffuse paths and their RMSE, under each of `windows`.
     fn ringing(
         &self,
         bands: &[Bands],
@@ -852,7 +864,7 @@ impl<'a> Renderer<'a> {
         let (reference, _) = self.reference(&scene, seed)?;
         files.push(("ringing-reference.png".to_string(), reference.to_png()?));
         let mut out = Vec::new();
-        for window in std::iter::once(Window::NONE).chain(windows.iter().copied()) {
+        for &window in windows {
             for &bands in bands.iter().filter(|b| b.get() >= 3) {
                 let mut measured = Vec::new();
                 for (diffuse, name) in [
@@ -884,7 +896,7 @@ impl<'a> Renderer<'a> {
                 }
                 out.push(Ringing {
                     bands,
-                    window: window.to_string(),
+                    window,
                     irradiance_map: measured[0],
                     from_product: measured[1],
                 });

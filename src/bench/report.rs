@@ -299,7 +299,7 @@ fn svg(results: &Results) -> Result<String> {
     let fail = |e: &dyn std::fmt::Display| Error::internal(format!("plotting: {e}"));
     let series: Vec<(&str, bool)> = series_of(results.scenes.iter().flat_map(|s| &s.rows))
         .into_iter()
-        .map(|r| (r.series.as_str(), r.window != "none"))
+        .map(|r| (r.series.as_str(), !r.window.is_none()))
         .collect();
     let panels = results.scenes.len().max(1);
     let (rows, columns) = if panels == 1 {

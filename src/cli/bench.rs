@@ -107,12 +107,7 @@ pub fn run(args: &Args) -> Result<()> {
         progress: std::io::stdout().is_terminal(),
         scenes,
         triple: args.triple,
-        windows: args
-            .window
-            .iter()
-            .copied()
-            .filter(|w| !w.is_none())
-            .collect(),
+        windows: args.window.clone(),
     };
     let results = bench::run(&options)?;
     write_stdout(bench::markdown(&results).as_bytes())
