@@ -176,48 +176,46 @@ impl Gpu {
     /// job when the [`Gpu`] keeps pipelines, else compiled.
     fn compiled(&self, job: &Job) -> Result<Compiled> {
         let entries = layout_entries(&job.buffers);
-        let kept = match (&self.pipelines, job.shader) {
-            (Some(pipelines), Shader::Wgsl(wgsl)) => Some((pipelines, wgsl)),
-            _ => None,
+        let (Some(pipelines), Shader::Wgsl(wgsl)) = (&self.pipelines, job.shader) else {
+            return self.compile(job, &entries);
         };
-        if let Some((pipelines, wgsl)) = kept {
-            let pipelines = pipelines
-                .lock()
-                .expect("no job panics holding the pipelines");
-            let same = |(entry, layout, _): &&(String, _, _)| {
-                entry == job.entry_point && *layout == entries
-            };
-            if let Some((_, _, compiled)) = pipelines.get(wgsl).and_then(|v| v.iter().find(same)) {
-                return Ok(compiled.clone());
-            }
+        let mut pipelines = pipelines
+            .lock()
+            .expect("no job panics holding the pipelines");
+        let same =
+            |(entry, layout, _): &&(String, _, _)| entry == job.entry_point && *layout == entries;
+        if let Some((_, _, compiled)) = pipelines.get(wgsl).and_then(|kept| kept.iter().find(same))
+        {
+            return Ok(compiled.clone());
         }
-        let compiled = self
-            .capture(|| {
-                let layout =
-                    self.device
-                        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                            label: Some("job bindings"),
-                            entries: &entries,
-                        });
-                let pipeline = self.create_pipeline(job, &layout);
-                Compiled { layout, pipeline }
-            })
-            .map_err(|e| {
-                let diagnostic = match job.shader {
-                    Shader::Wgsl(wgsl) => naga_diagnostic(wgsl),
-                    Shader::SpirV(_) => None,
-                };
-                error::shader(diagnostic.unwrap_or_else(|| one_line(&e)))
-            })?;
-        if let Some((pipelines, wgsl)) = kept {
-            pipelines
-                .lock()
-                .expect("no job panics holding the pipelines")
-                .entry(wgsl.to_string())
-                .or_default()
-                .push((job.entry_point.to_string(), entries, compiled.clone()));
-        }
+        let compiled = self.compile(job, &entries)?;
+        pipelines.entry(wgsl.to_string()).or_default().push((
+            job.entry_point.to_string(),
+            entries,
+            compiled.clone(),
+        ));
         Ok(compiled)
+    }
+
+    /// Compiles `job`'s shader into a pipeline over the bindings `entries`.
+    fn compile(&self, job: &Job, entries: &[wgpu::BindGroupLayoutEntry]) -> Result<Compiled> {
+        self.capture(|| {
+            let layout = self
+                .device
+                .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some("job bindings"),
+                    entries,
+                });
+            let pipeline = self.create_pipeline(job, &layout);
+            Compiled { layout, pipeline }
+        })
+        .map_err(|e| {
+            let diagnostic = match job.shader {
+                Shader::Wgsl(wgsl) => naga_diagnostic(wgsl),
+                Shader::SpirV(_) => None,
+            };
+            error::shader(diagnostic.unwrap_or_else(|| one_line(&e)))
+        })
     }
 
     fn create_bindings(&self, buffers: &[Buffer], layout: &wgpu::BindGroupLayout) -> Bindings {
