@@ -13,6 +13,7 @@ mod report;
 mod scene;
 mod shader;
 
+use std::cell::OnceCell;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -654,7 +655,13 @@ fn orderings(rows: &[Row]) -> Vec<Ordering> {
     out
 }
 
-fn eq5_over_eq11(rows: &[Row], triple: Option<TripleProduct>) -> Option<Ratio> {
+/// Eq. 5 against Eq. 11 in `rows`, with `eq5_ops` the operations of Eq. 5
+/// at [`PAPER_BANDS`] by each triple product.
+fn eq5_over_eq11(
+    rows: &[Row],
+    triple: Option<TripleProduct>,
+    eq5_ops: impl FnOnce() -> Vec<(TripleProduct, u64)>,
+) -> Option<Ratio> {
     let find = |method: Method| {
         rows.iter().find(|r| {
             r.method == Some(method) && r.diffuse == Diffuse::FromProduct && r.bands == PAPER_BANDS
@@ -662,9 +669,9 @@ fn eq5_over_eq11(rows: &[Row], triple: Option<TripleProduct>) -> Option<Ratio> {
     };
     let (eq5, eq11) = (find(Method::Eq5)?, find(Method::Eq11)?);
     let eq11_ops = eq11.ops.total() as f64;
-    let ops_by_triple = TripleProduct::ALL
+    let ops_by_triple = eq5_ops()
         .into_iter()
-        .map(|t| (t, shader::eq5_ops(PAPER_BANDS, t).total() as f64 / eq11_ops))
+        .map(|(t, ops)| (t, ops as f64 / eq11_ops))
         .collect();
     Some(Ratio {
         bands: PAPER_BANDS,
@@ -683,6 +690,9 @@ struct Renderer<'a> {
     height: u32,
     out: &'a Path,
     triple: Option<TripleProduct>,
+    /// The operations of Eq. 5 at [`PAPER_BANDS`] by each triple product:
+    /// the same for every scene.
+    eq5_ops: OnceCell<Vec<(TripleProduct, u64)>>,
 }
 
 impl<'a> Renderer<'a> {
@@ -693,6 +703,7 @@ impl<'a> Renderer<'a> {
             height: options.height,
             out: &options.out,
             triple: options.triple,
+            eq5_ops: OnceCell::new(),
         }
     }
 
@@ -803,7 +814,11 @@ impl<'a> Renderer<'a> {
             }),
             reference_file,
             baseline,
-            ratio: eq5_over_eq11(&rows, options.triple),
+            ratio: eq5_over_eq11(&rows, options.triple, || {
+                let count = |t| (t, shader::eq5_ops(PAPER_BANDS, t).total());
+                let by_triple = || TripleProduct::ALL.map(count).to_vec();
+                self.eq5_ops.get_or_init(by_triple).clone()
+            }),
             orderings: orderings(&rows),
             rows,
         };
