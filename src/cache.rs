@@ -5,15 +5,15 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
-/// A table per key, filled on first use.
-pub(crate) type PerKey<T> = Mutex<BTreeMap<u32, Arc<[T]>>>;
+/// A table (`[T]`) or a value per key, filled on first use.
+pub(crate) type PerKey<T> = Mutex<BTreeMap<u32, Arc<T>>>;
 
-/// The table of `key`, computed under the lock when missing.
-pub(crate) fn shared<T>(
+/// The table or value of `key`, computed under the lock when missing.
+pub(crate) fn shared<T: ?Sized, V: Into<Arc<T>>>(
     cache: &PerKey<T>,
     key: u32,
-    compute: impl FnOnce(u32) -> Vec<T>,
-) -> Arc<[T]> {
+    compute: impl FnOnce(u32) -> V,
+) -> Arc<T> {
     cache
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())

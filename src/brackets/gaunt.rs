@@ -13,7 +13,7 @@ use super::TripleEntry;
 pub fn gaunt(bands: u32) -> Arc<[TripleEntry]> {
     // Every method and test at a band count needs the same tensor: computed
     // once, under the lock, and shared rather than copied.
-    static CACHE: PerKey<TripleEntry> = Mutex::new(BTreeMap::new());
+    static CACHE: PerKey<[TripleEntry]> = Mutex::new(BTreeMap::new());
     shared(&CACHE, bands, compute)
 }
 

@@ -11,10 +11,14 @@
 //! docs/stability.md). The nodes of every R_m are drawn from one symmetric
 //! set, so that the inputs are synthesised once per ring.
 
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
+
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
+use crate::cache::{PerKey, shared};
 use crate::exact::{Domain, z_moment};
 
 /// The nodes z ≥ 0 of the rings (each z > 0 stands for the pair ±z) and,
@@ -36,8 +40,13 @@ impl RingRule {
     }
 }
 
-/// The rule at `bands` bands.
-pub fn ring_rule(bands: u32) -> RingRule {
+/// The rule at `bands` bands, computed once per band count.
+pub fn ring_rule(bands: u32) -> Arc<RingRule> {
+    static CACHE: PerKey<RingRule> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bands, compute_ring_rule)
+}
+
+fn compute_ring_rule(bands: u32) -> RingRule {
     assert!(bands >= 1, "a triple product has at least one band");
     let degree = 3 * (bands - 1);
     // The least odd count: z = 0 is a node.

@@ -125,7 +125,7 @@ const X_MINUS_90: [(usize, bool); 3] = [(0, false), (2, false), (1, true)];
 /// Band `l` of the rotation of coefficients by X(+90°) (row-major, as
 /// [`signed_permutation_band`]), computed once per band.
 pub fn x90_band(l: u32) -> Arc<[Radical]> {
-    static CACHE: PerKey<Radical> = Mutex::new(BTreeMap::new());
+    static CACHE: PerKey<[Radical]> = Mutex::new(BTreeMap::new());
     shared(&CACHE, l, |l| signed_permutation_band(l, X_MINUS_90))
 }
 

@@ -156,20 +156,20 @@ const TINT: [f64; 3] = [1.0, 0.25, 4.0];
 /// Shading points of `shading_point` at `bands`: every hard normal, with a
 /// reflection vector near it and far from it, glossy and broad lobes.
 fn shading_points(bands: u32) -> Arc<[LabelledCoefficients]> {
-    static CACHE: PerKey<LabelledCoefficients> = Mutex::new(BTreeMap::new());
+    static CACHE: PerKey<[LabelledCoefficients]> = Mutex::new(BTreeMap::new());
     shared(&CACHE, bands, compute_shading_points)
 }
 
 /// The f64 interpreter of the light-list functions at `bands`, made once.
-fn light_interpreter(bands: u32) -> Arc<[Interpreter]> {
+fn light_interpreter(bands: u32) -> Arc<Interpreter> {
     static CACHE: PerKey<Interpreter> = Mutex::new(BTreeMap::new());
     shared(&CACHE, bands, |bands| {
-        vec![Interpreter::new(&methods::lights::lights_module(bands))]
+        Interpreter::new(&methods::lights::lights_module(bands))
     })
 }
 
 fn compute_shading_points(bands: u32) -> Vec<LabelledCoefficients> {
-    let interpreter = &light_interpreter(bands)[0];
+    let interpreter = &light_interpreter(bands);
     let mut points = Vec::new();
     for (label, n) in hard_directions() {
         for (s, r) in [(1.0, [0.6, 0.0, 0.8]), (1e4, n)] {
@@ -192,7 +192,7 @@ fn compute_shading_points(bands: u32) -> Vec<LabelledCoefficients> {
 /// A shading point of a random normal, reflection vector, exponent, albedo
 /// and specular weight.
 fn random_shading_point(bands: u32, random: &mut Random) -> LabelledCoefficients {
-    let interpreter = &light_interpreter(bands)[0];
+    let interpreter = &light_interpreter(bands);
     let s = 10f64.powf(random.uniform() * 4.0);
     let args = [
         random.direction().to_vec(),
@@ -223,7 +223,7 @@ fn magnitudes(name: &str, count: usize) -> Vec<(String, Vec<f32>)> {
 /// The zonal coefficients of real lobes at `bands`: unit caps from 10⁻³ rad
 /// to a hemisphere, and normalised Phong lobes from s = 1 to 10⁴.
 fn zonal_lobes(bands: u32) -> Arc<[LabelledCoefficients]> {
-    static CACHE: PerKey<LabelledCoefficients> = Mutex::new(BTreeMap::new());
+    static CACHE: PerKey<[LabelledCoefficients]> = Mutex::new(BTreeMap::new());
     shared(&CACHE, bands, compute_zonal_lobes)
 }
 
@@ -252,7 +252,7 @@ fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
 /// 10⁻³ rad on the horizon itself: the SH of grazing lights at `bands`.
 fn grazing_caps(bands: u32) -> Arc<[LabelledCoefficients]> {
     // Every N²-coefficient parameter of every function at a band count asks.
-    static CACHE: PerKey<LabelledCoefficients> = Mutex::new(BTreeMap::new());
+    static CACHE: PerKey<[LabelledCoefficients]> = Mutex::new(BTreeMap::new());
     shared(&CACHE, bands, compute_grazing_caps)
 }
 
