@@ -225,15 +225,25 @@ pub fn unoptimised(request: &Request) -> Module {
             zonal,
         } => methods::library_with_zonal(bands.get(), methods, zonal),
     };
-    let bands = request.bands().get();
-    if let Some(triple) = request.triple {
-        module.replace(triple.build(bands));
-    }
-    if !request.window.is_none() {
-        module.replace(methods::windowed_cap_zh(bands, request.window));
-        module.replace(methods::windowed_phong_zh(bands, request.window));
-    }
+    substitute(
+        &mut module,
+        request.bands().get(),
+        request.triple,
+        request.window,
+    );
     module
+}
+
+/// Puts into `module`, where it has them, the triple product by `triple`
+/// (when given) and the ZH helpers under `window`, at `bands` bands.
+pub fn substitute(module: &mut Module, bands: u32, triple: Option<TripleProduct>, window: Window) {
+    if let Some(triple) = triple {
+        module.replace(Name::Triple, || triple.build(bands));
+    }
+    if !window.is_none() {
+        module.replace(Name::CapZh, || methods::windowed_cap_zh(bands, window));
+        module.replace(Name::PhongZh, || methods::windowed_phong_zh(bands, window));
+    }
 }
 
 /// `module`, built for `request`, through the passes and the split that

@@ -11,13 +11,11 @@ use crate::brackets::Window;
 use crate::emit::{self, DEFAULT_PREFIX as PREFIX};
 use crate::error::{Error, Result};
 use crate::exact::Cut;
+use crate::generate;
 use crate::ir::{FunctionId, Module, Name, OpCount};
 use crate::methods::lights::lights_module;
 use crate::methods::paths::{Path, Shading, Terms};
-use crate::methods::{
-    self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction, windowed_cap_zh,
-    windowed_phong_zh,
-};
+use crate::methods::{self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction};
 use crate::passes;
 
 use super::{Diffuse, Series};
@@ -95,13 +93,10 @@ impl Kernel {
                 bands,
                 window,
             } => {
-                let mut calls = Calls::of(series, bands, cone, triple)?;
-                if !window.is_none() {
-                    for (_, module) in &mut calls.modules {
-                        module.replace(windowed_cap_zh(bands.get(), window));
-                        module.replace(windowed_phong_zh(bands.get(), window));
-                    }
-                }
+                let mut calls = Calls::of(series, bands, cone)?;
+                // The series' module (the irradiance map's has 3 bands and no ZH).
+                let (_, module) = &mut calls.modules[0];
+                generate::substitute(module, bands.get(), triple, window);
                 let mut counts = Vec::new();
                 for (prefix, module) in &calls.modules {
                     let optimised = passes::optimize_module(module, passes::Options::default());
@@ -123,7 +118,7 @@ impl Kernel {
 /// as a shading kernel counts them.
 pub(super) fn eq5_ops(bands: Bands, triple: TripleProduct) -> OpCount {
     let mut module = methods::library(bands.get(), &[Method::Eq5]);
-    module.replace(triple.build(bands.get()));
+    generate::substitute(&mut module, bands.get(), Some(triple), Window::NONE);
     let optimised = passes::optimize_module(&module, passes::Options::default());
     OpCount::of_module(&optimised)[&Name::MulCosEq5.into()]
 }
@@ -157,16 +152,11 @@ struct Calls {
 }
 
 impl Calls {
-    fn of(
-        series: Series,
-        bands: Bands,
-        cone: Option<Cut>,
-        triple: Option<TripleProduct>,
-    ) -> Result<Calls> {
+    fn of(series: Series, bands: Bands, cone: Option<Cut>) -> Result<Calls> {
         match (series, cone) {
             (Series::Lights, None) => Ok(Calls::lights(bands)),
             (Series::PerChannel { method, diffuse }, _) => {
-                Calls::per_channel(method, diffuse, bands, cone, triple)
+                Calls::per_channel(method, diffuse, bands, cone)
             }
             (Series::Lights, Some(_)) => Err(Error::usage(
                 "the light list has no visibility cone; the eq11 and eq11-rot series have",
@@ -214,7 +204,6 @@ impl Calls {
         diffuse: Diffuse,
         bands: Bands,
         cone: Option<Cut>,
-        triple: Option<TripleProduct>,
     ) -> Result<Calls> {
         let local = method == Method::Eq11;
         let terms = match diffuse {
@@ -223,9 +212,6 @@ impl Calls {
         };
         let shading = Shading::new(bands, Path::Magenta, Some(method), terms)?.with_cone(cone)?;
         let mut module = shading.module();
-        if let Some(triple) = triple {
-            module.replace(triple.build(bands.get()));
-        }
         module.add(cap_zh(bands.get()));
         let mut setup_lines = Vec::new();
         let mut setup = Vec::new();

@@ -307,8 +307,12 @@ impl Module {
     }
 
     /// Puts `function` in place of the function of its id, if there is one.
-    pub fn replace(&mut self, function: Function) {
-        if let Some(slot) = self.functions.iter_mut().find(|f| f.id == function.id) {
+    /// Puts what `build` makes in place of the function `name`, if the
+    /// module has it: otherwise nothing is built.
+    pub fn replace(&mut self, name: Name, build: impl FnOnce() -> Function) {
+        if let Some(slot) = self.functions.iter_mut().find(|f| f.id == name) {
+            let function = build();
+            debug_assert_eq!(function.id, name, "the builder makes the named function");
             *slot = function;
         }
     }
