@@ -188,38 +188,36 @@ fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRo
 type Counts = HashMap<FunctionId, OpCount>;
 
 /// The checked counts of `contents` as asked (fused when `fuse_fma`), and
-/// fused.
+/// fused: two optimisations of one unoptimised module.
 fn plain_and_fused(
     contents: &Contents,
     fuse_fma: bool,
     triple: Option<TripleProduct>,
 ) -> Result<(Counts, Counts)> {
-    let fused = checked_counts(contents.clone(), true, triple)?;
-    let plain = match fuse_fma {
-        true => fused.clone(),
-        false => checked_counts(contents.clone(), false, triple)?,
-    };
-    Ok((plain, fused))
-}
-
-/// IR counts of the functions generated for `contents`, after checking
-/// that naga counts the same in the emitted WGSL.
-fn checked_counts(
-    contents: Contents,
-    fuse_fma: bool,
-    triple: Option<TripleProduct>,
-) -> Result<Counts> {
-    let bands = contents.bands();
-    let request = Request {
+    let request = |fuse_fma| Request {
         include: true,
         fuse_fma,
         triple,
         command_line: "shgen ops".to_string(),
-        ..Request::new(contents)
+        ..Request::new(contents.clone())
     };
+    let fused_request = request(true);
+    let meaning = generate::unoptimised(&fused_request);
+    let fused = checked_counts(&fused_request, &meaning)?;
+    let plain = match fuse_fma {
+        true => fused.clone(),
+        false => checked_counts(&request(false), &meaning)?,
+    };
+    Ok((plain, fused))
+}
+
+/// IR counts of the functions `request` generates from `meaning`, after
+/// checking that naga counts the same in the emitted WGSL.
+fn checked_counts(request: &Request, meaning: &Module) -> Result<Counts> {
+    let bands = request.bands();
     let fail = |e: Error| e.context(format!("{bands} bands"));
-    let module: Module = generate::module(&request);
-    let text = generate::wgsl(&request, &module).map_err(fail)?;
+    let module = generate::optimised(request, meaning);
+    let text = generate::wgsl(request, &module).map_err(fail)?;
     let (parsed, _) = backends::parse(&text).map_err(fail)?;
     let ir = OpCount::of_module(&module);
     let naga = naga_counts(&parsed);
