@@ -455,9 +455,10 @@ pub struct SeriesError {
     pub most_negative: f64,
 }
 
-/// The adapter's name and the RMSE×10² of every (series, bands) of
-/// `options`, as [`run`] reports them (each kernel is deterministic), with
-/// none of its timing, images, ringing case or reference check.
+/// The adapter's name and the RMSE×10² and ringing of every (series,
+/// bands, window) of `options`, as [`run`] reports them (each kernel is
+/// deterministic), with none of its timing, images, Fig. 5 case or
+/// reference check.
 pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
@@ -538,7 +539,7 @@ pub fn run(options: &Options) -> Result<Results> {
     let gpu = options.open()?;
     let renderer = Renderer::new(&gpu, options);
     // Per scene its references, baseline and series; then the ringing case
-    // (a reference and two per band count from 3) and the check.
+    // (a reference, and two per band count from 3 and window) and the check.
     let per_scene: usize = options
         .scenes
         .iter()
@@ -825,7 +826,6 @@ impl<'a> Renderer<'a> {
         Ok((measured, reference))
     }
 
-    /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
     /// One untimed render of `kernel`.
     fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
         let shader = kernel.shader(scene.cone, self.triple)?;
@@ -833,6 +833,7 @@ impl<'a> Renderer<'a> {
         Ok(image)
     }
 
+    /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
     fn timed(
         &self,
         scene: &Scene,

@@ -72,7 +72,6 @@ fn label(r: &Row) -> String {
     }
 }
 
-/// The series of `rows` in first-seen order.
 /// The first row of each series, in first-seen order.
 fn series_of<'a>(rows: impl IntoIterator<Item = &'a Row>) -> Vec<&'a Row> {
     let mut series: Vec<&Row> = Vec::new();

@@ -1,9 +1,10 @@
 //! Exact passes over the IR: constant folding (quotients included),
 //! elimination of zero and one, grouping of equal coefficients, lowering of
 //! sums, pushing signs into sums, common-subexpression elimination,
-//! dead-code elimination, fma
-//! fusion, and splitting of long functions. No pass ever compares a float: zeros and equal constants are
-//! decided on exact radicals.
+//! dead-code elimination, fma fusion, inlining of calls with constant
+//! arguments where that lowers the count, and splitting of long functions.
+//! No pass ever compares a float: zeros and equal constants are decided on
+//! exact radicals.
 
 mod inline;
 mod lower;
@@ -26,12 +27,14 @@ pub use split::split;
 /// What the optimizer may do beyond the exact, always-on passes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Options {
-    /// Fuse a·b + c into fma when the product has no other use.
+    /// Fuse a product into the sums that use it (a·b + c, a·b − c, c − a·b)
+    /// when every use of the product is such a sum.
     pub fuse_fma: bool,
 }
 
-/// Runs the whole pipeline on every function of `module`. The RGB forms
-/// are inlined first, so that CSE computes their channel-independent work
+/// Runs the whole pipeline on every function of `module`, then inlines the
+/// calls with constant arguments that it pays to inline. The RGB forms are
+/// inlined first, so that CSE computes their channel-independent work
 /// once.
 pub fn optimize_module(module: &Module, options: Options) -> Module {
     checked_module(module, "building");

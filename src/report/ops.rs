@@ -133,7 +133,7 @@ pub fn naga_counts(module: &naga::Module) -> HashMap<String, OpCount> {
 
 /// Counts of every method of `methods` at every band count of `bands` that
 /// it supports, ordered by method then band count. `fuse_fma` counts the
-/// code generated with a·b + c fused. Band counts are generated in parallel.
+/// code generated with products fused into their sums (fma, fms, fnma). Band counts are generated in parallel.
 pub fn count(methods: &[Method], bands: &[Bands], fuse_fma: bool) -> Result<Vec<OpsRow>> {
     let per_band: Vec<Result<Vec<OpsRow>>> = std::thread::scope(|scope| {
         let workers: Vec<_> = bands
@@ -462,8 +462,8 @@ fn footer(rows: &[OpsRow]) -> Vec<String> {
     lines
 }
 
-/// The text table: one line per band count, one column of total operations
-/// per method, then the two anchor columns.
+/// The text table: one line per band count, one column per method whose
+/// cells are total / fused operations, then the two anchor columns.
 pub fn table(rows: &[OpsRow]) -> String {
     let methods = distinct(rows.iter().map(|r| r.method));
     let fused = rows.iter().any(|r| r.cost.fma > 0);

@@ -173,8 +173,9 @@ fn bench_errors(
 }
 
 /// The RMSE at each of `bands` under each of `windows`, band counts outer,
-/// and how it was measured: by the bench when `by_bench` and it can render
-/// the scene, else on the CPU.
+/// and how it was measured: by the bench when `by_bench`, it can render the
+/// scene and it windows what the emitted code windows (the light list, or
+/// no window), else on the CPU.
 fn measure(
     scene: &Scene,
     bands: &[Bands],

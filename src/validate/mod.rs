@@ -174,7 +174,9 @@ pub struct FunctionReport {
     /// |gpu − reference| / max(|reference|, 2⁻¹²⁶).
     pub max_rel: f64,
     pub max_rel_input: String,
-    /// |gpu − reference| / M, M the magnitude bound: the error in units of the computation's scale.
+    /// |gpu − reference| / M, M the reference's magnitude bound (Σ|terms| of
+    /// the unoptimised reference): the error in units of the scale of what
+    /// the function means.
     pub max_scaled: f64,
     pub max_scaled_input: String,
     pub max_tolerance: f64,
