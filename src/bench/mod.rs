@@ -431,6 +431,16 @@ impl Options {
             .collect()
     }
 
+    /// The band counts of the Fig. 5 case: those from 3, where the 3-band
+    /// irradiance map is defined.
+    fn ringing_bands(&self) -> Vec<Bands> {
+        self.bands
+            .iter()
+            .copied()
+            .filter(|b| b.get() >= 3)
+            .collect()
+    }
+
     /// `none`, then each of `windows` once: what the series and the Fig. 5
     /// case are rendered under.
     fn rendered_windows(&self) -> Vec<Window> {
@@ -545,9 +555,7 @@ pub fn run(options: &Options) -> Result<Results> {
         .iter()
         .map(|s| options.references as usize + 1 + options.shaded(s).len())
         .sum();
-    let ringing_steps = 1 + 2
-        * options.rendered_windows().len()
-        * options.bands.iter().filter(|b| b.get() >= 3).count();
+    let ringing_steps = 1 + 2 * options.rendered_windows().len() * options.ringing_bands().len();
     let steps = per_scene + ringing_steps + usize::from(options.check_seed.is_some());
     let progress = Progress::new(options.progress, steps as u64);
     let reference_seeds: Vec<u32> = (0..options.references)
@@ -563,13 +571,7 @@ pub fn run(options: &Options) -> Result<Results> {
         scenes.push(measured.0);
     }
 
-    let ringing = renderer.ringing(
-        &options.bands,
-        &options.rendered_windows(),
-        &progress,
-        options.seed,
-        &mut files,
-    )?;
+    let ringing = renderer.ringing(options, &progress, &mut files)?;
     let reference_check = match (options.check_seed, first_reference) {
         (Some(seed), Some(reference)) => {
             progress.step("second reference");
@@ -764,11 +766,7 @@ impl<'a> Renderer<'a> {
         let shaded = options.shaded(scene);
         let mut rows = Vec::with_capacity(shaded.len());
         for (series, bands, window) in shaded {
-            // A windowed series is named after its window: `eq11+hann:9`.
-            let series_name = match window.is_none() {
-                true => series.name(),
-                false => format!("{}+{window}", series.name()),
-            };
+            let series_name = windowed(&series.name(), window);
             progress.step(&format!("{}: {series_name} at {bands} bands", scene.name));
             let kernel = Kernel::Shading {
                 series,
@@ -866,31 +864,28 @@ impl<'a> Renderer<'a> {
         Ok((image, name))
     }
 
-    /// Fig. 5: images of both diffuse paths and their RMSE, under each of `windows`.
+    /// Fig. 5: images of both diffuse paths and their RMSE, at each of the
+    /// ringing band counts under each window of `options`.
     fn ringing(
         &self,
-        bands: &[Bands],
-        windows: &[Window],
+        options: &Options,
         progress: &Progress,
-        seed: u32,
         files: &mut Vec<(String, Vec<u8>)>,
     ) -> Result<Vec<Ringing>> {
         let scene = Scene::ringing();
         progress.step("ringing reference");
-        let (reference, _) = self.reference(&scene, seed)?;
+        let (reference, _) = self.reference(&scene, options.seed)?;
         files.push(("ringing-reference.png".to_string(), reference.to_png()?));
         let mut out = Vec::new();
-        for &window in windows {
-            for &bands in bands.iter().filter(|b| b.get() >= 3) {
+        for window in options.rendered_windows() {
+            for bands in options.ringing_bands() {
                 let mut measured = Vec::new();
                 for (diffuse, name) in [
                     (Diffuse::IrradianceMap, "irrmap"),
                     (Diffuse::FromProduct, "product"),
                 ] {
-                    let name = match window.is_none() {
-                        true => format!("ringing-{name}-{bands}.png"),
-                        false => file_stem(&format!("ringing-{name}+{window}-{bands}")) + ".png",
-                    };
+                    let name =
+                        file_stem(&format!("ringing-{}-{bands}", windowed(name, window))) + ".png";
                     progress.step(&name);
                     let series = Series::PerChannel {
                         method: Method::Eq11,
@@ -919,6 +914,14 @@ impl<'a> Renderer<'a> {
             }
         }
         Ok(out)
+    }
+}
+
+/// `name` under `window`: itself, or `eq11+hann:9` for a windowed series.
+fn windowed(name: &str, window: Window) -> String {
+    match window.is_none() {
+        true => name.to_string(),
+        false => format!("{name}+{window}"),
     }
 }
 
