@@ -49,7 +49,7 @@ pub struct Args {
         long,
         value_enum,
         value_delimiter = ',',
-        default_value = "mixed,diffuse,glossy,horizon",
+        default_values_t = TableScene::ALL,
         conflicts_with = "scene"
     )]
     scenes: Vec<TableScene>,
