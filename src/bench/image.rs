@@ -1,5 +1,6 @@
 //! Linear HDR images: error against the reference, and PNG output.
 
+use super::ImageError;
 use crate::error::{Error, Result};
 
 /// Error at which the difference heat-map saturates, in linear radiance.
@@ -47,15 +48,38 @@ impl Image {
             .collect()
     }
 
-    /// Ringing: the share of the pixels `reference` covers where some
-    /// channel's radiance is negative, and the most negative value (0 when none is).
-    pub fn negative_radiance(&self, reference: &Image) -> (f64, f64) {
+    /// The error against `reference` over the pixels it covers: the RMSE
+    /// and the ringing.
+    pub fn error(&self, reference: &Image) -> ImageError {
+        let (rmse, negative_share, most_negative) = self.measure(reference);
+        ImageError {
+            rmse_x100: 100.0 * rmse,
+            negative_share,
+            most_negative,
+        }
+    }
+
+    /// Root-mean-square error of the radiance, clamped at zero as displayed,
+    /// over every colour channel of the pixels `reference` covers.
+    pub fn rmse(&self, reference: &Image) -> f64 {
+        self.measure(reference).0
+    }
+
+    /// In one pass over the pixels `reference` covers: the RMSE, the share
+    /// of pixels where some channel's radiance is negative, and the most
+    /// negative value (0 when none is).
+    fn measure(&self, reference: &Image) -> (f64, f64, f64) {
+        let mut sum = 0.0;
         let mut covered = 0usize;
         let mut negative = 0usize;
         let mut lowest = 0.0f32;
         for (pixel, truth) in self.pixels.iter().zip(&reference.pixels) {
             if truth[3] > 0.0 {
                 covered += 1;
+                for c in 0..3 {
+                    let error = f64::from(pixel[c].max(0.0)) - f64::from(truth[c]);
+                    sum += error * error;
+                }
                 let least = pixel[..3].iter().copied().fold(f32::INFINITY, f32::min);
                 if least < 0.0 {
                     negative += 1;
@@ -63,24 +87,12 @@ impl Image {
                 }
             }
         }
-        (negative as f64 / covered.max(1) as f64, f64::from(lowest))
-    }
-
-    /// Root-mean-square error of the radiance, clamped at zero as displayed,
-    /// over every colour channel of the pixels `reference` covers.
-    pub fn rmse(&self, reference: &Image) -> f64 {
-        let mut sum = 0.0;
-        let mut count = 0usize;
-        for (pixel, truth) in self.pixels.iter().zip(&reference.pixels) {
-            if truth[3] > 0.0 {
-                for c in 0..3 {
-                    let error = f64::from(pixel[c].max(0.0)) - f64::from(truth[c]);
-                    sum += error * error;
-                }
-                count += 3;
-            }
-        }
-        (sum / count.max(1) as f64).sqrt()
+        let rmse = (sum / (3 * covered).max(1) as f64).sqrt();
+        (
+            rmse,
+            negative as f64 / covered.max(1) as f64,
+            f64::from(lowest),
+        )
     }
 
     /// Clamped to [0, 1] and sRGB-encoded, as an 8-bit RGB PNG.

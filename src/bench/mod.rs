@@ -264,18 +264,15 @@ pub struct Row {
     pub timing: Timing,
     /// Median minus the baseline's median: the cost of the SH shading alone.
     pub shading_ms: f64,
-    /// RMSE against the first reference (seed `--seed`), ×10²: what
-    /// `shgen scene` measures.
-    pub rmse_x100: f64,
-    /// Its uncertainty from the reference's noise, ×10²: the standard
+    /// Against the first reference (seed `--seed`): RMSE×10², what `shgen
+    /// scene` measures, and the ringing.
+    #[serde(flatten)]
+    pub error: ImageError,
+    /// The RMSE's uncertainty from the reference's noise, ×10²: the standard
     /// deviation of the RMSE over the references.
     pub rmse_uncertainty_x100: f64,
     /// RMSE against each reference, ×10², in seed order.
     pub rmse_by_reference_x100: Vec<f64>,
-    /// Ringing: the share of covered pixels with a negative channel.
-    pub negative_share: f64,
-    /// The most negative radiance of any channel (0 when none is).
-    pub most_negative: f64,
     /// Operations of the series' product per light: the method's function
     /// (one call per light, channel and pixel), or `sphere_light`.
     pub ops: OpCount,
@@ -321,13 +318,14 @@ pub struct Ringing {
     pub bands: Bands,
     /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
     pub window: Window,
-    pub irradiance_map: RingingImage,
-    pub from_product: RingingImage,
+    pub irradiance_map: ImageError,
+    pub from_product: ImageError,
 }
 
-/// One diffuse path of the Fig. 5 case.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct RingingImage {
+/// An image against a reference, over the pixels the reference covers.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ImageError {
+    /// RMSE×10² of the radiance, clamped at zero as displayed.
     pub rmse_x100: f64,
     /// The share of covered pixels with a negative channel.
     pub negative_share: f64,
@@ -460,9 +458,7 @@ pub struct SeriesError {
     pub series: Series,
     pub bands: Bands,
     pub window: Window,
-    pub rmse_x100: f64,
-    pub negative_share: f64,
-    pub most_negative: f64,
+    pub error: ImageError,
 }
 
 /// The adapter's name and the RMSE×10² and ringing of every (series,
@@ -484,14 +480,11 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
                 window,
             };
             let image = renderer.image(scene, &kernel)?;
-            let (negative_share, most_negative) = image.negative_radiance(&reference);
             Ok(SeriesError {
                 series,
                 bands,
                 window,
-                rmse_x100: 100.0 * image.rmse(&reference),
-                negative_share,
-                most_negative,
+                error: image.error(&reference),
             })
         })
         .collect::<Result<_>>()?;
@@ -533,9 +526,9 @@ pub fn band_errors(
             BandError {
                 bands,
                 window,
-                rmse: row.rmse_x100 / 100.0,
-                negative_share: row.negative_share,
-                most_negative: row.most_negative,
+                rmse: row.error.rmse_x100 / 100.0,
+                negative_share: row.error.negative_share,
+                most_negative: row.error.most_negative,
             }
         })
         .collect();
@@ -787,7 +780,6 @@ impl<'a> Renderer<'a> {
                 .map(|(r, _)| 100.0 * image.rmse(r))
                 .collect();
             let (_, rmse_uncertainty_x100) = mean_and_deviation(&rmse_by_reference_x100);
-            let (negative_share, most_negative) = image.negative_radiance(&reference);
             rows.push(Row {
                 series: series_name,
                 method: series.method(),
@@ -796,11 +788,9 @@ impl<'a> Renderer<'a> {
                 bands,
                 timing,
                 shading_ms: timing.median_ms - baseline.median_ms,
-                rmse_x100: rmse_by_reference_x100[0],
+                error: image.error(&reference),
                 rmse_uncertainty_x100,
                 rmse_by_reference_x100,
-                negative_share,
-                most_negative,
                 ops: ops.product,
                 ops_per_pixel: ops.setup + ops.per_light * scene.lights.len() as u64,
             });
@@ -898,12 +888,7 @@ impl<'a> Renderer<'a> {
                     };
                     let image = self.image(&scene, &kernel)?;
                     files.push((name, image.to_png()?));
-                    let (negative_share, most_negative) = image.negative_radiance(&reference);
-                    measured.push(RingingImage {
-                        rmse_x100: 100.0 * image.rmse(&reference),
-                        negative_share,
-                        most_negative,
-                    });
+                    measured.push(image.error(&reference));
                 }
                 out.push(Ringing {
                     bands,

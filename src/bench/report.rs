@@ -41,10 +41,10 @@ fn csv(results: &Results) -> String {
                 r.timing.min_ms,
                 r.timing.max_ms,
                 r.shading_ms,
-                r.rmse_x100,
+                r.error.rmse_x100,
                 r.rmse_uncertainty_x100,
-                r.negative_share,
-                r.most_negative,
+                r.error.negative_share,
+                r.error.most_negative,
                 r.ops.mul,
                 r.ops.add,
                 r.ops.fma,
@@ -130,7 +130,10 @@ fn table_1(results: &Results) -> String {
                     .find(|r| r.series == first.series && r.bands == *b)
                 {
                     Some(r) => {
-                        text += &format!(" {:.3} ± {:.3} |", r.rmse_x100, r.rmse_uncertainty_x100)
+                        text += &format!(
+                            " {:.3} ± {:.3} |",
+                            r.error.rmse_x100, r.rmse_uncertainty_x100
+                        )
                     }
                     None => text += " – |",
                 }
@@ -221,7 +224,11 @@ pub fn markdown(results: &Results) -> String {
             scene.scene
         );
         text += &table(&scene.rows, |r| {
-            format!("{:.1}% ({:.3})", 100.0 * r.negative_share, r.most_negative)
+            format!(
+                "{:.1}% ({:.3})",
+                100.0 * r.error.negative_share,
+                r.error.most_negative
+            )
         });
         if let Some(ratio) = &scene.ratio {
             let by_triple: Vec<String> = ratio
@@ -264,7 +271,7 @@ pub fn markdown(results: &Results) -> String {
                  | N | window | irradiance map: RMSE×10² | negative | most negative | from the product: RMSE×10² | negative | most negative |\n\
                  |---:|---|---:|---:|---:|---:|---:|---:|\n";
         for r in &results.ringing {
-            let cells = |i: &super::RingingImage| {
+            let cells = |i: &super::ImageError| {
                 format!(
                     "{:.3} | {:.1}% | {:.4}",
                     i.rmse_x100,
@@ -325,7 +332,7 @@ fn svg(results: &Results) -> Result<String> {
             .zip(root.split_evenly((rows, columns)))
         {
             let times = scene.rows.iter().map(|r| r.timing.median_ms);
-            let errors = scene.rows.iter().map(|r| r.rmse_x100);
+            let errors = scene.rows.iter().map(|r| r.error.rmse_x100);
             let (t_min, t_max) =
                 times.fold((f64::MAX, f64::MIN), |(lo, hi), t| (lo.min(t), hi.max(t)));
             let (e_min, e_max) =
@@ -352,7 +359,7 @@ fn svg(results: &Results) -> Result<String> {
                     .rows
                     .iter()
                     .filter(|r| r.series == name)
-                    .map(|r| (r.timing.median_ms, r.rmse_x100, r.bands.get()))
+                    .map(|r| (r.timing.median_ms, r.error.rmse_x100, r.bands.get()))
                     .collect();
                 let line = points.iter().map(|&(t, e, _)| (t, e));
                 let drawn = match windowed {
@@ -408,7 +415,7 @@ fn svg(results: &Results) -> Result<String> {
 fn pareto_front(rows: &[Row]) -> Vec<(f64, f64)> {
     let mut points: Vec<(f64, f64)> = rows
         .iter()
-        .map(|r| (r.timing.median_ms, r.rmse_x100))
+        .map(|r| (r.timing.median_ms, r.error.rmse_x100))
         .collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut front: Vec<(f64, f64)> = Vec::new();
