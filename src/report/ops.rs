@@ -315,29 +315,21 @@ pub fn triple_count(
 /// The triple table: one line per band count, one column per algorithm
 /// (multiplies / total / fused), the default, and Snyder's published multiplies.
 pub fn triple_table(rows: &[ProductRow]) -> String {
-    let algorithms = distinct(rows.iter().map(|r| r.product.as_str()));
-    let mut bands = distinct(rows.iter().map(|r| r.bands));
-    bands.sort_unstable();
+    let (algorithms, lines) = grid(
+        rows,
+        |r| (r.product.as_str(), r.bands),
+        |r| format!("{} / {} / {}", r.cost.mul, r.cost.total, r.cost.fused),
+        |n| {
+            vec![
+                TripleProduct::default_for(n).name().to_string(),
+                anchors(n).0.map_or("-".to_string(), |m| m.to_string()),
+            ]
+        },
+    );
     let mut header = vec!["N".to_string()];
     header.extend(algorithms.iter().map(|a| a.to_string()));
     header.push("default".to_string());
     header.push("Snyder factored†".to_string());
-    let lines: Vec<Vec<String>> = bands
-        .into_iter()
-        .map(|n| {
-            let mut line = vec![n.to_string()];
-            line.extend(algorithms.iter().map(|a| {
-                rows.iter()
-                    .find(|r| r.product == *a && r.bands == n)
-                    .map_or("-".to_string(), |r| {
-                        format!("{} / {} / {}", r.cost.mul, r.cost.total, r.cost.fused)
-                    })
-            }));
-            line.push(TripleProduct::default_for(n).name().to_string());
-            line.push(anchors(n).0.map_or("-".to_string(), |m| m.to_string()));
-            line
-        })
-        .collect();
     let mut out = "Operations of the triple product a ⊗ b (Eq. 5) per band count N: multiplies / total / fused\n\n".to_string();
     out += &aligned(&header, &lines);
     out += &format!("\n{COUNTED}\n");
@@ -349,24 +341,15 @@ pub fn triple_table(rows: &[ProductRow]) -> String {
 /// The zonal table: one line per band count, one column of total
 /// operations per product.
 pub fn zonal_table(rows: &[ProductRow]) -> String {
-    let products = distinct(rows.iter().map(|r| r.product.as_str()));
     let fused = rows.iter().any(|r| r.cost.fma > 0);
-    let mut bands = distinct(rows.iter().map(|r| r.bands));
-    bands.sort_unstable();
+    let (products, lines) = grid(
+        rows,
+        |r| (r.product.as_str(), r.bands),
+        |r| r.cost.total.to_string(),
+        |_| Vec::new(),
+    );
     let mut header = vec!["N".to_string()];
     header.extend(products.iter().map(|p| p.to_string()));
-    let lines: Vec<Vec<String>> = bands
-        .into_iter()
-        .map(|n| {
-            let mut line = vec![n.to_string()];
-            line.extend(products.iter().map(|p| {
-                rows.iter()
-                    .find(|r| r.product == *p && r.bands == n)
-                    .map_or("-".to_string(), |r| r.cost.total.to_string())
-            }));
-            line
-        })
-        .collect();
     let mut out = title(
         fused,
         "T = P_N[L·f] per band count N, f zonal about the normal",
@@ -441,10 +424,38 @@ fn distinct<T: PartialEq + Copy>(values: impl Iterator<Item = T>) -> Vec<T> {
     out
 }
 
-fn sorted_bands(rows: &[OpsRow]) -> Vec<u32> {
-    let mut bands = distinct(rows.iter().map(|r| r.bands));
-    bands.sort_unstable();
-    bands
+/// The band counts of `rows`, ascending.
+fn sorted_bands<'a, R>(rows: &'a [R], bands: impl Fn(&'a R) -> u32) -> Vec<u32> {
+    let mut sorted = distinct(rows.iter().map(bands));
+    sorted.sort_unstable();
+    sorted
+}
+
+/// The columns of a table, each key of `rows` in first-seen order
+/// (`key_bands` gives a row's column key and band count), and its lines:
+/// one per band count, ascending, with N, each column's `cell` (`-` where
+/// no row has it), then `extra(N)`.
+fn grid<'a, R, K: PartialEq + Copy>(
+    rows: &'a [R],
+    key_bands: impl Fn(&'a R) -> (K, u32),
+    cell: impl Fn(&R) -> String,
+    extra: impl Fn(u32) -> Vec<String>,
+) -> (Vec<K>, Vec<Vec<String>>) {
+    let keys = distinct(rows.iter().map(|r| key_bands(r).0));
+    let lines = sorted_bands(rows, |r| key_bands(r).1)
+        .into_iter()
+        .map(|n| {
+            let mut line = vec![n.to_string()];
+            line.extend(keys.iter().map(|&k| {
+                rows.iter()
+                    .find(|r| key_bands(r) == (k, n))
+                    .map_or("-".to_string(), &cell)
+            }));
+            line.extend(extra(n));
+            line
+        })
+        .collect();
+    (keys, lines)
 }
 
 fn footer(rows: &[OpsRow]) -> Vec<String> {
@@ -465,30 +476,21 @@ fn footer(rows: &[OpsRow]) -> Vec<String> {
 /// The text table: one line per band count, one column per method whose
 /// cells are total / fused operations, then the two anchor columns.
 pub fn table(rows: &[OpsRow]) -> String {
-    let methods = distinct(rows.iter().map(|r| r.method));
     let fused = rows.iter().any(|r| r.cost.fma > 0);
+    let cell = |v: Option<u64>| v.map_or("-".to_string(), |v| v.to_string());
+    let (methods, lines) = grid(
+        rows,
+        |r| (r.method, r.bands),
+        |r| format!("{} / {}", r.cost.total, r.cost.fused),
+        |n| {
+            let (snyder, xm) = anchors(n);
+            vec![cell(snyder), cell(xm)]
+        },
+    );
     let mut header = vec!["N".to_string()];
     header.extend(methods.iter().map(|m| m.name().to_string()));
     header.push("Snyder factored†".to_string());
     header.push("XMSHMultiply†".to_string());
-    let cell = |v: Option<u64>| v.map_or("-".to_string(), |v| v.to_string());
-    let lines: Vec<Vec<String>> = sorted_bands(rows)
-        .into_iter()
-        .map(|n| {
-            let mut line = vec![n.to_string()];
-            line.extend(methods.iter().map(|&m| {
-                rows.iter()
-                    .find(|r| r.method == m && r.bands == n)
-                    .map_or("-".to_string(), |r| {
-                        format!("{} / {}", r.cost.total, r.cost.fused)
-                    })
-            }));
-            let (snyder, xm) = anchors(n);
-            line.push(cell(snyder));
-            line.push(cell(xm));
-            line
-        })
-        .collect();
     let mut out = title(
         fused,
         "T = P_N[L·cos⁺] per band count N (the paper's Fig. 2)",
@@ -570,7 +572,7 @@ type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
 #[cfg(feature = "gpu")]
 fn draw(rows: &[OpsRow], text: &mut String) -> DrawResult {
-    let bands = sorted_bands(rows);
+    let bands = sorted_bands(rows, |r| r.bands);
     let (first, last) = (bands[0], bands[bands.len() - 1]);
     let anchor_points: Vec<(u32, u64)> = bands
         .iter()
