@@ -211,12 +211,6 @@ impl Builder {
         if self.languages.is_empty() {
             return Err(Error::usage("no language to generate"));
         }
-        if let (Some(triple), false) = (self.triple, contents.has_triple()) {
-            return Err(Error::usage(format!(
-                "--triple {} needs the triple product: method eq5, or a path that takes it (prt, cos-light, general)",
-                triple.name()
-            )));
-        }
         Ok(Request {
             contents,
             prefix: self.prefix.clone(),
@@ -257,7 +251,9 @@ impl Builder {
     }
 
     /// Generates every builder of `builders` as one set of files: every
-    /// request is checked before any work starts, then the largest band
+    /// request is made and checked before any work starts (what needs the
+    /// module, such as a kernel name, a triple product or a window, is
+    /// checked on it), then the largest band
     /// count goes first, so that the longest work starts at once. The first
     /// failure is reported in the order given.
     pub fn generate_all(builders: &[Builder]) -> Result<Generated> {

@@ -132,15 +132,6 @@ impl Contents {
         Ok(contents)
     }
 
-    /// Whether the module holds the triple product.
-    pub fn has_triple(&self) -> bool {
-        match self {
-            Contents::Library { methods, .. } => methods.contains(&Method::Eq5),
-            Contents::Path(shading) => shading.has_triple(),
-            Contents::Lights(_) => false,
-        }
-    }
-
     pub fn bands(&self) -> Bands {
         match self {
             Contents::Library { bands, .. } => *bands,
@@ -308,7 +299,7 @@ pub fn generate(request: &Request, lang: Lang) -> Result<Output> {
 pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>> {
     check_options(request, langs)?;
     let meaning = unoptimised(request);
-    check_window(request, &meaning)?;
+    check_substitutes(request, &meaning)?;
     let module = optimised(request, &meaning);
     check_kernel(request, &module)?;
     write_languages(request, &module, langs)
@@ -327,18 +318,23 @@ fn check_options(request: &Request, langs: &[Lang]) -> Result<()> {
     Ok(())
 }
 
-/// A window needs a ZH helper to scale.
-fn check_window(request: &Request, meaning: &Module) -> Result<()> {
-    let scaled = [Name::CapZh, Name::PhongZh]
-        .into_iter()
-        .any(|name| meaning.function(name).is_some());
-    if request.window.is_none() || scaled {
-        return Ok(());
+/// What [`substitute`] swaps in must have a function to replace: a triple
+/// product the triple product, a window a ZH helper.
+fn check_substitutes(request: &Request, meaning: &Module) -> Result<()> {
+    let holds = |name: Name| meaning.function(name).is_some();
+    if let (Some(triple), false) = (request.triple, holds(Name::Triple)) {
+        return Err(Error::usage(format!(
+            "--triple {} needs the triple product: method eq5, or a path that takes it (prt, cos-light, general)",
+            triple.name()
+        )));
     }
-    Err(Error::usage(format!(
-        "--window {} scales cap_zh and phong_zh, which this module does not hold (the default methods and the paths with a lobe do)",
-        request.window
-    )))
+    if !request.window.is_none() && !holds(Name::CapZh) && !holds(Name::PhongZh) {
+        return Err(Error::usage(format!(
+            "--window {} scales cap_zh and phong_zh, which this module does not hold (the default methods and the paths with a lobe do)",
+            request.window
+        )));
+    }
+    Ok(())
 }
 
 /// A named kernel must be one of `module`'s, whatever the language.

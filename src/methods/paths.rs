@@ -285,11 +285,6 @@ impl Shading {
         self.terms
     }
 
-    /// Whether the module holds the triple product: for L·V, or in eq5.
-    pub fn has_triple(self) -> bool {
-        takes_triple(self.path, self.method, self.terms) || self.method == Some(Method::Eq5)
-    }
-
     /// The module: `shade` and exactly the functions it reaches, unoptimised.
     pub fn module(self) -> Module {
         let Shading {
