@@ -2,7 +2,8 @@
 //!
 //! The pipeline: [`exact`] arithmetic → [`brackets`] → [`ir`] built by
 //! [`methods`] → [`passes`] → [`emit`] (WGSL) → [`backends`] (naga) →
-//! [`gpu`] validation → reports. [`generate`] runs the code-generation
+//! [`gpu`] validation → reports; [`isa`] reads what a driver's compiler
+//! makes of the code. [`generate`] runs the code-generation
 //! stages in order; [`cli`] is the command line. See ARCHITECTURE.md.
 
 pub mod backends;
@@ -22,6 +23,8 @@ pub mod generate;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod ir;
+#[cfg(feature = "gpu")]
+pub mod isa;
 pub mod methods;
 pub mod output;
 pub mod passes;

@@ -98,7 +98,7 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
     let rows: Vec<serde_json::Map<String, serde_json::Value>> =
         serde_json::from_slice(&output.stdout).unwrap();
     let keys = [
-        "method", "bands", "mul", "add", "fma", "div", "total", "fused",
+        "method", "bands", "mul", "add", "fma", "div", "total", "fused", "live",
     ];
     for r in &rows {
         let mut got: Vec<&str> = r.keys().map(String::as_str).collect();
@@ -107,6 +107,9 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
         want.sort_unstable();
         assert_eq!(got, want);
         let number = |key: &str| r[key].as_u64().unwrap();
+        // Every method holds its N² inputs or outputs live at some point.
+        let bands = number("bands");
+        assert!(number("live") >= bands * bands, "{r:?}");
         assert_eq!(
             number("total"),
             number("mul") + number("add") + number("fma") + number("div")

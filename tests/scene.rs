@@ -156,20 +156,19 @@ fn paper_scene_takes_the_light_list_of_the_magenta_path_at_nine_bands() {
     );
     check_emitted_functions(&report, &out.path().join("paper.wgsl"));
     assert!(out.path().join("paper.glsl").exists());
-    // Eq. 11 at 9 bands: one multiply per non-zero entry of K, once per point.
-    assert_eq!(function_ops(&report, "sh_mul_cos")["mul"], 377);
+    // G = K·F and the lights' harmonics are streamed into the light-list
+    // functions, so neither mul_cos nor eval is called.
+    let functions = report["functions"].as_array().unwrap();
+    for name in ["sh_mul_cos", "sh_eval"] {
+        assert!(functions.iter().all(|f| f["name"] != name), "{name}");
+    }
     // The counts are those of the library's same functions.
     let request = Request::new(Contents::library(Bands::of(9), &[Method::Eq11Rot]).unwrap());
     let counts = OpCount::of_module(&generate::module(&request));
     let reported = |name: Name| -> OpCount {
         serde_json::from_value(function_ops(&report, &format!("sh_{name}"))).unwrap()
     };
-    for name in [
-        Name::ShadingPoint,
-        Name::SphereLight,
-        Name::MulCos,
-        Name::Eval,
-    ] {
+    for name in [Name::ShadingPoint, Name::SphereLight] {
         assert_eq!(reported(name), counts[&name.into()], "{name}");
     }
     // Two RGB sphere lights: the point once, each light once.

@@ -3,6 +3,7 @@
 mod bench;
 mod coeffs;
 mod emit;
+mod isa;
 mod ops;
 mod scene;
 mod validate;
@@ -32,6 +33,8 @@ enum Command {
     Coeffs(coeffs::Args),
     /// Generate shader code: WGSL, GLSL, SPIR-V, MSL or HLSL.
     Emit(emit::Args),
+    /// Compile shaders with a Vulkan driver and report what its compiler made of them.
+    Isa(isa::Args),
     /// Count the arithmetic of each method per band count (the paper's Fig. 2).
     Ops(ops::Args),
     /// Generate only what a scene needs, with a report of why.
@@ -202,6 +205,7 @@ pub fn main() -> i32 {
         Command::Bench(args) => bench::run(&args),
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Emit(emit) => emit::run(&emit, command_line(&args)),
+        Command::Isa(args) => isa::run(&args),
         Command::Ops(args) => ops::run(&args),
         Command::Scene(scene) => scene::run(&scene, command_line(&args)),
         Command::Validate(args) => validate::run(&args),

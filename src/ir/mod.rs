@@ -8,6 +8,7 @@
 mod check;
 mod count;
 mod interpret;
+mod live;
 mod name;
 
 use crate::exact::Radical;
@@ -15,6 +16,7 @@ use crate::exact::Radical;
 pub use check::{check_function, check_module};
 pub use count::OpCount;
 pub use interpret::{Bounded, Interpreter, NATIVE_BUILTIN_ROUNDINGS};
+pub use live::max_live;
 pub use name::{FunctionId, Name};
 
 /// Index of an operation in [`Function::body`], and of the value it defines.

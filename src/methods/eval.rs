@@ -18,41 +18,92 @@ pub fn eval(bands: u32) -> crate::ir::Function {
 }
 
 /// Emits Y_i(d) for i < bands² into `f` and returns the values.
-///
-/// Y_lm = P̃_l|m|(z)·A_m(x, y): A_m is Re or Im of (x+iy)^|m| by the complex
-/// recurrence, and P̃ (normalisation included) follows a three-term
-/// recurrence in l whose coefficients are solved exactly from the
-/// polynomials of [`Harmonic`].
 pub fn emit_eval(f: &mut FunctionBuilder, d: [Operand; 3], bands: u32) -> Vec<Operand> {
-    let [x, y, z] = d;
-    let (cos_m, sin_m) = emit_complex_powers(f, x, y, bands);
     let mut out = vec![Operand::Const(Radical::zero()); coefficient_count(bands)];
+    stream_eval(f, d, bands, |_, l, m, value| {
+        out[crate::exact::index(l, m)] = value;
+    });
+    out
+}
+
+/// Emits Y_lm(d) for l < bands into `f`, m-major (m = 0, then ±1, …), and
+/// hands each to `consume(f, l, m, value)` as soon as it is made, so that
+/// a consumer that folds it at once keeps only the recurrence's state live.
+pub fn stream_eval(
+    f: &mut FunctionBuilder,
+    d: [Operand; 3],
+    bands: u32,
+    mut consume: impl FnMut(&mut FunctionBuilder, u32, i32, Operand),
+) {
+    stream_legendre(f, d, bands, |f, l, m, legendre, (cos_m, sin_m)| {
+        if m == 0 {
+            consume(f, l, 0, legendre);
+        } else {
+            let m = m as i32;
+            let positive = f.mul(legendre.clone(), cos_m.clone());
+            consume(f, l, m, positive);
+            let negative = f.mul(legendre, sin_m.clone());
+            consume(f, l, -m, negative);
+        }
+    });
+}
+
+/// The factors of Y_l,±m(d) = P̃_lm(z)·(cos mφ, sin mφ) for l < bands,
+/// m-major: `consume(f, l, m, P̃_lm, (Re, Im of (x+iy)^m))` as soon as each
+/// P̃_lm is made. The live state is (x, y, z), one complex power and two
+/// Legendre values, whatever the band count.
+///
+/// The power follows the complex recurrence, and P̃ (normalisation
+/// included) a three-term recurrence in l whose coefficients are solved
+/// exactly from the polynomials of [`Harmonic`].
+pub fn stream_legendre(
+    f: &mut FunctionBuilder,
+    d: [Operand; 3],
+    bands: u32,
+    mut consume: impl FnMut(&mut FunctionBuilder, u32, u32, Operand, &(Operand, Operand)),
+) {
+    let [x, y, z] = d;
+    let mut power = (
+        Operand::Const(Radical::one()),
+        Operand::Const(Radical::zero()),
+    );
     for m in 0..bands {
-        let mut legendre: Vec<Operand> = Vec::new();
+        if m > 0 {
+            power = complex_step(f, &x, &y, &power);
+        }
+        let (mut before, mut previous): (Option<Operand>, Option<Operand>) = (None, None);
         for l in m..bands {
             let h = Harmonic::new(l, m as i32);
-            let value = if l == m {
-                Operand::Const(scaled_legendre_constant(&h))
-            } else {
-                let (a, b) = recurrence(l, m);
-                let zp = f.mul(z.clone(), legendre[(l - m - 1) as usize].clone());
-                let mut terms = vec![(a, zp)];
-                if let Some(b) = b {
-                    terms.push((b, legendre[(l - m - 2) as usize].clone()));
+            let value = match &previous {
+                None => Operand::Const(scaled_legendre_constant(&h)),
+                Some(p) => {
+                    let (a, b) = recurrence(l, m);
+                    let zp = f.mul(z.clone(), p.clone());
+                    let mut terms = vec![(a, zp)];
+                    if let (Some(b), Some(before)) = (b, &before) {
+                        terms.push((b, before.clone()));
+                    }
+                    f.linear(terms)
                 }
-                f.linear(terms)
             };
-            legendre.push(value.clone());
-            let m = m as i32;
-            if m == 0 {
-                out[crate::exact::index(l, 0)] = value;
-            } else {
-                out[crate::exact::index(l, m)] = f.mul(value.clone(), cos_m[m as usize].clone());
-                out[crate::exact::index(l, -m)] = f.mul(value, sin_m[m as usize].clone());
-            }
+            before = previous.replace(value.clone());
+            consume(f, l, m, value, &power);
         }
     }
-    out
+}
+
+/// (x + iy)·(c + is) for the complex power (c, s).
+fn complex_step(
+    f: &mut FunctionBuilder,
+    x: &Operand,
+    y: &Operand,
+    (c, s): &(Operand, Operand),
+) -> (Operand, Operand) {
+    let xc = f.mul(x.clone(), c.clone());
+    let ys = f.mul(y.clone(), s.clone());
+    let xs = f.mul(x.clone(), s.clone());
+    let yc = f.mul(y.clone(), c.clone());
+    (f.sub(xc, ys), f.add(xs, yc))
 }
 
 /// Re and Im of (x + iy)^m for m < count, by repeated complex
@@ -64,18 +115,15 @@ pub(super) fn emit_complex_powers(
     y: Operand,
     count: u32,
 ) -> (Vec<Operand>, Vec<Operand>) {
-    let mut re = vec![Operand::Const(Radical::one())];
-    let mut im = vec![Operand::Const(Radical::zero())];
+    let mut powers = vec![(
+        Operand::Const(Radical::one()),
+        Operand::Const(Radical::zero()),
+    )];
     for m in 1..count as usize {
-        let (c, s) = (re[m - 1].clone(), im[m - 1].clone());
-        let xc = f.mul(x.clone(), c.clone());
-        let ys = f.mul(y.clone(), s.clone());
-        let xs = f.mul(x.clone(), s);
-        let yc = f.mul(y.clone(), c);
-        re.push(f.sub(xc, ys));
-        im.push(f.add(xs, yc));
+        let next = complex_step(f, &x, &y, &powers[m - 1]);
+        powers.push(next);
     }
-    (re, im)
+    powers.into_iter().unzip()
 }
 
 /// P̃_mm = √(q/π)·Q_mm, a constant since Q_mm has degree 0.

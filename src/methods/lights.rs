@@ -26,10 +26,12 @@ use serde::Serialize;
 use crate::bands::Bands;
 use crate::brackets::clamped_cosine_zonal;
 use crate::error::{Error, Result};
-use crate::exact::{Radical, coefficient_count, index};
+use crate::exact::{Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, Module, Name, OpCount, Operand, Role, Ty};
 
+use super::eval::{stream_eval, stream_legendre};
 use super::paths::{Path, Shading, Terms};
+use super::products::rows;
 use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
 use super::zonal::{cap_zh, phong_zh, zh_rotate};
 use super::{Builder, Method, eval, mul_cos};
@@ -80,12 +82,11 @@ pub fn shading_point(bands: u32) -> Function {
     let r_local = f.call(Name::RotateDirection, vec![r, angles.clone()], Ty::Vec3);
     let zonal = f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize));
     // The specular weight on the N zonal coefficients, not on the N² of G.
-    let weighted = zonal
+    let weighted: Vec<Operand> = zonal
         .into_iter()
         .map(|z| f.mul(specular.clone(), z))
         .collect();
-    let lobe = f.call(Name::ZhRotate, vec![weighted, r_local], Ty::Array(count));
-    let g = f.call(Name::MulCos, vec![lobe], Ty::Array(count));
+    let g = lobe_times_cosine(&mut f, bands, &weighted, r_local);
     let inv_pi = Radical::pi_power(-2);
     let albedo_over_pi: Vec<Operand> = albedo
         .into_iter()
@@ -95,45 +96,118 @@ pub fn shading_point(bands: u32) -> Function {
     f.finish(Ty::Array(count + 7), outputs)
 }
 
-/// (D, S) of a light zonal about the normal-frame direction whose
-/// harmonics are `y`, with ẑ_l = √(4π/(2l+1))·z_l from `zonal` (None: a
-/// delta, ẑ_l = 1), against G.
+/// `total` + `term`, in the order the terms come; the first term alone.
+fn accumulate(f: &mut FunctionBuilder, total: &mut Option<Operand>, term: Operand) {
+    *total = Some(match total.take() {
+        None => term,
+        Some(sum) => f.add(sum, term),
+    });
+}
+
+/// G = K·F_N for the lobe F_N = ẑ_l·Y_lm(d) (ẑ_l = √(4π/(2l+1))·z_l, as
+/// `zh_rotate` makes it), built m-block by m-block: K couples only equal
+/// orders, so G's block for ±m is summed as soon as the recurrence has made
+/// F's, and F's block dies before the next is made (docs/math.md, "Register
+/// pressure"). The same operations as `mul_cos(zh_rotate(z, d))`.
+fn lobe_times_cosine(
+    f: &mut FunctionBuilder,
+    bands: u32,
+    zonal: &[Operand],
+    d: Vec<Operand>,
+) -> Vec<Operand> {
+    let count = coefficient_count(bands);
+    let rows = rows(crate::brackets::clamped_cosine_local(bands), count);
+    // Y_00 = 1/√(4π), so F_00 = z_0 exactly.
+    let scaled: Vec<Operand> = (0..bands as usize)
+        .map(|l| match l {
+            0 => zonal[0].clone(),
+            l => f.linear(vec![(rotation_factor(l as u32), zonal[l].clone())]),
+        })
+        .collect();
+    let mut lobe: Vec<Option<Operand>> = vec![None; count];
+    let mut g = vec![Operand::Const(Radical::zero()); count];
+    let direction = [d[0].clone(), d[1].clone(), d[2].clone()];
+    stream_eval(f, direction, bands, |f, l, m, y| {
+        lobe[index(l, m)] = Some(match l {
+            0 => scaled[0].clone(),
+            l => f.mul(scaled[l as usize].clone(), y),
+        });
+        // Order ±|m| is complete at its last degree and sign.
+        if l + 1 == bands && m <= 0 {
+            let order = m.unsigned_abs();
+            for k in (0..count).filter(|&k| degree_order(k).1.unsigned_abs() == order) {
+                let terms = rows[k]
+                    .iter()
+                    .map(|(c, i)| {
+                        let input = lobe[*i].clone().expect("K couples only equal orders");
+                        (c.clone(), input)
+                    })
+                    .collect();
+                g[k] = f.linear(terms);
+            }
+        }
+    });
+    g
+}
+
+/// (D, S) of a light zonal about the normal-frame direction `d`, with
+/// ẑ_l = √(4π/(2l+1))·z_l from `zonal` (None: a delta, ẑ_l = 1), against G.
+///
+/// The harmonics stream m-major into the sums as the recurrence makes them
+/// (docs/math.md, "Register pressure"): band l's sum closes when m reaches
+/// l, and D takes each Y_l0 as it comes, so a light keeps a handful of
+/// values live beside G, whatever the band count. Orders ±m share their
+/// Legendre factor: G_l,m·Y_l,m + G_l,−m·Y_l,−m = P̃_lm·(G_l,m·cos mφ +
+/// G_l,−m·sin mφ), three operations instead of four.
 fn zonal_light(
     f: &mut FunctionBuilder,
     bands: u32,
     g: &[Operand],
-    y: &[Operand],
+    d: Vec<Operand>,
     zonal: Option<&[Operand]>,
 ) -> (Operand, Operand) {
-    let mut specular = Vec::new();
-    let mut diffuse = Vec::new();
-    for l in 0..bands {
-        let band: Vec<(Radical, Operand)> = (-(l as i32)..=l as i32)
-            .map(|m| {
-                let i = index(l, m);
-                (Radical::one(), f.mul(g[i].clone(), y[i].clone()))
-            })
-            .collect();
-        let sum = f.linear(band);
-        let cosine = clamped_cosine_zonal(l);
-        let y_l0 = y[index(l, 0)].clone();
-        match zonal {
-            Some(z) => {
-                let z = z[l as usize].clone();
-                specular.push((rotation_factor(l), f.mul(z.clone(), sum)));
-                if !cosine.is_zero() {
-                    diffuse.push((cosine.mul(&rotation_factor(l)), f.mul(z, y_l0)));
-                }
+    let mut sums: Vec<Option<Operand>> = vec![None; bands as usize];
+    let mut specular: Option<Operand> = None;
+    let mut diffuse: Option<Operand> = None;
+    let direction = [d[0].clone(), d[1].clone(), d[2].clone()];
+    stream_legendre(f, direction, bands, |f, l, m, legendre, (cos_m, sin_m)| {
+        let product = if m == 0 {
+            let cosine = clamped_cosine_zonal(l);
+            if !cosine.is_zero() {
+                let term = match zonal {
+                    Some(z) => {
+                        let zy = f.mul(z[l as usize].clone(), legendre.clone());
+                        f.linear(vec![(cosine.mul(&rotation_factor(l)), zy)])
+                    }
+                    None => f.linear(vec![(cosine, legendre.clone())]),
+                };
+                accumulate(f, &mut diffuse, term);
             }
-            None => {
-                specular.push((Radical::one(), sum));
-                if !cosine.is_zero() {
-                    diffuse.push((cosine, y_l0));
+            f.mul(g[index(l, 0)].clone(), legendre)
+        } else {
+            let signed = m as i32;
+            let positive = f.mul(g[index(l, signed)].clone(), cos_m.clone());
+            let negative = f.mul(g[index(l, -signed)].clone(), sin_m.clone());
+            let azimuthal = f.add(positive, negative);
+            f.mul(legendre, azimuthal)
+        };
+        let band = &mut sums[l as usize];
+        accumulate(f, band, product);
+        // Band l is complete once its last order, m = l, is in.
+        if m == l {
+            let sum = band.take().expect("the band has terms");
+            let term = match zonal {
+                Some(z) => {
+                    let scaled = f.mul(z[l as usize].clone(), sum);
+                    f.linear(vec![(rotation_factor(l), scaled)])
                 }
-            }
+                None => sum,
+            };
+            accumulate(f, &mut specular, term);
         }
-    }
-    (f.linear(diffuse), f.linear(specular))
+    });
+    let zero = || Operand::Const(Radical::zero());
+    (diffuse.unwrap_or_else(zero), specular.unwrap_or_else(zero))
 }
 
 /// radiance ⊙ (albedo/π·D + S), per channel.
@@ -157,7 +231,6 @@ fn rgb(
 /// uniform RGB radiance seen under the half-angle α (cos α = `cos_half`)
 /// in the world direction `direction`.
 pub fn sphere_light(bands: u32) -> Function {
-    let count = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
         Name::SphereLight,
         format!(
@@ -175,8 +248,7 @@ pub fn sphere_light(bands: u32) -> Function {
         Ty::Vec3,
     );
     let zonal = f.call(Name::CapZh, vec![cos_half], Ty::Array(bands as usize));
-    let y = f.call(Name::Eval, vec![local], Ty::Array(count));
-    let (d, s) = zonal_light(&mut f, bands, &point.g, &y, Some(&zonal));
+    let (d, s) = zonal_light(&mut f, bands, &point.g, local, Some(&zonal));
     let out = rgb(&mut f, &point.albedo_over_pi, &d, &s, &radiance);
     f.finish(Ty::Vec3, out)
 }
@@ -184,7 +256,6 @@ pub fn sphere_light(bands: u32) -> Function {
 /// `directional_light(point, direction, radiance) -> vec3`: the N-band
 /// projection of a delta of RGB irradiance `radiance` from `direction`.
 pub fn directional_light(bands: u32) -> Function {
-    let count = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
         Name::DirectionalLight,
         "RGB radiance from a directional light: world direction d and RGB irradiance, the N-band projection of a delta.",
@@ -197,8 +268,7 @@ pub fn directional_light(bands: u32) -> Function {
         vec![direction, point.angles.clone()],
         Ty::Vec3,
     );
-    let y = f.call(Name::Eval, vec![local], Ty::Array(count));
-    let (d, s) = zonal_light(&mut f, bands, &point.g, &y, None);
+    let (d, s) = zonal_light(&mut f, bands, &point.g, local, None);
     let out = rgb(&mut f, &point.albedo_over_pi, &d, &s, &radiance);
     f.finish(Ty::Vec3, out)
 }
@@ -224,30 +294,38 @@ pub fn environment_light(bands: u32) -> Function {
     let x = f.mul(sin_b.clone(), cos_a);
     let x = f.linear(vec![(Radical::from_integer((-1).into()), x)]);
     let y_axis = f.mul(sin_b, sin_a);
-    let y = f.call(Name::Eval, vec![vec![x, y_axis, cos_b]], Ty::Array(count));
+    // One m-major pass over Y(n) takes each coefficient's three channels
+    // at once, into S and into the bands' zonal sums of D, so that neither
+    // the rotated G nor the environment stays live longer than it must.
+    let mut specular: [Option<Operand>; 3] = [None, None, None];
+    let mut zonal: Vec<[Option<Operand>; 3]> = vec![[None, None, None]; bands as usize];
+    let mut diffuse: [Option<Operand>; 3] = [None, None, None];
+    stream_eval(&mut f, [x, y_axis, cos_b], bands, |f, degree, m, y| {
+        let i = index(degree, m);
+        let cosine = clamped_cosine_zonal(degree);
+        for c in 0..3 {
+            let product = f.mul(world[i].clone(), l[3 * i + c].clone());
+            accumulate(f, &mut specular[c], product);
+            if !cosine.is_zero() {
+                let product = f.mul(l[3 * i + c].clone(), y.clone());
+                accumulate(f, &mut zonal[degree as usize][c], product);
+            }
+        }
+        // Band l's zonal sum is complete once its last order, m = −l, is in.
+        if m == -(degree as i32) && !cosine.is_zero() {
+            for c in 0..3 {
+                let sum = zonal[degree as usize][c]
+                    .take()
+                    .expect("the band has terms");
+                let term = f.linear(vec![(cosine.mul(&rotation_factor(degree)), sum)]);
+                accumulate(f, &mut diffuse[c], term);
+            }
+        }
+    });
     let out = (0..3)
         .map(|c| {
-            let channel = |i: usize| l[3 * i + c].clone();
-            let specular = (0..count)
-                .map(|i| (Radical::one(), f.mul(world[i].clone(), channel(i))))
-                .collect();
-            let s = f.linear(specular);
-            let mut diffuse = Vec::new();
-            for degree in 0..bands {
-                let cosine = clamped_cosine_zonal(degree);
-                if cosine.is_zero() {
-                    continue;
-                }
-                let band = (-(degree as i32)..=degree as i32)
-                    .map(|m| {
-                        let i = index(degree, m);
-                        (Radical::one(), f.mul(channel(i), y[i].clone()))
-                    })
-                    .collect();
-                let zonal = f.linear(band);
-                diffuse.push((cosine.mul(&rotation_factor(degree)), zonal));
-            }
-            let d = f.linear(diffuse);
+            let d = diffuse[c].take().expect("band 0 has a diffuse term");
+            let s = specular[c].take().expect("band 0 has a specular term");
             let diffuse = f.mul(point.albedo_over_pi[c].clone(), d);
             f.add(diffuse, s)
         })

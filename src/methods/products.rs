@@ -78,12 +78,23 @@ fn local_product(
     let n = coefficient_count(bands);
     let mut f = FunctionBuilder::new(name, doc);
     let l = f.param("l", Role::Sh { bands });
-    let mut rows: Vec<Vec<(Radical, Operand)>> = vec![Vec::new(); n];
-    for e in matrix {
-        rows[e.k].push((e.value, l[e.i].clone()));
-    }
-    let outputs = rows.into_iter().map(|terms| f.linear(terms)).collect();
+    let outputs = rows(matrix, n)
+        .into_iter()
+        .map(|terms| {
+            let terms = terms.into_iter().map(|(c, i)| (c, l[i].clone())).collect();
+            f.linear(terms)
+        })
+        .collect();
     f.finish(Ty::Array(n), outputs)
+}
+
+/// The rows of the sparse `matrix` of order `n`: T_k = Σ (c, i) c·l_i.
+pub(super) fn rows(matrix: Vec<PairEntry>, n: usize) -> Vec<Vec<(Radical, usize)>> {
+    let mut rows = vec![Vec::new(); n];
+    for e in matrix {
+        rows[e.k].push((e.value, e.i));
+    }
+    rows
 }
 
 /// `mul_cos_eq5(l, n)`: the cosine projected to N bands around n

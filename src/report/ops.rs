@@ -15,7 +15,7 @@ use crate::bands::Bands;
 use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
-use crate::ir::{FunctionId, Module, Name, OpCount};
+use crate::ir::{FunctionId, Module, Name, OpCount, max_live};
 use crate::methods::{self, Method, TripleProduct};
 
 /// Published multiply counts of the factored general SH product (Snyder
@@ -85,6 +85,9 @@ pub struct OpsRow {
     pub bands: u32,
     #[serde(flatten)]
     pub cost: Cost,
+    /// The most values live at once in the generated (unfused) code, its
+    /// callees expanded ([`crate::ir::max_live`]): its register pressure.
+    pub live: usize,
 }
 
 /// Binary add/sub/mul and `fma` expressions of each function of `module`, by
@@ -167,7 +170,7 @@ fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRo
         return Ok(Vec::new());
     }
     let contents = Contents::library(bands, &supported)?;
-    let (counts, fused) = plain_and_fused(&contents, fuse_fma, None)?;
+    let (counts, fused, live) = plain_and_fused(&contents, fuse_fma, None)?;
     let cost = |counts: &HashMap<FunctionId, OpCount>, method: Method| {
         let ops = counts[&method.function().into()];
         match method {
@@ -181,6 +184,7 @@ fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRo
             method,
             bands: bands.get(),
             cost: Cost::new(cost(&counts, method), cost(&fused, method)),
+            live: live[&method.function().into()],
         })
         .collect())
 }
@@ -188,12 +192,13 @@ fn rows_at(bands: Bands, methods: &[Method], fuse_fma: bool) -> Result<Vec<OpsRo
 type Counts = HashMap<FunctionId, OpCount>;
 
 /// The checked counts of `contents` as asked (fused when `fuse_fma`), and
-/// fused: two optimisations of one unoptimised module.
+/// fused: two optimisations of one unoptimised module; and each function's
+/// most live values as asked.
 fn plain_and_fused(
     contents: &Contents,
     fuse_fma: bool,
     triple: Option<TripleProduct>,
-) -> Result<(Counts, Counts)> {
+) -> Result<(Counts, Counts, HashMap<FunctionId, usize>)> {
     let request = |fuse_fma| Request {
         include: true,
         fuse_fma,
@@ -203,17 +208,21 @@ fn plain_and_fused(
     };
     let fused_request = request(true);
     let meaning = generate::unoptimised(&fused_request);
-    let fused = checked_counts(&fused_request, &meaning)?;
-    let plain = match fuse_fma {
-        true => fused.clone(),
+    let (fused, fused_live) = checked_counts(&fused_request, &meaning)?;
+    let (plain, live) = match fuse_fma {
+        true => (fused.clone(), fused_live),
         false => checked_counts(&request(false), &meaning)?,
     };
-    Ok((plain, fused))
+    Ok((plain, fused, live))
 }
 
 /// IR counts of the functions `request` generates from `meaning`, after
-/// checking that naga counts the same in the emitted WGSL.
-fn checked_counts(request: &Request, meaning: &Module) -> Result<Counts> {
+/// checking that naga counts the same in the emitted WGSL, and their most
+/// live values.
+fn checked_counts(
+    request: &Request,
+    meaning: &Module,
+) -> Result<(Counts, HashMap<FunctionId, usize>)> {
     let bands = request.bands();
     let fail = |e: Error| e.context(format!("{bands} bands"));
     let module = generate::optimised(request, meaning);
@@ -230,7 +239,8 @@ fn checked_counts(request: &Request, meaning: &Module) -> Result<Counts> {
             )));
         }
     }
-    Ok(ir)
+    let live = module.ids().map(|id| (id, max_live(&module, id))).collect();
+    Ok((ir, live))
 }
 
 /// The cost of one product at one band count in the zonal and triple tables.
@@ -260,7 +270,7 @@ pub fn zonal_count(
             methods.push(Method::Eq5);
         }
         let contents = Contents::library_with_zonal(n, &methods, kernels)?;
-        let (counts, fused) = plain_and_fused(&contents, fuse_fma, None)?;
+        let (counts, fused, _) = plain_and_fused(&contents, fuse_fma, None)?;
         let mut row = |product: String, cost: &dyn Fn(&Counts) -> OpCount| {
             rows.push(ProductRow {
                 product,
@@ -300,7 +310,7 @@ pub fn triple_count(
     {
         let contents = Contents::library(n, &[Method::Eq5])?;
         for &algorithm in algorithms {
-            let (counts, fused) = plain_and_fused(&contents, fuse_fma, Some(algorithm))?;
+            let (counts, fused, _) = plain_and_fused(&contents, fuse_fma, Some(algorithm))?;
             let triple = Name::Triple.into();
             rows.push(ProductRow {
                 product: algorithm.name().to_string(),
@@ -509,7 +519,16 @@ pub fn csv(rows: &[OpsRow]) -> String {
     let lines = rows
         .iter()
         .map(|r| format!("{},{}", r.method.name(), r.bands));
-    csv_of("method", lines, rows.iter().map(|r| r.cost))
+    let text = csv_of("method", lines, rows.iter().map(|r| r.cost));
+    // The live values close each line.
+    let mut out = String::new();
+    for (line, live) in text
+        .lines()
+        .zip(std::iter::once("live".to_string()).chain(rows.iter().map(|r| r.live.to_string())))
+    {
+        out += &format!("{line},{live}\n");
+    }
+    out
 }
 
 /// A CSV of `what,bands` then the cost columns, one line per row.

@@ -7,23 +7,23 @@
 #define SHGEN_SH_3_GLSL
 
 float[9] sh_eval(vec3 d) {
-    float v0_ = (d.x * d.x);
-    float v1_ = (d.y * d.y);
-    float v2_ = (d.x * d.y);
-    float v3_ = (v0_ - v1_);
-    float v4_ = (v2_ + v2_);
-    float v5_ = (d.z * 0.48860252);
-    float v6_ = (d.z * v5_);
-    float v7_ = (v6_ * 1.9364917);
-    float v8_ = (v7_ - 0.31539157);
-    float v9_ = (-0.48860252 * d.x);
-    float v10_ = (-0.48860252 * d.y);
-    float v11_ = (d.z * -1.0925485);
-    float v12_ = (v11_ * d.x);
-    float v13_ = (v11_ * d.y);
-    float v14_ = (0.54627424 * v3_);
-    float v15_ = (0.54627424 * v4_);
-    return float[9](0.2820948, v10_, v5_, v9_, v15_, v13_, v8_, v12_, v14_);
+    float v0_ = (d.z * 0.48860252);
+    float v1_ = (d.z * v0_);
+    float v2_ = (v1_ * 1.9364917);
+    float v3_ = (v2_ - 0.31539157);
+    float v4_ = (-0.48860252 * d.x);
+    float v5_ = (-0.48860252 * d.y);
+    float v6_ = (d.z * -1.0925485);
+    float v7_ = (v6_ * d.x);
+    float v8_ = (v6_ * d.y);
+    float v9_ = (d.x * d.x);
+    float v10_ = (d.y * d.y);
+    float v11_ = (d.x * d.y);
+    float v12_ = (v9_ - v10_);
+    float v13_ = (v11_ + v11_);
+    float v14_ = (0.54627424 * v12_);
+    float v15_ = (0.54627424 * v13_);
+    return float[9](0.2820948, v5_, v0_, v4_, v15_, v8_, v3_, v7_, v14_);
 }
 
 float sh_irradiance(float l[9], vec3 n) {
@@ -59,26 +59,26 @@ float sh_shade(float l_1[9], vec3 n_1, float albedo) {
 }
 
 vec3 sh_shade_rgb(vec3 l_2[9], vec3 n_2, vec3 albedo_1) {
-    float v0_1 = (n_2.x * n_2.x);
-    float v1_3 = (n_2.y * n_2.y);
-    float v2_3 = (n_2.x * n_2.y);
-    float v3_2 = (v0_1 - v1_3);
-    float v4_2 = (v2_3 + v2_3);
-    float v5_2 = (n_2.z * 0.48860252);
-    float v6_2 = (n_2.z * v5_2);
-    float v7_2 = (v6_2 * 1.9364917);
-    float v8_2 = (v7_2 - 0.31539157);
-    float v9_2 = (n_2.z * -1.0925485);
-    float v10_2 = (v9_2 * n_2.x);
-    float v11_2 = (v9_2 * n_2.y);
+    float v0_1 = (n_2.z * 0.48860252);
+    float v1_3 = (n_2.z * v0_1);
+    float v2_3 = (v1_3 * 1.9364917);
+    float v3_2 = (v2_3 - 0.31539157);
+    float v4_2 = (n_2.z * -1.0925485);
+    float v5_2 = (v4_2 * n_2.x);
+    float v6_2 = (v4_2 * n_2.y);
+    float v7_2 = (n_2.x * n_2.x);
+    float v8_2 = (n_2.y * n_2.y);
+    float v9_2 = (n_2.x * n_2.y);
+    float v10_2 = (v7_2 - v8_2);
+    float v11_2 = (v9_2 + v9_2);
     float v12_2 = (n_2.y * -1.0233268);
     float v13_2 = (n_2.z * 1.0233268);
     float v14_2 = (n_2.x * -1.0233268);
-    float v15_2 = (v4_2 * 0.42904276);
-    float v16_1 = (v11_2 * 0.7853982);
-    float v17_1 = (v8_2 * 0.7853982);
-    float v18_1 = (v10_2 * 0.7853982);
-    float v19_1 = (v3_2 * 0.42904276);
+    float v15_2 = (v11_2 * 0.42904276);
+    float v16_1 = (v6_2 * 0.7853982);
+    float v17_1 = (v3_2 * 0.7853982);
+    float v18_1 = (v5_2 * 0.7853982);
+    float v19_1 = (v10_2 * 0.42904276);
     float v20_1 = (l_2[0].x * 0.88622695);
     float v21_ = (l_2[1].x * v12_2);
     float v22_ = (l_2[2].x * v13_2);

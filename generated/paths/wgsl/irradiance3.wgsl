@@ -6,23 +6,23 @@
 
 // Y_i(d), i < N² (ACN order), for a unit direction d.
 fn sh_eval(d: vec3<f32>) -> array<f32, 9> {
-    let v0 = d.x * d.x;
-    let v1 = d.y * d.y;
-    let v2 = d.x * d.y;
-    let v3 = v0 - v1;
-    let v4 = v2 + v2;
-    let v5 = d.z * 0.48860252f;
-    let v6 = d.z * v5;
-    let v7 = v6 * 1.9364917f;
-    let v8 = v7 - 0.31539157f;
-    let v9 = -0.48860252f * d.x;
-    let v10 = -0.48860252f * d.y;
-    let v11 = d.z * -1.0925485f;
-    let v12 = v11 * d.x;
-    let v13 = v11 * d.y;
-    let v14 = 0.54627424f * v3;
-    let v15 = 0.54627424f * v4;
-    return array<f32, 9>(0.2820948f, v10, v5, v9, v15, v13, v8, v12, v14);
+    let v0 = d.z * 0.48860252f;
+    let v1 = d.z * v0;
+    let v2 = v1 * 1.9364917f;
+    let v3 = v2 - 0.31539157f;
+    let v4 = -0.48860252f * d.x;
+    let v5 = -0.48860252f * d.y;
+    let v6 = d.z * -1.0925485f;
+    let v7 = v6 * d.x;
+    let v8 = v6 * d.y;
+    let v9 = d.x * d.x;
+    let v10 = d.y * d.y;
+    let v11 = d.x * d.y;
+    let v12 = v9 - v10;
+    let v13 = v11 + v11;
+    let v14 = 0.54627424f * v12;
+    let v15 = 0.54627424f * v13;
+    return array<f32, 9>(0.2820948f, v5, v0, v4, v15, v8, v3, v7, v14);
 }
 
 // Irradiance E(n) = ∫ L·max(0, n·ω) dω = Σ_lm Â_l·L_lm·Y_lm(n) (row 0 of Eq. 11 rotated to n).
@@ -61,26 +61,26 @@ fn sh_shade(l: array<f32, 9>, n: vec3<f32>, albedo: f32) -> f32 {
 
 // L_o = albedo/π·D; path irradiance: L alone, diffuse only: albedo/π·E(n). RGB: one vec3 per coefficient, albedo per channel, each product once for the three channels.
 fn sh_shade_rgb(l: array<vec3<f32>, 9>, n: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
-    let v0 = n.x * n.x;
-    let v1 = n.y * n.y;
-    let v2 = n.x * n.y;
-    let v3 = v0 - v1;
-    let v4 = v2 + v2;
-    let v5 = n.z * 0.48860252f;
-    let v6 = n.z * v5;
-    let v7 = v6 * 1.9364917f;
-    let v8 = v7 - 0.31539157f;
-    let v9 = n.z * -1.0925485f;
-    let v10 = v9 * n.x;
-    let v11 = v9 * n.y;
+    let v0 = n.z * 0.48860252f;
+    let v1 = n.z * v0;
+    let v2 = v1 * 1.9364917f;
+    let v3 = v2 - 0.31539157f;
+    let v4 = n.z * -1.0925485f;
+    let v5 = v4 * n.x;
+    let v6 = v4 * n.y;
+    let v7 = n.x * n.x;
+    let v8 = n.y * n.y;
+    let v9 = n.x * n.y;
+    let v10 = v7 - v8;
+    let v11 = v9 + v9;
     let v12 = n.y * -1.0233268f;
     let v13 = n.z * 1.0233268f;
     let v14 = n.x * -1.0233268f;
-    let v15 = v4 * 0.42904276f;
-    let v16 = v11 * 0.7853982f;
-    let v17 = v8 * 0.7853982f;
-    let v18 = v10 * 0.7853982f;
-    let v19 = v3 * 0.42904276f;
+    let v15 = v11 * 0.42904276f;
+    let v16 = v6 * 0.7853982f;
+    let v17 = v3 * 0.7853982f;
+    let v18 = v5 * 0.7853982f;
+    let v19 = v10 * 0.42904276f;
     let v20 = l[0].x * 0.88622695f;
     let v21 = l[1].x * v12;
     let v22 = l[2].x * v13;

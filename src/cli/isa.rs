@@ -1,0 +1,133 @@
+//! `shgen isa`: registers, spills, waves and instructions from a Vulkan
+//! driver's compiler.
+
+use std::path::PathBuf;
+
+use crate::error::{Error, Result};
+use crate::isa::{self, Front, Pass, Target};
+use crate::output::write_output;
+
+use super::{BandList, parse_band_list, write_stdout};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    /// A table per driver: the main statistics and the compile time.
+    Table,
+    /// One row per subject and driver, every statistic the driver gives.
+    Csv,
+    /// An array of rows, every statistic with the driver's description.
+    Json,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Subjects {
+    /// The batch kernel of every function of the default library.
+    Kernels,
+    /// Engine-like G-buffer passes: `shading_point`, then `sphere_light`
+    /// per light (unrolled), with and without an RGB probe.
+    Passes,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Probe {
+    /// Sphere lights alone.
+    Without,
+    /// Sphere lights and `environment_light` with an RGB probe.
+    With,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Band counts: N, A..=B, A..B or a comma list of them, within 1..=16.
+    #[arg(long, value_parser = parse_band_list, default_value = "9")]
+    bands: BandList,
+    /// AMD families compiled by RADV on a null device (RADV_FORCE_FAMILY):
+    /// navi21 (RDNA2), gfx1100 (RDNA3), or any family Mesa knows.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "navi21,gfx1100",
+        conflicts_with = "adapter"
+    )]
+    family: Vec<String>,
+    /// Compile with the machine's own Vulkan adapter instead (discrete first).
+    #[arg(long)]
+    adapter: bool,
+    /// Front ends: naga (WGSL) and glslang (the GLSL include).
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "naga,glslang"
+    )]
+    front: Vec<Front>,
+    /// What to compile.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "kernels,passes"
+    )]
+    subjects: Vec<Subjects>,
+    /// The passes' sphere-light counts.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,8", value_parser = clap::value_parser!(u32).range(1..=64))]
+    lights: Vec<u32>,
+    /// The passes with the RGB probe, without, or both.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "without,with"
+    )]
+    probe: Vec<Probe>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    /// Output file, replaced atomically; standard output when absent.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let targets: Vec<Target> = if args.adapter {
+        vec![Target::Adapter]
+    } else {
+        if args.family.iter().any(|f| f.is_empty()) {
+            return Err(Error::usage("--family takes family names such as navi21"));
+        }
+        args.family.iter().cloned().map(Target::Radv).collect()
+    };
+    let fronts: Vec<Front> = Front::ALL
+        .into_iter()
+        .filter(|f| args.front.contains(f))
+        .collect();
+    let passes: Vec<Pass> = args
+        .probe
+        .iter()
+        .flat_map(|probe| {
+            args.lights.iter().map(|&lights| Pass {
+                lights,
+                probe: *probe == Probe::With,
+            })
+        })
+        .collect();
+    let mut subjects = Vec::new();
+    for &bands in &args.bands.0 {
+        if args.subjects.contains(&Subjects::Kernels) {
+            subjects.extend(isa::kernels(bands, &fronts)?);
+        }
+        if args.subjects.contains(&Subjects::Passes) {
+            subjects.extend(isa::passes(bands, &passes, &fronts)?);
+        }
+    }
+    let rows = isa::measure(&targets, &subjects)?;
+    let text = match args.format {
+        Format::Table => isa::table(&rows),
+        Format::Csv => isa::csv(&rows),
+        Format::Json => isa::json(&rows),
+    };
+    match &args.output {
+        Some(path) => write_output(path, text.as_bytes()),
+        None => write_stdout(text.as_bytes()),
+    }
+}

@@ -1,0 +1,344 @@
+//! What `shgen isa` compiles: the batch kernels that validation dispatches,
+//! and engine-like G-buffer passes over the light-list functions, each
+//! through naga (WGSL) and through glslang (the GLSL include).
+
+use std::process::Command;
+use std::sync::Arc;
+
+use askama::Template;
+use serde::Serialize;
+
+use crate::backends::{self, Lang, Output};
+use crate::bands::Bands;
+use crate::builder::Builder;
+use crate::emit::{self, DEFAULT_PREFIX, WORKGROUP_SIZE};
+use crate::error::{Error, Result};
+use crate::generate::{self, Request};
+use crate::ir::FunctionId;
+
+/// The compiler front end that made the SPIR-V.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum Front {
+    /// shgen's WGSL through naga's SPIR-V writer, as wgpu does.
+    Naga,
+    /// shgen's GLSL through glslang (`glslangValidator -V`), as Vulkan
+    /// engines written in GLSL do.
+    Glslang,
+}
+
+impl Front {
+    pub const ALL: [Front; 2] = [Front::Naga, Front::Glslang];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Front::Naga => "naga",
+            Front::Glslang => "glslang",
+        }
+    }
+}
+
+/// An engine-like compute pass: per pixel, `shading_point` once, then
+/// `sphere_light` for each of `lights` sphere lights, unrolled, and
+/// `environment_light` with an RGB probe when `probe`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct Pass {
+    pub lights: u32,
+    pub probe: bool,
+}
+
+impl Pass {
+    /// `2 lights`, `2 lights + probe`.
+    pub fn name(self) -> String {
+        let plural = if self.lights == 1 { "" } else { "s" };
+        let probe = if self.probe { " + probe" } else { "" };
+        format!("{} light{plural}{probe}", self.lights)
+    }
+}
+
+/// What a subject is.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum What {
+    /// The batch kernel of one emitted function.
+    Kernel {
+        function: String,
+    },
+    Pass(Pass),
+}
+
+impl What {
+    pub fn name(&self) -> String {
+        match self {
+            What::Kernel { function } => format!("{function} kernel"),
+            What::Pass(pass) => format!("pass, {}", pass.name()),
+        }
+    }
+}
+
+/// One compute shader to compile.
+#[derive(Clone, Debug)]
+pub struct Subject {
+    pub what: What,
+    pub bands: Bands,
+    pub front: Front,
+    pub spirv: Arc<Vec<u32>>,
+    pub entry_point: String,
+    /// For a kernel, its function's most live values on the IR
+    /// ([`crate::ir::max_live`]), to set beside the driver's count.
+    pub ir_live: Option<usize>,
+}
+
+/// The batch kernel of every function of the default library at `bands`
+/// (what `shgen emit --bands N` writes and validation dispatches), through
+/// each front end of `fronts`.
+pub fn kernels(bands: Bands, fronts: &[Front]) -> Result<Vec<Subject>> {
+    let request = Builder::new(bands.get()).request()?;
+    request_kernels(&request, None, fronts)
+}
+
+/// The batch kernels of `request`'s module (only `only`'s when given),
+/// through each front end of `fronts`.
+pub fn request_kernels(
+    request: &Request,
+    only: Option<FunctionId>,
+    fronts: &[Front],
+) -> Result<Vec<Subject>> {
+    let module = generate::module(request);
+    let mut kernel_request = request.clone();
+    kernel_request.include = false;
+    kernel_request.import_path = None;
+    let text = generate::wgsl(&kernel_request, &module)?;
+    let (parsed, info) = backends::parse(&text)?;
+    let functions: Vec<FunctionId> = module
+        .ids()
+        .filter(|id| !id.is_part() && only.is_none_or(|only| only == *id))
+        .collect();
+    let mut subjects = Vec::new();
+    for &front in fronts {
+        let shared = match front {
+            Front::Naga => Some(Arc::new(words(&backends::write(
+                &parsed,
+                &info,
+                &text,
+                Lang::Spirv,
+                &backends::Options::default(),
+            )?)?)),
+            Front::Glslang => None,
+        };
+        for &id in &functions {
+            let entry_point = emit::kernel_name(&request.prefix, id);
+            let spirv = match &shared {
+                Some(words) => words.clone(),
+                None => {
+                    let options = backends::Options {
+                        entry_point: Some(entry_point.clone()),
+                        ..Default::default()
+                    };
+                    let glsl = backends::write(&parsed, &info, &text, Lang::Glsl, &options)?;
+                    Arc::new(glslang(text_of(&glsl)?, &[])?)
+                }
+            };
+            subjects.push(Subject {
+                what: What::Kernel {
+                    function: format!("{}{id}", request.prefix),
+                },
+                bands: request.bands(),
+                front,
+                spirv,
+                entry_point: match front {
+                    Front::Naga => entry_point,
+                    Front::Glslang => "main".to_string(),
+                },
+                ir_live: Some(crate::ir::max_live(&module, id)),
+            });
+        }
+    }
+    Ok(subjects)
+}
+
+/// The engine-like passes `passes` at `bands`, through each front end of `fronts`.
+pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Subject>> {
+    let generated = Builder::new(bands.get())
+        .languages(&[Lang::Wgsl, Lang::Glsl])
+        .include(true)
+        .generate()?;
+    let include = |lang| {
+        text_of(
+            generated
+                .get(lang)
+                .expect("generated in every language asked"),
+        )
+    };
+    let (wgsl, glsl) = (include(Lang::Wgsl)?, include(Lang::Glsl)?);
+    let include_name = format!("sh{bands}.glsl");
+    let mut subjects = Vec::new();
+    for &pass in passes {
+        if pass.lights == 0 {
+            return Err(Error::usage("a pass needs at least one sphere light"));
+        }
+        for &front in fronts {
+            let shape = PassShape::new(bands, pass);
+            let spirv = match front {
+                Front::Naga => {
+                    let source = WgslPass {
+                        include: wgsl,
+                        shape,
+                    }
+                    .render()
+                    .map_err(|e| Error::internal(format!("template: {e}")))?;
+                    let (parsed, info) = backends::parse(&source)?;
+                    let options = backends::Options::default();
+                    words(&backends::write(
+                        &parsed,
+                        &info,
+                        &source,
+                        Lang::Spirv,
+                        &options,
+                    )?)?
+                }
+                Front::Glslang => {
+                    let source = GlslPass {
+                        include: &include_name,
+                        shape,
+                    }
+                    .render()
+                    .map_err(|e| Error::internal(format!("template: {e}")))?;
+                    glslang(&source, &[(&include_name, glsl)])?
+                }
+            };
+            subjects.push(Subject {
+                what: What::Pass(pass),
+                bands,
+                front,
+                spirv: Arc::new(spirv),
+                entry_point: match front {
+                    Front::Naga => PASS_ENTRY_POINT.to_string(),
+                    Front::Glslang => "main".to_string(),
+                },
+                ir_live: None,
+            });
+        }
+    }
+    Ok(subjects)
+}
+
+const PASS_ENTRY_POINT: &str = "shade_pass";
+
+/// What both pass templates fill in.
+#[derive(Clone, Copy)]
+struct PassShape {
+    lights: u32,
+    probe: bool,
+    coefficients: usize,
+    point_size: usize,
+    pixel_stride: u32,
+    workgroup_size: u32,
+    prefix: &'static str,
+    entry_point: &'static str,
+}
+
+impl PassShape {
+    fn new(bands: Bands, pass: Pass) -> PassShape {
+        PassShape {
+            lights: pass.lights,
+            probe: pass.probe,
+            coefficients: bands.coefficients(),
+            point_size: bands.coefficients() + 7,
+            // Position, normal, reflection (3 each), exponent, albedo (3), specular.
+            pixel_stride: 14,
+            workgroup_size: WORKGROUP_SIZE,
+            prefix: DEFAULT_PREFIX,
+            entry_point: PASS_ENTRY_POINT,
+        }
+    }
+}
+
+#[derive(Template)]
+#[template(path = "isa_pass.wgsl")]
+struct WgslPass<'a> {
+    include: &'a str,
+    shape: PassShape,
+}
+
+#[derive(Template)]
+#[template(path = "isa_pass.comp")]
+struct GlslPass<'a> {
+    include: &'a str,
+    shape: PassShape,
+}
+
+impl std::ops::Deref for WgslPass<'_> {
+    type Target = PassShape;
+    fn deref(&self) -> &PassShape {
+        &self.shape
+    }
+}
+
+impl std::ops::Deref for GlslPass<'_> {
+    type Target = PassShape;
+    fn deref(&self) -> &PassShape {
+        &self.shape
+    }
+}
+
+fn text_of(output: &Output) -> Result<&str> {
+    match output {
+        Output::Text(text) => Ok(text),
+        Output::Binary(_) => Err(Error::internal("a text language wrote binary")),
+    }
+}
+
+fn words(output: &Output) -> Result<Vec<u32>> {
+    bytes_to_words(output.as_bytes())
+}
+
+fn bytes_to_words(bytes: &[u8]) -> Result<Vec<u32>> {
+    if bytes.len() % 4 != 0 {
+        return Err(Error::internal("SPIR-V of a length not a multiple of 4"));
+    }
+    Ok(bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect())
+}
+
+/// glslang's SPIR-V for the compute shader `source`, with `includes`
+/// (name, text) beside it for `#include`.
+fn glslang(source: &str, includes: &[(&str, &str)]) -> Result<Vec<u32>> {
+    let directory = tempfile::tempdir()
+        .map_err(|e| Error::device(format!("cannot make a folder for glslang: {e}")))?;
+    let write = |name: &str, text: &str| {
+        std::fs::write(directory.path().join(name), text)
+            .map_err(|e| Error::device(format!("cannot write {name} for glslang: {e}")))
+    };
+    write("shader.comp", source)?;
+    for (name, text) in includes {
+        write(name, text)?;
+    }
+    let output = directory.path().join("shader.spv");
+    let run = Command::new("glslangValidator")
+        .args(["-V", "--target-env", "vulkan1.1", "-S", "comp", "-o"])
+        .arg(&output)
+        .arg(directory.path().join("shader.comp"))
+        .output()
+        .map_err(|e| {
+            Error::no_adapter(format!(
+                "cannot run glslangValidator: {e} (install glslang-tools)"
+            ))
+        })?;
+    if !run.status.success() {
+        let log = String::from_utf8_lossy(&run.stdout);
+        let first = log
+            .lines()
+            .find(|l| l.contains("ERROR"))
+            .unwrap_or("no message");
+        return Err(Error::internal(format!(
+            "glslang refused the shader: {first}"
+        )));
+    }
+    let bytes = std::fs::read(&output)
+        .map_err(|e| Error::device(format!("cannot read glslang's SPIR-V: {e}")))?;
+    bytes_to_words(&bytes)
+}
