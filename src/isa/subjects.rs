@@ -295,7 +295,7 @@ fn words(output: &Output) -> Result<Vec<u32>> {
 }
 
 fn bytes_to_words(bytes: &[u8]) -> Result<Vec<u32>> {
-    if bytes.len() % 4 != 0 {
+    if !bytes.len().is_multiple_of(4) {
         return Err(Error::internal("SPIR-V of a length not a multiple of 4"));
     }
     Ok(bytes
