@@ -101,10 +101,10 @@ fn the_light_functions_stay_within_their_budgets_at_nine_bands() {
     let counts = OpCount::of_module(&optimised(&lights_module(9)));
     let total = |name: Name| counts[&name.into()].total();
     let budgets = [
-        (Name::ShadingPoint, 1_100),
-        (Name::SphereLight, 500),
-        (Name::DirectionalLight, 450),
-        (Name::EnvironmentLight, 2_600),
+        (Name::ShadingPoint, 1_000),
+        (Name::SphereLight, 420),
+        (Name::DirectionalLight, 360),
+        (Name::EnvironmentLight, 2_300),
     ];
     for (name, budget) in budgets {
         eprintln!("{name}: {} ops", total(name));

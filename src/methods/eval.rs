@@ -35,31 +35,121 @@ pub fn stream_eval(
     bands: u32,
     mut consume: impl FnMut(&mut FunctionBuilder, u32, i32, Operand),
 ) {
-    stream_legendre(f, d, bands, |f, l, m, legendre, (cos_m, sin_m)| {
-        if m == 0 {
-            consume(f, l, 0, legendre);
-        } else {
-            let m = m as i32;
-            let positive = f.mul(legendre.clone(), cos_m.clone());
-            consume(f, l, m, positive);
-            let negative = f.mul(legendre, sin_m.clone());
-            consume(f, l, -m, negative);
+    stream_legendre(
+        f,
+        d,
+        bands,
+        Form::Normalised,
+        |f, l, m, legendre, (cos_m, sin_m)| {
+            if m == 0 {
+                consume(f, l, 0, legendre);
+            } else {
+                let m = m as i32;
+                let positive = f.mul(legendre.clone(), cos_m.clone());
+                consume(f, l, m, positive);
+                let negative = f.mul(legendre, sin_m.clone());
+                consume(f, l, -m, negative);
+            }
+        },
+    );
+}
+
+/// How the Legendre factor is scaled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// P̃_lm, normalisation included: Y_l,±m = P̃_lm·(cos mφ, sin mφ).
+    Normalised,
+    /// Q_lm = P̃_lm / [`legendre_scale`]: Q_mm = 1 and Q_lm = z·Q_{l−1,m} +
+    /// β·Q_{l−2,m}, one multiply and one fused add per degree. A consumer
+    /// folds the scale into its own exact constants.
+    Monic,
+}
+
+/// s_lm with P̃_lm = s_lm·Q_lm ([`Form::Monic`]): s_mm = P̃_mm and
+/// s_lm = a_lm·s_{l−1,m}, with a the coefficient of z·P̃_{l−1,m}.
+pub fn legendre_scale(l: u32, m: u32) -> Radical {
+    (m + 1..=l).fold(
+        scaled_legendre_constant(&Harmonic::new(m, m as i32)),
+        |s, degree| s.mul(&recurrence(degree, m).0),
+    )
+}
+
+/// The recurrence in l of the Legendre factor of one order m.
+#[derive(Clone, Debug)]
+pub struct Legendre {
+    m: u32,
+    form: Form,
+    /// The degree the next value is of.
+    degree: u32,
+    previous: Option<Operand>,
+    before: Option<Operand>,
+}
+
+impl Legendre {
+    pub fn new(m: u32, form: Form) -> Legendre {
+        Legendre {
+            m,
+            form,
+            degree: m,
+            previous: None,
+            before: None,
         }
-    });
+    }
+
+    /// The value at l = m: P̃_mm, or 1 in the monic form.
+    pub fn first(m: u32, form: Form) -> Radical {
+        match form {
+            Form::Normalised => scaled_legendre_constant(&Harmonic::new(m, m as i32)),
+            Form::Monic => Radical::one(),
+        }
+    }
+
+    /// The factor at the next degree, from `first` (the value at l = m,
+    /// [`Legendre::first`] times whatever the caller folds into the order)
+    /// or from the two before.
+    pub fn next(&mut self, f: &mut FunctionBuilder, z: &Operand, first: Operand) -> Operand {
+        let value = match &self.previous {
+            None => first,
+            Some(p) => {
+                let (l, m) = (self.degree, self.m);
+                let (a, b) = recurrence(l, m);
+                let (a, b) = match self.form {
+                    Form::Normalised => (a, b),
+                    // Q_l = P̃_l/s_l: the z term's coefficient is one, and
+                    // b·s_{l−2}/s_l that of the other.
+                    Form::Monic => (
+                        Radical::one(),
+                        b.map(|b| b.mul(&legendre_scale(l - 2, m)).div(&legendre_scale(l, m))),
+                    ),
+                };
+                let zp = f.mul(z.clone(), p.clone());
+                let mut terms = vec![(a, zp)];
+                if let (Some(b), Some(before)) = (b, &self.before) {
+                    terms.push((b, before.clone()));
+                }
+                f.linear(terms)
+            }
+        };
+        self.before = self.previous.replace(value.clone());
+        self.degree += 1;
+        value
+    }
 }
 
 /// The factors of Y_l,±m(d) = P̃_lm(z)·(cos mφ, sin mφ) for l < bands,
-/// m-major: `consume(f, l, m, P̃_lm, (Re, Im of (x+iy)^m))` as soon as each
-/// P̃_lm is made. The live state is (x, y, z), one complex power and two
-/// Legendre values, whatever the band count.
+/// m-major: `consume(f, l, m, factor, (Re, Im of (x+iy)^m))` as soon as
+/// each factor (P̃_lm, or Q_lm in the monic form) is made. The live state
+/// is (x, y, z), one complex power and two Legendre values, whatever the
+/// band count.
 ///
-/// The power follows the complex recurrence, and P̃ (normalisation
-/// included) a three-term recurrence in l whose coefficients are solved
-/// exactly from the polynomials of [`Harmonic`].
+/// The power follows the complex recurrence, and the factor a three-term
+/// recurrence in l whose coefficients are solved exactly from the
+/// polynomials of [`Harmonic`].
 pub fn stream_legendre(
     f: &mut FunctionBuilder,
     d: [Operand; 3],
     bands: u32,
+    form: Form,
     mut consume: impl FnMut(&mut FunctionBuilder, u32, u32, Operand, &(Operand, Operand)),
 ) {
     let [x, y, z] = d;
@@ -71,29 +161,17 @@ pub fn stream_legendre(
         if m > 0 {
             power = complex_step(f, &x, &y, &power);
         }
-        let (mut before, mut previous): (Option<Operand>, Option<Operand>) = (None, None);
+        let mut legendre = Legendre::new(m, form);
         for l in m..bands {
-            let h = Harmonic::new(l, m as i32);
-            let value = match &previous {
-                None => Operand::Const(scaled_legendre_constant(&h)),
-                Some(p) => {
-                    let (a, b) = recurrence(l, m);
-                    let zp = f.mul(z.clone(), p.clone());
-                    let mut terms = vec![(a, zp)];
-                    if let (Some(b), Some(before)) = (b, &before) {
-                        terms.push((b, before.clone()));
-                    }
-                    f.linear(terms)
-                }
-            };
-            before = previous.replace(value.clone());
+            let first = Operand::Const(Legendre::first(m, form));
+            let value = legendre.next(f, &z, first);
             consume(f, l, m, value, &power);
         }
     }
 }
 
 /// (x + iy)·(c + is) for the complex power (c, s).
-fn complex_step(
+pub fn complex_step(
     f: &mut FunctionBuilder,
     x: &Operand,
     y: &Operand,

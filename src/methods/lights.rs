@@ -29,10 +29,12 @@ use crate::error::{Error, Result};
 use crate::exact::{Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, Module, Name, OpCount, Operand, Role, Ty};
 
-use super::eval::{stream_eval, stream_legendre};
+use super::eval::{Form, Legendre, complex_step, legendre_scale, stream_legendre};
 use super::paths::{Path, Shading, Terms};
 use super::products::rows;
-use super::rotation::{normal_frame_angles, rotate_direction, rotate_to_world};
+use super::rotation::{
+    normal_frame_angles, rotate_direction, rotate_to_world, x90_band_product, z_rotation_band,
+};
 use super::zonal::{cap_zh, phong_zh, zh_rotate};
 use super::{Builder, Method, eval, mul_cos};
 use crate::passes;
@@ -104,11 +106,21 @@ fn accumulate(f: &mut FunctionBuilder, total: &mut Option<Operand>, term: Operan
     });
 }
 
-/// G = K·F_N for the lobe F_N = ẑ_l·Y_lm(d) (ẑ_l = √(4π/(2l+1))·z_l, as
-/// `zh_rotate` makes it), built m-block by m-block: K couples only equal
-/// orders, so G's block for ±m is summed as soon as the recurrence has made
-/// F's, and F's block dies before the next is made (docs/math.md, "Register
-/// pressure"). The same operations as `mul_cos(zh_rotate(z, d))`.
+/// The exact factor by which a shading point holds G_lm: √(4π/(2l+1))·s_l|m|,
+/// with s the scale of the monic Legendre factor ([`Form::Monic`]). Folded
+/// into K's constants at the shading point, it leaves each light's
+/// recurrence one multiply and one fused add per degree, and its bands'
+/// sums without their √(4π/(2l+1)).
+pub fn point_scale(l: u32, m: i32) -> Radical {
+    rotation_factor(l).mul(&legendre_scale(l, m.unsigned_abs()))
+}
+
+/// G·[`point_scale`] = K·F_N for the lobe F_N = √(4π/(2l+1))·z_l·Y_lm(d)
+/// (as `zh_rotate` makes it), built m-block by m-block: K couples only
+/// equal orders, so G's block for ±m is summed as soon as the recurrence
+/// has made F's, and F's block dies before the next is made (docs/math.md,
+/// "Register pressure"). The lobe is made as z_l·Q_lm·(cos mφ, sin mφ), its
+/// scale folded into K's constants with G's.
 fn lobe_times_cosine(
     f: &mut FunctionBuilder,
     bands: u32,
@@ -117,30 +129,32 @@ fn lobe_times_cosine(
 ) -> Vec<Operand> {
     let count = coefficient_count(bands);
     let rows = rows(crate::brackets::clamped_cosine_local(bands), count);
-    // Y_00 = 1/√(4π), so F_00 = z_0 exactly.
-    let scaled: Vec<Operand> = (0..bands as usize)
-        .map(|l| match l {
-            0 => zonal[0].clone(),
-            l => f.linear(vec![(rotation_factor(l as u32), zonal[l].clone())]),
+    let scale: Vec<Radical> = (0..count)
+        .map(|i| {
+            let (l, m) = degree_order(i);
+            point_scale(l, m)
         })
         .collect();
     let mut lobe: Vec<Option<Operand>> = vec![None; count];
     let mut g = vec![Operand::Const(Radical::zero()); count];
     let direction = [d[0].clone(), d[1].clone(), d[2].clone()];
-    stream_eval(f, direction, bands, |f, l, m, y| {
-        lobe[index(l, m)] = Some(match l {
-            0 => scaled[0].clone(),
-            l => f.mul(scaled[l as usize].clone(), y),
-        });
-        // Order ±|m| is complete at its last degree and sign.
-        if l + 1 == bands && m <= 0 {
-            let order = m.unsigned_abs();
-            for k in (0..count).filter(|&k| degree_order(k).1.unsigned_abs() == order) {
+    stream_legendre(f, direction, bands, Form::Monic, |f, l, m, q, (cos_m, sin_m)| {
+        let zq = f.mul(zonal[l as usize].clone(), q);
+        if m == 0 {
+            lobe[index(l, 0)] = Some(zq);
+        } else {
+            let signed = m as i32;
+            lobe[index(l, signed)] = Some(f.mul(zq.clone(), cos_m.clone()));
+            lobe[index(l, -signed)] = Some(f.mul(zq, sin_m.clone()));
+        }
+        // Orders ±m are complete at their last degree.
+        if l + 1 == bands {
+            for k in (0..count).filter(|&k| degree_order(k).1.unsigned_abs() == m) {
                 let terms = rows[k]
                     .iter()
                     .map(|(c, i)| {
                         let input = lobe[*i].clone().expect("K couples only equal orders");
-                        (c.clone(), input)
+                        (c.mul(&scale[k]).mul(&scale[*i]), input)
                     })
                     .collect();
                 g[k] = f.linear(terms);
@@ -151,14 +165,15 @@ fn lobe_times_cosine(
 }
 
 /// (D, S) of a light zonal about the normal-frame direction `d`, with
-/// ẑ_l = √(4π/(2l+1))·z_l from `zonal` (None: a delta, ẑ_l = 1), against G.
+/// ẑ_l = √(4π/(2l+1))·z_l from `zonal` (None: a delta, ẑ_l = 1), against
+/// the shading point's scaled G (G_lm·[`point_scale`]).
 ///
 /// The harmonics stream m-major into the sums as the recurrence makes them
 /// (docs/math.md, "Register pressure"): band l's sum closes when m reaches
 /// l, and D takes each Y_l0 as it comes, so a light keeps a handful of
-/// values live beside G, whatever the band count. Orders ±m share their
-/// Legendre factor: G_l,m·Y_l,m + G_l,−m·Y_l,−m = P̃_lm·(G_l,m·cos mφ +
-/// G_l,−m·sin mφ), three operations instead of four.
+/// values live beside G, whatever the band count. With the scale in G,
+/// G_lm·Y_lm = (G_lm·scale)·Q_lm·(cos, sin)/√(4π/(2l+1)), so a band's sum
+/// takes z_l alone; orders ±m share Q_lm: Q·(G⁺·cos mφ + G⁻·sin mφ).
 fn zonal_light(
     f: &mut FunctionBuilder,
     bands: u32,
@@ -170,26 +185,28 @@ fn zonal_light(
     let mut specular: Option<Operand> = None;
     let mut diffuse: Option<Operand> = None;
     let direction = [d[0].clone(), d[1].clone(), d[2].clone()];
-    stream_legendre(f, direction, bands, |f, l, m, legendre, (cos_m, sin_m)| {
+    stream_legendre(f, direction, bands, Form::Monic, |f, l, m, q, (cos_m, sin_m)| {
         let product = if m == 0 {
             let cosine = clamped_cosine_zonal(l);
             if !cosine.is_zero() {
+                // cos_l·ẑ_l·Y_l0 = cos_l·√(4π/(2l+1))·s_l0·z_l·Q_l0.
+                let factor = cosine.mul(&legendre_scale(l, 0));
                 let term = match zonal {
                     Some(z) => {
-                        let zy = f.mul(z[l as usize].clone(), legendre.clone());
-                        f.linear(vec![(cosine.mul(&rotation_factor(l)), zy)])
+                        let zq = f.mul(z[l as usize].clone(), q.clone());
+                        f.linear(vec![(factor.mul(&rotation_factor(l)), zq)])
                     }
-                    None => f.linear(vec![(cosine, legendre.clone())]),
+                    None => f.linear(vec![(factor, q.clone())]),
                 };
                 accumulate(f, &mut diffuse, term);
             }
-            f.mul(g[index(l, 0)].clone(), legendre)
+            f.mul(g[index(l, 0)].clone(), q)
         } else {
             let signed = m as i32;
             let positive = f.mul(g[index(l, signed)].clone(), cos_m.clone());
             let negative = f.mul(g[index(l, -signed)].clone(), sin_m.clone());
             let azimuthal = f.add(positive, negative);
-            f.mul(legendre, azimuthal)
+            f.mul(q, azimuthal)
         };
         let band = &mut sums[l as usize];
         accumulate(f, band, product);
@@ -197,11 +214,8 @@ fn zonal_light(
         if m == l {
             let sum = band.take().expect("the band has terms");
             let term = match zonal {
-                Some(z) => {
-                    let scaled = f.mul(z[l as usize].clone(), sum);
-                    f.linear(vec![(rotation_factor(l), scaled)])
-                }
-                None => sum,
+                Some(z) => f.mul(z[l as usize].clone(), sum),
+                None => f.linear(vec![(Radical::one().div(&rotation_factor(l)), sum)]),
             };
             accumulate(f, &mut specular, term);
         }
@@ -276,52 +290,93 @@ pub fn directional_light(bands: u32) -> Function {
 /// `environment_light(point, l: array<vec3<f32>, N²>) -> vec3`: an RGB SH
 /// environment in the world frame. G is rotated back to the world frame
 /// once, and D reads the zonal coefficients of L about n.
+///
+/// Band by band, so that nothing waits: band l of G is rotated (R⁻¹ =
+/// Z(−α)·X(−90°)·Z(−β)·X(+90°), the point's scale folded into the first
+/// X's constants), and at once, for each of its coefficients, the three
+/// channels of L take their part of S and, where cos_l ≠ 0, of D with
+/// Y_lm(n) from recurrences carried in l for every order.
 pub fn environment_light(bands: u32) -> Function {
-    let count = coefficient_count(bands);
     let mut f = FunctionBuilder::new(
         Name::EnvironmentLight,
         "RGB radiance from an RGB SH environment in the world frame: ⟨Rᵀ·G, L⟩ per channel, and D from the zonal coefficients of L about n.",
     );
     let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
     let l = f.param("l", Role::ShRgb { bands });
-    let world = f.call(
-        Name::RotateToWorld,
-        vec![point.g.clone(), point.angles.clone()],
-        Ty::Array(count),
-    );
-    // n = (sin θ cos φ, sin θ sin φ, cos θ) from α = −φ, β = −θ.
     let [cos_a, sin_a, cos_b, sin_b] = [0, 1, 2, 3].map(|i| point.angles[i].clone());
-    let x = f.mul(sin_b.clone(), cos_a);
-    let x = f.linear(vec![(Radical::from_integer((-1).into()), x)]);
-    let y_axis = f.mul(sin_b, sin_a);
-    // One m-major pass over Y(n) takes each coefficient's three channels
-    // at once, into S and into the bands' zonal sums of D, so that neither
-    // the rotated G nor the environment stays live longer than it must.
+    // The rotation's powers (cos mα, sin mα) and (cos mβ, sin mβ), and
+    // sin^m θ for Y(n), each made when a band first needs it.
+    let unit = || (Operand::Const(Radical::one()), Operand::Const(Radical::zero()));
+    let mut alpha: (Vec<Operand>, Vec<Operand>) = (vec![unit().0], vec![unit().1]);
+    let mut beta = alpha.clone();
+    // n = (sin θ cos φ, sin θ sin φ, cos θ) with α = −φ and β = −θ:
+    // Y_l,±m(n) = P̃_lm(cos θ)·sin^m θ·(cos mα, −sin mα).
+    let sin_theta = f.linear(vec![(Radical::from_integer(-1), sin_b.clone())]);
+    let mut sin_power = Operand::Const(Radical::one());
+    let mut legendre: Vec<Legendre> = Vec::new();
     let mut specular: [Option<Operand>; 3] = [None, None, None];
-    let mut zonal: Vec<[Option<Operand>; 3]> = vec![[None, None, None]; bands as usize];
     let mut diffuse: [Option<Operand>; 3] = [None, None, None];
-    stream_eval(&mut f, [x, y_axis, cos_b], bands, |f, degree, m, y| {
-        let i = index(degree, m);
-        let cosine = clamped_cosine_zonal(degree);
-        for c in 0..3 {
-            let product = f.mul(world[i].clone(), l[3 * i + c].clone());
-            accumulate(f, &mut specular[c], product);
-            if !cosine.is_zero() {
-                let product = f.mul(l[3 * i + c].clone(), y.clone());
-                accumulate(f, &mut zonal[degree as usize][c], product);
+    for degree in 0..bands {
+        if degree > 0 {
+            for (powers, (c, s)) in [(&mut alpha, (&cos_a, &sin_a)), (&mut beta, (&cos_b, &sin_b))] {
+                let last = (powers.0[degree as usize - 1].clone(), powers.1[degree as usize - 1].clone());
+                let (cos_m, sin_m) = complex_step(&mut f, c, s, &last);
+                powers.0.push(cos_m);
+                powers.1.push(sin_m);
             }
+            sin_power = f.mul(sin_power, sin_theta.clone());
         }
-        // Band l's zonal sum is complete once its last order, m = −l, is in.
-        if m == -(degree as i32) && !cosine.is_zero() {
+        let first = index(degree, -(degree as i32));
+        let size = 2 * degree as usize + 1;
+        let divisors: Vec<Radical> = (0..size)
+            .map(|j| point_scale(degree, j as i32 - degree as i32))
+            .collect();
+        let mut band = x90_band_product(&mut f, &point.g[first..first + size], degree, false, Some(&divisors));
+        z_rotation_band(&mut f, &mut band, degree, &beta, true);
+        let mut band = x90_band_product(&mut f, &band, degree, true, None);
+        z_rotation_band(&mut f, &mut band, degree, &alpha, true);
+        for (j, world) in band.iter().enumerate() {
             for c in 0..3 {
-                let sum = zonal[degree as usize][c]
-                    .take()
-                    .expect("the band has terms");
-                let term = f.linear(vec![(cosine.mul(&rotation_factor(degree)), sum)]);
-                accumulate(f, &mut diffuse[c], term);
+                let product = f.mul(world.clone(), l[3 * (first + j) + c].clone());
+                accumulate(&mut f, &mut specular[c], product);
             }
         }
-    });
+        // Y_l,m(n) for every order m ≤ l, each recurrence one degree on.
+        legendre.push(Legendre::new(degree, Form::Normalised));
+        let cosine = clamped_cosine_zonal(degree);
+        let mut zonal: [Option<Operand>; 3] = [None, None, None];
+        for (m, recurrence) in legendre.iter_mut().enumerate() {
+            let start = f.linear(vec![(Legendre::first(m as u32, Form::Normalised), sin_power.clone())]);
+            let value = recurrence.next(&mut f, &cos_b, start);
+            if cosine.is_zero() {
+                continue;
+            }
+            let orders: Vec<(i32, Operand)> = match m {
+                0 => vec![(0, value)],
+                m => {
+                    let positive = f.mul(value.clone(), alpha.0[m].clone());
+                    let negative = f.mul(value, alpha.1[m].clone());
+                    let negative = f.linear(vec![(Radical::from_integer(-1), negative)]);
+                    vec![(m as i32, positive), (-(m as i32), negative)]
+                }
+            };
+            for (order, y) in orders {
+                let i = index(degree, order);
+                for c in 0..3 {
+                    let product = f.mul(l[3 * i + c].clone(), y.clone());
+                    accumulate(&mut f, &mut zonal[c], product);
+                }
+            }
+        }
+        if !cosine.is_zero() {
+            let factor = cosine.mul(&rotation_factor(degree));
+            for c in 0..3 {
+                let sum = zonal[c].take().expect("the band has terms");
+                let term = f.linear(vec![(factor.clone(), sum)]);
+                accumulate(&mut f, &mut diffuse[c], term);
+            }
+        }
+    }
     let out = (0..3)
         .map(|c| {
             let d = diffuse[c].take().expect("band 0 has a diffuse term");

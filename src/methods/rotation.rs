@@ -241,38 +241,70 @@ pub fn rotate_direction() -> Function {
 fn emit_z_rotation(
     f: &mut FunctionBuilder,
     mut v: Vec<Operand>,
-    (cos_m, sin_m): &(Vec<Operand>, Vec<Operand>),
+    powers: &(Vec<Operand>, Vec<Operand>),
     bands: u32,
     inverse: bool,
 ) -> Vec<Operand> {
     for l in 0..bands {
-        for m in 1..=l as usize {
-            let (cos_i, sin_i) = (index(l, m as i32), index(l, -(m as i32)));
-            let (a, b) = (v[cos_i].clone(), v[sin_i].clone());
-            let ac = f.mul(a.clone(), cos_m[m].clone());
-            let bs = f.mul(b.clone(), sin_m[m].clone());
-            let as_ = f.mul(a, sin_m[m].clone());
-            let bc = f.mul(b, cos_m[m].clone());
-            if inverse {
-                v[cos_i] = f.add(ac, bs);
-                v[sin_i] = f.sub(bc, as_);
-            } else {
-                v[cos_i] = f.sub(ac, bs);
-                v[sin_i] = f.add(as_, bc);
-            }
-        }
+        let first = index(l, -(l as i32));
+        let band = &mut v[first..first + 2 * l as usize + 1];
+        z_rotation_band(f, band, l, powers, inverse);
     }
     v
 }
 
+/// [`emit_z_rotation`] of band `l` alone, its 2l + 1 coefficients in place;
+/// `powers` holds (cos mα, sin mα) for m ≤ l at least.
+pub(super) fn z_rotation_band(
+    f: &mut FunctionBuilder,
+    band: &mut [Operand],
+    l: u32,
+    (cos_m, sin_m): &(Vec<Operand>, Vec<Operand>),
+    inverse: bool,
+) {
+    let centre = l as usize;
+    for m in 1..=l as usize {
+        let (cos_i, sin_i) = (centre + m, centre - m);
+        let (a, b) = (band[cos_i].clone(), band[sin_i].clone());
+        let ac = f.mul(a.clone(), cos_m[m].clone());
+        let bs = f.mul(b.clone(), sin_m[m].clone());
+        let as_ = f.mul(a, sin_m[m].clone());
+        let bc = f.mul(b, cos_m[m].clone());
+        if inverse {
+            band[cos_i] = f.add(ac, bs);
+            band[sin_i] = f.sub(bc, as_);
+        } else {
+            band[cos_i] = f.sub(ac, bs);
+            band[sin_i] = f.add(as_, bc);
+        }
+    }
+}
+
 /// Rotates by X(+90°), or by X(−90°) (the transpose) when `inverse`.
 fn emit_x90(f: &mut FunctionBuilder, v: &[Operand], bands: u32, inverse: bool) -> Vec<Operand> {
-    let mut out = v.to_vec();
+    let mut out = Vec::with_capacity(v.len());
     for l in 0..bands {
-        let matrix = x90_band(l);
-        let size = 2 * l as usize + 1;
         let first = index(l, -(l as i32));
-        for i in 0..size {
+        let band = &v[first..first + 2 * l as usize + 1];
+        out.extend(x90_band_product(f, band, l, inverse, None));
+    }
+    out
+}
+
+/// Band `l` of [`emit_x90`]: X(±90°) times `band`, each input first divided
+/// by its exact `divisors` entry when given (folded into the matrix's
+/// constants, so that a caller's scaled input costs nothing).
+pub(super) fn x90_band_product(
+    f: &mut FunctionBuilder,
+    band: &[Operand],
+    l: u32,
+    inverse: bool,
+    divisors: Option<&[Radical]>,
+) -> Vec<Operand> {
+    let matrix = x90_band(l);
+    let size = 2 * l as usize + 1;
+    (0..size)
+        .map(|i| {
             let terms = (0..size)
                 .filter_map(|j| {
                     let entry = if inverse {
@@ -280,11 +312,14 @@ fn emit_x90(f: &mut FunctionBuilder, v: &[Operand], bands: u32, inverse: bool) -
                     } else {
                         &matrix[i * size + j]
                     };
-                    (!entry.is_zero()).then(|| (entry.clone(), v[first + j].clone()))
+                    let entry = match divisors {
+                        Some(d) => entry.div(&d[j]),
+                        None => entry.clone(),
+                    };
+                    (!entry.is_zero()).then(|| (entry, band[j].clone()))
                 })
                 .collect();
-            out[first + i] = f.linear(terms);
-        }
-    }
-    out
+            f.linear(terms)
+        })
+        .collect()
 }
