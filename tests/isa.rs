@@ -40,7 +40,7 @@ fn label(row: &Value) -> String {
 }
 
 #[test]
-fn the_two_light_pass_at_9_bands_fits_in_128_vgprs_without_spills() {
+fn the_two_light_pass_at_9_bands_fits_in_128_vgprs_with_and_without_the_probe() {
     let rows = isa(&[
         "--bands",
         "9",
@@ -72,49 +72,38 @@ fn the_two_light_pass_at_9_bands_fits_in_128_vgprs_without_spills() {
     }
 }
 
+/// Every engine-like pass at 1..9 bands with 1, 2, 4 or 8 sphere lights,
+/// with and without the probe, on both families through both front ends.
 #[test]
-fn no_pass_of_sphere_lights_spills_at_1_to_9_bands() {
-    let rows = isa(&[
-        "--bands",
-        "1..=9",
-        "--subjects",
-        "passes",
-        "--probe",
-        "without",
-    ]);
-    assert_eq!(rows.len(), 2 * 2 * 9 * 4);
+fn no_engine_pass_spills_and_each_light_costs_at_most_600_cycles() {
+    let rows = isa(&["--bands", "1..=9", "--subjects", "passes"]);
+    assert_eq!(rows.len(), 2 * 2 * 9 * 4 * 2);
     for row in &rows {
         assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
         assert_eq!(stat(row, "Spilled SGPRs"), 0.0, "{}", label(row));
         assert_eq!(stat(row, "Scratch size"), 0.0, "{}", label(row));
     }
-}
-
-#[test]
-fn passes_with_the_probe_keep_every_sgpr_in_registers() {
-    let rows = isa(&[
-        "--bands",
-        "3,6,9",
-        "--subjects",
-        "passes",
-        "--lights",
-        "1,2",
-        "--probe",
-        "with",
-    ]);
-    for row in &rows {
-        assert_eq!(stat(row, "Spilled SGPRs"), 0.0, "{}", label(row));
+    // At 9 bands, each sphere light beyond the first, by ACO's estimate.
+    let at_nine = |row: &&Value| row["bands"] == 9;
+    for one in rows.iter().filter(at_nine).filter(|r| r["lights"] == 1) {
+        let eight = rows
+            .iter()
+            .filter(at_nine)
+            .find(|r| {
+                r["lights"] == 8
+                    && r["probe"] == one["probe"]
+                    && r["target"] == one["target"]
+                    && r["front"] == one["front"]
+            })
+            .expect("the 8-light pass");
+        let per_light = (stat(eight, "Inverse Throughput") - stat(one, "Inverse Throughput")) / 7.0;
+        assert!(
+            per_light <= 600.0,
+            "{}: {per_light} cycles per light",
+            label(one)
+        );
     }
-    // Up to 8 bands, no VGPR spills either, on both families.
-    for row in rows.iter().filter(|r| r["bands"].as_u64() < Some(9)) {
-        assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
-    }
 }
-
-/// The functions whose live values the driver's pre-scheduling count does
-/// not follow: mul_cos's rows, which ACO keeps more of live than the order
-/// shgen emits (docs/isa.md).
-const UNFOLLOWED: [&str; 2] = ["sh_mul_cos kernel", "sh_mul_cos_rgb kernel"];
 
 #[test]
 fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
@@ -131,12 +120,31 @@ fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
     let mut compared = 0;
     for row in &rows {
         let pre = stat(row, "Pre-Sched VGPRs");
-        let live = row["ir_live"]
+        let mut live = row["ir_live"]
             .as_f64()
             .expect("a kernel has its IR live count");
         // 256 is ACO's ceiling: the count is then a bound, not a measure.
-        if pre >= 250.0 || UNFOLLOWED.iter().any(|u| row["subject"] == *u) {
+        if pre >= 250.0 {
             continue;
+        }
+        // Records of one stride in and out share each coefficient's load and
+        // store address, which the driver keeps live from load to store.
+        let coefficients = row["bands"].as_f64().unwrap().powi(2);
+        let rgb = if row["subject"].as_str().unwrap().contains("_rgb") {
+            3.0
+        } else {
+            1.0
+        };
+        if row["subject"]
+            .as_str()
+            .unwrap()
+            .starts_with("sh_mul_cos kernel")
+            || row["subject"]
+                .as_str()
+                .unwrap()
+                .starts_with("sh_mul_cos_rgb kernel")
+        {
+            live += rgb * coefficients;
         }
         let within = (live - pre).abs() <= (0.15 * pre).max(3.0);
         assert!(
@@ -146,7 +154,7 @@ fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
         );
         compared += 1;
     }
-    assert!(compared >= 60, "compared {compared} functions");
+    assert!(compared >= 65, "compared {compared} functions");
 }
 
 #[test]

@@ -17,23 +17,23 @@ vec4 sh_normal_frame_angles(vec3 n) {
 }
 
 float[9] sh_eval(vec3 d) {
-    float v0_ = (d.z * 0.48860252);
-    float v1_ = (d.z * v0_);
-    float v2_ = (v1_ * 1.9364917);
-    float v3_ = (v2_ - 0.31539157);
-    float v4_ = (-0.48860252 * d.x);
-    float v5_ = (-0.48860252 * d.y);
+    float v0_ = (-0.48860252 * d.y);
+    float v1_ = (d.z * 0.48860252);
+    float v2_ = (-0.48860252 * d.x);
+    float v3_ = (d.x * d.y);
+    float v4_ = (v3_ + v3_);
+    float v5_ = (0.54627424 * v4_);
     float v6_ = (d.z * -1.0925485);
-    float v7_ = (v6_ * d.x);
-    float v8_ = (v6_ * d.y);
-    float v9_ = (d.x * d.x);
-    float v10_ = (d.y * d.y);
-    float v11_ = (d.x * d.y);
-    float v12_ = (v9_ - v10_);
-    float v13_ = (v11_ + v11_);
-    float v14_ = (0.54627424 * v12_);
-    float v15_ = (0.54627424 * v13_);
-    return float[9](0.2820948, v5_, v0_, v4_, v15_, v8_, v3_, v7_, v14_);
+    float v7_ = (v6_ * d.y);
+    float v8_ = (d.z * v1_);
+    float v9_ = (v8_ * 1.9364917);
+    float v10_ = (v9_ - 0.31539157);
+    float v11_ = (v6_ * d.x);
+    float v12_ = (d.x * d.x);
+    float v13_ = (d.y * d.y);
+    float v14_ = (v12_ - v13_);
+    float v15_ = (0.54627424 * v14_);
+    return float[9](0.2820948, v0_, v1_, v2_, v5_, v7_, v10_, v11_, v15_);
 }
 
 float sh_dot(float a[9], float b[9]) {

@@ -19,23 +19,23 @@ fn sh_normal_frame_angles(n: vec3<f32>) -> vec4<f32> {
 
 // Y_i(d), i < N² (ACN order), for a unit direction d.
 fn sh_eval(d: vec3<f32>) -> array<f32, 9> {
-    let v0 = d.z * 0.48860252f;
-    let v1 = d.z * v0;
-    let v2 = v1 * 1.9364917f;
-    let v3 = v2 - 0.31539157f;
-    let v4 = -0.48860252f * d.x;
-    let v5 = -0.48860252f * d.y;
+    let v0 = -0.48860252f * d.y;
+    let v1 = d.z * 0.48860252f;
+    let v2 = -0.48860252f * d.x;
+    let v3 = d.x * d.y;
+    let v4 = v3 + v3;
+    let v5 = 0.54627424f * v4;
     let v6 = d.z * -1.0925485f;
-    let v7 = v6 * d.x;
-    let v8 = v6 * d.y;
-    let v9 = d.x * d.x;
-    let v10 = d.y * d.y;
-    let v11 = d.x * d.y;
-    let v12 = v9 - v10;
-    let v13 = v11 + v11;
-    let v14 = 0.54627424f * v12;
-    let v15 = 0.54627424f * v13;
-    return array<f32, 9>(0.2820948f, v5, v0, v4, v15, v8, v3, v7, v14);
+    let v7 = v6 * d.y;
+    let v8 = d.z * v1;
+    let v9 = v8 * 1.9364917f;
+    let v10 = v9 - 0.31539157f;
+    let v11 = v6 * d.x;
+    let v12 = d.x * d.x;
+    let v13 = d.y * d.y;
+    let v14 = v12 - v13;
+    let v15 = 0.54627424f * v14;
+    return array<f32, 9>(0.2820948f, v0, v1, v2, v5, v7, v10, v11, v15);
 }
 
 // ∫ f g dω = Σ_i a_i b_i (Eq. 4).

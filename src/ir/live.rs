@@ -9,7 +9,7 @@
 
 use std::collections::HashMap;
 
-use super::{FunctionId, Module, Op, Operand};
+use super::{Function, FunctionId, Module, Op, Operand};
 
 /// One scalar of the expanded program: `None` for one the compiler folds.
 type Scalar = Option<usize>;
@@ -40,6 +40,16 @@ impl Trace {
                 .push((outputs.iter().flatten().copied().collect(), used(args)));
             return outputs;
         };
+        self.expand_function(module, function, args)
+    }
+
+    /// Expands `function`'s body called with `args`.
+    fn expand_function(
+        &mut self,
+        module: &Module,
+        function: &Function,
+        args: &[Vec<Scalar>],
+    ) -> Vec<Scalar> {
         let mut values: Vec<Scalar> = Vec::with_capacity(function.body.len());
         let mut results: HashMap<usize, Vec<Scalar>> = HashMap::new();
         let scalar = |o: &Operand, values: &[Scalar], results: &HashMap<usize, Vec<Scalar>>| match o
@@ -86,7 +96,21 @@ impl Trace {
 /// The most scalar values live at once in `id` of `module`, callees
 /// expanded, with its parameters loaded first and its outputs kept to the end.
 pub fn max_live(module: &Module, id: FunctionId) -> usize {
-    let (params, _) = module.signature(id).expect("the function is in the module");
+    let function = module.function(id);
+    match function {
+        Some(function) => function_max_live(function, module),
+        // A native: its arguments and results.
+        None => {
+            let (params, result) = module.signature(id).expect("the function is in the module");
+            params.iter().map(|p| p.ty().components()).sum::<usize>() + result.components()
+        }
+    }
+}
+
+/// [`max_live`] of `function`, whose callees are in `module` (it need not
+/// be there itself: a pass measures the candidates it weighs).
+pub fn function_max_live(function: &Function, module: &Module) -> usize {
+    let params = &function.params;
     let mut trace = Trace {
         steps: Vec::new(),
         next: 0,
@@ -100,7 +124,7 @@ pub fn max_live(module: &Module, id: FunctionId) -> usize {
         })
         .collect();
     let inputs = trace.next;
-    let outputs = trace.expand(module, id, &args);
+    let outputs = trace.expand_function(module, function, &args);
     // Where each scalar is last used: the end for an output. A parameter
     // never used is never loaded; a value never used dies where it is made.
     let end = trace.steps.len();

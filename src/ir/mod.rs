@@ -16,7 +16,7 @@ use crate::exact::Radical;
 pub use check::{check_function, check_module};
 pub use count::OpCount;
 pub use interpret::{Bounded, Interpreter, NATIVE_BUILTIN_ROUNDINGS};
-pub use live::max_live;
+pub use live::{function_max_live, max_live};
 pub use name::{FunctionId, Name};
 
 /// Index of an operation in [`Function::body`], and of the value it defines.

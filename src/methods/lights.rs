@@ -18,8 +18,9 @@
 //!   addition theorem.
 //!
 //! A shading point is `array<f32, N² + 7>`: G (N²; the specular weight is
-//! folded in), albedo/π (3), then the normal frame's angles (cos α, sin α,
-//! cos β, sin β) (4).
+//! folded in, and each G_lm is held times its exact [`point_scale`]),
+//! albedo/π (3), then the normal frame's angles (cos α, sin α, cos β,
+//! sin β) (4).
 
 use serde::Serialize;
 
@@ -138,29 +139,35 @@ fn lobe_times_cosine(
     let mut lobe: Vec<Option<Operand>> = vec![None; count];
     let mut g = vec![Operand::Const(Radical::zero()); count];
     let direction = [d[0].clone(), d[1].clone(), d[2].clone()];
-    stream_legendre(f, direction, bands, Form::Monic, |f, l, m, q, (cos_m, sin_m)| {
-        let zq = f.mul(zonal[l as usize].clone(), q);
-        if m == 0 {
-            lobe[index(l, 0)] = Some(zq);
-        } else {
-            let signed = m as i32;
-            lobe[index(l, signed)] = Some(f.mul(zq.clone(), cos_m.clone()));
-            lobe[index(l, -signed)] = Some(f.mul(zq, sin_m.clone()));
-        }
-        // Orders ±m are complete at their last degree.
-        if l + 1 == bands {
-            for k in (0..count).filter(|&k| degree_order(k).1.unsigned_abs() == m) {
-                let terms = rows[k]
-                    .iter()
-                    .map(|(c, i)| {
-                        let input = lobe[*i].clone().expect("K couples only equal orders");
-                        (c.mul(&scale[k]).mul(&scale[*i]), input)
-                    })
-                    .collect();
-                g[k] = f.linear(terms);
+    stream_legendre(
+        f,
+        direction,
+        bands,
+        Form::Monic,
+        |f, l, m, q, (cos_m, sin_m)| {
+            let zq = f.mul(zonal[l as usize].clone(), q);
+            if m == 0 {
+                lobe[index(l, 0)] = Some(zq);
+            } else {
+                let signed = m as i32;
+                lobe[index(l, signed)] = Some(f.mul(zq.clone(), cos_m.clone()));
+                lobe[index(l, -signed)] = Some(f.mul(zq, sin_m.clone()));
             }
-        }
-    });
+            // Orders ±m are complete at their last degree.
+            if l + 1 == bands {
+                for k in (0..count).filter(|&k| degree_order(k).1.unsigned_abs() == m) {
+                    let terms = rows[k]
+                        .iter()
+                        .map(|(c, i)| {
+                            let input = lobe[*i].clone().expect("K couples only equal orders");
+                            (c.mul(&scale[k]).mul(&scale[*i]), input)
+                        })
+                        .collect();
+                    g[k] = f.linear(terms);
+                }
+            }
+        },
+    );
     g
 }
 
@@ -185,41 +192,47 @@ fn zonal_light(
     let mut specular: Option<Operand> = None;
     let mut diffuse: Option<Operand> = None;
     let direction = [d[0].clone(), d[1].clone(), d[2].clone()];
-    stream_legendre(f, direction, bands, Form::Monic, |f, l, m, q, (cos_m, sin_m)| {
-        let product = if m == 0 {
-            let cosine = clamped_cosine_zonal(l);
-            if !cosine.is_zero() {
-                // cos_l·ẑ_l·Y_l0 = cos_l·√(4π/(2l+1))·s_l0·z_l·Q_l0.
-                let factor = cosine.mul(&legendre_scale(l, 0));
-                let term = match zonal {
-                    Some(z) => {
-                        let zq = f.mul(z[l as usize].clone(), q.clone());
-                        f.linear(vec![(factor.mul(&rotation_factor(l)), zq)])
-                    }
-                    None => f.linear(vec![(factor, q.clone())]),
-                };
-                accumulate(f, &mut diffuse, term);
-            }
-            f.mul(g[index(l, 0)].clone(), q)
-        } else {
-            let signed = m as i32;
-            let positive = f.mul(g[index(l, signed)].clone(), cos_m.clone());
-            let negative = f.mul(g[index(l, -signed)].clone(), sin_m.clone());
-            let azimuthal = f.add(positive, negative);
-            f.mul(q, azimuthal)
-        };
-        let band = &mut sums[l as usize];
-        accumulate(f, band, product);
-        // Band l is complete once its last order, m = l, is in.
-        if m == l {
-            let sum = band.take().expect("the band has terms");
-            let term = match zonal {
-                Some(z) => f.mul(z[l as usize].clone(), sum),
-                None => f.linear(vec![(Radical::one().div(&rotation_factor(l)), sum)]),
+    stream_legendre(
+        f,
+        direction,
+        bands,
+        Form::Monic,
+        |f, l, m, q, (cos_m, sin_m)| {
+            let product = if m == 0 {
+                let cosine = clamped_cosine_zonal(l);
+                if !cosine.is_zero() {
+                    // cos_l·ẑ_l·Y_l0 = cos_l·√(4π/(2l+1))·s_l0·z_l·Q_l0.
+                    let factor = cosine.mul(&legendre_scale(l, 0));
+                    let term = match zonal {
+                        Some(z) => {
+                            let zq = f.mul(z[l as usize].clone(), q.clone());
+                            f.linear(vec![(factor.mul(&rotation_factor(l)), zq)])
+                        }
+                        None => f.linear(vec![(factor, q.clone())]),
+                    };
+                    accumulate(f, &mut diffuse, term);
+                }
+                f.mul(g[index(l, 0)].clone(), q)
+            } else {
+                let signed = m as i32;
+                let positive = f.mul(g[index(l, signed)].clone(), cos_m.clone());
+                let negative = f.mul(g[index(l, -signed)].clone(), sin_m.clone());
+                let azimuthal = f.add(positive, negative);
+                f.mul(q, azimuthal)
             };
-            accumulate(f, &mut specular, term);
-        }
-    });
+            let band = &mut sums[l as usize];
+            accumulate(f, band, product);
+            // Band l is complete once its last order, m = l, is in.
+            if m == l {
+                let sum = band.take().expect("the band has terms");
+                let term = match zonal {
+                    Some(z) => f.mul(z[l as usize].clone(), sum),
+                    None => f.linear(vec![(Radical::one().div(&rotation_factor(l)), sum)]),
+                };
+                accumulate(f, &mut specular, term);
+            }
+        },
+    );
     let zero = || Operand::Const(Radical::zero());
     (diffuse.unwrap_or_else(zero), specular.unwrap_or_else(zero))
 }
@@ -306,7 +319,12 @@ pub fn environment_light(bands: u32) -> Function {
     let [cos_a, sin_a, cos_b, sin_b] = [0, 1, 2, 3].map(|i| point.angles[i].clone());
     // The rotation's powers (cos mα, sin mα) and (cos mβ, sin mβ), and
     // sin^m θ for Y(n), each made when a band first needs it.
-    let unit = || (Operand::Const(Radical::one()), Operand::Const(Radical::zero()));
+    let unit = || {
+        (
+            Operand::Const(Radical::one()),
+            Operand::Const(Radical::zero()),
+        )
+    };
     let mut alpha: (Vec<Operand>, Vec<Operand>) = (vec![unit().0], vec![unit().1]);
     let mut beta = alpha.clone();
     // n = (sin θ cos φ, sin θ sin φ, cos θ) with α = −φ and β = −θ:
@@ -318,8 +336,14 @@ pub fn environment_light(bands: u32) -> Function {
     let mut diffuse: [Option<Operand>; 3] = [None, None, None];
     for degree in 0..bands {
         if degree > 0 {
-            for (powers, (c, s)) in [(&mut alpha, (&cos_a, &sin_a)), (&mut beta, (&cos_b, &sin_b))] {
-                let last = (powers.0[degree as usize - 1].clone(), powers.1[degree as usize - 1].clone());
+            for (powers, (c, s)) in [
+                (&mut alpha, (&cos_a, &sin_a)),
+                (&mut beta, (&cos_b, &sin_b)),
+            ] {
+                let last = (
+                    powers.0[degree as usize - 1].clone(),
+                    powers.1[degree as usize - 1].clone(),
+                );
                 let (cos_m, sin_m) = complex_step(&mut f, c, s, &last);
                 powers.0.push(cos_m);
                 powers.1.push(sin_m);
@@ -331,7 +355,13 @@ pub fn environment_light(bands: u32) -> Function {
         let divisors: Vec<Radical> = (0..size)
             .map(|j| point_scale(degree, j as i32 - degree as i32))
             .collect();
-        let mut band = x90_band_product(&mut f, &point.g[first..first + size], degree, false, Some(&divisors));
+        let mut band = x90_band_product(
+            &mut f,
+            &point.g[first..first + size],
+            degree,
+            false,
+            Some(&divisors),
+        );
         z_rotation_band(&mut f, &mut band, degree, &beta, true);
         let mut band = x90_band_product(&mut f, &band, degree, true, None);
         z_rotation_band(&mut f, &mut band, degree, &alpha, true);
@@ -346,7 +376,10 @@ pub fn environment_light(bands: u32) -> Function {
         let cosine = clamped_cosine_zonal(degree);
         let mut zonal: [Option<Operand>; 3] = [None, None, None];
         for (m, recurrence) in legendre.iter_mut().enumerate() {
-            let start = f.linear(vec![(Legendre::first(m as u32, Form::Normalised), sin_power.clone())]);
+            let start = f.linear(vec![(
+                Legendre::first(m as u32, Form::Normalised),
+                sin_power.clone(),
+            )]);
             let value = recurrence.next(&mut f, &cos_b, start);
             if cosine.is_zero() {
                 continue;

@@ -2,7 +2,8 @@
 //! elimination of zero and one, grouping of equal coefficients, lowering of
 //! sums, pushing signs into sums, common-subexpression elimination,
 //! dead-code elimination, fma fusion, inlining of calls with constant
-//! arguments where that lowers the count, and splitting of long functions.
+//! arguments where that lowers the count, scheduling for fewer live values,
+//! and splitting of long functions.
 //! No pass ever compares a float: zeros and equal constants are decided on
 //! exact radicals.
 
@@ -10,6 +11,7 @@ mod inline;
 mod lower;
 mod negate;
 mod rewrite;
+mod schedule;
 mod split;
 
 use std::collections::HashMap;
@@ -22,6 +24,7 @@ use crate::ir::{Function, FunctionId, Module, Op, OpCount, Operand, check_functi
 
 use rewrite::{Rewriter, rewrite, rewrite_live};
 
+pub use schedule::schedule;
 pub use split::split;
 
 /// What the optimizer may do beyond the exact, always-on passes.
@@ -56,7 +59,16 @@ pub fn optimize_module(module: &Module, options: Options) -> Module {
     checked_module(&optimised, "the passes");
     let inlined = inline_constant_calls(&optimised, options);
     checked_module(&inlined, "inlining constant calls");
-    inlined
+    let scheduled = Module {
+        natives: inlined.natives.clone(),
+        functions: inlined
+            .functions
+            .par_iter()
+            .map(|f| schedule::schedule(f, &inlined))
+            .collect(),
+    };
+    checked_module(&scheduled, "scheduling");
+    scheduled
 }
 
 /// Each function that passes a constant to a function of `module`, with
