@@ -28,6 +28,10 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     if !extra.contains(&"--window") {
         args.extend(["--window", "none"]);
     }
+    // The compilers' statistics only where a test reads them.
+    if !extra.contains(&"--compile-for") {
+        args.extend(["--compile-for", "none"]);
+    }
     args.extend(extra);
     let output = shgen(&args);
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -426,7 +430,14 @@ fn the_light_list_matches_eq11_and_costs_less_per_pixel() {
     let out = tempfile::tempdir().unwrap();
     let results = bench(
         out.path(),
-        &["--bands", "3,9", "--methods", "eq11,eq11-rot,lights"],
+        &[
+            "--bands",
+            "3,9",
+            "--methods",
+            "eq11,eq11-rot,lights",
+            "--compile-for",
+            "navi21,gfx1100",
+        ],
     );
     for bands in [3, 9] {
         // The same quantity as Eq. 11, computed on the shared side: the same
@@ -465,7 +476,30 @@ fn the_light_list_matches_eq11_and_costs_less_per_pixel() {
         total(&per_channel)
     );
     // Three lights: the setup once and a sphere light each.
-    assert!(total(&lights) <= 1_100 + 3 * 500, "{}", total(&lights));
+    assert!(total(&lights) <= 1_000 + 3 * 420, "{}", total(&lights));
+    // Beside its time, what RDNA2's and RDNA3's compiler made of each kernel:
+    // the light list's fewer live values buy waves over the per-channel path.
+    let compiled = |r: &Value, family: &str| {
+        r["compiled"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["target"] == family)
+            .unwrap_or_else(|| panic!("{family} in {}", r["compiled"]))
+            .clone()
+    };
+    for family in ["navi21", "gfx1100"] {
+        let (l, p) = (compiled(&lights, family), compiled(&per_channel, family));
+        assert_eq!(l["spilled_vgprs"], 0, "{family}: {l}");
+        assert!(
+            l["waves"].as_u64() >= p["waves"].as_u64(),
+            "{family}: {l} vs {p}"
+        );
+        assert!(
+            l["instructions"].as_u64() < p["instructions"].as_u64(),
+            "{family}: {l} vs {p}"
+        );
+    }
     let template =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/bench.wgsl"))
             .unwrap();

@@ -156,6 +156,19 @@ fn paper_scene_takes_the_light_list_of_the_magenta_path_at_nine_bands() {
     );
     check_emitted_functions(&report, &out.path().join("paper.wgsl"));
     assert!(out.path().join("paper.glsl").exists());
+    // The shader on RDNA2's and RDNA3's compiler, through both front ends:
+    // two sphere lights at 9 bands fit without a spill.
+    let statistics = report["compiled"]["statistics"]
+        .as_array()
+        .expect("compiled");
+    assert_eq!(statistics.len(), 4, "{statistics:?}");
+    for s in statistics {
+        assert_eq!(s["spilled_vgprs"], 0, "{s}");
+        assert_eq!(s["spilled_sgprs"], 0, "{s}");
+        assert!(s["vgprs"].as_u64().unwrap() <= 132, "{s}");
+    }
+    let markdown = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    assert!(markdown.contains("| navi21 | glslang | "), "{markdown}");
     // G = K·F and the lights' harmonics are streamed into the light-list
     // functions, so neither mul_cos nor eval is called.
     let functions = report["functions"].as_array().unwrap();

@@ -13,7 +13,8 @@ mod report;
 mod scene;
 mod shader;
 
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -23,9 +24,10 @@ use crate::brackets::Window;
 use crate::error::{Error, Result};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use crate::ir::OpCount;
+use crate::isa::{Driver, Target};
 use crate::methods::{Method, TripleProduct};
 use crate::output::{write_output, write_outputs};
-use crate::report::BandError;
+use crate::report::{BandError, ShaderStatistics};
 
 use image::Image;
 pub use report::markdown;
@@ -180,6 +182,9 @@ pub struct Options {
     /// Fig. 5 case, with the lights' and lobes' ZH under it (`none`, which
     /// every series is rendered under anyway, adds nothing).
     pub windows: Vec<Window>,
+    /// The AMD families whose compiler (ACO, on RADV's null device) reports
+    /// each series' kernel beside its time, as `shgen isa` does.
+    pub compile_for: Vec<String>,
 }
 
 /// The default image: small enough for the whole default run to take well
@@ -221,6 +226,7 @@ impl Default for Options {
                 .split(',')
                 .map(|w| Window::parse(w).expect("the default windows parse"))
                 .collect(),
+            compile_for: crate::isa::DEFAULT_FAMILIES.map(String::from).to_vec(),
         }
     }
 }
@@ -279,6 +285,8 @@ pub struct Row {
     /// Operations per pixel for the scene's lights, every channel included:
     /// what runs once per pixel, plus the lights times what runs per light.
     pub ops_per_pixel: OpCount,
+    /// What each family's compiler made of the series' kernel (WGSL through naga).
+    pub compiled: Vec<ShaderStatistics>,
 }
 
 /// Two series at one band count, the lower RMSE first: the gap between
@@ -357,6 +365,8 @@ pub struct Results {
     pub ringing: Vec<Ringing>,
     /// The first scene's reference with another seed.
     pub reference_check: Option<ReferenceCheck>,
+    /// The drivers that compiled each series' kernel, or why none did.
+    pub compiled_by: String,
 }
 
 /// What one scene measured.
@@ -467,7 +477,7 @@ pub struct SeriesError {
 /// reference check.
 pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     let gpu = options.open()?;
-    let renderer = Renderer::new(&gpu, options);
+    let renderer = Renderer::new(&gpu, options, &[]);
     let scene = &options.scenes[0];
     let (reference, _) = renderer.reference(scene, options.seed)?;
     let rows = options
@@ -539,8 +549,11 @@ pub fn band_errors(
 /// speed_vs_error.svg and the images into `options.out`, all at the end and
 /// all or none (the reference cache apart).
 pub fn run(options: &Options) -> Result<Results> {
+    // The compilers open first: RADV's null device needs the environment
+    // set while no other Vulkan user runs.
+    let (compilers, compiled_by) = open_compilers(&options.compile_for);
     let gpu = options.open()?;
-    let renderer = Renderer::new(&gpu, options);
+    let renderer = Renderer::new(&gpu, options, &compilers);
     // Per scene its references, baseline and series; then the ringing case
     // (a reference, and two per band count from 3 and window) and the check.
     let per_scene: usize = options
@@ -593,6 +606,7 @@ pub fn run(options: &Options) -> Result<Results> {
         scenes,
         ringing,
         reference_check,
+        compiled_by,
     };
     files.extend(report::files(&results)?);
     let paths: Vec<(PathBuf, &[u8])> = files
@@ -601,6 +615,24 @@ pub fn run(options: &Options) -> Result<Results> {
         .collect();
     write_outputs(&paths)?;
     Ok(results)
+}
+
+/// A driver for each family of `families`, and the line the results give:
+/// the devices, or why none compiles (the bench runs on without them).
+fn open_compilers(families: &[String]) -> (Vec<(String, Driver)>, String) {
+    let opened: Result<Vec<(String, Driver)>> = families
+        .iter()
+        .map(|family| Ok((family.clone(), Driver::open(&Target::Radv(family.clone()))?)))
+        .collect();
+    match opened {
+        Ok(drivers) if drivers.is_empty() => (drivers, "none asked for".to_string()),
+        Ok(drivers) => {
+            let names: Vec<&str> = drivers.iter().map(|(_, d)| d.name()).collect();
+            let line = names.join(", ");
+            (drivers, line)
+        }
+        Err(e) => (Vec::new(), format!("not compiled: {e}")),
+    }
 }
 
 /// The mean of `values` and their sample standard deviation (0 for one value).
@@ -680,6 +712,14 @@ fn eq5_over_eq11(
     })
 }
 
+/// One kernel's timed render.
+struct Timed {
+    image: Image,
+    times: Vec<f64>,
+    ops: Option<shader::Ops>,
+    compiled: Vec<ShaderStatistics>,
+}
+
 struct Renderer<'a> {
     gpu: &'a Gpu,
     width: u32,
@@ -689,10 +729,14 @@ struct Renderer<'a> {
     /// The operations of Eq. 5 at [`PAPER_BANDS`] by each triple product:
     /// the same for every scene.
     eq5_ops: OnceCell<Vec<(TripleProduct, u64)>>,
+    /// The drivers that compile each kernel for its statistics, by family.
+    compilers: &'a [(String, Driver)],
+    /// Their statistics by WGSL text: scenes share kernels.
+    compiled: RefCell<HashMap<String, Vec<ShaderStatistics>>>,
 }
 
 impl<'a> Renderer<'a> {
-    fn new(gpu: &'a Gpu, options: &'a Options) -> Self {
+    fn new(gpu: &'a Gpu, options: &'a Options, compilers: &'a [(String, Driver)]) -> Self {
         Renderer {
             gpu,
             width: options.width,
@@ -700,7 +744,28 @@ impl<'a> Renderer<'a> {
             out: &options.out,
             triple: options.triple,
             eq5_ops: OnceCell::new(),
+            compilers,
+            compiled: RefCell::new(HashMap::new()),
         }
+    }
+
+    /// What each compiler makes of the kernel `wgsl`.
+    fn statistics(&self, wgsl: &str) -> Result<Vec<ShaderStatistics>> {
+        if let Some(known) = self.compiled.borrow().get(wgsl) {
+            return Ok(known.clone());
+        }
+        let statistics = self
+            .compilers
+            .iter()
+            .map(|(family, driver)| {
+                let compiled = crate::isa::compile_wgsl(driver, wgsl, "main")?;
+                Ok(compiled.summary(family, crate::isa::Front::Naga))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        self.compiled
+            .borrow_mut()
+            .insert(wgsl.to_string(), statistics.clone());
+        Ok(statistics)
     }
 
     /// Dispatches `kernel` `repeats` times; the image of the last dispatch and every time.
@@ -753,8 +818,7 @@ impl<'a> Renderer<'a> {
         files.push((format!("{stem}-reference.png"), reference.to_png()?));
 
         progress.step(&format!("{}: baseline", scene.name));
-        let (_, baseline_times, _) = self.timed(scene, &Kernel::Baseline)?;
-        let baseline = Timing::of(&baseline_times);
+        let baseline = Timing::of(&self.timed(scene, &Kernel::Baseline)?.times);
 
         let shaded = options.shaded(scene);
         let mut rows = Vec::with_capacity(shaded.len());
@@ -766,7 +830,12 @@ impl<'a> Renderer<'a> {
                 bands,
                 window,
             };
-            let (image, times, ops) = self.timed(scene, &kernel)?;
+            let Timed {
+                image,
+                times,
+                ops,
+                compiled,
+            } = self.timed(scene, &kernel)?;
             let ops = ops.expect("shading kernels count their operations");
             let name = file_stem(&format!("{stem}-{series_name}-{bands}"));
             files.push((format!("{name}.png"), image.to_png()?));
@@ -793,6 +862,7 @@ impl<'a> Renderer<'a> {
                 rmse_by_reference_x100,
                 ops: ops.product,
                 ops_per_pixel: ops.setup + ops.per_light * scene.lights.len() as u64,
+                compiled,
             });
         }
         let measured = SceneResults {
@@ -821,15 +891,17 @@ impl<'a> Renderer<'a> {
         Ok(image)
     }
 
-    /// The image and the timed runs (warm-ups dropped) of `kernel`, with its op count.
-    fn timed(
-        &self,
-        scene: &Scene,
-        kernel: &Kernel,
-    ) -> Result<(Image, Vec<f64>, Option<shader::Ops>)> {
+    /// The image and the timed runs (warm-ups dropped) of `kernel`, with its
+    /// op count and its compilers' statistics.
+    fn timed(&self, scene: &Scene, kernel: &Kernel) -> Result<Timed> {
         let shader = kernel.shader(scene.cone, self.triple)?;
         let (image, times) = self.dispatch(scene, &shader.wgsl, 0, WARM_UP_RUNS + TIMED_RUNS)?;
-        Ok((image, times[WARM_UP_RUNS as usize..].to_vec(), shader.ops))
+        Ok(Timed {
+            image,
+            times: times[WARM_UP_RUNS as usize..].to_vec(),
+            ops: shader.ops,
+            compiled: self.statistics(&shader.wgsl)?,
+        })
     }
 
     /// The reference of `scene` for `seed`, from the cache file under `out`

@@ -218,6 +218,36 @@ pub fn markdown(results: &Results) -> String {
             scene.baseline.median_ms
         );
         text += &table(&scene.rows, |r| format!("{:.3}", r.timing.median_ms));
+        if scene.rows.iter().any(|r| !r.compiled.is_empty()) {
+            text += &format!(
+                "\nThe same kernels on the GPU's compiler ({}; `shgen isa`): VGPRs / waves per \
+                 SIMD / instructions / inverse throughput (cycles per wave), {}:\n\n",
+                results.compiled_by,
+                scene.rows[0]
+                    .compiled
+                    .iter()
+                    .map(|c| c.target.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" then ")
+            );
+            text += &table(&scene.rows, |r| {
+                r.compiled
+                    .iter()
+                    .map(|c| {
+                        let spilled = c.spilled_vgprs + c.spilled_sgprs;
+                        let spills = match spilled {
+                            0 => String::new(),
+                            n => format!(" ({n} spilled)"),
+                        };
+                        format!(
+                            "{}/{}/{}/{}{spills}",
+                            c.vgprs, c.waves, c.instructions, c.inverse_throughput
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            });
+        }
         text += &format!(
             "\nRinging on scene {}: the share of covered pixels with a negative channel, and the \
              most negative radiance:\n\n",

@@ -65,6 +65,10 @@ pub struct Args {
     /// `none` renders no window.
     #[arg(long, value_delimiter = ',', value_parser = Window::parse, default_value = bench::DEFAULT_WINDOWS)]
     window: Vec<Window>,
+    /// AMD families whose compiler (ACO on RADV's null device, as `shgen
+    /// isa`) reports each series' kernel beside its time; `none` for none.
+    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100")]
+    compile_for: Vec<String>,
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
@@ -108,6 +112,12 @@ pub fn run(args: &Args) -> Result<()> {
         scenes,
         triple: args.triple,
         windows: args.window.clone(),
+        compile_for: args
+            .compile_for
+            .iter()
+            .filter(|f| f.as_str() != "none")
+            .cloned()
+            .collect(),
     };
     let results = bench::run(&options)?;
     write_stdout(bench::markdown(&results).as_bytes())

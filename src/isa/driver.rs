@@ -10,7 +10,9 @@ use ash::vk;
 use serde::Serialize;
 
 use super::reflect;
+use super::subjects::Front;
 use crate::error::{Error, Result};
+use crate::report::ShaderStatistics;
 
 /// The driver to compile with.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -77,6 +79,23 @@ impl Compiled {
             .iter()
             .find(|s| s.name == name)
             .map(|s| s.value.as_f64())
+    }
+
+    /// The statistics that set the shader's cost, by RADV's names (0 where
+    /// the driver gives none), for `target` through `front`.
+    pub fn summary(&self, target: &str, front: Front) -> ShaderStatistics {
+        let get = |name| self.get(name).unwrap_or(0.0) as u64;
+        ShaderStatistics {
+            target: target.to_string(),
+            front: front.name().to_string(),
+            vgprs: get("VGPRs"),
+            sgprs: get("SGPRs"),
+            spilled_vgprs: get("Spilled VGPRs"),
+            spilled_sgprs: get("Spilled SGPRs"),
+            waves: get("Subgroups per SIMD"),
+            instructions: get("Instructions"),
+            inverse_throughput: get("Inverse Throughput"),
+        }
     }
 }
 

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::Result;
+use crate::report::ShaderStatistics;
 
 pub use driver::{Compiled, Driver, RADV_FAMILIES, Statistic, Target, Value};
 pub use reflect::{Binding, bindings};
@@ -59,6 +60,47 @@ impl Row {
     pub fn get(&self, name: &str) -> Option<f64> {
         self.compiled.get(name)
     }
+
+    /// [`Compiled::summary`] of this row.
+    pub fn summary(&self) -> ShaderStatistics {
+        self.compiled.summary(&self.target, self.front)
+    }
+}
+
+/// The AMD families that `shgen scene` and the bench compile for: RDNA2 and RDNA3.
+pub const DEFAULT_FAMILIES: [&str; 2] = ["navi21", "gfx1100"];
+
+/// The batch kernel of `request`'s `shade` through both front ends, compiled
+/// for each of [`DEFAULT_FAMILIES`] on RADV's null device: what `shgen scene`
+/// reports of its shader.
+pub fn shade_statistics(request: &crate::generate::Request) -> Result<Vec<ShaderStatistics>> {
+    let shade = crate::ir::FunctionId::from(crate::ir::Name::Shade);
+    let subjects = request_kernels(request, Some(shade), &Front::ALL)?;
+    let targets: Vec<Target> = DEFAULT_FAMILIES
+        .iter()
+        .map(|f| Target::Radv(f.to_string()))
+        .collect();
+    Ok(measure(&targets, &subjects)?
+        .iter()
+        .map(Row::summary)
+        .collect())
+}
+
+/// The compute entry point `entry_point` of `wgsl` through naga, compiled
+/// by `driver`.
+pub fn compile_wgsl(driver: &Driver, wgsl: &str, entry_point: &str) -> Result<Compiled> {
+    let (module, info) = crate::backends::parse(wgsl)?;
+    let spirv = crate::backends::write(
+        &module,
+        &info,
+        wgsl,
+        crate::backends::Lang::Spirv,
+        &crate::backends::Options {
+            entry_point: Some(entry_point.to_string()),
+            ..Default::default()
+        },
+    )?;
+    driver.compile(&subjects::words(&spirv)?, entry_point)
 }
 
 /// Compiles every subject with every target's driver, the subjects of one

@@ -290,7 +290,7 @@ fn text_of(output: &Output) -> Result<&str> {
     }
 }
 
-fn words(output: &Output) -> Result<Vec<u32>> {
+pub(super) fn words(output: &Output) -> Result<Vec<u32>> {
     bytes_to_words(output.as_bytes())
 }
 

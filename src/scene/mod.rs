@@ -19,6 +19,7 @@ use crate::generate::{self, Contents, Request};
 use crate::ir::{Module, Name, OpCount};
 use crate::methods::lights::{Light, LightSet, PerPixel};
 use crate::methods::paths::Shading;
+use crate::report::ShaderStatistics;
 
 pub use accuracy::Accuracy;
 pub use decide::{Decision, decide};
@@ -59,12 +60,33 @@ pub struct Report {
     pub shading_function: String,
     /// Every emitted function: exactly what the shading function reaches.
     pub functions: Vec<EmittedFunction>,
+    /// What drivers' compilers made of the shading function's batch kernel,
+    /// or why nothing was compiled.
+    pub compiled: Compilation,
     pub files: Vec<String>,
 }
 
+/// The compiler statistics of a scene's shader.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Compilation {
+    Statistics(Vec<ShaderStatistics>),
+    /// Why no driver compiled it: none was asked for, or none could be opened.
+    NotCompiled(String),
+}
+
+/// What compiles a scene's shader and reports on it (`shgen scene` passes
+/// `shgen isa`'s drivers; a library caller may pass none).
+pub type Compiler<'a> = &'a dyn Fn(&Request) -> Result<Vec<ShaderStatistics>>;
+
 /// The shader files of every requested language, then `report.md` and
 /// `report.json`, all in memory: nothing is written on error.
-pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
+/// With `compiler`, the report gives what it made of the shading function.
+pub fn generate(
+    scene: &Scene,
+    command_line: &str,
+    compiler: Option<Compiler>,
+) -> Result<Vec<Artifact>> {
     let decision = decide(scene)?;
     let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let prefix = &scene.outputs.prefix;
@@ -107,7 +129,21 @@ pub fn generate(scene: &Scene, command_line: &str) -> Result<Vec<Artifact>> {
             bytes: output.as_bytes().to_vec(),
         })
         .collect();
-    let report = report(scene, decision, ops_per_pixel, &module, &artifacts);
+    let compiled = match compiler {
+        Some(compile) => match compile(&request) {
+            Ok(statistics) => Compilation::Statistics(statistics),
+            Err(e) => Compilation::NotCompiled(e.message),
+        },
+        None => Compilation::NotCompiled("no compiler was asked for".to_string()),
+    };
+    let report = report(
+        scene,
+        decision,
+        ops_per_pixel,
+        &module,
+        compiled,
+        &artifacts,
+    );
     artifacts.push(Artifact {
         name: "report.md".to_string(),
         bytes: markdown(&report).into_bytes(),
@@ -134,6 +170,7 @@ fn report(
     decision: Decision,
     ops_per_pixel: Option<PerPixel>,
     module: &Module,
+    compiled: Compilation,
     shaders: &[Artifact],
 ) -> Report {
     let prefix = &scene.outputs.prefix;
@@ -154,6 +191,7 @@ fn report(
                 ops: counts[&id],
             })
             .collect(),
+        compiled,
         files: shaders.iter().map(|a| a.name.clone()).collect(),
     }
 }
@@ -220,6 +258,11 @@ fn markdown(report: &Report) -> String {
             ops.per_channel.total(),
         );
     }
+    text += "\n## On the GPU's compiler\n\nThe batch kernel of the shading function, compiled by AMD's ACO on RADV's null devices (`shgen isa`): RDNA2 (navi21) and RDNA3 (gfx1100), WGSL through naga and the GLSL through glslang.\n\n";
+    text += &match &report.compiled {
+        Compilation::Statistics(rows) => ShaderStatistics::markdown(rows),
+        Compilation::NotCompiled(why) => format!("Not compiled: {why}.\n"),
+    };
     text += "\n## Emitted functions\n\nExactly what the shading function reaches; ops include callees.\n\n| function | mul | add | fma | div | total |\n|---|---|---|---|---|---|\n";
     for f in &report.functions {
         text += &format!(
