@@ -179,3 +179,19 @@ fn an_unknown_family_is_one_line_and_exit_2() {
         "{text}"
     );
 }
+
+#[test]
+fn the_scene_shader_is_a_subject_of_its_own() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let rows = isa(&["--scene", scene]);
+    assert_eq!(
+        rows.len(),
+        4,
+        "two families, two front ends, the scene alone"
+    );
+    for row in &rows {
+        assert_eq!(row["subject"], "sh_shade kernel");
+        assert_eq!(row["bands"], 9, "the band count the scene decided");
+        assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
+    }
+}

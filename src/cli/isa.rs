@@ -61,17 +61,16 @@ pub struct Args {
         default_value = "naga,glslang"
     )]
     front: Vec<Front>,
-    /// What to compile.
-    #[arg(
-        long,
-        value_enum,
-        value_delimiter = ',',
-        default_value = "kernels,passes"
-    )]
+    /// What to compile: by default kernels and passes, or only the scene's
+    /// shader with --scene.
+    #[arg(long, value_enum, value_delimiter = ',')]
     subjects: Vec<Subjects>,
     /// The passes' sphere-light counts.
     #[arg(long, value_delimiter = ',', default_value = "1,2,4,8", value_parser = clap::value_parser!(u32).range(1..=64))]
     lights: Vec<u32>,
+    /// Also the batch kernel of the shader that `shgen scene FILE` writes.
+    #[arg(long)]
+    scene: Option<PathBuf>,
     /// The passes with the RGB probe, without, or both.
     #[arg(
         long,
@@ -111,14 +110,23 @@ pub fn run(args: &Args) -> Result<()> {
             })
         })
         .collect();
+    let chosen = match (args.subjects.as_slice(), &args.scene) {
+        ([], None) => vec![Subjects::Kernels, Subjects::Passes],
+        (chosen, _) => chosen.to_vec(),
+    };
     let mut subjects = Vec::new();
     for &bands in &args.bands.0 {
-        if args.subjects.contains(&Subjects::Kernels) {
+        if chosen.contains(&Subjects::Kernels) {
             subjects.extend(isa::kernels(bands, &fronts)?);
         }
-        if args.subjects.contains(&Subjects::Passes) {
+        if chosen.contains(&Subjects::Passes) {
             subjects.extend(isa::passes(bands, &passes, &fronts)?);
         }
+    }
+    if let Some(path) = &args.scene {
+        let plan = crate::scene::plan(&crate::scene::load(path)?, "shgen scene")?;
+        let shade = crate::ir::FunctionId::from(crate::ir::Name::Shade);
+        subjects.extend(isa::request_kernels(&plan.request, Some(shade), &fronts)?);
     }
     let rows = isa::measure(&targets, &subjects)?;
     let text = match args.format {

@@ -81,15 +81,18 @@ pub type Compiler<'a> = &'a dyn Fn(&Request) -> Result<Vec<ShaderStatistics>>;
 
 /// The shader files of every requested language, then `report.md` and
 /// `report.json`, all in memory: nothing is written on error.
-/// With `compiler`, the report gives what it made of the shading function.
-pub fn generate(
-    scene: &Scene,
-    command_line: &str,
-    compiler: Option<Compiler>,
-) -> Result<Vec<Artifact>> {
+/// What a scene decided, and the request of its shader.
+pub struct Plan {
+    pub decision: Decision,
+    pub request: Request,
+    /// With the light list, its operations per pixel against the per-channel path.
+    pub ops_per_pixel: Option<PerPixel>,
+}
+
+/// The decision for `scene` and the request that generates its shader.
+pub fn plan(scene: &Scene, command_line: &str) -> Result<Plan> {
     let decision = decide(scene)?;
     let in_scene = |e: crate::error::Error| e.context(scene.source.display());
-    let prefix = &scene.outputs.prefix;
     let (contents, ops_per_pixel) = if decision.light_list {
         let set = LightSet::new(decision.bands, lights(scene), decision.terms).map_err(in_scene)?;
         let ops = set.ops_per_pixel();
@@ -106,13 +109,32 @@ pub fn generate(
         (Contents::Path(shading), None)
     };
     let request = Request {
-        prefix: prefix.clone(),
+        prefix: scene.outputs.prefix.clone(),
         import_path: scene.outputs.import_path.clone(),
         include: scene.outputs.include,
         command_line: command_line.to_string(),
         window: decision.window,
         ..Request::new(contents)
     };
+    Ok(Plan {
+        decision,
+        request,
+        ops_per_pixel,
+    })
+}
+
+/// With `compiler`, the report gives what it made of the shading function.
+pub fn generate(
+    scene: &Scene,
+    command_line: &str,
+    compiler: Option<Compiler>,
+) -> Result<Vec<Artifact>> {
+    let Plan {
+        decision,
+        request,
+        ops_per_pixel,
+    } = plan(scene, command_line)?;
+    let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let module = generate::module(&request);
     let stem = scene
         .source
