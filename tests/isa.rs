@@ -195,3 +195,50 @@ fn the_scene_shader_is_a_subject_of_its_own() {
         assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
     }
 }
+
+/// The diffuse pass of an RGB probe, instruction for instruction against
+/// our renditions of Filament's (pre-scaled) and three.js's (plain) forms.
+#[test]
+fn the_irradiance_at_2_and_3_bands_takes_fewer_instructions_than_the_engines() {
+    let rows = isa(&["--bands", "2,3", "--subjects", "irradiance"]);
+    let instructions = |form: &str, row: &Value| {
+        let twin = rows
+            .iter()
+            .find(|r| {
+                r["form"] == form
+                    && r["bands"] == row["bands"]
+                    && r["target"] == row["target"]
+                    && r["front"] == row["front"]
+            })
+            .unwrap_or_else(|| panic!("{form} beside {}", label(row)));
+        stat(twin, "Instructions")
+    };
+    for row in rows.iter().filter(|r| r["form"] == "plain") {
+        let (plain, threejs) = (instructions("plain", row), instructions("threejs", row));
+        assert!(
+            plain < threejs,
+            "{}: {plain} against three.js's {threejs}",
+            label(row)
+        );
+    }
+    for row in rows.iter().filter(|r| r["form"] == "prescaled") {
+        let (ours, filament) = (
+            instructions("prescaled", row),
+            instructions("filament", row),
+        );
+        if row["bands"] == 3 {
+            assert!(
+                ours + 4.0 <= filament,
+                "{}: {ours} against Filament's {filament}",
+                label(row)
+            );
+        } else {
+            // At 2 bands both are the same four terms per channel.
+            assert!(
+                ours <= filament + 1.0,
+                "{}: {ours} against Filament's {filament}",
+                label(row)
+            );
+        }
+    }
+}

@@ -39,113 +39,131 @@ float sh_diffuse_from_product(float t[4]) {
     return v0_2;
 }
 
-float[4] sh_mul_cos(float l[4]) {
-    float v0_3 = (l[0] * 0.25);
-    float v1_2 = (l[2] * 0.28867513);
-    float v2_2 = (v0_3 + v1_2);
-    float v3_1 = (l[1] * 0.1875);
-    float v4_1 = (l[0] * 0.28867513);
-    float v5_1 = (l[2] * 0.375);
-    float v6_1 = (v4_1 + v5_1);
-    float v7_ = (l[3] * 0.1875);
-    return float[4](v2_2, v3_1, v6_1, v7_);
+float[4] sh_prescale_irradiance(float l[4]) {
+    float v0_3 = (l[0] * 0.2820948);
+    float v1_2 = (l[3] * -0.325735);
+    float v2_2 = (l[2] * 0.325735);
+    float v3_1 = (l[1] * -0.325735);
+    return float[4](v0_3, v1_2, v2_2, v3_1);
 }
 
-float[4] sh_rotate_zxzxz(float l_1[4], vec4 angles) {
-    float v0_4 = (l_1[3] * angles.x);
-    float v1_3 = (l_1[1] * angles.y);
-    float v2_3 = (l_1[3] * angles.y);
-    float v3_2 = (l_1[1] * angles.x);
-    float v4_2 = (v0_4 - v1_3);
-    float v5_2 = (v2_3 + v3_2);
-    float v6_2 = (v4_2 * angles.z);
-    float v7_1 = (l_1[2] * angles.w);
-    float v8_ = (v4_2 * angles.w);
-    float v9_ = (l_1[2] * angles.z);
+float sh_irradiance_prescaled(float b_1[4], vec3 n_1) {
+    float v0_4 = (b_1[1] * n_1.x);
+    float v1_3 = (b_1[2] * n_1.z);
+    float v2_3 = (b_1[3] * n_1.y);
+    float v3_2 = (b_1[0] + v0_4);
+    float v4_1 = (v3_2 + v1_3);
+    float v5_1 = (v4_1 + v2_3);
+    return v5_1;
+}
+
+float[4] sh_mul_cos(float l_1[4]) {
+    float v0_5 = (l_1[0] * 0.25);
+    float v1_4 = (l_1[2] * 0.28867513);
+    float v2_4 = (v0_5 + v1_4);
+    float v3_3 = (l_1[1] * 0.1875);
+    float v4_2 = (l_1[0] * 0.28867513);
+    float v5_2 = (l_1[2] * 0.375);
+    float v6_1 = (v4_2 + v5_2);
+    float v7_ = (l_1[3] * 0.1875);
+    return float[4](v2_4, v3_3, v6_1, v7_);
+}
+
+float[4] sh_rotate_zxzxz(float l_2[4], vec4 angles) {
+    float v0_6 = (l_2[3] * angles.x);
+    float v1_5 = (l_2[1] * angles.y);
+    float v2_5 = (l_2[3] * angles.y);
+    float v3_4 = (l_2[1] * angles.x);
+    float v4_3 = (v0_6 - v1_5);
+    float v5_3 = (v2_5 + v3_4);
+    float v6_2 = (v4_3 * angles.z);
+    float v7_1 = (l_2[2] * angles.w);
+    float v8_ = (v4_3 * angles.w);
+    float v9_ = (l_2[2] * angles.z);
     float v10_ = (v6_2 - v7_1);
     float v11_ = (v8_ + v9_);
-    return float[4](l_1[0], v5_2, v11_, v10_);
+    return float[4](l_2[0], v5_3, v11_, v10_);
 }
 
-float[4] sh_mul_cos_world(float l_2[4], vec4 angles_1) {
-    float _e2[4] = sh_rotate_zxzxz(l_2, angles_1);
+float[4] sh_mul_cos_world(float l_3[4], vec4 angles_1) {
+    float _e2[4] = sh_rotate_zxzxz(l_3, angles_1);
     float _e3[4] = sh_mul_cos(_e2);
     return _e3;
 }
 
 vec3 sh_rotate_direction(vec3 d_1, vec4 angles_2) {
-    float v0_5 = (angles_2.x * d_1.x);
-    float v1_4 = (angles_2.y * d_1.y);
-    float v2_4 = (angles_2.y * d_1.x);
-    float v3_3 = (angles_2.x * d_1.y);
-    float v4_3 = (v0_5 - v1_4);
-    float v5_3 = (v2_4 + v3_3);
+    float v0_7 = (angles_2.x * d_1.x);
+    float v1_6 = (angles_2.y * d_1.y);
+    float v2_6 = (angles_2.y * d_1.x);
+    float v3_5 = (angles_2.x * d_1.y);
+    float v4_4 = (v0_7 - v1_6);
+    float v5_4 = (v2_6 + v3_5);
     float v6_3 = (angles_2.z * d_1.z);
-    float v7_2 = (angles_2.w * v4_3);
+    float v7_2 = (angles_2.w * v4_4);
     float v8_1 = (angles_2.w * d_1.z);
-    float v9_1 = (angles_2.z * v4_3);
+    float v9_1 = (angles_2.z * v4_4);
     float v10_1 = (v6_3 - v7_2);
     float v11_1 = (v8_1 + v9_1);
-    return vec3(v11_1, v5_3, v10_1);
+    return vec3(v11_1, v5_4, v10_1);
 }
 
 float[2] sh_cap_zh(float cos_alpha) {
-    float v0_6 = (1.0 - cos_alpha);
-    float v1_5 = (1.0 + cos_alpha);
-    float v2_5 = (v0_6 * v1_5);
-    float v3_4 = (v0_6 * 1.7724539);
-    float v4_4 = (v2_5 * 1.5349901);
-    return float[2](v3_4, v4_4);
+    float v0_8 = (1.0 - cos_alpha);
+    float v1_7 = (1.0 + cos_alpha);
+    float v2_7 = (v0_8 * v1_7);
+    float v3_6 = (v0_8 * 1.7724539);
+    float v4_5 = (v2_7 * 1.5349901);
+    return float[2](v3_6, v4_5);
 }
 
 float[2] sh_phong_zh(float s) {
-    float v0_7 = (s + 1.0);
-    float v1_6 = (s + 2.0);
-    float v2_6 = (v0_7 / v1_6);
-    float v3_5 = (v2_6 * 0.48860252);
-    return float[2](0.2820948, v3_5);
+    float v0_9 = (s + 1.0);
+    float v1_8 = (s + 2.0);
+    float v2_8 = (v0_9 / v1_8);
+    float v3_7 = (v2_8 * 0.48860252);
+    return float[2](0.2820948, v3_7);
 }
 
 float[4] sh_zh_rotate(float z[2], vec3 d_2) {
     float _e2[4] = sh_eval(d_2);
-    float v1_7 = (z[1] * 2.0466535);
-    float v2_7 = (v1_7 * _e2[1]);
-    float v3_6 = (v1_7 * _e2[2]);
-    float v4_5 = (v1_7 * _e2[3]);
-    return float[4](z[0], v2_7, v3_6, v4_5);
+    float v1_9 = (z[1] * 2.0466535);
+    float v2_9 = (v1_9 * _e2[1]);
+    float v3_8 = (v1_9 * _e2[2]);
+    float v4_6 = (v1_9 * _e2[3]);
+    return float[4](z[0], v2_9, v3_8, v4_6);
 }
 
-float[4] sh_rotate_to_world(float l_3[4], vec4 angles_3) {
-    float v0_8 = (l_3[3] * angles_3.z);
-    float v1_8 = (l_3[2] * angles_3.w);
-    float v2_8 = (l_3[3] * angles_3.w);
-    float v3_7 = (l_3[2] * angles_3.z);
-    float v4_6 = (v0_8 + v1_8);
-    float v5_4 = (v3_7 - v2_8);
-    float v6_4 = (v4_6 * angles_3.x);
-    float v7_3 = (l_3[1] * angles_3.y);
-    float v8_2 = (v4_6 * angles_3.y);
-    float v9_2 = (l_3[1] * angles_3.x);
+float[4] sh_rotate_to_world(float l_4[4], vec4 angles_3) {
+    float v0_10 = (l_4[3] * angles_3.z);
+    float v1_10 = (l_4[2] * angles_3.w);
+    float v2_10 = (l_4[3] * angles_3.w);
+    float v3_9 = (l_4[2] * angles_3.z);
+    float v4_7 = (v0_10 + v1_10);
+    float v5_5 = (v3_9 - v2_10);
+    float v6_4 = (v4_7 * angles_3.x);
+    float v7_3 = (l_4[1] * angles_3.y);
+    float v8_2 = (v4_7 * angles_3.y);
+    float v9_2 = (l_4[1] * angles_3.x);
     float v10_2 = (v6_4 + v7_3);
     float v11_2 = (v9_2 - v8_2);
-    return float[4](l_3[0], v11_2, v5_4, v10_2);
+    return float[4](l_4[0], v11_2, v5_5, v10_2);
 }
 
-float[11] sh_shading_point(vec3 n_1, vec3 r, float s_1, vec3 albedo, float specular) {
-    vec4 _e5 = sh_normal_frame_angles(n_1);
+float[11] sh_shading_point(vec3 n_2, vec3 r, float s_1, vec3 albedo, float specular) {
+    vec4 _e5 = sh_normal_frame_angles(n_2);
     vec3 _e6 = sh_rotate_direction(r, _e5);
     float _e7[2] = sh_phong_zh(s_1);
-    float v3_8 = (specular * _e7[0]);
-    float v4_7 = (specular * _e7[1]);
-    float v5_5 = (v4_7 * _e6.z);
-    float v6_5 = (v3_8 * 0.25);
-    float v7_4 = (v5_5 * 0.28867513);
+    float v3_10 = (specular * _e7[0]);
+    float v4_8 = (specular * _e7[1]);
+    float v5_6 = (v4_8 * _e6.z);
+    float v6_5 = (v3_10 * 0.25);
+    float v7_4 = (v5_6 * 0.28867513);
     float v8_3 = (v6_5 + v7_4);
-    float v9_3 = (v3_8 * 0.28867513);
-    float v10_3 = (v5_5 * 0.375);
+    float v9_3 = (v3_10 * 0.28867513);
+    float v10_3 = (v5_6 * 0.375);
     float v11_3 = (v9_3 + v10_3);
-    float v12_ = (v4_7 * _e6.x);
-    float v13_ = (v4_7 * _e6.y);
+    float v12_ = (v4_8 * _e6.x);
+    float v13_ = (v4_8 * _e6.y);
     float v14_ = (v13_ * 0.1875);
     float v15_ = (v12_ * 0.1875);
     float v16_ = (albedo.x * 0.31830987);
@@ -157,18 +175,18 @@ float[11] sh_shading_point(vec3 n_1, vec3 r, float s_1, vec3 albedo, float specu
 vec3 sh_sphere_light(float point[11], vec3 direction, float cos_half, vec3 radiance) {
     vec3 _e9 = sh_rotate_direction(direction, vec4(point[7], point[8], point[9], point[10]));
     float _e10[2] = sh_cap_zh(cos_half);
-    float v2_9 = (_e10[0] * 0.88622695);
-    float v3_9 = (_e10[0] * point[0]);
-    float v4_8 = (_e10[1] * _e9.z);
-    float v5_6 = (v4_8 * 1.0233268);
-    float v6_6 = (v2_9 + v5_6);
+    float v2_11 = (_e10[0] * 0.88622695);
+    float v3_11 = (_e10[0] * point[0]);
+    float v4_9 = (_e10[1] * _e9.z);
+    float v5_7 = (v4_9 * 1.0233268);
+    float v6_6 = (v2_11 + v5_7);
     float v7_5 = (point[2] * _e9.z);
     float v8_4 = (point[3] * _e9.x);
     float v9_4 = (point[1] * _e9.y);
     float v10_4 = (v8_4 + v9_4);
     float v11_4 = (v7_5 + v10_4);
     float v12_1 = (_e10[1] * v11_4);
-    float v13_1 = (v3_9 + v12_1);
+    float v13_1 = (v3_11 + v12_1);
     float v14_1 = (point[4] * v6_6);
     float v15_1 = (v14_1 + v13_1);
     float v16_1 = (radiance.x * v15_1);
@@ -183,35 +201,35 @@ vec3 sh_sphere_light(float point[11], vec3 direction, float cos_half, vec3 radia
 
 vec3 sh_directional_light(float point_1[11], vec3 direction_1, vec3 radiance_1) {
     vec3 _e8 = sh_rotate_direction(direction_1, vec4(point_1[7], point_1[8], point_1[9], point_1[10]));
-    float v1_9 = (point_1[0] * 0.2820948);
-    float v2_10 = (_e8.z * 0.5);
-    float v3_10 = (0.25 + v2_10);
-    float v4_9 = (point_1[2] * _e8.z);
-    float v5_7 = (point_1[3] * _e8.x);
+    float v1_11 = (point_1[0] * 0.2820948);
+    float v2_12 = (_e8.z * 0.5);
+    float v3_12 = (0.25 + v2_12);
+    float v4_10 = (point_1[2] * _e8.z);
+    float v5_8 = (point_1[3] * _e8.x);
     float v6_7 = (point_1[1] * _e8.y);
-    float v7_6 = (v5_7 + v6_7);
-    float v8_5 = (v4_9 + v7_6);
+    float v7_6 = (v5_8 + v6_7);
+    float v8_5 = (v4_10 + v7_6);
     float v9_5 = (v8_5 * 0.48860252);
-    float v10_5 = (v1_9 + v9_5);
-    float v11_5 = (point_1[4] * v3_10);
+    float v10_5 = (v1_11 + v9_5);
+    float v11_5 = (point_1[4] * v3_12);
     float v12_2 = (v11_5 + v10_5);
     float v13_2 = (radiance_1.x * v12_2);
-    float v14_2 = (point_1[5] * v3_10);
+    float v14_2 = (point_1[5] * v3_12);
     float v15_2 = (v14_2 + v10_5);
     float v16_2 = (radiance_1.y * v15_2);
-    float v17_2 = (point_1[6] * v3_10);
+    float v17_2 = (point_1[6] * v3_12);
     float v18_2 = (v17_2 + v10_5);
     float v19_1 = (radiance_1.z * v18_2);
     return vec3(v13_2, v16_2, v19_1);
 }
 
-vec3 sh_environment_light(float point_2[11], vec3 l_4[4]) {
-    float v0_9 = (point_2[0] * l_4[0].x);
-    float v1_10 = (point_2[0] * l_4[0].y);
-    float v2_11 = (point_2[0] * l_4[0].z);
-    float v3_11 = (l_4[0].x * 0.88622695);
-    float v4_10 = (l_4[0].y * 0.88622695);
-    float v5_8 = (l_4[0].z * 0.88622695);
+vec3 sh_environment_light(float point_2[11], vec3 l_5[4]) {
+    float v0_11 = (point_2[0] * l_5[0].x);
+    float v1_12 = (point_2[0] * l_5[0].y);
+    float v2_13 = (point_2[0] * l_5[0].z);
+    float v3_13 = (l_5[0].x * 0.88622695);
+    float v4_11 = (l_5[0].y * 0.88622695);
+    float v5_9 = (l_5[0].z * 0.88622695);
     float v6_8 = (point_2[3] * point_2[9]);
     float v7_7 = (point_2[2] * point_2[10]);
     float v8_6 = (point_2[3] * point_2[10]);
@@ -224,49 +242,49 @@ vec3 sh_environment_light(float point_2[11], vec3 l_4[4]) {
     float v15_3 = (point_2[1] * point_2[7]);
     float v16_3 = (v12_3 - v13_3);
     float v17_3 = (v15_3 + v14_3);
-    float v18_3 = (v17_3 * l_4[1].x);
-    float v19_2 = (v0_9 - v18_3);
-    float v20_1 = (v17_3 * l_4[1].y);
-    float v21_1 = (v1_10 - v20_1);
-    float v22_1 = (v17_3 * l_4[1].z);
-    float v23_ = (v2_11 - v22_1);
-    float v24_ = (v11_6 * l_4[2].x);
+    float v18_3 = (v17_3 * l_5[1].x);
+    float v19_2 = (v0_11 - v18_3);
+    float v20_1 = (v17_3 * l_5[1].y);
+    float v21_1 = (v1_12 - v20_1);
+    float v22_1 = (v17_3 * l_5[1].z);
+    float v23_ = (v2_13 - v22_1);
+    float v24_ = (v11_6 * l_5[2].x);
     float v25_ = (v19_2 + v24_);
-    float v26_ = (v11_6 * l_4[2].y);
+    float v26_ = (v11_6 * l_5[2].y);
     float v27_ = (v21_1 + v26_);
-    float v28_ = (v11_6 * l_4[2].z);
+    float v28_ = (v11_6 * l_5[2].z);
     float v29_ = (v23_ + v28_);
-    float v30_ = (v16_3 * l_4[3].x);
+    float v30_ = (v16_3 * l_5[3].x);
     float v31_ = (v25_ + v30_);
-    float v32_ = (v16_3 * l_4[3].y);
+    float v32_ = (v16_3 * l_5[3].y);
     float v33_ = (v27_ + v32_);
-    float v34_ = (v16_3 * l_4[3].z);
+    float v34_ = (v16_3 * l_5[3].z);
     float v35_ = (v29_ + v34_);
     float v36_ = (point_2[9] * 0.48860252);
-    float v37_ = (l_4[2].x * v36_);
-    float v38_ = (l_4[2].y * v36_);
-    float v39_ = (l_4[2].z * v36_);
+    float v37_ = (l_5[2].x * v36_);
+    float v38_ = (l_5[2].y * v36_);
+    float v39_ = (l_5[2].z * v36_);
     float v40_ = (point_2[10] * 0.48860252);
     float v41_ = (v40_ * point_2[7]);
     float v42_ = (v40_ * point_2[8]);
-    float v43_ = (l_4[3].x * v41_);
+    float v43_ = (l_5[3].x * v41_);
     float v44_ = (v37_ + v43_);
-    float v45_ = (l_4[3].y * v41_);
+    float v45_ = (l_5[3].y * v41_);
     float v46_ = (v38_ + v45_);
-    float v47_ = (l_4[3].z * v41_);
+    float v47_ = (l_5[3].z * v41_);
     float v48_ = (v39_ + v47_);
-    float v49_ = (l_4[1].x * v42_);
+    float v49_ = (l_5[1].x * v42_);
     float v50_ = (v44_ - v49_);
-    float v51_ = (l_4[1].y * v42_);
+    float v51_ = (l_5[1].y * v42_);
     float v52_ = (v46_ - v51_);
-    float v53_ = (l_4[1].z * v42_);
+    float v53_ = (l_5[1].z * v42_);
     float v54_ = (v48_ - v53_);
     float v55_ = (v50_ * 2.0943952);
-    float v56_ = (v3_11 + v55_);
+    float v56_ = (v3_13 + v55_);
     float v57_ = (v52_ * 2.0943952);
-    float v58_ = (v4_10 + v57_);
+    float v58_ = (v4_11 + v57_);
     float v59_ = (v54_ * 2.0943952);
-    float v60_ = (v5_8 + v59_);
+    float v60_ = (v5_9 + v59_);
     float v61_ = (point_2[4] * v56_);
     float v62_ = (v61_ + v31_);
     float v63_ = (point_2[5] * v58_);
@@ -276,43 +294,43 @@ vec3 sh_environment_light(float point_2[11], vec3 l_4[4]) {
     return vec3(v62_, v64_, v66_);
 }
 
-vec3 sh_shade_sphere_light(vec3 n_2, vec3 r_1, float s_2, vec3 albedo_1, float specular_1, vec3 direction_2, float cos_half_1, vec3 radiance_2) {
-    float _e8[11] = sh_shading_point(n_2, r_1, s_2, albedo_1, specular_1);
+vec3 sh_shade_sphere_light(vec3 n_3, vec3 r_1, float s_2, vec3 albedo_1, float specular_1, vec3 direction_2, float cos_half_1, vec3 radiance_2) {
+    float _e8[11] = sh_shading_point(n_3, r_1, s_2, albedo_1, specular_1);
     vec3 _e9 = sh_sphere_light(_e8, direction_2, cos_half_1, radiance_2);
     return _e9;
 }
 
-vec3 sh_shade_directional_light(vec3 n_3, vec3 r_2, float s_3, vec3 albedo_2, float specular_2, vec3 direction_3, vec3 radiance_3) {
-    float _e7[11] = sh_shading_point(n_3, r_2, s_3, albedo_2, specular_2);
+vec3 sh_shade_directional_light(vec3 n_4, vec3 r_2, float s_3, vec3 albedo_2, float specular_2, vec3 direction_3, vec3 radiance_3) {
+    float _e7[11] = sh_shading_point(n_4, r_2, s_3, albedo_2, specular_2);
     vec3 _e8 = sh_directional_light(_e7, direction_3, radiance_3);
     return _e8;
 }
 
-vec3 sh_shade_environment(vec3 n_4, vec3 r_3, float s_4, vec3 albedo_3, float specular_3, vec3 l_5[4]) {
-    float _e6[11] = sh_shading_point(n_4, r_3, s_4, albedo_3, specular_3);
-    vec3 _e7 = sh_environment_light(_e6, l_5);
+vec3 sh_shade_environment(vec3 n_5, vec3 r_3, float s_4, vec3 albedo_3, float specular_3, vec3 l_6[4]) {
+    float _e6[11] = sh_shading_point(n_5, r_3, s_4, albedo_3, specular_3);
+    vec3 _e7 = sh_environment_light(_e6, l_6);
     return _e7;
 }
 
-vec3 sh_dot_rgb(vec3 a_1[4], float b_1[4]) {
-    float v0_10 = (a_1[0].x * b_1[0]);
-    float v1_11 = (a_1[1].x * b_1[1]);
-    float v2_12 = (a_1[2].x * b_1[2]);
-    float v3_12 = (a_1[3].x * b_1[3]);
-    float v4_11 = (v0_10 + v1_11);
-    float v5_9 = (v4_11 + v2_12);
-    float v6_9 = (v5_9 + v3_12);
-    float v7_8 = (a_1[0].y * b_1[0]);
-    float v8_7 = (a_1[1].y * b_1[1]);
-    float v9_7 = (a_1[2].y * b_1[2]);
-    float v10_7 = (a_1[3].y * b_1[3]);
+vec3 sh_dot_rgb(vec3 a_1[4], float b_2[4]) {
+    float v0_12 = (a_1[0].x * b_2[0]);
+    float v1_13 = (a_1[1].x * b_2[1]);
+    float v2_14 = (a_1[2].x * b_2[2]);
+    float v3_14 = (a_1[3].x * b_2[3]);
+    float v4_12 = (v0_12 + v1_13);
+    float v5_10 = (v4_12 + v2_14);
+    float v6_9 = (v5_10 + v3_14);
+    float v7_8 = (a_1[0].y * b_2[0]);
+    float v8_7 = (a_1[1].y * b_2[1]);
+    float v9_7 = (a_1[2].y * b_2[2]);
+    float v10_7 = (a_1[3].y * b_2[3]);
     float v11_7 = (v7_8 + v8_7);
     float v12_4 = (v11_7 + v9_7);
     float v13_4 = (v12_4 + v10_7);
-    float v14_4 = (a_1[0].z * b_1[0]);
-    float v15_4 = (a_1[1].z * b_1[1]);
-    float v16_4 = (a_1[2].z * b_1[2]);
-    float v17_4 = (a_1[3].z * b_1[3]);
+    float v14_4 = (a_1[0].z * b_2[0]);
+    float v15_4 = (a_1[1].z * b_2[1]);
+    float v16_4 = (a_1[2].z * b_2[2]);
+    float v17_4 = (a_1[3].z * b_2[3]);
     float v18_4 = (v14_4 + v15_4);
     float v19_3 = (v18_4 + v16_4);
     float v20_2 = (v19_3 + v17_4);
@@ -320,182 +338,220 @@ vec3 sh_dot_rgb(vec3 a_1[4], float b_1[4]) {
 }
 
 vec3 sh_diffuse_from_product_rgb(vec3 t_1[4]) {
-    float v0_11 = (t_1[0].x * 3.5449078);
-    float v1_12 = (t_1[0].y * 3.5449078);
-    float v2_13 = (t_1[0].z * 3.5449078);
-    return vec3(v0_11, v1_12, v2_13);
+    float v0_13 = (t_1[0].x * 3.5449078);
+    float v1_14 = (t_1[0].y * 3.5449078);
+    float v2_15 = (t_1[0].z * 3.5449078);
+    return vec3(v0_13, v1_14, v2_15);
 }
 
-vec3[4] sh_mul_cos_rgb(vec3 l_6[4]) {
-    float v0_12 = (l_6[0].x * 0.25);
-    float v1_13 = (l_6[2].x * 0.28867513);
-    float v2_14 = (v0_12 + v1_13);
-    float v3_13 = (l_6[1].x * 0.1875);
-    float v4_12 = (l_6[0].x * 0.28867513);
-    float v5_10 = (l_6[2].x * 0.375);
-    float v6_10 = (v4_12 + v5_10);
-    float v7_9 = (l_6[3].x * 0.1875);
-    float v8_8 = (l_6[0].y * 0.25);
-    float v9_8 = (l_6[2].y * 0.28867513);
-    float v10_8 = (v8_8 + v9_8);
-    float v11_8 = (l_6[1].y * 0.1875);
-    float v12_5 = (l_6[0].y * 0.28867513);
-    float v13_5 = (l_6[2].y * 0.375);
-    float v14_5 = (v12_5 + v13_5);
-    float v15_5 = (l_6[3].y * 0.1875);
-    float v16_5 = (l_6[0].z * 0.25);
-    float v17_5 = (l_6[2].z * 0.28867513);
-    float v18_5 = (v16_5 + v17_5);
-    float v19_4 = (l_6[1].z * 0.1875);
-    float v20_3 = (l_6[0].z * 0.28867513);
-    float v21_2 = (l_6[2].z * 0.375);
+vec3[4] sh_prescale_irradiance_rgb(vec3 l_7[4]) {
+    float v0_14 = (l_7[0].x * 0.2820948);
+    float v1_15 = (l_7[3].x * -0.325735);
+    float v2_16 = (l_7[2].x * 0.325735);
+    float v3_15 = (l_7[1].x * -0.325735);
+    float v4_13 = (l_7[0].y * 0.2820948);
+    float v5_11 = (l_7[3].y * -0.325735);
+    float v6_10 = (l_7[2].y * 0.325735);
+    float v7_9 = (l_7[1].y * -0.325735);
+    float v8_8 = (l_7[0].z * 0.2820948);
+    float v9_8 = (l_7[3].z * -0.325735);
+    float v10_8 = (l_7[2].z * 0.325735);
+    float v11_8 = (l_7[1].z * -0.325735);
+    return vec3[4](vec3(v0_14, v4_13, v8_8), vec3(v1_15, v5_11, v9_8), vec3(v2_16, v6_10, v10_8), vec3(v3_15, v7_9, v11_8));
+}
+
+vec3 sh_irradiance_prescaled_rgb(vec3 b_3[4], vec3 n_6) {
+    float v0_15 = (b_3[1].x * n_6.x);
+    float v1_16 = (b_3[2].x * n_6.z);
+    float v2_17 = (b_3[3].x * n_6.y);
+    float v3_16 = (b_3[0].x + v0_15);
+    float v4_14 = (v3_16 + v1_16);
+    float v5_12 = (v4_14 + v2_17);
+    float v6_11 = (b_3[1].y * n_6.x);
+    float v7_10 = (b_3[2].y * n_6.z);
+    float v8_9 = (b_3[3].y * n_6.y);
+    float v9_9 = (b_3[0].y + v6_11);
+    float v10_9 = (v9_9 + v7_10);
+    float v11_9 = (v10_9 + v8_9);
+    float v12_5 = (b_3[1].z * n_6.x);
+    float v13_5 = (b_3[2].z * n_6.z);
+    float v14_5 = (b_3[3].z * n_6.y);
+    float v15_5 = (b_3[0].z + v12_5);
+    float v16_5 = (v15_5 + v13_5);
+    float v17_5 = (v16_5 + v14_5);
+    return vec3(v5_12, v11_9, v17_5);
+}
+
+vec3[4] sh_mul_cos_rgb(vec3 l_8[4]) {
+    float v0_16 = (l_8[0].x * 0.25);
+    float v1_17 = (l_8[2].x * 0.28867513);
+    float v2_18 = (v0_16 + v1_17);
+    float v3_17 = (l_8[1].x * 0.1875);
+    float v4_15 = (l_8[0].x * 0.28867513);
+    float v5_13 = (l_8[2].x * 0.375);
+    float v6_12 = (v4_15 + v5_13);
+    float v7_11 = (l_8[3].x * 0.1875);
+    float v8_10 = (l_8[0].y * 0.25);
+    float v9_10 = (l_8[2].y * 0.28867513);
+    float v10_10 = (v8_10 + v9_10);
+    float v11_10 = (l_8[1].y * 0.1875);
+    float v12_6 = (l_8[0].y * 0.28867513);
+    float v13_6 = (l_8[2].y * 0.375);
+    float v14_6 = (v12_6 + v13_6);
+    float v15_6 = (l_8[3].y * 0.1875);
+    float v16_6 = (l_8[0].z * 0.25);
+    float v17_6 = (l_8[2].z * 0.28867513);
+    float v18_5 = (v16_6 + v17_6);
+    float v19_4 = (l_8[1].z * 0.1875);
+    float v20_3 = (l_8[0].z * 0.28867513);
+    float v21_2 = (l_8[2].z * 0.375);
     float v22_2 = (v20_3 + v21_2);
-    float v23_1 = (l_6[3].z * 0.1875);
-    return vec3[4](vec3(v2_14, v10_8, v18_5), vec3(v3_13, v11_8, v19_4), vec3(v6_10, v14_5, v22_2), vec3(v7_9, v15_5, v23_1));
+    float v23_1 = (l_8[3].z * 0.1875);
+    return vec3[4](vec3(v2_18, v10_10, v18_5), vec3(v3_17, v11_10, v19_4), vec3(v6_12, v14_6, v22_2), vec3(v7_11, v15_6, v23_1));
 }
 
-vec3[4] sh_rotate_zxzxz_rgb(vec3 l_7[4], vec4 angles_4) {
-    float v0_13 = (l_7[3].x * angles_4.x);
-    float v1_14 = (l_7[1].x * angles_4.y);
-    float v2_15 = (l_7[3].x * angles_4.y);
-    float v3_14 = (l_7[1].x * angles_4.x);
-    float v4_13 = (v0_13 - v1_14);
-    float v5_11 = (v2_15 + v3_14);
-    float v6_11 = (v4_13 * angles_4.z);
-    float v7_10 = (l_7[2].x * angles_4.w);
-    float v8_9 = (v4_13 * angles_4.w);
-    float v9_9 = (l_7[2].x * angles_4.z);
-    float v10_9 = (v6_11 - v7_10);
-    float v11_9 = (v8_9 + v9_9);
-    float v12_6 = (l_7[3].y * angles_4.x);
-    float v13_6 = (l_7[1].y * angles_4.y);
-    float v14_6 = (l_7[3].y * angles_4.y);
-    float v15_6 = (l_7[1].y * angles_4.x);
-    float v16_6 = (v12_6 - v13_6);
-    float v17_6 = (v14_6 + v15_6);
-    float v18_6 = (v16_6 * angles_4.z);
-    float v19_5 = (l_7[2].y * angles_4.w);
-    float v20_4 = (v16_6 * angles_4.w);
-    float v21_3 = (l_7[2].y * angles_4.z);
+vec3[4] sh_rotate_zxzxz_rgb(vec3 l_9[4], vec4 angles_4) {
+    float v0_17 = (l_9[3].x * angles_4.x);
+    float v1_18 = (l_9[1].x * angles_4.y);
+    float v2_19 = (l_9[3].x * angles_4.y);
+    float v3_18 = (l_9[1].x * angles_4.x);
+    float v4_16 = (v0_17 - v1_18);
+    float v5_14 = (v2_19 + v3_18);
+    float v6_13 = (v4_16 * angles_4.z);
+    float v7_12 = (l_9[2].x * angles_4.w);
+    float v8_11 = (v4_16 * angles_4.w);
+    float v9_11 = (l_9[2].x * angles_4.z);
+    float v10_11 = (v6_13 - v7_12);
+    float v11_11 = (v8_11 + v9_11);
+    float v12_7 = (l_9[3].y * angles_4.x);
+    float v13_7 = (l_9[1].y * angles_4.y);
+    float v14_7 = (l_9[3].y * angles_4.y);
+    float v15_7 = (l_9[1].y * angles_4.x);
+    float v16_7 = (v12_7 - v13_7);
+    float v17_7 = (v14_7 + v15_7);
+    float v18_6 = (v16_7 * angles_4.z);
+    float v19_5 = (l_9[2].y * angles_4.w);
+    float v20_4 = (v16_7 * angles_4.w);
+    float v21_3 = (l_9[2].y * angles_4.z);
     float v22_3 = (v18_6 - v19_5);
     float v23_2 = (v20_4 + v21_3);
-    float v24_1 = (l_7[3].z * angles_4.x);
-    float v25_1 = (l_7[1].z * angles_4.y);
-    float v26_1 = (l_7[3].z * angles_4.y);
-    float v27_1 = (l_7[1].z * angles_4.x);
+    float v24_1 = (l_9[3].z * angles_4.x);
+    float v25_1 = (l_9[1].z * angles_4.y);
+    float v26_1 = (l_9[3].z * angles_4.y);
+    float v27_1 = (l_9[1].z * angles_4.x);
     float v28_1 = (v24_1 - v25_1);
     float v29_1 = (v26_1 + v27_1);
     float v30_1 = (v28_1 * angles_4.z);
-    float v31_1 = (l_7[2].z * angles_4.w);
+    float v31_1 = (l_9[2].z * angles_4.w);
     float v32_1 = (v28_1 * angles_4.w);
-    float v33_1 = (l_7[2].z * angles_4.z);
+    float v33_1 = (l_9[2].z * angles_4.z);
     float v34_1 = (v30_1 - v31_1);
     float v35_1 = (v32_1 + v33_1);
-    return vec3[4](vec3(l_7[0].x, l_7[0].y, l_7[0].z), vec3(v5_11, v17_6, v29_1), vec3(v11_9, v23_2, v35_1), vec3(v10_9, v22_3, v34_1));
+    return vec3[4](vec3(l_9[0].x, l_9[0].y, l_9[0].z), vec3(v5_14, v17_7, v29_1), vec3(v11_11, v23_2, v35_1), vec3(v10_11, v22_3, v34_1));
 }
 
-vec3[4] sh_mul_cos_world_rgb(vec3 l_8[4], vec4 angles_5) {
-    float v0_14 = (l_8[3].x * angles_5.x);
-    float v1_15 = (l_8[1].x * angles_5.y);
-    float v2_16 = (l_8[3].x * angles_5.y);
-    float v3_15 = (l_8[1].x * angles_5.x);
-    float v4_14 = (v0_14 - v1_15);
-    float v5_12 = (v2_16 + v3_15);
-    float v6_12 = (v4_14 * angles_5.z);
-    float v7_11 = (l_8[2].x * angles_5.w);
-    float v8_10 = (v4_14 * angles_5.w);
-    float v9_10 = (l_8[2].x * angles_5.z);
-    float v10_10 = (v6_12 - v7_11);
-    float v11_10 = (v8_10 + v9_10);
-    float v12_7 = (l_8[0].x * 0.25);
-    float v13_7 = (v11_10 * 0.28867513);
-    float v14_7 = (v12_7 + v13_7);
-    float v15_7 = (v5_12 * 0.1875);
-    float v16_7 = (l_8[0].x * 0.28867513);
-    float v17_7 = (v11_10 * 0.375);
-    float v18_7 = (v16_7 + v17_7);
-    float v19_6 = (v10_10 * 0.1875);
-    float v20_5 = (l_8[3].y * angles_5.x);
-    float v21_4 = (l_8[1].y * angles_5.y);
-    float v22_4 = (l_8[3].y * angles_5.y);
-    float v23_3 = (l_8[1].y * angles_5.x);
+vec3[4] sh_mul_cos_world_rgb(vec3 l_10[4], vec4 angles_5) {
+    float v0_18 = (l_10[3].x * angles_5.x);
+    float v1_19 = (l_10[1].x * angles_5.y);
+    float v2_20 = (l_10[3].x * angles_5.y);
+    float v3_19 = (l_10[1].x * angles_5.x);
+    float v4_17 = (v0_18 - v1_19);
+    float v5_15 = (v2_20 + v3_19);
+    float v6_14 = (v4_17 * angles_5.z);
+    float v7_13 = (l_10[2].x * angles_5.w);
+    float v8_12 = (v4_17 * angles_5.w);
+    float v9_12 = (l_10[2].x * angles_5.z);
+    float v10_12 = (v6_14 - v7_13);
+    float v11_12 = (v8_12 + v9_12);
+    float v12_8 = (l_10[0].x * 0.25);
+    float v13_8 = (v11_12 * 0.28867513);
+    float v14_8 = (v12_8 + v13_8);
+    float v15_8 = (v5_15 * 0.1875);
+    float v16_8 = (l_10[0].x * 0.28867513);
+    float v17_8 = (v11_12 * 0.375);
+    float v18_7 = (v16_8 + v17_8);
+    float v19_6 = (v10_12 * 0.1875);
+    float v20_5 = (l_10[3].y * angles_5.x);
+    float v21_4 = (l_10[1].y * angles_5.y);
+    float v22_4 = (l_10[3].y * angles_5.y);
+    float v23_3 = (l_10[1].y * angles_5.x);
     float v24_2 = (v20_5 - v21_4);
     float v25_2 = (v22_4 + v23_3);
     float v26_2 = (v24_2 * angles_5.z);
-    float v27_2 = (l_8[2].y * angles_5.w);
+    float v27_2 = (l_10[2].y * angles_5.w);
     float v28_2 = (v24_2 * angles_5.w);
-    float v29_2 = (l_8[2].y * angles_5.z);
+    float v29_2 = (l_10[2].y * angles_5.z);
     float v30_2 = (v26_2 - v27_2);
     float v31_2 = (v28_2 + v29_2);
-    float v32_2 = (l_8[0].y * 0.25);
+    float v32_2 = (l_10[0].y * 0.25);
     float v33_2 = (v31_2 * 0.28867513);
     float v34_2 = (v32_2 + v33_2);
     float v35_2 = (v25_2 * 0.1875);
-    float v36_1 = (l_8[0].y * 0.28867513);
+    float v36_1 = (l_10[0].y * 0.28867513);
     float v37_1 = (v31_2 * 0.375);
     float v38_1 = (v36_1 + v37_1);
     float v39_1 = (v30_2 * 0.1875);
-    float v40_1 = (l_8[3].z * angles_5.x);
-    float v41_1 = (l_8[1].z * angles_5.y);
-    float v42_1 = (l_8[3].z * angles_5.y);
-    float v43_1 = (l_8[1].z * angles_5.x);
+    float v40_1 = (l_10[3].z * angles_5.x);
+    float v41_1 = (l_10[1].z * angles_5.y);
+    float v42_1 = (l_10[3].z * angles_5.y);
+    float v43_1 = (l_10[1].z * angles_5.x);
     float v44_1 = (v40_1 - v41_1);
     float v45_1 = (v42_1 + v43_1);
     float v46_1 = (v44_1 * angles_5.z);
-    float v47_1 = (l_8[2].z * angles_5.w);
+    float v47_1 = (l_10[2].z * angles_5.w);
     float v48_1 = (v44_1 * angles_5.w);
-    float v49_1 = (l_8[2].z * angles_5.z);
+    float v49_1 = (l_10[2].z * angles_5.z);
     float v50_1 = (v46_1 - v47_1);
     float v51_1 = (v48_1 + v49_1);
-    float v52_1 = (l_8[0].z * 0.25);
+    float v52_1 = (l_10[0].z * 0.25);
     float v53_1 = (v51_1 * 0.28867513);
     float v54_1 = (v52_1 + v53_1);
     float v55_1 = (v45_1 * 0.1875);
-    float v56_1 = (l_8[0].z * 0.28867513);
+    float v56_1 = (l_10[0].z * 0.28867513);
     float v57_1 = (v51_1 * 0.375);
     float v58_1 = (v56_1 + v57_1);
     float v59_1 = (v50_1 * 0.1875);
-    return vec3[4](vec3(v14_7, v34_2, v54_1), vec3(v15_7, v35_2, v55_1), vec3(v18_7, v38_1, v58_1), vec3(v19_6, v39_1, v59_1));
+    return vec3[4](vec3(v14_8, v34_2, v54_1), vec3(v15_8, v35_2, v55_1), vec3(v18_7, v38_1, v58_1), vec3(v19_6, v39_1, v59_1));
 }
 
-vec3[4] sh_rotate_to_world_rgb(vec3 l_9[4], vec4 angles_6) {
-    float v0_15 = (l_9[3].x * angles_6.z);
-    float v1_16 = (l_9[2].x * angles_6.w);
-    float v2_17 = (l_9[3].x * angles_6.w);
-    float v3_16 = (l_9[2].x * angles_6.z);
-    float v4_15 = (v0_15 + v1_16);
-    float v5_13 = (v3_16 - v2_17);
-    float v6_13 = (v4_15 * angles_6.x);
-    float v7_12 = (l_9[1].x * angles_6.y);
-    float v8_11 = (v4_15 * angles_6.y);
-    float v9_11 = (l_9[1].x * angles_6.x);
-    float v10_11 = (v6_13 + v7_12);
-    float v11_11 = (v9_11 - v8_11);
-    float v12_8 = (l_9[3].y * angles_6.z);
-    float v13_8 = (l_9[2].y * angles_6.w);
-    float v14_8 = (l_9[3].y * angles_6.w);
-    float v15_8 = (l_9[2].y * angles_6.z);
-    float v16_8 = (v12_8 + v13_8);
-    float v17_8 = (v15_8 - v14_8);
-    float v18_8 = (v16_8 * angles_6.x);
-    float v19_7 = (l_9[1].y * angles_6.y);
-    float v20_6 = (v16_8 * angles_6.y);
-    float v21_5 = (l_9[1].y * angles_6.x);
+vec3[4] sh_rotate_to_world_rgb(vec3 l_11[4], vec4 angles_6) {
+    float v0_19 = (l_11[3].x * angles_6.z);
+    float v1_20 = (l_11[2].x * angles_6.w);
+    float v2_21 = (l_11[3].x * angles_6.w);
+    float v3_20 = (l_11[2].x * angles_6.z);
+    float v4_18 = (v0_19 + v1_20);
+    float v5_16 = (v3_20 - v2_21);
+    float v6_15 = (v4_18 * angles_6.x);
+    float v7_14 = (l_11[1].x * angles_6.y);
+    float v8_13 = (v4_18 * angles_6.y);
+    float v9_13 = (l_11[1].x * angles_6.x);
+    float v10_13 = (v6_15 + v7_14);
+    float v11_13 = (v9_13 - v8_13);
+    float v12_9 = (l_11[3].y * angles_6.z);
+    float v13_9 = (l_11[2].y * angles_6.w);
+    float v14_9 = (l_11[3].y * angles_6.w);
+    float v15_9 = (l_11[2].y * angles_6.z);
+    float v16_9 = (v12_9 + v13_9);
+    float v17_9 = (v15_9 - v14_9);
+    float v18_8 = (v16_9 * angles_6.x);
+    float v19_7 = (l_11[1].y * angles_6.y);
+    float v20_6 = (v16_9 * angles_6.y);
+    float v21_5 = (l_11[1].y * angles_6.x);
     float v22_5 = (v18_8 + v19_7);
     float v23_4 = (v21_5 - v20_6);
-    float v24_3 = (l_9[3].z * angles_6.z);
-    float v25_3 = (l_9[2].z * angles_6.w);
-    float v26_3 = (l_9[3].z * angles_6.w);
-    float v27_3 = (l_9[2].z * angles_6.z);
+    float v24_3 = (l_11[3].z * angles_6.z);
+    float v25_3 = (l_11[2].z * angles_6.w);
+    float v26_3 = (l_11[3].z * angles_6.w);
+    float v27_3 = (l_11[2].z * angles_6.z);
     float v28_3 = (v24_3 + v25_3);
     float v29_3 = (v27_3 - v26_3);
     float v30_3 = (v28_3 * angles_6.x);
-    float v31_3 = (l_9[1].z * angles_6.y);
+    float v31_3 = (l_11[1].z * angles_6.y);
     float v32_3 = (v28_3 * angles_6.y);
-    float v33_3 = (l_9[1].z * angles_6.x);
+    float v33_3 = (l_11[1].z * angles_6.x);
     float v34_3 = (v30_3 + v31_3);
     float v35_3 = (v33_3 - v32_3);
-    return vec3[4](vec3(l_9[0].x, l_9[0].y, l_9[0].z), vec3(v11_11, v23_4, v35_3), vec3(v5_13, v17_8, v29_3), vec3(v10_11, v22_5, v34_3));
+    return vec3[4](vec3(l_11[0].x, l_11[0].y, l_11[0].z), vec3(v11_13, v23_4, v35_3), vec3(v5_16, v17_9, v29_3), vec3(v10_13, v22_5, v34_3));
 }
 
 #endif // SHGEN_SH_2_GLSL

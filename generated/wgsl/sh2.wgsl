@@ -43,6 +43,26 @@ fn sh_diffuse_from_product(t: array<f32, 4>) -> f32 {
     return v0;
 }
 
+// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled.
+fn sh_prescale_irradiance(l: array<f32, 4>) -> array<f32, 4> {
+    let v0 = l[0] * 0.2820948f;
+    let v1 = l[3] * -0.325735f;
+    let v2 = l[2] * 0.325735f;
+    let v3 = l[1] * -0.325735f;
+    return array<f32, 4>(v0, v1, v2, v3);
+}
+
+// E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal.
+fn sh_irradiance_prescaled(b: array<f32, 4>, n: vec3<f32>) -> f32 {
+    let v0 = b[1] * n.x;
+    let v1 = b[2] * n.z;
+    let v2 = b[3] * n.y;
+    let v3 = b[0] + v0;
+    let v4 = v3 + v1;
+    let v5 = v4 + v2;
+    return v5;
+}
+
 // T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11).
 fn sh_mul_cos(l: array<f32, 4>) -> array<f32, 4> {
     let v0 = l[0] * 0.25f;
@@ -345,6 +365,46 @@ fn sh_diffuse_from_product_rgb(t: array<vec3<f32>, 4>) -> vec3<f32> {
     let v1 = t[0].y * 3.5449078f;
     let v2 = t[0].z * 3.5449078f;
     return vec3<f32>(v0, v1, v2);
+}
+
+// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled. Per channel: one vec3 per SH coefficient.
+fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 4>) -> array<vec3<f32>, 4> {
+    let v0 = l[0].x * 0.2820948f;
+    let v1 = l[3].x * -0.325735f;
+    let v2 = l[2].x * 0.325735f;
+    let v3 = l[1].x * -0.325735f;
+    let v4 = l[0].y * 0.2820948f;
+    let v5 = l[3].y * -0.325735f;
+    let v6 = l[2].y * 0.325735f;
+    let v7 = l[1].y * -0.325735f;
+    let v8 = l[0].z * 0.2820948f;
+    let v9 = l[3].z * -0.325735f;
+    let v10 = l[2].z * 0.325735f;
+    let v11 = l[1].z * -0.325735f;
+    return array<vec3<f32>, 4>(vec3<f32>(v0, v4, v8), vec3<f32>(v1, v5, v9), vec3<f32>(v2, v6, v10), vec3<f32>(v3, v7, v11));
+}
+
+// E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal. Per channel: one vec3 per SH coefficient.
+fn sh_irradiance_prescaled_rgb(b: array<vec3<f32>, 4>, n: vec3<f32>) -> vec3<f32> {
+    let v0 = b[1].x * n.x;
+    let v1 = b[2].x * n.z;
+    let v2 = b[3].x * n.y;
+    let v3 = b[0].x + v0;
+    let v4 = v3 + v1;
+    let v5 = v4 + v2;
+    let v6 = b[1].y * n.x;
+    let v7 = b[2].y * n.z;
+    let v8 = b[3].y * n.y;
+    let v9 = b[0].y + v6;
+    let v10 = v9 + v7;
+    let v11 = v10 + v8;
+    let v12 = b[1].z * n.x;
+    let v13 = b[2].z * n.z;
+    let v14 = b[3].z * n.y;
+    let v15 = b[0].z + v12;
+    let v16 = v15 + v13;
+    let v17 = v16 + v14;
+    return vec3<f32>(v5, v11, v17);
 }
 
 // T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11). Per channel: one vec3 per SH coefficient.

@@ -4,6 +4,7 @@
 
 mod cosine;
 mod gaunt;
+mod prescale;
 mod rings;
 mod window;
 mod zonal;
@@ -17,6 +18,7 @@ pub use cosine::{
     diffuse_from_product,
 };
 pub use gaunt::gaunt;
+pub use prescale::{monomials, prescale_probe, prescale_rows};
 pub use rings::{RingRule, ring_rule};
 pub use window::Window;
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
@@ -55,6 +57,9 @@ pub enum Bracket {
     CosZonal,
     /// K^f_ik = ∫ Y_i Y_k f(z) dω for a zonal function f (`--zonal`).
     Zonal,
+    /// P_ki of the pre-scaled irradiance: b_k = Σ_i P_ki·L_i, with k the
+    /// monomial x^a·y^b·z^c of `prescale_irradiance`'s order (a, b, c).
+    Prescale,
 }
 
 /// One non-zero entry of any bracket, with the indices it has.
@@ -112,6 +117,23 @@ fn fixed_entries(
             .map(|(l, value)| Entry {
                 indices: vec![("l", l as usize)],
                 value,
+            })
+            .collect(),
+        Bracket::Prescale => prescale_rows(bands)
+            .into_iter()
+            .enumerate()
+            .flat_map(|(k, row)| {
+                let [a, b, c] = monomials(bands)[k];
+                row.into_iter().map(move |(i, value)| Entry {
+                    indices: vec![
+                        ("k", k),
+                        ("i", i),
+                        ("a", a as usize),
+                        ("b", b as usize),
+                        ("c", c as usize),
+                    ],
+                    value,
+                })
             })
             .collect(),
         Bracket::Zonal => unreachable!("entries passes the zonal kernel"),

@@ -26,6 +26,9 @@ enum Subjects {
     /// Engine-like G-buffer passes: `shading_point`, then `sphere_light`
     /// per light (unrolled), with and without an RGB probe.
     Passes,
+    /// Diffuse G-buffer passes by an RGB probe: shgen's irradiance beside
+    /// the engines' (see --irradiance).
+    Irradiance,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -79,6 +82,14 @@ pub struct Args {
         default_value = "without,with"
     )]
     probe: Vec<Probe>,
+    /// The irradiance passes' forms: none, filament, threejs, plain, prescaled.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "none,filament,threejs,plain,prescaled"
+    )]
+    irradiance: Vec<isa::Irradiance>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -118,6 +129,9 @@ pub fn run(args: &Args) -> Result<()> {
     for &bands in &args.bands.0 {
         if chosen.contains(&Subjects::Kernels) {
             subjects.extend(isa::kernels(bands, &fronts)?);
+        }
+        if chosen.contains(&Subjects::Irradiance) {
+            subjects.extend(isa::irradiance_passes(bands, &args.irradiance, &fronts)?);
         }
         if chosen.contains(&Subjects::Passes) {
             subjects.extend(isa::passes(bands, &passes, &fronts)?);

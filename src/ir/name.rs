@@ -43,6 +43,10 @@ pub enum Name {
     Irradiance,
     /// Row 0 of K: the diffuse term in the normal frame.
     DiffuseLocal,
+    /// A probe's pre-scaled irradiance coefficients, once per probe.
+    PrescaleIrradiance,
+    /// E(n)/π from pre-scaled coefficients: raw polynomials in n.
+    IrradiancePrescaled,
     /// The one top-level function of a path's module.
     Shade,
     /// SH coefficients rotated from the normal frame back to the world frame.
@@ -88,6 +92,8 @@ impl fmt::Display for Name {
             Name::ZhRotate => "zh_rotate",
             Name::Irradiance => "irradiance",
             Name::DiffuseLocal => "diffuse_local",
+            Name::PrescaleIrradiance => "prescale_irradiance",
+            Name::IrradiancePrescaled => "irradiance_prescaled",
             Name::Shade => "shade",
             Name::RotateToWorld => "rotate_to_world",
             Name::ShadingPoint => "shading_point",

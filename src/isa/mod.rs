@@ -21,7 +21,9 @@ use crate::report::ShaderStatistics;
 
 pub use driver::{Compiled, Driver, RADV_FAMILIES, Statistic, Target, Value};
 pub use reflect::{Binding, bindings};
-pub use subjects::{Front, Pass, Subject, What, kernels, passes, request_kernels};
+pub use subjects::{
+    Front, Irradiance, Pass, Subject, What, irradiance_passes, kernels, passes, request_kernels,
+};
 
 /// The statistics by RADV's names that the table shows, with their headings.
 pub const TABLE_STATISTICS: [(&str, &str); 11] = [

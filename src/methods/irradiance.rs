@@ -5,9 +5,9 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
-use crate::brackets::{clamped_cosine_convolution, clamped_cosine_zonal};
+use crate::brackets::{self, clamped_cosine_convolution, clamped_cosine_zonal};
 use crate::exact::{Harmonic, Radical, coefficient_count, degree_order, index};
-use crate::ir::{Function, FunctionBuilder, Name, Role, Ty};
+use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
 /// Â_l times the exact coefficient of x^a·y^b·z^c in Y_lm.
 fn convolved_coefficient(l: u32, m: i32, exponents: [u32; 3]) -> Radical {
@@ -81,4 +81,74 @@ pub fn diffuse_local(bands: u32) -> Function {
         .collect();
     let d = f.linear(terms);
     f.finish(Ty::Scalar, vec![d])
+}
+
+/// `prescale_irradiance(l: array<f32, K>) -> array<f32, K>`: b = P·L, the
+/// coefficients of E(n)/π over the monomials of [`brackets::monomials`],
+/// once per probe (Filament's pre-scaled convention at any band count).
+pub fn prescale_irradiance(bands: u32) -> Function {
+    let mut f = FunctionBuilder::new(
+        Name::PrescaleIrradiance,
+        format!(
+            "Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for {}.",
+            Name::IrradiancePrescaled
+        ),
+    );
+    let l = f.param("l", Role::Sh { bands });
+    let b = brackets::prescale_rows(bands)
+        .into_iter()
+        .map(|row| {
+            let terms = row.into_iter().map(|(i, p)| (p, l[i].clone())).collect();
+            f.linear(terms)
+        })
+        .collect();
+    f.finish(Ty::Array(coefficient_count(bands)), b)
+}
+
+/// `irradiance_prescaled(b: array<f32, K>, n: vec3) -> f32`: E(n)/π =
+/// Σ_k b_k·m_k(n) from [`prescale_irradiance`]'s b, for a unit normal n:
+/// each monomial of degree two and more is one product of a lower one.
+pub fn irradiance_prescaled(bands: u32) -> Function {
+    let mut f = FunctionBuilder::new(
+        Name::IrradiancePrescaled,
+        format!(
+            "E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = {}(L), n a unit normal.",
+            Name::PrescaleIrradiance
+        ),
+    );
+    let b = f.param("b", Role::Sh { bands });
+    let n = f.param("n", Role::Direction);
+    let monomials = brackets::monomials(bands);
+    let mut values: Vec<Operand> = Vec::with_capacity(monomials.len());
+    for exponents in &monomials {
+        let value = match exponents {
+            [0, 0, 0] => Operand::Const(Radical::one()),
+            [1, 0, 0] => n[0].clone(),
+            [0, 1, 0] => n[1].clone(),
+            [0, 0, 1] => n[2].clone(),
+            // One variable less than a monomial made before it.
+            &[a, b, c] => {
+                let (lower, variable) = if a > 0 {
+                    ([a - 1, b, c], 0)
+                } else if c > 0 {
+                    ([a, b, c - 1], 2)
+                } else {
+                    ([a, b - 1, c], 1)
+                };
+                let k = monomials
+                    .iter()
+                    .position(|m| *m == lower)
+                    .expect("lower degree first");
+                f.mul(values[k].clone(), n[variable].clone())
+            }
+        };
+        values.push(value);
+    }
+    let terms = values
+        .into_iter()
+        .enumerate()
+        .map(|(k, m)| (Radical::one(), f.mul(b[k].clone(), m)))
+        .collect();
+    let e = f.linear(terms);
+    f.finish(Ty::Scalar, vec![e])
 }

@@ -16,7 +16,9 @@ use crate::brackets::ZonalKernel;
 use crate::ir::{Function, Module, Name};
 
 pub use eval::{emit_eval, eval};
-pub use irradiance::{diffuse_local, irradiance, irradiance_constants};
+pub use irradiance::{
+    diffuse_local, irradiance, irradiance_constants, irradiance_prescaled, prescale_irradiance,
+};
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10};
 pub use rgb::rgb_form;
 pub use rotation::{
@@ -173,9 +175,11 @@ pub fn library_with_zonal(bands: u32, methods: &[Method], zonal: &[ZonalKernel])
 /// The functions linear in an SH input that engines call on RGB
 /// coefficients; the comparison methods (eq5, eq10, eq10-l3) have no RGB
 /// form.
-pub const RGB_FORMS: [Name; 6] = [
+pub const RGB_FORMS: [Name; 8] = [
     Name::Dot,
     Name::DiffuseFromProduct,
+    Name::PrescaleIrradiance,
+    Name::IrradiancePrescaled,
     Name::MulCos,
     Name::RotateZxzxz,
     Name::MulCosWorld,
@@ -215,6 +219,8 @@ fn library_parts(methods: &[Method]) -> Vec<(Name, Builder)> {
         (Name::Eval, eval),
         (Name::Dot, dot),
         (Name::DiffuseFromProduct, diffuse_from_product),
+        (Name::PrescaleIrradiance, prescale_irradiance),
+        (Name::IrradiancePrescaled, irradiance_prescaled),
     ];
     for method in methods {
         let mut method_parts = method.functions().to_vec();

@@ -522,15 +522,19 @@ fn shade_rgb(shading: Shading) -> Function {
     };
     if path == Path::Irradiance {
         let l = f.param("l", rgb);
+        // 1/π folds into the weights, which the channels share.
         let weights: Vec<Operand> = match method {
-            Some(_) => cosine_row(),
+            Some(_) => cosine_row()
+                .into_iter()
+                .map(|w| f.linear(vec![(inv_pi.clone(), w)]))
+                .collect(),
             None => {
                 let n = f.param("n", Role::Direction);
                 let y = f.call(Name::Eval, vec![n], k);
                 (0..count)
                     .map(|i| {
                         let convolution = clamped_cosine_convolution(degree_order(i).0);
-                        f.linear(vec![(convolution, y[i].clone())])
+                        f.linear(vec![(convolution.mul(&inv_pi), y[i].clone())])
                     })
                     .collect()
             }
@@ -539,8 +543,7 @@ fn shade_rgb(shading: Shading) -> Function {
         let out = (0..3)
             .map(|c| {
                 let e = channel_dot(&mut f, &l, c, &weights);
-                let diffuse = f.mul(albedo[c].clone(), e);
-                f.linear(vec![(inv_pi.clone(), diffuse)])
+                f.mul(albedo[c].clone(), e)
             })
             .collect();
         return f.finish(Ty::Vec3, out);

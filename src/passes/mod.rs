@@ -10,6 +10,7 @@
 mod inline;
 mod lower;
 mod negate;
+mod reassociate;
 mod rewrite;
 mod schedule;
 mod split;
@@ -41,23 +42,27 @@ pub struct Options {
 /// once.
 pub fn optimize_module(module: &Module, options: Options) -> Module {
     checked_module(module, "building");
-    let optimised = Module {
+    let (best, unfolded): (Vec<Function>, Vec<Function>) = module
+        .functions
+        .par_iter()
+        .map(|f| {
+            if f.id.rgb {
+                let inlined = checked(inline::inline(f, module), module, "inline");
+                optimize_both(&inlined, module, options)
+            } else {
+                optimize_both(f, module, options)
+            }
+        })
+        .unzip();
+    let module_of = |functions| Module {
         natives: module.natives.clone(),
-        functions: module
-            .functions
-            .par_iter()
-            .map(|f| {
-                if f.id.rgb {
-                    let inlined = checked(inline::inline(f, module), module, "inline");
-                    optimize(&inlined, module, options)
-                } else {
-                    optimize(f, module, options)
-                }
-            })
-            .collect(),
+        functions,
     };
+    let (optimised, unfolded) = (module_of(best), module_of(unfolded));
     checked_module(&optimised, "the passes");
-    let inlined = inline_constant_calls(&optimised, options);
+    // A callee is inlined as it was before its constant factors were
+    // folded: the caller's constants then fold across it afresh.
+    let inlined = inline_constant_calls(&optimised, &unfolded, options);
     checked_module(&inlined, "inlining constant calls");
     let scheduled = Module {
         natives: inlined.natives.clone(),
@@ -72,11 +77,11 @@ pub fn optimize_module(module: &Module, options: Options) -> Module {
 }
 
 /// Each function that passes a constant to a function of `module`, with
-/// those calls inlined and optimised again when that lowers its count
-/// (callees included): folding then crosses the call, so that a zero
-/// argument removes the callee's products by it, as an optimising compiler
-/// does after inlining.
-fn inline_constant_calls(module: &Module, options: Options) -> Module {
+/// those calls inlined (the callees' bodies from `callees`) and optimised
+/// again when that lowers its count (callees included): folding then
+/// crosses the call, so that a zero argument removes the callee's products
+/// by it, as an optimising compiler does after inlining.
+fn inline_constant_calls(module: &Module, callees: &Module, options: Options) -> Module {
     let counts = OpCount::of_module(module);
     let passes_constant = |callee: FunctionId, args: &[Vec<Operand>]| {
         module.function(callee).is_some() && args.iter().flatten().any(|o| o.constant().is_some())
@@ -92,7 +97,7 @@ fn inline_constant_calls(module: &Module, options: Options) -> Module {
                 return f.clone();
             }
             let inlined = checked(
-                inline::inline_where(f, module, &passes_constant),
+                inline::inline_where(f, callees, &passes_constant),
                 module,
                 "inline",
             );
@@ -113,6 +118,11 @@ fn inline_constant_calls(module: &Module, options: Options) -> Module {
 /// Folds, lowers every [`Op::Linear`], shares common subexpressions and
 /// drops dead code in `function`, whose callees are in `module`.
 pub fn optimize(function: &Function, module: &Module, options: Options) -> Function {
+    optimize_both(function, module, options).0
+}
+
+/// [`optimize`], and the same without exact reassociation.
+fn optimize_both(function: &Function, module: &Module, options: Options) -> (Function, Function) {
     let check = |f: Function, pass: &str| checked(f, module, pass);
     let mut f = check(rewrite(function, simplify), "simplify");
     f = check(rewrite(&f, lower::lower_linear), "lower_linear");
@@ -120,10 +130,38 @@ pub fn optimize(function: &Function, module: &Module, options: Options) -> Funct
     f = check(negate::push_negations(&f), "push_negations");
     f = check(eliminate_common_subexpressions(&f), "CSE");
     f = check(eliminate_dead_code(&f), "DCE");
-    if options.fuse_fma {
-        f = check(eliminate_dead_code(&fuse_fma(&f)), "fuse_fma");
+    let finish = |f: Function| match options.fuse_fma {
+        true => check(eliminate_dead_code(&fuse_fma(&f)), "fuse_fma"),
+        false => f,
+    };
+    // Reassociation is kept where the finished function, fused or not,
+    // has fewer operations.
+    let folded = finish(fold_constant_factors(&f, module));
+    let plain = finish(f);
+    if arithmetic(&folded) < arithmetic(&plain) {
+        (folded, plain)
+    } else {
+        (plain.clone(), plain)
     }
-    f
+}
+
+/// Arithmetic operations of `function`'s own body (calls are not counted).
+fn arithmetic(function: &Function) -> usize {
+    function
+        .body
+        .iter()
+        .filter(|op| !matches!(op, Op::Call { .. }))
+        .count()
+}
+
+/// `function` with its constant factors reassociated exactly
+/// ([`reassociate::reassociate`]) and simplified again.
+fn fold_constant_factors(function: &Function, module: &Module) -> Function {
+    let check = |f: Function, pass: &str| checked(f, module, pass);
+    let f = check(reassociate::reassociate(function), "reassociate");
+    let f = check(rewrite(&f, simplify), "simplify");
+    let f = check(eliminate_common_subexpressions(&f), "CSE");
+    check(eliminate_dead_code(&f), "DCE")
 }
 
 /// `function` after `pass`, checked when [`checks::enabled`].
