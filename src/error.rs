@@ -38,10 +38,13 @@ pub struct Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
+    /// An error whose message is one line whatever it quotes: control
+    /// characters and line separators are escaped (`\n`, `\u{2028}`).
     pub fn new(kind: ErrorKind, message: impl Into<String>) -> Error {
-        let message = message.into();
-        debug_assert!(!message.contains('\n'), "one line: {message:?}");
-        Error { kind, message }
+        Error {
+            kind,
+            message: one_line(&message.into()),
+        }
     }
 
     pub fn usage(message: impl Into<String>) -> Error {
@@ -63,7 +66,7 @@ impl Error {
     /// The same failure, its message after `context` and ": ".
     pub fn context(self, context: impl fmt::Display) -> Error {
         Error {
-            message: format!("{context}: {}", self.message),
+            message: one_line(&format!("{context}: {}", self.message)),
             ..self
         }
     }
@@ -71,6 +74,19 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         self.kind.exit_code()
     }
+}
+
+/// `text` with every character that could end a line or a comment in a
+/// terminal or a shader (control characters, NEL, U+2028, U+2029) escaped.
+pub fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            c if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}') => {
+                c.escape_default().to_string()
+            }
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 impl fmt::Display for Error {

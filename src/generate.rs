@@ -307,6 +307,12 @@ pub fn generate_each(request: &Request, langs: &[Lang]) -> Result<Vec<Output>> {
 
 /// The options that only some languages take, each for at least one of `langs`.
 fn check_options(request: &Request, langs: &[Lang]) -> Result<()> {
+    let all_include = langs.iter().all(|lang| lang.has_include_mode());
+    if let (true, true, Some(kernel)) = (request.include, all_include, &request.kernel) {
+        return Err(Error::usage(format!(
+            "--kernel {kernel} names a batch kernel, and --include writes none in these languages"
+        )));
+    }
     if request.include && !langs.iter().any(|lang| lang.has_include_mode()) {
         return Err(Error::usage(
             "--include is for wgsl, wesl, glsl and glsl-es",

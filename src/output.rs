@@ -1,57 +1,135 @@
-//! The one writer of output files: atomic, all or none, with the mode a
-//! plain create would give.
+//! The one writer of output files: all or none, with the mode a plain
+//! create would give.
+//!
+//! Every file is first written to a temporary beside its path; only when
+//! all are written is each renamed into place, a file it replaces first
+//! moved aside. If any step fails, the files already renamed are removed,
+//! the replaced ones put back, and a folder made for them removed, so that
+//! a failure leaves what was there. An output path that is a symbolic link
+//! is replaced by a regular file, as a rename does; the link's target is
+//! left alone.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename.
+/// Writes `bytes` to `path`, as [`write_outputs`] does.
 pub fn write_output(path: &Path, bytes: &[u8]) -> Result<()> {
     write_outputs(&[(path.to_path_buf(), bytes)])
 }
 
-/// Writes the named files into `directory`, created when missing, as
-/// [`write_outputs`] does.
+/// Writes the named files into `directory`, created when missing (and
+/// removed again if the writes fail), as [`write_outputs`] does.
 pub fn write_into(directory: &Path, files: &[(String, &[u8])]) -> Result<()> {
+    let created = first_missing_ancestor(directory);
     std::fs::create_dir_all(directory)
         .map_err(|e| Error::usage(format!("cannot create {}: {e}", directory.display())))?;
     let paths: Vec<(PathBuf, &[u8])> = files
         .iter()
         .map(|(name, bytes)| (directory.join(name), *bytes))
         .collect();
-    write_outputs(&paths)
+    let written = write_outputs(&paths);
+    if written.is_err()
+        && let Some(created) = created
+    {
+        // Only folders this call made, and only while empty.
+        let mut folder = directory.to_path_buf();
+        while folder.starts_with(&created) && std::fs::remove_dir(&folder).is_ok() {
+            if !folder.pop() {
+                break;
+            }
+        }
+    }
+    written
 }
 
-/// Writes every file atomically, and none unless all could be written: each
-/// goes to a temporary file beside its path first, and only then is every
-/// temporary renamed into place. A new file gets the mode a plain create
-/// gives (0666 less the umask); a replaced file keeps its mode.
+/// The outermost folder of `directory` that does not exist yet.
+fn first_missing_ancestor(directory: &Path) -> Option<PathBuf> {
+    let mut missing = None;
+    for ancestor in directory.ancestors() {
+        if ancestor.as_os_str().is_empty() || ancestor.exists() {
+            break;
+        }
+        missing = Some(ancestor.to_path_buf());
+    }
+    missing
+}
+
+/// Writes every file, all or none (see the module's documentation). A new
+/// file gets the mode a plain create gives (0666 less the umask); a
+/// replaced file keeps its mode.
 pub fn write_outputs(files: &[(PathBuf, &[u8])]) -> Result<()> {
     let fail = |path: &Path, e: std::io::Error| {
         Error::usage(format!("cannot write {}: {e}", path.display()))
     };
+    for (path, _) in files {
+        if path.is_dir() {
+            return Err(Error::usage(format!(
+                "cannot write {}: it is a folder",
+                path.display()
+            )));
+        }
+    }
     let mut written = Vec::with_capacity(files.len());
     for (path, bytes) in files {
-        let directory = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        let mut file = temporary_beside(path, directory).map_err(|e| fail(path, e))?;
+        let mut file = temporary_beside(path).map_err(|e| fail(path, e))?;
         file.write_all(bytes).map_err(|e| fail(path, e))?;
-        written.push((file, path));
+        written.push((file.into_temp_path(), path));
     }
-    for (file, path) in written {
-        file.persist(path).map_err(|e| fail(path, e.error))?;
+    // Commit: each replaced file moved aside, then the new one renamed in.
+    let mut committed: Vec<(&PathBuf, Option<tempfile::TempPath>)> = Vec::new();
+    for (temporary, path) in written {
+        let step = (|| {
+            let backup = match std::fs::symlink_metadata(path) {
+                Ok(_) => {
+                    let backup = temporary_beside(path)?.into_temp_path();
+                    std::fs::rename(path, &backup)?;
+                    Some(backup)
+                }
+                Err(_) => None,
+            };
+            if let Err(e) = std::fs::rename(&temporary, path) {
+                if let Some(backup) = &backup {
+                    let _ = std::fs::rename(backup, path);
+                }
+                return Err(e);
+            }
+            Ok(backup)
+        })();
+        match step {
+            Ok(backup) => committed.push((path, backup)),
+            Err(e) => {
+                roll_back(committed);
+                return Err(fail(path, e));
+            }
+        }
     }
+    // The backups are removed as they drop.
     Ok(())
 }
 
-/// A temporary file in `directory` for `path`, with the mode `path` has,
-/// or else the mode a plain create gives.
-fn temporary_beside(path: &Path, directory: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+/// Undoes the renames of `committed`: each new file removed, and the file
+/// it replaced put back.
+fn roll_back(committed: Vec<(&PathBuf, Option<tempfile::TempPath>)>) {
+    for (path, backup) in committed.into_iter().rev() {
+        let _ = std::fs::remove_file(path);
+        if let Some(backup) = backup {
+            let _ = std::fs::rename(&backup, path);
+        }
+    }
+}
+
+/// A temporary file beside `path`, with the mode `path` has, or else the
+/// mode a plain create gives.
+fn temporary_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+    let directory = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
     let existing = std::fs::metadata(path).ok().map(|m| m.permissions());
     let mut builder = tempfile::Builder::new();
+    builder.prefix(".shgen-");
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;

@@ -43,8 +43,19 @@ fn the_prescaled_irradiance_equals_the_plain_one_over_pi() {
         assert_eq!(monomials(bands).len(), coefficient_count(bands));
         let module = module(bands);
         let run = Interpreter::new(&module);
-        for seed in 0..8 {
-            let (n, l) = sample(seed + 100 * bands as u64, coefficient_count(bands));
+        // The axes, the poles and just off them, a grazing normal, and random ones.
+        let tiny = 1e-7_f64;
+        let hard: Vec<Vec<f64>> = vec![
+            vec![1.0, 0.0, 0.0],
+            vec![0.0, 1.0, 0.0],
+            vec![0.0, 0.0, 1.0],
+            vec![0.0, 0.0, -1.0],
+            vec![tiny, 0.0, (1.0 - tiny * tiny).sqrt()],
+            vec![0.6, 0.8, 0.0],
+        ];
+        for seed in 0..14 {
+            let (random, l) = sample(seed + 100 * bands as u64, coefficient_count(bands));
+            let n = hard.get(seed as usize).cloned().unwrap_or(random);
             let plain = run.run(Name::Irradiance, &[l.clone(), n.clone()]).unwrap()[0]
                 / std::f64::consts::PI;
             let b = run

@@ -88,8 +88,10 @@ fn the_default_takes_the_fewest_operations_and_beats_snyders_multiplies() {
                 algorithm.name()
             );
         }
+        // At 2 bands, exact reassociation brings the Gaunt sum to the
+        // default's count; from 3 bands the default is strictly cheaper.
         let gaunt = of(TripleProduct::Gaunt);
-        if n >= 2 {
+        if n >= 3 {
             assert!(
                 default.1 < gaunt.1 && default.2 < gaunt.2,
                 "{n} bands: {default:?} against {gaunt:?}"

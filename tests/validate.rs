@@ -356,9 +356,10 @@ fn the_command_writes_json_and_markdown_and_exits_zero() {
     assert!(!json["adapter"].as_str().unwrap().is_empty());
     assert_eq!(json["pass"], true);
     let functions = json["functions"].as_array().unwrap();
-    // The 11 functions of the library, with eq11-rot the ZH helpers, the
-    // light-list functions and their composites, and 6 RGB forms.
-    assert_eq!(functions.len(), 29);
+    // The 13 functions of the library (the pre-scaled irradiance's two
+    // among them), with eq11-rot the ZH helpers, the light-list functions
+    // and their composites, and 8 RGB forms.
+    assert_eq!(functions.len(), 33);
     assert!(
         functions
             .iter()

@@ -73,9 +73,10 @@ pub struct Args {
     /// zh:FILE (a JSON array of zonal coefficients f_l).
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse)]
     zonal: Vec<ZonalKernel>,
-    /// With --path, the terms of L_o that `shade` computes: diffuse, specular or both.
-    #[arg(long, requires = "path", default_value = "diffuse,specular", value_parser = parse_terms)]
-    terms: Terms,
+    /// With --path, the terms of L_o that `shade` computes: diffuse, specular
+    /// or both (the default); the irradiance path computes diffuse alone.
+    #[arg(long, requires = "path", value_parser = parse_terms)]
+    terms: Option<Terms>,
     /// Target language: wgsl, wesl (the functions alone, to import from a WESL
     /// package), glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
     /// writes one file per language into --out-dir.
@@ -126,6 +127,13 @@ pub struct Args {
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<()> {
+    if let (Some(Path::Irradiance), Some(terms)) = (args.path, args.terms)
+        && terms.specular
+    {
+        return Err(Error::usage(
+            "path irradiance computes the diffuse term alone: --terms specular does not apply",
+        ));
+    }
     let bands = &args.bands.0;
     let langs = &args.lang.0;
     if (bands.len() > 1 || langs.len() > 1) && args.out_dir.is_none() {
@@ -161,7 +169,7 @@ fn builder(args: &Args, bands: Bands, command_line: &str) -> Builder {
         builder = builder.triple(triple);
     }
     if let Some(path) = args.path {
-        builder = builder.path(path).terms(args.terms);
+        builder = builder.path(path).terms(args.terms.unwrap_or(Terms::BOTH));
     }
     if let Some(import_path) = &args.import_path {
         builder = builder.import_path(import_path);

@@ -116,7 +116,8 @@ pub fn parse_triple_products(text: &str) -> std::result::Result<TripleProducts, 
 /// Writes `bytes` to stdout. A reader that stopped early (`| head`) is no
 /// failure: it has what it wanted.
 pub fn write_stdout(bytes: &[u8]) -> Result<()> {
-    match std::io::stdout().lock().write_all(bytes) {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|()| out.flush()) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
             Err(Error::usage(format!("cannot write to stdout: {e}")))
         }
@@ -183,8 +184,37 @@ pub fn parse_band_list(text: &str) -> Result<BandList, String> {
     Ok(BandList(bands))
 }
 
+/// clap's error on one line: what it says before its usage, the lines
+/// joined (so that "the following required arguments were not provided:"
+/// names them), escaped.
+fn clap_message(error: &clap::Error) -> String {
+    let rendered = error.render().to_string();
+    let said: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let text = said.join(" ");
+    let text = text.strip_prefix("error: ").unwrap_or(&text);
+    crate::error::one_line(if text.is_empty() {
+        "invalid arguments"
+    } else {
+        text
+    })
+}
+
 /// Runs the command line and returns the exit code.
 pub fn main() -> i32 {
+    // The Vulkan loader writes two lines to stderr without a runtime
+    // directory; one of the process's own keeps errors to one line.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join("shgen-xdg");
+        if std::fs::create_dir_all(&dir).is_ok() {
+            // SAFETY: the process has one thread here, before any other starts.
+            unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+        }
+    }
     let args: Vec<OsString> = std::env::args_os().collect();
     let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
@@ -194,10 +224,7 @@ pub fn main() -> i32 {
             return 0;
         }
         Err(error) => {
-            let rendered = error.render().to_string();
-            let line = rendered.lines().next().unwrap_or("invalid arguments");
-            let line = line.strip_prefix("error: ").unwrap_or(line);
-            eprintln!("shgen: error: {line}");
+            eprintln!("shgen: error: {}", clap_message(&error));
             return 2;
         }
     };

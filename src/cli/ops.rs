@@ -76,16 +76,19 @@ pub fn run(args: &Args) -> Result<()> {
             "no selected method supports the selected band counts",
         ));
     }
-    if let Some(path) = &args.svg {
-        let svg = ops::svg(&rows)?;
-        write_output(path, svg.as_bytes())?;
-    }
     let text = match args.format {
         Format::Table => ops::table(&rows),
         Format::Csv => ops::csv(&rows),
         Format::Json => ops::json(&rows),
     };
-    write_stdout(text.as_bytes())
+    // The plot is made before, and written after, standard output: a
+    // failure on either leaves no plot behind.
+    let svg = args.svg.as_ref().map(|_| ops::svg(&rows)).transpose()?;
+    write_stdout(text.as_bytes())?;
+    match (&args.svg, svg) {
+        (Some(path), Some(svg)) => write_output(path, svg.as_bytes()),
+        _ => Ok(()),
+    }
 }
 
 fn write_products(

@@ -14,9 +14,6 @@ pub struct Cut {
     denom: u64,
 }
 
-/// Digits accepted in each part of a written cut: its value stays exact in i64.
-const MAX_DIGITS: usize = 12;
-
 impl Cut {
     pub const ZERO: Cut = Cut { numer: 0, denom: 1 };
 
@@ -30,30 +27,45 @@ impl Cut {
         Some(Cut { numer: p, denom: q })
     }
 
-    /// Reads `p/q`, an integer or a decimal (`0.25`, `-.5`), exactly.
+    /// Reads `p/q`, an integer or a decimal (`0.25`, `-.5`), exactly, with
+    /// any number of digits; the value in lowest terms must fit an i64
+    /// numerator and a u64 denominator.
     pub fn parse(text: &str) -> Result<Cut, String> {
         let bad = || format!("'{text}' is not a rational number such as 1/2 or 0.25");
-        let digits = |s: &str| -> Result<i64, String> {
-            if s.is_empty() || s.len() > MAX_DIGITS || !s.bytes().all(|b| b.is_ascii_digit()) {
+        let digits = |s: &str| -> Result<BigInt, String> {
+            if s.is_empty() || !s.bytes().all(|b| b.is_ascii_digit()) {
                 return Err(bad());
             }
-            s.parse::<i64>().map_err(|_| bad())
+            s.parse::<BigInt>().map_err(|_| bad())
         };
         let (negative, magnitude) = match text.strip_prefix('-') {
             Some(rest) => (true, rest),
             None => (false, text),
         };
         let (numer, denom) = if let Some((p, q)) = magnitude.split_once('/') {
-            (digits(p)?, digits(q)? as u64)
+            (digits(p)?, digits(q)?)
         } else if let Some((whole, fraction)) = magnitude.split_once('.') {
-            let whole = if whole.is_empty() { 0 } else { digits(whole)? };
-            let scale = 10i64.pow(fraction.len() as u32);
-            (whole * scale + digits(fraction)?, scale as u64)
+            let whole = if whole.is_empty() {
+                BigInt::from(0)
+            } else {
+                digits(whole)?
+            };
+            let scale = num_traits::pow(BigInt::from(10), fraction.len());
+            (whole * &scale + digits(fraction)?, scale)
         } else {
-            (digits(magnitude)?, 1)
+            (digits(magnitude)?, BigInt::from(1))
         };
-        let numer = if negative { -numer } else { numer };
-        Cut::new(numer, denom).ok_or_else(bad)
+        if denom == BigInt::from(0) {
+            return Err(bad());
+        }
+        let value = BigRational::new(if negative { -numer } else { numer }, denom);
+        let fits = |n: &BigInt| -> Option<i64> { i64::try_from(n).ok() };
+        match (fits(value.numer()), u64::try_from(value.denom()).ok()) {
+            (Some(p), Some(q)) => Cut::new(p, q).ok_or_else(bad),
+            _ => Err(format!(
+                "'{text}' is out of range: in lowest terms its numerator must fit 63 bits and its denominator 64"
+            )),
+        }
     }
 
     pub fn value(self) -> BigRational {
@@ -109,12 +121,26 @@ mod tests {
             "1/2/3",
             "--1",
             "1e3",
-            "0.1234567890123",
+            "99999999999999999999",
+            "1/99999999999999999999",
             "+1",
             " 1",
         ] {
             assert!(Cut::parse(bad).is_err(), "{bad}");
         }
         assert_eq!(Cut::parse("-2/6").unwrap().to_string(), "-1/3");
+        // Long decimals are exact, and reduce before the range is checked.
+        assert_eq!(
+            Cut::parse("18446745.000000000000"),
+            Ok(Cut::new(18446745, 1).unwrap())
+        );
+        assert_eq!(
+            Cut::parse("0.1234567890123"),
+            Ok(Cut::new(1234567890123, 10_000_000_000_000).unwrap())
+        );
+        assert_eq!(
+            Cut::parse("0.999999999999"),
+            Ok(Cut::new(999999999999, 1_000_000_000_000).unwrap())
+        );
     }
 }

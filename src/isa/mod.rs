@@ -53,6 +53,9 @@ pub struct Row {
     pub entry_point: String,
     /// A kernel's most live values on the IR, beside the driver's counts.
     pub ir_live: Option<usize>,
+    /// Whether the kernel's records in and out have one stride, so that the
+    /// driver's count holds shared load and store addresses too.
+    pub shares_addresses: bool,
     #[serde(flatten)]
     pub compiled: Compiled,
 }
@@ -126,6 +129,7 @@ pub fn measure(targets: &[Target], subjects: &[Subject]) -> Result<Vec<Row>> {
                     front: s.front,
                     entry_point: s.entry_point.clone(),
                     ir_live: s.ir_live,
+                    shares_addresses: s.shares_addresses,
                     compiled,
                 })
             })

@@ -145,6 +145,9 @@ pub struct Subject {
     /// For a kernel, its function's most live values on the IR
     /// ([`crate::ir::max_live`]), to set beside the driver's count.
     pub ir_live: Option<usize>,
+    /// A kernel whose records in and out have one stride (see
+    /// `shares_addresses`): its driver count holds addresses beside the values.
+    pub shares_addresses: bool,
 }
 
 /// The batch kernel of every function of the default library at `bands`
@@ -209,10 +212,21 @@ pub fn request_kernels(
                     Front::Glslang => "main".to_string(),
                 },
                 ir_live: Some(crate::ir::max_live(&module, id)),
+                shares_addresses: shares_addresses(&module, id),
             });
         }
     }
     Ok(subjects)
+}
+
+/// Whether `id`'s batch kernel reads and writes records of one stride: the
+/// driver then computes one address for input k and output k, and may keep
+/// it live from the load to the store, which the IR does not model.
+fn shares_addresses(module: &crate::ir::Module, id: FunctionId) -> bool {
+    let (params, result) = module
+        .signature(id)
+        .expect("a kernel's function is in the module");
+    params.iter().map(|p| p.ty().components()).sum::<usize>() == result.components()
 }
 
 /// The engine-like passes `passes` at `bands`, through each front end of `fronts`.
@@ -275,6 +289,7 @@ pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Sub
                     Front::Glslang => "main".to_string(),
                 },
                 ir_live: None,
+                shares_addresses: false,
             });
         }
     }
@@ -367,6 +382,7 @@ pub fn irradiance_passes(
                     Front::Glslang => "main".to_string(),
                 },
                 ir_live: None,
+                shares_addresses: false,
             });
         }
     }

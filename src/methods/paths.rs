@@ -209,6 +209,11 @@ impl Shading {
                 Name::Shade
             )));
         }
+        if path == Path::Irradiance && !terms.diffuse {
+            return Err(Error::usage(
+                "path irradiance computes the diffuse term alone; the specular term does not apply",
+            ));
+        }
         let terms = if path == Path::Irradiance {
             Terms::DIFFUSE
         } else {

@@ -55,9 +55,12 @@ struct LightsDescription {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphericalDescription {
+    #[serde(default, deserialize_with = "optional_numbers")]
     position: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "optional_numbers")]
     direction: Option<[f64; 3]>,
     radius: f64,
+    #[serde(deserialize_with = "numbers")]
     radiance: [f64; 3],
 }
 
@@ -65,7 +68,9 @@ struct SphericalDescription {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DirectionalLight {
+    #[serde(deserialize_with = "numbers")]
     pub direction: [f64; 3],
+    #[serde(deserialize_with = "numbers")]
     pub radiance: [f64; 3],
 }
 
@@ -137,15 +142,34 @@ struct BrdfDescription {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Lambert {
+    #[serde(deserialize_with = "numbers")]
     pub albedo: [f64; 3],
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PhongDescription {
+    #[serde(deserialize_with = "numbers")]
     exponent: [f64; 2],
-    #[serde(default = "white")]
+    #[serde(default = "white", deserialize_with = "numbers")]
     specular: [f64; 3],
+}
+
+/// An array of exactly N numbers: TOML's reader would drop the extra
+/// elements of a longer one, JSON's refuses them; both refuse now.
+fn numbers<'de, D: serde::Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+    let values: Vec<f64> = Vec::deserialize(d)?;
+    let count = values.len();
+    values.try_into().map_err(|_| {
+        serde::de::Error::invalid_length(count, &format!("an array of {N} numbers").as_str())
+    })
+}
+
+/// [`numbers`] of an optional field.
+fn optional_numbers<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> Result<Option<[f64; N]>, D::Error> {
+    numbers(d).map(Some)
 }
 
 fn white() -> [f64; 3] {

@@ -1,0 +1,235 @@
+//! Hostile input through the real binary: whatever a user passes reaches
+//! no shader text unescaped, every failure is one line with exit 2 and
+//! leaves what was there, and numbers are read exactly or refused.
+
+mod common;
+
+use std::ffi::OsString;
+use std::os::unix::ffi::OsStringExt;
+
+use common::binary::{failure, shgen};
+
+/// Runs shgen with `args`; on success the WGSL at `path` must parse and
+/// validate, on failure the error is one line and exit 2.
+fn survives(args: &[OsString], wgsl: Option<&std::path::Path>) {
+    let output = shgen(args);
+    if output.status.success() {
+        if let Some(path) = wgsl {
+            let text = std::fs::read_to_string(path).expect("the output is written");
+            let module = naga::front::wgsl::parse_str(&text)
+                .unwrap_or_else(|e| panic!("{args:?}: {}", e.emit_to_string(&text)));
+            naga::valid::Validator::new(Default::default(), Default::default())
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{args:?}: {e:?}"));
+        }
+    } else {
+        let (code, text) = failure(&output);
+        assert_eq!(code, 2, "{args:?}: {text}");
+    }
+}
+
+fn os(parts: &[&str]) -> Vec<OsString> {
+    parts.iter().map(OsString::from).collect()
+}
+
+/// Strings that end lines, comments or encodings.
+fn hostile() -> Vec<OsString> {
+    let mut strings: Vec<OsString> = [
+        "x\nfn evil() {}\n",
+        "a*/b",
+        "a//b",
+        "\u{2028}fn evil() {}",
+        "a\rb",
+        "tab\there",
+        "",
+    ]
+    .iter()
+    .map(OsString::from)
+    .collect();
+    strings.push(OsString::from_vec(vec![b'a', 0xff, b'b']));
+    strings
+}
+
+#[test]
+fn no_argument_reaches_the_shader_text_unescaped() {
+    let dir = tempfile::tempdir().unwrap();
+    for text in hostile() {
+        // In the recorded command line, as the output's own name.
+        let mut name = text.clone();
+        name.push(".wgsl");
+        let path = dir.path().join(&name);
+        let mut args = os(&["emit", "--bands", "3", "--include", "-o"]);
+        args.push(path.clone().into_os_string());
+        survives(&args, Some(&path));
+        if path.exists() {
+            let written = std::fs::read_to_string(&path).unwrap();
+            assert!(!written.contains("\nfn evil"), "{text:?} reached the text");
+        }
+        // As every name flag: refused as a non-identifier, one line.
+        for flag in ["--prefix", "--import-path", "--kernel"] {
+            let out = dir.path().join("named.wgsl");
+            let mut args = os(&["emit", "--bands", "3", "-o"]);
+            args.push(out.clone().into_os_string());
+            args.push(flag.into());
+            args.push(text.clone());
+            let output = shgen(&args);
+            assert!(!output.status.success(), "{flag} {text:?} was accepted");
+            let (code, _) = failure(&output);
+            assert_eq!(code, 2, "{flag} {text:?}");
+        }
+    }
+}
+
+#[test]
+fn a_missing_argument_is_named() {
+    let (code, text) = failure(&shgen(&["emit", "--bands", "3", "--terms", "diffuse"]));
+    assert_eq!(code, 2);
+    assert!(text.contains("--path"), "{text}");
+}
+
+#[test]
+fn flags_that_cannot_apply_are_refused() {
+    for args in [
+        vec![
+            "emit",
+            "--bands",
+            "3",
+            "--include",
+            "--kernel",
+            "sh_eval_kernel",
+        ],
+        vec![
+            "emit",
+            "--bands",
+            "3",
+            "--path",
+            "irradiance",
+            "--terms",
+            "specular",
+        ],
+    ] {
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{args:?}: {text}");
+    }
+}
+
+#[test]
+fn a_failed_write_leaves_every_file_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("sh4.wgsl")).unwrap();
+    std::fs::write(d.join("sh3.wgsl"), "OLD").unwrap();
+    for bands in ["3,4", "1..=4"] {
+        let output = shgen(&["emit", "--bands", bands, "--out-dir", d.to_str().unwrap()]);
+        let (code, _) = failure(&output);
+        assert_eq!(code, 2);
+        assert_eq!(std::fs::read_to_string(d.join("sh3.wgsl")).unwrap(), "OLD");
+        assert!(!d.join("sh1.wgsl").exists() && !d.join("sh2.wgsl").exists());
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 2, "{leftovers:?}");
+    // A scene writes its shaders and reports all or none.
+    let pw = d.join("pw");
+    std::fs::create_dir_all(pw.join("report.json")).unwrap();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let (code, _) = failure(&shgen(&["scene", scene, "-o", pw.to_str().unwrap()]));
+    assert_eq!(code, 2);
+    let left: Vec<_> = std::fs::read_dir(&pw)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("report.json")],
+        "{left:?}"
+    );
+}
+
+#[test]
+fn standard_output_fails_before_any_file_is_written() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("n.svg");
+    let output = common::binary::command()
+        .args(["ops", "--bands", "3", "--svg", svg.to_str().unwrap()])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let (code, _) = failure(&output);
+    assert_eq!(code, 2);
+    assert!(!svg.exists());
+}
+
+#[test]
+fn numbers_are_read_exactly_or_refused() {
+    // A long decimal is exact: 18446745 is no cap's cosine, and says so.
+    let (code, text) = failure(&shgen(&[
+        "emit",
+        "--bands",
+        "3",
+        "--zonal",
+        "cap:18446745.000000000000",
+    ]));
+    assert_eq!(code, 2);
+    assert!(!text.contains("226145129"), "{text}");
+    // Too many digits in lowest terms: a range error, not a wrapped value.
+    let (code, text) = failure(&shgen(&[
+        "emit",
+        "--bands",
+        "3",
+        "--zonal",
+        "cap:1/99999999999999999999",
+    ]));
+    assert_eq!(code, 2);
+    assert!(text.contains("out of range"), "{text}");
+    // zh values whose products overflow f32 are refused, not written as inf.
+    let dir = tempfile::tempdir().unwrap();
+    let zh = dir.path().join("zh.json");
+    std::fs::write(&zh, "[1e308, 1e308, 1e308]").unwrap();
+    let spec = format!("zh:{}", zh.display());
+    let (code, text) = failure(&shgen(&["emit", "--bands", "3", "--zonal", &spec]));
+    assert_eq!(code, 2, "{text}");
+}
+
+#[test]
+fn a_scene_array_of_the_wrong_length_names_its_field() {
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for (from, to) in [
+        (
+            "position = [2.0, 3.0, 4.0]",
+            "position = [2.0, 3.0, 4.0, \"junk\", {a = 1}]",
+        ),
+        (
+            "radiance = [4.0, 3.8, 3.5]",
+            "radiance = [4.0, 3.8, 3.5, -7.0]",
+        ),
+        ("exponent = [4.0, 64.0]", "exponent = [4.0, 64.0, nan]"),
+        ("albedo = [0.6, 0.5, 0.4]", "albedo = [0.6, 0.5]"),
+    ] {
+        let scene = dir.path().join("bad.toml");
+        std::fs::write(&scene, paper.replace(from, to)).unwrap();
+        let out = dir.path().join("out");
+        let output = shgen(&[
+            "scene",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let (code, text) = failure(&output);
+        assert_eq!(code, 2, "{to}: {text}");
+        let field = from.split(' ').next().unwrap();
+        // The field by name, or its line and column in the file.
+        assert!(
+            text.contains(field) || text.contains("bad.toml:"),
+            "{to}: {text}"
+        );
+        assert!(!out.exists(), "{to}");
+    }
+}
