@@ -101,3 +101,84 @@ fn coeffs_prints_the_prescale_factors_exactly() {
     assert!(text.contains("-sqrt(5/256)/sqrt(pi)"), "{text}");
     assert_eq!(text.lines().count(), 1 + 12, "{text}");
 }
+
+/// The pre-scaled pair composed in the user's own kernel, on the GPU,
+/// against the plain irradiance path's f64 reference and tolerance, with
+/// validate's hard cases (poles, axes, grazing normals, radiance from 1e-6
+/// to 1e6).
+#[test]
+fn the_prescaled_pair_on_the_gpu_passes_as_the_plain_shade_rgb() {
+    use shgen::bands::Bands;
+    use shgen::generate::{Channels, Contents};
+    use shgen::gpu::{AdapterChoice, Gpu, Shader};
+    use shgen::ir::FunctionId;
+    use shgen::methods::paths::{Path, Shading, Terms};
+    use shgen::validate::{Subject, validate_composed};
+    use shgen::{Builder, Lang};
+
+    let gpu = Gpu::new(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}"));
+    for bands in [2, 3, 9] {
+        let count = coefficient_count(bands);
+        let include = Builder::new(bands)
+            .channels(Channels::Rgb)
+            .include(true)
+            .generate()
+            .unwrap();
+        let Some(shgen::Output::Text(include)) = include.get(Lang::Wgsl) else {
+            panic!("WGSL text")
+        };
+        let stride = 3 * count + 6;
+        let entries: Vec<String> = (0..count).map(|i| format!("v3(at + {}u)", 3 * i)).collect();
+        let kernel = format!(
+            "{include}
+@group(0) @binding(0) var<storage, read> records: array<f32>;
+@group(0) @binding(1) var<storage, read_write> results: array<f32>;
+@group(0) @binding(2) var<uniform> batch: vec4<u32>;
+
+fn v3(at: u32) -> vec3f {{
+    return vec3f(records[at], records[at + 1u], records[at + 2u]);
+}}
+
+@compute @workgroup_size(64)
+fn prescaled_kernel(@builtin(global_invocation_id) id: vec3<u32>) {{
+    if id.x >= batch.x {{
+        return;
+    }}
+    let at = id.x * {stride}u;
+    let l = array<vec3f, {count}>({entries});
+    let b = sh_prescale_irradiance_rgb(l);
+    let c = v3(at + {albedo}u) * sh_irradiance_prescaled_rgb(b, v3(at + {normal}u));
+    results[id.x * 3u] = c.x;
+    results[id.x * 3u + 1u] = c.y;
+    results[id.x * 3u + 2u] = c.z;
+}}
+",
+            entries = entries.join(", "),
+            normal = 3 * count,
+            albedo = 3 * count + 3,
+        );
+        let shading =
+            Shading::new(Bands::of(bands), Path::Irradiance, None, Terms::DIFFUSE).unwrap();
+        let subject = Subject::new(Contents::Path(shading));
+        let report = validate_composed(
+            &gpu,
+            &subject,
+            FunctionId::from(Name::Shade).rgb(),
+            Shader::Wgsl(&kernel),
+            "prescaled_kernel",
+        )
+        .unwrap_or_else(|e| panic!("{bands} bands: {e}"));
+        assert!(report.records > 0);
+        // Every finite record within validate's tolerance. With NaN or Inf
+        // radiance the pre-scaled form may give NaN where the plain one
+        // gives ±Inf, since b mixes coefficients of both signs: both are
+        // non-finite, and the README says so.
+        assert!(
+            report.out_of_tolerance == 0 && report.max_error_over_tolerance <= 1.0,
+            "{bands} bands: error/tolerance {} at {}, {} out of tolerance",
+            report.max_error_over_tolerance,
+            report.worst_input,
+            report.out_of_tolerance,
+        );
+    }
+}
