@@ -6,7 +6,7 @@ use crate::exact::Radical;
 use crate::ir::{Function, Op, Operand};
 
 use super::rewrite::{Rewriter, rewrite};
-use super::{negated, scaled_by_constant, simplify};
+use super::{arithmetic, negated, scaled_by_constant, simplify};
 
 /// One forward pass; its result is kept only where it has fewer operations.
 pub fn push_negations(function: &Function) -> Function {
@@ -22,14 +22,6 @@ pub fn push_negations(function: &Function) -> Function {
     } else {
         function.clone()
     }
-}
-
-fn arithmetic(function: &Function) -> usize {
-    function
-        .body
-        .iter()
-        .filter(|op| !matches!(op, Op::Call { .. }))
-        .count()
 }
 
 fn push(rw: &mut Rewriter, op: Op) -> Operand {
