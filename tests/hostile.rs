@@ -233,3 +233,37 @@ fn a_scene_array_of_the_wrong_length_names_its_field() {
         assert!(!out.exists(), "{to}");
     }
 }
+
+#[test]
+fn hostile_scene_strings_are_one_line_errors() {
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for value in ["a\\nb", "x*/fn evil() {}//", "\\u2028", "a\\u0000b"] {
+        for key in ["prefix", "import_path"] {
+            let scene = dir.path().join("strings.toml");
+            std::fs::write(&scene, format!("{paper}\n{key} = \"{value}\"\n")).unwrap();
+            let out = dir.path().join("out");
+            let output = shgen(&[
+                "scene",
+                scene.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+            ]);
+            let (code, text) = failure(&output);
+            assert_eq!(code, 2, "{key} = {value}: {text}");
+            assert!(!out.exists(), "{key} = {value}");
+        }
+        let scene = dir.path().join("window.toml");
+        let windowed = paper.replace("bands = 9", &format!("bands = 9\nwindow = \"{value}\""));
+        std::fs::write(&scene, windowed).unwrap();
+        let out = dir.path().join("out");
+        let (code, text) = failure(&shgen(&[
+            "scene",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        assert_eq!(code, 2, "window = {value}: {text}");
+    }
+}

@@ -101,7 +101,7 @@ pub fn render(module: &Module, prefix: &str) -> Result<Rendered> {
     let literals = literals(module);
     if let Some(constant) = literals.keys().find(|c| !c.to_f32().is_finite()) {
         return Err(Error::usage(format!(
-            "a constant of the generated code, {:e}, is out of f32 range (zh values that large have no f32 product)",
+            "a constant of the generated code, {:e}, is out of f32 range: this request has no f32 shader (a zh:FILE of such values, or a cap this close to a point)",
             constant.to_f64()
         )));
     }
