@@ -414,20 +414,6 @@ struct GlslIrradiance<'a> {
     shape: IrradianceShape,
 }
 
-impl std::ops::Deref for WgslIrradiance<'_> {
-    type Target = IrradianceShape;
-    fn deref(&self) -> &IrradianceShape {
-        &self.shape
-    }
-}
-
-impl std::ops::Deref for GlslIrradiance<'_> {
-    type Target = IrradianceShape;
-    fn deref(&self) -> &IrradianceShape {
-        &self.shape
-    }
-}
-
 /// What both pass templates fill in.
 #[derive(Clone, Copy)]
 struct PassShape {
@@ -469,20 +455,6 @@ struct WgslPass<'a> {
 struct GlslPass<'a> {
     include: &'a str,
     shape: PassShape,
-}
-
-impl std::ops::Deref for WgslPass<'_> {
-    type Target = PassShape;
-    fn deref(&self) -> &PassShape {
-        &self.shape
-    }
-}
-
-impl std::ops::Deref for GlslPass<'_> {
-    type Target = PassShape;
-    fn deref(&self) -> &PassShape {
-        &self.shape
-    }
 }
 
 fn text_of(output: &Output) -> Result<&str> {
