@@ -9,7 +9,7 @@ use crate::bands::Bands;
 use crate::brackets::{Window, ZonalKernel};
 use crate::emit;
 use crate::error::{Error, Result};
-use crate::ir::{FunctionId, Module, Name};
+use crate::ir::{FunctionId, LightLoop, Module, Name};
 use crate::methods::lights::LightSet;
 use crate::methods::paths::{Path, Shading, Terms};
 use crate::methods::{self, Method, TripleProduct};
@@ -132,6 +132,14 @@ impl Contents {
         Ok(contents)
     }
 
+    /// The loop over light buffers that emission adds to the module.
+    pub fn light_loop(&self) -> Option<&LightLoop> {
+        match self {
+            Contents::Lights(set) => set.light_loop(),
+            Contents::Library { .. } | Contents::Path(_) => None,
+        }
+    }
+
     pub fn bands(&self) -> Bands {
         match self {
             Contents::Library { bands, .. } => *bands,
@@ -246,12 +254,19 @@ pub fn optimised(request: &Request, module: &Module) -> Module {
     let optimised = passes::optimize_module(module, options);
     // A path keeps its `shade`; the passes may drop calls (e.g. to eval at
     // 1 band), and the RGB forms are inlined: prune from what is kept.
-    let shade_alone = !matches!(request.contents, Contents::Library { .. });
+    let entries: Option<Vec<FunctionId>> = match &request.contents {
+        Contents::Library { .. } => None,
+        Contents::Path(_) => Some(vec![
+            Name::Shade.into(),
+            FunctionId::from(Name::Shade).rgb(),
+        ]),
+        Contents::Lights(set) => Some(set.roots()),
+    };
     let roots: Vec<FunctionId> = optimised
         .ids()
         .filter(|&id| {
             !id.is_part()
-                && (!shade_alone || id.name == Name::Shade)
+                && entries.as_ref().is_none_or(|e| e.contains(&id))
                 && request.channels.keeps(id, &optimised)
         })
         .collect();
@@ -265,7 +280,7 @@ pub fn wgsl(request: &Request, module: &Module) -> Result<String> {
 }
 
 fn render(request: &Request, module: &Module) -> Result<emit::Rendered> {
-    emit::render(module, &request.prefix)
+    emit::render(module, request.contents.light_loop(), &request.prefix)
 }
 
 /// `request`'s WGSL from `rendered`.
@@ -348,9 +363,11 @@ fn check_kernel(request: &Request, module: &Module) -> Result<()> {
     let Some(kernel) = &request.kernel else {
         return Ok(());
     };
+    let looped = request.contents.light_loop().map(|_| Name::Shade.into());
     let kernels: Vec<String> = module
         .ids()
         .filter(|id| !id.is_part())
+        .chain(looped)
         .map(|id: FunctionId| emit::kernel_name(&request.prefix, id))
         .collect();
     if kernels.contains(kernel) {
@@ -399,6 +416,10 @@ fn write_languages(request: &Request, module: &Module, langs: &[Lang]) -> Result
                     entry_point: request.kernel.clone().or_else(|| request.default_kernel()),
                     include: request.include && lang.has_include_mode(),
                     guard: Some(format!("{}{}", request.prefix, request.bands())),
+                    include_globals: request
+                        .contents
+                        .light_loop()
+                        .map_or_else(Vec::new, |l| l.buffer_names(&request.prefix)),
                 };
                 let output = backends::write(parsed, info, text, lang, &options)?;
                 Ok(with_header(request, output))

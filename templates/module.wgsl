@@ -15,6 +15,9 @@ fn {{ f.name }}({{ f.params }}) -> {{ f.result }} {
     return {{ f.returned }};
 }
 {% endfor %}
+{%- if let Some(light_loop) = light_loop %}
+{{ light_loop }}
+{%- endif %}
 {%- if !kernels.is_empty() %}
 // Batch kernels: record r of {{ globals.input }} holds the parameters of one
 // call, flattened; the result goes to record r of {{ globals.output }}.

@@ -543,3 +543,67 @@ fn a_visibility_cone_is_rendered_against_a_reference_restricted_to_it() {
     assert!(at_9 < rmse(&results, "eq11-rot", 3));
     assert!(at_9 < 0.4, "{at_9}");
 }
+
+/// The mean radiance (r + g + b) over the covered pixels of a reference cache file.
+fn reference_mean(path: &Path) -> f64 {
+    let bytes = std::fs::read(path).unwrap();
+    let values: Vec<f32> = bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    let covered: Vec<&[f32]> = values.chunks_exact(4).filter(|p| p[3] > 0.0).collect();
+    covered
+        .iter()
+        .map(|p| f64::from(p[0] + p[1] + p[2]))
+        .sum::<f64>()
+        / covered.len() as f64
+}
+
+#[test]
+fn ten_thousand_lights_render_and_their_reference_is_the_sum_of_its_lights() {
+    let dir = tempfile::tempdir().unwrap();
+    let light = "[[lights.spherical]]\ndirection = [0.3, 0.2, 0.9]\nradius = 0.05\nradiance = [1.0, 1.0, 1.0]\n";
+    let brdf = "[brdf.lambert]\nalbedo = [0.6, 0.5, 0.4]\n[brdf.phong]\nexponent = [4.0, 16.0]\nspecular = [0.3, 0.3, 0.3]\n[target]\nbands = 9\n[outputs]\nlanguages = [\"wgsl\"]\n";
+    let mut means = Vec::new();
+    for count in [1, 10_000] {
+        let scene = dir.path().join(format!("lights{count}.toml"));
+        std::fs::write(
+            &scene,
+            "visibility = \"none\"\n".to_string() + &light.repeat(count) + brdf,
+        )
+        .unwrap();
+        let out = dir.path().join(format!("out{count}"));
+        let args = [
+            "--scene",
+            scene.to_str().unwrap(),
+            "--methods",
+            "lights",
+            "--bands",
+            "9",
+            "--references",
+            "1",
+        ];
+        let results = bench(&out, &args);
+        let measured = &results["scenes"][0];
+        assert_eq!(measured["lights"], count);
+        let mean = reference_mean(&out.join(measured["reference_file"].as_str().unwrap()));
+        // The light list against it: a few per cent of the radiance, as for one light.
+        let rmse = rmse(&results, "lights", 9) / 100.0;
+        assert!(
+            rmse < 0.05 * mean / 3.0,
+            "{count} lights: RMSE {rmse}, mean {mean}"
+        );
+        means.push((
+            mean,
+            measured["reference_samples_per_light"].as_u64().unwrap(),
+        ));
+    }
+    // llvmpipe stops a loop after 65,535 iterations: one dispatch of 10,000
+    // lights kept only 6 lights' worth at 10,000 rays each, or 2,370 at 16.
+    let (one, many) = (means[0].0, means[1].0 / 10_000.0);
+    assert!(
+        (many / one - 1.0).abs() < 0.01,
+        "per light: {many} of 10,000 against {one} alone"
+    );
+    assert_eq!((means[0].1, means[1].1), (10_000, 16));
+}

@@ -119,12 +119,8 @@ fn a_light_set_shades_the_sum_of_its_lights() {
     use shgen::methods::paths::Terms;
     let mut random = Random(11);
     let bands = 4;
-    let lights = vec![
-        Light::Sphere,
-        Light::Directional,
-        Light::Sphere,
-        Light::Environment,
-    ];
+    // Unrolled: within the unroll limit (tests/light_loop.rs has the loop).
+    let lights = vec![Light::Sphere, Light::Directional, Light::Environment];
     let set = LightSet::new(Bands::of(bands), lights.clone(), Terms::BOTH).unwrap();
     let shade = Interpreter::new(&optimised(&set.module()));
     let old = Interpreter::new(&per_channel_module(bands));

@@ -555,3 +555,105 @@ proptest! {
         }
     }
 }
+
+/// A scene of `count` small sphere lights spread over the sky above the
+/// ground (golden-angle spiral, elevations above 30°), glossy and diffuse.
+fn many_lights(count: usize, languages: &str) -> String {
+    let mut text = String::from("visibility = \"none\"\n");
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    for i in 0..count {
+        let z = 0.5 + 0.5 * (i as f64 + 0.5) / count as f64;
+        let r = (1.0 - z * z).sqrt();
+        let phi = golden * i as f64;
+        text += &format!(
+            "[[lights.spherical]]\ndirection = [{:.5}, {:.5}, {z:.5}]\nradius = 0.02\nradiance = [1.0, 0.9, 0.8]\n",
+            r * phi.cos(),
+            r * phi.sin()
+        );
+    }
+    text + &format!(
+        "[brdf.lambert]\nalbedo = [0.6, 0.5, 0.4]\n\
+         [brdf.phong]\nexponent = [4.0, 64.0]\nspecular = [0.3, 0.3, 0.3]\n\
+         [dynamic]\nlight = true\n[target]\nbands = 9\n\
+         [outputs]\nlanguages = [{languages}]\ninclude = true\n"
+    )
+}
+
+#[test]
+fn ten_thousand_lights_loop_over_one_buffer_in_code_that_validates() {
+    let (dir, scene) = scene_file(
+        "many.toml",
+        &many_lights(10_000, r#""wgsl", "glsl", "spirv", "msl", "hlsl""#),
+    );
+    let out = dir.path().join("out");
+    let report = run_scene(&scene, &out);
+    assert_eq!(
+        report["shading_function"],
+        "sh_shade(p, n, r, s, albedo, specular)"
+    );
+    assert_eq!(report["light_buffers"]["group"], 0);
+    assert_eq!(report["light_buffers"]["sphere_binding"], 3);
+    let wgsl = std::fs::read_to_string(out.join("many.wgsl")).unwrap();
+    assert!(wgsl.len() < 100_000, "{} bytes of WGSL", wgsl.len());
+    assert!(wgsl.contains("arrayLength(&sh_sphere_lights)"));
+    // Per pixel: one shading point, then each light by the loop.
+    let per_pixel = report["ops_per_pixel"]["light_list"]["mul"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        per_pixel > 10_000 * 100,
+        "{per_pixel} multiplies for 10,000 lights"
+    );
+    common::tools::spirv_val(&std::fs::read(out.join("many.spv")).unwrap()).unwrap();
+    // The include holds the buffer at the binding the kernels give it.
+    let include = std::fs::read_to_string(out.join("many.glsl")).unwrap();
+    assert!(
+        include.contains("layout(std430, binding = 3) readonly buffer"),
+        "{include}"
+    );
+    let shader = format!(
+        "#version 450\n{include}\nlayout(local_size_x = 64) in;\n\
+         layout(std430, binding = 0) buffer Out {{ vec3 result[]; }};\n\
+         void main() {{ result[gl_GlobalInvocationID.x] = sh_shade(vec3(0.0), vec3(0.0, 0.0, 1.0), vec3(0.0, 0.0, 1.0), 8.0, vec3(0.5), 0.3); }}\n"
+    );
+    common::tools::glslang_validate(&shader, "comp").unwrap();
+    for lang in ["metal", "hlsl"] {
+        let text = std::fs::read_to_string(out.join(format!("many.{lang}"))).unwrap();
+        assert!(text.len() < 100_000, "{lang}: {} bytes", text.len());
+    }
+}
+
+#[test]
+fn light_buffers_put_even_two_lights_in_a_loop_at_the_given_bindings() {
+    let paper = std::fs::read_to_string(example("paper.toml")).unwrap();
+    let (dir, scene) = scene_file(
+        "bound.toml",
+        &(paper + "light_buffers = { group = 1, binding = 5 }\n"),
+    );
+    let out = dir.path().join("out");
+    let report = run_scene(&scene, &out);
+    assert_eq!(report["light_buffers"]["group"], 1);
+    assert_eq!(report["light_buffers"]["sphere_binding"], 5);
+    let wgsl = std::fs::read_to_string(out.join("bound.wgsl")).unwrap();
+    assert!(
+        wgsl.contains("@group(1) @binding(5) var<storage, read> sh_sphere_lights"),
+        "{wgsl}"
+    );
+    // Without the key, paper.toml's two lights stay parameters.
+    let unrolled = run_scene(&example("paper.toml"), &dir.path().join("paper"));
+    assert!(unrolled.get("light_buffers").is_none());
+    let (_, bad) = scene_file(
+        "bad.toml",
+        &(std::fs::read_to_string(example("paper.toml")).unwrap()
+            + "light_buffers = { group = -1, binding = 5 }\n"),
+    );
+    let output = shgen(&[
+        "scene",
+        bad.to_str().unwrap(),
+        "-o",
+        dir.path().join("bad").to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&output.stderr).lines().count(), 1);
+    assert!(!dir.path().join("bad").exists());
+}

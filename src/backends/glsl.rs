@@ -2,9 +2,10 @@
 //!
 //! naga's GLSL writer only writes whole shaders around one entry point. For an include
 //! we build a *library* module: the original's functions that touch no global
-//! variable, plus an anchor compute entry point that calls each of them once with zero
-//! arguments. Compacting it drops the kernels, the globals and every type only they
-//! used. Its GLSL is then, by construction of naga's writer:
+//! variable but those the options name (a light loop's buffers), plus an anchor compute
+//! entry point that calls each of them once with zero arguments. Compacting it drops
+//! the kernels, the other globals and every type only they used. Its GLSL is then, by
+//! construction of naga's writer:
 //!
 //! ```text
 //! #version …  [#extension …]  [precision …]
@@ -17,6 +18,7 @@
 //! `void main() {` line; any other shape is reported as an error rather than guessed at.
 //! The header must equal that of a module holding only an empty anchor: an extra
 //! `#extension` line would be one the functions need and an include cannot enable.
+//! The one exception is naga's storage-buffer extension at 4.50, where it is core.
 
 use naga::back::glsl::{self, Version, WriterFlags};
 use naga::compact::{KeepUnused, compact};
@@ -88,20 +90,36 @@ fn write_with(
     Ok(text)
 }
 
-/// Writes the module's global-free functions as a guarded GLSL include.
+/// What naga's writer requires of storage buffers at every desktop version,
+/// and GLSL has in core from 4.30: an include for 4.50 needs no such line.
+const STORAGE_BUFFER_EXTENSION: &str = "#extension GL_ARB_shader_storage_buffer_object : require";
+
+/// Writes the module's functions (and the buffers they read, for a light
+/// loop) as a guarded GLSL include.
 pub(super) fn write_include(
     module: &Module,
     info: &ModuleInfo,
     version: Version,
-    guard: Option<&str>,
+    options: &super::Options,
 ) -> Result<String> {
-    let (library, library_info) = library_module(module, info)?;
-    let shader = write_shader(&library, &library_info, version, &library.entry_points[0])?;
+    let guard = options.guard.as_deref();
+    let (library, library_info) = library_module(module, info, &options.include_globals)?;
+    // The buffers keep the slots they have in the whole module, as in its kernels.
+    let binding_map = resource_slots(module)?.into_iter().collect();
+    let shader = write_with(
+        &library,
+        &library_info,
+        version,
+        &library.entry_points[0],
+        binding_map,
+    )?;
     let (header, body) = split_anchored(&shader)?;
     let bare_header = bare_anchor_header(version)?;
-    if header != bare_header {
-        let extra: Vec<&str> = header
-            .lines()
+    let in_core = |line: &str| version == Version::Desktop(450) && line == STORAGE_BUFFER_EXTENSION;
+    let kept: Vec<&str> = header.lines().filter(|line| !in_core(line)).collect();
+    if kept != bare_header.lines().collect::<Vec<&str>>() {
+        let extra: Vec<&str> = kept
+            .into_iter()
             .filter(|line| !bare_header.lines().any(|bare| bare == *line))
             .collect();
         return Err(Error::internal(format!(
@@ -139,16 +157,24 @@ fn bare_anchor_header(version: Version) -> Result<String> {
     split_anchored(&shader).map(|(header, _)| header.to_string())
 }
 
-/// The module's functions that use no global variable, kept alive by an anchor entry
-/// point that calls them; everything else is compacted away.
-fn library_module(module: &Module, info: &ModuleInfo) -> Result<(Module, ModuleInfo)> {
+/// The module's functions that use no global variable but `kept`, kept
+/// alive by an anchor entry point that calls them; everything else is
+/// compacted away.
+fn library_module(
+    module: &Module,
+    info: &ModuleInfo,
+    kept: &[String],
+) -> Result<(Module, ModuleInfo)> {
     let mut anchor = Function::default();
     for (handle, function) in module.functions.iter() {
-        let uses_globals = module
-            .global_variables
-            .iter()
-            .any(|(global, _)| !info[handle][global].is_empty());
-        if uses_globals {
+        let uses_other_globals = module.global_variables.iter().any(|(global, variable)| {
+            !info[handle][global].is_empty()
+                && !variable
+                    .name
+                    .as_ref()
+                    .is_some_and(|name| kept.contains(name))
+        });
+        if uses_other_globals {
             continue;
         }
         let arguments = function

@@ -122,6 +122,10 @@ pub struct Options {
     /// upper-cased and every character outside `[A-Z0-9_]` replaced by `_`.
     /// `None` uses the name of the module's first function.
     pub guard: Option<String>,
+    /// GLSL include only: the global variables it keeps, with the functions
+    /// that read them (a light loop's buffers). Functions that read any
+    /// other global stay out, as the kernels do.
+    pub include_globals: Vec<String>,
 }
 
 /// Translated shader code.
@@ -229,7 +233,7 @@ pub fn translate(wgsl: &str, lang: Lang, options: &Options) -> Result<Output> {
 ///
 /// GLSL has two modes. Full mode writes one entry point as a complete shader, with
 /// `#version`, resource blocks and `main`. Include mode writes only the functions that
-/// touch no global variable, wrapped in an include guard, to be pasted or `#include`d
+/// touch no global variable but [`Options::include_globals`], wrapped in an include guard, to be pasted or `#include`d
 /// after the `#version` line (and, for ES, the precision statements) of another shader.
 pub fn write(
     module: &Module,
@@ -259,7 +263,7 @@ pub fn write(
                 _ => naga::back::glsl::Version::new_gles(310),
             };
             let text = if options.include {
-                glsl::write_include(module, info, version, options.guard.as_deref())?
+                glsl::write_include(module, info, version, options)?
             } else {
                 let entry_point = match entry_point {
                     Some(entry_point) => entry_point,

@@ -41,6 +41,22 @@ impl Image {
         })
     }
 
+    /// The radiance of both added, pixel by pixel, with `self`'s coverage
+    /// (both images render the same geometry).
+    pub fn plus(&self, other: &Image) -> Image {
+        let pixels = self
+            .pixels
+            .iter()
+            .zip(&other.pixels)
+            .map(|(a, b)| [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3]])
+            .collect();
+        Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        }
+    }
+
     pub fn to_bytes(&self) -> Vec<u8> {
         self.pixels
             .iter()

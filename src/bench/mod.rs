@@ -35,8 +35,28 @@ pub use scene::{Light, Material, Scene, Sphere, TableScene};
 
 use shader::Kernel;
 
-/// Reference samples per light and pixel: `REFERENCE_STRATA`² strata in (cos θ, φ).
+/// Reference samples per light and pixel: `REFERENCE_STRATA`² strata in
+/// (cos θ, φ), for scenes of up to [`REFERENCE_RAYS`] / 10,000 lights.
 pub const REFERENCE_STRATA: u32 = 100;
+/// The reference's rays per pixel over all lights: past 3 lights each
+/// light gets fewer strata, down to [`MIN_REFERENCE_STRATA`]², so that a
+/// scene of 10,000 lights renders in seconds.
+const REFERENCE_RAYS: u32 = 30_000;
+const MIN_REFERENCE_STRATA: u32 = 4;
+/// llvmpipe (lavapipe) stops loops after about 65,535 iterations in one
+/// invocation, counted over every entry (LP_MAX_TGSI_LOOP_ITERATIONS): past
+/// 6 lights of 10,000 rays the reference lost the rest. Its loops run
+/// lights × (1 + strata + strata²) times, so it is dispatched for chunks of
+/// lights that stay within half of that; the chunks' images add up.
+const LOOP_ITERATIONS_PER_DISPATCH: u32 = 32_767;
+
+/// Strata per side of each light's reference among `lights` lights.
+pub fn reference_strata(lights: usize) -> u32 {
+    let per_light = REFERENCE_RAYS / u32::try_from(lights.max(1)).unwrap_or(u32::MAX);
+    per_light
+        .isqrt()
+        .clamp(MIN_REFERENCE_STRATA, REFERENCE_STRATA)
+}
 
 /// Timed dispatches per kernel, after [`WARM_UP_RUNS`] untimed ones.
 pub const TIMED_RUNS: u32 = 5;
@@ -356,6 +376,8 @@ pub struct Results {
     pub width: u32,
     pub height: u32,
     pub seed: u32,
+    /// The most stratified samples per light and pixel; a scene of many lights
+    /// gives each fewer ([`SceneResults::reference_samples_per_light`]).
     pub reference_samples_per_light: u32,
     /// The seeds of the references each RMSE is measured against.
     pub reference_seeds: Vec<u32>,
@@ -379,6 +401,8 @@ pub struct SceneResults {
     pub visibility: String,
     /// The first reference's cache file.
     pub reference_file: String,
+    /// Its stratified samples per light and pixel.
+    pub reference_samples_per_light: u32,
     pub baseline: Timing,
     pub rows: Vec<Row>,
     /// Each pair of series next to each other in RMSE, per band count.
@@ -768,15 +792,17 @@ impl<'a> Renderer<'a> {
         Ok(statistics)
     }
 
-    /// Dispatches `kernel` `repeats` times; the image of the last dispatch and every time.
+    /// Dispatches `kernel` `repeats` times, with `strata` for the reference
+    /// (0 for other kernels); the image of the last dispatch and every time.
     fn dispatch(
         &self,
         scene: &Scene,
         wgsl: &str,
         seed: u32,
+        strata: u32,
         repeats: u32,
     ) -> Result<(Image, Vec<f64>)> {
-        let frame = scene.frame_bytes(self.width, self.height, seed, REFERENCE_STRATA);
+        let frame = scene.frame_bytes(self.width, self.height, seed, strata);
         let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
         let materials = scene.material_bytes();
         let pixels = u64::from(self.width) * u64::from(self.height);
@@ -872,6 +898,7 @@ impl<'a> Renderer<'a> {
                 format!("visibility n·ω > {c}")
             }),
             reference_file,
+            reference_samples_per_light: reference_strata(scene.lights.len()).pow(2),
             baseline,
             ratio: eq5_over_eq11(&rows, options.triple, || {
                 let count = |t| (t, shader::eq5_ops(PAPER_BANDS, t).total());
@@ -887,7 +914,7 @@ impl<'a> Renderer<'a> {
     /// One untimed render of `kernel`.
     fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
         let shader = kernel.shader(scene.cone, self.triple)?;
-        let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 1)?;
+        let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 0, 1)?;
         Ok(image)
     }
 
@@ -895,7 +922,7 @@ impl<'a> Renderer<'a> {
     /// op count and its compilers' statistics.
     fn timed(&self, scene: &Scene, kernel: &Kernel) -> Result<Timed> {
         let shader = kernel.shader(scene.cone, self.triple)?;
-        let (image, times) = self.dispatch(scene, &shader.wgsl, 0, WARM_UP_RUNS + TIMED_RUNS)?;
+        let (image, times) = self.dispatch(scene, &shader.wgsl, 0, 0, WARM_UP_RUNS + TIMED_RUNS)?;
         Ok(Timed {
             image,
             times: times[WARM_UP_RUNS as usize..].to_vec(),
@@ -907,8 +934,9 @@ impl<'a> Renderer<'a> {
     /// The reference of `scene` for `seed`, from the cache file under `out`
     /// when present, and that file's name.
     fn reference(&self, scene: &Scene, seed: u32) -> Result<(Image, String)> {
+        let strata = reference_strata(scene.lights.len());
         let key = format!(
-            "{}|{}x{}|seed {seed}|strata {REFERENCE_STRATA}",
+            "{}|{}x{}|seed {seed}|strata {strata}",
             serde_json::to_string(scene).expect("scene serialises"),
             self.width,
             self.height
@@ -921,7 +949,26 @@ impl<'a> Renderer<'a> {
             return Ok((image, name));
         }
         let shader = Kernel::Reference.shader(scene.cone, None)?;
-        let (image, _) = self.dispatch(scene, &shader.wgsl, seed, 1)?;
+        let iterations_per_light = 1 + strata + strata * strata;
+        let chunk = (LOOP_ITERATIONS_PER_DISPATCH / iterations_per_light).max(1) as usize;
+        let mut image: Option<Image> = None;
+        for (k, lights) in (0u32..).zip(scene.lights.chunks(chunk)) {
+            let part = Scene {
+                lights: lights.to_vec(),
+                ..scene.clone()
+            };
+            // Each chunk's jitter is its own.
+            let seed = seed.wrapping_add(k.wrapping_mul(0x9e37_79b9));
+            let (rendered, _) = self.dispatch(&part, &shader.wgsl, seed, strata, 1)?;
+            image = Some(match image {
+                None => rendered,
+                Some(sum) => sum.plus(&rendered),
+            });
+        }
+        let image = match image {
+            Some(image) => image,
+            None => self.dispatch(scene, &shader.wgsl, seed, strata, 1)?.0,
+        };
         write_output(&path, &image.to_bytes())?;
         Ok((image, name))
     }

@@ -179,7 +179,7 @@ fn orderings(scene: &SceneResults) -> String {
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let mut text = format!(
-        "Adapter: {} (timing: {}). Image {}×{}; references: {} stratified samples per light and \
+        "Adapter: {} (timing: {}). Image {}×{}; references: up to {} stratified samples per light and \
          pixel (seeds {}).\n\n",
         results.adapter,
         results.timing_source,
@@ -204,8 +204,8 @@ pub fn markdown(results: &Results) -> String {
     );
     for scene in &results.scenes {
         text += &format!(
-            "\nScene {} ({} spherical lights, {}):\n\n",
-            scene.scene, scene.lights, scene.visibility
+            "\nScene {} ({} spherical lights, {}; reference {} samples per light and pixel):\n\n",
+            scene.scene, scene.lights, scene.visibility, scene.reference_samples_per_light
         );
         text += &orderings(scene);
     }

@@ -11,7 +11,10 @@ use rayon::prelude::*;
 use crate::bands::Bands;
 use crate::error::{Error, Result};
 use crate::exact::Radical;
-use crate::ir::{Function, FunctionId, Module, Op, Operand, Param, Ty};
+use crate::ir::{
+    DIRECTIONAL_LIGHT, DIRECTIONAL_LIGHTS, Function, FunctionId, LightLoop, Module, Name, Op,
+    Operand, Param, SPHERE_LIGHT, SPHERE_LIGHTS, Ty,
+};
 use crate::passes;
 
 /// Longest function body emitted before splitting. naga's WGSL front end
@@ -74,7 +77,7 @@ pub fn split_long_functions(module: &Module) -> Module {
 
 /// Emits `module` (optimised and split) as WGSL.
 pub fn wgsl(module: &Module, options: &Options) -> Result<String> {
-    render(module, &options.prefix)?.text(
+    render(module, None, &options.prefix)?.text(
         options.import_path.as_deref(),
         options.include,
         &options.header,
@@ -86,13 +89,19 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String> {
 pub struct Rendered {
     natives: Vec<String>,
     functions: Vec<RenderedFunction>,
+    /// The `shade` that loops over light buffers, with their declarations.
+    light_loop: Option<String>,
     kernels: Vec<RenderedKernel>,
     globals: Globals,
 }
 
-/// Renders `module` (optimised and split) under `prefix`.
-pub fn render(module: &Module, prefix: &str) -> Result<Rendered> {
+/// Renders `module` (optimised and split) under `prefix`, with the `shade`
+/// of `light_loop` when given (`module` holds what it calls).
+pub fn render(module: &Module, light_loop: Option<&LightLoop>, prefix: &str) -> Result<Rendered> {
     names::check_prefix(prefix, module)?;
+    if light_loop.is_some() {
+        names::check_light_loop_names(prefix)?;
+    }
     let natives = module
         .natives
         .iter()
@@ -110,12 +119,20 @@ pub fn render(module: &Module, prefix: &str) -> Result<Rendered> {
         .par_iter()
         .map(|f| render_function(f, module, &literals, prefix))
         .collect();
+    let loop_params = light_loop.map(LightLoop::params);
+    let loop_signature = light_loop
+        .zip(loop_params.as_deref())
+        .map(|(l, params)| (FunctionId::from(Name::Shade), params, l.result()));
     let kernels = module
         .signatures()
         .into_iter()
         .filter(|(id, _, _)| !id.is_part())
+        .chain(loop_signature)
         .map(|(id, params, result)| render_kernel(id, params, result, prefix))
         .collect();
+    let light_loop = light_loop
+        .map(|l| render_light_loop(l, prefix))
+        .transpose()?;
     let globals = Globals {
         input: format!("{prefix}batch_input"),
         output: format!("{prefix}batch_output"),
@@ -125,6 +142,7 @@ pub fn render(module: &Module, prefix: &str) -> Result<Rendered> {
     Ok(Rendered {
         natives,
         functions,
+        light_loop,
         kernels,
         globals,
     })
@@ -147,6 +165,7 @@ impl Rendered {
             header,
             natives: &self.natives,
             functions: &self.functions,
+            light_loop: self.light_loop.as_deref(),
             kernels: if include { &[] } else { &self.kernels },
             globals: &self.globals,
             workgroup_size: WORKGROUP_SIZE,
@@ -164,9 +183,48 @@ struct ModuleTemplate<'a> {
     header: &'a [String],
     natives: &'a [String],
     functions: &'a [RenderedFunction],
+    light_loop: Option<&'a str>,
     kernels: &'a [RenderedKernel],
     globals: &'a Globals,
     workgroup_size: u32,
+}
+
+#[derive(Template)]
+#[template(path = "light_loop.wgsl")]
+struct LightLoopTemplate<'a> {
+    l: &'a LightLoop,
+    prefix: &'a str,
+    sphere_light: String,
+    sphere_lights: String,
+    directional_light: String,
+    directional_lights: String,
+    params: String,
+    /// What `shading_point` takes for the albedo.
+    albedo: &'static str,
+}
+
+fn render_light_loop(light_loop: &LightLoop, prefix: &str) -> Result<String> {
+    let params: Vec<String> = light_loop
+        .params()
+        .iter()
+        .map(|p| format!("{}: {}", p.name, type_name(p.ty())))
+        .collect();
+    LightLoopTemplate {
+        l: light_loop,
+        prefix,
+        sphere_light: format!("{prefix}{SPHERE_LIGHT}"),
+        sphere_lights: format!("{prefix}{SPHERE_LIGHTS}"),
+        directional_light: format!("{prefix}{DIRECTIONAL_LIGHT}"),
+        directional_lights: format!("{prefix}{DIRECTIONAL_LIGHTS}"),
+        params: params.join(", "),
+        albedo: if light_loop.diffuse {
+            "albedo"
+        } else {
+            "vec3<f32>(0.0)"
+        },
+    }
+    .render()
+    .map_err(|e| Error::internal(format!("light loop template: {e}")))
 }
 
 struct Globals {

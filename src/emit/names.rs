@@ -1,6 +1,6 @@
 //! Generated names must be valid WGSL identifiers that shadow nothing.
 
-use crate::ir::Module;
+use crate::ir::{DIRECTIONAL_LIGHT, DIRECTIONAL_LIGHTS, Module, SPHERE_LIGHT, SPHERE_LIGHTS};
 
 use crate::error::{Error, Result};
 
@@ -123,6 +123,24 @@ pub fn check_prefix(prefix: &str, module: &Module) -> Result<()> {
         if !is_identifier(&name) || RESERVED.contains(&name.as_str()) {
             return Err(Error::usage(format!(
                 "prefix '{prefix}' makes the function name '{name}', which is not a free WGSL identifier"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The names a light loop adds under `prefix`: its structs and buffers.
+pub fn check_light_loop_names(prefix: &str) -> Result<()> {
+    for name in [
+        SPHERE_LIGHT,
+        DIRECTIONAL_LIGHT,
+        SPHERE_LIGHTS,
+        DIRECTIONAL_LIGHTS,
+    ] {
+        let name = format!("{prefix}{name}");
+        if !is_identifier(&name) || RESERVED.contains(&name.as_str()) {
+            return Err(Error::usage(format!(
+                "prefix '{prefix}' makes the light-loop name '{name}', which is not a free WGSL identifier"
             )));
         }
     }

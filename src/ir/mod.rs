@@ -8,6 +8,7 @@
 mod check;
 mod count;
 mod interpret;
+mod light_loop;
 mod live;
 mod name;
 
@@ -16,6 +17,10 @@ use crate::exact::Radical;
 pub use check::{check_function, check_module};
 pub use count::OpCount;
 pub use interpret::{Bounded, Interpreter, NATIVE_BUILTIN_ROUNDINGS};
+pub use light_loop::{
+    DEFAULT_LIGHT_BINDING, DIRECTIONAL_LIGHT, DIRECTIONAL_LIGHTS, LIGHT_STRIDE, LightLoop,
+    SPHERE_LIGHT, SPHERE_LIGHTS,
+};
 pub use live::{function_max_live, max_live};
 pub use name::{FunctionId, Name};
 
@@ -66,6 +71,8 @@ pub enum Role {
     Zonal { bands: u32 },
     /// A unit direction or normal.
     Direction,
+    /// A point in world space, as light buffers hold light positions.
+    Position,
     /// (cos α, sin α, cos β, sin β) = `normal_frame_angles(n)` of a unit normal.
     FrameAngles,
     /// A Phong exponent s > −1.
@@ -87,7 +94,7 @@ impl Role {
             Role::Radiance | Role::Albedo => Ty::Vec3,
             Role::ShadingPoint { bands } => Ty::Array((bands * bands) as usize + 7),
             Role::Zonal { bands } => Ty::Array(bands as usize),
-            Role::Direction => Ty::Vec3,
+            Role::Direction | Role::Position => Ty::Vec3,
             Role::FrameAngles => Ty::Vec4,
             Role::Exponent | Role::CapCosine | Role::Weight => Ty::Scalar,
             Role::Carried { count } => Ty::Array(count),

@@ -171,8 +171,12 @@ pub fn request_kernels(
     kernel_request.import_path = None;
     let text = generate::wgsl(&kernel_request, &module)?;
     let (parsed, info) = backends::parse(&text)?;
+    // A light loop's `shade` is emitted from a template, outside the IR.
+    let light_loop = request.contents.light_loop();
+    let looped = light_loop.map(|_| FunctionId::from(crate::ir::Name::Shade));
     let functions: Vec<FunctionId> = module
         .ids()
+        .chain(looped)
         .filter(|id| !id.is_part() && only.is_none_or(|only| only == *id))
         .collect();
     let mut subjects = Vec::new();
@@ -211,8 +215,8 @@ pub fn request_kernels(
                     Front::Naga => entry_point,
                     Front::Glslang => "main".to_string(),
                 },
-                ir_live: Some(crate::ir::max_live(&module, id)),
-                shares_addresses: shares_addresses(&module, id),
+                ir_live: (Some(id) != looped).then(|| crate::ir::max_live(&module, id)),
+                shares_addresses: Some(id) != looped && shares_addresses(&module, id),
             });
         }
     }

@@ -28,7 +28,10 @@ use crate::bands::Bands;
 use crate::brackets::clamped_cosine_zonal;
 use crate::error::{Error, Result};
 use crate::exact::{Radical, coefficient_count, degree_order, index};
-use crate::ir::{Function, FunctionBuilder, Module, Name, OpCount, Operand, Role, Ty};
+use crate::ir::{
+    DEFAULT_LIGHT_BINDING, Function, FunctionBuilder, FunctionId, LightLoop, Module, Name, OpCount,
+    Operand, Role, Ty,
+};
 
 use super::eval::{Form, Legendre, complex_step, legendre_scale, stream_legendre};
 use super::paths::{Path, Shading, Terms};
@@ -656,13 +659,58 @@ pub fn per_channel_reference(module: &Module, bands: u32) -> Module {
 }
 
 /// A fixed set of lights at a shading point: what `shgen scene` emits for
-/// a scene's lights, one `shade(n, r, s[, albedo], specular, lights…) -> vec3`.
+/// a scene's lights. Up to [`UNROLL_LIMIT`] sphere and directional lights,
+/// one `shade(n, r, s[, albedo], specular, lights…) -> vec3` that takes each
+/// light as parameters; past it, or with buffers asked for, a `shade` that
+/// loops over them in storage buffers ([`LightLoop`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LightSet {
     bands: Bands,
     lights: Vec<Light>,
     diffuse: bool,
+    light_loop: Option<LightLoop>,
 }
+
+/// The most sphere and directional lights a light set takes as parameters
+/// of an unrolled `shade`. Past it the loop holds fewer registers: the
+/// scene's batch kernel at 9 bands on ACO (navi21) needs 112, 128, 136 and
+/// 168 VGPRs unrolled for 1, 2, 3 and 8 sphere lights (8, 8, 6 and 6
+/// waves), the loop 120 (8 waves) for any count (docs/isa.md).
+pub const UNROLL_LIMIT: usize = 2;
+
+/// Where a light set's buffers are bound: group, and the binding of the
+/// first buffer (sphere lights, then directional lights).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LightBuffers {
+    pub group: u32,
+    pub binding: u32,
+}
+
+impl Default for LightBuffers {
+    fn default() -> Self {
+        LightBuffers {
+            group: 0,
+            binding: DEFAULT_LIGHT_BINDING,
+        }
+    }
+}
+
+/// The loop's arithmetic per sphere light besides `sphere_light`: the
+/// vector to the light (3 add), its length (3 mul, 2 add), sin α (1 div),
+/// 1 − sin²α (1 mul, 1 add), the unit direction (3 div); and per light of
+/// either kind the running sum (3 add).
+const LOOP_SPHERE_GEOMETRY: OpCount = OpCount {
+    mul: 4,
+    add: 6,
+    fma: 0,
+    div: 4,
+};
+const LOOP_SUM: OpCount = OpCount {
+    mul: 0,
+    add: 3,
+    fma: 0,
+    div: 0,
+};
 
 /// Operations per shading point, every channel included.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -687,22 +735,70 @@ impl LightSet {
                 "a light set needs the specular term; the irradiance path serves diffuse-only BRDFs",
             ));
         }
-        Ok(LightSet {
+        let mut set = LightSet {
             bands,
             lights,
             diffuse: terms.diffuse,
-        })
+            light_loop: None,
+        };
+        let buffered = set
+            .lights
+            .iter()
+            .filter(|&&l| l != Light::Environment)
+            .count();
+        if buffered > UNROLL_LIMIT {
+            set = set.in_buffers(LightBuffers::default());
+        }
+        Ok(set)
+    }
+
+    /// The same lights read from storage buffers bound at `buffers`, by a
+    /// `shade` that loops over them.
+    pub fn in_buffers(mut self, buffers: LightBuffers) -> LightSet {
+        let has = |kind: Light| self.lights.contains(&kind);
+        let mut next = buffers.binding;
+        let mut binding = |present: bool| {
+            present.then(|| {
+                next += 1;
+                next - 1
+            })
+        };
+        self.light_loop = Some(LightLoop {
+            bands: self.bands.get(),
+            diffuse: self.diffuse,
+            sphere_binding: binding(has(Light::Sphere)),
+            directional_binding: binding(has(Light::Directional)),
+            environment: has(Light::Environment),
+            group: buffers.group,
+        });
+        self
     }
 
     pub fn bands(&self) -> Bands {
         self.bands
     }
 
-    /// `shade` and exactly the functions it reaches, unoptimised.
+    /// The loop over light buffers, when the lights are read from them.
+    pub fn light_loop(&self) -> Option<&LightLoop> {
+        self.light_loop.as_ref()
+    }
+
+    /// The functions `shade` calls, as roots of the module.
+    pub fn roots(&self) -> Vec<FunctionId> {
+        match &self.light_loop {
+            Some(l) => l.callees().into_iter().map(FunctionId::from).collect(),
+            None => vec![Name::Shade.into()],
+        }
+    }
+
+    /// `shade` and exactly the functions it reaches, unoptimised; with a
+    /// light loop, what the loop calls (the loop is emitted from a template).
     pub fn module(&self) -> Module {
         let mut module = lights_module(self.bands.get());
-        module.add(self.shade());
-        module.reachable_from(&[Name::Shade.into()])
+        if self.light_loop.is_none() {
+            module.add(self.shade());
+        }
+        module.reachable_from(&self.roots())
     }
 
     fn shade(&self) -> Function {
@@ -761,7 +857,21 @@ impl LightSet {
         let optimised = |module: &Module| {
             OpCount::of_module(&passes::optimize_module(module, passes::Options::default()))
         };
-        let light_list = optimised(&self.module())[&Name::Shade.into()];
+        let own = optimised(&self.module());
+        let light_list = match &self.light_loop {
+            None => own[&Name::Shade.into()],
+            Some(_) => self
+                .lights
+                .iter()
+                .map(|light| {
+                    let geometry = match light {
+                        Light::Sphere => LOOP_SPHERE_GEOMETRY,
+                        Light::Directional | Light::Environment => OpCount::default(),
+                    };
+                    own[&light.function().into()] + geometry + LOOP_SUM
+                })
+                .fold(own[&Name::ShadingPoint.into()], |a, b| a + b),
+        };
         let reference = optimised(&per_channel_module(bands));
         let ops = |name: Name| reference[&name.into()];
         // A lobe light's shape once, scaled by each channel's radiance.

@@ -13,6 +13,8 @@
 
 use std::f64::consts::PI;
 
+use rayon::prelude::*;
+
 use crate::bands::Bands;
 use crate::brackets::{self, Window, ZonalKernel};
 use crate::exact::Cut;
@@ -25,8 +27,20 @@ use super::description::{Frame, Scene};
 
 /// Shading points in the sample.
 const SAMPLES: usize = 48;
-/// Reference rays per light (and over the hemisphere for the environment): STRATA².
+/// Reference rays per light (and over the hemisphere for the environment):
+/// STRATA², while the sphere lights' rays stay within [`SPHERE_RAYS`].
 const STRATA: usize = 100;
+/// The most reference rays of all sphere lights at one shading point: past
+/// 100 lights, each light gets fewer strata (at least [`MIN_STRATA`]²), so
+/// that a scene of 10,000 lights is measured in about a second.
+const SPHERE_RAYS: usize = 1_000_000;
+const MIN_STRATA: usize = 8;
+
+/// Strata per side of each sphere light's reference among `lights`.
+fn sphere_strata(lights: usize) -> usize {
+    let per_light = SPHERE_RAYS / lights.max(1);
+    per_light.isqrt().clamp(MIN_STRATA, STRATA)
+}
 
 /// One shading point, in its normal frame (n = +z).
 struct Sample {
@@ -53,9 +67,13 @@ pub struct Accuracy {
 }
 
 impl Accuracy {
-    /// What [`Accuracy::error`] measures, for reports.
-    pub const DESCRIPTION: &'static str =
-        "the CPU in f64, over 48 shading points at the origin with normals over the sphere";
+    /// What [`Accuracy::error`] measures for `scene`, for reports.
+    pub fn description(scene: &Scene) -> String {
+        format!(
+            "the CPU in f64, over {SAMPLES} shading points at the origin with normals over the sphere, {} stratified rays per sphere light",
+            sphere_strata(scene.spherical.len()).pow(2)
+        )
+    }
 
     /// Prepares the measurement of `scene` for band counts up to
     /// `max_bands`, with the sphere lights projected by the generated code
@@ -83,7 +101,7 @@ impl Accuracy {
         let env_count = scene.environment.len();
         // Y over the upper hemisphere, for the environment's reference.
         let hemisphere: Vec<([f64; 3], Vec<f64>)> = if env_count > 0 {
-            stratified(|u, v| {
+            stratified(STRATA, |u, v| {
                 let z = u;
                 let r = (1.0 - z * z).max(0.0).sqrt();
                 let phi = 2.0 * PI * v;
@@ -113,8 +131,9 @@ impl Accuracy {
                 (cos_alpha, rotated)
             })
             .collect();
+        let strata = sphere_strata(scene.spherical.len());
         let samples = normals
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(j, &normal)| {
                 let angles = normal_frame_angles_f64(normal);
@@ -151,8 +170,8 @@ impl Accuracy {
                         add_scaled(coefficient, sphere.radiance, zh);
                     }
                     let (e1, e2) = tangents(d);
-                    let weight = 2.0 * PI * (1.0 - cos_alpha) / (STRATA * STRATA) as f64;
-                    for f in stratified(|u, v| {
+                    let weight = 2.0 * PI * (1.0 - cos_alpha) / (strata * strata) as f64;
+                    for f in stratified(strata, |u, v| {
                         let z = 1.0 - u * (1.0 - cos_alpha);
                         let r = (1.0 - z * z).max(0.0).sqrt();
                         let phi = 2.0 * PI * v;
@@ -284,11 +303,11 @@ fn add_scaled(sum: &mut [f64; 3], rgb: [f64; 3], scale: f64) {
     }
 }
 
-/// Applies f at the centres of STRATA × STRATA cells of [0, 1]².
-fn stratified<T>(mut f: impl FnMut(f64, f64) -> T) -> Vec<T> {
-    let centre = |a: usize| (a as f64 + 0.5) / STRATA as f64;
-    (0..STRATA * STRATA)
-        .map(|cell| f(centre(cell / STRATA), centre(cell % STRATA)))
+/// Applies f at the centres of `strata` × `strata` cells of [0, 1]².
+fn stratified<T>(strata: usize, mut f: impl FnMut(f64, f64) -> T) -> Vec<T> {
+    let centre = |a: usize| (a as f64 + 0.5) / strata as f64;
+    (0..strata * strata)
+        .map(|cell| f(centre(cell / strata), centre(cell % strata)))
         .collect()
 }
 

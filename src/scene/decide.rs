@@ -199,7 +199,7 @@ fn measure(
         .flat_map(|&bands| windows.iter().map(move |&window| (bands, window)))
         .map(|(bands, window)| accuracy.error(bands, window))
         .collect();
-    Ok((Accuracy::DESCRIPTION.to_string(), errors))
+    Ok((Accuracy::description(scene), errors))
 }
 
 /// Chooses the path, the method, the band count and the window of `scene`.

@@ -9,6 +9,7 @@ use crate::brackets::{Window, ZonalKernel};
 use crate::emit::DEFAULT_PREFIX;
 use crate::error::{Error, Result};
 use crate::exact::Cut;
+use crate::methods::lights::LightBuffers;
 
 /// The syntax of a scene file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -216,6 +217,14 @@ struct OutputsDescription {
     import_path: Option<String>,
     #[serde(default)]
     include: bool,
+    light_buffers: Option<LightBuffersDescription>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightBuffersDescription {
+    group: u32,
+    binding: u32,
 }
 
 fn default_prefix() -> String {
@@ -271,6 +280,9 @@ pub struct Outputs {
     pub prefix: String,
     pub import_path: Option<String>,
     pub include: bool,
+    /// Where the light list's storage buffers go, when the scene asks for
+    /// them; past [`UNROLL_LIMIT`](crate::methods::lights::UNROLL_LIMIT) lights they go to [`LightBuffers::default`].
+    pub light_buffers: Option<LightBuffers>,
 }
 
 /// A validated scene. Band limits, which depend on the chosen path, are
@@ -558,6 +570,10 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
         prefix: o.prefix,
         import_path: o.import_path,
         include: o.include,
+        light_buffers: o.light_buffers.map(|b| LightBuffers {
+            group: b.group,
+            binding: b.binding,
+        }),
     })
 }
 

@@ -16,7 +16,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::generate::{self, Contents, Request};
-use crate::ir::{Module, Name, OpCount};
+use crate::ir::{LightLoop, Module, Name, OpCount};
 use crate::methods::lights::{Light, LightSet, PerPixel};
 use crate::methods::paths::Shading;
 use crate::report::ShaderStatistics;
@@ -58,6 +58,9 @@ pub struct Report {
     pub ops_per_pixel: Option<PerPixel>,
     /// The shading function, prefix included, with its parameters.
     pub shading_function: String,
+    /// With the lights in storage buffers, where they are bound.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light_buffers: Option<LightLoop>,
     /// Every emitted function: exactly what the shading function reaches.
     pub functions: Vec<EmittedFunction>,
     /// What drivers' compilers made of the shading function's batch kernel,
@@ -94,7 +97,11 @@ pub fn plan(scene: &Scene, command_line: &str) -> Result<Plan> {
     let decision = decide(scene)?;
     let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let (contents, ops_per_pixel) = if decision.light_list {
-        let set = LightSet::new(decision.bands, lights(scene), decision.terms).map_err(in_scene)?;
+        let mut set =
+            LightSet::new(decision.bands, lights(scene), decision.terms).map_err(in_scene)?;
+        if let Some(buffers) = scene.outputs.light_buffers {
+            set = set.in_buffers(buffers);
+        }
         let ops = set.ops_per_pixel();
         (Contents::Lights(set), Some(ops))
     } else {
@@ -163,12 +170,13 @@ pub fn generate(
         decision,
         ops_per_pixel,
         &module,
+        request.contents.light_loop(),
         compiled,
         &artifacts,
     );
     artifacts.push(Artifact {
         name: "report.md".to_string(),
-        bytes: markdown(&report).into_bytes(),
+        bytes: markdown(&report, &scene.outputs.prefix).into_bytes(),
     });
     let mut json = serde_json::to_string_pretty(&report).expect("the report serialises");
     json.push('\n');
@@ -192,20 +200,29 @@ fn report(
     decision: Decision,
     ops_per_pixel: Option<PerPixel>,
     module: &Module,
+    light_loop: Option<&LightLoop>,
     compiled: Compilation,
     shaders: &[Artifact],
 ) -> Report {
     let prefix = &scene.outputs.prefix;
     let counts = OpCount::of_module(module);
-    let (params, _) = module
-        .signature(Name::Shade)
-        .expect("every scene has its shading function");
-    let params: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+    let params: Vec<String> = match light_loop {
+        Some(l) => l.params(),
+        None => module
+            .signature(Name::Shade)
+            .expect("every scene has its shading function")
+            .0
+            .to_vec(),
+    }
+    .into_iter()
+    .map(|p| p.name)
+    .collect();
     Report {
         scene: scene.source.display().to_string(),
         decision,
         ops_per_pixel,
         shading_function: format!("{prefix}{}({})", Name::Shade, params.join(", ")),
+        light_buffers: light_loop.cloned(),
         functions: module
             .ids()
             .map(|id| EmittedFunction {
@@ -218,7 +235,28 @@ fn report(
     }
 }
 
-fn markdown(report: &Report) -> String {
+/// Where a light loop's buffers are bound and what their records hold.
+fn light_buffers_markdown(l: &LightLoop, shading_function: &str, prefix: &str) -> String {
+    let mut text = format!(
+        "\n## Light buffers\n\n`{shading_function}` loops over the lights in storage buffers of bind group {}, {} bytes per light (WGSL storage and std430 layout), however many the engine binds:\n\n",
+        l.group,
+        crate::ir::LIGHT_STRIDE
+    );
+    if let Some(binding) = l.sphere_binding {
+        text += &format!(
+            "- binding {binding}: `array<{prefix}SphereLight>`, each world position (vec3), radius (f32) and RGB radiance (vec3); `p` is the shading point's world position.\n"
+        );
+    }
+    if let Some(binding) = l.directional_binding {
+        text += &format!(
+            "- binding {binding}: `array<{prefix}DirectionalLight>`, each unit world direction to the light (vec3) and RGB irradiance (vec3).\n"
+        );
+    }
+    text
+}
+
+/// `report.md`, its names under `prefix`.
+fn markdown(report: &Report, prefix: &str) -> String {
     let d = &report.decision;
     let mut text = format!(
         "# Scene {}\n\n\
@@ -229,7 +267,7 @@ fn markdown(report: &Report) -> String {
          - **Window:** {} — {}.\n\
          - **Shading function:** `{}`, L_o = {}.\n\n\
          ## Expected error\n\n\
-         RMSE of the outgoing radiance against 10,000 stratified rays per light \
+         RMSE of the outgoing radiance against a stratified reference over each light \
          ({}), measured by {}; and its ringing, the share of shading points (pixels, \
          when the bench measures) with a negative channel and the most negative \
          radiance.\n\n\
@@ -279,6 +317,9 @@ fn markdown(report: &Report) -> String {
             ops.per_channel.div,
             ops.per_channel.total(),
         );
+    }
+    if let Some(l) = &report.light_buffers {
+        text += &light_buffers_markdown(l, &report.shading_function, prefix);
     }
     text += "\n## On the GPU's compiler\n\nThe batch kernel of the shading function, compiled by AMD's ACO on RADV's null devices (`shgen isa`): RDNA2 (navi21) and RDNA3 (gfx1100), WGSL through naga and the GLSL through glslang.\n\n";
     text += &match &report.compiled {

@@ -40,6 +40,10 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             .into_iter()
             .map(|(label, d)| (format!("{name} {label}"), to_f32(&d)))
             .collect(),
+        Role::Position => [[0.0; 3], [1.0, -2.0, 0.5], [1e3, 0.0, -1e3]]
+            .iter()
+            .map(|p| (format!("{name} = {p:?}"), to_f32(p)))
+            .collect(),
         Role::FrameAngles => hard_directions()
             .into_iter()
             .map(|(label, n)| (format!("angles of normal {label}"), angles_of(n)))
@@ -103,6 +107,10 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
 fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32>) {
     match role {
         Role::Direction => (format!("random {name}"), to_f32(&random.direction())),
+        Role::Position => {
+            let p = random.direction().map(|c| c * 10.0 * random.uniform());
+            (format!("random {name}"), to_f32(&p))
+        }
         Role::FrameAngles => (
             "angles of a random normal".to_string(),
             angles_of(random.direction()),

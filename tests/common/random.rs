@@ -12,6 +12,11 @@ impl Random {
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 
+    /// Uniform in [0, 1).
+    pub fn unit_interval(&mut self) -> f64 {
+        (self.next() + 1.0) / 2.0
+    }
+
     pub fn vector(&mut self, n: usize) -> Vec<f64> {
         (0..n).map(|_| self.next()).collect()
     }
