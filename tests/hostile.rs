@@ -163,6 +163,72 @@ fn standard_output_fails_before_any_file_is_written() {
     let (code, _) = failure(&output);
     assert_eq!(code, 2);
     assert!(!svg.exists());
+    // The bench writes its results only once its table is out; the
+    // reference cache alone may stay.
+    let out = dir.path().join("bench");
+    let output = common::binary::command()
+        .args([
+            "bench",
+            "--bands",
+            "1",
+            "--methods",
+            "lights",
+            "--width",
+            "4",
+            "--height",
+            "4",
+            "--scenes",
+            "mixed",
+            "--window",
+            "none",
+            "--compile-for",
+            "none",
+            "--references",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap(),
+        )
+        .output()
+        .unwrap();
+    let (code, _) = failure(&output);
+    assert_eq!(code, 2);
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        left.iter().all(|name| name.starts_with("reference-")),
+        "{left:?}"
+    );
+}
+
+#[test]
+fn a_symbolic_link_output_is_replaced_and_its_target_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.wgsl");
+    std::fs::write(&target, "OLD").unwrap();
+    let link = dir.path().join("link.wgsl");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let output = shgen(&["emit", "--bands", "2", "-o", link.to_str().unwrap()]);
+    assert!(output.status.success());
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "OLD");
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_file()
+    );
+    assert!(
+        std::fs::read_to_string(&link)
+            .unwrap()
+            .contains("fn sh_eval")
+    );
 }
 
 #[test]
@@ -254,16 +320,238 @@ fn hostile_scene_strings_are_one_line_errors() {
             assert_eq!(code, 2, "{key} = {value}: {text}");
             assert!(!out.exists(), "{key} = {value}");
         }
-        let scene = dir.path().join("window.toml");
-        let windowed = paper.replace("bands = 9", &format!("bands = 9\nwindow = \"{value}\""));
-        std::fs::write(&scene, windowed).unwrap();
-        let out = dir.path().join("out");
-        let (code, text) = failure(&shgen(&[
-            "scene",
-            scene.to_str().unwrap(),
+        // Every other string of a scene: each replaces its value in paper.toml.
+        for (key, from, to) in [
+            (
+                "target.window",
+                "bands = 9",
+                format!("bands = 9\nwindow = \"{value}\""),
+            ),
+            (
+                "visibility",
+                "visibility = \"none\"",
+                format!("visibility = \"{value}\""),
+            ),
+            (
+                "light_frame",
+                "visibility = \"none\"",
+                format!("visibility = \"none\"\nlight_frame = \"{value}\""),
+            ),
+            (
+                "outputs.languages",
+                "\"wgsl\", \"glsl\"",
+                format!("\"wgsl\", \"{value}\""),
+            ),
+            (
+                "lights.environment",
+                "visibility = \"none\"",
+                format!("visibility = \"none\"\n[lights]\nenvironment = \"{value}\""),
+            ),
+        ] {
+            let scene = dir.path().join("strings.toml");
+            assert!(paper.contains(from), "{key}");
+            std::fs::write(&scene, paper.replacen(from, &to, 1)).unwrap();
+            let out = dir.path().join("out");
+            let (code, text) = failure(&shgen(&[
+                "scene",
+                scene.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+            ]));
+            assert_eq!(code, 2, "{key} = {value}: {text}");
+            assert!(!out.exists(), "{key} = {value}");
+        }
+    }
+}
+
+/// What a command wrote in `dir` validates: WGSL by naga, SPIR-V by
+/// spirv-val, and no text holds a line that a hostile string began.
+fn written_output_validates(dir: &std::path::Path, what: &str) {
+    for entry in walk(dir) {
+        let bytes = std::fs::read(&entry).unwrap();
+        match entry.extension().and_then(|e| e.to_str()) {
+            Some("spv") => {
+                common::tools::spirv_val(&bytes).unwrap_or_else(|e| panic!("{what}: {e}"))
+            }
+            Some("wgsl") => {
+                let text = String::from_utf8(bytes).unwrap();
+                let module = naga::front::wgsl::parse_str(&text)
+                    .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
+                naga::valid::Validator::new(Default::default(), Default::default())
+                    .validate(&module)
+                    .unwrap_or_else(|e| panic!("{what}: {e:?}"));
+            }
+            _ => {}
+        }
+        let text = String::from_utf8_lossy(&std::fs::read(&entry).unwrap()).into_owned();
+        assert!(!text.contains("\nfn evil"), "{what}: {entry:?}");
+    }
+}
+
+fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    entries
+        .flatten()
+        .flat_map(|e| {
+            let path = e.path();
+            if path.is_dir() {
+                walk(&path)
+            } else {
+                vec![path]
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn every_flag_takes_hostile_strings() {
+    // Each command small enough to finish at once should it accept the string.
+    let quick_bench = [
+        "bench",
+        "--bands",
+        "1",
+        "--methods",
+        "lights",
+        "--width",
+        "4",
+        "--height",
+        "4",
+        "--scenes",
+        "mixed",
+        "--window",
+        "none",
+        "--compile-for",
+        "none",
+        "--references",
+        "1",
+    ];
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["emit", "--bands", "3", "--lang", "wgsl,spirv"],
+            "--out-dir",
+        ),
+        (vec!["emit", "--bands", "3"], "-o"),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--prefix",
+        ),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--import-path",
+        ),
+        (
+            vec![
+                "emit",
+                "--bands",
+                "3",
+                "--lang",
+                "spirv",
+                "-o",
+                "{out}/x.spv",
+            ],
+            "--kernel",
+        ),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--zonal",
+        ),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--window",
+        ),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--triple",
+        ),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--method",
+        ),
+        (vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"], "--path"),
+        (vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"], "--lang"),
+        (
+            vec!["emit", "--bands", "3", "-o", "{out}/x.wgsl"],
+            "--channels",
+        ),
+        (vec!["emit", "-o", "{out}/x.wgsl"], "--bands"),
+        (
+            vec![
+                "emit",
+                "--bands",
+                "3",
+                "--path",
+                "magenta",
+                "-o",
+                "{out}/x.wgsl",
+            ],
+            "--terms",
+        ),
+        (vec!["ops", "--bands", "3"], "--svg"),
+        (vec!["ops"], "--bands"),
+        (vec!["ops", "--bands", "3"], "--zonal"),
+        (vec!["ops", "--bands", "3"], "--format"),
+        (vec!["coeffs", "--bands", "3"], "--bracket"),
+        (vec!["coeffs", "--bands", "3", "--bracket", "k"], "--zonal"),
+        (vec!["scene", paper], "-o"),
+        (vec!["scene", "-o", "{out}/scene"], ""),
+        (
+            vec![
+                "isa",
+                "--bands",
+                "2",
+                "--subjects",
+                "kernels",
+                "--front",
+                "naga",
+            ],
+            "--family",
+        ),
+        (
+            vec![
+                "isa",
+                "--bands",
+                "2",
+                "--subjects",
+                "kernels",
+                "--front",
+                "naga",
+                "--family",
+                "navi21",
+            ],
             "-o",
-            out.to_str().unwrap(),
-        ]));
-        assert_eq!(code, 2, "window = {value}: {text}");
+        ),
+        (quick_bench.to_vec(), "--out"),
+        (quick_bench.to_vec(), "--scene"),
+    ];
+    for text in hostile() {
+        for (command, flag) in &cases {
+            let dir = tempfile::tempdir().unwrap();
+            let out = dir.path().to_str().unwrap();
+            let mut args: Vec<OsString> = command
+                .iter()
+                .map(|a| OsString::from(a.replace("{out}", out)))
+                .collect();
+            // A path flag gets the hostile name inside the temporary folder.
+            let value = if ["-o", "--out-dir", "--svg", "--out", ""].contains(flag) {
+                dir.path().join(&text).into_os_string()
+            } else {
+                text.clone()
+            };
+            if !flag.is_empty() {
+                args.push(flag.into());
+            }
+            args.push(value);
+            let what = format!("{command:?} {flag} {text:?}");
+            let output = shgen(&args);
+            if output.status.success() {
+                written_output_validates(dir.path(), &what);
+            } else {
+                let (code, _) = failure(&output);
+                assert_eq!(code, 2, "{what}");
+            }
+        }
     }
 }

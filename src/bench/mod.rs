@@ -569,10 +569,29 @@ pub fn band_errors(
     Ok((how, errors))
 }
 
-/// Runs the benchmark and writes results.json, results.csv, results.md,
-/// speed_vs_error.svg and the images into `options.out`, all at the end and
-/// all or none (the reference cache apart).
-pub fn run(options: &Options) -> Result<Results> {
+/// A finished run: its results, and the files it writes into `options.out`.
+pub struct Run {
+    pub results: Results,
+    /// results.json, results.csv, results.md, speed_vs_error.svg and the
+    /// images, by name.
+    pub files: Vec<(String, Vec<u8>)>,
+}
+
+impl Run {
+    /// Writes every file into `out`, all or none.
+    pub fn write(&self, out: &Path) -> Result<()> {
+        let paths: Vec<(PathBuf, &[u8])> = self
+            .files
+            .iter()
+            .map(|(name, bytes)| (out.join(name), bytes.as_slice()))
+            .collect();
+        write_outputs(&paths)
+    }
+}
+
+/// Runs the benchmark; nothing is written but the reference cache in
+/// `options.out` until [`Run::write`], so that a caller can print first.
+pub fn run(options: &Options) -> Result<Run> {
     // The compilers open first: RADV's null device needs the environment
     // set while no other Vulkan user runs.
     let (compilers, compiled_by) = open_compilers(&options.compile_for);
@@ -633,12 +652,7 @@ pub fn run(options: &Options) -> Result<Results> {
         compiled_by,
     };
     files.extend(report::files(&results)?);
-    let paths: Vec<(PathBuf, &[u8])> = files
-        .iter()
-        .map(|(name, bytes)| (options.out.join(name), bytes.as_slice()))
-        .collect();
-    write_outputs(&paths)?;
-    Ok(results)
+    Ok(Run { results, files })
 }
 
 /// A driver for each family of `families`, and the line the results give:

@@ -119,6 +119,8 @@ pub fn run(args: &Args) -> Result<()> {
             .cloned()
             .collect(),
     };
-    let results = bench::run(&options)?;
-    write_stdout(bench::markdown(&results).as_bytes())
+    let run = bench::run(&options)?;
+    // Standard output first: if it fails, no file is written.
+    write_stdout(bench::markdown(&run.results).as_bytes())?;
+    run.write(&options.out)
 }
