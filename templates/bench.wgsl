@@ -16,6 +16,9 @@ struct Frame {
     strata: u32,
     // The visibility cone's C: light arrives from n·ω > C (0: the hemisphere).
     cone_cos: f32,
+    // shade_samples: the G-buffer's covered pixels, and how many times over they are shaded.
+    sample_count: u32,
+    repeats: u32,
 }
 
 struct Sphere {
@@ -42,6 +45,8 @@ struct Material {
 @group(0) @binding(2) var<storage, read> lights: array<Light>;
 @group(0) @binding(3) var<storage, read> materials: array<Material>;
 @group(0) @binding(4) var<storage, read_write> image: array<vec4<f32>>;
+// The covered pixels of the G-buffer, three vec4 each (see `gbuffer`).
+@group(0) @binding(5) var<storage, read> samples: array<vec4<f32>>;
 
 const PI: f32 = 3.14159265;
 
@@ -179,6 +184,38 @@ fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
         radiance += lights[j].colour * material.albedo * max(0.0, dot(hit.normal, cap.direction)) * cap.one_minus_cos;
     }
     return radiance;
+}
+{%- endif %}
+
+{%- if !reference %}
+
+// The G-buffer, three vec4 per pixel: the hit's position and material
+// (its bits), its normal and whether there is a hit, and the view direction.
+@compute @workgroup_size(8, 8)
+fn gbuffer(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= frame.width || id.y >= frame.height {
+        return;
+    }
+    let index = id.y * frame.width + id.x;
+    let direction = camera_ray(id.xy);
+    let hit = trace(frame.eye.xyz, direction);
+    image[3u * index] = vec4<f32>(hit.position, bitcast<f32>(hit.material));
+    image[3u * index + 1u] = vec4<f32>(hit.normal, select(0.0, 1.0, hit.found));
+    image[3u * index + 2u] = vec4<f32>(-direction, 0.0);
+}
+
+// Shading alone: each covered pixel of the G-buffer, frame.repeats times
+// over, each time into its own slot so that none is skipped.
+@compute @workgroup_size(64)
+fn shade_samples(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let slot = id.x + id.y * groups.x * 64u;
+    if slot >= frame.sample_count * frame.repeats {
+        return;
+    }
+    let sample = slot % frame.sample_count;
+    let at = samples[3u * sample];
+    let hit = Hit(true, at.xyz, samples[3u * sample + 1u].xyz, bitcast<u32>(at.w));
+    image[slot] = vec4<f32>(shade(hit, samples[3u * sample + 2u].xyz), 1.0);
 }
 {%- endif %}
 

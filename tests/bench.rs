@@ -32,6 +32,8 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     if !extra.contains(&"--compile-for") {
         args.extend(["--compile-for", "none"]);
     }
+    // The times are not under test: the fewest runs each.
+    args.extend(["--time-limit", "0"]);
     args.extend(extra);
     let output = shgen(&args);
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -40,7 +42,64 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     // No progress bar off a terminal: stdout is the results table alone.
     assert!(stdout.starts_with("Adapter: "), "{stdout}");
     let json = std::fs::read_to_string(out.join("results.json")).unwrap();
-    serde_json::from_str(&json).unwrap()
+    let results = serde_json::from_str(&json).unwrap();
+    every_time_carries_its_uncertainty(&results);
+    no_negative_time_in(&std::fs::read_to_string(out.join("results.md")).unwrap());
+    results
+}
+
+/// No time is negative and each carries an uncertainty: a shading pass a
+/// median and its interval, the SH work alone a resolved difference or a
+/// bound, a ratio its uncertainty. What the times are stays untested.
+fn every_time_carries_its_uncertainty(results: &Value) {
+    let positive = |v: &Value, what: &str| {
+        let x = v.as_f64().unwrap_or_else(|| panic!("{what}: {v}"));
+        assert!(x.is_finite() && x >= 0.0, "{what}: {x}");
+    };
+    let ratio = |v: &Value, what: &str| {
+        positive(&v["value"], what);
+        positive(&v["uncertainty"], what);
+    };
+    for scene in results["scenes"].as_array().unwrap() {
+        positive(&scene["baseline"]["median_ms"], "baseline");
+        positive(&scene["baseline"]["uncertainty_ms"], "baseline");
+        for row in scene["rows"].as_array().unwrap() {
+            let what = format!("{} at {}", row["series"], row["bands"]);
+            positive(&row["timing"]["median_ms"], &what);
+            positive(&row["timing"]["uncertainty_ms"], &what);
+            assert!(row["timing"]["runs"].as_u64().unwrap() >= 5, "{what}");
+            let sh = &row["sh_time"];
+            match (sh.get("resolved"), sh.get("below")) {
+                (Some(d), None) => {
+                    positive(&d["ms"], &what);
+                    positive(&d["uncertainty_ms"], &what);
+                }
+                (None, Some(b)) => positive(&b["at_most_ms"], &what),
+                _ => panic!("{what}: {sh}"),
+            }
+            ratio(&row["ps_per_op"], &what);
+        }
+        if !scene["ratio"].is_null() {
+            ratio(&scene["ratio"]["shading_time"], "eq5 / eq11");
+        }
+        if !scene["lights_over_eq11_rot"].is_null() {
+            ratio(&scene["lights_over_eq11_rot"], "lights / eq11-rot");
+        }
+    }
+}
+
+/// The time tables of results.md hold no negative number.
+fn no_negative_time_in(markdown: &str) {
+    let mut in_time_table = false;
+    for line in markdown.lines() {
+        if line.starts_with("Shading time on") || line.starts_with("The SH work alone") {
+            in_time_table = true;
+        } else if in_time_table && line.starts_with('|') {
+            assert!(!line.contains("| -") && !line.contains("± -"), "{line}");
+        } else if in_time_table && !line.is_empty() && !line.starts_with('|') {
+            in_time_table = false;
+        }
+    }
 }
 
 fn rmse(results: &Value, series: &str, bands: u64) -> f64 {

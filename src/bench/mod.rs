@@ -12,6 +12,7 @@ mod image;
 mod report;
 mod scene;
 mod shader;
+mod stats;
 
 use std::cell::{OnceCell, RefCell};
 use std::collections::HashMap;
@@ -32,6 +33,7 @@ use crate::report::{BandError, ShaderStatistics};
 use image::Image;
 pub use report::markdown;
 pub use scene::{Light, Material, Scene, Sphere, TableScene};
+pub use stats::{Difference, Estimate, Ratio as TimeRatio};
 
 use shader::Kernel;
 
@@ -58,9 +60,10 @@ pub fn reference_strata(lights: usize) -> u32 {
         .clamp(MIN_REFERENCE_STRATA, REFERENCE_STRATA)
 }
 
-/// Timed dispatches per kernel, after [`WARM_UP_RUNS`] untimed ones.
-pub const TIMED_RUNS: u32 = 5;
+/// Untimed dispatches of a shading pass before it is timed.
 pub const WARM_UP_RUNS: u32 = 1;
+/// The most timed dispatches of one shading pass.
+pub const MAX_RUNS: usize = 100;
 
 /// Band count of the ringing case (Fig. 5) and of the eq5/eq11 ratio (Table 2).
 pub const PAPER_BANDS: Bands = Bands::of(9);
@@ -205,6 +208,9 @@ pub struct Options {
     /// The AMD families whose compiler (ACO, on RADV's null device) reports
     /// each series' kernel beside its time, as `shgen isa` does.
     pub compile_for: Vec<String>,
+    /// How long one shading pass is timed at most, once it has
+    /// [`stats::MIN_RUNS`] runs, while their spread is above 3%.
+    pub time_limit: std::time::Duration,
 }
 
 /// The default image: small enough for the whole default run to take well
@@ -247,32 +253,7 @@ impl Default for Options {
                 .map(|w| Window::parse(w).expect("the default windows parse"))
                 .collect(),
             compile_for: crate::isa::DEFAULT_FAMILIES.map(String::from).to_vec(),
-        }
-    }
-}
-
-/// Median, minimum and maximum of the timed runs, in milliseconds.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Timing {
-    pub median_ms: f64,
-    pub min_ms: f64,
-    pub max_ms: f64,
-}
-
-impl Timing {
-    fn of(times_ms: &[f64]) -> Timing {
-        let mut sorted = times_ms.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let middle = sorted.len() / 2;
-        let median_ms = if sorted.len().is_multiple_of(2) {
-            (sorted[middle - 1] + sorted[middle]) / 2.0
-        } else {
-            sorted[middle]
-        };
-        Timing {
-            median_ms,
-            min_ms: sorted[0],
-            max_ms: sorted[sorted.len() - 1],
+            time_limit: DEFAULT_TIME_LIMIT,
         }
     }
 }
@@ -287,9 +268,17 @@ pub struct Row {
     /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
     pub window: Window,
     pub bands: Bands,
-    pub timing: Timing,
-    /// Median minus the baseline's median: the cost of the SH shading alone.
-    pub shading_ms: f64,
+    /// The shading pass: every covered pixel of the G-buffer shaded once,
+    /// the median over the timed runs with its 95% interval.
+    pub timing: Estimate,
+    /// How many times over each timed dispatch shaded the covered pixels,
+    /// to lift it above the timer's noise (the timing is per once).
+    pub repeats: u32,
+    /// The timing less the baseline's: the cost of the SH work alone, or
+    /// a bound where the two are within their uncertainty.
+    pub sh_time: Difference,
+    /// The timing per operation per covered pixel (`ops_per_pixel`), in picoseconds.
+    pub ps_per_op: TimeRatio,
     /// Against the first reference (seed `--seed`): RMSE×10², what `shgen
     /// scene` measures, and the ringing.
     #[serde(flatten)]
@@ -331,8 +320,8 @@ pub struct Ratio {
     pub bands: Bands,
     /// The triple product of the timed eq5 series.
     pub triple: TripleProduct,
-    pub time: f64,
-    pub shading_time: f64,
+    /// Of the shading passes, timed in turn ([`Renderer::rounds`]).
+    pub shading_time: TimeRatio,
     pub ops: f64,
     /// The operations ratio with each triple product, the timed one included.
     pub ops_by_triple: Vec<(TripleProduct, f64)>,
@@ -387,6 +376,10 @@ pub struct Results {
     pub ringing: Vec<Ringing>,
     /// The first scene's reference with another seed.
     pub reference_check: Option<ReferenceCheck>,
+    /// Eq. 11's shading time per covered pixel at 9 bands in each scene.
+    pub eq11_across_scenes: Option<AcrossScenes>,
+    /// The most seconds one shading pass was timed for.
+    pub time_limit_s: f64,
     /// The drivers that compiled each series' kernel, or why none did.
     pub compiled_by: String,
 }
@@ -403,11 +396,17 @@ pub struct SceneResults {
     pub reference_file: String,
     /// Its stratified samples per light and pixel.
     pub reference_samples_per_light: u32,
-    pub baseline: Timing,
+    /// The shading pass without SH work: the light loop and n·ω per light.
+    pub baseline: Estimate,
     pub rows: Vec<Row>,
     /// Each pair of series next to each other in RMSE, per band count.
     pub orderings: Vec<Ordering>,
     pub ratio: Option<Ratio>,
+    /// The light list's shading pass over per-channel eq11-rot's at 9 bands.
+    pub lights_over_eq11_rot: Option<TimeRatio>,
+    pub time_per_op: Option<TimePerOp>,
+    /// The G-buffer's covered pixels, which every shading pass shades.
+    pub covered_pixels: usize,
 }
 
 impl Options {
@@ -614,11 +613,21 @@ pub fn run(options: &Options) -> Result<Run> {
     let mut files = Vec::new();
     let mut scenes = Vec::with_capacity(options.scenes.len());
     let mut first_reference = None;
+    let mut samples = Vec::with_capacity(options.scenes.len());
     for scene in &options.scenes {
         let measured = renderer.scene(scene, options, &reference_seeds, &progress, &mut files)?;
         first_reference.get_or_insert(measured.1);
         scenes.push(measured.0);
+        samples.push(measured.2);
     }
+    let measured: Vec<(&Scene, &SceneResults, &Samples)> = options
+        .scenes
+        .iter()
+        .zip(&scenes)
+        .zip(&samples)
+        .map(|((scene, results), samples)| (scene, results, samples))
+        .collect();
+    let eq11_across_scenes = renderer.across_scenes(&measured, Series::product(Method::Eq11))?;
 
     let ringing = renderer.ringing(options, &progress, &mut files)?;
     let reference_check = match (options.check_seed, first_reference) {
@@ -649,6 +658,8 @@ pub fn run(options: &Options) -> Result<Run> {
         scenes,
         ringing,
         reference_check,
+        eq11_across_scenes,
+        time_limit_s: options.time_limit.as_secs_f64(),
         compiled_by,
     };
     files.extend(report::files(&results)?);
@@ -725,6 +736,7 @@ fn orderings(rows: &[Row]) -> Vec<Ordering> {
 /// at [`PAPER_BANDS`] by each triple product.
 fn eq5_over_eq11(
     rows: &[Row],
+    shading_time: Option<TimeRatio>,
     triple: Option<TripleProduct>,
     eq5_ops: impl FnOnce() -> Vec<(TripleProduct, u64)>,
 ) -> Option<Ratio> {
@@ -742,21 +754,121 @@ fn eq5_over_eq11(
     Some(Ratio {
         bands: PAPER_BANDS,
         triple: triple.unwrap_or(TripleProduct::default_for(PAPER_BANDS.get())),
-        time: eq5.timing.median_ms / eq11.timing.median_ms,
-        shading_time: eq5.shading_ms / eq11.shading_ms,
+        shading_time: shading_time?,
         ops: eq5.ops.total() as f64 / eq11_ops,
         ops_by_triple,
         paper_time: PAPER_RATIO,
     })
 }
 
-/// One kernel's timed render.
+/// The row of `series` at [`PAPER_BANDS`] without a window.
+fn at_paper_bands(rows: &[Row], series: Series) -> Option<&Row> {
+    rows.iter()
+        .find(|r| r.bands == PAPER_BANDS && r.window.is_none() && r.series == series.name())
+}
+
+/// The ratio of two shading passes timed in turn: the median of the
+/// rounds' ratios, with its 95% interval.
+fn ratio_of_rounds(numerator: &[f64], denominator: &[f64]) -> TimeRatio {
+    let ratios: Vec<f64> = numerator
+        .iter()
+        .zip(denominator)
+        .map(|(a, b)| a / b)
+        .collect();
+    let estimate = Estimate::of(&ratios);
+    TimeRatio {
+        value: estimate.median_ms,
+        uncertainty: estimate.uncertainty_ms,
+    }
+}
+
+/// One series' shading time per covered pixel in every scene, timed in
+/// turn scene after scene so that the machine's drifts fall on all alike.
+#[derive(Clone, Debug, Serialize)]
+pub struct AcrossScenes {
+    pub series: String,
+    pub bands: Bands,
+    /// Per scene, nanoseconds per covered pixel.
+    pub ns_per_pixel: Vec<(String, TimeRatio)>,
+    /// The slowest scene's over the fastest's.
+    pub spread: f64,
+}
+
+/// Whether time tracks operations at [`PAPER_BANDS`]: the least and the
+/// most time per operation over the series without a window.
+#[derive(Clone, Debug, Serialize)]
+pub struct TimePerOp {
+    pub bands: Bands,
+    pub fastest: String,
+    pub fastest_ps: f64,
+    pub slowest: String,
+    pub slowest_ps: f64,
+    /// slowest / fastest.
+    pub spread: f64,
+    /// The spread is within [`TRACKS_WITHIN`].
+    pub tracks: bool,
+}
+
+/// Time tracks operations when time per operation varies by less than this.
+pub const TRACKS_WITHIN: f64 = 1.5;
+
+fn time_per_op(rows: &[Row]) -> Option<TimePerOp> {
+    let at: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.bands == PAPER_BANDS && r.window.is_none())
+        .collect();
+    let by = |r: &&Row| r.ps_per_op.value;
+    let fastest = at.iter().min_by(|a, b| by(a).total_cmp(&by(b)))?;
+    let slowest = at.iter().max_by(|a, b| by(a).total_cmp(&by(b)))?;
+    let spread = by(slowest) / by(fastest);
+    Some(TimePerOp {
+        bands: PAPER_BANDS,
+        fastest: fastest.series.clone(),
+        fastest_ps: by(fastest),
+        slowest: slowest.series.clone(),
+        slowest_ps: by(slowest),
+        spread,
+        tracks: spread < TRACKS_WITHIN,
+    })
+}
+
+/// One kernel's timed shading pass.
 struct Timed {
     image: Image,
-    times: Vec<f64>,
+    timing: Estimate,
+    repeats: u32,
     ops: Option<shader::Ops>,
     compiled: Vec<ShaderStatistics>,
 }
+
+/// The covered pixels of a scene's G-buffer: three vec4 each, and the
+/// pixel each came from.
+struct Samples {
+    bytes: Vec<u8>,
+    pixels: Vec<u32>,
+}
+
+/// A shading pass to time in [`Renderer::rounds`].
+struct Subject<'s> {
+    scene: &'s Scene,
+    samples: &'s Samples,
+    wgsl: String,
+    repeats: u32,
+}
+
+/// Rounds of [`Renderer::rounds`], and the timed dispatches of each subject in each.
+const ROUNDS: usize = 12;
+const RUNS_PER_ROUND: u32 = 2;
+
+/// A timed dispatch should take at least this long: more repeats of the
+/// shading lift it above lavapipe's noise.
+const TARGET_DISPATCH_MS: f64 = 20.0;
+/// The most repeats of the covered pixels in one dispatch.
+const MAX_SHADING_REPEATS: u32 = 64;
+/// Dispatches are timed in batches of this many, until the spread is
+/// small enough ([`stats::TARGET_SPREAD`]) or [`Options::time_limit`] has passed.
+const BATCH_RUNS: u32 = 5;
+pub const DEFAULT_TIME_LIMIT: std::time::Duration = std::time::Duration::from_millis(1000);
 
 struct Renderer<'a> {
     gpu: &'a Gpu,
@@ -771,6 +883,7 @@ struct Renderer<'a> {
     compilers: &'a [(String, Driver)],
     /// Their statistics by WGSL text: scenes share kernels.
     compiled: RefCell<HashMap<String, Vec<ShaderStatistics>>>,
+    time_limit: std::time::Duration,
 }
 
 impl<'a> Renderer<'a> {
@@ -784,6 +897,7 @@ impl<'a> Renderer<'a> {
             eq5_ops: OnceCell::new(),
             compilers,
             compiled: RefCell::new(HashMap::new()),
+            time_limit: options.time_limit,
         }
     }
 
@@ -796,7 +910,7 @@ impl<'a> Renderer<'a> {
             .compilers
             .iter()
             .map(|(family, driver)| {
-                let compiled = crate::isa::compile_wgsl(driver, wgsl, "main")?;
+                let compiled = crate::isa::compile_wgsl(driver, wgsl, "shade_samples")?;
                 Ok(compiled.summary(family, crate::isa::Front::Naga))
             })
             .collect::<Result<Vec<_>>>()?;
@@ -816,7 +930,7 @@ impl<'a> Renderer<'a> {
         strata: u32,
         repeats: u32,
     ) -> Result<(Image, Vec<f64>)> {
-        let frame = scene.frame_bytes(self.width, self.height, seed, strata);
+        let frame = scene.frame_bytes(self.width, self.height, seed, strata, (0, 0));
         let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
         let materials = scene.material_bytes();
         let pixels = u64::from(self.width) * u64::from(self.height);
@@ -847,7 +961,7 @@ impl<'a> Renderer<'a> {
         seeds: &[u32],
         progress: &Progress,
         files: &mut Vec<(String, Vec<u8>)>,
-    ) -> Result<(SceneResults, Image)> {
+    ) -> Result<(SceneResults, Image, Samples)> {
         let stem = file_stem(&scene.name);
         let mut references = Vec::with_capacity(seeds.len());
         for &seed in seeds {
@@ -857,8 +971,9 @@ impl<'a> Renderer<'a> {
         let (reference, reference_file) = references[0].clone();
         files.push((format!("{stem}-reference.png"), reference.to_png()?));
 
+        let samples = self.gbuffer(scene)?;
         progress.step(&format!("{}: baseline", scene.name));
-        let baseline = Timing::of(&self.timed(scene, &Kernel::Baseline)?.times);
+        let baseline = self.timed(scene, &samples, &Kernel::Baseline)?.timing;
 
         let shaded = options.shaded(scene);
         let mut rows = Vec::with_capacity(shaded.len());
@@ -872,10 +987,11 @@ impl<'a> Renderer<'a> {
             };
             let Timed {
                 image,
-                times,
+                timing,
+                repeats,
                 ops,
                 compiled,
-            } = self.timed(scene, &kernel)?;
+            } = self.timed(scene, &samples, &kernel)?;
             let ops = ops.expect("shading kernels count their operations");
             let name = file_stem(&format!("{stem}-{series_name}-{bands}"));
             files.push((format!("{name}.png"), image.to_png()?));
@@ -883,7 +999,9 @@ impl<'a> Renderer<'a> {
                 format!("{name}-diff.png"),
                 image.difference_png(&reference)?,
             ));
-            let timing = Timing::of(&times);
+            let ops_per_pixel = ops.setup + ops.per_light * scene.lights.len() as u64;
+            let operations = samples.pixels.len() as f64 * ops_per_pixel.total() as f64;
+            let per_op = timing.per(operations / 1e9);
             let rmse_by_reference_x100: Vec<f64> = references
                 .iter()
                 .map(|(r, _)| 100.0 * image.rmse(r))
@@ -896,15 +1014,32 @@ impl<'a> Renderer<'a> {
                 window,
                 bands,
                 timing,
-                shading_ms: timing.median_ms - baseline.median_ms,
+                repeats,
+                sh_time: timing.minus(&baseline),
+                ps_per_op: TimeRatio {
+                    value: per_op.median_ms,
+                    uncertainty: per_op.uncertainty_ms,
+                },
                 error: image.error(&reference),
                 rmse_uncertainty_x100,
                 rmse_by_reference_x100,
                 ops: ops.product,
-                ops_per_pixel: ops.setup + ops.per_light * scene.lights.len() as u64,
+                ops_per_pixel,
                 compiled,
             });
         }
+        let eq5_over_eq11_time = self.paired_ratio(
+            scene,
+            &samples,
+            &rows,
+            (Series::product(Method::Eq5), Series::product(Method::Eq11)),
+        )?;
+        let lights_over_eq11_rot = self.paired_ratio(
+            scene,
+            &samples,
+            &rows,
+            (Series::Lights, Series::product(Method::Eq11Rot)),
+        )?;
         let measured = SceneResults {
             scene: scene.name.clone(),
             lights: scene.lights.len(),
@@ -914,15 +1049,129 @@ impl<'a> Renderer<'a> {
             reference_file,
             reference_samples_per_light: reference_strata(scene.lights.len()).pow(2),
             baseline,
-            ratio: eq5_over_eq11(&rows, options.triple, || {
+            ratio: eq5_over_eq11(&rows, eq5_over_eq11_time, options.triple, || {
                 let count = |t| (t, shader::eq5_ops(PAPER_BANDS, t).total());
                 let by_triple = || TripleProduct::ALL.map(count).to_vec();
                 self.eq5_ops.get_or_init(by_triple).clone()
             }),
             orderings: orderings(&rows),
+            lights_over_eq11_rot,
+            time_per_op: time_per_op(&rows),
+            covered_pixels: samples.pixels.len(),
             rows,
         };
-        Ok((measured, reference))
+        Ok((measured, reference, samples))
+    }
+
+    /// The shading passes of `numerator` and `denominator` at
+    /// [`PAPER_BANDS`] on `scene`, timed in turn: their ratio, when both ran.
+    fn paired_ratio(
+        &self,
+        scene: &Scene,
+        samples: &Samples,
+        rows: &[Row],
+        (numerator, denominator): (Series, Series),
+    ) -> Result<Option<TimeRatio>> {
+        let (Some(a), Some(b)) = (
+            at_paper_bands(rows, numerator),
+            at_paper_bands(rows, denominator),
+        ) else {
+            return Ok(None);
+        };
+        let subjects = [(numerator, a.repeats), (denominator, b.repeats)]
+            .map(|(series, repeats)| self.subject(scene, samples, series, repeats));
+        let [a, b] = subjects;
+        let rounds = self.rounds(&[a?, b?])?;
+        Ok(Some(ratio_of_rounds(&rounds[0], &rounds[1])))
+    }
+
+    /// `series` at [`PAPER_BANDS`] on `scene`, as [`Renderer::rounds`] times it.
+    fn subject<'s>(
+        &self,
+        scene: &'s Scene,
+        samples: &'s Samples,
+        series: Series,
+        repeats: u32,
+    ) -> Result<Subject<'s>> {
+        let kernel = Kernel::Shading {
+            series,
+            bands: PAPER_BANDS,
+            window: Window::NONE,
+        };
+        Ok(Subject {
+            scene,
+            samples,
+            wgsl: kernel.shader(scene.cone, self.triple)?.wgsl,
+            repeats,
+        })
+    }
+
+    /// Each subject's shading pass timed in turn, [`ROUNDS`] rounds of
+    /// [`RUNS_PER_ROUND`] dispatches: per subject, each round's median per
+    /// shading of its samples. A drift of the machine slower than a round
+    /// falls on every subject alike, so ratios within a round keep still.
+    fn rounds(&self, subjects: &[Subject]) -> Result<Vec<Vec<f64>>> {
+        let mut times = vec![Vec::with_capacity(ROUNDS); subjects.len()];
+        for subject in subjects {
+            // Compiled and warm before the first round.
+            self.shade_samples(subject.scene, &subject.wgsl, subject.samples, 1, 1)?;
+        }
+        for _ in 0..ROUNDS {
+            for (subject, times) in subjects.iter().zip(&mut times) {
+                let (_, runs) = self.shade_samples(
+                    subject.scene,
+                    &subject.wgsl,
+                    subject.samples,
+                    subject.repeats,
+                    RUNS_PER_ROUND,
+                )?;
+                times.push(Estimate::of(&runs).median_ms / f64::from(subject.repeats));
+            }
+        }
+        Ok(times)
+    }
+
+    /// `series` at [`PAPER_BANDS`] in every scene of `measured`, timed in turn.
+    fn across_scenes(
+        &self,
+        measured: &[(&Scene, &SceneResults, &Samples)],
+        series: Series,
+    ) -> Result<Option<AcrossScenes>> {
+        let mut subjects = Vec::new();
+        for &(scene, results, samples) in measured {
+            let Some(row) = at_paper_bands(&results.rows, series) else {
+                return Ok(None);
+            };
+            subjects.push(self.subject(scene, samples, series, row.repeats)?);
+        }
+        if subjects.len() < 2 {
+            return Ok(None);
+        }
+        let rounds = self.rounds(&subjects)?;
+        let ns_per_pixel: Vec<(String, TimeRatio)> = measured
+            .iter()
+            .zip(&rounds)
+            .map(|((scene, _, samples), times)| {
+                let per_pixel: Vec<f64> = times
+                    .iter()
+                    .map(|ms| ms * 1e6 / samples.pixels.len() as f64)
+                    .collect();
+                let estimate = Estimate::of(&per_pixel);
+                let time = TimeRatio {
+                    value: estimate.median_ms,
+                    uncertainty: estimate.uncertainty_ms,
+                };
+                (scene.name.clone(), time)
+            })
+            .collect();
+        let values = ns_per_pixel.iter().map(|(_, t)| t.value);
+        let (least, most) = values.fold((f64::INFINITY, 0.0f64), |(l, m), v| (l.min(v), m.max(v)));
+        Ok(Some(AcrossScenes {
+            series: series.name(),
+            bands: PAPER_BANDS,
+            ns_per_pixel,
+            spread: most / least,
+        }))
     }
 
     /// One untimed render of `kernel`.
@@ -932,14 +1181,112 @@ impl<'a> Renderer<'a> {
         Ok(image)
     }
 
-    /// The image and the timed runs (warm-ups dropped) of `kernel`, with its
-    /// op count and its compilers' statistics.
-    fn timed(&self, scene: &Scene, kernel: &Kernel) -> Result<Timed> {
+    /// The G-buffer of `scene`, its covered pixels only.
+    fn gbuffer(&self, scene: &Scene) -> Result<Samples> {
+        let shader = Kernel::Baseline.shader(scene.cone, None)?;
+        let frame = scene.frame_bytes(self.width, self.height, 0, 0, (0, 0));
+        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
+        let materials = scene.material_bytes();
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        let output = self.gpu.run(&Job {
+            shader: Shader::Wgsl(&shader.wgsl),
+            entry_point: "gbuffer",
+            buffers: vec![
+                Buffer::Uniform(&frame),
+                Buffer::Storage(&spheres),
+                Buffer::Storage(&lights),
+                Buffer::Storage(&materials),
+                Buffer::ReadWrite { size: pixels * 48 },
+            ],
+            workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
+            repeats: 1,
+        })?;
+        let mut samples = Samples {
+            bytes: Vec::new(),
+            pixels: Vec::new(),
+        };
+        for (pixel, record) in (0u32..).zip(output.read_back[0].chunks_exact(48)) {
+            let found = f32::from_le_bytes(record[28..32].try_into().expect("4 bytes"));
+            if found > 0.0 {
+                samples.bytes.extend_from_slice(record);
+                samples.pixels.push(pixel);
+            }
+        }
+        Ok(samples)
+    }
+
+    /// `repeats` times over, shades `samples` by `kernel`'s `shade_samples`,
+    /// `runs` dispatches: the first shading of each sample and every time.
+    fn shade_samples(
+        &self,
+        scene: &Scene,
+        wgsl: &str,
+        samples: &Samples,
+        repeats: u32,
+        runs: u32,
+    ) -> Result<(Vec<u8>, Vec<f64>)> {
+        let count = samples.pixels.len() as u32;
+        let frame = scene.frame_bytes(self.width, self.height, 0, 0, (count, repeats));
+        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
+        let materials = scene.material_bytes();
+        let slots = u64::from(count) * u64::from(repeats);
+        let groups = slots.div_ceil(64).max(1) as u32;
+        let columns = groups.min(65_535);
+        let output = self.gpu.run(&Job {
+            shader: Shader::Wgsl(wgsl),
+            entry_point: "shade_samples",
+            buffers: vec![
+                Buffer::Uniform(&frame),
+                Buffer::Storage(&spheres),
+                Buffer::Storage(&lights),
+                Buffer::Storage(&materials),
+                Buffer::ReadWrite {
+                    size: slots.max(1) * 16,
+                },
+                Buffer::Storage(&samples.bytes),
+            ],
+            workgroups: [columns, groups.div_ceil(columns), 1],
+            repeats: runs,
+        })?;
+        let mut first = output.read_back.into_iter().next().expect("one output");
+        first.truncate(count as usize * 16);
+        Ok((first, output.times_ms))
+    }
+
+    /// `kernel`'s shading pass over `samples`: its image, its time (the
+    /// median of dispatches timed until their spread is below 3% or the
+    /// time limit passes, each shading the samples `repeats` times over),
+    /// its op count and its compilers' statistics.
+    fn timed(&self, scene: &Scene, samples: &Samples, kernel: &Kernel) -> Result<Timed> {
         let shader = kernel.shader(scene.cone, self.triple)?;
-        let (image, times) = self.dispatch(scene, &shader.wgsl, 0, 0, WARM_UP_RUNS + TIMED_RUNS)?;
+        let (shaded, first) =
+            self.shade_samples(scene, &shader.wgsl, samples, 1, WARM_UP_RUNS + 1)?;
+        let once = *first.last().expect("a timed run");
+        let repeats =
+            ((TARGET_DISPATCH_MS / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        let started = std::time::Instant::now();
+        let mut times = Vec::new();
+        let timing = loop {
+            let (_, batch) =
+                self.shade_samples(scene, &shader.wgsl, samples, repeats, BATCH_RUNS)?;
+            times.extend(batch);
+            let estimate = Estimate::of(&times);
+            if !estimate.needs_more()
+                || started.elapsed() > self.time_limit
+                || times.len() >= MAX_RUNS
+            {
+                break estimate.per(f64::from(repeats));
+            }
+        };
+        let mut pixels = vec![0u8; self.width as usize * self.height as usize * 16];
+        for (&pixel, colour) in samples.pixels.iter().zip(shaded.chunks_exact(16)) {
+            let at = pixel as usize * 16;
+            pixels[at..at + 16].copy_from_slice(colour);
+        }
         Ok(Timed {
-            image,
-            times: times[WARM_UP_RUNS as usize..].to_vec(),
+            image: Image::from_bytes(self.width, self.height, &pixels)?,
+            timing,
+            repeats,
             ops: shader.ops,
             compiled: self.statistics(&shader.wgsl)?,
         })
@@ -1097,10 +1444,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn timing_takes_the_median() {
-        let t = Timing::of(&[5.0, 1.0, 3.0, 2.0, 4.0]);
-        assert_eq!((t.median_ms, t.min_ms, t.max_ms), (3.0, 1.0, 5.0));
-        assert_eq!(Timing::of(&[1.0, 2.0]).median_ms, 1.5);
+    fn an_estimate_takes_the_median() {
+        assert_eq!(Estimate::of(&[5.0, 1.0, 3.0, 2.0, 4.0]).median_ms, 3.0);
+        assert_eq!(Estimate::of(&[1.0, 2.0]).median_ms, 1.5);
+    }
+
+    #[test]
+    fn the_reference_gives_fewer_strata_to_many_lights_within_the_loop_limit() {
+        assert_eq!(reference_strata(3), REFERENCE_STRATA);
+        assert_eq!(reference_strata(100), 17);
+        assert_eq!(reference_strata(10_000), MIN_REFERENCE_STRATA);
+        for lights in [1, 3, 7, 100, 10_000] {
+            let strata = reference_strata(lights);
+            let chunk = (LOOP_ITERATIONS_PER_DISPATCH / (1 + strata + strata * strata)).max(1);
+            assert!(chunk * (1 + strata + strata * strata) <= LOOP_ITERATIONS_PER_DISPATCH);
+        }
     }
 
     #[test]

@@ -22,7 +22,7 @@ pub(super) fn files(results: &Results) -> Result<Vec<(String, Vec<u8>)>> {
 
 fn csv(results: &Results) -> String {
     let mut text = String::from(
-        "scene,series,method,diffuse,window,bands,ms_median,ms_min,ms_max,shading_ms,rmse_x100,rmse_uncertainty_x100,negative_share,most_negative,mul,add,fma,ops_per_pixel,adapter\n",
+        "scene,series,method,diffuse,window,bands,ms_median,ms_uncertainty,spread,runs,repeats,sh_ms,sh_uncertainty_ms,sh_at_most_ms,ps_per_op,ps_per_op_uncertainty,rmse_x100,rmse_uncertainty_x100,negative_share,most_negative,mul,add,fma,ops_per_pixel,adapter\n",
     );
     for scene in &results.scenes {
         for r in &scene.rows {
@@ -30,17 +30,31 @@ fn csv(results: &Results) -> String {
                 Diffuse::FromProduct => "from-product",
                 Diffuse::IrradianceMap => "irradiance-map",
             };
+            // A resolved difference has a value and an uncertainty, a bound an upper bound.
+            let (sh_ms, sh_uncertainty, sh_at_most) = match r.sh_time {
+                super::Difference::Resolved { ms, uncertainty_ms } => (
+                    format!("{ms:.4}"),
+                    format!("{uncertainty_ms:.4}"),
+                    String::new(),
+                ),
+                super::Difference::Below { at_most_ms } => {
+                    (String::new(), String::new(), format!("{at_most_ms:.4}"))
+                }
+            };
             text += &format!(
-                "\"{}\",{},{},{diffuse},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{},{},{},{},\"{}\"\n",
+                "\"{}\",{},{},{diffuse},{},{},{:.4},{:.4},{:.4},{},{},{sh_ms},{sh_uncertainty},{sh_at_most},{:.3},{:.3},{:.4},{:.4},{:.6},{:.6},{},{},{},{},\"{}\"\n",
                 scene.scene.replace('"', "\"\""),
                 r.series,
                 r.method.map_or("none", Method::name),
                 r.window,
                 r.bands,
                 r.timing.median_ms,
-                r.timing.min_ms,
-                r.timing.max_ms,
-                r.shading_ms,
+                r.timing.uncertainty_ms,
+                r.timing.spread,
+                r.timing.runs,
+                r.repeats,
+                r.ps_per_op.value,
+                r.ps_per_op.uncertainty,
                 r.error.rmse_x100,
                 r.rmse_uncertainty_x100,
                 r.error.negative_share,
@@ -211,13 +225,52 @@ pub fn markdown(results: &Results) -> String {
     }
     for scene in &results.scenes {
         text += &format!(
-            "\nTime on scene {} (ms, median of {} runs; min–max in results.csv), as in Table 2. \
-             Baseline (ray cast and light loop, no SH work): {:.3} ms.\n\n",
+            "\nShading time on scene {} (ms), as in Table 2: a pass that shades the G-buffer's {} \
+             covered pixels, rendered once, with the emitted functions; the median over dispatches \
+             timed until their spread is below {:.0}% of it (or {:.1} s passed), ± its 95% \
+             interval. Baseline (the light loop with no SH work): {} ms.\n\n",
             scene.scene,
-            super::TIMED_RUNS,
-            scene.baseline.median_ms
+            scene.covered_pixels,
+            100.0 * super::stats::TARGET_SPREAD,
+            results.time_limit_s,
+            scene.baseline.display()
         );
-        text += &table(&scene.rows, |r| format!("{:.3}", r.timing.median_ms));
+        text += &table(&scene.rows, |r| r.timing.display());
+        text += &format!(
+            "\nThe SH work alone on scene {}: shading time less the baseline (ms), `< x` where the \
+             two are within their uncertainty:\n\n",
+            scene.scene
+        );
+        text += &table(&scene.rows, |r| r.sh_time.display());
+        text += &format!(
+            "\nTime per operation on scene {} (ps per operation per covered pixel: the shading time \
+             over the operations per pixel):\n\n",
+            scene.scene
+        );
+        text += &table(&scene.rows, |r| {
+            format!("{:.2} ± {:.2}", r.ps_per_op.value, r.ps_per_op.uncertainty)
+        });
+        if let Some(t) = &scene.time_per_op {
+            text += &format!(
+                "\nAt {} bands the time per operation runs from {:.2} ps (`{}`) to {:.2} ps (`{}`), \
+                 {:.2}×: time {} operations within {}×.\n",
+                t.bands,
+                t.fastest_ps,
+                t.fastest,
+                t.slowest_ps,
+                t.slowest,
+                t.spread,
+                if t.tracks { "tracks" } else { "does not track" },
+                super::TRACKS_WITHIN
+            );
+        }
+        if let Some(r) = &scene.lights_over_eq11_rot {
+            text += &format!(
+                "\nThe light list over per-channel eq11-rot at {} bands: shading time {}×.\n",
+                super::PAPER_BANDS,
+                r.display()
+            );
+        }
         if scene.rows.iter().any(|r| !r.compiled.is_empty()) {
             text += &format!(
                 "\nThe same kernels on the GPU's compiler ({}; `shgen isa`): VGPRs / waves per \
@@ -267,18 +320,32 @@ pub fn markdown(results: &Results) -> String {
                 .map(|(t, r)| format!("{r:.1}× with {}", t.name()))
                 .collect();
             text += &format!(
-                "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: time {:.1}×, shading \
-                 time (minus baseline) {:.1}×, operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
+                "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: shading time {}×, \
+                 operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
                  {:.1}× (836.34/6.09), against a naive Eq. 5.\n",
                 ratio.bands,
                 ratio.triple.name(),
-                ratio.time,
-                ratio.shading_time,
+                ratio.shading_time.display(),
                 ratio.ops,
                 by_triple.join(", "),
                 ratio.paper_time
             );
         }
+    }
+    if let Some(across) = &results.eq11_across_scenes {
+        let scenes: Vec<String> = across
+            .ns_per_pixel
+            .iter()
+            .map(|(scene, t)| format!("{scene} {} ns", t.display()))
+            .collect();
+        text += &format!(
+            "\n`{}` at {} bands per covered pixel, the scenes' shading passes timed in turn: {}; the \
+             slowest over the fastest {:.2}×.\n",
+            across.series,
+            across.bands,
+            scenes.join(", "),
+            across.spread
+        );
     }
     if let Some(first) = results.scenes.first() {
         text += "\nOperations (mul + add + fma) of the series' product, per light and pixel \

@@ -206,7 +206,15 @@ impl Scene {
     }
 
     /// The frame uniform (see `Frame` in templates/bench.wgsl).
-    pub(super) fn frame_bytes(&self, width: u32, height: u32, seed: u32, strata: u32) -> Vec<u8> {
+    /// The `Frame` uniform; `samples` and `repeats` are what `shade_samples` shades.
+    pub(super) fn frame_bytes(
+        &self,
+        width: u32,
+        height: u32,
+        seed: u32,
+        strata: u32,
+        (samples, repeats): (u32, u32),
+    ) -> Vec<u8> {
         let forward = normalize(sub(self.target, self.eye));
         let right = normalize(cross(forward, [0.0, 0.0, 1.0]));
         let up = cross(right, forward);
@@ -226,6 +234,10 @@ impl Scene {
             seed,
             strata,
             (self.cone.map_or(0.0, Cut::to_f64) as f32).to_bits(),
+            samples,
+            repeats,
+            0,
+            0,
         ] {
             bytes.u32(word);
         }
@@ -343,7 +355,7 @@ mod tests {
     #[test]
     fn buffers_follow_the_wgsl_layout() {
         let scene = Scene::standard();
-        assert_eq!(scene.frame_bytes(4, 2, 0, 1).len(), 96);
+        assert_eq!(scene.frame_bytes(4, 2, 0, 1, (0, 0)).len(), 112);
         assert_eq!(scene.sphere_bytes().len(), 32 * scene.spheres.len());
         assert_eq!(scene.light_bytes().len(), 32 * scene.lights.len());
         assert_eq!(scene.material_bytes().len(), 32 * scene.materials.len());

@@ -69,6 +69,16 @@ pub struct Args {
     /// isa`) reports each series' kernel beside its time; `none` for none.
     #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100")]
     compile_for: Vec<String>,
+    /// The most seconds to time one shading pass while its runs spread by more than 3% (at least 5 runs are timed)
+    #[arg(long, default_value_t = bench::DEFAULT_TIME_LIMIT.as_secs_f64(), value_parser = parse_seconds)]
+    time_limit: f64,
+}
+
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(seconds) if seconds.is_finite() && (0.0..=3600.0).contains(&seconds) => Ok(seconds),
+        _ => Err(format!("expected seconds from 0 to 3600, got '{text}'")),
+    }
 }
 
 fn parse_series(text: &str) -> Result<Vec<Series>, String> {
@@ -112,6 +122,7 @@ pub fn run(args: &Args) -> Result<()> {
         scenes,
         triple: args.triple,
         windows: args.window.clone(),
+        time_limit: std::time::Duration::from_secs_f64(args.time_limit),
         compile_for: args
             .compile_for
             .iter()

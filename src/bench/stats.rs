@@ -1,0 +1,239 @@
+//! The bench's timing statistics: a median with the uncertainty of the
+//! median, differences and ratios with propagated uncertainty, and the
+//! rule that says when enough runs have been timed.
+
+use serde::Serialize;
+
+/// Repeats stop once their robust spread is below this share of their median.
+pub const TARGET_SPREAD: f64 = 0.03;
+/// The fewest timed runs a figure is made of.
+pub const MIN_RUNS: usize = 5;
+/// z of a two-sided 95% interval.
+const Z95: f64 = 1.96;
+/// The median's standard error is √(π/2) times the mean's for normal noise.
+const MEDIAN_EFFICIENCY: f64 = 1.253_314_137_315_500_3;
+/// The median absolute deviation times this estimates a normal σ.
+const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
+
+/// A time measured over repeated runs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Estimate {
+    pub median_ms: f64,
+    /// Half-width of the 95% confidence interval of the median.
+    pub uncertainty_ms: f64,
+    /// The runs' robust standard deviation (1.4826 × their median absolute
+    /// deviation) over their median.
+    pub spread: f64,
+    pub runs: usize,
+}
+
+impl Estimate {
+    /// The estimate of `times_ms`, at least one run.
+    pub fn of(times_ms: &[f64]) -> Estimate {
+        assert!(!times_ms.is_empty(), "an estimate needs a run");
+        let median_ms = median(times_ms);
+        let deviations: Vec<f64> = times_ms.iter().map(|t| (t - median_ms).abs()).collect();
+        let sigma = MAD_TO_SIGMA * median(&deviations);
+        let runs = times_ms.len();
+        Estimate {
+            median_ms,
+            uncertainty_ms: Z95 * MEDIAN_EFFICIENCY * sigma / (runs as f64).sqrt(),
+            spread: if median_ms > 0.0 {
+                sigma / median_ms
+            } else {
+                f64::INFINITY
+            },
+            runs,
+        }
+    }
+
+    /// Whether more runs are needed: fewer than [`MIN_RUNS`], or a spread
+    /// above [`TARGET_SPREAD`].
+    pub fn needs_more(&self) -> bool {
+        self.runs < MIN_RUNS || self.spread > TARGET_SPREAD
+    }
+
+    /// `self` divided by `divisor`, as the time of one of `divisor` equal parts.
+    pub fn per(&self, divisor: f64) -> Estimate {
+        Estimate {
+            median_ms: self.median_ms / divisor,
+            uncertainty_ms: self.uncertainty_ms / divisor,
+            ..*self
+        }
+    }
+
+    /// `self − other`: resolved where it exceeds its uncertainty, else an
+    /// upper bound, never a negative time.
+    pub fn minus(&self, other: &Estimate) -> Difference {
+        let value = self.median_ms - other.median_ms;
+        let uncertainty = self.uncertainty_ms.hypot(other.uncertainty_ms);
+        if value > uncertainty {
+            Difference::Resolved {
+                ms: value,
+                uncertainty_ms: uncertainty,
+            }
+        } else {
+            Difference::Below {
+                at_most_ms: value.max(0.0) + uncertainty,
+            }
+        }
+    }
+
+    /// `self / other`, its relative uncertainty the two relative ones in quadrature.
+    pub fn over(&self, other: &Estimate) -> Ratio {
+        let value = self.median_ms / other.median_ms;
+        let relative =
+            (self.uncertainty_ms / self.median_ms).hypot(other.uncertainty_ms / other.median_ms);
+        Ratio {
+            value,
+            uncertainty: value * relative,
+        }
+    }
+
+    /// `12.345 ± 0.067`.
+    pub fn display(&self) -> String {
+        format!("{:.3} ± {:.3}", self.median_ms, self.uncertainty_ms)
+    }
+}
+
+/// A difference of two times.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Difference {
+    Resolved {
+        ms: f64,
+        uncertainty_ms: f64,
+    },
+    /// Within its own uncertainty of zero, or below it: at most this.
+    Below {
+        at_most_ms: f64,
+    },
+}
+
+impl Difference {
+    /// `1.234 ± 0.056`, or `< 0.078`.
+    pub fn display(&self) -> String {
+        match *self {
+            Difference::Resolved { ms, uncertainty_ms } => format!("{ms:.3} ± {uncertainty_ms:.3}"),
+            Difference::Below { at_most_ms } => format!("< {at_most_ms:.3}"),
+        }
+    }
+}
+
+/// A ratio of two times, with its uncertainty.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Ratio {
+    pub value: f64,
+    pub uncertainty: f64,
+}
+
+impl Ratio {
+    /// `25.12 ± 0.43`.
+    pub fn display(&self) -> String {
+        format!("{:.2} ± {:.2}", self.value, self.uncertainty)
+    }
+}
+
+fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let middle = sorted.len() / 2;
+    if sorted.len().is_multiple_of(2) {
+        (sorted[middle - 1] + sorted[middle]) / 2.0
+    } else {
+        sorted[middle]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Normal noise of deviation `sigma` about `mean`, from a fixed LCG.
+    fn series(mean: f64, sigma: f64, runs: usize, seed: u64) -> Vec<f64> {
+        let mut state = seed;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        (0..runs)
+            .map(|_| {
+                // Box–Muller.
+                let (u, v) = (uniform(), uniform());
+                mean + sigma * (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_interval_covers_the_true_median_about_95_times_in_100() {
+        let covered = (0..400)
+            .filter(|&k| {
+                let e = Estimate::of(&series(10.0, 0.5, 40, k + 1));
+                (e.median_ms - 10.0).abs() <= e.uncertainty_ms
+            })
+            .count();
+        assert!((360..=396).contains(&covered), "{covered} of 400");
+    }
+
+    #[test]
+    fn the_spread_estimates_the_deviation_and_decides_the_repeats() {
+        let e = Estimate::of(&series(10.0, 0.5, 2000, 7));
+        assert!((e.spread - 0.05).abs() < 0.005, "{}", e.spread);
+        assert!(e.needs_more());
+        let steady = Estimate::of(&series(10.0, 0.1, 50, 7));
+        assert!(!steady.needs_more(), "{}", steady.spread);
+        assert!(Estimate::of(&[10.0; 4]).needs_more(), "too few runs");
+        // One wild run moves neither the median nor the spread much.
+        let mut outlier = series(10.0, 0.1, 49, 3);
+        outlier.push(1000.0);
+        let e = Estimate::of(&outlier);
+        assert!(
+            (e.median_ms - 10.0).abs() < 0.05 && e.spread < 0.02,
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn a_difference_within_its_uncertainty_is_an_upper_bound_never_negative() {
+        let a = Estimate::of(&series(10.0, 0.5, 20, 1));
+        let b = Estimate::of(&series(10.2, 0.5, 20, 2));
+        match a.minus(&b) {
+            Difference::Below { at_most_ms } => assert!(at_most_ms > 0.0),
+            resolved => panic!("{resolved:?}"),
+        }
+        assert!(a.minus(&b).display().starts_with("< "));
+        let c = Estimate::of(&series(20.0, 0.5, 20, 3));
+        match c.minus(&a) {
+            Difference::Resolved { ms, uncertainty_ms } => {
+                assert!(
+                    (ms - 10.0).abs() < 3.0 * uncertainty_ms + 0.2,
+                    "{ms} ± {uncertainty_ms}"
+                );
+            }
+            below => panic!("{below:?}"),
+        }
+    }
+
+    #[test]
+    fn a_ratio_carries_the_relative_uncertainties_in_quadrature() {
+        let a = Estimate {
+            median_ms: 30.0,
+            uncertainty_ms: 0.9,
+            spread: 0.01,
+            runs: 10,
+        };
+        let b = Estimate {
+            median_ms: 10.0,
+            uncertainty_ms: 0.4,
+            spread: 0.01,
+            runs: 10,
+        };
+        let r = a.over(&b);
+        assert!((r.value - 3.0).abs() < 1e-12);
+        assert!((r.uncertainty - 3.0 * 0.05).abs() < 1e-12, "{r:?}");
+        assert_eq!(a.per(10.0).median_ms, 3.0);
+    }
+}
