@@ -182,7 +182,7 @@ fn per_pixel_the_light_list_costs_a_fraction_of_the_per_channel_path() {
     for count in [1, 2, 4, 8] {
         for light in [Light::Sphere, Light::Directional] {
             let set = LightSet::new(Bands::of(9), vec![light; count], Terms::BOTH).unwrap();
-            let ops = set.ops_per_pixel();
+            let ops = shgen::report::per_pixel(&set);
             let (new, old) = (ops.light_list.total(), ops.per_channel.total());
             eprintln!("9 bands, {count} × {light:?}: light list {new}, per channel {old}");
             assert!(new * 5 < old, "{count} {light:?}: {new} vs {old}");

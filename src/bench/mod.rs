@@ -524,6 +524,21 @@ pub fn errors(options: &Options) -> Result<(String, Vec<SeriesError>)> {
     Ok((gpu.adapter_name(), rows))
 }
 
+/// [`band_errors`] of a `shgen scene` file's scene, as
+/// [`crate::scene::BenchErrors`] takes it: `None` when the bench cannot render it.
+pub fn scene_errors(
+    scene: &crate::scene::Scene,
+    bands: &[Bands],
+    windows: &[Window],
+) -> Result<Option<(String, Vec<BandError>)>> {
+    let Ok(rendered) = Scene::from_description(scene) else {
+        return Ok(None);
+    };
+    band_errors(rendered, bands, windows)
+        .map(Some)
+        .map_err(|e| e.context(scene.source.display()))
+}
+
 /// The RMSE of Eq. 11 (the exact cosine: the error of the band limit
 /// alone) at each of `bands` under each of `windows`, band counts outer, as
 /// `shgen bench --scene --methods eq11 --window` reports it at its default

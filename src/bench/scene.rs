@@ -2,7 +2,9 @@
 
 use serde::Serialize;
 
+use crate::error::{Error, Result};
 use crate::exact::Cut;
+use crate::scene::Scene as Description;
 
 /// The built-in scenes of Table 1's columns (`shgen bench --scenes`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -43,6 +45,75 @@ impl TableScene {
             TableScene::Glossy => Scene::glossy(),
             TableScene::Horizon => Scene::horizon(),
         }
+    }
+}
+
+/// How far from the origin [`Scene::from_description`] puts a described light.
+pub const LIGHT_DISTANCE: f64 = 20.0;
+
+impl Scene {
+    /// The built-in geometry under the spherical lights and with the BRDF of
+    /// `scene`, or why the bench cannot render it. The lights are caps seen
+    /// from the origin, so each one sits `LIGHT_DISTANCE` out along its
+    /// direction with the radius that keeps its solid angle there. The spheres
+    /// take the lowest, the geometric-mean and the highest Phong exponent, the
+    /// ground the lowest.
+    pub fn from_description(scene: &Description) -> Result<Scene> {
+        let name = scene.source.display().to_string();
+        let unsupported = if !scene.directional.is_empty() {
+            Some("directional lights")
+        } else if !scene.environment.is_empty() {
+            Some("an environment light")
+        } else if scene.light_frame == crate::scene::Frame::Local {
+            Some("lights in the normal frame")
+        } else if scene.spherical.is_empty() {
+            Some("no spherical light")
+        } else {
+            None
+        };
+        if let Some(what) = unsupported {
+            return Err(Error::usage(format!(
+                "{name}: bench renders world-frame spherical lights only, the scene has {what}"
+            )));
+        }
+        let specular = match &scene.phong {
+            Some(p) if p.specular.iter().any(|&c| c != p.specular[0]) => {
+                return Err(Error::usage(format!(
+                    "{name}: bench needs the same Phong specular in every channel, got {:?}",
+                    p.specular
+                )));
+            }
+            Some(p) => p.specular[0] as f32,
+            None => 0.0,
+        };
+        let albedo = scene
+            .lambert
+            .as_ref()
+            .map_or([0.0; 3], |l| l.albedo.map(|c| c as f32));
+        let (low, high) = scene
+            .phong
+            .as_ref()
+            .map_or((1.0, 1.0), |p| (p.exponent_min, p.exponent_max));
+        let materials = [low, (low * high).sqrt(), high]
+            .map(|exponent| Material {
+                albedo,
+                specular,
+                exponent: exponent as f32,
+            })
+            .to_vec();
+        let lights = scene
+            .spherical
+            .iter()
+            .map(|l| Light {
+                position: l.direction.map(|c| (c * LIGHT_DISTANCE) as f32),
+                radius: (l.sin_half_angle * LIGHT_DISTANCE) as f32,
+                colour: l.radiance.map(|c| c as f32),
+            })
+            .collect();
+        Ok(Scene {
+            cone: scene.visibility.cone(),
+            ..Scene::built_in_geometry(name, lights, materials)
+        })
     }
 }
 

@@ -102,7 +102,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let bands = args.bands.0.clone();
     let scenes = match &args.scene {
-        Some(path) => vec![crate::scene::bench_scene(&crate::scene::load(path)?)?],
+        Some(path) => vec![bench::Scene::from_description(&crate::scene::load(path)?)?],
         None => args.scenes.iter().map(|s| s.scene()).collect(),
     };
     let options = Options {

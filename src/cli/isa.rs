@@ -138,7 +138,8 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     if let Some(path) = &args.scene {
-        let plan = crate::scene::plan(&crate::scene::load(path)?, "shgen scene")?;
+        let scene = crate::scene::load(path)?;
+        let plan = crate::scene::plan(&scene, "shgen scene", Some(&crate::bench::scene_errors))?;
         let shade = crate::ir::FunctionId::from(crate::ir::Name::Shade);
         subjects.extend(isa::request_kernels(&plan.request, Some(shade), &fronts)?);
     }

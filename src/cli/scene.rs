@@ -20,7 +20,11 @@ pub struct Args {
 pub fn run(args: &Args, command_line: String) -> Result<()> {
     let scene = scene::load(&args.file)?;
     // Everything is generated before the first file is written.
-    let artifacts = scene::generate(&scene, &command_line, Some(&crate::isa::shade_statistics))?;
+    let tools = scene::Tools {
+        bench: Some(&crate::bench::scene_errors),
+        compiler: Some(&crate::isa::shade_statistics),
+    };
+    let artifacts = scene::generate(&scene, &command_line, tools)?;
     let files: Vec<(String, &[u8])> = artifacts
         .iter()
         .map(|artifact| (artifact.name.clone(), artifact.bytes.as_slice()))

@@ -29,8 +29,8 @@ use crate::brackets::clamped_cosine_zonal;
 use crate::error::{Error, Result};
 use crate::exact::{Radical, coefficient_count, degree_order, index};
 use crate::ir::{
-    DEFAULT_LIGHT_BINDING, Function, FunctionBuilder, FunctionId, LightLoop, Module, Name, OpCount,
-    Operand, Role, Ty,
+    DEFAULT_LIGHT_BINDING, Function, FunctionBuilder, FunctionId, LightLoop, Module, Name, Operand,
+    Role, Ty,
 };
 
 use super::eval::{Form, Legendre, complex_step, legendre_scale, stream_legendre};
@@ -41,7 +41,6 @@ use super::rotation::{
 };
 use super::zonal::{cap_zh, phong_zh, zh_rotate};
 use super::{Builder, Method, eval, mul_cos};
-use crate::passes;
 
 /// The parts of a shading point, by offset.
 struct Point {
@@ -456,7 +455,8 @@ impl Light {
         }
     }
 
-    fn function(self) -> Name {
+    /// The light-list function that shades one light of this kind.
+    pub fn function(self) -> Name {
         match self {
             Light::Sphere => Name::SphereLight,
             Light::Directional => Name::DirectionalLight,
@@ -695,34 +695,6 @@ impl Default for LightBuffers {
     }
 }
 
-/// The loop's arithmetic per sphere light besides `sphere_light`: the
-/// vector to the light (3 add), its length (3 mul, 2 add), sin α (1 div),
-/// 1 − sin²α (1 mul, 1 add), the unit direction (3 div); and per light of
-/// either kind the running sum (3 add).
-const LOOP_SPHERE_GEOMETRY: OpCount = OpCount {
-    mul: 4,
-    add: 6,
-    fma: 0,
-    div: 4,
-};
-const LOOP_SUM: OpCount = OpCount {
-    mul: 0,
-    add: 3,
-    fma: 0,
-    div: 0,
-};
-
-/// Operations per shading point, every channel included.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct PerPixel {
-    /// `shading_point` once and each light's function.
-    pub light_list: OpCount,
-    /// Today's magenta path with eq11-rot once per light and colour channel,
-    /// after projecting each lobe light to SH (its shape once, then scaled
-    /// by each channel's radiance).
-    pub per_channel: OpCount,
-}
-
 impl LightSet {
     /// `lights` at `bands`, with the diffuse term or not (the specular lobe
     /// is what `shading_point` is built on), or why not.
@@ -776,6 +748,11 @@ impl LightSet {
 
     pub fn bands(&self) -> Bands {
         self.bands
+    }
+
+    /// Its lights, in the order `shade` takes them.
+    pub fn lights(&self) -> &[Light] {
+        &self.lights
     }
 
     /// The loop over light buffers, when the lights are read from them.
@@ -848,52 +825,5 @@ impl LightSet {
             });
         }
         f.finish(Ty::Vec3, total.expect("at least one light"))
-    }
-
-    /// The operations per shading point of this set, and of the same lights
-    /// shaded per channel by the magenta path with eq11-rot.
-    pub fn ops_per_pixel(&self) -> PerPixel {
-        let bands = self.bands.get();
-        let optimised = |module: &Module| {
-            OpCount::of_module(&passes::optimize_module(module, passes::Options::default()))
-        };
-        let own = optimised(&self.module());
-        let light_list = match &self.light_loop {
-            None => own[&Name::Shade.into()],
-            Some(_) => self
-                .lights
-                .iter()
-                .map(|light| {
-                    let geometry = match light {
-                        Light::Sphere => LOOP_SPHERE_GEOMETRY,
-                        Light::Directional | Light::Environment => OpCount::default(),
-                    };
-                    own[&light.function().into()] + geometry + LOOP_SUM
-                })
-                .fold(own[&Name::ShadingPoint.into()], |a, b| a + b),
-        };
-        let reference = optimised(&per_channel_module(bands));
-        let ops = |name: Name| reference[&name.into()];
-        // A lobe light's shape once, scaled by each channel's radiance.
-        let colour = OpCount {
-            mul: 3 * coefficient_count(bands) as u64,
-            ..OpCount::default()
-        };
-        let per_channel = self
-            .lights
-            .iter()
-            .map(|light| {
-                let projection = match light {
-                    Light::Sphere => ops(Name::CapZh) + ops(Name::ZhRotate) + colour,
-                    Light::Directional => ops(Name::Eval) + colour,
-                    Light::Environment => OpCount::default(),
-                };
-                projection + ops(Name::Shade) * 3
-            })
-            .fold(OpCount::default(), |a, b| a + b);
-        PerPixel {
-            light_list,
-            per_channel,
-        }
     }
 }

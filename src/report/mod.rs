@@ -1,6 +1,9 @@
 //! Reports about the generated code.
 
 pub mod ops;
+mod per_pixel;
+
+pub use per_pixel::{PerPixel, per_pixel};
 
 use serde::Serialize;
 

@@ -145,35 +145,15 @@ pub fn terms(scene: &Scene) -> Terms {
     }
 }
 
-/// The RMSE at each of `bands` under each of `windows` as `shgen bench
-/// --scene` measures it, so that both agree, and a line saying so; none
-/// when the bench cannot render the scene.
-#[cfg(feature = "gpu")]
-fn bench_errors(
-    scene: &Scene,
-    bands: &[Bands],
-    windows: &[Window],
-) -> Result<Option<(String, Vec<BandError>)>> {
-    let Ok(bench_scene) = super::measure::bench_scene(scene) else {
-        return Ok(None);
-    };
-    crate::bench::band_errors(bench_scene, bands, windows)
-        .map(Some)
-        .map_err(|e| e.context(scene.source.display()))
-}
-
-/// Without the `gpu` feature there is no bench: the CPU measures instead.
-#[cfg(not(feature = "gpu"))]
-fn bench_errors(
-    _scene: &Scene,
-    _bands: &[Bands],
-    _windows: &[Window],
-) -> Result<Option<(String, Vec<BandError>)>> {
-    Ok(None)
-}
+/// What measures a scene's RMSE at each of `bands` under each of `windows`
+/// as `shgen bench --scene` does, so that both agree, with a line saying
+/// how; `None` when it cannot render the scene. The CLI lends the bench's
+/// (on the GPU); without one the CPU measures.
+pub type BenchErrors<'a> =
+    &'a dyn Fn(&Scene, &[Bands], &[Window]) -> Result<Option<(String, Vec<BandError>)>>;
 
 /// The RMSE at each of `bands` under each of `windows`, band counts outer,
-/// and how it was measured: by the bench when `by_bench`, it can render the
+/// and how it was measured: by `bench` when given, it can render the
 /// scene and it windows what the emitted code windows (the light list, or
 /// no window), else on the CPU.
 fn measure(
@@ -181,14 +161,14 @@ fn measure(
     bands: &[Bands],
     windows: &[Window],
     light_list: bool,
-    by_bench: bool,
+    bench: Option<BenchErrors>,
 ) -> Result<(String, Vec<BandError>)> {
     // The bench projects every sphere light by cap_zh, and so under the
     // window, as the light list does; the paths take the lights as given.
     let bench_agrees = light_list || windows.iter().all(|w| w.is_none());
-    if by_bench
+    if let Some(bench) = bench
         && bench_agrees
-        && let Some(measured) = bench_errors(scene, bands, windows)?
+        && let Some(measured) = bench(scene, bands, windows)?
     {
         return Ok(measured);
     }
@@ -202,8 +182,9 @@ fn measure(
     Ok((Accuracy::description(scene), errors))
 }
 
-/// Chooses the path, the method, the band count and the window of `scene`.
-pub fn decide(scene: &Scene) -> Result<Decision> {
+/// Chooses the path, the method, the band count and the window of `scene`;
+/// an RMSE target is measured by `bench` where it can render the scene.
+pub fn decide(scene: &Scene, bench: Option<BenchErrors>) -> Result<Decision> {
     let (path, path_reason) = choose_path(scene);
     let (method, method_reason) = choose_method(scene, path);
     let (light_list, light_list_reason) = choose_light_list(scene, path);
@@ -233,7 +214,7 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
     let (bands, window, bands_reason, measured_by, expected_rmse) = match scene.target {
         Target::Bands { bands, window } => {
             let bands = Bands::of(bands);
-            let (measured_by, expected) = measure(scene, &[bands], &[window], light_list, false)?;
+            let (measured_by, expected) = measure(scene, &[bands], &[window], light_list, None)?;
             (
                 bands,
                 window,
@@ -244,7 +225,7 @@ pub fn decide(scene: &Scene) -> Result<Decision> {
         }
         Target::MaxRmse { max_rmse, .. } => {
             let all: Vec<Bands> = Bands::up_to(Bands::of(max_bands)).collect();
-            let (measured_by, tried) = measure(scene, &all, windows, light_list, true)?;
+            let (measured_by, tried) = measure(scene, &all, windows, light_list, bench)?;
             let Some(chosen) = tried.iter().find(|e| e.rmse <= max_rmse) else {
                 let best = tried
                     .iter()
@@ -386,7 +367,7 @@ mod tests {
             ..s
         };
         assert_eq!(
-            decide(&too_many).unwrap_err().message,
+            decide(&too_many, None).unwrap_err().message,
             "t.toml: target.bands must be 1 to 9 for the prt path, got 10"
         );
     }

@@ -9,26 +9,22 @@
 mod accuracy;
 mod decide;
 mod description;
-#[cfg(feature = "gpu")]
-mod measure;
 
 use serde::Serialize;
 
 use crate::error::Result;
 use crate::generate::{self, Contents, Request};
 use crate::ir::{LightLoop, Module, Name, OpCount};
-use crate::methods::lights::{Light, LightSet, PerPixel};
+use crate::methods::lights::{Light, LightSet};
 use crate::methods::paths::Shading;
-use crate::report::ShaderStatistics;
+use crate::report::{PerPixel, ShaderStatistics, per_pixel};
 
 pub use accuracy::Accuracy;
-pub use decide::{Decision, decide};
+pub use decide::{BenchErrors, Decision, decide};
 pub use description::{
     DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SphericalLight,
     Target, Visibility, load, parse,
 };
-#[cfg(feature = "gpu")]
-pub use measure::bench_scene;
 
 /// One file that `shgen scene` writes.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -82,6 +78,15 @@ pub enum Compilation {
 /// `shgen isa`'s drivers; a library caller may pass none).
 pub type Compiler<'a> = &'a dyn Fn(&Request) -> Result<Vec<ShaderStatistics>>;
 
+/// What a caller lends `shgen scene`: the bench that measures an RMSE
+/// target on the GPU, and the drivers that compile the shader. Without
+/// them the CPU measures and nothing is compiled.
+#[derive(Clone, Copy, Default)]
+pub struct Tools<'a> {
+    pub bench: Option<BenchErrors<'a>>,
+    pub compiler: Option<Compiler<'a>>,
+}
+
 /// The shader files of every requested language, then `report.md` and
 /// `report.json`, all in memory: nothing is written on error.
 /// What a scene decided, and the request of its shader.
@@ -92,9 +97,10 @@ pub struct Plan {
     pub ops_per_pixel: Option<PerPixel>,
 }
 
-/// The decision for `scene` and the request that generates its shader.
-pub fn plan(scene: &Scene, command_line: &str) -> Result<Plan> {
-    let decision = decide(scene)?;
+/// The decision for `scene`, an RMSE target measured by `bench` where it
+/// can, and the request that generates its shader.
+pub fn plan(scene: &Scene, command_line: &str, bench: Option<BenchErrors>) -> Result<Plan> {
+    let decision = decide(scene, bench)?;
     let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let (contents, ops_per_pixel) = if decision.light_list {
         let mut set =
@@ -102,7 +108,7 @@ pub fn plan(scene: &Scene, command_line: &str) -> Result<Plan> {
         if let Some(buffers) = scene.outputs.light_buffers {
             set = set.in_buffers(buffers);
         }
-        let ops = set.ops_per_pixel();
+        let ops = per_pixel(&set);
         (Contents::Lights(set), Some(ops))
     } else {
         let shading = Shading::new(
@@ -130,17 +136,13 @@ pub fn plan(scene: &Scene, command_line: &str) -> Result<Plan> {
     })
 }
 
-/// With `compiler`, the report gives what it made of the shading function.
-pub fn generate(
-    scene: &Scene,
-    command_line: &str,
-    compiler: Option<Compiler>,
-) -> Result<Vec<Artifact>> {
+/// With `tools.compiler`, the report gives what it made of the shading function.
+pub fn generate(scene: &Scene, command_line: &str, tools: Tools) -> Result<Vec<Artifact>> {
     let Plan {
         decision,
         request,
         ops_per_pixel,
-    } = plan(scene, command_line)?;
+    } = plan(scene, command_line, tools.bench)?;
     let in_scene = |e: crate::error::Error| e.context(scene.source.display());
     let module = generate::module(&request);
     let stem = scene
@@ -158,7 +160,7 @@ pub fn generate(
             bytes: output.as_bytes().to_vec(),
         })
         .collect();
-    let compiled = match compiler {
+    let compiled = match tools.compiler {
         Some(compile) => match compile(&request) {
             Ok(statistics) => Compilation::Statistics(statistics),
             Err(e) => Compilation::NotCompiled(e.message),
