@@ -41,33 +41,33 @@ pub struct Request {
     pub command_line: String,
 }
 
-/// The forms kept of each function that comes both per channel and in an
-/// RGB form (`<name>_rgb`, one vec3 per coefficient). A function with one
-/// form only, such as eval or the light-list functions, is always kept.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-pub enum Channels {
-    /// Both forms.
-    #[default]
-    Both,
-    /// The per-channel form, for engines that hold SH one channel at a
-    /// time (Unity, Unreal).
-    Scalar,
-    /// The RGB form, for engines that hold one RGB value per coefficient
-    /// (Filament, three.js, Godot).
-    Rgb,
+crate::vocabulary::vocabulary! {
+    "channel set";
+    /// The forms kept of each function that comes both per channel and in an
+    /// RGB form (`<name>_rgb`, one vec3 per coefficient). A function with one
+    /// form only, such as eval or the light-list functions, is always kept.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Channels {
+        /// Both forms.
+        Both = "both",
+        /// The per-channel form, for engines that hold SH one channel at a
+        /// time (Unity, Unreal).
+        Scalar = "scalar",
+        /// The RGB form, for engines that hold one RGB value per coefficient
+        /// (Filament, three.js, Godot).
+        Rgb = "rgb",
+    }
+}
+
+// The vocabulary table takes no `#[default]` on a variant.
+#[allow(clippy::derivable_impls)]
+impl Default for Channels {
+    fn default() -> Self {
+        Channels::Both
+    }
 }
 
 impl Channels {
-    /// The `--channels` name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Channels::Both => "both",
-            Channels::Scalar => "scalar",
-            Channels::Rgb => "rgb",
-        }
-    }
-
     /// Whether `id`, a whole function of `module`, is kept.
     fn keeps(self, id: FunctionId, module: &Module) -> bool {
         match self {

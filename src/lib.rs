@@ -32,6 +32,7 @@ pub mod report;
 pub mod scene;
 #[cfg(feature = "gpu")]
 pub mod validate;
+mod vocabulary;
 
 pub use backends::{Lang, Output};
 pub use brackets::Window;

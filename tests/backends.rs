@@ -475,9 +475,9 @@ fn language_names_match_between_cli_and_json() {
     for lang in Lang::ALL {
         let cli = lang.name();
         assert_eq!(serde_json::to_string(&lang).unwrap(), format!("\"{cli}\""));
-        assert_eq!(Lang::from_name(cli), Ok(lang));
+        assert_eq!(cli.parse::<Lang>(), Ok(lang));
     }
     assert_eq!(Lang::GlslEs.name(), "glsl-es");
-    assert!(Lang::from_name("glsl_es").unwrap_err().contains("glsl-es"));
+    assert!("glsl_es".parse::<Lang>().unwrap_err().contains("glsl-es"));
     assert_eq!(Lang::Spirv.file_extension(), "spv");
 }

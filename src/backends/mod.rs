@@ -29,62 +29,30 @@ use naga::{EntryPoint, Module, ResourceBinding};
 
 use crate::error::{Error, Result};
 
-/// A target shading language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Lang {
-    /// WGSL, passed through unchanged after validation.
-    Wgsl,
-    /// WGSL's functions alone as a WESL module, to `import` from (WGSL is
-    /// valid WESL); no kernels and no `#define_import_path`.
-    Wesl,
-    /// Desktop GLSL 450 core.
-    Glsl,
-    /// GLSL ES 310 (the first ES version with compute shaders).
-    GlslEs,
-    /// SPIR-V 1.3 binary for Vulkan 1.1.
-    Spirv,
-    /// Metal Shading Language 2.0.
-    Msl,
-    /// HLSL for shader model 6.0.
-    Hlsl,
+crate::vocabulary::vocabulary! {
+    "language";
+    /// A target shading language.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Lang {
+        /// WGSL, passed through unchanged after validation.
+        Wgsl = "wgsl",
+        /// WGSL's functions alone as a WESL module, to `import` from (WGSL is
+        /// valid WESL); no kernels and no `#define_import_path`.
+        Wesl = "wesl",
+        /// Desktop GLSL 450 core.
+        Glsl = "glsl",
+        /// GLSL ES 310 (the first ES version with compute shaders).
+        GlslEs = "glsl-es",
+        /// SPIR-V 1.3 binary for Vulkan 1.1.
+        Spirv = "spirv",
+        /// Metal Shading Language 2.0.
+        Msl = "msl",
+        /// HLSL for shader model 6.0.
+        Hlsl = "hlsl",
+    }
 }
 
 impl Lang {
-    pub const ALL: [Lang; 7] = [
-        Lang::Wgsl,
-        Lang::Wesl,
-        Lang::Glsl,
-        Lang::GlslEs,
-        Lang::Spirv,
-        Lang::Msl,
-        Lang::Hlsl,
-    ];
-
-    /// The language of a `--lang` name; the error lists the names.
-    pub fn from_name(name: &str) -> Result<Lang, String> {
-        Lang::ALL
-            .into_iter()
-            .find(|lang| lang.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Lang::ALL.iter().map(|l| l.name()).collect();
-                format!("unknown language '{name}': expected {}", names.join(", "))
-            })
-    }
-
-    /// The `--lang` name of the language.
-    pub fn name(self) -> &'static str {
-        match self {
-            Lang::Wgsl => "wgsl",
-            Lang::Wesl => "wesl",
-            Lang::Glsl => "glsl",
-            Lang::GlslEs => "glsl-es",
-            Lang::Spirv => "spirv",
-            Lang::Msl => "msl",
-            Lang::Hlsl => "hlsl",
-        }
-    }
-
     /// Whether the language can hold the functions alone, as an include; the
     /// others always get the batch kernels. WESL always holds them alone.
     pub fn has_include_mode(self) -> bool {
@@ -98,13 +66,10 @@ impl Lang {
     /// no stage at all.
     pub fn file_extension(self) -> &'static str {
         match self {
-            Lang::Wgsl => "wgsl",
-            Lang::Wesl => "wesl",
-            Lang::Glsl => "glsl",
+            Lang::Wgsl | Lang::Wesl | Lang::Glsl | Lang::Hlsl => self.name(),
             Lang::GlslEs => "es.glsl",
             Lang::Spirv => "spv",
             Lang::Msl => "metal",
-            Lang::Hlsl => "hlsl",
         }
     }
 }

@@ -1483,7 +1483,10 @@ mod tests {
 
     #[test]
     fn series_names() {
-        assert_eq!(Series::product(Method::Eq10L3).name(), "eq10-l3");
+        assert_eq!(
+            Series::product(Method::Eq10L3).name(),
+            Method::Eq10L3.name()
+        );
         assert_eq!(Series::TRADITIONAL.name(), "eq5+irrmap");
         assert_eq!(Series::Lights.name(), "lights");
         assert_eq!(Series::all().len(), Method::ALL.len() + 2);

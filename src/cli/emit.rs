@@ -25,7 +25,7 @@ fn parse_languages(text: &str) -> Result<Languages, String> {
     for name in text.split(',').map(str::trim) {
         let named = match name {
             "all" => Lang::ALL.to_vec(),
-            name => vec![Lang::from_name(name).map_err(|e| format!("{e}, or all"))?],
+            name => vec![name.parse::<Lang>().map_err(|e| format!("{e}, or all"))?],
         };
         for lang in named {
             if !langs.contains(&lang) {

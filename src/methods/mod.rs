@@ -10,8 +10,6 @@ mod rotation;
 mod triple;
 mod zonal;
 
-use serde::Serialize;
-
 use crate::brackets::ZonalKernel;
 use crate::ir::{Function, Module, Name};
 
@@ -32,40 +30,29 @@ pub use zonal::{cap_zh, phong_zh, windowed_cap_zh, windowed_phong_zh, zh_rotate}
 /// product, Eq. 5, Eq. 10), whose non-zeros grow as about N⁵.
 pub const TRIPLE_MAX_BANDS: u32 = 9;
 
-/// The ways to compute T = P_N[L·cos⁺].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// Cosine projected to N bands around n, then the generic triple product.
-    Eq5,
-    /// Constant brackets Γ·Â_{l_j}, with Y(n) evaluated at run time.
-    Eq10,
-    /// Eq. 10 with the cosine limited to l_j < 3.
-    #[cfg_attr(feature = "cli", value(name = "eq10-l3"))]
-    #[serde(rename = "eq10-l3")]
-    Eq10L3,
-    /// The constant matrix K in the normal frame.
-    Eq11,
-    /// Eq. 11 for world-frame L, rotated into the normal frame by zxzxz.
-    /// Takes (l, angles: vec4) with angles = `normal_frame_angles(n)`.
-    #[cfg_attr(feature = "cli", value(name = "eq11-rot"))]
-    #[serde(rename = "eq11-rot")]
-    Eq11Rot,
+crate::vocabulary::vocabulary! {
+    "method";
+    /// The ways to compute T = P_N[L·cos⁺].
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+    pub enum Method {
+        /// Cosine projected to N bands around n, then the generic triple product.
+        Eq5 = "eq5",
+        /// Constant brackets Γ·Â_{l_j}, with Y(n) evaluated at run time.
+        Eq10 = "eq10",
+        /// Eq. 10 with the cosine limited to l_j < 3.
+        Eq10L3 = "eq10-l3",
+        /// The constant matrix K in the normal frame.
+        Eq11 = "eq11",
+        /// Eq. 11 for world-frame L, rotated into the normal frame by zxzxz.
+        /// Takes (l, angles: vec4) with angles = `normal_frame_angles(n)`.
+        Eq11Rot = "eq11-rot",
+    }
 }
 
 impl Method {
     /// What an engine uses: Eq. 11, in the normal frame and with rotation.
     /// The others are comparison methods, emitted when asked for.
     pub const DEFAULT: [Method; 2] = [Method::Eq11, Method::Eq11Rot];
-
-    pub const ALL: [Method; 5] = [
-        Method::Eq5,
-        Method::Eq10,
-        Method::Eq10L3,
-        Method::Eq11,
-        Method::Eq11Rot,
-    ];
 
     /// The function that computes T.
     pub fn function(self) -> Name {
@@ -75,17 +62,6 @@ impl Method {
             Method::Eq10L3 => Name::MulCosEq10L3,
             Method::Eq11 => Name::MulCos,
             Method::Eq11Rot => Name::MulCosWorld,
-        }
-    }
-
-    /// The CLI name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Eq5 => "eq5",
-            Method::Eq10 => "eq10",
-            Method::Eq10L3 => "eq10-l3",
-            Method::Eq11 => "eq11",
-            Method::Eq11Rot => "eq11-rot",
         }
     }
 

@@ -49,24 +49,32 @@ use super::rotation::{mul_zonal_world, normal_frame_angles, rotate_direction, ro
 use super::zonal::{phong_zh, zh_rotate};
 use super::{Method, TRIPLE_MAX_BANDS, dot, eval, triple};
 
-/// A path of Fig. 3: which functions are separate SH inputs at run time.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum Path {
-    /// The paper's evaluation path: L and cos separate, no visibility.
-    #[default]
-    Magenta,
-    /// Traditional PRT: the cosine packed with the visibility per vertex.
-    Prt,
-    /// The cosine packed with the light; visibility separate (dynamic).
-    CosLight,
-    /// L, V and cos all separate.
-    General,
-    /// The cosine packed with the light and no visibility: T precomputed.
-    Transfer,
-    /// The diffuse term alone, E(n) from row 0 of K (Ramamoorthi & Hanrahan at 3 bands).
-    Irradiance,
+crate::vocabulary::vocabulary! {
+    "path";
+    /// A path of Fig. 3: which functions are separate SH inputs at run time.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+    pub enum Path {
+        /// The paper's evaluation path: L and cos separate, no visibility.
+        Magenta = "magenta",
+        /// Traditional PRT: the cosine packed with the visibility per vertex.
+        Prt = "prt",
+        /// The cosine packed with the light; visibility separate (dynamic).
+        CosLight = "cos-light",
+        /// L, V and cos all separate.
+        General = "general",
+        /// The cosine packed with the light and no visibility: T precomputed.
+        Transfer = "transfer",
+        /// The diffuse term alone, E(n) from row 0 of K (Ramamoorthi & Hanrahan at 3 bands).
+        Irradiance = "irradiance",
+    }
+}
+
+// The vocabulary table takes no `#[default]` on a variant.
+#[allow(clippy::derivable_impls)]
+impl Default for Path {
+    fn default() -> Self {
+        Path::Magenta
+    }
 }
 
 /// The terms of L_o = ρ_d/π·D + k_s·S that `shade` computes.
@@ -112,27 +120,6 @@ impl Terms {
 }
 
 impl Path {
-    pub const ALL: [Path; 6] = [
-        Path::Magenta,
-        Path::Prt,
-        Path::CosLight,
-        Path::General,
-        Path::Transfer,
-        Path::Irradiance,
-    ];
-
-    /// The CLI name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Path::Magenta => "magenta",
-            Path::Prt => "prt",
-            Path::CosLight => "cos-light",
-            Path::General => "general",
-            Path::Transfer => "transfer",
-            Path::Irradiance => "irradiance",
-        }
-    }
-
     /// The method used when none is given: eq11-rot for the paths that
     /// multiply by the cosine at run time (world-frame input, exact cosine,
     /// the fewest operations of the world-frame methods), none for the others.

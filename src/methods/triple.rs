@@ -5,7 +5,6 @@ use std::collections::BTreeMap;
 
 use num_rational::BigRational;
 use num_traits::{One, Zero};
-use serde::Serialize;
 
 use crate::brackets;
 use crate::exact::{Harmonic, Radical, basis, coefficient_count};
@@ -13,39 +12,25 @@ use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
 use super::products::Scatter;
 
-/// How `triple` is computed. Each algorithm is exact in the generator; they
-/// differ in operation count and in rounding in f32.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum TripleProduct {
-    /// Each non-zero Γ_ijk scales its pair a_i b_j + a_j b_i, summed in
-    /// scatter order: the direct sum, kept for comparison.
-    Gaunt,
-    /// Per output, the pairs that share |Γ| are summed before one multiply:
-    /// Snyder's factoring over exact equal coefficients.
-    Factored,
-    /// Ring by ring in z: synthesise both inputs per azimuthal order, convolve
-    /// exactly in m, project back by an exact rational quadrature.
-    Rings,
+crate::vocabulary::vocabulary! {
+    "triple product";
+    /// How `triple` is computed. Each algorithm is exact in the generator; they
+    /// differ in operation count and in rounding in f32.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+    pub enum TripleProduct {
+        /// Each non-zero Γ_ijk scales its pair a_i b_j + a_j b_i, summed in
+        /// scatter order: the direct sum, kept for comparison.
+        Gaunt = "gaunt",
+        /// Per output, the pairs that share |Γ| are summed before one multiply:
+        /// Snyder's factoring over exact equal coefficients.
+        Factored = "factored",
+        /// Ring by ring in z: synthesise both inputs per azimuthal order, convolve
+        /// exactly in m, project back by an exact rational quadrature.
+        Rings = "rings",
+    }
 }
 
 impl TripleProduct {
-    pub const ALL: [TripleProduct; 3] = [
-        TripleProduct::Gaunt,
-        TripleProduct::Factored,
-        TripleProduct::Rings,
-    ];
-
-    /// The `--triple` name.
-    pub fn name(self) -> &'static str {
-        match self {
-            TripleProduct::Gaunt => "gaunt",
-            TripleProduct::Factored => "factored",
-            TripleProduct::Rings => "rings",
-        }
-    }
-
     /// The algorithm `triple` uses at `bands` unless asked otherwise: the
     /// fewest operations (mul + add) among those whose f32 error stays within
     /// 4× of Gaunt's (docs/stability.md). `tests/triple.rs` checks the choice

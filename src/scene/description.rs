@@ -550,7 +550,9 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
     }
     let mut languages = Vec::new();
     for name in &o.languages {
-        let lang = Lang::from_name(name).map_err(|e| format!("outputs.languages: {e}"))?;
+        let lang = name
+            .parse::<Lang>()
+            .map_err(|e| format!("outputs.languages: {e}"))?;
         if languages.contains(&lang) {
             return Err(format!("outputs.languages: '{name}' appears twice"));
         }
