@@ -223,10 +223,7 @@ pub fn main() -> i32 {
             print!("{error}");
             return 0;
         }
-        Err(error) => {
-            eprintln!("shgen: error: {}", clap_message(&error));
-            return 2;
-        }
+        Err(error) => return report(&Error::usage(clap_message(&error))),
     };
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
@@ -239,9 +236,12 @@ pub fn main() -> i32 {
     };
     match result {
         Ok(()) => 0,
-        Err(error) => {
-            eprintln!("shgen: error: {error}");
-            error.exit_code()
-        }
+        Err(error) => report(&error),
     }
+}
+
+/// Prints `error` on its one line; its kind's exit code.
+fn report(error: &Error) -> i32 {
+    eprintln!("shgen: error: {error}");
+    error.exit_code()
 }

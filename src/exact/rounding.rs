@@ -5,12 +5,14 @@
 //! interval round to the same float.
 
 use std::collections::BTreeMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use num_bigint::{BigInt, BigUint};
 use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
+
+use crate::cache::{PerKey, shared};
 
 /// The binary formats shgen rounds to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,15 +110,9 @@ fn scaled_div(numer: &BigUint, denom: &BigUint, e: i64) -> (BigUint, std::cmp::O
 /// Integers (lo, hi) with lo/2^bits ≤ π ≤ hi/2^bits and hi − lo small
 /// (a few units), from Machin's formula. Cached per precision: every
 /// rounding needs them.
-fn pi_bounds(bits: u64) -> (BigUint, BigUint) {
-    static CACHE: Mutex<BTreeMap<u64, (BigUint, BigUint)>> = Mutex::new(BTreeMap::new());
-    let mut cache = CACHE
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    cache
-        .entry(bits)
-        .or_insert_with(|| compute_pi_bounds(bits))
-        .clone()
+fn pi_bounds(bits: u64) -> Arc<(BigUint, BigUint)> {
+    static CACHE: PerKey<(BigUint, BigUint), u64> = Mutex::new(BTreeMap::new());
+    shared(&CACHE, bits, compute_pi_bounds)
 }
 
 fn compute_pi_bounds(bits: u64) -> (BigUint, BigUint) {
@@ -139,7 +135,7 @@ fn compute_pi_bounds(bits: u64) -> (BigUint, BigUint) {
 
 /// Rational bounds lo ≤ π ≤ hi, about 2^-bits apart.
 pub fn pi_interval(bits: u64) -> (BigRational, BigRational) {
-    let (lo, hi) = pi_bounds(bits);
+    let (lo, hi) = pi_bounds(bits).as_ref().clone();
     let scale = BigInt::one() << bits;
     (
         BigRational::new(lo.into(), scale.clone()),
@@ -174,8 +170,8 @@ pub fn round_sqrt_pi_power(square: &BigRational, pi_half: i32, format: Format) -
     let mut bits = 96u64;
     loop {
         let pi_bits = bits + 8 * power as u64;
-        let (pi_lo, pi_hi) = pi_bounds(pi_bits);
-        let (pi_lo, pi_hi) = (pi_lo.pow(power), pi_hi.pow(power));
+        let bounds = pi_bounds(pi_bits);
+        let (pi_lo, pi_hi) = (bounds.0.pow(power), bounds.1.pow(power));
         let scale = BigUint::one() << (pi_bits * power as u64);
         // value² ∈ [a_lo/b_lo, a_hi/b_hi].
         let (a_lo, b_lo, a_hi, b_hi) = if pi_half >= 0 {
