@@ -41,7 +41,7 @@ fn spirv_passes_spirv_val_at_every_band_count() {
 
 #[test]
 fn every_glsl_kernel_compiles_with_glslang() {
-    for bands in 1..=9 {
+    for bands in common::swept_bands() {
         // One WGSL text and one parse per band count, written once per kernel.
         let request = Request::library(Bands::of(bands));
         let wgsl = generate::wgsl(&request, &generate::module(&request)).unwrap();

@@ -68,9 +68,9 @@ fn path_subject(bands: u32, path: Path) -> Subject {
 }
 
 #[test]
-fn every_function_passes_at_one_to_nine_bands() {
+fn every_function_passes_at_the_swept_band_counts() {
     let start = Instant::now();
-    for bands in 1..=9 {
+    for bands in common::swept_bands() {
         let band_start = Instant::now();
         let subject = library_subject(bands, &Method::ALL);
         let reports = run(&subject);
@@ -94,7 +94,11 @@ fn every_function_passes_at_one_to_nine_bands() {
             band_start.elapsed().as_secs_f64()
         );
     }
-    eprintln!("1..=9 bands: {:.1} s", start.elapsed().as_secs_f64());
+    eprintln!(
+        "{:?} bands: {:.1} s",
+        common::swept_bands(),
+        start.elapsed().as_secs_f64()
+    );
 }
 
 /// The first constant multiplied in the optimised mul_cos, scaled by 1 + 1e-4.
@@ -254,7 +258,7 @@ fn a_gpu_result_that_loses_a_nan_fails() {
 #[test]
 fn every_path_shading_function_passes() {
     for path in Path::ALL {
-        for bands in 1..=9 {
+        for bands in common::swept_bands() {
             let reports = run(&path_subject(bands, path));
             let shade = report(&reports, Name::Shade);
             assert!(shade.pass, "{path:?} at {bands} bands: {shade:?}");

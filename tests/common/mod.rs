@@ -5,3 +5,16 @@ pub mod binary;
 pub mod naga_count;
 pub mod random;
 pub mod tools;
+
+/// The band counts the GPU and validator sweeps run: by default the smallest
+/// two, the engines' 3, an odd one between, and 9, where functions are split
+/// and the triple product is largest; all of 1..9 with `SHGEN_FULL_SWEEP=1`,
+/// as `shgen validate --method all --path all` does. The golden files pin
+/// every band count's output byte for byte.
+pub fn swept_bands() -> Vec<u32> {
+    if std::env::var_os("SHGEN_FULL_SWEEP").is_some() {
+        (1..=9).collect()
+    } else {
+        vec![1, 2, 3, 5, 9]
+    }
+}
