@@ -1,0 +1,297 @@
+//! Timing the shading alone: the G-buffer, the shading pass timed until
+//! steady, and the passes of several series timed in turn for their ratios.
+
+use crate::brackets::Window;
+use crate::error::Result;
+use crate::gpu::{Buffer, Job, Shader};
+use crate::report::ShaderStatistics;
+
+use super::image::Image;
+use super::shader::{self, Kernel};
+use super::stats::Estimate;
+use super::{
+    AcrossScenes, MAX_RUNS, PAPER_BANDS, Renderer, Row, Scene, SceneResults, Series, TimeRatio,
+    WARM_UP_RUNS,
+};
+
+/// One kernel's timed shading pass.
+pub(super) struct Timed {
+    pub image: Image,
+    pub timing: Estimate,
+    pub repeats: u32,
+    pub ops: Option<shader::Ops>,
+    pub compiled: Vec<ShaderStatistics>,
+}
+
+/// The covered pixels of a scene's G-buffer: three vec4 each, and the
+/// pixel each came from.
+pub(super) struct Samples {
+    bytes: Vec<u8>,
+    pub pixels: Vec<u32>,
+}
+
+/// A shading pass to time in [`Renderer::rounds`].
+struct Subject<'s> {
+    scene: &'s Scene,
+    samples: &'s Samples,
+    wgsl: String,
+    repeats: u32,
+}
+
+/// Rounds of [`Renderer::rounds`], and the timed dispatches of each subject in each.
+const ROUNDS: usize = 12;
+const RUNS_PER_ROUND: u32 = 2;
+
+/// A timed dispatch should take at least this long: more repeats of the
+/// shading lift it above lavapipe's noise.
+const TARGET_DISPATCH_MS: f64 = 20.0;
+/// The most repeats of the covered pixels in one dispatch.
+const MAX_SHADING_REPEATS: u32 = 64;
+/// Dispatches are timed in batches of this many, until the spread is
+/// small enough ([`stats::TARGET_SPREAD`]) or [`Options::time_limit`] has passed.
+const BATCH_RUNS: u32 = 5;
+
+/// The row of `series` at [`PAPER_BANDS`] without a window.
+fn at_paper_bands(rows: &[Row], series: Series) -> Option<&Row> {
+    rows.iter()
+        .find(|r| r.bands == PAPER_BANDS && r.window.is_none() && r.series == series.name())
+}
+
+/// The ratio of two shading passes timed in turn: the median of the
+/// rounds' ratios, with its 95% interval.
+fn ratio_of_rounds(numerator: &[f64], denominator: &[f64]) -> TimeRatio {
+    let ratios: Vec<f64> = numerator
+        .iter()
+        .zip(denominator)
+        .map(|(a, b)| a / b)
+        .collect();
+    let estimate = Estimate::of(&ratios);
+    TimeRatio {
+        value: estimate.median_ms,
+        uncertainty: estimate.uncertainty_ms,
+    }
+}
+
+impl Renderer<'_> {
+    /// The shading passes of `numerator` and `denominator` at
+    /// [`PAPER_BANDS`] on `scene`, timed in turn: their ratio, when both ran.
+    pub(super) fn paired_ratio(
+        &self,
+        scene: &Scene,
+        samples: &Samples,
+        rows: &[Row],
+        (numerator, denominator): (Series, Series),
+    ) -> Result<Option<TimeRatio>> {
+        let (Some(a), Some(b)) = (
+            at_paper_bands(rows, numerator),
+            at_paper_bands(rows, denominator),
+        ) else {
+            return Ok(None);
+        };
+        let subjects = [(numerator, a.repeats), (denominator, b.repeats)]
+            .map(|(series, repeats)| self.subject(scene, samples, series, repeats));
+        let [a, b] = subjects;
+        let rounds = self.rounds(&[a?, b?])?;
+        Ok(Some(ratio_of_rounds(&rounds[0], &rounds[1])))
+    }
+
+    /// `series` at [`PAPER_BANDS`] on `scene`, as [`Renderer::rounds`] times it.
+    fn subject<'s>(
+        &self,
+        scene: &'s Scene,
+        samples: &'s Samples,
+        series: Series,
+        repeats: u32,
+    ) -> Result<Subject<'s>> {
+        let kernel = Kernel::Shading {
+            series,
+            bands: PAPER_BANDS,
+            window: Window::NONE,
+        };
+        Ok(Subject {
+            scene,
+            samples,
+            wgsl: kernel.shader(scene.cone, self.triple)?.wgsl,
+            repeats,
+        })
+    }
+
+    /// Each subject's shading pass timed in turn, [`ROUNDS`] rounds of
+    /// [`RUNS_PER_ROUND`] dispatches: per subject, each round's median per
+    /// shading of its samples. A drift of the machine slower than a round
+    /// falls on every subject alike, so ratios within a round keep still.
+    fn rounds(&self, subjects: &[Subject]) -> Result<Vec<Vec<f64>>> {
+        let mut times = vec![Vec::with_capacity(ROUNDS); subjects.len()];
+        for subject in subjects {
+            // Compiled and warm before the first round.
+            self.shade_samples(subject.scene, &subject.wgsl, subject.samples, 1, 1)?;
+        }
+        for _ in 0..ROUNDS {
+            for (subject, times) in subjects.iter().zip(&mut times) {
+                let (_, runs) = self.shade_samples(
+                    subject.scene,
+                    &subject.wgsl,
+                    subject.samples,
+                    subject.repeats,
+                    RUNS_PER_ROUND,
+                )?;
+                times.push(Estimate::of(&runs).median_ms / f64::from(subject.repeats));
+            }
+        }
+        Ok(times)
+    }
+
+    /// `series` at [`PAPER_BANDS`] in every scene of `measured`, timed in turn.
+    pub(super) fn across_scenes(
+        &self,
+        measured: &[(&Scene, &SceneResults, &Samples)],
+        series: Series,
+    ) -> Result<Option<AcrossScenes>> {
+        let mut subjects = Vec::new();
+        for &(scene, results, samples) in measured {
+            let Some(row) = at_paper_bands(&results.rows, series) else {
+                return Ok(None);
+            };
+            subjects.push(self.subject(scene, samples, series, row.repeats)?);
+        }
+        if subjects.len() < 2 {
+            return Ok(None);
+        }
+        let rounds = self.rounds(&subjects)?;
+        let ns_per_pixel: Vec<(String, TimeRatio)> = measured
+            .iter()
+            .zip(&rounds)
+            .map(|((scene, _, samples), times)| {
+                let per_pixel: Vec<f64> = times
+                    .iter()
+                    .map(|ms| ms * 1e6 / samples.pixels.len() as f64)
+                    .collect();
+                let estimate = Estimate::of(&per_pixel);
+                let time = TimeRatio {
+                    value: estimate.median_ms,
+                    uncertainty: estimate.uncertainty_ms,
+                };
+                (scene.name.clone(), time)
+            })
+            .collect();
+        let values = ns_per_pixel.iter().map(|(_, t)| t.value);
+        let (least, most) = values.fold((f64::INFINITY, 0.0f64), |(l, m), v| (l.min(v), m.max(v)));
+        Ok(Some(AcrossScenes {
+            series: series.name(),
+            bands: PAPER_BANDS,
+            ns_per_pixel,
+            spread: most / least,
+        }))
+    }
+
+    /// The G-buffer of `scene`, its covered pixels only.
+    pub(super) fn gbuffer(&self, scene: &Scene) -> Result<Samples> {
+        let shader = Kernel::Baseline.shader(scene.cone, None)?;
+        let frame = scene.frame_bytes(self.width, self.height, 0, 0, (0, 0));
+        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
+        let materials = scene.material_bytes();
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        let output = self.gpu.run(&Job {
+            shader: Shader::Wgsl(&shader.wgsl),
+            entry_point: "gbuffer",
+            buffers: vec![
+                Buffer::Uniform(&frame),
+                Buffer::Storage(&spheres),
+                Buffer::Storage(&lights),
+                Buffer::Storage(&materials),
+                Buffer::ReadWrite { size: pixels * 48 },
+            ],
+            workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
+            repeats: 1,
+        })?;
+        let mut samples = Samples {
+            bytes: Vec::new(),
+            pixels: Vec::new(),
+        };
+        for (pixel, record) in (0u32..).zip(output.read_back[0].chunks_exact(48)) {
+            let found = f32::from_le_bytes(record[28..32].try_into().expect("4 bytes"));
+            if found > 0.0 {
+                samples.bytes.extend_from_slice(record);
+                samples.pixels.push(pixel);
+            }
+        }
+        Ok(samples)
+    }
+
+    /// `repeats` times over, shades `samples` by `kernel`'s `shade_samples`,
+    /// `runs` dispatches: the first shading of each sample and every time.
+    pub(super) fn shade_samples(
+        &self,
+        scene: &Scene,
+        wgsl: &str,
+        samples: &Samples,
+        repeats: u32,
+        runs: u32,
+    ) -> Result<(Vec<u8>, Vec<f64>)> {
+        let count = samples.pixels.len() as u32;
+        let frame = scene.frame_bytes(self.width, self.height, 0, 0, (count, repeats));
+        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
+        let materials = scene.material_bytes();
+        let slots = u64::from(count) * u64::from(repeats);
+        let groups = slots.div_ceil(64).max(1) as u32;
+        let columns = groups.min(65_535);
+        let output = self.gpu.run(&Job {
+            shader: Shader::Wgsl(wgsl),
+            entry_point: "shade_samples",
+            buffers: vec![
+                Buffer::Uniform(&frame),
+                Buffer::Storage(&spheres),
+                Buffer::Storage(&lights),
+                Buffer::Storage(&materials),
+                Buffer::ReadWrite {
+                    size: slots.max(1) * 16,
+                },
+                Buffer::Storage(&samples.bytes),
+            ],
+            workgroups: [columns, groups.div_ceil(columns), 1],
+            repeats: runs,
+        })?;
+        let mut first = output.read_back.into_iter().next().expect("one output");
+        first.truncate(count as usize * 16);
+        Ok((first, output.times_ms))
+    }
+
+    /// `kernel`'s shading pass over `samples`: its image, its time (the
+    /// median of dispatches timed until their spread is below 3% or the
+    /// time limit passes, each shading the samples `repeats` times over),
+    /// its op count and its compilers' statistics.
+    pub(super) fn timed(&self, scene: &Scene, samples: &Samples, kernel: &Kernel) -> Result<Timed> {
+        let shader = kernel.shader(scene.cone, self.triple)?;
+        let (shaded, first) =
+            self.shade_samples(scene, &shader.wgsl, samples, 1, WARM_UP_RUNS + 1)?;
+        let once = *first.last().expect("a timed run");
+        let repeats =
+            ((TARGET_DISPATCH_MS / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        let started = std::time::Instant::now();
+        let mut times = Vec::new();
+        let timing = loop {
+            let (_, batch) =
+                self.shade_samples(scene, &shader.wgsl, samples, repeats, BATCH_RUNS)?;
+            times.extend(batch);
+            let estimate = Estimate::of(&times);
+            if !estimate.needs_more()
+                || started.elapsed() > self.time_limit
+                || times.len() >= MAX_RUNS
+            {
+                break estimate.per(f64::from(repeats));
+            }
+        };
+        let mut pixels = vec![0u8; self.width as usize * self.height as usize * 16];
+        for (&pixel, colour) in samples.pixels.iter().zip(shaded.chunks_exact(16)) {
+            let at = pixel as usize * 16;
+            pixels[at..at + 16].copy_from_slice(colour);
+        }
+        Ok(Timed {
+            image: Image::from_bytes(self.width, self.height, &pixels)?,
+            timing,
+            repeats,
+            ops: shader.ops,
+            compiled: self.statistics(&shader.wgsl)?,
+        })
+    }
+}
