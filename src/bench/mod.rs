@@ -10,6 +10,7 @@
 
 mod image;
 mod report;
+mod results;
 mod scene;
 mod shader;
 mod stats;
@@ -25,7 +26,6 @@ use crate::bands::Bands;
 use crate::brackets::Window;
 use crate::error::{Error, Result};
 use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
-use crate::ir::OpCount;
 use crate::isa::{Driver, Target};
 use crate::methods::{Method, TripleProduct};
 use crate::output::{write_output, write_outputs};
@@ -33,6 +33,10 @@ use crate::report::{BandError, ShaderStatistics};
 
 use image::Image;
 pub use report::markdown;
+pub use results::{
+    AcrossScenes, ImageError, Ordering, Ratio, ReferenceCheck, Results, Ringing, Row, SceneResults,
+    TRACKS_WITHIN, TimePerOp,
+};
 pub use scene::{Light, Material, Scene, Sphere, TableScene};
 pub use stats::{Difference, Estimate, Ratio as TimeRatio};
 
@@ -40,7 +44,7 @@ use shader::Kernel;
 use timing::{Samples, Timed};
 
 /// Reference samples per light and pixel: `REFERENCE_STRATA`² strata in
-/// (cos θ, φ), for scenes of up to [`REFERENCE_RAYS`] / 10,000 lights.
+/// (cos θ, φ), for scenes of up to 3 lights (`REFERENCE_RAYS` / 10,000).
 pub const REFERENCE_STRATA: u32 = 100;
 /// The reference's rays per pixel over all lights: past 3 lights each
 /// light gets fewer strata, down to [`MIN_REFERENCE_STRATA`]², so that a
@@ -211,7 +215,7 @@ pub struct Options {
     /// each series' kernel beside its time, as `shgen isa` does.
     pub compile_for: Vec<String>,
     /// How long one shading pass is timed at most, once it has
-    /// [`stats::MIN_RUNS`] runs, while their spread is above 3%.
+    /// 5 runs, while their spread is above 3%.
     pub time_limit: std::time::Duration,
 }
 
@@ -258,157 +262,6 @@ impl Default for Options {
             time_limit: DEFAULT_TIME_LIMIT,
         }
     }
-}
-
-/// One series at one band count.
-#[derive(Clone, Debug, Serialize)]
-pub struct Row {
-    pub series: String,
-    /// None for the light list.
-    pub method: Option<Method>,
-    pub diffuse: Diffuse,
-    /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
-    pub window: Window,
-    pub bands: Bands,
-    /// The shading pass: every covered pixel of the G-buffer shaded once,
-    /// the median over the timed runs with its 95% interval.
-    pub timing: Estimate,
-    /// How many times over each timed dispatch shaded the covered pixels,
-    /// to lift it above the timer's noise (the timing is per once).
-    pub repeats: u32,
-    /// The timing less the baseline's: the cost of the SH work alone, or
-    /// a bound where the two are within their uncertainty.
-    pub sh_time: Difference,
-    /// The timing per operation per covered pixel (`ops_per_pixel`), in picoseconds.
-    pub ps_per_op: TimeRatio,
-    /// Against the first reference (seed `--seed`): RMSE×10², what `shgen
-    /// scene` measures, and the ringing.
-    #[serde(flatten)]
-    pub error: ImageError,
-    /// The RMSE's uncertainty from the reference's noise, ×10²: the standard
-    /// deviation of the RMSE over the references.
-    pub rmse_uncertainty_x100: f64,
-    /// RMSE against each reference, ×10², in seed order.
-    pub rmse_by_reference_x100: Vec<f64>,
-    /// Operations of the series' product per light: the method's function
-    /// (one call per light, channel and pixel), or `sphere_light`.
-    pub ops: OpCount,
-    /// Operations per pixel for the scene's lights, every channel included:
-    /// what runs once per pixel, plus the lights times what runs per light.
-    pub ops_per_pixel: OpCount,
-    /// What each family's compiler made of the series' kernel (WGSL through naga).
-    pub compiled: Vec<ShaderStatistics>,
-}
-
-/// Two series at one band count, the lower RMSE first: the gap between
-/// them as a paired difference against the same references.
-#[derive(Clone, Debug, Serialize)]
-pub struct Ordering {
-    pub bands: Bands,
-    pub lower: String,
-    pub higher: String,
-    /// Mean over the references of RMSE(higher) − RMSE(lower), ×10².
-    pub gap_x100: f64,
-    /// Its standard error, ×10²: far below each RMSE's, since both share the reference's noise.
-    pub uncertainty_x100: f64,
-    /// Whether the gap exceeds [`RESOLVED_STANDARD_ERRORS`] standard errors
-    /// and [`RESOLUTION_X100`].
-    pub resolved: bool,
-}
-
-/// Eq. 5 against Eq. 11 at [`PAPER_BANDS`] bands.
-#[derive(Clone, Debug, Serialize)]
-pub struct Ratio {
-    pub bands: Bands,
-    /// The triple product of the timed eq5 series.
-    pub triple: TripleProduct,
-    /// Of the shading passes, timed in turn ([`Renderer::rounds`]).
-    pub shading_time: TimeRatio,
-    pub ops: f64,
-    /// The operations ratio with each triple product, the timed one included.
-    pub ops_by_triple: Vec<(TripleProduct, f64)>,
-    pub paper_time: f64,
-}
-
-/// Fig. 5 at one band count: one light behind a sphere, Eq. 11 specular,
-/// diffuse from the 3-band irradiance map or from the product.
-#[derive(Clone, Debug, Serialize)]
-pub struct Ringing {
-    pub bands: Bands,
-    /// The window of the lights' and lobes' ZH: `none`, `hann`, `hann:9`, ….
-    pub window: Window,
-    pub irradiance_map: ImageError,
-    pub from_product: ImageError,
-}
-
-/// An image against a reference, over the pixels the reference covers.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct ImageError {
-    /// RMSE×10² of the radiance, clamped at zero as displayed.
-    pub rmse_x100: f64,
-    /// The share of covered pixels with a negative channel.
-    pub negative_share: f64,
-    /// The most negative radiance of any channel (0 when none is).
-    pub most_negative: f64,
-}
-
-/// A second reference with another seed, against the first.
-#[derive(Clone, Debug, Serialize)]
-pub struct ReferenceCheck {
-    pub seed: u32,
-    pub rmse_x100: f64,
-}
-
-/// Everything `shgen bench` measured; also written to results.json.
-#[derive(Clone, Debug, Serialize)]
-pub struct Results {
-    pub adapter: String,
-    pub timing_source: &'static str,
-    pub width: u32,
-    pub height: u32,
-    pub seed: u32,
-    /// The most stratified samples per light and pixel; a scene of many lights
-    /// gives each fewer ([`SceneResults::reference_samples_per_light`]).
-    pub reference_samples_per_light: u32,
-    /// The seeds of the references each RMSE is measured against.
-    pub reference_seeds: Vec<u32>,
-    /// Each scene rendered, in order: Table 1's columns.
-    pub scenes: Vec<SceneResults>,
-    /// Fig. 5 at each band count of the run from 3 up, unwindowed then under each window.
-    pub ringing: Vec<Ringing>,
-    /// The first scene's reference with another seed.
-    pub reference_check: Option<ReferenceCheck>,
-    /// Eq. 11's shading time per covered pixel at 9 bands in each scene.
-    pub eq11_across_scenes: Option<AcrossScenes>,
-    /// The most seconds one shading pass was timed for.
-    pub time_limit_s: f64,
-    /// The drivers that compiled each series' kernel, or why none did.
-    pub compiled_by: String,
-}
-
-/// What one scene measured.
-#[derive(Clone, Debug, Serialize)]
-pub struct SceneResults {
-    /// A built-in scene's name, or the scene file.
-    pub scene: String,
-    pub lights: usize,
-    /// `no visibility`, or the cone's `visibility n·ω > C`.
-    pub visibility: String,
-    /// The first reference's cache file.
-    pub reference_file: String,
-    /// Its stratified samples per light and pixel.
-    pub reference_samples_per_light: u32,
-    /// The shading pass without SH work: the light loop and n·ω per light.
-    pub baseline: Estimate,
-    pub rows: Vec<Row>,
-    /// Each pair of series next to each other in RMSE, per band count.
-    pub orderings: Vec<Ordering>,
-    pub ratio: Option<Ratio>,
-    /// The light list's shading pass over per-channel eq11-rot's at 9 bands.
-    pub lights_over_eq11_rot: Option<TimeRatio>,
-    pub time_per_op: Option<TimePerOp>,
-    /// The G-buffer's covered pixels, which every shading pass shades.
-    pub covered_pixels: usize,
 }
 
 impl Options {
@@ -780,36 +633,6 @@ fn eq5_over_eq11(
         paper_time: PAPER_RATIO,
     })
 }
-
-/// One series' shading time per covered pixel in every scene, timed in
-/// turn scene after scene so that the machine's drifts fall on all alike.
-#[derive(Clone, Debug, Serialize)]
-pub struct AcrossScenes {
-    pub series: String,
-    pub bands: Bands,
-    /// Per scene, nanoseconds per covered pixel.
-    pub ns_per_pixel: Vec<(String, TimeRatio)>,
-    /// The slowest scene's over the fastest's.
-    pub spread: f64,
-}
-
-/// Whether time tracks operations at [`PAPER_BANDS`]: the least and the
-/// most time per operation over the series without a window.
-#[derive(Clone, Debug, Serialize)]
-pub struct TimePerOp {
-    pub bands: Bands,
-    pub fastest: String,
-    pub fastest_ps: f64,
-    pub slowest: String,
-    pub slowest_ps: f64,
-    /// slowest / fastest.
-    pub spread: f64,
-    /// The spread is within [`TRACKS_WITHIN`].
-    pub tracks: bool,
-}
-
-/// Time tracks operations when time per operation varies by less than this.
-pub const TRACKS_WITHIN: f64 = 1.5;
 
 fn time_per_op(rows: &[Row]) -> Option<TimePerOp> {
     let at: Vec<&Row> = rows

@@ -47,8 +47,8 @@ impl Estimate {
         }
     }
 
-    /// Whether more runs are needed: fewer than [`MIN_RUNS`], or a spread
-    /// above [`TARGET_SPREAD`].
+    /// Whether more runs are needed: fewer than `MIN_RUNS` (5), or a spread
+    /// above `TARGET_SPREAD` (3%).
     pub fn needs_more(&self) -> bool {
         self.runs < MIN_RUNS || self.spread > TARGET_SPREAD
     }
