@@ -85,7 +85,8 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
         .in_buffers(LightBuffers {
             group: 0,
             binding: 3,
-        });
+        })
+        .unwrap();
     let light_loop = set.light_loop().unwrap().clone();
     assert_eq!(light_loop.sphere_binding, Some(3));
     assert_eq!(light_loop.directional_binding, Some(4));

@@ -642,18 +642,27 @@ fn light_buffers_put_even_two_lights_in_a_loop_at_the_given_bindings() {
     // Without the key, paper.toml's two lights stay parameters.
     let unrolled = run_scene(&example("paper.toml"), &dir.path().join("paper"));
     assert!(unrolled.get("light_buffers").is_none());
-    let (_, bad) = scene_file(
-        "bad.toml",
-        &(std::fs::read_to_string(example("paper.toml")).unwrap()
-            + "light_buffers = { group = -1, binding = 5 }\n"),
-    );
-    let output = shgen(&[
-        "scene",
-        bad.to_str().unwrap(),
-        "-o",
-        dir.path().join("bad").to_str().unwrap(),
-    ]);
-    assert_eq!(output.status.code(), Some(2));
-    assert_eq!(String::from_utf8_lossy(&output.stderr).lines().count(), 1);
-    assert!(!dir.path().join("bad").exists());
+    // A negative group, one past WebGPU's limits, and the batch kernels' bindings.
+    for buffers in [
+        "{ group = -1, binding = 5 }",
+        "{ group = 4, binding = 5 }",
+        "{ group = 0, binding = 999 }",
+        "{ group = 0, binding = 1 }",
+    ] {
+        let (_, bad) = scene_file(
+            "bad.toml",
+            &(std::fs::read_to_string(example("paper.toml")).unwrap()
+                + &format!("light_buffers = {buffers}\n")),
+        );
+        let output = shgen(&[
+            "scene",
+            bad.to_str().unwrap(),
+            "-o",
+            dir.path().join("bad").to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{buffers}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{buffers}: {stderr}");
+        assert!(!dir.path().join("bad").exists());
+    }
 }

@@ -678,6 +678,11 @@ pub struct LightSet {
 /// waves), the loop 120 (8 waves) for any count (docs/isa.md).
 pub const UNROLL_LIMIT: usize = 2;
 
+/// The last bind group and binding a light buffer may take: WebGPU's
+/// default `maxBindGroups` (4) and `maxBindingsPerBindGroup` (1,000).
+pub const MAX_GROUP: u32 = 3;
+pub const MAX_BINDING: u32 = 999;
+
 /// Where a light set's buffers are bound: group, and the binding of the
 /// first buffer (sphere lights, then directional lights).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -719,15 +724,31 @@ impl LightSet {
             .filter(|&&l| l != Light::Environment)
             .count();
         if buffered > UNROLL_LIMIT {
-            set = set.in_buffers(LightBuffers::default());
+            set = set.in_buffers(LightBuffers::default())?;
         }
         Ok(set)
     }
 
     /// The same lights read from storage buffers bound at `buffers`, by a
     /// `shade` that loops over them.
-    pub fn in_buffers(mut self, buffers: LightBuffers) -> LightSet {
+    /// `buffers` must fit WebGPU's default limits (groups 0 to 3, bindings
+    /// 0 to 999) and leave group 0's bindings 0 to 2 to the batch kernels.
+    pub fn in_buffers(mut self, buffers: LightBuffers) -> Result<LightSet> {
         let has = |kind: Light| self.lights.contains(&kind);
+        let count = [Light::Sphere, Light::Directional]
+            .into_iter()
+            .filter(|&kind| has(kind))
+            .count() as u32;
+        let last = u64::from(buffers.binding) + u64::from(count.max(1)) - 1;
+        let batch_kernels = buffers.group == 0 && buffers.binding < DEFAULT_LIGHT_BINDING;
+        if buffers.group > MAX_GROUP || last > u64::from(MAX_BINDING) || batch_kernels {
+            return Err(Error::usage(format!(
+                "light buffers at group {}, binding {}: the group must be 0 to {MAX_GROUP} and the bindings 0 to {MAX_BINDING} (WebGPU's default limits), and group 0's bindings 0 to {} are the batch kernels'",
+                buffers.group,
+                buffers.binding,
+                DEFAULT_LIGHT_BINDING - 1
+            )));
+        }
         let mut next = buffers.binding;
         let mut binding = |present: bool| {
             present.then(|| {
@@ -743,7 +764,7 @@ impl LightSet {
             environment: has(Light::Environment),
             group: buffers.group,
         });
-        self
+        Ok(self)
     }
 
     pub fn bands(&self) -> Bands {

@@ -12,7 +12,7 @@ mod description;
 
 use serde::Serialize;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::generate::{self, Contents, Request};
 use crate::ir::{LightLoop, Module, Name, OpCount};
 use crate::methods::lights::{Light, LightSet};
@@ -106,7 +106,10 @@ pub fn plan(scene: &Scene, command_line: &str, bench: Option<BenchErrors>) -> Re
         let mut set =
             LightSet::new(decision.bands, lights(scene), decision.terms).map_err(in_scene)?;
         if let Some(buffers) = scene.outputs.light_buffers {
-            set = set.in_buffers(buffers);
+            set = set.in_buffers(buffers).map_err(|e| {
+                Error::usage(format!("outputs.light_buffers: {}", e.message))
+                    .context(scene.source.display())
+            })?;
         }
         let ops = per_pixel(&set);
         (Contents::Lights(set), Some(ops))
