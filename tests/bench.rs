@@ -60,6 +60,9 @@ fn every_time_carries_its_uncertainty(results: &Value) {
         positive(&v["value"], what);
         positive(&v["uncertainty"], what);
     };
+    if !results["eq11_across_scenes"].is_null() {
+        ratio(&results["eq11_across_scenes"]["spread"], "across scenes");
+    }
     for scene in results["scenes"].as_array().unwrap() {
         positive(&scene["baseline"]["median_ms"], "baseline");
         positive(&scene["baseline"]["uncertainty_ms"], "baseline");
@@ -84,6 +87,9 @@ fn every_time_carries_its_uncertainty(results: &Value) {
         }
         if !scene["lights_over_eq11_rot"].is_null() {
             ratio(&scene["lights_over_eq11_rot"], "lights / eq11-rot");
+        }
+        if !scene["time_per_op"].is_null() {
+            ratio(&scene["time_per_op"]["spread"], "time per operation");
         }
     }
 }

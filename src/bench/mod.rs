@@ -642,7 +642,7 @@ fn time_per_op(rows: &[Row]) -> Option<TimePerOp> {
     let by = |r: &&Row| r.ps_per_op.value;
     let fastest = at.iter().min_by(|a, b| by(a).total_cmp(&by(b)))?;
     let slowest = at.iter().max_by(|a, b| by(a).total_cmp(&by(b)))?;
-    let spread = by(slowest) / by(fastest);
+    let spread = slowest.ps_per_op.over(fastest.ps_per_op);
     Some(TimePerOp {
         bands: PAPER_BANDS,
         fastest: fastest.series.clone(),
@@ -650,7 +650,7 @@ fn time_per_op(rows: &[Row]) -> Option<TimePerOp> {
         slowest: slowest.series.clone(),
         slowest_ps: by(slowest),
         spread,
-        tracks: spread < TRACKS_WITHIN,
+        tracks: spread.value < TRACKS_WITHIN,
     })
 }
 

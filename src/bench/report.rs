@@ -253,13 +253,13 @@ pub fn markdown(results: &Results) -> String {
         if let Some(t) = &scene.time_per_op {
             text += &format!(
                 "\nAt {} bands the time per operation runs from {:.2} ps (`{}`) to {:.2} ps (`{}`), \
-                 {:.2}×: time {} operations within {}×.\n",
+                 {}×: time {} operations within {}×.\n",
                 t.bands,
                 t.fastest_ps,
                 t.fastest,
                 t.slowest_ps,
                 t.slowest,
-                t.spread,
+                t.spread.display(),
                 if t.tracks { "tracks" } else { "does not track" },
                 super::TRACKS_WITHIN
             );
@@ -340,11 +340,11 @@ pub fn markdown(results: &Results) -> String {
             .collect();
         text += &format!(
             "\n`{}` at {} bands per covered pixel, the scenes' shading passes timed in turn: {}; the \
-             slowest over the fastest {:.2}×.\n",
+             slowest over the fastest {}×.\n",
             across.series,
             across.bands,
             scenes.join(", "),
-            across.spread
+            across.spread.display()
         );
     }
     if let Some(first) = results.scenes.first() {

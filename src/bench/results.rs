@@ -172,7 +172,7 @@ pub struct AcrossScenes {
     /// Per scene, nanoseconds per covered pixel.
     pub ns_per_pixel: Vec<(String, TimeRatio)>,
     /// The slowest scene's over the fastest's.
-    pub spread: f64,
+    pub spread: TimeRatio,
 }
 
 /// Whether time tracks operations at [`PAPER_BANDS`](super::PAPER_BANDS): the least and the
@@ -185,7 +185,7 @@ pub struct TimePerOp {
     pub slowest: String,
     pub slowest_ps: f64,
     /// slowest / fastest.
-    pub spread: f64,
+    pub spread: TimeRatio,
     /// The spread is within [`TRACKS_WITHIN`].
     pub tracks: bool,
 }

@@ -128,6 +128,16 @@ pub struct Ratio {
 }
 
 impl Ratio {
+    /// `self / other`, the relative uncertainties in quadrature.
+    pub fn over(self, other: Ratio) -> Ratio {
+        let value = self.value / other.value;
+        let relative = (self.uncertainty / self.value).hypot(other.uncertainty / other.value);
+        Ratio {
+            value,
+            uncertainty: value * relative,
+        }
+    }
+
     /// `25.12 ± 0.43`.
     pub fn display(&self) -> String {
         format!("{:.2} ± {:.2}", self.value, self.uncertainty)
@@ -235,5 +245,10 @@ mod tests {
         assert!((r.value - 3.0).abs() < 1e-12);
         assert!((r.uncertainty - 3.0 * 0.05).abs() < 1e-12, "{r:?}");
         assert_eq!(a.per(10.0).median_ms, 3.0);
+        let twice = r.over(Ratio {
+            value: 1.5,
+            uncertainty: 0.0,
+        });
+        assert!((twice.value - 2.0).abs() < 1e-12 && (twice.uncertainty - 0.1).abs() < 1e-12);
     }
 }

@@ -174,13 +174,22 @@ impl Renderer<'_> {
                 (scene.name.clone(), time)
             })
             .collect();
-        let values = ns_per_pixel.iter().map(|(_, t)| t.value);
-        let (least, most) = values.fold((f64::INFINITY, 0.0f64), |(l, m), v| (l.min(v), m.max(v)));
+        let time = |(_, t): &&(String, TimeRatio)| t.value;
+        let least = ns_per_pixel
+            .iter()
+            .min_by(|a, b| time(a).total_cmp(&time(b)));
+        let most = ns_per_pixel
+            .iter()
+            .max_by(|a, b| time(a).total_cmp(&time(b)));
+        let spread = most
+            .expect("two scenes")
+            .1
+            .over(least.expect("two scenes").1);
         Ok(Some(AcrossScenes {
             series: series.name(),
             bands: PAPER_BANDS,
             ns_per_pixel,
-            spread: most / least,
+            spread,
         }))
     }
 
