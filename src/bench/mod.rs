@@ -800,10 +800,7 @@ impl<'a> Renderer<'a> {
                 timing,
                 repeats,
                 sh_time: timing.minus(&baseline),
-                ps_per_op: TimeRatio {
-                    value: per_op.median_ms,
-                    uncertainty: per_op.uncertainty_ms,
-                },
+                ps_per_op: per_op.into(),
                 error: image.error(&reference),
                 rmse_uncertainty_x100,
                 rmse_by_reference_x100,

@@ -127,6 +127,17 @@ pub struct Ratio {
     pub uncertainty: f64,
 }
 
+/// A median and its interval as a value with its uncertainty: a ratio
+/// estimated over runs, or a time scaled to other units.
+impl From<Estimate> for Ratio {
+    fn from(estimate: Estimate) -> Ratio {
+        Ratio {
+            value: estimate.median_ms,
+            uncertainty: estimate.uncertainty_ms,
+        }
+    }
+}
+
 impl Ratio {
     /// `self / other`, the relative uncertainties in quadrature.
     pub fn over(self, other: Ratio) -> Ratio {

@@ -65,11 +65,7 @@ fn ratio_of_rounds(numerator: &[f64], denominator: &[f64]) -> TimeRatio {
         .zip(denominator)
         .map(|(a, b)| a / b)
         .collect();
-    let estimate = Estimate::of(&ratios);
-    TimeRatio {
-        value: estimate.median_ms,
-        uncertainty: estimate.uncertainty_ms,
-    }
+    Estimate::of(&ratios).into()
 }
 
 impl Renderer<'_> {
@@ -167,10 +163,7 @@ impl Renderer<'_> {
                     .map(|ms| ms * 1e6 / samples.pixels.len() as f64)
                     .collect();
                 let estimate = Estimate::of(&per_pixel);
-                let time = TimeRatio {
-                    value: estimate.median_ms,
-                    uncertainty: estimate.uncertainty_ms,
-                };
+                let time = TimeRatio::from(estimate);
                 (scene.name.clone(), time)
             })
             .collect();
