@@ -17,6 +17,7 @@ pub mod checks;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod emit;
+pub mod environment;
 pub mod error;
 pub mod exact;
 pub mod generate;

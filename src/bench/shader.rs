@@ -100,7 +100,7 @@ impl Kernel {
                 let mut counts = Vec::new();
                 for (prefix, module) in &calls.modules {
                     let optimised = passes::optimize_module(module, passes::Options::default());
-                    template.functions += &emitted(&optimised, prefix)?;
+                    template.functions += &emit::include(&optimised, prefix)?;
                     counts.push(OpCount::of_module(&optimised));
                 }
                 ops = Some(calls.ops(&counts));
@@ -121,17 +121,6 @@ pub(super) fn eq5_ops(bands: Bands, triple: TripleProduct) -> OpCount {
     generate::substitute(&mut module, bands.get(), Some(triple), Window::NONE);
     let optimised = passes::optimize_module(&module, passes::Options::default());
     OpCount::of_module(&optimised)[&Name::MulCosEq5.into()]
-}
-
-/// `optimised`, split and emitted as an include under `prefix`.
-fn emitted(optimised: &Module, prefix: &str) -> Result<String> {
-    let options = emit::Options {
-        prefix: prefix.to_string(),
-        import_path: None,
-        include: true,
-        header: Vec::new(),
-    };
-    emit::wgsl(&emit::split_long_functions(optimised), &options)
 }
 
 /// A function's call under its prefix.

@@ -5,6 +5,7 @@ mod coeffs;
 mod emit;
 mod isa;
 mod ops;
+mod project;
 mod scene;
 mod validate;
 
@@ -37,6 +38,8 @@ enum Command {
     Isa(isa::Args),
     /// Count the arithmetic of each method per band count (the paper's Fig. 2).
     Ops(ops::Args),
+    /// Project an HDR environment map (.hdr, .exr) to an RGB SH probe.
+    Project(project::Args),
     /// Generate only what a scene needs, with a report of why.
     Scene(scene::Args),
     /// Run every generated function on the GPU and check it against the f64 reference.
@@ -231,6 +234,7 @@ pub fn main() -> i32 {
         Command::Emit(emit) => emit::run(&emit, command_line(&args)),
         Command::Isa(args) => isa::run(&args),
         Command::Ops(args) => ops::run(&args),
+        Command::Project(project) => project::run(&project, command_line(&args)),
         Command::Scene(scene) => scene::run(&scene, command_line(&args)),
         Command::Validate(args) => validate::run(&args),
     };

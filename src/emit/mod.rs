@@ -84,6 +84,18 @@ pub fn wgsl(module: &Module, options: &Options) -> Result<String> {
     )
 }
 
+/// `optimised`, split and emitted as a bare include under `prefix`: the
+/// functions that a template's kernel calls.
+pub fn include(optimised: &Module, prefix: &str) -> Result<String> {
+    let options = Options {
+        prefix: prefix.to_string(),
+        import_path: None,
+        include: true,
+        header: Vec::new(),
+    };
+    wgsl(&split_long_functions(optimised), &options)
+}
+
 /// A module's functions and kernels rendered once under one prefix, for any
 /// number of texts (the include, and the module with kernels).
 pub struct Rendered {

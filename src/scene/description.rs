@@ -583,9 +583,9 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
 fn environment(path: &Path) -> Result<Vec<[f64; 3]>, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read environment {}: {e}", path.display()))?;
-    let coefficients: Vec<[f64; 3]> = serde_json::from_str(&text).map_err(|e| {
+    let coefficients = crate::environment::read_coefficients(&text).map_err(|e| {
         format!(
-            "environment {}: expected a JSON array of [r, g, b] SH coefficients: {}",
+            "environment {}: expected a probe file or a JSON array of [r, g, b] SH coefficients: {}",
             path.display(),
             one_line(&e.to_string())
         )

@@ -1,0 +1,131 @@
+//! Y_lm in f64 by the associated-Legendre recurrence, for the per-texel
+//! sums of a projection. The IR's `sh_eval` is the same function; this one
+//! runs at CPU speed over millions of texels, and the tests hold each
+//! against the other.
+
+use std::f64::consts::PI;
+
+use crate::exact::{coefficient_count, index};
+
+/// The recurrence's constants at a band count.
+#[derive(Clone, Debug)]
+pub struct Basis {
+    bands: u32,
+    /// K_lm (times √2 for m > 0) by ACN index of (l, m ≥ 0).
+    scale: Vec<f64>,
+    /// (2l − 1)/(l − m) and (l + m − 1)/(l − m), for l ≥ m + 2.
+    recurrence: Vec<(f64, f64)>,
+}
+
+impl Basis {
+    pub fn new(bands: u32) -> Basis {
+        let count = coefficient_count(bands);
+        let mut scale = vec![0.0; count];
+        let mut recurrence = vec![(0.0, 0.0); count];
+        for l in 0..bands {
+            for m in 0..=l {
+                // (l − m)!/(l + m)! as a product, which stays in range.
+                let ratio: f64 = (l - m + 1..=l + m).map(|k| 1.0 / f64::from(k)).product();
+                let k = (f64::from(2 * l + 1) / (4.0 * PI) * ratio).sqrt();
+                let i = index(l, m as i32);
+                scale[i] = if m == 0 { k } else { 2f64.sqrt() * k };
+                if l >= m + 2 {
+                    let d = f64::from(l - m);
+                    recurrence[i] = (f64::from(2 * l - 1) / d, f64::from(l + m - 1) / d);
+                }
+            }
+        }
+        Basis {
+            bands,
+            scale,
+            recurrence,
+        }
+    }
+
+    pub fn bands(&self) -> u32 {
+        self.bands
+    }
+
+    /// Y_i(d) for i < N² into `out`, for a unit direction d.
+    pub fn eval(&self, [x, y, z]: [f64; 3], out: &mut [f64]) {
+        let bands = self.bands;
+        // (x + iy)^m = sin^m θ·e^{imφ}; P_l^m = (−1)^m·sin^m θ·Q_lm(z).
+        let (mut cos_m, mut sin_m) = (1.0, 0.0);
+        // Q_mm·(−1)^m = (−1)^m·(2m − 1)!!.
+        let mut q_mm = 1.0;
+        for m in 0..bands {
+            let (mut previous, mut current) = (0.0, q_mm);
+            for l in m..bands {
+                if l == m + 1 {
+                    (previous, current) = (current, z * f64::from(2 * m + 1) * current);
+                } else if l > m + 1 {
+                    let (a, b) = self.recurrence[index(l, m as i32)];
+                    (previous, current) = (current, a * z * current - b * previous);
+                }
+                let k = self.scale[index(l, m as i32)] * current;
+                if m == 0 {
+                    out[index(l, 0)] = k;
+                } else {
+                    out[index(l, m as i32)] = k * cos_m;
+                    out[index(l, -(m as i32))] = k * sin_m;
+                }
+            }
+            (cos_m, sin_m) = (cos_m * x - sin_m * y, sin_m * x + cos_m * y);
+            q_mm *= -f64::from(2 * m + 1);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::{Interpreter, Module, Name};
+
+    /// The f64 recurrence against the IR's exact-constant `sh_eval`.
+    #[test]
+    fn matches_the_irs_evaluation() {
+        for bands in [1, 2, 3, 9, 16] {
+            let mut module = Module::default();
+            module.add(crate::methods::eval(bands));
+            let interpreter = Interpreter::new(&module);
+            let basis = Basis::new(bands);
+            let mut ours = vec![0.0; coefficient_count(bands)];
+            for k in 0..50 {
+                let (z, phi) = (1.0 - 2.0 * (k as f64 + 0.5) / 50.0, 2.4 * k as f64);
+                let r = (1.0 - z * z).sqrt();
+                let d = [r * phi.cos(), r * phi.sin(), z];
+                basis.eval(d, &mut ours);
+                let theirs = interpreter.run(Name::Eval, &[d.to_vec()]).unwrap();
+                for (a, b) in ours.iter().zip(&theirs) {
+                    assert!(
+                        (a - b).abs() < 1e-11 * (1.0 + b.abs()),
+                        "{bands} bands at {d:?}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn check_values() {
+        let basis = Basis::new(3);
+        let mut y = [0.0; 9];
+        let d = [0.48, 0.6, 0.64];
+        basis.eval(d, &mut y);
+        let c1 = 0.4886025119029199;
+        let expected = [
+            0.28209479177387814,
+            -c1 * d[1],
+            c1 * d[2],
+            -c1 * d[0],
+            1.0925484305920792 * d[0] * d[1],
+            -1.0925484305920792 * d[1] * d[2],
+            0.31539156525252005 * (3.0 * d[2] * d[2] - 1.0),
+            -1.0925484305920792 * d[0] * d[2],
+            0.5462742152960396 * (d[0] * d[0] - d[1] * d[1]),
+        ];
+        for (a, b) in y.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-15, "{a} vs {b}");
+        }
+    }
+}

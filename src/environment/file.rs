@@ -1,0 +1,68 @@
+//! The probe file `shgen project` writes and scenes read (the README's
+//! "Probe files").
+
+use serde::{Deserialize, Serialize};
+
+use crate::brackets::{monomials, prescale_probe};
+
+use super::map::Layout;
+use super::project::Probe;
+
+/// Where a probe came from.
+#[derive(Clone, Debug, Serialize)]
+pub struct Source {
+    pub file: String,
+    pub layout: Layout,
+    pub width: usize,
+    pub height: usize,
+}
+
+#[derive(Serialize)]
+struct ProbeFile<'a> {
+    basis: &'static str,
+    order: &'static str,
+    channels: &'static str,
+    window: String,
+    source: &'a Source,
+    #[serde(flatten)]
+    probe: &'a Probe,
+    prescaled_irradiance: Prescaled,
+}
+
+/// b = P·L for `sh_irradiance_prescaled`: one [r, g, b] per monomial.
+#[derive(Serialize)]
+struct Prescaled {
+    monomials: Vec<[u32; 3]>,
+    coefficients: Vec<[f64; 3]>,
+}
+
+/// The probe as pretty JSON, ending in a newline.
+pub fn probe_json(probe: &Probe, window: crate::Window, source: &Source) -> String {
+    let bands = probe.bands.get();
+    let file = ProbeFile {
+        basis: "real orthonormal SH with the Condon-Shortley phase: Y_1,-1 = -0.4886 y, Y_10 = 0.4886 z, Y_11 = -0.4886 x",
+        order: "ACN: coefficient i = l(l+1)+m",
+        channels: "rgb",
+        window: window.to_string(),
+        source,
+        probe,
+        prescaled_irradiance: Prescaled {
+            monomials: monomials(bands),
+            coefficients: prescale_probe(bands, &probe.coefficients),
+        },
+    };
+    serde_json::to_string_pretty(&file).expect("a probe serialises") + "\n"
+}
+
+/// The [r, g, b] coefficients of a probe file, or of a bare JSON array of them.
+pub fn read_coefficients(text: &str) -> Result<Vec<[f64; 3]>, serde_json::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Written {
+        Bare(Vec<[f64; 3]>),
+        Probe { coefficients: Vec<[f64; 3]> },
+    }
+    serde_json::from_str(text).map(|written| match written {
+        Written::Bare(c) | Written::Probe { coefficients: c } => c,
+    })
+}

@@ -1,0 +1,129 @@
+//! The emitted GPU projection kernel (templates/projection.wgsl): each
+//! invocation sums L·Y·Ω over its texels with the optimised IR's `eval`, a
+//! workgroup reduction adds the invocations' sums, and the host adds the
+//! workgroups'.
+
+use askama::Template;
+
+use crate::bands::Bands;
+use crate::emit::{self, WORKGROUP_SIZE};
+use crate::error::{Error, Result};
+use crate::exact::coefficient_count;
+use crate::ir::{Module, Name};
+use crate::passes;
+
+use super::map::{EnvironmentMap, Layout};
+
+/// Texels per invocation at the least: enough work to pay for a reduction.
+const MIN_TEXELS_PER_INVOCATION: u32 = 64;
+/// The most workgroups of one dimension a device must take.
+const MAX_WORKGROUPS: u32 = 65_535;
+
+#[derive(Template)]
+#[template(path = "projection.wgsl")]
+struct ProjectionTemplate<'a> {
+    header: &'a [String],
+    functions: String,
+    p: &'a str,
+    eval: String,
+    count: usize,
+    workgroup_size: u32,
+}
+
+/// The kernel's WGSL at `bands`, its names under `prefix`, after the
+/// `header` comment lines; the entry point is [`entry_point`].
+pub fn kernel_wgsl(bands: Bands, prefix: &str, header: &[String]) -> Result<String> {
+    let mut module = Module::default();
+    module.add(crate::methods::eval(bands.get()));
+    let optimised = passes::optimize_module(&module, passes::Options::default());
+    ProjectionTemplate {
+        header,
+        functions: emit::include(&optimised, prefix)?,
+        p: prefix,
+        eval: format!("{prefix}{}", Name::Eval),
+        count: coefficient_count(bands.get()),
+        workgroup_size: WORKGROUP_SIZE,
+    }
+    .render()
+    .map_err(|e| Error::internal(format!("projection template: {e}")))
+}
+
+/// The kernel's entry point under `prefix`.
+pub fn entry_point(prefix: &str) -> String {
+    format!("{prefix}project_environment")
+}
+
+/// A map as the kernel's buffers hold it.
+pub struct KernelInputs {
+    /// `ProjectionMap`: width, height, arrangement (the layout), texels per invocation.
+    pub uniform: Vec<u8>,
+    /// vec4 per texel.
+    pub texels: Vec<u8>,
+    pub solid_angles: Vec<u8>,
+    pub workgroups: u32,
+    /// Bytes of the sums: N² vec4 per workgroup.
+    pub sums_size: u64,
+}
+
+impl KernelInputs {
+    pub fn of(map: &EnvironmentMap, bands: Bands) -> Result<KernelInputs> {
+        let count = map.width() * map.height();
+        let per_workgroup = |k: u32| u64::from(k) * u64::from(WORKGROUP_SIZE);
+        let fewest = (count as u64)
+            .div_ceil(per_workgroup(MAX_WORKGROUPS))
+            .max(1);
+        let texels_per_invocation = u32::try_from(fewest)
+            .map_err(|_| Error::usage("the map has too many texels for one dispatch"))?
+            .max(MIN_TEXELS_PER_INVOCATION);
+        let workgroups = (count as u64).div_ceil(per_workgroup(texels_per_invocation)) as u32;
+        let layout = match map.layout() {
+            Layout::Equirect => 0u32,
+            Layout::HorizontalStrip => 1,
+            Layout::VerticalStrip => 2,
+        };
+        let words = |w: &[u32]| w.iter().flat_map(|w| w.to_le_bytes()).collect::<Vec<u8>>();
+        let uniform = words(&[
+            map.width() as u32,
+            map.height() as u32,
+            layout,
+            texels_per_invocation,
+        ]);
+        let texels = map
+            .texels()
+            .iter()
+            .flat_map(|t| [t[0], t[1], t[2], 0.0])
+            .flat_map(f32::to_le_bytes)
+            .collect();
+        let solid_angles = map
+            .solid_angles()
+            .into_iter()
+            .flat_map(|omega| (omega as f32).to_le_bytes())
+            .collect();
+        Ok(KernelInputs {
+            uniform,
+            texels,
+            solid_angles,
+            workgroups,
+            sums_size: u64::from(workgroups) * coefficient_count(bands.get()) as u64 * 16,
+        })
+    }
+}
+
+/// The projection from the kernel's sums: each coefficient's workgroup
+/// sums added in f64.
+pub fn coefficients_from_sums(sums: &[u8], bands: Bands) -> Vec<[f64; 3]> {
+    let count = coefficient_count(bands.get());
+    let values: Vec<f32> = sums
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    let mut out = vec![[0.0; 3]; count];
+    for group in values.chunks_exact(4 * count) {
+        for (i, c) in out.iter_mut().enumerate() {
+            for ch in 0..3 {
+                c[ch] += f64::from(group[4 * i + ch]);
+            }
+        }
+    }
+    out
+}

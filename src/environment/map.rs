@@ -1,0 +1,360 @@
+//! Radiance maps and the exact geometry of their texels: the direction of
+//! each texel's centre and the solid angle it covers.
+
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+/// How a map's texels cover the sphere. Directions are in the frame the
+/// probe's SH use; +y is the map's up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// width = 2·height. Row r spans the polar angle θ ∈ [πr/H, π(r+1)/H]
+    /// from +y, column c the azimuth φ ∈ [2πc/W, 2π(c+1)/W]; the direction
+    /// is (−sin θ·sin φ, cos θ, sin θ·cos φ), so the image's centre looks
+    /// along −z and its right along +x.
+    Equirect,
+    /// Six square faces left to right (width = 6·height): +x, −x, +y, −y,
+    /// +z, −z, each oriented as Vulkan's cube-map faces.
+    HorizontalStrip,
+    /// The same six faces top to bottom (height = 6·width).
+    VerticalStrip,
+}
+
+impl Layout {
+    /// The layout that `width × height` texels have, from their aspect.
+    pub fn of_size(width: usize, height: usize) -> Result<Layout, String> {
+        match (width, height) {
+            (w, h) if w > 0 && w == 2 * h => Ok(Layout::Equirect),
+            (w, h) if h > 0 && w == 6 * h => Ok(Layout::HorizontalStrip),
+            (w, h) if w > 0 && h == 6 * w => Ok(Layout::VerticalStrip),
+            (w, h) => Err(format!(
+                "a {w}×{h} map is neither equirectangular (width = 2·height) nor a cube strip (width = 6·height or height = 6·width)"
+            )),
+        }
+    }
+}
+
+/// An RGB radiance map, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvironmentMap {
+    layout: Layout,
+    width: usize,
+    height: usize,
+    texels: Vec<[f32; 3]>,
+}
+
+impl EnvironmentMap {
+    /// `width × height` texels, row-major. The layout follows from the
+    /// aspect; every texel must be finite and non-negative.
+    pub fn new(width: usize, height: usize, texels: Vec<[f32; 3]>) -> Result<Self, String> {
+        let layout = Layout::of_size(width, height)?;
+        if texels.len() != width * height {
+            return Err(format!(
+                "{} texels for a {width}×{height} map",
+                texels.len()
+            ));
+        }
+        if let Some(i) = texels
+            .iter()
+            .position(|t| t.iter().any(|c| !(c.is_finite() && *c >= 0.0)))
+        {
+            let what = if texels[i].iter().any(|c| c.is_nan()) {
+                "NaN"
+            } else if texels[i].iter().any(|c| c.is_infinite()) {
+                "infinite"
+            } else {
+                "negative"
+            };
+            return Err(format!(
+                "texel ({}, {}) is {what}: radiance must be finite and non-negative",
+                i % width,
+                i / width
+            ));
+        }
+        Ok(EnvironmentMap {
+            layout,
+            width,
+            height,
+            texels,
+        })
+    }
+
+    /// A map of `layout` whose texels are `radiance` at their centres: a
+    /// synthetic environment. `size` is the height of an equirectangular
+    /// map, or the side of a cube face.
+    pub fn render(
+        layout: Layout,
+        size: usize,
+        radiance: impl Fn([f64; 3]) -> [f64; 3] + Sync,
+    ) -> Self {
+        let (width, height) = match layout {
+            Layout::Equirect => (2 * size, size),
+            Layout::HorizontalStrip => (6 * size, size),
+            Layout::VerticalStrip => (size, 6 * size),
+        };
+        let geometry = Geometry::new(layout, width, height);
+        let mut texels = vec![[0.0f32; 3]; width * height];
+        use rayon::prelude::*;
+        texels
+            .par_chunks_mut(width)
+            .enumerate()
+            .for_each(|(row, texels)| {
+                geometry.row(row, |column, direction, _| {
+                    texels[column] = radiance(direction).map(|c| c as f32);
+                });
+            });
+        EnvironmentMap {
+            layout,
+            width,
+            height,
+            texels,
+        }
+    }
+
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Row-major, row 0 at the top.
+    pub fn texels(&self) -> &[[f32; 3]] {
+        &self.texels
+    }
+
+    /// The distinct solid angles of the texels, exact to f64: one per row
+    /// of an equirectangular map, one per texel of a cube face (all six
+    /// faces share them).
+    pub fn solid_angles(&self) -> Vec<f64> {
+        let geometry = self.geometry();
+        match self.layout {
+            Layout::Equirect => (0..self.height)
+                .map(|row| geometry.equirect_solid_angle(row))
+                .collect(),
+            _ => geometry.face_solid_angles,
+        }
+    }
+
+    /// Calls `texel(direction, solid_angle, radiance)` for every texel,
+    /// row by row from the top.
+    pub fn for_each_texel(&self, mut texel: impl FnMut([f64; 3], f64, [f32; 3])) {
+        let geometry = self.geometry();
+        for row in 0..self.height {
+            geometry.row(row, |column, direction, omega| {
+                texel(direction, omega, self.texels[row * self.width + column]);
+            });
+        }
+    }
+
+    pub(crate) fn geometry(&self) -> Geometry {
+        Geometry::new(self.layout, self.width, self.height)
+    }
+}
+
+/// Per-texel directions and solid angles, with what rows share computed once.
+pub(crate) struct Geometry {
+    layout: Layout,
+    width: usize,
+    height: usize,
+    /// Equirect: (sin φ, cos φ) of each column's centre.
+    azimuths: Vec<(f64, f64)>,
+    /// Cube: the solid angle of texel (u, v) of a face, the same on all six.
+    face_solid_angles: Vec<f64>,
+}
+
+impl Geometry {
+    fn new(layout: Layout, width: usize, height: usize) -> Geometry {
+        let face = width.min(height);
+        let (azimuths, face_solid_angles) = match layout {
+            Layout::Equirect => (
+                (0..width)
+                    .map(|c| (2.0 * PI * (c as f64 + 0.5) / width as f64).sin_cos())
+                    .collect(),
+                Vec::new(),
+            ),
+            _ => (Vec::new(), cube_face_solid_angles(face)),
+        };
+        Geometry {
+            layout,
+            width,
+            height,
+            azimuths,
+            face_solid_angles,
+        }
+    }
+
+    pub(crate) fn rows(&self) -> usize {
+        self.height
+    }
+
+    /// (sin θ, cos θ) at the middle of equirectangular row `row`.
+    fn polar(&self, row: usize) -> (f64, f64) {
+        (PI * (row as f64 + 0.5) / self.height as f64).sin_cos()
+    }
+
+    /// (2π/W)·(cos θ0 − cos θ1) of equirectangular row `row`, as the
+    /// product 2π/W·2 sin(π/2H)·sin θ: no cancellation.
+    fn equirect_solid_angle(&self, row: usize) -> f64 {
+        let half_row = PI / (2.0 * self.height as f64);
+        2.0 * PI / self.width as f64 * 2.0 * half_row.sin() * self.polar(row).0
+    }
+
+    /// Calls `texel(column, direction, solid_angle)` for each texel of `row`.
+    pub(crate) fn row(&self, row: usize, mut texel: impl FnMut(usize, [f64; 3], f64)) {
+        match self.layout {
+            Layout::Equirect => {
+                let (sin_theta, cos_theta) = self.polar(row);
+                let solid_angle = self.equirect_solid_angle(row);
+                for (column, &(sin_phi, cos_phi)) in self.azimuths.iter().enumerate() {
+                    let direction = [-sin_theta * sin_phi, cos_theta, sin_theta * cos_phi];
+                    texel(column, direction, solid_angle);
+                }
+            }
+            Layout::HorizontalStrip | Layout::VerticalStrip => {
+                let n = self.width.min(self.height);
+                let (face_of, v) = match self.layout {
+                    Layout::HorizontalStrip => (None, row),
+                    _ => (Some(row / n), row % n),
+                };
+                let t = 2.0 * (v as f64 + 0.5) / n as f64 - 1.0;
+                for column in 0..self.width {
+                    let (face, u) = match face_of {
+                        Some(face) => (face, column),
+                        None => (column / n, column % n),
+                    };
+                    let s = 2.0 * (u as f64 + 0.5) / n as f64 - 1.0;
+                    let direction = normalised(cube_direction(face, s, t));
+                    texel(column, direction, self.face_solid_angles[v * n + u]);
+                }
+            }
+        }
+    }
+}
+
+/// The direction through face coordinates (s, t) ∈ [−1, 1]² of cube face
+/// `face` (+x, −x, +y, −y, +z, −z), t down the face: Vulkan's table.
+fn cube_direction(face: usize, s: f64, t: f64) -> [f64; 3] {
+    match face {
+        0 => [1.0, -t, -s],
+        1 => [-1.0, -t, s],
+        2 => [s, 1.0, t],
+        3 => [s, -1.0, -t],
+        4 => [s, -t, 1.0],
+        _ => [-s, -t, -1.0],
+    }
+}
+
+fn normalised([x, y, z]: [f64; 3]) -> [f64; 3] {
+    let r = (x * x + y * y + z * z).sqrt();
+    [x / r, y / r, z / r]
+}
+
+/// Ω of each texel of an n×n face: A(x0, y0) − A(x0, y1) − A(x1, y0) +
+/// A(x1, y1) over its corners, A(x, y) = atan2(x·y, √(x² + y² + 1)).
+fn cube_face_solid_angles(n: usize) -> Vec<f64> {
+    let corner = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
+    let a = |x: f64, y: f64| (x * y).atan2((x * x + y * y + 1.0).sqrt());
+    let mut out = Vec::with_capacity(n * n);
+    for v in 0..n {
+        let (y0, y1) = (corner(v), corner(v + 1));
+        for u in 0..n {
+            let (x0, x1) = (corner(u), corner(u + 1));
+            out.push(a(x0, y0) - a(x0, y1) - a(x1, y0) + a(x1, y1));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn total_solid_angle(layout: Layout, size: usize) -> f64 {
+        let map = EnvironmentMap::render(layout, size, |_| [0.0; 3]);
+        let geometry = map.geometry();
+        let mut total = 0.0;
+        for row in 0..geometry.rows() {
+            geometry.row(row, |_, d, omega| {
+                assert!((d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - 1.0).abs() < 1e-12);
+                assert!(omega > 0.0);
+                total += omega;
+            });
+        }
+        total
+    }
+
+    #[test]
+    fn texels_cover_the_sphere_once() {
+        for layout in [
+            Layout::Equirect,
+            Layout::HorizontalStrip,
+            Layout::VerticalStrip,
+        ] {
+            for size in [1, 3, 64] {
+                let total = total_solid_angle(layout, size);
+                assert!(
+                    (total - 4.0 * PI).abs() < 1e-12,
+                    "{layout:?} {size}: {total}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cube_faces_face_their_axes() {
+        let axes = [
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+        ];
+        for (face, axis) in axes.iter().enumerate() {
+            assert_eq!(&cube_direction(face, 0.0, 0.0), axis);
+        }
+        // Vulkan: on +z, s grows along +x and t along −y.
+        assert_eq!(cube_direction(4, 1.0, 1.0), [1.0, -1.0, 1.0]);
+    }
+
+    #[test]
+    fn equirect_centre_looks_along_minus_z() {
+        let geometry = Geometry::new(Layout::Equirect, 4, 2);
+        let mut directions = Vec::new();
+        geometry.row(0, |_, d, _| directions.push(d));
+        // Columns 1 and 2 straddle the centre: z < 0 on both, x < 0 then > 0.
+        assert!(directions[1][2] < 0.0 && directions[2][2] < 0.0);
+        assert!(directions[1][0] < 0.0 && directions[2][0] > 0.0);
+        assert!(directions[0][1] > 0.0);
+    }
+
+    #[test]
+    fn bad_maps_are_refused() {
+        assert!(
+            EnvironmentMap::new(3, 2, vec![[0.0; 3]; 6])
+                .unwrap_err()
+                .contains("neither")
+        );
+        assert!(EnvironmentMap::new(0, 0, vec![]).is_err());
+        let mut texels = vec![[1.0; 3]; 8];
+        texels[5] = [0.0, f32::NAN, 0.0];
+        assert_eq!(
+            EnvironmentMap::new(4, 2, texels.clone()).unwrap_err(),
+            "texel (1, 1) is NaN: radiance must be finite and non-negative"
+        );
+        texels[5] = [0.0, -1.0, 0.0];
+        assert!(
+            EnvironmentMap::new(4, 2, texels)
+                .unwrap_err()
+                .contains("negative")
+        );
+    }
+}

@@ -1,0 +1,26 @@
+//! Environments in: equirectangular and cube-strip radiance maps projected
+//! to RGB SH, each texel weighted by its exact solid angle (docs/environment.md).
+//!
+//! [`EnvironmentMap`] holds the texels and knows their geometry;
+//! [`project`] sums L·Y·Ω over them in f64 with [`Basis`], the f64 twin of
+//! the IR's `sh_eval`. Decoding files ([`load`]) needs the `maps` feature.
+
+mod basis;
+#[cfg(feature = "maps")]
+mod decode;
+mod file;
+#[cfg(feature = "gpu")]
+mod gpu;
+mod kernel;
+mod map;
+mod project;
+
+pub use basis::Basis;
+#[cfg(feature = "maps")]
+pub use decode::load;
+pub use file::{Source, probe_json, read_coefficients};
+#[cfg(feature = "gpu")]
+pub use gpu::{GpuProjection, project_on_gpu};
+pub use kernel::{KernelInputs, coefficients_from_sums, entry_point, kernel_wgsl};
+pub use map::{EnvironmentMap, Layout};
+pub use project::{Probe, Projection, Rotation, project};

@@ -1,0 +1,177 @@
+//! The projection L_lm = Σ_texels L_t·Y_lm(ω_t)·Ω_t, its spectrum, and how
+//! well the band-limited result reconstructs the map.
+
+use std::f64::consts::PI;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::bands::Bands;
+use crate::brackets::Window;
+use crate::exact::{coefficient_count, degree_order};
+
+use super::basis::Basis;
+use super::map::EnvironmentMap;
+
+/// A rotation of the environment: the probe sees the map turned by it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotation([[f64; 3]; 3]);
+
+impl Rotation {
+    pub const IDENTITY: Rotation = Rotation([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+
+    /// `degrees` about `axis` (any non-zero length), counter-clockwise
+    /// looking down the axis.
+    pub fn axis_angle(axis: [f64; 3], degrees: f64) -> Result<Rotation, String> {
+        let length = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        if !(length.is_finite() && length > 0.0 && degrees.is_finite()) {
+            return Err("a rotation needs a finite non-zero axis and finite degrees".to_string());
+        }
+        let [x, y, z] = axis.map(|c| c / length);
+        let (s, c) = degrees.to_radians().sin_cos();
+        let t = 1.0 - c;
+        Ok(Rotation([
+            [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
+            [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
+            [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
+        ]))
+    }
+
+    pub fn apply(&self, d: [f64; 3]) -> [f64; 3] {
+        self.0
+            .map(|row| row[0] * d[0] + row[1] * d[1] + row[2] * d[2])
+    }
+}
+
+/// What to project to.
+#[derive(Clone, Copy, Debug)]
+pub struct Projection {
+    pub bands: Bands,
+    /// Scales band l of the coefficients by w_l.
+    pub window: Window,
+    pub rotation: Rotation,
+}
+
+/// An RGB SH probe projected from a map.
+#[derive(Clone, Debug, Serialize)]
+pub struct Probe {
+    pub bands: Bands,
+    /// L_lm·w_l as [r, g, b], ACN order.
+    pub coefficients: Vec<[f64; 3]>,
+    /// w_l of the window, per band.
+    pub window_weights: Vec<f64>,
+    /// Σ_m L_lm² per band l, before the window: the map's spectrum.
+    pub energy_per_band: Vec<[f64; 3]>,
+    /// ∫ L² over the sphere: what the bands hold of it, and the rest.
+    pub map_energy: [f64; 3],
+    /// √(∫ (L − L_N)² dω / 4π): the map against the probe's reconstruction.
+    pub rmse: [f64; 3],
+}
+
+/// Projects `map` to SH as `projection` asks.
+pub fn project(map: &EnvironmentMap, projection: &Projection) -> Probe {
+    let bands = projection.bands.get();
+    let count = coefficient_count(bands);
+    let basis = Basis::new(bands);
+    let geometry = map.geometry();
+    let texels = map.texels();
+    let width = map.width();
+    let rotation = projection.rotation;
+    // Per row, [Σ L·Y·Ω for each coefficient and channel] then ∫ L².
+    let sums = (0..geometry.rows())
+        .into_par_iter()
+        .fold(
+            || vec![0.0; 3 * count + 3],
+            |mut sums, row| {
+                let mut y = vec![0.0; count];
+                geometry.row(row, |column, direction, omega| {
+                    let radiance = texels[row * width + column].map(f64::from);
+                    basis.eval(rotation.apply(direction), &mut y);
+                    let weighted = radiance.map(|c| c * omega);
+                    for (i, y) in y.iter().enumerate() {
+                        for ch in 0..3 {
+                            sums[3 * i + ch] += weighted[ch] * y;
+                        }
+                    }
+                    for ch in 0..3 {
+                        sums[3 * count + ch] += weighted[ch] * radiance[ch];
+                    }
+                });
+                sums
+            },
+        )
+        .reduce(|| vec![0.0; 3 * count + 3], add);
+    let projected: Vec<[f64; 3]> = (0..count)
+        .map(|i| [sums[3 * i], sums[3 * i + 1], sums[3 * i + 2]])
+        .collect();
+    let mut energy_per_band = vec![[0.0; 3]; bands as usize];
+    for (i, c) in projected.iter().enumerate() {
+        let band = &mut energy_per_band[degree_order(i).0 as usize];
+        for ch in 0..3 {
+            band[ch] += c[ch] * c[ch];
+        }
+    }
+    let weights: Vec<f64> = projection
+        .window
+        .weights(bands)
+        .iter()
+        .map(|w| num_traits::ToPrimitive::to_f64(w).expect("a weight in [0, 1]"))
+        .collect();
+    let coefficients: Vec<[f64; 3]> = projected
+        .iter()
+        .enumerate()
+        .map(|(i, c)| c.map(|c| c * weights[degree_order(i).0 as usize]))
+        .collect();
+    let rmse = reconstruction_rmse(map, &basis, &coefficients, rotation);
+    Probe {
+        bands: projection.bands,
+        coefficients,
+        window_weights: weights,
+        energy_per_band,
+        map_energy: [sums[3 * count], sums[3 * count + 1], sums[3 * count + 2]],
+        rmse,
+    }
+}
+
+fn add(mut a: Vec<f64>, b: Vec<f64>) -> Vec<f64> {
+    for (a, b) in a.iter_mut().zip(b) {
+        *a += b;
+    }
+    a
+}
+
+/// The solid-angle-weighted RMS of L − Σ c_i·Y_i over the map's texels.
+fn reconstruction_rmse(
+    map: &EnvironmentMap,
+    basis: &Basis,
+    coefficients: &[[f64; 3]],
+    rotation: Rotation,
+) -> [f64; 3] {
+    let geometry = map.geometry();
+    let (texels, width) = (map.texels(), map.width());
+    let squared = (0..geometry.rows())
+        .into_par_iter()
+        .fold(
+            || vec![0.0; 3],
+            |mut squared, row| {
+                let mut y = vec![0.0; coefficients.len()];
+                geometry.row(row, |column, direction, omega| {
+                    basis.eval(rotation.apply(direction), &mut y);
+                    let mut value = [0.0; 3];
+                    for (c, y) in coefficients.iter().zip(&y) {
+                        for ch in 0..3 {
+                            value[ch] += c[ch] * y;
+                        }
+                    }
+                    let radiance = texels[row * width + column];
+                    for ch in 0..3 {
+                        let error = f64::from(radiance[ch]) - value[ch];
+                        squared[ch] += error * error * omega;
+                    }
+                });
+                squared
+            },
+        )
+        .reduce(|| vec![0.0; 3], add);
+    [0, 1, 2].map(|ch| (squared[ch] / (4.0 * PI)).sqrt())
+}

@@ -1,0 +1,101 @@
+{%- for line in header %}
+// {{ line }}
+{%- endfor %}
+{{ functions }}
+// The map, as the projection kernel reads it (README, "The projection kernel").
+struct {{ p }}ProjectionMap {
+    width: u32,
+    height: u32,
+    // 0: equirectangular; 1: cube faces left to right; 2: top to bottom.
+    arrangement: u32,
+    // Texels each invocation adds up before the workgroup's reduction.
+    texels_per_invocation: u32,
+}
+
+@group(0) @binding(0) var<uniform> {{ p }}projection_map: {{ p }}ProjectionMap;
+// RGB radiance, row-major from the top row; alpha unused.
+@group(0) @binding(1) var<storage, read> {{ p }}projection_texels: array<vec4<f32>>;
+// Exact solid angles rounded once from f64: one per row (equirectangular),
+// or one per texel of a face (cube, the same on all six).
+@group(0) @binding(2) var<storage, read> {{ p }}projection_solid_angles: array<f32>;
+// Σ L·Y_i·Ω over each workgroup's texels, {{ count }} per workgroup: the
+// host adds them up.
+@group(0) @binding(3) var<storage, read_write> {{ p }}projection_sums: array<vec4<f32>>;
+
+var<workgroup> {{ p }}projection_scratch: array<vec3<f32>, {{ workgroup_size }}>;
+
+// The direction through texel `index`'s centre (xyz) and its solid angle (w).
+fn {{ p }}projection_texel(index: u32) -> vec4<f32> {
+    let map = {{ p }}projection_map;
+    let row = index / map.width;
+    let column = index % map.width;
+    if map.arrangement == 0u {
+        let theta = 3.14159265358979 * (f32(row) + 0.5) / f32(map.height);
+        let phi = 6.28318530717959 * (f32(column) + 0.5) / f32(map.width);
+        let direction = vec3<f32>(-sin(theta) * sin(phi), cos(theta), sin(theta) * cos(phi));
+        return vec4<f32>(direction, {{ p }}projection_solid_angles[row]);
+    }
+    let n = min(map.width, map.height);
+    var face = column / n;
+    var u = column % n;
+    var v = row;
+    if map.arrangement == 2u {
+        face = row / n;
+        u = column;
+        v = row % n;
+    }
+    let s = 2.0 * (f32(u) + 0.5) / f32(n) - 1.0;
+    let t = 2.0 * (f32(v) + 0.5) / f32(n) - 1.0;
+    // Vulkan's cube-map faces: +x, −x, +y, −y, +z, −z.
+    var direction = vec3<f32>(-s, -t, -1.0);
+    switch face {
+        case 0u: { direction = vec3<f32>(1.0, -t, -s); }
+        case 1u: { direction = vec3<f32>(-1.0, -t, s); }
+        case 2u: { direction = vec3<f32>(s, 1.0, t); }
+        case 3u: { direction = vec3<f32>(s, -1.0, -t); }
+        case 4u: { direction = vec3<f32>(s, -t, 1.0); }
+        default: {}
+    }
+    return vec4<f32>(normalize(direction), {{ p }}projection_solid_angles[v * n + u]);
+}
+
+// Workgroup g sums texels [g·K·{{ workgroup_size }}, (g + 1)·K·{{ workgroup_size }}), K = texels_per_invocation.
+@compute @workgroup_size({{ workgroup_size }})
+fn {{ p }}project_environment(
+    @builtin(local_invocation_index) lane: u32,
+    @builtin(workgroup_id) group: vec3<u32>,
+) {
+    let map = {{ p }}projection_map;
+    let count = map.width * map.height;
+    var sums: array<vec3<f32>, {{ count }}>;
+    for (var k = 0u; k < map.texels_per_invocation; k++) {
+        let index = (group.x * map.texels_per_invocation + k) * {{ workgroup_size }}u + lane;
+        if index < count {
+            let texel = {{ p }}projection_texel(index);
+            let y = {{ eval }}(texel.xyz);
+            let weighted = {{ p }}projection_texels[index].rgb * texel.w;
+{%- for i in 0..count %}
+            sums[{{ i }}] += weighted * y[{{ i }}];
+{%- endfor %}
+        }
+    }
+{%- for i in 0..count %}
+    {{ p }}projection_scratch[lane] = sums[{{ i }}];
+    {{ p }}reduce(lane);
+    if lane == 0u {
+        {{ p }}projection_sums[group.x * {{ count }}u + {{ i }}u] = vec4<f32>({{ p }}projection_scratch[0], 0.0);
+    }
+    workgroupBarrier();
+{%- endfor %}
+}
+
+// Adds the workgroup's scratch values into scratch[0], halving in turn.
+fn {{ p }}reduce(lane: u32) {
+    workgroupBarrier();
+    for (var half = {{ workgroup_size / 2 }}u; half > 0u; half >>= 1u) {
+        if lane < half {
+            {{ p }}projection_scratch[lane] += {{ p }}projection_scratch[lane + half];
+        }
+        workgroupBarrier();
+    }
+}

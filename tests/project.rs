@@ -1,0 +1,271 @@
+//! `shgen project` end to end: maps written as files, the binary run on
+//! them, and what it writes read back.
+
+mod common;
+
+use std::ffi::OsStr;
+use std::path::Path;
+
+use common::binary::{failure, shgen};
+use shgen::environment::{Basis, EnvironmentMap, Layout};
+use shgen::exact::{coefficient_count, degree_order};
+
+/// A positive band-limited environment of `bands` bands.
+fn synthetic(bands: u32) -> Vec<[f64; 3]> {
+    (0..coefficient_count(bands))
+        .map(|i| {
+            let l = degree_order(i).0 as f64;
+            let wobble = |k: f64| ((i as f64 + 1.0) * k).sin() / (l + 1.0);
+            if i == 0 {
+                [6.0, 5.0, 7.0]
+            } else {
+                [wobble(1.3), wobble(2.1), wobble(0.7)]
+            }
+        })
+        .collect()
+}
+
+fn render(layout: Layout, size: usize, coefficients: &[[f64; 3]]) -> EnvironmentMap {
+    let basis = Basis::new(coefficients.len().isqrt() as u32);
+    EnvironmentMap::render(layout, size, |d| {
+        let mut y = vec![0.0; coefficients.len()];
+        basis.eval(d, &mut y);
+        let mut value = [0.0; 3];
+        for (c, y) in coefficients.iter().zip(&y) {
+            for ch in 0..3 {
+                value[ch] += c[ch] * y;
+            }
+        }
+        value
+    })
+}
+
+/// Writes `width × height` RGB texels as `.hdr` or `.exr`, by the extension.
+fn save(path: &Path, width: usize, height: usize, texels: &[[f32; 3]]) {
+    let raw = texels.iter().flatten().copied().collect();
+    let image = image::Rgb32FImage::from_raw(width as u32, height as u32, raw).unwrap();
+    image::DynamicImage::ImageRgb32F(image).save(path).unwrap();
+}
+
+fn save_map(path: &Path, map: &EnvironmentMap) {
+    save(path, map.width(), map.height(), map.texels());
+}
+
+/// Runs `shgen project args…`.
+fn project(args: &[&OsStr]) -> std::process::Output {
+    shgen(
+        &[OsStr::new("project")]
+            .iter()
+            .chain(args)
+            .collect::<Vec<_>>(),
+    )
+}
+
+fn probe(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn coefficients(probe: &serde_json::Value) -> Vec<[f64; 3]> {
+    serde_json::from_value(probe["coefficients"].clone()).unwrap()
+}
+
+#[test]
+fn an_exr_map_projects_to_its_coefficients() {
+    let dir = tempfile::tempdir().unwrap();
+    let expected = synthetic(3);
+    let map = dir.path().join("sky.exr");
+    save_map(&map, &render(Layout::Equirect, 128, &expected));
+    let out = dir.path().join("probe.json");
+    let run = project(&[
+        map.as_os_str(),
+        "--bands".as_ref(),
+        "3".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    assert!(
+        stdout.contains("equirect 256×128") && stdout.contains("| ≥ 3 |"),
+        "{stdout}"
+    );
+    let probe = probe(&out);
+    assert_eq!(probe["bands"], 3);
+    assert_eq!(probe["source"]["layout"], "equirect");
+    assert_eq!(probe["order"], "ACN: coefficient i = l(l+1)+m");
+    assert_eq!(
+        probe["prescaled_irradiance"]["coefficients"]
+            .as_array()
+            .unwrap()
+            .len(),
+        9
+    );
+    let found = coefficients(&probe);
+    // The f32 texels and the 256×128 quadrature (5.7e-5) bound the error.
+    for (f, e) in found.iter().zip(&expected) {
+        for ch in 0..3 {
+            assert!((f[ch] - e[ch]).abs() < 1e-3, "{f:?} vs {e:?}");
+        }
+    }
+    // The environment is band-limited: nothing beyond band 2, no error.
+    let rmse: Vec<f64> = serde_json::from_value(probe["rmse"].clone()).unwrap();
+    assert!(rmse.iter().all(|&e| e < 1e-3), "{rmse:?}");
+}
+
+#[test]
+fn hdr_cube_strips_and_the_equirect_map_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let expected = synthetic(2);
+    let mut results = Vec::new();
+    for (name, layout, size) in [
+        ("e.hdr", Layout::Equirect, 64),
+        ("h.hdr", Layout::HorizontalStrip, 32),
+        ("v.exr", Layout::VerticalStrip, 32),
+    ] {
+        let map = dir.path().join(name);
+        save_map(&map, &render(layout, size, &expected));
+        let run = project(&[
+            map.as_os_str(),
+            "--bands".as_ref(),
+            "2".as_ref(),
+            "--format".as_ref(),
+            "json".as_ref(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        results.push(coefficients(&serde_json::from_slice(&run.stdout).unwrap()));
+    }
+    // RGBE keeps 8 bits of mantissa: within 1% of band 0.
+    for found in &results {
+        for (f, e) in found.iter().zip(&expected) {
+            for ch in 0..3 {
+                assert!((f[ch] - e[ch]).abs() < 0.01 * expected[0][ch], "{found:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_maps_exit_2_on_one_line_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("good.hdr");
+    save_map(&good, &render(Layout::Equirect, 16, &synthetic(2)));
+    let bytes = std::fs::read(&good).unwrap();
+    let mut nan = render(Layout::Equirect, 8, &synthetic(1)).texels().to_vec();
+    nan[3][1] = f32::NAN;
+    let mut negative = nan.clone();
+    negative[3][1] = -1.0;
+    type Writer<'a> = Box<dyn Fn(&Path) + 'a>;
+    let cases: Vec<(&str, Writer, &str)> = vec![
+        (
+            "truncated.hdr",
+            Box::new(|p: &Path| std::fs::write(p, &bytes[..bytes.len() / 2]).unwrap()),
+            "cannot decode",
+        ),
+        (
+            "corrupt.hdr",
+            Box::new(|p: &Path| {
+                let mut b = bytes.clone();
+                let header_end = b.windows(2).position(|w| w == b"\n-").unwrap();
+                b[header_end + 1..header_end + 4].copy_from_slice(b"?Q?");
+                std::fs::write(p, b).unwrap()
+            }),
+            "cannot decode",
+        ),
+        (
+            "picture.hdr",
+            Box::new(|p: &Path| std::fs::write(p, b"\x89PNG\r\n\x1a\n0000").unwrap()),
+            "not a Radiance .hdr or OpenEXR file",
+        ),
+        (
+            "empty.exr",
+            Box::new(|p: &Path| std::fs::write(p, b"").unwrap()),
+            "environment map",
+        ),
+        (
+            "wide.exr",
+            Box::new(|p: &Path| save(p, 30, 20, &vec![[1.0; 3]; 600])),
+            "neither equirectangular",
+        ),
+        (
+            "nan.exr",
+            Box::new(move |p: &Path| save(p, 16, 8, &nan)),
+            "texel (3, 0) is NaN",
+        ),
+        (
+            "negative.exr",
+            Box::new(move |p: &Path| save(p, 16, 8, &negative)),
+            "texel (3, 0) is negative",
+        ),
+        ("missing.hdr", Box::new(|_: &Path| {}), "cannot read it"),
+    ];
+    for (name, write, expected) in cases {
+        let map = dir.path().join(name);
+        write(&map);
+        let out = dir.path().join(format!("{name}.json"));
+        let kernel = dir.path().join(format!("{name}.wgsl"));
+        let run = project(&[
+            map.as_os_str(),
+            "--bands".as_ref(),
+            "3".as_ref(),
+            "-o".as_ref(),
+            out.as_os_str(),
+            "--kernel".as_ref(),
+            kernel.as_os_str(),
+        ]);
+        let (code, message) = failure(&run);
+        assert_eq!(code, 2, "{name}: {message}");
+        assert!(
+            message.contains(expected) && message.contains(name),
+            "{name}: {message}"
+        );
+        assert!(!out.exists() && !kernel.exists(), "{name} left a file");
+    }
+}
+
+#[test]
+fn the_kernel_validates_in_every_language() {
+    let dir = tempfile::tempdir().unwrap();
+    for (lang, file) in [
+        ("wgsl", "k.wgsl"),
+        ("spirv", "k.spv"),
+        ("glsl", "k.comp"),
+        ("msl", "k.metal"),
+        ("hlsl", "k.hlsl"),
+    ] {
+        let path = dir.path().join(file);
+        let run = project(&[
+            "--bands".as_ref(),
+            "9".as_ref(),
+            "--lang".as_ref(),
+            lang.as_ref(),
+            "--kernel".as_ref(),
+            path.as_os_str(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{lang}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let bytes = std::fs::read(&path).unwrap();
+        match lang {
+            "wgsl" => {
+                let text = String::from_utf8(bytes).unwrap();
+                assert!(text.contains("fn sh_project_environment"));
+                shgen::backends::parse(&text).unwrap();
+            }
+            "spirv" => common::tools::spirv_val(&bytes).unwrap(),
+            "glsl" => {
+                common::tools::glslang_validate(&String::from_utf8(bytes).unwrap(), "comp").unwrap()
+            }
+            _ => assert!(!bytes.is_empty()),
+        }
+    }
+}
