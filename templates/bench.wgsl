@@ -1,4 +1,4 @@
-// shgen bench: an analytic scene (spheres on a ground plane, spherical lights),
+// shgen bench: an analytic scene (spheres on a ground plane, spherical lights and an environment map),
 // ray-cast once per pixel and shaded without visibility (the paper's magenta path).
 {{ functions }}
 
@@ -19,6 +19,16 @@ struct Frame {
     // shade_samples: the G-buffer's covered pixels, and how many times over they are shaded.
     sample_count: u32,
     repeats: u32,
+    // The environment: its SH's band count (0: none), its map's arrangement
+    // (0 equirectangular, 1 and 2 cube strips, as `shgen project` reads them) and size.
+    environment_bands: u32,
+    map_arrangement: u32,
+    map_width: u32,
+    map_height: u32,
+    // Rows of the matrix that takes world directions into the map's frame.
+    map_x: vec4<f32>,
+    map_y: vec4<f32>,
+    map_z: vec4<f32>,
 }
 
 struct Sphere {
@@ -47,6 +57,10 @@ struct Material {
 @group(0) @binding(4) var<storage, read_write> image: array<vec4<f32>>;
 // The covered pixels of the G-buffer, three vec4 each (see `gbuffer`).
 @group(0) @binding(5) var<storage, read> samples: array<vec4<f32>>;
+// The environment's SH in the world frame, a vec4 per coefficient (ACN).
+@group(0) @binding(6) var<storage, read> environment_sh: array<vec4<f32>>;
+// Its map's texels, row-major from the top.
+@group(0) @binding(7) var<storage, read> environment_map: array<vec4<f32>>;
 
 const PI: f32 = 3.14159265;
 
@@ -119,6 +133,9 @@ fn shade(hit: Hit, view: vec3<f32>) -> vec3<f32> {
         {{ line }}
 {%- endfor %}
     }
+{%- for line in glue.environment %}
+    {{ line }}
+{%- endfor %}
     return radiance;
 }
 {%- else if reference %}
@@ -134,8 +151,57 @@ fn uniform01(key: u32) -> f32 {
     return f32(hash(key) >> 8u) * (1.0 / 16777216.0);
 }
 
+// The map's radiance toward world direction `w`: the texel that holds it.
+fn environment_radiance(w: vec3<f32>) -> vec3<f32> {
+    let d = vec3<f32>(dot(frame.map_x.xyz, w), dot(frame.map_y.xyz, w), dot(frame.map_z.xyz, w));
+    let width = frame.map_width;
+    let height = frame.map_height;
+    var column = 0u;
+    var row = 0u;
+    if frame.map_arrangement == 0u {
+        let theta = acos(clamp(d.y, -1.0, 1.0));
+        var phi = atan2(-d.x, d.z);
+        if phi < 0.0 {
+            phi += 2.0 * PI;
+        }
+        column = min(u32(phi / (2.0 * PI) * f32(width)), width - 1u);
+        row = min(u32(theta / PI * f32(height)), height - 1u);
+    } else {
+        // The major axis picks the face; Vulkan's table gives (s, t) on it.
+        let a = abs(d);
+        var face = 0u;
+        var s = 0.0;
+        var t = 0.0;
+        if a.x >= a.y && a.x >= a.z {
+            face = select(1u, 0u, d.x > 0.0);
+            s = select(d.z, -d.z, d.x > 0.0) / a.x;
+            t = -d.y / a.x;
+        } else if a.y >= a.z {
+            face = select(3u, 2u, d.y > 0.0);
+            s = d.x / a.y;
+            t = select(-d.z, d.z, d.y > 0.0) / a.y;
+        } else {
+            face = select(5u, 4u, d.z > 0.0);
+            s = select(-d.x, d.x, d.z > 0.0) / a.z;
+            t = -d.y / a.z;
+        }
+        let n = min(width, height);
+        let u = min(u32((s + 1.0) * 0.5 * f32(n)), n - 1u);
+        let v = min(u32((t + 1.0) * 0.5 * f32(n)), n - 1u);
+        if frame.map_arrangement == 1u {
+            column = face * n + u;
+            row = v;
+        } else {
+            column = u;
+            row = face * n + v;
+        }
+    }
+    return environment_map[row * width + column].xyz;
+}
+
 // ∫_cap L·(ρ/π + k_s·(s+1)/(2π)·max(0, r·ω)^s)·cos⁺·V dω by strata² stratified uniform cone
-// samples, with V = [n·ω > cone_cos].
+// samples, with V = [n·ω > cone_cos]; and the same integral of the environment map over the
+// hemisphere about n, by strata² stratified uniform samples.
 fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
     let n = hit.normal;
     let material = materials[hit.material];
@@ -170,6 +236,28 @@ fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
         }
         let solid_angle = 2.0 * PI * cap.one_minus_cos;
         radiance += lights[j].colour * sum * (solid_angle / f32(strata * strata));
+    }
+    if frame.environment_bands > 0u {
+        let helper = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), abs(n.x) > 0.5);
+        let u = normalize(cross(helper, n));
+        let v = cross(n, u);
+        var sum = vec3<f32>(0.0);
+        for (var a = 0u; a < strata; a++) {
+            var row = vec3<f32>(0.0);
+            for (var b = 0u; b < strata; b++) {
+                let key = hash(pixel_key ^ hash(0x5bd1e995u + a * strata + b));
+                let cos_theta = (f32(a) + uniform01(key)) / f32(strata);
+                let sin_theta = sqrt(max(0.0, 1.0 - cos_theta * cos_theta));
+                let phi = 2.0 * PI * (f32(b) + uniform01(key ^ 0x9e3779b9u)) / f32(strata);
+                let omega = cos_theta * n + sin_theta * (cos(phi) * u + sin(phi) * v);
+                if cos_theta > frame.cone_cos {
+                    let lobe = lobe_scale * pow(max(0.0, dot(reflected, omega)), material.exponent);
+                    row += environment_radiance(omega) * (material.albedo / PI + lobe) * cos_theta;
+                }
+            }
+            sum += row;
+        }
+        radiance += sum * (2.0 * PI / f32(strata * strata));
     }
     return radiance;
 }

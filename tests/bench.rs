@@ -672,3 +672,60 @@ fn ten_thousand_lights_render_and_their_reference_is_the_sum_of_its_lights() {
     );
     assert_eq!((means[0].1, means[1].1), (10_000, 16));
 }
+
+/// An environment map of three bands, turned, lights a Lambert scene: Eq.
+/// 11 at three bands shades it exactly, so only the reference's noise is
+/// left, which the reference's map lookup and the projection's rotation
+/// agreeing shows.
+#[test]
+fn a_band_limited_environment_map_is_shaded_exactly_from_three_bands() {
+    use shgen::environment::{Basis, EnvironmentMap, Layout};
+    let dir = tempfile::tempdir().unwrap();
+    let basis = Basis::new(3);
+    let coefficients = [4.0, 0.3, 0.5, -0.4, 0.2, -0.1, 0.25, 0.15, -0.2];
+    let map = EnvironmentMap::render(Layout::HorizontalStrip, 48, |d| {
+        let mut y = [0.0; 9];
+        basis.eval(d, &mut y);
+        let value: f64 = y.iter().zip(coefficients).map(|(y, c)| y * c).sum();
+        [value, 0.8 * value, 0.6 * value]
+    });
+    assert!(map.texels().iter().flatten().all(|&c| c > 0.0));
+    let raw = map.texels().iter().flatten().copied().collect();
+    let image = image::Rgb32FImage::from_raw(288, 48, raw).unwrap();
+    image::DynamicImage::ImageRgb32F(image)
+        .save(dir.path().join("l2.exr"))
+        .unwrap();
+    let scene = dir.path().join("l2.toml");
+    std::fs::write(
+        &scene,
+        "visibility = \"none\"\n[lights]\nenvironment = { file = \"l2.exr\", rotation = { axis = [1, 2, 0], degrees = 70 } }\n[brdf.lambert]\nalbedo = [0.7, 0.7, 0.7]\n[dynamic]\nlight = true\n[target]\nbands = 3\n[outputs]\nlanguages = [\"wgsl\"]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let results = bench(
+        &out,
+        &[
+            "--scene",
+            scene.to_str().unwrap(),
+            "--bands",
+            "1,2,3",
+            "--methods",
+            "eq11",
+        ],
+    );
+    let rows = results["scenes"][0]["rows"].as_array().unwrap();
+    let rmse = |bands: u64| {
+        rows.iter().find(|r| r["bands"] == bands).unwrap()["rmse_x100"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        rmse(3) < rmse(2) / 10.0 && rmse(2) < rmse(1),
+        "{} {} {}",
+        rmse(1),
+        rmse(2),
+        rmse(3)
+    );
+    // Measured: 11.0, 2.1 and 0.006 (×100).
+    assert!(rmse(3) < 0.02, "{}", rmse(3));
+}

@@ -161,8 +161,9 @@ fn a_cap_converges_to_cap_zh_rotated_to_its_axis() {
             relative_error(&project(&map, &projection(bands)).coefficients, &expected)
         })
         .to_vec();
+    // Measured: 1.2% at 128×64, 0.17% at 512×256.
     assert!(
-        errors[1] < 5e-3 && errors[1] < errors[0] / 2.0,
+        errors[1] < 2.5e-3 && errors[1] < errors[0] / 4.0,
         "{errors:?}"
     );
 }

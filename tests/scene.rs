@@ -666,3 +666,112 @@ fn light_buffers_put_even_two_lights_in_a_loop_at_the_given_bindings() {
         assert!(!dir.path().join("bad").exists());
     }
 }
+
+/// A sky map with a sun, 128×64 OpenEXR, written into `dir`.
+fn sky_map(dir: &Path) -> PathBuf {
+    use shgen::environment::{EnvironmentMap, Layout};
+    let map = EnvironmentMap::render(Layout::Equirect, 64, |d| {
+        let sun = [0.3, 0.8, -0.52];
+        let toward = d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2];
+        let glow = if toward > 0.97 { 30.0 } else { 0.0 };
+        [
+            0.5 + 0.4 * d[1] + glow,
+            0.6 + 0.3 * d[1] + glow,
+            0.9 + 0.5 * d[1].max(0.0) + glow,
+        ]
+    });
+    let raw = map.texels().iter().flatten().copied().collect();
+    let image = image::Rgb32FImage::from_raw(128, 64, raw).unwrap();
+    let path = dir.join("sky.exr");
+    image::DynamicImage::ImageRgb32F(image).save(&path).unwrap();
+    path
+}
+
+const SKY_SCENE: &str = r#"
+visibility = "none"
+[lights]
+environment = { file = "sky.exr", rotation = { axis = [1, 0, 0], degrees = 90 } }
+[brdf.lambert]
+albedo = [0.6, 0.5, 0.4]
+[brdf.phong]
+exponent = [4, 16]
+specular = [0.3, 0.3, 0.3]
+[dynamic]
+light = true
+[target]
+max_rmse = 0.05
+max_bands = 9
+[outputs]
+languages = ["wgsl"]
+"#;
+
+#[test]
+fn an_environment_map_scene_takes_its_bands_from_max_rmse_as_the_bench_measures_it() {
+    let dir = tempfile::tempdir().unwrap();
+    sky_map(dir.path());
+    let scene = dir.path().join("sky.toml");
+    std::fs::write(&scene, SKY_SCENE).unwrap();
+    let out = dir.path().join("out");
+    let report = run_scene(&scene, &out);
+    let (path, _, bands) = decision(&report);
+    assert_eq!(path, "magenta");
+    assert!(
+        report["measured_by"]
+            .as_str()
+            .unwrap()
+            .starts_with("shgen bench --scene"),
+        "{}",
+        report["measured_by"]
+    );
+    assert!((2..=9).contains(&bands), "{bands}");
+    // The bench's reference samples the map; its RMSE is the report's.
+    let rows = bench_eq11(&scene, &format!("{},{bands}", bands - 1), "none");
+    let measured = |b: u64| {
+        rows.iter().find(|r| r["bands"] == b).unwrap()["rmse_x100"]
+            .as_f64()
+            .unwrap()
+            / 100.0
+    };
+    assert_eq!(measured(bands), rmse_at(&report, bands));
+    assert_eq!(measured(bands - 1), rmse_at(&report, bands - 1));
+    assert!(measured(bands) <= 0.05 && measured(bands - 1) > 0.05);
+    // A rotation a scene cannot honour is refused: a probe file's SH.
+    std::fs::write(dir.path().join("probe.json"), "[[1, 1, 1]]").unwrap();
+    let turned = SKY_SCENE.replace("sky.exr", "probe.json");
+    std::fs::write(&scene, turned).unwrap();
+    let output = shgen(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let (code, message) = common::binary::failure(&output);
+    assert_eq!(code, 2);
+    assert!(
+        message.contains("rotation turns an environment map"),
+        "{message}"
+    );
+}
+
+#[test]
+fn without_the_bench_an_environment_map_is_its_own_reference_on_the_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    sky_map(dir.path());
+    // A directional light keeps the bench out: the CPU measures.
+    let text = SKY_SCENE.replace(
+        "[brdf.lambert]",
+        "[[lights.directional]]\ndirection = [0, 0, 1]\nradiance = [0.1, 0.1, 0.1]\n[brdf.lambert]",
+    );
+    let scene = dir.path().join("sky.toml");
+    std::fs::write(&scene, text).unwrap();
+    let report = run_scene(&scene, &dir.path().join("out"));
+    let how = report["measured_by"].as_str().unwrap();
+    assert!(
+        how.contains("the environment map") && how.contains("sky.exr"),
+        "{how}"
+    );
+    let (_, _, bands) = decision(&report);
+    assert!(rmse_at(&report, bands) <= 0.05 && rmse_at(&report, bands - 1) > 0.05);
+    // The map's sun lies past any band limit: the error never reaches 0.
+    assert!(rmse_at(&report, 9) > 1e-3);
+}

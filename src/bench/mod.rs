@@ -25,7 +25,7 @@ use serde::Serialize;
 use crate::bands::Bands;
 use crate::brackets::Window;
 use crate::error::{Error, Result};
-use crate::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
+use crate::gpu::{AdapterChoice, Gpu, Job, Shader};
 use crate::isa::{Driver, Target};
 use crate::methods::{Method, TripleProduct};
 use crate::output::{write_output, write_outputs};
@@ -714,20 +714,12 @@ impl<'a> Renderer<'a> {
         strata: u32,
         repeats: u32,
     ) -> Result<(Image, Vec<f64>)> {
-        let frame = scene.frame_bytes(self.width, self.height, seed, strata, (0, 0));
-        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
-        let materials = scene.material_bytes();
+        let inputs = scene.inputs(scene.frame_bytes(self.width, self.height, seed, strata, (0, 0)));
         let pixels = u64::from(self.width) * u64::from(self.height);
         let job = Job {
             shader: Shader::Wgsl(wgsl),
             entry_point: "main",
-            buffers: vec![
-                Buffer::Uniform(&frame),
-                Buffer::Storage(&spheres),
-                Buffer::Storage(&lights),
-                Buffer::Storage(&materials),
-                Buffer::ReadWrite { size: pixels * 16 },
-            ],
+            buffers: inputs.buffers(pixels * 16, None),
             workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
             repeats,
         };
@@ -824,6 +816,7 @@ impl<'a> Renderer<'a> {
         let measured = SceneResults {
             scene: scene.name.clone(),
             lights: scene.lights.len(),
+            environment: scene.environment.as_ref().map(|e| e.file.clone()),
             visibility: scene.cone.map_or("no visibility".to_string(), |c| {
                 format!("visibility n·ω > {c}")
             }),
@@ -846,7 +839,7 @@ impl<'a> Renderer<'a> {
 
     /// One untimed render of `kernel`.
     fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
-        let shader = kernel.shader(scene.cone, self.triple)?;
+        let shader = kernel.shader(scene, self.triple)?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 0, 1)?;
         Ok(image)
     }
@@ -868,18 +861,30 @@ impl<'a> Renderer<'a> {
         {
             return Ok((image, name));
         }
-        let shader = Kernel::Reference.shader(scene.cone, None)?;
+        let shader = Kernel::Reference.shader(scene, None)?;
         let iterations_per_light = 1 + strata + strata * strata;
         let chunk = (LOOP_ITERATIONS_PER_DISPATCH / iterations_per_light).max(1) as usize;
-        let mut image: Option<Image> = None;
-        for (k, lights) in (0u32..).zip(scene.lights.chunks(chunk)) {
-            let part = Scene {
+        // Chunks of lights, then the environment alone: each its own
+        // dispatch, with its own jitter.
+        let mut parts: Vec<Scene> = scene
+            .lights
+            .chunks(chunk)
+            .map(|lights| Scene {
                 lights: lights.to_vec(),
+                environment: None,
                 ..scene.clone()
-            };
-            // Each chunk's jitter is its own.
+            })
+            .collect();
+        if scene.environment.is_some() {
+            parts.push(Scene {
+                lights: Vec::new(),
+                ..scene.clone()
+            });
+        }
+        let mut image: Option<Image> = None;
+        for (k, part) in (0u32..).zip(&parts) {
             let seed = seed.wrapping_add(k.wrapping_mul(0x9e37_79b9));
-            let (rendered, _) = self.dispatch(&part, &shader.wgsl, seed, strata, 1)?;
+            let (rendered, _) = self.dispatch(part, &shader.wgsl, seed, strata, 1)?;
             image = Some(match image {
                 None => rendered,
                 Some(sum) => sum.plus(&rendered),
@@ -961,7 +966,7 @@ fn file_stem(name: &str) -> String {
 }
 
 /// 64-bit FNV-1a: a cache key stable across runs and Rust versions.
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub(super) fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &byte| {
         (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3)
     })

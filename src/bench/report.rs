@@ -218,8 +218,14 @@ pub fn markdown(results: &Results) -> String {
     );
     for scene in &results.scenes {
         text += &format!(
-            "\nScene {} ({} spherical lights, {}; reference {} samples per light and pixel):\n\n",
-            scene.scene, scene.lights, scene.visibility, scene.reference_samples_per_light
+            "\nScene {} ({} spherical lights{}, {}; reference {} samples per light and pixel):\n\n",
+            scene.scene,
+            scene.lights,
+            scene.environment.as_ref().map_or(String::new(), |file| format!(
+                " and the environment map {file} (its texels sampled over each normal's hemisphere)"
+            )),
+            scene.visibility,
+            scene.reference_samples_per_light
         );
         text += &orderings(scene);
     }

@@ -144,6 +144,9 @@ pub struct SceneResults {
     /// A built-in scene's name, or the scene file.
     pub scene: String,
     pub lights: usize,
+    /// The environment map around the scene, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub environment: Option<String>,
     /// `no visibility`, or the cone's `visibility n·ω > C`.
     pub visibility: String,
     /// The first reference's cache file.

@@ -1,9 +1,13 @@
 //! The built-in analytic scene and its GPU buffers.
 
+use std::sync::Arc;
+
 use serde::Serialize;
 
+use crate::environment::{EnvironmentMap, Layout, Rotation};
 use crate::error::{Error, Result};
 use crate::exact::Cut;
+use crate::gpu::Buffer;
 use crate::scene::Scene as Description;
 
 /// The built-in scenes of Table 1's columns (`shgen bench --scenes`).
@@ -62,18 +66,18 @@ impl Scene {
         let name = scene.source.display().to_string();
         let unsupported = if !scene.directional.is_empty() {
             Some("directional lights")
-        } else if !scene.environment.is_empty() {
-            Some("an environment light")
+        } else if !scene.environment.is_empty() && scene.environment_map.is_none() {
+            Some("an environment of SH coefficients without its map")
         } else if scene.light_frame == crate::scene::Frame::Local {
             Some("lights in the normal frame")
-        } else if scene.spherical.is_empty() {
+        } else if scene.spherical.is_empty() && scene.environment.is_empty() {
             Some("no spherical light")
         } else {
             None
         };
         if let Some(what) = unsupported {
             return Err(Error::usage(format!(
-                "{name}: bench renders world-frame spherical lights only, the scene has {what}"
+                "{name}: bench renders world-frame spherical lights and environment maps only, the scene has {what}"
             )));
         }
         let specular = match &scene.phong {
@@ -110,8 +114,15 @@ impl Scene {
                 colour: l.radiance.map(|c| c as f32),
             })
             .collect();
+        let environment = scene.environment_map.as_ref().map(|light| Environment {
+            file: light.file.display().to_string(),
+            coefficients: scene.environment.clone(),
+            map: light.map.clone(),
+            to_map: light.rotation.inverse(),
+        });
         Ok(Scene {
             cone: scene.visibility.cone(),
+            environment,
             ..Scene::built_in_geometry(name, lights, materials)
         })
     }
@@ -134,6 +145,49 @@ pub struct Scene {
     /// reaches a point from the directions ω with n·ω > C only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cone: Option<Cut>,
+    /// An environment map around the scene, with its SH.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub environment: Option<Environment>,
+}
+
+/// An environment map at infinity: the reference samples its texels, the
+/// series shade its SH.
+#[derive(Clone, Debug)]
+pub struct Environment {
+    pub file: String,
+    /// L_lm [r, g, b] in the world frame, ACN order: the map projected
+    /// under its rotation.
+    pub coefficients: Vec<[f64; 3]>,
+    pub map: Arc<EnvironmentMap>,
+    /// World directions to the map's: the scene's rotation inverted.
+    pub to_map: Rotation,
+}
+
+impl Environment {
+    pub fn bands(&self) -> u32 {
+        self.coefficients.len().isqrt() as u32
+    }
+}
+
+/// What the reference cache's key needs: the map by a hash of its texels.
+impl Serialize for Environment {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let texels: Vec<u8> = self
+            .map
+            .texels()
+            .iter()
+            .flatten()
+            .flat_map(|c| c.to_le_bytes())
+            .collect();
+        let mut state = serializer.serialize_struct("Environment", 5)?;
+        state.serialize_field("file", &self.file)?;
+        state.serialize_field("bands", &self.bands())?;
+        state.serialize_field("size", &[self.map.width(), self.map.height()])?;
+        state.serialize_field("texels", &format!("{:016x}", super::fnv1a(&texels)))?;
+        state.serialize_field("to_map", &self.to_map.rows())?;
+        state.end()
+    }
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -141,6 +195,36 @@ pub struct Sphere {
     pub center: [f32; 3],
     pub radius: f32,
     pub material: u32,
+}
+
+/// A scene's buffers for one dispatch.
+pub(super) struct Inputs {
+    frame: Vec<u8>,
+    spheres: Vec<u8>,
+    lights: Vec<u8>,
+    materials: Vec<u8>,
+    environment_sh: Vec<u8>,
+    environment_map: Vec<u8>,
+}
+
+/// Binding 5's stand-in where a kernel reads no samples.
+const NO_SAMPLES: [u8; 48] = [0; 48];
+
+impl Inputs {
+    /// Bindings 0 to 7 of templates/bench.wgsl, with `output` bytes to
+    /// write and `samples` (the G-buffer's) to read.
+    pub(super) fn buffers<'a>(&'a self, output: u64, samples: Option<&'a [u8]>) -> Vec<Buffer<'a>> {
+        vec![
+            Buffer::Uniform(&self.frame),
+            Buffer::Storage(&self.spheres),
+            Buffer::Storage(&self.lights),
+            Buffer::Storage(&self.materials),
+            Buffer::ReadWrite { size: output },
+            Buffer::Storage(samples.unwrap_or(&NO_SAMPLES)),
+            Buffer::Storage(&self.environment_sh),
+            Buffer::Storage(&self.environment_map),
+        ]
+    }
 }
 
 /// A sphere of uniform radiance `colour`.
@@ -210,6 +294,7 @@ impl Scene {
                 material([0.3, 0.35, 0.7], 0.5, 32.0),
             ],
             cone: None,
+            environment: None,
         }
     }
 
@@ -307,10 +392,65 @@ impl Scene {
             (self.cone.map_or(0.0, Cut::to_f64) as f32).to_bits(),
             samples,
             repeats,
+        ] {
+            bytes.u32(word);
+        }
+        let environment = self.environment.as_ref();
+        let map = environment.map(|e| &e.map);
+        let arrangement = map.map_or(0, |m| match m.layout() {
+            Layout::Equirect => 0,
+            Layout::HorizontalStrip => 1,
+            Layout::VerticalStrip => 2,
+        });
+        for word in [
+            environment.map_or(0, Environment::bands),
+            arrangement,
+            map.map_or(0, |m| m.width() as u32),
+            map.map_or(0, |m| m.height() as u32),
             0,
             0,
         ] {
             bytes.u32(word);
+        }
+        let rows = environment.map_or(Rotation::IDENTITY, |e| e.to_map).rows();
+        for row in rows {
+            bytes.vec4(row.map(|c| c as f32), 0.0);
+        }
+        bytes.0
+    }
+
+    /// The buffers of a dispatch of `frame` (see [`Scene::frame_bytes`]).
+    pub(super) fn inputs(&self, frame: Vec<u8>) -> Inputs {
+        Inputs {
+            frame,
+            spheres: self.sphere_bytes(),
+            lights: self.light_bytes(),
+            materials: self.material_bytes(),
+            environment_sh: self.environment_sh_bytes(),
+            environment_map: self.environment_map_bytes(),
+        }
+    }
+
+    /// `environment_sh`: a vec4 per coefficient (one zero vec4 without an
+    /// environment: a binding is never empty).
+    pub(super) fn environment_sh_bytes(&self) -> Vec<u8> {
+        let mut bytes = Bytes::default();
+        match &self.environment {
+            Some(e) => e
+                .coefficients
+                .iter()
+                .for_each(|c| bytes.vec4(c.map(|c| c as f32), 0.0)),
+            None => bytes.vec4([0.0; 3], 0.0),
+        }
+        bytes.0
+    }
+
+    /// `environment_map`: a vec4 per texel, row-major from the top.
+    pub(super) fn environment_map_bytes(&self) -> Vec<u8> {
+        let mut bytes = Bytes::default();
+        match &self.environment {
+            Some(e) => e.map.texels().iter().for_each(|t| bytes.vec4(*t, 0.0)),
+            None => bytes.vec4([0.0; 3], 0.0),
         }
         bytes.0
     }
@@ -332,6 +472,11 @@ impl Scene {
         for l in &self.lights {
             bytes.vec4(l.position, l.radius);
             bytes.vec4(l.colour, 0.0);
+        }
+        // An environment alone has no light; a binding is never empty.
+        if self.lights.is_empty() {
+            bytes.vec4([0.0; 3], 0.0);
+            bytes.vec4([0.0; 3], 0.0);
         }
         bytes.0
     }
@@ -426,7 +571,7 @@ mod tests {
     #[test]
     fn buffers_follow_the_wgsl_layout() {
         let scene = Scene::standard();
-        assert_eq!(scene.frame_bytes(4, 2, 0, 1, (0, 0)).len(), 112);
+        assert_eq!(scene.frame_bytes(4, 2, 0, 1, (0, 0)).len(), 176);
         assert_eq!(scene.sphere_bytes().len(), 32 * scene.spheres.len());
         assert_eq!(scene.light_bytes().len(), 32 * scene.lights.len());
         assert_eq!(scene.material_bytes().len(), 32 * scene.materials.len());

@@ -15,9 +15,12 @@ use crate::generate;
 use crate::ir::{FunctionId, Module, Name, OpCount};
 use crate::methods::lights::lights_module;
 use crate::methods::paths::{Path, Shading, Terms};
-use crate::methods::{self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction};
+use crate::methods::{
+    self, Method, TripleProduct, cap_zh, normal_frame_angles, rotate_direction, rotate_zxzxz,
+};
 use crate::passes;
 
+use super::scene::Scene;
 use super::{Diffuse, Series};
 
 /// Prefix of the 3-band irradiance path of the irradiance-map series.
@@ -46,10 +49,12 @@ struct BenchTemplate {
 }
 
 /// The lines of `shade` that call the generated functions: once per pixel
-/// (`setup`) and once per light (`per_light`, with `cap` the light's cap).
+/// (`setup`), once per light (`per_light`, with `cap` the light's cap) and
+/// once for the environment, after the lights.
 struct Glue {
     setup: Vec<String>,
     per_light: Vec<String>,
+    environment: Vec<String>,
 }
 
 /// A kernel's WGSL (entry point `main`) and, for shading kernels, what its
@@ -71,14 +76,11 @@ pub(super) struct Ops {
 }
 
 impl Kernel {
-    /// The kernel's WGSL, shading through the visibility cone `cone` of the
-    /// scene it renders.
-    /// `triple`, when given, replaces each band count's default triple product.
-    pub(super) fn shader(
-        &self,
-        cone: Option<Cut>,
-        triple: Option<TripleProduct>,
-    ) -> Result<Shader> {
+    /// The kernel's WGSL for `scene`: through its visibility cone, and
+    /// shading its environment when it has one. `triple`, when given,
+    /// replaces each band count's default triple product.
+    pub(super) fn shader(&self, scene: &Scene, triple: Option<TripleProduct>) -> Result<Shader> {
+        let cone = scene.cone;
         let mut template = BenchTemplate {
             functions: String::new(),
             shading: None,
@@ -93,7 +95,7 @@ impl Kernel {
                 bands,
                 window,
             } => {
-                let mut calls = Calls::of(series, bands, cone)?;
+                let mut calls = Calls::of(series, bands, cone, scene.environment.is_some())?;
                 // The series' module (the irradiance map's has 3 bands and no ZH).
                 let (_, module) = &mut calls.modules[0];
                 generate::substitute(module, bands.get(), triple, window);
@@ -123,6 +125,27 @@ pub(super) fn eq5_ops(bands: Bands, triple: TripleProduct) -> OpCount {
     OpCount::of_module(&optimised)[&Name::MulCosEq5.into()]
 }
 
+/// The first `bands`² of the scalar SH `name` as an array.
+fn first_bands(name: &str, bands: u32) -> String {
+    let first: Vec<String> = (0..bands * bands).map(|i| format!("{name}[{i}]")).collect();
+    format!("array<f32, {}>({})", bands * bands, first.join(", "))
+}
+
+/// The first `bands`² coefficients of the environment's SH, component
+/// `swizzle` of each, comma-separated.
+fn environment_sh(bands: Bands, swizzle: &str) -> String {
+    let count = bands.get() * bands.get();
+    let items: Vec<String> = (0..count)
+        .map(|i| format!("environment_sh[{i}].{swizzle}"))
+        .collect();
+    items.join(", ")
+}
+
+/// The series' own module, the first.
+fn module_of<'a>(modules: &'a mut [(&'static str, Module)]) -> &'a mut Module {
+    &mut modules[0].1
+}
+
 /// A function's call under its prefix.
 fn call(prefix: &str, name: Name, args: &str) -> String {
     format!("{prefix}{name}({args})")
@@ -141,11 +164,13 @@ struct Calls {
 }
 
 impl Calls {
-    fn of(series: Series, bands: Bands, cone: Option<Cut>) -> Result<Calls> {
+    /// What `series` calls at `bands`, through `cone`, with an environment
+    /// when `environment`.
+    fn of(series: Series, bands: Bands, cone: Option<Cut>, environment: bool) -> Result<Calls> {
         match (series, cone) {
-            (Series::Lights, None) => Ok(Calls::lights(bands)),
+            (Series::Lights, None) => Ok(Calls::lights(bands, environment)),
             (Series::PerChannel { method, diffuse }, _) => {
-                Calls::per_channel(method, diffuse, bands, cone)
+                Calls::per_channel(method, diffuse, bands, cone, environment)
             }
             (Series::Lights, Some(_)) => Err(Error::usage(
                 "the light list has no visibility cone; the eq11 and eq11-rot series have",
@@ -153,10 +178,26 @@ impl Calls {
         }
     }
 
-    /// `shading_point` once, `sphere_light` per light.
-    fn lights(bands: Bands) -> Calls {
-        let module = lights_module(bands.get())
-            .reachable_from(&[Name::ShadingPoint.into(), Name::SphereLight.into()]);
+    /// `shading_point` once, `sphere_light` per light, and
+    /// `environment_light` once when `environment`.
+    fn lights(bands: Bands, environment: bool) -> Calls {
+        let mut roots = vec![Name::ShadingPoint.into(), Name::SphereLight.into()];
+        let mut setup_calls = vec![(0, Name::ShadingPoint)];
+        let mut environment_lines = Vec::new();
+        if environment {
+            roots.push(Name::EnvironmentLight.into());
+            setup_calls.push((0, Name::EnvironmentLight));
+            let probe = environment_sh(bands, "xyz");
+            environment_lines.push(format!(
+                "radiance += {};",
+                call(
+                    PREFIX,
+                    Name::EnvironmentLight,
+                    &format!("point, array<vec3<f32>, {}>({probe})", bands.get().pow(2))
+                )
+            ));
+        }
+        let module = lights_module(bands.get()).reachable_from(&roots);
         let setup = format!(
             "let point = {};",
             call(
@@ -178,9 +219,10 @@ impl Calls {
             glue: Glue {
                 setup: vec![setup],
                 per_light: vec![per_light],
+                environment: environment_lines,
             },
             product: (0, Name::SphereLight),
-            setup: vec![(0, Name::ShadingPoint)],
+            setup: setup_calls,
             per_light: vec![(0, Name::SphereLight)],
         }
     }
@@ -193,6 +235,7 @@ impl Calls {
         diffuse: Diffuse,
         bands: Bands,
         cone: Option<Cut>,
+        environment: bool,
     ) -> Result<Calls> {
         let local = method == Method::Eq11;
         let terms = match diffuse {
@@ -228,16 +271,17 @@ impl Calls {
         )];
         let normal = if local { "" } else { "n, " };
         let mut modules = vec![(PREFIX, module)];
-        let channel = |c: &str| {
+        // Channel c's shading of the SH `l` (its first 3 bands `l3`).
+        let channel = |c: &str, l: &str, l3: &str| {
             let specular = call(
                 PREFIX,
                 Name::Shade,
                 &match diffuse {
                     Diffuse::FromProduct => format!(
-                        "l, {normal}{reflected}, material.exponent, material.albedo.{c}, material.specular"
+                        "{l}, {normal}{reflected}, material.exponent, material.albedo.{c}, material.specular"
                     ),
                     Diffuse::IrradianceMap => {
-                        format!("l, {normal}{reflected}, material.exponent, material.specular")
+                        format!("{l}, {normal}{reflected}, material.exponent, material.specular")
                     }
                 },
             );
@@ -247,13 +291,16 @@ impl Calls {
                     let irradiance = call(
                         IRRADIANCE_PREFIX,
                         Name::Shade,
-                        &format!("l3, {normal}material.albedo.{c}"),
+                        &format!("{l3}, {normal}material.albedo.{c}"),
                     );
                     format!("{irradiance} + {specular}")
                 }
             }
         };
-        let channels: Vec<String> = ["x", "y", "z"].into_iter().map(channel).collect();
+        let channels: Vec<String> = ["x", "y", "z"]
+            .into_iter()
+            .map(|c| channel(c, "l", "l3"))
+            .collect();
         per_light.extend([(0, Name::Shade); 3]);
         if diffuse == Diffuse::IrradianceMap {
             // Ramamoorthi and Hanrahan's map reads the 9 coefficients of 3 bands.
@@ -264,9 +311,44 @@ impl Calls {
                 Terms::DIFFUSE,
             )?;
             modules.push((IRRADIANCE_PREFIX, irradiance.module()));
-            let first: Vec<String> = (0..9).map(|i| format!("l[{i}]")).collect();
-            lines.push(format!("let l3 = array<f32, 9>({});", first.join(", ")));
+            lines.push(format!("let l3 = {};", first_bands("l", 3)));
             per_light.extend([(1, Name::Shade); 3]);
+        }
+        // The environment's SH per channel, in the frame `shade` takes it,
+        // shaded once after the lights.
+        let mut environment_lines = Vec::new();
+        if environment {
+            if local {
+                module_of(&mut modules).add(rotate_zxzxz(bands.get()));
+            }
+            let mut shaded = Vec::new();
+            for c in ["x", "y", "z"] {
+                let world = format!(
+                    "array<f32, {}>({})",
+                    bands.get().pow(2),
+                    environment_sh(bands, c)
+                );
+                let sh = match local {
+                    true => call(PREFIX, Name::RotateZxzxz, &format!("{world}, angles")),
+                    false => world,
+                };
+                environment_lines.push(format!("let environment_{c} = {sh};"));
+                setup.extend(local.then_some((0, Name::RotateZxzxz)));
+                setup.push((0, Name::Shade));
+                if diffuse == Diffuse::IrradianceMap {
+                    environment_lines.push(format!(
+                        "let environment3_{c} = {};",
+                        first_bands(&format!("environment_{c}"), 3)
+                    ));
+                    setup.push((1, Name::Shade));
+                }
+                shaded.push(channel(
+                    c,
+                    &format!("environment_{c}"),
+                    &format!("environment3_{c}"),
+                ));
+            }
+            environment_lines.push(format!("radiance += vec3<f32>({});", shaded.join(", ")));
         }
         lines.push(format!(
             "radiance += lights[j].colour * vec3<f32>({});",
@@ -277,6 +359,7 @@ impl Calls {
             glue: Glue {
                 setup: setup_lines,
                 per_light: lines,
+                environment: environment_lines,
             },
             product: (0, shading.product().expect("a method forms T")),
             setup,

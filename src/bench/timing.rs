@@ -3,7 +3,7 @@
 
 use crate::brackets::Window;
 use crate::error::Result;
-use crate::gpu::{Buffer, Job, Shader};
+use crate::gpu::{Job, Shader};
 use crate::report::ShaderStatistics;
 
 use super::image::Image;
@@ -107,7 +107,7 @@ impl Renderer<'_> {
         Ok(Subject {
             scene,
             samples,
-            wgsl: kernel.shader(scene.cone, self.triple)?.wgsl,
+            wgsl: kernel.shader(scene, self.triple)?.wgsl,
             repeats,
         })
     }
@@ -188,21 +188,13 @@ impl Renderer<'_> {
 
     /// The G-buffer of `scene`, its covered pixels only.
     pub(super) fn gbuffer(&self, scene: &Scene) -> Result<Samples> {
-        let shader = Kernel::Baseline.shader(scene.cone, None)?;
-        let frame = scene.frame_bytes(self.width, self.height, 0, 0, (0, 0));
-        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
-        let materials = scene.material_bytes();
+        let shader = Kernel::Baseline.shader(scene, None)?;
+        let inputs = scene.inputs(scene.frame_bytes(self.width, self.height, 0, 0, (0, 0)));
         let pixels = u64::from(self.width) * u64::from(self.height);
         let output = self.gpu.run(&Job {
             shader: Shader::Wgsl(&shader.wgsl),
             entry_point: "gbuffer",
-            buffers: vec![
-                Buffer::Uniform(&frame),
-                Buffer::Storage(&spheres),
-                Buffer::Storage(&lights),
-                Buffer::Storage(&materials),
-                Buffer::ReadWrite { size: pixels * 48 },
-            ],
+            buffers: inputs.buffers(pixels * 48, None),
             workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
             repeats: 1,
         })?;
@@ -231,25 +223,15 @@ impl Renderer<'_> {
         runs: u32,
     ) -> Result<(Vec<u8>, Vec<f64>)> {
         let count = samples.pixels.len() as u32;
-        let frame = scene.frame_bytes(self.width, self.height, 0, 0, (count, repeats));
-        let (spheres, lights) = (scene.sphere_bytes(), scene.light_bytes());
-        let materials = scene.material_bytes();
+        let inputs =
+            scene.inputs(scene.frame_bytes(self.width, self.height, 0, 0, (count, repeats)));
         let slots = u64::from(count) * u64::from(repeats);
         let groups = slots.div_ceil(64).max(1) as u32;
         let columns = groups.min(65_535);
         let output = self.gpu.run(&Job {
             shader: Shader::Wgsl(wgsl),
             entry_point: "shade_samples",
-            buffers: vec![
-                Buffer::Uniform(&frame),
-                Buffer::Storage(&spheres),
-                Buffer::Storage(&lights),
-                Buffer::Storage(&materials),
-                Buffer::ReadWrite {
-                    size: slots.max(1) * 16,
-                },
-                Buffer::Storage(&samples.bytes),
-            ],
+            buffers: inputs.buffers(slots.max(1) * 16, Some(&samples.bytes)),
             workgroups: [columns, groups.div_ceil(columns), 1],
             repeats: runs,
         })?;
@@ -263,7 +245,7 @@ impl Renderer<'_> {
     /// time limit passes, each shading the samples `repeats` times over),
     /// its op count and its compilers' statistics.
     pub(super) fn timed(&self, scene: &Scene, samples: &Samples, kernel: &Kernel) -> Result<Timed> {
-        let shader = kernel.shader(scene.cone, self.triple)?;
+        let shader = kernel.shader(scene, self.triple)?;
         let (shaded, first) =
             self.shade_samples(scene, &shader.wgsl, samples, 1, WARM_UP_RUNS + 1)?;
         let once = *first.last().expect("a timed run");

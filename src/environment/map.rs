@@ -143,6 +143,49 @@ impl EnvironmentMap {
         }
     }
 
+    /// The radiance of the texel that holds unit direction `d`.
+    pub fn radiance_at(&self, [x, y, z]: [f64; 3]) -> [f32; 3] {
+        let cell = |fraction: f64, n: usize| ((fraction * n as f64) as usize).min(n - 1);
+        let (column, row) = match self.layout {
+            Layout::Equirect => {
+                let theta = y.clamp(-1.0, 1.0).acos();
+                let phi = (-x).atan2(z).rem_euclid(2.0 * PI);
+                (
+                    cell(phi / (2.0 * PI), self.width),
+                    cell(theta / PI, self.height),
+                )
+            }
+            Layout::HorizontalStrip | Layout::VerticalStrip => {
+                let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+                // The inverse of `cube_direction`: the major axis, then (s, t).
+                let (face, s, t) = if ax >= ay && ax >= az {
+                    if x > 0.0 {
+                        (0, -z / ax, -y / ax)
+                    } else {
+                        (1, z / ax, -y / ax)
+                    }
+                } else if ay >= az {
+                    if y > 0.0 {
+                        (2, x / ay, z / ay)
+                    } else {
+                        (3, x / ay, -z / ay)
+                    }
+                } else if z > 0.0 {
+                    (4, x / az, -y / az)
+                } else {
+                    (5, -x / az, -y / az)
+                };
+                let n = self.width.min(self.height);
+                let (u, v) = (cell((s + 1.0) / 2.0, n), cell((t + 1.0) / 2.0, n));
+                match self.layout {
+                    Layout::HorizontalStrip => (face * n + u, v),
+                    _ => (u, face * n + v),
+                }
+            }
+        };
+        self.texels[row * self.width + column]
+    }
+
     /// Calls `texel(direction, solid_angle, radiance)` for every texel,
     /// row by row from the top.
     pub fn for_each_texel(&self, mut texel: impl FnMut([f64; 3], f64, [f32; 3])) {
@@ -334,6 +377,26 @@ mod tests {
         assert!(directions[1][2] < 0.0 && directions[2][2] < 0.0);
         assert!(directions[1][0] < 0.0 && directions[2][0] > 0.0);
         assert!(directions[0][1] > 0.0);
+    }
+
+    /// Each texel's centre looks the texel itself up.
+    #[test]
+    fn lookup_inverts_the_texel_directions() {
+        for layout in [
+            Layout::Equirect,
+            Layout::HorizontalStrip,
+            Layout::VerticalStrip,
+        ] {
+            let mut map = EnvironmentMap::render(layout, 7, |_| [0.0; 3]);
+            for (index, t) in map.texels.iter_mut().enumerate() {
+                *t = [index as f32; 3];
+            }
+            let mut expected = 0u32;
+            map.for_each_texel(|d, _, _| {
+                assert_eq!(map.radiance_at(d)[0], expected as f32, "{layout:?} {d:?}");
+                expected += 1;
+            });
+        }
     }
 
     #[test]

@@ -37,6 +37,17 @@ impl Rotation {
         ]))
     }
 
+    /// The matrix, row by row.
+    pub fn rows(&self) -> [[f64; 3]; 3] {
+        self.0
+    }
+
+    /// The rotation back.
+    pub fn inverse(&self) -> Rotation {
+        let m = self.0;
+        Rotation([0, 1, 2].map(|i| [m[0][i], m[1][i], m[2][i]]))
+    }
+
     pub fn apply(&self, d: [f64; 3]) -> [f64; 3] {
         self.0
             .map(|row| row[0] * d[0] + row[1] * d[1] + row[2] * d[2])

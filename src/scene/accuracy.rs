@@ -69,10 +69,19 @@ pub struct Accuracy {
 impl Accuracy {
     /// What [`Accuracy::error`] measures for `scene`, for reports.
     pub fn description(scene: &Scene) -> String {
-        format!(
+        let mut text = format!(
             "the CPU in f64, over {SAMPLES} shading points at the origin with normals over the sphere, {} stratified rays per sphere light",
             sphere_strata(scene.spherical.len()).pow(2)
-        )
+        );
+        if let Some(light) = &scene.environment_map {
+            text += &format!(
+                ", and the environment map {} itself (its texels, every band) over {} stratified rays about each normal, against its projection at {} bands",
+                light.file.display(),
+                STRATA * STRATA,
+                scene.environment.len().isqrt()
+            );
+        }
+        text
     }
 
     /// Prepares the measurement of `scene` for band counts up to
@@ -132,6 +141,10 @@ impl Accuracy {
             })
             .collect();
         let strata = sphere_strata(scene.spherical.len());
+        let map_light = scene
+            .environment_map
+            .as_ref()
+            .map(|light| (light, light.rotation.inverse()));
         let samples = normals
             .par_iter()
             .enumerate()
@@ -213,9 +226,18 @@ impl Accuracy {
                     let weight = 2.0 * PI / (STRATA * STRATA) as f64;
                     for (w, y) in &hemisphere {
                         let f = brdf_cos(*w);
+                        // A map is its own truth: its texels, every band.
+                        let radiance = match &map_light {
+                            Some((light, back)) => {
+                                let world = apply(&transposed(&rotation), *w);
+                                light.map.radiance_at(back.apply(world)).map(f64::from)
+                            }
+                            None => {
+                                [0, 1, 2].map(|c| y.iter().zip(&local[c]).map(|(a, b)| a * b).sum())
+                            }
+                        };
                         for c in 0..3 {
-                            let radiance: f64 = y.iter().zip(&local[c]).map(|(a, b)| a * b).sum();
-                            reference[c] += radiance * f[c] * weight;
+                            reference[c] += radiance[c] * f[c] * weight;
                         }
                     }
                 }
@@ -318,6 +340,10 @@ fn rotation_matrix([ca, sa, cb, sb]: [f64; 4]) -> [[f64; 3]; 3] {
         [sa, ca, 0.0],
         [-sb * ca, sb * sa, cb],
     ]
+}
+
+fn transposed(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [m[0][i], m[1][i], m[2][i]])
 }
 
 fn apply(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {

@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::backends::Lang;
+use crate::bands::{Bands, MAX_BANDS};
 use crate::brackets::{Window, ZonalKernel};
 use crate::emit::DEFAULT_PREFIX;
+use crate::environment::{EnvironmentMap, Projection, Rotation};
 use crate::error::{Error, Result};
 use crate::exact::Cut;
 use crate::methods::lights::LightBuffers;
@@ -49,8 +51,43 @@ struct LightsDescription {
     spherical: Vec<SphericalDescription>,
     #[serde(default)]
     directional: Vec<DirectionalLight>,
-    /// A JSON file of [r, g, b] SH coefficients, relative to the scene file.
-    environment: Option<PathBuf>,
+    /// An environment map or probe file, relative to the scene file.
+    environment: Option<EnvironmentDescription>,
+}
+
+/// `"file"`, or `{ file = "…", rotation = { axis = […], degrees = … } }`.
+#[derive(Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a file name, or { file = \"…\", rotation = { axis = [x, y, z], degrees = D } }"
+)]
+enum EnvironmentDescription {
+    File(PathBuf),
+    Turned(TurnedEnvironment),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TurnedEnvironment {
+    file: PathBuf,
+    rotation: Option<RotationDescription>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RotationDescription {
+    #[serde(deserialize_with = "numbers")]
+    axis: [f64; 3],
+    degrees: f64,
+}
+
+/// An environment map that a scene's environment light was projected from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvironmentMapLight {
+    pub file: PathBuf,
+    pub map: std::sync::Arc<EnvironmentMap>,
+    /// The scene sees the map turned by it.
+    pub rotation: Rotation,
 }
 
 #[derive(Deserialize)]
@@ -293,8 +330,11 @@ pub struct Scene {
     pub source: PathBuf,
     pub spherical: Vec<SphericalLight>,
     pub directional: Vec<DirectionalLight>,
-    /// Environment SH coefficients [r, g, b] in ACN order (a square count).
+    /// Environment SH coefficients [r, g, b] in ACN order (a square count):
+    /// a probe file's, or a map's projected at [`MAX_BANDS`].
     pub environment: Vec<[f64; 3]>,
+    /// The map they were projected from, when there is one.
+    pub environment_map: Option<EnvironmentMapLight>,
     pub light_frame: Frame,
     pub visibility: Visibility,
     pub lambert: Option<Lambert>,
@@ -372,9 +412,10 @@ fn validate(d: Description, source: &Path) -> Result<Scene, String> {
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let environment = match &d.lights.environment {
-        Some(file) => environment(&source.parent().unwrap_or(Path::new("")).join(file))?,
-        None => Vec::new(),
+    let directory = source.parent().unwrap_or(Path::new(""));
+    let (environment, environment_map) = match &d.lights.environment {
+        Some(described) => environment_light(described, directory)?,
+        None => (Vec::new(), None),
     };
     if spherical.is_empty() && directional.is_empty() && environment.is_empty() {
         return Err("lights: the scene has no light".to_string());
@@ -405,6 +446,7 @@ fn validate(d: Description, source: &Path) -> Result<Scene, String> {
         spherical,
         directional,
         environment,
+        environment_map,
         light_frame: d.light_frame,
         visibility: d.visibility,
         lambert,
@@ -577,6 +619,62 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
             binding: b.binding,
         }),
     })
+}
+
+/// The environment light's coefficients, and its map when it has one: a
+/// `.json` file holds coefficients, any other an HDR map, projected at
+/// [`MAX_BANDS`] under its rotation.
+fn environment_light(
+    described: &EnvironmentDescription,
+    directory: &Path,
+) -> Result<(Vec<[f64; 3]>, Option<EnvironmentMapLight>), String> {
+    let (file, rotation) = match described {
+        EnvironmentDescription::File(file) => (file, None),
+        EnvironmentDescription::Turned(t) => (&t.file, t.rotation.as_ref()),
+    };
+    let path = directory.join(file);
+    let rotation = rotation
+        .map(|r| {
+            Rotation::axis_angle(r.axis, r.degrees)
+                .map_err(|e| format!("lights.environment.rotation: {e}"))
+        })
+        .transpose()?;
+    if path.extension().is_some_and(|e| e == "json") {
+        if rotation.is_some() {
+            return Err(
+                "lights.environment.rotation turns an environment map; a probe file's coefficients are taken as they are"
+                    .to_string(),
+            );
+        }
+        return Ok((environment(&path)?, None));
+    }
+    let map = load_map(&path)?;
+    let rotation = rotation.unwrap_or(Rotation::IDENTITY);
+    let projection = Projection {
+        bands: Bands::of(MAX_BANDS),
+        window: Window::NONE,
+        rotation,
+    };
+    let coefficients = crate::environment::project(&map, &projection).coefficients;
+    let light = EnvironmentMapLight {
+        file: path,
+        map: std::sync::Arc::new(map),
+        rotation,
+    };
+    Ok((coefficients, Some(light)))
+}
+
+#[cfg(feature = "maps")]
+fn load_map(path: &Path) -> Result<EnvironmentMap, String> {
+    crate::environment::load(path).map_err(|e| e.to_string())
+}
+
+#[cfg(not(feature = "maps"))]
+fn load_map(path: &Path) -> Result<EnvironmentMap, String> {
+    Err(format!(
+        "environment map {}: reading .hdr and .exr files needs shgen's `maps` feature",
+        path.display()
+    ))
 }
 
 /// Reads an environment file: a JSON array of n² [r, g, b] coefficients, n in 1..=16.
