@@ -333,6 +333,7 @@ impl Builder {
 /// The files a [`Builder`] generated, in the order of its languages.
 #[derive(Clone, Debug)]
 pub struct Generated {
+    /// One file per band count and language.
     pub files: Vec<GeneratedFile>,
 }
 
@@ -341,7 +342,9 @@ pub struct Generated {
 pub struct GeneratedFile {
     /// `sh<N>.<ext>`, or `<path><N>.<ext>` for a path.
     pub name: String,
+    /// Its language.
     pub lang: Lang,
+    /// Its text, or SPIR-V's words.
     pub output: Output,
 }
 

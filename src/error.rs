@@ -30,7 +30,9 @@ impl ErrorKind {
 /// A failure with a one-line message.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Error {
+    /// What failed, which sets the exit code.
     pub kind: ErrorKind,
+    /// One line, ready to print.
     pub message: String,
 }
 
@@ -47,18 +49,22 @@ impl Error {
         }
     }
 
+    /// Bad input: arguments, files or scenes (exit 2).
     pub fn usage(message: impl Into<String>) -> Error {
         Error::new(ErrorKind::Usage, message)
     }
 
+    /// No GPU adapter or driver to run on (exit 3).
     pub fn no_adapter(message: impl Into<String>) -> Error {
         Error::new(ErrorKind::NoAdapter, message)
     }
 
+    /// The device failed (exit 1).
     pub fn device(message: impl Into<String>) -> Error {
         Error::new(ErrorKind::Device, message)
     }
 
+    /// A bug in shgen (exit 1).
     pub fn internal(message: impl Into<String>) -> Error {
         Error::new(ErrorKind::Internal, message)
     }
@@ -71,6 +77,7 @@ impl Error {
         }
     }
 
+    /// The process's exit code for this error: its kind's.
     pub fn exit_code(&self) -> i32 {
         self.kind.exit_code()
     }

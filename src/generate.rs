@@ -19,8 +19,11 @@ use crate::passes;
 /// (the command line, a scene file, a library caller) and passed down unchanged.
 #[derive(Clone, Debug)]
 pub struct Request {
+    /// What the module holds.
     pub contents: Contents,
+    /// Prepended to every emitted name.
     pub prefix: String,
+    /// naga_oil's `#define_import_path`, for WGSL.
     pub import_path: Option<String>,
     /// Functions alone, in the languages that have an include mode.
     pub include: bool,
@@ -28,6 +31,7 @@ pub struct Request {
     /// (GLSL needs one when the module has several). A path defaults to the
     /// kernel of `shade`.
     pub kernel: Option<String>,
+    /// a·b + c fused into fma.
     pub fuse_fma: bool,
     /// The algorithm of the triple product; `None` takes each band count's
     /// default ([`TripleProduct::default_for`]).
@@ -140,6 +144,7 @@ impl Contents {
         }
     }
 
+    /// The band count of what is generated.
     pub fn bands(&self) -> Bands {
         match self {
             Contents::Library { bands, .. } => *bands,
@@ -186,6 +191,7 @@ impl Request {
         Ok(Request::new(Contents::Path(shading)))
     }
 
+    /// The band count of its contents.
     pub fn bands(&self) -> Bands {
         self.contents.bands()
     }

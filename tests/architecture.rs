@@ -56,3 +56,62 @@ fn methods_build_ir_and_run_no_pass() {
         .collect();
     assert!(users.is_empty(), "{users:?}");
 }
+
+/// The files that define what lib.rs re-exports at the root, and the
+/// documented `environment`: the library's stable surface. rustc's
+/// `missing_docs` (denied in lib.rs) skips what the `#[doc(hidden)]`
+/// stage modules define, re-exported or not, so this checks it instead:
+/// every `pub` item and field there has a doc comment.
+const API_FILES: [&str; 14] = [
+    "builder.rs",
+    "error.rs",
+    "bands.rs",
+    "generate.rs",
+    "backends/mod.rs",
+    "brackets/window.rs",
+    "methods/paths.rs",
+    "environment/mod.rs",
+    "environment/basis.rs",
+    "environment/map.rs",
+    "environment/project.rs",
+    "environment/file.rs",
+    "environment/kernel.rs",
+    "environment/gpu.rs",
+];
+
+#[test]
+fn every_public_item_of_the_api_is_documented() {
+    let mut undocumented = Vec::new();
+    for file in API_FILES {
+        let text = std::fs::read_to_string(src().join(file)).unwrap();
+        let mut previous = "";
+        let mut in_tests = false;
+        for (number, line) in text.lines().enumerate() {
+            let trimmed = line.trim_start();
+            in_tests |= trimmed.starts_with("mod tests");
+            let public = [
+                "pub fn ",
+                "pub struct ",
+                "pub enum ",
+                "pub const ",
+                "pub type ",
+            ]
+            .iter()
+            .any(|p| trimmed.starts_with(p))
+                || (trimmed.starts_with("pub ")
+                    && trimmed.contains(": ")
+                    && trimmed.ends_with(','));
+            if public && !in_tests && !previous.starts_with("///") {
+                undocumented.push(format!("src/{file}:{}: {trimmed}", number + 1));
+            }
+            if !trimmed.starts_with("#[") {
+                previous = trimmed;
+            }
+        }
+    }
+    assert!(
+        undocumented.is_empty(),
+        "undocumented:\n{}",
+        undocumented.join("\n")
+    );
+}

@@ -21,7 +21,8 @@ fn sky(d: [f64; 3]) -> [f64; 3] {
 
 #[test]
 fn the_kernel_agrees_with_the_cpu_within_f32_summation_error() {
-    let gpu = Gpu::new(&AdapterChoice::Auto).unwrap();
+    // One pipeline per band count, whatever the layout.
+    let gpu = Gpu::new(&AdapterChoice::Auto).unwrap().keeping_pipelines();
     for (layout, size) in [
         (Layout::Equirect, 128),
         (Layout::HorizontalStrip, 48),

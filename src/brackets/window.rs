@@ -51,6 +51,7 @@ enum Cutoff {
 pub struct Window(Option<(WindowKind, Cutoff)>);
 
 impl Window {
+    /// Every band kept as it is: w_l = 1.
     pub const NONE: Window = Window(None);
 
     /// `none`, or `hann`, `lanczos` or `sinc4`, alone (W = N) or with
@@ -87,6 +88,7 @@ impl Window {
         Ok(Window(Some((kind, Cutoff::Fixed(p / g, q / g)))))
     }
 
+    /// Whether it is [`Window::NONE`].
     pub fn is_none(self) -> bool {
         self.0.is_none()
     }

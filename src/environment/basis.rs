@@ -18,6 +18,7 @@ pub struct Basis {
 }
 
 impl Basis {
+    /// The constants of Y_lm for l < `bands`.
     pub fn new(bands: u32) -> Basis {
         let count = coefficient_count(bands);
         let mut scale = vec![0.0; count];
@@ -42,6 +43,7 @@ impl Basis {
         }
     }
 
+    /// The band count N: [`Basis::eval`] writes N² values.
     pub fn bands(&self) -> u32 {
         self.bands
     }

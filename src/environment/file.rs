@@ -11,9 +11,13 @@ use super::project::Probe;
 /// Where a probe came from.
 #[derive(Clone, Debug, Serialize)]
 pub struct Source {
+    /// The map's file, as given.
     pub file: String,
+    /// How its texels cover the sphere.
     pub layout: Layout,
+    /// Its width in texels.
     pub width: usize,
+    /// Its height in texels.
     pub height: usize,
 }
 

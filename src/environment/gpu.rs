@@ -14,6 +14,7 @@ pub struct GpuProjection {
     pub coefficients: Vec<[f64; 3]>,
     /// Each dispatch's time, in milliseconds.
     pub times_ms: Vec<f64>,
+    /// How the times were taken.
     pub timing_source: TimingSource,
 }
 

@@ -59,13 +59,17 @@ pub struct KernelInputs {
     pub uniform: Vec<u8>,
     /// vec4 per texel.
     pub texels: Vec<u8>,
+    /// f32 per distinct solid angle ([`EnvironmentMap::solid_angles`]).
     pub solid_angles: Vec<u8>,
+    /// Workgroups to dispatch, in x.
     pub workgroups: u32,
     /// Bytes of the sums: N² vec4 per workgroup.
     pub sums_size: u64,
 }
 
 impl KernelInputs {
+    /// `map`'s buffers for the kernel at `bands`, with the fewest
+    /// workgroups that one dispatch dimension holds.
     pub fn of(map: &EnvironmentMap, bands: Bands) -> Result<KernelInputs> {
         let count = map.width() * map.height();
         let per_workgroup = |k: u32| u64::from(k) * u64::from(WORKGROUP_SIZE);

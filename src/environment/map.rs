@@ -113,14 +113,17 @@ impl EnvironmentMap {
         }
     }
 
+    /// How the texels cover the sphere.
     pub fn layout(&self) -> Layout {
         self.layout
     }
 
+    /// Texels per row.
     pub fn width(&self) -> usize {
         self.width
     }
 
+    /// Rows.
     pub fn height(&self) -> usize {
         self.height
     }

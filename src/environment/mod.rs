@@ -3,7 +3,7 @@
 //!
 //! [`EnvironmentMap`] holds the texels and knows their geometry;
 //! [`project`] sums L·Y·Ω over them in f64 with [`Basis`], the f64 twin of
-//! the IR's `sh_eval`. Decoding files ([`load`]) needs the `maps` feature.
+//! the IR's `sh_eval`. Decoding files (`load`) needs the `maps` feature.
 
 mod basis;
 #[cfg(feature = "maps")]

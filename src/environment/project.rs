@@ -18,6 +18,7 @@ use super::map::EnvironmentMap;
 pub struct Rotation([[f64; 3]; 3]);
 
 impl Rotation {
+    /// No turn.
     pub const IDENTITY: Rotation = Rotation([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
 
     /// `degrees` about `axis` (any non-zero length), counter-clockwise
@@ -48,6 +49,7 @@ impl Rotation {
         Rotation([0, 1, 2].map(|i| [m[0][i], m[1][i], m[2][i]]))
     }
 
+    /// `d` turned.
     pub fn apply(&self, d: [f64; 3]) -> [f64; 3] {
         self.0
             .map(|row| row[0] * d[0] + row[1] * d[1] + row[2] * d[2])
@@ -57,15 +59,18 @@ impl Rotation {
 /// What to project to.
 #[derive(Clone, Copy, Debug)]
 pub struct Projection {
+    /// The probe's band count N: N² coefficients.
     pub bands: Bands,
     /// Scales band l of the coefficients by w_l.
     pub window: Window,
+    /// The probe sees the map turned by it.
     pub rotation: Rotation,
 }
 
 /// An RGB SH probe projected from a map.
 #[derive(Clone, Debug, Serialize)]
 pub struct Probe {
+    /// Its band count N.
     pub bands: Bands,
     /// L_lm·w_l as [r, g, b], ACN order.
     pub coefficients: Vec<[f64; 3]>,

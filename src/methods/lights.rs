@@ -110,7 +110,7 @@ fn accumulate(f: &mut FunctionBuilder, total: &mut Option<Operand>, term: Operan
 }
 
 /// The exact factor by which a shading point holds G_lm: √(4π/(2l+1))·s_l|m|,
-/// with s the scale of the monic Legendre factor ([`Form::Monic`]). Folded
+/// with s the scale of the monic Legendre factor (`Form::Monic`). Folded
 /// into K's constants at the shading point, it leaves each light's
 /// recurrence one multiply and one fused add per degree, and its bands'
 /// sums without their √(4π/(2l+1)).

@@ -80,21 +80,26 @@ impl Default for Path {
 /// The terms of L_o = ρ_d/π·D + k_s·S that `shade` computes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Terms {
+    /// albedo/π·D, from the product (Eq. 9).
     pub diffuse: bool,
+    /// specular·S, the lobe against the product.
     pub specular: bool,
 }
 
 impl Terms {
+    /// L_o = albedo/π·D + specular·S.
     pub const BOTH: Terms = Terms {
         diffuse: true,
         specular: true,
     };
 
+    /// The diffuse term alone.
     pub const DIFFUSE: Terms = Terms {
         diffuse: true,
         specular: false,
     };
 
+    /// The specular term alone.
     pub const SPECULAR: Terms = Terms {
         diffuse: false,
         specular: true,
@@ -260,10 +265,12 @@ impl Shading {
         })
     }
 
+    /// The band count.
     pub fn bands(self) -> Bands {
         self.bands
     }
 
+    /// The Fig. 3 path.
     pub fn path(self) -> Path {
         self.path
     }
@@ -273,6 +280,7 @@ impl Shading {
         self.method
     }
 
+    /// The terms of L_o it computes.
     pub fn terms(self) -> Terms {
         self.terms
     }

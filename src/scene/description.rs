@@ -323,7 +323,7 @@ pub struct Outputs {
 }
 
 /// A validated scene. Band limits, which depend on the chosen path, are
-/// checked by [`super::decide`].
+/// checked by `super::decide`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The file it came from, for messages.

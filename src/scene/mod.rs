@@ -1,7 +1,7 @@
 //! Generation that models only what a scene needs (`shgen scene`).
 //!
 //! A scene file ([`load`]) says which lights, visibility, BRDF and dynamics
-//! the renderer has, and how accurate the shading must be. [`decide`] picks
+//! the renderer has, and how accurate the shading must be. `decide` picks
 //! the cheapest Fig. 3 path, the Eq. 11 variant and the band count (measured
 //! by `shgen bench` or [`Accuracy`] when the target is an RMSE); [`generate()`] emits
 //! `shade` and only what it calls, with `report.md` and `report.json`.
