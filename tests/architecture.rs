@@ -115,3 +115,38 @@ fn every_public_item_of_the_api_is_documented() {
         undocumented.join("\n")
     );
 }
+
+/// Each name of the command line's vocabulary is spelled once in `src/`,
+/// as a string, in its enum's `vocabulary!` table. `ir/name.rs` spells
+/// the emitted functions' names, another namespace (the function
+/// `irradiance` is not the path `irradiance`).
+#[test]
+fn every_cli_name_of_the_vocabulary_is_spelled_once() {
+    let names: Vec<&str> = shgen::Method::ALL
+        .iter()
+        .map(|m| m.name())
+        .chain(shgen::Path::ALL.iter().map(|p| p.name()))
+        .chain(shgen::Channels::ALL.iter().map(|c| c.name()))
+        .chain(shgen::Lang::ALL.iter().map(|l| l.name()))
+        .chain(shgen::TripleProduct::ALL.iter().map(|t| t.name()))
+        .collect();
+    let code: Vec<String> = rust_files(&src())
+        .iter()
+        .filter(|path| !path.ends_with("ir/name.rs"))
+        .map(|path| {
+            let text = std::fs::read_to_string(path).unwrap();
+            // The code, without comments and unit tests.
+            let lines: Vec<&str> = text
+                .lines()
+                .take_while(|line| line.trim() != "mod tests {")
+                .filter(|line| !line.trim_start().starts_with("//"))
+                .collect();
+            lines.join("\n")
+        })
+        .collect();
+    for name in names {
+        let quoted = format!("\"{name}\"");
+        let count: usize = code.iter().map(|text| text.matches(&quoted).count()).sum();
+        assert_eq!(count, 1, "{quoted} is spelled {count} times in src/");
+    }
+}

@@ -80,7 +80,7 @@ pub struct Args {
     /// Target language: wgsl, wesl (the functions alone, to import from a WESL
     /// package), glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
     /// writes one file per language into --out-dir.
-    #[arg(long, default_value = "wgsl", value_parser = parse_languages)]
+    #[arg(long, default_value = Lang::Wgsl.name(), value_parser = parse_languages)]
     lang: Languages,
     /// Output file, replaced atomically; standard output when absent.
     #[arg(short, long, conflicts_with = "out_dir")]

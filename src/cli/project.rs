@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long)]
     kernel: Option<PathBuf>,
     /// The kernel's language: wgsl, glsl, glsl-es, spirv, msl or hlsl.
-    #[arg(long, default_value = "wgsl", requires = "kernel")]
+    #[arg(long, default_value = Lang::Wgsl.name(), requires = "kernel")]
     lang: Lang,
     /// Also projects the map with the kernel on a GPU, and reports its time
     /// and its difference from the CPU's f64 projection.

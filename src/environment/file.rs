@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::brackets::{monomials, prescale_probe};
+use crate::generate::Channels;
 
 use super::map::Layout;
 use super::project::Probe;
@@ -46,7 +47,7 @@ pub fn probe_json(probe: &Probe, window: crate::Window, source: &Source) -> Stri
     let file = ProbeFile {
         basis: "real orthonormal SH with the Condon-Shortley phase: Y_1,-1 = -0.4886 y, Y_10 = 0.4886 z, Y_11 = -0.4886 x",
         order: "ACN: coefficient i = l(l+1)+m",
-        channels: "rgb",
+        channels: Channels::Rgb.name(),
         window: window.to_string(),
         source,
         probe,
