@@ -428,7 +428,22 @@ fn every_flag_takes_hostile_strings() {
         "1",
     ];
     let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let maps = tempfile::tempdir().unwrap();
+    let map = maps.path().join("sky.exr");
+    let texels = image::Rgb32FImage::from_raw(4, 2, vec![1.0; 24]).unwrap();
+    image::DynamicImage::ImageRgb32F(texels).save(&map).unwrap();
+    let map = map.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["project", "--bands", "2"], ""),
+        (vec!["project", map, "--bands", "2"], "-o"),
+        (vec!["project", "--bands", "2"], "--kernel"),
+        (vec!["project", map, "--bands", "2"], "--window"),
+        (vec!["project", map, "--bands", "2"], "--format"),
+        (vec!["project", map], "--bands"),
+        (
+            vec!["project", "--bands", "2", "--kernel", "{out}/k.wgsl"],
+            "--lang",
+        ),
         (
             vec!["emit", "--bands", "3", "--lang", "wgsl,spirv"],
             "--out-dir",
@@ -535,7 +550,7 @@ fn every_flag_takes_hostile_strings() {
                 .map(|a| OsString::from(a.replace("{out}", out)))
                 .collect();
             // A path flag gets the hostile name inside the temporary folder.
-            let value = if ["-o", "--out-dir", "--svg", "--out", ""].contains(flag) {
+            let value = if ["-o", "--out-dir", "--svg", "--out", "--kernel", ""].contains(flag) {
                 dir.path().join(&text).into_os_string()
             } else {
                 text.clone()

@@ -227,6 +227,27 @@ fn bad_maps_exit_2_on_one_line_and_write_nothing() {
             "{name}: {message}"
         );
         assert!(!out.exists() && !kernel.exists(), "{name} left a file");
+        // A scene lit by it fails the same way, and writes nothing.
+        let scene = dir.path().join(format!("{name}.toml"));
+        std::fs::write(
+            &scene,
+            format!("visibility = \"none\"\n[lights]\nenvironment = \"{name}\"\n[brdf.lambert]\nalbedo = [1, 1, 1]\n[target]\nbands = 3\n[outputs]\nlanguages = [\"wgsl\"]\n"),
+        )
+        .unwrap();
+        let scene_out = dir.path().join(format!("{name}-scene"));
+        let run = shgen(&[
+            OsStr::new("scene"),
+            scene.as_os_str(),
+            OsStr::new("-o"),
+            scene_out.as_os_str(),
+        ]);
+        let (code, message) = failure(&run);
+        assert_eq!(code, 2, "{name}: {message}");
+        assert!(
+            message.contains(expected) && message.contains(name),
+            "{name}: {message}"
+        );
+        assert!(!scene_out.exists(), "{name}: the scene left its folder");
     }
 }
 
