@@ -30,9 +30,14 @@ fn {{ p }}projection_texel(index: u32) -> vec4<f32> {
     let row = index / map.width;
     let column = index % map.width;
     if map.arrangement == 0u {
+        // The samples' height: a third of the way from the row's middle
+        // angle to its mean height, as the CPU's projection takes it.
         let theta = 3.14159265358979 * (f32(row) + 0.5) / f32(map.height);
+        let quarter_row = sin(0.785398163397448 / f32(map.height));
+        let y = cos(theta) * (1.0 - 2.0 * quarter_row * quarter_row / 3.0);
+        let r = sqrt(max(0.0, 1.0 - y * y));
         let phi = 6.28318530717959 * (f32(column) + 0.5) / f32(map.width);
-        let direction = vec3<f32>(-sin(theta) * sin(phi), cos(theta), sin(theta) * cos(phi));
+        let direction = vec3<f32>(-r * sin(phi), y, r * cos(phi));
         return vec4<f32>(direction, {{ p }}projection_solid_angles[row]);
     }
     let n = min(map.width, map.height);

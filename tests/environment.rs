@@ -75,15 +75,25 @@ fn quadrature_error(layout: Layout, size: usize, bands: u32) -> f64 {
 
 #[test]
 fn a_band_limited_map_at_256_by_128_is_recovered() {
+    // Measured: 7.5e-9 and 1.7e-7.
     let at_3 = quadrature_error(Layout::Equirect, 128, 3);
     let at_9 = quadrature_error(Layout::Equirect, 128, 9);
-    assert!(at_3 < 1e-4, "3 bands: {at_3:e}");
-    assert!(at_9 < 2e-4, "9 bands: {at_9:e}");
-    // Second order: the error falls fourfold as the texels halve.
+    assert!(at_3 < 1e-8, "3 bands: {at_3:e}");
+    assert!(at_9 < 1e-6, "9 bands: {at_9:e}");
+    // Fourth order: the error falls sixteenfold as the texels halve.
     let coarser = quadrature_error(Layout::Equirect, 64, 9);
     assert!(
-        (3.8..4.2).contains(&(coarser / at_9)),
+        (15.0..17.0).contains(&(coarser / at_9)),
         "{coarser:e} / {at_9:e}"
+    );
+    // A cube strip's texel centres are second order: fourfold.
+    let (fine, coarse) = (
+        quadrature_error(Layout::HorizontalStrip, 74, 9),
+        quadrature_error(Layout::HorizontalStrip, 37, 9),
+    );
+    assert!(
+        (3.8..4.2).contains(&(coarse / fine)),
+        "{coarse:e} / {fine:e}"
     );
 }
 

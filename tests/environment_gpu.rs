@@ -44,7 +44,7 @@ fn the_kernel_agrees_with_the_cpu_within_f32_summation_error() {
             let magnitude = magnitudes(&map, bands.get());
             for (i, (g, c)) in gpu.coefficients.iter().zip(&cpu.coefficients).enumerate() {
                 for ch in 0..3 {
-                    // Measured: at most 2.1·ε·M, at 9 bands.
+                    // Measured: at most 1.7·ε·M, at 9 bands.
                     let bound = 8.0 * f64::from(f32::EPSILON) * magnitude[i][ch];
                     let error = (g[ch] - c[ch]).abs();
                     assert!(

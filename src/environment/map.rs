@@ -13,7 +13,9 @@ pub enum Layout {
     /// width = 2·height. Row r spans the polar angle θ ∈ [πr/H, π(r+1)/H]
     /// from +y, column c the azimuth φ ∈ [2πc/W, 2π(c+1)/W]; the direction
     /// is (−sin θ·sin φ, cos θ, sin θ·cos φ), so the image's centre looks
-    /// along −z and its right along +x.
+    /// along −z and its right along +x. A texel's direction takes the
+    /// middle φ and a cos θ a little off the middle angle's, which makes
+    /// the projection fourth-order accurate (`Geometry::sample_height`).
     Equirect,
     /// Six square faces left to right (width = 6·height): +x, −x, +y, −y,
     /// +z, −z, each oriented as Vulkan's cube-map faces.
@@ -246,6 +248,19 @@ impl Geometry {
         (PI * (row as f64 + 0.5) / self.height as f64).sin_cos()
     }
 
+    /// cos θ of equirectangular row `row`'s samples: a third of the way
+    /// from the row's middle angle to its mean height (cos θ0 + cos θ1)/2,
+    /// cos θ_mid·(1 − (1 − cos(π/2H))/3). Sampling at the middle angle errs
+    /// by +h²/24·∫z·f′ over the sphere, at the mean height by −h²/12·∫z·f′
+    /// (h = π/H); a third of the way cancels the h² term, and the rule errs
+    /// by O(h⁴). The direction stays within its row: at most h/12 from
+    /// the middle, in the rows at the poles.
+    fn sample_height(&self, row: usize) -> f64 {
+        let quarter_row = PI / (4.0 * self.height as f64);
+        // 1 − cos(π/2H) = 2·sin²(π/4H), which does not cancel.
+        self.polar(row).1 * (1.0 - 2.0 * quarter_row.sin().powi(2) / 3.0)
+    }
+
     /// (2π/W)·(cos θ0 − cos θ1) of equirectangular row `row`, as the
     /// product 2π/W·2 sin(π/2H)·sin θ: no cancellation.
     fn equirect_solid_angle(&self, row: usize) -> f64 {
@@ -257,7 +272,8 @@ impl Geometry {
     pub(crate) fn row(&self, row: usize, mut texel: impl FnMut(usize, [f64; 3], f64)) {
         match self.layout {
             Layout::Equirect => {
-                let (sin_theta, cos_theta) = self.polar(row);
+                let cos_theta = self.sample_height(row);
+                let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
                 let solid_angle = self.equirect_solid_angle(row);
                 for (column, &(sin_phi, cos_phi)) in self.azimuths.iter().enumerate() {
                     let direction = [-sin_theta * sin_phi, cos_theta, sin_theta * cos_phi];
