@@ -20,7 +20,8 @@ struct Frame {
     sample_count: u32,
     repeats: u32,
     // The environment: its SH's band count (0: none), its map's arrangement
-    // (0 equirectangular, 1 and 2 cube strips, as `shgen project` reads them) and size.
+    // (0 equirectangular, 1 and 2 cube strips, 3 a horizontal cross, as `shgen project`
+    // reads them) and size.
     environment_bands: u32,
     map_arrangement: u32,
     map_width: u32,
@@ -185,15 +186,26 @@ fn environment_radiance(w: vec3<f32>) -> vec3<f32> {
             s = select(-d.x, d.x, d.z > 0.0) / a.z;
             t = -d.y / a.z;
         }
-        let n = min(width, height);
+        var n = min(width, height);
+        if frame.map_arrangement == 3u {
+            n = height / 3u;
+        }
         let u = min(u32((s + 1.0) * 0.5 * f32(n)), n - 1u);
         let v = min(u32((t + 1.0) * 0.5 * f32(n)), n - 1u);
         if frame.map_arrangement == 1u {
             column = face * n + u;
             row = v;
-        } else {
+        } else if frame.map_arrangement == 2u {
             column = u;
             row = face * n + v;
+        } else {
+            // The cross's cells of +x, −x, +y, −y, +z, −z, as (column, row).
+            var cells = array<vec2<u32>, 6>(
+                vec2<u32>(2u, 1u), vec2<u32>(0u, 1u), vec2<u32>(1u, 0u),
+                vec2<u32>(1u, 2u), vec2<u32>(1u, 1u), vec2<u32>(3u, 1u),
+            );
+            column = cells[face].x * n + u;
+            row = cells[face].y * n + v;
         }
     }
     return environment_map[row * width + column].xyz;

@@ -6,7 +6,8 @@
 struct {{ p }}ProjectionMap {
     width: u32,
     height: u32,
-    // 0: equirectangular; 1: cube faces left to right; 2: top to bottom.
+    // 0: equirectangular; 1: cube faces left to right; 2: top to bottom;
+    // 3: a horizontal cross.
     arrangement: u32,
     // Texels each invocation adds up before the workgroup's reduction.
     texels_per_invocation: u32,
@@ -24,7 +25,8 @@ struct {{ p }}ProjectionMap {
 
 var<workgroup> {{ p }}projection_scratch: array<vec3<f32>, {{ workgroup_size }}>;
 
-// The direction through texel `index`'s centre (xyz) and its solid angle (w).
+// The direction through texel `index`'s sample (xyz) and its solid angle
+// (w; 0 in a cross's unread cells).
 fn {{ p }}projection_texel(index: u32) -> vec4<f32> {
     let map = {{ p }}projection_map;
     let row = index / map.width;
@@ -40,7 +42,7 @@ fn {{ p }}projection_texel(index: u32) -> vec4<f32> {
         let direction = vec3<f32>(-r * sin(phi), y, r * cos(phi));
         return vec4<f32>(direction, {{ p }}projection_solid_angles[row]);
     }
-    let n = min(map.width, map.height);
+    var n = min(map.width, map.height);
     var face = column / n;
     var u = column % n;
     var v = row;
@@ -48,6 +50,20 @@ fn {{ p }}projection_texel(index: u32) -> vec4<f32> {
         face = row / n;
         u = column;
         v = row % n;
+    } else if map.arrangement == 3u {
+        n = map.height / 3u;
+        u = column % n;
+        v = row % n;
+        // The cells of +x, −x, +y, −y, +z, −z in the 4×3 grid, as cy·4 + cx.
+        switch (row / n) * 4u + column / n {
+            case 6u: { face = 0u; }
+            case 4u: { face = 1u; }
+            case 1u: { face = 2u; }
+            case 9u: { face = 3u; }
+            case 5u: { face = 4u; }
+            case 7u: { face = 5u; }
+            default: { return vec4<f32>(0.0, 0.0, 1.0, 0.0); }
+        }
     }
     let s = 2.0 * (f32(u) + 0.5) / f32(n) - 1.0;
     let t = 2.0 * (f32(v) + 0.5) / f32(n) - 1.0;
@@ -75,8 +91,9 @@ fn {{ p }}project_environment(
     var sums: array<vec3<f32>, {{ count }}>;
     for (var k = 0u; k < map.texels_per_invocation; k++) {
         let index = (group.x * map.texels_per_invocation + k) * {{ workgroup_size }}u + lane;
-        if index < count {
-            let texel = {{ p }}projection_texel(index);
+        let texel = {{ p }}projection_texel(min(index, count - 1u));
+        // Past the end, or in a cross's unread cells (which may hold anything).
+        if index < count && texel.w > 0.0 {
             let y = {{ eval }}(texel.xyz);
             let weighted = {{ p }}projection_texels[index].rgb * texel.w;
 {%- for i in 0..count %}

@@ -673,7 +673,7 @@ fn ten_thousand_lights_render_and_their_reference_is_the_sum_of_its_lights() {
     assert_eq!((means[0].1, means[1].1), (10_000, 16));
 }
 
-/// An environment map of three bands, turned, lights a Lambert scene: Eq.
+/// An environment map of three bands, a turned cube cross, lights a Lambert scene: Eq.
 /// 11 at three bands shades it exactly, so only the reference's noise is
 /// left, which the reference's map lookup and the projection's rotation
 /// agreeing shows.
@@ -683,15 +683,14 @@ fn a_band_limited_environment_map_is_shaded_exactly_from_three_bands() {
     let dir = tempfile::tempdir().unwrap();
     let basis = Basis::new(3);
     let coefficients = [4.0, 0.3, 0.5, -0.4, 0.2, -0.1, 0.25, 0.15, -0.2];
-    let map = EnvironmentMap::render(Layout::HorizontalStrip, 48, |d| {
+    let map = EnvironmentMap::render(Layout::HorizontalCross, 24, |d| {
         let mut y = [0.0; 9];
         basis.eval(d, &mut y);
         let value: f64 = y.iter().zip(coefficients).map(|(y, c)| y * c).sum();
         [value, 0.8 * value, 0.6 * value]
     });
-    assert!(map.texels().iter().flatten().all(|&c| c > 0.0));
     let raw = map.texels().iter().flatten().copied().collect();
-    let image = image::Rgb32FImage::from_raw(288, 48, raw).unwrap();
+    let image = image::Rgb32FImage::from_raw(96, 72, raw).unwrap();
     image::DynamicImage::ImageRgb32F(image)
         .save(dir.path().join("l2.exr"))
         .unwrap();
@@ -726,6 +725,6 @@ fn a_band_limited_environment_map_is_shaded_exactly_from_three_bands() {
         rmse(2),
         rmse(3)
     );
-    // Measured: 11.0, 2.1 and 0.006 (×100).
+    // Measured: 7.2, 1.7 and 0.008 (×100).
     assert!(rmse(3) < 0.02, "{}", rmse(3));
 }

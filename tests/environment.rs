@@ -130,11 +130,16 @@ fn quadrature_table_is_current() {
 }
 
 #[test]
-fn strips_of_either_orientation_project_alike() {
+fn strips_and_the_cross_project_alike() {
     let c = synthetic(5);
     let horizontal = project(&render(Layout::HorizontalStrip, 24, &c), &projection(5));
-    let vertical = project(&render(Layout::VerticalStrip, 24, &c), &projection(5));
-    assert!(relative_error(&horizontal.coefficients, &vertical.coefficients) < 1e-13);
+    for layout in [Layout::VerticalStrip, Layout::HorizontalCross] {
+        let other = project(&render(layout, 24, &c), &projection(5));
+        assert!(
+            relative_error(&horizontal.coefficients, &other.coefficients) < 1e-13,
+            "{layout:?}"
+        );
+    }
 }
 
 /// A cap of half-angle α about a, radiance 1: L_lm = √(4π/(2l+1))·z_l·Y_lm(a)

@@ -27,8 +27,18 @@ fn the_kernel_agrees_with_the_cpu_within_f32_summation_error() {
         (Layout::Equirect, 128),
         (Layout::HorizontalStrip, 48),
         (Layout::VerticalStrip, 16),
+        (Layout::HorizontalCross, 24),
     ] {
         let map = EnvironmentMap::render(layout, size, sky);
+        // A cross's unread corner may hold anything: the kernel skips it.
+        let map = match layout {
+            Layout::HorizontalCross => {
+                let mut texels = map.texels().to_vec();
+                texels[0] = [f32::NAN; 3];
+                EnvironmentMap::new(map.width(), map.height(), texels).unwrap()
+            }
+            _ => map,
+        };
         for bands in [3, 9] {
             let bands = Bands::of(bands);
             let cpu = project(

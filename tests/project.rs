@@ -125,6 +125,7 @@ fn hdr_cube_strips_and_the_equirect_map_agree() {
         ("e.hdr", Layout::Equirect, 64),
         ("h.hdr", Layout::HorizontalStrip, 32),
         ("v.exr", Layout::VerticalStrip, 32),
+        ("x.exr", Layout::HorizontalCross, 32),
     ] {
         let map = dir.path().join(name);
         save_map(&map, &render(layout, size, &expected));

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use serde::Serialize;
 
-use crate::environment::{EnvironmentMap, Layout, Rotation};
+use crate::environment::{EnvironmentMap, Rotation};
 use crate::error::{Error, Result};
 use crate::exact::Cut;
 use crate::gpu::Buffer;
@@ -397,11 +397,7 @@ impl Scene {
         }
         let environment = self.environment.as_ref();
         let map = environment.map(|e| &e.map);
-        let arrangement = map.map_or(0, |m| match m.layout() {
-            Layout::Equirect => 0,
-            Layout::HorizontalStrip => 1,
-            Layout::VerticalStrip => 2,
-        });
+        let arrangement = map.map_or(0, |m| m.layout().arrangement());
         for word in [
             environment.map_or(0, Environment::bands),
             arrangement,

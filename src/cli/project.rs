@@ -19,7 +19,8 @@ use super::{parse_bands, write_stdout};
 #[command(group(clap::ArgGroup::new("work").args(["map", "kernel"]).required(true).multiple(true)))]
 pub struct Args {
     /// Environment map: Radiance .hdr or OpenEXR, equirectangular (width =
-    /// 2·height) or a cube strip (+x, −x, +y, −y, +z, −z; 6:1 or 1:6).
+    /// 2·height), a cube strip (+x, −x, +y, −y, +z, −z; 6:1 or 1:6) or a
+    /// horizontal cross (4:3).
     map: Option<PathBuf>,
     /// Number of bands N (l = 0..N-1), 1 to 16.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_bands)]

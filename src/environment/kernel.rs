@@ -12,7 +12,7 @@ use crate::exact::coefficient_count;
 use crate::ir::{Module, Name};
 use crate::passes;
 
-use super::map::{EnvironmentMap, Layout};
+use super::map::EnvironmentMap;
 
 /// Texels per invocation at the least: enough work to pay for a reduction.
 const MIN_TEXELS_PER_INVOCATION: u32 = 64;
@@ -80,11 +80,7 @@ impl KernelInputs {
             .map_err(|_| Error::usage("the map has too many texels for one dispatch"))?
             .max(MIN_TEXELS_PER_INVOCATION);
         let workgroups = (count as u64).div_ceil(per_workgroup(texels_per_invocation)) as u32;
-        let layout = match map.layout() {
-            Layout::Equirect => 0u32,
-            Layout::HorizontalStrip => 1,
-            Layout::VerticalStrip => 2,
-        };
+        let layout = map.layout().arrangement();
         let words = |w: &[u32]| w.iter().flat_map(|w| w.to_le_bytes()).collect::<Vec<u8>>();
         let uniform = words(&[
             map.width() as u32,

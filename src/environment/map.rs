@@ -1,5 +1,5 @@
 //! Radiance maps and the exact geometry of their texels: the direction of
-//! each texel's centre and the solid angle it covers.
+//! each texel's sample and the solid angle it covers.
 
 use std::f64::consts::PI;
 
@@ -22,18 +22,80 @@ pub enum Layout {
     HorizontalStrip,
     /// The same six faces top to bottom (height = 6·width).
     VerticalStrip,
+    /// The same six faces as a horizontal cross (width·3 = height·4), in
+    /// cells of a 4×3 grid: +y above +z; −x, +z, +x, −z across the middle
+    /// row; −y below +z. The faces fold into the cube unturned; the six
+    /// other cells are not read.
+    HorizontalCross,
 }
 
+/// The cell of each face, +x, −x, +y, −y, +z, −z, in a horizontal cross.
+const CROSS_CELLS: [(usize, usize); 6] = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+
 impl Layout {
+    /// Every layout.
+    pub const ALL: [Layout; 4] = [
+        Layout::Equirect,
+        Layout::HorizontalStrip,
+        Layout::VerticalStrip,
+        Layout::HorizontalCross,
+    ];
+
     /// The layout that `width × height` texels have, from their aspect.
     pub fn of_size(width: usize, height: usize) -> Result<Layout, String> {
         match (width, height) {
             (w, h) if w > 0 && w == 2 * h => Ok(Layout::Equirect),
             (w, h) if h > 0 && w == 6 * h => Ok(Layout::HorizontalStrip),
             (w, h) if w > 0 && h == 6 * w => Ok(Layout::VerticalStrip),
+            (w, h) if h > 0 && h % 3 == 0 && 3 * w == 4 * h => Ok(Layout::HorizontalCross),
             (w, h) => Err(format!(
-                "a {w}×{h} map is neither equirectangular (width = 2·height) nor a cube strip (width = 6·height or height = 6·width)"
+                "a {w}×{h} map is neither equirectangular (width = 2·height), a cube strip (width = 6·height or height = 6·width) nor a horizontal cross (width·3 = height·4)"
             )),
+        }
+    }
+
+    /// Its number in the kernels' `arrangement`: 0 equirectangular, 1 and
+    /// 2 the strips, 3 the cross.
+    pub fn arrangement(self) -> u32 {
+        match self {
+            Layout::Equirect => 0,
+            Layout::HorizontalStrip => 1,
+            Layout::VerticalStrip => 2,
+            Layout::HorizontalCross => 3,
+        }
+    }
+
+    /// The side of a cube face of a `width × height` map of this layout.
+    fn face_size(self, width: usize, height: usize) -> usize {
+        match self {
+            Layout::HorizontalCross => height / 3,
+            _ => width.min(height),
+        }
+    }
+
+    /// The face and its texel (u, v) at (`column`, `row`) of a cube
+    /// layout; `None` in a cross's unread cells and for equirect.
+    fn cube_texel(self, n: usize, column: usize, row: usize) -> Option<(usize, usize, usize)> {
+        match self {
+            Layout::Equirect => None,
+            Layout::HorizontalStrip => Some((column / n, column % n, row)),
+            Layout::VerticalStrip => Some((row / n, column, row % n)),
+            Layout::HorizontalCross => CROSS_CELLS
+                .iter()
+                .position(|&cell| cell == (column / n, row / n))
+                .map(|face| (face, column % n, row % n)),
+        }
+    }
+
+    /// The (column, row) of texel (u, v) of `face`: `cube_texel` inverted.
+    fn cube_position(self, n: usize, face: usize, u: usize, v: usize) -> (usize, usize) {
+        match self {
+            Layout::HorizontalStrip => (face * n + u, v),
+            Layout::VerticalStrip => (u, face * n + v),
+            _ => {
+                let (cx, cy) = CROSS_CELLS[face];
+                (cx * n + u, cy * n + v)
+            }
         }
     }
 }
@@ -58,9 +120,12 @@ impl EnvironmentMap {
                 texels.len()
             ));
         }
-        if let Some(i) = texels
-            .iter()
-            .position(|t| t.iter().any(|c| !(c.is_finite() && *c >= 0.0)))
+        let n = layout.face_size(width, height);
+        let read = |i: usize| {
+            layout == Layout::Equirect || layout.cube_texel(n, i % width, i / width).is_some()
+        };
+        if let Some(i) = (0..texels.len())
+            .find(|&i| read(i) && texels[i].iter().any(|c| !(c.is_finite() && *c >= 0.0)))
         {
             let what = if texels[i].iter().any(|c| c.is_nan()) {
                 "NaN"
@@ -95,6 +160,7 @@ impl EnvironmentMap {
             Layout::Equirect => (2 * size, size),
             Layout::HorizontalStrip => (6 * size, size),
             Layout::VerticalStrip => (size, 6 * size),
+            Layout::HorizontalCross => (4 * size, 3 * size),
         };
         let geometry = Geometry::new(layout, width, height);
         let mut texels = vec![[0.0f32; 3]; width * height];
@@ -160,7 +226,7 @@ impl EnvironmentMap {
                     cell(theta / PI, self.height),
                 )
             }
-            Layout::HorizontalStrip | Layout::VerticalStrip => {
+            layout => {
                 let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
                 // The inverse of `cube_direction`: the major axis, then (s, t).
                 let (face, s, t) = if ax >= ay && ax >= az {
@@ -180,12 +246,9 @@ impl EnvironmentMap {
                 } else {
                     (5, -x / az, -y / az)
                 };
-                let n = self.width.min(self.height);
+                let n = layout.face_size(self.width, self.height);
                 let (u, v) = (cell((s + 1.0) / 2.0, n), cell((t + 1.0) / 2.0, n));
-                match self.layout {
-                    Layout::HorizontalStrip => (face * n + u, v),
-                    _ => (u, face * n + v),
-                }
+                layout.cube_position(n, face, u, v)
             }
         };
         self.texels[row * self.width + column]
@@ -220,7 +283,7 @@ pub(crate) struct Geometry {
 
 impl Geometry {
     fn new(layout: Layout, width: usize, height: usize) -> Geometry {
-        let face = width.min(height);
+        let face = layout.face_size(width, height);
         let (azimuths, face_solid_angles) = match layout {
             Layout::Equirect => (
                 (0..width)
@@ -280,21 +343,14 @@ impl Geometry {
                     texel(column, direction, solid_angle);
                 }
             }
-            Layout::HorizontalStrip | Layout::VerticalStrip => {
-                let n = self.width.min(self.height);
-                let (face_of, v) = match self.layout {
-                    Layout::HorizontalStrip => (None, row),
-                    _ => (Some(row / n), row % n),
-                };
-                let t = 2.0 * (v as f64 + 0.5) / n as f64 - 1.0;
+            layout => {
+                let n = layout.face_size(self.width, self.height);
+                let centre = |k: usize| 2.0 * (k as f64 + 0.5) / n as f64 - 1.0;
                 for column in 0..self.width {
-                    let (face, u) = match face_of {
-                        Some(face) => (face, column),
-                        None => (column / n, column % n),
-                    };
-                    let s = 2.0 * (u as f64 + 0.5) / n as f64 - 1.0;
-                    let direction = normalised(cube_direction(face, s, t));
-                    texel(column, direction, self.face_solid_angles[v * n + u]);
+                    if let Some((face, u, v)) = layout.cube_texel(n, column, row) {
+                        let direction = normalised(cube_direction(face, centre(u), centre(v)));
+                        texel(column, direction, self.face_solid_angles[v * n + u]);
+                    }
                 }
             }
         }
@@ -355,11 +411,7 @@ mod tests {
 
     #[test]
     fn texels_cover_the_sphere_once() {
-        for layout in [
-            Layout::Equirect,
-            Layout::HorizontalStrip,
-            Layout::VerticalStrip,
-        ] {
+        for layout in Layout::ALL {
             for size in [1, 3, 64] {
                 let total = total_solid_angle(layout, size);
                 assert!(
@@ -401,21 +453,42 @@ mod tests {
     /// Each texel's centre looks the texel itself up.
     #[test]
     fn lookup_inverts_the_texel_directions() {
-        for layout in [
-            Layout::Equirect,
-            Layout::HorizontalStrip,
-            Layout::VerticalStrip,
-        ] {
+        for layout in Layout::ALL {
             let mut map = EnvironmentMap::render(layout, 7, |_| [0.0; 3]);
             for (index, t) in map.texels.iter_mut().enumerate() {
                 *t = [index as f32; 3];
             }
-            let mut expected = 0u32;
-            map.for_each_texel(|d, _, _| {
-                assert_eq!(map.radiance_at(d)[0], expected as f32, "{layout:?} {d:?}");
-                expected += 1;
+            let mut seen = 0;
+            map.for_each_texel(|d, _, radiance| {
+                assert_eq!(map.radiance_at(d), radiance, "{layout:?} {d:?}");
+                seen += 1;
             });
+            let texels = if layout == Layout::Equirect {
+                14 * 7
+            } else {
+                6 * 7 * 7
+            };
+            assert_eq!(seen, texels, "{layout:?}");
         }
+    }
+
+    /// A cross's six unread cells may hold anything.
+    #[test]
+    fn a_cross_reads_its_faces_alone() {
+        let mut texels = vec![[1.0f32; 3]; 12];
+        texels[0] = [f32::NAN; 3];
+        texels[11] = [-1.0; 3];
+        let map = EnvironmentMap::new(4, 3, texels).unwrap();
+        let mut total = 0.0;
+        map.for_each_texel(|_, omega, radiance| total += omega * f64::from(radiance[0]));
+        assert!((total - 4.0 * PI).abs() < 1e-12);
+        let mut texels = vec![[1.0f32; 3]; 12];
+        texels[5] = [f32::NAN; 3];
+        assert!(
+            EnvironmentMap::new(4, 3, texels)
+                .unwrap_err()
+                .contains("texel (1, 1) is NaN")
+        );
     }
 
     #[test]
