@@ -689,11 +689,7 @@ fn a_band_limited_environment_map_is_shaded_exactly_from_three_bands() {
         let value: f64 = y.iter().zip(coefficients).map(|(y, c)| y * c).sum();
         [value, 0.8 * value, 0.6 * value]
     });
-    let raw = map.texels().iter().flatten().copied().collect();
-    let image = image::Rgb32FImage::from_raw(96, 72, raw).unwrap();
-    image::DynamicImage::ImageRgb32F(image)
-        .save(dir.path().join("l2.exr"))
-        .unwrap();
+    common::maps::save_map(&dir.path().join("l2.exr"), &map);
     let scene = dir.path().join("l2.toml");
     std::fs::write(
         &scene,

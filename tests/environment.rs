@@ -3,44 +3,16 @@
 //! the README quotes (`tests/out/environment_quadrature.md`, refreshed
 //! with `UPDATE_EXPECT=1`).
 
+mod common;
+
 use std::f64::consts::PI;
 
+use common::maps::{render, synthetic};
 use shgen::Window;
 use shgen::bands::Bands;
 use shgen::environment::{Basis, EnvironmentMap, Layout, Projection, Rotation, project};
 use shgen::exact::{coefficient_count, degree_order};
 use shgen::ir::{Interpreter, Module, Name};
-
-/// A band-limited environment: coefficients that fall as 1/(l + 1), with
-/// enough of band 0 to keep the radiance positive.
-fn synthetic(bands: u32) -> Vec<[f64; 3]> {
-    (0..coefficient_count(bands))
-        .map(|i| {
-            let l = degree_order(i).0 as f64;
-            let wobble = |k: f64| ((i as f64 + 1.0) * k).sin() / (l + 1.0);
-            if i == 0 {
-                [6.0, 5.0, 7.0]
-            } else {
-                [wobble(1.3), wobble(2.1), wobble(0.7)]
-            }
-        })
-        .collect()
-}
-
-fn render(layout: Layout, size: usize, coefficients: &[[f64; 3]]) -> EnvironmentMap {
-    let basis = Basis::new(coefficients.len().isqrt() as u32);
-    EnvironmentMap::render(layout, size, |d| {
-        let mut y = vec![0.0; coefficients.len()];
-        basis.eval(d, &mut y);
-        let mut value = [0.0; 3];
-        for (c, y) in coefficients.iter().zip(&y) {
-            for ch in 0..3 {
-                value[ch] += c[ch] * y;
-            }
-        }
-        value
-    })
-}
 
 /// ‖found − expected‖ / ‖expected‖ over every coefficient and channel.
 fn relative_error(found: &[[f64; 3]], expected: &[[f64; 3]]) -> f64 {

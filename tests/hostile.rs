@@ -430,8 +430,7 @@ fn every_flag_takes_hostile_strings() {
     let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
     let maps = tempfile::tempdir().unwrap();
     let map = maps.path().join("sky.exr");
-    let texels = image::Rgb32FImage::from_raw(4, 2, vec![1.0; 24]).unwrap();
-    image::DynamicImage::ImageRgb32F(texels).save(&map).unwrap();
+    common::maps::save(&map, 4, 2, &[[1.0; 3]; 8]);
     let map = map.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["project", "--bands", "2"], ""),

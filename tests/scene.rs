@@ -680,10 +680,8 @@ fn sky_map(dir: &Path) -> PathBuf {
             0.9 + 0.5 * d[1].max(0.0) + glow,
         ]
     });
-    let raw = map.texels().iter().flatten().copied().collect();
-    let image = image::Rgb32FImage::from_raw(128, 64, raw).unwrap();
     let path = dir.join("sky.exr");
-    image::DynamicImage::ImageRgb32F(image).save(&path).unwrap();
+    common::maps::save_map(&path, &map);
     path
 }
 

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod binary;
+pub mod maps;
 pub mod naga_count;
 pub mod random;
 pub mod tools;
