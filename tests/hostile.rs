@@ -50,6 +50,27 @@ fn hostile() -> Vec<OsString> {
     strings
 }
 
+/// A bench run small enough to finish at once.
+const QUICK_BENCH: [&str; 17] = [
+    "bench",
+    "--bands",
+    "1",
+    "--methods",
+    "lights",
+    "--width",
+    "4",
+    "--height",
+    "4",
+    "--scenes",
+    "mixed",
+    "--window",
+    "none",
+    "--compile-for",
+    "none",
+    "--references",
+    "1",
+];
+
 #[test]
 fn no_argument_reaches_the_shader_text_unescaped() {
     let dir = tempfile::tempdir().unwrap();
@@ -167,27 +188,8 @@ fn standard_output_fails_before_any_file_is_written() {
     // reference cache alone may stay.
     let out = dir.path().join("bench");
     let output = common::binary::command()
-        .args([
-            "bench",
-            "--bands",
-            "1",
-            "--methods",
-            "lights",
-            "--width",
-            "4",
-            "--height",
-            "4",
-            "--scenes",
-            "mixed",
-            "--window",
-            "none",
-            "--compile-for",
-            "none",
-            "--references",
-            "1",
-            "--out",
-            out.to_str().unwrap(),
-        ])
+        .args(QUICK_BENCH)
+        .args(["--out", out.to_str().unwrap()])
         .stdout(
             std::fs::OpenOptions::new()
                 .write(true)
@@ -408,25 +410,6 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
 #[test]
 fn every_flag_takes_hostile_strings() {
     // Each command small enough to finish at once should it accept the string.
-    let quick_bench = [
-        "bench",
-        "--bands",
-        "1",
-        "--methods",
-        "lights",
-        "--width",
-        "4",
-        "--height",
-        "4",
-        "--scenes",
-        "mixed",
-        "--window",
-        "none",
-        "--compile-for",
-        "none",
-        "--references",
-        "1",
-    ];
     let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
     let maps = tempfile::tempdir().unwrap();
     let map = maps.path().join("sky.exr");
@@ -537,8 +520,8 @@ fn every_flag_takes_hostile_strings() {
             ],
             "-o",
         ),
-        (quick_bench.to_vec(), "--out"),
-        (quick_bench.to_vec(), "--scene"),
+        (QUICK_BENCH.to_vec(), "--out"),
+        (QUICK_BENCH.to_vec(), "--scene"),
     ];
     for text in hostile() {
         for (command, flag) in &cases {
