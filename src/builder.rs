@@ -211,21 +211,20 @@ impl Builder {
         if self.languages.is_empty() {
             return Err(Error::usage("no language to generate"));
         }
-        Ok(Request {
-            contents,
-            prefix: self.prefix.clone(),
-            import_path: self.import_path.clone(),
-            include: self.include,
-            kernel: self.kernel.clone(),
-            fuse_fma: self.fuse_fma,
-            triple: self.triple,
-            window: self.window,
-            channels: self.channels,
-            command_line: self
-                .command_line
-                .clone()
-                .unwrap_or_else(|| self.emit_command()),
-        })
+        Ok(Request::new(contents)
+            .with_prefix(&self.prefix)
+            .with_import_path(self.import_path.clone())
+            .with_include(self.include)
+            .with_kernel(self.kernel.clone())
+            .with_fuse_fma(self.fuse_fma)
+            .with_triple(self.triple)
+            .with_window(self.window)
+            .with_channels(self.channels)
+            .with_command_line(
+                self.command_line
+                    .clone()
+                    .unwrap_or_else(|| self.emit_command()),
+            ))
     }
 
     /// Generates every language from one module.

@@ -16,33 +16,36 @@ use crate::methods::{self, Method, TripleProduct};
 use crate::passes;
 
 /// What to generate: one module, checked once where the request is made
-/// (the command line, a scene file, a library caller) and passed down unchanged.
+/// (the command line, a scene file, a library caller) and passed down
+/// unchanged. Its fields are private: it is made by [`Request::new`] (or
+/// [`Request::library`], [`Request::path`]) and the `with_` methods, and
+/// read through its getters.
 #[derive(Clone, Debug)]
 pub struct Request {
     /// What the module holds.
-    pub contents: Contents,
+    contents: Contents,
     /// Prepended to every emitted name.
-    pub prefix: String,
+    prefix: String,
     /// naga_oil's `#define_import_path`, for WGSL.
-    pub import_path: Option<String>,
+    import_path: Option<String>,
     /// Functions alone, in the languages that have an include mode.
-    pub include: bool,
+    include: bool,
     /// The one batch kernel to write, in every language that has kernels
     /// (GLSL needs one when the module has several). A path defaults to the
     /// kernel of `shade`.
-    pub kernel: Option<String>,
+    kernel: Option<String>,
     /// a·b + c fused into fma.
-    pub fuse_fma: bool,
+    fuse_fma: bool,
     /// The algorithm of the triple product; `None` takes each band count's
     /// default ([`TripleProduct::default_for`]).
-    pub triple: Option<TripleProduct>,
+    triple: Option<TripleProduct>,
     /// The window that scales the light's and the lobe's ZH (`cap_zh`,
     /// `phong_zh`) per band, against ringing.
-    pub window: Window,
+    window: Window,
     /// Which forms of the functions that have an RGB form to keep.
-    pub channels: Channels,
+    channels: Channels,
     /// Recorded in the header.
-    pub command_line: String,
+    command_line: String,
 }
 
 crate::vocabulary::vocabulary! {
@@ -194,6 +197,71 @@ impl Request {
     /// The band count of its contents.
     pub fn bands(&self) -> Bands {
         self.contents.bands()
+    }
+
+    /// What the module holds.
+    pub fn contents(&self) -> &Contents {
+        &self.contents
+    }
+
+    /// The prefix of every emitted name.
+    pub fn prefix(&self) -> &str {
+        &self.prefix
+    }
+
+    /// Under `prefix`.
+    pub fn with_prefix(self, prefix: impl Into<String>) -> Self {
+        Request {
+            prefix: prefix.into(),
+            ..self
+        }
+    }
+
+    /// Under naga_oil's `#define_import_path`, when given.
+    pub fn with_import_path(self, import_path: Option<String>) -> Self {
+        Request {
+            import_path,
+            ..self
+        }
+    }
+
+    /// The functions alone, when `include`, in the languages that have an
+    /// include mode.
+    pub fn with_include(self, include: bool) -> Self {
+        Request { include, ..self }
+    }
+
+    /// With `kernel` the one batch kernel written, when given.
+    pub fn with_kernel(self, kernel: Option<String>) -> Self {
+        Request { kernel, ..self }
+    }
+
+    /// With a·b + c fused into fma, when `fuse_fma`.
+    pub fn with_fuse_fma(self, fuse_fma: bool) -> Self {
+        Request { fuse_fma, ..self }
+    }
+
+    /// With the triple product by `triple`, or each band count's default.
+    pub fn with_triple(self, triple: Option<TripleProduct>) -> Self {
+        Request { triple, ..self }
+    }
+
+    /// With the ZH of lights and lobes scaled by `window`.
+    pub fn with_window(self, window: Window) -> Self {
+        Request { window, ..self }
+    }
+
+    /// Keeping the `channels` forms of the functions that have two.
+    pub fn with_channels(self, channels: Channels) -> Self {
+        Request { channels, ..self }
+    }
+
+    /// Recording `command_line` in the header.
+    pub fn with_command_line(self, command_line: impl Into<String>) -> Self {
+        Request {
+            command_line: command_line.into(),
+            ..self
+        }
     }
 
     /// The kernel GLSL writes when none is named: a path's `shade`, in its

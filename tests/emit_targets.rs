@@ -67,8 +67,7 @@ fn every_glsl_kernel_compiles_with_glslang() {
 #[test]
 fn glsl_includes_compile_inside_a_shader() {
     for bands in 1..=9 {
-        let mut request = Request::library(Bands::of(bands));
-        request.include = true;
+        let request = Request::library(Bands::of(bands)).with_include(true);
         let include = text(generate(&request, Lang::Glsl).unwrap());
         assert!(!include.contains("#version"));
         let n = bands * bands;
@@ -90,8 +89,8 @@ fn output_is_identical_across_runs_for_every_language() {
         Lang::Msl,
         Lang::Hlsl,
     ] {
-        let mut request = Request::library(Bands::of(4));
-        request.kernel = Some("sh_mul_cos_kernel".to_string());
+        let request =
+            Request::library(Bands::of(4)).with_kernel(Some("sh_mul_cos_kernel".to_string()));
         let first = generate(&request, lang).unwrap();
         let second = generate(&request, lang).unwrap();
         assert_eq!(first.as_bytes(), second.as_bytes(), "{lang:?}");

@@ -52,13 +52,10 @@ fn the_readme_light_list_example_compiles() {
         .nth(1)
         .and_then(|rest| rest.split("```").next())
         .expect("a wgsl block");
-    let request = shgen::generate::Request {
-        include: true,
-        ..shgen::generate::Request::new(
-            shgen::generate::Contents::library(shgen::bands::Bands::of(9), &Method::DEFAULT)
-                .unwrap(),
-        )
-    };
+    let request = shgen::generate::Request::new(
+        shgen::generate::Contents::library(shgen::bands::Bands::of(9), &Method::DEFAULT).unwrap(),
+    )
+    .with_include(true);
     let include = shgen::generate::wgsl(&request, &shgen::generate::module(&request)).unwrap();
     shgen::backends::parse(&format!("{include}\n{code}")).unwrap_or_else(|e| panic!("{e}"));
 }

@@ -18,9 +18,9 @@ fn golden_files() -> Vec<(PathBuf, Request, Lang)> {
     for bands in 2..=9 {
         for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
             let contents = Contents::library(Bands::of(bands), &Method::DEFAULT).unwrap();
-            let mut request = Request::new(contents);
-            request.include = true;
-            request.command_line = format!("shgen emit --bands {bands} --lang {dir} --include");
+            let request = Request::new(contents)
+                .with_include(true)
+                .with_command_line(format!("shgen emit --bands {bands} --lang {dir} --include"));
             let path = PathBuf::from(format!("{dir}/sh{bands}.{}", lang.file_extension()));
             files.push((path, request, lang));
         }
@@ -28,12 +28,13 @@ fn golden_files() -> Vec<(PathBuf, Request, Lang)> {
     for path_kind in Path::ALL {
         for bands in [3, 5, 7, 9] {
             for (lang, dir) in [(Lang::Wgsl, "wgsl"), (Lang::Glsl, "glsl")] {
-                let mut request = Request::path(Bands::of(bands), path_kind).unwrap();
-                request.include = true;
-                request.command_line = format!(
-                    "shgen emit --bands {bands} --path {} --lang {dir} --include",
-                    path_kind.name()
-                );
+                let request = Request::path(Bands::of(bands), path_kind)
+                    .unwrap()
+                    .with_include(true)
+                    .with_command_line(format!(
+                        "shgen emit --bands {bands} --path {} --lang {dir} --include",
+                        path_kind.name()
+                    ));
                 let file = format!(
                     "paths/{dir}/{}{bands}.{}",
                     path_kind.name(),

@@ -440,8 +440,7 @@ fn one_term_alone_is_the_full_shade_with_the_other_weighted_zero() {
 /// The emitted WGSL of `path` (include mode: functions alone) and its IR.
 fn emitted(bands: u32, path: Path, method: Option<Method>) -> (shgen::ir::Module, String) {
     let shading = shading(bands, path, method, Terms::BOTH).unwrap();
-    let mut request = Request::new(Contents::Path(shading));
-    request.include = true;
+    let request = Request::new(Contents::Path(shading)).with_include(true);
     let module = generate::module(&request);
     let text = generate::wgsl(&request, &module).unwrap();
     (module, text)
@@ -612,11 +611,9 @@ fn the_cli_emits_one_shade_per_path_and_keeps_the_library_without_path() {
     assert!(glsl.contains("void main()") && glsl.contains("sh_shade("));
     let (_, library, _) = shgen(&["emit", "--bands", "3", "--include"]);
     let Output::Text(expected) = generate::generate(
-        &Request {
-            include: true,
-            command_line: "shgen emit --bands 3 --include".to_string(),
-            ..Request::new(Contents::library(Bands::of(3), &Method::DEFAULT).unwrap())
-        },
+        &Request::new(Contents::library(Bands::of(3), &Method::DEFAULT).unwrap())
+            .with_include(true)
+            .with_command_line("shgen emit --bands 3 --include"),
         Lang::Wgsl,
     )
     .unwrap() else {

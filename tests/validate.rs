@@ -509,10 +509,7 @@ fn every_triple_product_passes_against_gaunt_and_the_default_stays_within_four_t
 fn a_library_fused_into_fma_passes_at_three_and_nine_bands() {
     for bands in [3, 9] {
         let contents = Contents::library(Bands::of(bands), &Method::ALL).unwrap();
-        let request = shgen::generate::Request {
-            fuse_fma: true,
-            ..shgen::generate::Request::new(contents.clone())
-        };
+        let request = shgen::generate::Request::new(contents.clone()).with_fuse_fma(true);
         let mut subject = Subject::new(contents);
         subject.tested =
             shgen::generate::optimised(&request, &shgen::generate::unoptimised(&request));

@@ -166,13 +166,11 @@ pub fn request_kernels(
     fronts: &[Front],
 ) -> Result<Vec<Subject>> {
     let module = generate::module(request);
-    let mut kernel_request = request.clone();
-    kernel_request.include = false;
-    kernel_request.import_path = None;
+    let kernel_request = request.clone().with_include(false).with_import_path(None);
     let text = generate::wgsl(&kernel_request, &module)?;
     let (parsed, info) = backends::parse(&text)?;
     // A light loop's `shade` is emitted from a template, outside the IR.
-    let light_loop = request.contents.light_loop();
+    let light_loop = request.contents().light_loop();
     let looped = light_loop.map(|_| FunctionId::from(crate::ir::Name::Shade));
     let functions: Vec<FunctionId> = module
         .ids()
@@ -192,7 +190,7 @@ pub fn request_kernels(
             Front::Glslang => None,
         };
         for &id in &functions {
-            let entry_point = emit::kernel_name(&request.prefix, id);
+            let entry_point = emit::kernel_name(request.prefix(), id);
             let spirv = match &shared {
                 Some(words) => words.clone(),
                 None => {
@@ -206,7 +204,7 @@ pub fn request_kernels(
             };
             subjects.push(Subject {
                 what: What::Kernel {
-                    function: format!("{}{id}", request.prefix),
+                    function: format!("{}{id}", request.prefix()),
                 },
                 bands: request.bands(),
                 front,

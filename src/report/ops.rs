@@ -199,12 +199,12 @@ fn plain_and_fused(
     fuse_fma: bool,
     triple: Option<TripleProduct>,
 ) -> Result<(Counts, Counts, HashMap<FunctionId, usize>)> {
-    let request = |fuse_fma| Request {
-        include: true,
-        fuse_fma,
-        triple,
-        command_line: "shgen ops".to_string(),
-        ..Request::new(contents.clone())
+    let request = |fuse_fma| {
+        Request::new(contents.clone())
+            .with_include(true)
+            .with_fuse_fma(fuse_fma)
+            .with_triple(triple)
+            .with_command_line("shgen ops")
     };
     let fused_request = request(true);
     let meaning = generate::unoptimised(&fused_request);
@@ -231,7 +231,7 @@ fn checked_counts(
     let ir = OpCount::of_module(&module);
     let naga = naga_counts(&parsed);
     for (name, ir_count) in &ir {
-        let emitted = format!("{}{name}", request.prefix);
+        let emitted = format!("{}{name}", request.prefix());
         if naga.get(&emitted) != Some(ir_count) {
             return Err(Error::internal(format!(
                 "{bands} bands: {name} counts {ir_count:?} in the IR but {:?} in naga's parse of the WGSL",

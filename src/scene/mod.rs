@@ -124,14 +124,12 @@ pub fn plan(scene: &Scene, command_line: &str, bench: Option<BenchErrors>) -> Re
         .map_err(in_scene)?;
         (Contents::Path(shading), None)
     };
-    let request = Request {
-        prefix: scene.outputs.prefix.clone(),
-        import_path: scene.outputs.import_path.clone(),
-        include: scene.outputs.include,
-        command_line: command_line.to_string(),
-        window: decision.window,
-        ..Request::new(contents)
-    };
+    let request = Request::new(contents)
+        .with_prefix(&scene.outputs.prefix)
+        .with_import_path(scene.outputs.import_path.clone())
+        .with_include(scene.outputs.include)
+        .with_command_line(command_line)
+        .with_window(decision.window);
     Ok(Plan {
         decision,
         request,
@@ -175,7 +173,7 @@ pub fn generate(scene: &Scene, command_line: &str, tools: Tools) -> Result<Vec<A
         decision,
         ops_per_pixel,
         &module,
-        request.contents.light_loop(),
+        request.contents().light_loop(),
         compiled,
         &artifacts,
     );

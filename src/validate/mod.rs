@@ -104,7 +104,7 @@ impl Subject {
         let meaning = generate::unoptimised(&request);
         let tested = generate::optimised(&request, &meaning);
         // A path's shade_rgb means its shade once per colour channel.
-        let meaning = match &request.contents {
+        let meaning = match request.contents() {
             Contents::Path(shading) => shading.reference_module(),
             _ => meaning,
         };
@@ -327,7 +327,7 @@ impl Context<'_> {
         // The emitted WGSL of the function and its callees: the same text as
         // in the whole module, which each pipeline would otherwise parse again.
         let wgsl = generate::wgsl(&self.request, &self.subject.tested.reachable_from(&[name]))?;
-        let kernel = emit::kernel_name(&self.request.prefix, name);
+        let kernel = emit::kernel_name(self.request.prefix(), name);
         self.check(index, signature, |records, components| {
             dispatch(gpu, Shader::Wgsl(&wgsl), &kernel, records, components)
         })
