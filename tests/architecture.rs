@@ -69,7 +69,7 @@ const API_FILES: [&str; 14] = [
     "generate.rs",
     "backends/mod.rs",
     "brackets/window.rs",
-    "methods/paths.rs",
+    "methods/paths/mod.rs",
     "environment/mod.rs",
     "environment/basis.rs",
     "environment/map.rs",
