@@ -173,13 +173,7 @@ impl Environment {
 impl Serialize for Environment {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let texels: Vec<u8> = self
-            .map
-            .texels()
-            .iter()
-            .flatten()
-            .flat_map(|c| c.to_le_bytes())
-            .collect();
+        let texels = self.map.texel_bytes();
         let mut state = serializer.serialize_struct("Environment", 5)?;
         state.serialize_field("file", &self.file)?;
         state.serialize_field("bands", &self.bands())?;
@@ -443,12 +437,10 @@ impl Scene {
 
     /// `environment_map`: a vec4 per texel, row-major from the top.
     pub(super) fn environment_map_bytes(&self) -> Vec<u8> {
-        let mut bytes = Bytes::default();
         match &self.environment {
-            Some(e) => e.map.texels().iter().for_each(|t| bytes.vec4(*t, 0.0)),
-            None => bytes.vec4([0.0; 3], 0.0),
+            Some(e) => e.map.texel_bytes(),
+            None => vec![0; 16],
         }
-        bytes.0
     }
 
     /// `array<Sphere>`: 32 bytes each under WGSL's storage layout.

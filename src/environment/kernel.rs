@@ -88,12 +88,7 @@ impl KernelInputs {
             layout,
             texels_per_invocation,
         ]);
-        let texels = map
-            .texels()
-            .iter()
-            .flat_map(|t| [t[0], t[1], t[2], 0.0])
-            .flat_map(f32::to_le_bytes)
-            .collect();
+        let texels = map.texel_bytes();
         let solid_angles = map
             .solid_angles()
             .into_iter()

@@ -201,6 +201,16 @@ impl EnvironmentMap {
         &self.texels
     }
 
+    /// The texels as a GPU buffer holds them: a little-endian vec4 each,
+    /// alpha 0.
+    pub fn texel_bytes(&self) -> Vec<u8> {
+        self.texels
+            .iter()
+            .flat_map(|t| [t[0], t[1], t[2], 0.0])
+            .flat_map(f32::to_le_bytes)
+            .collect()
+    }
+
     /// The distinct solid angles of the texels, exact to f64: one per row
     /// of an equirectangular map, one per texel of a cube face (all six
     /// faces share them).
