@@ -19,12 +19,14 @@ mod timing;
 use std::cell::{OnceCell, RefCell};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
 use serde::Serialize;
 
 use crate::bands::Bands;
 use crate::brackets::Window;
 use crate::error::{Error, Result};
+use crate::exact::Cut;
 use crate::gpu::{AdapterChoice, Gpu, Job, Shader};
 use crate::isa::{Driver, Target};
 use crate::methods::{Method, TripleProduct};
@@ -654,6 +656,10 @@ fn time_per_op(rows: &[Row]) -> Option<TimePerOp> {
     })
 }
 
+/// What a kernel's shader depends on: the kernel, the scene's cone and
+/// whether the scene has an environment map.
+type ShaderKey = (Kernel, Option<Cut>, bool);
+
 struct Renderer<'a> {
     gpu: &'a Gpu,
     width: u32,
@@ -667,6 +673,10 @@ struct Renderer<'a> {
     compilers: &'a [(String, Driver)],
     /// Their statistics by WGSL text: scenes share kernels.
     compiled: RefCell<HashMap<String, Vec<ShaderStatistics>>>,
+    /// Each kernel's shader by what of a scene it depends on (its cone and
+    /// whether it has an environment map): scenes share kernels, and
+    /// generating one takes longer than rendering it.
+    shaders: RefCell<HashMap<ShaderKey, Rc<shader::Shader>>>,
     time_limit: std::time::Duration,
 }
 
@@ -680,6 +690,7 @@ impl<'a> Renderer<'a> {
             triple: options.triple,
             eq5_ops: OnceCell::new(),
             compilers,
+            shaders: RefCell::new(HashMap::new()),
             compiled: RefCell::new(HashMap::new()),
             time_limit: options.time_limit,
         }
@@ -837,9 +848,20 @@ impl<'a> Renderer<'a> {
         Ok((measured, reference, samples))
     }
 
+    /// `kernel`'s shader for `scene`, generated once for every scene alike.
+    fn shader(&self, scene: &Scene, kernel: Kernel) -> Result<Rc<shader::Shader>> {
+        let key = (kernel, scene.cone, scene.environment.is_some());
+        if let Some(shader) = self.shaders.borrow().get(&key) {
+            return Ok(shader.clone());
+        }
+        let shader = Rc::new(kernel.shader(scene, self.triple)?);
+        self.shaders.borrow_mut().insert(key, shader.clone());
+        Ok(shader)
+    }
+
     /// One untimed render of `kernel`.
     fn image(&self, scene: &Scene, kernel: &Kernel) -> Result<Image> {
-        let shader = kernel.shader(scene, self.triple)?;
+        let shader = self.shader(scene, *kernel)?;
         let (image, _) = self.dispatch(scene, &shader.wgsl, 0, 0, 1)?;
         Ok(image)
     }
@@ -861,7 +883,7 @@ impl<'a> Renderer<'a> {
         {
             return Ok((image, name));
         }
-        let shader = Kernel::Reference.shader(scene, None)?;
+        let shader = self.shader(scene, Kernel::Reference)?;
         let iterations_per_light = 1 + strata + strata * strata;
         let chunk = (LOOP_ITERATIONS_PER_DISPATCH / iterations_per_light).max(1) as usize;
         // Chunks of lights, then the environment alone: each its own

@@ -27,6 +27,7 @@ use super::{Diffuse, Series};
 const IRRADIANCE_PREFIX: &str = "irr3_";
 
 /// What one kernel computes per hit pixel.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
 pub(super) enum Kernel {
     /// Ray cast and light loop only: the cost of everything but the SH work.
     Baseline,

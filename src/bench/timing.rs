@@ -43,7 +43,8 @@ const ROUNDS: usize = 12;
 const RUNS_PER_ROUND: u32 = 2;
 
 /// A timed dispatch should take at least this long: more repeats of the
-/// shading lift it above lavapipe's noise.
+/// shading lift it above lavapipe's noise. A batch of them stays within the
+/// time limit, so `--time-limit 0` shades the samples once per dispatch.
 const TARGET_DISPATCH_MS: f64 = 20.0;
 /// The most repeats of the covered pixels in one dispatch.
 const MAX_SHADING_REPEATS: u32 = 64;
@@ -107,7 +108,7 @@ impl Renderer<'_> {
         Ok(Subject {
             scene,
             samples,
-            wgsl: kernel.shader(scene, self.triple)?.wgsl,
+            wgsl: self.shader(scene, kernel)?.wgsl.clone(),
             repeats,
         })
     }
@@ -188,7 +189,7 @@ impl Renderer<'_> {
 
     /// The G-buffer of `scene`, its covered pixels only.
     pub(super) fn gbuffer(&self, scene: &Scene) -> Result<Samples> {
-        let shader = Kernel::Baseline.shader(scene, None)?;
+        let shader = self.shader(scene, Kernel::Baseline)?;
         let inputs = scene.inputs(scene.frame_bytes(self.width, self.height, 0, 0, (0, 0)));
         let pixels = u64::from(self.width) * u64::from(self.height);
         let output = self.gpu.run(&Job {
@@ -245,12 +246,13 @@ impl Renderer<'_> {
     /// time limit passes, each shading the samples `repeats` times over),
     /// its op count and its compilers' statistics.
     pub(super) fn timed(&self, scene: &Scene, samples: &Samples, kernel: &Kernel) -> Result<Timed> {
-        let shader = kernel.shader(scene, self.triple)?;
+        let shader = self.shader(scene, *kernel)?;
         let (shaded, first) =
             self.shade_samples(scene, &shader.wgsl, samples, 1, WARM_UP_RUNS + 1)?;
         let once = *first.last().expect("a timed run");
-        let repeats =
-            ((TARGET_DISPATCH_MS / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        let target_ms =
+            TARGET_DISPATCH_MS.min(self.time_limit.as_secs_f64() * 1e3 / f64::from(BATCH_RUNS));
+        let repeats = ((target_ms / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
         let started = std::time::Instant::now();
         let mut times = Vec::new();
         let timing = loop {

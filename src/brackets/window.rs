@@ -8,12 +8,15 @@
 //! others are rounded once to the nearest f64 from certified bounds, and
 //! then fold exactly into the constants they scale.
 
+use std::collections::BTreeMap;
 use std::fmt;
+use std::sync::Mutex;
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
+use crate::cache::{PerKey, shared};
 use crate::exact::{Format, pi_interval, round_enclosed};
 
 /// The shape of a window.
@@ -120,9 +123,17 @@ impl Window {
         BigRational::from_float(rounded).expect("a finite weight")
     }
 
-    /// The weights of bands 0..bands, applied at `bands` bands.
+    /// The weights of bands 0..bands, applied at `bands` bands, computed
+    /// once per window and band count (each certified rounding takes
+    /// milliseconds, and every windowed function asks again).
     pub fn weights(self, bands: u32) -> Vec<BigRational> {
-        (0..bands).map(|l| self.weight(l, bands)).collect()
+        static CACHE: PerKey<[BigRational], (Window, u32)> = Mutex::new(BTreeMap::new());
+        shared(&CACHE, (self, bands), |(window, bands)| {
+            (0..bands)
+                .map(|l| window.weight(l, bands))
+                .collect::<Vec<_>>()
+        })
+        .to_vec()
     }
 }
 

@@ -69,7 +69,7 @@ pub struct Args {
     /// isa`) reports each series' kernel beside its time; `none` for none.
     #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100")]
     compile_for: Vec<String>,
-    /// The most seconds to time one shading pass while its runs spread by more than 3% (at least 5 runs are timed)
+    /// The most seconds to time one shading pass while its runs spread by more than 3% (at least 5 runs are timed; each dispatch repeats the shading up to 20 ms, or a fifth of this limit)
     #[arg(long, default_value_t = bench::DEFAULT_TIME_LIMIT.as_secs_f64(), value_parser = parse_seconds)]
     time_limit: f64,
 }
