@@ -1,7 +1,7 @@
 //! Translation of shgen-style WGSL into every target language, checked with the
 //! external validators.
 
-mod common;
+use crate::common;
 
 use common::tools::{glslang_validate, spirv_val};
 use shgen::backends::{Lang, Options, Output, parse, translate};

@@ -1,7 +1,7 @@
 //! `shgen bench` end to end on a small image: the paper's Table 1 ordering,
 //! a converged reference, and every output file.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

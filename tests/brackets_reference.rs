@@ -1,7 +1,7 @@
 //! The exact brackets against an independent f64 reference (quadrature of
 //! recurrence-evaluated SH), value by value and zero by zero.
 
-mod reference;
+use crate::reference;
 
 use std::collections::HashMap;
 use std::f64::consts::PI;

@@ -1,7 +1,7 @@
 //! The library API: each Builder writes what the `shgen emit` command in
 //! its headers writes, and refuses what the command line refuses.
 
-mod common;
+use crate::common;
 
 use common::binary::shgen;
 use shgen::{Builder, Channels, ErrorKind, Lang, Method, Path, Terms, TripleProduct};

@@ -1,6 +1,6 @@
 //! End-to-end tests of the real binary.
 
-mod common;
+use crate::common;
 
 use shgen::Lang;
 use std::process::{Command, Output};

@@ -6,7 +6,7 @@
 //! wgpu and checked by `validate_composed` against the f64 reference of
 //! `shade_sphere_light`, at 3 and 9 bands.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

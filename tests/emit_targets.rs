@@ -1,9 +1,9 @@
 //! Every emitted target passes its external validator, and output is
 //! deterministic.
 
-mod common;
+use crate::common;
 
-use common::tools::{glslang_validate, spirv_val};
+use common::tools::{glslang_validate, glslang_validate_all, spirv_val};
 use shgen::backends::{self, Lang, Output};
 use shgen::bands::Bands;
 use shgen::emit::kernel_name;
@@ -46,6 +46,7 @@ fn every_glsl_kernel_compiles_with_glslang() {
         let request = Request::library(Bands::of(bands));
         let wgsl = generate::wgsl(&request, &generate::module(&request)).unwrap();
         let (parsed, info) = backends::parse(&wgsl).unwrap();
+        let mut shaders = Vec::new();
         for kernel in kernels(bands) {
             for lang in [Lang::Glsl, Lang::GlslEs] {
                 if lang == Lang::GlslEs && ![3, 9].contains(&bands) {
@@ -56,11 +57,10 @@ fn every_glsl_kernel_compiles_with_glslang() {
                     ..Default::default()
                 };
                 let output = backends::write(&parsed, &info, &wgsl, lang, &options).unwrap();
-                let source = text(output);
-                glslang_validate(&source, "comp")
-                    .unwrap_or_else(|e| panic!("bands {bands} {kernel} {lang:?}: {e}"));
+                shaders.push((format!("{kernel} {lang:?}"), text(output)));
             }
         }
+        glslang_validate_all(&shaders, "comp").unwrap_or_else(|e| panic!("bands {bands}: {e}"));
     }
 }
 
@@ -99,6 +99,7 @@ fn output_is_identical_across_runs_for_every_language() {
 
 #[test]
 fn every_path_emits_in_every_language_and_validates() {
+    let mut shaders = Vec::new();
     for path in Path::ALL {
         for bands in [3, 5, 7, 9] {
             let request = Request::path(Bands::of(bands), path).unwrap();
@@ -115,12 +116,28 @@ fn every_path_emits_in_every_language_and_validates() {
             spirv_val(translate(Lang::Spirv).as_bytes())
                 .unwrap_or_else(|e| panic!("{path:?} {bands}: {e}"));
             for lang in [Lang::Glsl, Lang::GlslEs] {
-                glslang_validate(&text(translate(lang)), "comp")
-                    .unwrap_or_else(|e| panic!("{path:?} {bands} {lang:?}: {e}"));
+                shaders.push((format!("{path:?} {bands} {lang:?}"), text(translate(lang))));
             }
             for lang in [Lang::Msl, Lang::Hlsl] {
                 assert!(!text(translate(lang)).is_empty());
             }
         }
     }
+    glslang_validate_all(&shaders, "comp").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn one_glslang_run_names_each_shader_it_rejects() {
+    let good = "#version 450\nlayout(local_size_x = 1) in;\nvoid main() {}\n";
+    let bad = "#version 450\nlayout(local_size_x = 1) in;\nvoid main() { x = 1; }\n";
+    let shaders = [
+        ("first", good),
+        ("second", bad),
+        ("third", good),
+        ("fourth", bad),
+    ]
+    .map(|(label, source)| (label.to_string(), source.to_string()));
+    let error = glslang_validate_all(&shaders, "comp").unwrap_err();
+    assert!(error.contains(r#"["second", "fourth"]"#), "{error}");
+    glslang_validate_all(&shaders[..1], "comp").unwrap();
 }

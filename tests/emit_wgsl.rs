@@ -1,6 +1,6 @@
 //! Emitted WGSL parses and validates with naga, and its arithmetic is the IR's.
 
-mod common;
+use crate::common;
 
 use common::naga_count::assert_counts_agree;
 use shgen::emit::{self, Options};

@@ -3,7 +3,7 @@
 //! the README quotes (`tests/out/environment_quadrature.md`, refreshed
 //! with `UPDATE_EXPECT=1`).
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

@@ -6,7 +6,7 @@
 //! is fixed: `SHGEN_FUZZ_CASES` command lines (32 by default) and a third
 //! as many scenes, which compile their shader too.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

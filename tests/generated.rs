@@ -2,7 +2,7 @@
 //! Fig. 3 path's shading function at 3, 5, 7 and 9 bands; this test
 //! regenerates them and fails on any byte difference.
 //!
-//! Refresh with `UPDATE_EXPECT=1 cargo test --release --test generated`.
+//! Refresh with `UPDATE_EXPECT=1 cargo test --release --test integration generated::`.
 
 use std::path::PathBuf;
 

@@ -2,7 +2,7 @@
 //! no shader text unescaped, every failure is one line with exit 2 and
 //! leaves what was there, and numbers are read exactly or refused.
 
-mod common;
+use crate::common;
 
 use std::ffi::OsString;
 use std::os::unix::ffi::OsStringExt;

@@ -4,7 +4,7 @@
 //! driver comes with mesa-vulkan-drivers, which the test command installs;
 //! a missing driver fails these tests.
 
-mod common;
+use crate::common;
 
 use common::binary::{failure, shgen};
 use serde_json::Value;

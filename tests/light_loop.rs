@@ -3,7 +3,7 @@
 //! (lavapipe on CI), it must equal the f64 sum of the IR's light functions
 //! over the same lights, with the caps computed from positions and radii.
 
-mod common;
+use crate::common;
 
 use std::sync::LazyLock;
 

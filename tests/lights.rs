@@ -1,7 +1,7 @@
 //! The light-list functions against the per-channel magenta path, in f64,
 //! and their op counts at 9 bands.
 
-mod common;
+use crate::common;
 
 use common::random::Random;
 use shgen::ir::{Interpreter, Module, Name, OpCount};

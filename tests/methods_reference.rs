@@ -2,8 +2,8 @@
 //! by quadrature: eq11 is the exact projection; eq5, eq10 and eq10-l3
 //! differ from it by exactly what truncating the cosine predicts.
 
-mod common;
-mod reference;
+use crate::common;
+use crate::reference;
 
 use common::random::Random;
 use reference::{Quadrature, cos_convolution_f64, hemisphere_about, sh_eval_f64};

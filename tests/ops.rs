@@ -1,7 +1,7 @@
 //! `shgen ops`: counts agree between the IR and naga, stay within the
 //! published bounds, and the command line writes what it promises.
 
-mod common;
+use crate::common;
 
 use common::tools::spirv_opt;
 use shgen::bands::Bands;

@@ -13,8 +13,8 @@
 //! over the sphere. For prt and cos-light it is ∫ A·B and ∫ A·B·F over the
 //! sphere for the two packed inputs.
 
-mod common;
-mod reference;
+use crate::common;
+use crate::reference;
 
 use std::f64::consts::PI;
 

@@ -1,7 +1,7 @@
 //! The pre-scaled irradiance convention against the plain one: the same
 //! E(n)/π from b = P·L and raw monomials in n, at every band count.
 
-mod common;
+use crate::common;
 
 use common::binary::shgen;
 use shgen::brackets::{monomials, prescale_probe};

@@ -1,7 +1,7 @@
 //! `shgen project` end to end: maps written as files, the binary run on
 //! them, and what it writes read back.
 
-mod common;
+use crate::common;
 
 use std::ffi::OsStr;
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! `shgen scene` end to end: the example scenes' decisions, the emitted
 //! functions, and bad files.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -1,8 +1,8 @@
 //! The triple-product algorithms: each is the Gaunt product, and the
 //! default is the cheapest.
 
-mod common;
-mod reference;
+use crate::common;
+use crate::reference;
 
 use common::binary::shgen;
 use common::random::Random;

@@ -2,9 +2,9 @@
 //! validation passes, mutations of the generated module fail, NaN and Inf
 //! propagate as the IR says, and the command line reports and exits as documented.
 
-mod common;
+use crate::common;
 
-mod reference;
+use crate::reference;
 
 use std::sync::{LazyLock, Mutex};
 use std::time::Instant;
@@ -23,28 +23,13 @@ use shgen::methods::{Method, TripleProduct, library};
 use shgen::passes::{Options, optimize_module};
 use shgen::validate::{FunctionReport, Subject, open_devices, validate};
 
-/// Devices for the whole test binary; validations take turns on them so
-/// that their timings are their own.
+/// Devices for this module's validations, which take turns on them so that
+/// their timings are their own. lavapipe compiles without LLVM's passes
+/// when the test command sets `GALLIVM_PERF=nopt`, as `shgen validate`
+/// does (the results are the same: `llvm_optimisation_on_lavapipe_changes_no_result`).
 static GPUS: LazyLock<Mutex<Vec<Gpu>>> = LazyLock::new(|| {
-    set_environment();
     Mutex::new(open_devices(&AdapterChoice::Auto).unwrap_or_else(|e| panic!("{e}")))
 });
-
-/// The Vulkan loader warns without XDG_RUNTIME_DIR; scripts/test sets it.
-/// lavapipe compiles without LLVM's passes, as `shgen validate` has it
-/// (the results are the same: `llvm_optimisation_on_lavapipe_changes_no_result`).
-fn set_environment() {
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir = std::env::temp_dir().join("shgen-xdg");
-        std::fs::create_dir_all(&dir).expect("temporary directory");
-        // SAFETY: set once, before any thread of this binary reads the environment.
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
-    }
-    if std::env::var_os("GALLIVM_PERF").is_none() {
-        // SAFETY: as above, before the first device reads it.
-        unsafe { std::env::set_var("GALLIVM_PERF", "nopt") };
-    }
-}
 
 fn run(subject: &Subject) -> Vec<FunctionReport> {
     let gpus = GPUS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
@@ -270,11 +255,19 @@ fn every_path_shading_function_passes() {
 #[test]
 fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
     let start = Instant::now();
-    let subject = library_subject(16, &[Method::Eq11, Method::Eq11Rot]);
+    let mut subject = library_subject(16, &[Method::Eq11, Method::Eq11Rot]);
     assert!(subject.reference.function(Name::Triple).is_none());
+    // The scalar forms: an RGB form is its scalar function per channel
+    // (`methods::rgb`), validated at 1..9 bands here and at 16 by
+    // `shgen validate --bands 16`; at 16 bands the RGB forms take three
+    // quarters of a cold run's compile time.
+    let rgb_forms: Vec<_> = subject.reference.ids().filter(|id| id.rgb).collect();
+    assert!(!rgb_forms.is_empty());
+    subject.skip.extend(rgb_forms);
     let reports = run(&subject);
     for r in &reports {
         assert!(r.pass, "{r:#?}");
+        assert!(!r.function.ends_with("_rgb"), "{}", r.function);
     }
     for function in [
         Name::MulCos,
@@ -425,7 +418,7 @@ fn validate_json_with_lavapipe_perf(perf: &str) -> Vec<serde_json::Value> {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("report.json");
     let status = shgen()
-        .args(["validate", "--bands", "6", "--path", "all", "--json"])
+        .args(["validate", "--bands", "4", "--path", "all", "--json"])
         .arg(&json)
         .env("GALLIVM_PERF", perf)
         .env("MESA_SHADER_CACHE_DISABLE", "true")

@@ -1,7 +1,7 @@
 //! Windows against ringing: the weights follow their closed forms, and
 //! `emit --window` scales each band of `cap_zh` and `phong_zh` by them.
 
-mod common;
+use crate::common;
 
 use common::binary::shgen;
 use num_traits::ToPrimitive;

@@ -2,8 +2,8 @@
 //! and the division they need, run by the f64 interpreter after the exact
 //! passes and compared with independent quadrature.
 
-mod common;
-mod reference;
+use crate::common;
+use crate::reference;
 
 use std::f64::consts::PI;
 

@@ -1,7 +1,7 @@
 //! Products by zonal functions (`--zonal`): the specs, the emitted
 //! functions, their op counts, and their validation on the GPU.
 
-mod common;
+use crate::common;
 
 use std::sync::{LazyLock, Mutex};
 

@@ -23,6 +23,51 @@ pub fn glslang_validate(source: &str, stage_ext: &str) -> Result<(), String> {
     run("glslangValidator", "glslang-tools", &[], file.path())
 }
 
+/// Compiles many GLSL shaders of one stage with one `glslangValidator`
+/// process, which compiles each file on its own (they are not linked): the
+/// process start is most of a small shader's time. A rejection names the
+/// label of each shader it rejected.
+pub fn glslang_validate_all(shaders: &[(String, String)], stage_ext: &str) -> Result<(), String> {
+    let dir = tempfile::Builder::new()
+        .prefix("shgen-glsl-")
+        .tempdir()
+        .map_err(|e| format!("cannot create a temporary folder: {e}"))?;
+    let files: Vec<_> = (0..shaders.len())
+        .map(|i| dir.path().join(format!("{i}.{stage_ext}")))
+        .collect();
+    for (file, (_, source)) in files.iter().zip(shaders) {
+        std::fs::write(file, source)
+            .map_err(|e| format!("cannot write {}: {e}", file.display()))?;
+    }
+    let output = Command::new("glslangValidator")
+        .args(&files)
+        .output()
+        .map_err(|e| {
+            format!("cannot run glslangValidator ({e}); install the Debian package glslang-tools")
+        })?;
+    if output.status.success() {
+        return Ok(());
+    }
+    // glslang prints each file's path, then that file's errors.
+    let report = String::from_utf8_lossy(&output.stdout);
+    let mut rejected = Vec::new();
+    let mut current = None;
+    for line in report.lines() {
+        if let Some(i) = files.iter().position(|f| f.as_os_str() == line) {
+            current = Some(i);
+        } else if line.starts_with("ERROR")
+            && let Some(i) = current.take()
+        {
+            rejected.push(shaders[i].0.as_str());
+        }
+    }
+    Err(format!(
+        "glslangValidator rejected {rejected:?} ({}): {}",
+        output.status,
+        report.trim()
+    ))
+}
+
 fn temp_file(extension: &str, contents: &[u8]) -> Result<tempfile::NamedTempFile, String> {
     let mut file = tempfile::Builder::new()
         .prefix("shgen-")
