@@ -69,8 +69,9 @@ fn the_build_script_example_is_the_readme_s_and_builds_and_runs() {
             "README shows examples/build-script/{file} as it is"
         );
     }
-    // Its build script generates the include; its main composes and validates.
-    let run = cargo(&[
+    // Its build script generates the include; its main composes the shader,
+    // which naga parses and validates as create_shader_module would.
+    let shader = cargo(&[
         "run",
         "--release",
         "--offline",
@@ -78,8 +79,17 @@ fn the_build_script_example_is_the_readme_s_and_builds_and_runs() {
         "-p",
         "shgen-build-script-example",
     ]);
-    let (functions, _) = run.split_once(" functions, ").expect("the example's line");
-    assert!(functions.parse::<usize>().unwrap() > 10, "{run}");
+    let (module, _) = shgen::backends::parse(&shader).unwrap_or_else(|e| panic!("{e}"));
+    let lit = module
+        .functions
+        .iter()
+        .find(|(_, f)| f.name.as_deref() == Some("lit"));
+    assert!(lit.is_some(), "the example's own function");
+    assert!(
+        module.functions.len() > 10,
+        "{} functions",
+        module.functions.len()
+    );
 }
 
 #[test]

@@ -13,8 +13,9 @@ use crate::bands::Bands;
 use crate::builder::Builder;
 use crate::emit::{self, DEFAULT_PREFIX, WORKGROUP_SIZE};
 use crate::error::{Error, Result};
-use crate::generate::{self, Request};
-use crate::ir::FunctionId;
+use crate::generate::{self, Contents, Request};
+use crate::ir::{FunctionId, Name};
+use crate::methods::Method;
 
 /// The compiler front end that made the SPIR-V.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -231,20 +232,23 @@ fn shares_addresses(module: &crate::ir::Module, id: FunctionId) -> bool {
     params.iter().map(|p| p.ty().components()).sum::<usize>() == result.components()
 }
 
-/// The engine-like passes `passes` at `bands`, through each front end of `fronts`.
+/// The light-list functions an engine-like pass calls.
+const PASS_CALLS: [Name; 3] = [
+    Name::ShadingPoint,
+    Name::SphereLight,
+    Name::EnvironmentLight,
+];
+
+/// The engine-like passes `passes` at `bands`, through each front end of
+/// `fronts`. Each includes the default include's functions that it calls
+/// and what they reach, as `shgen scene` emits only what a scene needs:
+/// the driver compiles the same code as with the whole include (it never
+/// sees an uncalled function), and glslang parses a quarter of the text.
 pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Subject>> {
-    let generated = Builder::new(bands.get())
-        .languages(&[Lang::Wgsl, Lang::Glsl])
-        .include(true)
-        .generate()?;
-    let include = |lang| {
-        text_of(
-            generated
-                .get(lang)
-                .expect("generated in every language asked"),
-        )
-    };
-    let (wgsl, glsl) = (include(Lang::Wgsl)?, include(Lang::Glsl)?);
+    let request = Request::new(Contents::library(bands, &Method::DEFAULT)?).with_include(true);
+    let called = generate::module(&request).reachable_from(&PASS_CALLS.map(FunctionId::from));
+    let generated = generate::from_module(&request, &called, &[Lang::Wgsl, Lang::Glsl])?;
+    let (wgsl, glsl) = (text_of(&generated[0])?, text_of(&generated[1])?);
     let include_name = format!("sh{bands}.glsl");
     let mut subjects = Vec::new();
     for &pass in passes {
