@@ -18,9 +18,9 @@ struct {{ directional_light }} {
 
 @group({{ l.group }}) @binding({{ binding }}) var<storage, read> {{ directional_lights }}: array<{{ directional_light }}>;
 {% endif %}
-// L_o (RGB) at world position p: {{ prefix }}shading_point once, then every light of the buffers.
-fn {{ prefix }}shade({{ params }}) -> vec3<f32> {
-    let point = {{ prefix }}shading_point(n, r, s, {{ albedo }}, specular);
+// L_o (RGB) at world position p: {{ shading_point }} once, then every light of the buffers.
+fn {{ shade }}({{ params }}) -> vec3<f32> {
+    let point = {{ shading_point }}(n, r, s, {{ albedo }}, specular);
     var total = vec3<f32>(0.0);
 {%- if l.sphere_binding.is_some() %}
     for (var i = 0u; i < arrayLength(&{{ sphere_lights }}); i++) {
@@ -30,17 +30,17 @@ fn {{ prefix }}shade({{ params }}) -> vec3<f32> {
         let distance = length(to_light);
         let sin_half = min(light.radius / distance, 1.0);
         let cos_half = sqrt(1.0 - sin_half * sin_half);
-        total += {{ prefix }}sphere_light(point, to_light / distance, cos_half, light.radiance);
+        total += {{ sphere_light_call }}(point, to_light / distance, cos_half, light.radiance);
     }
 {%- endif %}
 {%- if l.directional_binding.is_some() %}
     for (var i = 0u; i < arrayLength(&{{ directional_lights }}); i++) {
         let light = {{ directional_lights }}[i];
-        total += {{ prefix }}directional_light(point, light.direction, light.radiance);
+        total += {{ directional_light_call }}(point, light.direction, light.radiance);
     }
 {%- endif %}
 {%- if l.environment %}
-    total += {{ prefix }}environment_light(point, environment_l);
+    total += {{ environment_light_call }}(point, environment_l);
 {%- endif %}
     return total;
 }

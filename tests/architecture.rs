@@ -62,14 +62,17 @@ fn methods_build_ir_and_run_no_pass() {
 /// `missing_docs` (denied in lib.rs) skips what the `#[doc(hidden)]`
 /// stage modules define, re-exported or not, so this checks it instead:
 /// every `pub` item and field there has a doc comment.
-const API_FILES: [&str; 14] = [
+const API_FILES: [&str; 17] = [
     "builder.rs",
     "error.rs",
     "bands.rs",
     "generate.rs",
     "backends/mod.rs",
     "brackets/window.rs",
+    "methods/mod.rs",
+    "methods/triple.rs",
     "methods/paths/mod.rs",
+    "environment/decode.rs",
     "environment/mod.rs",
     "environment/basis.rs",
     "environment/map.rs",

@@ -51,8 +51,10 @@ fn hostile() -> Vec<OsString> {
 }
 
 /// A bench run small enough to finish at once.
-const QUICK_BENCH: [&str; 17] = [
+const QUICK_BENCH: [&str; 19] = [
     "bench",
+    "--time-limit",
+    "0",
     "--bands",
     "1",
     "--methods",

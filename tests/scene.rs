@@ -123,6 +123,11 @@ fn bench_eq11(scene: &Path, bands: &str, window: &str) -> Vec<serde_json::Value>
         window,
         "--out",
         out.path().to_str().unwrap(),
+        // The RMSE alone is compared: no timing, no compiler statistics.
+        "--time-limit",
+        "0",
+        "--compile-for",
+        "none",
     ]);
     assert!(
         output.status.success(),

@@ -205,7 +205,12 @@ struct ModuleTemplate<'a> {
 #[template(path = "light_loop.wgsl")]
 struct LightLoopTemplate<'a> {
     l: &'a LightLoop,
-    prefix: &'a str,
+    /// The prefixed names of `shade` and of the IR functions it calls.
+    shade: String,
+    shading_point: String,
+    sphere_light_call: String,
+    directional_light_call: String,
+    environment_light_call: String,
     sphere_light: String,
     sphere_lights: String,
     directional_light: String,
@@ -221,9 +226,14 @@ fn render_light_loop(light_loop: &LightLoop, prefix: &str) -> Result<String> {
         .iter()
         .map(|p| format!("{}: {}", p.name, type_name(p.ty())))
         .collect();
+    let named = |name: Name| format!("{prefix}{}", FunctionId::from(name));
     LightLoopTemplate {
         l: light_loop,
-        prefix,
+        shade: named(Name::Shade),
+        shading_point: named(Name::ShadingPoint),
+        sphere_light_call: named(Name::SphereLight),
+        directional_light_call: named(Name::DirectionalLight),
+        environment_light_call: named(Name::EnvironmentLight),
         sphere_light: format!("{prefix}{SPHERE_LIGHT}"),
         sphere_lights: format!("{prefix}{SPHERE_LIGHTS}"),
         directional_light: format!("{prefix}{DIRECTIONAL_LIGHT}"),

@@ -247,7 +247,7 @@ pub struct Native {
     pub id: FunctionId,
     pub params: Vec<Param>,
     pub result: Ty,
-    /// The WGSL definition, with `{prefix}` where the prefix goes.
+    /// The WGSL definition, with `{name}` where its prefixed name goes.
     pub wgsl: &'static str,
     pub ops: OpCount,
     /// The same function in f64, for the interpreter.

@@ -31,8 +31,9 @@ use super::eval::emit_complex_powers;
 /// whose square roots GPUs may flush to zero.
 const POLE_THRESHOLD: f64 = 1e-30;
 
-/// WGSL template of `{prefix}normal_frame_angles(n) -> vec4<f32>`, the same
-/// formula as [`normal_frame_angles_f64`]; the emitter replaces `{prefix}`.
+/// WGSL template of `normal_frame_angles(n) -> vec4<f32>`, the same
+/// formula as [`normal_frame_angles_f64`]; the emitter puts the prefixed
+/// name where `{name}` is.
 ///
 /// Safe at the poles: `inverseSqrt` only ever sees x² + y² > 1e-30 (a normal
 /// f32, so the result is finite, at most 1e15) or 1. The only other

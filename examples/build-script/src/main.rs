@@ -9,5 +9,6 @@ fn lit(n: vec3f, r: vec3f, gloss: f32, albedo: vec3f, ks: f32, to_light: vec3f, 
 ";
 
 fn main() {
-    print!("{SH9}{LIT}");
+    let source = format!("{SH9}{LIT}");
+    print!("{source}");
 }
