@@ -123,7 +123,10 @@ fn bench_eq11(scene: &Path, bands: &str, window: &str) -> Vec<serde_json::Value>
         window,
         "--out",
         out.path().to_str().unwrap(),
-        // The RMSE alone is compared: no timing, no compiler statistics.
+        // The RMSE against the first reference alone is compared: no other
+        // reference, no timing, no compiler statistics.
+        "--references",
+        "1",
         "--time-limit",
         "0",
         "--compile-for",

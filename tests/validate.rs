@@ -257,17 +257,35 @@ fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
     let start = Instant::now();
     let mut subject = library_subject(16, &[Method::Eq11, Method::Eq11Rot]);
     assert!(subject.reference.function(Name::Triple).is_none());
-    // The scalar forms: an RGB form is its scalar function per channel
-    // (`methods::rgb`), validated at 1..9 bands here and at 16 by
-    // `shgen validate --bands 16`; at 16 bands the RGB forms take three
-    // quarters of a cold run's compile time.
-    let rgb_forms: Vec<_> = subject.reference.ids().filter(|id| id.rgb).collect();
-    assert!(!rgb_forms.is_empty());
-    subject.skip.extend(rgb_forms);
+    // The methods' functions in their scalar forms. An RGB form is its
+    // scalar function per channel (`methods::rgb`), and the light list
+    // composes those functions; both are validated at 1..9 bands here and
+    // at 16 by `shgen validate --bands 16`, and at 16 bands they take nine
+    // tenths of a cold run's compile time.
+    let light_list = [
+        Name::ShadingPoint,
+        Name::SphereLight,
+        Name::DirectionalLight,
+        Name::EnvironmentLight,
+        Name::ShadeSphereLight,
+        Name::ShadeDirectionalLight,
+        Name::ShadeEnvironment,
+    ];
+    let skipped: Vec<_> = subject
+        .reference
+        .ids()
+        .filter(|id| id.rgb || light_list.contains(&id.name))
+        .collect();
+    assert!(skipped.len() > light_list.len());
+    subject.skip.extend(skipped);
     let reports = run(&subject);
     for r in &reports {
         assert!(r.pass, "{r:#?}");
-        assert!(!r.function.ends_with("_rgb"), "{}", r.function);
+        assert!(
+            !r.function.ends_with("_rgb") && !r.function.contains("light"),
+            "{}",
+            r.function
+        );
     }
     for function in [
         Name::MulCos,

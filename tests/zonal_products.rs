@@ -287,14 +287,20 @@ fn the_products_pass_validation_at_3_and_9_bands() {
         let contents =
             Contents::library_with_zonal(Bands::of(bands), &[Method::Eq11], &kernels()).unwrap();
         let mut subject = Subject::new(contents);
-        // The library's own functions are validate.rs's.
+        // The library's own functions are validate.rs's. The RGB forms (each
+        // product per channel, `methods::rgb`) at 3 bands, where they cost
+        // least: at 9 they took half of this test's cold compile time.
         let is_zonal =
             |id: &FunctionId| matches!(id.name, Name::MulZonal(_) | Name::MulZonalWorld(_));
-        subject
-            .skip
-            .extend(subject.reference.ids().filter(|id| !is_zonal(id)));
+        let forms = if bands == 3 { 4 } else { 2 };
+        subject.skip.extend(
+            subject
+                .reference
+                .ids()
+                .filter(|id| !is_zonal(id) || (id.rgb && bands != 3)),
+        );
         let reports = validate(&gpus, &subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(reports.len(), SPECS.len() * 4, "{bands} bands");
+        assert_eq!(reports.len(), SPECS.len() * forms, "{bands} bands");
         for r in reports {
             assert!(
                 r.pass && r.records > 0,
