@@ -19,8 +19,7 @@ pub fn spirv_val(bytes: &[u8]) -> Result<(), String> {
 /// Compiles GLSL with `glslangValidator` for the stage named by `stage_ext`
 /// (`comp`, `vert`, `frag`, ...). Desktop or ES follows the source's `#version` line.
 pub fn glslang_validate(source: &str, stage_ext: &str) -> Result<(), String> {
-    let file = temp_file(stage_ext, source.as_bytes())?;
-    run("glslangValidator", "glslang-tools", &[], file.path())
+    glslang_validate_all(&[("the shader".to_string(), source.to_string())], stage_ext)
 }
 
 /// Compiles many GLSL shaders of one stage with one `glslangValidator`
