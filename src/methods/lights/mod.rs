@@ -259,44 +259,35 @@ fn rgb(
 /// uniform RGB radiance seen under the half-angle α (cos α = `cos_half`)
 /// in the world direction `direction`.
 pub fn sphere_light(bands: u32) -> Function {
-    let mut f = FunctionBuilder::new(
-        Name::SphereLight,
-        format!(
-            "RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by {}.",
-            Name::CapZh
-        ),
+    let doc = format!(
+        "RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by {}.",
+        Name::CapZh
     );
-    let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
-    let direction = f.param("direction", Role::Direction);
-    let cos_half = f.param("cos_half", Role::CapCosine);
-    let radiance = f.param("radiance", Role::Radiance);
-    let local = f.call(
-        Name::RotateDirection,
-        vec![direction, point.angles.clone()],
-        Ty::Vec3,
-    );
-    let zonal = f.call(Name::CapZh, vec![cos_half], Ty::Array(bands as usize));
-    let (d, s) = zonal_light(&mut f, bands, &point.g, local, Some(&zonal));
-    let out = rgb(&mut f, &point.albedo_over_pi, &d, &s, &radiance);
-    f.finish(Ty::Vec3, out)
+    light_about_direction(Name::SphereLight, doc, bands, true)
 }
 
 /// `directional_light(point, direction, radiance) -> vec3`: the N-band
 /// projection of a delta of RGB irradiance `radiance` from `direction`.
 pub fn directional_light(bands: u32) -> Function {
-    let mut f = FunctionBuilder::new(
-        Name::DirectionalLight,
-        "RGB radiance from a directional light: world direction d and RGB irradiance, the N-band projection of a delta.",
-    );
+    let doc = "RGB radiance from a directional light: world direction d and RGB irradiance, the N-band projection of a delta.";
+    light_about_direction(Name::DirectionalLight, doc, bands, false)
+}
+
+/// A light zonal about its world direction, rotated into the normal frame:
+/// a sphere's ZH from its `cos_half` by `cap_zh` (`sphere`), or a delta's.
+fn light_about_direction(name: Name, doc: impl Into<String>, bands: u32, sphere: bool) -> Function {
+    let mut f = FunctionBuilder::new(name, doc);
     let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
     let direction = f.param("direction", Role::Direction);
+    let cos_half = sphere.then(|| f.param("cos_half", Role::CapCosine));
     let radiance = f.param("radiance", Role::Radiance);
     let local = f.call(
         Name::RotateDirection,
         vec![direction, point.angles.clone()],
         Ty::Vec3,
     );
-    let (d, s) = zonal_light(&mut f, bands, &point.g, local, None);
+    let zonal = cos_half.map(|c| f.call(Name::CapZh, vec![c], Ty::Array(bands as usize)));
+    let (d, s) = zonal_light(&mut f, bands, &point.g, local, zonal.as_deref());
     let out = rgb(&mut f, &point.albedo_over_pi, &d, &s, &radiance);
     f.finish(Ty::Vec3, out)
 }
