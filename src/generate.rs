@@ -494,6 +494,7 @@ fn write_languages(request: &Request, module: &Module, langs: &[Lang]) -> Result
                         .contents
                         .light_loop()
                         .map_or_else(Vec::new, |l| l.buffer_names(&request.prefix)),
+                    robust_buffer_access: false,
                 };
                 let output = backends::write(parsed, info, text, lang, &options)?;
                 Ok(with_header(request, output))

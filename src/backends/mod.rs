@@ -7,6 +7,8 @@
 //!   default). naga emits no check for a constant index it can prove in range, so the
 //!   straight-line SH functions pay nothing; only the kernels' runtime buffer indices
 //!   get clamped. (HLSL has no such policy; D3D defines out-of-range buffer reads.)
+//!   [`Options::robust_buffer_access`] leaves buffer indices unchecked in SPIR-V, as
+//!   wgpu writes it for a Vulkan device with `robustBufferAccess2`.
 //! - Writer flags are spelled out, never taken from naga's `Default`, which differs
 //!   between debug and release builds; output is byte-identical across runs and builds.
 //!
@@ -91,6 +93,11 @@ pub struct Options {
     /// that read them (a light loop's buffers). Functions that read any
     /// other global stay out, as the kernels do.
     pub include_globals: Vec<String>,
+    /// SPIR-V only: the device bounds every buffer access itself (Vulkan's
+    /// `robustBufferAccess2`, which wgpu enables wherever a device has it), so
+    /// indices into storage and uniform buffers go unchecked, as wgpu's own
+    /// SPIR-V for such a device has them. Other indices stay clamped.
+    pub robust_buffer_access: bool,
 }
 
 /// Translated shader code.
@@ -128,6 +135,12 @@ const BOUNDS_CHECKS: BoundsCheckPolicies = BoundsCheckPolicies {
     buffer: BoundsCheckPolicy::Restrict,
     image_load: BoundsCheckPolicy::Restrict,
     binding_array: BoundsCheckPolicy::Restrict,
+};
+
+/// [`BOUNDS_CHECKS`] with buffer accesses left to the device.
+const ROBUST_DEVICE_BOUNDS_CHECKS: BoundsCheckPolicies = BoundsCheckPolicies {
+    buffer: BoundsCheckPolicy::Unchecked,
+    ..BOUNDS_CHECKS
 };
 
 /// Numbers the module's resource bindings `0, 1, …` in `(group, binding)` order, for
@@ -212,6 +225,11 @@ pub fn write(
             "include mode is only for GLSL, not {lang:?}"
         )));
     }
+    if options.robust_buffer_access && lang != Lang::Spirv {
+        return Err(Error::internal(format!(
+            "robust buffer access is only for SPIR-V, not {lang:?}"
+        )));
+    }
     let entry_point = options
         .entry_point
         .as_deref()
@@ -238,7 +256,9 @@ pub fn write(
             };
             Ok(Output::Text(text))
         }
-        Lang::Spirv => write_spirv(module, info, entry_point).map(Output::Binary),
+        Lang::Spirv => {
+            write_spirv(module, info, entry_point, options.robust_buffer_access).map(Output::Binary)
+        }
         Lang::Msl => write_msl(module, info, entry_point).map(Output::Text),
         Lang::Hlsl => write_hlsl(module, info, entry_point).map(Output::Text),
     }
@@ -286,6 +306,7 @@ fn write_spirv(
     module: &Module,
     info: &ModuleInfo,
     entry_point: Option<&EntryPoint>,
+    robust_buffer_access: bool,
 ) -> Result<Vec<u8>> {
     if module.entry_points.is_empty() {
         return Err(Error::internal(
@@ -295,7 +316,11 @@ fn write_spirv(
     let options = spv::Options {
         lang_version: (1, 3),
         flags: spv::WriterFlags::empty(),
-        bounds_check_policies: BOUNDS_CHECKS,
+        bounds_check_policies: if robust_buffer_access {
+            ROBUST_DEVICE_BOUNDS_CHECKS
+        } else {
+            BOUNDS_CHECKS
+        },
         debug_info: None,
         ..spv::Options::default()
     };

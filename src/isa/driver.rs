@@ -107,6 +107,7 @@ pub struct Driver {
     device: ash::Device,
     executables: ash::khr::pipeline_executable_properties::Device,
     name: String,
+    robust_buffer_access2: bool,
 }
 
 /// The AMD families of Mesa 22.3 (Debian 12's), as `RADV_FORCE_FAMILY`
@@ -257,7 +258,7 @@ impl Driver {
         let instance = unsafe { entry.create_instance(&create, None) }
             .map_err(|e| Error::no_adapter(format!("cannot create a Vulkan instance: {e}")))?;
         match Self::open_device(&instance, target) {
-            Ok((device, name)) => {
+            Ok((device, name, robust_buffer_access2)) => {
                 let executables =
                     ash::khr::pipeline_executable_properties::Device::new(&instance, &device);
                 Ok(Driver {
@@ -266,6 +267,7 @@ impl Driver {
                     device,
                     executables,
                     name,
+                    robust_buffer_access2,
                 })
             }
             Err(e) => {
@@ -276,7 +278,12 @@ impl Driver {
         }
     }
 
-    fn open_device(instance: &ash::Instance, target: &Target) -> Result<(ash::Device, String)> {
+    /// The device, its name, and whether it bounds buffer accesses itself
+    /// (`robustBufferAccess2`, enabled where it is offered, as wgpu does).
+    fn open_device(
+        instance: &ash::Instance,
+        target: &Target,
+    ) -> Result<(ash::Device, String, bool)> {
         // SAFETY: a live instance.
         let physical = unsafe { instance.enumerate_physical_devices() }
             .map_err(|e| device_error("cannot list Vulkan devices", e))?;
@@ -337,22 +344,55 @@ impl Driver {
         let queues = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(family as u32)
             .queue_priorities(&priorities)];
-        let extensions = [ash::khr::pipeline_executable_properties::NAME.as_ptr()];
+        // SAFETY: `physical` comes from this instance.
+        let offered = unsafe { instance.enumerate_device_extension_properties(*physical) }
+            .unwrap_or_default();
+        let has_robustness2 = offered
+            .iter()
+            .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::robustness2::NAME));
+        let mut robustness2 = vk::PhysicalDeviceRobustness2FeaturesEXT::default();
+        let mut features = vk::PhysicalDeviceFeatures2::default();
+        if has_robustness2 {
+            features = features.push_next(&mut robustness2);
+        }
+        // SAFETY: `physical` comes from this instance, an API 1.1 one.
+        unsafe { instance.get_physical_device_features2(*physical, &mut features) };
+        let robust_buffer_access = features.features.robust_buffer_access;
+        let robust_buffer_access2 =
+            has_robustness2 && robustness2.robust_buffer_access2 == vk::TRUE;
+        let mut extensions = vec![ash::khr::pipeline_executable_properties::NAME.as_ptr()];
+        if robust_buffer_access2 {
+            extensions.push(ash::ext::robustness2::NAME.as_ptr());
+        }
+        let core = vk::PhysicalDeviceFeatures::default()
+            .robust_buffer_access(robust_buffer_access == vk::TRUE);
         let mut statistics = vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default()
             .pipeline_executable_info(true);
-        let create = vk::DeviceCreateInfo::default()
+        let mut robust = vk::PhysicalDeviceRobustness2FeaturesEXT::default()
+            .robust_buffer_access2(robust_buffer_access2);
+        let mut create = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queues)
             .enabled_extension_names(&extensions)
+            .enabled_features(&core)
             .push_next(&mut statistics);
+        if robust_buffer_access2 {
+            create = create.push_next(&mut robust);
+        }
         // SAFETY: a valid create info for a device of this instance.
         let device = unsafe { instance.create_device(*physical, &create, None) }
             .map_err(|e| device_error(&format!("cannot open {name}"), e))?;
-        Ok((device, name.clone()))
+        Ok((device, name.clone(), robust_buffer_access2))
     }
 
     /// The device's name, e.g. `Null hardware (RADV NAVI21)`.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// Whether the device bounds buffer accesses itself, so that naga's
+    /// SPIR-V is what wgpu would write for it.
+    pub fn robust_buffer_access2(&self) -> bool {
+        self.robust_buffer_access2
     }
 
     /// Compiles the compute entry point `entry_point` of SPIR-V `words`

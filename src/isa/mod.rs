@@ -16,7 +16,7 @@ mod subjects;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::report::ShaderStatistics;
 
 pub use driver::{Compiled, Driver, RADV_FAMILIES, Statistic, Target, Value};
@@ -53,9 +53,6 @@ pub struct Row {
     pub entry_point: String,
     /// A kernel's most live values on the IR, beside the driver's counts.
     pub ir_live: Option<usize>,
-    /// Whether the kernel's records in and out have one stride, so that the
-    /// driver's count holds shared load and store addresses too.
-    pub shares_addresses: bool,
     #[serde(flatten)]
     pub compiled: Compiled,
 }
@@ -95,17 +92,8 @@ pub fn shade_statistics(request: &crate::generate::Request) -> Result<Vec<Shader
 /// by `driver`.
 pub fn compile_wgsl(driver: &Driver, wgsl: &str, entry_point: &str) -> Result<Compiled> {
     let (module, info) = crate::backends::parse(wgsl)?;
-    let spirv = crate::backends::write(
-        &module,
-        &info,
-        wgsl,
-        crate::backends::Lang::Spirv,
-        &crate::backends::Options {
-            entry_point: Some(entry_point.to_string()),
-            ..Default::default()
-        },
-    )?;
-    driver.compile(&subjects::words(&spirv)?, entry_point)
+    let spirv = subjects::naga_spirv(&module, &info, wgsl, Some(entry_point))?;
+    driver.compile(&spirv, entry_point)
 }
 
 /// Compiles every subject with every target's driver, the subjects of one
@@ -114,6 +102,12 @@ pub fn measure(targets: &[Target], subjects: &[Subject]) -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     for target in targets {
         let driver = Driver::open(target)?;
+        if !driver.robust_buffer_access2() && subjects.iter().any(|s| s.front == Front::Naga) {
+            return Err(Error::no_adapter(format!(
+                "{} lacks robustBufferAccess2, so wgpu would clamp every buffer index that naga's SPIR-V here leaves to the device; compile with --front glslang",
+                driver.name()
+            )));
+        }
         let compiled: Vec<Result<Row>> = subjects
             .par_iter()
             .map(|s| {
@@ -129,7 +123,6 @@ pub fn measure(targets: &[Target], subjects: &[Subject]) -> Result<Vec<Row>> {
                     front: s.front,
                     entry_point: s.entry_point.clone(),
                     ir_live: s.ir_live,
-                    shares_addresses: s.shares_addresses,
                     compiled,
                 })
             })

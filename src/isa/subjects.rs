@@ -146,9 +146,6 @@ pub struct Subject {
     /// For a kernel, its function's most live values on the IR
     /// ([`crate::ir::max_live`]), to set beside the driver's count.
     pub ir_live: Option<usize>,
-    /// A kernel whose records in and out have one stride (see
-    /// `shares_addresses`): its driver count holds addresses beside the values.
-    pub shares_addresses: bool,
 }
 
 /// The batch kernel of every function of the default library at `bands`
@@ -181,13 +178,7 @@ pub fn request_kernels(
     let mut subjects = Vec::new();
     for &front in fronts {
         let shared = match front {
-            Front::Naga => Some(Arc::new(words(&backends::write(
-                &parsed,
-                &info,
-                &text,
-                Lang::Spirv,
-                &backends::Options::default(),
-            )?)?)),
+            Front::Naga => Some(Arc::new(naga_spirv(&parsed, &info, &text, None)?)),
             Front::Glslang => None,
         };
         for &id in &functions {
@@ -215,21 +206,10 @@ pub fn request_kernels(
                     Front::Glslang => "main".to_string(),
                 },
                 ir_live: (Some(id) != looped).then(|| crate::ir::max_live(&module, id)),
-                shares_addresses: Some(id) != looped && shares_addresses(&module, id),
             });
         }
     }
     Ok(subjects)
-}
-
-/// Whether `id`'s batch kernel reads and writes records of one stride: the
-/// driver then computes one address for input k and output k, and may keep
-/// it live from the load to the store, which the IR does not model.
-fn shares_addresses(module: &crate::ir::Module, id: FunctionId) -> bool {
-    let (params, result) = module
-        .signature(id)
-        .expect("a kernel's function is in the module");
-    params.iter().map(|p| p.ty().components()).sum::<usize>() == result.components()
 }
 
 /// The light-list functions an engine-like pass calls.
@@ -266,14 +246,7 @@ pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Sub
                     .render()
                     .map_err(|e| Error::internal(format!("template: {e}")))?;
                     let (parsed, info) = backends::parse(&source)?;
-                    let options = backends::Options::default();
-                    words(&backends::write(
-                        &parsed,
-                        &info,
-                        &source,
-                        Lang::Spirv,
-                        &options,
-                    )?)?
+                    naga_spirv(&parsed, &info, &source, None)?
                 }
                 Front::Glslang => {
                     let source = GlslPass {
@@ -295,7 +268,6 @@ pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Sub
                     Front::Glslang => "main".to_string(),
                 },
                 ir_live: None,
-                shares_addresses: false,
             });
         }
     }
@@ -352,13 +324,7 @@ pub fn irradiance_passes(
                         .render()
                         .map_err(template)?;
                     let (parsed, info) = backends::parse(&source)?;
-                    words(&backends::write(
-                        &parsed,
-                        &info,
-                        &source,
-                        Lang::Spirv,
-                        &backends::Options::default(),
-                    )?)?
+                    naga_spirv(&parsed, &info, &source, None)?
                 }
                 Front::Glslang => {
                     let name = format!("sh{bands}.glsl");
@@ -388,7 +354,6 @@ pub fn irradiance_passes(
                     Front::Glslang => "main".to_string(),
                 },
                 ir_live: None,
-                shares_addresses: false,
             });
         }
     }
@@ -470,7 +435,24 @@ fn text_of(output: &Output) -> Result<&str> {
     }
 }
 
-pub(super) fn words(output: &Output) -> Result<Vec<u32>> {
+/// SPIR-V of `wgsl` (parsed as `module`) as wgpu writes it for a Vulkan
+/// device with `robustBufferAccess2`, which [`super::Driver`] enables: the
+/// device bounds buffer accesses, so naga checks only the other indices.
+pub(super) fn naga_spirv(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    wgsl: &str,
+    entry_point: Option<&str>,
+) -> Result<Vec<u32>> {
+    let options = backends::Options {
+        entry_point: entry_point.map(str::to_string),
+        robust_buffer_access: true,
+        ..Default::default()
+    };
+    words(&backends::write(module, info, wgsl, Lang::Spirv, &options)?)
+}
+
+fn words(output: &Output) -> Result<Vec<u32>> {
     bytes_to_words(output.as_bytes())
 }
 
