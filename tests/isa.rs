@@ -119,34 +119,33 @@ fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
     ]);
     let mut compared = 0;
     for row in &rows {
-        let pre = stat(row, "Pre-Sched VGPRs");
         let live = row["ir_live"]
             .as_f64()
             .expect("a kernel has its IR live count");
-        // 256 is ACO's ceiling: the count is then a bound, not a measure.
-        // A kernel of one stride in and out holds addresses the IR does not
-        // model (docs/isa.md): mul_cos's count is the IR's plus N².
-        if pre >= 250.0 {
+        // At ACO's ceiling of 256 the pre-scheduling count is a bound; what
+        // the driver had to hold is then what it allocated and what it spilled.
+        let pre = stat(row, "Pre-Sched VGPRs");
+        let held = if pre >= 250.0 {
+            stat(row, "VGPRs") + stat(row, "Spilled VGPRs")
+        } else {
+            pre
+        };
+        // The driver stores prescale_irradiance's outputs as they are made
+        // (docs/isa.md): with outputs dying at their last use, the IR
+        // counts 58 against the driver's 57.
+        if row["subject"] == "sh_prescale_irradiance kernel" && row["bands"] == 9 {
+            assert!(live > held, "{}: {live} against {held}", label(row));
             continue;
         }
-        if row["shares_addresses"] == true {
-            let coefficients = row["bands"].as_f64().unwrap().powi(2);
-            if row["subject"] == "sh_mul_cos kernel" {
-                let live = row["ir_live"].as_f64().unwrap() + coefficients;
-                let within = (live - pre).abs() <= (0.15 * pre).max(3.0);
-                assert!(within, "{}: {live} against {pre}", label(row));
-            }
-            continue;
-        }
-        let within = (live - pre).abs() <= (0.15 * pre).max(3.0);
+        let within = (live - held).abs() <= (0.15 * held).max(3.0);
         assert!(
             within,
-            "{}: IR {live} live values, driver {pre} VGPRs",
+            "{}: IR {live} live values, driver {held} VGPRs",
             label(row)
         );
         compared += 1;
     }
-    assert!(compared >= 65, "compared {compared} functions");
+    assert!(compared >= 86, "compared {compared} functions");
 }
 
 #[test]
@@ -212,6 +211,27 @@ fn the_irradiance_at_2_and_3_bands_takes_fewer_instructions_than_the_engines() {
             "{}: {plain} against three.js's {threejs}",
             label(row)
         );
+        if row["bands"] == 3 {
+            assert!(plain <= 76.0, "{}: {plain} instructions", label(row));
+        }
+    }
+    // naga's SPIR-V is wgpu's for a device that bounds buffer accesses.
+    for row in rows.iter().filter(|r| r["front"] == "naga") {
+        let glslang = rows
+            .iter()
+            .find(|r| {
+                r["form"] == row["form"]
+                    && r["bands"] == row["bands"]
+                    && r["target"] == row["target"]
+                    && r["front"] == "glslang"
+            })
+            .expect("both front ends");
+        assert_eq!(
+            stat(row, "Instructions"),
+            stat(glslang, "Instructions"),
+            "{}",
+            label(row)
+        );
     }
     for row in rows.iter().filter(|r| r["form"] == "prescaled") {
         let (ours, filament) = (
@@ -220,14 +240,14 @@ fn the_irradiance_at_2_and_3_bands_takes_fewer_instructions_than_the_engines() {
         );
         if row["bands"] == 3 {
             assert!(
-                ours + 4.0 <= filament,
+                ours <= 62.0 && ours + 8.0 <= filament,
                 "{}: {ours} against Filament's {filament}",
                 label(row)
             );
         } else {
-            // At 2 bands both are the same four terms per channel.
+            // At 2 bands both are the same three fmas per channel.
             assert!(
-                ours <= filament + 1.0,
+                ours <= filament,
                 "{}: {ours} against Filament's {filament}",
                 label(row)
             );

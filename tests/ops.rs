@@ -163,25 +163,53 @@ fn band_lists_and_exclusive_ranges_select_those_band_counts() {
 
 /// The float arithmetic instructions of a SPIR-V binary: OpFAdd, OpFSub,
 /// OpFMul, OpFDiv and GLSL.std.450 Fma (negations are source modifiers).
+/// spirv-opt folds a negated x·k into x·(−k), a product of its own where
+/// x·k has other uses; a GPU negates the source instead, so each x·(−k)
+/// beside an x·k is not counted.
 fn float_instructions(spirv: &[u8]) -> u64 {
+    const CONSTANT: u32 = 43;
     const EXT_INST: u32 = 12;
+    const FMUL: u32 = 133;
     const GLSL_FMA: u32 = 50;
+    const SIGN: u32 = 0x8000_0000;
     let words: Vec<u32> = spirv
         .chunks_exact(4)
         .map(|b| u32::from_le_bytes(b.try_into().unwrap()))
         .collect();
     let mut count = 0;
+    let mut constants = std::collections::HashMap::new();
+    let mut scaled = std::collections::HashSet::new();
     let mut at = 5; // after the header
     while at < words.len() {
         let (length, opcode) = ((words[at] >> 16) as usize, words[at] & 0xffff);
         match opcode {
-            129 | 131 | 133 | 136 => count += 1,
+            CONSTANT if length == 4 => {
+                constants.insert(words[at + 2], words[at + 3]);
+            }
+            129 | 131 | 133 | 136 => {
+                count += 1;
+                if opcode == FMUL {
+                    let (a, b) = (words[at + 3], words[at + 4]);
+                    let scale = match (constants.get(&a), constants.get(&b)) {
+                        (None, Some(&k)) => Some((a, k)),
+                        (Some(&k), None) => Some((b, k)),
+                        _ => None,
+                    };
+                    if let Some((x, k)) = scale {
+                        scaled.insert((x, k));
+                    }
+                }
+            }
             EXT_INST if words[at + 4] == GLSL_FMA => count += 1,
             _ => {}
         }
         at += length.max(1);
     }
-    count
+    let negated_twins = scaled
+        .iter()
+        .filter(|&&(x, k)| k & SIGN != 0 && scaled.contains(&(x, k ^ SIGN)))
+        .count() as u64;
+    count - negated_twins
 }
 
 /// The SPIR-V of `builder`'s one kernel, fused, after `spirv-opt -O`.

@@ -64,3 +64,20 @@ fn a_sum_with_itself_doubles_the_scale() {
     assert_eq!(total(&optimised), 2);
     same_values(&plain, &optimised);
 }
+
+#[test]
+fn products_scaled_by_one_constant_share_it_with_a_common_factor() {
+    // x + c·(x·y) and z − c·(z·y): c·y once, then x·(c·y) and z·(c·y),
+    // the sign taken by the difference: five operations instead of six.
+    let (plain, optimised) = both(|f, n| {
+        let xy = f.mul(n[0].clone(), n[1].clone());
+        let scaled = f.mul(xy, constant(3, 7));
+        let first = f.add(n[0].clone(), scaled);
+        let zy = f.mul(n[2].clone(), n[1].clone());
+        let scaled = f.mul(zy, constant(-3, 7));
+        let second = f.add(n[2].clone(), scaled);
+        vec![first, second]
+    });
+    assert_eq!(total(&optimised), 5);
+    same_values(&plain, &optimised);
+}

@@ -93,3 +93,12 @@ fn scheduling_the_library_twice_changes_nothing() {
         }
     }
 }
+
+#[test]
+fn outputs_ordered_by_the_parameters_they_free_lower_mul_cos() {
+    // mul_cos's outputs as listed keep most of l live until the last band;
+    // taken greedily by the parameters each frees, 134 live values become 111.
+    let module = optimize_module(&library(9, &Method::DEFAULT), Options::default());
+    let live = max_live(&module, Name::MulCos.into());
+    assert!(live <= 112, "mul_cos at 9 bands: {live} live values");
+}

@@ -86,18 +86,35 @@ fn every_function_passes_at_the_swept_band_counts() {
     );
 }
 
-/// The first constant multiplied in the optimised mul_cos, scaled by 1 + 1e-4.
+/// The first constant multiplied in the optimised mul_cos on the way to its
+/// first output (the order of the rest is the scheduler's), scaled by
+/// 1 + 1e-4.
 fn perturb_first_constant(module: &mut Module) {
     let function = module
         .functions
         .iter_mut()
         .find(|f| f.id == Name::MulCos)
         .expect("mul_cos");
+    let mut needed = vec![false; function.body.len()];
+    if let Operand::Value(v) = function.outputs[0] {
+        needed[v] = true;
+    }
+    for at in (0..function.body.len()).rev() {
+        if needed[at] {
+            for o in function.body[at].operands() {
+                if let Operand::Value(v) = o {
+                    needed[*v] = true;
+                }
+            }
+        }
+    }
     let factor = Radical::from_rational(BigRational::new(BigInt::from(10001), BigInt::from(10000)));
     let op = function
         .body
         .iter_mut()
-        .find(|op| matches!(op, Op::Mul(_, Operand::Const(c)) if !c.is_one()))
+        .zip(needed)
+        .find(|(op, needed)| *needed && matches!(op, Op::Mul(_, Operand::Const(c)) if !c.is_one()))
+        .map(|(op, _)| op)
         .expect("a product by a constant");
     if let Op::Mul(_, Operand::Const(c)) = op {
         *c = c.mul(&factor);
@@ -122,7 +139,7 @@ fn a_path_shade_catches_a_constant_of_its_product_off_by_one_part_in_ten_thousan
     // The path subject leaves mul_cos to the method subject: shade alone must
     // fail. Beyond these band counts the bound of shade, γ_n·M over its
     // longest chain of roundings, no longer resolves 1e-4 of one term
-    // (error/tolerance 0.62 for magenta at 7 bands),
+    // (as for magenta at 7 bands),
     // and a_constant_off_by_one_part_in_ten_thousand_fails covers mul_cos.
     for (path, bands) in [(Path::Magenta, &[3, 5][..]), (Path::General, &[2, 3, 4])] {
         for &bands in bands {

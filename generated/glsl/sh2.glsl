@@ -48,9 +48,9 @@ float[4] sh_prescale_irradiance(float l[4]) {
 }
 
 float sh_irradiance_prescaled(float b_1[4], vec3 n_1) {
-    float v0_4 = (b_1[1] * n_1.x);
-    float v1_3 = (b_1[2] * n_1.z);
-    float v2_3 = (b_1[3] * n_1.y);
+    float v0_4 = (n_1.x * b_1[1]);
+    float v1_3 = (n_1.z * b_1[2]);
+    float v2_3 = (n_1.y * b_1[3]);
     float v3_2 = (b_1[0] + v0_4);
     float v4_1 = (v3_2 + v1_3);
     float v5_1 = (v4_1 + v2_3);
@@ -162,14 +162,13 @@ float[11] sh_shading_point(vec3 n_2, vec3 r, float s_1, vec3 albedo, float specu
     float v9_3 = (v3_10 * 0.28867513);
     float v10_3 = (v5_6 * 0.375);
     float v11_3 = (v9_3 + v10_3);
-    float v12_ = (v4_8 * _e6.x);
-    float v13_ = (v4_8 * _e6.y);
-    float v14_ = (v13_ * 0.1875);
-    float v15_ = (v12_ * 0.1875);
-    float v16_ = (albedo.x * 0.31830987);
-    float v17_ = (albedo.y * 0.31830987);
-    float v18_ = (albedo.z * 0.31830987);
-    return float[11](v8_3, v14_, v11_3, v15_, v16_, v17_, v18_, _e5.x, _e5.y, _e5.z, _e5.w);
+    float v12_ = (v4_8 * 0.1875);
+    float v13_ = (v12_ * _e6.y);
+    float v14_ = (v12_ * _e6.x);
+    float v15_ = (albedo.x * 0.31830987);
+    float v16_ = (albedo.y * 0.31830987);
+    float v17_ = (albedo.z * 0.31830987);
+    return float[11](v8_3, v13_, v11_3, v14_, v15_, v16_, v17_, _e5.x, _e5.y, _e5.z, _e5.w);
 }
 
 vec3 sh_sphere_light(float point[11], vec3 direction, float cos_half, vec3 radiance) {
@@ -191,8 +190,8 @@ vec3 sh_sphere_light(float point[11], vec3 direction, float cos_half, vec3 radia
     float v15_1 = (v14_1 + v13_1);
     float v16_1 = (radiance.x * v15_1);
     float v17_1 = (point[5] * v6_6);
-    float v18_1 = (v17_1 + v13_1);
-    float v19_ = (radiance.y * v18_1);
+    float v18_ = (v17_1 + v13_1);
+    float v19_ = (radiance.y * v18_);
     float v20_ = (point[6] * v6_6);
     float v21_ = (v20_ + v13_1);
     float v22_ = (radiance.z * v21_);
@@ -218,8 +217,8 @@ vec3 sh_directional_light(float point_1[11], vec3 direction_1, vec3 radiance_1) 
     float v15_2 = (v14_2 + v10_5);
     float v16_2 = (radiance_1.y * v15_2);
     float v17_2 = (point_1[6] * v3_12);
-    float v18_2 = (v17_2 + v10_5);
-    float v19_1 = (radiance_1.z * v18_2);
+    float v18_1 = (v17_2 + v10_5);
+    float v19_1 = (radiance_1.z * v18_1);
     return vec3(v13_2, v16_2, v19_1);
 }
 
@@ -242,8 +241,8 @@ vec3 sh_environment_light(float point_2[11], vec3 l_5[4]) {
     float v15_3 = (point_2[1] * point_2[7]);
     float v16_3 = (v12_3 - v13_3);
     float v17_3 = (v15_3 + v14_3);
-    float v18_3 = (v17_3 * l_5[1].x);
-    float v19_2 = (v0_11 - v18_3);
+    float v18_2 = (v17_3 * l_5[1].x);
+    float v19_2 = (v0_11 - v18_2);
     float v20_1 = (v17_3 * l_5[1].y);
     float v21_1 = (v1_12 - v20_1);
     float v22_1 = (v17_3 * l_5[1].z);
@@ -331,8 +330,8 @@ vec3 sh_dot_rgb(vec3 a_1[4], float b_2[4]) {
     float v15_4 = (a_1[1].z * b_2[1]);
     float v16_4 = (a_1[2].z * b_2[2]);
     float v17_4 = (a_1[3].z * b_2[3]);
-    float v18_4 = (v14_4 + v15_4);
-    float v19_3 = (v18_4 + v16_4);
+    float v18_3 = (v14_4 + v15_4);
+    float v19_3 = (v18_3 + v16_4);
     float v20_2 = (v19_3 + v17_4);
     return vec3(v6_9, v13_4, v20_2);
 }
@@ -361,21 +360,21 @@ vec3[4] sh_prescale_irradiance_rgb(vec3 l_7[4]) {
 }
 
 vec3 sh_irradiance_prescaled_rgb(vec3 b_3[4], vec3 n_6) {
-    float v0_15 = (b_3[1].x * n_6.x);
-    float v1_16 = (b_3[2].x * n_6.z);
-    float v2_17 = (b_3[3].x * n_6.y);
+    float v0_15 = (n_6.x * b_3[1].x);
+    float v1_16 = (n_6.z * b_3[2].x);
+    float v2_17 = (n_6.y * b_3[3].x);
     float v3_16 = (b_3[0].x + v0_15);
     float v4_14 = (v3_16 + v1_16);
     float v5_12 = (v4_14 + v2_17);
-    float v6_11 = (b_3[1].y * n_6.x);
-    float v7_10 = (b_3[2].y * n_6.z);
-    float v8_9 = (b_3[3].y * n_6.y);
+    float v6_11 = (n_6.x * b_3[1].y);
+    float v7_10 = (n_6.z * b_3[2].y);
+    float v8_9 = (n_6.y * b_3[3].y);
     float v9_9 = (b_3[0].y + v6_11);
     float v10_9 = (v9_9 + v7_10);
     float v11_9 = (v10_9 + v8_9);
-    float v12_5 = (b_3[1].z * n_6.x);
-    float v13_5 = (b_3[2].z * n_6.z);
-    float v14_5 = (b_3[3].z * n_6.y);
+    float v12_5 = (n_6.x * b_3[1].z);
+    float v13_5 = (n_6.z * b_3[2].z);
+    float v14_5 = (n_6.y * b_3[3].z);
     float v15_5 = (b_3[0].z + v12_5);
     float v16_5 = (v15_5 + v13_5);
     float v17_5 = (v16_5 + v14_5);
@@ -401,13 +400,13 @@ vec3[4] sh_mul_cos_rgb(vec3 l_8[4]) {
     float v15_6 = (l_8[3].y * 0.1875);
     float v16_6 = (l_8[0].z * 0.25);
     float v17_6 = (l_8[2].z * 0.28867513);
-    float v18_5 = (v16_6 + v17_6);
+    float v18_4 = (v16_6 + v17_6);
     float v19_4 = (l_8[1].z * 0.1875);
     float v20_3 = (l_8[0].z * 0.28867513);
     float v21_2 = (l_8[2].z * 0.375);
     float v22_2 = (v20_3 + v21_2);
     float v23_1 = (l_8[3].z * 0.1875);
-    return vec3[4](vec3(v2_18, v10_10, v18_5), vec3(v3_17, v11_10, v19_4), vec3(v6_12, v14_6, v22_2), vec3(v7_11, v15_6, v23_1));
+    return vec3[4](vec3(v2_18, v10_10, v18_4), vec3(v3_17, v11_10, v19_4), vec3(v6_12, v14_6, v22_2), vec3(v7_11, v15_6, v23_1));
 }
 
 vec3[4] sh_rotate_zxzxz_rgb(vec3 l_9[4], vec4 angles_4) {
@@ -429,11 +428,11 @@ vec3[4] sh_rotate_zxzxz_rgb(vec3 l_9[4], vec4 angles_4) {
     float v15_7 = (l_9[1].y * angles_4.x);
     float v16_7 = (v12_7 - v13_7);
     float v17_7 = (v14_7 + v15_7);
-    float v18_6 = (v16_7 * angles_4.z);
+    float v18_5 = (v16_7 * angles_4.z);
     float v19_5 = (l_9[2].y * angles_4.w);
     float v20_4 = (v16_7 * angles_4.w);
     float v21_3 = (l_9[2].y * angles_4.z);
-    float v22_3 = (v18_6 - v19_5);
+    float v22_3 = (v18_5 - v19_5);
     float v23_2 = (v20_4 + v21_3);
     float v24_1 = (l_9[3].z * angles_4.x);
     float v25_1 = (l_9[1].z * angles_4.y);
@@ -469,7 +468,7 @@ vec3[4] sh_mul_cos_world_rgb(vec3 l_10[4], vec4 angles_5) {
     float v15_8 = (v5_15 * 0.1875);
     float v16_8 = (l_10[0].x * 0.28867513);
     float v17_8 = (v11_12 * 0.375);
-    float v18_7 = (v16_8 + v17_8);
+    float v18_6 = (v16_8 + v17_8);
     float v19_6 = (v10_12 * 0.1875);
     float v20_5 = (l_10[3].y * angles_5.x);
     float v21_4 = (l_10[1].y * angles_5.y);
@@ -511,7 +510,7 @@ vec3[4] sh_mul_cos_world_rgb(vec3 l_10[4], vec4 angles_5) {
     float v57_1 = (v51_1 * 0.375);
     float v58_1 = (v56_1 + v57_1);
     float v59_1 = (v50_1 * 0.1875);
-    return vec3[4](vec3(v14_8, v34_2, v54_1), vec3(v15_8, v35_2, v55_1), vec3(v18_7, v38_1, v58_1), vec3(v19_6, v39_1, v59_1));
+    return vec3[4](vec3(v14_8, v34_2, v54_1), vec3(v15_8, v35_2, v55_1), vec3(v18_6, v38_1, v58_1), vec3(v19_6, v39_1, v59_1));
 }
 
 vec3[4] sh_rotate_to_world_rgb(vec3 l_11[4], vec4 angles_6) {
@@ -533,11 +532,11 @@ vec3[4] sh_rotate_to_world_rgb(vec3 l_11[4], vec4 angles_6) {
     float v15_9 = (l_11[2].y * angles_6.z);
     float v16_9 = (v12_9 + v13_9);
     float v17_9 = (v15_9 - v14_9);
-    float v18_8 = (v16_9 * angles_6.x);
+    float v18_7 = (v16_9 * angles_6.x);
     float v19_7 = (l_11[1].y * angles_6.y);
     float v20_6 = (v16_9 * angles_6.y);
     float v21_5 = (l_11[1].y * angles_6.x);
-    float v22_5 = (v18_8 + v19_7);
+    float v22_5 = (v18_7 + v19_7);
     float v23_4 = (v21_5 - v20_6);
     float v24_3 = (l_11[3].z * angles_6.z);
     float v25_3 = (l_11[2].z * angles_6.w);

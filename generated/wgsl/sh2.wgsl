@@ -54,9 +54,9 @@ fn sh_prescale_irradiance(l: array<f32, 4>) -> array<f32, 4> {
 
 // E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal.
 fn sh_irradiance_prescaled(b: array<f32, 4>, n: vec3<f32>) -> f32 {
-    let v0 = b[1] * n.x;
-    let v1 = b[2] * n.z;
-    let v2 = b[3] * n.y;
+    let v0 = n.x * b[1];
+    let v1 = n.z * b[2];
+    let v2 = n.y * b[3];
     let v3 = b[0] + v0;
     let v4 = v3 + v1;
     let v5 = v4 + v2;
@@ -177,14 +177,13 @@ fn sh_shading_point(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, specu
     let v9 = v3 * 0.28867513f;
     let v10 = v5 * 0.375f;
     let v11 = v9 + v10;
-    let v12 = v4 * v1.x;
-    let v13 = v4 * v1.y;
-    let v14 = v13 * 0.1875f;
-    let v15 = v12 * 0.1875f;
-    let v16 = albedo.x * 0.31830987f;
-    let v17 = albedo.y * 0.31830987f;
-    let v18 = albedo.z * 0.31830987f;
-    return array<f32, 11>(v8, v14, v11, v15, v16, v17, v18, v0.x, v0.y, v0.z, v0.w);
+    let v12 = v4 * 0.1875f;
+    let v13 = v12 * v1.y;
+    let v14 = v12 * v1.x;
+    let v15 = albedo.x * 0.31830987f;
+    let v16 = albedo.y * 0.31830987f;
+    let v17 = albedo.z * 0.31830987f;
+    return array<f32, 11>(v8, v13, v11, v14, v15, v16, v17, v0.x, v0.y, v0.z, v0.w);
 }
 
 // RGB radiance from a spherical light: world direction d, cos of its half-angle, RGB radiance; ZH by cap_zh.
@@ -386,21 +385,21 @@ fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 4>) -> array<vec3<f32>, 4> {
 
 // E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal. Per channel: one vec3 per SH coefficient.
 fn sh_irradiance_prescaled_rgb(b: array<vec3<f32>, 4>, n: vec3<f32>) -> vec3<f32> {
-    let v0 = b[1].x * n.x;
-    let v1 = b[2].x * n.z;
-    let v2 = b[3].x * n.y;
+    let v0 = n.x * b[1].x;
+    let v1 = n.z * b[2].x;
+    let v2 = n.y * b[3].x;
     let v3 = b[0].x + v0;
     let v4 = v3 + v1;
     let v5 = v4 + v2;
-    let v6 = b[1].y * n.x;
-    let v7 = b[2].y * n.z;
-    let v8 = b[3].y * n.y;
+    let v6 = n.x * b[1].y;
+    let v7 = n.z * b[2].y;
+    let v8 = n.y * b[3].y;
     let v9 = b[0].y + v6;
     let v10 = v9 + v7;
     let v11 = v10 + v8;
-    let v12 = b[1].z * n.x;
-    let v13 = b[2].z * n.z;
-    let v14 = b[3].z * n.y;
+    let v12 = n.x * b[1].z;
+    let v13 = n.z * b[2].z;
+    let v14 = n.y * b[3].z;
     let v15 = b[0].z + v12;
     let v16 = v15 + v13;
     let v17 = v16 + v14;

@@ -106,8 +106,10 @@ pub fn prescale_irradiance(bands: u32) -> Function {
 }
 
 /// `irradiance_prescaled(b: array<f32, K>, n: vec3) -> f32`: E(n)/π =
-/// Σ_k b_k·m_k(n) from [`prescale_irradiance`]'s b, for a unit normal n:
-/// each monomial of degree two and more is one product of a lower one.
+/// Σ_k b_k·m_k(n) from [`prescale_irradiance`]'s b, for a unit normal n, in
+/// Horner's form: each monomial hangs below the one with a variable less, and
+/// S_k = b_k + Σ_children n_v·S_child, so every monomial costs one fused
+/// multiply-add and none is formed on its own.
 pub fn irradiance_prescaled(bands: u32) -> Function {
     let mut f = FunctionBuilder::new(
         Name::IrradiancePrescaled,
@@ -119,36 +121,38 @@ pub fn irradiance_prescaled(bands: u32) -> Function {
     let b = f.param("b", Role::Sh { bands });
     let n = f.param("n", Role::Direction);
     let monomials = brackets::monomials(bands);
-    let mut values: Vec<Operand> = Vec::with_capacity(monomials.len());
-    for exponents in &monomials {
-        let value = match exponents {
-            [0, 0, 0] => Operand::Const(Radical::one()),
-            [1, 0, 0] => n[0].clone(),
-            [0, 1, 0] => n[1].clone(),
-            [0, 0, 1] => n[2].clone(),
-            // One variable less than a monomial made before it.
-            &[a, b, c] => {
-                let (lower, variable) = if a > 0 {
-                    ([a - 1, b, c], 0)
-                } else if c > 0 {
-                    ([a, b, c - 1], 2)
-                } else {
-                    ([a, b - 1, c], 1)
-                };
-                let k = monomials
-                    .iter()
-                    .position(|m| *m == lower)
-                    .expect("lower degree first");
-                f.mul(values[k].clone(), n[variable].clone())
-            }
+    let mut children: Vec<Vec<(usize, usize)>> = vec![Vec::new(); monomials.len()];
+    for (k, &[a, b, c]) in monomials.iter().enumerate().skip(1) {
+        // x first, then z, then y: the order `monomials` lists them in.
+        let (lower, variable) = if a > 0 {
+            ([a - 1, b, c], 0)
+        } else if c > 0 {
+            ([a, b, c - 1], 2)
+        } else {
+            ([a, b - 1, c], 1)
         };
-        values.push(value);
+        let parent = monomials
+            .iter()
+            .position(|m| *m == lower)
+            .expect("the monomial with a variable less is a basis monomial");
+        children[parent].push((k, variable));
     }
-    let terms = values
-        .into_iter()
-        .enumerate()
-        .map(|(k, m)| (Radical::one(), f.mul(b[k].clone(), m)))
-        .collect();
-    let e = f.linear(terms);
+    let e = horner(&mut f, &b, &n, &children, 0);
     f.finish(Ty::Scalar, vec![e])
+}
+
+/// S_k of [`irradiance_prescaled`]: b_k plus each child's S times its variable.
+fn horner(
+    f: &mut FunctionBuilder,
+    b: &[Operand],
+    n: &[Operand],
+    children: &[Vec<(usize, usize)>],
+    k: usize,
+) -> Operand {
+    let mut terms = vec![(Radical::one(), b[k].clone())];
+    for &(child, variable) in &children[k] {
+        let below = horner(f, b, n, children, child);
+        terms.push((Radical::one(), f.mul(n[variable].clone(), below)));
+    }
+    f.linear(terms)
 }

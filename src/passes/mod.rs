@@ -13,6 +13,7 @@ mod negate;
 mod reassociate;
 mod rewrite;
 mod schedule;
+mod share;
 mod split;
 
 use std::collections::HashMap;
@@ -136,8 +137,8 @@ fn optimize_both(function: &Function, module: &Module, options: Options) -> (Fun
     };
     // Reassociation is kept where the finished function, fused or not,
     // has fewer operations.
-    let folded = finish(fold_constant_factors(&f, module));
-    let plain = finish(f);
+    let folded = finish(shared_factors(&fold_constant_factors(&f, module), module));
+    let plain = finish(shared_factors(&f, module));
     if arithmetic(&folded) < arithmetic(&plain) {
         (folded, plain)
     } else {
@@ -162,6 +163,24 @@ fn fold_constant_factors(function: &Function, module: &Module) -> Function {
     let f = check(rewrite(&f, simplify), "simplify");
     let f = check(eliminate_common_subexpressions(&f), "CSE");
     check(eliminate_dead_code(&f), "DCE")
+}
+
+/// `function` with the constant factors of its scaled products shared
+/// ([`share::share_scaled_factors`]), where that leaves fewer operations.
+fn shared_factors(function: &Function, module: &Module) -> Function {
+    let check = |f: Function, pass: &str| checked(f, module, pass);
+    let f = check(
+        share::share_scaled_factors(function),
+        "share_scaled_factors",
+    );
+    let f = check(negate::push_negations(&f), "push_negations");
+    let f = check(eliminate_common_subexpressions(&f), "CSE");
+    let f = check(eliminate_dead_code(&f), "DCE");
+    if arithmetic(&f) < arithmetic(function) {
+        f
+    } else {
+        function.clone()
+    }
 }
 
 /// `function` after `pass`, checked when [`checks::enabled`].

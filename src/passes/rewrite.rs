@@ -59,11 +59,20 @@ pub fn rewrite_live(
     live: &[bool],
     mut transform: impl FnMut(&mut Rewriter, Op) -> Operand,
 ) -> Function {
+    rewrite_indexed(function, live, |rw, _, op| transform(rw, op))
+}
+
+/// [`rewrite_live`] whose `transform` also gets the old value's id.
+pub fn rewrite_indexed(
+    function: &Function,
+    live: &[bool],
+    mut transform: impl FnMut(&mut Rewriter, ValueId, Op) -> Operand,
+) -> Function {
     let mut rw = Rewriter {
         body: Vec::with_capacity(function.body.len()),
         map: Vec::new(),
     };
-    for (op, &live) in function.body.iter().zip(live) {
+    for (id, (op, &live)) in function.body.iter().zip(live).enumerate() {
         if !live {
             // Nothing live refers to it.
             rw.map.push(Mapped::Scalar(
@@ -77,7 +86,7 @@ pub fn rewrite_live(
                 rw.body.push(op);
                 Mapped::Call(rw.body.len() - 1)
             }
-            arithmetic => Mapped::Scalar(transform(&mut rw, arithmetic)),
+            arithmetic => Mapped::Scalar(transform(&mut rw, id, arithmetic)),
         };
         rw.map.push(mapped);
     }

@@ -1,20 +1,97 @@
 //! Orders a straight-line body so that fewer values are live at once, with
 //! no operation added or removed: each operation moves down to just before
-//! its first use, operands first, in the order the outputs need them. The
+//! its first use, operands first, in the order the outputs need them: as
+//! they are listed, or in the order that frees parameters soonest. The
 //! driver's compiler keeps the order it is given (docs/isa.md), so this is
-//! the order the GPU runs. A function keeps its order unless the new one
+//! the order the GPU runs. A function keeps its order unless a new one
 //! holds fewer values live at once ([`function_max_live`], callees expanded).
 
 use crate::ir::{Function, Module, Op, Operand, ValueId, function_max_live};
 
 /// `function` reordered when that lowers its most live values, else as it is.
 pub fn schedule(function: &Function, module: &Module) -> Function {
-    let candidate = sink_to_uses(function);
-    if function_max_live(&candidate, module) < function_max_live(function, module) {
-        candidate
-    } else {
-        function.clone()
+    let listed: Vec<usize> = (0..function.outputs.len()).collect();
+    let candidates = [
+        sink_to_uses(function, &listed),
+        sink_to_uses(function, &outputs_freeing_parameters(function)),
+    ];
+    let mut best = (function_max_live(function, module), function.clone());
+    for candidate in candidates {
+        let live = function_max_live(&candidate, module);
+        if live < best.0 {
+            best = (live, candidate);
+        }
     }
+    best.1
+}
+
+/// The outputs in the order that frees parameter components soonest: next,
+/// the one whose computation kills the most components that no output left
+/// after it reads (the first such output on a tie).
+fn outputs_freeing_parameters(function: &Function) -> Vec<usize> {
+    let offsets: Vec<usize> = function
+        .params
+        .iter()
+        .scan(0, |next, p| {
+            let at = *next;
+            *next += p.ty().components();
+            Some(at)
+        })
+        .collect();
+    let component = |o: &Operand| match o {
+        Operand::Param { param, component } => Some(offsets[*param] + component),
+        _ => None,
+    };
+    // The parameter components each value reads, directly or not, sorted.
+    let mut reads: Vec<Vec<usize>> = Vec::with_capacity(function.body.len());
+    for op in &function.body {
+        let mut read: Vec<usize> = Vec::new();
+        for o in op.operands() {
+            match source(o) {
+                Some(v) => read.extend(&reads[v]),
+                None => read.extend(component(o)),
+            }
+        }
+        read.sort_unstable();
+        read.dedup();
+        reads.push(read);
+    }
+    let output_reads: Vec<Vec<usize>> = function
+        .outputs
+        .iter()
+        .map(|o| match source(o) {
+            Some(v) => reads[v].clone(),
+            None => component(o).into_iter().collect(),
+        })
+        .collect();
+    let components = function.params.iter().map(|p| p.ty().components()).sum();
+    let mut readers = vec![0usize; components];
+    for read in &output_reads {
+        for &c in read {
+            readers[c] += 1;
+        }
+    }
+    let mut left: Vec<usize> = (0..function.outputs.len()).collect();
+    let mut order = Vec::with_capacity(left.len());
+    while !left.is_empty() {
+        let kills = |k: usize| output_reads[k].iter().filter(|&&c| readers[c] == 1).count();
+        let (at, _) =
+            left.iter()
+                .enumerate()
+                .fold((0, None), |best: (usize, Option<usize>), (at, &k)| {
+                    let killed = kills(k);
+                    match best.1 {
+                        Some(most) if most >= killed => best,
+                        _ => (at, Some(killed)),
+                    }
+                });
+        let next = left.remove(at);
+        for &c in &output_reads[next] {
+            readers[c] -= 1;
+        }
+        order.push(next);
+    }
+    order
 }
 
 /// The operations an operand reads.
@@ -26,14 +103,16 @@ fn source(operand: &Operand) -> Option<ValueId> {
 }
 
 /// Every operation placed just before its first use, depth first from the
-/// outputs in order, each operand's producer before the operation.
-fn sink_to_uses(function: &Function) -> Function {
+/// outputs in `output_order`, each operand's producer before the operation.
+fn sink_to_uses(function: &Function, output_order: &[usize]) -> Function {
     let body = &function.body;
     let mut order: Vec<ValueId> = Vec::with_capacity(body.len());
     let mut placed = vec![false; body.len()];
     // An explicit stack: chains of sums run thousands of operations deep.
     let mut stack: Vec<(ValueId, bool)> = Vec::new();
-    let roots = function.outputs.iter().filter_map(source);
+    let roots = output_order
+        .iter()
+        .filter_map(|&k| source(&function.outputs[k]));
     for root in roots {
         stack.push((root, false));
         while let Some((v, operands_done)) = stack.pop() {

@@ -114,6 +114,10 @@ fn classify(x: f64) -> Class {
 /// Outputs of records with NaN or Inf inputs whose class (NaN, ±Inf,
 /// finite) is neither that of the f64 evaluation of the same operations
 /// nor that of the same evaluation with products by exact zeros folded.
+/// Where infinities of both signs meet, the evaluation gives NaN, and a
+/// driver that factors a·b + a·c into a·(b + c) (NIR does, as WGSL lets an
+/// implementation assume no infinities) gives ±Inf: for a record whose
+/// special input is an infinity, ±Inf is accepted there.
 #[derive(Clone, Debug, Default)]
 pub struct NonFinite {
     pub records: usize,
@@ -122,13 +126,22 @@ pub struct NonFinite {
 }
 
 impl NonFinite {
-    /// Checks the outputs `gpu` of one record against the IEEE evaluation
-    /// `ieee` and the zero-folding one `folded`.
-    pub fn add(&mut self, input: &str, gpu: &[f32], ieee: &[f64], folded: &[f64]) {
+    /// Checks the outputs `gpu` of one record, whose special input is an
+    /// infinity when `infinite_input`, against the IEEE evaluation `ieee`
+    /// and the zero-folding one `folded`.
+    pub fn add(
+        &mut self,
+        input: &str,
+        infinite_input: bool,
+        gpu: &[f32],
+        ieee: &[f64],
+        folded: &[f64],
+    ) {
         self.records += 1;
         for (component, ((&got, &want), &folded)) in gpu.iter().zip(ieee).zip(folded).enumerate() {
             let class = classify(f64::from(got));
-            if class != classify(want) && class != classify(folded) {
+            let factored = infinite_input && want.is_nan() && got.is_infinite();
+            if class != classify(want) && class != classify(folded) && !factored {
                 self.mismatches += 1;
                 if self.described.len() < MISMATCHES_SHOWN {
                     self.described.push(format!(

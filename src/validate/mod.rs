@@ -364,7 +364,8 @@ impl Context<'_> {
             let args = record.args_f64();
             let ieee = self.tested.run(name, &args)?;
             let folded = self.tested.run_folding_zero_products(name, &args)?;
-            nan_check.add(&record.label, gpu_out, &ieee, &folded);
+            let infinite_input = record.args.iter().flatten().any(|x| x.is_infinite());
+            nan_check.add(&record.label, infinite_input, gpu_out, &ieee, &folded);
         }
         Ok(FunctionReport {
             bands: self.subject.bands,
