@@ -11,7 +11,7 @@ layout(local_size_x = {{ shape.workgroup_size }}) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer GBuffer { float gbuffer[]; };
 layout(std430, set = 0, binding = 1) writeonly buffer Color { vec4 color[]; };
-layout(std140, set = 0, binding = 2) uniform Probe { vec4 probe[{{ shape.coefficients }}]; };
+layout(std140, set = 0, binding = 2) uniform Probe { vec4 probe[{{ shape.probe_vec4s }}]; };
 
 void main() {
     uint p = gl_GlobalInvocationID.x * 6u;
@@ -37,15 +37,14 @@ void main() {
         + probe[8].xyz * (0.429043 * (n.x * n.x - n.y * n.y));
 {%- endif %}
     vec3 radiance = albedo * 0.31830987 * max(e, vec3(0.0));
+{%- else if shape.form == "prescaled" %}
+    // The pre-scaled probe, packed four floats to a vec4.
+    vec3 radiance = albedo * max({{ shape.prefix }}irradiance_prescaled_rgb(probe, n), vec3(0.0));
 {%- else %}
     vec3 l[{{ shape.coefficients }}] = vec3[{{ shape.coefficients }}](
 {%- for i in 0..shape.coefficients %}probe[{{ i }}].xyz{% if i + 1 < shape.coefficients %}, {% endif %}{% endfor -%}
     );
-{%- if shape.form == "plain" %}
     vec3 radiance = max({{ shape.prefix }}shade_rgb(l, n, albedo), vec3(0.0));
-{%- else %}
-    vec3 radiance = albedo * max({{ shape.prefix }}irradiance_prescaled_rgb(l, n), vec3(0.0));
-{%- endif %}
 {%- endif %}
     color[gl_GlobalInvocationID.x] = vec4(radiance, 1.0);
 }

@@ -4,7 +4,7 @@
 // albedo × max(irradiance, 0) out. Irradiance: {{ shape.form_name }}.
 @group(0) @binding(0) var<storage, read> gbuffer: array<f32>;
 @group(0) @binding(1) var<storage, read_write> color: array<vec4<f32>>;
-@group(0) @binding(2) var<uniform> probe: array<vec4<f32>, {{ shape.coefficients }}>;
+@group(0) @binding(2) var<uniform> probe: array<vec4<f32>, {{ shape.probe_vec4s }}>;
 
 @compute @workgroup_size({{ shape.workgroup_size }})
 fn {{ shape.entry_point }}(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -31,15 +31,14 @@ fn {{ shape.entry_point }}(@builtin(global_invocation_id) id: vec3<u32>) {
         + probe[8].xyz * (0.429043 * (n.x * n.x - n.y * n.y));
 {%- endif %}
     let radiance = albedo * 0.31830987 * max(e, vec3<f32>(0.0));
+{%- else if shape.form == "prescaled" %}
+    // The pre-scaled probe, packed four floats to a vec4.
+    let radiance = albedo * max({{ shape.prefix }}irradiance_prescaled_rgb(probe, n), vec3<f32>(0.0));
 {%- else %}
     let l = array<vec3<f32>, {{ shape.coefficients }}>(
 {%- for i in 0..shape.coefficients %}probe[{{ i }}].xyz{% if i + 1 < shape.coefficients %}, {% endif %}{% endfor -%}
     );
-{%- if shape.form == "plain" %}
     let radiance = max({{ shape.prefix }}shade_rgb(l, n, albedo), vec3<f32>(0.0));
-{%- else %}
-    let radiance = albedo * max({{ shape.prefix }}irradiance_prescaled_rgb(l, n), vec3<f32>(0.0));
-{%- endif %}
 {%- endif %}
     color[id.x] = vec4<f32>(radiance, 1.0);
 }

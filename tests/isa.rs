@@ -240,14 +240,15 @@ fn the_irradiance_at_2_and_3_bands_takes_fewer_instructions_than_the_engines() {
         );
         if row["bands"] == 3 {
             assert!(
-                ours <= 62.0 && ours + 8.0 <= filament,
+                ours <= 62.0 && ours + 10.0 <= filament,
                 "{}: {ours} against Filament's {filament}",
                 label(row)
             );
         } else {
-            // At 2 bands both are the same three fmas per channel.
+            // The same three fmas per channel; the packed probe is one
+            // uniform load fewer.
             assert!(
-                ours <= filament,
+                ours < filament,
                 "{}: {ours} against Filament's {filament}",
                 label(row)
             );

@@ -4,7 +4,7 @@
 use crate::common;
 
 use common::binary::shgen;
-use shgen::brackets::{monomials, prescale_probe};
+use shgen::brackets::{monomials, packed, prescale_probe};
 use shgen::exact::coefficient_count;
 use shgen::ir::{Interpreter, Module, Name};
 use shgen::methods::{eval, irradiance, irradiance_prescaled, prescale_irradiance};
@@ -87,6 +87,32 @@ fn the_cpu_prescale_of_a_probe_is_the_emitted_one() {
         for k in 0..count {
             assert!((cpu[k][c] - emitted[k]).abs() < 1e-14, "k {k} channel {c}");
         }
+    }
+}
+
+#[test]
+fn the_packed_cpu_probe_is_what_the_rgb_prescale_returns() {
+    // Three bands: 27 floats in 7 vec4s, the last lane padding.
+    let bands = 3;
+    let mut module = module(bands);
+    module.add(shgen::methods::rgb_form(&prescale_irradiance(bands)));
+    let count = coefficient_count(bands);
+    let rgb: Vec<[f64; 3]> = (0..count)
+        .map(|i| [i as f64 * 0.1, 1.0 - i as f64 * 0.05, (i % 3) as f64])
+        .collect();
+    let flat: Vec<f64> = rgb.iter().flatten().copied().collect();
+    let emitted = Interpreter::new(&module)
+        .run(
+            shgen::ir::FunctionId::from(Name::PrescaleIrradiance).rgb(),
+            &[flat],
+        )
+        .unwrap();
+    let packed = packed(&prescale_probe(bands, &rgb));
+    assert_eq!(packed.len(), 7);
+    let cpu: Vec<f64> = packed.iter().flatten().copied().collect();
+    assert_eq!(emitted.len(), cpu.len());
+    for (k, (e, c)) in emitted.iter().zip(&cpu).enumerate() {
+        assert!((e - c).abs() < 1e-14, "float {k}: {e} against {c}");
     }
 }
 

@@ -343,7 +343,7 @@ vec3 sh_diffuse_from_product_rgb(vec3 t_1[4]) {
     return vec3(v0_13, v1_14, v2_15);
 }
 
-vec3[4] sh_prescale_irradiance_rgb(vec3 l_7[4]) {
+vec4[3] sh_prescale_irradiance_rgb(vec3 l_7[4]) {
     float v0_14 = (l_7[0].x * 0.2820948);
     float v1_15 = (l_7[3].x * -0.325735);
     float v2_16 = (l_7[2].x * 0.325735);
@@ -356,25 +356,25 @@ vec3[4] sh_prescale_irradiance_rgb(vec3 l_7[4]) {
     float v9_8 = (l_7[3].z * -0.325735);
     float v10_8 = (l_7[2].z * 0.325735);
     float v11_8 = (l_7[1].z * -0.325735);
-    return vec3[4](vec3(v0_14, v4_13, v8_8), vec3(v1_15, v5_11, v9_8), vec3(v2_16, v6_10, v10_8), vec3(v3_15, v7_9, v11_8));
+    return vec4[3](vec4(v0_14, v4_13, v8_8, v1_15), vec4(v5_11, v9_8, v2_16, v6_10), vec4(v10_8, v3_15, v7_9, v11_8));
 }
 
-vec3 sh_irradiance_prescaled_rgb(vec3 b_3[4], vec3 n_6) {
-    float v0_15 = (n_6.x * b_3[1].x);
-    float v1_16 = (n_6.z * b_3[2].x);
-    float v2_17 = (n_6.y * b_3[3].x);
+vec3 sh_irradiance_prescaled_rgb(vec4 b_3[3], vec3 n_6) {
+    float v0_15 = (n_6.x * b_3[0].w);
+    float v1_16 = (n_6.z * b_3[1].z);
+    float v2_17 = (n_6.y * b_3[2].y);
     float v3_16 = (b_3[0].x + v0_15);
     float v4_14 = (v3_16 + v1_16);
     float v5_12 = (v4_14 + v2_17);
-    float v6_11 = (n_6.x * b_3[1].y);
-    float v7_10 = (n_6.z * b_3[2].y);
-    float v8_9 = (n_6.y * b_3[3].y);
+    float v6_11 = (n_6.x * b_3[1].x);
+    float v7_10 = (n_6.z * b_3[1].w);
+    float v8_9 = (n_6.y * b_3[2].z);
     float v9_9 = (b_3[0].y + v6_11);
     float v10_9 = (v9_9 + v7_10);
     float v11_9 = (v10_9 + v8_9);
-    float v12_5 = (n_6.x * b_3[1].z);
-    float v13_5 = (n_6.z * b_3[2].z);
-    float v14_5 = (n_6.y * b_3[3].z);
+    float v12_5 = (n_6.x * b_3[1].y);
+    float v13_5 = (n_6.z * b_3[2].x);
+    float v14_5 = (n_6.y * b_3[2].w);
     float v15_5 = (b_3[0].z + v12_5);
     float v16_5 = (v15_5 + v13_5);
     float v17_5 = (v16_5 + v14_5);

@@ -738,7 +738,7 @@ vec3 sh_diffuse_from_product_rgb(vec3 t_1[9]) {
     return vec3(v0_13, v1_14, v2_15);
 }
 
-vec3[9] sh_prescale_irradiance_rgb(vec3 l_7[9]) {
+vec4[7] sh_prescale_irradiance_rgb(vec3 l_7[9]) {
     float v0_14 = (l_7[0].x * 0.2820948);
     float v1_15 = (l_7[6].x * 0.07884789);
     float v2_16 = (l_7[8].x * 0.13656856);
@@ -781,53 +781,53 @@ vec3[9] sh_prescale_irradiance_rgb(vec3 l_7[9]) {
     float v39_7 = (v38_7 + v30_7);
     float v40_7 = (l_7[4].z * 0.27313712);
     float v41_6 = (l_7[5].z * -0.27313712);
-    return vec3[9](vec3(v4_16, v18_8, v32_7), vec3(v5_16, v19_8, v33_7), vec3(v6_16, v20_8, v34_7), vec3(v7_14, v21_8, v35_7), vec3(v8_14, v22_8, v36_7), vec3(v9_14, v23_8, v37_7), vec3(v11_13, v25_8, v39_7), vec3(v12_12, v26_8, v40_7), vec3(v13_12, v27_8, v41_6));
+    return vec4[7](vec4(v4_16, v18_8, v32_7, v5_16), vec4(v19_8, v33_7, v6_16, v20_8), vec4(v34_7, v7_14, v21_8, v35_7), vec4(v8_14, v22_8, v36_7, v9_14), vec4(v23_8, v37_7, v11_13, v25_8), vec4(v39_7, v12_12, v26_8, v40_7), vec4(v13_12, v27_8, v41_6, 0.0));
 }
 
-vec3 sh_irradiance_prescaled_rgb(vec3 b_3[9], vec3 n_6) {
-    float v0_15 = (n_6.x * b_3[4].x);
-    float v1_16 = (b_3[1].x + v0_15);
+vec3 sh_irradiance_prescaled_rgb(vec4 b_3[7], vec3 n_6) {
+    float v0_15 = (n_6.x * b_3[3].x);
+    float v1_16 = (b_3[0].w + v0_15);
     float v2_17 = (n_6.x * v1_16);
-    float v3_17 = (n_6.x * b_3[5].x);
-    float v4_17 = (n_6.z * b_3[6].x);
-    float v5_17 = (b_3[2].x + v3_17);
+    float v3_17 = (n_6.x * b_3[3].w);
+    float v4_17 = (n_6.z * b_3[4].z);
+    float v5_17 = (b_3[1].z + v3_17);
     float v6_17 = (v5_17 + v4_17);
     float v7_15 = (n_6.z * v6_17);
-    float v8_15 = (n_6.x * b_3[7].x);
-    float v9_15 = (n_6.z * b_3[8].x);
-    float v10_15 = (b_3[3].x + v8_15);
+    float v8_15 = (n_6.x * b_3[5].y);
+    float v9_15 = (n_6.z * b_3[6].x);
+    float v10_15 = (b_3[2].y + v8_15);
     float v11_14 = (v10_15 + v9_15);
     float v12_13 = (n_6.y * v11_14);
     float v13_13 = (b_3[0].x + v2_17);
     float v14_12 = (v13_13 + v7_15);
     float v15_12 = (v14_12 + v12_13);
-    float v16_10 = (n_6.x * b_3[4].y);
-    float v17_9 = (b_3[1].y + v16_10);
+    float v16_10 = (n_6.x * b_3[3].y);
+    float v17_9 = (b_3[1].x + v16_10);
     float v18_9 = (n_6.x * v17_9);
-    float v19_9 = (n_6.x * b_3[5].y);
-    float v20_9 = (n_6.z * b_3[6].y);
-    float v21_9 = (b_3[2].y + v19_9);
+    float v19_9 = (n_6.x * b_3[4].x);
+    float v20_9 = (n_6.z * b_3[4].w);
+    float v21_9 = (b_3[1].w + v19_9);
     float v22_9 = (v21_9 + v20_9);
     float v23_9 = (n_6.z * v22_9);
-    float v24_9 = (n_6.x * b_3[7].y);
-    float v25_9 = (n_6.z * b_3[8].y);
-    float v26_9 = (b_3[3].y + v24_9);
+    float v24_9 = (n_6.x * b_3[5].z);
+    float v25_9 = (n_6.z * b_3[6].y);
+    float v26_9 = (b_3[2].z + v24_9);
     float v27_9 = (v26_9 + v25_9);
     float v28_9 = (n_6.y * v27_9);
     float v29_8 = (b_3[0].y + v18_9);
     float v30_8 = (v29_8 + v23_9);
     float v31_8 = (v30_8 + v28_9);
-    float v32_8 = (n_6.x * b_3[4].z);
-    float v33_8 = (b_3[1].z + v32_8);
+    float v32_8 = (n_6.x * b_3[3].z);
+    float v33_8 = (b_3[1].y + v32_8);
     float v34_8 = (n_6.x * v33_8);
-    float v35_8 = (n_6.x * b_3[5].z);
-    float v36_8 = (n_6.z * b_3[6].z);
-    float v37_8 = (b_3[2].z + v35_8);
+    float v35_8 = (n_6.x * b_3[4].y);
+    float v36_8 = (n_6.z * b_3[5].x);
+    float v37_8 = (b_3[2].x + v35_8);
     float v38_8 = (v37_8 + v36_8);
     float v39_8 = (n_6.z * v38_8);
-    float v40_8 = (n_6.x * b_3[7].z);
-    float v41_7 = (n_6.z * b_3[8].z);
-    float v42_6 = (b_3[3].z + v40_8);
+    float v40_8 = (n_6.x * b_3[5].w);
+    float v41_7 = (n_6.z * b_3[6].z);
+    float v42_6 = (b_3[2].w + v40_8);
     float v43_6 = (v42_6 + v41_7);
     float v44_6 = (n_6.y * v43_6);
     float v45_5 = (b_3[0].z + v34_8);

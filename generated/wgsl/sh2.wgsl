@@ -366,8 +366,8 @@ fn sh_diffuse_from_product_rgb(t: array<vec3<f32>, 4>) -> vec3<f32> {
     return vec3<f32>(v0, v1, v2);
 }
 
-// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled. Per channel: one vec3 per SH coefficient.
-fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 4>) -> array<vec3<f32>, 4> {
+// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled. Per channel: the pre-scaled coefficients packed four floats to a vec4 (channel c of coefficient k is float 3k + c).
+fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 4>) -> array<vec4<f32>, 3> {
     let v0 = l[0].x * 0.2820948f;
     let v1 = l[3].x * -0.325735f;
     let v2 = l[2].x * 0.325735f;
@@ -380,26 +380,26 @@ fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 4>) -> array<vec3<f32>, 4> {
     let v9 = l[3].z * -0.325735f;
     let v10 = l[2].z * 0.325735f;
     let v11 = l[1].z * -0.325735f;
-    return array<vec3<f32>, 4>(vec3<f32>(v0, v4, v8), vec3<f32>(v1, v5, v9), vec3<f32>(v2, v6, v10), vec3<f32>(v3, v7, v11));
+    return array<vec4<f32>, 3>(vec4<f32>(v0, v4, v8, v1), vec4<f32>(v5, v9, v2, v6), vec4<f32>(v10, v3, v7, v11));
 }
 
-// E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal. Per channel: one vec3 per SH coefficient.
-fn sh_irradiance_prescaled_rgb(b: array<vec3<f32>, 4>, n: vec3<f32>) -> vec3<f32> {
-    let v0 = n.x * b[1].x;
-    let v1 = n.z * b[2].x;
-    let v2 = n.y * b[3].x;
+// E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal. Per channel: the pre-scaled coefficients packed four floats to a vec4 (channel c of coefficient k is float 3k + c).
+fn sh_irradiance_prescaled_rgb(b: array<vec4<f32>, 3>, n: vec3<f32>) -> vec3<f32> {
+    let v0 = n.x * b[0].w;
+    let v1 = n.z * b[1].z;
+    let v2 = n.y * b[2].y;
     let v3 = b[0].x + v0;
     let v4 = v3 + v1;
     let v5 = v4 + v2;
-    let v6 = n.x * b[1].y;
-    let v7 = n.z * b[2].y;
-    let v8 = n.y * b[3].y;
+    let v6 = n.x * b[1].x;
+    let v7 = n.z * b[1].w;
+    let v8 = n.y * b[2].z;
     let v9 = b[0].y + v6;
     let v10 = v9 + v7;
     let v11 = v10 + v8;
-    let v12 = n.x * b[1].z;
-    let v13 = n.z * b[2].z;
-    let v14 = n.y * b[3].z;
+    let v12 = n.x * b[1].y;
+    let v13 = n.z * b[2].x;
+    let v14 = n.y * b[2].w;
     let v15 = b[0].z + v12;
     let v16 = v15 + v13;
     let v17 = v16 + v14;

@@ -761,8 +761,8 @@ fn sh_diffuse_from_product_rgb(t: array<vec3<f32>, 9>) -> vec3<f32> {
     return vec3<f32>(v0, v1, v2);
 }
 
-// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled. Per channel: one vec3 per SH coefficient.
-fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 9>) -> array<vec3<f32>, 9> {
+// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled. Per channel: the pre-scaled coefficients packed four floats to a vec4 (channel c of coefficient k is float 3k + c).
+fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 9>) -> array<vec4<f32>, 7> {
     let v0 = l[0].x * 0.2820948f;
     let v1 = l[6].x * 0.07884789f;
     let v2 = l[8].x * 0.13656856f;
@@ -805,54 +805,54 @@ fn sh_prescale_irradiance_rgb(l: array<vec3<f32>, 9>) -> array<vec3<f32>, 9> {
     let v39 = v38 + v30;
     let v40 = l[4].z * 0.27313712f;
     let v41 = l[5].z * -0.27313712f;
-    return array<vec3<f32>, 9>(vec3<f32>(v4, v18, v32), vec3<f32>(v5, v19, v33), vec3<f32>(v6, v20, v34), vec3<f32>(v7, v21, v35), vec3<f32>(v8, v22, v36), vec3<f32>(v9, v23, v37), vec3<f32>(v11, v25, v39), vec3<f32>(v12, v26, v40), vec3<f32>(v13, v27, v41));
+    return array<vec4<f32>, 7>(vec4<f32>(v4, v18, v32, v5), vec4<f32>(v19, v33, v6, v20), vec4<f32>(v34, v7, v21, v35), vec4<f32>(v8, v22, v36, v9), vec4<f32>(v23, v37, v11, v25), vec4<f32>(v39, v12, v26, v40), vec4<f32>(v13, v27, v41, 0.0f));
 }
 
-// E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal. Per channel: one vec3 per SH coefficient.
-fn sh_irradiance_prescaled_rgb(b: array<vec3<f32>, 9>, n: vec3<f32>) -> vec3<f32> {
-    let v0 = n.x * b[4].x;
-    let v1 = b[1].x + v0;
+// E(n)/π = Σ_k b_k·x^a·y^b·z^c from b = prescale_irradiance(L), n a unit normal. Per channel: the pre-scaled coefficients packed four floats to a vec4 (channel c of coefficient k is float 3k + c).
+fn sh_irradiance_prescaled_rgb(b: array<vec4<f32>, 7>, n: vec3<f32>) -> vec3<f32> {
+    let v0 = n.x * b[3].x;
+    let v1 = b[0].w + v0;
     let v2 = n.x * v1;
-    let v3 = n.x * b[5].x;
-    let v4 = n.z * b[6].x;
-    let v5 = b[2].x + v3;
+    let v3 = n.x * b[3].w;
+    let v4 = n.z * b[4].z;
+    let v5 = b[1].z + v3;
     let v6 = v5 + v4;
     let v7 = n.z * v6;
-    let v8 = n.x * b[7].x;
-    let v9 = n.z * b[8].x;
-    let v10 = b[3].x + v8;
+    let v8 = n.x * b[5].y;
+    let v9 = n.z * b[6].x;
+    let v10 = b[2].y + v8;
     let v11 = v10 + v9;
     let v12 = n.y * v11;
     let v13 = b[0].x + v2;
     let v14 = v13 + v7;
     let v15 = v14 + v12;
-    let v16 = n.x * b[4].y;
-    let v17 = b[1].y + v16;
+    let v16 = n.x * b[3].y;
+    let v17 = b[1].x + v16;
     let v18 = n.x * v17;
-    let v19 = n.x * b[5].y;
-    let v20 = n.z * b[6].y;
-    let v21 = b[2].y + v19;
+    let v19 = n.x * b[4].x;
+    let v20 = n.z * b[4].w;
+    let v21 = b[1].w + v19;
     let v22 = v21 + v20;
     let v23 = n.z * v22;
-    let v24 = n.x * b[7].y;
-    let v25 = n.z * b[8].y;
-    let v26 = b[3].y + v24;
+    let v24 = n.x * b[5].z;
+    let v25 = n.z * b[6].y;
+    let v26 = b[2].z + v24;
     let v27 = v26 + v25;
     let v28 = n.y * v27;
     let v29 = b[0].y + v18;
     let v30 = v29 + v23;
     let v31 = v30 + v28;
-    let v32 = n.x * b[4].z;
-    let v33 = b[1].z + v32;
+    let v32 = n.x * b[3].z;
+    let v33 = b[1].y + v32;
     let v34 = n.x * v33;
-    let v35 = n.x * b[5].z;
-    let v36 = n.z * b[6].z;
-    let v37 = b[2].z + v35;
+    let v35 = n.x * b[4].y;
+    let v36 = n.z * b[5].x;
+    let v37 = b[2].x + v35;
     let v38 = v37 + v36;
     let v39 = n.z * v38;
-    let v40 = n.x * b[7].z;
-    let v41 = n.z * b[8].z;
-    let v42 = b[3].z + v40;
+    let v40 = n.x * b[5].w;
+    let v41 = n.z * b[6].z;
+    let v42 = b[2].w + v40;
     let v43 = v42 + v41;
     let v44 = n.y * v43;
     let v45 = b[0].z + v34;

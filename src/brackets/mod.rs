@@ -18,7 +18,7 @@ pub use cosine::{
     diffuse_from_product,
 };
 pub use gaunt::gaunt;
-pub use prescale::{monomials, prescale_probe, prescale_rows};
+pub use prescale::{monomials, packed, prescale_probe, prescale_rows};
 pub use rings::{RingRule, ring_rule};
 pub use window::Window;
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};

@@ -69,7 +69,7 @@ pub fn prescale_rows(bands: u32) -> Vec<Vec<(usize, Radical)>> {
 
 /// The pre-scaled coefficients of an RGB probe `l` (N² entries of
 /// [r, g, b]) on the CPU, in f64: what `prescale_irradiance_rgb` computes
-/// on the GPU, once per probe.
+/// on the GPU, once per probe, before [`packed`] lays them out.
 pub fn prescale_probe(bands: u32, l: &[[f64; 3]]) -> Vec<[f64; 3]> {
     prescale_rows(bands)
         .iter()
@@ -82,5 +82,16 @@ pub fn prescale_probe(bands: u32, l: &[[f64; 3]]) -> Vec<[f64; 3]> {
             }
             b
         })
+        .collect()
+}
+
+/// `b` as `prescale_irradiance_rgb` returns it and `irradiance_prescaled_rgb`
+/// takes it: channel c of coefficient k is float 3k + c, four floats to a
+/// vec4, the last one padded with zeros.
+pub fn packed(b: &[[f64; 3]]) -> Vec<[f64; 4]> {
+    let floats: Vec<f64> = b.iter().flatten().copied().collect();
+    floats
+        .chunks(4)
+        .map(|lanes| std::array::from_fn(|i| lanes.get(i).copied().unwrap_or(0.0)))
         .collect()
 }

@@ -291,6 +291,7 @@ fn type_name(ty: Ty) -> String {
         Ty::Vec4 => "vec4<f32>".to_string(),
         Ty::Array(n) => format!("array<f32, {n}>"),
         Ty::RgbArray(n) => format!("array<vec3<f32>, {n}>"),
+        Ty::PackedRgb(_) => format!("array<vec4<f32>, {}>", ty.components() / 4),
     }
 }
 
@@ -303,6 +304,7 @@ fn component(base: &str, ty: Ty, c: usize) -> String {
         Ty::Vec3 | Ty::Vec4 => format!("{base}.{}", VECTOR_COMPONENTS[c]),
         Ty::Array(_) => format!("{base}[{c}]"),
         Ty::RgbArray(_) => format!("{base}[{}].{}", c / 3, VECTOR_COMPONENTS[c % 3]),
+        Ty::PackedRgb(_) => format!("{base}[{}].{}", c / 4, VECTOR_COMPONENTS[c % 4]),
     }
 }
 
@@ -445,10 +447,14 @@ fn passed_whole(
 
 fn constructor(ty: Ty, parts: &[String]) -> String {
     match ty {
-        Ty::RgbArray(_) => {
+        Ty::RgbArray(_) | Ty::PackedRgb(_) => {
+            let (width, entry) = match ty {
+                Ty::RgbArray(_) => (3, Ty::Vec3),
+                _ => (4, Ty::Vec4),
+            };
             let entries: Vec<String> = parts
-                .chunks(3)
-                .map(|rgb| constructor(Ty::Vec3, rgb))
+                .chunks(width)
+                .map(|lanes| constructor(entry, lanes))
                 .collect();
             format!("{}({})", type_name(ty), entries.join(", "))
         }

@@ -37,6 +37,9 @@ pub enum Ty {
     Array(usize),
     /// RGB values, one vec3 per entry: component 3i + c is channel c of entry i.
     RgbArray(usize),
+    /// RGB values packed four floats to a vec4: component 3i + c is channel c
+    /// of entry i, at vec4 (3i + c)/4; the last vec4's lanes past 3n pad it.
+    PackedRgb(usize),
 }
 
 impl Ty {
@@ -48,6 +51,7 @@ impl Ty {
             Ty::Vec4 => 4,
             Ty::Array(n) => n,
             Ty::RgbArray(n) => 3 * n,
+            Ty::PackedRgb(n) => 4 * (3 * n).div_ceil(4),
         }
     }
 }
@@ -60,6 +64,8 @@ pub enum Role {
     Sh { bands: u32 },
     /// The N² RGB SH coefficients of N bands, one vec3 per coefficient.
     ShRgb { bands: u32 },
+    /// The same, packed four floats to a vec4 (a pre-scaled probe).
+    ShRgbPacked { bands: u32 },
     /// RGB radiance, each channel ≥ 0.
     Radiance,
     /// RGB reflectance, each channel in [0, 1].
@@ -91,6 +97,7 @@ impl Role {
         match self {
             Role::Sh { bands } => Ty::Array((bands * bands) as usize),
             Role::ShRgb { bands } => Ty::RgbArray((bands * bands) as usize),
+            Role::ShRgbPacked { bands } => Ty::PackedRgb((bands * bands) as usize),
             Role::Radiance | Role::Albedo => Ty::Vec3,
             Role::ShadingPoint { bands } => Ty::Array((bands * bands) as usize + 7),
             Role::Zonal { bands } => Ty::Array(bands as usize),

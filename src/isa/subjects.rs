@@ -309,6 +309,12 @@ pub fn irradiance_passes(
                 form: form.name(),
                 form_name: form.description(),
                 coefficients: bands.coefficients(),
+                probe_vec4s: match form {
+                    Irradiance::Prescaled => {
+                        crate::ir::Ty::PackedRgb(bands.coefficients()).components() / 4
+                    }
+                    _ => bands.coefficients(),
+                },
                 workgroup_size: WORKGROUP_SIZE,
                 prefix: DEFAULT_PREFIX,
                 entry_point: IRRADIANCE_ENTRY_POINT,
@@ -366,6 +372,8 @@ struct IrradianceShape {
     form: &'static str,
     form_name: &'static str,
     coefficients: usize,
+    /// The probe's vec4s: one per coefficient, or the pre-scaled probe packed.
+    probe_vec4s: usize,
     workgroup_size: u32,
     prefix: &'static str,
     entry_point: &'static str,

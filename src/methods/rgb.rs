@@ -6,7 +6,19 @@
 //! computes what does not depend on the channel (the rotation's cos mα,
 //! Y(n)) once.
 
-use crate::ir::{Function, FunctionBuilder, Operand, Role, Ty};
+use crate::exact::Radical;
+use crate::ir::{Function, FunctionBuilder, FunctionId, Name, Operand, Role, Ty};
+
+/// Whether `id`'s RGB form takes its SH input, and gives its array result,
+/// packed four floats to a vec4: a pre-scaled probe is 3·N² floats, where
+/// vec3s in a uniform buffer take 4·N² (std140 pads each to 16 bytes), and
+/// a pixel loads fewer of them.
+fn packed(id: FunctionId) -> (bool, bool) {
+    (
+        id == FunctionId::from(Name::IrradiancePrescaled),
+        id == FunctionId::from(Name::PrescaleIrradiance),
+    )
+}
 
 /// The RGB form of `f`: its first SH parameter takes one vec3 per
 /// coefficient (the others stay scalar: `dot_rgb(l, lobe)`), and an array
@@ -27,16 +39,22 @@ pub fn per_channel(f: &Function, per_channel_scalars: &[&str]) -> Function {
         .iter()
         .position(|p| matches!(p.role, Role::Sh { .. }))
         .unwrap_or_else(|| panic!("{} has no SH parameter", f.id));
-    let mut g = FunctionBuilder::new(
-        f.id.rgb(),
-        format!("{} Per channel: one vec3 per SH coefficient.", f.doc),
-    );
+    let (packed_input, packed_output) = packed(f.id);
+    let layout = if packed_input || packed_output {
+        "the pre-scaled coefficients packed four floats to a vec4 (channel c of coefficient k is float 3k + c)"
+    } else {
+        "one vec3 per SH coefficient"
+    };
+    let mut g = FunctionBuilder::new(f.id.rgb(), format!("{} Per channel: {layout}.", f.doc));
     // Each parameter, and whether its components are interleaved by channel.
     let args: Vec<(bool, Vec<Operand>)> = f
         .params
         .iter()
         .enumerate()
         .map(|(i, p)| match p.role {
+            Role::Sh { bands } if i == sh && packed_input => {
+                (true, g.param(&p.name, Role::ShRgbPacked { bands }))
+            }
             Role::Sh { bands } if i == sh => (true, g.param(&p.name, Role::ShRgb { bands })),
             role if role.ty() == Ty::Scalar && per_channel_scalars.contains(&p.name.as_str()) => {
                 (true, g.param(&p.name, Role::Albedo))
@@ -48,8 +66,16 @@ pub fn per_channel(f: &Function, per_channel_scalars: &[&str]) -> Function {
         .map(|c| {
             let channel_args = args
                 .iter()
-                .map(|(interleaved, arg)| match interleaved {
-                    true => arg.iter().skip(c).step_by(3).cloned().collect(),
+                .zip(&f.params)
+                .map(|((interleaved, arg), scalar)| match interleaved {
+                    // A packed array's padding reaches no channel.
+                    true => arg
+                        .iter()
+                        .skip(c)
+                        .step_by(3)
+                        .take(scalar.ty().components())
+                        .cloned()
+                        .collect(),
                     false => arg.clone(),
                 })
                 .collect();
@@ -57,12 +83,18 @@ pub fn per_channel(f: &Function, per_channel_scalars: &[&str]) -> Function {
         })
         .collect();
     let (result, outputs) = match f.result {
-        Ty::Array(n) => (
-            Ty::RgbArray(n),
-            (0..n)
+        Ty::Array(n) => {
+            let result = if packed_output {
+                Ty::PackedRgb(n)
+            } else {
+                Ty::RgbArray(n)
+            };
+            let mut outputs: Vec<Operand> = (0..n)
                 .flat_map(|i| channels.iter().map(move |channel| channel[i].clone()))
-                .collect(),
-        ),
+                .collect();
+            outputs.resize(result.components(), Operand::Const(Radical::zero()));
+            (result, outputs)
+        }
         Ty::Scalar => (
             Ty::Vec3,
             channels.iter().map(|channel| channel[0].clone()).collect(),

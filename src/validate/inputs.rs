@@ -66,11 +66,13 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             );
             cases
         }
-        Role::ShRgb { bands } => {
+        Role::ShRgb { bands } | Role::ShRgbPacked { bands } => {
             let mut cases = magnitudes(name, role.ty().components());
+            let padding = role.ty().components() - 3 * (bands * bands) as usize;
             // Grazing caps, tinted differently per channel.
             cases.extend(grazing_caps(bands).iter().map(|(label, values)| {
-                let rgb: Vec<f64> = values.iter().flat_map(|&v| TINT.map(|t| t * v)).collect();
+                let mut rgb: Vec<f64> = values.iter().flat_map(|&v| TINT.map(|t| t * v)).collect();
+                rgb.resize(rgb.len() + padding, 0.0);
                 (format!("{name} tinted {label}"), to_f32(&rgb))
             }));
             cases
@@ -115,7 +117,11 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
             "angles of a random normal".to_string(),
             angles_of(random.direction()),
         ),
-        Role::Sh { .. } | Role::ShRgb { .. } | Role::Zonal { .. } | Role::Carried { .. } => {
+        Role::Sh { .. }
+        | Role::ShRgb { .. }
+        | Role::ShRgbPacked { .. }
+        | Role::Zonal { .. }
+        | Role::Carried { .. } => {
             // Log-uniform over the radiance range; the label names the decade.
             let exponent = random.uniform() * 12.0 - 6.0;
             let scale = 10f64.powf(exponent);
