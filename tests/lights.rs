@@ -211,11 +211,28 @@ fn rgb_forms_are_their_function_per_channel_with_shared_work_once() {
                 .map(|p| random.vector(p.ty().components()))
                 .collect();
             let got = interpreter.run(rgb, &args).unwrap();
+            // A packed array's padding belongs to no channel.
+            let scalar = module
+                .function(FunctionId::from(name))
+                .expect("the scalar function");
+            let coefficients = scalar.params[0].ty().components();
             for c in 0..3 {
                 let mut channel = args.clone();
-                channel[0] = args[0].iter().skip(c).step_by(3).copied().collect();
+                channel[0] = args[0]
+                    .iter()
+                    .skip(c)
+                    .step_by(3)
+                    .take(coefficients)
+                    .copied()
+                    .collect();
                 let expected = interpreter.run(name, &channel).unwrap();
-                let mine: Vec<f64> = got.iter().skip(c).step_by(3).copied().collect();
+                let mine: Vec<f64> = got
+                    .iter()
+                    .skip(c)
+                    .step_by(3)
+                    .take(expected.len())
+                    .copied()
+                    .collect();
                 assert_close(
                     &mine,
                     &expected,
