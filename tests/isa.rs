@@ -130,9 +130,9 @@ fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
         } else {
             pre
         };
-        // The driver stores prescale_irradiance's outputs as they are made
-        // (docs/isa.md): with outputs dying at their last use, the IR
-        // counts 58 against the driver's 57.
+        // ACO holds prescale_irradiance at 9 bands in 12 registers fewer
+        // than the IR and than RADV's final NIR, for a reason not modelled
+        // (docs/isa.md).
         if row["subject"] == "sh_prescale_irradiance kernel" && row["bands"] == 9 {
             assert!(live > held, "{}: {live} against {held}", label(row));
             continue;
