@@ -75,16 +75,11 @@ fn outputs_freeing_parameters(function: &Function) -> Vec<usize> {
     let mut order = Vec::with_capacity(left.len());
     while !left.is_empty() {
         let kills = |k: usize| output_reads[k].iter().filter(|&&c| readers[c] == 1).count();
-        let (at, _) =
-            left.iter()
-                .enumerate()
-                .fold((0, None), |best: (usize, Option<usize>), (at, &k)| {
-                    let killed = kills(k);
-                    match best.1 {
-                        Some(most) if most >= killed => best,
-                        _ => (at, Some(killed)),
-                    }
-                });
+        let (at, _) = left
+            .iter()
+            .enumerate()
+            .max_by_key(|&(at, &k)| (kills(k), std::cmp::Reverse(at)))
+            .expect("an output is left");
         let next = left.remove(at);
         for &c in &output_reads[next] {
             readers[c] -= 1;

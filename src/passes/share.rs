@@ -81,14 +81,13 @@ pub fn share_scaled_factors(function: &Function) -> Function {
                     }
                 }
             }
+            // The most shared factor, the first on a tie.
             let Some(best) = counts
                 .iter()
-                .fold(None, |best: Option<&(&Operand, usize)>, c| match best {
-                    Some(b) if b.1 >= c.1 => Some(b),
-                    _ => Some(c),
-                })
-                .filter(|(_, n)| *n >= 2)
-                .map(|(f, _)| (*f).clone())
+                .enumerate()
+                .max_by_key(|&(at, &(_, n))| (n, std::cmp::Reverse(at)))
+                .filter(|(_, (_, n))| *n >= 2)
+                .map(|(_, (f, _))| (*f).clone())
             else {
                 break;
             };
