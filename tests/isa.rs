@@ -130,13 +130,6 @@ fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
         } else {
             pre
         };
-        // ACO holds prescale_irradiance at 9 bands in 12 registers fewer
-        // than the IR and than RADV's final NIR, for a reason not modelled
-        // (docs/isa.md).
-        if row["subject"] == "sh_prescale_irradiance kernel" && row["bands"] == 9 {
-            assert!(live > held, "{}: {live} against {held}", label(row));
-            continue;
-        }
         let within = (live - held).abs() <= (0.15 * held).max(3.0);
         assert!(
             within,
@@ -145,7 +138,7 @@ fn the_ir_live_values_follow_the_driver_pre_scheduling_vgprs() {
         );
         compared += 1;
     }
-    assert!(compared >= 86, "compared {compared} functions");
+    assert!(compared >= 87, "compared {compared} functions");
 }
 
 #[test]

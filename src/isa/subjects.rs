@@ -143,8 +143,9 @@ pub struct Subject {
     pub front: Front,
     pub spirv: Arc<Vec<u32>>,
     pub entry_point: String,
-    /// For a kernel, its function's most live values on the IR
-    /// ([`crate::ir::max_live`]), to set beside the driver's count.
+    /// For a kernel, its function's most live values on the IR, fused into
+    /// fma as the driver fuses it ([`crate::ir::max_live`]), to set beside
+    /// the driver's count.
     pub ir_live: Option<usize>,
 }
 
@@ -164,6 +165,9 @@ pub fn request_kernels(
     fronts: &[Front],
 ) -> Result<Vec<Subject>> {
     let module = generate::module(request);
+    // The driver fuses a product into the sums that use it, so the live
+    // values it holds are those of the fused code.
+    let fused = generate::module(&request.clone().with_fuse_fma(true));
     let kernel_request = request.clone().with_include(false).with_import_path(None);
     let text = generate::wgsl(&kernel_request, &module)?;
     let (parsed, info) = backends::parse(&text)?;
@@ -205,7 +209,7 @@ pub fn request_kernels(
                     Front::Naga => entry_point,
                     Front::Glslang => "main".to_string(),
                 },
-                ir_live: (Some(id) != looped).then(|| crate::ir::max_live(&module, id)),
+                ir_live: (Some(id) != looped).then(|| crate::ir::max_live(&fused, id)),
             });
         }
     }
