@@ -39,49 +39,56 @@ fn label(row: &Value) -> String {
     )
 }
 
+/// Every engine-like pass at 1..9 bands with 1, 2, 4 or 8 sphere lights,
+/// with and without the probe, on both families: through naga at every band
+/// count, and through glslang at 9 bands, where the registers run out first
+/// (glslang's pipelines take RADV 25 times as long to compile, and give the
+/// same statistics: docs/isa.md).
 #[test]
-fn the_two_light_pass_at_9_bands_fits_in_128_vgprs_with_and_without_the_probe() {
-    let rows = isa(&[
+fn no_engine_pass_spills_and_each_light_costs_at_most_600_cycles() {
+    let mut rows = isa(&[
+        "--bands",
+        "1..=9",
+        "--subjects",
+        "passes",
+        "--front",
+        "naga",
+    ]);
+    assert_eq!(rows.len(), 2 * 9 * 4 * 2);
+    rows.extend(isa(&[
         "--bands",
         "9",
         "--subjects",
         "passes",
-        "--lights",
-        "2",
-        "--probe",
-        "without",
-    ]);
-    assert_eq!(rows.len(), 4, "two families, two front ends");
+        "--front",
+        "glslang",
+    ]));
     for row in &rows {
+        assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
+        assert_eq!(stat(row, "Spilled SGPRs"), 0.0, "{}", label(row));
+        assert_eq!(stat(row, "Scratch size"), 0.0, "{}", label(row));
+    }
+    // The 2-light pass at 9 bands, with and without the probe, through both
+    // front ends: at most 128 VGPRs, and 8 waves on RDNA2.
+    let two_lights = rows
+        .iter()
+        .filter(|r| r["bands"] == 9 && r["lights"] == 2)
+        .collect::<Vec<_>>();
+    assert_eq!(two_lights.len(), 2 * 2 * 2, "families, front ends, probe");
+    for row in two_lights {
         assert!(
             stat(row, "VGPRs") <= 128.0,
             "{}: {} VGPRs",
             label(row),
             stat(row, "VGPRs")
         );
-        assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
-        assert_eq!(stat(row, "Spilled SGPRs"), 0.0, "{}", label(row));
-    }
-    let navi21: Vec<&Value> = rows.iter().filter(|r| r["target"] == "navi21").collect();
-    for row in navi21 {
-        assert!(
-            stat(row, "Subgroups per SIMD") >= 8.0,
-            "{}: 8 waves per SIMD",
-            label(row)
-        );
-    }
-}
-
-/// Every engine-like pass at 1..9 bands with 1, 2, 4 or 8 sphere lights,
-/// with and without the probe, on both families through both front ends.
-#[test]
-fn no_engine_pass_spills_and_each_light_costs_at_most_600_cycles() {
-    let rows = isa(&["--bands", "1..=9", "--subjects", "passes"]);
-    assert_eq!(rows.len(), 2 * 2 * 9 * 4 * 2);
-    for row in &rows {
-        assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
-        assert_eq!(stat(row, "Spilled SGPRs"), 0.0, "{}", label(row));
-        assert_eq!(stat(row, "Scratch size"), 0.0, "{}", label(row));
+        if row["target"] == "navi21" {
+            assert!(
+                stat(row, "Subgroups per SIMD") >= 8.0,
+                "{}: 8 waves per SIMD",
+                label(row)
+            );
+        }
     }
     // At 9 bands, each sphere light beyond the first, by ACO's estimate.
     let at_nine = |row: &&Value| row["bands"] == 9;

@@ -169,10 +169,10 @@ fn fold_constant_factors(function: &Function, module: &Module) -> Function {
 /// ([`share::share_scaled_factors`]), where that leaves fewer operations.
 fn shared_factors(function: &Function, module: &Module) -> Function {
     let check = |f: Function, pass: &str| checked(f, module, pass);
-    let f = check(
-        share::share_scaled_factors(function),
-        "share_scaled_factors",
-    );
+    let Some(f) = share::share_scaled_factors(function) else {
+        return function.clone();
+    };
+    let f = check(f, "share_scaled_factors");
     let f = check(negate::push_negations(&f), "push_negations");
     let f = check(eliminate_common_subexpressions(&f), "CSE");
     let f = check(eliminate_dead_code(&f), "DCE");

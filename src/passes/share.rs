@@ -27,10 +27,10 @@ struct Rewrite {
     negative: bool,
 }
 
-/// `function` with constant factors shared as the module doc says; the
-/// caller pushes the signs and keeps the result where it has fewer
-/// operations.
-pub fn share_scaled_factors(function: &Function) -> Function {
+/// `function` with constant factors shared as the module doc says, or
+/// `None` when no two scaled products share a factor; the caller pushes
+/// the signs and keeps the result where it has fewer operations.
+pub fn share_scaled_factors(function: &Function) -> Option<Function> {
     let mut uses = vec![0usize; function.body.len()];
     let operands = function.body.iter().flat_map(Op::operands);
     for o in operands.chain(&function.outputs) {
@@ -108,29 +108,34 @@ pub fn share_scaled_factors(function: &Function) -> Function {
         }
     }
     if plan.is_empty() {
-        return function.clone();
+        return None;
     }
     let mut made: Vec<Option<Operand>> = vec![None; shared.len()];
-    rewrite_indexed(function, &vec![true; function.body.len()], |rw, id, op| {
-        let Some(rewrite) = plan.get(&id).copied() else {
-            return rw.emit(op);
-        };
-        let (Op::Mul(Operand::Value(inner), _) | Op::Mul(_, Operand::Value(inner))) = &op else {
-            unreachable!("a planned value is a scaled product");
-        };
-        let Op::Mul(a, b) = rw.op(*inner).clone() else {
-            unreachable!("the inner product is copied as it was");
-        };
-        let factors = [a, b];
-        let factor = made[rewrite.shared].get_or_insert_with(|| {
-            let magnitude = Operand::Const(shared[rewrite.shared].clone());
-            rw.emit(Op::Mul(factors[1 - rewrite.other].clone(), magnitude))
-        });
-        let product = rw.emit(Op::Mul(factor.clone(), factors[rewrite.other].clone()));
-        if rewrite.negative {
-            rw.emit(Op::Mul(product, Operand::Const(Radical::from_integer(-1))))
-        } else {
-            product
-        }
-    })
+    Some(rewrite_indexed(
+        function,
+        &vec![true; function.body.len()],
+        |rw, id, op| {
+            let Some(rewrite) = plan.get(&id).copied() else {
+                return rw.emit(op);
+            };
+            let (Op::Mul(Operand::Value(inner), _) | Op::Mul(_, Operand::Value(inner))) = &op
+            else {
+                unreachable!("a planned value is a scaled product");
+            };
+            let Op::Mul(a, b) = rw.op(*inner).clone() else {
+                unreachable!("the inner product is copied as it was");
+            };
+            let factors = [a, b];
+            let factor = made[rewrite.shared].get_or_insert_with(|| {
+                let magnitude = Operand::Const(shared[rewrite.shared].clone());
+                rw.emit(Op::Mul(factors[1 - rewrite.other].clone(), magnitude))
+            });
+            let product = rw.emit(Op::Mul(factor.clone(), factors[rewrite.other].clone()));
+            if rewrite.negative {
+                rw.emit(Op::Mul(product, Operand::Const(Radical::from_integer(-1))))
+            } else {
+                product
+            }
+        },
+    ))
 }
