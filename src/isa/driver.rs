@@ -287,7 +287,19 @@ impl Driver {
         // SAFETY: a live instance.
         let physical = unsafe { instance.enumerate_physical_devices() }
             .map_err(|e| device_error("cannot list Vulkan devices", e))?;
-        let described: Vec<(vk::PhysicalDevice, String, vk::PhysicalDeviceType, bool)> = physical
+        // Each device with its name, type and the extensions it offers.
+        type Described = (
+            vk::PhysicalDevice,
+            String,
+            vk::PhysicalDeviceType,
+            Vec<vk::ExtensionProperties>,
+        );
+        let offers = |extensions: &[vk::ExtensionProperties], wanted: &CStr| {
+            extensions
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(wanted))
+        };
+        let described: Vec<Described> = physical
             .into_iter()
             .map(|p| {
                 // SAFETY: `p` comes from this instance.
@@ -299,11 +311,7 @@ impl Driver {
                     .into_owned();
                 let extensions = unsafe { instance.enumerate_device_extension_properties(p) }
                     .unwrap_or_default();
-                let has_statistics = extensions.iter().any(|e| {
-                    e.extension_name_as_c_str()
-                        .is_ok_and(|n| n == ash::khr::pipeline_executable_properties::NAME)
-                });
-                (p, name, properties.device_type, has_statistics)
+                (p, name, properties.device_type, extensions)
             })
             .collect();
         let rank = |kind: vk::PhysicalDeviceType| match kind {
@@ -315,14 +323,15 @@ impl Driver {
         };
         let chosen = described
             .iter()
-            .filter(|(_, name, _, has)| {
-                *has && match target {
-                    Target::Radv(_) => name.contains("RADV"),
-                    Target::Adapter => true,
-                }
+            .filter(|(_, name, _, extensions)| {
+                offers(extensions, ash::khr::pipeline_executable_properties::NAME)
+                    && match target {
+                        Target::Radv(_) => name.contains("RADV"),
+                        Target::Adapter => true,
+                    }
             })
             .min_by_key(|(_, _, kind, _)| rank(*kind));
-        let Some((physical, name, _, _)) = chosen else {
+        let Some((physical, name, _, extensions)) = chosen else {
             let names: Vec<&str> = described.iter().map(|(_, n, _, _)| n.as_str()).collect();
             return Err(Error::no_adapter(format!(
                 "no Vulkan device of {} reports pipeline statistics (VK_KHR_pipeline_executable_properties); found: {}",
@@ -344,12 +353,7 @@ impl Driver {
         let queues = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(family as u32)
             .queue_priorities(&priorities)];
-        // SAFETY: `physical` comes from this instance.
-        let offered = unsafe { instance.enumerate_device_extension_properties(*physical) }
-            .unwrap_or_default();
-        let has_robustness2 = offered
-            .iter()
-            .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::robustness2::NAME));
+        let has_robustness2 = offers(extensions, ash::ext::robustness2::NAME);
         let mut robustness2 = vk::PhysicalDeviceRobustness2FeaturesEXT::default();
         let mut features = vk::PhysicalDeviceFeatures2::default();
         if has_robustness2 {
