@@ -183,3 +183,25 @@ fn every_cli_name_of_the_vocabulary_is_spelled_once() {
         assert_eq!(count, 1, "{quoted} is spelled {count} times in src/");
     }
 }
+
+/// The most lines a file of `src/` may have: past it, a file holds more
+/// than one job and is split by job.
+const MAX_LINES: usize = 600;
+
+#[test]
+fn no_source_file_is_over_600_lines() {
+    let mut long: Vec<String> = rust_files(&src())
+        .into_iter()
+        .filter_map(|path| {
+            let lines = std::fs::read_to_string(&path).unwrap().lines().count();
+            let relative = path.strip_prefix(src()).unwrap().display().to_string();
+            (lines > MAX_LINES).then(|| format!("src/{relative}: {lines} lines"))
+        })
+        .collect();
+    long.sort();
+    assert!(
+        long.is_empty(),
+        "over {MAX_LINES} lines (split each by job):\n{}",
+        long.join("\n")
+    );
+}

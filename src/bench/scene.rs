@@ -178,7 +178,10 @@ impl Serialize for Environment {
         state.serialize_field("file", &self.file)?;
         state.serialize_field("bands", &self.bands())?;
         state.serialize_field("size", &[self.map.width(), self.map.height()])?;
-        state.serialize_field("texels", &format!("{:016x}", super::fnv1a(&texels)))?;
+        state.serialize_field(
+            "texels",
+            &format!("{:016x}", super::renderer::fnv1a(&texels)),
+        )?;
         state.serialize_field("to_map", &self.to_map.rows())?;
         state.end()
     }

@@ -262,4 +262,10 @@ mod tests {
         });
         assert!((twice.value - 2.0).abs() < 1e-12 && (twice.uncertainty - 0.1).abs() < 1e-12);
     }
+
+    #[test]
+    fn an_estimate_takes_the_median() {
+        assert_eq!(Estimate::of(&[5.0, 1.0, 3.0, 2.0, 4.0]).median_ms, 3.0);
+        assert_eq!(Estimate::of(&[1.0, 2.0]).median_ms, 1.5);
+    }
 }

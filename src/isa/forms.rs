@@ -1,8 +1,7 @@
 //! The low-order forms in a diffuse G-buffer pass, shgen's function beside
 //! the same formula written by hand in SHforHLSL's way
-//! (`templates/isa_forms_hand.*`), and `eval` beside our rendition of
-//! Sloan's evaluation ("Efficient Spherical Harmonic Evaluation", JCGT
-//! 2013), in a pass that stores all N² values.
+//! (`templates/isa_forms_hand.*`), and the pass, include and compilation
+//! that `eval`'s subjects share.
 
 use std::sync::Arc;
 
@@ -14,12 +13,12 @@ use crate::backends::Lang;
 use crate::bands::Bands;
 use crate::emit::{DEFAULT_PREFIX, WORKGROUP_SIZE};
 use crate::error::{Error, Result};
-use crate::exact::{Harmonic, coefficient_count, index};
 use crate::generate::{ModuleOptions, Pipeline};
 use crate::ir::{FunctionId, GEOMERICS_COEFFICIENTS, Name, Ty, ZH3_COEFFICIENTS};
 use crate::methods::registry;
 
-use super::subjects::{Front, Subject, What, glslang, naga_spirv, text_of};
+use super::spirv::{glslang, naga_spirv, text_of};
+use super::subjects::{Front, Subject, What};
 
 crate::vocabulary::vocabulary! {
     "form";
@@ -214,23 +213,23 @@ impl Form {
 
 /// The pixel's inputs: normal, albedo, reflection, exponent, lerp weight,
 /// then a lobe of nine coefficients.
-const PIXEL_STRIDE: usize = 20;
+pub(super) const PIXEL_STRIDE: usize = 20;
 
 /// What both form templates fill in.
-struct PassText {
+pub(super) struct PassText {
     /// The uniform probe's vec4s.
-    probe_vec4s: usize,
+    pub(super) probe_vec4s: usize,
     /// Statements that build the arguments from `probe` and the pixel.
-    arguments: Vec<String>,
+    pub(super) arguments: Vec<String>,
     /// The call, an expression.
-    call: String,
+    pub(super) call: String,
     /// Statements that store the result `e` of pixel `id.x`.
-    stores: Vec<String>,
+    pub(super) stores: Vec<String>,
     /// The type of `e` in GLSL.
-    result_type: String,
-    pixel_stride: usize,
-    workgroup_size: u32,
-    entry_point: &'static str,
+    pub(super) result_type: String,
+    pub(super) pixel_stride: usize,
+    pub(super) workgroup_size: u32,
+    pub(super) entry_point: &'static str,
 }
 
 #[derive(Template)]
@@ -249,7 +248,7 @@ struct GlslForms<'a> {
     pass: PassText,
 }
 
-const ENTRY_POINT: &str = "form_pass";
+pub(super) const ENTRY_POINT: &str = "form_pass";
 
 /// The arrays a form's function takes, built from the uniform probe with
 /// constant indices, in `lang`.
@@ -409,7 +408,10 @@ pub fn form_passes(
 /// The WGSL and GLSL include of `function` at `bands` and what it calls
 /// alone, as `shgen scene` emits only what a scene needs: the driver
 /// compiles the same code as with the whole include.
-fn include_of(bands: Bands, function: FunctionId) -> Result<Vec<crate::backends::Output>> {
+pub(super) fn include_of(
+    bands: Bands,
+    function: FunctionId,
+) -> Result<Vec<crate::backends::Output>> {
     let mut module = crate::ir::Module::default();
     match function.rgb {
         true => registry::add_rgb_with_callees(&mut module, function.name, bands.get()),
@@ -429,7 +431,7 @@ fn hand_text(front: Front) -> &'static str {
     }
 }
 
-fn entry_point(front: Front) -> String {
+pub(super) fn entry_point(front: Front) -> String {
     match front {
         Front::Naga => ENTRY_POINT.to_string(),
         Front::Glslang => "main".to_string(),
@@ -438,7 +440,7 @@ fn entry_point(front: Front) -> String {
 
 /// The pass `pass` with `include` (named `include_name` for glslang's
 /// `#include`) and `hand` beside it, through `front`.
-fn compile(
+pub(super) fn compile(
     front: Front,
     pass: PassText,
     include: &str,
@@ -469,195 +471,4 @@ fn compile(
             glslang(&source, &[(include_name, include)])
         }
     }
-}
-
-/// `eval` at each band count of `bands`, by shgen and by our rendition of
-/// Sloan's evaluation, in a pass that stores all N² values, through each
-/// front end of `fronts`.
-pub fn eval_passes(bands: &[Bands], authors: &[Author], fronts: &[Front]) -> Result<Vec<Subject>> {
-    let includes: Vec<(Bands, Vec<crate::backends::Output>)> = bands
-        .par_iter()
-        .map(|&n| Ok((n, include_of(n, FunctionId::from(Name::Eval))?)))
-        .collect::<Result<_>>()?;
-    let tasks: Vec<_> = includes
-        .iter()
-        .flat_map(|(n, generated)| {
-            authors.iter().flat_map(move |&author| {
-                fronts
-                    .iter()
-                    .map(move |&front| (*n, generated, author, front))
-            })
-        })
-        .collect();
-    tasks
-        .into_par_iter()
-        .map(|(n, generated, author, front)| {
-            let count = n.coefficients();
-            let vec4s = count.div_ceil(4);
-            let lang = match front {
-                Front::Naga => Lang::Wgsl,
-                Front::Glslang => Lang::Glsl,
-            };
-            let function = match author {
-                Author::Shgen => format!("{DEFAULT_PREFIX}{}", Name::Eval),
-                Author::Hand => "sloan_eval".to_string(),
-            };
-            let value = |i: usize| {
-                if i < count {
-                    format!("e[{i}]")
-                } else {
-                    "0.0".to_string()
-                }
-            };
-            let vec4 = if lang == Lang::Glsl {
-                "vec4"
-            } else {
-                "vec4<f32>"
-            };
-            let stores = (0..vec4s)
-                .map(|j| {
-                    format!(
-                        "color[id.x * {vec4s}u + {j}u] = {vec4}({}, {}, {}, {});",
-                        value(4 * j),
-                        value(4 * j + 1),
-                        value(4 * j + 2),
-                        value(4 * j + 3)
-                    )
-                })
-                .collect();
-            let pass = PassText {
-                probe_vec4s: 1,
-                arguments: Vec::new(),
-                call: format!("{function}(n)"),
-                stores,
-                result_type: format!("float[{count}]"),
-                pixel_stride: PIXEL_STRIDE,
-                workgroup_size: WORKGROUP_SIZE,
-                entry_point: ENTRY_POINT,
-            };
-            let sloan = sloan_eval(n.get(), lang);
-            let spirv = compile(
-                front,
-                pass,
-                text_of(&generated[usize::from(lang == Lang::Glsl)])?,
-                &format!("sh{n}.glsl"),
-                &sloan,
-            )?;
-            Ok(Subject {
-                what: What::Eval { author },
-                bands: n,
-                front,
-                spirv: Arc::new(spirv),
-                entry_point: entry_point(front),
-                ir_live: None,
-            })
-        })
-        .collect()
-}
-
-/// Our rendition of Sloan's generated evaluation at `bands` in `lang`:
-/// per order m, the complex power (x + iy)^m by repeated multiplication,
-/// and the Legendre factor as a polynomial in z up to l = m + 3 (from
-/// z² once), the three-term recurrence beyond; f32 literals.
-pub fn sloan_eval(bands: u32, lang: Lang) -> String {
-    let count = coefficient_count(bands);
-    let glsl = lang == Lang::Glsl;
-    let mut lines = Vec::new();
-    let mut assign = |name: &str, value: String| {
-        lines.push(if glsl {
-            format!("    float {name} = {value};")
-        } else {
-            format!("    let {name} = {value};")
-        });
-    };
-    let literal = |value: f64| {
-        let text = format!("{:?}", value as f32);
-        if text.contains(['.', 'e']) {
-            text
-        } else {
-            format!("{text}.0")
-        }
-    };
-    if bands > 2 {
-        assign("z2", "d.z * d.z".to_string());
-    }
-    for m in 0..bands {
-        if m == 1 {
-            assign("c1", "d.x".to_string());
-            assign("s1", "d.y".to_string());
-        } else if m > 1 {
-            assign(
-                &format!("c{m}"),
-                format!("d.x * c{} - d.y * s{}", m - 1, m - 1),
-            );
-            assign(
-                &format!("s{m}"),
-                format!("d.x * s{} + d.y * c{}", m - 1, m - 1),
-            );
-        }
-        for l in m..bands {
-            let q = legendre_polynomial(l, m);
-            let value = match l - m {
-                0 => literal(q[0]),
-                1 => format!("{} * d.z", literal(q[1])),
-                2 => format!("{} * z2 + {}", literal(q[2]), literal(q[0])),
-                3 => format!("d.z * ({} * z2 + {})", literal(q[3]), literal(q[1])),
-                _ => {
-                    let (a, b) = recurrence(l, m);
-                    format!(
-                        "{} * d.z * p{}_{m} + {} * p{}_{m}",
-                        literal(a),
-                        l - 1,
-                        literal(b),
-                        l - 2
-                    )
-                }
-            };
-            assign(&format!("p{l}_{m}"), value);
-        }
-    }
-    let mut values = vec![String::new(); count];
-    for m in 0..bands as i32 {
-        for l in m as u32..bands {
-            if m == 0 {
-                values[index(l, 0)] = format!("p{l}_0");
-            } else {
-                values[index(l, m)] = format!("p{l}_{m} * c{m}");
-                values[index(l, -m)] = format!("p{l}_{m} * s{m}");
-            }
-        }
-    }
-    let body = lines.join("\n");
-    let values = values.join(", ");
-    if glsl {
-        format!(
-            "float[{count}] sloan_eval(vec3 d) {{\n{body}\n    return float[{count}]({values});\n}}\n"
-        )
-    } else {
-        format!(
-            "fn sloan_eval(d: vec3<f32>) -> array<f32, {count}> {{\n{body}\n    return array<f32, {count}>({values});\n}}\n"
-        )
-    }
-}
-
-/// The coefficients by power of z of √(q/π)·Q_lm(z), the Legendre factor
-/// of Y_l,±m with its normalisation (the Condon–Shortley sign included).
-fn legendre_polynomial(l: u32, m: u32) -> Vec<f64> {
-    let harmonic = Harmonic::new(l, m as i32);
-    let scale = harmonic.normalisation().to_f64();
-    harmonic
-        .legendre
-        .iter()
-        .map(|c| scale * c.to_string().parse::<f64>().expect("an integer"))
-        .collect()
-}
-
-/// (a, b) with p_lm = a·z·p_{l−1,m} + b·p_{l−2,m} for the normalised factors.
-fn recurrence(l: u32, m: u32) -> (f64, f64) {
-    let (l, m) = (f64::from(l), f64::from(m));
-    let a = ((4.0 * l * l - 1.0) / (l * l - m * m)).sqrt();
-    let b = -(((l - 1.0) * (l - 1.0) - m * m) * (2.0 * l + 1.0)
-        / ((2.0 * l - 3.0) * (l * l - m * m)))
-        .sqrt();
-    (a, b)
 }

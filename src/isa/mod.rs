@@ -10,8 +10,11 @@
 //! no GPU present.
 
 mod driver;
+mod eval;
 mod forms;
+mod irradiance;
 mod reflect;
+mod spirv;
 mod subjects;
 
 use rayon::prelude::*;
@@ -21,12 +24,11 @@ use crate::error::{Error, Result};
 use crate::report::ShaderStatistics;
 
 pub use driver::{Compiled, Driver, RADV_FAMILIES, Statistic, Target, Value};
-pub use forms::{Author, Form, eval_passes, form_passes, sloan_eval};
+pub use eval::{eval_passes, sloan_eval};
+pub use forms::{Author, Form, form_passes};
+pub use irradiance::{Irradiance, irradiance_passes};
 pub use reflect::{Binding, bindings};
-pub use subjects::{
-    Front, Irradiance, Pass, Subject, What, irradiance_passes, kernels, passes, request_kernels,
-    shader,
-};
+pub use subjects::{Front, Pass, Subject, What, kernels, passes, request_kernels, shader};
 
 /// The statistics by RADV's names that the table shows, with their headings.
 pub const TABLE_STATISTICS: [(&str, &str); 11] = [
@@ -95,7 +97,7 @@ pub fn shade_statistics(request: &crate::generate::Request) -> Result<Vec<Shader
 /// by `driver`.
 pub fn compile_wgsl(driver: &Driver, wgsl: &str, entry_point: &str) -> Result<Compiled> {
     let (module, info) = crate::backends::parse(wgsl)?;
-    let spirv = subjects::naga_spirv(&module, &info, wgsl, Some(entry_point))?;
+    let spirv = spirv::naga_spirv(&module, &info, wgsl, Some(entry_point))?;
     driver.compile(&spirv, entry_point)
 }
 

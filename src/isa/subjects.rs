@@ -1,21 +1,23 @@
 //! What `shgen isa` compiles: the batch kernels that validation dispatches,
 //! and engine-like G-buffer passes over the light-list functions, each
-//! through naga (WGSL) and through glslang (the GLSL include).
+//! through naga (WGSL) and through glslang (the GLSL include), and a
+//! user's shader.
 
-use std::process::Command;
 use std::sync::Arc;
 
 use askama::Template;
 use serde::Serialize;
 
-use crate::backends::{self, Lang, Output};
+use crate::backends::{self, Lang};
 use crate::bands::Bands;
-use crate::builder::Builder;
 use crate::emit::{self, DEFAULT_PREFIX, WORKGROUP_SIZE};
 use crate::error::{Error, Result};
 use crate::generate::{ModuleOptions, Pipeline, Request};
 use crate::ir::{FunctionId, Name};
 use crate::methods::registry;
+
+use super::irradiance::Irradiance;
+use super::spirv::{glslang, glslang_file, naga_spirv, text_of};
 
 /// The compiler front end that made the SPIR-V.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -55,58 +57,6 @@ impl Pass {
         let plural = if self.lights == 1 { "" } else { "s" };
         let probe = if self.probe { " + probe" } else { "" };
         format!("{} light{plural}{probe}", self.lights)
-    }
-}
-
-/// How a diffuse G-buffer pass computes the irradiance of an RGB probe:
-/// shgen's, or an engine's published formula (our own renditions of them).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum Irradiance {
-    /// No SH: the loads and stores alone.
-    None,
-    /// Filament's `irradianceSH`: coefficients pre-scaled on the CPU, basis
-    /// 1, y, z, x, yx, yz, 3z²−1, zx, x²−y² (2 and 3 bands).
-    Filament,
-    /// three.js's `shGetIrradianceAt`: plain coefficients, Ramamoorthi and
-    /// Hanrahan's constants in the shader (2 and 3 bands).
-    Threejs,
-    /// shgen's `shade_rgb` of the irradiance path: plain coefficients.
-    Plain,
-    /// shgen's `irradiance_prescaled_rgb`: coefficients pre-scaled once per
-    /// probe by `prescale_irradiance_rgb`.
-    Prescaled,
-}
-
-impl Irradiance {
-    /// The template's key, and the `--irradiance` name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Irradiance::None => "none",
-            Irradiance::Filament => "filament",
-            Irradiance::Threejs => "threejs",
-            Irradiance::Plain => "plain",
-            Irradiance::Prescaled => "prescaled",
-        }
-    }
-
-    fn description(self) -> &'static str {
-        match self {
-            Irradiance::None => "none, the loads and stores alone",
-            Irradiance::Filament => "Filament's irradianceSH, pre-scaled coefficients",
-            Irradiance::Threejs => "three.js's shGetIrradianceAt, plain coefficients",
-            Irradiance::Plain => "shgen's shade_rgb, plain coefficients",
-            Irradiance::Prescaled => "shgen's irradiance_prescaled_rgb, pre-scaled coefficients",
-        }
-    }
-
-    /// The engines' formulas exist at 2 and 3 bands only.
-    pub fn supports(self, bands: Bands) -> bool {
-        match self {
-            Irradiance::Filament | Irradiance::Threejs => matches!(bands.get(), 2 | 3),
-            _ => true,
-        }
     }
 }
 
@@ -301,96 +251,6 @@ pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Sub
 }
 
 const PASS_ENTRY_POINT: &str = "shade_pass";
-const IRRADIANCE_ENTRY_POINT: &str = "irradiance_pass";
-
-/// The diffuse G-buffer passes of `forms` at `bands` (the engines' at 2 and
-/// 3 bands only), through each front end of `fronts`.
-pub fn irradiance_passes(
-    bands: Bands,
-    forms: &[Irradiance],
-    fronts: &[Front],
-) -> Result<Vec<Subject>> {
-    // shade_rgb is the irradiance path's; irradiance_prescaled_rgb is the library's.
-    let path = Builder::new(bands.get())
-        .path(crate::methods::paths::Path::Irradiance)
-        .channels(crate::generate::Channels::Rgb)
-        .languages(&[Lang::Wgsl, Lang::Glsl])
-        .include(true)
-        .prefix(DEFAULT_PREFIX)
-        .generate()?;
-    let library = Builder::new(bands.get())
-        .channels(crate::generate::Channels::Rgb)
-        .languages(&[Lang::Wgsl, Lang::Glsl])
-        .include(true)
-        .generate()?;
-    let mut subjects = Vec::new();
-    for &form in forms.iter().filter(|f| f.supports(bands)) {
-        let generated = match form {
-            Irradiance::Plain => Some(&path),
-            Irradiance::Prescaled => Some(&library),
-            _ => None,
-        };
-        for &front in fronts {
-            let shape = IrradianceShape {
-                form: form.name(),
-                form_name: form.description(),
-                coefficients: bands.coefficients(),
-                probe_vec4s: match form {
-                    Irradiance::Prescaled => {
-                        crate::ir::Ty::PackedRgb(bands.coefficients()).components() / 4
-                    }
-                    _ => bands.coefficients(),
-                },
-                workgroup_size: WORKGROUP_SIZE,
-                prefix: DEFAULT_PREFIX,
-                entry_point: IRRADIANCE_ENTRY_POINT,
-            };
-            let template = |e: askama::Error| Error::internal(format!("template: {e}"));
-            let spirv = match front {
-                Front::Naga => {
-                    let include = match generated {
-                        Some(g) => text_of(g.get(Lang::Wgsl).expect("generated"))?,
-                        None => "",
-                    };
-                    let source = WgslIrradiance { include, shape }
-                        .render()
-                        .map_err(template)?;
-                    let (parsed, info) = backends::parse(&source)?;
-                    naga_spirv(&parsed, &info, &source, None)?
-                }
-                Front::Glslang => {
-                    let name = format!("sh{bands}.glsl");
-                    let (include, files) = match generated {
-                        Some(g) => (
-                            name.as_str(),
-                            vec![(
-                                name.as_str(),
-                                text_of(g.get(Lang::Glsl).expect("generated"))?,
-                            )],
-                        ),
-                        None => ("", Vec::new()),
-                    };
-                    let source = GlslIrradiance { include, shape }
-                        .render()
-                        .map_err(template)?;
-                    glslang(&source, &files)?
-                }
-            };
-            subjects.push(Subject {
-                what: What::Irradiance { form },
-                bands,
-                front,
-                spirv: Arc::new(spirv),
-                entry_point: match front {
-                    Front::Naga => IRRADIANCE_ENTRY_POINT.to_string(),
-                    Front::Glslang => "main".to_string(),
-                },
-                ir_live: None,
-            });
-        }
-    }
-    Ok(subjects)
-}
 
 /// A compute shader of the user's: `source`, read from `file`, WGSL
 /// through naga as wgpu compiles it, or (a `.comp` or `.glsl` file) GLSL
@@ -443,33 +303,6 @@ pub fn shader(file: &std::path::Path, source: &str, entry_point: Option<&str>) -
     })
 }
 
-/// What both irradiance templates fill in.
-#[derive(Clone, Copy)]
-struct IrradianceShape {
-    form: &'static str,
-    form_name: &'static str,
-    coefficients: usize,
-    /// The probe's vec4s: one per coefficient, or the pre-scaled probe packed.
-    probe_vec4s: usize,
-    workgroup_size: u32,
-    prefix: &'static str,
-    entry_point: &'static str,
-}
-
-#[derive(Template)]
-#[template(path = "isa_irradiance.wgsl")]
-struct WgslIrradiance<'a> {
-    include: &'a str,
-    shape: IrradianceShape,
-}
-
-#[derive(Template)]
-#[template(path = "isa_irradiance.comp")]
-struct GlslIrradiance<'a> {
-    include: &'a str,
-    shape: IrradianceShape,
-}
-
 /// What both pass templates fill in.
 #[derive(Clone, Copy)]
 struct PassShape {
@@ -511,100 +344,4 @@ struct WgslPass<'a> {
 struct GlslPass<'a> {
     include: &'a str,
     shape: PassShape,
-}
-
-pub(super) fn text_of(output: &Output) -> Result<&str> {
-    match output {
-        Output::Text(text) => Ok(text),
-        Output::Binary(_) => Err(Error::internal("a text language wrote binary")),
-    }
-}
-
-/// SPIR-V of `wgsl` (parsed as `module`) as wgpu writes it for a Vulkan
-/// device with `robustBufferAccess2`, which [`super::Driver`] enables: the
-/// device bounds buffer accesses, so naga checks only the other indices.
-pub(super) fn naga_spirv(
-    module: &naga::Module,
-    info: &naga::valid::ModuleInfo,
-    wgsl: &str,
-    entry_point: Option<&str>,
-) -> Result<Vec<u32>> {
-    let options = backends::Options {
-        entry_point: entry_point.map(str::to_string),
-        robust_buffer_access: true,
-        ..Default::default()
-    };
-    words(&backends::write(module, info, wgsl, Lang::Spirv, &options)?)
-}
-
-fn words(output: &Output) -> Result<Vec<u32>> {
-    bytes_to_words(output.as_bytes())
-}
-
-fn bytes_to_words(bytes: &[u8]) -> Result<Vec<u32>> {
-    if !bytes.len().is_multiple_of(4) {
-        return Err(Error::internal("SPIR-V of a length not a multiple of 4"));
-    }
-    Ok(bytes
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect())
-}
-
-/// glslang's SPIR-V for the compute shader `source`, with `includes`
-/// (name, text) beside it for `#include`.
-pub(super) fn glslang(source: &str, includes: &[(&str, &str)]) -> Result<Vec<u32>> {
-    let directory = tempfile::tempdir()
-        .map_err(|e| Error::device(format!("cannot make a folder for glslang: {e}")))?;
-    let write = |name: &str, text: &str| {
-        std::fs::write(directory.path().join(name), text)
-            .map_err(|e| Error::device(format!("cannot write {name} for glslang: {e}")))
-    };
-    for (name, text) in includes {
-        write(name, text)?;
-    }
-    compile_glsl(source, directory.path(), directory.path())
-}
-
-/// [`glslang`] of a user's shader whose `#include`s are beside it in `includes`.
-fn glslang_file(source: &str, includes: &std::path::Path) -> Result<Vec<u32>> {
-    let directory = tempfile::tempdir()
-        .map_err(|e| Error::device(format!("cannot make a folder for glslang: {e}")))?;
-    compile_glsl(source, directory.path(), includes)
-}
-
-/// glslang on `source`, written into `work` with its SPIR-V, `#include`
-/// searched in `includes`.
-fn compile_glsl(
-    source: &str,
-    work: &std::path::Path,
-    includes: &std::path::Path,
-) -> Result<Vec<u32>> {
-    std::fs::write(work.join("shader.comp"), source)
-        .map_err(|e| Error::device(format!("cannot write the shader for glslang: {e}")))?;
-    let output = work.join("shader.spv");
-    let run = Command::new("glslangValidator")
-        .args(["-V", "--target-env", "vulkan1.1", "-S", "comp", "-o"])
-        .arg(&output)
-        .arg(format!("-I{}", includes.display()))
-        .arg(work.join("shader.comp"))
-        .output()
-        .map_err(|e| {
-            Error::no_adapter(format!(
-                "cannot run glslangValidator: {e} (install glslang-tools)"
-            ))
-        })?;
-    if !run.status.success() {
-        let log = String::from_utf8_lossy(&run.stdout);
-        let first = log
-            .lines()
-            .find(|l| l.contains("ERROR"))
-            .unwrap_or("no message");
-        return Err(Error::internal(format!(
-            "glslang refused the shader: {first}"
-        )));
-    }
-    let bytes = std::fs::read(&output)
-        .map_err(|e| Error::device(format!("cannot read glslang's SPIR-V: {e}")))?;
-    bytes_to_words(&bytes)
 }

@@ -24,19 +24,19 @@
 
 use serde::Serialize;
 
-use crate::bands::Bands;
 use crate::brackets::clamped_cosine_zonal;
 use crate::exact::{Radical, coefficient_count, degree_order, index};
-use crate::ir::{Function, FunctionBuilder, Module, Name, Operand, Role, Ty};
+use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 
-use super::Method;
-use super::eval::{Form, Legendre, complex_step, legendre_scale, stream_legendre};
-use super::paths::{Path, Shading, Terms};
+use super::eval::{Form, legendre_scale, stream_legendre};
 use super::products::rows;
-use super::registry::{self, Family};
-use super::rotation::{x90_band_product, z_rotation_band};
 
+mod composite;
+mod environment;
 mod set;
+pub use composite::{lights_module, per_channel_module, per_channel_reference};
+pub(super) use composite::{shade_directional_light, shade_environment, shade_sphere_light};
+pub use environment::environment_light;
 pub use set::{LightBuffers, LightSet, MAX_BINDING, MAX_GROUP, UNROLL_LIMIT};
 
 /// The parts of a shading point, by offset.
@@ -290,138 +290,6 @@ fn light_about_direction(name: Name, doc: impl Into<String>, bands: u32, sphere:
     f.finish(Ty::Vec3, out)
 }
 
-/// `environment_light(point, l: array<vec3<f32>, N²>) -> vec3`: an RGB SH
-/// environment in the world frame. G is rotated back to the world frame
-/// once, and D reads the zonal coefficients of L about n.
-///
-/// Band by band, so that nothing waits: band l of G is rotated (R⁻¹ =
-/// Z(−α)·X(−90°)·Z(−β)·X(+90°), the point's scale folded into the first
-/// X's constants), and at once, for each of its coefficients, the three
-/// channels of L take their part of S and, where cos_l ≠ 0, of D with
-/// Y_lm(n) from recurrences carried in l for every order.
-pub fn environment_light(bands: u32) -> Function {
-    let mut f = FunctionBuilder::new(
-        Name::EnvironmentLight,
-        "RGB radiance from an RGB SH environment in the world frame: ⟨Rᵀ·G, L⟩ per channel, and D from the zonal coefficients of L about n.",
-    );
-    let point = Point::split(f.param("point", Role::ShadingPoint { bands }), bands);
-    let l = f.param("l", Role::ShRgb { bands });
-    let [cos_a, sin_a, cos_b, sin_b] = [0, 1, 2, 3].map(|i| point.angles[i].clone());
-    // The rotation's powers (cos mα, sin mα) and (cos mβ, sin mβ), and
-    // sin^m θ for Y(n), each made when a band first needs it.
-    let unit = || {
-        (
-            Operand::Const(Radical::one()),
-            Operand::Const(Radical::zero()),
-        )
-    };
-    let mut alpha: (Vec<Operand>, Vec<Operand>) = (vec![unit().0], vec![unit().1]);
-    let mut beta = alpha.clone();
-    // n = (sin θ cos φ, sin θ sin φ, cos θ) with α = −φ and β = −θ:
-    // Y_l,±m(n) = P̃_lm(cos θ)·sin^m θ·(cos mα, −sin mα).
-    let sin_theta = f.linear(vec![(Radical::from_integer(-1), sin_b.clone())]);
-    let mut sin_power = Operand::Const(Radical::one());
-    let mut legendre: Vec<Legendre> = Vec::new();
-    let mut specular: [Option<Operand>; 3] = [None, None, None];
-    let mut diffuse: [Option<Operand>; 3] = [None, None, None];
-    for degree in 0..bands {
-        if degree > 0 {
-            for (powers, (c, s)) in [
-                (&mut alpha, (&cos_a, &sin_a)),
-                (&mut beta, (&cos_b, &sin_b)),
-            ] {
-                let last = (
-                    powers.0[degree as usize - 1].clone(),
-                    powers.1[degree as usize - 1].clone(),
-                );
-                let (cos_m, sin_m) = complex_step(&mut f, c, s, &last);
-                powers.0.push(cos_m);
-                powers.1.push(sin_m);
-            }
-            sin_power = f.mul(sin_power, sin_theta.clone());
-        }
-        let first = index(degree, -(degree as i32));
-        let size = 2 * degree as usize + 1;
-        let divisors: Vec<Radical> = (0..size)
-            .map(|j| point_scale(degree, j as i32 - degree as i32))
-            .collect();
-        let mut band = x90_band_product(
-            &mut f,
-            &point.g[first..first + size],
-            degree,
-            false,
-            Some(&divisors),
-        );
-        z_rotation_band(&mut f, &mut band, degree, &beta, true);
-        let mut band = x90_band_product(&mut f, &band, degree, true, None);
-        z_rotation_band(&mut f, &mut band, degree, &alpha, true);
-        for (j, world) in band.iter().enumerate() {
-            for c in 0..3 {
-                let product = f.mul(world.clone(), l[3 * (first + j) + c].clone());
-                accumulate(&mut f, &mut specular[c], product);
-            }
-        }
-        // Y_l,m(n) for every order m ≤ l, each recurrence one degree on.
-        legendre.push(Legendre::new(degree, Form::Normalised));
-        let cosine = clamped_cosine_zonal(degree);
-        let mut zonal: [Option<Operand>; 3] = [None, None, None];
-        for (m, recurrence) in legendre.iter_mut().enumerate() {
-            let start = f.linear(vec![(
-                Legendre::first(m as u32, Form::Normalised),
-                sin_power.clone(),
-            )]);
-            let value = recurrence.next(&mut f, &cos_b, start);
-            if cosine.is_zero() {
-                continue;
-            }
-            let orders: Vec<(i32, Operand)> = match m {
-                0 => vec![(0, value)],
-                m => {
-                    let positive = f.mul(value.clone(), alpha.0[m].clone());
-                    let negative = f.mul(value, alpha.1[m].clone());
-                    let negative = f.linear(vec![(Radical::from_integer(-1), negative)]);
-                    vec![(m as i32, positive), (-(m as i32), negative)]
-                }
-            };
-            for (order, y) in orders {
-                let i = index(degree, order);
-                for c in 0..3 {
-                    let product = f.mul(l[3 * i + c].clone(), y.clone());
-                    accumulate(&mut f, &mut zonal[c], product);
-                }
-            }
-        }
-        if !cosine.is_zero() {
-            let factor = cosine.mul(&rotation_factor(degree));
-            for c in 0..3 {
-                let sum = zonal[c].take().expect("the band has terms");
-                let term = f.linear(vec![(factor.clone(), sum)]);
-                accumulate(&mut f, &mut diffuse[c], term);
-            }
-        }
-    }
-    let out = (0..3)
-        .map(|c| {
-            let d = diffuse[c].take().expect("band 0 has a diffuse term");
-            let s = specular[c].take().expect("band 0 has a specular term");
-            let diffuse = f.mul(point.albedo_over_pi[c].clone(), d);
-            f.add(diffuse, s)
-        })
-        .collect();
-    f.finish(Ty::Vec3, out)
-}
-
-/// The parameters of one shading point, as `shading_point` takes them.
-fn point_params(f: &mut FunctionBuilder) -> Vec<Vec<Operand>> {
-    vec![
-        f.param("n", Role::Direction),
-        f.param("r", Role::Direction),
-        f.param("s", Role::Exponent),
-        f.param("albedo", Role::Albedo),
-        f.param("specular", Role::Weight),
-    ]
-}
-
 /// A kind of light of the light list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -480,150 +348,4 @@ impl Light {
             Light::Environment => vec![param("l", Role::ShRgb { bands })],
         }
     }
-}
-
-/// `shade_<light>(n, r, s, albedo, specular, light…) -> vec3`: one light at
-/// one point, the point's setup and the light's function together.
-fn composite(bands: u32, light: Light) -> Function {
-    let count = coefficient_count(bands);
-    let mut f = FunctionBuilder::new(
-        light.composite(),
-        format!(
-            "L_o (RGB) of one light: {}({}(n, r, s, albedo, specular), …).",
-            light.function(),
-            Name::ShadingPoint
-        ),
-    );
-    let point_args = point_params(&mut f);
-    let light_args = light.params(&mut f, bands);
-    let point = f.call(Name::ShadingPoint, point_args, Ty::Array(count + 7));
-    let args = std::iter::once(point).chain(light_args).collect();
-    let out = f.call(light.function(), args, Ty::Vec3);
-    f.finish(Ty::Vec3, out)
-}
-
-/// The same composite computed the old way: today's magenta `shade`
-/// (eq11-rot, world frame) once per colour channel, on the light's SH.
-fn per_channel(bands: u32, light: Light) -> Function {
-    let count = coefficient_count(bands);
-    let mut f = FunctionBuilder::new(
-        light.composite(),
-        "The light shaded per channel by the magenta path with eq11-rot.",
-    );
-    let [n, r, s, albedo, specular]: [Vec<Operand>; 5] =
-        point_params(&mut f).try_into().expect("five parameters");
-    let light_args = light.params(&mut f, bands);
-    // The light's SH in the world frame, per channel.
-    let channels: Vec<Vec<Operand>> = match light {
-        Light::Environment => (0..3)
-            .map(|c| {
-                (0..count)
-                    .map(|i| light_args[0][3 * i + c].clone())
-                    .collect()
-            })
-            .collect(),
-        Light::Sphere | Light::Directional => {
-            let shape = match light {
-                Light::Sphere => {
-                    let z = f.call(
-                        Name::CapZh,
-                        vec![light_args[1].clone()],
-                        Ty::Array(bands as usize),
-                    );
-                    f.call(
-                        Name::ZhRotate,
-                        vec![z, light_args[0].clone()],
-                        Ty::Array(count),
-                    )
-                }
-                _ => f.call(Name::Eval, vec![light_args[0].clone()], Ty::Array(count)),
-            };
-            let radiance = light_args.last().expect("a radiance");
-            (0..3)
-                .map(|c| {
-                    shape
-                        .iter()
-                        .map(|x| f.mul(radiance[c].clone(), x.clone()))
-                        .collect()
-                })
-                .collect()
-        }
-    };
-    let out = channels
-        .into_iter()
-        .enumerate()
-        .map(|(c, l)| {
-            let args = vec![
-                l,
-                n.clone(),
-                r.clone(),
-                s.clone(),
-                vec![albedo[c].clone()],
-                specular.clone(),
-            ];
-            f.call(Name::Shade, args, Ty::Scalar).remove(0)
-        })
-        .collect();
-    f.finish(Ty::Vec3, out)
-}
-
-pub(super) fn shade_sphere_light(bands: u32) -> Function {
-    composite(bands, Light::Sphere)
-}
-
-pub(super) fn shade_directional_light(bands: u32) -> Function {
-    composite(bands, Light::Directional)
-}
-
-pub(super) fn shade_environment(bands: u32) -> Function {
-    composite(bands, Light::Environment)
-}
-
-/// The light-list functions at `bands` (the registry's [`Family::Lights`]),
-/// unoptimised, after eval and mul_cos, with what they call.
-pub fn lights_module(bands: u32) -> Module {
-    let lights = registry::REGISTRY
-        .iter()
-        .filter(|entry| entry.family == Family::Lights)
-        .map(|entry| entry.name);
-    let roots: Vec<Name> = [Name::Eval, Name::MulCos]
-        .into_iter()
-        .chain(lights)
-        .collect();
-    registry::module_of(&roots, bands)
-}
-
-/// [`lights_module`] with each composite computed the old way, per channel
-/// by the magenta path with eq11-rot: the reference that validation holds
-/// the new functions to. The magenta path's functions come along.
-pub fn per_channel_module(bands: u32) -> Module {
-    per_channel_reference(&lights_module(bands), bands)
-}
-
-/// `module` (holding the light-list functions at `bands`) with each
-/// composite replaced by its per-channel computation, and the magenta
-/// path's functions that those call.
-pub fn per_channel_reference(module: &Module, bands: u32) -> Module {
-    let mut module = module.clone();
-    module
-        .functions
-        .retain(|f| Light::ALL.iter().all(|light| f.id != light.composite()));
-    let magenta = Shading::new(
-        Bands::of(bands),
-        Path::Magenta,
-        Some(Method::Eq11Rot),
-        Terms::BOTH,
-    )
-    .expect("magenta with eq11-rot runs at every band count")
-    .module();
-    for native in magenta.natives {
-        module.add_native(native);
-    }
-    for function in magenta.functions {
-        module.add(function);
-    }
-    for light in Light::ALL {
-        module.add(per_channel(bands, light));
-    }
-    module
 }

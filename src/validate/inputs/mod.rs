@@ -4,14 +4,24 @@
 //! Extension point: a new kind of parameter (as `CapCosine`, `Exponent` and
 //! `Zonal` were) is one more [`Role`] variant, given by the builder that
 //! declares the parameter, with its hard cases and its random draw here.
+//!
+//! `probes` makes the probe-like parameters' values from lights,
+//! `coefficients` the labelled SH cases computed once per band count, and
+//! `directions` the hard directions; this file draws the records.
 
-use std::collections::BTreeMap;
+mod coefficients;
+mod directions;
+mod probes;
+
 use std::f64::consts::{FRAC_PI_2, PI};
-use std::sync::{Arc, Mutex};
 
-use crate::cache::{PerKey, shared};
-use crate::ir::{Interpreter, Name, Role};
-use crate::methods::{self, normal_frame_angles_f64, registry};
+use crate::ir::Role;
+
+use coefficients::{
+    TINT, grazing_caps, magnitudes, random_shading_point, shading_points, zonal_lobes,
+};
+use directions::{angles_of, hard_directions, normalise};
+use probes::{Lights, hard_probes, probe_value, random_lights};
 
 /// Finite records per function, hard cases included.
 pub const RECORDS: usize = 512;
@@ -111,136 +121,6 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
     }
 }
 
-/// What a probe-like parameter holds: the lights of each channel (a
-/// constant radiance and directional lights) projected, and for ZH3 or
-/// Geomerics parameters put in their form by the registry's own builder.
-#[derive(Clone, Debug)]
-struct Lights {
-    /// Per channel: the constant radiance.
-    ambient: [f64; 3],
-    /// Directional lights: unit direction and per-channel intensity.
-    directional: Vec<([f64; 3], [f64; 3])>,
-}
-
-/// Probes of the hard cases: the constant alone (L1 = 0), a single
-/// directional light along each hard direction, a light beside a constant,
-/// a light whose channels are 1, 10⁻⁷ and 0 (L0 ≈ 0 and L0 = 0 in a
-/// channel: f32's relative precision, where squares stay normal),
-/// opposing lights (L1 = 0 again), no light at all, and the radiance
-/// range's ends.
-fn hard_probes() -> Vec<(String, Lights)> {
-    let white = [1.0; 3];
-    let lights = |directional: Vec<([f64; 3], [f64; 3])>, ambient: f64| Lights {
-        ambient: [ambient; 3],
-        directional,
-    };
-    let mut probes = vec![
-        ("a constant radiance".to_string(), lights(Vec::new(), 1.0)),
-        ("no light".to_string(), lights(Vec::new(), 0.0)),
-        (
-            "opposing lights".to_string(),
-            lights(
-                vec![([0.0, 0.0, 1.0], white), ([0.0, 0.0, -1.0], white)],
-                0.0,
-            ),
-        ),
-        (
-            "a light beside a constant".to_string(),
-            lights(vec![(normalise([1.0, 2.0, 2.0]), [3.0; 3])], 0.5),
-        ),
-        (
-            "a light of channels 1, 1e-7, 0".to_string(),
-            lights(vec![([0.0, 1.0, 0.0], [1.0, 1e-7, 0.0])], 0.0),
-        ),
-        (
-            "a light of 1e6".to_string(),
-            lights(vec![([0.6, 0.0, 0.8], [1e6; 3])], 0.0),
-        ),
-        ("a constant of 1e-6".to_string(), lights(Vec::new(), 1e-6)),
-    ];
-    for (label, d) in hard_directions() {
-        probes.push((format!("a light {label}"), lights(vec![(d, white)], 0.0)));
-    }
-    probes
-}
-
-/// A probe of 1 to 4 random directional lights, log-uniform per channel,
-/// over a constant of a random share of them.
-fn random_lights(random: &mut Random) -> Lights {
-    let count = 1 + (random.uniform() * 4.0) as usize;
-    let directional = (0..count)
-        .map(|_| {
-            let scale = 10f64.powf(random.uniform() * 8.0 - 4.0);
-            let colour = [(); 3].map(|_| scale * (0.1 + random.uniform()));
-            (random.direction(), colour)
-        })
-        .collect();
-    let ambient = [(); 3].map(|_| random.uniform() * random.uniform());
-    Lights {
-        ambient,
-        directional,
-    }
-}
-
-/// The value of a parameter of `role` for the probe of `lights`.
-fn probe_value(role: Role, lights: &Lights) -> Vec<f32> {
-    let (bands, form, rgb) = match role {
-        Role::Probe { bands } => (bands, None, false),
-        Role::ProbeRgb { bands } => (bands, None, true),
-        Role::Zh3 { rgb } => (3, Some(Name::Zh3Project), rgb),
-        Role::Geomerics { rgb } => (2, Some(Name::PrescaleGeomerics), rgb),
-        other => unreachable!("{other:?} is no probe"),
-    };
-    let channels: Vec<Vec<f64>> = (0..if rgb { 3 } else { 1 })
-        .map(|c| {
-            let probe = project_lights(lights, c, bands);
-            match form {
-                None => probe,
-                Some(form) => probe_interpreter(bands)
-                    .run(form, &[probe])
-                    .expect("the interpreter runs the IR"),
-            }
-        })
-        .collect();
-    let per_channel = channels[0].len();
-    let values: Vec<f64> = (0..per_channel)
-        .flat_map(|i| channels.iter().map(move |channel| channel[i]))
-        .collect();
-    to_f32(&values)
-}
-
-/// Channel `c` of `lights` projected to `bands` bands: the constant k has
-/// L00 = 2√π·k, a light along d of intensity w adds w·Y_i(d).
-fn project_lights(lights: &Lights, c: usize, bands: u32) -> Vec<f64> {
-    let interpreter = probe_interpreter(bands);
-    let mut l = vec![0.0; (bands * bands) as usize];
-    l[0] = 2.0 * PI.sqrt() * lights.ambient[c];
-    for (d, colour) in &lights.directional {
-        let y = interpreter
-            .run(Name::Eval, &[d.to_vec()])
-            .expect("the interpreter runs the IR");
-        for (l, y) in l.iter_mut().zip(y) {
-            *l += colour[c] * y;
-        }
-    }
-    l
-}
-
-/// The f64 interpreter of eval and the low-order forms' projections at
-/// `bands`, made once.
-fn probe_interpreter(bands: u32) -> Arc<Interpreter> {
-    static CACHE: PerKey<Interpreter> = Mutex::new(BTreeMap::new());
-    shared(&CACHE, bands, |bands| {
-        let mut roots = vec![Name::Eval];
-        roots.extend(match bands {
-            2 => vec![Name::PrescaleGeomerics],
-            3 => vec![Name::Zh3Project],
-            _ => Vec::new(),
-        });
-        Interpreter::new(&registry::module_of(&roots, bands))
-    })
-}
-
 /// A random value for a parameter called `name` of role `role`, and its label.
 fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32>) {
     match role {
@@ -302,192 +182,6 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
             )
         }
     }
-}
-
-/// A hard case's label and its SH coefficients.
-type LabelledCoefficients = (String, Vec<f64>);
-
-/// A colour whose channels differ by orders of magnitude.
-const TINT: [f64; 3] = [1.0, 0.25, 4.0];
-
-/// Shading points of `shading_point` at `bands`: every hard normal, with a
-/// reflection vector near it and far from it, glossy and broad lobes.
-fn shading_points(bands: u32) -> Arc<[LabelledCoefficients]> {
-    static CACHE: PerKey<[LabelledCoefficients]> = Mutex::new(BTreeMap::new());
-    shared(&CACHE, bands, compute_shading_points)
-}
-
-/// The f64 interpreter of the light-list functions at `bands`, made once.
-fn light_interpreter(bands: u32) -> Arc<Interpreter> {
-    static CACHE: PerKey<Interpreter> = Mutex::new(BTreeMap::new());
-    shared(&CACHE, bands, |bands| {
-        Interpreter::new(&methods::lights::lights_module(bands))
-    })
-}
-
-fn compute_shading_points(bands: u32) -> Vec<LabelledCoefficients> {
-    let interpreter = &light_interpreter(bands);
-    let mut points = Vec::new();
-    for (label, n) in hard_directions() {
-        for (s, r) in [(1.0, [0.6, 0.0, 0.8]), (1e4, n)] {
-            let args = [
-                n.to_vec(),
-                r.to_vec(),
-                vec![s],
-                vec![0.6, 0.5, 0.4],
-                vec![1.0],
-            ];
-            let point = interpreter
-                .run(Name::ShadingPoint, &args)
-                .expect("the interpreter runs the IR");
-            points.push((format!("normal {label}, s = {s}"), point));
-        }
-    }
-    points
-}
-
-/// A shading point of a random normal, reflection vector, exponent, albedo
-/// and specular weight.
-fn random_shading_point(bands: u32, random: &mut Random) -> LabelledCoefficients {
-    let interpreter = &light_interpreter(bands);
-    let s = 10f64.powf(random.uniform() * 4.0);
-    let args = [
-        random.direction().to_vec(),
-        random.direction().to_vec(),
-        vec![s],
-        vec![random.uniform(), random.uniform(), random.uniform()],
-        vec![random.uniform()],
-    ];
-    let point = interpreter
-        .run(Name::ShadingPoint, &args)
-        .expect("the interpreter runs the IR");
-    (format!("a random point, s ~{s:.0}"), point)
-}
-
-/// `count` random signed values at each decade of [`MAGNITUDE_DECADES`].
-fn magnitudes(name: &str, count: usize) -> Vec<(String, Vec<f32>)> {
-    let mut random = Random::new(0x5eed ^ count as u64);
-    MAGNITUDE_DECADES
-        .iter()
-        .map(|&decade| {
-            let scale = 10f64.powi(decade);
-            let values: Vec<f64> = (0..count).map(|_| random.signed() * scale).collect();
-            (format!("{name} magnitude 1e{decade}"), to_f32(&values))
-        })
-        .collect()
-}
-
-/// The zonal coefficients of real lobes at `bands`: unit caps from 10⁻³ rad
-/// to a hemisphere, and normalised Phong lobes from s = 1 to 10⁴.
-fn zonal_lobes(bands: u32) -> Arc<[LabelledCoefficients]> {
-    static CACHE: PerKey<[LabelledCoefficients]> = Mutex::new(BTreeMap::new());
-    shared(&CACHE, bands, compute_zonal_lobes)
-}
-
-fn compute_zonal_lobes(bands: u32) -> Vec<LabelledCoefficients> {
-    let module = methods::zonal_module(bands);
-    let interpreter = Interpreter::new(&module);
-    let caps = [1e-3, 0.1, 0.5, FRAC_PI_2].into_iter().map(|alpha: f64| {
-        let zonal = interpreter.run(Name::CapZh, &[vec![alpha.cos()]]);
-        (
-            format!("cap α = {alpha}"),
-            zonal.expect("the interpreter runs the IR"),
-        )
-    });
-    let lobes = [1.0, 100.0, 1e4].into_iter().map(|s: f64| {
-        let zonal = interpreter.run(Name::PhongZh, &[vec![s]]);
-        (
-            format!("Phong lobe s = {s}"),
-            zonal.expect("the interpreter runs the IR"),
-        )
-    });
-    caps.chain(lobes).collect()
-}
-
-/// Unit-radiance caps whose centre sits 5° above the horizon of n = +z,
-/// with half-angles 0.1 and 0.5 rad, so they straddle it, and a cap of
-/// 10⁻³ rad on the horizon itself: the SH of grazing lights at `bands`.
-fn grazing_caps(bands: u32) -> Arc<[LabelledCoefficients]> {
-    // Every N²-coefficient parameter of every function at a band count asks.
-    static CACHE: PerKey<[LabelledCoefficients]> = Mutex::new(BTreeMap::new());
-    shared(&CACHE, bands, compute_grazing_caps)
-}
-
-fn compute_grazing_caps(bands: u32) -> Vec<LabelledCoefficients> {
-    let module = methods::zonal_module(bands);
-    let interpreter = Interpreter::new(&module);
-    let elevation = 5f64.to_radians();
-    [(elevation, 0.1), (elevation, 0.5), (0.0, 1e-3)]
-        .into_iter()
-        .map(|(elevation, alpha): (f64, f64)| {
-            let zonal = interpreter
-                .run(Name::CapZh, &[vec![alpha.cos()]])
-                .expect("the interpreter runs the IR");
-            let centre = vec![elevation.cos(), 0.0, elevation.sin()];
-            let coefficients = interpreter
-                .run(Name::ZhRotate, &[zonal, centre])
-                .expect("the interpreter runs the IR");
-            let label = format!("grazing cap α = {alpha} at {:.0}°", elevation.to_degrees());
-            (label, coefficients)
-        })
-        .collect()
-}
-
-/// Decades of the labelled coefficient magnitudes.
-const MAGNITUDE_DECADES: [i32; 5] = [-6, -3, 0, 3, 6];
-
-/// Axes, and directions within 1e-7 of ±z and ±x (in the two perpendicular
-/// directions and diagonally), and within 1e-16 of ±z, where
-/// `normal_frame_angles` takes its pole branch.
-fn hard_directions() -> Vec<(String, [f64; 3])> {
-    let axes: [(&str, [f64; 3]); 6] = [
-        ("+z", [0.0, 0.0, 1.0]),
-        ("-z", [0.0, 0.0, -1.0]),
-        ("+x", [1.0, 0.0, 0.0]),
-        ("-x", [-1.0, 0.0, 0.0]),
-        ("+y", [0.0, 1.0, 0.0]),
-        ("-y", [0.0, -1.0, 0.0]),
-    ];
-    let mut cases: Vec<(String, [f64; 3])> = axes
-        .iter()
-        .map(|(name, d)| (format!("exactly {name}"), *d))
-        .collect();
-    for (name, axis) in &axes[..4] {
-        let perpendicular: [[f64; 3]; 2] = if axis[2] != 0.0 {
-            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
-        } else {
-            [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-        };
-        let [p, q] = perpendicular;
-        let mut offsets = vec![
-            (1e-7, p),
-            (-1e-7, q),
-            (1e-7, [p[0] + q[0], p[1] + q[1], p[2] + q[2]]),
-        ];
-        if axis[2] != 0.0 {
-            offsets.push((1e-16, p));
-        }
-        for (epsilon, direction) in offsets {
-            let moved = normalise([
-                axis[0] + epsilon * direction[0],
-                axis[1] + epsilon * direction[1],
-                axis[2] + epsilon * direction[2],
-            ]);
-            cases.push((format!("within {:e} of {name}", epsilon.abs()), moved));
-        }
-    }
-    cases
-}
-
-fn normalise(d: [f64; 3]) -> [f64; 3] {
-    let norm = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-    d.map(|c| c / norm)
-}
-
-/// The angles of the f32 normal nearest `n`, as the GPU would get them.
-fn angles_of(n: [f64; 3]) -> Vec<f32> {
-    let n32 = n.map(|c| f64::from(c as f32));
-    to_f32(&normal_frame_angles_f64(n32))
 }
 
 fn to_f32(values: &[f64]) -> Vec<f32> {
@@ -644,7 +338,8 @@ impl Random {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ir::Module;
+    use crate::ir::{Interpreter, Module, Name};
+    use crate::methods;
 
     #[test]
     fn caps_span_tiny_lights_to_the_hemisphere() {

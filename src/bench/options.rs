@@ -1,0 +1,173 @@
+//! What a run renders: its `Options`, their defaults, and the checks and
+//! lists (the series, band counts and windows of each scene) they give.
+
+use std::path::PathBuf;
+
+use crate::bands::Bands;
+use crate::brackets::Window;
+use crate::error::{Error, Result};
+use crate::gpu::{AdapterChoice, Gpu};
+use crate::methods::{Method, TripleProduct};
+
+use super::scene::{Scene, TableScene};
+use super::series::Series;
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub bands: Vec<Bands>,
+    pub series: Vec<Series>,
+    pub width: u32,
+    pub height: u32,
+    pub out: PathBuf,
+    pub adapter: AdapterChoice,
+    /// Seed of the reference's jitter.
+    pub seed: u32,
+    /// Also render the reference with this seed and report how far apart the two are.
+    pub check_seed: Option<u32>,
+    /// How many references, with seeds `seed`, `seed + 1`, …: the spread of
+    /// each RMSE over them gives its uncertainty, and each gap is their
+    /// mean paired difference.
+    pub references: u32,
+    /// Show a progress bar.
+    pub progress: bool,
+    /// The scenes to render, each a column of Table 1.
+    pub scenes: Vec<Scene>,
+    /// The triple product of the eq5 series (and irrmap's); each band
+    /// count's default when absent.
+    pub triple: Option<TripleProduct>,
+    /// Windows against ringing: each renders the eq11 series again, and the
+    /// Fig. 5 case, with the lights' and lobes' ZH under it (`none`, which
+    /// every series is rendered under anyway, adds nothing).
+    pub windows: Vec<Window>,
+    /// The AMD families whose compiler (ACO, on RADV's null device) reports
+    /// each series' kernel beside its time, as `shgen isa` does.
+    pub compile_for: Vec<String>,
+    /// How long one shading pass is timed at most, once it has
+    /// 5 runs, while their spread is above 3%.
+    pub time_limit: std::time::Duration,
+}
+
+/// The default image: small enough for the whole default run to take well
+/// under 3 minutes on lavapipe.
+pub const DEFAULT_WIDTH: u32 = 128;
+pub const DEFAULT_HEIGHT: u32 = 72;
+pub const DEFAULT_SEED: u32 = 1;
+/// References of the default run: enough seeds to estimate each RMSE's spread.
+pub const DEFAULT_REFERENCES: u32 = 4;
+/// How many standard errors a gap must exceed before an ordering is claimed:
+/// with 4 references, Student's t at 3 degrees of freedom is 3.18 for 95%.
+pub const RESOLVED_STANDARD_ERRORS: f64 = 3.2;
+/// The smallest gap (RMSE×10²) that is claimed: below it two series are one
+/// image up to f32 rounding (eq5 and eq10, the same product by two
+/// formulas, differ by under 10⁻⁵).
+pub const RESOLUTION_X100: f64 = 1e-4;
+/// The windows of the default run, each with its cutoff at the band count.
+pub const DEFAULT_WINDOWS: &str = "hann,lanczos,sinc4";
+/// The default output folder, which also caches the reference.
+pub const DEFAULT_OUT: &str = "shgen-bench";
+
+impl Default for Options {
+    /// The default run: bands 3, 5, 7, 9, every series, the built-in scene.
+    fn default() -> Self {
+        Options {
+            bands: [3, 5, 7, 9].map(Bands::of).to_vec(),
+            series: Series::all(),
+            width: DEFAULT_WIDTH,
+            height: DEFAULT_HEIGHT,
+            out: PathBuf::from(DEFAULT_OUT),
+            adapter: AdapterChoice::Auto,
+            seed: DEFAULT_SEED,
+            check_seed: None,
+            references: DEFAULT_REFERENCES,
+            progress: false,
+            scenes: TableScene::ALL.map(TableScene::scene).to_vec(),
+            triple: None,
+            windows: DEFAULT_WINDOWS
+                .split(',')
+                .map(|w| Window::parse(w).expect("the default windows parse"))
+                .collect(),
+            compile_for: crate::isa::DEFAULT_FAMILIES.map(String::from).to_vec(),
+            time_limit: DEFAULT_TIME_LIMIT,
+        }
+    }
+}
+
+impl Options {
+    /// Checks the image size, creates `out` and opens the adapter.
+    pub(super) fn open(&self) -> Result<Gpu> {
+        if self.width == 0 || self.height == 0 {
+            return Err(Error::usage(format!(
+                "the image must not be empty, got {}x{}",
+                self.width, self.height
+            )));
+        }
+        if self.references == 0 {
+            return Err(Error::usage("at least one reference is needed"));
+        }
+        if self.scenes.is_empty() {
+            return Err(Error::usage("no scene to render"));
+        }
+        if let Some(&bands) = self
+            .bands
+            .iter()
+            .find(|&&b| self.series.iter().all(|s| !s.supports(b)))
+        {
+            return Err(Error::usage(format!(
+                "no selected method supports {bands} bands"
+            )));
+        }
+        std::fs::create_dir_all(&self.out)
+            .map_err(|e| Error::usage(format!("cannot create {}: {e}", self.out.display())))?;
+        // Every scene runs the same shaders: each is compiled once.
+        Gpu::new(&self.adapter).map(Gpu::keeping_pipelines)
+    }
+
+    /// Every (series, bands) that runs on `scene`, band counts outer.
+    /// Under a visibility cone, only the series that take one.
+    /// The eq11 series comes again under each of `windows`.
+    pub(super) fn shaded(&self, scene: &Scene) -> Vec<(Series, Bands, Window)> {
+        let cone = scene.cone.is_some();
+        let all: Vec<(Series, Window)> = self
+            .rendered_windows()
+            .into_iter()
+            .flat_map(|window| match window.is_none() {
+                true => self.series.iter().map(|&s| (s, window)).collect(),
+                false => vec![(Series::product(Method::Eq11), window)],
+            })
+            .collect();
+        self.bands
+            .iter()
+            .flat_map(|&bands| {
+                all.iter()
+                    .filter(move |(s, _)| s.supports(bands) && (!cone || s.takes_cone()))
+                    .map(move |&(s, w)| (s, bands, w))
+            })
+            .collect()
+    }
+
+    /// The band counts of the Fig. 5 case: those from 3, where the 3-band
+    /// irradiance map is defined.
+    pub(super) fn ringing_bands(&self) -> Vec<Bands> {
+        self.bands
+            .iter()
+            .copied()
+            .filter(|b| b.get() >= 3)
+            .collect()
+    }
+
+    /// `none`, then each of `windows` once: what the series and the Fig. 5
+    /// case are rendered under.
+    pub(super) fn rendered_windows(&self) -> Vec<Window> {
+        let mut windows = vec![Window::NONE];
+        for &window in &self.windows {
+            if !windows.contains(&window) {
+                windows.push(window);
+            }
+        }
+        windows
+    }
+}
+
+/// How long one shading pass is timed at most by default ([`Options::time_limit`]).
+pub const DEFAULT_TIME_LIMIT: std::time::Duration = std::time::Duration::from_millis(1000);
