@@ -554,3 +554,106 @@ fn every_flag_takes_hostile_strings() {
         }
     }
 }
+
+/// Inputs that never end or block (a character device, a FIFO, a link to
+/// either) are refused before they are read: exit 2, one line naming the file.
+#[test]
+fn endless_and_blocking_inputs_are_refused_unread() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo.json");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.unwrap().success(), "mkfifo");
+    for (name, file) in [
+        ("sky.json", "/dev/zero"),
+        ("sky.hdr", "/dev/zero"),
+        ("pipe.json", fifo.to_str().unwrap()),
+    ] {
+        std::os::unix::fs::symlink(file, dir.path().join(name)).unwrap();
+    }
+    let scene = |environment: &str| {
+        let path = dir.path().join(format!("{environment}.toml"));
+        let text = format!(
+            "visibility = \"none\"\n[lights]\nenvironment = \"{environment}\"\n[brdf.lambert]\nalbedo = [0.8, 0.8, 0.8]\n[target]\nmax_rmse = 0.01\n[outputs]\nlanguages = [\"wgsl\"]\n"
+        );
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let out = dir.path().join("out");
+    let out = out.to_str().unwrap();
+    let zh_zero = "zh:/dev/zero".to_string();
+    let zh_fifo = format!("zh:{}", fifo.display());
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["scene".into(), "/dev/zero".into(), "-o".into(), out.into()],
+            "/dev/zero",
+        ),
+        (
+            vec![
+                "scene".into(),
+                fifo.to_str().unwrap().into(),
+                "-o".into(),
+                out.into(),
+            ],
+            "fifo.json",
+        ),
+        (
+            vec!["scene".into(), scene("sky.json"), "-o".into(), out.into()],
+            "sky.json",
+        ),
+        (
+            vec!["scene".into(), scene("pipe.json"), "-o".into(), out.into()],
+            "pipe.json",
+        ),
+        (
+            vec![
+                "emit".into(),
+                "--bands".into(),
+                "2".into(),
+                "--zonal".into(),
+                zh_zero,
+                "-o".into(),
+                format!("{out}.wgsl"),
+            ],
+            "/dev/zero",
+        ),
+        (
+            vec![
+                "emit".into(),
+                "--bands".into(),
+                "2".into(),
+                "--zonal".into(),
+                zh_fifo,
+                "-o".into(),
+                format!("{out}.wgsl"),
+            ],
+            "fifo.json",
+        ),
+        (
+            vec![
+                "project".into(),
+                dir.path().join("sky.hdr").to_str().unwrap().into(),
+                "--bands".into(),
+                "2".into(),
+                "-o".into(),
+                format!("{out}.json"),
+            ],
+            "sky.hdr",
+        ),
+    ];
+    for (args, named) in cases {
+        let (code, message) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{args:?}: {message}");
+        assert!(message.contains(named), "{args:?} names {named}: {message}");
+        assert!(
+            message.contains("not a regular file"),
+            "{args:?}: {message}"
+        );
+    }
+    assert!(std::fs::read_dir(dir.path()).unwrap().all(|entry| {
+        !entry
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with("out")
+    }));
+}

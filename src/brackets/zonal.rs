@@ -55,7 +55,8 @@ pub const MAX_ZH_COEFFICIENTS: usize = 31;
 impl ZhTable {
     /// Reads the JSON array of finite numbers in `path`.
     fn read(path: &str) -> Result<ZhTable, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("zh:{path}: {e}"))?;
+        let text =
+            crate::input::read_text(std::path::Path::new(path)).map_err(|e| e.to_string())?;
         let values: Vec<f64> = serde_json::from_str(&text)
             .map_err(|e| format!("zh:{path}: expected a JSON array of numbers: {e}"))?;
         if values.is_empty() || values.len() > MAX_ZH_COEFFICIENTS {

@@ -79,8 +79,8 @@ impl Gpu {
         }
     }
 
-    /// Adapter name with backend and device type, e.g.
-    /// `llvmpipe (LLVM 15.0.6, 256 bits) [Vulkan, Cpu]`.
+    /// Adapter name with backend, device type and driver, e.g.
+    /// `llvmpipe (LLVM 15.0.6, 256 bits) [Vulkan, Cpu], driver llvmpipe: Mesa 22.3.6 (LLVM 15.0.6)`.
     pub fn adapter_name(&self) -> String {
         self.adapter_name.clone()
     }
@@ -91,8 +91,19 @@ impl Gpu {
     }
 }
 
+/// The adapter's name, backend and device type, then its driver's name and
+/// version where the backend reports them (Vulkan does), so that a report
+/// names the driver that produced its figures.
 fn describe(info: &wgpu::AdapterInfo) -> String {
-    format!("{} [{:?}, {:?}]", info.name, info.backend, info.device_type)
+    let adapter = format!("{} [{:?}, {:?}]", info.name, info.backend, info.device_type);
+    let driver: Vec<&str> = [info.driver.trim(), info.driver_info.trim()]
+        .into_iter()
+        .filter(|part| !part.is_empty())
+        .collect();
+    match driver.as_slice() {
+        [] => adapter,
+        parts => format!("{adapter}, driver {}", parts.join(": ")),
+    }
 }
 
 /// Lower is better.
