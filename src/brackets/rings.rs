@@ -8,7 +8,7 @@
 //! R_m, exact for that weight and degree: 3(N−1) − 2m + 1 rational nodes,
 //! or one more where that count is even, so that z = 0 is always a node
 //! (without it, even band counts lose up to 3× more in f32:
-//! docs/stability.md). The nodes of every R_m are drawn from one symmetric
+//! docs/runs/validate.md). The nodes of every R_m are drawn from one symmetric
 //! set, so that the inputs are synthesised once per ring.
 
 use std::collections::BTreeMap;

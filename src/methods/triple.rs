@@ -33,7 +33,7 @@ crate::vocabulary::vocabulary! {
 impl TripleProduct {
     /// The algorithm `triple` uses at `bands` unless asked otherwise: the
     /// fewest operations (mul + add) among those whose f32 error stays within
-    /// 4× of Gaunt's (docs/stability.md). `tests/triple.rs` checks the choice
+    /// 4× of Gaunt's (docs/runs/validate.md). `tests/triple.rs` checks the choice
     /// against the counts.
     pub fn default_for(bands: u32) -> TripleProduct {
         if bands <= 6 {
