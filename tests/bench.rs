@@ -11,15 +11,10 @@ use common::binary::shgen;
 
 /// Runs `shgen bench` at 48×32 into `out` and returns results.json.
 fn bench(out: &Path, extra: &[&str]) -> Value {
-    let mut args = vec![
-        "bench",
-        "--width",
-        "48",
-        "--height",
-        "32",
-        "--out",
-        out.to_str().unwrap(),
-    ];
+    let mut args = vec!["bench", "--out", out.to_str().unwrap()];
+    if !extra.contains(&"--width") {
+        args.extend(["--width", "48", "--height", "32"]);
+    }
     // One scene and no window unless the test names them: every built-in
     // scene takes four times as long, and every window renders eq11 again.
     if !extra.iter().any(|a| a.starts_with("--scene")) {
@@ -35,9 +30,11 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     // The times are not under test: the fewest runs each.
     args.extend(["--time-limit", "0"]);
     args.extend(extra);
+    common::references::lend(out);
     let output = shgen(&args);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "shgen bench failed: {stderr}");
+    common::references::keep(out);
     let stdout = String::from_utf8(output.stdout).unwrap();
     // No progress bar off a terminal: stdout is the results table alone.
     assert!(stdout.starts_with("Adapter: "), "{stdout}");
@@ -647,6 +644,11 @@ fn ten_thousand_lights_render_and_their_reference_is_the_sum_of_its_lights() {
             "9",
             "--references",
             "1",
+            // What is under test is the sum over lights, not the image.
+            "--width",
+            "16",
+            "--height",
+            "16",
         ];
         let results = bench(&out, &args);
         let measured = &results["scenes"][0];

@@ -253,6 +253,8 @@ fn naga_oil_composes_the_include_by_its_import_path() {
             .arg(dir.path().join(&file))
             .arg(&user)
             .current_dir(env!("CARGO_MANIFEST_DIR"))
+            // RUSTC_BOOTSTRAP (for libtest's --report-time) would rebuild it.
+            .env_remove("RUSTC_BOOTSTRAP")
             .output()
             .expect("cargo runs");
         assert!(

@@ -98,13 +98,14 @@ fn every_path_emits_in_every_language_and_validates() {
     for path in Path::ALL {
         for bands in [3, 5, 7, 9] {
             let wgsl = wgsl(&Request::new(bands).path(path));
-            let kernel = Some(kernel_name("sh_", Name::Shade.into()));
+            let options = backends::Options {
+                entry_point: Some(kernel_name("sh_", Name::Shade.into())),
+                ..Default::default()
+            };
+            // Parsed once for every language, as `emit --lang all` does.
+            let (module, info) = backends::parse(&wgsl).unwrap_or_else(|e| panic!("{e}"));
             let translate = |lang| {
-                let options = backends::Options {
-                    entry_point: kernel.clone(),
-                    ..Default::default()
-                };
-                backends::translate(&wgsl, lang, &options)
+                backends::write(&module, &info, &wgsl, lang, &options)
                     .unwrap_or_else(|e| panic!("{path:?} {bands} {lang:?}: {e}"))
             };
             spirv_val(translate(Lang::Spirv).as_bytes())

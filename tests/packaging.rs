@@ -8,6 +8,9 @@ fn cargo(args: &[&str]) -> String {
     let output = Command::new(env!("CARGO"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
+        // The test command's builds are reused: RUSTC_BOOTSTRAP (for
+        // libtest's --report-time) would rebuild every crate.
+        .env_remove("RUSTC_BOOTSTRAP")
         .output()
         .expect("cargo runs");
     assert!(

@@ -121,9 +121,24 @@ fn perturb_first_constant(module: &mut Module) {
     }
 }
 
+/// Skips every function of `subject` but `kept`: a mutation test dispatches
+/// what it asserts on, not the library that calls it.
+fn only(mut subject: Subject, kept: &[Name]) -> Subject {
+    let others: Vec<_> = subject
+        .reference
+        .ids()
+        .filter(|id| id.rgb || !kept.contains(&id.name))
+        .collect();
+    subject.skip.extend(others);
+    subject
+}
+
 #[test]
 fn a_constant_off_by_one_part_in_ten_thousand_fails() {
-    let mut subject = library_subject(9, &[Method::Eq11]);
+    let mut subject = only(
+        library_subject(9, &[Method::Eq11]),
+        &[Name::MulCos, Name::Eval],
+    );
     perturb_first_constant(&mut subject.tested);
     let reports = run(&subject);
     let mul_cos = report(&reports, Name::MulCos);
@@ -143,8 +158,9 @@ fn a_path_shade_catches_a_constant_of_its_product_off_by_one_part_in_ten_thousan
     // and a_constant_off_by_one_part_in_ten_thousand_fails covers mul_cos.
     for (path, bands) in [(Path::Magenta, &[3, 5][..]), (Path::General, &[2, 3, 4])] {
         for &bands in bands {
-            let mut subject = path_subject(bands, path);
+            let subject = path_subject(bands, path);
             assert!(subject.skip.contains(&Name::MulCos.into()));
+            let mut subject = only(subject, &[Name::Shade]);
             perturb_first_constant(&mut subject.tested);
             let reports = run(&subject);
             let shade = report(&reports, Name::Shade);
@@ -177,7 +193,7 @@ fn a_dropped_entry_of_k_fails() {
             .clone(),
         skip: Vec::new(),
     };
-    let reports = run(&subject);
+    let reports = run(&only(subject, &[Name::MulCos, Name::Dot]));
     assert!(!report(&reports, Name::MulCos).pass);
     assert!(report(&reports, Name::Dot).pass);
 }
