@@ -1,7 +1,9 @@
 //! The documents, checked on their source text: README.md, CONTRIBUTING.md,
-//! ARCHITECTURE.md and every docs/*.md. Their code blocks are closed, their
-//! relative links and anchors resolve, the README stays a front page, and
-//! docs/cli.md has a heading for every command of the binary.
+//! ARCHITECTURE.md, every docs/*.md and docs/runs/*.md. Their code blocks
+//! are closed, their relative links and anchors resolve, the README stays a
+//! front page, and docs/cli.md has a heading for every command of the
+//! binary. docs/runs/ holds exactly what scripts/refresh-docs writes, each
+//! file under the header that names its commit, machine and command.
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -11,23 +13,38 @@ use crate::common::binary::shgen;
 /// The README's most lines: a front page, with the rest in docs/.
 const README_MAX_LINES: usize = 300;
 
+/// The folder of the figures that come from a run, and the script that
+/// writes them.
+const RUNS: &str = "docs/runs";
+const REFRESH_DOCS: &str = "scripts/refresh-docs";
+
+/// The fields of the header that every Markdown file of docs/runs/ opens
+/// with after its title, one `- Field: value` line each, in this order.
+const RUN_HEADER: [&str; 6] = ["Commit", "Date", "CPU", "Cores", "Adapter", "Command"];
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// README.md, CONTRIBUTING.md, ARCHITECTURE.md and docs/*.md.
+/// The Markdown files of a folder of the repository, sorted.
+fn markdown_in(dir: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+        .unwrap_or_else(|e| panic!("{dir}: {e}"))
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "md"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// README.md, CONTRIBUTING.md, ARCHITECTURE.md, docs/*.md and docs/runs/*.md.
 fn documents() -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = ["README.md", "CONTRIBUTING.md", "ARCHITECTURE.md"]
         .iter()
         .map(|name| root().join(name))
         .collect();
-    let mut docs: Vec<PathBuf> = std::fs::read_dir(root().join("docs"))
-        .unwrap()
-        .map(|entry| entry.unwrap().path())
-        .filter(|path| path.extension().is_some_and(|e| e == "md"))
-        .collect();
-    docs.sort();
-    files.extend(docs);
+    files.extend(markdown_in("docs"));
+    files.extend(markdown_in(RUNS));
     for needed in ["docs/cli.md", "docs/environment.md", "docs/math.md"] {
         assert!(files.contains(&root().join(needed)), "{needed} is missing");
     }
@@ -241,6 +258,66 @@ fn broken_anchors(text: &str, path: &Path) -> Result<Vec<String>, String> {
     Ok(broken)
 }
 
+/// The files that scripts/refresh-docs writes into docs/runs/: the names of
+/// its `runs=(` array, one a line up to the closing `)`.
+fn refresh_docs_files(script: &str) -> Result<Vec<String>, String> {
+    let mut lines = script.lines().skip_while(|line| line.trim() != "runs=(");
+    if lines.next().is_none() {
+        return Err(format!("{REFRESH_DOCS} has no `runs=(` line"));
+    }
+    let mut files = Vec::new();
+    for line in lines {
+        let name = line.trim();
+        if name == ")" {
+            return Ok(files);
+        }
+        if name.is_empty() || name.starts_with('#') {
+            continue;
+        }
+        if name.contains(char::is_whitespace) || name.contains('/') {
+            return Err(format!("{REFRESH_DOCS}: `{name}` is not one file name"));
+        }
+        files.push(name.to_string());
+    }
+    Err(format!("{REFRESH_DOCS}: its `runs=(` is never closed"))
+}
+
+/// What is wrong with the header of a file of docs/runs/: a `# ` title,
+/// a blank line, then each field of `RUN_HEADER` in order, none empty, the
+/// commit a short hash (with `-dirty` when the tree had changes) and the
+/// cores a count.
+fn run_header_problems(text: &str) -> Vec<String> {
+    let mut lines = text.lines();
+    let mut problems = Vec::new();
+    if !lines.next().is_some_and(|title| title.starts_with("# ")) {
+        problems.push("the first line is no `# ` title".to_string());
+    }
+    if lines.next().is_none_or(|line| !line.trim().is_empty()) {
+        problems.push("no blank line after the title".to_string());
+    }
+    for field in RUN_HEADER {
+        let line = lines.next().unwrap_or("");
+        let Some(value) = line.strip_prefix(&format!("- {field}: ")) else {
+            problems.push(format!("`- {field}: …` is missing, found `{line}`"));
+            continue;
+        };
+        let value = value.trim();
+        let valid = match field {
+            _ if value.is_empty() => false,
+            "Commit" => {
+                let hash = value.strip_suffix("-dirty").unwrap_or(value);
+                (7..=40).contains(&hash.len()) && hash.chars().all(|c| c.is_ascii_hexdigit())
+            }
+            "Cores" => value.parse::<u32>().is_ok_and(|n| n > 0),
+            _ => true,
+        };
+        if !valid {
+            problems.push(format!("bad {field}: `{value}`"));
+        }
+    }
+    problems
+}
+
 /// The subcommands that `shgen --help` lists under "Commands:", less `help`.
 fn subcommands() -> Vec<String> {
     let output = shgen(&["--help"]);
@@ -354,6 +431,40 @@ fn every_command_has_its_heading_in_the_cli_reference() {
     }
 }
 
+#[test]
+fn every_run_file_names_its_commit_and_machine() {
+    let files = markdown_in(RUNS);
+    assert!(!files.is_empty(), "{RUNS} holds no Markdown file");
+    let failures: Vec<String> = files
+        .iter()
+        .flat_map(|path| {
+            run_header_problems(&read(path))
+                .into_iter()
+                .map(move |p| format!("{}: {p}", path.display()))
+        })
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "run files without their header (run {REFRESH_DOCS}):\n{}",
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn docs_runs_holds_exactly_what_refresh_docs_writes() {
+    let mut written = refresh_docs_files(&read(&root().join(REFRESH_DOCS))).unwrap();
+    written.sort();
+    let mut present: Vec<String> = std::fs::read_dir(root().join(RUNS))
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    present.sort();
+    assert_eq!(
+        present, written,
+        "{RUNS} (left) against the files {REFRESH_DOCS} writes (right)"
+    );
+}
+
 /// The checks above, on documents made to fail them.
 #[test]
 fn the_checks_catch_what_they_look_for() {
@@ -423,4 +534,32 @@ fn the_checks_catch_what_they_look_for() {
         commands_without_heading(text, &commands).unwrap(),
         vec!["ops"]
     );
+
+    // The runs' list: the names up to the closing parenthesis.
+    let script = "x=1\nruns=(\n  a.md\n  # a note\n\n  b.svg\n)\nruns+=(c.md)\n";
+    assert_eq!(refresh_docs_files(script).unwrap(), ["a.md", "b.svg"]);
+    assert!(refresh_docs_files("runs=(a.md)\n").is_err());
+    assert!(refresh_docs_files("runs=(\n  a.md\n").is_err());
+    assert!(refresh_docs_files("runs=(\n  a.md b.md\n)\n").is_err());
+
+    // The runs' header: every field, in order, filled.
+    let good = "# A run\n\n- Commit: 0123abc-dirty\n- Date: 2025-01-01 00:00 UTC\n- CPU: AMD EPYC\n\
+                - Cores: 2\n- Adapter: none: the CPU only\n- Command: `shgen isa`\n\nBody\n";
+    assert_eq!(run_header_problems(good), Vec::<String>::new());
+    for (bad, problem) in [
+        ("0123abc", "A run"),
+        ("- Commit: 0123abc-dirty\n", "- Commit: g123abc\n"),
+        ("- Commit: 0123abc-dirty\n", "- Commit: 0123\n"),
+        ("- Cores: 2\n", "- Cores: two\n"),
+        ("- Adapter: none: the CPU only\n", "- Adapter: \n"),
+        ("- Adapter: none: the CPU only\n", ""),
+        (
+            "- CPU: AMD EPYC\n- Cores: 2\n",
+            "- Cores: 2\n- CPU: AMD EPYC\n",
+        ),
+        ("# A run\n\n", "# A run\n"),
+    ] {
+        let text = good.replacen(bad, problem, 1);
+        assert!(!run_header_problems(&text).is_empty(), "{text}");
+    }
 }
