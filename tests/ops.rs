@@ -33,23 +33,10 @@ fn naga_counts_calls_once_per_call() {
 }
 
 #[test]
-fn ir_and_naga_agree_for_every_method_and_band_count() {
-    // `count` fails on any function whose IR and naga counts differ, as
-    // generated and fused.
-    let rows = ops::count(&Method::ALL, &BANDS.map(Bands::of), false).unwrap();
-    assert_eq!(rows.len(), Method::ALL.len() * BANDS.len());
-    for r in &rows {
-        assert_eq!(
-            r.cost.total,
-            r.cost.mul + r.cost.add + r.cost.fma + r.cost.div + r.cost.builtin
-        );
-        assert_eq!(r.cost.fma, 0, "{r:?}");
-        assert!(r.cost.fused <= r.cost.total, "{r:?}");
-    }
-    assert!(
-        rows.iter().any(|r| r.cost.fused < r.cost.total),
-        "no fma fused at all"
-    );
+fn counted_fused_every_product_goes_into_its_sums() {
+    // Counted as generated, `shgen ops` (in
+    // `json_lists_every_method_and_band_count_and_svg_is_written`) holds the
+    // IR's counts against naga's for every method and band count.
     let fused = ops::count(&[Method::Eq11], &[Bands::of(9)], true).unwrap();
     assert_eq!(fused[0].cost.fused, fused[0].cost.total, "{:?}", fused[0]);
     assert!(fused[0].cost.fma > 0, "{:?}", fused[0]);
@@ -115,7 +102,14 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
             number("mul") + number("add") + number("fma") + number("div") + number("builtin")
         );
         assert!(number("fused") <= number("total"), "{r:?}");
+        // As generated: fma appears only once fused.
+        assert_eq!(number("fma"), 0, "{r:?}");
     }
+    assert!(
+        rows.iter()
+            .any(|r| r["fused"].as_u64() < r["total"].as_u64()),
+        "no fma fused at all"
+    );
     for method in Method::ALL {
         for n in BANDS {
             let listed = rows
