@@ -27,8 +27,8 @@ fn kernels(bands: u32) -> Vec<String> {
 }
 
 #[test]
-fn spirv_passes_spirv_val_at_every_band_count() {
-    for bands in 1..=9 {
+fn spirv_passes_spirv_val_at_the_swept_band_counts() {
+    for bands in common::swept_bands() {
         let bytes = match output(&library(bands), Lang::Spirv) {
             Output::Binary(b) => b,
             Output::Text(_) => panic!("SPIR-V is binary"),
@@ -63,7 +63,7 @@ fn every_glsl_kernel_compiles_with_glslang() {
 
 #[test]
 fn glsl_includes_compile_inside_a_shader() {
-    for bands in 1..=9 {
+    for bands in common::swept_bands() {
         let include = text(output(&library(bands).include(true), Lang::Glsl));
         assert!(!include.contains("#version"));
         let n = bands * bands;

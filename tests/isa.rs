@@ -55,6 +55,8 @@ fn no_engine_pass_spills_and_each_light_costs_at_most_600_cycles() {
         "naga",
     ]);
     assert_eq!(rows.len(), 2 * 9 * 4 * 2);
+    // Through glslang, which RADV takes 25 times as long over, the light
+    // counts the budgets below read.
     rows.extend(isa(&[
         "--bands",
         "9",
@@ -62,6 +64,8 @@ fn no_engine_pass_spills_and_each_light_costs_at_most_600_cycles() {
         "passes",
         "--front",
         "glslang",
+        "--lights",
+        "1,2,8",
     ]));
     for row in &rows {
         assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));

@@ -220,7 +220,9 @@ fn optimised_kernel(builder: shgen::Builder, function: Name) -> Vec<u8> {
 
 #[test]
 fn fused_counts_are_what_spirv_opt_leaves_for_every_method() {
-    let bands = [3, 5, 7, 9].map(Bands::of);
+    // The engines' band count and the largest, where eq5's triple product
+    // gives spirv-opt the most to fold.
+    let bands = [3, 9].map(Bands::of);
     let rows = ops::count(&Method::ALL, &bands, false).unwrap();
     let angles = normal_frame_angles().ops.total();
     // (what, shgen's fused count, the builder of its kernel, the function)

@@ -378,9 +378,14 @@ fn a_scene_with_a_cone_emits_the_cos_cap_product() {
         assert_eq!(code, 2);
         assert!(line.contains(says), "{line}");
     }
-    // A number is read by its decimal digits: 0.5 is 1/2.
+    // A number is read by its decimal digits: 0.5 is 1/2 (at 3 bands, which
+    // name the same product).
     let half = dir.path().join("half.toml");
-    std::fs::write(&half, text.replace("\"1/2\"", "0.5")).unwrap();
+    let half_text = text
+        .replace("\"1/2\"", "0.5")
+        .replace("bands = 9", "bands = 3");
+    assert_ne!(half_text, text.replace("\"1/2\"", "0.5"));
+    std::fs::write(&half, half_text).unwrap();
     let out = dir.path().join("half");
     assert!(
         shgen(&["scene", half.to_str().unwrap(), "-o", out.to_str().unwrap()])
