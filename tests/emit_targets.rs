@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use common::pipeline::{library, optimised, output, wgsl};
+use common::pipeline::{library, optimised_and_wgsl, output, wgsl};
 use common::tools::{glslang_validate, glslang_validate_all, spirv_val};
 use shgen::backends::{self, Lang, Output};
 use shgen::emit::kernel_name;
@@ -18,8 +18,8 @@ fn text(output: Output) -> String {
     }
 }
 
-fn kernels(bands: u32) -> Vec<String> {
-    optimised(&library(bands))
+fn kernels(module: &shgen::ir::Module) -> Vec<String> {
+    module
         .ids()
         .filter(|id| !id.is_part())
         .map(|id| kernel_name("sh_", id))
@@ -41,10 +41,10 @@ fn spirv_passes_spirv_val_at_the_swept_band_counts() {
 fn every_glsl_kernel_compiles_with_glslang() {
     for bands in common::swept_bands() {
         // One WGSL text and one parse per band count, written once per kernel.
-        let wgsl = wgsl(&library(bands));
+        let (module, wgsl) = optimised_and_wgsl(&library(bands));
         let (parsed, info) = backends::parse(&wgsl).unwrap();
         let mut shaders = Vec::new();
-        for kernel in kernels(bands) {
+        for kernel in kernels(&module) {
             for lang in [Lang::Glsl, Lang::GlslEs] {
                 if lang == Lang::GlslEs && ![3, 9].contains(&bands) {
                     continue;

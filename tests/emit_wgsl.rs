@@ -3,11 +3,10 @@
 use crate::common;
 
 use common::naga_count::assert_counts_agree;
-use common::pipeline::{library, optimised};
+use common::pipeline::library;
 
 fn wgsl(bands: u32, include: bool) -> (shgen::ir::Module, String) {
-    let request = library(bands).include(include);
-    (optimised(&request), common::pipeline::wgsl(&request))
+    common::pipeline::optimised_and_wgsl(&library(bands).include(include))
 }
 
 #[test]

@@ -441,10 +441,7 @@ fn one_term_alone_is_the_full_shade_with_the_other_weighted_zero() {
 fn emitted(bands: u32, path: Path, method: Option<Method>) -> (shgen::ir::Module, String) {
     let shading = shading(bands, path, method, path.default_terms()).unwrap();
     let request = Request::of(Contents::Path(shading)).include(true);
-    (
-        crate::common::pipeline::optimised(&request),
-        crate::common::pipeline::wgsl(&request),
-    )
+    crate::common::pipeline::optimised_and_wgsl(&request)
 }
 
 fn path_methods(path: Path) -> Vec<Option<Method>> {

@@ -560,6 +560,13 @@ fn a_library_fused_into_fma_passes_at_three_and_nine_bands() {
         let request = shgen::generate::Request::of(contents.clone()).fuse_fma(true);
         let mut subject = Subject::new(contents);
         subject.tested = crate::common::pipeline::optimised(&request);
+        if bands == 9 {
+            // The RGB forms, fused at 3 bands and unfused at every swept
+            // count, are their scalar functions per channel: at 9 bands they
+            // would take most of the compile time.
+            let rgb: Vec<_> = subject.reference.ids().filter(|id| id.rgb).collect();
+            subject.skip.extend(rgb);
+        }
         let body = || subject.tested.functions.iter().flat_map(|f| &f.body);
         let fused = body()
             .filter(|op| matches!(op, Op::Fma(..) | Op::Fms(..) | Op::Fnma(..)))

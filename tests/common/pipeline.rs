@@ -32,6 +32,13 @@ pub fn wgsl(request: &Request) -> String {
     Pipeline::new(&checked).wgsl().unwrap()
 }
 
+/// `request`'s optimised module and its WGSL, from one run of the pipeline.
+pub fn optimised_and_wgsl(request: &Request) -> (Module, String) {
+    let checked = request.check().unwrap();
+    let pipeline = Pipeline::new(&checked);
+    (pipeline.optimised().clone(), pipeline.wgsl().unwrap())
+}
+
 /// `request` in `lang` alone.
 pub fn output(request: &Request, lang: Lang) -> Output {
     shgen::generate::generate(&request.clone().languages(&[lang]))
