@@ -82,7 +82,7 @@ pub mod validate;
 mod vocabulary;
 
 pub use backends::{Lang, Output};
-pub use brackets::Window;
+pub use brackets::{Window, ZonalKernel};
 pub use builder::{Builder, Generated, GeneratedFile};
 pub use error::{Error, ErrorKind, Result};
 pub use generate::Channels;

@@ -87,7 +87,7 @@ fn methods_build_ir_and_run_no_pass() {
 /// `missing_docs` (denied in lib.rs) skips what the `#[doc(hidden)]`
 /// stage modules define, re-exported or not, so this checks it instead:
 /// every `pub` item and field there has a doc comment.
-const API_FILES: [&str; 21] = [
+const API_FILES: [&str; 22] = [
     "builder.rs",
     "error.rs",
     "bands.rs",
@@ -98,6 +98,7 @@ const API_FILES: [&str; 21] = [
     "generate/pipeline.rs",
     "backends/mod.rs",
     "brackets/window.rs",
+    "brackets/zonal.rs",
     "methods/mod.rs",
     "methods/triple.rs",
     "methods/paths/mod.rs",

@@ -156,7 +156,7 @@ fn the_command_line_and_a_builder_accept_and_refuse_alike() {
             &["--bands", "3", "--path", "magenta", "--zonal", "cos"],
             Builder::new(3)
                 .path(Path::Magenta)
-                .zonal(&[shgen::brackets::ZonalKernel::parse("cos").unwrap()]),
+                .zonal(&[shgen::ZonalKernel::parse("cos").unwrap()]),
         ),
         (
             &["--bands", "12", "--method", "eq5"],
