@@ -657,3 +657,44 @@ fn endless_and_blocking_inputs_are_refused_unread() {
             .starts_with("out")
     }));
 }
+
+/// A `zh:` table's path reaches the functions' doc comments: none of WGSL's
+/// line breaks in it ends a comment (LF, VT, FF, CR, NEL, LS, PS).
+#[test]
+fn a_zh_path_with_line_breaks_injects_no_code() {
+    let dir = tempfile::tempdir().unwrap();
+    for brk in [
+        "\n", "\u{b}", "\u{c}", "\r", "\u{85}", "\u{2028}", "\u{2029}",
+    ] {
+        // The issue's reproducer: `zh:DIR/BREAK//.json`, whose `//` would
+        // open a comment again after the injected line.
+        let folder = dir.path().join(format!("z{brk}const_assert true;{brk}"));
+        std::fs::create_dir_all(folder.join(brk)).unwrap();
+        std::fs::write(folder.join(brk).join(".json"), "[1, 0.5]").unwrap();
+        let spec = format!("zh:{}/{brk}//.json", folder.display());
+        for (lang, file) in [("wgsl", "o.wgsl"), ("glsl", "o.glsl")] {
+            let out = dir.path().join(file);
+            let mut args = os(&["emit", "--bands", "2", "--lang", lang, "-o"]);
+            args.push(out.clone().into());
+            args.extend(os(&["--zonal", &spec]));
+            if lang == "glsl" {
+                args.push("--include".into());
+            }
+            let output = shgen(&args);
+            assert!(
+                output.status.success(),
+                "{brk:?} {lang}: {}",
+                String::from_utf8_lossy(&output.stderr)
+            );
+            let text = std::fs::read_to_string(&out).unwrap();
+            let injected = text
+                .lines()
+                .flat_map(|line| line.split(['\u{b}', '\u{c}', '\u{85}', '\u{2028}', '\u{2029}']))
+                .any(|line| line.trim_start().starts_with("const_assert"));
+            assert!(!injected, "{brk:?} {lang}: a line of code from the path");
+            if lang == "wgsl" {
+                survives(&args, Some(&out));
+            }
+        }
+    }
+}

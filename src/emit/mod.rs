@@ -355,7 +355,9 @@ fn render_function(
     let returned = argument(f.result, &f.outputs);
     RenderedFunction {
         name: format!("{prefix}{}", f.id),
-        doc: f.doc.clone(),
+        // Escaped, so that no text a user gave (a zh: table's path) can end
+        // the comment's line.
+        doc: crate::error::one_line(&f.doc),
         params: params.join(", "),
         result: type_name(f.result),
         statements,
