@@ -364,12 +364,11 @@ fn every_code_block_is_closed() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-#[test]
-fn every_relative_link_resolves() {
+/// What `check` finds wrong in each document, each line naming its file.
+fn document_failures(check: impl Fn(&str, &Path) -> Result<Vec<String>, String>) -> Vec<String> {
     let mut failures = Vec::new();
     for path in documents() {
-        let dir = path.parent().unwrap();
-        match broken_links(&read(&path), dir) {
+        match check(&read(&path), &path) {
             Ok(broken) => failures.extend(
                 broken
                     .into_iter()
@@ -378,6 +377,12 @@ fn every_relative_link_resolves() {
             Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
     }
+    failures
+}
+
+#[test]
+fn every_relative_link_resolves() {
+    let failures = document_failures(|text, path| broken_links(text, path.parent().unwrap()));
     assert!(
         failures.is_empty(),
         "links to no file:\n{}",
@@ -387,17 +392,7 @@ fn every_relative_link_resolves() {
 
 #[test]
 fn every_anchor_names_a_heading() {
-    let mut failures = Vec::new();
-    for path in documents() {
-        match broken_anchors(&read(&path), &path) {
-            Ok(broken) => failures.extend(
-                broken
-                    .into_iter()
-                    .map(|b| format!("{}: {b}", path.display())),
-            ),
-            Err(e) => failures.push(format!("{}: {e}", path.display())),
-        }
-    }
+    let failures = document_failures(broken_anchors);
     assert!(
         failures.is_empty(),
         "anchors that name no heading:\n{}",

@@ -9,18 +9,23 @@ use std::os::unix::ffi::OsStringExt;
 
 use common::binary::{failure, shgen};
 
+/// The WGSL at `path` parses and validates; `what` names it in a failure.
+fn validates(path: &std::path::Path, what: &str) {
+    let text = std::fs::read_to_string(path).expect("the output is written");
+    let module = naga::front::wgsl::parse_str(&text)
+        .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
+    naga::valid::Validator::new(Default::default(), Default::default())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{what}: {e:?}"));
+}
+
 /// Runs shgen with `args`; on success the WGSL at `path` must parse and
 /// validate, on failure the error is one line and exit 2.
 fn survives(args: &[OsString], wgsl: Option<&std::path::Path>) {
     let output = shgen(args);
     if output.status.success() {
         if let Some(path) = wgsl {
-            let text = std::fs::read_to_string(path).expect("the output is written");
-            let module = naga::front::wgsl::parse_str(&text)
-                .unwrap_or_else(|e| panic!("{args:?}: {}", e.emit_to_string(&text)));
-            naga::valid::Validator::new(Default::default(), Default::default())
-                .validate(&module)
-                .unwrap_or_else(|e| panic!("{args:?}: {e:?}"));
+            validates(path, &format!("{args:?}"));
         }
     } else {
         let (code, text) = failure(&output);
@@ -377,18 +382,13 @@ fn written_output_validates(dir: &std::path::Path, what: &str) {
             Some("spv") => {
                 common::tools::spirv_val(&bytes).unwrap_or_else(|e| panic!("{what}: {e}"))
             }
-            Some("wgsl") => {
-                let text = String::from_utf8(bytes).unwrap();
-                let module = naga::front::wgsl::parse_str(&text)
-                    .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
-                naga::valid::Validator::new(Default::default(), Default::default())
-                    .validate(&module)
-                    .unwrap_or_else(|e| panic!("{what}: {e:?}"));
-            }
+            Some("wgsl") => validates(&entry, what),
             _ => {}
         }
-        let text = String::from_utf8_lossy(&std::fs::read(&entry).unwrap()).into_owned();
-        assert!(!text.contains("\nfn evil"), "{what}: {entry:?}");
+        assert!(
+            !String::from_utf8_lossy(&bytes).contains("\nfn evil"),
+            "{what}: {entry:?}"
+        );
     }
 }
 
@@ -693,7 +693,7 @@ fn a_zh_path_with_line_breaks_injects_no_code() {
                 .any(|line| line.trim_start().starts_with("const_assert"));
             assert!(!injected, "{brk:?} {lang}: a line of code from the path");
             if lang == "wgsl" {
-                survives(&args, Some(&out));
+                validates(&out, &format!("{brk:?}"));
             }
         }
     }
