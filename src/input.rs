@@ -11,11 +11,18 @@ use crate::error::{Error, Result, one_line};
 /// The most bytes of a text input (a scene, a zh table, a probe, a shader).
 pub const MAX_TEXT_BYTES: u64 = 64 << 20;
 
+/// The usage error of a file that cannot be read.
+fn unreadable(path: &Path, error: std::io::Error) -> Error {
+    Error::usage(one_line(&format!(
+        "cannot read {}: {error}",
+        path.display()
+    )))
+}
+
 /// Whether `path` is a regular file (after symbolic links), or why not.
 pub fn regular_file(path: &Path) -> Result<std::fs::Metadata> {
     let name = path.display();
-    let metadata = std::fs::metadata(path)
-        .map_err(|e| Error::usage(one_line(&format!("cannot read {name}: {e}"))))?;
+    let metadata = std::fs::metadata(path).map_err(|e| unreadable(path, e))?;
     if !metadata.is_file() {
         return Err(Error::usage(one_line(&format!(
             "{name} is not a regular file"
@@ -36,12 +43,11 @@ pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>> {
     if regular_file(path)?.len() > limit {
         return Err(too_large());
     }
-    let file = std::fs::File::open(path)
-        .map_err(|e| Error::usage(one_line(&format!("cannot read {name}: {e}"))))?;
+    let file = std::fs::File::open(path).map_err(|e| unreadable(path, e))?;
     let mut bytes = Vec::new();
     file.take(limit + 1)
         .read_to_end(&mut bytes)
-        .map_err(|e| Error::usage(one_line(&format!("cannot read {name}: {e}"))))?;
+        .map_err(|e| unreadable(path, e))?;
     if bytes.len() as u64 > limit {
         return Err(too_large());
     }
