@@ -69,3 +69,38 @@ fn generated_files_are_up_to_date() {
         "stale generated files (refresh with UPDATE_EXPECT=1): {stale:?}"
     );
 }
+
+/// naga's namer ends a name that ends in a digit with `_` in GLSL, HLSL and
+/// MSL (`sh_to_l1` became `sh_to_l1_`), so no function a user calls may end
+/// in one: each keeps its WGSL name in every language. Only the parts of a
+/// split function, which the whole calls, do.
+#[test]
+fn every_function_a_user_calls_keeps_its_name_in_every_language() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("generated");
+    for bands in [2, 3, 9] {
+        let wgsl = std::fs::read_to_string(root.join(format!("wgsl/sh{bands}.wgsl"))).unwrap();
+        let glsl = std::fs::read_to_string(root.join(format!("glsl/sh{bands}.glsl"))).unwrap();
+        let (module, info) = shgen::backends::parse(&wgsl).unwrap();
+        let translated = |lang| {
+            let options = shgen::backends::Options::default();
+            match shgen::backends::write(&module, &info, &wgsl, lang, &options).unwrap() {
+                Output::Text(text) => text,
+                Output::Binary(_) => panic!("{lang:?} is text"),
+            }
+        };
+        let (hlsl, msl) = (translated(Lang::Hlsl), translated(Lang::Msl));
+        let called: Vec<&str> = module
+            .functions
+            .iter()
+            .filter_map(|(_, f)| f.name.as_deref())
+            .filter(|name| !name.contains("_part"))
+            .collect();
+        assert!(called.len() > 40, "{bands} bands: {called:?}");
+        for name in called {
+            assert!(!name.ends_with(|c: char| c.is_ascii_digit()), "{name}");
+            for (lang, text) in [("GLSL", &glsl), ("HLSL", &hlsl), ("MSL", &msl)] {
+                assert!(text.contains(&format!(" {name}(")), "{lang} lacks {name}");
+            }
+        }
+    }
+}

@@ -293,7 +293,7 @@ fn the_linear_helpers_are_their_definitions() {
         }
         if bands >= 3 {
             assert_eq!(
-                run(&gpu, Name::ToL1, std::slice::from_ref(&a)),
+                run(&gpu, Name::L1Form, std::slice::from_ref(&a)),
                 a[..4].to_vec()
             );
         }
@@ -307,7 +307,7 @@ fn the_low_order_forms_are_in_the_include_at_the_bands_they_need() {
         let has = |name: Name| module.function(name).is_some();
         assert_eq!(has(Name::GeomericsIrradiance), bands >= 2, "{bands}");
         assert_eq!(has(Name::Zh3Project), bands >= 3, "{bands}");
-        assert_eq!(has(Name::ToL1), bands >= 3, "{bands}");
+        assert_eq!(has(Name::L1Form), bands >= 3, "{bands}");
         assert!(has(Name::Evaluate) && has(Name::Lerp) && has(Name::ConvolveCos));
         let rgb = |name: Name| module.function(FunctionId::from(name).rgb()).is_some();
         assert_eq!(rgb(Name::Zh3LuminanceIrradiance), bands >= 2);

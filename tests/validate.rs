@@ -57,7 +57,14 @@ fn every_function_passes_at_the_swept_band_counts() {
     let start = Instant::now();
     for bands in common::swept_bands() {
         let band_start = Instant::now();
-        let subject = library_subject(bands, &Method::ALL);
+        let mut subject = library_subject(bands, &Method::ALL);
+        // A padded form only passes its input on: at 1 to 3 bands its
+        // dispatch proves the layout, and above it would compile each
+        // function it pads a second time.
+        if bands > 3 {
+            let padded = subject.reference.ids().filter(|id| id.padded);
+            subject.skip.extend(padded.collect::<Vec<_>>());
+        }
         let reports = run(&subject);
         let expected_functions = subject
             .reference
@@ -404,14 +411,19 @@ fn the_command_writes_json_and_markdown_and_exits_zero() {
     assert_eq!(json["pass"], true);
     let functions = json["functions"].as_array().unwrap();
     // Every function of the registry that the library at 3 bands holds,
-    // with their RGB forms.
+    // with their RGB forms and the padded forms of those that take RGB SH.
     let registry = shgen::methods::registry::REGISTRY
         .iter()
-        .filter(|e| e.in_library(3, &shgen::methods::Method::ALL));
+        .filter(|e| e.in_library(3, &Method::ALL));
     let forms: usize = registry
         .map(|e| usize::from(e.has_scalar_form()) + usize::from(e.has_rgb_form()))
         .sum();
-    assert_eq!(functions.len(), forms);
+    let padded = functions
+        .iter()
+        .filter(|f| f["function"].as_str().unwrap().ends_with("_padded"))
+        .count();
+    assert!(padded >= 20, "{padded} padded forms");
+    assert_eq!(functions.len(), forms + padded);
     assert!(
         functions
             .iter()

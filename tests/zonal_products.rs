@@ -289,7 +289,9 @@ fn the_products_pass_validation_at_3_and_9_bands() {
         let mut subject = Subject::new(contents);
         // The library's own functions are validate.rs's. The RGB forms (each
         // product per channel, `methods::rgb`) at 3 bands, where they cost
-        // least: at 9 they took half of this test's cold compile time.
+        // least: at 9 they took half of this test's cold compile time. Their
+        // padded forms only pass their input on, as every padded form
+        // that validate.rs dispatches does.
         let is_zonal =
             |id: &FunctionId| matches!(id.name, Name::MulZonal(_) | Name::MulZonalWorld(_));
         let forms = if bands == 3 { 4 } else { 2 };
@@ -297,7 +299,7 @@ fn the_products_pass_validation_at_3_and_9_bands() {
             subject
                 .reference
                 .ids()
-                .filter(|id| !is_zonal(id) || (id.rgb && bands != 3)),
+                .filter(|id| !is_zonal(id) || id.padded || (id.rgb && bands != 3)),
         );
         let reports = validate(&gpus, &subject, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(reports.len(), SPECS.len() * forms, "{bands} bands");

@@ -1469,4 +1469,99 @@ vec3 sh_dominant_specular_rgb(vec3 l_29[4], vec3 n_19, vec3 r_5, float s_6) {
     return vec3(v38_7, v45_7, v52_7);
 }
 
+vec3 sh_environment_light_padded(float point_3[11], vec4 l_30[4]) {
+    vec3 _e11 = sh_environment_light(point_3, vec3[4](l_30[0].xyz, l_30[1].xyz, l_30[2].xyz, l_30[3].xyz));
+    return _e11;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_31[4]) {
+    vec3 _e15 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[4](l_31[0].xyz, l_31[1].xyz, l_31[2].xyz, l_31[3].xyz));
+    return _e15;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[4], float b_6[4]) {
+    vec3 _e11 = sh_dot_rgb(vec3[4](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz), b_6);
+    return _e11;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[4]) {
+    vec3 _e10 = sh_diffuse_from_product_rgb(vec3[4](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz));
+    return _e10;
+}
+
+vec4[3] sh_prescale_irradiance_rgb_padded(vec4 l_32[4]) {
+    vec4 _e10[3] = sh_prescale_irradiance_rgb(vec3[4](l_32[0].xyz, l_32[1].xyz, l_32[2].xyz, l_32[3].xyz));
+    return _e10;
+}
+
+vec3[4] sh_mul_cos_rgb_padded(vec4 l_33[4]) {
+    vec3 _e10[4] = sh_mul_cos_rgb(vec3[4](l_33[0].xyz, l_33[1].xyz, l_33[2].xyz, l_33[3].xyz));
+    return _e10;
+}
+
+vec3[4] sh_rotate_zxzxz_rgb_padded(vec4 l_34[4], vec4 angles_7) {
+    vec3 _e11[4] = sh_rotate_zxzxz_rgb(vec3[4](l_34[0].xyz, l_34[1].xyz, l_34[2].xyz, l_34[3].xyz), angles_7);
+    return _e11;
+}
+
+vec3[4] sh_mul_cos_world_rgb_padded(vec4 l_35[4], vec4 angles_8) {
+    vec3 _e11[4] = sh_mul_cos_world_rgb(vec3[4](l_35[0].xyz, l_35[1].xyz, l_35[2].xyz, l_35[3].xyz), angles_8);
+    return _e11;
+}
+
+vec3[4] sh_rotate_to_world_rgb_padded(vec4 l_36[4], vec4 angles_9) {
+    vec3 _e11[4] = sh_rotate_to_world_rgb(vec3[4](l_36[0].xyz, l_36[1].xyz, l_36[2].xyz, l_36[3].xyz), angles_9);
+    return _e11;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_37[4], vec3 n_21) {
+    vec3 _e11 = sh_irradiance_rgb(vec3[4](l_37[0].xyz, l_37[1].xyz, l_37[2].xyz, l_37[3].xyz), n_21);
+    return _e11;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_38[4], vec3 d_7) {
+    vec3 _e11 = sh_evaluate_rgb(vec3[4](l_38[0].xyz, l_38[1].xyz, l_38[2].xyz, l_38[3].xyz), d_7);
+    return _e11;
+}
+
+vec3[4] sh_lerp_rgb_padded(vec4 a_5[4], vec4 b_7[4], float t_5) {
+    vec3 _e21[4] = sh_lerp_rgb(vec3[4](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz), vec3[4](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz), t_5);
+    return _e21;
+}
+
+vec3[4] sh_convolve_cos_rgb_padded(vec4 l_39[4]) {
+    vec3 _e10[4] = sh_convolve_cos_rgb(vec3[4](l_39[0].xyz, l_39[1].xyz, l_39[2].xyz, l_39[3].xyz));
+    return _e10;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_40[4], vec3 n_22) {
+    vec3 _e11 = sh_geomerics_irradiance_rgb(vec3[4](l_40[0].xyz, l_40[1].xyz, l_40[2].xyz, l_40[3].xyz), n_22);
+    return _e11;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_41[4]) {
+    vec3 _e10[6] = sh_prescale_geomerics_rgb(vec3[4](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz));
+    return _e10;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_42[4], vec3 n_23) {
+    vec3 _e11 = sh_zh3_hallucinate_irradiance_rgb(vec3[4](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz), n_23);
+    return _e11;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_43[4]) {
+    vec3 _e10 = sh_dominant_direction_rgb(vec3[4](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz));
+    return _e10;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_44[4], vec3 d_8) {
+    vec3 _e11 = sh_dominant_colour_rgb(vec3[4](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz), d_8);
+    return _e11;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_45[4], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e13 = sh_dominant_specular_rgb(vec3[4](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz), n_24, r_7, s_8);
+    return _e13;
+}
+
 #endif // SHGEN_SH_2_GLSL

@@ -780,7 +780,7 @@ float[9] sh_convolve_cos(float l_9[9]) {
     return float[9](v0_14, v1_16, v2_17, v3_18, v4_18, v5_18, v6_18, v7_16, v8_16);
 }
 
-float[4] sh_to_l1_(float l_10[9]) {
+float[4] sh_l1_form(float l_10[9]) {
     return float[4](l_10[0], l_10[1], l_10[2], l_10[3]);
 }
 
@@ -2076,7 +2076,7 @@ vec3[9] sh_convolve_cos_rgb(vec3 l_25[9]) {
     return vec3[9](vec3(v0_35, v9_34, v18_26), vec3(v1_37, v10_33, v19_26), vec3(v2_38, v11_32, v20_26), vec3(v3_38, v12_30, v21_24), vec3(v4_38, v13_30, v22_24), vec3(v5_38, v14_29, v23_24), vec3(v6_37, v15_28, v24_24), vec3(v7_35, v16_27, v25_23), vec3(v8_35, v17_26, v26_22));
 }
 
-vec3[4] sh_to_l1_rgb(vec3 l_26[9]) {
+vec3[4] sh_l1_form_rgb(vec3 l_26[9]) {
     return vec3[4](vec3(l_26[0].x, l_26[0].y, l_26[0].z), vec3(l_26[1].x, l_26[1].y, l_26[1].z), vec3(l_26[2].x, l_26[2].y, l_26[2].z), vec3(l_26[3].x, l_26[3].y, l_26[3].z));
 }
 
@@ -2783,6 +2783,116 @@ vec3 sh_dominant_specular_rgb(vec3 l_34[9], vec3 n_19, vec3 r_5, float s_6) {
     float v51_18 = (v50_19 * v36_23);
     float v52_18 = (v21_33 * v51_18);
     return vec3(v38_23, v45_20, v52_18);
+}
+
+vec3 sh_environment_light_padded(float point_3[16], vec4 l_35[9]) {
+    vec3 _e21 = sh_environment_light(point_3, vec3[9](l_35[0].xyz, l_35[1].xyz, l_35[2].xyz, l_35[3].xyz, l_35[4].xyz, l_35[5].xyz, l_35[6].xyz, l_35[7].xyz, l_35[8].xyz));
+    return _e21;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_36[9]) {
+    vec3 _e25 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[9](l_36[0].xyz, l_36[1].xyz, l_36[2].xyz, l_36[3].xyz, l_36[4].xyz, l_36[5].xyz, l_36[6].xyz, l_36[7].xyz, l_36[8].xyz));
+    return _e25;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[9], float b_6[9]) {
+    vec3 _e21 = sh_dot_rgb(vec3[9](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz, a_4[4].xyz, a_4[5].xyz, a_4[6].xyz, a_4[7].xyz, a_4[8].xyz), b_6);
+    return _e21;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[9]) {
+    vec3 _e20 = sh_diffuse_from_product_rgb(vec3[9](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz, t_4[4].xyz, t_4[5].xyz, t_4[6].xyz, t_4[7].xyz, t_4[8].xyz));
+    return _e20;
+}
+
+vec4[7] sh_prescale_irradiance_rgb_padded(vec4 l_37[9]) {
+    vec4 _e20[7] = sh_prescale_irradiance_rgb(vec3[9](l_37[0].xyz, l_37[1].xyz, l_37[2].xyz, l_37[3].xyz, l_37[4].xyz, l_37[5].xyz, l_37[6].xyz, l_37[7].xyz, l_37[8].xyz));
+    return _e20;
+}
+
+vec3[9] sh_mul_cos_rgb_padded(vec4 l_38[9]) {
+    vec3 _e20[9] = sh_mul_cos_rgb(vec3[9](l_38[0].xyz, l_38[1].xyz, l_38[2].xyz, l_38[3].xyz, l_38[4].xyz, l_38[5].xyz, l_38[6].xyz, l_38[7].xyz, l_38[8].xyz));
+    return _e20;
+}
+
+vec3[9] sh_rotate_zxzxz_rgb_padded(vec4 l_39[9], vec4 angles_7) {
+    vec3 _e21[9] = sh_rotate_zxzxz_rgb(vec3[9](l_39[0].xyz, l_39[1].xyz, l_39[2].xyz, l_39[3].xyz, l_39[4].xyz, l_39[5].xyz, l_39[6].xyz, l_39[7].xyz, l_39[8].xyz), angles_7);
+    return _e21;
+}
+
+vec3[9] sh_mul_cos_world_rgb_padded(vec4 l_40[9], vec4 angles_8) {
+    vec3 _e21[9] = sh_mul_cos_world_rgb(vec3[9](l_40[0].xyz, l_40[1].xyz, l_40[2].xyz, l_40[3].xyz, l_40[4].xyz, l_40[5].xyz, l_40[6].xyz, l_40[7].xyz, l_40[8].xyz), angles_8);
+    return _e21;
+}
+
+vec3[9] sh_rotate_to_world_rgb_padded(vec4 l_41[9], vec4 angles_9) {
+    vec3 _e21[9] = sh_rotate_to_world_rgb(vec3[9](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz, l_41[4].xyz, l_41[5].xyz, l_41[6].xyz, l_41[7].xyz, l_41[8].xyz), angles_9);
+    return _e21;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_42[9], vec3 n_21) {
+    vec3 _e21 = sh_irradiance_rgb(vec3[9](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz, l_42[4].xyz, l_42[5].xyz, l_42[6].xyz, l_42[7].xyz, l_42[8].xyz), n_21);
+    return _e21;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_43[9], vec3 d_7) {
+    vec3 _e21 = sh_evaluate_rgb(vec3[9](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz, l_43[4].xyz, l_43[5].xyz, l_43[6].xyz, l_43[7].xyz, l_43[8].xyz), d_7);
+    return _e21;
+}
+
+vec3[9] sh_lerp_rgb_padded(vec4 a_5[9], vec4 b_7[9], float t_5) {
+    vec3 _e41[9] = sh_lerp_rgb(vec3[9](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz, a_5[4].xyz, a_5[5].xyz, a_5[6].xyz, a_5[7].xyz, a_5[8].xyz), vec3[9](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz, b_7[4].xyz, b_7[5].xyz, b_7[6].xyz, b_7[7].xyz, b_7[8].xyz), t_5);
+    return _e41;
+}
+
+vec3[9] sh_convolve_cos_rgb_padded(vec4 l_44[9]) {
+    vec3 _e20[9] = sh_convolve_cos_rgb(vec3[9](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz, l_44[4].xyz, l_44[5].xyz, l_44[6].xyz, l_44[7].xyz, l_44[8].xyz));
+    return _e20;
+}
+
+vec3[4] sh_l1_form_rgb_padded(vec4 l_45[9]) {
+    vec3 _e20[4] = sh_l1_form_rgb(vec3[9](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz, l_45[4].xyz, l_45[5].xyz, l_45[6].xyz, l_45[7].xyz, l_45[8].xyz));
+    return _e20;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_46[9], vec3 n_22) {
+    vec3 _e21 = sh_geomerics_irradiance_rgb(vec3[9](l_46[0].xyz, l_46[1].xyz, l_46[2].xyz, l_46[3].xyz, l_46[4].xyz, l_46[5].xyz, l_46[6].xyz, l_46[7].xyz, l_46[8].xyz), n_22);
+    return _e21;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_47[9]) {
+    vec3 _e20[6] = sh_prescale_geomerics_rgb(vec3[9](l_47[0].xyz, l_47[1].xyz, l_47[2].xyz, l_47[3].xyz, l_47[4].xyz, l_47[5].xyz, l_47[6].xyz, l_47[7].xyz, l_47[8].xyz));
+    return _e20;
+}
+
+vec3[5] sh_zh3_project_rgb_padded(vec4 l_48[9]) {
+    vec3 _e20[5] = sh_zh3_project_rgb(vec3[9](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz, l_48[4].xyz, l_48[5].xyz, l_48[6].xyz, l_48[7].xyz, l_48[8].xyz));
+    return _e20;
+}
+
+vec3[5] sh_zh3_luminance_project_rgb_padded(vec4 l_49[9]) {
+    vec3 _e20[5] = sh_zh3_luminance_project_rgb(vec3[9](l_49[0].xyz, l_49[1].xyz, l_49[2].xyz, l_49[3].xyz, l_49[4].xyz, l_49[5].xyz, l_49[6].xyz, l_49[7].xyz, l_49[8].xyz));
+    return _e20;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_50[9], vec3 n_23) {
+    vec3 _e21 = sh_zh3_hallucinate_irradiance_rgb(vec3[9](l_50[0].xyz, l_50[1].xyz, l_50[2].xyz, l_50[3].xyz, l_50[4].xyz, l_50[5].xyz, l_50[6].xyz, l_50[7].xyz, l_50[8].xyz), n_23);
+    return _e21;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_51[9]) {
+    vec3 _e20 = sh_dominant_direction_rgb(vec3[9](l_51[0].xyz, l_51[1].xyz, l_51[2].xyz, l_51[3].xyz, l_51[4].xyz, l_51[5].xyz, l_51[6].xyz, l_51[7].xyz, l_51[8].xyz));
+    return _e20;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_52[9], vec3 d_8) {
+    vec3 _e21 = sh_dominant_colour_rgb(vec3[9](l_52[0].xyz, l_52[1].xyz, l_52[2].xyz, l_52[3].xyz, l_52[4].xyz, l_52[5].xyz, l_52[6].xyz, l_52[7].xyz, l_52[8].xyz), d_8);
+    return _e21;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_53[9], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e23 = sh_dominant_specular_rgb(vec3[9](l_53[0].xyz, l_53[1].xyz, l_53[2].xyz, l_53[3].xyz, l_53[4].xyz, l_53[5].xyz, l_53[6].xyz, l_53[7].xyz, l_53[8].xyz), n_24, r_7, s_8);
+    return _e23;
 }
 
 #endif // SHGEN_SH_3_GLSL

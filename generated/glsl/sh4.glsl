@@ -1340,7 +1340,7 @@ float[16] sh_convolve_cos(float l_9[16]) {
     return float[16](v0_14, v1_16, v2_17, v3_18, v4_18, v5_18, v6_18, v7_18, v8_18, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 }
 
-float[4] sh_to_l1_(float l_10[16]) {
+float[4] sh_l1_form(float l_10[16]) {
     return float[4](l_10[0], l_10[1], l_10[2], l_10[3]);
 }
 
@@ -3747,7 +3747,7 @@ vec3[16] sh_convolve_cos_rgb(vec3 l_25[16]) {
     return vec3[16](vec3(v0_35, v9_36, v18_30), vec3(v1_37, v10_35, v19_29), vec3(v2_38, v11_35, v20_29), vec3(v3_38, v12_31, v21_27), vec3(v4_38, v13_31, v22_27), vec3(v5_38, v14_30, v23_27), vec3(v6_37, v15_30, v24_27), vec3(v7_37, v16_30, v25_26), vec3(v8_37, v17_30, v26_25), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0));
 }
 
-vec3[4] sh_to_l1_rgb(vec3 l_26[16]) {
+vec3[4] sh_l1_form_rgb(vec3 l_26[16]) {
     return vec3[4](vec3(l_26[0].x, l_26[0].y, l_26[0].z), vec3(l_26[1].x, l_26[1].y, l_26[1].z), vec3(l_26[2].x, l_26[2].y, l_26[2].z), vec3(l_26[3].x, l_26[3].y, l_26[3].z));
 }
 
@@ -4454,6 +4454,116 @@ vec3 sh_dominant_specular_rgb(vec3 l_34[16], vec3 n_19, vec3 r_5, float s_6) {
     float v51_24 = (v50_24 * v36_26);
     float v52_24 = (v21_36 * v51_24);
     return vec3(v38_26, v45_25, v52_24);
+}
+
+vec3 sh_environment_light_padded(float point_3[23], vec4 l_35[16]) {
+    vec3 _e35 = sh_environment_light(point_3, vec3[16](l_35[0].xyz, l_35[1].xyz, l_35[2].xyz, l_35[3].xyz, l_35[4].xyz, l_35[5].xyz, l_35[6].xyz, l_35[7].xyz, l_35[8].xyz, l_35[9].xyz, l_35[10].xyz, l_35[11].xyz, l_35[12].xyz, l_35[13].xyz, l_35[14].xyz, l_35[15].xyz));
+    return _e35;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_36[16]) {
+    vec3 _e39 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[16](l_36[0].xyz, l_36[1].xyz, l_36[2].xyz, l_36[3].xyz, l_36[4].xyz, l_36[5].xyz, l_36[6].xyz, l_36[7].xyz, l_36[8].xyz, l_36[9].xyz, l_36[10].xyz, l_36[11].xyz, l_36[12].xyz, l_36[13].xyz, l_36[14].xyz, l_36[15].xyz));
+    return _e39;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[16], float b_6[16]) {
+    vec3 _e35 = sh_dot_rgb(vec3[16](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz, a_4[4].xyz, a_4[5].xyz, a_4[6].xyz, a_4[7].xyz, a_4[8].xyz, a_4[9].xyz, a_4[10].xyz, a_4[11].xyz, a_4[12].xyz, a_4[13].xyz, a_4[14].xyz, a_4[15].xyz), b_6);
+    return _e35;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[16]) {
+    vec3 _e34 = sh_diffuse_from_product_rgb(vec3[16](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz, t_4[4].xyz, t_4[5].xyz, t_4[6].xyz, t_4[7].xyz, t_4[8].xyz, t_4[9].xyz, t_4[10].xyz, t_4[11].xyz, t_4[12].xyz, t_4[13].xyz, t_4[14].xyz, t_4[15].xyz));
+    return _e34;
+}
+
+vec4[12] sh_prescale_irradiance_rgb_padded(vec4 l_37[16]) {
+    vec4 _e34[12] = sh_prescale_irradiance_rgb(vec3[16](l_37[0].xyz, l_37[1].xyz, l_37[2].xyz, l_37[3].xyz, l_37[4].xyz, l_37[5].xyz, l_37[6].xyz, l_37[7].xyz, l_37[8].xyz, l_37[9].xyz, l_37[10].xyz, l_37[11].xyz, l_37[12].xyz, l_37[13].xyz, l_37[14].xyz, l_37[15].xyz));
+    return _e34;
+}
+
+vec3[16] sh_mul_cos_rgb_padded(vec4 l_38[16]) {
+    vec3 _e34[16] = sh_mul_cos_rgb(vec3[16](l_38[0].xyz, l_38[1].xyz, l_38[2].xyz, l_38[3].xyz, l_38[4].xyz, l_38[5].xyz, l_38[6].xyz, l_38[7].xyz, l_38[8].xyz, l_38[9].xyz, l_38[10].xyz, l_38[11].xyz, l_38[12].xyz, l_38[13].xyz, l_38[14].xyz, l_38[15].xyz));
+    return _e34;
+}
+
+vec3[16] sh_rotate_zxzxz_rgb_padded(vec4 l_39[16], vec4 angles_7) {
+    vec3 _e35[16] = sh_rotate_zxzxz_rgb(vec3[16](l_39[0].xyz, l_39[1].xyz, l_39[2].xyz, l_39[3].xyz, l_39[4].xyz, l_39[5].xyz, l_39[6].xyz, l_39[7].xyz, l_39[8].xyz, l_39[9].xyz, l_39[10].xyz, l_39[11].xyz, l_39[12].xyz, l_39[13].xyz, l_39[14].xyz, l_39[15].xyz), angles_7);
+    return _e35;
+}
+
+vec3[16] sh_mul_cos_world_rgb_padded(vec4 l_40[16], vec4 angles_8) {
+    vec3 _e35[16] = sh_mul_cos_world_rgb(vec3[16](l_40[0].xyz, l_40[1].xyz, l_40[2].xyz, l_40[3].xyz, l_40[4].xyz, l_40[5].xyz, l_40[6].xyz, l_40[7].xyz, l_40[8].xyz, l_40[9].xyz, l_40[10].xyz, l_40[11].xyz, l_40[12].xyz, l_40[13].xyz, l_40[14].xyz, l_40[15].xyz), angles_8);
+    return _e35;
+}
+
+vec3[16] sh_rotate_to_world_rgb_padded(vec4 l_41[16], vec4 angles_9) {
+    vec3 _e35[16] = sh_rotate_to_world_rgb(vec3[16](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz, l_41[4].xyz, l_41[5].xyz, l_41[6].xyz, l_41[7].xyz, l_41[8].xyz, l_41[9].xyz, l_41[10].xyz, l_41[11].xyz, l_41[12].xyz, l_41[13].xyz, l_41[14].xyz, l_41[15].xyz), angles_9);
+    return _e35;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_42[16], vec3 n_21) {
+    vec3 _e35 = sh_irradiance_rgb(vec3[16](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz, l_42[4].xyz, l_42[5].xyz, l_42[6].xyz, l_42[7].xyz, l_42[8].xyz, l_42[9].xyz, l_42[10].xyz, l_42[11].xyz, l_42[12].xyz, l_42[13].xyz, l_42[14].xyz, l_42[15].xyz), n_21);
+    return _e35;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_43[16], vec3 d_7) {
+    vec3 _e35 = sh_evaluate_rgb(vec3[16](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz, l_43[4].xyz, l_43[5].xyz, l_43[6].xyz, l_43[7].xyz, l_43[8].xyz, l_43[9].xyz, l_43[10].xyz, l_43[11].xyz, l_43[12].xyz, l_43[13].xyz, l_43[14].xyz, l_43[15].xyz), d_7);
+    return _e35;
+}
+
+vec3[16] sh_lerp_rgb_padded(vec4 a_5[16], vec4 b_7[16], float t_5) {
+    vec3 _e69[16] = sh_lerp_rgb(vec3[16](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz, a_5[4].xyz, a_5[5].xyz, a_5[6].xyz, a_5[7].xyz, a_5[8].xyz, a_5[9].xyz, a_5[10].xyz, a_5[11].xyz, a_5[12].xyz, a_5[13].xyz, a_5[14].xyz, a_5[15].xyz), vec3[16](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz, b_7[4].xyz, b_7[5].xyz, b_7[6].xyz, b_7[7].xyz, b_7[8].xyz, b_7[9].xyz, b_7[10].xyz, b_7[11].xyz, b_7[12].xyz, b_7[13].xyz, b_7[14].xyz, b_7[15].xyz), t_5);
+    return _e69;
+}
+
+vec3[16] sh_convolve_cos_rgb_padded(vec4 l_44[16]) {
+    vec3 _e34[16] = sh_convolve_cos_rgb(vec3[16](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz, l_44[4].xyz, l_44[5].xyz, l_44[6].xyz, l_44[7].xyz, l_44[8].xyz, l_44[9].xyz, l_44[10].xyz, l_44[11].xyz, l_44[12].xyz, l_44[13].xyz, l_44[14].xyz, l_44[15].xyz));
+    return _e34;
+}
+
+vec3[4] sh_l1_form_rgb_padded(vec4 l_45[16]) {
+    vec3 _e34[4] = sh_l1_form_rgb(vec3[16](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz, l_45[4].xyz, l_45[5].xyz, l_45[6].xyz, l_45[7].xyz, l_45[8].xyz, l_45[9].xyz, l_45[10].xyz, l_45[11].xyz, l_45[12].xyz, l_45[13].xyz, l_45[14].xyz, l_45[15].xyz));
+    return _e34;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_46[16], vec3 n_22) {
+    vec3 _e35 = sh_geomerics_irradiance_rgb(vec3[16](l_46[0].xyz, l_46[1].xyz, l_46[2].xyz, l_46[3].xyz, l_46[4].xyz, l_46[5].xyz, l_46[6].xyz, l_46[7].xyz, l_46[8].xyz, l_46[9].xyz, l_46[10].xyz, l_46[11].xyz, l_46[12].xyz, l_46[13].xyz, l_46[14].xyz, l_46[15].xyz), n_22);
+    return _e35;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_47[16]) {
+    vec3 _e34[6] = sh_prescale_geomerics_rgb(vec3[16](l_47[0].xyz, l_47[1].xyz, l_47[2].xyz, l_47[3].xyz, l_47[4].xyz, l_47[5].xyz, l_47[6].xyz, l_47[7].xyz, l_47[8].xyz, l_47[9].xyz, l_47[10].xyz, l_47[11].xyz, l_47[12].xyz, l_47[13].xyz, l_47[14].xyz, l_47[15].xyz));
+    return _e34;
+}
+
+vec3[5] sh_zh3_project_rgb_padded(vec4 l_48[16]) {
+    vec3 _e34[5] = sh_zh3_project_rgb(vec3[16](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz, l_48[4].xyz, l_48[5].xyz, l_48[6].xyz, l_48[7].xyz, l_48[8].xyz, l_48[9].xyz, l_48[10].xyz, l_48[11].xyz, l_48[12].xyz, l_48[13].xyz, l_48[14].xyz, l_48[15].xyz));
+    return _e34;
+}
+
+vec3[5] sh_zh3_luminance_project_rgb_padded(vec4 l_49[16]) {
+    vec3 _e34[5] = sh_zh3_luminance_project_rgb(vec3[16](l_49[0].xyz, l_49[1].xyz, l_49[2].xyz, l_49[3].xyz, l_49[4].xyz, l_49[5].xyz, l_49[6].xyz, l_49[7].xyz, l_49[8].xyz, l_49[9].xyz, l_49[10].xyz, l_49[11].xyz, l_49[12].xyz, l_49[13].xyz, l_49[14].xyz, l_49[15].xyz));
+    return _e34;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_50[16], vec3 n_23) {
+    vec3 _e35 = sh_zh3_hallucinate_irradiance_rgb(vec3[16](l_50[0].xyz, l_50[1].xyz, l_50[2].xyz, l_50[3].xyz, l_50[4].xyz, l_50[5].xyz, l_50[6].xyz, l_50[7].xyz, l_50[8].xyz, l_50[9].xyz, l_50[10].xyz, l_50[11].xyz, l_50[12].xyz, l_50[13].xyz, l_50[14].xyz, l_50[15].xyz), n_23);
+    return _e35;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_51[16]) {
+    vec3 _e34 = sh_dominant_direction_rgb(vec3[16](l_51[0].xyz, l_51[1].xyz, l_51[2].xyz, l_51[3].xyz, l_51[4].xyz, l_51[5].xyz, l_51[6].xyz, l_51[7].xyz, l_51[8].xyz, l_51[9].xyz, l_51[10].xyz, l_51[11].xyz, l_51[12].xyz, l_51[13].xyz, l_51[14].xyz, l_51[15].xyz));
+    return _e34;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_52[16], vec3 d_8) {
+    vec3 _e35 = sh_dominant_colour_rgb(vec3[16](l_52[0].xyz, l_52[1].xyz, l_52[2].xyz, l_52[3].xyz, l_52[4].xyz, l_52[5].xyz, l_52[6].xyz, l_52[7].xyz, l_52[8].xyz, l_52[9].xyz, l_52[10].xyz, l_52[11].xyz, l_52[12].xyz, l_52[13].xyz, l_52[14].xyz, l_52[15].xyz), d_8);
+    return _e35;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_53[16], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e37 = sh_dominant_specular_rgb(vec3[16](l_53[0].xyz, l_53[1].xyz, l_53[2].xyz, l_53[3].xyz, l_53[4].xyz, l_53[5].xyz, l_53[6].xyz, l_53[7].xyz, l_53[8].xyz, l_53[9].xyz, l_53[10].xyz, l_53[11].xyz, l_53[12].xyz, l_53[13].xyz, l_53[14].xyz, l_53[15].xyz), n_24, r_7, s_8);
+    return _e37;
 }
 
 #endif // SHGEN_SH_4_GLSL

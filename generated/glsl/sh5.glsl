@@ -2300,7 +2300,7 @@ float[25] sh_convolve_cos(float l_9[25]) {
     return float[25](v0_14, v1_16, v2_17, v3_18, v4_18, v5_18, v6_18, v7_18, v8_18, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v9_18, v10_18, v11_18, v12_17, v13_17, v14_17, v15_17, v16_17, v17_16);
 }
 
-float[4] sh_to_l1_(float l_10[25]) {
+float[4] sh_l1_form(float l_10[25]) {
     return float[4](l_10[0], l_10[1], l_10[2], l_10[3]);
 }
 
@@ -6635,7 +6635,7 @@ vec3[25] sh_convolve_cos_rgb(vec3 l_27[25]) {
     return vec3[25](vec3(v0_36, v18_33, v36_25), vec3(v1_38, v19_33, v37_25), vec3(v2_39, v20_33, v38_25), vec3(v3_39, v21_31, v39_25), vec3(v4_39, v22_31, v40_24), vec3(v5_39, v23_31, v41_24), vec3(v6_38, v24_31, v42_24), vec3(v7_38, v25_30, v43_24), vec3(v8_38, v26_29, v44_24), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(v9_38, v27_28, v45_24), vec3(v10_37, v28_27, v46_24), vec3(v11_37, v29_26, v47_24), vec3(v12_35, v30_26, v48_23), vec3(v13_35, v31_26, v49_22), vec3(v14_35, v32_26, v50_22), vec3(v15_35, v33_25, v51_22), vec3(v16_35, v34_25, v52_22), vec3(v17_34, v35_25, v53_22));
 }
 
-vec3[4] sh_to_l1_rgb(vec3 l_28[25]) {
+vec3[4] sh_l1_form_rgb(vec3 l_28[25]) {
     return vec3[4](vec3(l_28[0].x, l_28[0].y, l_28[0].z), vec3(l_28[1].x, l_28[1].y, l_28[1].z), vec3(l_28[2].x, l_28[2].y, l_28[2].z), vec3(l_28[3].x, l_28[3].y, l_28[3].z));
 }
 
@@ -7342,6 +7342,116 @@ vec3 sh_dominant_specular_rgb(vec3 l_36[25], vec3 n_19, vec3 r_5, float s_6) {
     float v51_30 = (v50_30 * v36_33);
     float v52_30 = (v21_40 * v51_30);
     return vec3(v38_33, v45_32, v52_30);
+}
+
+vec3 sh_environment_light_padded(float point_3[32], vec4 l_37[25]) {
+    vec3 _e53 = sh_environment_light(point_3, vec3[25](l_37[0].xyz, l_37[1].xyz, l_37[2].xyz, l_37[3].xyz, l_37[4].xyz, l_37[5].xyz, l_37[6].xyz, l_37[7].xyz, l_37[8].xyz, l_37[9].xyz, l_37[10].xyz, l_37[11].xyz, l_37[12].xyz, l_37[13].xyz, l_37[14].xyz, l_37[15].xyz, l_37[16].xyz, l_37[17].xyz, l_37[18].xyz, l_37[19].xyz, l_37[20].xyz, l_37[21].xyz, l_37[22].xyz, l_37[23].xyz, l_37[24].xyz));
+    return _e53;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_38[25]) {
+    vec3 _e57 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[25](l_38[0].xyz, l_38[1].xyz, l_38[2].xyz, l_38[3].xyz, l_38[4].xyz, l_38[5].xyz, l_38[6].xyz, l_38[7].xyz, l_38[8].xyz, l_38[9].xyz, l_38[10].xyz, l_38[11].xyz, l_38[12].xyz, l_38[13].xyz, l_38[14].xyz, l_38[15].xyz, l_38[16].xyz, l_38[17].xyz, l_38[18].xyz, l_38[19].xyz, l_38[20].xyz, l_38[21].xyz, l_38[22].xyz, l_38[23].xyz, l_38[24].xyz));
+    return _e57;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[25], float b_6[25]) {
+    vec3 _e53 = sh_dot_rgb(vec3[25](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz, a_4[4].xyz, a_4[5].xyz, a_4[6].xyz, a_4[7].xyz, a_4[8].xyz, a_4[9].xyz, a_4[10].xyz, a_4[11].xyz, a_4[12].xyz, a_4[13].xyz, a_4[14].xyz, a_4[15].xyz, a_4[16].xyz, a_4[17].xyz, a_4[18].xyz, a_4[19].xyz, a_4[20].xyz, a_4[21].xyz, a_4[22].xyz, a_4[23].xyz, a_4[24].xyz), b_6);
+    return _e53;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[25]) {
+    vec3 _e52 = sh_diffuse_from_product_rgb(vec3[25](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz, t_4[4].xyz, t_4[5].xyz, t_4[6].xyz, t_4[7].xyz, t_4[8].xyz, t_4[9].xyz, t_4[10].xyz, t_4[11].xyz, t_4[12].xyz, t_4[13].xyz, t_4[14].xyz, t_4[15].xyz, t_4[16].xyz, t_4[17].xyz, t_4[18].xyz, t_4[19].xyz, t_4[20].xyz, t_4[21].xyz, t_4[22].xyz, t_4[23].xyz, t_4[24].xyz));
+    return _e52;
+}
+
+vec4[19] sh_prescale_irradiance_rgb_padded(vec4 l_39[25]) {
+    vec4 _e52[19] = sh_prescale_irradiance_rgb(vec3[25](l_39[0].xyz, l_39[1].xyz, l_39[2].xyz, l_39[3].xyz, l_39[4].xyz, l_39[5].xyz, l_39[6].xyz, l_39[7].xyz, l_39[8].xyz, l_39[9].xyz, l_39[10].xyz, l_39[11].xyz, l_39[12].xyz, l_39[13].xyz, l_39[14].xyz, l_39[15].xyz, l_39[16].xyz, l_39[17].xyz, l_39[18].xyz, l_39[19].xyz, l_39[20].xyz, l_39[21].xyz, l_39[22].xyz, l_39[23].xyz, l_39[24].xyz));
+    return _e52;
+}
+
+vec3[25] sh_mul_cos_rgb_padded(vec4 l_40[25]) {
+    vec3 _e52[25] = sh_mul_cos_rgb(vec3[25](l_40[0].xyz, l_40[1].xyz, l_40[2].xyz, l_40[3].xyz, l_40[4].xyz, l_40[5].xyz, l_40[6].xyz, l_40[7].xyz, l_40[8].xyz, l_40[9].xyz, l_40[10].xyz, l_40[11].xyz, l_40[12].xyz, l_40[13].xyz, l_40[14].xyz, l_40[15].xyz, l_40[16].xyz, l_40[17].xyz, l_40[18].xyz, l_40[19].xyz, l_40[20].xyz, l_40[21].xyz, l_40[22].xyz, l_40[23].xyz, l_40[24].xyz));
+    return _e52;
+}
+
+vec3[25] sh_rotate_zxzxz_rgb_padded(vec4 l_41[25], vec4 angles_9) {
+    vec3 _e53[25] = sh_rotate_zxzxz_rgb(vec3[25](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz, l_41[4].xyz, l_41[5].xyz, l_41[6].xyz, l_41[7].xyz, l_41[8].xyz, l_41[9].xyz, l_41[10].xyz, l_41[11].xyz, l_41[12].xyz, l_41[13].xyz, l_41[14].xyz, l_41[15].xyz, l_41[16].xyz, l_41[17].xyz, l_41[18].xyz, l_41[19].xyz, l_41[20].xyz, l_41[21].xyz, l_41[22].xyz, l_41[23].xyz, l_41[24].xyz), angles_9);
+    return _e53;
+}
+
+vec3[25] sh_mul_cos_world_rgb_padded(vec4 l_42[25], vec4 angles_10) {
+    vec3 _e53[25] = sh_mul_cos_world_rgb(vec3[25](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz, l_42[4].xyz, l_42[5].xyz, l_42[6].xyz, l_42[7].xyz, l_42[8].xyz, l_42[9].xyz, l_42[10].xyz, l_42[11].xyz, l_42[12].xyz, l_42[13].xyz, l_42[14].xyz, l_42[15].xyz, l_42[16].xyz, l_42[17].xyz, l_42[18].xyz, l_42[19].xyz, l_42[20].xyz, l_42[21].xyz, l_42[22].xyz, l_42[23].xyz, l_42[24].xyz), angles_10);
+    return _e53;
+}
+
+vec3[25] sh_rotate_to_world_rgb_padded(vec4 l_43[25], vec4 angles_11) {
+    vec3 _e53[25] = sh_rotate_to_world_rgb(vec3[25](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz, l_43[4].xyz, l_43[5].xyz, l_43[6].xyz, l_43[7].xyz, l_43[8].xyz, l_43[9].xyz, l_43[10].xyz, l_43[11].xyz, l_43[12].xyz, l_43[13].xyz, l_43[14].xyz, l_43[15].xyz, l_43[16].xyz, l_43[17].xyz, l_43[18].xyz, l_43[19].xyz, l_43[20].xyz, l_43[21].xyz, l_43[22].xyz, l_43[23].xyz, l_43[24].xyz), angles_11);
+    return _e53;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_44[25], vec3 n_21) {
+    vec3 _e53 = sh_irradiance_rgb(vec3[25](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz, l_44[4].xyz, l_44[5].xyz, l_44[6].xyz, l_44[7].xyz, l_44[8].xyz, l_44[9].xyz, l_44[10].xyz, l_44[11].xyz, l_44[12].xyz, l_44[13].xyz, l_44[14].xyz, l_44[15].xyz, l_44[16].xyz, l_44[17].xyz, l_44[18].xyz, l_44[19].xyz, l_44[20].xyz, l_44[21].xyz, l_44[22].xyz, l_44[23].xyz, l_44[24].xyz), n_21);
+    return _e53;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_45[25], vec3 d_7) {
+    vec3 _e53 = sh_evaluate_rgb(vec3[25](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz, l_45[4].xyz, l_45[5].xyz, l_45[6].xyz, l_45[7].xyz, l_45[8].xyz, l_45[9].xyz, l_45[10].xyz, l_45[11].xyz, l_45[12].xyz, l_45[13].xyz, l_45[14].xyz, l_45[15].xyz, l_45[16].xyz, l_45[17].xyz, l_45[18].xyz, l_45[19].xyz, l_45[20].xyz, l_45[21].xyz, l_45[22].xyz, l_45[23].xyz, l_45[24].xyz), d_7);
+    return _e53;
+}
+
+vec3[25] sh_lerp_rgb_padded(vec4 a_5[25], vec4 b_7[25], float t_5) {
+    vec3 _e105[25] = sh_lerp_rgb(vec3[25](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz, a_5[4].xyz, a_5[5].xyz, a_5[6].xyz, a_5[7].xyz, a_5[8].xyz, a_5[9].xyz, a_5[10].xyz, a_5[11].xyz, a_5[12].xyz, a_5[13].xyz, a_5[14].xyz, a_5[15].xyz, a_5[16].xyz, a_5[17].xyz, a_5[18].xyz, a_5[19].xyz, a_5[20].xyz, a_5[21].xyz, a_5[22].xyz, a_5[23].xyz, a_5[24].xyz), vec3[25](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz, b_7[4].xyz, b_7[5].xyz, b_7[6].xyz, b_7[7].xyz, b_7[8].xyz, b_7[9].xyz, b_7[10].xyz, b_7[11].xyz, b_7[12].xyz, b_7[13].xyz, b_7[14].xyz, b_7[15].xyz, b_7[16].xyz, b_7[17].xyz, b_7[18].xyz, b_7[19].xyz, b_7[20].xyz, b_7[21].xyz, b_7[22].xyz, b_7[23].xyz, b_7[24].xyz), t_5);
+    return _e105;
+}
+
+vec3[25] sh_convolve_cos_rgb_padded(vec4 l_46[25]) {
+    vec3 _e52[25] = sh_convolve_cos_rgb(vec3[25](l_46[0].xyz, l_46[1].xyz, l_46[2].xyz, l_46[3].xyz, l_46[4].xyz, l_46[5].xyz, l_46[6].xyz, l_46[7].xyz, l_46[8].xyz, l_46[9].xyz, l_46[10].xyz, l_46[11].xyz, l_46[12].xyz, l_46[13].xyz, l_46[14].xyz, l_46[15].xyz, l_46[16].xyz, l_46[17].xyz, l_46[18].xyz, l_46[19].xyz, l_46[20].xyz, l_46[21].xyz, l_46[22].xyz, l_46[23].xyz, l_46[24].xyz));
+    return _e52;
+}
+
+vec3[4] sh_l1_form_rgb_padded(vec4 l_47[25]) {
+    vec3 _e52[4] = sh_l1_form_rgb(vec3[25](l_47[0].xyz, l_47[1].xyz, l_47[2].xyz, l_47[3].xyz, l_47[4].xyz, l_47[5].xyz, l_47[6].xyz, l_47[7].xyz, l_47[8].xyz, l_47[9].xyz, l_47[10].xyz, l_47[11].xyz, l_47[12].xyz, l_47[13].xyz, l_47[14].xyz, l_47[15].xyz, l_47[16].xyz, l_47[17].xyz, l_47[18].xyz, l_47[19].xyz, l_47[20].xyz, l_47[21].xyz, l_47[22].xyz, l_47[23].xyz, l_47[24].xyz));
+    return _e52;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_48[25], vec3 n_22) {
+    vec3 _e53 = sh_geomerics_irradiance_rgb(vec3[25](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz, l_48[4].xyz, l_48[5].xyz, l_48[6].xyz, l_48[7].xyz, l_48[8].xyz, l_48[9].xyz, l_48[10].xyz, l_48[11].xyz, l_48[12].xyz, l_48[13].xyz, l_48[14].xyz, l_48[15].xyz, l_48[16].xyz, l_48[17].xyz, l_48[18].xyz, l_48[19].xyz, l_48[20].xyz, l_48[21].xyz, l_48[22].xyz, l_48[23].xyz, l_48[24].xyz), n_22);
+    return _e53;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_49[25]) {
+    vec3 _e52[6] = sh_prescale_geomerics_rgb(vec3[25](l_49[0].xyz, l_49[1].xyz, l_49[2].xyz, l_49[3].xyz, l_49[4].xyz, l_49[5].xyz, l_49[6].xyz, l_49[7].xyz, l_49[8].xyz, l_49[9].xyz, l_49[10].xyz, l_49[11].xyz, l_49[12].xyz, l_49[13].xyz, l_49[14].xyz, l_49[15].xyz, l_49[16].xyz, l_49[17].xyz, l_49[18].xyz, l_49[19].xyz, l_49[20].xyz, l_49[21].xyz, l_49[22].xyz, l_49[23].xyz, l_49[24].xyz));
+    return _e52;
+}
+
+vec3[5] sh_zh3_project_rgb_padded(vec4 l_50[25]) {
+    vec3 _e52[5] = sh_zh3_project_rgb(vec3[25](l_50[0].xyz, l_50[1].xyz, l_50[2].xyz, l_50[3].xyz, l_50[4].xyz, l_50[5].xyz, l_50[6].xyz, l_50[7].xyz, l_50[8].xyz, l_50[9].xyz, l_50[10].xyz, l_50[11].xyz, l_50[12].xyz, l_50[13].xyz, l_50[14].xyz, l_50[15].xyz, l_50[16].xyz, l_50[17].xyz, l_50[18].xyz, l_50[19].xyz, l_50[20].xyz, l_50[21].xyz, l_50[22].xyz, l_50[23].xyz, l_50[24].xyz));
+    return _e52;
+}
+
+vec3[5] sh_zh3_luminance_project_rgb_padded(vec4 l_51[25]) {
+    vec3 _e52[5] = sh_zh3_luminance_project_rgb(vec3[25](l_51[0].xyz, l_51[1].xyz, l_51[2].xyz, l_51[3].xyz, l_51[4].xyz, l_51[5].xyz, l_51[6].xyz, l_51[7].xyz, l_51[8].xyz, l_51[9].xyz, l_51[10].xyz, l_51[11].xyz, l_51[12].xyz, l_51[13].xyz, l_51[14].xyz, l_51[15].xyz, l_51[16].xyz, l_51[17].xyz, l_51[18].xyz, l_51[19].xyz, l_51[20].xyz, l_51[21].xyz, l_51[22].xyz, l_51[23].xyz, l_51[24].xyz));
+    return _e52;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_52[25], vec3 n_23) {
+    vec3 _e53 = sh_zh3_hallucinate_irradiance_rgb(vec3[25](l_52[0].xyz, l_52[1].xyz, l_52[2].xyz, l_52[3].xyz, l_52[4].xyz, l_52[5].xyz, l_52[6].xyz, l_52[7].xyz, l_52[8].xyz, l_52[9].xyz, l_52[10].xyz, l_52[11].xyz, l_52[12].xyz, l_52[13].xyz, l_52[14].xyz, l_52[15].xyz, l_52[16].xyz, l_52[17].xyz, l_52[18].xyz, l_52[19].xyz, l_52[20].xyz, l_52[21].xyz, l_52[22].xyz, l_52[23].xyz, l_52[24].xyz), n_23);
+    return _e53;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_53[25]) {
+    vec3 _e52 = sh_dominant_direction_rgb(vec3[25](l_53[0].xyz, l_53[1].xyz, l_53[2].xyz, l_53[3].xyz, l_53[4].xyz, l_53[5].xyz, l_53[6].xyz, l_53[7].xyz, l_53[8].xyz, l_53[9].xyz, l_53[10].xyz, l_53[11].xyz, l_53[12].xyz, l_53[13].xyz, l_53[14].xyz, l_53[15].xyz, l_53[16].xyz, l_53[17].xyz, l_53[18].xyz, l_53[19].xyz, l_53[20].xyz, l_53[21].xyz, l_53[22].xyz, l_53[23].xyz, l_53[24].xyz));
+    return _e52;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_54[25], vec3 d_8) {
+    vec3 _e53 = sh_dominant_colour_rgb(vec3[25](l_54[0].xyz, l_54[1].xyz, l_54[2].xyz, l_54[3].xyz, l_54[4].xyz, l_54[5].xyz, l_54[6].xyz, l_54[7].xyz, l_54[8].xyz, l_54[9].xyz, l_54[10].xyz, l_54[11].xyz, l_54[12].xyz, l_54[13].xyz, l_54[14].xyz, l_54[15].xyz, l_54[16].xyz, l_54[17].xyz, l_54[18].xyz, l_54[19].xyz, l_54[20].xyz, l_54[21].xyz, l_54[22].xyz, l_54[23].xyz, l_54[24].xyz), d_8);
+    return _e53;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_55[25], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e55 = sh_dominant_specular_rgb(vec3[25](l_55[0].xyz, l_55[1].xyz, l_55[2].xyz, l_55[3].xyz, l_55[4].xyz, l_55[5].xyz, l_55[6].xyz, l_55[7].xyz, l_55[8].xyz, l_55[9].xyz, l_55[10].xyz, l_55[11].xyz, l_55[12].xyz, l_55[13].xyz, l_55[14].xyz, l_55[15].xyz, l_55[16].xyz, l_55[17].xyz, l_55[18].xyz, l_55[19].xyz, l_55[20].xyz, l_55[21].xyz, l_55[22].xyz, l_55[23].xyz, l_55[24].xyz), n_24, r_7, s_8);
+    return _e55;
 }
 
 #endif // SHGEN_SH_5_GLSL

@@ -3354,7 +3354,7 @@ float[36] sh_convolve_cos(float l_9[36]) {
     return float[36](v0_14, v1_16, v2_17, v3_18, v4_18, v5_18, v6_18, v7_18, v8_18, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v9_18, v10_18, v11_18, v12_17, v13_17, v14_17, v15_17, v16_17, v17_17, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 }
 
-float[4] sh_to_l1_(float l_10[36]) {
+float[4] sh_l1_form(float l_10[36]) {
     return float[4](l_10[0], l_10[1], l_10[2], l_10[3]);
 }
 
@@ -10037,7 +10037,7 @@ vec3[36] sh_convolve_cos_rgb(vec3 l_31[36]) {
     return vec3[36](vec3(v0_38, v18_36, v36_28), vec3(v1_40, v19_36, v37_28), vec3(v2_41, v20_36, v38_28), vec3(v3_41, v21_35, v39_28), vec3(v4_41, v22_34, v40_27), vec3(v5_41, v23_34, v41_26), vec3(v6_40, v24_34, v42_26), vec3(v7_40, v25_33, v43_26), vec3(v8_40, v26_32, v44_26), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(v9_40, v27_31, v45_26), vec3(v10_39, v28_30, v46_26), vec3(v11_39, v29_30, v47_26), vec3(v12_37, v30_30, v48_26), vec3(v13_37, v31_29, v49_26), vec3(v14_37, v32_29, v50_26), vec3(v15_37, v33_28, v51_26), vec3(v16_37, v34_28, v52_26), vec3(v17_37, v35_28, v53_26), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0));
 }
 
-vec3[4] sh_to_l1_rgb(vec3 l_32[36]) {
+vec3[4] sh_l1_form_rgb(vec3 l_32[36]) {
     return vec3[4](vec3(l_32[0].x, l_32[0].y, l_32[0].z), vec3(l_32[1].x, l_32[1].y, l_32[1].z), vec3(l_32[2].x, l_32[2].y, l_32[2].z), vec3(l_32[3].x, l_32[3].y, l_32[3].z));
 }
 
@@ -10744,6 +10744,116 @@ vec3 sh_dominant_specular_rgb(vec3 l_40[36], vec3 n_19, vec3 r_5, float s_6) {
     float v51_34 = (v50_34 * v36_36);
     float v52_34 = (v21_44 * v51_34);
     return vec3(v38_36, v45_34, v52_34);
+}
+
+vec3 sh_environment_light_padded(float point_3[43], vec4 l_41[36]) {
+    vec3 _e75 = sh_environment_light(point_3, vec3[36](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz, l_41[4].xyz, l_41[5].xyz, l_41[6].xyz, l_41[7].xyz, l_41[8].xyz, l_41[9].xyz, l_41[10].xyz, l_41[11].xyz, l_41[12].xyz, l_41[13].xyz, l_41[14].xyz, l_41[15].xyz, l_41[16].xyz, l_41[17].xyz, l_41[18].xyz, l_41[19].xyz, l_41[20].xyz, l_41[21].xyz, l_41[22].xyz, l_41[23].xyz, l_41[24].xyz, l_41[25].xyz, l_41[26].xyz, l_41[27].xyz, l_41[28].xyz, l_41[29].xyz, l_41[30].xyz, l_41[31].xyz, l_41[32].xyz, l_41[33].xyz, l_41[34].xyz, l_41[35].xyz));
+    return _e75;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_42[36]) {
+    vec3 _e79 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[36](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz, l_42[4].xyz, l_42[5].xyz, l_42[6].xyz, l_42[7].xyz, l_42[8].xyz, l_42[9].xyz, l_42[10].xyz, l_42[11].xyz, l_42[12].xyz, l_42[13].xyz, l_42[14].xyz, l_42[15].xyz, l_42[16].xyz, l_42[17].xyz, l_42[18].xyz, l_42[19].xyz, l_42[20].xyz, l_42[21].xyz, l_42[22].xyz, l_42[23].xyz, l_42[24].xyz, l_42[25].xyz, l_42[26].xyz, l_42[27].xyz, l_42[28].xyz, l_42[29].xyz, l_42[30].xyz, l_42[31].xyz, l_42[32].xyz, l_42[33].xyz, l_42[34].xyz, l_42[35].xyz));
+    return _e79;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[36], float b_6[36]) {
+    vec3 _e75 = sh_dot_rgb(vec3[36](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz, a_4[4].xyz, a_4[5].xyz, a_4[6].xyz, a_4[7].xyz, a_4[8].xyz, a_4[9].xyz, a_4[10].xyz, a_4[11].xyz, a_4[12].xyz, a_4[13].xyz, a_4[14].xyz, a_4[15].xyz, a_4[16].xyz, a_4[17].xyz, a_4[18].xyz, a_4[19].xyz, a_4[20].xyz, a_4[21].xyz, a_4[22].xyz, a_4[23].xyz, a_4[24].xyz, a_4[25].xyz, a_4[26].xyz, a_4[27].xyz, a_4[28].xyz, a_4[29].xyz, a_4[30].xyz, a_4[31].xyz, a_4[32].xyz, a_4[33].xyz, a_4[34].xyz, a_4[35].xyz), b_6);
+    return _e75;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[36]) {
+    vec3 _e74 = sh_diffuse_from_product_rgb(vec3[36](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz, t_4[4].xyz, t_4[5].xyz, t_4[6].xyz, t_4[7].xyz, t_4[8].xyz, t_4[9].xyz, t_4[10].xyz, t_4[11].xyz, t_4[12].xyz, t_4[13].xyz, t_4[14].xyz, t_4[15].xyz, t_4[16].xyz, t_4[17].xyz, t_4[18].xyz, t_4[19].xyz, t_4[20].xyz, t_4[21].xyz, t_4[22].xyz, t_4[23].xyz, t_4[24].xyz, t_4[25].xyz, t_4[26].xyz, t_4[27].xyz, t_4[28].xyz, t_4[29].xyz, t_4[30].xyz, t_4[31].xyz, t_4[32].xyz, t_4[33].xyz, t_4[34].xyz, t_4[35].xyz));
+    return _e74;
+}
+
+vec4[27] sh_prescale_irradiance_rgb_padded(vec4 l_43[36]) {
+    vec4 _e74[27] = sh_prescale_irradiance_rgb(vec3[36](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz, l_43[4].xyz, l_43[5].xyz, l_43[6].xyz, l_43[7].xyz, l_43[8].xyz, l_43[9].xyz, l_43[10].xyz, l_43[11].xyz, l_43[12].xyz, l_43[13].xyz, l_43[14].xyz, l_43[15].xyz, l_43[16].xyz, l_43[17].xyz, l_43[18].xyz, l_43[19].xyz, l_43[20].xyz, l_43[21].xyz, l_43[22].xyz, l_43[23].xyz, l_43[24].xyz, l_43[25].xyz, l_43[26].xyz, l_43[27].xyz, l_43[28].xyz, l_43[29].xyz, l_43[30].xyz, l_43[31].xyz, l_43[32].xyz, l_43[33].xyz, l_43[34].xyz, l_43[35].xyz));
+    return _e74;
+}
+
+vec3[36] sh_mul_cos_rgb_padded(vec4 l_44[36]) {
+    vec3 _e74[36] = sh_mul_cos_rgb(vec3[36](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz, l_44[4].xyz, l_44[5].xyz, l_44[6].xyz, l_44[7].xyz, l_44[8].xyz, l_44[9].xyz, l_44[10].xyz, l_44[11].xyz, l_44[12].xyz, l_44[13].xyz, l_44[14].xyz, l_44[15].xyz, l_44[16].xyz, l_44[17].xyz, l_44[18].xyz, l_44[19].xyz, l_44[20].xyz, l_44[21].xyz, l_44[22].xyz, l_44[23].xyz, l_44[24].xyz, l_44[25].xyz, l_44[26].xyz, l_44[27].xyz, l_44[28].xyz, l_44[29].xyz, l_44[30].xyz, l_44[31].xyz, l_44[32].xyz, l_44[33].xyz, l_44[34].xyz, l_44[35].xyz));
+    return _e74;
+}
+
+vec3[36] sh_rotate_zxzxz_rgb_padded(vec4 l_45[36], vec4 angles_13) {
+    vec3 _e75[36] = sh_rotate_zxzxz_rgb(vec3[36](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz, l_45[4].xyz, l_45[5].xyz, l_45[6].xyz, l_45[7].xyz, l_45[8].xyz, l_45[9].xyz, l_45[10].xyz, l_45[11].xyz, l_45[12].xyz, l_45[13].xyz, l_45[14].xyz, l_45[15].xyz, l_45[16].xyz, l_45[17].xyz, l_45[18].xyz, l_45[19].xyz, l_45[20].xyz, l_45[21].xyz, l_45[22].xyz, l_45[23].xyz, l_45[24].xyz, l_45[25].xyz, l_45[26].xyz, l_45[27].xyz, l_45[28].xyz, l_45[29].xyz, l_45[30].xyz, l_45[31].xyz, l_45[32].xyz, l_45[33].xyz, l_45[34].xyz, l_45[35].xyz), angles_13);
+    return _e75;
+}
+
+vec3[36] sh_mul_cos_world_rgb_padded(vec4 l_46[36], vec4 angles_14) {
+    vec3 _e75[36] = sh_mul_cos_world_rgb(vec3[36](l_46[0].xyz, l_46[1].xyz, l_46[2].xyz, l_46[3].xyz, l_46[4].xyz, l_46[5].xyz, l_46[6].xyz, l_46[7].xyz, l_46[8].xyz, l_46[9].xyz, l_46[10].xyz, l_46[11].xyz, l_46[12].xyz, l_46[13].xyz, l_46[14].xyz, l_46[15].xyz, l_46[16].xyz, l_46[17].xyz, l_46[18].xyz, l_46[19].xyz, l_46[20].xyz, l_46[21].xyz, l_46[22].xyz, l_46[23].xyz, l_46[24].xyz, l_46[25].xyz, l_46[26].xyz, l_46[27].xyz, l_46[28].xyz, l_46[29].xyz, l_46[30].xyz, l_46[31].xyz, l_46[32].xyz, l_46[33].xyz, l_46[34].xyz, l_46[35].xyz), angles_14);
+    return _e75;
+}
+
+vec3[36] sh_rotate_to_world_rgb_padded(vec4 l_47[36], vec4 angles_15) {
+    vec3 _e75[36] = sh_rotate_to_world_rgb(vec3[36](l_47[0].xyz, l_47[1].xyz, l_47[2].xyz, l_47[3].xyz, l_47[4].xyz, l_47[5].xyz, l_47[6].xyz, l_47[7].xyz, l_47[8].xyz, l_47[9].xyz, l_47[10].xyz, l_47[11].xyz, l_47[12].xyz, l_47[13].xyz, l_47[14].xyz, l_47[15].xyz, l_47[16].xyz, l_47[17].xyz, l_47[18].xyz, l_47[19].xyz, l_47[20].xyz, l_47[21].xyz, l_47[22].xyz, l_47[23].xyz, l_47[24].xyz, l_47[25].xyz, l_47[26].xyz, l_47[27].xyz, l_47[28].xyz, l_47[29].xyz, l_47[30].xyz, l_47[31].xyz, l_47[32].xyz, l_47[33].xyz, l_47[34].xyz, l_47[35].xyz), angles_15);
+    return _e75;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_48[36], vec3 n_21) {
+    vec3 _e75 = sh_irradiance_rgb(vec3[36](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz, l_48[4].xyz, l_48[5].xyz, l_48[6].xyz, l_48[7].xyz, l_48[8].xyz, l_48[9].xyz, l_48[10].xyz, l_48[11].xyz, l_48[12].xyz, l_48[13].xyz, l_48[14].xyz, l_48[15].xyz, l_48[16].xyz, l_48[17].xyz, l_48[18].xyz, l_48[19].xyz, l_48[20].xyz, l_48[21].xyz, l_48[22].xyz, l_48[23].xyz, l_48[24].xyz, l_48[25].xyz, l_48[26].xyz, l_48[27].xyz, l_48[28].xyz, l_48[29].xyz, l_48[30].xyz, l_48[31].xyz, l_48[32].xyz, l_48[33].xyz, l_48[34].xyz, l_48[35].xyz), n_21);
+    return _e75;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_49[36], vec3 d_7) {
+    vec3 _e75 = sh_evaluate_rgb(vec3[36](l_49[0].xyz, l_49[1].xyz, l_49[2].xyz, l_49[3].xyz, l_49[4].xyz, l_49[5].xyz, l_49[6].xyz, l_49[7].xyz, l_49[8].xyz, l_49[9].xyz, l_49[10].xyz, l_49[11].xyz, l_49[12].xyz, l_49[13].xyz, l_49[14].xyz, l_49[15].xyz, l_49[16].xyz, l_49[17].xyz, l_49[18].xyz, l_49[19].xyz, l_49[20].xyz, l_49[21].xyz, l_49[22].xyz, l_49[23].xyz, l_49[24].xyz, l_49[25].xyz, l_49[26].xyz, l_49[27].xyz, l_49[28].xyz, l_49[29].xyz, l_49[30].xyz, l_49[31].xyz, l_49[32].xyz, l_49[33].xyz, l_49[34].xyz, l_49[35].xyz), d_7);
+    return _e75;
+}
+
+vec3[36] sh_lerp_rgb_padded(vec4 a_5[36], vec4 b_7[36], float t_5) {
+    vec3 _e149[36] = sh_lerp_rgb(vec3[36](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz, a_5[4].xyz, a_5[5].xyz, a_5[6].xyz, a_5[7].xyz, a_5[8].xyz, a_5[9].xyz, a_5[10].xyz, a_5[11].xyz, a_5[12].xyz, a_5[13].xyz, a_5[14].xyz, a_5[15].xyz, a_5[16].xyz, a_5[17].xyz, a_5[18].xyz, a_5[19].xyz, a_5[20].xyz, a_5[21].xyz, a_5[22].xyz, a_5[23].xyz, a_5[24].xyz, a_5[25].xyz, a_5[26].xyz, a_5[27].xyz, a_5[28].xyz, a_5[29].xyz, a_5[30].xyz, a_5[31].xyz, a_5[32].xyz, a_5[33].xyz, a_5[34].xyz, a_5[35].xyz), vec3[36](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz, b_7[4].xyz, b_7[5].xyz, b_7[6].xyz, b_7[7].xyz, b_7[8].xyz, b_7[9].xyz, b_7[10].xyz, b_7[11].xyz, b_7[12].xyz, b_7[13].xyz, b_7[14].xyz, b_7[15].xyz, b_7[16].xyz, b_7[17].xyz, b_7[18].xyz, b_7[19].xyz, b_7[20].xyz, b_7[21].xyz, b_7[22].xyz, b_7[23].xyz, b_7[24].xyz, b_7[25].xyz, b_7[26].xyz, b_7[27].xyz, b_7[28].xyz, b_7[29].xyz, b_7[30].xyz, b_7[31].xyz, b_7[32].xyz, b_7[33].xyz, b_7[34].xyz, b_7[35].xyz), t_5);
+    return _e149;
+}
+
+vec3[36] sh_convolve_cos_rgb_padded(vec4 l_50[36]) {
+    vec3 _e74[36] = sh_convolve_cos_rgb(vec3[36](l_50[0].xyz, l_50[1].xyz, l_50[2].xyz, l_50[3].xyz, l_50[4].xyz, l_50[5].xyz, l_50[6].xyz, l_50[7].xyz, l_50[8].xyz, l_50[9].xyz, l_50[10].xyz, l_50[11].xyz, l_50[12].xyz, l_50[13].xyz, l_50[14].xyz, l_50[15].xyz, l_50[16].xyz, l_50[17].xyz, l_50[18].xyz, l_50[19].xyz, l_50[20].xyz, l_50[21].xyz, l_50[22].xyz, l_50[23].xyz, l_50[24].xyz, l_50[25].xyz, l_50[26].xyz, l_50[27].xyz, l_50[28].xyz, l_50[29].xyz, l_50[30].xyz, l_50[31].xyz, l_50[32].xyz, l_50[33].xyz, l_50[34].xyz, l_50[35].xyz));
+    return _e74;
+}
+
+vec3[4] sh_l1_form_rgb_padded(vec4 l_51[36]) {
+    vec3 _e74[4] = sh_l1_form_rgb(vec3[36](l_51[0].xyz, l_51[1].xyz, l_51[2].xyz, l_51[3].xyz, l_51[4].xyz, l_51[5].xyz, l_51[6].xyz, l_51[7].xyz, l_51[8].xyz, l_51[9].xyz, l_51[10].xyz, l_51[11].xyz, l_51[12].xyz, l_51[13].xyz, l_51[14].xyz, l_51[15].xyz, l_51[16].xyz, l_51[17].xyz, l_51[18].xyz, l_51[19].xyz, l_51[20].xyz, l_51[21].xyz, l_51[22].xyz, l_51[23].xyz, l_51[24].xyz, l_51[25].xyz, l_51[26].xyz, l_51[27].xyz, l_51[28].xyz, l_51[29].xyz, l_51[30].xyz, l_51[31].xyz, l_51[32].xyz, l_51[33].xyz, l_51[34].xyz, l_51[35].xyz));
+    return _e74;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_52[36], vec3 n_22) {
+    vec3 _e75 = sh_geomerics_irradiance_rgb(vec3[36](l_52[0].xyz, l_52[1].xyz, l_52[2].xyz, l_52[3].xyz, l_52[4].xyz, l_52[5].xyz, l_52[6].xyz, l_52[7].xyz, l_52[8].xyz, l_52[9].xyz, l_52[10].xyz, l_52[11].xyz, l_52[12].xyz, l_52[13].xyz, l_52[14].xyz, l_52[15].xyz, l_52[16].xyz, l_52[17].xyz, l_52[18].xyz, l_52[19].xyz, l_52[20].xyz, l_52[21].xyz, l_52[22].xyz, l_52[23].xyz, l_52[24].xyz, l_52[25].xyz, l_52[26].xyz, l_52[27].xyz, l_52[28].xyz, l_52[29].xyz, l_52[30].xyz, l_52[31].xyz, l_52[32].xyz, l_52[33].xyz, l_52[34].xyz, l_52[35].xyz), n_22);
+    return _e75;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_53[36]) {
+    vec3 _e74[6] = sh_prescale_geomerics_rgb(vec3[36](l_53[0].xyz, l_53[1].xyz, l_53[2].xyz, l_53[3].xyz, l_53[4].xyz, l_53[5].xyz, l_53[6].xyz, l_53[7].xyz, l_53[8].xyz, l_53[9].xyz, l_53[10].xyz, l_53[11].xyz, l_53[12].xyz, l_53[13].xyz, l_53[14].xyz, l_53[15].xyz, l_53[16].xyz, l_53[17].xyz, l_53[18].xyz, l_53[19].xyz, l_53[20].xyz, l_53[21].xyz, l_53[22].xyz, l_53[23].xyz, l_53[24].xyz, l_53[25].xyz, l_53[26].xyz, l_53[27].xyz, l_53[28].xyz, l_53[29].xyz, l_53[30].xyz, l_53[31].xyz, l_53[32].xyz, l_53[33].xyz, l_53[34].xyz, l_53[35].xyz));
+    return _e74;
+}
+
+vec3[5] sh_zh3_project_rgb_padded(vec4 l_54[36]) {
+    vec3 _e74[5] = sh_zh3_project_rgb(vec3[36](l_54[0].xyz, l_54[1].xyz, l_54[2].xyz, l_54[3].xyz, l_54[4].xyz, l_54[5].xyz, l_54[6].xyz, l_54[7].xyz, l_54[8].xyz, l_54[9].xyz, l_54[10].xyz, l_54[11].xyz, l_54[12].xyz, l_54[13].xyz, l_54[14].xyz, l_54[15].xyz, l_54[16].xyz, l_54[17].xyz, l_54[18].xyz, l_54[19].xyz, l_54[20].xyz, l_54[21].xyz, l_54[22].xyz, l_54[23].xyz, l_54[24].xyz, l_54[25].xyz, l_54[26].xyz, l_54[27].xyz, l_54[28].xyz, l_54[29].xyz, l_54[30].xyz, l_54[31].xyz, l_54[32].xyz, l_54[33].xyz, l_54[34].xyz, l_54[35].xyz));
+    return _e74;
+}
+
+vec3[5] sh_zh3_luminance_project_rgb_padded(vec4 l_55[36]) {
+    vec3 _e74[5] = sh_zh3_luminance_project_rgb(vec3[36](l_55[0].xyz, l_55[1].xyz, l_55[2].xyz, l_55[3].xyz, l_55[4].xyz, l_55[5].xyz, l_55[6].xyz, l_55[7].xyz, l_55[8].xyz, l_55[9].xyz, l_55[10].xyz, l_55[11].xyz, l_55[12].xyz, l_55[13].xyz, l_55[14].xyz, l_55[15].xyz, l_55[16].xyz, l_55[17].xyz, l_55[18].xyz, l_55[19].xyz, l_55[20].xyz, l_55[21].xyz, l_55[22].xyz, l_55[23].xyz, l_55[24].xyz, l_55[25].xyz, l_55[26].xyz, l_55[27].xyz, l_55[28].xyz, l_55[29].xyz, l_55[30].xyz, l_55[31].xyz, l_55[32].xyz, l_55[33].xyz, l_55[34].xyz, l_55[35].xyz));
+    return _e74;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_56[36], vec3 n_23) {
+    vec3 _e75 = sh_zh3_hallucinate_irradiance_rgb(vec3[36](l_56[0].xyz, l_56[1].xyz, l_56[2].xyz, l_56[3].xyz, l_56[4].xyz, l_56[5].xyz, l_56[6].xyz, l_56[7].xyz, l_56[8].xyz, l_56[9].xyz, l_56[10].xyz, l_56[11].xyz, l_56[12].xyz, l_56[13].xyz, l_56[14].xyz, l_56[15].xyz, l_56[16].xyz, l_56[17].xyz, l_56[18].xyz, l_56[19].xyz, l_56[20].xyz, l_56[21].xyz, l_56[22].xyz, l_56[23].xyz, l_56[24].xyz, l_56[25].xyz, l_56[26].xyz, l_56[27].xyz, l_56[28].xyz, l_56[29].xyz, l_56[30].xyz, l_56[31].xyz, l_56[32].xyz, l_56[33].xyz, l_56[34].xyz, l_56[35].xyz), n_23);
+    return _e75;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_57[36]) {
+    vec3 _e74 = sh_dominant_direction_rgb(vec3[36](l_57[0].xyz, l_57[1].xyz, l_57[2].xyz, l_57[3].xyz, l_57[4].xyz, l_57[5].xyz, l_57[6].xyz, l_57[7].xyz, l_57[8].xyz, l_57[9].xyz, l_57[10].xyz, l_57[11].xyz, l_57[12].xyz, l_57[13].xyz, l_57[14].xyz, l_57[15].xyz, l_57[16].xyz, l_57[17].xyz, l_57[18].xyz, l_57[19].xyz, l_57[20].xyz, l_57[21].xyz, l_57[22].xyz, l_57[23].xyz, l_57[24].xyz, l_57[25].xyz, l_57[26].xyz, l_57[27].xyz, l_57[28].xyz, l_57[29].xyz, l_57[30].xyz, l_57[31].xyz, l_57[32].xyz, l_57[33].xyz, l_57[34].xyz, l_57[35].xyz));
+    return _e74;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_58[36], vec3 d_8) {
+    vec3 _e75 = sh_dominant_colour_rgb(vec3[36](l_58[0].xyz, l_58[1].xyz, l_58[2].xyz, l_58[3].xyz, l_58[4].xyz, l_58[5].xyz, l_58[6].xyz, l_58[7].xyz, l_58[8].xyz, l_58[9].xyz, l_58[10].xyz, l_58[11].xyz, l_58[12].xyz, l_58[13].xyz, l_58[14].xyz, l_58[15].xyz, l_58[16].xyz, l_58[17].xyz, l_58[18].xyz, l_58[19].xyz, l_58[20].xyz, l_58[21].xyz, l_58[22].xyz, l_58[23].xyz, l_58[24].xyz, l_58[25].xyz, l_58[26].xyz, l_58[27].xyz, l_58[28].xyz, l_58[29].xyz, l_58[30].xyz, l_58[31].xyz, l_58[32].xyz, l_58[33].xyz, l_58[34].xyz, l_58[35].xyz), d_8);
+    return _e75;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_59[36], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e77 = sh_dominant_specular_rgb(vec3[36](l_59[0].xyz, l_59[1].xyz, l_59[2].xyz, l_59[3].xyz, l_59[4].xyz, l_59[5].xyz, l_59[6].xyz, l_59[7].xyz, l_59[8].xyz, l_59[9].xyz, l_59[10].xyz, l_59[11].xyz, l_59[12].xyz, l_59[13].xyz, l_59[14].xyz, l_59[15].xyz, l_59[16].xyz, l_59[17].xyz, l_59[18].xyz, l_59[19].xyz, l_59[20].xyz, l_59[21].xyz, l_59[22].xyz, l_59[23].xyz, l_59[24].xyz, l_59[25].xyz, l_59[26].xyz, l_59[27].xyz, l_59[28].xyz, l_59[29].xyz, l_59[30].xyz, l_59[31].xyz, l_59[32].xyz, l_59[33].xyz, l_59[34].xyz, l_59[35].xyz), n_24, r_7, s_8);
+    return _e77;
 }
 
 #endif // SHGEN_SH_6_GLSL

@@ -5007,7 +5007,7 @@ float[49] sh_convolve_cos(float l_11[49]) {
     return float[49](v0_15, v1_17, v2_18, v3_19, v4_19, v5_19, v6_19, v7_19, v8_19, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v9_19, v10_19, v11_19, v12_18, v13_18, v14_18, v15_18, v16_18, v17_18, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v18_18, v19_18, v20_18, v21_18, v22_18, v23_18, v24_18, v25_18, v26_18, v27_17, v28_17, v29_17, v30_17);
 }
 
-float[4] sh_to_l1_(float l_12[49]) {
+float[4] sh_l1_form(float l_12[49]) {
     return float[4](l_12[0], l_12[1], l_12[2], l_12[3]);
 }
 
@@ -15292,7 +15292,7 @@ vec3[49] sh_convolve_cos_rgb(vec3 l_34[49]) {
     return vec3[49](vec3(v0_40, v31_32, v62_29), vec3(v1_42, v32_32, v63_29), vec3(v2_43, v33_31, v64_29), vec3(v3_43, v34_31, v65_29), vec3(v4_43, v35_31, v66_29), vec3(v5_43, v36_31, v67_28), vec3(v6_42, v37_31, v68_28), vec3(v7_42, v38_31, v69_28), vec3(v8_42, v39_30, v70_28), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(v9_42, v40_30, v71_28), vec3(v10_41, v41_30, v72_28), vec3(v11_41, v42_30, v73_28), vec3(v12_39, v43_30, v74_28), vec3(v13_39, v44_30, v75_28), vec3(v14_39, v45_30, v76_28), vec3(v15_39, v46_30, v77_28), vec3(v16_39, v47_30, v78_28), vec3(v17_39, v48_30, v79_28), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(v18_39, v49_30, v80_28), vec3(v19_39, v50_30, v81_28), vec3(v20_39, v51_30, v82_28), vec3(v21_38, v52_30, v83_28), vec3(v22_38, v53_30, v84_28), vec3(v23_38, v54_30, v85_28), vec3(v24_38, v55_29, v86_28), vec3(v25_37, v56_29, v87_28), vec3(v26_36, v57_29, v88_28), vec3(v27_34, v58_29, v89_28), vec3(v28_33, v59_29, v90_28), vec3(v29_33, v60_29, v91_28), vec3(v30_33, v61_29, v92_28));
 }
 
-vec3[4] sh_to_l1_rgb(vec3 l_35[49]) {
+vec3[4] sh_l1_form_rgb(vec3 l_35[49]) {
     return vec3[4](vec3(l_35[0].x, l_35[0].y, l_35[0].z), vec3(l_35[1].x, l_35[1].y, l_35[1].z), vec3(l_35[2].x, l_35[2].y, l_35[2].z), vec3(l_35[3].x, l_35[3].y, l_35[3].z));
 }
 
@@ -15999,6 +15999,116 @@ vec3 sh_dominant_specular_rgb(vec3 l_43[49], vec3 n_19, vec3 r_5, float s_6) {
     float v51_38 = (v50_38 * v36_39);
     float v52_38 = (v21_47 * v51_38);
     return vec3(v38_39, v45_38, v52_38);
+}
+
+vec3 sh_environment_light_padded(float point_5[56], vec4 l_44[49]) {
+    vec3 _e101 = sh_environment_light(point_5, vec3[49](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz, l_44[4].xyz, l_44[5].xyz, l_44[6].xyz, l_44[7].xyz, l_44[8].xyz, l_44[9].xyz, l_44[10].xyz, l_44[11].xyz, l_44[12].xyz, l_44[13].xyz, l_44[14].xyz, l_44[15].xyz, l_44[16].xyz, l_44[17].xyz, l_44[18].xyz, l_44[19].xyz, l_44[20].xyz, l_44[21].xyz, l_44[22].xyz, l_44[23].xyz, l_44[24].xyz, l_44[25].xyz, l_44[26].xyz, l_44[27].xyz, l_44[28].xyz, l_44[29].xyz, l_44[30].xyz, l_44[31].xyz, l_44[32].xyz, l_44[33].xyz, l_44[34].xyz, l_44[35].xyz, l_44[36].xyz, l_44[37].xyz, l_44[38].xyz, l_44[39].xyz, l_44[40].xyz, l_44[41].xyz, l_44[42].xyz, l_44[43].xyz, l_44[44].xyz, l_44[45].xyz, l_44[46].xyz, l_44[47].xyz, l_44[48].xyz));
+    return _e101;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_45[49]) {
+    vec3 _e105 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[49](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz, l_45[4].xyz, l_45[5].xyz, l_45[6].xyz, l_45[7].xyz, l_45[8].xyz, l_45[9].xyz, l_45[10].xyz, l_45[11].xyz, l_45[12].xyz, l_45[13].xyz, l_45[14].xyz, l_45[15].xyz, l_45[16].xyz, l_45[17].xyz, l_45[18].xyz, l_45[19].xyz, l_45[20].xyz, l_45[21].xyz, l_45[22].xyz, l_45[23].xyz, l_45[24].xyz, l_45[25].xyz, l_45[26].xyz, l_45[27].xyz, l_45[28].xyz, l_45[29].xyz, l_45[30].xyz, l_45[31].xyz, l_45[32].xyz, l_45[33].xyz, l_45[34].xyz, l_45[35].xyz, l_45[36].xyz, l_45[37].xyz, l_45[38].xyz, l_45[39].xyz, l_45[40].xyz, l_45[41].xyz, l_45[42].xyz, l_45[43].xyz, l_45[44].xyz, l_45[45].xyz, l_45[46].xyz, l_45[47].xyz, l_45[48].xyz));
+    return _e105;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[49], float b_6[49]) {
+    vec3 _e101 = sh_dot_rgb(vec3[49](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz, a_4[4].xyz, a_4[5].xyz, a_4[6].xyz, a_4[7].xyz, a_4[8].xyz, a_4[9].xyz, a_4[10].xyz, a_4[11].xyz, a_4[12].xyz, a_4[13].xyz, a_4[14].xyz, a_4[15].xyz, a_4[16].xyz, a_4[17].xyz, a_4[18].xyz, a_4[19].xyz, a_4[20].xyz, a_4[21].xyz, a_4[22].xyz, a_4[23].xyz, a_4[24].xyz, a_4[25].xyz, a_4[26].xyz, a_4[27].xyz, a_4[28].xyz, a_4[29].xyz, a_4[30].xyz, a_4[31].xyz, a_4[32].xyz, a_4[33].xyz, a_4[34].xyz, a_4[35].xyz, a_4[36].xyz, a_4[37].xyz, a_4[38].xyz, a_4[39].xyz, a_4[40].xyz, a_4[41].xyz, a_4[42].xyz, a_4[43].xyz, a_4[44].xyz, a_4[45].xyz, a_4[46].xyz, a_4[47].xyz, a_4[48].xyz), b_6);
+    return _e101;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[49]) {
+    vec3 _e100 = sh_diffuse_from_product_rgb(vec3[49](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz, t_4[4].xyz, t_4[5].xyz, t_4[6].xyz, t_4[7].xyz, t_4[8].xyz, t_4[9].xyz, t_4[10].xyz, t_4[11].xyz, t_4[12].xyz, t_4[13].xyz, t_4[14].xyz, t_4[15].xyz, t_4[16].xyz, t_4[17].xyz, t_4[18].xyz, t_4[19].xyz, t_4[20].xyz, t_4[21].xyz, t_4[22].xyz, t_4[23].xyz, t_4[24].xyz, t_4[25].xyz, t_4[26].xyz, t_4[27].xyz, t_4[28].xyz, t_4[29].xyz, t_4[30].xyz, t_4[31].xyz, t_4[32].xyz, t_4[33].xyz, t_4[34].xyz, t_4[35].xyz, t_4[36].xyz, t_4[37].xyz, t_4[38].xyz, t_4[39].xyz, t_4[40].xyz, t_4[41].xyz, t_4[42].xyz, t_4[43].xyz, t_4[44].xyz, t_4[45].xyz, t_4[46].xyz, t_4[47].xyz, t_4[48].xyz));
+    return _e100;
+}
+
+vec4[37] sh_prescale_irradiance_rgb_padded(vec4 l_46[49]) {
+    vec4 _e100[37] = sh_prescale_irradiance_rgb(vec3[49](l_46[0].xyz, l_46[1].xyz, l_46[2].xyz, l_46[3].xyz, l_46[4].xyz, l_46[5].xyz, l_46[6].xyz, l_46[7].xyz, l_46[8].xyz, l_46[9].xyz, l_46[10].xyz, l_46[11].xyz, l_46[12].xyz, l_46[13].xyz, l_46[14].xyz, l_46[15].xyz, l_46[16].xyz, l_46[17].xyz, l_46[18].xyz, l_46[19].xyz, l_46[20].xyz, l_46[21].xyz, l_46[22].xyz, l_46[23].xyz, l_46[24].xyz, l_46[25].xyz, l_46[26].xyz, l_46[27].xyz, l_46[28].xyz, l_46[29].xyz, l_46[30].xyz, l_46[31].xyz, l_46[32].xyz, l_46[33].xyz, l_46[34].xyz, l_46[35].xyz, l_46[36].xyz, l_46[37].xyz, l_46[38].xyz, l_46[39].xyz, l_46[40].xyz, l_46[41].xyz, l_46[42].xyz, l_46[43].xyz, l_46[44].xyz, l_46[45].xyz, l_46[46].xyz, l_46[47].xyz, l_46[48].xyz));
+    return _e100;
+}
+
+vec3[49] sh_mul_cos_rgb_padded(vec4 l_47[49]) {
+    vec3 _e100[49] = sh_mul_cos_rgb(vec3[49](l_47[0].xyz, l_47[1].xyz, l_47[2].xyz, l_47[3].xyz, l_47[4].xyz, l_47[5].xyz, l_47[6].xyz, l_47[7].xyz, l_47[8].xyz, l_47[9].xyz, l_47[10].xyz, l_47[11].xyz, l_47[12].xyz, l_47[13].xyz, l_47[14].xyz, l_47[15].xyz, l_47[16].xyz, l_47[17].xyz, l_47[18].xyz, l_47[19].xyz, l_47[20].xyz, l_47[21].xyz, l_47[22].xyz, l_47[23].xyz, l_47[24].xyz, l_47[25].xyz, l_47[26].xyz, l_47[27].xyz, l_47[28].xyz, l_47[29].xyz, l_47[30].xyz, l_47[31].xyz, l_47[32].xyz, l_47[33].xyz, l_47[34].xyz, l_47[35].xyz, l_47[36].xyz, l_47[37].xyz, l_47[38].xyz, l_47[39].xyz, l_47[40].xyz, l_47[41].xyz, l_47[42].xyz, l_47[43].xyz, l_47[44].xyz, l_47[45].xyz, l_47[46].xyz, l_47[47].xyz, l_47[48].xyz));
+    return _e100;
+}
+
+vec3[49] sh_rotate_zxzxz_rgb_padded(vec4 l_48[49], vec4 angles_14) {
+    vec3 _e101[49] = sh_rotate_zxzxz_rgb(vec3[49](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz, l_48[4].xyz, l_48[5].xyz, l_48[6].xyz, l_48[7].xyz, l_48[8].xyz, l_48[9].xyz, l_48[10].xyz, l_48[11].xyz, l_48[12].xyz, l_48[13].xyz, l_48[14].xyz, l_48[15].xyz, l_48[16].xyz, l_48[17].xyz, l_48[18].xyz, l_48[19].xyz, l_48[20].xyz, l_48[21].xyz, l_48[22].xyz, l_48[23].xyz, l_48[24].xyz, l_48[25].xyz, l_48[26].xyz, l_48[27].xyz, l_48[28].xyz, l_48[29].xyz, l_48[30].xyz, l_48[31].xyz, l_48[32].xyz, l_48[33].xyz, l_48[34].xyz, l_48[35].xyz, l_48[36].xyz, l_48[37].xyz, l_48[38].xyz, l_48[39].xyz, l_48[40].xyz, l_48[41].xyz, l_48[42].xyz, l_48[43].xyz, l_48[44].xyz, l_48[45].xyz, l_48[46].xyz, l_48[47].xyz, l_48[48].xyz), angles_14);
+    return _e101;
+}
+
+vec3[49] sh_mul_cos_world_rgb_padded(vec4 l_49[49], vec4 angles_15) {
+    vec3 _e101[49] = sh_mul_cos_world_rgb(vec3[49](l_49[0].xyz, l_49[1].xyz, l_49[2].xyz, l_49[3].xyz, l_49[4].xyz, l_49[5].xyz, l_49[6].xyz, l_49[7].xyz, l_49[8].xyz, l_49[9].xyz, l_49[10].xyz, l_49[11].xyz, l_49[12].xyz, l_49[13].xyz, l_49[14].xyz, l_49[15].xyz, l_49[16].xyz, l_49[17].xyz, l_49[18].xyz, l_49[19].xyz, l_49[20].xyz, l_49[21].xyz, l_49[22].xyz, l_49[23].xyz, l_49[24].xyz, l_49[25].xyz, l_49[26].xyz, l_49[27].xyz, l_49[28].xyz, l_49[29].xyz, l_49[30].xyz, l_49[31].xyz, l_49[32].xyz, l_49[33].xyz, l_49[34].xyz, l_49[35].xyz, l_49[36].xyz, l_49[37].xyz, l_49[38].xyz, l_49[39].xyz, l_49[40].xyz, l_49[41].xyz, l_49[42].xyz, l_49[43].xyz, l_49[44].xyz, l_49[45].xyz, l_49[46].xyz, l_49[47].xyz, l_49[48].xyz), angles_15);
+    return _e101;
+}
+
+vec3[49] sh_rotate_to_world_rgb_padded(vec4 l_50[49], vec4 angles_16) {
+    vec3 _e101[49] = sh_rotate_to_world_rgb(vec3[49](l_50[0].xyz, l_50[1].xyz, l_50[2].xyz, l_50[3].xyz, l_50[4].xyz, l_50[5].xyz, l_50[6].xyz, l_50[7].xyz, l_50[8].xyz, l_50[9].xyz, l_50[10].xyz, l_50[11].xyz, l_50[12].xyz, l_50[13].xyz, l_50[14].xyz, l_50[15].xyz, l_50[16].xyz, l_50[17].xyz, l_50[18].xyz, l_50[19].xyz, l_50[20].xyz, l_50[21].xyz, l_50[22].xyz, l_50[23].xyz, l_50[24].xyz, l_50[25].xyz, l_50[26].xyz, l_50[27].xyz, l_50[28].xyz, l_50[29].xyz, l_50[30].xyz, l_50[31].xyz, l_50[32].xyz, l_50[33].xyz, l_50[34].xyz, l_50[35].xyz, l_50[36].xyz, l_50[37].xyz, l_50[38].xyz, l_50[39].xyz, l_50[40].xyz, l_50[41].xyz, l_50[42].xyz, l_50[43].xyz, l_50[44].xyz, l_50[45].xyz, l_50[46].xyz, l_50[47].xyz, l_50[48].xyz), angles_16);
+    return _e101;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_51[49], vec3 n_21) {
+    vec3 _e101 = sh_irradiance_rgb(vec3[49](l_51[0].xyz, l_51[1].xyz, l_51[2].xyz, l_51[3].xyz, l_51[4].xyz, l_51[5].xyz, l_51[6].xyz, l_51[7].xyz, l_51[8].xyz, l_51[9].xyz, l_51[10].xyz, l_51[11].xyz, l_51[12].xyz, l_51[13].xyz, l_51[14].xyz, l_51[15].xyz, l_51[16].xyz, l_51[17].xyz, l_51[18].xyz, l_51[19].xyz, l_51[20].xyz, l_51[21].xyz, l_51[22].xyz, l_51[23].xyz, l_51[24].xyz, l_51[25].xyz, l_51[26].xyz, l_51[27].xyz, l_51[28].xyz, l_51[29].xyz, l_51[30].xyz, l_51[31].xyz, l_51[32].xyz, l_51[33].xyz, l_51[34].xyz, l_51[35].xyz, l_51[36].xyz, l_51[37].xyz, l_51[38].xyz, l_51[39].xyz, l_51[40].xyz, l_51[41].xyz, l_51[42].xyz, l_51[43].xyz, l_51[44].xyz, l_51[45].xyz, l_51[46].xyz, l_51[47].xyz, l_51[48].xyz), n_21);
+    return _e101;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_52[49], vec3 d_7) {
+    vec3 _e101 = sh_evaluate_rgb(vec3[49](l_52[0].xyz, l_52[1].xyz, l_52[2].xyz, l_52[3].xyz, l_52[4].xyz, l_52[5].xyz, l_52[6].xyz, l_52[7].xyz, l_52[8].xyz, l_52[9].xyz, l_52[10].xyz, l_52[11].xyz, l_52[12].xyz, l_52[13].xyz, l_52[14].xyz, l_52[15].xyz, l_52[16].xyz, l_52[17].xyz, l_52[18].xyz, l_52[19].xyz, l_52[20].xyz, l_52[21].xyz, l_52[22].xyz, l_52[23].xyz, l_52[24].xyz, l_52[25].xyz, l_52[26].xyz, l_52[27].xyz, l_52[28].xyz, l_52[29].xyz, l_52[30].xyz, l_52[31].xyz, l_52[32].xyz, l_52[33].xyz, l_52[34].xyz, l_52[35].xyz, l_52[36].xyz, l_52[37].xyz, l_52[38].xyz, l_52[39].xyz, l_52[40].xyz, l_52[41].xyz, l_52[42].xyz, l_52[43].xyz, l_52[44].xyz, l_52[45].xyz, l_52[46].xyz, l_52[47].xyz, l_52[48].xyz), d_7);
+    return _e101;
+}
+
+vec3[49] sh_lerp_rgb_padded(vec4 a_5[49], vec4 b_7[49], float t_5) {
+    vec3 _e201[49] = sh_lerp_rgb(vec3[49](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz, a_5[4].xyz, a_5[5].xyz, a_5[6].xyz, a_5[7].xyz, a_5[8].xyz, a_5[9].xyz, a_5[10].xyz, a_5[11].xyz, a_5[12].xyz, a_5[13].xyz, a_5[14].xyz, a_5[15].xyz, a_5[16].xyz, a_5[17].xyz, a_5[18].xyz, a_5[19].xyz, a_5[20].xyz, a_5[21].xyz, a_5[22].xyz, a_5[23].xyz, a_5[24].xyz, a_5[25].xyz, a_5[26].xyz, a_5[27].xyz, a_5[28].xyz, a_5[29].xyz, a_5[30].xyz, a_5[31].xyz, a_5[32].xyz, a_5[33].xyz, a_5[34].xyz, a_5[35].xyz, a_5[36].xyz, a_5[37].xyz, a_5[38].xyz, a_5[39].xyz, a_5[40].xyz, a_5[41].xyz, a_5[42].xyz, a_5[43].xyz, a_5[44].xyz, a_5[45].xyz, a_5[46].xyz, a_5[47].xyz, a_5[48].xyz), vec3[49](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz, b_7[4].xyz, b_7[5].xyz, b_7[6].xyz, b_7[7].xyz, b_7[8].xyz, b_7[9].xyz, b_7[10].xyz, b_7[11].xyz, b_7[12].xyz, b_7[13].xyz, b_7[14].xyz, b_7[15].xyz, b_7[16].xyz, b_7[17].xyz, b_7[18].xyz, b_7[19].xyz, b_7[20].xyz, b_7[21].xyz, b_7[22].xyz, b_7[23].xyz, b_7[24].xyz, b_7[25].xyz, b_7[26].xyz, b_7[27].xyz, b_7[28].xyz, b_7[29].xyz, b_7[30].xyz, b_7[31].xyz, b_7[32].xyz, b_7[33].xyz, b_7[34].xyz, b_7[35].xyz, b_7[36].xyz, b_7[37].xyz, b_7[38].xyz, b_7[39].xyz, b_7[40].xyz, b_7[41].xyz, b_7[42].xyz, b_7[43].xyz, b_7[44].xyz, b_7[45].xyz, b_7[46].xyz, b_7[47].xyz, b_7[48].xyz), t_5);
+    return _e201;
+}
+
+vec3[49] sh_convolve_cos_rgb_padded(vec4 l_53[49]) {
+    vec3 _e100[49] = sh_convolve_cos_rgb(vec3[49](l_53[0].xyz, l_53[1].xyz, l_53[2].xyz, l_53[3].xyz, l_53[4].xyz, l_53[5].xyz, l_53[6].xyz, l_53[7].xyz, l_53[8].xyz, l_53[9].xyz, l_53[10].xyz, l_53[11].xyz, l_53[12].xyz, l_53[13].xyz, l_53[14].xyz, l_53[15].xyz, l_53[16].xyz, l_53[17].xyz, l_53[18].xyz, l_53[19].xyz, l_53[20].xyz, l_53[21].xyz, l_53[22].xyz, l_53[23].xyz, l_53[24].xyz, l_53[25].xyz, l_53[26].xyz, l_53[27].xyz, l_53[28].xyz, l_53[29].xyz, l_53[30].xyz, l_53[31].xyz, l_53[32].xyz, l_53[33].xyz, l_53[34].xyz, l_53[35].xyz, l_53[36].xyz, l_53[37].xyz, l_53[38].xyz, l_53[39].xyz, l_53[40].xyz, l_53[41].xyz, l_53[42].xyz, l_53[43].xyz, l_53[44].xyz, l_53[45].xyz, l_53[46].xyz, l_53[47].xyz, l_53[48].xyz));
+    return _e100;
+}
+
+vec3[4] sh_l1_form_rgb_padded(vec4 l_54[49]) {
+    vec3 _e100[4] = sh_l1_form_rgb(vec3[49](l_54[0].xyz, l_54[1].xyz, l_54[2].xyz, l_54[3].xyz, l_54[4].xyz, l_54[5].xyz, l_54[6].xyz, l_54[7].xyz, l_54[8].xyz, l_54[9].xyz, l_54[10].xyz, l_54[11].xyz, l_54[12].xyz, l_54[13].xyz, l_54[14].xyz, l_54[15].xyz, l_54[16].xyz, l_54[17].xyz, l_54[18].xyz, l_54[19].xyz, l_54[20].xyz, l_54[21].xyz, l_54[22].xyz, l_54[23].xyz, l_54[24].xyz, l_54[25].xyz, l_54[26].xyz, l_54[27].xyz, l_54[28].xyz, l_54[29].xyz, l_54[30].xyz, l_54[31].xyz, l_54[32].xyz, l_54[33].xyz, l_54[34].xyz, l_54[35].xyz, l_54[36].xyz, l_54[37].xyz, l_54[38].xyz, l_54[39].xyz, l_54[40].xyz, l_54[41].xyz, l_54[42].xyz, l_54[43].xyz, l_54[44].xyz, l_54[45].xyz, l_54[46].xyz, l_54[47].xyz, l_54[48].xyz));
+    return _e100;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_55[49], vec3 n_22) {
+    vec3 _e101 = sh_geomerics_irradiance_rgb(vec3[49](l_55[0].xyz, l_55[1].xyz, l_55[2].xyz, l_55[3].xyz, l_55[4].xyz, l_55[5].xyz, l_55[6].xyz, l_55[7].xyz, l_55[8].xyz, l_55[9].xyz, l_55[10].xyz, l_55[11].xyz, l_55[12].xyz, l_55[13].xyz, l_55[14].xyz, l_55[15].xyz, l_55[16].xyz, l_55[17].xyz, l_55[18].xyz, l_55[19].xyz, l_55[20].xyz, l_55[21].xyz, l_55[22].xyz, l_55[23].xyz, l_55[24].xyz, l_55[25].xyz, l_55[26].xyz, l_55[27].xyz, l_55[28].xyz, l_55[29].xyz, l_55[30].xyz, l_55[31].xyz, l_55[32].xyz, l_55[33].xyz, l_55[34].xyz, l_55[35].xyz, l_55[36].xyz, l_55[37].xyz, l_55[38].xyz, l_55[39].xyz, l_55[40].xyz, l_55[41].xyz, l_55[42].xyz, l_55[43].xyz, l_55[44].xyz, l_55[45].xyz, l_55[46].xyz, l_55[47].xyz, l_55[48].xyz), n_22);
+    return _e101;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_56[49]) {
+    vec3 _e100[6] = sh_prescale_geomerics_rgb(vec3[49](l_56[0].xyz, l_56[1].xyz, l_56[2].xyz, l_56[3].xyz, l_56[4].xyz, l_56[5].xyz, l_56[6].xyz, l_56[7].xyz, l_56[8].xyz, l_56[9].xyz, l_56[10].xyz, l_56[11].xyz, l_56[12].xyz, l_56[13].xyz, l_56[14].xyz, l_56[15].xyz, l_56[16].xyz, l_56[17].xyz, l_56[18].xyz, l_56[19].xyz, l_56[20].xyz, l_56[21].xyz, l_56[22].xyz, l_56[23].xyz, l_56[24].xyz, l_56[25].xyz, l_56[26].xyz, l_56[27].xyz, l_56[28].xyz, l_56[29].xyz, l_56[30].xyz, l_56[31].xyz, l_56[32].xyz, l_56[33].xyz, l_56[34].xyz, l_56[35].xyz, l_56[36].xyz, l_56[37].xyz, l_56[38].xyz, l_56[39].xyz, l_56[40].xyz, l_56[41].xyz, l_56[42].xyz, l_56[43].xyz, l_56[44].xyz, l_56[45].xyz, l_56[46].xyz, l_56[47].xyz, l_56[48].xyz));
+    return _e100;
+}
+
+vec3[5] sh_zh3_project_rgb_padded(vec4 l_57[49]) {
+    vec3 _e100[5] = sh_zh3_project_rgb(vec3[49](l_57[0].xyz, l_57[1].xyz, l_57[2].xyz, l_57[3].xyz, l_57[4].xyz, l_57[5].xyz, l_57[6].xyz, l_57[7].xyz, l_57[8].xyz, l_57[9].xyz, l_57[10].xyz, l_57[11].xyz, l_57[12].xyz, l_57[13].xyz, l_57[14].xyz, l_57[15].xyz, l_57[16].xyz, l_57[17].xyz, l_57[18].xyz, l_57[19].xyz, l_57[20].xyz, l_57[21].xyz, l_57[22].xyz, l_57[23].xyz, l_57[24].xyz, l_57[25].xyz, l_57[26].xyz, l_57[27].xyz, l_57[28].xyz, l_57[29].xyz, l_57[30].xyz, l_57[31].xyz, l_57[32].xyz, l_57[33].xyz, l_57[34].xyz, l_57[35].xyz, l_57[36].xyz, l_57[37].xyz, l_57[38].xyz, l_57[39].xyz, l_57[40].xyz, l_57[41].xyz, l_57[42].xyz, l_57[43].xyz, l_57[44].xyz, l_57[45].xyz, l_57[46].xyz, l_57[47].xyz, l_57[48].xyz));
+    return _e100;
+}
+
+vec3[5] sh_zh3_luminance_project_rgb_padded(vec4 l_58[49]) {
+    vec3 _e100[5] = sh_zh3_luminance_project_rgb(vec3[49](l_58[0].xyz, l_58[1].xyz, l_58[2].xyz, l_58[3].xyz, l_58[4].xyz, l_58[5].xyz, l_58[6].xyz, l_58[7].xyz, l_58[8].xyz, l_58[9].xyz, l_58[10].xyz, l_58[11].xyz, l_58[12].xyz, l_58[13].xyz, l_58[14].xyz, l_58[15].xyz, l_58[16].xyz, l_58[17].xyz, l_58[18].xyz, l_58[19].xyz, l_58[20].xyz, l_58[21].xyz, l_58[22].xyz, l_58[23].xyz, l_58[24].xyz, l_58[25].xyz, l_58[26].xyz, l_58[27].xyz, l_58[28].xyz, l_58[29].xyz, l_58[30].xyz, l_58[31].xyz, l_58[32].xyz, l_58[33].xyz, l_58[34].xyz, l_58[35].xyz, l_58[36].xyz, l_58[37].xyz, l_58[38].xyz, l_58[39].xyz, l_58[40].xyz, l_58[41].xyz, l_58[42].xyz, l_58[43].xyz, l_58[44].xyz, l_58[45].xyz, l_58[46].xyz, l_58[47].xyz, l_58[48].xyz));
+    return _e100;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_59[49], vec3 n_23) {
+    vec3 _e101 = sh_zh3_hallucinate_irradiance_rgb(vec3[49](l_59[0].xyz, l_59[1].xyz, l_59[2].xyz, l_59[3].xyz, l_59[4].xyz, l_59[5].xyz, l_59[6].xyz, l_59[7].xyz, l_59[8].xyz, l_59[9].xyz, l_59[10].xyz, l_59[11].xyz, l_59[12].xyz, l_59[13].xyz, l_59[14].xyz, l_59[15].xyz, l_59[16].xyz, l_59[17].xyz, l_59[18].xyz, l_59[19].xyz, l_59[20].xyz, l_59[21].xyz, l_59[22].xyz, l_59[23].xyz, l_59[24].xyz, l_59[25].xyz, l_59[26].xyz, l_59[27].xyz, l_59[28].xyz, l_59[29].xyz, l_59[30].xyz, l_59[31].xyz, l_59[32].xyz, l_59[33].xyz, l_59[34].xyz, l_59[35].xyz, l_59[36].xyz, l_59[37].xyz, l_59[38].xyz, l_59[39].xyz, l_59[40].xyz, l_59[41].xyz, l_59[42].xyz, l_59[43].xyz, l_59[44].xyz, l_59[45].xyz, l_59[46].xyz, l_59[47].xyz, l_59[48].xyz), n_23);
+    return _e101;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_60[49]) {
+    vec3 _e100 = sh_dominant_direction_rgb(vec3[49](l_60[0].xyz, l_60[1].xyz, l_60[2].xyz, l_60[3].xyz, l_60[4].xyz, l_60[5].xyz, l_60[6].xyz, l_60[7].xyz, l_60[8].xyz, l_60[9].xyz, l_60[10].xyz, l_60[11].xyz, l_60[12].xyz, l_60[13].xyz, l_60[14].xyz, l_60[15].xyz, l_60[16].xyz, l_60[17].xyz, l_60[18].xyz, l_60[19].xyz, l_60[20].xyz, l_60[21].xyz, l_60[22].xyz, l_60[23].xyz, l_60[24].xyz, l_60[25].xyz, l_60[26].xyz, l_60[27].xyz, l_60[28].xyz, l_60[29].xyz, l_60[30].xyz, l_60[31].xyz, l_60[32].xyz, l_60[33].xyz, l_60[34].xyz, l_60[35].xyz, l_60[36].xyz, l_60[37].xyz, l_60[38].xyz, l_60[39].xyz, l_60[40].xyz, l_60[41].xyz, l_60[42].xyz, l_60[43].xyz, l_60[44].xyz, l_60[45].xyz, l_60[46].xyz, l_60[47].xyz, l_60[48].xyz));
+    return _e100;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_61[49], vec3 d_8) {
+    vec3 _e101 = sh_dominant_colour_rgb(vec3[49](l_61[0].xyz, l_61[1].xyz, l_61[2].xyz, l_61[3].xyz, l_61[4].xyz, l_61[5].xyz, l_61[6].xyz, l_61[7].xyz, l_61[8].xyz, l_61[9].xyz, l_61[10].xyz, l_61[11].xyz, l_61[12].xyz, l_61[13].xyz, l_61[14].xyz, l_61[15].xyz, l_61[16].xyz, l_61[17].xyz, l_61[18].xyz, l_61[19].xyz, l_61[20].xyz, l_61[21].xyz, l_61[22].xyz, l_61[23].xyz, l_61[24].xyz, l_61[25].xyz, l_61[26].xyz, l_61[27].xyz, l_61[28].xyz, l_61[29].xyz, l_61[30].xyz, l_61[31].xyz, l_61[32].xyz, l_61[33].xyz, l_61[34].xyz, l_61[35].xyz, l_61[36].xyz, l_61[37].xyz, l_61[38].xyz, l_61[39].xyz, l_61[40].xyz, l_61[41].xyz, l_61[42].xyz, l_61[43].xyz, l_61[44].xyz, l_61[45].xyz, l_61[46].xyz, l_61[47].xyz, l_61[48].xyz), d_8);
+    return _e101;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_62[49], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e103 = sh_dominant_specular_rgb(vec3[49](l_62[0].xyz, l_62[1].xyz, l_62[2].xyz, l_62[3].xyz, l_62[4].xyz, l_62[5].xyz, l_62[6].xyz, l_62[7].xyz, l_62[8].xyz, l_62[9].xyz, l_62[10].xyz, l_62[11].xyz, l_62[12].xyz, l_62[13].xyz, l_62[14].xyz, l_62[15].xyz, l_62[16].xyz, l_62[17].xyz, l_62[18].xyz, l_62[19].xyz, l_62[20].xyz, l_62[21].xyz, l_62[22].xyz, l_62[23].xyz, l_62[24].xyz, l_62[25].xyz, l_62[26].xyz, l_62[27].xyz, l_62[28].xyz, l_62[29].xyz, l_62[30].xyz, l_62[31].xyz, l_62[32].xyz, l_62[33].xyz, l_62[34].xyz, l_62[35].xyz, l_62[36].xyz, l_62[37].xyz, l_62[38].xyz, l_62[39].xyz, l_62[40].xyz, l_62[41].xyz, l_62[42].xyz, l_62[43].xyz, l_62[44].xyz, l_62[45].xyz, l_62[46].xyz, l_62[47].xyz, l_62[48].xyz), n_24, r_7, s_8);
+    return _e103;
 }
 
 #endif // SHGEN_SH_7_GLSL

@@ -6675,7 +6675,7 @@ float[64] sh_convolve_cos(float l_11[64]) {
     return float[64](v0_15, v1_17, v2_18, v3_19, v4_19, v5_19, v6_19, v7_19, v8_19, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v9_19, v10_19, v11_19, v12_18, v13_18, v14_18, v15_18, v16_18, v17_18, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v18_18, v19_18, v20_18, v21_18, v22_18, v23_18, v24_18, v25_18, v26_18, v27_18, v28_18, v29_18, v30_18, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 }
 
-float[4] sh_to_l1_(float l_12[64]) {
+float[4] sh_l1_form(float l_12[64]) {
     return float[4](l_12[0], l_12[1], l_12[2], l_12[3]);
 }
 
@@ -20878,7 +20878,7 @@ vec3[64] sh_convolve_cos_rgb(vec3 l_40[64]) {
     return vec3[64](vec3(v0_45, v31_38, v62_35), vec3(v1_47, v32_37, v63_35), vec3(v2_48, v33_36, v64_35), vec3(v3_48, v34_36, v65_35), vec3(v4_48, v35_36, v66_35), vec3(v5_48, v36_36, v67_34), vec3(v6_47, v37_36, v68_34), vec3(v7_47, v38_36, v69_34), vec3(v8_47, v39_36, v70_34), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(v9_47, v40_36, v71_33), vec3(v10_46, v41_36, v72_33), vec3(v11_46, v42_36, v73_33), vec3(v12_44, v43_36, v74_33), vec3(v13_44, v44_36, v75_33), vec3(v14_44, v45_36, v76_33), vec3(v15_44, v46_36, v77_33), vec3(v16_44, v47_35, v78_33), vec3(v17_44, v48_35, v79_33), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(v18_44, v49_35, v80_33), vec3(v19_44, v50_35, v81_33), vec3(v20_44, v51_35, v82_33), vec3(v21_43, v52_35, v83_33), vec3(v22_43, v53_35, v84_33), vec3(v23_43, v54_35, v85_33), vec3(v24_43, v55_35, v86_33), vec3(v25_42, v56_35, v87_33), vec3(v26_41, v57_35, v88_33), vec3(v27_40, v58_35, v89_33), vec3(v28_39, v59_35, v90_33), vec3(v29_39, v60_35, v91_33), vec3(v30_39, v61_35, v92_33), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0), vec3(0.0, 0.0, 0.0));
 }
 
-vec3[4] sh_to_l1_rgb(vec3 l_41[64]) {
+vec3[4] sh_l1_form_rgb(vec3 l_41[64]) {
     return vec3[4](vec3(l_41[0].x, l_41[0].y, l_41[0].z), vec3(l_41[1].x, l_41[1].y, l_41[1].z), vec3(l_41[2].x, l_41[2].y, l_41[2].z), vec3(l_41[3].x, l_41[3].y, l_41[3].z));
 }
 
@@ -21585,6 +21585,116 @@ vec3 sh_dominant_specular_rgb(vec3 l_49[64], vec3 n_19, vec3 r_5, float s_6) {
     float v51_43 = (v50_43 * v36_44);
     float v52_43 = (v21_52 * v51_43);
     return vec3(v38_44, v45_44, v52_43);
+}
+
+vec3 sh_environment_light_padded(float point_5[71], vec4 l_50[64]) {
+    vec3 _e131 = sh_environment_light(point_5, vec3[64](l_50[0].xyz, l_50[1].xyz, l_50[2].xyz, l_50[3].xyz, l_50[4].xyz, l_50[5].xyz, l_50[6].xyz, l_50[7].xyz, l_50[8].xyz, l_50[9].xyz, l_50[10].xyz, l_50[11].xyz, l_50[12].xyz, l_50[13].xyz, l_50[14].xyz, l_50[15].xyz, l_50[16].xyz, l_50[17].xyz, l_50[18].xyz, l_50[19].xyz, l_50[20].xyz, l_50[21].xyz, l_50[22].xyz, l_50[23].xyz, l_50[24].xyz, l_50[25].xyz, l_50[26].xyz, l_50[27].xyz, l_50[28].xyz, l_50[29].xyz, l_50[30].xyz, l_50[31].xyz, l_50[32].xyz, l_50[33].xyz, l_50[34].xyz, l_50[35].xyz, l_50[36].xyz, l_50[37].xyz, l_50[38].xyz, l_50[39].xyz, l_50[40].xyz, l_50[41].xyz, l_50[42].xyz, l_50[43].xyz, l_50[44].xyz, l_50[45].xyz, l_50[46].xyz, l_50[47].xyz, l_50[48].xyz, l_50[49].xyz, l_50[50].xyz, l_50[51].xyz, l_50[52].xyz, l_50[53].xyz, l_50[54].xyz, l_50[55].xyz, l_50[56].xyz, l_50[57].xyz, l_50[58].xyz, l_50[59].xyz, l_50[60].xyz, l_50[61].xyz, l_50[62].xyz, l_50[63].xyz));
+    return _e131;
+}
+
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_51[64]) {
+    vec3 _e135 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[64](l_51[0].xyz, l_51[1].xyz, l_51[2].xyz, l_51[3].xyz, l_51[4].xyz, l_51[5].xyz, l_51[6].xyz, l_51[7].xyz, l_51[8].xyz, l_51[9].xyz, l_51[10].xyz, l_51[11].xyz, l_51[12].xyz, l_51[13].xyz, l_51[14].xyz, l_51[15].xyz, l_51[16].xyz, l_51[17].xyz, l_51[18].xyz, l_51[19].xyz, l_51[20].xyz, l_51[21].xyz, l_51[22].xyz, l_51[23].xyz, l_51[24].xyz, l_51[25].xyz, l_51[26].xyz, l_51[27].xyz, l_51[28].xyz, l_51[29].xyz, l_51[30].xyz, l_51[31].xyz, l_51[32].xyz, l_51[33].xyz, l_51[34].xyz, l_51[35].xyz, l_51[36].xyz, l_51[37].xyz, l_51[38].xyz, l_51[39].xyz, l_51[40].xyz, l_51[41].xyz, l_51[42].xyz, l_51[43].xyz, l_51[44].xyz, l_51[45].xyz, l_51[46].xyz, l_51[47].xyz, l_51[48].xyz, l_51[49].xyz, l_51[50].xyz, l_51[51].xyz, l_51[52].xyz, l_51[53].xyz, l_51[54].xyz, l_51[55].xyz, l_51[56].xyz, l_51[57].xyz, l_51[58].xyz, l_51[59].xyz, l_51[60].xyz, l_51[61].xyz, l_51[62].xyz, l_51[63].xyz));
+    return _e135;
+}
+
+vec3 sh_dot_rgb_padded(vec4 a_4[64], float b_6[64]) {
+    vec3 _e131 = sh_dot_rgb(vec3[64](a_4[0].xyz, a_4[1].xyz, a_4[2].xyz, a_4[3].xyz, a_4[4].xyz, a_4[5].xyz, a_4[6].xyz, a_4[7].xyz, a_4[8].xyz, a_4[9].xyz, a_4[10].xyz, a_4[11].xyz, a_4[12].xyz, a_4[13].xyz, a_4[14].xyz, a_4[15].xyz, a_4[16].xyz, a_4[17].xyz, a_4[18].xyz, a_4[19].xyz, a_4[20].xyz, a_4[21].xyz, a_4[22].xyz, a_4[23].xyz, a_4[24].xyz, a_4[25].xyz, a_4[26].xyz, a_4[27].xyz, a_4[28].xyz, a_4[29].xyz, a_4[30].xyz, a_4[31].xyz, a_4[32].xyz, a_4[33].xyz, a_4[34].xyz, a_4[35].xyz, a_4[36].xyz, a_4[37].xyz, a_4[38].xyz, a_4[39].xyz, a_4[40].xyz, a_4[41].xyz, a_4[42].xyz, a_4[43].xyz, a_4[44].xyz, a_4[45].xyz, a_4[46].xyz, a_4[47].xyz, a_4[48].xyz, a_4[49].xyz, a_4[50].xyz, a_4[51].xyz, a_4[52].xyz, a_4[53].xyz, a_4[54].xyz, a_4[55].xyz, a_4[56].xyz, a_4[57].xyz, a_4[58].xyz, a_4[59].xyz, a_4[60].xyz, a_4[61].xyz, a_4[62].xyz, a_4[63].xyz), b_6);
+    return _e131;
+}
+
+vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[64]) {
+    vec3 _e130 = sh_diffuse_from_product_rgb(vec3[64](t_4[0].xyz, t_4[1].xyz, t_4[2].xyz, t_4[3].xyz, t_4[4].xyz, t_4[5].xyz, t_4[6].xyz, t_4[7].xyz, t_4[8].xyz, t_4[9].xyz, t_4[10].xyz, t_4[11].xyz, t_4[12].xyz, t_4[13].xyz, t_4[14].xyz, t_4[15].xyz, t_4[16].xyz, t_4[17].xyz, t_4[18].xyz, t_4[19].xyz, t_4[20].xyz, t_4[21].xyz, t_4[22].xyz, t_4[23].xyz, t_4[24].xyz, t_4[25].xyz, t_4[26].xyz, t_4[27].xyz, t_4[28].xyz, t_4[29].xyz, t_4[30].xyz, t_4[31].xyz, t_4[32].xyz, t_4[33].xyz, t_4[34].xyz, t_4[35].xyz, t_4[36].xyz, t_4[37].xyz, t_4[38].xyz, t_4[39].xyz, t_4[40].xyz, t_4[41].xyz, t_4[42].xyz, t_4[43].xyz, t_4[44].xyz, t_4[45].xyz, t_4[46].xyz, t_4[47].xyz, t_4[48].xyz, t_4[49].xyz, t_4[50].xyz, t_4[51].xyz, t_4[52].xyz, t_4[53].xyz, t_4[54].xyz, t_4[55].xyz, t_4[56].xyz, t_4[57].xyz, t_4[58].xyz, t_4[59].xyz, t_4[60].xyz, t_4[61].xyz, t_4[62].xyz, t_4[63].xyz));
+    return _e130;
+}
+
+vec4[48] sh_prescale_irradiance_rgb_padded(vec4 l_52[64]) {
+    vec4 _e130[48] = sh_prescale_irradiance_rgb(vec3[64](l_52[0].xyz, l_52[1].xyz, l_52[2].xyz, l_52[3].xyz, l_52[4].xyz, l_52[5].xyz, l_52[6].xyz, l_52[7].xyz, l_52[8].xyz, l_52[9].xyz, l_52[10].xyz, l_52[11].xyz, l_52[12].xyz, l_52[13].xyz, l_52[14].xyz, l_52[15].xyz, l_52[16].xyz, l_52[17].xyz, l_52[18].xyz, l_52[19].xyz, l_52[20].xyz, l_52[21].xyz, l_52[22].xyz, l_52[23].xyz, l_52[24].xyz, l_52[25].xyz, l_52[26].xyz, l_52[27].xyz, l_52[28].xyz, l_52[29].xyz, l_52[30].xyz, l_52[31].xyz, l_52[32].xyz, l_52[33].xyz, l_52[34].xyz, l_52[35].xyz, l_52[36].xyz, l_52[37].xyz, l_52[38].xyz, l_52[39].xyz, l_52[40].xyz, l_52[41].xyz, l_52[42].xyz, l_52[43].xyz, l_52[44].xyz, l_52[45].xyz, l_52[46].xyz, l_52[47].xyz, l_52[48].xyz, l_52[49].xyz, l_52[50].xyz, l_52[51].xyz, l_52[52].xyz, l_52[53].xyz, l_52[54].xyz, l_52[55].xyz, l_52[56].xyz, l_52[57].xyz, l_52[58].xyz, l_52[59].xyz, l_52[60].xyz, l_52[61].xyz, l_52[62].xyz, l_52[63].xyz));
+    return _e130;
+}
+
+vec3[64] sh_mul_cos_rgb_padded(vec4 l_53[64]) {
+    vec3 _e130[64] = sh_mul_cos_rgb(vec3[64](l_53[0].xyz, l_53[1].xyz, l_53[2].xyz, l_53[3].xyz, l_53[4].xyz, l_53[5].xyz, l_53[6].xyz, l_53[7].xyz, l_53[8].xyz, l_53[9].xyz, l_53[10].xyz, l_53[11].xyz, l_53[12].xyz, l_53[13].xyz, l_53[14].xyz, l_53[15].xyz, l_53[16].xyz, l_53[17].xyz, l_53[18].xyz, l_53[19].xyz, l_53[20].xyz, l_53[21].xyz, l_53[22].xyz, l_53[23].xyz, l_53[24].xyz, l_53[25].xyz, l_53[26].xyz, l_53[27].xyz, l_53[28].xyz, l_53[29].xyz, l_53[30].xyz, l_53[31].xyz, l_53[32].xyz, l_53[33].xyz, l_53[34].xyz, l_53[35].xyz, l_53[36].xyz, l_53[37].xyz, l_53[38].xyz, l_53[39].xyz, l_53[40].xyz, l_53[41].xyz, l_53[42].xyz, l_53[43].xyz, l_53[44].xyz, l_53[45].xyz, l_53[46].xyz, l_53[47].xyz, l_53[48].xyz, l_53[49].xyz, l_53[50].xyz, l_53[51].xyz, l_53[52].xyz, l_53[53].xyz, l_53[54].xyz, l_53[55].xyz, l_53[56].xyz, l_53[57].xyz, l_53[58].xyz, l_53[59].xyz, l_53[60].xyz, l_53[61].xyz, l_53[62].xyz, l_53[63].xyz));
+    return _e130;
+}
+
+vec3[64] sh_rotate_zxzxz_rgb_padded(vec4 l_54[64], vec4 angles_18) {
+    vec3 _e131[64] = sh_rotate_zxzxz_rgb(vec3[64](l_54[0].xyz, l_54[1].xyz, l_54[2].xyz, l_54[3].xyz, l_54[4].xyz, l_54[5].xyz, l_54[6].xyz, l_54[7].xyz, l_54[8].xyz, l_54[9].xyz, l_54[10].xyz, l_54[11].xyz, l_54[12].xyz, l_54[13].xyz, l_54[14].xyz, l_54[15].xyz, l_54[16].xyz, l_54[17].xyz, l_54[18].xyz, l_54[19].xyz, l_54[20].xyz, l_54[21].xyz, l_54[22].xyz, l_54[23].xyz, l_54[24].xyz, l_54[25].xyz, l_54[26].xyz, l_54[27].xyz, l_54[28].xyz, l_54[29].xyz, l_54[30].xyz, l_54[31].xyz, l_54[32].xyz, l_54[33].xyz, l_54[34].xyz, l_54[35].xyz, l_54[36].xyz, l_54[37].xyz, l_54[38].xyz, l_54[39].xyz, l_54[40].xyz, l_54[41].xyz, l_54[42].xyz, l_54[43].xyz, l_54[44].xyz, l_54[45].xyz, l_54[46].xyz, l_54[47].xyz, l_54[48].xyz, l_54[49].xyz, l_54[50].xyz, l_54[51].xyz, l_54[52].xyz, l_54[53].xyz, l_54[54].xyz, l_54[55].xyz, l_54[56].xyz, l_54[57].xyz, l_54[58].xyz, l_54[59].xyz, l_54[60].xyz, l_54[61].xyz, l_54[62].xyz, l_54[63].xyz), angles_18);
+    return _e131;
+}
+
+vec3[64] sh_mul_cos_world_rgb_padded(vec4 l_55[64], vec4 angles_19) {
+    vec3 _e131[64] = sh_mul_cos_world_rgb(vec3[64](l_55[0].xyz, l_55[1].xyz, l_55[2].xyz, l_55[3].xyz, l_55[4].xyz, l_55[5].xyz, l_55[6].xyz, l_55[7].xyz, l_55[8].xyz, l_55[9].xyz, l_55[10].xyz, l_55[11].xyz, l_55[12].xyz, l_55[13].xyz, l_55[14].xyz, l_55[15].xyz, l_55[16].xyz, l_55[17].xyz, l_55[18].xyz, l_55[19].xyz, l_55[20].xyz, l_55[21].xyz, l_55[22].xyz, l_55[23].xyz, l_55[24].xyz, l_55[25].xyz, l_55[26].xyz, l_55[27].xyz, l_55[28].xyz, l_55[29].xyz, l_55[30].xyz, l_55[31].xyz, l_55[32].xyz, l_55[33].xyz, l_55[34].xyz, l_55[35].xyz, l_55[36].xyz, l_55[37].xyz, l_55[38].xyz, l_55[39].xyz, l_55[40].xyz, l_55[41].xyz, l_55[42].xyz, l_55[43].xyz, l_55[44].xyz, l_55[45].xyz, l_55[46].xyz, l_55[47].xyz, l_55[48].xyz, l_55[49].xyz, l_55[50].xyz, l_55[51].xyz, l_55[52].xyz, l_55[53].xyz, l_55[54].xyz, l_55[55].xyz, l_55[56].xyz, l_55[57].xyz, l_55[58].xyz, l_55[59].xyz, l_55[60].xyz, l_55[61].xyz, l_55[62].xyz, l_55[63].xyz), angles_19);
+    return _e131;
+}
+
+vec3[64] sh_rotate_to_world_rgb_padded(vec4 l_56[64], vec4 angles_20) {
+    vec3 _e131[64] = sh_rotate_to_world_rgb(vec3[64](l_56[0].xyz, l_56[1].xyz, l_56[2].xyz, l_56[3].xyz, l_56[4].xyz, l_56[5].xyz, l_56[6].xyz, l_56[7].xyz, l_56[8].xyz, l_56[9].xyz, l_56[10].xyz, l_56[11].xyz, l_56[12].xyz, l_56[13].xyz, l_56[14].xyz, l_56[15].xyz, l_56[16].xyz, l_56[17].xyz, l_56[18].xyz, l_56[19].xyz, l_56[20].xyz, l_56[21].xyz, l_56[22].xyz, l_56[23].xyz, l_56[24].xyz, l_56[25].xyz, l_56[26].xyz, l_56[27].xyz, l_56[28].xyz, l_56[29].xyz, l_56[30].xyz, l_56[31].xyz, l_56[32].xyz, l_56[33].xyz, l_56[34].xyz, l_56[35].xyz, l_56[36].xyz, l_56[37].xyz, l_56[38].xyz, l_56[39].xyz, l_56[40].xyz, l_56[41].xyz, l_56[42].xyz, l_56[43].xyz, l_56[44].xyz, l_56[45].xyz, l_56[46].xyz, l_56[47].xyz, l_56[48].xyz, l_56[49].xyz, l_56[50].xyz, l_56[51].xyz, l_56[52].xyz, l_56[53].xyz, l_56[54].xyz, l_56[55].xyz, l_56[56].xyz, l_56[57].xyz, l_56[58].xyz, l_56[59].xyz, l_56[60].xyz, l_56[61].xyz, l_56[62].xyz, l_56[63].xyz), angles_20);
+    return _e131;
+}
+
+vec3 sh_irradiance_rgb_padded(vec4 l_57[64], vec3 n_21) {
+    vec3 _e131 = sh_irradiance_rgb(vec3[64](l_57[0].xyz, l_57[1].xyz, l_57[2].xyz, l_57[3].xyz, l_57[4].xyz, l_57[5].xyz, l_57[6].xyz, l_57[7].xyz, l_57[8].xyz, l_57[9].xyz, l_57[10].xyz, l_57[11].xyz, l_57[12].xyz, l_57[13].xyz, l_57[14].xyz, l_57[15].xyz, l_57[16].xyz, l_57[17].xyz, l_57[18].xyz, l_57[19].xyz, l_57[20].xyz, l_57[21].xyz, l_57[22].xyz, l_57[23].xyz, l_57[24].xyz, l_57[25].xyz, l_57[26].xyz, l_57[27].xyz, l_57[28].xyz, l_57[29].xyz, l_57[30].xyz, l_57[31].xyz, l_57[32].xyz, l_57[33].xyz, l_57[34].xyz, l_57[35].xyz, l_57[36].xyz, l_57[37].xyz, l_57[38].xyz, l_57[39].xyz, l_57[40].xyz, l_57[41].xyz, l_57[42].xyz, l_57[43].xyz, l_57[44].xyz, l_57[45].xyz, l_57[46].xyz, l_57[47].xyz, l_57[48].xyz, l_57[49].xyz, l_57[50].xyz, l_57[51].xyz, l_57[52].xyz, l_57[53].xyz, l_57[54].xyz, l_57[55].xyz, l_57[56].xyz, l_57[57].xyz, l_57[58].xyz, l_57[59].xyz, l_57[60].xyz, l_57[61].xyz, l_57[62].xyz, l_57[63].xyz), n_21);
+    return _e131;
+}
+
+vec3 sh_evaluate_rgb_padded(vec4 l_58[64], vec3 d_7) {
+    vec3 _e131 = sh_evaluate_rgb(vec3[64](l_58[0].xyz, l_58[1].xyz, l_58[2].xyz, l_58[3].xyz, l_58[4].xyz, l_58[5].xyz, l_58[6].xyz, l_58[7].xyz, l_58[8].xyz, l_58[9].xyz, l_58[10].xyz, l_58[11].xyz, l_58[12].xyz, l_58[13].xyz, l_58[14].xyz, l_58[15].xyz, l_58[16].xyz, l_58[17].xyz, l_58[18].xyz, l_58[19].xyz, l_58[20].xyz, l_58[21].xyz, l_58[22].xyz, l_58[23].xyz, l_58[24].xyz, l_58[25].xyz, l_58[26].xyz, l_58[27].xyz, l_58[28].xyz, l_58[29].xyz, l_58[30].xyz, l_58[31].xyz, l_58[32].xyz, l_58[33].xyz, l_58[34].xyz, l_58[35].xyz, l_58[36].xyz, l_58[37].xyz, l_58[38].xyz, l_58[39].xyz, l_58[40].xyz, l_58[41].xyz, l_58[42].xyz, l_58[43].xyz, l_58[44].xyz, l_58[45].xyz, l_58[46].xyz, l_58[47].xyz, l_58[48].xyz, l_58[49].xyz, l_58[50].xyz, l_58[51].xyz, l_58[52].xyz, l_58[53].xyz, l_58[54].xyz, l_58[55].xyz, l_58[56].xyz, l_58[57].xyz, l_58[58].xyz, l_58[59].xyz, l_58[60].xyz, l_58[61].xyz, l_58[62].xyz, l_58[63].xyz), d_7);
+    return _e131;
+}
+
+vec3[64] sh_lerp_rgb_padded(vec4 a_5[64], vec4 b_7[64], float t_5) {
+    vec3 _e261[64] = sh_lerp_rgb(vec3[64](a_5[0].xyz, a_5[1].xyz, a_5[2].xyz, a_5[3].xyz, a_5[4].xyz, a_5[5].xyz, a_5[6].xyz, a_5[7].xyz, a_5[8].xyz, a_5[9].xyz, a_5[10].xyz, a_5[11].xyz, a_5[12].xyz, a_5[13].xyz, a_5[14].xyz, a_5[15].xyz, a_5[16].xyz, a_5[17].xyz, a_5[18].xyz, a_5[19].xyz, a_5[20].xyz, a_5[21].xyz, a_5[22].xyz, a_5[23].xyz, a_5[24].xyz, a_5[25].xyz, a_5[26].xyz, a_5[27].xyz, a_5[28].xyz, a_5[29].xyz, a_5[30].xyz, a_5[31].xyz, a_5[32].xyz, a_5[33].xyz, a_5[34].xyz, a_5[35].xyz, a_5[36].xyz, a_5[37].xyz, a_5[38].xyz, a_5[39].xyz, a_5[40].xyz, a_5[41].xyz, a_5[42].xyz, a_5[43].xyz, a_5[44].xyz, a_5[45].xyz, a_5[46].xyz, a_5[47].xyz, a_5[48].xyz, a_5[49].xyz, a_5[50].xyz, a_5[51].xyz, a_5[52].xyz, a_5[53].xyz, a_5[54].xyz, a_5[55].xyz, a_5[56].xyz, a_5[57].xyz, a_5[58].xyz, a_5[59].xyz, a_5[60].xyz, a_5[61].xyz, a_5[62].xyz, a_5[63].xyz), vec3[64](b_7[0].xyz, b_7[1].xyz, b_7[2].xyz, b_7[3].xyz, b_7[4].xyz, b_7[5].xyz, b_7[6].xyz, b_7[7].xyz, b_7[8].xyz, b_7[9].xyz, b_7[10].xyz, b_7[11].xyz, b_7[12].xyz, b_7[13].xyz, b_7[14].xyz, b_7[15].xyz, b_7[16].xyz, b_7[17].xyz, b_7[18].xyz, b_7[19].xyz, b_7[20].xyz, b_7[21].xyz, b_7[22].xyz, b_7[23].xyz, b_7[24].xyz, b_7[25].xyz, b_7[26].xyz, b_7[27].xyz, b_7[28].xyz, b_7[29].xyz, b_7[30].xyz, b_7[31].xyz, b_7[32].xyz, b_7[33].xyz, b_7[34].xyz, b_7[35].xyz, b_7[36].xyz, b_7[37].xyz, b_7[38].xyz, b_7[39].xyz, b_7[40].xyz, b_7[41].xyz, b_7[42].xyz, b_7[43].xyz, b_7[44].xyz, b_7[45].xyz, b_7[46].xyz, b_7[47].xyz, b_7[48].xyz, b_7[49].xyz, b_7[50].xyz, b_7[51].xyz, b_7[52].xyz, b_7[53].xyz, b_7[54].xyz, b_7[55].xyz, b_7[56].xyz, b_7[57].xyz, b_7[58].xyz, b_7[59].xyz, b_7[60].xyz, b_7[61].xyz, b_7[62].xyz, b_7[63].xyz), t_5);
+    return _e261;
+}
+
+vec3[64] sh_convolve_cos_rgb_padded(vec4 l_59[64]) {
+    vec3 _e130[64] = sh_convolve_cos_rgb(vec3[64](l_59[0].xyz, l_59[1].xyz, l_59[2].xyz, l_59[3].xyz, l_59[4].xyz, l_59[5].xyz, l_59[6].xyz, l_59[7].xyz, l_59[8].xyz, l_59[9].xyz, l_59[10].xyz, l_59[11].xyz, l_59[12].xyz, l_59[13].xyz, l_59[14].xyz, l_59[15].xyz, l_59[16].xyz, l_59[17].xyz, l_59[18].xyz, l_59[19].xyz, l_59[20].xyz, l_59[21].xyz, l_59[22].xyz, l_59[23].xyz, l_59[24].xyz, l_59[25].xyz, l_59[26].xyz, l_59[27].xyz, l_59[28].xyz, l_59[29].xyz, l_59[30].xyz, l_59[31].xyz, l_59[32].xyz, l_59[33].xyz, l_59[34].xyz, l_59[35].xyz, l_59[36].xyz, l_59[37].xyz, l_59[38].xyz, l_59[39].xyz, l_59[40].xyz, l_59[41].xyz, l_59[42].xyz, l_59[43].xyz, l_59[44].xyz, l_59[45].xyz, l_59[46].xyz, l_59[47].xyz, l_59[48].xyz, l_59[49].xyz, l_59[50].xyz, l_59[51].xyz, l_59[52].xyz, l_59[53].xyz, l_59[54].xyz, l_59[55].xyz, l_59[56].xyz, l_59[57].xyz, l_59[58].xyz, l_59[59].xyz, l_59[60].xyz, l_59[61].xyz, l_59[62].xyz, l_59[63].xyz));
+    return _e130;
+}
+
+vec3[4] sh_l1_form_rgb_padded(vec4 l_60[64]) {
+    vec3 _e130[4] = sh_l1_form_rgb(vec3[64](l_60[0].xyz, l_60[1].xyz, l_60[2].xyz, l_60[3].xyz, l_60[4].xyz, l_60[5].xyz, l_60[6].xyz, l_60[7].xyz, l_60[8].xyz, l_60[9].xyz, l_60[10].xyz, l_60[11].xyz, l_60[12].xyz, l_60[13].xyz, l_60[14].xyz, l_60[15].xyz, l_60[16].xyz, l_60[17].xyz, l_60[18].xyz, l_60[19].xyz, l_60[20].xyz, l_60[21].xyz, l_60[22].xyz, l_60[23].xyz, l_60[24].xyz, l_60[25].xyz, l_60[26].xyz, l_60[27].xyz, l_60[28].xyz, l_60[29].xyz, l_60[30].xyz, l_60[31].xyz, l_60[32].xyz, l_60[33].xyz, l_60[34].xyz, l_60[35].xyz, l_60[36].xyz, l_60[37].xyz, l_60[38].xyz, l_60[39].xyz, l_60[40].xyz, l_60[41].xyz, l_60[42].xyz, l_60[43].xyz, l_60[44].xyz, l_60[45].xyz, l_60[46].xyz, l_60[47].xyz, l_60[48].xyz, l_60[49].xyz, l_60[50].xyz, l_60[51].xyz, l_60[52].xyz, l_60[53].xyz, l_60[54].xyz, l_60[55].xyz, l_60[56].xyz, l_60[57].xyz, l_60[58].xyz, l_60[59].xyz, l_60[60].xyz, l_60[61].xyz, l_60[62].xyz, l_60[63].xyz));
+    return _e130;
+}
+
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_61[64], vec3 n_22) {
+    vec3 _e131 = sh_geomerics_irradiance_rgb(vec3[64](l_61[0].xyz, l_61[1].xyz, l_61[2].xyz, l_61[3].xyz, l_61[4].xyz, l_61[5].xyz, l_61[6].xyz, l_61[7].xyz, l_61[8].xyz, l_61[9].xyz, l_61[10].xyz, l_61[11].xyz, l_61[12].xyz, l_61[13].xyz, l_61[14].xyz, l_61[15].xyz, l_61[16].xyz, l_61[17].xyz, l_61[18].xyz, l_61[19].xyz, l_61[20].xyz, l_61[21].xyz, l_61[22].xyz, l_61[23].xyz, l_61[24].xyz, l_61[25].xyz, l_61[26].xyz, l_61[27].xyz, l_61[28].xyz, l_61[29].xyz, l_61[30].xyz, l_61[31].xyz, l_61[32].xyz, l_61[33].xyz, l_61[34].xyz, l_61[35].xyz, l_61[36].xyz, l_61[37].xyz, l_61[38].xyz, l_61[39].xyz, l_61[40].xyz, l_61[41].xyz, l_61[42].xyz, l_61[43].xyz, l_61[44].xyz, l_61[45].xyz, l_61[46].xyz, l_61[47].xyz, l_61[48].xyz, l_61[49].xyz, l_61[50].xyz, l_61[51].xyz, l_61[52].xyz, l_61[53].xyz, l_61[54].xyz, l_61[55].xyz, l_61[56].xyz, l_61[57].xyz, l_61[58].xyz, l_61[59].xyz, l_61[60].xyz, l_61[61].xyz, l_61[62].xyz, l_61[63].xyz), n_22);
+    return _e131;
+}
+
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_62[64]) {
+    vec3 _e130[6] = sh_prescale_geomerics_rgb(vec3[64](l_62[0].xyz, l_62[1].xyz, l_62[2].xyz, l_62[3].xyz, l_62[4].xyz, l_62[5].xyz, l_62[6].xyz, l_62[7].xyz, l_62[8].xyz, l_62[9].xyz, l_62[10].xyz, l_62[11].xyz, l_62[12].xyz, l_62[13].xyz, l_62[14].xyz, l_62[15].xyz, l_62[16].xyz, l_62[17].xyz, l_62[18].xyz, l_62[19].xyz, l_62[20].xyz, l_62[21].xyz, l_62[22].xyz, l_62[23].xyz, l_62[24].xyz, l_62[25].xyz, l_62[26].xyz, l_62[27].xyz, l_62[28].xyz, l_62[29].xyz, l_62[30].xyz, l_62[31].xyz, l_62[32].xyz, l_62[33].xyz, l_62[34].xyz, l_62[35].xyz, l_62[36].xyz, l_62[37].xyz, l_62[38].xyz, l_62[39].xyz, l_62[40].xyz, l_62[41].xyz, l_62[42].xyz, l_62[43].xyz, l_62[44].xyz, l_62[45].xyz, l_62[46].xyz, l_62[47].xyz, l_62[48].xyz, l_62[49].xyz, l_62[50].xyz, l_62[51].xyz, l_62[52].xyz, l_62[53].xyz, l_62[54].xyz, l_62[55].xyz, l_62[56].xyz, l_62[57].xyz, l_62[58].xyz, l_62[59].xyz, l_62[60].xyz, l_62[61].xyz, l_62[62].xyz, l_62[63].xyz));
+    return _e130;
+}
+
+vec3[5] sh_zh3_project_rgb_padded(vec4 l_63[64]) {
+    vec3 _e130[5] = sh_zh3_project_rgb(vec3[64](l_63[0].xyz, l_63[1].xyz, l_63[2].xyz, l_63[3].xyz, l_63[4].xyz, l_63[5].xyz, l_63[6].xyz, l_63[7].xyz, l_63[8].xyz, l_63[9].xyz, l_63[10].xyz, l_63[11].xyz, l_63[12].xyz, l_63[13].xyz, l_63[14].xyz, l_63[15].xyz, l_63[16].xyz, l_63[17].xyz, l_63[18].xyz, l_63[19].xyz, l_63[20].xyz, l_63[21].xyz, l_63[22].xyz, l_63[23].xyz, l_63[24].xyz, l_63[25].xyz, l_63[26].xyz, l_63[27].xyz, l_63[28].xyz, l_63[29].xyz, l_63[30].xyz, l_63[31].xyz, l_63[32].xyz, l_63[33].xyz, l_63[34].xyz, l_63[35].xyz, l_63[36].xyz, l_63[37].xyz, l_63[38].xyz, l_63[39].xyz, l_63[40].xyz, l_63[41].xyz, l_63[42].xyz, l_63[43].xyz, l_63[44].xyz, l_63[45].xyz, l_63[46].xyz, l_63[47].xyz, l_63[48].xyz, l_63[49].xyz, l_63[50].xyz, l_63[51].xyz, l_63[52].xyz, l_63[53].xyz, l_63[54].xyz, l_63[55].xyz, l_63[56].xyz, l_63[57].xyz, l_63[58].xyz, l_63[59].xyz, l_63[60].xyz, l_63[61].xyz, l_63[62].xyz, l_63[63].xyz));
+    return _e130;
+}
+
+vec3[5] sh_zh3_luminance_project_rgb_padded(vec4 l_64[64]) {
+    vec3 _e130[5] = sh_zh3_luminance_project_rgb(vec3[64](l_64[0].xyz, l_64[1].xyz, l_64[2].xyz, l_64[3].xyz, l_64[4].xyz, l_64[5].xyz, l_64[6].xyz, l_64[7].xyz, l_64[8].xyz, l_64[9].xyz, l_64[10].xyz, l_64[11].xyz, l_64[12].xyz, l_64[13].xyz, l_64[14].xyz, l_64[15].xyz, l_64[16].xyz, l_64[17].xyz, l_64[18].xyz, l_64[19].xyz, l_64[20].xyz, l_64[21].xyz, l_64[22].xyz, l_64[23].xyz, l_64[24].xyz, l_64[25].xyz, l_64[26].xyz, l_64[27].xyz, l_64[28].xyz, l_64[29].xyz, l_64[30].xyz, l_64[31].xyz, l_64[32].xyz, l_64[33].xyz, l_64[34].xyz, l_64[35].xyz, l_64[36].xyz, l_64[37].xyz, l_64[38].xyz, l_64[39].xyz, l_64[40].xyz, l_64[41].xyz, l_64[42].xyz, l_64[43].xyz, l_64[44].xyz, l_64[45].xyz, l_64[46].xyz, l_64[47].xyz, l_64[48].xyz, l_64[49].xyz, l_64[50].xyz, l_64[51].xyz, l_64[52].xyz, l_64[53].xyz, l_64[54].xyz, l_64[55].xyz, l_64[56].xyz, l_64[57].xyz, l_64[58].xyz, l_64[59].xyz, l_64[60].xyz, l_64[61].xyz, l_64[62].xyz, l_64[63].xyz));
+    return _e130;
+}
+
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_65[64], vec3 n_23) {
+    vec3 _e131 = sh_zh3_hallucinate_irradiance_rgb(vec3[64](l_65[0].xyz, l_65[1].xyz, l_65[2].xyz, l_65[3].xyz, l_65[4].xyz, l_65[5].xyz, l_65[6].xyz, l_65[7].xyz, l_65[8].xyz, l_65[9].xyz, l_65[10].xyz, l_65[11].xyz, l_65[12].xyz, l_65[13].xyz, l_65[14].xyz, l_65[15].xyz, l_65[16].xyz, l_65[17].xyz, l_65[18].xyz, l_65[19].xyz, l_65[20].xyz, l_65[21].xyz, l_65[22].xyz, l_65[23].xyz, l_65[24].xyz, l_65[25].xyz, l_65[26].xyz, l_65[27].xyz, l_65[28].xyz, l_65[29].xyz, l_65[30].xyz, l_65[31].xyz, l_65[32].xyz, l_65[33].xyz, l_65[34].xyz, l_65[35].xyz, l_65[36].xyz, l_65[37].xyz, l_65[38].xyz, l_65[39].xyz, l_65[40].xyz, l_65[41].xyz, l_65[42].xyz, l_65[43].xyz, l_65[44].xyz, l_65[45].xyz, l_65[46].xyz, l_65[47].xyz, l_65[48].xyz, l_65[49].xyz, l_65[50].xyz, l_65[51].xyz, l_65[52].xyz, l_65[53].xyz, l_65[54].xyz, l_65[55].xyz, l_65[56].xyz, l_65[57].xyz, l_65[58].xyz, l_65[59].xyz, l_65[60].xyz, l_65[61].xyz, l_65[62].xyz, l_65[63].xyz), n_23);
+    return _e131;
+}
+
+vec3 sh_dominant_direction_rgb_padded(vec4 l_66[64]) {
+    vec3 _e130 = sh_dominant_direction_rgb(vec3[64](l_66[0].xyz, l_66[1].xyz, l_66[2].xyz, l_66[3].xyz, l_66[4].xyz, l_66[5].xyz, l_66[6].xyz, l_66[7].xyz, l_66[8].xyz, l_66[9].xyz, l_66[10].xyz, l_66[11].xyz, l_66[12].xyz, l_66[13].xyz, l_66[14].xyz, l_66[15].xyz, l_66[16].xyz, l_66[17].xyz, l_66[18].xyz, l_66[19].xyz, l_66[20].xyz, l_66[21].xyz, l_66[22].xyz, l_66[23].xyz, l_66[24].xyz, l_66[25].xyz, l_66[26].xyz, l_66[27].xyz, l_66[28].xyz, l_66[29].xyz, l_66[30].xyz, l_66[31].xyz, l_66[32].xyz, l_66[33].xyz, l_66[34].xyz, l_66[35].xyz, l_66[36].xyz, l_66[37].xyz, l_66[38].xyz, l_66[39].xyz, l_66[40].xyz, l_66[41].xyz, l_66[42].xyz, l_66[43].xyz, l_66[44].xyz, l_66[45].xyz, l_66[46].xyz, l_66[47].xyz, l_66[48].xyz, l_66[49].xyz, l_66[50].xyz, l_66[51].xyz, l_66[52].xyz, l_66[53].xyz, l_66[54].xyz, l_66[55].xyz, l_66[56].xyz, l_66[57].xyz, l_66[58].xyz, l_66[59].xyz, l_66[60].xyz, l_66[61].xyz, l_66[62].xyz, l_66[63].xyz));
+    return _e130;
+}
+
+vec3 sh_dominant_colour_rgb_padded(vec4 l_67[64], vec3 d_8) {
+    vec3 _e131 = sh_dominant_colour_rgb(vec3[64](l_67[0].xyz, l_67[1].xyz, l_67[2].xyz, l_67[3].xyz, l_67[4].xyz, l_67[5].xyz, l_67[6].xyz, l_67[7].xyz, l_67[8].xyz, l_67[9].xyz, l_67[10].xyz, l_67[11].xyz, l_67[12].xyz, l_67[13].xyz, l_67[14].xyz, l_67[15].xyz, l_67[16].xyz, l_67[17].xyz, l_67[18].xyz, l_67[19].xyz, l_67[20].xyz, l_67[21].xyz, l_67[22].xyz, l_67[23].xyz, l_67[24].xyz, l_67[25].xyz, l_67[26].xyz, l_67[27].xyz, l_67[28].xyz, l_67[29].xyz, l_67[30].xyz, l_67[31].xyz, l_67[32].xyz, l_67[33].xyz, l_67[34].xyz, l_67[35].xyz, l_67[36].xyz, l_67[37].xyz, l_67[38].xyz, l_67[39].xyz, l_67[40].xyz, l_67[41].xyz, l_67[42].xyz, l_67[43].xyz, l_67[44].xyz, l_67[45].xyz, l_67[46].xyz, l_67[47].xyz, l_67[48].xyz, l_67[49].xyz, l_67[50].xyz, l_67[51].xyz, l_67[52].xyz, l_67[53].xyz, l_67[54].xyz, l_67[55].xyz, l_67[56].xyz, l_67[57].xyz, l_67[58].xyz, l_67[59].xyz, l_67[60].xyz, l_67[61].xyz, l_67[62].xyz, l_67[63].xyz), d_8);
+    return _e131;
+}
+
+vec3 sh_dominant_specular_rgb_padded(vec4 l_68[64], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e133 = sh_dominant_specular_rgb(vec3[64](l_68[0].xyz, l_68[1].xyz, l_68[2].xyz, l_68[3].xyz, l_68[4].xyz, l_68[5].xyz, l_68[6].xyz, l_68[7].xyz, l_68[8].xyz, l_68[9].xyz, l_68[10].xyz, l_68[11].xyz, l_68[12].xyz, l_68[13].xyz, l_68[14].xyz, l_68[15].xyz, l_68[16].xyz, l_68[17].xyz, l_68[18].xyz, l_68[19].xyz, l_68[20].xyz, l_68[21].xyz, l_68[22].xyz, l_68[23].xyz, l_68[24].xyz, l_68[25].xyz, l_68[26].xyz, l_68[27].xyz, l_68[28].xyz, l_68[29].xyz, l_68[30].xyz, l_68[31].xyz, l_68[32].xyz, l_68[33].xyz, l_68[34].xyz, l_68[35].xyz, l_68[36].xyz, l_68[37].xyz, l_68[38].xyz, l_68[39].xyz, l_68[40].xyz, l_68[41].xyz, l_68[42].xyz, l_68[43].xyz, l_68[44].xyz, l_68[45].xyz, l_68[46].xyz, l_68[47].xyz, l_68[48].xyz, l_68[49].xyz, l_68[50].xyz, l_68[51].xyz, l_68[52].xyz, l_68[53].xyz, l_68[54].xyz, l_68[55].xyz, l_68[56].xyz, l_68[57].xyz, l_68[58].xyz, l_68[59].xyz, l_68[60].xyz, l_68[61].xyz, l_68[62].xyz, l_68[63].xyz), n_24, r_7, s_8);
+    return _e133;
 }
 
 #endif // SHGEN_SH_8_GLSL

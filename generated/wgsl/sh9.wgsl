@@ -9221,7 +9221,7 @@ fn sh_convolve_cos(l: array<f32, 81>) -> array<f32, 81> {
 }
 
 // L0 and L1 of the SH, its first 4 coefficients.
-fn sh_to_l1(l: array<f32, 81>) -> array<f32, 4> {
+fn sh_l1_form(l: array<f32, 81>) -> array<f32, 4> {
     return array<f32, 4>(l[0], l[1], l[2], l[3]);
 }
 
@@ -29239,7 +29239,7 @@ fn sh_convolve_cos_rgb(l: array<vec3<f32>, 81>) -> array<vec3<f32>, 81> {
 }
 
 // L0 and L1 of the SH, its first 4 coefficients. Per channel: one vec3 per SH coefficient.
-fn sh_to_l1_rgb(l: array<vec3<f32>, 81>) -> array<vec3<f32>, 4> {
+fn sh_l1_form_rgb(l: array<vec3<f32>, 81>) -> array<vec3<f32>, 4> {
     return array<vec3<f32>, 4>(vec3<f32>(l[0].x, l[0].y, l[0].z), vec3<f32>(l[1].x, l[1].y, l[1].z), vec3<f32>(l[2].x, l[2].y, l[2].z), vec3<f32>(l[3].x, l[3].y, l[3].z));
 }
 
@@ -29957,4 +29957,136 @@ fn sh_dominant_specular_rgb(l: array<vec3<f32>, 81>, n: vec3<f32>, r: vec3<f32>,
     let v51 = v50 * v36;
     let v52 = v21 * v51;
     return vec3<f32>(v38, v45, v52);
+}
+
+// RGB radiance from an RGB SH environment in the world frame: ⟨Rᵀ·G, L⟩ per channel, and D from the zonal coefficients of L about n. Each RGB coefficient a vec4, .xyz used.
+fn sh_environment_light_padded(point: array<f32, 88>, l: array<vec4<f32>, 81>) -> vec3<f32> {
+    let v0 = sh_environment_light(point, array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// L_o (RGB) of one light: environment_light(shading_point(n, r, s, albedo, specular), …). Each RGB coefficient a vec4, .xyz used.
+fn sh_shade_environment_padded(n: vec3<f32>, r: vec3<f32>, s: f32, albedo: vec3<f32>, specular: f32, l: array<vec4<f32>, 81>) -> vec3<f32> {
+    let v0 = sh_shade_environment(n, r, s, albedo, specular, array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_dot_rgb_padded(a: array<vec4<f32>, 81>, b: array<f32, 81>) -> vec3<f32> {
+    let v0 = sh_dot_rgb(array<vec3<f32>, 81>(a[0].xyz, a[1].xyz, a[2].xyz, a[3].xyz, a[4].xyz, a[5].xyz, a[6].xyz, a[7].xyz, a[8].xyz, a[9].xyz, a[10].xyz, a[11].xyz, a[12].xyz, a[13].xyz, a[14].xyz, a[15].xyz, a[16].xyz, a[17].xyz, a[18].xyz, a[19].xyz, a[20].xyz, a[21].xyz, a[22].xyz, a[23].xyz, a[24].xyz, a[25].xyz, a[26].xyz, a[27].xyz, a[28].xyz, a[29].xyz, a[30].xyz, a[31].xyz, a[32].xyz, a[33].xyz, a[34].xyz, a[35].xyz, a[36].xyz, a[37].xyz, a[38].xyz, a[39].xyz, a[40].xyz, a[41].xyz, a[42].xyz, a[43].xyz, a[44].xyz, a[45].xyz, a[46].xyz, a[47].xyz, a[48].xyz, a[49].xyz, a[50].xyz, a[51].xyz, a[52].xyz, a[53].xyz, a[54].xyz, a[55].xyz, a[56].xyz, a[57].xyz, a[58].xyz, a[59].xyz, a[60].xyz, a[61].xyz, a[62].xyz, a[63].xyz, a[64].xyz, a[65].xyz, a[66].xyz, a[67].xyz, a[68].xyz, a[69].xyz, a[70].xyz, a[71].xyz, a[72].xyz, a[73].xyz, a[74].xyz, a[75].xyz, a[76].xyz, a[77].xyz, a[78].xyz, a[79].xyz, a[80].xyz), b);
+    return v0;
+}
+
+// D = ∫ L·cos⁺ dω = √(4π)·T_0 from T = L ⊗ cos (Eq. 9). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_diffuse_from_product_rgb_padded(t: array<vec4<f32>, 81>) -> vec3<f32> {
+    let v0 = sh_diffuse_from_product_rgb(array<vec3<f32>, 81>(t[0].xyz, t[1].xyz, t[2].xyz, t[3].xyz, t[4].xyz, t[5].xyz, t[6].xyz, t[7].xyz, t[8].xyz, t[9].xyz, t[10].xyz, t[11].xyz, t[12].xyz, t[13].xyz, t[14].xyz, t[15].xyz, t[16].xyz, t[17].xyz, t[18].xyz, t[19].xyz, t[20].xyz, t[21].xyz, t[22].xyz, t[23].xyz, t[24].xyz, t[25].xyz, t[26].xyz, t[27].xyz, t[28].xyz, t[29].xyz, t[30].xyz, t[31].xyz, t[32].xyz, t[33].xyz, t[34].xyz, t[35].xyz, t[36].xyz, t[37].xyz, t[38].xyz, t[39].xyz, t[40].xyz, t[41].xyz, t[42].xyz, t[43].xyz, t[44].xyz, t[45].xyz, t[46].xyz, t[47].xyz, t[48].xyz, t[49].xyz, t[50].xyz, t[51].xyz, t[52].xyz, t[53].xyz, t[54].xyz, t[55].xyz, t[56].xyz, t[57].xyz, t[58].xyz, t[59].xyz, t[60].xyz, t[61].xyz, t[62].xyz, t[63].xyz, t[64].xyz, t[65].xyz, t[66].xyz, t[67].xyz, t[68].xyz, t[69].xyz, t[70].xyz, t[71].xyz, t[72].xyz, t[73].xyz, t[74].xyz, t[75].xyz, t[76].xyz, t[77].xyz, t[78].xyz, t[79].xyz, t[80].xyz));
+    return v0;
+}
+
+// Once per probe: b with E(n)/π = Σ_k b_k·x^a·y^b·z^c (b ≤ 1, degree < N, on the unit sphere), for irradiance_prescaled. Per channel: the pre-scaled coefficients packed four floats to a vec4 (channel c of coefficient k is float 3k + c). Each RGB coefficient a vec4, .xyz used.
+fn sh_prescale_irradiance_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec4<f32>, 61> {
+    let v0 = sh_prescale_irradiance_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// T = P_N[L·cos⁺] in the normal frame n = +z: T_k = Σ_i K_ik L_i (Eq. 11). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_mul_cos_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec3<f32>, 81> {
+    let v0 = sh_mul_cos_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// SH coefficients rotated by Ry(β)·Rz(α) = X(−90°)·Z(β)·X(+90°)·Z(α), angles = (cos α, sin α, cos β, sin β). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_rotate_zxzxz_rgb_padded(l: array<vec4<f32>, 81>, angles: vec4<f32>) -> array<vec3<f32>, 81> {
+    let v0 = sh_rotate_zxzxz_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), angles);
+    return v0;
+}
+
+// T = P_N[L·cos⁺] for world-frame L, in the normal frame of n: mul_cos(rotate_zxzxz(l, normal_frame_angles(n))). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_mul_cos_world_rgb_padded(l: array<vec4<f32>, 81>, angles: vec4<f32>) -> array<vec3<f32>, 81> {
+    let v0 = sh_mul_cos_world_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), angles);
+    return v0;
+}
+
+// SH coefficients rotated by Rz(−α)·Ry(−β), the inverse of rotate_zxzxz: from the normal frame to the world frame. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_rotate_to_world_rgb_padded(l: array<vec4<f32>, 81>, angles: vec4<f32>) -> array<vec3<f32>, 81> {
+    let v0 = sh_rotate_to_world_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), angles);
+    return v0;
+}
+
+// Irradiance E(n) = ∫ L·max(0, n·ω) dω = Σ_lm Â_l·L_lm·Y_lm(n) (row 0 of Eq. 11 rotated to n). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_irradiance_rgb_padded(l: array<vec4<f32>, 81>, n: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_irradiance_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), n);
+    return v0;
+}
+
+// The SH function at d: Σ_i l_i·Y_i(d). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_evaluate_rgb_padded(l: array<vec4<f32>, 81>, d: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_evaluate_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), d);
+    return v0;
+}
+
+// a + t·(b − a), per coefficient. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_lerp_rgb_padded(a: array<vec4<f32>, 81>, b: array<vec4<f32>, 81>, t: f32) -> array<vec3<f32>, 81> {
+    let v0 = sh_lerp_rgb(array<vec3<f32>, 81>(a[0].xyz, a[1].xyz, a[2].xyz, a[3].xyz, a[4].xyz, a[5].xyz, a[6].xyz, a[7].xyz, a[8].xyz, a[9].xyz, a[10].xyz, a[11].xyz, a[12].xyz, a[13].xyz, a[14].xyz, a[15].xyz, a[16].xyz, a[17].xyz, a[18].xyz, a[19].xyz, a[20].xyz, a[21].xyz, a[22].xyz, a[23].xyz, a[24].xyz, a[25].xyz, a[26].xyz, a[27].xyz, a[28].xyz, a[29].xyz, a[30].xyz, a[31].xyz, a[32].xyz, a[33].xyz, a[34].xyz, a[35].xyz, a[36].xyz, a[37].xyz, a[38].xyz, a[39].xyz, a[40].xyz, a[41].xyz, a[42].xyz, a[43].xyz, a[44].xyz, a[45].xyz, a[46].xyz, a[47].xyz, a[48].xyz, a[49].xyz, a[50].xyz, a[51].xyz, a[52].xyz, a[53].xyz, a[54].xyz, a[55].xyz, a[56].xyz, a[57].xyz, a[58].xyz, a[59].xyz, a[60].xyz, a[61].xyz, a[62].xyz, a[63].xyz, a[64].xyz, a[65].xyz, a[66].xyz, a[67].xyz, a[68].xyz, a[69].xyz, a[70].xyz, a[71].xyz, a[72].xyz, a[73].xyz, a[74].xyz, a[75].xyz, a[76].xyz, a[77].xyz, a[78].xyz, a[79].xyz, a[80].xyz), array<vec3<f32>, 81>(b[0].xyz, b[1].xyz, b[2].xyz, b[3].xyz, b[4].xyz, b[5].xyz, b[6].xyz, b[7].xyz, b[8].xyz, b[9].xyz, b[10].xyz, b[11].xyz, b[12].xyz, b[13].xyz, b[14].xyz, b[15].xyz, b[16].xyz, b[17].xyz, b[18].xyz, b[19].xyz, b[20].xyz, b[21].xyz, b[22].xyz, b[23].xyz, b[24].xyz, b[25].xyz, b[26].xyz, b[27].xyz, b[28].xyz, b[29].xyz, b[30].xyz, b[31].xyz, b[32].xyz, b[33].xyz, b[34].xyz, b[35].xyz, b[36].xyz, b[37].xyz, b[38].xyz, b[39].xyz, b[40].xyz, b[41].xyz, b[42].xyz, b[43].xyz, b[44].xyz, b[45].xyz, b[46].xyz, b[47].xyz, b[48].xyz, b[49].xyz, b[50].xyz, b[51].xyz, b[52].xyz, b[53].xyz, b[54].xyz, b[55].xyz, b[56].xyz, b[57].xyz, b[58].xyz, b[59].xyz, b[60].xyz, b[61].xyz, b[62].xyz, b[63].xyz, b[64].xyz, b[65].xyz, b[66].xyz, b[67].xyz, b[68].xyz, b[69].xyz, b[70].xyz, b[71].xyz, b[72].xyz, b[73].xyz, b[74].xyz, b[75].xyz, b[76].xyz, b[77].xyz, b[78].xyz, b[79].xyz, b[80].xyz), t);
+    return v0;
+}
+
+// L convolved with the clamped cosine, Â_l·L_lm: the SH of the irradiance E. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_convolve_cos_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec3<f32>, 81> {
+    let v0 = sh_convolve_cos_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// L0 and L1 of the SH, its first 4 coefficients. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_l1_form_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec3<f32>, 4> {
+    let v0 = sh_l1_form_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// Geomerics' non-linear L1 irradiance E(n) = (√π/2)·L0·(a + 4r·q^p), r = |u|/(√3·L0), q = (1 + û·n)/2, p = 1 + 2r, a = (1 − r)/(1 + r) (Hazel 2017, normalised exactly). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_geomerics_irradiance_rgb_padded(l: array<vec4<f32>, 81>, n: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_geomerics_irradiance_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), n);
+    return v0;
+}
+
+// Once per probe: (w, p, A, B) with E(n) = A + B·q^p, q = 1/2 + w·n, for geomerics_irradiance_prescaled. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_prescale_geomerics_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec3<f32>, 6> {
+    let v0 = sh_prescale_geomerics_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// ZH3 of the probe: L0, L1 and z = √(4π/5)·Σ_m L_2m·Y_2m(â) about its L1 axis â. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_zh3_project_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec3<f32>, 5> {
+    let v0 = sh_zh3_project_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// ZH3 of an RGB probe about its luminance L1 axis â (Rec. 709): L0, L1 and z_c = √(4π/5)·Σ_m L_2m,c·Y_2m(â) per channel. Per channel: one vec3 per coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_zh3_luminance_project_rgb_padded(l: array<vec4<f32>, 81>) -> array<vec3<f32>, 5> {
+    let v0 = sh_zh3_luminance_project_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// E(n) of RGB L1 with its zonal L2 hallucinated about the luminance axis â: z_c = L0_c·(0.08·r_c + 0.6·r_c²), r_c = |u_c·â|/L0_c. Per channel: one vec3 per coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_zh3_hallucinate_irradiance_rgb_padded(l: array<vec4<f32>, 81>, n: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_zh3_hallucinate_irradiance_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), n);
+    return v0;
+}
+
+// The optimal linear direction of the RGB probe's summed L1, 0 when it is 0. Per channel: one vec3 per coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_dominant_direction_rgb_padded(l: array<vec4<f32>, 81>) -> vec3<f32> {
+    let v0 = sh_dominant_direction_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz));
+    return v0;
+}
+
+// The colour c = √(4π/3)·u·d of the directional light along d whose L1 best fits the probe's (least squares). Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_dominant_colour_rgb_padded(l: array<vec4<f32>, 81>, d: vec3<f32>) -> vec3<f32> {
+    let v0 = sh_dominant_colour_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), d);
+    return v0;
+}
+
+// Specular of the RGB probe's dominant light along its summed L1 û: c_c·(s + 1)/(2π)·max(0, r·û)^s·max(0, n·û), c_c = √(4π/3)·u_c·û. Per channel: one vec3 per coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_dominant_specular_rgb_padded(l: array<vec4<f32>, 81>, n: vec3<f32>, r: vec3<f32>, s: f32) -> vec3<f32> {
+    let v0 = sh_dominant_specular_rgb(array<vec3<f32>, 81>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz, l[4].xyz, l[5].xyz, l[6].xyz, l[7].xyz, l[8].xyz, l[9].xyz, l[10].xyz, l[11].xyz, l[12].xyz, l[13].xyz, l[14].xyz, l[15].xyz, l[16].xyz, l[17].xyz, l[18].xyz, l[19].xyz, l[20].xyz, l[21].xyz, l[22].xyz, l[23].xyz, l[24].xyz, l[25].xyz, l[26].xyz, l[27].xyz, l[28].xyz, l[29].xyz, l[30].xyz, l[31].xyz, l[32].xyz, l[33].xyz, l[34].xyz, l[35].xyz, l[36].xyz, l[37].xyz, l[38].xyz, l[39].xyz, l[40].xyz, l[41].xyz, l[42].xyz, l[43].xyz, l[44].xyz, l[45].xyz, l[46].xyz, l[47].xyz, l[48].xyz, l[49].xyz, l[50].xyz, l[51].xyz, l[52].xyz, l[53].xyz, l[54].xyz, l[55].xyz, l[56].xyz, l[57].xyz, l[58].xyz, l[59].xyz, l[60].xyz, l[61].xyz, l[62].xyz, l[63].xyz, l[64].xyz, l[65].xyz, l[66].xyz, l[67].xyz, l[68].xyz, l[69].xyz, l[70].xyz, l[71].xyz, l[72].xyz, l[73].xyz, l[74].xyz, l[75].xyz, l[76].xyz, l[77].xyz, l[78].xyz, l[79].xyz, l[80].xyz), n, r, s);
+    return v0;
 }

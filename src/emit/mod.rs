@@ -239,6 +239,7 @@ fn type_name(ty: Ty) -> String {
         Ty::Array(n) => format!("array<f32, {n}>"),
         Ty::RgbArray(n) => format!("array<vec3<f32>, {n}>"),
         Ty::PackedRgb(_) => format!("array<vec4<f32>, {}>", ty.components() / 4),
+        Ty::PaddedRgb(n) => format!("array<vec4<f32>, {n}>"),
     }
 }
 
@@ -250,7 +251,9 @@ fn component(base: &str, ty: Ty, c: usize) -> String {
         Ty::Scalar => base.to_string(),
         Ty::Vec3 | Ty::Vec4 => format!("{base}.{}", VECTOR_COMPONENTS[c]),
         Ty::Array(_) => format!("{base}[{c}]"),
-        Ty::RgbArray(_) => format!("{base}[{}].{}", c / 3, VECTOR_COMPONENTS[c % 3]),
+        Ty::RgbArray(_) | Ty::PaddedRgb(_) => {
+            format!("{base}[{}].{}", c / 3, VECTOR_COMPONENTS[c % 3])
+        }
         Ty::PackedRgb(_) => format!("{base}[{}].{}", c / 4, VECTOR_COMPONENTS[c % 4]),
     }
 }
@@ -308,6 +311,12 @@ fn render_function(
     let argument = |ty: Ty, components: &[Operand]| -> String {
         if let Some(name) = passed_whole(f, ty, components, &callee_result) {
             return name;
+        }
+        if let Some(name) = padded_whole(f, ty, components) {
+            let entries: Vec<String> = (0..ty.components() / 3)
+                .map(|i| format!("{name}[{i}].xyz"))
+                .collect();
+            return format!("{}({})", type_name(ty), entries.join(", "));
         }
         match ty {
             Ty::Scalar => operand(&components[0]),
@@ -398,17 +407,39 @@ fn passed_whole(
     }
 }
 
+/// The name of a padded parameter when `components` are all of it, in
+/// order, passed where its vec3 array `ty` goes.
+fn padded_whole(f: &Function, ty: Ty, components: &[Operand]) -> Option<String> {
+    let Some(Operand::Param { param, .. }) = components.first() else {
+        return None;
+    };
+    let p = &f.params[*param];
+    let expected = |c: usize| Operand::Param {
+        param: *param,
+        component: c,
+    };
+    (matches!((p.ty(), ty), (Ty::PaddedRgb(n), Ty::RgbArray(m)) if n == m)
+        && components.len() == ty.components()
+        && components
+            .iter()
+            .enumerate()
+            .all(|(c, o)| *o == expected(c)))
+    .then(|| p.name.clone())
+}
+
 fn constructor(ty: Ty, parts: &[String]) -> String {
     match ty {
-        Ty::RgbArray(_) | Ty::PackedRgb(_) => {
-            let (width, entry) = match ty {
-                Ty::RgbArray(_) => (3, Ty::Vec3),
-                _ => (4, Ty::Vec4),
+        Ty::RgbArray(_) | Ty::PackedRgb(_) | Ty::PaddedRgb(_) => {
+            let zero = "0.0f".to_string();
+            let entries: Vec<String> = match ty {
+                Ty::RgbArray(_) => parts.chunks(3).map(|c| constructor(Ty::Vec3, c)).collect(),
+                Ty::PackedRgb(_) => parts.chunks(4).map(|c| constructor(Ty::Vec4, c)).collect(),
+                // Lane w pads the entry.
+                _ => parts
+                    .chunks(3)
+                    .map(|c| constructor(Ty::Vec4, &[c, std::slice::from_ref(&zero)].concat()))
+                    .collect(),
             };
-            let entries: Vec<String> = parts
-                .chunks(width)
-                .map(|lanes| constructor(entry, lanes))
-                .collect();
             format!("{}({})", type_name(ty), entries.join(", "))
         }
         _ => format!("{}({})", type_name(ty), parts.join(", ")),

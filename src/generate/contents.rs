@@ -37,6 +37,8 @@ impl Default for Channels {
 impl Channels {
     /// Whether `id`, a whole function of `module`, is kept.
     pub(super) fn keeps(self, id: FunctionId, module: &Module) -> bool {
+        // A padded form goes with the form it pads.
+        let id = id.unpadded();
         match self {
             Channels::Both => true,
             Channels::Scalar => !id.rgb,

@@ -37,6 +37,10 @@ pub enum Ty {
     Array(usize),
     /// RGB values, one vec3 per entry: component 3i + c is channel c of entry i.
     RgbArray(usize),
+    /// The same values one vec4 per entry, lane c of entry i holding
+    /// component 3i + c; lane w is never read (std140 and std430 lay a vec3
+    /// array out so).
+    PaddedRgb(usize),
     /// RGB values packed four floats to a vec4: component 3i + c is channel c
     /// of entry i, at vec4 (3i + c)/4; the last vec4's lanes past 3n pad it.
     PackedRgb(usize),
@@ -50,7 +54,7 @@ impl Ty {
             Ty::Vec3 => 3,
             Ty::Vec4 => 4,
             Ty::Array(n) => n,
-            Ty::RgbArray(n) => 3 * n,
+            Ty::RgbArray(n) | Ty::PaddedRgb(n) => 3 * n,
             Ty::PackedRgb(n) => 4 * (3 * n).div_ceil(4),
         }
     }
@@ -66,6 +70,8 @@ pub enum Role {
     ShRgb { bands: u32 },
     /// The same, packed four floats to a vec4 (a pre-scaled probe).
     ShRgbPacked { bands: u32 },
+    /// `ShRgb` one vec4 per coefficient, `.xyz` used ([`Ty::PaddedRgb`]).
+    ShRgbPadded { bands: u32 },
     /// RGB radiance, each channel ≥ 0.
     Radiance,
     /// RGB reflectance, each channel in [0, 1].
@@ -95,6 +101,8 @@ pub enum Role {
     Probe { bands: u32 },
     /// The same, one vec3 per coefficient.
     ProbeRgb { bands: u32 },
+    /// `ProbeRgb` one vec4 per coefficient, `.xyz` used.
+    ProbeRgbPadded { bands: u32 },
     /// A ZH3 probe: L1 and the zonal L2 coefficient about its axis
     /// ([`ZH3_COEFFICIENTS`] per channel), one vec3 each when `rgb`.
     Zh3 { rgb: bool },
@@ -122,12 +130,25 @@ impl Role {
         }
     }
 
+    /// The role of the same values one vec4 per entry, `.xyz` used, where
+    /// a padded form takes them so: the RGB SH inputs.
+    pub fn padded(self) -> Option<Role> {
+        match self {
+            Role::ShRgb { bands } => Some(Role::ShRgbPadded { bands }),
+            Role::ProbeRgb { bands } => Some(Role::ProbeRgbPadded { bands }),
+            _ => None,
+        }
+    }
+
     /// The shape of a parameter with this role.
     pub fn ty(self) -> Ty {
         match self {
             Role::Sh { bands } => Ty::Array((bands * bands) as usize),
             Role::ShRgb { bands } => Ty::RgbArray((bands * bands) as usize),
             Role::ShRgbPacked { bands } => Ty::PackedRgb((bands * bands) as usize),
+            Role::ShRgbPadded { bands } | Role::ProbeRgbPadded { bands } => {
+                Ty::PaddedRgb((bands * bands) as usize)
+            }
             Role::Radiance | Role::Albedo => Ty::Vec3,
             Role::ShadingPoint { bands } => Ty::Array((bands * bands) as usize + 7),
             Role::Zonal { bands } => Ty::Array(bands as usize),

@@ -26,6 +26,10 @@ pub struct FunctionId {
     pub name: Name,
     /// The RGB form: the function on one vec3 per SH coefficient.
     pub rgb: bool,
+    /// The padded form (`<name>_padded`): the same function with its RGB SH
+    /// inputs one vec4 per coefficient, `.xyz` used, as std140 and std430
+    /// pad a vec3 array and as engines declare it.
+    pub padded: bool,
     /// Which part, for the pieces of a split function.
     pub part: Option<u32>,
 }
@@ -38,6 +42,26 @@ impl FunctionId {
             "an RGB form of a whole function"
         );
         FunctionId { rgb: true, ..self }
+    }
+
+    /// The padded form of `self`.
+    pub fn padded(self) -> FunctionId {
+        debug_assert!(
+            !self.padded && self.part.is_none(),
+            "a padded form of a whole function"
+        );
+        FunctionId {
+            padded: true,
+            ..self
+        }
+    }
+
+    /// The function `self` is the padded form of, or `self`.
+    pub fn unpadded(self) -> FunctionId {
+        FunctionId {
+            padded: false,
+            ..self
+        }
     }
 
     /// Part `index` of `self`.
@@ -59,6 +83,7 @@ impl From<Name> for FunctionId {
         FunctionId {
             name,
             rgb: false,
+            padded: false,
             part: None,
         }
     }
@@ -66,7 +91,7 @@ impl From<Name> for FunctionId {
 
 impl PartialEq<Name> for FunctionId {
     fn eq(&self, name: &Name) -> bool {
-        !self.rgb && self.part.is_none() && self.name == *name
+        !self.rgb && !self.padded && self.part.is_none() && self.name == *name
     }
 }
 
@@ -75,6 +100,9 @@ impl fmt::Display for FunctionId {
         write!(f, "{}", self.name)?;
         if self.rgb {
             f.write_str("_rgb")?;
+        }
+        if self.padded {
+            f.write_str("_padded")?;
         }
         match self.part {
             None => Ok(()),

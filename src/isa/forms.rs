@@ -179,7 +179,7 @@ impl Form {
             Form::ToL1 => (
                 Some(3),
                 9,
-                rgb(Name::ToL1),
+                rgb(Name::L1Form),
                 Some("hand_l2_to_l1"),
                 Output::Coefficients(4),
             ),

@@ -20,7 +20,7 @@ pub use irradiance::{
     diffuse_local, irradiance, irradiance_constants, irradiance_prescaled, prescale_irradiance,
 };
 pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10};
-pub use rgb::rgb_form;
+pub use rgb::{padded_form, rgb_form};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
     rotate_direction, rotate_to_world, rotate_zxzxz, signed_permutation_band, x90_band,
@@ -96,7 +96,8 @@ fn mul_cos_eq10_l3(bands: u32) -> Function {
 
 /// The include for `bands` bands: the registry's functions that the library
 /// of `methods` holds ([`registry::Entry::in_library`]), in its dependency
-/// order, unoptimised, then the RGB forms of those that have one.
+/// order, unoptimised, then the RGB forms of those that have one, then the
+/// padded form of each function that takes RGB SH.
 pub fn library(bands: u32, methods: &[Method]) -> Module {
     library_with_zonal(bands, methods, &[])
 }
@@ -132,6 +133,10 @@ pub fn library_with_zonal(bands: u32, methods: &[Method], zonal: &[ZonalKernel])
         .filter_map(|name| module.function(name).map(rgb_form))
         .collect();
     for form in zonal_forms {
+        module.add(form);
+    }
+    let padded_forms: Vec<Function> = module.functions.iter().filter_map(padded_form).collect();
+    for form in padded_forms {
         module.add(form);
     }
     module

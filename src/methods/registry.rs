@@ -192,7 +192,7 @@ registry! {
     /// L convolved with the clamped cosine: the SH of E.
     ConvolveCos = "convolve_cos", Core, Bands(low_order::convolve_cos), PerChannel;
     /// L0 and L1 of an SH: its first four coefficients.
-    ToL1 = "to_l1", From(3), Bands(low_order::to_l1), PerChannel;
+    L1Form = "l1_form", From(3), Bands(low_order::l1_form), PerChannel;
     /// Geomerics' non-linear L1 irradiance.
     GeomericsIrradiance = "geomerics_irradiance", From(2), Bands(low_order::geomerics_irradiance), PerChannel;
     /// A probe's pre-scaled Geomerics form, once per probe.

@@ -123,3 +123,25 @@ pub fn per_channel(f: &Function, also: &[&str]) -> Function {
     };
     g.finish(result, outputs)
 }
+
+/// The padded form of `f` (`<name>_padded`) when it takes RGB SH: each RGB SH
+/// input one vec4 per coefficient, `.xyz` used, as std140 and std430 lay a
+/// vec3 array out and as engines declare probes. It calls `f` with the
+/// vec3s, so that a pass passes its uniform array as it is: no copy loop,
+/// and the driver reads each coefficient where `f` uses it.
+pub fn padded_form(f: &Function) -> Option<Function> {
+    if !f.params.iter().any(|p| p.role.padded().is_some()) {
+        return None;
+    }
+    let mut g = FunctionBuilder::new(
+        f.id.padded(),
+        format!("{} Each RGB coefficient a vec4, .xyz used.", f.doc),
+    );
+    let args = f
+        .params
+        .iter()
+        .map(|p| g.param(&p.name, p.role.padded().unwrap_or(p.role)))
+        .collect();
+    let outputs = g.call(f.id, args, f.result);
+    Some(g.finish(f.result, outputs))
+}

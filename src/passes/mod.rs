@@ -49,7 +49,8 @@ pub fn optimize_module(module: &Module, options: Options) -> Module {
         .functions
         .par_iter()
         .map(|f| {
-            if f.id.rgb {
+            // A padded form stays a call: it only hands its input over.
+            if f.id.rgb && !f.id.padded {
                 let inlined = checked(inline::inline(f, module), module, "inline");
                 optimize_both(&inlined, module, options)
             } else {

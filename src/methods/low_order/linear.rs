@@ -7,9 +7,12 @@ use crate::exact::{coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, Name, Operand, Role, Ty};
 use crate::methods::eval::stream_eval;
 
-/// `to_l1(l) -> array<f32, 4>`: the probe's L0 and L1 (SHforHLSL's L2toL1).
-pub fn to_l1(bands: u32) -> Function {
-    let mut f = FunctionBuilder::new(Name::ToL1, "L0 and L1 of the SH, its first 4 coefficients.");
+/// `l1_form(l) -> array<f32, 4>`: the probe's L0 and L1 (SHforHLSL's L2toL1).
+pub fn l1_form(bands: u32) -> Function {
+    let mut f = FunctionBuilder::new(
+        Name::L1Form,
+        "L0 and L1 of the SH, its first 4 coefficients.",
+    );
     let l = f.param("l", Role::Sh { bands });
     f.finish(Ty::Array(4), l[..4].to_vec())
 }

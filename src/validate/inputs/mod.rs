@@ -76,7 +76,7 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             );
             cases
         }
-        Role::ShRgb { bands } | Role::ShRgbPacked { bands } => {
+        Role::ShRgb { bands } | Role::ShRgbPacked { bands } | Role::ShRgbPadded { bands } => {
             let mut cases = magnitudes(name, role.ty().components());
             let padding = role.ty().components() - 3 * (bands * bands) as usize;
             // Grazing caps, tinted differently per channel.
@@ -112,12 +112,14 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             .iter()
             .map(|&alpha: &f64| (format!("cap α = {alpha}"), vec![alpha.cos() as f32]))
             .collect(),
-        Role::Probe { .. } | Role::ProbeRgb { .. } | Role::Zh3 { .. } | Role::Geomerics { .. } => {
-            hard_probes()
-                .into_iter()
-                .map(|(label, lights)| (format!("{name} of {label}"), probe_value(role, &lights)))
-                .collect()
-        }
+        Role::Probe { .. }
+        | Role::ProbeRgb { .. }
+        | Role::ProbeRgbPadded { .. }
+        | Role::Zh3 { .. }
+        | Role::Geomerics { .. } => hard_probes()
+            .into_iter()
+            .map(|(label, lights)| (format!("{name} of {label}"), probe_value(role, &lights)))
+            .collect(),
     }
 }
 
@@ -136,6 +138,7 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
         Role::Sh { .. }
         | Role::ShRgb { .. }
         | Role::ShRgbPacked { .. }
+        | Role::ShRgbPadded { .. }
         | Role::Zonal { .. }
         | Role::Carried { .. } => {
             // Log-uniform over the radiance range; the label names the decade.
@@ -166,7 +169,11 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
             let (label, values) = random_shading_point(bands, random);
             (format!("{name} of {label}"), to_f32(&values))
         }
-        Role::Probe { .. } | Role::ProbeRgb { .. } | Role::Zh3 { .. } | Role::Geomerics { .. } => {
+        Role::Probe { .. }
+        | Role::ProbeRgb { .. }
+        | Role::ProbeRgbPadded { .. }
+        | Role::Zh3 { .. }
+        | Role::Geomerics { .. } => {
             let lights = random_lights(random);
             (
                 format!("{name} of {} random lights", lights.directional.len()),
@@ -228,7 +235,11 @@ fn aligned_records(kinds: &[(String, Role)], random: &mut Random) -> Vec<Record>
     let is_probe = |role: &Role| {
         matches!(
             role,
-            Role::Probe { .. } | Role::ProbeRgb { .. } | Role::Zh3 { .. } | Role::Geomerics { .. }
+            Role::Probe { .. }
+                | Role::ProbeRgb { .. }
+                | Role::ProbeRgbPadded { .. }
+                | Role::Zh3 { .. }
+                | Role::Geomerics { .. }
         )
     };
     if !kinds.iter().any(|(_, role)| is_probe(role))

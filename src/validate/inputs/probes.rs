@@ -87,7 +87,7 @@ pub(super) fn random_lights(random: &mut Random) -> Lights {
 pub(super) fn probe_value(role: Role, lights: &Lights) -> Vec<f32> {
     let (bands, form, rgb) = match role {
         Role::Probe { bands } => (bands, None, false),
-        Role::ProbeRgb { bands } => (bands, None, true),
+        Role::ProbeRgb { bands } | Role::ProbeRgbPadded { bands } => (bands, None, true),
         Role::Zh3 { rgb } => (3, Some(Name::Zh3Project), rgb),
         Role::Geomerics { rgb } => (2, Some(Name::PrescaleGeomerics), rgb),
         other => unreachable!("{other:?} is no probe"),
