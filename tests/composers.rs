@@ -30,42 +30,42 @@ const BANDS: [u32; 2] = [3, 9];
 
 /// An engine's note in the README: the command that writes the include, and
 /// the user's snippet that uses it, both at 9 bands.
-struct Note {
-    command: &'static str,
-    snippet: &'static str,
+pub(crate) struct Note {
+    pub(crate) command: &'static str,
+    pub(crate) snippet: &'static str,
 }
 
-const WESL: Note = Note {
+pub(crate) const WESL: Note = Note {
     command: "shgen emit --bands 9 --lang wesl --channels rgb -o sh9.wesl",
     snippet: include_str!("snippets/bevy.wesl"),
 };
-const NAGA_OIL: Note = Note {
+pub(crate) const NAGA_OIL: Note = Note {
     command: "shgen emit --bands 9 --include --channels rgb --import-path sh9 -o sh9.wgsl",
     snippet: include_str!("snippets/naga_oil.wgsl"),
 };
 /// What the build-script example's build.rs writes, and its main.rs.
-const WGPU: Note = Note {
+pub(crate) const WGPU: Note = Note {
     command: "shgen emit --bands 9 --include --channels rgb -o sh9.wgsl",
     snippet: include_str!("../examples/build-script/src/main.rs"),
 };
-const GLSL: Note = Note {
+pub(crate) const GLSL: Note = Note {
     command: "shgen emit --bands 9 --lang glsl --include --channels rgb -o sh9.glsl",
     snippet: include_str!("snippets/glsl.comp"),
 };
-const HLSL: Note = Note {
+pub(crate) const HLSL: Note = Note {
     command: "shgen emit --bands 9 --lang hlsl --kernel sh_shade_sphere_light_kernel -o sh9.hlsl",
     snippet: include_str!("snippets/hlsl.hlsl"),
 };
 
 /// At 3 bands: its arrays are 9 floats.
-const UNITY: Note = Note {
+pub(crate) const UNITY: Note = Note {
     command: "shgen emit --bands 3 --lang hlsl --channels scalar --kernel sh_mul_cos_world_kernel -o sh3.hlsl",
     snippet: include_str!("snippets/unity.hlsl"),
 };
 
 impl Note {
     /// Runs the note's command at `bands` into `dir`; the file's name.
-    fn emit(&self, bands: u32, dir: &Path) -> String {
+    pub(crate) fn emit(&self, bands: u32, dir: &Path) -> String {
         let command = at_bands(self.command, bands);
         let mut args: Vec<&str> = command.split(' ').skip(1).collect();
         let file = args.pop().expect("a file after -o").to_string();
@@ -80,13 +80,13 @@ impl Note {
         file
     }
 
-    fn snippet_at(&self, bands: u32) -> String {
+    pub(crate) fn snippet_at(&self, bands: u32) -> String {
         at_bands(self.snippet, bands)
     }
 }
 
 /// `text` written for 9 bands, at `bands`: the module, file and size names.
-fn at_bands(text: &str, bands: u32) -> String {
+pub(crate) fn at_bands(text: &str, bands: u32) -> String {
     text.replace("sh9", &format!("sh{bands}"))
         .replace("--bands 9", &format!("--bands {bands}"))
 }
@@ -120,7 +120,7 @@ fn check(bands: u32, shader: Shader, entry_point: &str, composer: &str) {
 
 /// The batch kernel around `lit` in WGSL: each record holds
 /// shade_sphere_light's 18 parameters, each result its 3 components.
-const WGSL_KERNEL: &str = "
+pub(crate) const WGSL_KERNEL: &str = "
 @group(0) @binding(0) var<storage, read> records: array<f32>;
 @group(0) @binding(1) var<storage, read_write> results: array<f32>;
 @group(0) @binding(2) var<uniform> batch: vec4<u32>;
@@ -143,7 +143,7 @@ fn lit_kernel(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 ";
 
-const GLSL_KERNEL: &str = "
+pub(crate) const GLSL_KERNEL: &str = "
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 0) readonly buffer Records { float records[]; };
 layout(std430, set = 0, binding = 1) buffer Results { float results[]; };
@@ -164,7 +164,7 @@ void main() {
 ";
 
 /// The include's own batch buffers (t0, u1, b2), read by the user's kernel.
-const HLSL_KERNEL: &str = "
+pub(crate) const HLSL_KERNEL: &str = "
 float3 v3(uint at) { return asfloat(sh_batch_input.Load3(at * 4)); }
 float f1(uint at) { return asfloat(sh_batch_input.Load(at * 4)); }
 

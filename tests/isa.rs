@@ -272,3 +272,33 @@ fn the_irradiance_at_2_and_3_bands_takes_fewer_instructions_than_the_engines() {
         }
     }
 }
+
+/// The passes as users write them: every variant compiles through both
+/// front ends, and the padded probe gives the code of the vec3 probe,
+/// instruction for instruction (at 9 bands the copy loop spills through
+/// naga and these do not: docs/cli.md's "What users write", which
+/// tests/markdown_snippets.rs holds for the snippet).
+#[test]
+fn a_padded_probe_compiles_to_the_code_of_a_vec3_probe() {
+    let rows = isa(&["--bands", "3", "--subjects", "user"]);
+    assert_eq!(rows.len(), 4 * 2 * 2, "4 passes, 2 front ends, 2 families");
+    let instructions = |subject: &str, row: &Value| {
+        rows.iter()
+            .find(|r| {
+                r["subject"] == subject
+                    && r["target"] == row["target"]
+                    && r["front"] == row["front"]
+            })
+            .map(|r| stat(r, "Instructions"))
+            .unwrap_or_else(|| panic!("no {subject}"))
+    };
+    for row in &rows {
+        assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));
+        assert_eq!(
+            instructions("user, probe padded, environment last", row),
+            instructions("user, probe vec3, environment last", row),
+            "{}",
+            label(row)
+        );
+    }
+}

@@ -30,6 +30,7 @@ mod isa;
 mod light_loop;
 mod lights;
 mod low_order;
+mod markdown_snippets;
 mod methods_reference;
 mod ops;
 mod packaging;

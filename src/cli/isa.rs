@@ -36,6 +36,10 @@ enum Subjects {
     /// Passes that store every Y_i of the normal: shgen's eval beside our
     /// rendition of Sloan's (at the --bands counts).
     Eval,
+    /// Passes as users write them: a loop over a uniform array of 2 sphere
+    /// lights, and the RGB probe copied in a loop, declared as vec3s, or
+    /// passed padded; the environment before or after the lights.
+    User,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -82,12 +86,12 @@ pub struct Args {
     #[arg(long)]
     scene: Option<PathBuf>,
     /// Also compute shaders of your own: WGSL through naga as wgpu
-    /// compiles it, or GLSL (`.comp`, `.glsl`) through glslang with
-    /// `#include` beside the file.
+    /// compiles it, or GLSL (`.comp`, `.glsl`) or HLSL (`.hlsl`) through
+    /// glslang with `#include` beside the file.
     #[arg(long)]
     shader: Vec<PathBuf>,
     /// The entry point of the --shader files (WGSL: by default the one
-    /// compute entry point; GLSL: main).
+    /// compute entry point; GLSL: main; HLSL: required).
     #[arg(long)]
     entry_point: Option<String>,
     /// The passes with the RGB probe, without, or both.
@@ -178,6 +182,9 @@ pub fn run(args: &Args) -> Result<()> {
         }
         if chosen.contains(&Subjects::Passes) {
             subjects.extend(isa::passes(bands, &passes, &fronts)?);
+        }
+        if chosen.contains(&Subjects::User) {
+            subjects.extend(isa::user_passes(bands, &isa::UserPass::ALL, &fronts)?);
         }
     }
     if let Some(path) = &args.scene {

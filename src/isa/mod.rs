@@ -16,6 +16,7 @@ mod irradiance;
 mod reflect;
 mod spirv;
 mod subjects;
+mod user;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -29,6 +30,7 @@ pub use forms::{Author, Form, form_passes};
 pub use irradiance::{Irradiance, irradiance_passes};
 pub use reflect::{Binding, bindings};
 pub use subjects::{Front, Pass, Subject, What, kernels, passes, request_kernels, shader};
+pub use user::{UserPass, UserProbe, user_passes};
 
 /// The statistics by RADV's names that the table shows, with their headings.
 pub const TABLE_STATISTICS: [(&str, &str); 11] = [

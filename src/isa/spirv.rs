@@ -56,31 +56,49 @@ pub(super) fn glslang(source: &str, includes: &[(&str, &str)]) -> Result<Vec<u32
     for (name, text) in includes {
         write(name, text)?;
     }
-    compile_glsl(source, directory.path(), directory.path())
+    compile(source, directory.path(), directory.path(), None)
 }
 
-/// [`glslang`] of a user's shader whose `#include`s are beside it in `includes`.
-pub(super) fn glslang_file(source: &str, includes: &std::path::Path) -> Result<Vec<u32>> {
+/// [`glslang`] of a user's shader whose `#include`s are beside it in
+/// `includes`: GLSL, or HLSL (glslang's HLSL front end) when `hlsl_entry`
+/// names its entry point.
+pub(super) fn glslang_file(
+    source: &str,
+    includes: &std::path::Path,
+    hlsl_entry: Option<&str>,
+) -> Result<Vec<u32>> {
     let directory = tempfile::tempdir()
         .map_err(|e| Error::device(format!("cannot make a folder for glslang: {e}")))?;
-    compile_glsl(source, directory.path(), includes)
+    compile(source, directory.path(), includes, hlsl_entry)
 }
 
 /// glslang on `source`, written into `work` with its SPIR-V, `#include`
-/// searched in `includes`.
-fn compile_glsl(
+/// searched in `includes`; HLSL from `hlsl_entry` when given.
+fn compile(
     source: &str,
     work: &std::path::Path,
     includes: &std::path::Path,
+    hlsl_entry: Option<&str>,
 ) -> Result<Vec<u32>> {
-    std::fs::write(work.join("shader.comp"), source)
+    let file = work.join(if hlsl_entry.is_some() {
+        "shader.hlsl"
+    } else {
+        "shader.comp"
+    });
+    std::fs::write(&file, source)
         .map_err(|e| Error::device(format!("cannot write the shader for glslang: {e}")))?;
     let output = work.join("shader.spv");
+    let hlsl: &[&str] = match hlsl_entry {
+        Some(entry) => &["-D", "-e", entry],
+        None => &[],
+    };
     let run = Command::new("glslangValidator")
-        .args(["-V", "--target-env", "vulkan1.1", "-S", "comp", "-o"])
+        .args(["-V", "--target-env", "vulkan1.1", "-S", "comp"])
+        .args(hlsl)
+        .arg("-o")
         .arg(&output)
         .arg(format!("-I{}", includes.display()))
-        .arg(work.join("shader.comp"))
+        .arg(&file)
         .output()
         .map_err(|e| {
             Error::no_adapter(format!(

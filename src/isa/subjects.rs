@@ -83,6 +83,8 @@ pub enum What {
     Eval {
         author: super::Author,
     },
+    /// A pass as users write it, with a light loop and a probe.
+    User(super::UserPass),
     /// A compute shader of the user's own, from a file.
     Shader {
         file: String,
@@ -97,6 +99,7 @@ impl What {
             What::Irradiance { form } => format!("irradiance, {}", form.name()),
             What::Form { form, author } => format!("form, {form}, {}", author.name()),
             What::Eval { author } => format!("eval, {}", author.name()),
+            What::User(pass) => format!("user, {}", pass.name()),
             What::Shader { file } => file.clone(),
         }
     }
@@ -198,12 +201,7 @@ const PASS_CALLS: [Name; 3] = [
 /// the driver compiles the same code as with the whole include (it never
 /// sees an uncalled function), and glslang parses a quarter of the text.
 pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Subject>> {
-    let options = ModuleOptions {
-        languages: vec![Lang::Wgsl, Lang::Glsl],
-        ..ModuleOptions::new(bands)
-    };
-    let module = registry::module_of(&PASS_CALLS, bands.get());
-    let generated = Pipeline::of_module(module, &options).outputs()?;
+    let generated = light_include(bands)?;
     let (wgsl, glsl) = (text_of(&generated[0])?, text_of(&generated[1])?);
     let include_name = format!("sh{bands}.glsl");
     let mut subjects = Vec::new();
@@ -252,23 +250,48 @@ pub fn passes(bands: Bands, passes: &[Pass], fronts: &[Front]) -> Result<Vec<Sub
 
 const PASS_ENTRY_POINT: &str = "shade_pass";
 
+/// The WGSL and GLSL includes of the light-list functions a pass calls at
+/// `bands`, with `environment_light`'s padded form, and what they reach.
+pub(super) fn light_include(bands: Bands) -> Result<Vec<backends::Output>> {
+    let options = ModuleOptions {
+        languages: vec![Lang::Wgsl, Lang::Glsl],
+        ..ModuleOptions::new(bands)
+    };
+    let mut module = registry::module_of(&PASS_CALLS, bands.get());
+    let environment = module
+        .function(Name::EnvironmentLight)
+        .and_then(crate::methods::padded_form)
+        .expect("environment_light takes RGB SH");
+    module.add(environment);
+    Pipeline::of_module(module, &options).outputs()
+}
+
 /// A compute shader of the user's: `source`, read from `file`, WGSL
-/// through naga as wgpu compiles it, or (a `.comp` or `.glsl` file) GLSL
-/// through glslang, its `#include`s resolved beside the file. Its entry
-/// point is `entry_point`, or for WGSL its only compute entry point.
+/// through naga as wgpu compiles it, or through glslang GLSL (a `.comp` or
+/// `.glsl` file) or HLSL (`.hlsl`), its `#include`s resolved beside the
+/// file. Its entry point is `entry_point`, or for WGSL its only compute
+/// entry point, for GLSL `main`; HLSL needs it named.
 pub fn shader(file: &std::path::Path, source: &str, entry_point: Option<&str>) -> Result<Subject> {
-    let glsl = file
-        .extension()
-        .is_some_and(|e| e == "comp" || e == Lang::Glsl.file_extension());
+    let extension = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let glslang_language = match extension {
+        "comp" | "glsl" => Some(false),
+        "hlsl" => Some(true),
+        _ => None,
+    };
     let name = file.display().to_string();
-    let (front, spirv, entry_point) = if glsl {
+    let (front, spirv, entry_point) = if let Some(hlsl) = glslang_language {
         let directory = file.parent().unwrap_or(std::path::Path::new("."));
-        let words = glslang_file(source, directory)?;
-        (
-            Front::Glslang,
-            words,
-            entry_point.unwrap_or("main").to_string(),
-        )
+        let entry = match (hlsl, entry_point) {
+            (_, Some(entry)) => entry,
+            (false, None) => "main",
+            (true, None) => {
+                return Err(Error::usage(format!(
+                    "{name} is HLSL: name its entry point with --entry-point"
+                )));
+            }
+        };
+        let words = glslang_file(source, directory, hlsl.then_some(entry))?;
+        (Front::Glslang, words, entry.to_string())
     } else {
         let (parsed, info) = backends::parse(source).map_err(|e| e.context(&name))?;
         let entry = match entry_point {
