@@ -7,7 +7,11 @@
 //! the replaced ones put back, and a folder made for them removed, so that
 //! a failure leaves what was there. An output path that is a symbolic link
 //! is replaced by a regular file, as a rename does; the link's target is
-//! left alone.
+//! left alone. Any other existing path that is not a regular file (a
+//! folder, a device, a FIFO, a socket) is refused and left alone, as are
+//! two outputs that name one file. Commands run [`check_outputs`] and
+//! [`check_output_folder`] before their work, so that a bad path fails at
+//! once; the writers check again.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -22,6 +26,7 @@ pub fn write_output(path: &Path, bytes: &[u8]) -> Result<()> {
 /// Writes the named files into `directory`, created when missing (and
 /// removed again if the writes fail), as [`write_outputs`] does.
 pub fn write_into(directory: &Path, files: &[(String, &[u8])]) -> Result<()> {
+    check_output_folder(directory)?;
     let created = first_missing_ancestor(directory);
     std::fs::create_dir_all(directory)
         .map_err(|e| Error::usage(format!("cannot create {}: {e}", directory.display())))?;
@@ -56,6 +61,79 @@ fn first_missing_ancestor(directory: &Path) -> Option<PathBuf> {
     missing
 }
 
+/// Checks that `directory` can receive outputs: missing (it is created
+/// then), or a folder.
+pub fn check_output_folder(directory: &Path) -> Result<()> {
+    match std::fs::metadata(directory) {
+        Ok(metadata) if !metadata.is_dir() => Err(Error::usage(format!(
+            "cannot write into {}: it is not a folder",
+            directory.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Checks that every path of `paths` can be an output, before anything is
+/// made: its folder exists, the path is missing, a regular file or a
+/// symbolic link (replaced, its target left alone) to anything but a
+/// folder, and no two paths name the same file (compared with their
+/// folders canonicalised, so `x.json` and `./x.json` are one).
+pub fn check_outputs(paths: &[&Path]) -> Result<()> {
+    let refuse =
+        |path: &Path, why: &str| Error::usage(format!("cannot write {}: {why}", path.display()));
+    let mut seen: Vec<(PathBuf, &Path)> = Vec::with_capacity(paths.len());
+    for &path in paths {
+        if path.is_dir() {
+            return Err(refuse(path, "it is a folder"));
+        }
+        match std::fs::symlink_metadata(path) {
+            Ok(m) if !m.is_file() && !m.file_type().is_symlink() => {
+                return Err(refuse(path, "it exists and is not a regular file"));
+            }
+            _ => {}
+        }
+        let folder = folder_of(path);
+        if !folder.is_dir() {
+            return Err(refuse(
+                path,
+                &format!("its folder {} does not exist", folder.display()),
+            ));
+        }
+        let identity = identity(path);
+        if let Some((_, first)) = seen.iter().find(|(other, _)| *other == identity) {
+            return Err(Error::usage(format!(
+                "cannot write both {} and {}: they name the same file",
+                first.display(),
+                path.display()
+            )));
+        }
+        seen.push((identity, path));
+    }
+    Ok(())
+}
+
+/// The folder that holds `path`: `.` for a bare name.
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// The file `path` names: its folder canonicalised, then its name (the
+/// name itself is not followed, as a link there is replaced, not written
+/// through).
+fn identity(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    match (absolute.parent(), absolute.file_name()) {
+        (Some(folder), Some(name)) => folder
+            .canonicalize()
+            .map(|folder| folder.join(name))
+            .unwrap_or(absolute),
+        _ => absolute,
+    }
+}
+
 /// Writes every file, all or none (see the module's documentation). A new
 /// file gets the mode a plain create gives (0666 less the umask); a
 /// replaced file keeps its mode.
@@ -63,14 +141,8 @@ pub fn write_outputs(files: &[(PathBuf, &[u8])]) -> Result<()> {
     let fail = |path: &Path, e: std::io::Error| {
         Error::usage(format!("cannot write {}: {e}", path.display()))
     };
-    for (path, _) in files {
-        if path.is_dir() {
-            return Err(Error::usage(format!(
-                "cannot write {}: it is a folder",
-                path.display()
-            )));
-        }
-    }
+    let paths: Vec<&Path> = files.iter().map(|(path, _)| path.as_path()).collect();
+    check_outputs(&paths)?;
     let mut written = Vec::with_capacity(files.len());
     for (path, bytes) in files {
         let mut file = temporary_beside(path).map_err(|e| fail(path, e))?;
@@ -123,10 +195,7 @@ fn roll_back(committed: Vec<(&PathBuf, Option<tempfile::TempPath>)>) {
 /// A temporary file beside `path`, with the mode `path` has, or else the
 /// mode a plain create gives.
 fn temporary_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
-    let directory = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
+    let directory = folder_of(path);
     let existing = std::fs::metadata(path).ok().map(|m| m.permissions());
     let mut builder = tempfile::Builder::new();
     builder.prefix(".shgen-");

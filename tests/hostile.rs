@@ -698,3 +698,56 @@ fn a_zh_path_with_line_breaks_injects_no_code() {
         }
     }
 }
+
+/// Makes a node at `path` with `mknod` (a character device, 1 7 as
+/// /dev/full) or `mkfifo`: shgen runs as root in the test command.
+fn node(path: &std::path::Path, kind: &str) {
+    let made = match kind {
+        "fifo" => std::process::Command::new("mkfifo").arg(path).status(),
+        _ => std::process::Command::new("mknod")
+            .arg(path)
+            .args(["c", "1", "7"])
+            .status(),
+    };
+    assert!(made.unwrap().success(), "{kind} at {path:?}");
+}
+
+/// The reproducer: an output path that is a device (or a FIFO) is
+/// refused, one line and exit 2, and left as it was, by every command that
+/// writes (the one writer checks); a link to a device is replaced and the
+/// device left alone.
+#[test]
+fn a_device_at_an_output_path_is_refused_and_left_alone() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("sky.exr");
+    common::maps::save(&map, 4, 2, &[[1.0; 3]; 8]);
+    let map = map.to_str().unwrap();
+    for kind in ["device", "fifo"] {
+        let full = dir.path().join(kind);
+        node(&full, kind);
+        let full = full.to_str().unwrap();
+        for args in [
+            vec!["emit", "--bands", "2", "-o", full],
+            vec!["ops", "--bands", "2", "--svg", full],
+            vec!["project", map, "--bands", "2", "-o", full],
+            vec!["project", "--bands", "2", "--kernel", full],
+        ] {
+            let (code, text) = failure(&shgen(&args));
+            assert_eq!(code, 2, "{args:?}: {text}");
+            assert!(text.contains("not a regular file"), "{args:?}: {text}");
+            let left = std::fs::symlink_metadata(full).unwrap().file_type();
+            assert!(
+                left.is_char_device() || left.is_fifo(),
+                "{args:?}: {left:?}"
+            );
+        }
+    }
+    let link = dir.path().join("null.wgsl");
+    std::os::unix::fs::symlink("/dev/null", &link).unwrap();
+    let output = shgen(&["emit", "--bands", "2", "-o", link.to_str().unwrap()]);
+    assert!(output.status.success());
+    assert!(std::fs::symlink_metadata(&link).unwrap().is_file());
+    let null = std::fs::metadata("/dev/null").unwrap().file_type();
+    assert!(null.is_char_device());
+}
