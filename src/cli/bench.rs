@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::gpu::AdapterChoice;
 use crate::methods::TripleProduct;
 
-use super::{BandList, MethodSelection, parse_band_list, write_stdout};
+use super::{BandList, MethodSelection, parse_band_list, parse_family, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -67,11 +67,19 @@ pub struct Args {
     window: Vec<Window>,
     /// AMD families whose compiler (ACO on RADV's null device, as `shgen
     /// isa`) reports each series' kernel beside its time; `none` for none.
-    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100")]
+    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100", value_parser = parse_compile_for)]
     compile_for: Vec<String>,
     /// The most seconds to time one shading pass while its runs spread by more than 3% (at least 5 runs are timed; each dispatch repeats the shading up to 20 ms, or a fifth of this limit)
     #[arg(long, default_value_t = bench::DEFAULT_TIME_LIMIT.as_secs_f64(), value_parser = parse_seconds)]
     time_limit: f64,
+}
+
+/// `none` or an AMD family, as `--family` takes it.
+fn parse_compile_for(text: &str) -> Result<String, String> {
+    match text {
+        "none" => Ok(text.to_string()),
+        _ => parse_family(text).map_err(|e| e + ", or none"),
+    }
 }
 
 fn parse_seconds(text: &str) -> Result<f64, String> {

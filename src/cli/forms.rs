@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::forms::{self, Options};
 use crate::output::write_outputs;
 
-use super::write_stdout;
+use super::{parse_family, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(64..=65536))]
     normals: u32,
     /// AMD families compiled by RADV on a null device.
-    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100")]
+    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100", value_parser = parse_family)]
     family: Vec<String>,
     /// Also writes forms.md, forms.json and forms.svg into this folder.
     #[arg(long)]
@@ -25,9 +25,6 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    if args.family.iter().any(|f| f.is_empty()) {
-        return Err(Error::usage("--family takes family names such as navi21"));
-    }
     let report = forms::run(&Options {
         height: args.height as usize,
         normals: args.normals as usize,

@@ -3,11 +3,11 @@
 
 use std::path::PathBuf;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::isa::{self, Front, Pass, Target};
 use crate::output::write_output;
 
-use super::{BandList, parse_band_list, write_stdout};
+use super::{BandList, parse_band_list, parse_family, write_stdout};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -57,6 +57,7 @@ pub struct Args {
         long,
         value_delimiter = ',',
         default_value = "navi21,gfx1100",
+        value_parser = parse_family,
         conflicts_with = "adapter"
     )]
     family: Vec<String>,
@@ -121,9 +122,6 @@ pub fn run(args: &Args) -> Result<()> {
     let targets: Vec<Target> = if args.adapter {
         vec![Target::Adapter]
     } else {
-        if args.family.iter().any(|f| f.is_empty()) {
-            return Err(Error::usage("--family takes family names such as navi21"));
-        }
         args.family.iter().cloned().map(Target::Radv).collect()
     };
     let fronts: Vec<Front> = Front::ALL

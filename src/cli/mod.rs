@@ -131,6 +131,12 @@ pub fn write_stdout(bytes: &[u8]) -> Result<()> {
     }
 }
 
+/// Parses an AMD family of `--family`: one RADV knows, refused as the
+/// arguments are read rather than when a compiler opens.
+pub fn parse_family(text: &str) -> Result<String, String> {
+    crate::isa::known_family(text).map(|()| text.to_string())
+}
+
 /// The command line as recorded in generated headers: every argument as
 /// given, quoted when it holds whitespace, and lossy where it is not UTF-8.
 fn command_line(args: &[OsString]) -> String {

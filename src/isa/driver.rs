@@ -155,6 +155,20 @@ pub const RADV_FAMILIES: [&str; 39] = [
     "gfx1102",
 ];
 
+/// `family` if it is one of [`RADV_FAMILIES`] (in any case), or the error
+/// that lists them: the command line refuses any other name as it parses.
+pub fn known_family(family: &str) -> std::result::Result<(), String> {
+    if RADV_FAMILIES.contains(&family.to_lowercase().as_str()) {
+        Ok(())
+    } else {
+        Err(format!(
+            "unknown AMD family '{}': expected one of {}",
+            family.escape_debug(),
+            RADV_FAMILIES.join(", ")
+        ))
+    }
+}
+
 /// The environment is process-wide: one driver opens at a time.
 static OPENING: Mutex<()> = Mutex::new(());
 
@@ -223,14 +237,8 @@ impl Driver {
     /// Opens `target`. For RADV the loader sees the radeon ICD alone, the
     /// family forced, and no shader cache (compile times are real ones).
     pub fn open(target: &Target) -> Result<Driver> {
-        if let Target::Radv(family) = target
-            && !RADV_FAMILIES.contains(&family.to_lowercase().as_str())
-        {
-            return Err(Error::usage(format!(
-                "unknown AMD family '{}': expected one of {}",
-                family.escape_debug(),
-                RADV_FAMILIES.join(", ")
-            )));
+        if let Target::Radv(family) = target {
+            known_family(family).map_err(Error::usage)?;
         }
         let _opening = OPENING.lock().unwrap_or_else(|e| e.into_inner());
         let mut variables = vec![

@@ -23,7 +23,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::report::ShaderStatistics;
 
-pub use driver::{Compiled, Driver, RADV_FAMILIES, Statistic, Target, Value};
+pub use driver::{Compiled, Driver, RADV_FAMILIES, Statistic, Target, Value, known_family};
 pub use eval::{eval_passes, sloan_eval};
 pub use forms::{Author, Form, form_passes};
 pub use irradiance::{Irradiance, irradiance_passes};
