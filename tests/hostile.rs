@@ -751,3 +751,45 @@ fn a_device_at_an_output_path_is_refused_and_left_alone() {
     let null = std::fs::metadata("/dev/null").unwrap().file_type();
     assert!(null.is_char_device());
 }
+
+/// The reproducer: a bench image whose buffers pass wgpu's
+/// default limits is refused before anything is made (it failed with exit
+/// 1 and left `bout/`).
+#[test]
+fn a_bench_image_beyond_the_buffer_limit_is_refused_before_anything_is_made() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bout");
+    // The G-buffer's 48 bytes a pixel in wgpu's default 128 MiB binding.
+    assert_eq!(shgen::bench::max_pixels(), (128 << 20) / 48);
+    assert!(2048 * 1365 <= shgen::bench::max_pixels() && 2048 * 1366 > shgen::bench::max_pixels());
+    let side = (shgen::bench::max_side() + 1).to_string();
+    for (width, height) in [("65536", "65536"), ("2048", "1366"), ("1", side.as_str())] {
+        let args = [
+            "bench",
+            "--time-limit",
+            "0",
+            "--bands",
+            "1",
+            "--methods",
+            "eq11",
+            "--scenes",
+            "mixed",
+            "--window",
+            "none",
+            "--compile-for",
+            "none",
+            "--references",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+            "--width",
+            width,
+            "--height",
+            height,
+        ];
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{width}x{height}: {text}");
+        assert!(text.contains("at most 2796202 pixels"), "{text}");
+        assert!(!out.exists(), "{width}x{height} left {out:?}");
+    }
+}

@@ -33,7 +33,8 @@ use crate::report::BandError;
 
 pub use options::{
     DEFAULT_HEIGHT, DEFAULT_OUT, DEFAULT_REFERENCES, DEFAULT_SEED, DEFAULT_TIME_LIMIT,
-    DEFAULT_WIDTH, DEFAULT_WINDOWS, Options, RESOLUTION_X100, RESOLVED_STANDARD_ERRORS,
+    DEFAULT_WIDTH, DEFAULT_WINDOWS, Options, RESOLUTION_X100, RESOLVED_STANDARD_ERRORS, max_pixels,
+    max_side,
 };
 use progress::Progress;
 use renderer::Renderer;
@@ -182,6 +183,7 @@ impl Run {
 /// Runs the benchmark; nothing is written but the reference cache in
 /// `options.out` until [`Run::write`], so that a caller can print first.
 pub fn run(options: &Options) -> Result<Run> {
+    options.check()?;
     // The compilers open first: RADV's null device needs the environment
     // set while no other Vulkan user runs.
     let (compilers, compiled_by) = open_compilers(&options.compile_for);

@@ -93,15 +93,58 @@ impl Default for Options {
     }
 }
 
+/// The side of a workgroup's square of pixels, as the kernels dispatch them.
+pub(super) const WORKGROUP_SIDE: u32 = 8;
+/// The bytes a pixel takes in the largest buffer a run binds: the
+/// G-buffer's three `vec4<f32>`.
+pub(super) const GBUFFER_BYTES_PER_PIXEL: u64 = 48;
+
+/// The largest image, in pixels, whose G-buffer fits wgpu's default
+/// limits, which every adapter offers: one storage binding of at most 128
+/// MiB, 2 796 202 pixels (2048 × 1365, say).
+pub fn max_pixels() -> u64 {
+    max_buffer_bytes() / GBUFFER_BYTES_PER_PIXEL
+}
+
+/// The most bytes of a buffer the kernels bind, by wgpu's default limits.
+fn max_buffer_bytes() -> u64 {
+    let limits = wgpu::Limits::default();
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+}
+
+/// The longest side, in pixels: wgpu's default limit of 65535 workgroups a
+/// dimension, 8 pixels each.
+pub fn max_side() -> u32 {
+    wgpu::Limits::default()
+        .max_compute_workgroups_per_dimension
+        .saturating_mul(WORKGROUP_SIDE)
+}
+
 impl Options {
-    /// Checks the image size, creates `out` and opens the adapter.
-    pub(super) fn open(&self) -> Result<Gpu> {
+    /// Checks the options before anything is opened or made: the image's
+    /// size against [`max_pixels`] and [`max_side`], the output folder, the
+    /// scenes, references and band counts.
+    pub(super) fn check(&self) -> Result<()> {
         if self.width == 0 || self.height == 0 {
             return Err(Error::usage(format!(
                 "the image must not be empty, got {}x{}",
                 self.width, self.height
             )));
         }
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        if pixels > max_pixels() || self.width.max(self.height) > max_side() {
+            return Err(Error::usage(format!(
+                "--width {} --height {}: the image may have at most {} pixels (its G-buffer, {GBUFFER_BYTES_PER_PIXEL} bytes a pixel, within wgpu's default limit of {} MiB a buffer) and {} on a side",
+                self.width,
+                self.height,
+                max_pixels(),
+                max_buffer_bytes() >> 20,
+                max_side()
+            )));
+        }
+        crate::output::check_output_folder(&self.out)?;
         if self.references == 0 {
             return Err(Error::usage("at least one reference is needed"));
         }
@@ -117,6 +160,12 @@ impl Options {
                 "no selected method supports {bands} bands"
             )));
         }
+        Ok(())
+    }
+
+    /// Checks the options, creates `out` and opens the adapter.
+    pub(super) fn open(&self) -> Result<Gpu> {
+        self.check()?;
         std::fs::create_dir_all(&self.out)
             .map_err(|e| Error::usage(format!("cannot create {}: {e}", self.out.display())))?;
         // Every scene runs the same shaders: each is compiled once.

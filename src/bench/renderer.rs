@@ -18,7 +18,7 @@ use crate::report::ShaderStatistics;
 
 use super::PAPER_BANDS;
 use super::image::Image;
-use super::options::Options;
+use super::options::{Options, WORKGROUP_SIDE};
 use super::progress::Progress;
 use super::results::{Ringing, Row, SceneResults};
 use super::scene::Scene;
@@ -129,7 +129,11 @@ impl<'a> Renderer<'a> {
             shader: Shader::Wgsl(wgsl),
             entry_point: "main",
             buffers: inputs.buffers(pixels * 16, None),
-            workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
+            workgroups: [
+                self.width.div_ceil(WORKGROUP_SIDE),
+                self.height.div_ceil(WORKGROUP_SIDE),
+                1,
+            ],
             repeats,
         };
         let output = self.gpu.run(&job)?;

@@ -7,6 +7,7 @@ use crate::gpu::{Job, Shader};
 use crate::report::ShaderStatistics;
 
 use super::image::Image;
+use super::options::{GBUFFER_BYTES_PER_PIXEL, WORKGROUP_SIDE};
 use super::shader::{self, Kernel};
 use super::stats::Estimate;
 use super::{
@@ -195,8 +196,12 @@ impl Renderer<'_> {
         let output = self.gpu.run(&Job {
             shader: Shader::Wgsl(&shader.wgsl),
             entry_point: "gbuffer",
-            buffers: inputs.buffers(pixels * 48, None),
-            workgroups: [self.width.div_ceil(8), self.height.div_ceil(8), 1],
+            buffers: inputs.buffers(pixels * GBUFFER_BYTES_PER_PIXEL, None),
+            workgroups: [
+                self.width.div_ceil(WORKGROUP_SIDE),
+                self.height.div_ceil(WORKGROUP_SIDE),
+                1,
+            ],
             repeats: 1,
         })?;
         let mut samples = Samples {
