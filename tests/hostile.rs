@@ -752,6 +752,50 @@ fn a_device_at_an_output_path_is_refused_and_left_alone() {
     assert!(null.is_char_device());
 }
 
+/// Every command checks its outputs, and parses its choices, before its
+/// work: `isa -o FOLDER` and an unknown `--compile-for` fail at once (they
+/// took 53 s and 96 s), and nothing is left behind.
+#[test]
+fn outputs_and_choices_are_checked_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("adir");
+    std::fs::create_dir(&folder).unwrap();
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "OLD").unwrap();
+    let (folder, file) = (folder.to_str().unwrap(), file.to_str().unwrap());
+    let missing = dir.path().join("no/such/folder/x.md");
+    let missing = missing.to_str().unwrap();
+    let out = dir.path().join("bout");
+    let out = out.to_str().unwrap();
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["isa", "-o", folder], "adir"),
+        (vec!["isa", "--family", "bogus"], "bogus"),
+        (
+            vec!["bench", "--out", out, "--compile-for", "bogus"],
+            "bogus",
+        ),
+        (vec!["bench", "--out", file], "afile"),
+        (vec!["forms", "--family", "navi21,bogus"], "bogus"),
+        (vec!["forms", "--out", missing], "x.md"),
+        (vec!["validate", "--json", folder], "adir"),
+        (vec!["validate", "--report", missing], "x.md"),
+        (vec!["scene", paper, "-o", file], "afile"),
+        (vec!["emit", "--bands", "2", "--out-dir", file], "afile"),
+    ];
+    for (args, named) in cases {
+        let started = std::time::Instant::now();
+        let (code, text) = failure(&shgen(&args));
+        let seconds = started.elapsed().as_secs_f64();
+        assert_eq!(code, 2, "{args:?}: {text}");
+        assert!(text.contains(named), "{args:?} names {named}: {text}");
+        assert!(seconds < 10.0, "{args:?} took {seconds:.1} s");
+        assert!(!std::path::Path::new(out).exists(), "{args:?}");
+    }
+    assert_eq!(std::fs::read_to_string(file).unwrap(), "OLD");
+    assert_eq!(std::fs::read_dir(folder).unwrap().count(), 0);
+}
+
 /// The reproducer: a bench image whose buffers pass wgpu's
 /// default limits is refused before anything is made (it failed with exit
 /// 1 and left `bout/`).
@@ -792,4 +836,46 @@ fn a_bench_image_beyond_the_buffer_limit_is_refused_before_anything_is_made() {
         assert!(text.contains("at most 2796202 pixels"), "{text}");
         assert!(!out.exists(), "{width}x{height} left {out:?}");
     }
+}
+
+/// The reproducer: two outputs at one path, however spelt, are
+/// refused before the work, and nothing is written (the probe was lost
+/// under the kernel).
+#[test]
+fn two_outputs_at_one_path_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("m.exr");
+    common::maps::save(&map, 4, 2, &[[1.0; 3]; 8]);
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    for (first, second) in [
+        ("x.json", "./x.json"),
+        ("x.json", "x.json"),
+        ("sub/../x.json", "x.json"),
+    ] {
+        for args in [
+            vec![
+                "project", "m.exr", "--bands", "2", "-o", first, "--kernel", second,
+            ],
+            vec!["validate", "--json", first, "--report", second],
+        ] {
+            let output = common::binary::command()
+                .args(&args)
+                .current_dir(dir.path())
+                .output()
+                .unwrap();
+            let (code, text) = failure(&output);
+            assert_eq!(code, 2, "{args:?}: {text}");
+            assert!(text.contains("the same file"), "{args:?}: {text}");
+            assert!(!dir.path().join("x.json").exists(), "{args:?}");
+        }
+    }
+    // Two names of one folder are two outputs still: different files.
+    let output = common::binary::command()
+        .args(["project", "m.exr", "--bands", "2", "-o", "x.json"])
+        .args(["--kernel", "sub/x.json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    assert!(dir.path().join("x.json").exists() && dir.path().join("sub/x.json").exists());
 }

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::generate::Channels;
 use crate::methods::TripleProduct;
 use crate::methods::paths::{Path, Terms};
-use crate::output::write_output;
+use crate::output::{check_output_folder, check_outputs, write_output};
 
 use super::{MethodSelection, parse_band_numbers, write_stdout};
 
@@ -140,6 +140,11 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
         return Err(Error::usage(
             "several band counts or languages need --out-dir DIR",
         ));
+    }
+    match (&args.out_dir, &args.output) {
+        (Some(directory), _) => check_output_folder(directory)?,
+        (None, Some(path)) => check_outputs(&[path])?,
+        (None, None) => {}
     }
     let builders: Vec<Builder> = bands
         .iter()

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use crate::error::Result;
 use crate::forms::{self, Options};
-use crate::output::write_outputs;
+use crate::output::{check_outputs, write_outputs};
 
 use super::{parse_family, write_stdout};
 
@@ -25,6 +25,11 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let names = ["forms.md", "forms.json", "forms.svg"];
+    if let Some(dir) = &args.out {
+        let paths = names.map(|name| dir.join(name));
+        check_outputs(&paths.each_ref().map(PathBuf::as_path))?;
+    }
     let report = forms::run(&Options {
         height: args.height as usize,
         normals: args.normals as usize,
@@ -33,9 +38,9 @@ pub fn run(args: &Args) -> Result<()> {
     let markdown = forms::markdown(&report);
     let files = match &args.out {
         Some(dir) => vec![
-            (dir.join("forms.md"), markdown.clone().into_bytes()),
-            (dir.join("forms.json"), forms::json(&report).into_bytes()),
-            (dir.join("forms.svg"), forms::svg(&report)?.into_bytes()),
+            (dir.join(names[0]), markdown.clone().into_bytes()),
+            (dir.join(names[1]), forms::json(&report).into_bytes()),
+            (dir.join(names[2]), forms::svg(&report)?.into_bytes()),
         ],
         None => Vec::new(),
     };

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::error::Result;
 use crate::isa::{self, Front, Pass, Target};
-use crate::output::write_output;
+use crate::output::{check_outputs, write_output};
 
 use super::{BandList, parse_band_list, parse_family, write_stdout};
 
@@ -119,6 +119,9 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(path) = &args.output {
+        check_outputs(&[path])?;
+    }
     let targets: Vec<Target> = if args.adapter {
         vec![Target::Adapter]
     } else {

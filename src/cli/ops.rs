@@ -8,7 +8,7 @@ use crate::brackets::ZonalKernel;
 use crate::error::{Error, Result};
 use crate::methods;
 
-use crate::output::write_output;
+use crate::output::{check_outputs, write_output};
 
 use super::{
     BandList, MethodSelection, TripleProducts, parse_band_list, parse_triple_products, write_stdout,
@@ -53,6 +53,9 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(path) = &args.svg {
+        check_outputs(&[path])?;
+    }
     if let Some(TripleProducts(algorithms)) = &args.triple {
         let rows = ops::triple_count(algorithms, &args.bands.0, args.fma)?;
         if rows.is_empty() {

@@ -11,7 +11,7 @@ use crate::environment::{self, EnvironmentMap, Probe, ProbeForm, Projection, Rot
 use crate::error::{Error, Result};
 use crate::exact::degree_order;
 use crate::gpu::{AdapterChoice, Gpu, TimingSource};
-use crate::output::write_outputs;
+use crate::output::{check_outputs, write_outputs};
 
 use super::{parse_bands, write_stdout};
 
@@ -58,6 +58,12 @@ enum Format {
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<()> {
+    let outputs: Vec<&std::path::Path> = [&args.output, &args.kernel]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    check_outputs(&outputs)?;
     if let Some(form) = args.form.iter().find(|f| args.bands.get() < f.min_bands()) {
         return Err(Error::usage(format!(
             "--form {form} needs a projection of {} bands or more, got --bands {}",

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use crate::scene;
 
 use crate::error::Result;
-use crate::output::write_into;
+use crate::output::{check_output_folder, write_into};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -18,6 +18,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<()> {
+    check_output_folder(&args.output)?;
     let scene = scene::load(&args.file)?;
     // Everything is generated before the first file is written.
     let tools = scene::Tools {

@@ -10,7 +10,7 @@ use crate::gpu::AdapterChoice;
 use crate::ir::Name;
 use crate::methods::TRIPLE_MAX_BANDS;
 use crate::methods::paths::{Path, Shading};
-use crate::output::write_output;
+use crate::output::{check_outputs, write_outputs};
 use crate::validate::{self, BandTime, FunctionReport, Report, Subject, TABLE_HEADER, table_line};
 
 use super::{
@@ -72,6 +72,12 @@ fn say(line: &str) {
 const LAVAPIPE_PERF: &str = "GALLIVM_PERF";
 
 pub fn run(args: &Args) -> Result<()> {
+    let outputs: Vec<&std::path::Path> = [&args.json, &args.report]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    check_outputs(&outputs)?;
     let start = Instant::now();
     // Validation needs the kernels' results, not their speed: lavapipe skips
     // LLVM's optimisation passes unless the user set the variable. The
@@ -163,13 +169,17 @@ pub fn run(args: &Args) -> Result<()> {
         report.seconds,
         timings.join(", ")
     ));
+    // Both files or neither.
+    let json = serde_json::to_string_pretty(&report).expect("report serialises") + "\n";
+    let markdown = report.markdown();
+    let mut files: Vec<(PathBuf, &[u8])> = Vec::new();
     if let Some(path) = &args.json {
-        let json = serde_json::to_string_pretty(&report).expect("report serialises") + "\n";
-        write_output(path, json.as_bytes())?;
+        files.push((path.clone(), json.as_bytes()));
     }
     if let Some(path) = &args.report {
-        write_output(path, report.markdown().as_bytes())?;
+        files.push((path.clone(), markdown.as_bytes()));
     }
+    write_outputs(&files)?;
     if failed == 0 {
         say(&format!("all {} functions pass", report.functions.len()));
         Ok(())
