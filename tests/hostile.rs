@@ -879,3 +879,43 @@ fn two_outputs_at_one_path_are_refused() {
     assert!(output.status.success());
     assert!(dir.path().join("x.json").exists() && dir.path().join("sub/x.json").exists());
 }
+
+/// The reproducer: a standard error or output that cannot be
+/// written is a clean failure, never a panic (exit 101).
+#[test]
+fn a_full_standard_stream_is_a_clean_failure() {
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    let output = common::binary::command()
+        .args(["emit", "--bands", "0"])
+        .stderr(full())
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    for args in [
+        vec!["emit", "--bands", "2"],
+        vec!["--help"],
+        vec!["--version"],
+    ] {
+        let output = common::binary::command()
+            .args(&args)
+            .stdout(full())
+            .output()
+            .unwrap();
+        let (code, text) = failure(&output);
+        assert_eq!(code, 2, "{args:?}: {text}");
+        assert!(text.contains("stdout"), "{args:?}: {text}");
+        // Both streams full: the exit code alone says it.
+        let output = common::binary::command()
+            .args(&args)
+            .stdout(full())
+            .stderr(full())
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+    }
+}

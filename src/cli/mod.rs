@@ -245,9 +245,12 @@ pub fn main() -> i32 {
     let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
         Err(error) if !error.use_stderr() => {
-            // --help and --version.
-            print!("{error}");
-            return 0;
+            // --help and --version; a standard output that fails is a
+            // usage error, as any other write to it.
+            return match write_stdout(error.to_string().as_bytes()) {
+                Ok(()) => 0,
+                Err(error) => report(&error),
+            };
         }
         Err(error) => return report(&Error::usage(clap_message(&error))),
     };
@@ -268,8 +271,10 @@ pub fn main() -> i32 {
     }
 }
 
-/// Prints `error` on its one line; its kind's exit code.
+/// Prints `error` on its one line; its kind's exit code. A standard error
+/// that cannot take the line (full, closed) changes nothing: the exit code
+/// still says what failed.
 fn report(error: &Error) -> i32 {
-    eprintln!("shgen: error: {error}");
+    let _ = writeln!(std::io::stderr(), "shgen: error: {error}");
     error.exit_code()
 }
