@@ -919,3 +919,74 @@ fn a_full_standard_stream_is_a_clean_failure() {
         assert_eq!(output.status.code(), Some(2), "{args:?}");
     }
 }
+
+/// The reproducers: a prefix GLSL cannot hold (over 1024
+/// characters, reserved `gl_`, a `__`) is refused in every language, one
+/// line; the longest prefix shgen takes compiles in glslang.
+#[test]
+fn names_a_target_cannot_hold_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("l.glsl");
+    let out = out.to_str().unwrap();
+    let too_long = "a".repeat(1025);
+    for (prefix, says) in [
+        (too_long.as_str(), "characters"),
+        ("gl_", "gl_"),
+        ("gl_x", "gl_"),
+        ("a__b", "__"),
+        ("sh__", "__"),
+    ] {
+        for lang in ["glsl", "wgsl"] {
+            let args = [
+                "emit",
+                "--bands",
+                "2",
+                "--prefix",
+                prefix,
+                "--lang",
+                lang,
+                "--include",
+                "-o",
+                out,
+            ];
+            let (code, text) = failure(&shgen(&args));
+            assert_eq!(code, 2, "{prefix} {lang}: {text}");
+            assert!(text.contains("--prefix") && text.contains(says), "{text}");
+            assert!(!std::path::Path::new(out).exists());
+        }
+    }
+    let scene = dir.path().join("gl.toml");
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml")).unwrap();
+    std::fs::write(&scene, format!("{paper}prefix = \"gl_\"\n")).unwrap();
+    let (code, text) = failure(&shgen(&["scene", scene.to_str().unwrap(), "-o", out]));
+    assert_eq!(code, 2, "{text}");
+    assert!(text.contains("outputs.prefix"), "{text}");
+    // The longest prefix, with the longest kind of name it makes.
+    let prefix = "p".repeat(shgen::emit::MAX_PREFIX_CHARS);
+    let kernel = format!("{prefix}mul_zonal_cos_cap_1_3_world_kernel");
+    let args = [
+        "emit",
+        "--bands",
+        "2",
+        "--prefix",
+        &prefix,
+        "--lang",
+        "glsl",
+        "--zonal",
+        "cos-cap:1/3",
+        "--kernel",
+        &kernel,
+        "-o",
+        out,
+    ];
+    let output = shgen(&args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let glsl = std::fs::read_to_string(out).unwrap();
+    assert!(glsl.contains(&kernel));
+    common::tools::glslang_validate(&glsl, "comp").unwrap();
+}

@@ -3,6 +3,8 @@
 
 mod names;
 
+pub use names::{MAX_NAME_CHARS, MAX_PREFIX_CHARS, check_length, check_prefix_spelling};
+
 use std::collections::{HashMap, HashSet};
 
 use askama::Template;

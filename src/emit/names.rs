@@ -107,6 +107,47 @@ const RESERVED: &[&str] = &[
     "main",
 ];
 
+/// The longest prefix, in characters. The longest generated name adds
+/// about 80 (a `cos-cap` product's world form's RGB kernel with a 19-digit
+/// cut), so every name stays far below glslang's 1024 a name.
+pub const MAX_PREFIX_CHARS: usize = 64;
+
+/// The longest import path or kernel name, in characters.
+pub const MAX_NAME_CHARS: usize = 256;
+
+/// Checks the spelling of a name the user gives (`field` names where it was
+/// given) before anything is built: at most `limit` characters, counted
+/// before the name is quoted, so that a huge one is refused at once.
+pub fn check_length(name: &str, field: &str, limit: usize) -> std::result::Result<(), String> {
+    let chars = name.chars().count();
+    if chars > limit {
+        return Err(format!(
+            "{field} has {chars} characters, more than the {limit} it may have"
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a prefix before anything is built: at most [`MAX_PREFIX_CHARS`],
+/// and none of the names GLSL reserves whatever the languages, so that
+/// one prefix serves every language: no `gl_` at the start (naga renames
+/// such functions), no `__` anywhere. Its characters are checked on the
+/// names it makes ([`check_prefix`]).
+pub fn check_prefix_spelling(prefix: &str, field: &str) -> std::result::Result<(), String> {
+    check_length(prefix, field, MAX_PREFIX_CHARS)?;
+    if prefix.starts_with("gl_") {
+        return Err(format!(
+            "{field} '{prefix}': GLSL reserves the names that begin with gl_"
+        ));
+    }
+    if prefix.contains("__") {
+        return Err(format!(
+            "{field} '{prefix}': GLSL reserves the names that contain __"
+        ));
+    }
+    Ok(())
+}
+
 fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
     chars

@@ -5,6 +5,7 @@
 use crate::backends::Lang;
 use crate::bands::Bands;
 use crate::brackets::Window;
+use crate::emit;
 use crate::error::{Error, Result};
 use crate::ir::Name;
 use crate::methods::paths::Shading;
@@ -33,6 +34,7 @@ impl Request {
     /// The checked request, or the first rule its options break, as a
     /// usage error.
     pub fn check(&self) -> Result<Checked> {
+        check_names(self)?;
         let contents = match &self.contents {
             Some(contents) => contents.clone(),
             None => self.contents()?,
@@ -96,6 +98,21 @@ impl Request {
             }
         }
     }
+}
+
+/// The names' spelling, before anything is built: the prefix's length and
+/// what GLSL reserves, and the import path's and kernel's lengths (their
+/// characters are checked where the names are emitted).
+fn check_names(request: &Request) -> Result<()> {
+    emit::check_prefix_spelling(&request.prefix, "--prefix").map_err(Error::usage)?;
+    if let Some(import_path) = &request.import_path {
+        emit::check_length(import_path, "--import-path", emit::MAX_NAME_CHARS)
+            .map_err(Error::usage)?;
+    }
+    if let Some(kernel) = &request.kernel {
+        emit::check_length(kernel, "--kernel", emit::MAX_NAME_CHARS).map_err(Error::usage)?;
+    }
+    Ok(())
 }
 
 /// The options that only some languages take, each for at least one of them.

@@ -18,6 +18,8 @@ use super::wire::{
 };
 
 pub(super) fn validate(d: Description, source: &Path) -> Result<Scene, String> {
+    // The outputs' names first: projecting an environment map takes long.
+    let outputs = outputs(d.outputs)?;
     let spherical = d
         .lights
         .spherical
@@ -84,7 +86,7 @@ pub(super) fn validate(d: Description, source: &Path) -> Result<Scene, String> {
             normal_frame: d.dynamic.normal_frame,
         },
         target: target(&d.target)?,
-        outputs: outputs(d.outputs)?,
+        outputs,
     })
 }
 
@@ -226,6 +228,14 @@ fn outputs(o: OutputsDescription) -> Result<Outputs, String> {
             return Err(format!("outputs.languages: '{name}' appears twice"));
         }
         languages.push(lang);
+    }
+    crate::emit::check_prefix_spelling(&o.prefix, "outputs.prefix")?;
+    if let Some(import_path) = &o.import_path {
+        crate::emit::check_length(
+            import_path,
+            "outputs.import_path",
+            crate::emit::MAX_NAME_CHARS,
+        )?;
     }
     if o.import_path.is_some() && !languages.contains(&Lang::Wgsl) {
         return Err("outputs.import_path is for wgsl, which outputs.languages lacks".to_string());
