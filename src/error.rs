@@ -96,6 +96,16 @@ pub fn one_line(text: &str) -> String {
         .collect()
 }
 
+/// `text` to quote in a message: whole up to 40 characters, else its first
+/// 40 and how many it has, so that a huge input makes a short line.
+pub fn excerpt(text: &str) -> String {
+    const SHOWN: usize = 40;
+    match text.char_indices().nth(SHOWN) {
+        None => text.to_string(),
+        Some((end, _)) => format!("{}… ({} characters)", &text[..end], text.chars().count()),
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.message)

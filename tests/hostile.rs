@@ -920,6 +920,92 @@ fn a_full_standard_stream_is_a_clean_failure() {
     }
 }
 
+/// The reproducers: a 10 MB prefix (killed at 5.6 GB) and a 10 MB
+/// `cone_cos` (never finished) in a scene, and names too long on the
+/// command line, are refused at once in one short line naming the field.
+#[test]
+fn huge_names_and_decimals_are_refused_at_once() {
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let huge = "1".repeat(10 << 20);
+    let prefix = format!("{paper}prefix = \"a{huge}\"\n");
+    let cone = paper.replacen(
+        "visibility = \"none\"",
+        &format!("visibility = {{ cone_cos = \"0.{huge}\" }}"),
+        1,
+    );
+    // "0.5" and zeros: 128 characters are read, 129 refused.
+    let half = |chars: usize| format!("0.5{}", "0".repeat(chars - 3));
+    let past_limit = paper.replacen(
+        "visibility = \"none\"",
+        &format!("visibility = {{ cone_cos = \"{}\" }}", half(129)),
+        1,
+    );
+    for (scene, named) in [
+        (prefix, "outputs.prefix"),
+        (cone, "128 characters"),
+        (past_limit, "128 characters"),
+    ] {
+        let path = dir.path().join("huge.toml");
+        std::fs::write(&path, scene).unwrap();
+        let out = dir.path().join("out");
+        let started = std::time::Instant::now();
+        let (code, text) = failure(&shgen(&[
+            "scene",
+            path.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        let seconds = started.elapsed().as_secs_f64();
+        assert_eq!(code, 2, "{text}");
+        assert!(text.contains(named), "{text}");
+        assert!(text.len() < 500, "a short line: {} bytes", text.len());
+        assert!(seconds < 5.0, "{named}: {seconds:.1} s");
+        assert!(!out.exists());
+    }
+    let out = dir.path().join("x.wgsl");
+    let cut = format!("cos-cap:{}", half(128));
+    let args = [
+        "emit",
+        "--bands",
+        "2",
+        "--zonal",
+        &cut,
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let output = shgen(&args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    std::fs::remove_file(&out).unwrap();
+    // The command line: --prefix, --import-path and --kernel.
+    let long = "a".repeat(100_000);
+    for (flag, limit) in [("--prefix", 64), ("--import-path", 256), ("--kernel", 256)] {
+        for name in [long.clone(), "a".repeat(limit + 1)] {
+            let args = [
+                "emit",
+                "--bands",
+                "2",
+                "-o",
+                out.to_str().unwrap(),
+                flag,
+                &name,
+            ];
+            let started = std::time::Instant::now();
+            let (code, text) = failure(&shgen(&args));
+            assert_eq!(code, 2, "{flag}: {text}");
+            assert!(text.contains(flag), "{flag}: {text}");
+            assert!(text.contains(&format!("the {limit} it may have")), "{text}");
+            assert!(started.elapsed().as_secs_f64() < 5.0, "{flag}");
+            assert!(!out.exists());
+        }
+    }
+}
+
 /// The reproducers: a prefix GLSL cannot hold (over 1024
 /// characters, reserved `gl_`, a `__`) is refused in every language, one
 /// line; the longest prefix shgen takes compiles in glslang.

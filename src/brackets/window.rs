@@ -17,6 +17,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use crate::cache::{PerKey, shared};
+use crate::error::excerpt;
 use crate::exact::{Format, pi_interval, round_enclosed};
 
 /// The shape of a window.
@@ -71,7 +72,10 @@ impl Window {
             .into_iter()
             .find(|k| k.name() == kind)
             .ok_or_else(|| {
-                format!("unknown window '{kind}': expected none, hann, lanczos or sinc4")
+                format!(
+                    "unknown window '{}': expected none, hann, lanczos or sinc4",
+                    excerpt(kind)
+                )
             })?;
         let Some(cutoff) = cutoff else {
             return Ok(Window(Some((kind, Cutoff::BandCount))));
@@ -84,7 +88,8 @@ impl Window {
         };
         let (Some(p), Some(q)) = (parse(numer), parse(denom)) else {
             return Err(format!(
-                "window cutoff '{cutoff}': expected a positive integer or p/q in bands"
+                "window cutoff '{}': expected a positive integer or p/q in bands",
+                excerpt(cutoff)
             ));
         };
         let g = num_integer::gcd(p, q);

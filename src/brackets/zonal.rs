@@ -8,6 +8,7 @@ use std::sync::{Arc, Mutex};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
+use crate::error::excerpt;
 use crate::exact::{Cut, Domain, Harmonic, Integrator, Radical, basis};
 
 use super::PairEntry;
@@ -107,13 +108,14 @@ impl ZonalKernel {
             match text.parse::<u32>() {
                 Ok(k) if k <= MAX_EXPONENT => Ok(k),
                 _ => Err(format!(
-                    "{kind}:{text}: {what} must be an integer from 0 to {MAX_EXPONENT}"
+                    "{kind}:{}: {what} must be an integer from 0 to {MAX_EXPONENT}",
+                    excerpt(text)
                 )),
             }
         };
         let cut = || -> Result<Cut, String> {
             let text = argument.ok_or_else(|| format!("{kind} needs :C"))?;
-            Cut::parse(text).map_err(|e| format!("{kind}:{text}: {e}"))
+            Cut::parse(text).map_err(|e| format!("{kind}:{}: {e}", excerpt(text)))
         };
         let in_range = |c: Cut, lowest: i64, below_one: bool| -> Result<Cut, String> {
             let v = c.value();
@@ -136,7 +138,8 @@ impl ZonalKernel {
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
             }
             _ => Err(format!(
-                "unknown zonal function '{spec}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C or zh:FILE"
+                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C or zh:FILE",
+                excerpt(spec)
             )),
         }
     }

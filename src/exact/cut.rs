@@ -14,6 +14,11 @@ pub struct Cut {
     denom: u64,
 }
 
+/// The most characters of a written rational: far more than a value that
+/// fits 63 bits over 64 needs (39 digits, or a decimal with trailing
+/// zeros), and few enough that reading it is immediate.
+pub const MAX_CUT_CHARS: usize = 128;
+
 impl Cut {
     pub const ZERO: Cut = Cut { numer: 0, denom: 1 };
 
@@ -27,10 +32,16 @@ impl Cut {
         Some(Cut { numer: p, denom: q })
     }
 
-    /// Reads `p/q`, an integer or a decimal (`0.25`, `-.5`), exactly, with
-    /// any number of digits; the value in lowest terms must fit an i64
-    /// numerator and a u64 denominator.
+    /// Reads `p/q`, an integer or a decimal (`0.25`, `-.5`), exactly, of
+    /// at most [`MAX_CUT_CHARS`] characters; the value in lowest terms must
+    /// fit an i64 numerator and a u64 denominator.
     pub fn parse(text: &str) -> Result<Cut, String> {
+        let chars = text.chars().count();
+        if chars > MAX_CUT_CHARS {
+            return Err(format!(
+                "a rational number has at most {MAX_CUT_CHARS} characters, got {chars}"
+            ));
+        }
         let bad = || format!("'{text}' is not a rational number such as 1/2 or 0.25");
         let digits = |s: &str| -> Result<BigInt, String> {
             if s.is_empty() || !s.bytes().all(|b| b.is_ascii_digit()) {
