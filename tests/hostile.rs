@@ -1076,3 +1076,100 @@ fn names_a_target_cannot_hold_are_refused() {
     assert!(glsl.contains(&kernel));
     common::tools::glslang_validate(&glsl, "comp").unwrap();
 }
+
+/// The reproducers: numbers past f32 are refused alike: a zh table
+/// of 1e39 by coeffs as by emit and ops (coeffs listed 2.82e38), and maps
+/// whose texels sit at the top of f32's range (RGBE exponent 255, EXR at
+/// f32::MAX), which project beyond it, by project and scene.
+#[test]
+fn numbers_past_f32_are_refused_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    let zh = dir.path().join("zh.json");
+    std::fs::write(&zh, "[1, 1e39]").unwrap();
+    let spec = format!("zh:{}", zh.display());
+    let mut messages = Vec::new();
+    for args in [
+        vec![
+            "coeffs",
+            "--bracket",
+            "zonal",
+            "--bands",
+            "2",
+            "--zonal",
+            &spec,
+        ],
+        vec!["emit", "--bands", "2", "--zonal", &spec],
+        vec!["ops", "--bands", "2", "--zonal", &spec],
+    ] {
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{args:?}: {text}");
+        assert!(
+            text.contains("coefficient 1, 1e39, is beyond f32's range"),
+            "{text}"
+        );
+        messages.push(text.rsplit_once(": zh:").unwrap().1.to_string());
+    }
+    assert!(messages.windows(2).all(|m| m[0] == m[1]), "{messages:?}");
+    // f32::MAX itself is in range, and f32's shortest spelling of it,
+    // 3.4028235e38, is past it: the comparison is exact.
+    let coeffs = [
+        "coeffs",
+        "--bracket",
+        "zonal",
+        "--bands",
+        "2",
+        "--zonal",
+        &spec,
+    ];
+    std::fs::write(&zh, format!("[1, {:e}]", f64::from(f32::MAX))).unwrap();
+    assert!(shgen(&coeffs).status.success());
+    std::fs::write(&zh, format!("[1, {:e}]", f32::MAX)).unwrap();
+    assert_eq!(failure(&shgen(&coeffs)).0, 2);
+    // Maps at the top of the range.
+    let exr = dir.path().join("top.exr");
+    common::maps::save(&exr, 4, 2, &[[f32::MAX; 3]; 8]);
+    let hdr = dir.path().join("top.hdr");
+    let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 4\n".to_vec();
+    bytes.extend([255u8; 4].repeat(8));
+    std::fs::write(&hdr, bytes).unwrap();
+    for map in [&exr, &hdr] {
+        let name = map.file_name().unwrap().to_str().unwrap();
+        let out = dir.path().join("probe.json");
+        let args = [
+            "project",
+            map.to_str().unwrap(),
+            "--bands",
+            "2",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{name}: {text}");
+        assert!(
+            text.contains(name) && text.contains("beyond f32's range"),
+            "{text}"
+        );
+        assert!(!out.exists());
+        let scene = dir.path().join("lit.toml");
+        std::fs::write(
+            &scene,
+            format!(
+                "visibility = \"none\"\n[lights]\nenvironment = \"{name}\"\n[brdf.lambert]\nalbedo = [0.8, 0.8, 0.8]\n[target]\nbands = 3\n[outputs]\nlanguages = [\"wgsl\"]\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join("out");
+        let (code, text) = failure(&shgen(&[
+            "scene",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        assert_eq!(code, 2, "{name}: {text}");
+        assert!(
+            text.contains(name) && text.contains("beyond f32's range"),
+            "{text}"
+        );
+        assert!(!out.exists());
+    }
+}

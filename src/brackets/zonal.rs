@@ -54,7 +54,9 @@ static ZH_TABLES: Mutex<Option<ZhTables>> = Mutex::new(None);
 pub const MAX_ZH_COEFFICIENTS: usize = 31;
 
 impl ZhTable {
-    /// Reads the JSON array of finite numbers in `path`.
+    /// Reads the JSON array of numbers in `path`, each within f32's range
+    /// (|f_l| ≤ f32::MAX, compared exactly): every command that reads a
+    /// table refuses the same ones here.
     fn read(path: &str) -> Result<ZhTable, String> {
         let text =
             crate::input::read_text(std::path::Path::new(path)).map_err(|e| e.to_string())?;
@@ -68,6 +70,12 @@ impl ZhTable {
         }
         if let Some(l) = values.iter().position(|v| !v.is_finite()) {
             return Err(format!("zh:{path}: coefficient {l} is not finite"));
+        }
+        if let Some(l) = values.iter().position(|v| v.abs() > f64::from(f32::MAX)) {
+            return Err(format!(
+                "zh:{path}: coefficient {l}, {:e}, is beyond f32's range",
+                values[l]
+            ));
         }
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in values.iter().flat_map(|v| v.to_bits().to_le_bytes()) {

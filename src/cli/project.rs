@@ -118,6 +118,7 @@ fn project_map(args: &Args, path: &std::path::Path) -> Result<(String, String)> 
         rotation: Rotation::IDENTITY,
     };
     let probe = environment::project(&map, &projection);
+    environment::check_within_f32(&probe.coefficients, path)?;
     let projected = started.elapsed() - loaded;
     let source = Source {
         file: path.display().to_string(),

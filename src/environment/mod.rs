@@ -26,5 +26,5 @@ pub use form::{FormValues, ProbeForm};
 pub use gpu::{GpuProjection, project_on_gpu};
 pub use kernel::{KernelInputs, coefficients_from_sums, entry_point, kernel_wgsl};
 pub use map::{EnvironmentMap, Layout};
-pub use project::{Probe, Projection, Rotation, project};
+pub use project::{Probe, Projection, Rotation, check_within_f32, project};
 pub use synthetic::Synthetic;

@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use crate::bands::Bands;
 use crate::brackets::Window;
+use crate::error::{Error, Result};
 use crate::exact::{coefficient_count, degree_order};
 
 use super::basis::Basis;
@@ -82,6 +83,26 @@ pub struct Probe {
     pub map_energy: [f64; 3],
     /// √(∫ (L − L_N)² dω / 4π): the map against the probe's reconstruction.
     pub rmse: [f64; 3],
+}
+
+/// Checks that every coefficient of a projection of the map at `file` is
+/// within f32's range (|c| ≤ f32::MAX, compared exactly), as the shaders
+/// take them: a map whose texels sit at the top of that range (an RGBE
+/// exponent of 255, an EXR at f32::MAX) projects beyond it, and is refused.
+pub fn check_within_f32(coefficients: &[[f64; 3]], file: &std::path::Path) -> Result<()> {
+    for (i, c) in coefficients.iter().enumerate() {
+        if let Some(ch) =
+            (0..3).find(|&ch| !(c[ch].is_finite() && c[ch].abs() <= f64::from(f32::MAX)))
+        {
+            return Err(Error::usage(format!(
+                "environment map {}: coefficient {i} ({}) is {:e}, beyond f32's range",
+                file.display(),
+                ["r", "g", "b"][ch],
+                c[ch]
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Projects `map` to SH as `projection` asks.

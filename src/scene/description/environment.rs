@@ -46,6 +46,7 @@ pub(super) fn environment_light(
         rotation,
     };
     let coefficients = crate::environment::project(&map, &projection).coefficients;
+    crate::environment::check_within_f32(&coefficients, &path).map_err(|e| e.to_string())?;
     let light = EnvironmentMapLight {
         file: path,
         map: std::sync::Arc::new(map),
