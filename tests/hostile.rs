@@ -698,3 +698,478 @@ fn a_zh_path_with_line_breaks_injects_no_code() {
         }
     }
 }
+
+/// Makes a node at `path` with `mknod` (a character device, 1 7 as
+/// /dev/full) or `mkfifo`: shgen runs as root in the test command.
+fn node(path: &std::path::Path, kind: &str) {
+    let made = match kind {
+        "fifo" => std::process::Command::new("mkfifo").arg(path).status(),
+        _ => std::process::Command::new("mknod")
+            .arg(path)
+            .args(["c", "1", "7"])
+            .status(),
+    };
+    assert!(made.unwrap().success(), "{kind} at {path:?}");
+}
+
+/// The reproducer: an output path that is a device (or a FIFO) is
+/// refused, one line and exit 2, and left as it was, by every command that
+/// writes (the one writer checks); a link to a device is replaced and the
+/// device left alone.
+#[test]
+fn a_device_at_an_output_path_is_refused_and_left_alone() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("sky.exr");
+    common::maps::save(&map, 4, 2, &[[1.0; 3]; 8]);
+    let map = map.to_str().unwrap();
+    for kind in ["device", "fifo"] {
+        let full = dir.path().join(kind);
+        node(&full, kind);
+        let full = full.to_str().unwrap();
+        for args in [
+            vec!["emit", "--bands", "2", "-o", full],
+            vec!["ops", "--bands", "2", "--svg", full],
+            vec!["project", map, "--bands", "2", "-o", full],
+            vec!["project", "--bands", "2", "--kernel", full],
+        ] {
+            let (code, text) = failure(&shgen(&args));
+            assert_eq!(code, 2, "{args:?}: {text}");
+            assert!(text.contains("not a regular file"), "{args:?}: {text}");
+            let left = std::fs::symlink_metadata(full).unwrap().file_type();
+            assert!(
+                left.is_char_device() || left.is_fifo(),
+                "{args:?}: {left:?}"
+            );
+        }
+    }
+    let link = dir.path().join("null.wgsl");
+    std::os::unix::fs::symlink("/dev/null", &link).unwrap();
+    let output = shgen(&["emit", "--bands", "2", "-o", link.to_str().unwrap()]);
+    assert!(output.status.success());
+    assert!(std::fs::symlink_metadata(&link).unwrap().is_file());
+    let null = std::fs::metadata("/dev/null").unwrap().file_type();
+    assert!(null.is_char_device());
+}
+
+/// Every command checks its outputs, and parses its choices, before its
+/// work: `isa -o FOLDER` and an unknown `--compile-for` fail at once (they
+/// took 53 s and 96 s), and nothing is left behind.
+#[test]
+fn outputs_and_choices_are_checked_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("adir");
+    std::fs::create_dir(&folder).unwrap();
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "OLD").unwrap();
+    let (folder, file) = (folder.to_str().unwrap(), file.to_str().unwrap());
+    let missing = dir.path().join("no/such/folder/x.md");
+    let missing = missing.to_str().unwrap();
+    let out = dir.path().join("bout");
+    let out = out.to_str().unwrap();
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["isa", "-o", folder], "adir"),
+        (vec!["isa", "--family", "bogus"], "bogus"),
+        (
+            vec!["bench", "--out", out, "--compile-for", "bogus"],
+            "bogus",
+        ),
+        (vec!["bench", "--out", file], "afile"),
+        (vec!["forms", "--family", "navi21,bogus"], "bogus"),
+        (vec!["forms", "--out", missing], "x.md"),
+        (vec!["validate", "--json", folder], "adir"),
+        (vec!["validate", "--report", missing], "x.md"),
+        (vec!["scene", paper, "-o", file], "afile"),
+        (vec!["emit", "--bands", "2", "--out-dir", file], "afile"),
+    ];
+    for (args, named) in cases {
+        let started = std::time::Instant::now();
+        let (code, text) = failure(&shgen(&args));
+        let seconds = started.elapsed().as_secs_f64();
+        assert_eq!(code, 2, "{args:?}: {text}");
+        assert!(text.contains(named), "{args:?} names {named}: {text}");
+        assert!(seconds < 10.0, "{args:?} took {seconds:.1} s");
+        assert!(!std::path::Path::new(out).exists(), "{args:?}");
+    }
+    assert_eq!(std::fs::read_to_string(file).unwrap(), "OLD");
+    assert_eq!(std::fs::read_dir(folder).unwrap().count(), 0);
+}
+
+/// The reproducer: a bench image whose buffers pass wgpu's
+/// default limits is refused before anything is made (it failed with exit
+/// 1 and left `bout/`).
+#[test]
+fn a_bench_image_beyond_the_buffer_limit_is_refused_before_anything_is_made() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bout");
+    // The G-buffer's 48 bytes a pixel in wgpu's default 128 MiB binding.
+    assert_eq!(shgen::bench::max_pixels(), (128 << 20) / 48);
+    assert!(2048 * 1365 <= shgen::bench::max_pixels() && 2048 * 1366 > shgen::bench::max_pixels());
+    let side = (shgen::bench::max_side() + 1).to_string();
+    for (width, height) in [("65536", "65536"), ("2048", "1366"), ("1", side.as_str())] {
+        let args = [
+            "bench",
+            "--time-limit",
+            "0",
+            "--bands",
+            "1",
+            "--methods",
+            "eq11",
+            "--scenes",
+            "mixed",
+            "--window",
+            "none",
+            "--compile-for",
+            "none",
+            "--references",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+            "--width",
+            width,
+            "--height",
+            height,
+        ];
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{width}x{height}: {text}");
+        assert!(text.contains("at most 2796202 pixels"), "{text}");
+        assert!(!out.exists(), "{width}x{height} left {out:?}");
+    }
+}
+
+/// The reproducer: two outputs at one path, however spelt, are
+/// refused before the work, and nothing is written (the probe was lost
+/// under the kernel).
+#[test]
+fn two_outputs_at_one_path_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("m.exr");
+    common::maps::save(&map, 4, 2, &[[1.0; 3]; 8]);
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    for (first, second) in [
+        ("x.json", "./x.json"),
+        ("x.json", "x.json"),
+        ("sub/../x.json", "x.json"),
+    ] {
+        for args in [
+            vec![
+                "project", "m.exr", "--bands", "2", "-o", first, "--kernel", second,
+            ],
+            vec!["validate", "--json", first, "--report", second],
+        ] {
+            let output = common::binary::command()
+                .args(&args)
+                .current_dir(dir.path())
+                .output()
+                .unwrap();
+            let (code, text) = failure(&output);
+            assert_eq!(code, 2, "{args:?}: {text}");
+            assert!(text.contains("the same file"), "{args:?}: {text}");
+            assert!(!dir.path().join("x.json").exists(), "{args:?}");
+        }
+    }
+    // Two names of one folder are two outputs still: different files.
+    let output = common::binary::command()
+        .args(["project", "m.exr", "--bands", "2", "-o", "x.json"])
+        .args(["--kernel", "sub/x.json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    assert!(dir.path().join("x.json").exists() && dir.path().join("sub/x.json").exists());
+}
+
+/// The reproducer: a standard error or output that cannot be
+/// written is a clean failure, never a panic (exit 101).
+#[test]
+fn a_full_standard_stream_is_a_clean_failure() {
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    let output = common::binary::command()
+        .args(["emit", "--bands", "0"])
+        .stderr(full())
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    for args in [
+        vec!["emit", "--bands", "2"],
+        vec!["--help"],
+        vec!["--version"],
+    ] {
+        let output = common::binary::command()
+            .args(&args)
+            .stdout(full())
+            .output()
+            .unwrap();
+        let (code, text) = failure(&output);
+        assert_eq!(code, 2, "{args:?}: {text}");
+        assert!(text.contains("stdout"), "{args:?}: {text}");
+        // Both streams full: the exit code alone says it.
+        let output = common::binary::command()
+            .args(&args)
+            .stdout(full())
+            .stderr(full())
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+    }
+}
+
+/// The reproducers: a 10 MB prefix (killed at 5.6 GB) and a 10 MB
+/// `cone_cos` (never finished) in a scene, and names too long on the
+/// command line, are refused at once in one short line naming the field.
+#[test]
+fn huge_names_and_decimals_are_refused_at_once() {
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let huge = "1".repeat(10 << 20);
+    let prefix = format!("{paper}prefix = \"a{huge}\"\n");
+    let cone = paper.replacen(
+        "visibility = \"none\"",
+        &format!("visibility = {{ cone_cos = \"0.{huge}\" }}"),
+        1,
+    );
+    // "0.5" and zeros: 128 characters are read, 129 refused.
+    let half = |chars: usize| format!("0.5{}", "0".repeat(chars - 3));
+    let past_limit = paper.replacen(
+        "visibility = \"none\"",
+        &format!("visibility = {{ cone_cos = \"{}\" }}", half(129)),
+        1,
+    );
+    for (scene, named) in [
+        (prefix, "outputs.prefix"),
+        (cone, "128 characters"),
+        (past_limit, "128 characters"),
+    ] {
+        let path = dir.path().join("huge.toml");
+        std::fs::write(&path, scene).unwrap();
+        let out = dir.path().join("out");
+        let started = std::time::Instant::now();
+        let (code, text) = failure(&shgen(&[
+            "scene",
+            path.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        let seconds = started.elapsed().as_secs_f64();
+        assert_eq!(code, 2, "{text}");
+        assert!(text.contains(named), "{text}");
+        assert!(text.len() < 500, "a short line: {} bytes", text.len());
+        assert!(seconds < 5.0, "{named}: {seconds:.1} s");
+        assert!(!out.exists());
+    }
+    let out = dir.path().join("x.wgsl");
+    let cut = format!("cos-cap:{}", half(128));
+    let args = [
+        "emit",
+        "--bands",
+        "2",
+        "--zonal",
+        &cut,
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let output = shgen(&args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    std::fs::remove_file(&out).unwrap();
+    // The command line: --prefix, --import-path and --kernel.
+    let long = "a".repeat(100_000);
+    for (flag, limit) in [("--prefix", 64), ("--import-path", 256), ("--kernel", 256)] {
+        for name in [long.clone(), "a".repeat(limit + 1)] {
+            let args = [
+                "emit",
+                "--bands",
+                "2",
+                "-o",
+                out.to_str().unwrap(),
+                flag,
+                &name,
+            ];
+            let started = std::time::Instant::now();
+            let (code, text) = failure(&shgen(&args));
+            assert_eq!(code, 2, "{flag}: {text}");
+            assert!(text.contains(flag), "{flag}: {text}");
+            assert!(text.contains(&format!("the {limit} it may have")), "{text}");
+            assert!(started.elapsed().as_secs_f64() < 5.0, "{flag}");
+            assert!(!out.exists());
+        }
+    }
+}
+
+/// The reproducers: a prefix GLSL cannot hold (over 1024
+/// characters, reserved `gl_`, a `__`) is refused in every language, one
+/// line; the longest prefix shgen takes compiles in glslang.
+#[test]
+fn names_a_target_cannot_hold_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("l.glsl");
+    let out = out.to_str().unwrap();
+    let too_long = "a".repeat(1025);
+    for (prefix, says) in [
+        (too_long.as_str(), "characters"),
+        ("gl_", "gl_"),
+        ("gl_x", "gl_"),
+        ("a__b", "__"),
+        ("sh__", "__"),
+    ] {
+        for lang in ["glsl", "wgsl"] {
+            let args = [
+                "emit",
+                "--bands",
+                "2",
+                "--prefix",
+                prefix,
+                "--lang",
+                lang,
+                "--include",
+                "-o",
+                out,
+            ];
+            let (code, text) = failure(&shgen(&args));
+            assert_eq!(code, 2, "{prefix} {lang}: {text}");
+            assert!(text.contains("--prefix") && text.contains(says), "{text}");
+            assert!(!std::path::Path::new(out).exists());
+        }
+    }
+    let scene = dir.path().join("gl.toml");
+    let paper =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml")).unwrap();
+    std::fs::write(&scene, format!("{paper}prefix = \"gl_\"\n")).unwrap();
+    let (code, text) = failure(&shgen(&["scene", scene.to_str().unwrap(), "-o", out]));
+    assert_eq!(code, 2, "{text}");
+    assert!(text.contains("outputs.prefix"), "{text}");
+    // The longest prefix, with the longest kind of name it makes.
+    let prefix = "p".repeat(shgen::emit::MAX_PREFIX_CHARS);
+    let kernel = format!("{prefix}mul_zonal_cos_cap_1_3_world_kernel");
+    let args = [
+        "emit",
+        "--bands",
+        "2",
+        "--prefix",
+        &prefix,
+        "--lang",
+        "glsl",
+        "--zonal",
+        "cos-cap:1/3",
+        "--kernel",
+        &kernel,
+        "-o",
+        out,
+    ];
+    let output = shgen(&args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let glsl = std::fs::read_to_string(out).unwrap();
+    assert!(glsl.contains(&kernel));
+    common::tools::glslang_validate(&glsl, "comp").unwrap();
+}
+
+/// The reproducers: numbers past f32 are refused alike: a zh table
+/// of 1e39 by coeffs as by emit and ops (coeffs listed 2.82e38), and maps
+/// whose texels sit at the top of f32's range (RGBE exponent 255, EXR at
+/// f32::MAX), which project beyond it, by project and scene.
+#[test]
+fn numbers_past_f32_are_refused_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    let zh = dir.path().join("zh.json");
+    std::fs::write(&zh, "[1, 1e39]").unwrap();
+    let spec = format!("zh:{}", zh.display());
+    let mut messages = Vec::new();
+    for args in [
+        vec![
+            "coeffs",
+            "--bracket",
+            "zonal",
+            "--bands",
+            "2",
+            "--zonal",
+            &spec,
+        ],
+        vec!["emit", "--bands", "2", "--zonal", &spec],
+        vec!["ops", "--bands", "2", "--zonal", &spec],
+    ] {
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{args:?}: {text}");
+        assert!(
+            text.contains("coefficient 1, 1e39, is beyond f32's range"),
+            "{text}"
+        );
+        messages.push(text.rsplit_once(": zh:").unwrap().1.to_string());
+    }
+    assert!(messages.windows(2).all(|m| m[0] == m[1]), "{messages:?}");
+    // f32::MAX itself is in range, and f32's shortest spelling of it,
+    // 3.4028235e38, is past it: the comparison is exact.
+    let coeffs = [
+        "coeffs",
+        "--bracket",
+        "zonal",
+        "--bands",
+        "2",
+        "--zonal",
+        &spec,
+    ];
+    std::fs::write(&zh, format!("[1, {:e}]", f64::from(f32::MAX))).unwrap();
+    assert!(shgen(&coeffs).status.success());
+    std::fs::write(&zh, format!("[1, {:e}]", f32::MAX)).unwrap();
+    assert_eq!(failure(&shgen(&coeffs)).0, 2);
+    // Maps at the top of the range.
+    let exr = dir.path().join("top.exr");
+    common::maps::save(&exr, 4, 2, &[[f32::MAX; 3]; 8]);
+    let hdr = dir.path().join("top.hdr");
+    let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 4\n".to_vec();
+    bytes.extend([255u8; 4].repeat(8));
+    std::fs::write(&hdr, bytes).unwrap();
+    for map in [&exr, &hdr] {
+        let name = map.file_name().unwrap().to_str().unwrap();
+        let out = dir.path().join("probe.json");
+        let args = [
+            "project",
+            map.to_str().unwrap(),
+            "--bands",
+            "2",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        let (code, text) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{name}: {text}");
+        assert!(
+            text.contains(name) && text.contains("beyond f32's range"),
+            "{text}"
+        );
+        assert!(!out.exists());
+        let scene = dir.path().join("lit.toml");
+        std::fs::write(
+            &scene,
+            format!(
+                "visibility = \"none\"\n[lights]\nenvironment = \"{name}\"\n[brdf.lambert]\nalbedo = [0.8, 0.8, 0.8]\n[target]\nbands = 3\n[outputs]\nlanguages = [\"wgsl\"]\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join("out");
+        let (code, text) = failure(&shgen(&[
+            "scene",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]));
+        assert_eq!(code, 2, "{name}: {text}");
+        assert!(
+            text.contains(name) && text.contains("beyond f32's range"),
+            "{text}"
+        );
+        assert!(!out.exists());
+    }
+}

@@ -8,6 +8,7 @@ use std::sync::{Arc, Mutex};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 
+use crate::error::excerpt;
 use crate::exact::{Cut, Domain, Harmonic, Integrator, Radical, basis};
 
 use super::PairEntry;
@@ -53,7 +54,9 @@ static ZH_TABLES: Mutex<Option<ZhTables>> = Mutex::new(None);
 pub const MAX_ZH_COEFFICIENTS: usize = 31;
 
 impl ZhTable {
-    /// Reads the JSON array of finite numbers in `path`.
+    /// Reads the JSON array of numbers in `path`, each within f32's range
+    /// (|f_l| ≤ f32::MAX, compared exactly): every command that reads a
+    /// table refuses the same ones here.
     fn read(path: &str) -> Result<ZhTable, String> {
         let text =
             crate::input::read_text(std::path::Path::new(path)).map_err(|e| e.to_string())?;
@@ -67,6 +70,12 @@ impl ZhTable {
         }
         if let Some(l) = values.iter().position(|v| !v.is_finite()) {
             return Err(format!("zh:{path}: coefficient {l} is not finite"));
+        }
+        if let Some(l) = values.iter().position(|v| v.abs() > f64::from(f32::MAX)) {
+            return Err(format!(
+                "zh:{path}: coefficient {l}, {:e}, is beyond f32's range",
+                values[l]
+            ));
         }
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in values.iter().flat_map(|v| v.to_bits().to_le_bytes()) {
@@ -107,13 +116,14 @@ impl ZonalKernel {
             match text.parse::<u32>() {
                 Ok(k) if k <= MAX_EXPONENT => Ok(k),
                 _ => Err(format!(
-                    "{kind}:{text}: {what} must be an integer from 0 to {MAX_EXPONENT}"
+                    "{kind}:{}: {what} must be an integer from 0 to {MAX_EXPONENT}",
+                    excerpt(text)
                 )),
             }
         };
         let cut = || -> Result<Cut, String> {
             let text = argument.ok_or_else(|| format!("{kind} needs :C"))?;
-            Cut::parse(text).map_err(|e| format!("{kind}:{text}: {e}"))
+            Cut::parse(text).map_err(|e| format!("{kind}:{}: {e}", excerpt(text)))
         };
         let in_range = |c: Cut, lowest: i64, below_one: bool| -> Result<Cut, String> {
             let v = c.value();
@@ -136,7 +146,8 @@ impl ZonalKernel {
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
             }
             _ => Err(format!(
-                "unknown zonal function '{spec}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C or zh:FILE"
+                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C or zh:FILE",
+                excerpt(spec)
             )),
         }
     }

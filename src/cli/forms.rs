@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::forms::{self, Options};
-use crate::output::write_outputs;
+use crate::output::{check_outputs, write_outputs};
 
-use super::write_stdout;
+use super::{parse_family, write_stdout};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(64..=65536))]
     normals: u32,
     /// AMD families compiled by RADV on a null device.
-    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100")]
+    #[arg(long, value_delimiter = ',', default_value = "navi21,gfx1100", value_parser = parse_family)]
     family: Vec<String>,
     /// Also writes forms.md, forms.json and forms.svg into this folder.
     #[arg(long)]
@@ -25,8 +25,10 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    if args.family.iter().any(|f| f.is_empty()) {
-        return Err(Error::usage("--family takes family names such as navi21"));
+    let names = ["forms.md", "forms.json", "forms.svg"];
+    if let Some(dir) = &args.out {
+        let paths = names.map(|name| dir.join(name));
+        check_outputs(&paths.each_ref().map(PathBuf::as_path))?;
     }
     let report = forms::run(&Options {
         height: args.height as usize,
@@ -36,9 +38,9 @@ pub fn run(args: &Args) -> Result<()> {
     let markdown = forms::markdown(&report);
     let files = match &args.out {
         Some(dir) => vec![
-            (dir.join("forms.md"), markdown.clone().into_bytes()),
-            (dir.join("forms.json"), forms::json(&report).into_bytes()),
-            (dir.join("forms.svg"), forms::svg(&report)?.into_bytes()),
+            (dir.join(names[0]), markdown.clone().into_bytes()),
+            (dir.join(names[1]), forms::json(&report).into_bytes()),
+            (dir.join(names[2]), forms::svg(&report)?.into_bytes()),
         ],
         None => Vec::new(),
     };

@@ -3,11 +3,11 @@
 
 use std::path::PathBuf;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::isa::{self, Front, Pass, Target};
-use crate::output::write_output;
+use crate::output::{check_outputs, write_output};
 
-use super::{BandList, parse_band_list, write_stdout};
+use super::{BandList, parse_band_list, parse_family, write_stdout};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -61,6 +61,7 @@ pub struct Args {
         long,
         value_delimiter = ',',
         default_value = "navi21,gfx1100",
+        value_parser = parse_family,
         conflicts_with = "adapter"
     )]
     family: Vec<String>,
@@ -122,12 +123,12 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(path) = &args.output {
+        check_outputs(&[path])?;
+    }
     let targets: Vec<Target> = if args.adapter {
         vec![Target::Adapter]
     } else {
-        if args.family.iter().any(|f| f.is_empty()) {
-            return Err(Error::usage("--family takes family names such as navi21"));
-        }
         args.family.iter().cloned().map(Target::Radv).collect()
     };
     let fronts: Vec<Front> = Front::ALL
