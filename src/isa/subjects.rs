@@ -274,8 +274,9 @@ pub(super) fn light_include(bands: Bands) -> Result<Vec<backends::Output>> {
 pub fn shader(file: &std::path::Path, source: &str, entry_point: Option<&str>) -> Result<Subject> {
     let extension = file.extension().and_then(|e| e.to_str()).unwrap_or("");
     let glslang_language = match extension {
-        "comp" | "glsl" => Some(false),
-        "hlsl" => Some(true),
+        "comp" => Some(false),
+        e if e == Lang::Glsl.file_extension() => Some(false),
+        e if e == Lang::Hlsl.file_extension() => Some(true),
         _ => None,
     };
     let name = file.display().to_string();
