@@ -27,6 +27,7 @@ mod gpu;
 mod hostile;
 mod ir_methods;
 mod isa;
+mod layouts;
 mod light_loop;
 mod lights;
 mod low_order;

@@ -2,6 +2,7 @@
 
 mod bench;
 mod coeffs;
+mod convert;
 mod emit;
 mod forms;
 mod isa;
@@ -33,6 +34,8 @@ enum Command {
     Bench(bench::Args),
     /// List the non-zero entries of a precomputed bracket, exactly.
     Coeffs(coeffs::Args),
+    /// Convert a probe from one engine's layout to another's.
+    Convert(convert::Args),
     /// Generate shader code: WGSL, GLSL, SPIR-V, MSL or HLSL.
     Emit(emit::Args),
     /// Measure every probe form's cost against its irradiance error on four environments.
@@ -257,6 +260,7 @@ pub fn main() -> i32 {
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
         Command::Coeffs(args) => coeffs::run(&args),
+        Command::Convert(args) => convert::run(&args),
         Command::Emit(emit) => emit::run(&emit, command_line(&args)),
         Command::Forms(args) => forms::run(&args),
         Command::Isa(args) => isa::run(&args),

@@ -7,7 +7,10 @@ use crate::Window;
 use crate::backends::{self, Lang, Output};
 use crate::bands::Bands;
 use crate::emit::{self, DEFAULT_PREFIX};
-use crate::environment::{self, EnvironmentMap, Probe, ProbeForm, Projection, Rotation, Source};
+use crate::environment::{
+    self, EngineLayout, EnvironmentMap, LayoutValues, Probe, ProbeForm, Projection, Rotation,
+    Source,
+};
 use crate::error::{Error, Result};
 use crate::exact::degree_order;
 use crate::gpu::{AdapterChoice, Gpu, TimingSource};
@@ -49,6 +52,11 @@ pub struct Args {
     /// l2-prescaled, geomerics, zh3 or zh3-luminance (docs/environment.md, "Probe forms").
     #[arg(long, value_delimiter = ',', requires = "map")]
     form: Vec<ProbeForm>,
+    /// Also writes the probe as these engines store it (a comma list):
+    /// shgen, filament, threejs, unity or godot (README, "Probes as
+    /// engines store them"); the engines' hold up to 3 bands.
+    #[arg(long, value_delimiter = ',', requires = "map")]
+    layout: Vec<EngineLayout>,
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -68,6 +76,17 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
         return Err(Error::usage(format!(
             "--form {form} needs a projection of {} bands or more, got --bands {}",
             form.min_bands(),
+            args.bands
+        )));
+    }
+    if let Some(layout) = args
+        .layout
+        .iter()
+        .find(|l| args.bands.get() > l.max_bands())
+    {
+        return Err(Error::usage(format!(
+            "--layout {layout} holds at most {} bands, got --bands {}",
+            layout.max_bands(),
             args.bands
         )));
     }
@@ -131,7 +150,15 @@ fn project_map(args: &Args, path: &std::path::Path) -> Result<(String, String)> 
         .iter()
         .map(|form| form.of(args.bands.get(), &probe.coefficients))
         .collect::<Result<Vec<_>>>()?;
-    let json = environment::probe_json(&probe, args.window, &source, &forms);
+    let layouts = args
+        .layout
+        .iter()
+        .map(|&name| {
+            let rows = name.encode(&probe.coefficients)?;
+            Ok(LayoutValues { name, rows })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let json = environment::probe_json(&probe, args.window, &source, &forms, &layouts);
     let text = match args.format {
         Format::Json => json.clone(),
         Format::Table => {

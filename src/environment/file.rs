@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::brackets::{monomials, prescale_probe};
 use crate::generate::Channels;
 
+use super::engine::EngineLayout;
 use super::form::FormValues;
 use super::map::Layout;
 use super::project::Probe;
@@ -36,6 +37,18 @@ struct ProbeFile<'a> {
     /// The forms asked for (`shgen project --form`).
     #[serde(skip_serializing_if = "<[FormValues]>::is_empty")]
     forms: &'a [FormValues],
+    /// The engines' layouts asked for (`shgen project --layout`).
+    #[serde(skip_serializing_if = "<[LayoutValues]>::is_empty")]
+    layouts: &'a [LayoutValues],
+}
+
+/// A probe in an engine's layout, as the probe file holds it.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayoutValues {
+    /// The layout.
+    pub name: EngineLayout,
+    /// The rows the engine stores (vec3s, or Unity's float4s), in f32.
+    pub rows: Vec<Vec<f32>>,
 }
 
 /// b = P·L for `sh_irradiance_prescaled`: one [r, g, b] per monomial.
@@ -45,12 +58,14 @@ struct Prescaled {
     coefficients: Vec<[f64; 3]>,
 }
 
-/// The probe as pretty JSON, ending in a newline, with its `forms`.
+/// The probe as pretty JSON, ending in a newline, with its `forms` and
+/// `layouts`.
 pub fn probe_json(
     probe: &Probe,
     window: crate::Window,
     source: &Source,
     forms: &[FormValues],
+    layouts: &[LayoutValues],
 ) -> String {
     let bands = probe.bands.get();
     let file = ProbeFile {
@@ -65,6 +80,7 @@ pub fn probe_json(
             coefficients: prescale_probe(bands, &probe.coefficients),
         },
         forms,
+        layouts,
     };
     serde_json::to_string_pretty(&file).expect("a probe serialises") + "\n"
 }

@@ -8,6 +8,7 @@
 mod basis;
 #[cfg(feature = "maps")]
 mod decode;
+mod engine;
 mod file;
 mod form;
 #[cfg(feature = "gpu")]
@@ -20,7 +21,8 @@ mod synthetic;
 pub use basis::Basis;
 #[cfg(feature = "maps")]
 pub use decode::load;
-pub use file::{Source, probe_json, read_coefficients};
+pub use engine::EngineLayout;
+pub use file::{LayoutValues, Source, probe_json, read_coefficients};
 pub use form::{FormValues, ProbeForm};
 #[cfg(feature = "gpu")]
 pub use gpu::{GpuProjection, project_on_gpu};
