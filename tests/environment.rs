@@ -182,6 +182,55 @@ fn a_rotation_turns_the_environment() {
     assert!(error < 2e-2, "{error:e}");
 }
 
+/// A probe turned by `rotate_probe` is the probe of its map turned: at
+/// R·d it takes the value the original takes at d, for any band count and
+/// rotation (the quadrature is exact), and the map's projection under R
+/// agrees within the map's own quadrature error.
+#[test]
+fn a_probe_turns_as_its_map_does() {
+    let mut random = common::random::Random(5);
+    for bands in [1, 2, 3, 9, 16] {
+        let count = coefficient_count(bands);
+        let original: Vec<[f64; 3]> = (0..count).map(|_| [(); 3].map(|_| random.next())).collect();
+        let rotation = Rotation::axis_angle(random.unit(), 360.0 * random.next()).unwrap();
+        let turned = shgen::environment::rotate_probe(&original, &rotation);
+        let basis = Basis::new(bands);
+        let value = |c: &[[f64; 3]], d: [f64; 3]| {
+            let mut y = vec![0.0; count];
+            basis.eval(d, &mut y);
+            [0, 1, 2].map(|ch| y.iter().zip(c).map(|(y, c)| y * c[ch]).sum::<f64>())
+        };
+        for _ in 0..20 {
+            let d = random.unit();
+            let (before, after) = (value(&original, d), value(&turned, rotation.apply(d)));
+            for ch in 0..3 {
+                assert!(
+                    (before[ch] - after[ch]).abs() < 1e-11,
+                    "{bands} bands: {before:?} {after:?}"
+                );
+            }
+        }
+        let back = shgen::environment::rotate_probe(&turned, &rotation.inverse());
+        assert!(relative_error(&back, &original) < 1e-12, "{bands} bands");
+    }
+    let bands = 5;
+    let map = render(Layout::Equirect, 128, &synthetic(bands));
+    let rotation = Rotation::axis_angle([1.0, 2.0, 3.0], 40.0).unwrap();
+    let projected = |rotation| {
+        project(
+            &map,
+            &Projection {
+                rotation,
+                ..projection(bands)
+            },
+        )
+        .coefficients
+    };
+    let turned = shgen::environment::rotate_probe(&projected(Rotation::IDENTITY), &rotation);
+    let error = relative_error(&turned, &projected(rotation));
+    assert!(error < 1e-5, "{error:e}");
+}
+
 #[test]
 fn spectrum_rmse_and_window_agree() {
     let bands = 4;

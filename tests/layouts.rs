@@ -314,10 +314,88 @@ fn bad_layouts_and_probes_are_one_line_and_write_nothing() {
             ],
             "sky.exr",
         ),
+        (
+            vec![
+                "convert",
+                square,
+                "--from",
+                "shgen",
+                "--to",
+                "shgen",
+                "--matrix",
+                "1,0,0,0,1,0,0,0,-1",
+                "-o",
+                out_path,
+            ],
+            "mirror",
+        ),
+        (
+            vec![
+                "convert",
+                square,
+                "--from",
+                "shgen",
+                "--to",
+                "shgen",
+                "--axis",
+                "1,0",
+                "--degrees",
+                "3",
+                "-o",
+                out_path,
+            ],
+            "3 numbers",
+        ),
     ] {
         let (code, text) = failure(&shgen(&args));
         assert_eq!(code, 2, "{args:?}: {text}");
         assert!(text.contains(says), "{args:?}: {text}");
         assert!(!out.exists(), "{args:?} wrote {out:?}");
+    }
+}
+
+/// `convert --axis --degrees` turns the probe; turning it back gives it
+/// again, within the f32 rounding of the file between.
+#[test]
+fn convert_turns_a_probe_and_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut random = Random(3);
+    let original = probe(3, &mut random);
+    let input = dir.path().join("probe.json");
+    std::fs::write(&input, serde_json::to_string(&original).unwrap()).unwrap();
+    let turned = dir.path().join("turned.json");
+    let run = |args: &[&str]| {
+        let output = shgen(args);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        output.stdout
+    };
+    let (input, turned_path) = (input.to_str().unwrap(), turned.to_str().unwrap());
+    let common = [
+        "convert", "--from", "shgen", "--to", "shgen", "--axis", "1,2,3",
+    ];
+    run(&[&common[..], &["--degrees", "33", input, "-o", turned_path]].concat());
+    let written: Vec<Vec<f64>> = serde_json::from_slice(&std::fs::read(&turned).unwrap()).unwrap();
+    assert!(
+        written
+            .iter()
+            .flatten()
+            .zip(original.iter().flatten())
+            .any(|(a, b)| (a - b).abs() > 1e-3)
+    );
+    let back: Vec<Vec<f64>> =
+        serde_json::from_slice(&run(
+            &[&common[..], &["--degrees", "-33", turned_path]].concat()
+        ))
+        .unwrap();
+    let scale: f64 = original.iter().flatten().map(|c| c.abs()).sum();
+    for (a, b) in back.iter().flatten().zip(original.iter().flatten()) {
+        assert!(
+            (a - b).abs() <= 4.0 * f64::from(f32::EPSILON) * scale,
+            "{a} against {b}"
+        );
     }
 }

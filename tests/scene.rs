@@ -749,8 +749,12 @@ fn an_environment_map_scene_takes_its_bands_from_max_rmse_as_the_bench_measures_
     assert_eq!(measured(bands), rmse_at(&report, bands));
     assert_eq!(measured(bands - 1), rmse_at(&report, bands - 1));
     assert!(measured(bands) <= 0.05 && measured(bands - 1) > 0.05);
-    // A rotation a scene cannot honour is refused: a probe file's SH.
-    std::fs::write(dir.path().join("probe.json"), "[[1, 1, 1]]").unwrap();
+    // A probe file turns as its map would: the scene takes the rotation.
+    std::fs::write(
+        dir.path().join("probe.json"),
+        "[[1, 1, 1], [0, 0.5, 0], [0, 0, 0], [0, 0, 0]]",
+    )
+    .unwrap();
     let turned = SKY_SCENE.replace("sky.exr", "probe.json");
     std::fs::write(&scene, turned).unwrap();
     let output = shgen(&[
@@ -759,11 +763,10 @@ fn an_environment_map_scene_takes_its_bands_from_max_rmse_as_the_bench_measures_
         "-o",
         out.to_str().unwrap(),
     ]);
-    let (code, message) = common::binary::failure(&output);
-    assert_eq!(code, 2);
     assert!(
-        message.contains("rotation turns an environment map"),
-        "{message}"
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
     );
 }
 

@@ -16,6 +16,7 @@ mod gpu;
 mod kernel;
 mod map;
 mod project;
+mod rotate;
 mod synthetic;
 
 pub use basis::Basis;
@@ -29,4 +30,5 @@ pub use gpu::{GpuProjection, project_on_gpu};
 pub use kernel::{KernelInputs, coefficients_from_sums, entry_point, kernel_wgsl};
 pub use map::{EnvironmentMap, Layout};
 pub use project::{Probe, Projection, Rotation, check_within_f32, project};
+pub use rotate::rotate_probe;
 pub use synthetic::Synthetic;

@@ -39,6 +39,36 @@ impl Rotation {
         ]))
     }
 
+    /// A rotation matrix given row by row: orthonormal within 1e-6 (as a
+    /// matrix written with 7 digits is) with determinant 1, not a mirror.
+    pub fn from_rows(rows: [[f64; 3]; 3]) -> Result<Rotation, String> {
+        if rows.iter().flatten().any(|v| !v.is_finite()) {
+            return Err("a rotation matrix needs finite entries".to_string());
+        }
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        for i in 0..3 {
+            for j in 0..3 {
+                let expected = if i == j { 1.0 } else { 0.0 };
+                if (dot(rows[i], rows[j]) - expected).abs() > 1e-6 {
+                    return Err(format!(
+                        "the matrix is not a rotation: rows {i} and {j} have the dot product {:e}",
+                        dot(rows[i], rows[j])
+                    ));
+                }
+            }
+        }
+        let [a, b, c] = rows;
+        let cross = [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ];
+        if dot(cross, c) < 0.0 {
+            return Err("the matrix is a mirror (determinant −1), not a rotation".to_string());
+        }
+        Ok(Rotation(rows))
+    }
+
     /// The matrix, row by row.
     pub fn rows(&self) -> [[f64; 3]; 3] {
         self.0

@@ -1,5 +1,5 @@
-//! A scene's environment light: a probe file's coefficients, or an HDR map
-//! loaded and projected at 16 bands under its rotation.
+//! A scene's environment light: a probe file's coefficients turned by its
+//! rotation, or an HDR map loaded and projected at 16 bands under it.
 
 use std::path::Path;
 
@@ -30,13 +30,15 @@ pub(super) fn environment_light(
         })
         .transpose()?;
     if path.extension().is_some_and(|e| e == "json") {
-        if rotation.is_some() {
-            return Err(
-                "lights.environment.rotation turns an environment map; a probe file's coefficients are taken as they are"
-                    .to_string(),
-            );
-        }
-        return Ok((environment(&path)?, None));
+        // A probe file turns as its map would have under the rotation.
+        let coefficients = environment(&path)?;
+        return Ok(match rotation {
+            Some(rotation) => (
+                crate::environment::rotate_probe(&coefficients, &rotation),
+                None,
+            ),
+            None => (coefficients, None),
+        });
     }
     let map = load_map(&path)?;
     let rotation = rotation.unwrap_or(Rotation::IDENTITY);
