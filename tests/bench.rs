@@ -36,10 +36,22 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     assert!(output.status.success(), "shgen bench failed: {stderr}");
     common::references::keep(out);
     let stdout = String::from_utf8(output.stdout).unwrap();
-    // No progress bar off a terminal: stdout is the results table alone.
-    assert!(stdout.starts_with("Adapter: "), "{stdout}");
+    // No progress bar off a terminal: stdout is the results table alone,
+    // headed by the machine and build its figures come from.
+    assert!(stdout.starts_with("Machine: "), "{stdout}");
     let json = std::fs::read_to_string(out.join("results.json")).unwrap();
-    let results = serde_json::from_str(&json).unwrap();
+    let results: Value = serde_json::from_str(&json).unwrap();
+    let machine = &results["machine"];
+    for field in ["cpu", "adapter", "commit"] {
+        let value = machine[field]
+            .as_str()
+            .unwrap_or_else(|| panic!("{field}: {machine}"));
+        assert!(
+            !value.is_empty() && stdout.contains(value),
+            "{field}: {value}"
+        );
+    }
+    assert!(machine["cores"].as_u64().unwrap() >= 1, "{machine}");
     every_time_carries_its_uncertainty(&results);
     no_negative_time_in(&std::fs::read_to_string(out.join("results.md")).unwrap());
     results

@@ -19,9 +19,11 @@ fn text(output: Output) -> String {
 }
 
 fn kernels(module: &shgen::ir::Module) -> Vec<String> {
+    // A padded form's kernel is its function's with the vec4s passed on:
+    // the GLSL include, which holds it, is compiled whole below.
     module
         .ids()
-        .filter(|id| !id.is_part())
+        .filter(|id| !id.is_part() && !id.padded)
         .map(|id| kernel_name("sh_", id))
         .collect()
 }

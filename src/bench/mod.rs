@@ -237,6 +237,7 @@ pub fn run(options: &Options) -> Result<Run> {
     progress.finish();
 
     let results = Results {
+        machine: results::Machine::here(gpu.adapter_name()),
         adapter: gpu.adapter_name(),
         timing_source: if gpu.has_timestamps() {
             "gpu-timestamps"

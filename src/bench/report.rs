@@ -192,7 +192,12 @@ fn orderings(scene: &SceneResults) -> String {
 
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
+    let machine = &results.machine;
     let mut text = format!(
+        "Machine: {}, {} cores; commit {}.\n\n",
+        machine.cpu, machine.cores, machine.commit
+    );
+    text += &format!(
         "Adapter: {} (timing: {}). Image {}×{}; references: up to {} stratified samples per light and \
          pixel (seeds {}).\n\n",
         results.adapter,

@@ -111,9 +111,45 @@ pub struct ReferenceCheck {
     pub rmse_x100: f64,
 }
 
+/// The machine and build a run's figures come from, which they never
+/// travel without.
+#[derive(Clone, Debug, Serialize)]
+pub struct Machine {
+    /// The CPU's model name (`/proc/cpuinfo`), or `unknown`.
+    pub cpu: String,
+    /// The threads the CPU offers this process.
+    pub cores: usize,
+    /// The adapter, its backend and its driver.
+    pub adapter: String,
+    /// The commit shgen was built from (`unknown` outside a checkout).
+    pub commit: &'static str,
+}
+
+impl Machine {
+    /// This machine, with `adapter` as the run's GPU describes itself.
+    pub fn here(adapter: String) -> Machine {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|text| {
+                text.lines()
+                    .find_map(|line| line.strip_prefix("model name")?.split_once(':'))
+                    .map(|(_, name)| name.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".to_string());
+        Machine {
+            cpu,
+            cores: std::thread::available_parallelism().map_or(1, usize::from),
+            adapter,
+            commit: env!("SHGEN_COMMIT"),
+        }
+    }
+}
+
 /// Everything `shgen bench` measured; also written to results.json.
 #[derive(Clone, Debug, Serialize)]
 pub struct Results {
+    /// Where the figures come from.
+    pub machine: Machine,
     pub adapter: String,
     pub timing_source: &'static str,
     pub width: u32,
