@@ -230,17 +230,42 @@ fn at_bands(text: &str, bands: u32) -> String {
     composers::at_bands(text, bands).replace(", 81>", &format!(", {}>", bands * bands))
 }
 
+/// The include `note`'s command writes at `bands`, run once per command
+/// and band count into `dir`: its file name and text.
+fn include(
+    note: &Note,
+    bands: u32,
+    dir: &Path,
+    made: &mut Vec<(String, String, String)>,
+) -> (String, String) {
+    let command = composers::at_bands(note.command, bands);
+    if let Some((_, file, text)) = made.iter().find(|(c, _, _)| *c == command) {
+        return (file.clone(), text.clone());
+    }
+    let folder = dir.join(format!("include-{}", made.len()));
+    std::fs::create_dir(&folder).unwrap();
+    let file = note.emit(bands, &folder);
+    let text = std::fs::read_to_string(folder.join(&file)).unwrap();
+    made.push((command, file.clone(), text.clone()));
+    (file, text)
+}
+
 /// Writes `snippet` at `bands` with its kernel into a folder of `dir`, its
 /// include beside it (WGSL: joined before it, in place of any import).
-fn write_shader(dir: &Path, index: usize, snippet: &Snippet, bands: u32) -> PathBuf {
+fn write_shader(
+    dir: &Path,
+    index: usize,
+    snippet: &Snippet,
+    bands: u32,
+    made: &mut Vec<(String, String, String)>,
+) -> PathBuf {
     let (kernel, _) = snippet.kernel.expect("a kernel");
     let folder = dir.join(format!("{index}-{bands}"));
     std::fs::create_dir(&folder).unwrap();
     let text = at_bands(snippet.note.snippet, bands);
     let source = match snippet.language {
         Language::Wgsl => {
-            let file = WGPU.emit(bands, &folder);
-            let include = std::fs::read_to_string(folder.join(file)).unwrap();
+            let (_, include) = include(&WGPU, bands, dir, made);
             let own: String = text
                 .lines()
                 .filter(|line| !line.starts_with("import ") && !line.starts_with("#import "))
@@ -249,7 +274,8 @@ fn write_shader(dir: &Path, index: usize, snippet: &Snippet, bands: u32) -> Path
             format!("{include}{own}{kernel}")
         }
         Language::Glsl | Language::Hlsl => {
-            snippet.note.emit(bands, &folder);
+            let (file, include) = include(snippet.note, bands, dir, made);
+            std::fs::write(folder.join(file), include).unwrap();
             format!("{text}{kernel}")
         }
     };
@@ -274,12 +300,13 @@ fn no_snippet_spills_on_rdna2_or_rdna3() {
     let snippets = snippets();
     // One `shgen isa` per language and entry point, over every band count.
     let mut runs: Vec<(Language, &str, Vec<PathBuf>)> = Vec::new();
+    let mut made = Vec::new();
     for (index, snippet) in snippets.iter().enumerate() {
         let Some((_, entry_point)) = snippet.kernel else {
             continue;
         };
         for &bands in snippet.bands {
-            let path = write_shader(dir.path(), index, snippet, bands);
+            let path = write_shader(dir.path(), index, snippet, bands, &mut made);
             match runs
                 .iter_mut()
                 .find(|(l, e, _)| *l == snippet.language && *e == entry_point)
