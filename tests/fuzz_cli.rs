@@ -6,7 +6,9 @@
 //! writes to a path drawn from a new file, a link to a device (replaced,
 //! the device left alone), a device and a FIFO (refused, left alone);
 //! `project` reads a map drawn from a good one, maps whose headers lie,
-//! and one at the top of f32's range. The budget is fixed:
+//! and one at the top of f32's range. No run may take more than 10 s of
+//! the machine (CPU time over its cores) nor 1 GB (`SHGEN_FUZZ_COST=1`
+//! prints each run's cost). The budget is fixed:
 //! `SHGEN_FUZZ_CASES` command lines (32 by default) and a third as many
 //! scenes, which compile their shader too.
 
@@ -15,7 +17,7 @@ use crate::common;
 use std::os::unix::fs::FileTypeExt;
 use std::path::Path;
 
-use common::binary::shgen;
+use common::binary::shgen_measured;
 use proptest::prelude::*;
 
 fn cases() -> u32 {
@@ -194,7 +196,32 @@ fn command_line() -> impl Strategy<Value = Vec<String>> {
 /// Checks the contract on one run, and returns its exit code; the WGSL at
 /// `wgsl`, when written, must validate.
 fn holds(args: &[String], wgsl: Option<&Path>) -> Result<i32, TestCaseError> {
-    let output = shgen(args);
+    let (output, cost) = shgen_measured(args);
+    // Issue 37's bound on any input: 10 s on this machine alone and 1 GB.
+    // CPU time over the cores, which other tests running beside it do not
+    // inflate as they do the wall time.
+    let cores = std::thread::available_parallelism().map_or(1, usize::from) as f64;
+    let alone = cost.cpu.as_secs_f64() / cores;
+    prop_assert!(
+        alone < 10.0,
+        "{:?} took {:.1} s of CPU per core",
+        args,
+        alone
+    );
+    prop_assert!(
+        cost.peak_bytes < 1 << 30,
+        "{:?} peaked at {} bytes",
+        args,
+        cost.peak_bytes
+    );
+    if std::env::var_os("SHGEN_FUZZ_COST").is_some() {
+        eprintln!(
+            "cost {:.2} s wall, {alone:.2} s CPU per core, {} MB {:?}",
+            cost.wall.as_secs_f64(),
+            cost.peak_bytes >> 20,
+            args
+        );
+    }
     let stderr = String::from_utf8_lossy(&output.stderr);
     match output.status.code() {
         Some(0) => {

@@ -1,7 +1,10 @@
 //! The one runner of the real `shgen` binary, as ripgrep's tests run theirs.
 
 use std::ffi::OsStr;
-use std::process::{Command, Output};
+use std::io::Read;
+use std::os::unix::process::ExitStatusExt;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// `shgen` ready to run, with a runtime directory so that the Vulkan loader
 /// stays quiet.
@@ -18,6 +21,58 @@ pub fn command() -> Command {
 /// Runs `shgen args…` to completion.
 pub fn shgen<S: AsRef<OsStr>>(args: &[S]) -> Output {
     command().args(args).output().expect("shgen runs")
+}
+
+/// What a run cost: its wall time, its CPU time (user and system, every
+/// thread) and its peak resident memory.
+pub struct Cost {
+    pub wall: Duration,
+    pub cpu: Duration,
+    pub peak_bytes: u64,
+}
+
+/// Runs `shgen args…` to completion, and what it cost (wait4's rusage of
+/// that child alone, so that other tests' children do not count).
+// wait4 reaps the child, which `Child::wait` would do without its rusage.
+#[allow(clippy::zombie_processes)]
+pub fn shgen_measured<S: AsRef<OsStr>>(args: &[S]) -> (Output, Cost) {
+    let started = Instant::now();
+    let mut child = command()
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("shgen runs");
+    let drain = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            pipe.read_to_end(&mut bytes).expect("the pipe reads");
+            bytes
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().expect("piped")));
+    let stderr = drain(Box::new(child.stderr.take().expect("piped")));
+    let mut status = 0;
+    // SAFETY: rusage is plain data that wait4 fills; the pid is our child's,
+    // reaped here rather than by `Child::wait`.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = child.id() as libc::pid_t;
+    let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(waited, pid, "wait4 on shgen");
+    let output = Output {
+        status: std::process::ExitStatus::from_raw(status),
+        stdout: stdout.join().expect("stdout"),
+        stderr: stderr.join().expect("stderr"),
+    };
+    let time = |t: libc::timeval| Duration::new(t.tv_sec as u64, t.tv_usec as u32 * 1000);
+    let cost = Cost {
+        wall: started.elapsed(),
+        cpu: time(usage.ru_utime) + time(usage.ru_stime),
+        // Linux gives ru_maxrss in KiB.
+        peak_bytes: usage.ru_maxrss as u64 * 1024,
+    };
+    (output, cost)
 }
 
 /// The exit code, and stderr, which must be one line.
