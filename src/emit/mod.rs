@@ -311,14 +311,8 @@ fn render_function(
         }
     };
     let argument = |ty: Ty, components: &[Operand]| -> String {
-        if let Some(name) = passed_whole(f, ty, components, &callee_result) {
-            return name;
-        }
-        if let Some(name) = padded_whole(f, ty, components) {
-            let entries: Vec<String> = (0..ty.components() / 3)
-                .map(|i| format!("{name}[{i}].xyz"))
-                .collect();
-            return format!("{}({})", type_name(ty), entries.join(", "));
+        if let Some(whole) = passed_whole(f, ty, components, &callee_result) {
+            return whole;
         }
         match ty {
             Ty::Scalar => operand(&components[0]),
@@ -376,8 +370,9 @@ fn render_function(
     }
 }
 
-/// The name of a parameter or call result of type `ty` when `components`
-/// are all of it, in order.
+/// A parameter or call result passed whole where `components` are all of
+/// it, in order: its name, or for a padded parameter where its vec3 array
+/// goes, the array of its entries' `.xyz`.
 fn passed_whole(
     f: &Function,
     ty: Ty,
@@ -385,48 +380,33 @@ fn passed_whole(
     callee_result: &dyn Fn(usize) -> Ty,
 ) -> Option<String> {
     let all = |expected: &dyn Fn(usize) -> Operand| {
-        components
-            .iter()
-            .enumerate()
-            .all(|(c, o)| *o == expected(c))
+        ty.components() == components.len()
+            && components
+                .iter()
+                .enumerate()
+                .all(|(c, o)| *o == expected(c))
     };
-    match components.first()? {
+    match *components.first()? {
         Operand::Param { param, .. } => {
-            let param = *param;
-            (f.params[param].ty() == ty
-                && ty.components() == components.len()
-                && all(&|component| Operand::Param { param, component }))
-            .then(|| f.params[param].name.clone())
+            let p = &f.params[param];
+            if !all(&|component| Operand::Param { param, component }) {
+                return None;
+            }
+            match (p.ty(), ty) {
+                (own, ty) if own == ty => Some(p.name.clone()),
+                (Ty::PaddedRgb(n), Ty::RgbArray(m)) if n == m => {
+                    let entries: Vec<String> =
+                        (0..n).map(|i| format!("{}[{i}].xyz", p.name)).collect();
+                    Some(format!("{}({})", type_name(ty), entries.join(", ")))
+                }
+                _ => None,
+            }
         }
-        Operand::Element { call, .. } => {
-            let call = *call;
-            (callee_result(call) == ty
-                && ty.components() == components.len()
-                && all(&|component| Operand::Element { call, component }))
-            .then(|| format!("v{call}"))
-        }
+        Operand::Element { call, .. } => (callee_result(call) == ty
+            && all(&|component| Operand::Element { call, component }))
+        .then(|| format!("v{call}")),
         _ => None,
     }
-}
-
-/// The name of a padded parameter when `components` are all of it, in
-/// order, passed where its vec3 array `ty` goes.
-fn padded_whole(f: &Function, ty: Ty, components: &[Operand]) -> Option<String> {
-    let Some(Operand::Param { param, .. }) = components.first() else {
-        return None;
-    };
-    let p = &f.params[*param];
-    let expected = |c: usize| Operand::Param {
-        param: *param,
-        component: c,
-    };
-    (matches!((p.ty(), ty), (Ty::PaddedRgb(n), Ty::RgbArray(m)) if n == m)
-        && components.len() == ty.components()
-        && components
-            .iter()
-            .enumerate()
-            .all(|(c, o)| *o == expected(c)))
-    .then(|| p.name.clone())
 }
 
 fn constructor(ty: Ty, parts: &[String]) -> String {
