@@ -79,16 +79,11 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
             args.bands
         )));
     }
-    if let Some(layout) = args
-        .layout
-        .iter()
-        .find(|l| args.bands.get() > l.max_bands())
-    {
-        return Err(Error::usage(format!(
-            "--layout {layout} holds at most {} bands, got --bands {}",
-            layout.max_bands(),
-            args.bands
-        )));
+    // Before the map is read.
+    for layout in &args.layout {
+        layout
+            .check_bands(args.bands.get())
+            .map_err(|e| e.context("--layout"))?;
     }
     // Everything is made before anything is written.
     let kernel = args

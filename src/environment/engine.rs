@@ -117,6 +117,17 @@ impl EngineLayout {
         }
     }
 
+    /// Refuses a probe of more bands than the layout holds.
+    pub fn check_bands(self, bands: u32) -> Result<()> {
+        if bands > self.max_bands() {
+            return Err(Error::usage(format!(
+                "layout {self} holds at most {} bands, the probe has {bands}",
+                self.max_bands()
+            )));
+        }
+        Ok(())
+    }
+
     /// The bands a layout's values hold, from its row count.
     fn bands_of_rows(self, rows: usize) -> Option<u32> {
         match self {
@@ -198,12 +209,7 @@ impl EngineLayout {
                     coefficients.len()
                 ))
             })?;
-        if bands > self.max_bands() {
-            return Err(Error::usage(format!(
-                "layout {self} holds at most {} bands, the probe has {bands}",
-                self.max_bands()
-            )));
-        }
+        self.check_bands(bands)?;
         Ok(self
             .rows(bands)
             .iter()
