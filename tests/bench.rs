@@ -27,8 +27,10 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     if !extra.contains(&"--compile-for") {
         args.extend(["--compile-for", "none"]);
     }
-    // The times are not under test: the fewest runs each.
-    args.extend(["--time-limit", "0"]);
+    // The times are not under test unless the test times: the fewest runs each.
+    if !extra.contains(&"--time-limit") {
+        args.extend(["--time-limit", "0"]);
+    }
     args.extend(extra);
     common::references::lend(out);
     let output = shgen(&args);
@@ -459,6 +461,57 @@ fn a_scene_file_replaces_the_lights_and_the_brdf() {
     assert!(rmse(&results, "eq11", 9) < rmse(&results, "eq11", 3));
 }
 
+/// Issue 41: a rerun of the same build is no difference, and eq11 made
+/// 1.3× slower (each timed shading shaded 1.3 times) is one, each judged by
+/// the paired ratio's interval across the run.
+#[test]
+fn compare_resolves_a_slowed_eq11_and_not_a_rerun() {
+    let runs = tempfile::tempdir().unwrap();
+    let earlier = runs.path().join("earlier");
+    let earlier_arg = earlier.to_str().unwrap();
+    // Timed, so that eq11's dispatch shades its samples many times over.
+    let timed = [
+        "--methods",
+        "eq5,eq11",
+        "--bands",
+        "9",
+        "--references",
+        "1",
+        "--time-limit",
+        "0.05",
+    ];
+    bench(&earlier, &timed);
+    let compared = |name: &str, extra: &[&str]| {
+        let out = runs.path().join(name);
+        let args: Vec<&str> = timed
+            .iter()
+            .copied()
+            .chain(["--compare", earlier_arg])
+            .chain(extra.iter().copied())
+            .collect();
+        let results = bench(&out, &args);
+        let markdown = std::fs::read_to_string(out.join("results.md")).unwrap();
+        assert!(
+            markdown.contains(&format!("## Against the run in `{earlier_arg}`")),
+            "{markdown}"
+        );
+        let comparison = &results["comparison"];
+        assert_eq!(comparison["same_machine"], true, "{comparison}");
+        let judged = comparison["judged"].as_array().unwrap();
+        assert_eq!(judged.len(), 1, "{comparison}");
+        assert_eq!(judged[0]["figure"], "eq5 / eq11", "{comparison}");
+        // Every series row is in both runs, and none of them is judged.
+        assert_eq!(comparison["not_judged"].as_array().unwrap().len(), 2);
+        judged[0].clone()
+    };
+    let rerun = compared("rerun", &[]);
+    assert_eq!(rerun["resolved"], false, "{rerun}");
+    let slowed = compared("slowed", &["--slow-down", "eq11=1.3"]);
+    assert_eq!(slowed["resolved"], true, "{slowed}");
+    let change = slowed["change"].as_f64().unwrap();
+    assert!((0.65..0.88).contains(&change), "{slowed}");
+}
+
 #[test]
 fn bad_arguments_fail_in_one_line() {
     for (args, needle) in [
@@ -491,6 +544,23 @@ fn bad_arguments_fail_in_one_line() {
         (
             &["bench", "--scene", "missing.toml"][..],
             "cannot read missing.toml",
+        ),
+        (
+            &["bench", "--compare", "no-such-run"][..],
+            "--compare no-such-run/results.json",
+        ),
+        (
+            &["bench", "--compare", "tests"][..],
+            "--compare tests/results.json",
+        ),
+        (
+            &["bench", "--slow-down", "eq11=0.5"][..],
+            "a factor from 1 to 16",
+        ),
+        (&["bench", "--slow-down", "eq11"][..], "SERIES=FACTOR"),
+        (
+            &["bench", "--methods", "eq5", "--slow-down", "eq11=1.3"][..],
+            "--slow-down eq11: not a series of this run",
         ),
     ] {
         let (code, stderr) = common::binary::failure(&shgen(args));

@@ -8,8 +8,10 @@
 //! path's `shade` of its method once per colour channel; the light list
 //! calls `shading_point` once and `sphere_light` per light.
 
+mod compare;
 mod image;
 mod options;
+mod paired;
 mod progress;
 mod renderer;
 mod report;
@@ -31,18 +33,21 @@ use crate::methods::Method;
 use crate::output::write_outputs;
 use crate::report::BandError;
 
+pub use compare::{Change, Compared, Comparison};
 pub use options::{
     DEFAULT_HEIGHT, DEFAULT_OUT, DEFAULT_REFERENCES, DEFAULT_SEED, DEFAULT_TIME_LIMIT,
-    DEFAULT_WIDTH, DEFAULT_WINDOWS, Options, RESOLUTION_X100, RESOLVED_STANDARD_ERRORS, max_pixels,
-    max_side,
+    DEFAULT_WIDTH, DEFAULT_WINDOWS, MAX_SLOW_DOWN, Options, RESOLUTION_X100,
+    RESOLVED_STANDARD_ERRORS, SlowDown, max_pixels, max_side,
 };
+pub use paired::BLOCKS;
+use paired::PairedTiming;
 use progress::Progress;
 use renderer::Renderer;
 pub use renderer::{REFERENCE_STRATA, reference_strata};
 pub use report::markdown;
 pub use results::{
-    AcrossScenes, ImageError, Ordering, Ratio, ReferenceCheck, Results, Ringing, Row, SceneResults,
-    TRACKS_WITHIN, TimePerOp,
+    AcrossScenes, ImageError, Ordering, Paired, Ratio, ReferenceCheck, Results, Ringing, Row,
+    SceneResults, TRACKS_WITHIN, TimePerOp,
 };
 pub use scene::{Light, Material, Scene, Sphere, TableScene};
 pub use series::{Diffuse, Series};
@@ -184,6 +189,7 @@ impl Run {
 /// `options.out` until [`Run::write`], so that a caller can print first.
 pub fn run(options: &Options) -> Result<Run> {
     options.check()?;
+    let earlier = options.compare.as_deref().map(compare::read).transpose()?;
     // The compilers open first: RADV's null device needs the environment
     // set while no other Vulkan user runs.
     let (compilers, compiled_by) = open_compilers(&options.compile_for);
@@ -204,21 +210,35 @@ pub fn run(options: &Options) -> Result<Run> {
         .collect();
 
     let mut files = Vec::new();
-    let mut scenes = Vec::with_capacity(options.scenes.len());
-    let mut first_reference = None;
-    let mut samples = Vec::with_capacity(options.scenes.len());
-    for scene in &options.scenes {
-        let measured = renderer.scene(scene, options, &reference_seeds, &progress, &mut files)?;
-        first_reference.get_or_insert(measured.1);
-        scenes.push(measured.0);
-        samples.push(measured.2);
-    }
-    let measured: Vec<(&Scene, &SceneResults, &Samples)> = options
+    let sampled: Vec<(Scene, Samples)> = options
         .scenes
         .iter()
+        .map(|scene| Ok((scene.clone(), renderer.gbuffer(scene)?)))
+        .collect::<Result<_>>()?;
+    let mut paired = PairedTiming::start(&renderer, options, &sampled, per_scene)?;
+    let mut scenes = Vec::with_capacity(options.scenes.len());
+    let mut first_reference = None;
+    for (scene, samples) in &sampled {
+        let mut stepped = || paired.step();
+        let (measured, reference) = renderer.scene(
+            scene,
+            samples,
+            options,
+            &reference_seeds,
+            &progress,
+            &mut files,
+            &mut stepped,
+        )?;
+        first_reference.get_or_insert(reference);
+        scenes.push(measured);
+    }
+    for (index, figures) in paired.finish()? {
+        renderer.paired(&mut scenes[index], figures, options.triple);
+    }
+    let measured: Vec<(&Scene, &SceneResults, &Samples)> = sampled
+        .iter()
         .zip(&scenes)
-        .zip(&samples)
-        .map(|((scene, results), samples)| (scene, results, samples))
+        .map(|((scene, samples), results)| (scene, results, samples))
         .collect();
     let eq11_across_scenes = renderer.across_scenes(&measured, Series::product(Method::Eq11))?;
 
@@ -236,7 +256,8 @@ pub fn run(options: &Options) -> Result<Run> {
     };
     progress.finish();
 
-    let results = Results {
+    let mut results = Results {
+        comparison: None,
         machine: results::Machine::here(gpu.adapter_name()),
         adapter: gpu.adapter_name(),
         timing_source: if gpu.has_timestamps() {
@@ -256,6 +277,7 @@ pub fn run(options: &Options) -> Result<Run> {
         time_limit_s: options.time_limit.as_secs_f64(),
         compiled_by,
     };
+    results.comparison = earlier.map(|e| compare::compare(&e, &results));
     files.extend(report::files(&results)?);
     Ok(Run { results, files })
 }

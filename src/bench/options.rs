@@ -46,7 +46,23 @@ pub struct Options {
     /// How long one shading pass is timed at most, once it has
     /// 5 runs, while their spread is above 3%.
     pub time_limit: std::time::Duration,
+    /// A known slowdown of one series, to check a comparison by.
+    pub slow_down: Option<SlowDown>,
+    /// An earlier run's folder, whose results.json the run is compared with.
+    pub compare: Option<PathBuf>,
 }
+
+/// One series made slower on purpose: each dispatch shades its samples
+/// `factor` times as often as its time is divided by, as a regression of
+/// that series would.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlowDown {
+    pub series: Series,
+    pub factor: f64,
+}
+
+/// The largest `--slow-down` factor.
+pub const MAX_SLOW_DOWN: f64 = 16.0;
 
 /// The default image: small enough for the whole default run to take well
 /// under 3 minutes on lavapipe.
@@ -89,6 +105,8 @@ impl Default for Options {
                 .collect(),
             compile_for: crate::isa::DEFAULT_FAMILIES.map(String::from).to_vec(),
             time_limit: DEFAULT_TIME_LIMIT,
+            slow_down: None,
+            compare: None,
         }
     }
 }
@@ -150,6 +168,20 @@ impl Options {
         }
         if self.scenes.is_empty() {
             return Err(Error::usage("no scene to render"));
+        }
+        if let Some(SlowDown { series, factor }) = self.slow_down {
+            if !self.series.contains(&series) {
+                return Err(Error::usage(format!(
+                    "--slow-down {}: not a series of this run",
+                    series.name()
+                )));
+            }
+            if !(1.0..=MAX_SLOW_DOWN).contains(&factor) {
+                return Err(Error::usage(format!(
+                    "--slow-down {}={factor}: the factor must be from 1 to {MAX_SLOW_DOWN}",
+                    series.name()
+                )));
+            }
         }
         if let Some(&bands) = self
             .bands

@@ -18,9 +18,9 @@ use crate::report::ShaderStatistics;
 
 use super::PAPER_BANDS;
 use super::image::Image;
-use super::options::{Options, WORKGROUP_SIDE};
+use super::options::{Options, SlowDown, WORKGROUP_SIDE};
 use super::progress::Progress;
-use super::results::{Ringing, Row, SceneResults};
+use super::results::{Paired, Ringing, Row, SceneResults};
 use super::scene::Scene;
 use super::series::{Diffuse, Series};
 use super::shader::{self, Kernel};
@@ -72,6 +72,7 @@ pub(super) struct Renderer<'a> {
     /// generating one takes longer than rendering it.
     shaders: RefCell<HashMap<ShaderKey, Rc<shader::Shader>>>,
     pub(super) time_limit: std::time::Duration,
+    pub(super) slow_down: Option<SlowDown>,
 }
 
 impl<'a> Renderer<'a> {
@@ -91,6 +92,7 @@ impl<'a> Renderer<'a> {
             shaders: RefCell::new(HashMap::new()),
             compiled: RefCell::new(HashMap::new()),
             time_limit: options.time_limit,
+            slow_down: options.slow_down,
         }
     }
 
@@ -143,26 +145,31 @@ impl<'a> Renderer<'a> {
 
     /// One scene: its references, baseline and every series, with the
     /// images into `files` under the scene's name; and its first reference.
+    /// `stepped` runs after each reference and each series.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn scene(
         &self,
         scene: &Scene,
+        samples: &Samples,
         options: &Options,
         seeds: &[u32],
         progress: &Progress,
         files: &mut Vec<(String, Vec<u8>)>,
-    ) -> Result<(SceneResults, Image, Samples)> {
+        stepped: &mut dyn FnMut() -> Result<()>,
+    ) -> Result<(SceneResults, Image)> {
         let stem = file_stem(&scene.name);
         let mut references = Vec::with_capacity(seeds.len());
         for &seed in seeds {
             progress.step(&format!("{}: reference, seed {seed}", scene.name));
             references.push(self.reference(scene, seed)?);
+            stepped()?;
         }
         let (reference, reference_file) = references[0].clone();
         files.push((format!("{stem}-reference.png"), reference.to_png()?));
 
-        let samples = self.gbuffer(scene)?;
         progress.step(&format!("{}: baseline", scene.name));
-        let baseline = self.timed(scene, &samples, &Kernel::Baseline)?.timing;
+        let baseline = self.timed(scene, samples, &Kernel::Baseline)?.timing;
+        stepped()?;
 
         let shaded = options.shaded(scene);
         let mut rows = Vec::with_capacity(shaded.len());
@@ -180,7 +187,7 @@ impl<'a> Renderer<'a> {
                 repeats,
                 ops,
                 compiled,
-            } = self.timed(scene, &samples, &kernel)?;
+            } = self.timed(scene, samples, &kernel)?;
             let ops = ops.expect("shading kernels count their operations");
             let name = file_stem(&format!("{stem}-{series_name}-{bands}"));
             files.push((format!("{name}.png"), image.to_png()?));
@@ -213,19 +220,8 @@ impl<'a> Renderer<'a> {
                 ops_per_pixel,
                 compiled,
             });
+            stepped()?;
         }
-        let eq5_over_eq11_time = self.paired_ratio(
-            scene,
-            &samples,
-            &rows,
-            (Series::product(Method::Eq5), Series::product(Method::Eq11)),
-        )?;
-        let lights_over_eq11_rot = self.paired_ratio(
-            scene,
-            &samples,
-            &rows,
-            (Series::Lights, Series::product(Method::Eq11Rot)),
-        )?;
         let measured = SceneResults {
             scene: scene.name.clone(),
             lights: scene.lights.len(),
@@ -236,18 +232,39 @@ impl<'a> Renderer<'a> {
             reference_file,
             reference_samples_per_light: reference_strata(scene.lights.len()).pow(2),
             baseline,
-            ratio: eq5_over_eq11(&rows, eq5_over_eq11_time, options.triple, || {
-                let count = |t| (t, shader::eq5_ops(PAPER_BANDS, t).total());
-                let by_triple = || TripleProduct::ALL.map(count).to_vec();
-                self.eq5_ops.get_or_init(by_triple).clone()
-            }),
+            // Filled in by `paired` once the run's blocks are done.
+            ratio: None,
+            lights_over_eq11_rot: None,
+            paired: Vec::new(),
             orderings: orderings(&rows),
-            lights_over_eq11_rot,
             time_per_op: time_per_op(&rows),
             covered_pixels: samples.pixels.len(),
             rows,
         };
-        Ok((measured, reference, samples))
+        Ok((measured, reference))
+    }
+
+    /// `paired`, timed across the run, into the scene it was timed in:
+    /// eq5 over eq11 as Table 2's ratio, the light list over eq11-rot.
+    pub(super) fn paired(
+        &self,
+        scene: &mut SceneResults,
+        paired: Paired,
+        triple: Option<TripleProduct>,
+    ) {
+        let is =
+            |a: Series, b: Series| paired.numerator == a.name() && paired.denominator == b.name();
+        if is(Series::product(Method::Eq5), Series::product(Method::Eq11)) {
+            scene.ratio = eq5_over_eq11(&scene.rows, Some(paired.ratio), triple, || {
+                let count = |t| (t, shader::eq5_ops(PAPER_BANDS, t).total());
+                let by_triple = || TripleProduct::ALL.map(count).to_vec();
+                self.eq5_ops.get_or_init(by_triple).clone()
+            });
+        }
+        if is(Series::Lights, Series::product(Method::Eq11Rot)) {
+            scene.lights_over_eq11_rot = Some(paired.ratio);
+        }
+        scene.paired.push(paired);
     }
 
     /// `kernel`'s shader for `scene`, generated once for every scene alike.

@@ -331,12 +331,15 @@ pub fn markdown(results: &Results) -> String {
                 .map(|(t, r)| format!("{r:.1}× with {}", t.name()))
                 .collect();
             text += &format!(
-                "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: shading time {}×, \
+                "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: shading time {}× \
+                 (the mean of {} blocks timed across the run, ± the 95% interval of their spread, \
+                 which holds from one run to the next), \
                  operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
                  {:.1}× (836.34/6.09), against a naive Eq. 5.\n",
                 ratio.bands,
                 ratio.triple.name(),
                 ratio.shading_time.display(),
+                super::BLOCKS,
                 ratio.ops,
                 by_triple.join(", "),
                 ratio.paper_time
@@ -401,6 +404,9 @@ pub fn markdown(results: &Results) -> String {
             "\nReference convergence: scene {}'s reference with seed {} differs by RMSE×10² {:.4}.\n",
             results.scenes[0].scene, check.seed, check.rmse_x100
         );
+    }
+    if let Some(comparison) = &results.comparison {
+        text += &super::compare::markdown(comparison);
     }
     text
 }

@@ -1,7 +1,7 @@
 //! What a run measured: the rows of Tables 1 and 2, per scene and over the
 //! run, as results.json holds them.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::bands::Bands;
 use crate::brackets::Window;
@@ -172,6 +172,9 @@ pub struct Results {
     pub time_limit_s: f64,
     /// The drivers that compiled each series' kernel, or why none did.
     pub compiled_by: String,
+    /// This run against `--compare`'s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<super::Comparison>,
 }
 
 /// What one scene measured.
@@ -197,9 +200,28 @@ pub struct SceneResults {
     pub ratio: Option<Ratio>,
     /// The light list's shading pass over per-channel eq11-rot's at 9 bands.
     pub lights_over_eq11_rot: Option<TimeRatio>,
+    /// The pairs of shading passes timed in turn in blocks across the run,
+    /// whose intervals hold from one run to the next.
+    pub paired: Vec<Paired>,
     pub time_per_op: Option<TimePerOp>,
     /// The G-buffer's covered pixels, which every shading pass shades.
     pub covered_pixels: usize,
+}
+
+/// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
+/// blocks spread across the run. Each figure is the mean over the blocks,
+/// with the 95% interval of Student's t over their spread.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Paired {
+    pub numerator: String,
+    pub denominator: String,
+    pub bands: u32,
+    pub ratio: TimeRatio,
+    /// Per shading of the covered pixels.
+    pub numerator_ms: TimeRatio,
+    pub denominator_ms: TimeRatio,
+    /// Each block's ratio, in the order they ran.
+    pub block_ratios: Vec<f64>,
 }
 
 /// One series' shading time per covered pixel in every scene, timed in

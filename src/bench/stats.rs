@@ -2,7 +2,7 @@
 //! median, differences and ratios with propagated uncertainty, and the
 //! rule that says when enough runs have been timed.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Repeats stop once their robust spread is below this share of their median.
 pub const TARGET_SPREAD: f64 = 0.03;
@@ -121,7 +121,7 @@ impl Difference {
 }
 
 /// A ratio of two times, with its uncertainty.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Ratio {
     pub value: f64,
     pub uncertainty: f64,
@@ -139,6 +139,25 @@ impl From<Estimate> for Ratio {
 }
 
 impl Ratio {
+    /// The mean of `blocks`, independent measurements of one figure, with
+    /// the 95% interval of Student's t over their spread: what another set
+    /// of blocks of the same distribution gives, the interval's job.
+    pub fn across_blocks(blocks: &[f64]) -> Ratio {
+        assert!(blocks.len() >= 2, "a spread needs two blocks");
+        let n = blocks.len() as f64;
+        let mean = blocks.iter().sum::<f64>() / n;
+        let variance = blocks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        Ratio {
+            value: mean,
+            uncertainty: student_t95(blocks.len() - 1) * (variance / n).sqrt(),
+        }
+    }
+
+    /// Whether `self` and `other` differ beyond both intervals: theirs do not overlap.
+    pub fn resolved_from(self, other: Ratio) -> bool {
+        (self.value - other.value).abs() > self.uncertainty + other.uncertainty
+    }
+
     /// `self / other`, the relative uncertainties in quadrature.
     pub fn over(self, other: Ratio) -> Ratio {
         let value = self.value / other.value;
@@ -153,6 +172,16 @@ impl Ratio {
     pub fn display(&self) -> String {
         format!("{:.2} ± {:.2}", self.value, self.uncertainty)
     }
+}
+
+/// The two-sided 95% quantile of Student's t with `freedom` degrees of freedom.
+fn student_t95(freedom: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    TABLE.get(freedom.wrapping_sub(1)).copied().unwrap_or(Z95)
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -261,6 +290,28 @@ mod tests {
             uncertainty: 0.0,
         });
         assert!((twice.value - 2.0).abs() < 1e-12 && (twice.uncertainty - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_interval_over_blocks_covers_the_mean_about_95_times_in_100() {
+        let covered = (0..1000)
+            .filter(|&k| {
+                let r = Ratio::across_blocks(&series(6.0, 0.4, 10, k + 1));
+                (r.value - 6.0).abs() <= r.uncertainty
+            })
+            .count();
+        assert!((930..=970).contains(&covered), "{covered} of 1000");
+        // Two sets of blocks of one distribution seldom resolve apart.
+        let apart = (0..500)
+            .filter(|&k| {
+                let a = Ratio::across_blocks(&series(6.0, 0.4, 10, 2 * k + 1));
+                let b = Ratio::across_blocks(&series(6.0, 0.4, 10, 2 * k + 2));
+                a.resolved_from(b)
+            })
+            .count();
+        assert!(apart <= 5, "{apart} of 500");
+        let slower = Ratio::across_blocks(&series(6.0 / 1.3, 0.4 / 1.3, 10, 9));
+        assert!(slower.resolved_from(Ratio::across_blocks(&series(6.0, 0.4, 10, 10))));
     }
 
     #[test]

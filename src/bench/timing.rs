@@ -32,14 +32,17 @@ pub(super) struct Samples {
 }
 
 /// A shading pass to time in [`Renderer::rounds`].
-struct Subject<'s> {
+pub(super) struct Subject<'s> {
     scene: &'s Scene,
     samples: &'s Samples,
     wgsl: String,
+    /// Shadings of the samples per dispatch, as its time is divided ...
     repeats: u32,
+    /// ... and as dispatched: more under `--slow-down`.
+    dispatched: u32,
 }
 
-/// Rounds of [`Renderer::rounds`], and the timed dispatches of each subject in each.
+/// Rounds of [`Renderer::across_scenes`], and the timed dispatches of each subject in a round.
 const ROUNDS: usize = 12;
 const RUNS_PER_ROUND: u32 = 2;
 
@@ -59,78 +62,66 @@ fn at_paper_bands(rows: &[Row], series: Series) -> Option<&Row> {
         .find(|r| r.bands == PAPER_BANDS && r.window.is_none() && r.series == series.name())
 }
 
-/// The ratio of two shading passes timed in turn: the median of the
-/// rounds' ratios, with its 95% interval.
-fn ratio_of_rounds(numerator: &[f64], denominator: &[f64]) -> TimeRatio {
-    let ratios: Vec<f64> = numerator
-        .iter()
-        .zip(denominator)
-        .map(|(a, b)| a / b)
-        .collect();
-    Estimate::of(&ratios).into()
-}
-
 impl Renderer<'_> {
-    /// The shading passes of `numerator` and `denominator` at
-    /// [`PAPER_BANDS`] on `scene`, timed in turn: their ratio, when both ran.
-    pub(super) fn paired_ratio(
-        &self,
-        scene: &Scene,
-        samples: &Samples,
-        rows: &[Row],
-        (numerator, denominator): (Series, Series),
-    ) -> Result<Option<TimeRatio>> {
-        let (Some(a), Some(b)) = (
-            at_paper_bands(rows, numerator),
-            at_paper_bands(rows, denominator),
-        ) else {
-            return Ok(None);
-        };
-        let subjects = [(numerator, a.repeats), (denominator, b.repeats)]
-            .map(|(series, repeats)| self.subject(scene, samples, series, repeats));
-        let [a, b] = subjects;
-        let rounds = self.rounds(&[a?, b?])?;
-        Ok(Some(ratio_of_rounds(&rounds[0], &rounds[1])))
-    }
-
-    /// `series` at [`PAPER_BANDS`] on `scene`, as [`Renderer::rounds`] times it.
-    fn subject<'s>(
+    /// `kernel`'s shading pass on `scene`, compiled and warm, with the
+    /// repeats that make a dispatch [`TARGET_DISPATCH_MS`] long; and the
+    /// first shading of each sample.
+    fn calibrated<'s>(
         &self,
         scene: &'s Scene,
         samples: &'s Samples,
-        series: Series,
-        repeats: u32,
-    ) -> Result<Subject<'s>> {
-        let kernel = Kernel::Shading {
-            series,
-            bands: PAPER_BANDS,
-            window: Window::NONE,
-        };
-        Ok(Subject {
+        kernel: &Kernel,
+    ) -> Result<(Subject<'s>, Vec<u8>)> {
+        let wgsl = self.shader(scene, *kernel)?.wgsl.clone();
+        let (shaded, first) = self.shade_samples(scene, &wgsl, samples, 1, WARM_UP_RUNS + 1)?;
+        let once = *first.last().expect("a timed run");
+        let target_ms =
+            TARGET_DISPATCH_MS.min(self.time_limit.as_secs_f64() * 1e3 / f64::from(BATCH_RUNS));
+        let repeats = ((target_ms / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        let subject = Subject {
             scene,
             samples,
-            wgsl: self.shader(scene, kernel)?.wgsl.clone(),
+            wgsl,
             repeats,
-        })
+            dispatched: self.dispatched_repeats(kernel, repeats),
+        };
+        Ok((subject, shaded))
     }
 
-    /// Each subject's shading pass timed in turn, [`ROUNDS`] rounds of
+    /// The shadings a dispatch of `kernel` does for `repeats` timed ones:
+    /// more for the series of `--slow-down`.
+    fn dispatched_repeats(&self, kernel: &Kernel, repeats: u32) -> u32 {
+        match (kernel, self.slow_down) {
+            (Kernel::Shading { series, .. }, Some(slow)) if *series == slow.series => {
+                (f64::from(repeats) * slow.factor).round() as u32
+            }
+            _ => repeats,
+        }
+    }
+
+    /// `kernel`'s shading pass on `scene`, as [`Renderer::rounds`] times it.
+    pub(super) fn subject<'s>(
+        &self,
+        scene: &'s Scene,
+        samples: &'s Samples,
+        kernel: &Kernel,
+    ) -> Result<Subject<'s>> {
+        Ok(self.calibrated(scene, samples, kernel)?.0)
+    }
+
+    /// Each subject's shading pass timed in turn, `rounds` rounds of
     /// [`RUNS_PER_ROUND`] dispatches: per subject, each round's median per
     /// shading of its samples. A drift of the machine slower than a round
     /// falls on every subject alike, so ratios within a round keep still.
-    fn rounds(&self, subjects: &[Subject]) -> Result<Vec<Vec<f64>>> {
-        let mut times = vec![Vec::with_capacity(ROUNDS); subjects.len()];
-        for subject in subjects {
-            // Compiled and warm before the first round.
-            self.shade_samples(subject.scene, &subject.wgsl, subject.samples, 1, 1)?;
-        }
-        for _ in 0..ROUNDS {
+    pub(super) fn rounds(&self, subjects: &[Subject], rounds: usize) -> Result<Vec<Vec<f64>>> {
+        let mut times = vec![Vec::with_capacity(rounds); subjects.len()];
+        for _ in 0..rounds {
             for (subject, times) in subjects.iter().zip(&mut times) {
                 let (_, runs) = self.shade_samples(
                     subject.scene,
                     &subject.wgsl,
                     subject.samples,
-                    subject.repeats,
+                    subject.dispatched,
                     RUNS_PER_ROUND,
                 )?;
                 times.push(Estimate::of(&runs).median_ms / f64::from(subject.repeats));
@@ -147,15 +138,20 @@ impl Renderer<'_> {
     ) -> Result<Option<AcrossScenes>> {
         let mut subjects = Vec::new();
         for &(scene, results, samples) in measured {
-            let Some(row) = at_paper_bands(&results.rows, series) else {
+            if at_paper_bands(&results.rows, series).is_none() {
                 return Ok(None);
+            }
+            let kernel = Kernel::Shading {
+                series,
+                bands: PAPER_BANDS,
+                window: Window::NONE,
             };
-            subjects.push(self.subject(scene, samples, series, row.repeats)?);
+            subjects.push(self.subject(scene, samples, &kernel)?);
         }
         if subjects.len() < 2 {
             return Ok(None);
         }
-        let rounds = self.rounds(&subjects)?;
+        let rounds = self.rounds(&subjects, ROUNDS)?;
         let ns_per_pixel: Vec<(String, TimeRatio)> = measured
             .iter()
             .zip(&rounds)
@@ -251,25 +247,24 @@ impl Renderer<'_> {
     /// time limit passes, each shading the samples `repeats` times over),
     /// its op count and its compilers' statistics.
     pub(super) fn timed(&self, scene: &Scene, samples: &Samples, kernel: &Kernel) -> Result<Timed> {
-        let shader = self.shader(scene, *kernel)?;
-        let (shaded, first) =
-            self.shade_samples(scene, &shader.wgsl, samples, 1, WARM_UP_RUNS + 1)?;
-        let once = *first.last().expect("a timed run");
-        let target_ms =
-            TARGET_DISPATCH_MS.min(self.time_limit.as_secs_f64() * 1e3 / f64::from(BATCH_RUNS));
-        let repeats = ((target_ms / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        let (subject, shaded) = self.calibrated(scene, samples, kernel)?;
         let started = std::time::Instant::now();
         let mut times = Vec::new();
         let timing = loop {
-            let (_, batch) =
-                self.shade_samples(scene, &shader.wgsl, samples, repeats, BATCH_RUNS)?;
+            let (_, batch) = self.shade_samples(
+                scene,
+                &subject.wgsl,
+                samples,
+                subject.dispatched,
+                BATCH_RUNS,
+            )?;
             times.extend(batch);
             let estimate = Estimate::of(&times);
             if !estimate.needs_more()
                 || started.elapsed() > self.time_limit
                 || times.len() >= MAX_RUNS
             {
-                break estimate.per(f64::from(repeats));
+                break estimate.per(f64::from(subject.repeats));
             }
         };
         let mut pixels = vec![0u8; self.width as usize * self.height as usize * 16];
@@ -280,9 +275,9 @@ impl Renderer<'_> {
         Ok(Timed {
             image: Image::from_bytes(self.width, self.height, &pixels)?,
             timing,
-            repeats,
-            ops: shader.ops,
-            compiled: self.statistics(&shader.wgsl)?,
+            repeats: subject.repeats,
+            ops: self.shader(scene, *kernel)?.ops,
+            compiled: self.statistics(&subject.wgsl)?,
         })
     }
 }

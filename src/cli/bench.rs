@@ -72,6 +72,33 @@ pub struct Args {
     /// The most seconds to time one shading pass while its runs spread by more than 3% (at least 5 runs are timed; each dispatch repeats the shading up to 20 ms, or a fifth of this limit)
     #[arg(long, default_value_t = bench::DEFAULT_TIME_LIMIT.as_secs_f64(), value_parser = parse_seconds)]
     time_limit: f64,
+    /// Compare this run with the earlier run in this folder (its results.json): per scene, the
+    /// paired ratios and their two series' times, each resolved or not beyond both runs' intervals.
+    #[arg(long, value_name = "EARLIER_OUT")]
+    compare: Option<PathBuf>,
+    /// Make one series slower on purpose, SERIES=FACTOR (`eq11=1.3`): each timed shading
+    /// shades its samples FACTOR times, as a regression would, to check what --compare resolves.
+    #[arg(long, value_parser = parse_slow_down)]
+    slow_down: Option<bench::SlowDown>,
+}
+
+fn parse_slow_down(text: &str) -> Result<bench::SlowDown, String> {
+    let (series, factor) = text
+        .split_once('=')
+        .ok_or_else(|| format!("expected SERIES=FACTOR, as eq11=1.3, got '{text}'"))?;
+    let series = match parse_series(series)?.as_slice() {
+        [one] => *one,
+        _ => return Err(format!("'{series}': one series, not all")),
+    };
+    match factor.parse::<f64>() {
+        Ok(factor) if (1.0..=bench::MAX_SLOW_DOWN).contains(&factor) => {
+            Ok(bench::SlowDown { series, factor })
+        }
+        _ => Err(format!(
+            "expected a factor from 1 to {}, got '{factor}'",
+            bench::MAX_SLOW_DOWN
+        )),
+    }
 }
 
 /// `none` or an AMD family, as `--family` takes it.
@@ -137,6 +164,8 @@ pub fn run(args: &Args) -> Result<()> {
             .filter(|f| f.as_str() != "none")
             .cloned()
             .collect(),
+        slow_down: args.slow_down,
+        compare: args.compare.clone(),
     };
     let run = bench::run(&options)?;
     // Standard output first: if it fails, no file is written.

@@ -1,0 +1,224 @@
+//! `shgen bench --compare EARLIER`: this run against an earlier run's
+//! results.json, figure by figure. Only the paired ratios carry intervals
+//! that hold from one run to the next, so only they are judged: a time of
+//! its own moves with the machine's state by more than its interval says
+//! (docs/bench.md, "From one run to the next"), and a ratio of two passes
+//! timed in turn cancels most of it.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+use super::results::{Paired, Results};
+use super::stats::Ratio;
+
+/// What an earlier run's results.json holds that a comparison reads.
+#[derive(Debug, Deserialize)]
+pub struct Earlier {
+    #[serde(skip)]
+    folder: String,
+    machine: EarlierMachine,
+    scenes: Vec<EarlierScene>,
+}
+
+#[derive(Debug, Deserialize)]
+struct EarlierMachine {
+    cpu: String,
+    cores: usize,
+    adapter: String,
+    commit: String,
+}
+
+#[derive(Debug, Deserialize)]
+struct EarlierScene {
+    scene: String,
+    paired: Vec<Paired>,
+    rows: Vec<EarlierRow>,
+}
+
+#[derive(Debug, Deserialize)]
+struct EarlierRow {
+    series: String,
+    bands: u32,
+    timing: EarlierTiming,
+}
+
+#[derive(Debug, Deserialize)]
+struct EarlierTiming {
+    median_ms: f64,
+}
+
+/// The earlier run in `folder`: its results.json, with the paired figures
+/// that this version of the bench writes.
+pub fn read(folder: &Path) -> Result<Earlier> {
+    let path = folder.join("results.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| Error::usage(format!("--compare {}: {e}", path.display())))?;
+    let mut earlier: Earlier = serde_json::from_str(&text).map_err(|e| {
+        Error::usage(format!(
+            "--compare {}: not a results.json of this shgen bench ({e})",
+            path.display()
+        ))
+    })?;
+    earlier.folder = folder.display().to_string();
+    Ok(earlier)
+}
+
+/// This run against the earlier one.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    /// The earlier run's folder, commit and machine.
+    pub earlier: String,
+    pub earlier_commit: String,
+    /// The same CPU, core count and adapter in both runs.
+    pub same_machine: bool,
+    /// The ratios both runs timed across the run, judged.
+    pub judged: Vec<Compared>,
+    /// The series timed in both runs whose intervals hold within a run
+    /// only: their change, not judged.
+    pub not_judged: Vec<Change>,
+    /// Paired figures that only one of the runs has.
+    pub in_one_run_only: Vec<String>,
+}
+
+/// One figure in both runs.
+#[derive(Clone, Debug, Serialize)]
+pub struct Compared {
+    pub scene: String,
+    /// `eq5 / eq11`: the ratio of two series' shading times.
+    pub figure: String,
+    pub earlier: Ratio,
+    pub now: Ratio,
+    /// now / earlier.
+    pub change: f64,
+    /// The two intervals do not overlap.
+    pub resolved: bool,
+}
+
+/// A series' time in both runs, by its median alone.
+#[derive(Clone, Debug, Serialize)]
+pub struct Change {
+    pub scene: String,
+    pub series: String,
+    pub bands: u32,
+    /// now / earlier.
+    pub change: f64,
+}
+
+/// A paired entry's figure: the ratio of its two series.
+fn figure(paired: &Paired) -> (String, Ratio) {
+    (
+        format!("{} / {}", paired.numerator, paired.denominator),
+        paired.ratio,
+    )
+}
+
+/// `now` against `earlier`.
+pub fn compare(earlier: &Earlier, now: &Results) -> Comparison {
+    let mut judged: Vec<Compared> = Vec::new();
+    let mut not_judged = Vec::new();
+    let mut in_one_run_only = Vec::new();
+    for scene in &now.scenes {
+        let before = earlier.scenes.iter().find(|s| s.scene == scene.scene);
+        let earlier_figures: Vec<(String, Ratio)> = before
+            .map(|b| b.paired.iter().map(figure).collect())
+            .unwrap_or_default();
+        let mut seen = Vec::new();
+        for (figure, value) in scene.paired.iter().map(figure) {
+            seen.push(figure.clone());
+            match earlier_figures.iter().find(|(f, _)| *f == figure) {
+                Some(&(_, was)) => judged.push(Compared {
+                    scene: scene.scene.clone(),
+                    change: value.value / was.value,
+                    resolved: value.resolved_from(was),
+                    figure,
+                    earlier: was,
+                    now: value,
+                }),
+                None => in_one_run_only.push(format!("{}: {figure}", scene.scene)),
+            }
+        }
+        for (figure, _) in &earlier_figures {
+            if !seen.contains(figure) {
+                in_one_run_only.push(format!("{}: {figure}", scene.scene));
+            }
+        }
+        let Some(before) = before else { continue };
+        for row in &scene.rows {
+            let was = before
+                .rows
+                .iter()
+                .find(|r| r.series == row.series && r.bands == row.bands.get());
+            if let Some(was) = was {
+                not_judged.push(Change {
+                    scene: scene.scene.clone(),
+                    series: row.series.clone(),
+                    bands: row.bands.get(),
+                    change: row.timing.median_ms / was.timing.median_ms,
+                });
+            }
+        }
+    }
+    let machine = &earlier.machine;
+    Comparison {
+        earlier: earlier.folder.clone(),
+        earlier_commit: machine.commit.clone(),
+        same_machine: machine.cpu == now.machine.cpu
+            && machine.cores == now.machine.cores
+            && machine.adapter == now.machine.adapter,
+        judged,
+        not_judged,
+        in_one_run_only,
+    }
+}
+
+/// The comparison as a section of results.md.
+pub fn markdown(comparison: &Comparison) -> String {
+    let mut text = format!(
+        "\n## Against the run in `{}` (commit {})\n\n",
+        comparison.earlier, comparison.earlier_commit
+    );
+    if !comparison.same_machine {
+        text += "The earlier run is from another machine (CPU, cores or adapter): a difference may be the machine's.\n\n";
+    }
+    text += "Each ratio is timed in blocks across its run, and its interval holds from one run to the next; a difference is resolved where the two intervals do not overlap.\n\n";
+    text += "| scene | figure | earlier | now | now / earlier | |\n|---|---|---:|---:|---:|---|\n";
+    for c in &comparison.judged {
+        let verdict = match (c.resolved, c.change > 1.0) {
+            (false, _) => "not resolved",
+            (true, true) => "resolved: higher",
+            (true, false) => "resolved: lower",
+        };
+        text += &format!(
+            "| {} | {} | {} | {} | {:.3} | {verdict} |\n",
+            c.scene,
+            c.figure,
+            c.earlier.display(),
+            c.now.display(),
+            c.change
+        );
+    }
+    let resolved = comparison.judged.iter().filter(|c| c.resolved).count();
+    text += &format!(
+        "\n{resolved} of {} differences resolved.",
+        comparison.judged.len()
+    );
+    let changes = comparison.not_judged.iter().map(|c| c.change);
+    let least = changes.clone().fold(f64::INFINITY, f64::min);
+    let most = changes.fold(f64::NEG_INFINITY, f64::max);
+    if !comparison.not_judged.is_empty() {
+        text += &format!(
+            " The times of the {} series rows in both runs moved by {least:.3}× to {most:.3}×; a time's interval holds within its run only, so they are not judged.",
+            comparison.not_judged.len()
+        );
+    }
+    if !comparison.in_one_run_only.is_empty() {
+        text += &format!(
+            " In one run only: {}.",
+            comparison.in_one_run_only.join(", ")
+        );
+    }
+    text + "\n"
+}
