@@ -11,6 +11,11 @@ use common::binary::shgen;
 
 /// Runs `shgen bench` at 48×32 into `out` and returns results.json.
 fn bench(out: &Path, extra: &[&str]) -> Value {
+    bench_with(out, extra, &[])
+}
+
+/// [`bench`] with `environment` set for it.
+fn bench_with(out: &Path, extra: &[&str], environment: &[(&str, &str)]) -> Value {
     let mut args = vec!["bench", "--out", out.to_str().unwrap()];
     if !extra.contains(&"--width") {
         args.extend(["--width", "48", "--height", "32"]);
@@ -33,7 +38,11 @@ fn bench(out: &Path, extra: &[&str]) -> Value {
     }
     args.extend(extra);
     common::references::lend(out);
-    let output = shgen(&args);
+    let output = common::binary::command()
+        .args(&args)
+        .envs(environment.iter().copied())
+        .output()
+        .expect("shgen runs");
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "shgen bench failed: {stderr}");
     common::references::keep(out);
@@ -461,15 +470,17 @@ fn a_scene_file_replaces_the_lights_and_the_brdf() {
     assert!(rmse(&results, "eq11", 9) < rmse(&results, "eq11", 3));
 }
 
-/// Issue 41: a rerun of the same build is no difference, and eq11 made
-/// 1.3× slower (each timed shading shaded 1.3 times) is one, each judged by
-/// the paired ratio's interval across the run.
+/// `--compare` on a live run: the comparison in results.md and
+/// results.json, the paired ratio judged and the series' times listed, and
+/// `--slow-down` shading eq11 at least 10 times a dispatch so that 1.3 is
+/// kept. The times are not asserted: a run of 48×32 lasts seconds, too short
+/// for its blocks to sample lavapipe's fast and slow stretches (docs/bench.md),
+/// which `compare_judges_ten_default_runs_figures` covers.
 #[test]
-fn compare_resolves_a_slowed_eq11_and_not_a_rerun() {
+fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     let runs = tempfile::tempdir().unwrap();
     let earlier = runs.path().join("earlier");
     let earlier_arg = earlier.to_str().unwrap();
-    // Timed, so that eq11's dispatch shades its samples many times over.
     let timed = [
         "--methods",
         "eq5,eq11",
@@ -481,35 +492,79 @@ fn compare_resolves_a_slowed_eq11_and_not_a_rerun() {
         "0.05",
     ];
     bench(&earlier, &timed);
-    let compared = |name: &str, extra: &[&str]| {
-        let out = runs.path().join(name);
-        let args: Vec<&str> = timed
-            .iter()
-            .copied()
-            .chain(["--compare", earlier_arg])
-            .chain(extra.iter().copied())
-            .collect();
-        let results = bench(&out, &args);
-        let markdown = std::fs::read_to_string(out.join("results.md")).unwrap();
-        assert!(
-            markdown.contains(&format!("## Against the run in `{earlier_arg}`")),
-            "{markdown}"
-        );
-        let comparison = &results["comparison"];
-        assert_eq!(comparison["same_machine"], true, "{comparison}");
-        let judged = comparison["judged"].as_array().unwrap();
-        assert_eq!(judged.len(), 1, "{comparison}");
-        assert_eq!(judged[0]["figure"], "eq5 / eq11", "{comparison}");
-        // Every series row is in both runs, and none of them is judged.
-        assert_eq!(comparison["not_judged"].as_array().unwrap().len(), 2);
-        judged[0].clone()
+    let out = runs.path().join("slowed");
+    let args: Vec<&str> = timed
+        .iter()
+        .copied()
+        .chain(["--compare", earlier_arg, "--slow-down", "eq11=1.3"])
+        .collect();
+    let results = bench(&out, &args);
+    let markdown = std::fs::read_to_string(out.join("results.md")).unwrap();
+    assert!(
+        markdown.contains(&format!("against the run in `{earlier_arg}`")),
+        "{markdown}"
+    );
+    let comparison = &results["comparison"];
+    assert_eq!(comparison["same_machine"], true, "{comparison}");
+    let judged = comparison["judged"].as_array().unwrap();
+    assert_eq!(judged.len(), 1, "{comparison}");
+    assert_eq!(judged[0]["figure"], "eq5 / eq11", "{comparison}");
+    // Every series row is in both runs, and none of them is judged.
+    assert_eq!(comparison["not_judged"].as_array().unwrap().len(), 2);
+    let rows = results["scenes"][0]["rows"].as_array().unwrap();
+    let eq11 = rows.iter().find(|r| r["series"] == "eq11").unwrap();
+    assert!(eq11["repeats"].as_u64().unwrap() >= 10, "{eq11}");
+    // The paired block ratios are in the run's order, one per block.
+    let paired = &results["scenes"][0]["paired"][0];
+    assert_eq!(
+        paired["block_ratios"].as_array().unwrap().len(),
+        shgen::bench::BLOCKS
+    );
+}
+
+/// Issue 41 on real figures: three default runs on this 2-core machine,
+/// kept in `tests/out/bench-compare/` (their results.json cut to what a
+/// comparison reads). Two of the ten runs of docs/bench.md are no
+/// difference; a run with eq11 made 1.3× slower (`--slow-down eq11=1.3`)
+/// lowers eq5/eq11 in every scene, resolved, and leaves the light list's
+/// ratio, which does not time eq11, unresolved.
+#[test]
+fn compare_judges_ten_default_runs_figures() {
+    let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/out/bench-compare");
+    let against = |earlier: &str, later: &str| {
+        let output = shgen(&[
+            "bench",
+            "--compare",
+            &format!("{folder}/{earlier}"),
+            "--against",
+            &format!("{folder}/{later}"),
+        ]);
+        assert!(output.status.success(), "{output:?}");
+        String::from_utf8(output.stdout).unwrap()
     };
-    let rerun = compared("rerun", &[]);
-    assert_eq!(rerun["resolved"], false, "{rerun}");
-    let slowed = compared("slowed", &["--slow-down", "eq11=1.3"]);
-    assert_eq!(slowed["resolved"], true, "{slowed}");
-    let change = slowed["change"].as_f64().unwrap();
-    assert!((0.65..0.88).contains(&change), "{slowed}");
+    let rerun = against("first", "second");
+    assert!(rerun.contains("0 of 8 differences resolved."), "{rerun}");
+    let slowed = against("first", "slowed");
+    assert!(slowed.contains("4 of 8 differences resolved."), "{slowed}");
+    for scene in ["mixed", "diffuse", "glossy", "horizon"] {
+        let line = |figure: &str| {
+            slowed
+                .lines()
+                .find(|l| l.starts_with(&format!("| {scene} | {figure} |")))
+                .unwrap_or_else(|| panic!("{scene} {figure}: {slowed}"))
+                .to_string()
+        };
+        assert!(
+            line("eq5 / eq11").ends_with("| resolved: lower |"),
+            "{slowed}"
+        );
+        assert!(
+            line("lights / eq11-rot").ends_with("| not resolved |"),
+            "{slowed}"
+        );
+    }
+    let (code, stderr) = common::binary::failure(&shgen(&["bench", "--against", folder]));
+    assert_eq!(code, 2, "{stderr}");
 }
 
 #[test]

@@ -243,7 +243,8 @@ fn naga_oil_composes_the_include_by_its_import_path() {
         let output = Command::new(env!("CARGO"))
             .args([
                 "run",
-                "--release",
+                "--profile",
+                "side",
                 "--offline",
                 "--quiet",
                 "-p",

@@ -411,9 +411,16 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn every_flag_takes_hostile_strings() {
-    // Each command small enough to finish at once should it accept the string.
-    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml");
+    // Each command small enough to finish at once should it accept the
+    // string: the paper's scene at 2 bands, not 9, whose shading function
+    // the accepted runs would compile on ACO (2 s each).
     let maps = tempfile::tempdir().unwrap();
+    let paper = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/paper.toml"))
+        .unwrap()
+        .replacen("bands = 9", "bands = 2", 1);
+    let small_scene = maps.path().join("paper-2.toml");
+    std::fs::write(&small_scene, paper).unwrap();
+    let paper = small_scene.to_str().unwrap();
     let map = maps.path().join("sky.exr");
     common::maps::save(&map, 4, 2, &[[1.0; 3]; 8]);
     let map = map.to_str().unwrap();

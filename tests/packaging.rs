@@ -76,7 +76,8 @@ fn the_build_script_example_is_the_readme_s_and_builds_and_runs() {
     // which naga parses and validates as create_shader_module would.
     let shader = cargo(&[
         "run",
-        "--release",
+        "--profile",
+        "side",
         "--offline",
         "--quiet",
         "-p",

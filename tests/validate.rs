@@ -65,6 +65,7 @@ fn every_function_passes_at_the_swept_band_counts() {
             let padded = subject.reference.ids().filter(|id| id.padded);
             subject.skip.extend(padded.collect::<Vec<_>>());
         }
+        skip_per_channel_rgb_at_nine(&mut subject, &[Name::MulCosWorld]);
         let reports = run(&subject);
         let expected_functions = subject
             .reference
@@ -279,11 +280,47 @@ fn a_gpu_result_that_loses_a_nan_fails() {
     assert_eq!(native.out_of_tolerance, 0);
 }
 
+/// At 9 bands, the largest swept count, an RGB form's kernel takes lavapipe
+/// several times as long to compile as its function's (arrays of vec3
+/// passed by value): lerp_rgb 4.4 s against lerp's 0.2 s, 25 of the
+/// library's 68 s. The forms made by one rule, the function once per channel
+/// and then inlined (`Rgb::PerChannel`), are dispatched there only for
+/// `kept`; every one is at the smaller swept counts, at 9 bands in the full
+/// sweep (`SHGEN_FULL_SWEEP=1`) and in `shgen validate` (docs/runs/validate.md).
+/// The forms with builders of their own are dispatched at every count.
+fn skip_per_channel_rgb_at_nine(subject: &mut Subject, kept: &[Name]) {
+    use shgen::methods::registry::{REGISTRY, Rgb};
+    if subject.bands.get() < 9 || std::env::var_os("SHGEN_FULL_SWEEP").is_some() {
+        return;
+    }
+    let per_channel = |name: Name| {
+        REGISTRY
+            .iter()
+            .any(|e| e.name == name && matches!(e.rgb, Rgb::PerChannel | Rgb::PerChannelAlso(_)))
+    };
+    let skipped: Vec<_> = subject
+        .reference
+        .ids()
+        .filter(|id| {
+            id.rgb && !kept.contains(&id.name) && (per_channel(id.name) || id.name == Name::Shade)
+        })
+        .collect();
+    subject.skip.extend(skipped);
+}
+
 #[test]
 fn every_path_shading_function_passes() {
     for path in Path::ALL {
         for bands in common::swept_bands() {
-            let reports = run(&path_subject(bands, path));
+            let mut subject = path_subject(bands, path);
+            // The general path's shade_rgb at 9 bands stands for every path's.
+            let kept: &[Name] = if path == Path::General {
+                &[Name::Shade]
+            } else {
+                &[]
+            };
+            skip_per_channel_rgb_at_nine(&mut subject, kept);
+            let reports = run(&subject);
             let shade = report(&reports, Name::Shade);
             assert!(shade.pass, "{path:?} at {bands} bands: {shade:?}");
             assert!(reports.iter().all(|r| r.pass), "{path:?} at {bands} bands");

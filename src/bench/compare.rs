@@ -14,17 +14,17 @@ use crate::error::{Error, Result};
 use super::results::{Paired, Results};
 use super::stats::Ratio;
 
-/// What an earlier run's results.json holds that a comparison reads.
+/// What a run's results.json holds that a comparison reads.
 #[derive(Debug, Deserialize)]
-pub struct Earlier {
+pub struct Figures {
     #[serde(skip)]
     folder: String,
-    machine: EarlierMachine,
-    scenes: Vec<EarlierScene>,
+    machine: RunMachine,
+    scenes: Vec<SceneFigures>,
 }
 
 #[derive(Debug, Deserialize)]
-struct EarlierMachine {
+struct RunMachine {
     cpu: String,
     cores: usize,
     adapter: String,
@@ -32,46 +32,60 @@ struct EarlierMachine {
 }
 
 #[derive(Debug, Deserialize)]
-struct EarlierScene {
+struct SceneFigures {
     scene: String,
     paired: Vec<Paired>,
-    rows: Vec<EarlierRow>,
+    rows: Vec<RowTime>,
 }
 
 #[derive(Debug, Deserialize)]
-struct EarlierRow {
+struct RowTime {
     series: String,
     bands: u32,
-    timing: EarlierTiming,
+    timing: Median,
 }
 
 #[derive(Debug, Deserialize)]
-struct EarlierTiming {
+struct Median {
     median_ms: f64,
 }
 
-/// The earlier run in `folder`: its results.json, with the paired figures
-/// that this version of the bench writes.
-pub fn read(folder: &Path) -> Result<Earlier> {
-    let path = folder.join("results.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| Error::usage(format!("--compare {}: {e}", path.display())))?;
-    let mut earlier: Earlier = serde_json::from_str(&text).map_err(|e| {
-        Error::usage(format!(
-            "--compare {}: not a results.json of this shgen bench ({e})",
-            path.display()
-        ))
-    })?;
-    earlier.folder = folder.display().to_string();
-    Ok(earlier)
+impl Figures {
+    /// The run in `folder`, from its results.json as this version of the
+    /// bench writes it; `flag` names the option that gave the folder.
+    pub fn read(folder: &Path, flag: &str) -> Result<Figures> {
+        let path = folder.join("results.json");
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| Error::usage(format!("{flag} {}: {e}", path.display())))?;
+        let mut figures: Figures = serde_json::from_str(&text).map_err(|e| {
+            Error::usage(format!(
+                "{flag} {}: not a results.json of this shgen bench ({e})",
+                path.display()
+            ))
+        })?;
+        figures.folder = folder.display().to_string();
+        Ok(figures)
+    }
+
+    /// The figures of a run just finished, to be written into `folder`.
+    pub fn of(results: &Results, folder: &Path) -> Figures {
+        let json = serde_json::to_value(results).expect("results serialise");
+        let mut figures: Figures =
+            serde_json::from_value(json).expect("results.json holds what a comparison reads");
+        figures.folder = folder.display().to_string();
+        figures
+    }
 }
 
-/// This run against the earlier one.
+/// One run against an earlier one.
 #[derive(Clone, Debug, Serialize)]
 pub struct Comparison {
-    /// The earlier run's folder, commit and machine.
+    /// The earlier run's folder and commit.
     pub earlier: String,
     pub earlier_commit: String,
+    /// The later run's folder and commit.
+    pub now: String,
+    pub now_commit: String,
     /// The same CPU, core count and adapter in both runs.
     pub same_machine: bool,
     /// The ratios both runs timed across the run, judged.
@@ -116,7 +130,7 @@ fn figure(paired: &Paired) -> (String, Ratio) {
 }
 
 /// `now` against `earlier`.
-pub fn compare(earlier: &Earlier, now: &Results) -> Comparison {
+pub fn compare(earlier: &Figures, now: &Figures) -> Comparison {
     let mut judged: Vec<Compared> = Vec::new();
     let mut not_judged = Vec::new();
     let mut in_one_run_only = Vec::new();
@@ -150,24 +164,24 @@ pub fn compare(earlier: &Earlier, now: &Results) -> Comparison {
             let was = before
                 .rows
                 .iter()
-                .find(|r| r.series == row.series && r.bands == row.bands.get());
+                .find(|r| r.series == row.series && r.bands == row.bands);
             if let Some(was) = was {
                 not_judged.push(Change {
                     scene: scene.scene.clone(),
                     series: row.series.clone(),
-                    bands: row.bands.get(),
+                    bands: row.bands,
                     change: row.timing.median_ms / was.timing.median_ms,
                 });
             }
         }
     }
-    let machine = &earlier.machine;
+    let (was, is) = (&earlier.machine, &now.machine);
     Comparison {
         earlier: earlier.folder.clone(),
-        earlier_commit: machine.commit.clone(),
-        same_machine: machine.cpu == now.machine.cpu
-            && machine.cores == now.machine.cores
-            && machine.adapter == now.machine.adapter,
+        earlier_commit: was.commit.clone(),
+        now: now.folder.clone(),
+        now_commit: is.commit.clone(),
+        same_machine: was.cpu == is.cpu && was.cores == is.cores && was.adapter == is.adapter,
         judged,
         not_judged,
         in_one_run_only,
@@ -177,8 +191,8 @@ pub fn compare(earlier: &Earlier, now: &Results) -> Comparison {
 /// The comparison as a section of results.md.
 pub fn markdown(comparison: &Comparison) -> String {
     let mut text = format!(
-        "\n## Against the run in `{}` (commit {})\n\n",
-        comparison.earlier, comparison.earlier_commit
+        "\n## The run in `{}` (commit {}) against the run in `{}` (commit {})\n\n",
+        comparison.now, comparison.now_commit, comparison.earlier, comparison.earlier_commit
     );
     if !comparison.same_machine {
         text += "The earlier run is from another machine (CPU, cores or adapter): a difference may be the machine's.\n\n";

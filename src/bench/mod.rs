@@ -33,7 +33,9 @@ use crate::methods::Method;
 use crate::output::write_outputs;
 use crate::report::BandError;
 
-pub use compare::{Change, Compared, Comparison};
+pub use compare::{
+    Change, Compared, Comparison, Figures, compare, markdown as comparison_markdown,
+};
 pub use options::{
     DEFAULT_HEIGHT, DEFAULT_OUT, DEFAULT_REFERENCES, DEFAULT_SEED, DEFAULT_TIME_LIMIT,
     DEFAULT_WIDTH, DEFAULT_WINDOWS, MAX_SLOW_DOWN, Options, RESOLUTION_X100,
@@ -189,7 +191,11 @@ impl Run {
 /// `options.out` until [`Run::write`], so that a caller can print first.
 pub fn run(options: &Options) -> Result<Run> {
     options.check()?;
-    let earlier = options.compare.as_deref().map(compare::read).transpose()?;
+    let earlier = options
+        .compare
+        .as_deref()
+        .map(|folder| Figures::read(folder, "--compare"))
+        .transpose()?;
     // The compilers open first: RADV's null device needs the environment
     // set while no other Vulkan user runs.
     let (compilers, compiled_by) = open_compilers(&options.compile_for);
@@ -277,7 +283,7 @@ pub fn run(options: &Options) -> Result<Run> {
         time_limit_s: options.time_limit.as_secs_f64(),
         compiled_by,
     };
-    results.comparison = earlier.map(|e| compare::compare(&e, &results));
+    results.comparison = earlier.map(|e| compare(&e, &Figures::of(&results, &options.out)));
     files.extend(report::files(&results)?);
     Ok(Run { results, files })
 }

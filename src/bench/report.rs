@@ -406,7 +406,7 @@ pub fn markdown(results: &Results) -> String {
         );
     }
     if let Some(comparison) = &results.comparison {
-        text += &super::compare::markdown(comparison);
+        text += &super::comparison_markdown(comparison);
     }
     text
 }

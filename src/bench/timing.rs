@@ -52,6 +52,8 @@ const RUNS_PER_ROUND: u32 = 2;
 const TARGET_DISPATCH_MS: f64 = 20.0;
 /// The most repeats of the covered pixels in one dispatch.
 const MAX_SHADING_REPEATS: u32 = 64;
+/// The fewest repeats of a series under `--slow-down`.
+const SLOWED_REPEATS: u32 = 10;
 /// Dispatches are timed in batches of this many, until the spread is
 /// small enough ([`stats::TARGET_SPREAD`]) or [`Options::time_limit`] has passed.
 const BATCH_RUNS: u32 = 5;
@@ -77,7 +79,12 @@ impl Renderer<'_> {
         let once = *first.last().expect("a timed run");
         let target_ms =
             TARGET_DISPATCH_MS.min(self.time_limit.as_secs_f64() * 1e3 / f64::from(BATCH_RUNS));
-        let repeats = ((target_ms / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        let mut repeats =
+            ((target_ms / once.max(1e-3)).ceil() as u32).clamp(1, MAX_SHADING_REPEATS);
+        if self.slowed(kernel) {
+            // Enough shadings that the factor is kept to a tenth.
+            repeats = repeats.max(SLOWED_REPEATS);
+        }
         let subject = Subject {
             scene,
             samples,
@@ -91,12 +98,15 @@ impl Renderer<'_> {
     /// The shadings a dispatch of `kernel` does for `repeats` timed ones:
     /// more for the series of `--slow-down`.
     fn dispatched_repeats(&self, kernel: &Kernel, repeats: u32) -> u32 {
-        match (kernel, self.slow_down) {
-            (Kernel::Shading { series, .. }, Some(slow)) if *series == slow.series => {
-                (f64::from(repeats) * slow.factor).round() as u32
-            }
+        match self.slow_down {
+            Some(slow) if self.slowed(kernel) => (f64::from(repeats) * slow.factor).round() as u32,
             _ => repeats,
         }
+    }
+
+    /// Whether `kernel` is the series of `--slow-down`.
+    fn slowed(&self, kernel: &Kernel) -> bool {
+        matches!((kernel, self.slow_down), (Kernel::Shading { series, .. }, Some(slow)) if *series == slow.series)
     }
 
     /// `kernel`'s shading pass on `scene`, as [`Renderer::rounds`] times it.

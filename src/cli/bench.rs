@@ -76,6 +76,10 @@ pub struct Args {
     /// paired ratios and their two series' times, each resolved or not beyond both runs' intervals.
     #[arg(long, value_name = "EARLIER_OUT")]
     compare: Option<PathBuf>,
+    /// With --compare, compare two finished runs instead of running: this folder's
+    /// results.json against --compare's. Prints the comparison and writes nothing.
+    #[arg(long, value_name = "LATER_OUT", requires = "compare")]
+    against: Option<PathBuf>,
     /// Make one series slower on purpose, SERIES=FACTOR (`eq11=1.3`): each timed shading
     /// shades its samples FACTOR times, as a regression would, to check what --compare resolves.
     #[arg(long, value_parser = parse_slow_down)]
@@ -129,6 +133,16 @@ fn parse_series(text: &str) -> Result<Vec<Series>, String> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let (Some(earlier), Some(later)) = (&args.compare, &args.against) {
+        let earlier = bench::Figures::read(earlier, "--compare")?;
+        let later = bench::Figures::read(later, "--against")?;
+        let comparison = bench::compare(&earlier, &later);
+        return write_stdout(
+            bench::comparison_markdown(&comparison)
+                .trim_start()
+                .as_bytes(),
+        );
+    }
     let mut series: Vec<Series> = Vec::new();
     for s in args.methods.iter().flatten() {
         if !series.contains(s) {
