@@ -240,24 +240,11 @@ fn naga_oil_composes_the_include_by_its_import_path() {
         .unwrap();
         // naga_oil 0.23 (the release for naga 30) in a crate of its own,
         // tests/naga-oil, so that its dependencies leave the main build alone.
-        let output = Command::new(env!("CARGO"))
-            .args([
-                "run",
-                "--profile",
-                "side",
-                "--offline",
-                "--quiet",
-                "-p",
-                "shgen-naga-oil-compose",
-                "--",
-            ])
+        let output = Command::new(common::side::binary("shgen-naga-oil-compose"))
             .arg(dir.path().join(&file))
             .arg(&user)
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            // RUSTC_BOOTSTRAP (for libtest's --report-time) would rebuild it.
-            .env_remove("RUSTC_BOOTSTRAP")
             .output()
-            .expect("cargo runs");
+            .expect("the composer runs");
         assert!(
             output.status.success(),
             "{bands} bands: {}",

@@ -74,15 +74,11 @@ fn the_build_script_example_is_the_readme_s_and_builds_and_runs() {
     }
     // Its build script generates the include; its main composes the shader,
     // which naga parses and validates as create_shader_module would.
-    let shader = cargo(&[
-        "run",
-        "--profile",
-        "side",
-        "--offline",
-        "--quiet",
-        "-p",
-        "shgen-build-script-example",
-    ]);
+    let output = Command::new(crate::common::side::binary("shgen-build-script-example"))
+        .output()
+        .expect("the example runs");
+    assert!(output.status.success(), "{output:?}");
+    let shader = String::from_utf8(output.stdout).unwrap();
     let (module, _) = shgen::backends::parse(&shader).unwrap_or_else(|e| panic!("{e}"));
     let lit = module
         .functions

@@ -522,7 +522,18 @@ fn validate_json_with_lavapipe_perf(perf: &str) -> Vec<serde_json::Value> {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("report.json");
     let status = shgen()
-        .args(["validate", "--bands", "4", "--path", "all", "--json"])
+        // The triple product's long sums and the rotation's, and a path's
+        // composite: where LLVM's passes would reorder the most.
+        .args([
+            "validate",
+            "--bands",
+            "4",
+            "--method",
+            "eq5,eq11-rot",
+            "--path",
+            "general",
+            "--json",
+        ])
         .arg(&json)
         .env("GALLIVM_PERF", perf)
         .env("MESA_SHADER_CACHE_DISABLE", "true")

@@ -7,6 +7,7 @@ pub mod naga_count;
 pub mod pipeline;
 pub mod random;
 pub mod references;
+pub mod side;
 pub mod tools;
 
 /// The band counts the GPU and validator sweeps run: by default the smallest
