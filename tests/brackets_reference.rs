@@ -381,6 +381,21 @@ fn zonal_matrices_match_an_independent_quadrature() {
         let reference = zonal_local_f64(bands, -1.0, coefficients.len() as u32 - 1, f);
         assert_lists_reference(Bracket::Zonal, Some(kernel), bands, &["i", "k"], &reference);
     }
+    // hg: the Henyey–Greenstein lobe itself, not its series. It is not a
+    // polynomial, so the rule's degree is high: Gauss–Legendre's error falls
+    // as ρ^(−2n) with ρ ≥ 1.11 for |g| ≤ 9/10 (the pole at z = (1 + g²)/2g).
+    for (spec, g, degree) in [
+        ("hg:1/2", 0.5, 80),
+        ("hg:-3/4", -0.75, 160),
+        ("hg:9/10", 0.9, 400),
+    ] {
+        let kernel = ZonalKernel::parse(spec).unwrap();
+        let f = move |z: f64| (1.0 - g * g) / (4.0 * PI * (1.0 + g * g - 2.0 * g * z).powf(1.5));
+        for bands in [3, 6, 9] {
+            let reference = zonal_local_f64(bands, -1.0, degree, f);
+            assert_lists_reference(Bracket::Zonal, Some(kernel), bands, &["i", "k"], &reference);
+        }
+    }
     // cos is Eq. 11's K, entry for entry.
     for bands in [3, 6, 9] {
         assert_eq!(

@@ -62,6 +62,14 @@ fn bad_specs_exit_2_with_one_line() {
             "C must be in [0, 1)",
         ),
         (
+            vec!["emit", "--bands", "3", "--zonal", "hg:1"],
+            "g must be in (-1, 1)",
+        ),
+        (
+            vec!["validate", "--bands", "3", "--zonal", "hg:-5/4"],
+            "g must be in (-1, 1)",
+        ),
+        (
             vec![
                 "coeffs",
                 "--bracket",

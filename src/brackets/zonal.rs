@@ -1,5 +1,8 @@
 //! Eq. 11 for any zonal function: K^f_ik = ∫ Y_i Y_k f(z) dω for an f(z)
-//! about +z that is one monomial on a cap, exactly (the paper's future work).
+//! about +z that is one monomial on a cap, or a lobe whose Legendre series
+//! has rational coefficients (Henyey–Greenstein), exactly (the paper's
+//! future work). A band-limited product sees only f's bands up to
+//! l_i + l_k, so such a lobe enters as the polynomial of those bands.
 
 use std::collections::HashMap;
 use std::fmt;
@@ -33,6 +36,11 @@ pub enum ZonalKernel {
     /// `cos-cap:C`: z·[z ≥ C], 0 ≤ C < 1, the cosine seen through a
     /// visibility cone of half-angle acos C around the normal.
     CosCap(Cut),
+    /// `hg:G`: the Henyey–Greenstein phase function
+    /// (1 − g²)/(4π·(1 + g² − 2g·z)^(3/2)), which integrates to 1 over the
+    /// sphere, for a rational g in (−1, 1): f = Σ_l (2l+1)/(4π)·g^l·P_l(z),
+    /// so its zonal coefficients are √((2l+1)/(4π))·g^l, exactly.
+    Hg(Cut),
     /// `zh:FILE`: f = Σ_l f_l·Y_l0 for the user's numbers f_l, a JSON array.
     /// Exactness ends at that input: K^f = Σ_l f_l·B_l with exact B_l, each
     /// entry's sum taken in f64.
@@ -105,7 +113,8 @@ impl ZhTable {
 }
 
 impl ZonalKernel {
-    /// Reads a spec: `cos`, `cos-pow:K`, `phong:S`, `cap:C` or `cos-cap:C`.
+    /// Reads a spec: `cos`, `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C`,
+    /// `hg:G` or `zh:FILE`.
     pub fn parse(spec: &str) -> Result<ZonalKernel, String> {
         let (kind, argument) = match spec.split_once(':') {
             Some((kind, argument)) => (kind, Some(argument)),
@@ -141,12 +150,21 @@ impl ZonalKernel {
             "phong" => Ok(ZonalKernel::Phong(exponent("S")?)),
             "cap" => Ok(ZonalKernel::Cap(in_range(cut()?, -1, false)?)),
             "cos-cap" => Ok(ZonalKernel::CosCap(in_range(cut()?, 0, true)?)),
+            "hg" => {
+                let text = argument.ok_or_else(|| "hg needs :G".to_string())?;
+                let g = Cut::parse(text).map_err(|e| format!("hg:{}: {e}", excerpt(text)))?;
+                let one = BigRational::from(BigInt::from(1));
+                if g.value() <= -one.clone() || g.value() >= one {
+                    return Err(format!("hg:{g}: g must be in (-1, 1)"));
+                }
+                Ok(ZonalKernel::Hg(g))
+            }
             "zh" => {
                 let path = argument.ok_or_else(|| "zh needs :FILE".to_string())?;
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
             }
             _ => Err(format!(
-                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C or zh:FILE",
+                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G or zh:FILE",
                 excerpt(spec)
             )),
         }
@@ -169,11 +187,25 @@ impl ZonalKernel {
             ZonalKernel::Phong(s) => format!("zonal_phong{s}"),
             ZonalKernel::Cap(c) => format!("zonal_cap_{}", cut(c)),
             ZonalKernel::CosCap(c) => format!("zonal_cos_cap_{}", cut(c)),
+            ZonalKernel::Hg(g) => format!("zonal_hg_{}", cut(g)),
             ZonalKernel::Zh(table) => format!("zonal_zh_{:016x}", table.0),
         }
     }
 
-    /// f as scale·z^power on the cap z ≥ lower; `None` for `zh`.
+    /// f, or its bands up to `degree`, as Σ scale·z^power on the cap
+    /// z ≥ lower; `None` for `zh`, whose coefficients are the user's.
+    fn polynomial(self, degree: u32) -> Option<(Vec<(Radical, u32)>, Cut)> {
+        if let ZonalKernel::Hg(g) = self {
+            return Some((
+                henyey_greenstein(g.value(), degree),
+                Cut::new(-1, 1).expect("−1"),
+            ));
+        }
+        let (scale, power, lower) = self.monomial()?;
+        Some((vec![(scale, power)], lower))
+    }
+
+    /// f as scale·z^power on the cap z ≥ lower; `None` for `hg` and `zh`.
     fn monomial(self) -> Option<(Radical, u32, Cut)> {
         let one = Radical::from_integer(1);
         Some(match self {
@@ -189,7 +221,7 @@ impl ZonalKernel {
             }
             ZonalKernel::Cap(c) => (one, 0, c),
             ZonalKernel::CosCap(c) => (one, 1, c),
-            ZonalKernel::Zh(_) => return None,
+            ZonalKernel::Hg(_) | ZonalKernel::Zh(_) => return None,
         })
     }
 
@@ -201,6 +233,7 @@ impl ZonalKernel {
             ZonalKernel::Phong(s) => format!("({}/(2π))·max(0, z)^{s}", s + 1),
             ZonalKernel::Cap(c) => format!("[z ≥ {c}]"),
             ZonalKernel::CosCap(c) => format!("z·[z ≥ {c}]"),
+            ZonalKernel::Hg(g) => format!("(1 − g²)/(4π·(1 + g² − 2g·z)^(3/2)) with g = {g}"),
             ZonalKernel::Zh(table) => format!(
                 "Σ_l f_l·Y_l0 with the f_l of {} (exact only from that input on)",
                 table.entry().0
@@ -218,14 +251,64 @@ impl fmt::Display for ZonalKernel {
             ZonalKernel::Phong(s) => write!(f, "phong:{s}"),
             ZonalKernel::Cap(c) => write!(f, "cap:{c}"),
             ZonalKernel::CosCap(c) => write!(f, "cos-cap:{c}"),
+            ZonalKernel::Hg(g) => write!(f, "hg:{g}"),
             ZonalKernel::Zh(table) => write!(f, "zh:{}", table.entry().0),
         }
     }
 }
 
+/// The bands 0..=`degree` of the Henyey–Greenstein lobe of asymmetry `g`,
+/// Σ_l (2l+1)/(4π)·g^l·P_l(z), as Σ a_j·z^j with each a_j = (rational)/π.
+fn henyey_greenstein(g: BigRational, degree: u32) -> Vec<(Radical, u32)> {
+    // P_l's coefficients by (l+1)·P_{l+1} = (2l+1)·z·P_l − l·P_{l−1}.
+    let mut previous: Vec<BigRational> = Vec::new();
+    let mut current = vec![BigRational::from(BigInt::from(1))];
+    let mut sum = vec![BigRational::from(BigInt::from(0)); degree as usize + 1];
+    let mut g_power = BigRational::from(BigInt::from(1));
+    for l in 0..=degree {
+        let weight = BigRational::new(BigInt::from(2 * l + 1), BigInt::from(4)) * &g_power;
+        for (j, c) in current.iter().enumerate() {
+            sum[j] += c * &weight;
+        }
+        let mut next = vec![BigRational::from(BigInt::from(0)); current.len() + 1];
+        for (j, c) in current.iter().enumerate() {
+            next[j + 1] += c * BigRational::from(BigInt::from(2 * l + 1));
+        }
+        for (j, c) in previous.iter().enumerate() {
+            next[j] -= c * BigRational::from(BigInt::from(l));
+        }
+        let divisor = BigRational::from(BigInt::from(l + 1));
+        previous = std::mem::replace(
+            &mut current,
+            next.into_iter().map(|c| c / &divisor).collect(),
+        );
+        g_power *= &g;
+    }
+    let one_over_pi = Radical::pi_power(-2);
+    (0u32..)
+        .zip(sum)
+        .filter(|(_, a)| !num_traits::Zero::is_zero(a))
+        .map(|(j, a)| (Radical::from_rational(a).mul(&one_over_pi), j))
+        .collect()
+}
+
+/// ∫ Π factors · Σ scale·z^power dω over `domain`: every term shares the
+/// factors' √ and power of π, so the sum is one radical.
+fn integrate_terms(
+    integrator: &mut Integrator,
+    factors: &[&Harmonic],
+    terms: &[(Radical, u32)],
+) -> Radical {
+    terms.iter().fold(Radical::zero(), |sum, (scale, power)| {
+        let term = integrator.product(factors, *power).mul(scale);
+        sum.checked_add(&term)
+            .expect("terms of one integrand share their radical")
+    })
+}
+
 /// f_l = ∫ Y_l0 f(z) dω, the zonal coefficients of f: √(4π)·K^f_{(l,0),0}.
 pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
-    let Some((scale, power, lower)) = kernel.monomial() else {
+    let Some((terms, lower)) = kernel.polynomial(l) else {
         let table = match kernel {
             ZonalKernel::Zh(table) => table.coefficients(),
             _ => unreachable!("only zh has no monomial"),
@@ -234,21 +317,24 @@ pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
             .get(l as usize)
             .map_or(Radical::zero(), |&f| from_f64(f));
     };
-    Integrator::new(Domain::Above(lower))
-        .product(&[&Harmonic::new(l, 0)], power)
-        .mul(&scale)
+    integrate_terms(
+        &mut Integrator::new(Domain::Above(lower)),
+        &[&Harmonic::new(l, 0)],
+        &terms,
+    )
 }
 
 /// The non-zero K^f_ik = ∫ Y_i Y_k f(z) dω, sorted by (i, k). Only
 /// m_i = m_k survive the azimuthal integral; the rest are decided exactly.
 pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
-    let Some((scale, power, lower)) = kernel.monomial() else {
+    // Y_i·Y_k holds bands up to 2(N − 1): f's higher bands integrate to zero.
+    let Some((terms, lower)) = kernel.polynomial(2 * bands.saturating_sub(1)) else {
         return zh_local(kernel, bands);
     };
     let mut integrator = Integrator::new(Domain::Above(lower));
     equal_order_pairs(bands, |hi, hk| {
-        let value = integrator.product(&[hi, hk], power);
-        (!value.is_zero()).then(|| value.mul(&scale))
+        let value = integrate_terms(&mut integrator, &[hi, hk], &terms);
+        (!value.is_zero()).then_some(value)
     })
 }
 
@@ -361,6 +447,8 @@ mod tests {
             "cap:-1/12",
             "cos-cap:1/2",
             "cos-cap:0",
+            "hg:1/2",
+            "hg:-1/2",
         ]
         .map(|s| ZonalKernel::parse(s).unwrap().function_suffix());
         let mut sorted = kernels.to_vec();
@@ -399,6 +487,47 @@ mod tests {
             zonal_coefficient(ZonalKernel::Cos, 4),
             super::super::clamped_cosine_zonal(4)
         );
+    }
+
+    #[test]
+    fn henyey_greenstein_has_the_coefficients_g_to_the_l() {
+        for (spec, g) in [("hg:1/2", (1, 2)), ("hg:-3/4", (-3, 4)), ("hg:0", (0, 1))] {
+            let kernel = ZonalKernel::parse(spec).unwrap();
+            assert_eq!(kernel.to_string(), spec);
+            let g = BigRational::new(BigInt::from(g.0), BigInt::from(g.1));
+            for l in 0..9u32 {
+                // √((2l+1)/(4π))·g^l.
+                let expected =
+                    Radical::sqrt(BigRational::new(BigInt::from(2 * l + 1), BigInt::from(4)))
+                        .mul(&Radical::pi_power(-1))
+                        .mul(&Radical::from_rational(num_traits::pow(
+                            g.clone(),
+                            l as usize,
+                        )));
+                assert_eq!(zonal_coefficient(kernel, l), expected, "{spec}, l = {l}");
+            }
+        }
+        // g = 0 is the uniform 1/(4π): K^f is the identity over 4π.
+        for e in zonal_local(ZonalKernel::parse("hg:0").unwrap(), 3) {
+            assert_eq!(e.i, e.k);
+            assert_eq!(
+                e.value,
+                Radical::pi_power(-2).mul(&Radical::from_rational(BigRational::new(
+                    BigInt::from(1),
+                    BigInt::from(4)
+                )))
+            );
+        }
+        for (spec, says) in [
+            ("hg:1", "g must be in (-1, 1)"),
+            ("hg:-1", "g must be in (-1, 1)"),
+            ("hg:3/2", "g must be in (-1, 1)"),
+            ("hg", "hg needs :G"),
+            ("hg:x", "is not a rational number"),
+        ] {
+            let error = ZonalKernel::parse(spec).unwrap_err();
+            assert!(error.contains(says), "{spec}: {error}");
+        }
     }
 
     #[test]
