@@ -34,6 +34,34 @@ fn stdout(args: &[&str]) -> String {
     String::from_utf8(output.stdout).unwrap()
 }
 
+/// `coeffs --bracket zonal-coefficients` lists f_l exactly: for
+/// Henyey–Greenstein √((2l+1)/(4π))·g^l, for g = −1/2 of alternating sign.
+#[test]
+fn coeffs_lists_the_henyey_greenstein_coefficients_exactly() {
+    let output = shgen(&[
+        "coeffs",
+        "--bands",
+        "5",
+        "--bracket",
+        "zonal-coefficients",
+        "--zonal",
+        "hg:-1/2",
+        "--format",
+        "json",
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let entries = json["entries"].as_array().unwrap();
+    assert_eq!(entries.len(), 5, "{json}");
+    for (l, entry) in entries.iter().enumerate() {
+        let g_l = (-0.5f64).powi(l as i32);
+        let wanted = ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI)).sqrt() * g_l;
+        let value = entry["value"].as_f64().unwrap();
+        assert!((value - wanted).abs() < 1e-15, "l = {l}: {entry}");
+    }
+    assert_eq!(entries[1]["exact"], "-sqrt(3/16)/sqrt(pi)", "{json}");
+}
+
 #[test]
 fn bad_specs_exit_2_with_one_line() {
     for (args, says) in [
@@ -64,6 +92,10 @@ fn bad_specs_exit_2_with_one_line() {
         (
             vec!["emit", "--bands", "3", "--zonal", "hg:1"],
             "g must be in (-1, 1)",
+        ),
+        (
+            vec!["coeffs", "--bands", "3", "--bracket", "zonal-coefficients"],
+            "--bracket zonal-coefficients needs --zonal SPEC",
         ),
         (
             vec!["validate", "--bands", "3", "--zonal", "hg:-5/4"],

@@ -57,6 +57,8 @@ pub enum Bracket {
     CosZonal,
     /// K^f_ik = ∫ Y_i Y_k f(z) dω for a zonal function f (`--zonal`).
     Zonal,
+    /// f_l = ∫ Y_l0 f(z) dω, the zonal coefficients of f (`--zonal`).
+    ZonalCoefficients,
     /// P_ki of the pre-scaled irradiance: b_k = Σ_i P_ki·L_i, with k the
     /// monomial x^a·y^b·z^c of `prescale_irradiance`'s order (a, b, c).
     Prescale,
@@ -87,10 +89,29 @@ pub fn entries(
     };
     match (bracket, zonal) {
         (Bracket::Zonal, Some(kernel)) => Ok(pairs(zonal_local(kernel, bands))),
-        (Bracket::Zonal, None) => Err("--bracket zonal needs --zonal SPEC".to_string()),
-        (_, Some(_)) => Err("--zonal is for --bracket zonal".to_string()),
+        (Bracket::ZonalCoefficients, Some(kernel)) => Ok((0..bands)
+            .map(|l| (l, zonal_coefficient(kernel, l)))
+            .filter(|(_, f)| !f.is_zero())
+            .map(|(l, value)| Entry {
+                indices: vec![("l", l as usize)],
+                value,
+            })
+            .collect()),
+        (Bracket::Zonal | Bracket::ZonalCoefficients, None) => Err(format!(
+            "--bracket {} needs --zonal SPEC",
+            bracket_name(bracket)
+        )),
+        (_, Some(_)) => Err("--zonal is for --bracket zonal or zonal-coefficients".to_string()),
         (bracket, None) => Ok(fixed_entries(bracket, bands, pairs)),
     }
+}
+
+/// `zonal` or `zonal-coefficients`, as `--bracket` takes it.
+fn bracket_name(bracket: Bracket) -> String {
+    serde_json::to_value(bracket)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .expect("a bracket serialises to its name")
 }
 
 fn fixed_entries(
@@ -136,6 +157,8 @@ fn fixed_entries(
                 })
             })
             .collect(),
-        Bracket::Zonal => unreachable!("entries passes the zonal kernel"),
+        Bracket::Zonal | Bracket::ZonalCoefficients => {
+            unreachable!("entries passes the zonal kernel")
+        }
     }
 }

@@ -19,7 +19,7 @@ pub struct Args {
     /// Number of bands N (l = 0..N-1), 1 to 16.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_bands)]
     bands: Bands,
-    /// With `--bracket zonal`, the zonal function f(z) about +z: `cos`,
+    /// With `--bracket zonal` or `zonal-coefficients`, the zonal function f(z) about +z: `cos`,
     /// `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C` (C rational: `1/2`,
     /// `0.25`), `hg:G` (Henyey–Greenstein, g rational in (−1, 1)) or
     /// `zh:FILE` (a JSON array of zonal coefficients f_l).
