@@ -347,7 +347,7 @@ proptest! {
 fn zonal_matrices_match_an_independent_quadrature() {
     // (spec, lower end of the cap, degree of f there, f).
     type F = fn(f64) -> f64;
-    let kernels: [(&str, f64, u32, F); 8] = [
+    let kernels: [(&str, f64, u32, F); 11] = [
         ("cos", 0.0, 1, |z| z),
         ("cos-pow:0", 0.0, 0, |_| 1.0),
         ("cos-pow:2", 0.0, 2, |z| z * z),
@@ -356,6 +356,9 @@ fn zonal_matrices_match_an_independent_quadrature() {
         ("cap:-1/3", -1.0 / 3.0, 0, |_| 1.0),
         ("cos-cap:1/2", 0.5, 1, |z| z),
         ("cos-cap:0.25", 0.25, 1, |z| z),
+        ("wrap:0", 0.0, 1, |z| z),
+        ("wrap:1/2", -0.5, 1, |z| (z + 0.5) / 2.25),
+        ("wrap:1", -1.0, 1, |z| (z + 1.0) / 4.0),
     ];
     for (spec, lower, degree, f) in kernels {
         let kernel = ZonalKernel::parse(spec).unwrap();

@@ -94,6 +94,10 @@ fn bad_specs_exit_2_with_one_line() {
             "g must be in (-1, 1)",
         ),
         (
+            vec!["emit", "--bands", "3", "--zonal", "wrap:-1/2"],
+            "W must be in [0, 1]",
+        ),
+        (
             vec!["coeffs", "--bands", "3", "--bracket", "zonal-coefficients"],
             "--bracket zonal-coefficients needs --zonal SPEC",
         ),

@@ -41,6 +41,11 @@ pub enum ZonalKernel {
     /// sphere, for a rational g in (−1, 1): f = Σ_l (2l+1)/(4π)·g^l·P_l(z),
     /// so its zonal coefficients are √((2l+1)/(4π))·g^l, exactly.
     Hg(Cut),
+    /// `wrap:W`: wrap diffuse, (z + W)/(1 + W)² on z ≥ −W for a rational W
+    /// in [0, 1]: the clamped cosine at W = 0, with the cosine's integral π
+    /// at every W (the energy-conserving form of "Righting wrap"; Sloan's
+    /// (z + W)/(1 + W) is 1 + W times it).
+    Wrap(Cut),
     /// `zh:FILE`: f = Σ_l f_l·Y_l0 for the user's numbers f_l, a JSON array.
     /// Exactness ends at that input: K^f = Σ_l f_l·B_l with exact B_l, each
     /// entry's sum taken in f64.
@@ -114,7 +119,7 @@ impl ZhTable {
 
 impl ZonalKernel {
     /// Reads a spec: `cos`, `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C`,
-    /// `hg:G` or `zh:FILE`.
+    /// `hg:G`, `wrap:W` or `zh:FILE`.
     pub fn parse(spec: &str) -> Result<ZonalKernel, String> {
         let (kind, argument) = match spec.split_once(':') {
             Some((kind, argument)) => (kind, Some(argument)),
@@ -159,12 +164,22 @@ impl ZonalKernel {
                 }
                 Ok(ZonalKernel::Hg(g))
             }
+            "wrap" => {
+                let text = argument.ok_or_else(|| "wrap needs :W".to_string())?;
+                let w = Cut::parse(text).map_err(|e| format!("wrap:{}: {e}", excerpt(text)))?;
+                let zero = BigRational::from(BigInt::from(0));
+                let one = BigRational::from(BigInt::from(1));
+                if w.value() < zero || w.value() > one {
+                    return Err(format!("wrap:{w}: W must be in [0, 1]"));
+                }
+                Ok(ZonalKernel::Wrap(w))
+            }
             "zh" => {
                 let path = argument.ok_or_else(|| "zh needs :FILE".to_string())?;
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
             }
             _ => Err(format!(
-                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G or zh:FILE",
+                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G, wrap:W or zh:FILE",
                 excerpt(spec)
             )),
         }
@@ -188,6 +203,7 @@ impl ZonalKernel {
             ZonalKernel::Cap(c) => format!("zonal_cap_{}", cut(c)),
             ZonalKernel::CosCap(c) => format!("zonal_cos_cap_{}", cut(c)),
             ZonalKernel::Hg(g) => format!("zonal_hg_{}", cut(g)),
+            ZonalKernel::Wrap(w) => format!("zonal_wrap_{}", cut(w)),
             ZonalKernel::Zh(table) => format!("zonal_zh_{:016x}", table.0),
         }
     }
@@ -195,11 +211,23 @@ impl ZonalKernel {
     /// f, or its bands up to `degree`, as Σ scale·z^power on the cap
     /// z ≥ lower; `None` for `zh`, whose coefficients are the user's.
     fn polynomial(self, degree: u32) -> Option<(Vec<(Radical, u32)>, Cut)> {
-        if let ZonalKernel::Hg(g) = self {
-            return Some((
-                henyey_greenstein(g.value(), degree),
-                Cut::new(-1, 1).expect("−1"),
-            ));
+        match self {
+            ZonalKernel::Hg(g) => {
+                let whole_sphere = Cut::new(-1, 1).expect("−1");
+                return Some((henyey_greenstein(g.value(), degree), whole_sphere));
+            }
+            ZonalKernel::Wrap(w) => {
+                // (z + W)/(1 + W)² = z/(1 + W)² + W/(1 + W)², on z ≥ −W.
+                let one = BigRational::from(BigInt::from(1));
+                let scale = &one / ((&one + w.value()) * (&one + w.value()));
+                let terms = vec![
+                    (Radical::from_rational(scale.clone()), 1),
+                    (Radical::from_rational(scale * w.value()), 0),
+                ];
+                let lower = Cut::new(-w.numer(), w.denom()).expect("−W is a cut");
+                return Some((terms, lower));
+            }
+            _ => {}
         }
         let (scale, power, lower) = self.monomial()?;
         Some((vec![(scale, power)], lower))
@@ -221,7 +249,7 @@ impl ZonalKernel {
             }
             ZonalKernel::Cap(c) => (one, 0, c),
             ZonalKernel::CosCap(c) => (one, 1, c),
-            ZonalKernel::Hg(_) | ZonalKernel::Zh(_) => return None,
+            ZonalKernel::Hg(_) | ZonalKernel::Wrap(_) | ZonalKernel::Zh(_) => return None,
         })
     }
 
@@ -234,6 +262,7 @@ impl ZonalKernel {
             ZonalKernel::Cap(c) => format!("[z ≥ {c}]"),
             ZonalKernel::CosCap(c) => format!("z·[z ≥ {c}]"),
             ZonalKernel::Hg(g) => format!("(1 − g²)/(4π·(1 + g² − 2g·z)^(3/2)) with g = {g}"),
+            ZonalKernel::Wrap(w) => format!("max(0, z + {w})/(1 + {w})²"),
             ZonalKernel::Zh(table) => format!(
                 "Σ_l f_l·Y_l0 with the f_l of {} (exact only from that input on)",
                 table.entry().0
@@ -252,6 +281,7 @@ impl fmt::Display for ZonalKernel {
             ZonalKernel::Cap(c) => write!(f, "cap:{c}"),
             ZonalKernel::CosCap(c) => write!(f, "cos-cap:{c}"),
             ZonalKernel::Hg(g) => write!(f, "hg:{g}"),
+            ZonalKernel::Wrap(w) => write!(f, "wrap:{w}"),
             ZonalKernel::Zh(table) => write!(f, "zh:{}", table.entry().0),
         }
     }
@@ -449,6 +479,8 @@ mod tests {
             "cos-cap:0",
             "hg:1/2",
             "hg:-1/2",
+            "wrap:1/2",
+            "wrap:1",
         ]
         .map(|s| ZonalKernel::parse(s).unwrap().function_suffix());
         let mut sorted = kernels.to_vec();
@@ -524,6 +556,35 @@ mod tests {
             ("hg:3/2", "g must be in (-1, 1)"),
             ("hg", "hg needs :G"),
             ("hg:x", "is not a rational number"),
+        ] {
+            let error = ZonalKernel::parse(spec).unwrap_err();
+            assert!(error.contains(says), "{spec}: {error}");
+        }
+    }
+
+    #[test]
+    fn wrap_is_the_cosine_at_zero_and_keeps_its_integral() {
+        for bands in [1, 3, 6] {
+            assert_eq!(
+                zonal_local(ZonalKernel::parse("wrap:0").unwrap(), bands),
+                zonal_local(ZonalKernel::Cos, bands)
+            );
+        }
+        // f_0 = ∫ Y_00·f dω = π/√(4π) = √π/2 at every W.
+        let half = Radical::from_rational(BigRational::new(BigInt::from(1), BigInt::from(2)));
+        for spec in ["wrap:0", "wrap:1/2", "wrap:1"] {
+            let kernel = ZonalKernel::parse(spec).unwrap();
+            assert_eq!(kernel.to_string(), spec);
+            assert_eq!(
+                zonal_coefficient(kernel, 0),
+                Radical::pi_power(1).mul(&half),
+                "{spec}"
+            );
+        }
+        for (spec, says) in [
+            ("wrap:-1/4", "W must be in [0, 1]"),
+            ("wrap:2", "W must be in [0, 1]"),
+            ("wrap", "wrap needs :W"),
         ] {
             let error = ZonalKernel::parse(spec).unwrap_err();
             assert!(error.contains(says), "{spec}: {error}");

@@ -21,7 +21,7 @@ pub struct Args {
     bands: Bands,
     /// With `--bracket zonal` or `zonal-coefficients`, the zonal function f(z) about +z: `cos`,
     /// `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C` (C rational: `1/2`,
-    /// `0.25`), `hg:G` (Henyey–Greenstein, g rational in (−1, 1)) or
+    /// `0.25`), `hg:G` (Henyey–Greenstein, g rational in (−1, 1)), `wrap:W` (W rational in [0, 1]) or
     /// `zh:FILE` (a JSON array of zonal coefficients f_l).
     #[arg(long, allow_hyphen_values = true, value_parser = ZonalKernel::parse)]
     zonal: Option<ZonalKernel>,

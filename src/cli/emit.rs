@@ -77,7 +77,8 @@ pub struct Args {
     /// Zonal functions f(z) about the normal, each adding `mul_<name>(l)`
     /// (T = K^f·L, exact) and `mul_<name>_world(l, angles)` to the library:
     /// cos, cos-pow:K, phong:S, cap:C, cos-cap:C (C rational, `1/2` or `0.25`),
-    /// hg:G (Henyey–Greenstein, g rational in (−1, 1)), zh:FILE (a JSON array
+    /// hg:G (Henyey–Greenstein, g rational in (−1, 1)), wrap:W (wrap diffuse,
+    /// W rational in [0, 1]), zh:FILE (a JSON array
     /// of zonal coefficients f_l).
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse)]
     zonal: Vec<ZonalKernel>,
