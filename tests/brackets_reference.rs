@@ -387,13 +387,24 @@ fn zonal_matrices_match_an_independent_quadrature() {
     // hg: the Henyey–Greenstein lobe itself, not its series. It is not a
     // polynomial, so the rule's degree is high: Gauss–Legendre's error falls
     // as ρ^(−2n) with ρ ≥ 1.11 for |g| ≤ 9/10 (the pole at z = (1 + g²)/2g).
-    for (spec, g, degree) in [
-        ("hg:1/2", 0.5, 80),
-        ("hg:-3/4", -0.75, 160),
-        ("hg:9/10", 0.9, 400),
+    // Cornette–Shanks is 3(1 + z²)/(2(2 + g²)) times it.
+    let hg = |g: f64, z: f64| (1.0 - g * g) / (4.0 * PI * (1.0 + g * g - 2.0 * g * z).powf(1.5));
+    for (spec, g, degree, cornette_shanks) in [
+        ("hg:1/2", 0.5, 80, false),
+        ("hg:-3/4", -0.75, 160, false),
+        ("hg:9/10", 0.9, 400, false),
+        ("cornette-shanks:1/2", 0.5, 80, true),
+        ("cornette-shanks:-9/10", -0.9, 400, true),
     ] {
         let kernel = ZonalKernel::parse(spec).unwrap();
-        let f = move |z: f64| (1.0 - g * g) / (4.0 * PI * (1.0 + g * g - 2.0 * g * z).powf(1.5));
+        let f = move |z: f64| {
+            let scale = if cornette_shanks {
+                3.0 * (1.0 + z * z) / (2.0 * (2.0 + g * g))
+            } else {
+                1.0
+            };
+            scale * hg(g, z)
+        };
         for bands in [3, 6, 9] {
             let reference = zonal_local_f64(bands, -1.0, degree, f);
             assert_lists_reference(Bracket::Zonal, Some(kernel), bands, &["i", "k"], &reference);

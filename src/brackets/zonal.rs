@@ -41,6 +41,10 @@ pub enum ZonalKernel {
     /// sphere, for a rational g in (−1, 1): f = Σ_l (2l+1)/(4π)·g^l·P_l(z),
     /// so its zonal coefficients are √((2l+1)/(4π))·g^l, exactly.
     Hg(Cut),
+    /// `cornette-shanks:G`: the Cornette–Shanks phase function
+    /// 3(1 − g²)(1 + z²)/(8π(2 + g²)(1 + g² − 2g·z)^(3/2)) for a rational g in
+    /// (−1, 1), which integrates to 1: 3(1 + z²)/(2(2 + g²)) times `hg:G`.
+    CornetteShanks(Cut),
     /// `wrap:W`: wrap diffuse, (z + W)/(1 + W)² on z ≥ −W for a rational W
     /// in [0, 1]: the clamped cosine at W = 0, with the cosine's integral π
     /// at every W (the energy-conserving form of "Righting wrap"; Sloan's
@@ -119,7 +123,7 @@ impl ZhTable {
 
 impl ZonalKernel {
     /// Reads a spec: `cos`, `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C`,
-    /// `hg:G`, `wrap:W` or `zh:FILE`.
+    /// `hg:G`, `cornette-shanks:G`, `wrap:W` or `zh:FILE`.
     pub fn parse(spec: &str) -> Result<ZonalKernel, String> {
         let (kind, argument) = match spec.split_once(':') {
             Some((kind, argument)) => (kind, Some(argument)),
@@ -149,21 +153,24 @@ impl ZonalKernel {
             }
             Ok(c)
         };
+        // A phase function's g, rational in (−1, 1): ±1 is a delta.
+        let asymmetry = || -> Result<Cut, String> {
+            let text = argument.ok_or_else(|| format!("{kind} needs :G"))?;
+            let g = Cut::parse(text).map_err(|e| format!("{kind}:{}: {e}", excerpt(text)))?;
+            let one = BigRational::from(BigInt::from(1));
+            if g.value() <= -one.clone() || g.value() >= one {
+                return Err(format!("{kind}:{g}: g must be in (-1, 1)"));
+            }
+            Ok(g)
+        };
         match kind {
             "cos" if argument.is_none() => Ok(ZonalKernel::Cos),
             "cos-pow" => Ok(ZonalKernel::CosPow(exponent("K")?)),
             "phong" => Ok(ZonalKernel::Phong(exponent("S")?)),
             "cap" => Ok(ZonalKernel::Cap(in_range(cut()?, -1, false)?)),
             "cos-cap" => Ok(ZonalKernel::CosCap(in_range(cut()?, 0, true)?)),
-            "hg" => {
-                let text = argument.ok_or_else(|| "hg needs :G".to_string())?;
-                let g = Cut::parse(text).map_err(|e| format!("hg:{}: {e}", excerpt(text)))?;
-                let one = BigRational::from(BigInt::from(1));
-                if g.value() <= -one.clone() || g.value() >= one {
-                    return Err(format!("hg:{g}: g must be in (-1, 1)"));
-                }
-                Ok(ZonalKernel::Hg(g))
-            }
+            "hg" => Ok(ZonalKernel::Hg(asymmetry()?)),
+            "cornette-shanks" => Ok(ZonalKernel::CornetteShanks(asymmetry()?)),
             "wrap" => {
                 let text = argument.ok_or_else(|| "wrap needs :W".to_string())?;
                 let w = Cut::parse(text).map_err(|e| format!("wrap:{}: {e}", excerpt(text)))?;
@@ -179,7 +186,7 @@ impl ZonalKernel {
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
             }
             _ => Err(format!(
-                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G, wrap:W or zh:FILE",
+                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G, cornette-shanks:G, wrap:W or zh:FILE",
                 excerpt(spec)
             )),
         }
@@ -203,6 +210,7 @@ impl ZonalKernel {
             ZonalKernel::Cap(c) => format!("zonal_cap_{}", cut(c)),
             ZonalKernel::CosCap(c) => format!("zonal_cos_cap_{}", cut(c)),
             ZonalKernel::Hg(g) => format!("zonal_hg_{}", cut(g)),
+            ZonalKernel::CornetteShanks(g) => format!("zonal_cornette_shanks_{}", cut(g)),
             ZonalKernel::Wrap(w) => format!("zonal_wrap_{}", cut(w)),
             ZonalKernel::Zh(table) => format!("zonal_zh_{:016x}", table.0),
         }
@@ -215,6 +223,23 @@ impl ZonalKernel {
             ZonalKernel::Hg(g) => {
                 let whole_sphere = Cut::new(-1, 1).expect("−1");
                 return Some((henyey_greenstein(g.value(), degree), whole_sphere));
+            }
+            ZonalKernel::CornetteShanks(g) => {
+                // 3(1 + z²)/(2(2 + g²))·hg: band l of the product takes hg's
+                // bands up to l + 2, so hg is cut two bands later.
+                let g = g.value();
+                let two = BigRational::from(BigInt::from(2));
+                let scale = Radical::from_rational(
+                    BigRational::from(BigInt::from(3)) / (&two * (&two + &g * &g)),
+                );
+                let terms = henyey_greenstein(g, degree + 2)
+                    .into_iter()
+                    .flat_map(|(a, j)| {
+                        let a = a.mul(&scale);
+                        [(a.clone(), j), (a, j + 2)]
+                    })
+                    .collect();
+                return Some((terms, Cut::new(-1, 1).expect("−1")));
             }
             ZonalKernel::Wrap(w) => {
                 // (z + W)/(1 + W)² = z/(1 + W)² + W/(1 + W)², on z ≥ −W.
@@ -249,7 +274,10 @@ impl ZonalKernel {
             }
             ZonalKernel::Cap(c) => (one, 0, c),
             ZonalKernel::CosCap(c) => (one, 1, c),
-            ZonalKernel::Hg(_) | ZonalKernel::Wrap(_) | ZonalKernel::Zh(_) => return None,
+            ZonalKernel::Hg(_)
+            | ZonalKernel::CornetteShanks(_)
+            | ZonalKernel::Wrap(_)
+            | ZonalKernel::Zh(_) => return None,
         })
     }
 
@@ -262,6 +290,9 @@ impl ZonalKernel {
             ZonalKernel::Cap(c) => format!("[z ≥ {c}]"),
             ZonalKernel::CosCap(c) => format!("z·[z ≥ {c}]"),
             ZonalKernel::Hg(g) => format!("(1 − g²)/(4π·(1 + g² − 2g·z)^(3/2)) with g = {g}"),
+            ZonalKernel::CornetteShanks(g) => {
+                format!("3(1 − g²)(1 + z²)/(8π(2 + g²)(1 + g² − 2g·z)^(3/2)) with g = {g}")
+            }
             ZonalKernel::Wrap(w) => format!("max(0, z + {w})/(1 + {w})²"),
             ZonalKernel::Zh(table) => format!(
                 "Σ_l f_l·Y_l0 with the f_l of {} (exact only from that input on)",
@@ -281,6 +312,7 @@ impl fmt::Display for ZonalKernel {
             ZonalKernel::Cap(c) => write!(f, "cap:{c}"),
             ZonalKernel::CosCap(c) => write!(f, "cos-cap:{c}"),
             ZonalKernel::Hg(g) => write!(f, "hg:{g}"),
+            ZonalKernel::CornetteShanks(g) => write!(f, "cornette-shanks:{g}"),
             ZonalKernel::Wrap(w) => write!(f, "wrap:{w}"),
             ZonalKernel::Zh(table) => write!(f, "zh:{}", table.entry().0),
         }
@@ -481,6 +513,7 @@ mod tests {
             "hg:-1/2",
             "wrap:1/2",
             "wrap:1",
+            "cornette-shanks:1/2",
         ]
         .map(|s| ZonalKernel::parse(s).unwrap().function_suffix());
         let mut sorted = kernels.to_vec();
@@ -560,6 +593,27 @@ mod tests {
             let error = ZonalKernel::parse(spec).unwrap_err();
             assert!(error.contains(says), "{spec}: {error}");
         }
+    }
+
+    #[test]
+    fn cornette_shanks_integrates_to_one() {
+        // f_0 = ∫ Y_00·f dω = 1/√(4π) for a phase function.
+        for spec in [
+            "cornette-shanks:0",
+            "cornette-shanks:1/2",
+            "cornette-shanks:-9/10",
+        ] {
+            let kernel = ZonalKernel::parse(spec).unwrap();
+            assert_eq!(kernel.to_string(), spec);
+            let half = Radical::from_rational(BigRational::new(BigInt::from(1), BigInt::from(2)));
+            assert_eq!(
+                zonal_coefficient(kernel, 0),
+                Radical::pi_power(-1).mul(&half),
+                "{spec}"
+            );
+        }
+        let error = ZonalKernel::parse("cornette-shanks:1").unwrap_err();
+        assert!(error.contains("g must be in (-1, 1)"), "{error}");
     }
 
     #[test]
