@@ -4,6 +4,7 @@
 
 mod cosine;
 mod gaunt;
+mod lobes;
 mod prescale;
 mod rings;
 mod window;
