@@ -140,48 +140,39 @@ impl ZonalKernel {
                 )),
             }
         };
-        let cut = || -> Result<Cut, String> {
-            let text = argument.ok_or_else(|| format!("{kind} needs :C"))?;
-            Cut::parse(text).map_err(|e| format!("{kind}:{}: {e}", excerpt(text)))
-        };
-        let in_range = |c: Cut, lowest: i64, below_one: bool| -> Result<Cut, String> {
-            let v = c.value();
-            let low = BigRational::from(BigInt::from(lowest));
-            let one = BigRational::from(BigInt::from(1));
-            if v < low || v > one || (below_one && v == one) {
-                let high = if below_one { "1)" } else { "1]" };
-                return Err(format!("{kind}:{c}: C must be in [{lowest}, {high}"));
+        // The spec's rational, written `letter` in the spec and `variable`
+        // in the formula, within [low, 1] (`(` or `)` where an end is
+        // excluded: ±1 is a delta for a phase function's g).
+        let rational = |(letter, variable): (&str, &str),
+                        low: i64,
+                        open: (bool, bool)|
+         -> Result<Cut, String> {
+            let text = argument.ok_or_else(|| format!("{kind} needs :{letter}"))?;
+            let c = Cut::parse(text).map_err(|e| format!("{kind}:{}: {e}", excerpt(text)))?;
+            let (v, one) = (c.value(), BigRational::from(BigInt::from(1)));
+            let low_value = BigRational::from(BigInt::from(low));
+            if v < low_value || v > one || (open.0 && v == low_value) || (open.1 && v == one) {
+                let (left, right) = (
+                    if open.0 { "(" } else { "[" },
+                    if open.1 { ")" } else { "]" },
+                );
+                return Err(format!(
+                    "{kind}:{c}: {variable} must be in {left}{low}, 1{right}"
+                ));
             }
             Ok(c)
         };
-        // A phase function's g, rational in (−1, 1): ±1 is a delta.
-        let asymmetry = || -> Result<Cut, String> {
-            let text = argument.ok_or_else(|| format!("{kind} needs :G"))?;
-            let g = Cut::parse(text).map_err(|e| format!("{kind}:{}: {e}", excerpt(text)))?;
-            let one = BigRational::from(BigInt::from(1));
-            if g.value() <= -one.clone() || g.value() >= one {
-                return Err(format!("{kind}:{g}: g must be in (-1, 1)"));
-            }
-            Ok(g)
-        };
+        // A phase function's asymmetry: `hg:G`, for the g of its formula.
+        const G: (&str, &str) = ("G", "g");
         match kind {
             "cos" if argument.is_none() => Ok(ZonalKernel::Cos),
             "cos-pow" => Ok(ZonalKernel::CosPow(exponent("K")?)),
             "phong" => Ok(ZonalKernel::Phong(exponent("S")?)),
-            "cap" => Ok(ZonalKernel::Cap(in_range(cut()?, -1, false)?)),
-            "cos-cap" => Ok(ZonalKernel::CosCap(in_range(cut()?, 0, true)?)),
-            "hg" => Ok(ZonalKernel::Hg(asymmetry()?)),
-            "cornette-shanks" => Ok(ZonalKernel::CornetteShanks(asymmetry()?)),
-            "wrap" => {
-                let text = argument.ok_or_else(|| "wrap needs :W".to_string())?;
-                let w = Cut::parse(text).map_err(|e| format!("wrap:{}: {e}", excerpt(text)))?;
-                let zero = BigRational::from(BigInt::from(0));
-                let one = BigRational::from(BigInt::from(1));
-                if w.value() < zero || w.value() > one {
-                    return Err(format!("wrap:{w}: W must be in [0, 1]"));
-                }
-                Ok(ZonalKernel::Wrap(w))
-            }
+            "cap" => Ok(ZonalKernel::Cap(rational(("C", "C"), -1, (false, false))?)),
+            "cos-cap" => Ok(ZonalKernel::CosCap(rational(("C", "C"), 0, (false, true))?)),
+            "hg" => Ok(ZonalKernel::Hg(rational(G, -1, (true, true))?)),
+            "cornette-shanks" => Ok(ZonalKernel::CornetteShanks(rational(G, -1, (true, true))?)),
+            "wrap" => Ok(ZonalKernel::Wrap(rational(("W", "W"), 0, (false, false))?)),
             "zh" => {
                 let path = argument.ok_or_else(|| "zh needs :FILE".to_string())?;
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
