@@ -290,7 +290,7 @@ fn a_gpu_result_that_loses_a_nan_fails() {
 /// The forms with builders of their own are dispatched at every count.
 fn skip_per_channel_rgb_at_nine(subject: &mut Subject, kept: &[Name]) {
     use shgen::methods::registry::{REGISTRY, Rgb};
-    if subject.bands.get() < 9 || std::env::var_os("SHGEN_FULL_SWEEP").is_some() {
+    if subject.bands.get() < 9 || common::full_sweep() {
         return;
     }
     let per_channel = |name: Name| {

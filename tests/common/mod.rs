@@ -16,9 +16,15 @@ pub mod tools;
 /// as `shgen validate --method all --path all` does. The golden files pin
 /// every band count's output byte for byte.
 pub fn swept_bands() -> Vec<u32> {
-    if std::env::var_os("SHGEN_FULL_SWEEP").is_some() {
+    if full_sweep() {
         (1..=9).collect()
     } else {
         vec![1, 2, 3, 5, 9]
     }
+}
+
+/// Whether the sweeps run in full (`SHGEN_FULL_SWEEP=1`): every band count,
+/// and every RGB form at 9 bands.
+pub fn full_sweep() -> bool {
+    std::env::var_os("SHGEN_FULL_SWEEP").is_some()
 }
