@@ -3,7 +3,8 @@
 //! tens of seconds (docs/bench.md, "From one run to the next"), the same
 //! for every round within a stretch, so an interval from one stretch's
 //! rounds does not hold for another run. Blocks far apart in time sample
-//! different stretches, and the spread between blocks gives the interval.
+//! different stretches, and the spread between blocks, pooled over every
+//! pair of the run, gives the interval.
 
 use crate::brackets::Window;
 use crate::error::Result;
@@ -18,8 +19,8 @@ use super::stats::{Estimate, Ratio};
 use super::timing::{Samples, Subject};
 use super::{PAPER_BANDS, Renderer};
 
-/// Blocks per pair and run: Student's t at 9 degrees of freedom keeps the
-/// interval within 2.3 standard errors of a block mean.
+/// Blocks per pair and run. Their spread is pooled over the run's pairs:
+/// 8 in a default run, so Student's t has 72 degrees of freedom.
 pub const BLOCKS: usize = 10;
 /// Rounds of each block, each timing both passes in turn.
 const ROUNDS_PER_BLOCK: usize = 3;
@@ -129,15 +130,24 @@ impl<'r, 's> PairedTiming<'r, 's> {
         Ok(())
     }
 
-    /// The blocks not yet run, then every pair's figures, by scene index.
+    /// The blocks not yet run, then every pair's figures, by scene index:
+    /// the ratios' interval from the spread pooled over every pair.
     pub fn finish(mut self) -> Result<Vec<(usize, Paired)>> {
         while self.pairs.first().is_some_and(|p| p.blocks.len() < BLOCKS) {
             self.block()?;
         }
+        let block_ratios: Vec<Vec<f64>> = self
+            .pairs
+            .iter()
+            .map(|pair| pair.blocks.iter().map(|b| b.ratio).collect())
+            .collect();
+        let slices: Vec<&[f64]> = block_ratios.iter().map(Vec::as_slice).collect();
+        let ratios = Ratio::across_blocks_pooled(&slices);
         Ok(self
             .pairs
             .into_iter()
-            .map(|pair| {
+            .zip(ratios.into_iter().zip(block_ratios))
+            .map(|(pair, (ratio, block_ratios))| {
                 let across = |f: &dyn Fn(&Block) -> f64| {
                     Ratio::across_blocks(&pair.blocks.iter().map(f).collect::<Vec<_>>())
                 };
@@ -145,10 +155,10 @@ impl<'r, 's> PairedTiming<'r, 's> {
                     numerator: pair.series.0.name(),
                     denominator: pair.series.1.name(),
                     bands: PAPER_BANDS.get(),
-                    ratio: across(&|b| b.ratio),
+                    ratio,
                     numerator_ms: across(&|b| b.ms[0]),
                     denominator_ms: across(&|b| b.ms[1]),
-                    block_ratios: pair.blocks.iter().map(|b| b.ratio).collect(),
+                    block_ratios,
                 };
                 (pair.scene, paired)
             })

@@ -153,6 +153,34 @@ impl Ratio {
         }
     }
 
+    /// The mean of each pair's `blocks`, with one relative spread pooled
+    /// over every pair: the blocks of one moment were timed in the same
+    /// machine state, which moves every ratio by about the same fraction,
+    /// so each pair's few blocks alone under- or overstate a spread that
+    /// all of them share (docs/bench.md, "Pooling the blocks' spread").
+    pub fn across_blocks_pooled(pairs: &[&[f64]]) -> Vec<Ratio> {
+        let means: Vec<f64> = pairs
+            .iter()
+            .map(|blocks| blocks.iter().sum::<f64>() / blocks.len() as f64)
+            .collect();
+        let freedom: usize = pairs.iter().map(|blocks| blocks.len() - 1).sum();
+        assert!(freedom >= 1, "a spread needs two blocks");
+        let squares: f64 = pairs
+            .iter()
+            .zip(&means)
+            .flat_map(|(blocks, mean)| blocks.iter().map(move |b| (b / mean - 1.0).powi(2)))
+            .sum();
+        let relative = (squares / freedom as f64).sqrt();
+        pairs
+            .iter()
+            .zip(means)
+            .map(|(blocks, mean)| Ratio {
+                value: mean,
+                uncertainty: student_t95(freedom) * mean * relative / (blocks.len() as f64).sqrt(),
+            })
+            .collect()
+    }
+
     /// Whether `self` and `other` differ beyond both intervals: theirs do not overlap.
     pub fn resolved_from(self, other: Ratio) -> bool {
         (self.value - other.value).abs() > self.uncertainty + other.uncertainty
@@ -181,7 +209,15 @@ fn student_t95(freedom: usize) -> f64 {
         2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
         2.052, 2.048, 2.045, 2.042,
     ];
-    TABLE.get(freedom.wrapping_sub(1)).copied().unwrap_or(Z95)
+    TABLE
+        .get(freedom.wrapping_sub(1))
+        .copied()
+        .unwrap_or_else(|| {
+            // Cornish–Fisher beyond the table: within 1e-3 of t from 31 on.
+            let (z, v) = (Z95, freedom as f64);
+            z + (z.powi(3) + z) / (4.0 * v)
+                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
+        })
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -312,6 +348,94 @@ mod tests {
         assert!(apart <= 5, "{apart} of 500");
         let slower = Ratio::across_blocks(&series(6.0 / 1.3, 0.4 / 1.3, 10, 9));
         assert!(slower.resolved_from(Ratio::across_blocks(&series(6.0, 0.4, 10, 10))));
+    }
+
+    #[test]
+    fn pooling_gives_each_pair_the_shared_spread_and_its_own_mean() {
+        let steady = series(6.0, 0.3, 10, 1);
+        let lucky = [3.0, 3.001, 2.999, 3.0, 3.0, 3.001, 2.999, 3.0, 3.0, 3.0];
+        let pooled = Ratio::across_blocks_pooled(&[&steady, &lucky]);
+        let alone = Ratio::across_blocks(&lucky);
+        assert_eq!(pooled[1].value, alone.value);
+        assert!(
+            pooled[1].uncertainty > 20.0 * alone.uncertainty,
+            "{pooled:?}"
+        );
+        // Equal relative spreads: each pair's interval scales with its mean.
+        let half: Vec<f64> = steady.iter().map(|x| x / 2.0).collect();
+        let [a, b] = Ratio::across_blocks_pooled(&[&steady, &half])[..] else {
+            unreachable!()
+        };
+        assert!((a.uncertainty - 2.0 * b.uncertainty).abs() < 1e-12);
+        assert!((student_t95(72) - 1.9935).abs() < 1e-3 && student_t95(30) == 2.042);
+        // Eight pairs of one relative spread: each interval covers its mean
+        // about 95 times in 100.
+        let covered: usize = (0..250)
+            .map(|trial| {
+                let pairs: Vec<Vec<f64>> = (1..=8)
+                    .map(|k| series(k as f64, 0.05 * k as f64, 10, 8 * trial + k))
+                    .collect();
+                let slices: Vec<&[f64]> = pairs.iter().map(Vec::as_slice).collect();
+                (1..=8)
+                    .zip(Ratio::across_blocks_pooled(&slices))
+                    .filter(|&(k, r)| (r.value - k as f64).abs() <= r.uncertainty)
+                    .count()
+            })
+            .sum();
+        assert!((1860..=1940).contains(&covered), "{covered} of 2000");
+    }
+
+    /// Ten default runs on the 2-core machine of docs/bench.md ("Ten runs
+    /// with the blocks"), their recorded block ratios given the pooled
+    /// interval that `shgen bench` now reports: issue 41's two conditions,
+    /// that 90% of the pairs of runs overlap and that no half-width exceeds
+    /// 2.5 standard deviations of the ten runs, hold for every eq5/eq11.
+    #[test]
+    fn ten_recorded_runs_give_intervals_that_hold_and_are_no_wider_than_needed() {
+        #[derive(Deserialize)]
+        struct Recorded {
+            scene: String,
+            numerator: String,
+            block_ratios: Vec<f64>,
+        }
+        let runs: Vec<Vec<Recorded>> =
+            serde_json::from_str(include_str!("../../tests/out/bench-blocks/ten-runs.json"))
+                .unwrap();
+        let mut by_scene: Vec<(String, Vec<Ratio>)> = Vec::new();
+        for run in &runs {
+            let slices: Vec<&[f64]> = run.iter().map(|p| p.block_ratios.as_slice()).collect();
+            for (pair, ratio) in run.iter().zip(Ratio::across_blocks_pooled(&slices)) {
+                if pair.numerator != "eq5" {
+                    continue;
+                }
+                match by_scene.iter_mut().find(|(s, _)| *s == pair.scene) {
+                    Some((_, ratios)) => ratios.push(ratio),
+                    None => by_scene.push((pair.scene.clone(), vec![ratio])),
+                }
+            }
+        }
+        assert_eq!(by_scene.len(), 4);
+        for (scene, ratios) in &by_scene {
+            assert_eq!(ratios.len(), 10, "{scene}");
+            let n = ratios.len() as f64;
+            let mean = ratios.iter().map(|r| r.value).sum::<f64>() / n;
+            let sd =
+                (ratios.iter().map(|r| (r.value - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let widest = ratios.iter().map(|r| r.uncertainty).fold(0.0, f64::max);
+            assert!(widest <= 2.5 * sd, "{scene}: {widest} > 2.5 × {sd}");
+            let mut pairs = 0;
+            let mut overlapping = 0;
+            for (k, a) in ratios.iter().enumerate() {
+                for b in &ratios[k + 1..] {
+                    pairs += 1;
+                    overlapping += usize::from(!a.resolved_from(*b));
+                }
+            }
+            assert!(
+                10 * overlapping >= 9 * pairs,
+                "{scene}: {overlapping} of {pairs}"
+            );
+        }
     }
 
     #[test]
