@@ -557,323 +557,342 @@ float sh_dominant_specular(float l_15[4], vec3 n_11, vec3 r_4, float s_5) {
     return v27_2;
 }
 
+float[4] sh_rotate_matrix(float l_16[4], mat3x3 m) {
+    float v0_23 = (m[0].x * l_16[3]);
+    float v1_25 = (m[1].x * l_16[1]);
+    float v2_26 = (m[2].x * l_16[2]);
+    float v3_26 = (v0_23 + v1_25);
+    float v4_23 = (m[0].y * l_16[3]);
+    float v5_21 = (v3_26 - v2_26);
+    float v6_19 = (m[1].y * l_16[1]);
+    float v7_18 = (m[2].y * l_16[2]);
+    float v8_17 = (v4_23 + v6_19);
+    float v9_17 = (m[0].z * l_16[3]);
+    float v10_14 = (v8_17 - v7_18);
+    float v11_14 = (m[1].z * l_16[1]);
+    float v12_9 = (m[2].z * l_16[2]);
+    float v13_9 = (v12_9 - v9_17);
+    float v14_9 = (v13_9 - v11_14);
+    return float[4](l_16[0], v10_14, v14_9, v5_21);
+}
+
 vec3 sh_dot_rgb(vec3 a_2[4], float b_3[4]) {
-    float v0_23 = (a_2[0].x * b_3[0]);
-    float v1_25 = (a_2[1].x * b_3[1]);
-    float v2_26 = (a_2[2].x * b_3[2]);
-    float v3_26 = (a_2[3].x * b_3[3]);
-    float v4_23 = (v0_23 + v1_25);
-    float v5_21 = (v4_23 + v2_26);
-    float v6_19 = (v5_21 + v3_26);
-    float v7_18 = (a_2[0].y * b_3[0]);
-    float v8_17 = (a_2[1].y * b_3[1]);
-    float v9_17 = (a_2[2].y * b_3[2]);
-    float v10_14 = (a_2[3].y * b_3[3]);
-    float v11_14 = (v7_18 + v8_17);
-    float v12_9 = (v11_14 + v9_17);
-    float v13_9 = (v12_9 + v10_14);
-    float v14_9 = (a_2[0].z * b_3[0]);
+    float v0_24 = (a_2[0].x * b_3[0]);
+    float v1_26 = (a_2[1].x * b_3[1]);
+    float v2_27 = (a_2[2].x * b_3[2]);
+    float v3_27 = (a_2[3].x * b_3[3]);
+    float v4_24 = (v0_24 + v1_26);
+    float v5_22 = (v4_24 + v2_27);
+    float v6_20 = (v5_22 + v3_27);
+    float v7_19 = (a_2[0].y * b_3[0]);
+    float v8_18 = (a_2[1].y * b_3[1]);
+    float v9_18 = (a_2[2].y * b_3[2]);
+    float v10_15 = (a_2[3].y * b_3[3]);
+    float v11_15 = (v7_19 + v8_18);
+    float v12_10 = (v11_15 + v9_18);
+    float v13_10 = (v12_10 + v10_15);
+    float v14_10 = (a_2[0].z * b_3[0]);
     float v15_9 = (a_2[1].z * b_3[1]);
     float v16_9 = (a_2[2].z * b_3[2]);
     float v17_9 = (a_2[3].z * b_3[3]);
-    float v18_8 = (v14_9 + v15_9);
+    float v18_8 = (v14_10 + v15_9);
     float v19_8 = (v18_8 + v16_9);
     float v20_7 = (v19_8 + v17_9);
-    return vec3(v6_19, v13_9, v20_7);
+    return vec3(v6_20, v13_10, v20_7);
 }
 
 vec3 sh_diffuse_from_product_rgb(vec3 t_2[4]) {
-    float v0_24 = (t_2[0].x * 3.5449078);
-    float v1_26 = (t_2[0].y * 3.5449078);
-    float v2_27 = (t_2[0].z * 3.5449078);
-    return vec3(v0_24, v1_26, v2_27);
+    float v0_25 = (t_2[0].x * 3.5449078);
+    float v1_27 = (t_2[0].y * 3.5449078);
+    float v2_28 = (t_2[0].z * 3.5449078);
+    return vec3(v0_25, v1_27, v2_28);
 }
 
-vec4[3] sh_prescale_irradiance_rgb(vec3 l_16[4]) {
-    float v0_25 = (l_16[0].x * 0.2820948);
-    float v1_27 = (l_16[3].x * -0.325735);
-    float v2_28 = (l_16[2].x * 0.325735);
-    float v3_27 = (l_16[1].x * -0.325735);
-    float v4_24 = (l_16[0].y * 0.2820948);
-    float v5_22 = (l_16[3].y * -0.325735);
-    float v6_20 = (l_16[2].y * 0.325735);
-    float v7_19 = (l_16[1].y * -0.325735);
-    float v8_18 = (l_16[0].z * 0.2820948);
-    float v9_18 = (l_16[3].z * -0.325735);
-    float v10_15 = (l_16[2].z * 0.325735);
-    float v11_15 = (l_16[1].z * -0.325735);
-    return vec4[3](vec4(v0_25, v4_24, v8_18, v1_27), vec4(v5_22, v9_18, v2_28, v6_20), vec4(v10_15, v3_27, v7_19, v11_15));
+vec4[3] sh_prescale_irradiance_rgb(vec3 l_17[4]) {
+    float v0_26 = (l_17[0].x * 0.2820948);
+    float v1_28 = (l_17[3].x * -0.325735);
+    float v2_29 = (l_17[2].x * 0.325735);
+    float v3_28 = (l_17[1].x * -0.325735);
+    float v4_25 = (l_17[0].y * 0.2820948);
+    float v5_23 = (l_17[3].y * -0.325735);
+    float v6_21 = (l_17[2].y * 0.325735);
+    float v7_20 = (l_17[1].y * -0.325735);
+    float v8_19 = (l_17[0].z * 0.2820948);
+    float v9_19 = (l_17[3].z * -0.325735);
+    float v10_16 = (l_17[2].z * 0.325735);
+    float v11_16 = (l_17[1].z * -0.325735);
+    return vec4[3](vec4(v0_26, v4_25, v8_19, v1_28), vec4(v5_23, v9_19, v2_29, v6_21), vec4(v10_16, v3_28, v7_20, v11_16));
 }
 
 vec3 sh_irradiance_prescaled_rgb(vec4 b_4[3], vec3 n_12) {
-    float v0_26 = (n_12.x * b_4[0].w);
-    float v1_28 = (n_12.z * b_4[1].z);
-    float v2_29 = (n_12.y * b_4[2].y);
-    float v3_28 = (b_4[0].x + v0_26);
-    float v4_25 = (n_12.x * b_4[1].x);
-    float v5_23 = (v3_28 + v1_28);
-    float v6_21 = (n_12.z * b_4[1].w);
-    float v7_20 = (v5_23 + v2_29);
-    float v8_19 = (n_12.y * b_4[2].z);
-    float v9_19 = (b_4[0].y + v4_25);
-    float v10_16 = (n_12.x * b_4[1].y);
-    float v11_16 = (v9_19 + v6_21);
-    float v12_10 = (n_12.z * b_4[2].x);
-    float v13_10 = (v11_16 + v8_19);
-    float v14_10 = (n_12.y * b_4[2].w);
-    float v15_10 = (b_4[0].z + v10_16);
-    float v16_10 = (v15_10 + v12_10);
-    float v17_10 = (v16_10 + v14_10);
-    return vec3(v7_20, v13_10, v17_10);
+    float v0_27 = (n_12.x * b_4[0].w);
+    float v1_29 = (n_12.z * b_4[1].z);
+    float v2_30 = (n_12.y * b_4[2].y);
+    float v3_29 = (b_4[0].x + v0_27);
+    float v4_26 = (n_12.x * b_4[1].x);
+    float v5_24 = (v3_29 + v1_29);
+    float v6_22 = (n_12.z * b_4[1].w);
+    float v7_21 = (v5_24 + v2_30);
+    float v8_20 = (n_12.y * b_4[2].z);
+    float v9_20 = (b_4[0].y + v4_26);
+    float v10_17 = (n_12.x * b_4[1].y);
+    float v11_17 = (v9_20 + v6_22);
+    float v12_11 = (n_12.z * b_4[2].x);
+    float v13_11 = (v11_17 + v8_20);
+    float v14_11 = (n_12.y * b_4[2].w);
+    float v15_10 = (b_4[0].z + v10_17);
+    float v16_10 = (v15_10 + v12_11);
+    float v17_10 = (v16_10 + v14_11);
+    return vec3(v7_21, v13_11, v17_10);
 }
 
-vec3[4] sh_mul_cos_rgb(vec3 l_17[4]) {
-    float v0_27 = (l_17[0].x * 0.25);
-    float v1_29 = (l_17[2].x * 0.28867513);
-    float v2_30 = (l_17[1].x * 0.1875);
-    float v3_29 = (v0_27 + v1_29);
-    float v4_26 = (l_17[0].x * 0.28867513);
-    float v5_24 = (l_17[2].x * 0.375);
-    float v6_22 = (l_17[3].x * 0.1875);
-    float v7_21 = (v4_26 + v5_24);
-    float v8_20 = (l_17[0].y * 0.25);
-    float v9_20 = (l_17[2].y * 0.28867513);
-    float v10_17 = (l_17[1].y * 0.1875);
-    float v11_17 = (v8_20 + v9_20);
-    float v12_11 = (l_17[0].y * 0.28867513);
-    float v13_11 = (l_17[2].y * 0.375);
-    float v14_11 = (l_17[3].y * 0.1875);
-    float v15_11 = (v12_11 + v13_11);
-    float v16_11 = (l_17[0].z * 0.25);
-    float v17_11 = (l_17[2].z * 0.28867513);
-    float v18_9 = (l_17[1].z * 0.1875);
-    float v19_9 = (v16_11 + v17_11);
-    float v20_8 = (l_17[0].z * 0.28867513);
-    float v21_6 = (l_17[2].z * 0.375);
-    float v22_6 = (l_17[3].z * 0.1875);
-    float v23_5 = (v20_8 + v21_6);
-    return vec3[4](vec3(v3_29, v11_17, v19_9), vec3(v2_30, v10_17, v18_9), vec3(v7_21, v15_11, v23_5), vec3(v6_22, v14_11, v22_6));
-}
-
-vec3[4] sh_rotate_zxzxz_rgb(vec3 l_18[4], vec4 angles_4) {
-    float v0_28 = (l_18[3].x * angles_4.x);
-    float v1_30 = (l_18[1].x * angles_4.y);
-    float v2_31 = (l_18[3].x * angles_4.y);
-    float v3_30 = (l_18[1].x * angles_4.x);
-    float v4_27 = (v0_28 - v1_30);
-    float v5_25 = (v2_31 + v3_30);
-    float v6_23 = (v4_27 * angles_4.z);
-    float v7_22 = (l_18[2].x * angles_4.w);
-    float v8_21 = (v4_27 * angles_4.w);
-    float v9_21 = (l_18[2].x * angles_4.z);
-    float v10_18 = (v6_23 - v7_22);
+vec3[4] sh_mul_cos_rgb(vec3 l_18[4]) {
+    float v0_28 = (l_18[0].x * 0.25);
+    float v1_30 = (l_18[2].x * 0.28867513);
+    float v2_31 = (l_18[1].x * 0.1875);
+    float v3_30 = (v0_28 + v1_30);
+    float v4_27 = (l_18[0].x * 0.28867513);
+    float v5_25 = (l_18[2].x * 0.375);
+    float v6_23 = (l_18[3].x * 0.1875);
+    float v7_22 = (v4_27 + v5_25);
+    float v8_21 = (l_18[0].y * 0.25);
+    float v9_21 = (l_18[2].y * 0.28867513);
+    float v10_18 = (l_18[1].y * 0.1875);
     float v11_18 = (v8_21 + v9_21);
-    float v12_12 = (l_18[3].y * angles_4.x);
-    float v13_12 = (l_18[1].y * angles_4.y);
-    float v14_12 = (l_18[3].y * angles_4.y);
-    float v15_12 = (l_18[1].y * angles_4.x);
-    float v16_12 = (v12_12 - v13_12);
-    float v17_12 = (v14_12 + v15_12);
+    float v12_12 = (l_18[0].y * 0.28867513);
+    float v13_12 = (l_18[2].y * 0.375);
+    float v14_12 = (l_18[3].y * 0.1875);
+    float v15_11 = (v12_12 + v13_12);
+    float v16_11 = (l_18[0].z * 0.25);
+    float v17_11 = (l_18[2].z * 0.28867513);
+    float v18_9 = (l_18[1].z * 0.1875);
+    float v19_9 = (v16_11 + v17_11);
+    float v20_8 = (l_18[0].z * 0.28867513);
+    float v21_6 = (l_18[2].z * 0.375);
+    float v22_6 = (l_18[3].z * 0.1875);
+    float v23_5 = (v20_8 + v21_6);
+    return vec3[4](vec3(v3_30, v11_18, v19_9), vec3(v2_31, v10_18, v18_9), vec3(v7_22, v15_11, v23_5), vec3(v6_23, v14_12, v22_6));
+}
+
+vec3[4] sh_rotate_zxzxz_rgb(vec3 l_19[4], vec4 angles_4) {
+    float v0_29 = (l_19[3].x * angles_4.x);
+    float v1_31 = (l_19[1].x * angles_4.y);
+    float v2_32 = (l_19[3].x * angles_4.y);
+    float v3_31 = (l_19[1].x * angles_4.x);
+    float v4_28 = (v0_29 - v1_31);
+    float v5_26 = (v2_32 + v3_31);
+    float v6_24 = (v4_28 * angles_4.z);
+    float v7_23 = (l_19[2].x * angles_4.w);
+    float v8_22 = (v4_28 * angles_4.w);
+    float v9_22 = (l_19[2].x * angles_4.z);
+    float v10_19 = (v6_24 - v7_23);
+    float v11_19 = (v8_22 + v9_22);
+    float v12_13 = (l_19[3].y * angles_4.x);
+    float v13_13 = (l_19[1].y * angles_4.y);
+    float v14_13 = (l_19[3].y * angles_4.y);
+    float v15_12 = (l_19[1].y * angles_4.x);
+    float v16_12 = (v12_13 - v13_13);
+    float v17_12 = (v14_13 + v15_12);
     float v18_10 = (v16_12 * angles_4.z);
-    float v19_10 = (l_18[2].y * angles_4.w);
+    float v19_10 = (l_19[2].y * angles_4.w);
     float v20_9 = (v16_12 * angles_4.w);
-    float v21_7 = (l_18[2].y * angles_4.z);
+    float v21_7 = (l_19[2].y * angles_4.z);
     float v22_7 = (v18_10 - v19_10);
     float v23_6 = (v20_9 + v21_7);
-    float v24_5 = (l_18[3].z * angles_4.x);
-    float v25_4 = (l_18[1].z * angles_4.y);
-    float v26_4 = (l_18[3].z * angles_4.y);
-    float v27_3 = (l_18[1].z * angles_4.x);
+    float v24_5 = (l_19[3].z * angles_4.x);
+    float v25_4 = (l_19[1].z * angles_4.y);
+    float v26_4 = (l_19[3].z * angles_4.y);
+    float v27_3 = (l_19[1].z * angles_4.x);
     float v28_2 = (v24_5 - v25_4);
     float v29_2 = (v26_4 + v27_3);
     float v30_2 = (v28_2 * angles_4.z);
-    float v31_2 = (l_18[2].z * angles_4.w);
+    float v31_2 = (l_19[2].z * angles_4.w);
     float v32_2 = (v28_2 * angles_4.w);
-    float v33_1 = (l_18[2].z * angles_4.z);
+    float v33_1 = (l_19[2].z * angles_4.z);
     float v34_1 = (v30_2 - v31_2);
     float v35_1 = (v32_2 + v33_1);
-    return vec3[4](vec3(l_18[0].x, l_18[0].y, l_18[0].z), vec3(v5_25, v17_12, v29_2), vec3(v11_18, v23_6, v35_1), vec3(v10_18, v22_7, v34_1));
+    return vec3[4](vec3(l_19[0].x, l_19[0].y, l_19[0].z), vec3(v5_26, v17_12, v29_2), vec3(v11_19, v23_6, v35_1), vec3(v10_19, v22_7, v34_1));
 }
 
-vec3[4] sh_mul_cos_world_rgb(vec3 l_19[4], vec4 angles_5) {
-    float v0_29 = (l_19[3].x * angles_5.x);
-    float v1_31 = (l_19[1].x * angles_5.y);
-    float v2_32 = (l_19[3].x * angles_5.y);
-    float v3_31 = (l_19[1].x * angles_5.x);
-    float v4_28 = (v0_29 - v1_31);
-    float v5_26 = (v2_32 + v3_31);
-    float v6_24 = (v4_28 * angles_5.z);
-    float v7_23 = (l_19[2].x * angles_5.w);
-    float v8_22 = (v4_28 * angles_5.w);
-    float v9_22 = (l_19[2].x * angles_5.z);
-    float v10_19 = (v6_24 - v7_23);
-    float v11_19 = (v8_22 + v9_22);
-    float v12_13 = (l_19[0].x * 0.25);
-    float v13_13 = (v11_19 * 0.28867513);
-    float v14_13 = (v12_13 + v13_13);
-    float v15_13 = (v5_26 * 0.1875);
-    float v16_13 = (l_19[0].x * 0.28867513);
-    float v17_13 = (v11_19 * 0.375);
+vec3[4] sh_mul_cos_world_rgb(vec3 l_20[4], vec4 angles_5) {
+    float v0_30 = (l_20[3].x * angles_5.x);
+    float v1_32 = (l_20[1].x * angles_5.y);
+    float v2_33 = (l_20[3].x * angles_5.y);
+    float v3_32 = (l_20[1].x * angles_5.x);
+    float v4_29 = (v0_30 - v1_32);
+    float v5_27 = (v2_33 + v3_32);
+    float v6_25 = (v4_29 * angles_5.z);
+    float v7_24 = (l_20[2].x * angles_5.w);
+    float v8_23 = (v4_29 * angles_5.w);
+    float v9_23 = (l_20[2].x * angles_5.z);
+    float v10_20 = (v6_25 - v7_24);
+    float v11_20 = (v8_23 + v9_23);
+    float v12_14 = (l_20[0].x * 0.25);
+    float v13_14 = (v11_20 * 0.28867513);
+    float v14_14 = (v12_14 + v13_14);
+    float v15_13 = (v5_27 * 0.1875);
+    float v16_13 = (l_20[0].x * 0.28867513);
+    float v17_13 = (v11_20 * 0.375);
     float v18_11 = (v16_13 + v17_13);
-    float v19_11 = (v10_19 * 0.1875);
-    float v20_10 = (l_19[3].y * angles_5.x);
-    float v21_8 = (l_19[1].y * angles_5.y);
-    float v22_8 = (l_19[3].y * angles_5.y);
-    float v23_7 = (l_19[1].y * angles_5.x);
+    float v19_11 = (v10_20 * 0.1875);
+    float v20_10 = (l_20[3].y * angles_5.x);
+    float v21_8 = (l_20[1].y * angles_5.y);
+    float v22_8 = (l_20[3].y * angles_5.y);
+    float v23_7 = (l_20[1].y * angles_5.x);
     float v24_6 = (v20_10 - v21_8);
     float v25_5 = (v22_8 + v23_7);
     float v26_5 = (v24_6 * angles_5.z);
-    float v27_4 = (l_19[2].y * angles_5.w);
+    float v27_4 = (l_20[2].y * angles_5.w);
     float v28_3 = (v24_6 * angles_5.w);
-    float v29_3 = (l_19[2].y * angles_5.z);
+    float v29_3 = (l_20[2].y * angles_5.z);
     float v30_3 = (v26_5 - v27_4);
     float v31_3 = (v28_3 + v29_3);
-    float v32_3 = (l_19[0].y * 0.25);
+    float v32_3 = (l_20[0].y * 0.25);
     float v33_2 = (v31_3 * 0.28867513);
     float v34_2 = (v32_3 + v33_2);
     float v35_2 = (v25_5 * 0.1875);
-    float v36_1 = (l_19[0].y * 0.28867513);
+    float v36_1 = (l_20[0].y * 0.28867513);
     float v37_1 = (v31_3 * 0.375);
     float v38_1 = (v36_1 + v37_1);
     float v39_1 = (v30_3 * 0.1875);
-    float v40_1 = (l_19[3].z * angles_5.x);
-    float v41_1 = (l_19[1].z * angles_5.y);
-    float v42_1 = (l_19[3].z * angles_5.y);
-    float v43_1 = (l_19[1].z * angles_5.x);
+    float v40_1 = (l_20[3].z * angles_5.x);
+    float v41_1 = (l_20[1].z * angles_5.y);
+    float v42_1 = (l_20[3].z * angles_5.y);
+    float v43_1 = (l_20[1].z * angles_5.x);
     float v44_1 = (v40_1 - v41_1);
     float v45_1 = (v42_1 + v43_1);
     float v46_1 = (v44_1 * angles_5.z);
-    float v47_1 = (l_19[2].z * angles_5.w);
+    float v47_1 = (l_20[2].z * angles_5.w);
     float v48_1 = (v44_1 * angles_5.w);
-    float v49_1 = (l_19[2].z * angles_5.z);
+    float v49_1 = (l_20[2].z * angles_5.z);
     float v50_1 = (v46_1 - v47_1);
     float v51_1 = (v48_1 + v49_1);
-    float v52_1 = (l_19[0].z * 0.25);
+    float v52_1 = (l_20[0].z * 0.25);
     float v53_1 = (v51_1 * 0.28867513);
     float v54_1 = (v52_1 + v53_1);
     float v55_1 = (v45_1 * 0.1875);
-    float v56_1 = (l_19[0].z * 0.28867513);
+    float v56_1 = (l_20[0].z * 0.28867513);
     float v57_1 = (v51_1 * 0.375);
     float v58_1 = (v56_1 + v57_1);
     float v59_1 = (v50_1 * 0.1875);
-    return vec3[4](vec3(v14_13, v34_2, v54_1), vec3(v15_13, v35_2, v55_1), vec3(v18_11, v38_1, v58_1), vec3(v19_11, v39_1, v59_1));
+    return vec3[4](vec3(v14_14, v34_2, v54_1), vec3(v15_13, v35_2, v55_1), vec3(v18_11, v38_1, v58_1), vec3(v19_11, v39_1, v59_1));
 }
 
-vec3[4] sh_rotate_to_world_rgb(vec3 l_20[4], vec4 angles_6) {
-    float v0_30 = (l_20[3].x * angles_6.z);
-    float v1_32 = (l_20[2].x * angles_6.w);
-    float v2_33 = (l_20[3].x * angles_6.w);
-    float v3_32 = (l_20[2].x * angles_6.z);
-    float v4_29 = (v0_30 + v1_32);
-    float v5_27 = (v3_32 - v2_33);
-    float v6_25 = (v4_29 * angles_6.x);
-    float v7_24 = (l_20[1].x * angles_6.y);
-    float v8_23 = (v4_29 * angles_6.y);
-    float v9_23 = (l_20[1].x * angles_6.x);
-    float v10_20 = (v6_25 + v7_24);
-    float v11_20 = (v9_23 - v8_23);
-    float v12_14 = (l_20[3].y * angles_6.z);
-    float v13_14 = (l_20[2].y * angles_6.w);
-    float v14_14 = (l_20[3].y * angles_6.w);
-    float v15_14 = (l_20[2].y * angles_6.z);
-    float v16_14 = (v12_14 + v13_14);
-    float v17_14 = (v15_14 - v14_14);
+vec3[4] sh_rotate_to_world_rgb(vec3 l_21[4], vec4 angles_6) {
+    float v0_31 = (l_21[3].x * angles_6.z);
+    float v1_33 = (l_21[2].x * angles_6.w);
+    float v2_34 = (l_21[3].x * angles_6.w);
+    float v3_33 = (l_21[2].x * angles_6.z);
+    float v4_30 = (v0_31 + v1_33);
+    float v5_28 = (v3_33 - v2_34);
+    float v6_26 = (v4_30 * angles_6.x);
+    float v7_25 = (l_21[1].x * angles_6.y);
+    float v8_24 = (v4_30 * angles_6.y);
+    float v9_24 = (l_21[1].x * angles_6.x);
+    float v10_21 = (v6_26 + v7_25);
+    float v11_21 = (v9_24 - v8_24);
+    float v12_15 = (l_21[3].y * angles_6.z);
+    float v13_15 = (l_21[2].y * angles_6.w);
+    float v14_15 = (l_21[3].y * angles_6.w);
+    float v15_14 = (l_21[2].y * angles_6.z);
+    float v16_14 = (v12_15 + v13_15);
+    float v17_14 = (v15_14 - v14_15);
     float v18_12 = (v16_14 * angles_6.x);
-    float v19_12 = (l_20[1].y * angles_6.y);
+    float v19_12 = (l_21[1].y * angles_6.y);
     float v20_11 = (v16_14 * angles_6.y);
-    float v21_9 = (l_20[1].y * angles_6.x);
+    float v21_9 = (l_21[1].y * angles_6.x);
     float v22_9 = (v18_12 + v19_12);
     float v23_8 = (v21_9 - v20_11);
-    float v24_7 = (l_20[3].z * angles_6.z);
-    float v25_6 = (l_20[2].z * angles_6.w);
-    float v26_6 = (l_20[3].z * angles_6.w);
-    float v27_5 = (l_20[2].z * angles_6.z);
+    float v24_7 = (l_21[3].z * angles_6.z);
+    float v25_6 = (l_21[2].z * angles_6.w);
+    float v26_6 = (l_21[3].z * angles_6.w);
+    float v27_5 = (l_21[2].z * angles_6.z);
     float v28_4 = (v24_7 + v25_6);
     float v29_4 = (v27_5 - v26_6);
     float v30_4 = (v28_4 * angles_6.x);
-    float v31_4 = (l_20[1].z * angles_6.y);
+    float v31_4 = (l_21[1].z * angles_6.y);
     float v32_4 = (v28_4 * angles_6.y);
-    float v33_3 = (l_20[1].z * angles_6.x);
+    float v33_3 = (l_21[1].z * angles_6.x);
     float v34_3 = (v30_4 + v31_4);
     float v35_3 = (v33_3 - v32_4);
-    return vec3[4](vec3(l_20[0].x, l_20[0].y, l_20[0].z), vec3(v11_20, v23_8, v35_3), vec3(v5_27, v17_14, v29_4), vec3(v10_20, v22_9, v34_3));
+    return vec3[4](vec3(l_21[0].x, l_21[0].y, l_21[0].z), vec3(v11_21, v23_8, v35_3), vec3(v5_28, v17_14, v29_4), vec3(v10_21, v22_9, v34_3));
 }
 
-vec3 sh_irradiance_rgb(vec3 l_21[4], vec3 n_13) {
-    float v0_31 = (n_13.z * 0.48860252);
-    float v1_33 = (-0.48860252 * n_13.x);
-    float v2_34 = (-0.48860252 * n_13.y);
-    float v3_33 = (l_21[2].x * v0_31);
-    float v4_30 = (l_21[1].x * v2_34);
-    float v5_28 = (l_21[3].x * v1_33);
-    float v6_26 = (l_21[0].x * 0.88622695);
-    float v7_25 = (v4_30 + v3_33);
-    float v8_24 = (l_21[1].y * v2_34);
-    float v9_24 = (v7_25 + v5_28);
-    float v10_21 = (l_21[2].y * v0_31);
-    float v11_21 = (v9_24 * 2.0943952);
-    float v12_15 = (l_21[3].y * v1_33);
-    float v13_15 = (v6_26 + v11_21);
-    float v14_15 = (l_21[0].y * 0.88622695);
-    float v15_15 = (v8_24 + v10_21);
-    float v16_15 = (l_21[1].z * v2_34);
-    float v17_15 = (v15_15 + v12_15);
-    float v18_13 = (l_21[2].z * v0_31);
+vec3 sh_irradiance_rgb(vec3 l_22[4], vec3 n_13) {
+    float v0_32 = (n_13.z * 0.48860252);
+    float v1_34 = (-0.48860252 * n_13.x);
+    float v2_35 = (-0.48860252 * n_13.y);
+    float v3_34 = (l_22[2].x * v0_32);
+    float v4_31 = (l_22[1].x * v2_35);
+    float v5_29 = (l_22[3].x * v1_34);
+    float v6_27 = (l_22[0].x * 0.88622695);
+    float v7_26 = (v4_31 + v3_34);
+    float v8_25 = (l_22[1].y * v2_35);
+    float v9_25 = (v7_26 + v5_29);
+    float v10_22 = (l_22[2].y * v0_32);
+    float v11_22 = (v9_25 * 2.0943952);
+    float v12_16 = (l_22[3].y * v1_34);
+    float v13_16 = (v6_27 + v11_22);
+    float v14_16 = (l_22[0].y * 0.88622695);
+    float v15_15 = (v8_25 + v10_22);
+    float v16_15 = (l_22[1].z * v2_35);
+    float v17_15 = (v15_15 + v12_16);
+    float v18_13 = (l_22[2].z * v0_32);
     float v19_13 = (v17_15 * 2.0943952);
-    float v20_12 = (l_21[3].z * v1_33);
-    float v21_10 = (v14_15 + v19_13);
-    float v22_10 = (l_21[0].z * 0.88622695);
+    float v20_12 = (l_22[3].z * v1_34);
+    float v21_10 = (v14_16 + v19_13);
+    float v22_10 = (l_22[0].z * 0.88622695);
     float v23_9 = (v16_15 + v18_13);
     float v24_8 = (v23_9 + v20_12);
     float v25_7 = (v24_8 * 2.0943952);
     float v26_7 = (v22_10 + v25_7);
-    return vec3(v13_15, v21_10, v26_7);
+    return vec3(v13_16, v21_10, v26_7);
 }
 
-vec3 sh_evaluate_rgb(vec3 l_22[4], vec3 d_5) {
-    float v0_32 = (l_22[0].x * 0.2820948);
-    float v1_34 = (l_22[0].y * 0.2820948);
-    float v2_35 = (l_22[0].z * 0.2820948);
-    float v3_34 = (d_5.z * 0.48860252);
-    float v4_31 = (-0.48860252 * d_5.x);
-    float v5_29 = (l_22[2].x * v3_34);
-    float v6_27 = (l_22[2].y * v3_34);
-    float v7_26 = (v0_32 + v5_29);
-    float v8_25 = (v1_34 + v6_27);
-    float v9_25 = (l_22[2].z * v3_34);
-    float v10_22 = (l_22[3].x * v4_31);
-    float v11_22 = (v2_35 + v9_25);
-    float v12_16 = (v7_26 + v10_22);
-    float v13_16 = (l_22[3].y * v4_31);
-    float v14_16 = (l_22[3].z * v4_31);
-    float v15_16 = (v8_25 + v13_16);
-    float v16_16 = (v11_22 + v14_16);
+vec3 sh_evaluate_rgb(vec3 l_23[4], vec3 d_5) {
+    float v0_33 = (l_23[0].x * 0.2820948);
+    float v1_35 = (l_23[0].y * 0.2820948);
+    float v2_36 = (l_23[0].z * 0.2820948);
+    float v3_35 = (d_5.z * 0.48860252);
+    float v4_32 = (-0.48860252 * d_5.x);
+    float v5_30 = (l_23[2].x * v3_35);
+    float v6_28 = (l_23[2].y * v3_35);
+    float v7_27 = (v0_33 + v5_30);
+    float v8_26 = (v1_35 + v6_28);
+    float v9_26 = (l_23[2].z * v3_35);
+    float v10_23 = (l_23[3].x * v4_32);
+    float v11_23 = (v2_36 + v9_26);
+    float v12_17 = (v7_27 + v10_23);
+    float v13_17 = (l_23[3].y * v4_32);
+    float v14_17 = (l_23[3].z * v4_32);
+    float v15_16 = (v8_26 + v13_17);
+    float v16_16 = (v11_23 + v14_17);
     float v17_16 = (-0.48860252 * d_5.y);
-    float v18_14 = (l_22[1].x * v17_16);
-    float v19_14 = (l_22[1].y * v17_16);
-    float v20_13 = (v12_16 + v18_14);
+    float v18_14 = (l_23[1].x * v17_16);
+    float v19_14 = (l_23[1].y * v17_16);
+    float v20_13 = (v12_17 + v18_14);
     float v21_11 = (v15_16 + v19_14);
-    float v22_11 = (l_22[1].z * v17_16);
+    float v22_11 = (l_23[1].z * v17_16);
     float v23_10 = (v16_16 + v22_11);
     return vec3(v20_13, v21_11, v23_10);
 }
 
 vec3[4] sh_lerp_rgb(vec3 a_3[4], vec3 b_5[4], float t_3) {
-    float v0_33 = (b_5[0].x - a_3[0].x);
-    float v1_35 = (t_3 * v0_33);
-    float v2_36 = (a_3[0].x + v1_35);
-    float v3_35 = (b_5[1].x - a_3[1].x);
-    float v4_32 = (t_3 * v3_35);
-    float v5_30 = (a_3[1].x + v4_32);
-    float v6_28 = (b_5[2].x - a_3[2].x);
-    float v7_27 = (t_3 * v6_28);
-    float v8_26 = (a_3[2].x + v7_27);
-    float v9_26 = (b_5[3].x - a_3[3].x);
-    float v10_23 = (t_3 * v9_26);
-    float v11_23 = (a_3[3].x + v10_23);
-    float v12_17 = (b_5[0].y - a_3[0].y);
-    float v13_17 = (t_3 * v12_17);
-    float v14_17 = (a_3[0].y + v13_17);
+    float v0_34 = (b_5[0].x - a_3[0].x);
+    float v1_36 = (t_3 * v0_34);
+    float v2_37 = (a_3[0].x + v1_36);
+    float v3_36 = (b_5[1].x - a_3[1].x);
+    float v4_33 = (t_3 * v3_36);
+    float v5_31 = (a_3[1].x + v4_33);
+    float v6_29 = (b_5[2].x - a_3[2].x);
+    float v7_28 = (t_3 * v6_29);
+    float v8_27 = (a_3[2].x + v7_28);
+    float v9_27 = (b_5[3].x - a_3[3].x);
+    float v10_24 = (t_3 * v9_27);
+    float v11_24 = (a_3[3].x + v10_24);
+    float v12_18 = (b_5[0].y - a_3[0].y);
+    float v13_18 = (t_3 * v12_18);
+    float v14_18 = (a_3[0].y + v13_18);
     float v15_17 = (b_5[1].y - a_3[1].y);
     float v16_17 = (t_3 * v15_17);
     float v17_17 = (a_3[1].y + v16_17);
@@ -895,82 +914,82 @@ vec3[4] sh_lerp_rgb(vec3 a_3[4], vec3 b_5[4], float t_3) {
     float v33_4 = (b_5[3].z - a_3[3].z);
     float v34_4 = (t_3 * v33_4);
     float v35_4 = (a_3[3].z + v34_4);
-    return vec3[4](vec3(v2_36, v14_17, v26_8), vec3(v5_30, v17_17, v29_5), vec3(v8_26, v20_14, v32_5), vec3(v11_23, v23_11, v35_4));
+    return vec3[4](vec3(v2_37, v14_18, v26_8), vec3(v5_31, v17_17, v29_5), vec3(v8_27, v20_14, v32_5), vec3(v11_24, v23_11, v35_4));
 }
 
-vec3[4] sh_convolve_cos_rgb(vec3 l_23[4]) {
-    float v0_34 = (l_23[0].x * 3.1415927);
-    float v1_36 = (l_23[1].x * 2.0943952);
-    float v2_37 = (l_23[2].x * 2.0943952);
-    float v3_36 = (l_23[3].x * 2.0943952);
-    float v4_33 = (l_23[0].y * 3.1415927);
-    float v5_31 = (l_23[1].y * 2.0943952);
-    float v6_29 = (l_23[2].y * 2.0943952);
-    float v7_28 = (l_23[3].y * 2.0943952);
-    float v8_27 = (l_23[0].z * 3.1415927);
-    float v9_27 = (l_23[1].z * 2.0943952);
-    float v10_24 = (l_23[2].z * 2.0943952);
-    float v11_24 = (l_23[3].z * 2.0943952);
-    return vec3[4](vec3(v0_34, v4_33, v8_27), vec3(v1_36, v5_31, v9_27), vec3(v2_37, v6_29, v10_24), vec3(v3_36, v7_28, v11_24));
+vec3[4] sh_convolve_cos_rgb(vec3 l_24[4]) {
+    float v0_35 = (l_24[0].x * 3.1415927);
+    float v1_37 = (l_24[1].x * 2.0943952);
+    float v2_38 = (l_24[2].x * 2.0943952);
+    float v3_37 = (l_24[3].x * 2.0943952);
+    float v4_34 = (l_24[0].y * 3.1415927);
+    float v5_32 = (l_24[1].y * 2.0943952);
+    float v6_30 = (l_24[2].y * 2.0943952);
+    float v7_29 = (l_24[3].y * 2.0943952);
+    float v8_28 = (l_24[0].z * 3.1415927);
+    float v9_28 = (l_24[1].z * 2.0943952);
+    float v10_25 = (l_24[2].z * 2.0943952);
+    float v11_25 = (l_24[3].z * 2.0943952);
+    return vec3[4](vec3(v0_35, v4_34, v8_28), vec3(v1_37, v5_32, v9_28), vec3(v2_38, v6_30, v10_25), vec3(v3_37, v7_29, v11_25));
 }
 
-vec3 sh_geomerics_irradiance_rgb(vec3 l_24[4], vec3 n_14) {
-    float v0_35 = (l_24[3].x * l_24[3].x);
-    float v1_37 = (l_24[1].x * l_24[1].x);
-    float v2_38 = (v0_35 + v1_37);
-    float v3_37 = (l_24[2].x * l_24[2].x);
-    float v4_34 = (v2_38 + v3_37);
-    float v5_32 = max(v4_34, 1.1754944e-38);
-    float v6_30 = inversesqrt(v5_32);
-    float v7_29 = (v4_34 * v6_30);
-    float v8_28 = (l_24[0].x * 1.7320508);
-    float v9_28 = max(v8_28, 1.1754944e-38);
-    float v10_25 = (v7_29 / v9_28);
-    float v11_25 = min(v10_25, 1.0);
-    float v12_18 = (1.0 - v11_25);
-    float v13_18 = (v11_25 + 1.0);
-    float v14_18 = (v12_18 / v13_18);
-    float v15_18 = (l_24[0].x * v14_18);
+vec3 sh_geomerics_irradiance_rgb(vec3 l_25[4], vec3 n_14) {
+    float v0_36 = (l_25[3].x * l_25[3].x);
+    float v1_38 = (l_25[1].x * l_25[1].x);
+    float v2_39 = (v0_36 + v1_38);
+    float v3_38 = (l_25[2].x * l_25[2].x);
+    float v4_35 = (v2_39 + v3_38);
+    float v5_33 = max(v4_35, 1.1754944e-38);
+    float v6_31 = inversesqrt(v5_33);
+    float v7_30 = (v4_35 * v6_31);
+    float v8_29 = (l_25[0].x * 1.7320508);
+    float v9_29 = max(v8_29, 1.1754944e-38);
+    float v10_26 = (v7_30 / v9_29);
+    float v11_26 = min(v10_26, 1.0);
+    float v12_19 = (1.0 - v11_26);
+    float v13_19 = (v11_26 + 1.0);
+    float v14_19 = (v12_19 / v13_19);
+    float v15_18 = (l_25[0].x * v14_19);
     float v16_18 = (v15_18 * 0.88622695);
-    float v17_18 = (l_24[0].x * v11_25);
+    float v17_18 = (l_25[0].x * v11_26);
     float v18_16 = (v17_18 * 3.5449078);
-    float v19_16 = (v6_30 * 0.5);
-    float v20_15 = (l_24[2].x * n_14.z);
-    float v21_13 = (l_24[3].x * n_14.x);
-    float v22_13 = (l_24[1].x * n_14.y);
+    float v19_16 = (v6_31 * 0.5);
+    float v20_15 = (l_25[2].x * n_14.z);
+    float v21_13 = (l_25[3].x * n_14.x);
+    float v22_13 = (l_25[1].x * n_14.y);
     float v23_12 = (v21_13 + v22_13);
     float v24_10 = (v20_15 - v23_12);
     float v25_9 = (v19_16 * v24_10);
     float v26_9 = (v25_9 + 0.5);
     float v27_7 = max(v26_9, 1.1754944e-38);
-    float v28_6 = (v11_25 * 2.0);
+    float v28_6 = (v11_26 * 2.0);
     float v29_6 = (v28_6 + 1.0);
     float v30_6 = pow(v27_7, v29_6);
     float v31_6 = (v18_16 * v30_6);
     float v32_6 = (v16_18 + v31_6);
-    float v33_5 = (l_24[3].y * l_24[3].y);
-    float v34_5 = (l_24[1].y * l_24[1].y);
+    float v33_5 = (l_25[3].y * l_25[3].y);
+    float v34_5 = (l_25[1].y * l_25[1].y);
     float v35_5 = (v33_5 + v34_5);
-    float v36_2 = (l_24[2].y * l_24[2].y);
+    float v36_2 = (l_25[2].y * l_25[2].y);
     float v37_2 = (v35_5 + v36_2);
     float v38_2 = max(v37_2, 1.1754944e-38);
     float v39_2 = inversesqrt(v38_2);
     float v40_2 = (v37_2 * v39_2);
-    float v41_2 = (l_24[0].y * 1.7320508);
+    float v41_2 = (l_25[0].y * 1.7320508);
     float v42_2 = max(v41_2, 1.1754944e-38);
     float v43_2 = (v40_2 / v42_2);
     float v44_2 = min(v43_2, 1.0);
     float v45_2 = (1.0 - v44_2);
     float v46_2 = (v44_2 + 1.0);
     float v47_2 = (v45_2 / v46_2);
-    float v48_2 = (l_24[0].y * v47_2);
+    float v48_2 = (l_25[0].y * v47_2);
     float v49_2 = (v48_2 * 0.88622695);
-    float v50_2 = (l_24[0].y * v44_2);
+    float v50_2 = (l_25[0].y * v44_2);
     float v51_2 = (v50_2 * 3.5449078);
     float v52_2 = (v39_2 * 0.5);
-    float v53_2 = (l_24[2].y * n_14.z);
-    float v54_2 = (l_24[3].y * n_14.x);
-    float v55_2 = (l_24[1].y * n_14.y);
+    float v53_2 = (l_25[2].y * n_14.z);
+    float v54_2 = (l_25[3].y * n_14.x);
+    float v55_2 = (l_25[1].y * n_14.y);
     float v56_2 = (v54_2 + v55_2);
     float v57_2 = (v53_2 - v56_2);
     float v58_2 = (v52_2 * v57_2);
@@ -981,29 +1000,29 @@ vec3 sh_geomerics_irradiance_rgb(vec3 l_24[4], vec3 n_14) {
     float v63_1 = pow(v60_1, v62_1);
     float v64_1 = (v51_2 * v63_1);
     float v65_1 = (v49_2 + v64_1);
-    float v66_1 = (l_24[3].z * l_24[3].z);
-    float v67_ = (l_24[1].z * l_24[1].z);
+    float v66_1 = (l_25[3].z * l_25[3].z);
+    float v67_ = (l_25[1].z * l_25[1].z);
     float v68_ = (v66_1 + v67_);
-    float v69_ = (l_24[2].z * l_24[2].z);
+    float v69_ = (l_25[2].z * l_25[2].z);
     float v70_ = (v68_ + v69_);
     float v71_ = max(v70_, 1.1754944e-38);
     float v72_ = inversesqrt(v71_);
     float v73_ = (v70_ * v72_);
-    float v74_ = (l_24[0].z * 1.7320508);
+    float v74_ = (l_25[0].z * 1.7320508);
     float v75_ = max(v74_, 1.1754944e-38);
     float v76_ = (v73_ / v75_);
     float v77_ = min(v76_, 1.0);
     float v78_ = (1.0 - v77_);
     float v79_ = (v77_ + 1.0);
     float v80_ = (v78_ / v79_);
-    float v81_ = (l_24[0].z * v80_);
+    float v81_ = (l_25[0].z * v80_);
     float v82_ = (v81_ * 0.88622695);
-    float v83_ = (l_24[0].z * v77_);
+    float v83_ = (l_25[0].z * v77_);
     float v84_ = (v83_ * 3.5449078);
     float v85_ = (v72_ * 0.5);
-    float v86_ = (l_24[2].z * n_14.z);
-    float v87_ = (l_24[3].z * n_14.x);
-    float v88_ = (l_24[1].z * n_14.y);
+    float v86_ = (l_25[2].z * n_14.z);
+    float v87_ = (l_25[3].z * n_14.x);
+    float v88_ = (l_25[1].z * n_14.y);
     float v89_ = (v87_ + v88_);
     float v90_ = (v86_ - v89_);
     float v91_ = (v85_ * v90_);
@@ -1017,45 +1036,45 @@ vec3 sh_geomerics_irradiance_rgb(vec3 l_24[4], vec3 n_14) {
     return vec3(v32_6, v65_1, v98_);
 }
 
-vec3[6] sh_prescale_geomerics_rgb(vec3 l_25[4]) {
-    float v0_36 = (l_25[3].x * -1.0);
-    float v1_38 = (l_25[1].x * -1.0);
-    float v2_39 = (v0_36 * v0_36);
-    float v3_38 = (v1_38 * v1_38);
-    float v4_35 = (l_25[2].x * l_25[2].x);
-    float v5_33 = (v2_39 + v3_38);
-    float v6_31 = (v5_33 + v4_35);
-    float v7_30 = max(v6_31, 1.1754944e-38);
-    float v8_29 = inversesqrt(v7_30);
-    float v9_29 = (v6_31 * v8_29);
-    float v10_26 = (l_25[0].x * 1.7320508);
-    float v11_26 = max(v10_26, 1.1754944e-38);
-    float v12_19 = (v9_29 / v11_26);
-    float v13_19 = min(v12_19, 1.0);
-    float v14_19 = (v13_19 * 2.0);
-    float v15_19 = (v14_19 + 1.0);
-    float v16_19 = (1.0 - v13_19);
-    float v17_19 = (v13_19 + 1.0);
+vec3[6] sh_prescale_geomerics_rgb(vec3 l_26[4]) {
+    float v0_37 = (l_26[3].x * -1.0);
+    float v1_39 = (l_26[1].x * -1.0);
+    float v2_40 = (v0_37 * v0_37);
+    float v3_39 = (v1_39 * v1_39);
+    float v4_36 = (l_26[2].x * l_26[2].x);
+    float v5_34 = (v2_40 + v3_39);
+    float v6_32 = (v5_34 + v4_36);
+    float v7_31 = max(v6_32, 1.1754944e-38);
+    float v8_30 = inversesqrt(v7_31);
+    float v9_30 = (v6_32 * v8_30);
+    float v10_27 = (l_26[0].x * 1.7320508);
+    float v11_27 = max(v10_27, 1.1754944e-38);
+    float v12_20 = (v9_30 / v11_27);
+    float v13_20 = min(v12_20, 1.0);
+    float v14_20 = (v13_20 * 2.0);
+    float v15_19 = (v14_20 + 1.0);
+    float v16_19 = (1.0 - v13_20);
+    float v17_19 = (v13_20 + 1.0);
     float v18_17 = (v16_19 / v17_19);
-    float v19_17 = (l_25[0].x * v18_17);
+    float v19_17 = (l_26[0].x * v18_17);
     float v20_16 = (v19_17 * 0.88622695);
-    float v21_14 = (l_25[0].x * v13_19);
+    float v21_14 = (l_26[0].x * v13_20);
     float v22_14 = (v21_14 * 3.5449078);
-    float v23_13 = (v8_29 * 0.5);
-    float v24_11 = (v0_36 * v23_13);
-    float v25_10 = (v1_38 * v23_13);
-    float v26_10 = (l_25[2].x * v23_13);
-    float v27_8 = (l_25[3].y * -1.0);
-    float v28_7 = (l_25[1].y * -1.0);
+    float v23_13 = (v8_30 * 0.5);
+    float v24_11 = (v0_37 * v23_13);
+    float v25_10 = (v1_39 * v23_13);
+    float v26_10 = (l_26[2].x * v23_13);
+    float v27_8 = (l_26[3].y * -1.0);
+    float v28_7 = (l_26[1].y * -1.0);
     float v29_7 = (v27_8 * v27_8);
     float v30_7 = (v28_7 * v28_7);
-    float v31_7 = (l_25[2].y * l_25[2].y);
+    float v31_7 = (l_26[2].y * l_26[2].y);
     float v32_7 = (v29_7 + v30_7);
     float v33_6 = (v32_7 + v31_7);
     float v34_6 = max(v33_6, 1.1754944e-38);
     float v35_6 = inversesqrt(v34_6);
     float v36_3 = (v33_6 * v35_6);
-    float v37_3 = (l_25[0].y * 1.7320508);
+    float v37_3 = (l_26[0].y * 1.7320508);
     float v38_3 = max(v37_3, 1.1754944e-38);
     float v39_3 = (v36_3 / v38_3);
     float v40_3 = min(v39_3, 1.0);
@@ -1064,25 +1083,25 @@ vec3[6] sh_prescale_geomerics_rgb(vec3 l_25[4]) {
     float v43_3 = (1.0 - v40_3);
     float v44_3 = (v40_3 + 1.0);
     float v45_3 = (v43_3 / v44_3);
-    float v46_3 = (l_25[0].y * v45_3);
+    float v46_3 = (l_26[0].y * v45_3);
     float v47_3 = (v46_3 * 0.88622695);
-    float v48_3 = (l_25[0].y * v40_3);
+    float v48_3 = (l_26[0].y * v40_3);
     float v49_3 = (v48_3 * 3.5449078);
     float v50_3 = (v35_6 * 0.5);
     float v51_3 = (v27_8 * v50_3);
     float v52_3 = (v28_7 * v50_3);
-    float v53_3 = (l_25[2].y * v50_3);
-    float v54_3 = (l_25[3].z * -1.0);
-    float v55_3 = (l_25[1].z * -1.0);
+    float v53_3 = (l_26[2].y * v50_3);
+    float v54_3 = (l_26[3].z * -1.0);
+    float v55_3 = (l_26[1].z * -1.0);
     float v56_3 = (v54_3 * v54_3);
     float v57_3 = (v55_3 * v55_3);
-    float v58_3 = (l_25[2].z * l_25[2].z);
+    float v58_3 = (l_26[2].z * l_26[2].z);
     float v59_3 = (v56_3 + v57_3);
     float v60_2 = (v59_3 + v58_3);
     float v61_2 = max(v60_2, 1.1754944e-38);
     float v62_2 = inversesqrt(v61_2);
     float v63_2 = (v60_2 * v62_2);
-    float v64_2 = (l_25[0].z * 1.7320508);
+    float v64_2 = (l_26[0].z * 1.7320508);
     float v65_2 = max(v64_2, 1.1754944e-38);
     float v66_2 = (v63_2 / v65_2);
     float v67_1 = min(v66_2, 1.0);
@@ -1091,34 +1110,34 @@ vec3[6] sh_prescale_geomerics_rgb(vec3 l_25[4]) {
     float v70_1 = (1.0 - v67_1);
     float v71_1 = (v67_1 + 1.0);
     float v72_1 = (v70_1 / v71_1);
-    float v73_1 = (l_25[0].z * v72_1);
+    float v73_1 = (l_26[0].z * v72_1);
     float v74_1 = (v73_1 * 0.88622695);
-    float v75_1 = (l_25[0].z * v67_1);
+    float v75_1 = (l_26[0].z * v67_1);
     float v76_1 = (v75_1 * 3.5449078);
     float v77_1 = (v62_2 * 0.5);
     float v78_1 = (v54_3 * v77_1);
     float v79_1 = (v55_3 * v77_1);
-    float v80_1 = (l_25[2].z * v77_1);
+    float v80_1 = (l_26[2].z * v77_1);
     return vec3[6](vec3(v24_11, v51_3, v78_1), vec3(v25_10, v52_3, v79_1), vec3(v26_10, v53_3, v80_1), vec3(v15_19, v42_3, v69_1), vec3(v20_16, v47_3, v74_1), vec3(v22_14, v49_3, v76_1));
 }
 
 vec3 sh_geomerics_irradiance_prescaled_rgb(vec3 g_1[6], vec3 n_15) {
-    float v0_37 = (g_1[0].x * n_15.x);
-    float v1_39 = (g_1[1].x * n_15.y);
-    float v2_40 = (g_1[2].x * n_15.z);
-    float v3_39 = (v0_37 + v1_39);
-    float v4_36 = (v3_39 + v2_40);
-    float v5_34 = (v4_36 + 0.5);
-    float v6_32 = max(v5_34, 1.1754944e-38);
-    float v7_31 = pow(v6_32, g_1[3].x);
-    float v8_30 = (g_1[5].x * v7_31);
-    float v9_30 = (g_1[4].x + v8_30);
-    float v10_27 = (g_1[0].y * n_15.x);
-    float v11_27 = (g_1[1].y * n_15.y);
-    float v12_20 = (g_1[2].y * n_15.z);
-    float v13_20 = (v10_27 + v11_27);
-    float v14_20 = (v13_20 + v12_20);
-    float v15_20 = (v14_20 + 0.5);
+    float v0_38 = (g_1[0].x * n_15.x);
+    float v1_40 = (g_1[1].x * n_15.y);
+    float v2_41 = (g_1[2].x * n_15.z);
+    float v3_40 = (v0_38 + v1_40);
+    float v4_37 = (v3_40 + v2_41);
+    float v5_35 = (v4_37 + 0.5);
+    float v6_33 = max(v5_35, 1.1754944e-38);
+    float v7_32 = pow(v6_33, g_1[3].x);
+    float v8_31 = (g_1[5].x * v7_32);
+    float v9_31 = (g_1[4].x + v8_31);
+    float v10_28 = (g_1[0].y * n_15.x);
+    float v11_28 = (g_1[1].y * n_15.y);
+    float v12_21 = (g_1[2].y * n_15.z);
+    float v13_21 = (v10_28 + v11_28);
+    float v14_21 = (v13_21 + v12_21);
+    float v15_20 = (v14_21 + 0.5);
     float v16_20 = max(v15_20, 1.1754944e-38);
     float v17_20 = pow(v16_20, g_1[3].y);
     float v18_18 = (g_1[5].y * v17_20);
@@ -1133,28 +1152,28 @@ vec3 sh_geomerics_irradiance_prescaled_rgb(vec3 g_1[6], vec3 n_15) {
     float v27_9 = pow(v26_11, g_1[3].z);
     float v28_8 = (g_1[5].z * v27_9);
     float v29_8 = (g_1[4].z + v28_8);
-    return vec3(v9_30, v19_18, v29_8);
+    return vec3(v9_31, v19_18, v29_8);
 }
 
 vec3 sh_zh3_irradiance_rgb(vec3 z_2[5], vec3 n_16) {
-    float v0_38 = (z_2[3].x * n_16.x);
-    float v1_40 = (z_2[1].x * n_16.y);
-    float v2_41 = (z_2[2].x * n_16.z);
-    float v3_40 = (v0_38 + v1_40);
-    float v4_37 = (v2_41 - v3_40);
-    float v5_35 = (z_2[3].x * z_2[3].x);
-    float v6_33 = (z_2[1].x * z_2[1].x);
-    float v7_32 = (z_2[2].x * z_2[2].x);
-    float v8_31 = (v5_35 + v6_33);
-    float v9_31 = (v8_31 + v7_32);
-    float v10_28 = (v4_37 * v4_37);
-    float v11_28 = (v10_28 * 3.0);
-    float v12_21 = (v11_28 - v9_31);
-    float v13_21 = max(v9_31, 1.1754944e-38);
-    float v14_21 = (v12_21 / v13_21);
-    float v15_21 = (z_2[4].x * v14_21);
+    float v0_39 = (z_2[3].x * n_16.x);
+    float v1_41 = (z_2[1].x * n_16.y);
+    float v2_42 = (z_2[2].x * n_16.z);
+    float v3_41 = (v0_39 + v1_41);
+    float v4_38 = (v2_42 - v3_41);
+    float v5_36 = (z_2[3].x * z_2[3].x);
+    float v6_34 = (z_2[1].x * z_2[1].x);
+    float v7_33 = (z_2[2].x * z_2[2].x);
+    float v8_32 = (v5_36 + v6_34);
+    float v9_32 = (v8_32 + v7_33);
+    float v10_29 = (v4_38 * v4_38);
+    float v11_29 = (v10_29 * 3.0);
+    float v12_22 = (v11_29 - v9_32);
+    float v13_22 = max(v9_32, 1.1754944e-38);
+    float v14_22 = (v12_22 / v13_22);
+    float v15_21 = (z_2[4].x * v14_22);
     float v16_21 = (z_2[0].x * 0.88622695);
-    float v17_21 = (v4_37 * 1.0233268);
+    float v17_21 = (v4_38 * 1.0233268);
     float v18_19 = (v16_21 + v17_21);
     float v19_19 = (v15_21 * 0.24770796);
     float v20_18 = (v18_19 + v19_19);
@@ -1204,27 +1223,27 @@ vec3 sh_zh3_irradiance_rgb(vec3 z_2[5], vec3 n_16) {
 }
 
 vec3 sh_zh3_luminance_irradiance_rgb(vec3 z_3[5], vec3 n_17) {
-    float v0_39 = (z_3[0].x * 0.88622695);
-    float v1_41 = (z_3[2].x * n_17.z);
-    float v2_42 = (z_3[3].x * n_17.x);
-    float v3_41 = (z_3[1].x * n_17.y);
-    float v4_38 = (v2_42 + v3_41);
-    float v5_36 = (v1_41 - v4_38);
-    float v6_34 = (v5_36 * 1.0233268);
-    float v7_33 = (v0_39 + v6_34);
-    float v8_32 = (z_3[3].x * -0.2126);
-    float v9_32 = (z_3[3].y * -0.7152);
-    float v10_29 = (v8_32 + v9_32);
-    float v11_29 = (z_3[3].z * -0.0722);
-    float v12_22 = (v10_29 + v11_29);
-    float v13_22 = (v12_22 * n_17.x);
-    float v14_22 = (z_3[1].x * -0.2126);
+    float v0_40 = (z_3[0].x * 0.88622695);
+    float v1_42 = (z_3[2].x * n_17.z);
+    float v2_43 = (z_3[3].x * n_17.x);
+    float v3_42 = (z_3[1].x * n_17.y);
+    float v4_39 = (v2_43 + v3_42);
+    float v5_37 = (v1_42 - v4_39);
+    float v6_35 = (v5_37 * 1.0233268);
+    float v7_34 = (v0_40 + v6_35);
+    float v8_33 = (z_3[3].x * -0.2126);
+    float v9_33 = (z_3[3].y * -0.7152);
+    float v10_30 = (v8_33 + v9_33);
+    float v11_30 = (z_3[3].z * -0.0722);
+    float v12_23 = (v10_30 + v11_30);
+    float v13_23 = (v12_23 * n_17.x);
+    float v14_23 = (z_3[1].x * -0.2126);
     float v15_22 = (z_3[1].y * -0.7152);
-    float v16_22 = (v14_22 + v15_22);
+    float v16_22 = (v14_23 + v15_22);
     float v17_22 = (z_3[1].z * -0.0722);
     float v18_20 = (v16_22 + v17_22);
     float v19_20 = (v18_20 * n_17.y);
-    float v20_19 = (v13_22 + v19_20);
+    float v20_19 = (v13_23 + v19_20);
     float v21_17 = (z_3[2].x * 0.2126);
     float v22_17 = (z_3[2].y * 0.7152);
     float v23_16 = (v21_17 + v22_17);
@@ -1234,7 +1253,7 @@ vec3 sh_zh3_luminance_irradiance_rgb(vec3 z_3[5], vec3 n_17) {
     float v27_11 = (v20_19 + v26_13);
     float v28_10 = (v27_11 * v27_11);
     float v29_10 = (v28_10 * 3.0);
-    float v30_9 = (v12_22 * v12_22);
+    float v30_9 = (v12_23 * v12_23);
     float v31_9 = (v18_20 * v18_20);
     float v32_9 = (v30_9 + v31_9);
     float v33_8 = (v25_13 * v25_13);
@@ -1244,7 +1263,7 @@ vec3 sh_zh3_luminance_irradiance_rgb(vec3 z_3[5], vec3 n_17) {
     float v37_5 = (v35_8 / v36_5);
     float v38_5 = (v37_5 * 0.24770796);
     float v39_5 = (v38_5 * z_3[4].x);
-    float v40_5 = (v7_33 + v39_5);
+    float v40_5 = (v7_34 + v39_5);
     float v41_5 = (z_3[0].y * 0.88622695);
     float v42_5 = (z_3[2].y * n_17.z);
     float v43_5 = (z_3[3].y * n_17.x);
@@ -1268,37 +1287,37 @@ vec3 sh_zh3_luminance_irradiance_rgb(vec3 z_3[5], vec3 n_17) {
     return vec3(v40_5, v50_5, v60_4);
 }
 
-vec3 sh_zh3_hallucinate_irradiance_rgb(vec3 l_26[4], vec3 n_18) {
-    float v0_40 = (l_26[2].x * n_18.z);
-    float v1_42 = (l_26[3].x * n_18.x);
-    float v2_43 = (l_26[1].x * n_18.y);
-    float v3_42 = (v1_42 + v2_43);
-    float v4_39 = (v0_40 - v3_42);
-    float v5_37 = (v4_39 * 1.1547005);
-    float v6_35 = (l_26[0].x + v5_37);
-    float v7_34 = (l_26[3].y * 3.364064);
-    float v8_33 = (l_26[3].x + v7_34);
-    float v9_33 = (l_26[3].z * 0.33960488);
-    float v10_30 = (v8_33 + v9_33);
-    float v11_30 = (v10_30 * -0.2126);
-    float v12_23 = (v11_30 * n_18.x);
-    float v13_23 = (l_26[1].y * 3.364064);
-    float v14_23 = (l_26[1].x + v13_23);
-    float v15_23 = (l_26[1].z * 0.33960488);
-    float v16_23 = (v14_23 + v15_23);
+vec3 sh_zh3_hallucinate_irradiance_rgb(vec3 l_27[4], vec3 n_18) {
+    float v0_41 = (l_27[2].x * n_18.z);
+    float v1_43 = (l_27[3].x * n_18.x);
+    float v2_44 = (l_27[1].x * n_18.y);
+    float v3_43 = (v1_43 + v2_44);
+    float v4_40 = (v0_41 - v3_43);
+    float v5_38 = (v4_40 * 1.1547005);
+    float v6_36 = (l_27[0].x + v5_38);
+    float v7_35 = (l_27[3].y * 3.364064);
+    float v8_34 = (l_27[3].x + v7_35);
+    float v9_34 = (l_27[3].z * 0.33960488);
+    float v10_31 = (v8_34 + v9_34);
+    float v11_31 = (v10_31 * -0.2126);
+    float v12_24 = (v11_31 * n_18.x);
+    float v13_24 = (l_27[1].y * 3.364064);
+    float v14_24 = (l_27[1].x + v13_24);
+    float v15_23 = (l_27[1].z * 0.33960488);
+    float v16_23 = (v14_24 + v15_23);
     float v17_23 = (v16_23 * -0.2126);
     float v18_21 = (v17_23 * n_18.y);
-    float v19_21 = (v12_23 + v18_21);
-    float v20_20 = (l_26[2].y * 3.364064);
-    float v21_18 = (l_26[2].x + v20_20);
-    float v22_18 = (l_26[2].z * 0.33960488);
+    float v19_21 = (v12_24 + v18_21);
+    float v20_20 = (l_27[2].y * 3.364064);
+    float v21_18 = (l_27[2].x + v20_20);
+    float v22_18 = (l_27[2].z * 0.33960488);
     float v23_17 = (v21_18 + v22_18);
     float v24_15 = (v23_17 * 0.2126);
     float v25_14 = (v24_15 * n_18.z);
     float v26_14 = (v19_21 + v25_14);
     float v27_12 = (v26_14 * v26_14);
     float v28_11 = (v27_12 * 3.0);
-    float v29_11 = (v11_30 * v11_30);
+    float v29_11 = (v11_31 * v11_31);
     float v30_10 = (v17_23 * v17_23);
     float v31_10 = (v29_11 + v30_10);
     float v32_10 = (v24_15 * v24_15);
@@ -1309,56 +1328,56 @@ vec3 sh_zh3_hallucinate_irradiance_rgb(vec3 l_26[4], vec3 n_18) {
     float v37_6 = (v36_6 * v36_6);
     float v38_6 = (v34_9 * v37_6);
     float v39_6 = (v38_6 * 0.1677051);
-    float v40_6 = (l_26[2].x * v24_15);
-    float v41_6 = (l_26[3].x * v11_30);
-    float v42_6 = (l_26[1].x * v17_23);
+    float v40_6 = (l_27[2].x * v24_15);
+    float v41_6 = (l_27[3].x * v11_31);
+    float v42_6 = (l_27[1].x * v17_23);
     float v43_6 = (v41_6 + v42_6);
     float v44_6 = (v40_6 - v43_6);
     float v45_6 = abs(v44_6);
     float v46_6 = (v45_6 * v36_6);
-    float v47_6 = max(l_26[0].x, 1.1754944e-38);
+    float v47_6 = max(l_27[0].x, 1.1754944e-38);
     float v48_6 = (v46_6 / v47_6);
     float v49_6 = (v48_6 + 0.13333334);
     float v50_6 = (v46_6 * v49_6);
     float v51_6 = (v39_6 * v50_6);
-    float v52_6 = (v6_35 + v51_6);
+    float v52_6 = (v6_36 + v51_6);
     float v53_6 = (v52_6 * 0.88622695);
-    float v54_6 = (l_26[2].y * n_18.z);
-    float v55_6 = (l_26[3].y * n_18.x);
-    float v56_6 = (l_26[1].y * n_18.y);
+    float v54_6 = (l_27[2].y * n_18.z);
+    float v55_6 = (l_27[3].y * n_18.x);
+    float v56_6 = (l_27[1].y * n_18.y);
     float v57_6 = (v55_6 + v56_6);
     float v58_6 = (v54_6 - v57_6);
     float v59_6 = (v58_6 * 1.1547005);
-    float v60_5 = (l_26[0].y + v59_6);
-    float v61_4 = (l_26[2].y * v24_15);
-    float v62_4 = (l_26[3].y * v11_30);
-    float v63_3 = (l_26[1].y * v17_23);
+    float v60_5 = (l_27[0].y + v59_6);
+    float v61_4 = (l_27[2].y * v24_15);
+    float v62_4 = (l_27[3].y * v11_31);
+    float v63_3 = (l_27[1].y * v17_23);
     float v64_3 = (v62_4 + v63_3);
     float v65_3 = (v61_4 - v64_3);
     float v66_3 = abs(v65_3);
     float v67_2 = (v66_3 * v36_6);
-    float v68_2 = max(l_26[0].y, 1.1754944e-38);
+    float v68_2 = max(l_27[0].y, 1.1754944e-38);
     float v69_2 = (v67_2 / v68_2);
     float v70_2 = (v69_2 + 0.13333334);
     float v71_2 = (v67_2 * v70_2);
     float v72_2 = (v39_6 * v71_2);
     float v73_2 = (v60_5 + v72_2);
     float v74_2 = (v73_2 * 0.88622695);
-    float v75_2 = (l_26[2].z * n_18.z);
-    float v76_2 = (l_26[3].z * n_18.x);
-    float v77_2 = (l_26[1].z * n_18.y);
+    float v75_2 = (l_27[2].z * n_18.z);
+    float v76_2 = (l_27[3].z * n_18.x);
+    float v77_2 = (l_27[1].z * n_18.y);
     float v78_2 = (v76_2 + v77_2);
     float v79_2 = (v75_2 - v78_2);
     float v80_2 = (v79_2 * 1.1547005);
-    float v81_1 = (l_26[0].z + v80_2);
-    float v82_1 = (l_26[2].z * v24_15);
-    float v83_1 = (l_26[3].z * v11_30);
-    float v84_1 = (l_26[1].z * v17_23);
+    float v81_1 = (l_27[0].z + v80_2);
+    float v82_1 = (l_27[2].z * v24_15);
+    float v83_1 = (l_27[3].z * v11_31);
+    float v84_1 = (l_27[1].z * v17_23);
     float v85_1 = (v83_1 + v84_1);
     float v86_1 = (v82_1 - v85_1);
     float v87_1 = abs(v86_1);
     float v88_1 = (v87_1 * v36_6);
-    float v89_1 = max(l_26[0].z, 1.1754944e-38);
+    float v89_1 = max(l_27[0].z, 1.1754944e-38);
     float v90_1 = (v88_1 / v89_1);
     float v91_1 = (v90_1 + 0.13333334);
     float v92_1 = (v88_1 * v91_1);
@@ -1368,82 +1387,82 @@ vec3 sh_zh3_hallucinate_irradiance_rgb(vec3 l_26[4], vec3 n_18) {
     return vec3(v53_6, v74_2, v95_1);
 }
 
-vec3 sh_dominant_direction_rgb(vec3 l_27[4]) {
-    float v0_41 = (l_27[3].x + l_27[3].y);
-    float v1_43 = (l_27[1].x + l_27[1].y);
-    float v2_44 = (v0_41 + l_27[3].z);
-    float v3_43 = (v1_43 + l_27[1].z);
-    float v4_40 = (l_27[2].x + l_27[2].y);
-    float v5_38 = (v2_44 * v2_44);
-    float v6_36 = (v4_40 + l_27[2].z);
-    float v7_35 = (v3_43 * v3_43);
-    float v8_34 = (v6_36 * v6_36);
-    float v9_34 = (v5_38 + v7_35);
-    float v10_31 = (v9_34 + v8_34);
-    float v11_31 = max(v10_31, 1.1754944e-38);
-    float v12_24 = inversesqrt(v11_31);
-    float v13_24 = (v2_44 * v12_24);
-    float v14_24 = (v3_43 * v12_24);
-    float v15_24 = (v13_24 * -1.0);
-    float v16_24 = (v14_24 * -1.0);
-    float v17_24 = (v6_36 * v12_24);
+vec3 sh_dominant_direction_rgb(vec3 l_28[4]) {
+    float v0_42 = (l_28[3].x + l_28[3].y);
+    float v1_44 = (l_28[1].x + l_28[1].y);
+    float v2_45 = (v0_42 + l_28[3].z);
+    float v3_44 = (v1_44 + l_28[1].z);
+    float v4_41 = (l_28[2].x + l_28[2].y);
+    float v5_39 = (v2_45 * v2_45);
+    float v6_37 = (v4_41 + l_28[2].z);
+    float v7_36 = (v3_44 * v3_44);
+    float v8_35 = (v6_37 * v6_37);
+    float v9_35 = (v5_39 + v7_36);
+    float v10_32 = (v9_35 + v8_35);
+    float v11_32 = max(v10_32, 1.1754944e-38);
+    float v12_25 = inversesqrt(v11_32);
+    float v13_25 = (v2_45 * v12_25);
+    float v14_25 = (v3_44 * v12_25);
+    float v15_24 = (v13_25 * -1.0);
+    float v16_24 = (v14_25 * -1.0);
+    float v17_24 = (v6_37 * v12_25);
     return vec3(v15_24, v16_24, v17_24);
 }
 
-vec3 sh_dominant_colour_rgb(vec3 l_28[4], vec3 d_6) {
-    float v0_42 = (l_28[3].x * d_6.x);
-    float v1_44 = (l_28[1].x * d_6.y);
-    float v2_45 = (l_28[2].x * d_6.z);
-    float v3_44 = (v0_42 + v1_44);
-    float v4_41 = (l_28[3].y * d_6.x);
-    float v5_39 = (v2_45 - v3_44);
-    float v6_37 = (l_28[1].y * d_6.y);
-    float v7_36 = (v5_39 * 2.0466535);
-    float v8_35 = (l_28[2].y * d_6.z);
-    float v9_35 = (v4_41 + v6_37);
-    float v10_32 = (l_28[3].z * d_6.x);
-    float v11_32 = (v8_35 - v9_35);
-    float v12_25 = (l_28[1].z * d_6.y);
-    float v13_25 = (v11_32 * 2.0466535);
-    float v14_25 = (l_28[2].z * d_6.z);
-    float v15_25 = (v10_32 + v12_25);
-    float v16_25 = (v14_25 - v15_25);
+vec3 sh_dominant_colour_rgb(vec3 l_29[4], vec3 d_6) {
+    float v0_43 = (l_29[3].x * d_6.x);
+    float v1_45 = (l_29[1].x * d_6.y);
+    float v2_46 = (l_29[2].x * d_6.z);
+    float v3_45 = (v0_43 + v1_45);
+    float v4_42 = (l_29[3].y * d_6.x);
+    float v5_40 = (v2_46 - v3_45);
+    float v6_38 = (l_29[1].y * d_6.y);
+    float v7_37 = (v5_40 * 2.0466535);
+    float v8_36 = (l_29[2].y * d_6.z);
+    float v9_36 = (v4_42 + v6_38);
+    float v10_33 = (l_29[3].z * d_6.x);
+    float v11_33 = (v8_36 - v9_36);
+    float v12_26 = (l_29[1].z * d_6.y);
+    float v13_26 = (v11_33 * 2.0466535);
+    float v14_26 = (l_29[2].z * d_6.z);
+    float v15_25 = (v10_33 + v12_26);
+    float v16_25 = (v14_26 - v15_25);
     float v17_25 = (v16_25 * 2.0466535);
-    return vec3(v7_36, v13_25, v17_25);
+    return vec3(v7_37, v13_26, v17_25);
 }
 
-vec3 sh_dominant_specular_rgb(vec3 l_29[4], vec3 n_19, vec3 r_5, float s_6) {
-    float v0_43 = (l_29[2].x + l_29[2].y);
-    float v1_45 = (v0_43 + l_29[2].z);
-    float v2_46 = (v1_45 * r_5.z);
-    float v3_45 = (l_29[3].x + l_29[3].y);
-    float v4_42 = (v3_45 + l_29[3].z);
-    float v5_40 = (v4_42 * r_5.x);
-    float v6_38 = (l_29[1].x + l_29[1].y);
-    float v7_37 = (v6_38 + l_29[1].z);
-    float v8_36 = (v7_37 * r_5.y);
-    float v9_36 = (v5_40 + v8_36);
-    float v10_33 = (v2_46 - v9_36);
-    float v11_33 = (v4_42 * v4_42);
-    float v12_26 = (v7_37 * v7_37);
-    float v13_26 = (v11_33 + v12_26);
-    float v14_26 = (v1_45 * v1_45);
-    float v15_26 = (v13_26 + v14_26);
+vec3 sh_dominant_specular_rgb(vec3 l_30[4], vec3 n_19, vec3 r_5, float s_6) {
+    float v0_44 = (l_30[2].x + l_30[2].y);
+    float v1_46 = (v0_44 + l_30[2].z);
+    float v2_47 = (v1_46 * r_5.z);
+    float v3_46 = (l_30[3].x + l_30[3].y);
+    float v4_43 = (v3_46 + l_30[3].z);
+    float v5_41 = (v4_43 * r_5.x);
+    float v6_39 = (l_30[1].x + l_30[1].y);
+    float v7_38 = (v6_39 + l_30[1].z);
+    float v8_37 = (v7_38 * r_5.y);
+    float v9_37 = (v5_41 + v8_37);
+    float v10_34 = (v2_47 - v9_37);
+    float v11_34 = (v4_43 * v4_43);
+    float v12_27 = (v7_38 * v7_38);
+    float v13_27 = (v11_34 + v12_27);
+    float v14_27 = (v1_46 * v1_46);
+    float v15_26 = (v13_27 + v14_27);
     float v16_26 = max(v15_26, 1.1754944e-38);
     float v17_26 = inversesqrt(v16_26);
-    float v18_22 = (v10_33 * v17_26);
+    float v18_22 = (v10_34 * v17_26);
     float v19_22 = max(v18_22, 1.1754944e-38);
     float v20_21 = pow(v19_22, s_6);
     float v21_19 = (v20_21 * 0.325735);
-    float v22_19 = (l_29[3].x * v4_42);
-    float v23_18 = (l_29[1].x * v7_37);
+    float v22_19 = (l_30[3].x * v4_43);
+    float v23_18 = (l_30[1].x * v7_38);
     float v24_16 = (v22_19 + v23_18);
-    float v25_15 = (l_29[2].x * v1_45);
+    float v25_15 = (l_30[2].x * v1_46);
     float v26_15 = (v24_16 + v25_15);
     float v27_13 = (s_6 + 1.0);
-    float v28_12 = (v1_45 * n_19.z);
-    float v29_12 = (v4_42 * n_19.x);
-    float v30_11 = (v7_37 * n_19.y);
+    float v28_12 = (v1_46 * n_19.z);
+    float v29_12 = (v4_43 * n_19.x);
+    float v30_11 = (v7_38 * n_19.y);
     float v31_11 = (v29_12 + v30_11);
     float v32_11 = (v28_12 - v31_11);
     float v33_10 = (v32_11 * v17_26);
@@ -1452,30 +1471,79 @@ vec3 sh_dominant_specular_rgb(vec3 l_29[4], vec3 n_19, vec3 r_5, float s_6) {
     float v36_7 = (v35_10 * v17_26);
     float v37_7 = (v26_15 * v36_7);
     float v38_7 = (v21_19 * v37_7);
-    float v39_7 = (l_29[3].y * v4_42);
-    float v40_7 = (l_29[1].y * v7_37);
+    float v39_7 = (l_30[3].y * v4_43);
+    float v40_7 = (l_30[1].y * v7_38);
     float v41_7 = (v39_7 + v40_7);
-    float v42_7 = (l_29[2].y * v1_45);
+    float v42_7 = (l_30[2].y * v1_46);
     float v43_7 = (v41_7 + v42_7);
     float v44_7 = (v43_7 * v36_7);
     float v45_7 = (v21_19 * v44_7);
-    float v46_7 = (l_29[3].z * v4_42);
-    float v47_7 = (l_29[1].z * v7_37);
+    float v46_7 = (l_30[3].z * v4_43);
+    float v47_7 = (l_30[1].z * v7_38);
     float v48_7 = (v46_7 + v47_7);
-    float v49_7 = (l_29[2].z * v1_45);
+    float v49_7 = (l_30[2].z * v1_46);
     float v50_7 = (v48_7 + v49_7);
     float v51_7 = (v50_7 * v36_7);
     float v52_7 = (v21_19 * v51_7);
     return vec3(v38_7, v45_7, v52_7);
 }
 
-vec3 sh_environment_light_padded(float point_3[11], vec4 l_30[4]) {
-    vec3 _e11 = sh_environment_light(point_3, vec3[4](l_30[0].xyz, l_30[1].xyz, l_30[2].xyz, l_30[3].xyz));
+vec3[4] sh_rotate_matrix_rgb(vec3 l_31[4], mat3x3 m_1) {
+    float v0_45 = (m_1[0].y * l_31[3].x);
+    float v1_47 = (m_1[1].y * l_31[1].x);
+    float v2_48 = (v0_45 + v1_47);
+    float v3_47 = (m_1[2].y * l_31[2].x);
+    float v4_44 = (v2_48 - v3_47);
+    float v5_42 = (m_1[0].y * l_31[3].y);
+    float v6_40 = (m_1[1].y * l_31[1].y);
+    float v7_39 = (v5_42 + v6_40);
+    float v8_38 = (m_1[2].y * l_31[2].y);
+    float v9_38 = (v7_39 - v8_38);
+    float v10_35 = (m_1[0].y * l_31[3].z);
+    float v11_35 = (m_1[1].y * l_31[1].z);
+    float v12_28 = (v10_35 + v11_35);
+    float v13_28 = (m_1[2].y * l_31[2].z);
+    float v14_28 = (v12_28 - v13_28);
+    float v15_27 = (m_1[2].z * l_31[2].x);
+    float v16_27 = (m_1[0].z * l_31[3].x);
+    float v17_27 = (v15_27 - v16_27);
+    float v18_23 = (m_1[1].z * l_31[1].x);
+    float v19_23 = (v17_27 - v18_23);
+    float v20_22 = (m_1[2].z * l_31[2].y);
+    float v21_20 = (m_1[0].z * l_31[3].y);
+    float v22_20 = (v20_22 - v21_20);
+    float v23_19 = (m_1[1].z * l_31[1].y);
+    float v24_17 = (v22_20 - v23_19);
+    float v25_16 = (m_1[2].z * l_31[2].z);
+    float v26_16 = (m_1[0].z * l_31[3].z);
+    float v27_14 = (v25_16 - v26_16);
+    float v28_13 = (m_1[1].z * l_31[1].z);
+    float v29_13 = (v27_14 - v28_13);
+    float v30_12 = (m_1[0].x * l_31[3].x);
+    float v31_12 = (m_1[1].x * l_31[1].x);
+    float v32_12 = (v30_12 + v31_12);
+    float v33_11 = (m_1[2].x * l_31[2].x);
+    float v34_11 = (v32_12 - v33_11);
+    float v35_11 = (m_1[0].x * l_31[3].y);
+    float v36_8 = (m_1[1].x * l_31[1].y);
+    float v37_8 = (v35_11 + v36_8);
+    float v38_8 = (m_1[2].x * l_31[2].y);
+    float v39_8 = (v37_8 - v38_8);
+    float v40_8 = (m_1[0].x * l_31[3].z);
+    float v41_8 = (m_1[1].x * l_31[1].z);
+    float v42_8 = (v40_8 + v41_8);
+    float v43_8 = (m_1[2].x * l_31[2].z);
+    float v44_8 = (v42_8 - v43_8);
+    return vec3[4](vec3(l_31[0].x, l_31[0].y, l_31[0].z), vec3(v4_44, v9_38, v14_28), vec3(v19_23, v24_17, v29_13), vec3(v34_11, v39_8, v44_8));
+}
+
+vec3 sh_environment_light_padded(float point_3[11], vec4 l_32[4]) {
+    vec3 _e11 = sh_environment_light(point_3, vec3[4](l_32[0].xyz, l_32[1].xyz, l_32[2].xyz, l_32[3].xyz));
     return _e11;
 }
 
-vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_31[4]) {
-    vec3 _e15 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[4](l_31[0].xyz, l_31[1].xyz, l_31[2].xyz, l_31[3].xyz));
+vec3 sh_shade_environment_padded(vec3 n_20, vec3 r_6, float s_7, vec3 albedo_4, float specular_4, vec4 l_33[4]) {
+    vec3 _e15 = sh_shade_environment(n_20, r_6, s_7, albedo_4, specular_4, vec3[4](l_33[0].xyz, l_33[1].xyz, l_33[2].xyz, l_33[3].xyz));
     return _e15;
 }
 
@@ -1489,38 +1557,38 @@ vec3 sh_diffuse_from_product_rgb_padded(vec4 t_4[4]) {
     return _e10;
 }
 
-vec4[3] sh_prescale_irradiance_rgb_padded(vec4 l_32[4]) {
-    vec4 _e10[3] = sh_prescale_irradiance_rgb(vec3[4](l_32[0].xyz, l_32[1].xyz, l_32[2].xyz, l_32[3].xyz));
+vec4[3] sh_prescale_irradiance_rgb_padded(vec4 l_34[4]) {
+    vec4 _e10[3] = sh_prescale_irradiance_rgb(vec3[4](l_34[0].xyz, l_34[1].xyz, l_34[2].xyz, l_34[3].xyz));
     return _e10;
 }
 
-vec3[4] sh_mul_cos_rgb_padded(vec4 l_33[4]) {
-    vec3 _e10[4] = sh_mul_cos_rgb(vec3[4](l_33[0].xyz, l_33[1].xyz, l_33[2].xyz, l_33[3].xyz));
+vec3[4] sh_mul_cos_rgb_padded(vec4 l_35[4]) {
+    vec3 _e10[4] = sh_mul_cos_rgb(vec3[4](l_35[0].xyz, l_35[1].xyz, l_35[2].xyz, l_35[3].xyz));
     return _e10;
 }
 
-vec3[4] sh_rotate_zxzxz_rgb_padded(vec4 l_34[4], vec4 angles_7) {
-    vec3 _e11[4] = sh_rotate_zxzxz_rgb(vec3[4](l_34[0].xyz, l_34[1].xyz, l_34[2].xyz, l_34[3].xyz), angles_7);
+vec3[4] sh_rotate_zxzxz_rgb_padded(vec4 l_36[4], vec4 angles_7) {
+    vec3 _e11[4] = sh_rotate_zxzxz_rgb(vec3[4](l_36[0].xyz, l_36[1].xyz, l_36[2].xyz, l_36[3].xyz), angles_7);
     return _e11;
 }
 
-vec3[4] sh_mul_cos_world_rgb_padded(vec4 l_35[4], vec4 angles_8) {
-    vec3 _e11[4] = sh_mul_cos_world_rgb(vec3[4](l_35[0].xyz, l_35[1].xyz, l_35[2].xyz, l_35[3].xyz), angles_8);
+vec3[4] sh_mul_cos_world_rgb_padded(vec4 l_37[4], vec4 angles_8) {
+    vec3 _e11[4] = sh_mul_cos_world_rgb(vec3[4](l_37[0].xyz, l_37[1].xyz, l_37[2].xyz, l_37[3].xyz), angles_8);
     return _e11;
 }
 
-vec3[4] sh_rotate_to_world_rgb_padded(vec4 l_36[4], vec4 angles_9) {
-    vec3 _e11[4] = sh_rotate_to_world_rgb(vec3[4](l_36[0].xyz, l_36[1].xyz, l_36[2].xyz, l_36[3].xyz), angles_9);
+vec3[4] sh_rotate_to_world_rgb_padded(vec4 l_38[4], vec4 angles_9) {
+    vec3 _e11[4] = sh_rotate_to_world_rgb(vec3[4](l_38[0].xyz, l_38[1].xyz, l_38[2].xyz, l_38[3].xyz), angles_9);
     return _e11;
 }
 
-vec3 sh_irradiance_rgb_padded(vec4 l_37[4], vec3 n_21) {
-    vec3 _e11 = sh_irradiance_rgb(vec3[4](l_37[0].xyz, l_37[1].xyz, l_37[2].xyz, l_37[3].xyz), n_21);
+vec3 sh_irradiance_rgb_padded(vec4 l_39[4], vec3 n_21) {
+    vec3 _e11 = sh_irradiance_rgb(vec3[4](l_39[0].xyz, l_39[1].xyz, l_39[2].xyz, l_39[3].xyz), n_21);
     return _e11;
 }
 
-vec3 sh_evaluate_rgb_padded(vec4 l_38[4], vec3 d_7) {
-    vec3 _e11 = sh_evaluate_rgb(vec3[4](l_38[0].xyz, l_38[1].xyz, l_38[2].xyz, l_38[3].xyz), d_7);
+vec3 sh_evaluate_rgb_padded(vec4 l_40[4], vec3 d_7) {
+    vec3 _e11 = sh_evaluate_rgb(vec3[4](l_40[0].xyz, l_40[1].xyz, l_40[2].xyz, l_40[3].xyz), d_7);
     return _e11;
 }
 
@@ -1529,39 +1597,44 @@ vec3[4] sh_lerp_rgb_padded(vec4 a_5[4], vec4 b_7[4], float t_5) {
     return _e21;
 }
 
-vec3[4] sh_convolve_cos_rgb_padded(vec4 l_39[4]) {
-    vec3 _e10[4] = sh_convolve_cos_rgb(vec3[4](l_39[0].xyz, l_39[1].xyz, l_39[2].xyz, l_39[3].xyz));
+vec3[4] sh_convolve_cos_rgb_padded(vec4 l_41[4]) {
+    vec3 _e10[4] = sh_convolve_cos_rgb(vec3[4](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz));
     return _e10;
 }
 
-vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_40[4], vec3 n_22) {
-    vec3 _e11 = sh_geomerics_irradiance_rgb(vec3[4](l_40[0].xyz, l_40[1].xyz, l_40[2].xyz, l_40[3].xyz), n_22);
+vec3 sh_geomerics_irradiance_rgb_padded(vec4 l_42[4], vec3 n_22) {
+    vec3 _e11 = sh_geomerics_irradiance_rgb(vec3[4](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz), n_22);
     return _e11;
 }
 
-vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_41[4]) {
-    vec3 _e10[6] = sh_prescale_geomerics_rgb(vec3[4](l_41[0].xyz, l_41[1].xyz, l_41[2].xyz, l_41[3].xyz));
+vec3[6] sh_prescale_geomerics_rgb_padded(vec4 l_43[4]) {
+    vec3 _e10[6] = sh_prescale_geomerics_rgb(vec3[4](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz));
     return _e10;
 }
 
-vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_42[4], vec3 n_23) {
-    vec3 _e11 = sh_zh3_hallucinate_irradiance_rgb(vec3[4](l_42[0].xyz, l_42[1].xyz, l_42[2].xyz, l_42[3].xyz), n_23);
+vec3 sh_zh3_hallucinate_irradiance_rgb_padded(vec4 l_44[4], vec3 n_23) {
+    vec3 _e11 = sh_zh3_hallucinate_irradiance_rgb(vec3[4](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz), n_23);
     return _e11;
 }
 
-vec3 sh_dominant_direction_rgb_padded(vec4 l_43[4]) {
-    vec3 _e10 = sh_dominant_direction_rgb(vec3[4](l_43[0].xyz, l_43[1].xyz, l_43[2].xyz, l_43[3].xyz));
+vec3 sh_dominant_direction_rgb_padded(vec4 l_45[4]) {
+    vec3 _e10 = sh_dominant_direction_rgb(vec3[4](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz));
     return _e10;
 }
 
-vec3 sh_dominant_colour_rgb_padded(vec4 l_44[4], vec3 d_8) {
-    vec3 _e11 = sh_dominant_colour_rgb(vec3[4](l_44[0].xyz, l_44[1].xyz, l_44[2].xyz, l_44[3].xyz), d_8);
+vec3 sh_dominant_colour_rgb_padded(vec4 l_46[4], vec3 d_8) {
+    vec3 _e11 = sh_dominant_colour_rgb(vec3[4](l_46[0].xyz, l_46[1].xyz, l_46[2].xyz, l_46[3].xyz), d_8);
     return _e11;
 }
 
-vec3 sh_dominant_specular_rgb_padded(vec4 l_45[4], vec3 n_24, vec3 r_7, float s_8) {
-    vec3 _e13 = sh_dominant_specular_rgb(vec3[4](l_45[0].xyz, l_45[1].xyz, l_45[2].xyz, l_45[3].xyz), n_24, r_7, s_8);
+vec3 sh_dominant_specular_rgb_padded(vec4 l_47[4], vec3 n_24, vec3 r_7, float s_8) {
+    vec3 _e13 = sh_dominant_specular_rgb(vec3[4](l_47[0].xyz, l_47[1].xyz, l_47[2].xyz, l_47[3].xyz), n_24, r_7, s_8);
     return _e13;
+}
+
+vec3[4] sh_rotate_matrix_rgb_padded(vec4 l_48[4], mat3x3 m_2) {
+    vec3 _e11[4] = sh_rotate_matrix_rgb(vec3[4](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz), m_2);
+    return _e11;
 }
 
 #endif // SHGEN_SH_2_GLSL

@@ -590,6 +590,26 @@ fn sh_dominant_specular(l: array<f32, 4>, n: vec3<f32>, r: vec3<f32>, s: f32) ->
     return v27;
 }
 
+// SH coefficients turned by the rotation matrix m: those of f∘mᵀ, so that a lobe about d comes out about m·d.
+fn sh_rotate_matrix(l: array<f32, 4>, m: mat3x3<f32>) -> array<f32, 4> {
+    let v0 = m[0].x * l[3];
+    let v1 = m[1].x * l[1];
+    let v2 = m[2].x * l[2];
+    let v3 = v0 + v1;
+    let v4 = m[0].y * l[3];
+    let v5 = v3 - v2;
+    let v6 = m[1].y * l[1];
+    let v7 = m[2].y * l[2];
+    let v8 = v4 + v6;
+    let v9 = m[0].z * l[3];
+    let v10 = v8 - v7;
+    let v11 = m[1].z * l[1];
+    let v12 = m[2].z * l[2];
+    let v13 = v12 - v9;
+    let v14 = v13 - v11;
+    return array<f32, 4>(l[0], v10, v14, v5);
+}
+
 // ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient.
 fn sh_dot_rgb(a: array<vec3<f32>, 4>, b: array<f32, 4>) -> vec3<f32> {
     let v0 = a[0].x * b[0];
@@ -1523,6 +1543,56 @@ fn sh_dominant_specular_rgb(l: array<vec3<f32>, 4>, n: vec3<f32>, r: vec3<f32>, 
     return vec3<f32>(v38, v45, v52);
 }
 
+// SH coefficients turned by the rotation matrix m: those of f∘mᵀ, so that a lobe about d comes out about m·d. Per channel: one vec3 per SH coefficient.
+fn sh_rotate_matrix_rgb(l: array<vec3<f32>, 4>, m: mat3x3<f32>) -> array<vec3<f32>, 4> {
+    let v0 = m[0].y * l[3].x;
+    let v1 = m[1].y * l[1].x;
+    let v2 = v0 + v1;
+    let v3 = m[2].y * l[2].x;
+    let v4 = v2 - v3;
+    let v5 = m[0].y * l[3].y;
+    let v6 = m[1].y * l[1].y;
+    let v7 = v5 + v6;
+    let v8 = m[2].y * l[2].y;
+    let v9 = v7 - v8;
+    let v10 = m[0].y * l[3].z;
+    let v11 = m[1].y * l[1].z;
+    let v12 = v10 + v11;
+    let v13 = m[2].y * l[2].z;
+    let v14 = v12 - v13;
+    let v15 = m[2].z * l[2].x;
+    let v16 = m[0].z * l[3].x;
+    let v17 = v15 - v16;
+    let v18 = m[1].z * l[1].x;
+    let v19 = v17 - v18;
+    let v20 = m[2].z * l[2].y;
+    let v21 = m[0].z * l[3].y;
+    let v22 = v20 - v21;
+    let v23 = m[1].z * l[1].y;
+    let v24 = v22 - v23;
+    let v25 = m[2].z * l[2].z;
+    let v26 = m[0].z * l[3].z;
+    let v27 = v25 - v26;
+    let v28 = m[1].z * l[1].z;
+    let v29 = v27 - v28;
+    let v30 = m[0].x * l[3].x;
+    let v31 = m[1].x * l[1].x;
+    let v32 = v30 + v31;
+    let v33 = m[2].x * l[2].x;
+    let v34 = v32 - v33;
+    let v35 = m[0].x * l[3].y;
+    let v36 = m[1].x * l[1].y;
+    let v37 = v35 + v36;
+    let v38 = m[2].x * l[2].y;
+    let v39 = v37 - v38;
+    let v40 = m[0].x * l[3].z;
+    let v41 = m[1].x * l[1].z;
+    let v42 = v40 + v41;
+    let v43 = m[2].x * l[2].z;
+    let v44 = v42 - v43;
+    return array<vec3<f32>, 4>(vec3<f32>(l[0].x, l[0].y, l[0].z), vec3<f32>(v4, v9, v14), vec3<f32>(v19, v24, v29), vec3<f32>(v34, v39, v44));
+}
+
 // RGB radiance from an RGB SH environment in the world frame: ⟨Rᵀ·G, L⟩ per channel, and D from the zonal coefficients of L about n. Each RGB coefficient a vec4, .xyz used.
 fn sh_environment_light_padded(point: array<f32, 11>, l: array<vec4<f32>, 4>) -> vec3<f32> {
     let v0 = sh_environment_light(point, array<vec3<f32>, 4>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz));
@@ -1634,5 +1704,11 @@ fn sh_dominant_colour_rgb_padded(l: array<vec4<f32>, 4>, d: vec3<f32>) -> vec3<f
 // Specular of the RGB probe's dominant light along its summed L1 û: c_c·(s + 1)/(2π)·max(0, r·û)^s·max(0, n·û), c_c = √(4π/3)·u_c·û. Per channel: one vec3 per coefficient. Each RGB coefficient a vec4, .xyz used.
 fn sh_dominant_specular_rgb_padded(l: array<vec4<f32>, 4>, n: vec3<f32>, r: vec3<f32>, s: f32) -> vec3<f32> {
     let v0 = sh_dominant_specular_rgb(array<vec3<f32>, 4>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz), n, r, s);
+    return v0;
+}
+
+// SH coefficients turned by the rotation matrix m: those of f∘mᵀ, so that a lobe about d comes out about m·d. Per channel: one vec3 per SH coefficient. Each RGB coefficient a vec4, .xyz used.
+fn sh_rotate_matrix_rgb_padded(l: array<vec4<f32>, 4>, m: mat3x3<f32>) -> array<vec3<f32>, 4> {
+    let v0 = sh_rotate_matrix_rgb(array<vec3<f32>, 4>(l[0].xyz, l[1].xyz, l[2].xyz, l[3].xyz), m);
     return v0;
 }

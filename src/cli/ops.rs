@@ -50,6 +50,10 @@ pub struct Args {
     /// list of gaunt, factored, rings), beside Snyder's published counts.
     #[arg(long, value_parser = parse_triple_products, conflicts_with_all = ["svg", "zonal"])]
     triple: Option<TripleProducts>,
+    /// Count `rotate_matrix` instead, beside Euler angles then zxzxz and a
+    /// dense block-diagonal matrix.
+    #[arg(long, conflicts_with_all = ["svg", "zonal", "triple"])]
+    rotation: bool,
 }
 
 pub fn run(args: &Args) -> Result<()> {
@@ -65,6 +69,10 @@ pub fn run(args: &Args) -> Result<()> {
             )));
         }
         return write_products(args.format, &rows, ops::triple_table);
+    }
+    if args.rotation {
+        let rows = ops::rotation_count(&args.bands.0, args.fma)?;
+        return write_products(args.format, &rows, ops::rotation_table);
     }
     if !args.zonal.is_empty() {
         let rows = ops::zonal_count(&args.zonal, &args.bands.0, args.fma)?;

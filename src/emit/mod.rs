@@ -238,6 +238,7 @@ fn type_name(ty: Ty) -> String {
         Ty::Scalar => "f32".to_string(),
         Ty::Vec3 => "vec3<f32>".to_string(),
         Ty::Vec4 => "vec4<f32>".to_string(),
+        Ty::Mat3 => "mat3x3<f32>".to_string(),
         Ty::Array(n) => format!("array<f32, {n}>"),
         Ty::RgbArray(n) => format!("array<vec3<f32>, {n}>"),
         Ty::PackedRgb(_) => format!("array<vec4<f32>, {}>", ty.components() / 4),
@@ -253,6 +254,7 @@ fn component(base: &str, ty: Ty, c: usize) -> String {
         Ty::Scalar => base.to_string(),
         Ty::Vec3 | Ty::Vec4 => format!("{base}.{}", VECTOR_COMPONENTS[c]),
         Ty::Array(_) => format!("{base}[{c}]"),
+        Ty::Mat3 => format!("{base}[{}].{}", c / 3, VECTOR_COMPONENTS[c % 3]),
         Ty::RgbArray(_) | Ty::PaddedRgb(_) => {
             format!("{base}[{}].{}", c / 3, VECTOR_COMPONENTS[c % 3])
         }

@@ -34,6 +34,8 @@ pub enum Ty {
     Vec3,
     /// Four packed scalars, e.g. the angles (cos α, sin α, cos β, sin β) of a rotation.
     Vec4,
+    /// A 3×3 matrix, column-major: component 3c + r is row r of column c.
+    Mat3,
     Array(usize),
     /// RGB values, one vec3 per entry: component 3i + c is channel c of entry i.
     RgbArray(usize),
@@ -53,6 +55,7 @@ impl Ty {
             Ty::Scalar => 1,
             Ty::Vec3 => 3,
             Ty::Vec4 => 4,
+            Ty::Mat3 => 9,
             Ty::Array(n) => n,
             Ty::RgbArray(n) | Ty::PaddedRgb(n) => 3 * n,
             Ty::PackedRgb(n) => 4 * (3 * n).div_ceil(4),
@@ -87,6 +90,8 @@ pub enum Role {
     Position,
     /// (cos α, sin α, cos β, sin β) = `normal_frame_angles(n)` of a unit normal.
     FrameAngles,
+    /// A rotation matrix, as engines hold one.
+    Rotation,
     /// A Phong exponent s > −1.
     Exponent,
     /// cos α of a spherical cap of half-angle α.
@@ -154,6 +159,7 @@ impl Role {
             Role::Zonal { bands } => Ty::Array(bands as usize),
             Role::Direction | Role::Position => Ty::Vec3,
             Role::FrameAngles => Ty::Vec4,
+            Role::Rotation => Ty::Mat3,
             Role::Exponent | Role::CapCosine | Role::Weight => Ty::Scalar,
             Role::Carried { count } => Ty::Array(count),
             Role::Probe { bands } => Ty::Array((bands * bands) as usize),

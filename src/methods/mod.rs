@@ -23,7 +23,8 @@ pub use products::{diffuse_from_product, dot, mul_cos, mul_cos_eq5, mul_cos_eq10
 pub use rgb::{padded_form, rgb_form};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, mul_cos_world, normal_frame_angles, normal_frame_angles_f64,
-    rotate_direction, rotate_to_world, rotate_zxzxz, signed_permutation_band, x90_band,
+    rotate_direction, rotate_matrix, rotate_matrix_euler, rotate_to_world, rotate_zxzxz,
+    signed_permutation_band, x90_band,
 };
 pub use triple::{TripleProduct, triple};
 pub use zonal::{cap_zh, phong_zh, windowed_cap_zh, windowed_phong_zh, zh_rotate};

@@ -27,6 +27,10 @@ use crate::ir::{Function, FunctionBuilder, Name, Native, OpCount, Operand, Param
 
 use super::eval::emit_complex_powers;
 
+mod matrix;
+
+pub use matrix::{rotate_matrix, rotate_matrix_euler};
+
 /// x² + y² at or below which n counts as ±z: well above the f32 subnormals,
 /// whose square roots GPUs may flush to zero.
 const POLE_THRESHOLD: f64 = 1e-30;

@@ -57,6 +57,32 @@ pub fn zonal_table(rows: &[ProductRow]) -> String {
     out
 }
 
+/// The rotation table: one line per band count, multiplies / total
+/// operations per way of turning N bands by a matrix.
+pub fn rotation_table(rows: &[ProductRow]) -> String {
+    let fused = rows.iter().any(|r| r.cost.fma > 0);
+    let (products, lines) = grid(
+        rows,
+        |r| (r.product.as_str(), r.bands),
+        |r| format!("{} / {}", r.cost.mul, r.cost.total),
+        |_| Vec::new(),
+    );
+    let mut header = vec!["N".to_string()];
+    header.extend(products.iter().map(|p| p.to_string()));
+    let mut out = title(
+        fused,
+        "SH turned by a 3×3 rotation matrix per band count N: multiplies / total",
+    );
+    out += &aligned(&header, &lines);
+    out += &format!("\n{COUNTED}\n");
+    out += &format!(
+        "{} takes bands 1 and 2 from the matrix's entries and the rest by zxzxz; {} extracts Euler angles from the matrix and turns every band by zxzxz; dense applies a block-diagonal matrix already built (by formula, its construction not counted).\n",
+        Name::RotateMatrix,
+        Name::RotateMatrixEuler
+    );
+    out
+}
+
 /// One CSV line per product and band count, with the columns of [`product_json`].
 pub fn product_csv(rows: &[ProductRow]) -> String {
     let lines = rows.iter().map(|r| format!("{},{}", r.product, r.bands));

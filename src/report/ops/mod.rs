@@ -20,7 +20,9 @@ mod format;
 #[cfg(feature = "gpu")]
 mod plot;
 
-pub use format::{csv, json, product_csv, product_json, table, triple_table, zonal_table};
+pub use format::{
+    csv, json, product_csv, product_json, rotation_table, table, triple_table, zonal_table,
+};
 #[cfg(feature = "gpu")]
 pub use plot::svg;
 
@@ -313,6 +315,47 @@ pub fn zonal_count(
                 c[&Name::MulZonalWorld(kernel).into()] + c[&Name::NormalFrameAngles.into()]
             });
         }
+    }
+    Ok(rows)
+}
+
+/// `rotate_matrix` at each band count, beside the textbook path it is
+/// measured against (Euler angles from the matrix, then zxzxz:
+/// `rotate_matrix_euler`) and a dense block-diagonal matrix applied, its
+/// construction not counted: Σ(2l+1)² multiplies, by formula.
+pub fn rotation_count(bands: &[Bands], fuse_fma: bool) -> Result<Vec<ProductRow>> {
+    let mut rows = Vec::new();
+    for &n in bands {
+        let meaning =
+            methods::registry::module_of(&[Name::RotateMatrix, Name::RotateMatrixEuler], n.get());
+        let (plain, _) = checked_counts(&meaning, n, fuse_fma)?;
+        let (fused, _) = checked_counts(&meaning, n, true)?;
+        for name in [Name::RotateMatrix, Name::RotateMatrixEuler] {
+            rows.push(ProductRow {
+                product: name.to_string(),
+                bands: n.get(),
+                cost: Cost::new(plain[&name.into()], fused[&name.into()]),
+            });
+        }
+        let sizes = (0..n.get()).map(|l| u64::from(2 * l + 1));
+        let (entries, sums) = sizes.fold((0, 0), |(e, s), k| (e + k * k, s + k * (k - 1)));
+        let dense = |fuse: bool| match fuse {
+            true => OpCount {
+                mul: entries - sums,
+                fma: sums,
+                ..OpCount::default()
+            },
+            false => OpCount {
+                mul: entries,
+                add: sums,
+                ..OpCount::default()
+            },
+        };
+        rows.push(ProductRow {
+            product: "dense".to_string(),
+            bands: n.get(),
+            cost: Cost::new(dense(fuse_fma), dense(true)),
+        });
     }
     Ok(rows)
 }

@@ -12,8 +12,9 @@
 mod coefficients;
 mod directions;
 mod probes;
+mod rotations;
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use crate::ir::Role;
 
@@ -22,6 +23,7 @@ use coefficients::{
 };
 use directions::{angles_of, hard_directions, normalise};
 use probes::{Lights, hard_probes, probe_value, random_lights};
+use rotations::{column_major, from_quaternion, hard_rotations};
 
 /// Finite records per function, hard cases included.
 pub const RECORDS: usize = 512;
@@ -57,6 +59,10 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
         Role::FrameAngles => hard_directions()
             .into_iter()
             .map(|(label, n)| (format!("angles of normal {label}"), angles_of(n)))
+            .collect(),
+        Role::Rotation => hard_rotations()
+            .into_iter()
+            .map(|(label, m)| (format!("{name} {label}"), column_major(&m)))
             .collect(),
         Role::Sh { bands } => {
             let mut cases = magnitudes(name, role.ty().components());
@@ -134,6 +140,10 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
         Role::FrameAngles => (
             "angles of a random normal".to_string(),
             angles_of(random.direction()),
+        ),
+        Role::Rotation => (
+            format!("random {name}"),
+            column_major(&from_quaternion(random.quaternion())),
         ),
         Role::Sh { .. }
         | Role::ShRgb { .. }
@@ -335,6 +345,13 @@ impl Random {
     /// Uniform in [−1, 1).
     fn signed(&mut self) -> f64 {
         2.0 * self.uniform() - 1.0
+    }
+
+    /// A unit quaternion uniform over the rotations (Shoemake).
+    fn quaternion(&mut self) -> [f64; 4] {
+        let (u, a, b) = (self.uniform(), TAU * self.uniform(), TAU * self.uniform());
+        let (s, t) = ((1.0 - u).sqrt(), u.sqrt());
+        [s * a.sin(), s * a.cos(), t * b.sin(), t * b.cos()]
     }
 
     /// Uniform on the unit sphere.
