@@ -125,6 +125,46 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
     assert!(plot.contains("eq11-rot") && plot.contains("XMSHMultiply"));
 }
 
+/// `ops --rotation` as JSON: rotate_matrix under the Euler path's
+/// multiplies at every band count past 1, the dense count by its formula,
+/// and the table's 3-band line.
+#[test]
+fn rotation_counts_beat_the_euler_path_at_every_band_count() {
+    let output = shgen(&["ops", "--rotation", "--bands", "1..=16", "--format", "json"]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(rows.len(), 3 * 16);
+    let mul = |product: &str, bands: u64| {
+        rows.iter()
+            .find(|r| r["product"] == product && r["bands"] == bands)
+            .and_then(|r| r["mul"].as_u64())
+            .unwrap_or_else(|| panic!("{product} at {bands}"))
+    };
+    assert_eq!(mul("rotate_matrix", 3), 47);
+    for n in 2..=16u64 {
+        assert!(
+            mul("rotate_matrix", n) < mul("rotate_matrix_euler", n),
+            "{n} bands"
+        );
+        assert_eq!(
+            mul("dense", n),
+            (0..n).map(|l| (2 * l + 1).pow(2)).sum::<u64>()
+        );
+    }
+    let table = shgen(&["ops", "--rotation", "--bands", "3"]);
+    let text = String::from_utf8(table.stdout).unwrap();
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with(" 3 |") || l.starts_with("3 |"))
+            && text.contains("47 / 78"),
+        "{text}"
+    );
+}
+
 #[test]
 fn bad_band_ranges_fail_with_one_line_and_exit_code_2() {
     for bands in ["0..=3", "1..=99", "5..3", "4..4", "x"] {

@@ -368,6 +368,7 @@ fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
         Name::RotateZxzxz,
         Name::MulCosWorld,
         Name::Eval,
+        Name::RotateMatrix,
     ] {
         report(&reports, function);
     }

@@ -216,7 +216,7 @@ registry! {
     /// The specular term of a probe's dominant light.
     DominantSpecular = "dominant_specular", From(2), Bands(low_order::dominant_specular), Rgb::Own(low_order::dominant_specular_rgb);
     /// SH coefficients turned by a rotation matrix.
-    RotateMatrix = "rotate_matrix", From(2), Bands(rotation::rotate_matrix), PerChannel;
+    RotateMatrix = "rotate_matrix", Core, Bands(rotation::rotate_matrix), PerChannel;
     /// The same by Euler angles extracted in the textbook way: what
     /// `rotate_matrix` is counted against.
     RotateMatrixEuler = "rotate_matrix_euler", Elsewhere, Bands(rotation::rotate_matrix_euler), No;
