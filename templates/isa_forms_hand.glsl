@@ -127,3 +127,40 @@ vec3 hand_dot_l2(vec3 sh[9], float lobe[9]) {
     return sh[0] * lobe[0] + sh[1] * lobe[1] + sh[2] * lobe[2] + sh[3] * lobe[3]
         + sh[4] * lobe[4] + sh[5] * lobe[5] + sh[6] * lobe[6] + sh[7] * lobe[7] + sh[8] * lobe[8];
 }
+
+// A Gaussian splat's colour as the reference rasteriser computes it: our
+// rendition of computeColorFromSH (graphdeco-inria/diff-gaussian-rasterization,
+// forward.cu), with its constants, one vec3 per coefficient as it holds them.
+const float HAND_SH_C0 = 0.28209479177387814;
+const float HAND_SH_C1 = 0.4886025119029199;
+const float HAND_SH_C2[5] = float[5](1.0925484305920792, -1.0925484305920792, 0.31539156525252005,
+    -1.0925484305920792, 0.5462742152960396);
+const float HAND_SH_C3[7] = float[7](-0.5900435899266435, 2.890611442640554, -0.4570457994644658,
+    0.3731763325901154, -0.4570457994644658, 1.445305721320277, -0.5900435899266435);
+
+vec3 hand_splat_colour(int deg, vec3 sh[16], vec3 pos, vec3 campos) {
+    vec3 dir = normalize(pos - campos);
+    vec3 result = HAND_SH_C0 * sh[0];
+    if (deg > 0) {
+        float x = dir.x;
+        float y = dir.y;
+        float z = dir.z;
+        result = result - HAND_SH_C1 * y * sh[1] + HAND_SH_C1 * z * sh[2] - HAND_SH_C1 * x * sh[3];
+        if (deg > 1) {
+            float xx = x * x, yy = y * y, zz = z * z;
+            float xy = x * y, yz = y * z, xz = x * z;
+            result = result + HAND_SH_C2[0] * xy * sh[4] + HAND_SH_C2[1] * yz * sh[5]
+                + HAND_SH_C2[2] * (2.0 * zz - xx - yy) * sh[6] + HAND_SH_C2[3] * xz * sh[7]
+                + HAND_SH_C2[4] * (xx - yy) * sh[8];
+            if (deg > 2) {
+                result = result + HAND_SH_C3[0] * y * (3.0 * xx - yy) * sh[9]
+                    + HAND_SH_C3[1] * xy * z * sh[10] + HAND_SH_C3[2] * y * (4.0 * zz - xx - yy) * sh[11]
+                    + HAND_SH_C3[3] * z * (2.0 * zz - 3.0 * xx - 3.0 * yy) * sh[12]
+                    + HAND_SH_C3[4] * x * (4.0 * zz - xx - yy) * sh[13]
+                    + HAND_SH_C3[5] * z * (xx - yy) * sh[14] + HAND_SH_C3[6] * x * (xx - 3.0 * yy) * sh[15];
+            }
+        }
+    }
+    result += 0.5;
+    return max(result, vec3(0.0));
+}

@@ -610,6 +610,51 @@ fn sh_rotate_matrix(l: array<f32, 4>, m: mat3x3<f32>) -> array<f32, 4> {
     return array<f32, 4>(l[0], v10, v14, v5);
 }
 
+// A Gaussian splat's colour seen from camera: max(0, 0.5 + Σ_i sh_i·Y_i(d)) per channel, d = normalize(position − camera), sh as a 3DGS .ply stores it (f_dc, then f_rest channel-major).
+fn sh_splat_colour(sh: array<f32, 12>, position: vec3<f32>, camera: vec3<f32>) -> vec3<f32> {
+    let v0 = position.x - camera.x;
+    let v1 = position.y - camera.y;
+    let v2 = position.z - camera.z;
+    let v3 = v0 * v0;
+    let v4 = v1 * v1;
+    let v5 = v2 * v2;
+    let v6 = v3 + v4;
+    let v7 = v6 + v5;
+    let v8 = inverseSqrt(v7);
+    let v9 = sh[0] * 0.2820948f;
+    let v10 = sh[1] * 0.2820948f;
+    let v11 = sh[2] * 0.2820948f;
+    let v12 = v8 * 0.48860252f;
+    let v13 = v12 * v2;
+    let v14 = sh[4] * v13;
+    let v15 = v9 + v14;
+    let v16 = sh[7] * v13;
+    let v17 = v10 + v16;
+    let v18 = sh[10] * v13;
+    let v19 = v11 + v18;
+    let v20 = v12 * v0;
+    let v21 = sh[5] * v20;
+    let v22 = v15 - v21;
+    let v23 = sh[8] * v20;
+    let v24 = v17 - v23;
+    let v25 = sh[11] * v20;
+    let v26 = v19 - v25;
+    let v27 = v12 * v1;
+    let v28 = sh[3] * v27;
+    let v29 = v22 - v28;
+    let v30 = sh[6] * v27;
+    let v31 = v24 - v30;
+    let v32 = sh[9] * v27;
+    let v33 = v26 - v32;
+    let v34 = v29 + 0.5f;
+    let v35 = max(v34, 0.0f);
+    let v36 = v31 + 0.5f;
+    let v37 = max(v36, 0.0f);
+    let v38 = v33 + 0.5f;
+    let v39 = max(v38, 0.0f);
+    return vec3<f32>(v35, v37, v39);
+}
+
 // ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient.
 fn sh_dot_rgb(a: array<vec3<f32>, 4>, b: array<f32, 4>) -> vec3<f32> {
     let v0 = a[0].x * b[0];

@@ -1126,6 +1126,95 @@ fn sh_rotate_matrix(l: array<f32, 9>, m: mat3x3<f32>) -> array<f32, 9> {
     return array<f32, 9>(l[0], v9, v14, v4, v54, v59, v75, v64, v77);
 }
 
+// A Gaussian splat's colour seen from camera: max(0, 0.5 + Σ_i sh_i·Y_i(d)) per channel, d = normalize(position − camera), sh as a 3DGS .ply stores it (f_dc, then f_rest channel-major).
+fn sh_splat_colour(sh: array<f32, 27>, position: vec3<f32>, camera: vec3<f32>) -> vec3<f32> {
+    let v0 = position.x - camera.x;
+    let v1 = position.y - camera.y;
+    let v2 = position.z - camera.z;
+    let v3 = v0 * v0;
+    let v4 = v1 * v1;
+    let v5 = v2 * v2;
+    let v6 = v3 + v4;
+    let v7 = v6 + v5;
+    let v8 = inverseSqrt(v7);
+    let v9 = v0 * v8;
+    let v10 = v1 * v8;
+    let v11 = v2 * v8;
+    let v12 = v11 * v11;
+    let v13 = sh[0] * 0.2820948f;
+    let v14 = sh[1] * 0.2820948f;
+    let v15 = sh[2] * 0.2820948f;
+    let v16 = v11 * 0.48860252f;
+    let v17 = sh[4] * v16;
+    let v18 = v13 + v17;
+    let v19 = sh[12] * v16;
+    let v20 = v14 + v19;
+    let v21 = sh[20] * v16;
+    let v22 = v15 + v21;
+    let v23 = v12 * 0.9461747f;
+    let v24 = v23 - 0.31539157f;
+    let v25 = sh[8] * v24;
+    let v26 = v18 + v25;
+    let v27 = sh[16] * v24;
+    let v28 = v20 + v27;
+    let v29 = sh[24] * v24;
+    let v30 = v22 + v29;
+    let v31 = -0.48860252f * v9;
+    let v32 = sh[5] * v31;
+    let v33 = v26 + v32;
+    let v34 = sh[13] * v31;
+    let v35 = v28 + v34;
+    let v36 = sh[21] * v31;
+    let v37 = v30 + v36;
+    let v38 = -0.48860252f * v10;
+    let v39 = sh[3] * v38;
+    let v40 = v33 + v39;
+    let v41 = sh[11] * v38;
+    let v42 = v35 + v41;
+    let v43 = sh[19] * v38;
+    let v44 = v37 + v43;
+    let v45 = v11 * -1.0925485f;
+    let v46 = v45 * v9;
+    let v47 = sh[9] * v46;
+    let v48 = v40 + v47;
+    let v49 = sh[17] * v46;
+    let v50 = v42 + v49;
+    let v51 = sh[25] * v46;
+    let v52 = v44 + v51;
+    let v53 = v45 * v10;
+    let v54 = sh[7] * v53;
+    let v55 = v48 + v54;
+    let v56 = sh[15] * v53;
+    let v57 = v50 + v56;
+    let v58 = sh[23] * v53;
+    let v59 = v52 + v58;
+    let v60 = v9 * v9;
+    let v61 = v10 * v10;
+    let v62 = v9 * v10;
+    let v63 = v60 - v61;
+    let v64 = 0.54627424f * v63;
+    let v65 = sh[10] * v64;
+    let v66 = v55 + v65;
+    let v67 = sh[18] * v64;
+    let v68 = v57 + v67;
+    let v69 = sh[26] * v64;
+    let v70 = v59 + v69;
+    let v71 = v62 * 1.0925485f;
+    let v72 = sh[6] * v71;
+    let v73 = v66 + v72;
+    let v74 = sh[14] * v71;
+    let v75 = v68 + v74;
+    let v76 = sh[22] * v71;
+    let v77 = v70 + v76;
+    let v78 = v73 + 0.5f;
+    let v79 = max(v78, 0.0f);
+    let v80 = v75 + 0.5f;
+    let v81 = max(v80, 0.0f);
+    let v82 = v77 + 0.5f;
+    let v83 = max(v82, 0.0f);
+    return vec3<f32>(v79, v81, v83);
+}
+
 // ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient.
 fn sh_dot_rgb(a: array<vec3<f32>, 9>, b: array<f32, 9>) -> vec3<f32> {
     let v0 = a[0].x * b[0];

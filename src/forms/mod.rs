@@ -266,6 +266,15 @@ pub fn run(options: &Options) -> Result<Report> {
         &[Author::Shgen],
         &Front::ALL,
     )?);
+    // The splat colour at the degrees whose colour varies with the view,
+    // 1 to 3 (at degree 0 both are the same three multiply-adds and clamps).
+    let splat_bands: Vec<Bands> = (2..=4).map(Bands::of).collect();
+    subjects.extend(isa::form_passes(
+        &[Form::SplatColour],
+        &[Bands::of(4)],
+        &Author::ALL,
+        &Front::ALL,
+    )?);
     let eval_bands: Vec<Bands> = EVAL_BANDS.map(Bands::of).collect();
     subjects.extend(isa::eval_passes(&eval_bands, &Author::ALL, &Front::ALL)?);
     let rows = isa::measure(&targets, &subjects)?;
@@ -299,7 +308,11 @@ pub fn run(options: &Options) -> Result<Report> {
         .collect();
     let mut comparisons: Vec<Comparison> = Vec::new();
     for form in Form::ALL {
-        for &bands in &comparison_bands {
+        let bands_of_form = match form {
+            Form::SplatColour => splat_bands.as_slice(),
+            _ => comparison_bands.as_slice(),
+        };
+        for &bands in bands_of_form {
             if form.bands(bands) != bands || !form.has_hand_form(bands) {
                 continue;
             }
@@ -525,7 +538,7 @@ pub fn markdown(report: &Report) -> String {
         }
         out += &table_line(&cells);
     }
-    out += "\nshgen beside the same formula written by hand in SHforHLSL's way (eval: our rendition of Sloan's evaluation), in the same pass: ACO instructions / inverse-throughput cycles, naga · glslang where they differ.\n\n";
+    out += "\nshgen beside the same formula written by hand in SHforHLSL's way (eval: our rendition of Sloan's evaluation; splat-colour: of the 3DGS reference rasteriser's `computeColorFromSH`), in the same pass: ACO instructions / inverse-throughput cycles, naga · glslang where they differ.\n\n";
     let mut header = vec!["function".to_string(), "N".to_string()];
     for family in &families {
         header.push(format!("{family} shgen"));

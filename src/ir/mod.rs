@@ -92,6 +92,9 @@ pub enum Role {
     FrameAngles,
     /// A rotation matrix, as engines hold one.
     Rotation,
+    /// A Gaussian splat's RGB SH as a 3DGS .ply stores it: f_dc, then
+    /// f_rest channel-major.
+    Splat { bands: u32 },
     /// A Phong exponent s > −1.
     Exponent,
     /// cos α of a spherical cap of half-angle α.
@@ -160,6 +163,7 @@ impl Role {
             Role::Direction | Role::Position => Ty::Vec3,
             Role::FrameAngles => Ty::Vec4,
             Role::Rotation => Ty::Mat3,
+            Role::Splat { bands } => Ty::Array(3 * (bands * bands) as usize),
             Role::Exponent | Role::CapCosine | Role::Weight => Ty::Scalar,
             Role::Carried { count } => Ty::Array(count),
             Role::Probe { bands } => Ty::Array((bands * bands) as usize),

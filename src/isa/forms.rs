@@ -15,7 +15,7 @@ use crate::emit::{DEFAULT_PREFIX, WORKGROUP_SIZE};
 use crate::error::{Error, Result};
 use crate::generate::{ModuleOptions, Pipeline};
 use crate::ir::{FunctionId, GEOMERICS_COEFFICIENTS, Name, Ty, ZH3_COEFFICIENTS};
-use crate::methods::registry;
+use crate::methods::{registry, splat_floats};
 
 use super::spirv::{glslang, naga_spirv, text_of};
 use super::subjects::{Front, Subject, What};
@@ -49,6 +49,9 @@ crate::vocabulary::vocabulary! {
         ToL1 = "to-l1",
         /// An L2 probe dotted with a lobe of one channel.
         Dot = "dot",
+        /// A Gaussian splat's colour from its SH of degree N − 1 (at most
+        /// 3), beside our rendition of the reference rasteriser's.
+        SplatColour = "splat-colour",
     }
 }
 
@@ -190,6 +193,16 @@ impl Form {
                 Some("hand_dot_l2"),
                 Output::Irradiance,
             ),
+            Form::SplatColour => {
+                let bands = bands.get().min(SPLAT_MAX_BANDS);
+                (
+                    Some(bands),
+                    splat_floats(bands).div_ceil(4),
+                    Name::SplatColour.into(),
+                    Some("hand_splat_colour"),
+                    Output::Colour,
+                )
+            }
         };
         Shape {
             bands: fixed.map_or(bands, Bands::of),
@@ -210,6 +223,9 @@ impl Form {
         self.shape(bands).hand.is_some()
     }
 }
+
+/// The splat files' band limit: SH of degree 0 to 3.
+const SPLAT_MAX_BANDS: u32 = 4;
 
 /// The pixel's inputs: normal, albedo, reflection, exponent, lerp weight,
 /// then a lobe of nine coefficients.
@@ -249,6 +265,58 @@ struct GlslForms<'a> {
 }
 
 pub(super) const ENTRY_POINT: &str = "form_pass";
+
+/// A splat's SH from the uniform's floats with constant indices, in `lang`:
+/// as shgen takes it (the .ply's layout, `floats` of them) or as the
+/// reference rasteriser holds it (one vec3 per coefficient, 16, the
+/// floats coefficient-major and zero past `floats`), called at the pixel's
+/// n (the splat) and r (the camera).
+fn splat_arguments(bands: u32, author: Author, lang: Lang) -> (Vec<String>, Vec<String>) {
+    const LANES: [&str; 4] = ["x", "y", "z", "w"];
+    let floats = splat_floats(bands);
+    let float = |j: usize| match j < floats {
+        true => format!("probe[{}].{}", j / 4, LANES[j % 4]),
+        false => "0.0".to_string(),
+    };
+    match author {
+        Author::Shgen => {
+            let items: Vec<String> = (0..floats).map(float).collect();
+            let line = match lang {
+                Lang::Glsl => format!(
+                    "float sh[{floats}] = float[{floats}]({});",
+                    items.join(", ")
+                ),
+                _ => format!("let sh = array<f32, {floats}>({});", items.join(", ")),
+            };
+            (vec![line], ["sh", "n", "r"].map(String::from).to_vec())
+        }
+        Author::Hand => {
+            let vec3 = match lang {
+                Lang::Glsl => "vec3",
+                _ => "vec3<f32>",
+            };
+            let items: Vec<String> = (0..16)
+                .map(|i| {
+                    format!(
+                        "{vec3}({}, {}, {})",
+                        float(3 * i),
+                        float(3 * i + 1),
+                        float(3 * i + 2)
+                    )
+                })
+                .collect();
+            let line = match lang {
+                Lang::Glsl => format!("vec3 sh[16] = vec3[16]({});", items.join(", ")),
+                _ => format!("let sh = array<vec3<f32>, 16>({});", items.join(", ")),
+            };
+            let degree = (bands - 1).to_string();
+            (
+                vec![line],
+                vec![degree, "sh".into(), "n".into(), "r".into()],
+            )
+        }
+    }
+}
 
 /// The arrays a form's function takes, built from the uniform probe with
 /// constant indices, in `lang`.
@@ -366,7 +434,16 @@ pub fn form_passes(
                 (Form::GeomericsPrescaled, Author::Hand) => 4,
                 _ => shape.input,
             };
-            let (probe_vec4s, arguments, names) = arguments(form, input, lang);
+            let (probe_vec4s, arguments, names) = match form {
+                Form::SplatColour => {
+                    let (lines, names) = splat_arguments(shape.bands.get(), author, lang);
+                    (input, lines, names)
+                }
+                _ => {
+                    let (vec4s, lines, names) = arguments(form, input, lang);
+                    (vec4s, lines, names.into_iter().map(String::from).collect())
+                }
+            };
             let call = match author {
                 Author::Shgen => {
                     format!("{DEFAULT_PREFIX}{}({})", shape.function, names.join(", "))

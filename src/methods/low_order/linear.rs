@@ -61,7 +61,7 @@ pub fn evaluate_rgb(bands: u32) -> Function {
 }
 
 /// Σ_i l_i·Y_i(d) for each of `channels`, a running sum each.
-fn evaluate_channels<const C: usize>(
+pub(in crate::methods) fn evaluate_channels<const C: usize>(
     f: &mut FunctionBuilder,
     channels: &[Vec<Operand>; C],
     d: &[Operand],

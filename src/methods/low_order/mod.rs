@@ -31,6 +31,7 @@ pub use dominant::{
     dominant_specular_rgb,
 };
 pub use geomerics::{geomerics_irradiance, geomerics_irradiance_prescaled, prescale_geomerics};
+pub(in crate::methods) use linear::evaluate_channels;
 pub use linear::{convolve_cos, evaluate, evaluate_rgb, l1_form, lerp};
 pub use zh3::{
     zh3_hallucinate_irradiance, zh3_hallucinate_irradiance_rgb, zh3_irradiance,
