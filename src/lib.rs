@@ -76,6 +76,8 @@ pub mod passes;
 pub mod report;
 #[doc(hidden)]
 pub mod scene;
+#[doc(hidden)]
+pub mod splats;
 #[cfg(feature = "gpu")]
 #[doc(hidden)]
 pub mod validate;

@@ -42,6 +42,7 @@ mod reassociate;
 mod rotation;
 mod scene;
 mod schedule;
+mod splats;
 mod triple;
 mod validate;
 mod window;

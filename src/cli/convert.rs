@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
-use crate::environment::{EngineLayout, Rotation, rotate_probe};
+use crate::environment::{EngineLayout, rotate_probe};
 use crate::error::{Error, Result};
 use crate::output::{check_outputs, write_output};
 
@@ -22,47 +22,11 @@ pub struct Args {
     /// The layout of the probe written.
     #[arg(long)]
     to: EngineLayout,
-    /// Turns the probe by this many degrees about --axis (counter-clockwise
-    /// looking down it), as projecting its map under the rotation would.
-    #[arg(long, requires = "axis", allow_hyphen_values = true)]
-    degrees: Option<f64>,
-    /// The axis of --degrees: x,y,z in shgen's frame.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        requires = "degrees",
-        allow_hyphen_values = true
-    )]
-    axis: Option<Vec<f64>>,
-    /// Turns the probe by a rotation matrix, nine numbers row by row.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        conflicts_with = "degrees",
-        allow_hyphen_values = true
-    )]
-    matrix: Option<Vec<f64>>,
+    #[command(flatten)]
+    turn: super::TurnArgs,
     /// Writes the rows as JSON, replaced atomically; standard output when absent.
     #[arg(short, long)]
     output: Option<PathBuf>,
-}
-
-/// The rotation that --degrees and --axis, or --matrix, give.
-fn rotation(args: &Args) -> Result<Option<Rotation>> {
-    let turned = match (&args.axis, args.degrees, &args.matrix) {
-        (Some(axis), Some(degrees), None) => match axis.as_slice() {
-            &[x, y, z] => Rotation::axis_angle([x, y, z], degrees),
-            _ => Err(format!("--axis takes 3 numbers, got {}", axis.len())),
-        },
-        (None, None, Some(matrix)) => match <[f64; 9]>::try_from(matrix.as_slice()) {
-            Ok(m) => {
-                Rotation::from_rows([[m[0], m[1], m[2]], [m[3], m[4], m[5]], [m[6], m[7], m[8]]])
-            }
-            Err(_) => Err(format!("--matrix takes 9 numbers, got {}", matrix.len())),
-        },
-        _ => return Ok(None),
-    };
-    turned.map(Some).map_err(Error::usage)
 }
 
 #[derive(Deserialize)]
@@ -85,7 +49,7 @@ struct WrittenLayout {
 pub fn run(args: &Args) -> Result<()> {
     let outputs: Vec<&std::path::Path> = args.output.iter().map(PathBuf::as_path).collect();
     check_outputs(&outputs)?;
-    let rotation = rotation(args)?;
+    let rotation = args.turn.rotation()?;
     let file = args.file.display();
     let text = crate::input::read_text(&args.file)?;
     let written: Written = serde_json::from_str(&text).map_err(|e| {

@@ -8,6 +8,7 @@ mod forms;
 mod isa;
 mod ops;
 mod project;
+mod rotate;
 mod scene;
 mod validate;
 
@@ -46,10 +47,60 @@ enum Command {
     Ops(ops::Args),
     /// Project an HDR environment map (.hdr, .exr) to an RGB SH probe.
     Project(project::Args),
+    /// Turn a Gaussian splat scene (.ply): positions, normals, orientations and SH.
+    Rotate(rotate::Args),
     /// Generate only what a scene needs, with a report of why.
     Scene(scene::Args),
     /// Run every generated function on the GPU and check it against the f64 reference.
     Validate(validate::Args),
+}
+
+/// A rotation given as --degrees about --axis, or as --matrix.
+#[derive(clap::Args, Debug)]
+pub struct TurnArgs {
+    /// Turns it by this many degrees about --axis (counter-clockwise
+    /// looking down it).
+    #[arg(long, requires = "axis", allow_hyphen_values = true)]
+    degrees: Option<f64>,
+    /// The axis of --degrees: x,y,z in shgen's frame.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        requires = "degrees",
+        allow_hyphen_values = true
+    )]
+    axis: Option<Vec<f64>>,
+    /// Turns it by a rotation matrix, nine numbers row by row.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        conflicts_with = "degrees",
+        allow_hyphen_values = true
+    )]
+    matrix: Option<Vec<f64>>,
+}
+
+impl TurnArgs {
+    /// The rotation given, if any.
+    pub fn rotation(&self) -> Result<Option<crate::environment::Rotation>> {
+        use crate::environment::Rotation;
+        let turned = match (&self.axis, self.degrees, &self.matrix) {
+            (Some(axis), Some(degrees), None) => match axis.as_slice() {
+                &[x, y, z] => Rotation::axis_angle([x, y, z], degrees),
+                _ => Err(format!("--axis takes 3 numbers, got {}", axis.len())),
+            },
+            (None, None, Some(matrix)) => match <[f64; 9]>::try_from(matrix.as_slice()) {
+                Ok(m) => Rotation::from_rows([
+                    [m[0], m[1], m[2]],
+                    [m[3], m[4], m[5]],
+                    [m[6], m[7], m[8]],
+                ]),
+                Err(_) => Err(format!("--matrix takes 9 numbers, got {}", matrix.len())),
+            },
+            _ => return Ok(None),
+        };
+        turned.map(Some).map_err(Error::usage)
+    }
 }
 
 /// `--method` values: a method, or `all`.
@@ -261,6 +312,7 @@ pub fn main() -> i32 {
         Command::Bench(args) => bench::run(&args),
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Convert(args) => convert::run(&args),
+        Command::Rotate(args) => rotate::run(&args),
         Command::Emit(emit) => emit::run(&emit, command_line(&args)),
         Command::Forms(args) => forms::run(&args),
         Command::Isa(args) => isa::run(&args),
