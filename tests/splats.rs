@@ -7,10 +7,10 @@ use common::binary::{failure, shgen};
 use shgen::environment::{Basis, Rotation};
 use shgen::splats::SplatFile;
 
-/// A file of `count` splats of SH degree 3 with values from a fixed LCG.
-fn random_file(count: usize, normals: bool) -> SplatFile {
-    let mut file = SplatFile::new(count, 3, normals);
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+/// A file of `count` splats of SH `degree` with values from a fixed LCG.
+fn random_file(count: usize, degree: usize, normals: bool) -> SplatFile {
+    let mut file = SplatFile::new(count, degree, normals);
+    let mut state = 0x9e37_79b9_7f4a_7c15u64 + degree as u64;
     for v in file.values.iter_mut() {
         state = state
             .wrapping_mul(6364136223846793005)
@@ -52,7 +52,7 @@ fn a_million_splats_turned_and_turned_back_are_the_scene_again() {
     let dir = tempfile::tempdir().unwrap();
     let [original, turned, back] =
         ["original.ply", "turned.ply", "back.ply"].map(|n| dir.path().join(n));
-    let file = random_file(1_000_000, true);
+    let file = random_file(1_000_000, 3, true);
     std::fs::write(&original, file.bytes()).unwrap();
     let r = Rotation::axis_angle([1.0, -2.0, 0.5], 73.0).unwrap();
     let rows = r.rows();
@@ -126,7 +126,7 @@ fn a_million_splats_turned_and_turned_back_are_the_scene_again() {
 #[test]
 fn a_malformed_splat_file_is_one_line_and_exit_2_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let good = random_file(10, false).bytes();
+    let good = random_file(10, 3, false).bytes();
     let header_end = good.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
     let header = String::from_utf8(good[..header_end].to_vec()).unwrap();
     let body = &good[header_end..];
@@ -208,5 +208,44 @@ fn a_malformed_splat_file_is_one_line_and_exit_2_and_writes_nothing() {
         assert_eq!(code, 2, "{what}: {line}");
         assert!(line.contains(message), "{what}: {line}");
         assert!(!output.exists(), "{what}: an output was written");
+    }
+}
+
+/// The bulk kernel on the GPU and the CPU's threads turn the SH alike, to
+/// f32 rounding, at every degree but 0 (which does not turn).
+#[test]
+fn the_gpu_kernel_and_the_cpu_turn_the_sh_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    for degree in 1..=3 {
+        let file = random_file(10_000, degree, false);
+        let input = dir.path().join("in.ply");
+        std::fs::write(&input, file.bytes()).unwrap();
+        let turned = |cpu: bool| {
+            let output = dir.path().join(format!("out-{cpu}.ply"));
+            let mut args: Vec<&std::ffi::OsStr> = vec![
+                "rotate".as_ref(),
+                input.as_os_str(),
+                "--axis".as_ref(),
+                "0.3,-1,2".as_ref(),
+                "--degrees".as_ref(),
+                "-131".as_ref(),
+                "-o".as_ref(),
+                output.as_os_str(),
+            ];
+            if cpu {
+                args.push("--cpu".as_ref());
+            }
+            let report = String::from_utf8_lossy(&run(&args).stderr).into_owned();
+            assert_eq!(report.contains("bulk kernel"), !cpu, "{report}");
+            SplatFile::parse(&std::fs::read(&output).unwrap(), "test").unwrap()
+        };
+        let (gpu, cpu) = (turned(false), turned(true));
+        let largest = gpu
+            .values
+            .iter()
+            .zip(&cpu.values)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max);
+        assert!(largest < 4e-6, "degree {degree}: {largest}");
     }
 }

@@ -655,6 +655,56 @@ fn sh_splat_colour(sh: array<f32, 12>, position: vec3<f32>, camera: vec3<f32>) -
     return vec3<f32>(v35, v37, v39);
 }
 
+// A splat's SH (f_dc, then f_rest channel-major) turned by the band blocks of one rotation, row-major from band 1 on.
+fn sh_rotate_splat(sh: array<f32, 12>, blocks: array<f32, 9>) -> array<f32, 12> {
+    let v0 = blocks[0] * sh[3];
+    let v1 = blocks[1] * sh[4];
+    let v2 = v0 + v1;
+    let v3 = blocks[2] * sh[5];
+    let v4 = v2 + v3;
+    let v5 = blocks[3] * sh[3];
+    let v6 = blocks[4] * sh[4];
+    let v7 = v5 + v6;
+    let v8 = blocks[5] * sh[5];
+    let v9 = v7 + v8;
+    let v10 = blocks[6] * sh[3];
+    let v11 = blocks[7] * sh[4];
+    let v12 = v10 + v11;
+    let v13 = blocks[8] * sh[5];
+    let v14 = v12 + v13;
+    let v15 = blocks[0] * sh[6];
+    let v16 = blocks[1] * sh[7];
+    let v17 = v15 + v16;
+    let v18 = blocks[2] * sh[8];
+    let v19 = v17 + v18;
+    let v20 = blocks[3] * sh[6];
+    let v21 = blocks[4] * sh[7];
+    let v22 = v20 + v21;
+    let v23 = blocks[5] * sh[8];
+    let v24 = v22 + v23;
+    let v25 = blocks[6] * sh[6];
+    let v26 = blocks[7] * sh[7];
+    let v27 = v25 + v26;
+    let v28 = blocks[8] * sh[8];
+    let v29 = v27 + v28;
+    let v30 = blocks[0] * sh[9];
+    let v31 = blocks[1] * sh[10];
+    let v32 = v30 + v31;
+    let v33 = blocks[2] * sh[11];
+    let v34 = v32 + v33;
+    let v35 = blocks[3] * sh[9];
+    let v36 = blocks[4] * sh[10];
+    let v37 = v35 + v36;
+    let v38 = blocks[5] * sh[11];
+    let v39 = v37 + v38;
+    let v40 = blocks[6] * sh[9];
+    let v41 = blocks[7] * sh[10];
+    let v42 = v40 + v41;
+    let v43 = blocks[8] * sh[11];
+    let v44 = v42 + v43;
+    return array<f32, 12>(sh[0], sh[1], sh[2], v4, v9, v14, v19, v24, v29, v34, v39, v44);
+}
+
 // ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient.
 fn sh_dot_rgb(a: array<vec3<f32>, 4>, b: array<f32, 4>) -> vec3<f32> {
     let v0 = a[0].x * b[0];

@@ -16,6 +16,9 @@ pub struct Args {
     /// The turned file, replaced atomically.
     #[arg(short, long)]
     output: PathBuf,
+    /// Turn the SH on the CPU even where a GPU adapter is found.
+    #[arg(long)]
+    cpu: bool,
 }
 
 pub fn run(args: &Args) -> Result<()> {
@@ -28,10 +31,23 @@ pub fn run(args: &Args) -> Result<()> {
     let bytes = crate::input::read_bytes(&args.file, MAX_SPLAT_BYTES)?;
     let mut file = SplatFile::parse(&bytes, &name)?;
     drop(bytes);
-    let timing = rotate(&mut file, &rotation);
+    // No adapter is no error: the CPU turns the SH then.
+    let gpu = match args.cpu {
+        true => None,
+        false => crate::gpu::Gpu::new(&crate::gpu::AdapterChoice::Auto).ok(),
+    };
+    let timing = rotate(&mut file, &rotation, gpu.as_ref())?;
     write_output(&args.output, &file.bytes())?;
+    let place = match (timing.kernel_seconds, &gpu) {
+        (Some(kernel), Some(gpu)) => format!(
+            "the SH by the bulk kernel on {}, its dispatches {:.3} s per million",
+            gpu.adapter_name(),
+            kernel * 1e6 / timing.splats.max(1) as f64
+        ),
+        _ => "on the CPU".to_string(),
+    };
     eprintln!(
-        "{} splats of SH degree {} turned on the CPU in {:.3} s: {:.3} s per million",
+        "{} splats of SH degree {} turned in {:.3} s, {:.3} s per million ({place})",
         timing.splats,
         file.degree(),
         timing.seconds,

@@ -95,6 +95,9 @@ pub enum Role {
     /// A Gaussian splat's RGB SH as a 3DGS .ply stores it: f_dc, then
     /// f_rest channel-major.
     Splat { bands: u32 },
+    /// The band blocks of one rotation past band 0, row-major from band 1:
+    /// Σ_{1≤l<N} (2l+1)² floats.
+    BandBlocks { bands: u32 },
     /// A Phong exponent s > −1.
     Exponent,
     /// cos α of a spherical cap of half-angle α.
@@ -164,6 +167,9 @@ impl Role {
             Role::FrameAngles => Ty::Vec4,
             Role::Rotation => Ty::Mat3,
             Role::Splat { bands } => Ty::Array(3 * (bands * bands) as usize),
+            Role::BandBlocks { bands } => {
+                Ty::Array((1..bands as usize).map(|l| (2 * l + 1) * (2 * l + 1)).sum())
+            }
             Role::Exponent | Role::CapCosine | Role::Weight => Ty::Scalar,
             Role::Carried { count } => Ty::Array(count),
             Role::Probe { bands } => Ty::Array((bands * bands) as usize),

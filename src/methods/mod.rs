@@ -27,7 +27,7 @@ pub use rotation::{
     rotate_direction, rotate_matrix, rotate_matrix_euler, rotate_to_world, rotate_zxzxz,
     signed_permutation_band, x90_band,
 };
-pub use splat::{splat_colour, splat_floats, splat_index};
+pub use splat::{band_block_floats, rotate_splat, splat_colour, splat_floats, splat_index};
 pub use triple::{TripleProduct, triple};
 pub use zonal::{cap_zh, phong_zh, windowed_cap_zh, windowed_phong_zh, zh_rotate};
 

@@ -23,9 +23,9 @@ pub enum Family {
     Lights,
     /// Every library of at least this many bands: the low-order forms.
     From(u32),
-    /// Every library of at most this many bands: the splat functions, whose
-    /// files hold degree 0 to 3.
-    UpTo(u32),
+    /// Every library of this many bands, inclusive: the splat functions,
+    /// whose files hold degree 0 to 3.
+    Within(u32, u32),
     /// No library: built by what calls it (a path's `shade` and what only
     /// a path takes, a zonal kernel's products).
     Elsewhere,
@@ -88,7 +88,7 @@ impl Entry {
             Family::Methods(of) => of.iter().any(|m| methods.contains(m)),
             Family::Lights => methods.contains(&Method::Eq11Rot),
             Family::From(least) => bands >= least,
-            Family::UpTo(most) => bands <= most,
+            Family::Within(least, most) => (least..=most).contains(&bands),
             Family::Elsewhere => false,
         }
     }
@@ -130,7 +130,7 @@ macro_rules! registry {
 
 use super::{eval, irradiance, lights, low_order, products, rotation, splat, triple, zonal};
 use Build::{Bands, Caller};
-use Family::{Core, Elsewhere, From, Lights, Methods, UpTo};
+use Family::{Core, Elsewhere, From, Lights, Methods, Within};
 use Rgb::{No, PerChannel};
 
 const EQ11_AND_ROT: &[Method] = &[Method::Eq11, Method::Eq11Rot];
@@ -225,7 +225,10 @@ registry! {
     /// `rotate_matrix` is counted against.
     RotateMatrixEuler = "rotate_matrix_euler", Elsewhere, Bands(rotation::rotate_matrix_euler), No;
     /// A Gaussian splat's view-dependent colour, as the 3DGS rasteriser computes it.
-    SplatColour = "splat_colour", UpTo(4), Bands(splat::splat_colour), No;
+    SplatColour = "splat_colour", Within(1, 4), Bands(splat::splat_colour), No;
+    /// A splat's SH turned by one rotation's band blocks: the bulk kernel's
+    /// work (from 2 bands: band 0 does not turn).
+    RotateSplat = "rotate_splat", Within(2, 4), Bands(splat::rotate_splat), No;
     /// Row 0 of K: the diffuse term in the normal frame.
     DiffuseLocal = "diffuse_local", Elsewhere, Bands(irradiance::diffuse_local), No;
     /// The one top-level function of a path's module.

@@ -67,6 +67,47 @@ pub fn splat_colour(bands: u32) -> Function {
     f.finish(Ty::Vec3, colour)
 }
 
+/// Floats of the band blocks of a rotation past band 0: Σ_{1≤l<N} (2l+1)².
+pub fn band_block_floats(bands: u32) -> usize {
+    (1..bands as usize).map(|l| (2 * l + 1) * (2 * l + 1)).sum()
+}
+
+/// `rotate_splat(sh, blocks) -> array<f32, 3N²>`: a splat's SH in the .ply's
+/// layout turned by a rotation's band blocks (row-major, band 1 first, as
+/// `rotate_matrix` gives them for one matrix): the bulk kernel's work per
+/// splat, every index constant.
+pub fn rotate_splat(bands: u32) -> Function {
+    let mut f = FunctionBuilder::new(
+        Name::RotateSplat,
+        "A splat's SH (f_dc, then f_rest channel-major) turned by the band blocks of one rotation, row-major from band 1 on.",
+    );
+    let sh = f.param("sh", Role::Splat { bands });
+    let blocks = f.param("blocks", Role::BandBlocks { bands });
+    let mut out = sh.clone();
+    let mut first_entry = 0;
+    for l in 1..bands as usize {
+        let (first, size) = (l * l, 2 * l + 1);
+        for c in 0..3 {
+            for i in 0..size {
+                let mut sum: Option<Operand> = None;
+                for j in 0..size {
+                    let term = f.mul(
+                        blocks[first_entry + i * size + j].clone(),
+                        sh[splat_index(bands, first + j, c)].clone(),
+                    );
+                    sum = Some(match sum {
+                        None => term,
+                        Some(total) => f.add(total, term),
+                    });
+                }
+                out[splat_index(bands, first + i, c)] = sum.expect("a band has entries");
+            }
+        }
+        first_entry += size * size;
+    }
+    f.finish(Ty::Array(splat_floats(bands)), out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,8 +3,12 @@
 //! nx, ny, nz, f_dc_0..2, f_rest_* channel-major, opacity, scale_*, rot_0..3),
 //! read strictly and written back with its header as it was.
 
+#[cfg(feature = "gpu")]
+mod gpu;
 mod rotate;
 
+#[cfg(feature = "gpu")]
+pub use gpu::kernel_wgsl;
 pub use rotate::{RotationTiming, rotate};
 
 use crate::error::{Error, Result};

@@ -13,11 +13,13 @@ use crate::methods::registry::module_of;
 
 use super::SplatFile;
 
-/// How long turning a file took.
+/// How long turning a file took, and where its SH turned.
 #[derive(Clone, Copy, Debug)]
 pub struct RotationTiming {
     pub splats: usize,
     pub seconds: f64,
+    /// The bulk kernel's dispatches, where the SH turned on the GPU.
+    pub kernel_seconds: Option<f64>,
 }
 
 impl RotationTiming {
@@ -98,8 +100,29 @@ fn hamilton([aw, ax, ay, az]: [f64; 4], [bw, bx, by, bz]: [f64; 4]) -> [f64; 4] 
     ]
 }
 
-/// `file` turned by `rotation`, in place, on the CPU's threads.
-pub fn rotate(file: &mut SplatFile, rotation: &Rotation) -> RotationTiming {
+/// The band blocks of `matrix` (N²×N², row-major) past band 0, row-major
+/// band by band: what `rotate_splat` takes.
+#[cfg(feature = "gpu")]
+fn band_blocks(matrix: &[f64], bands: u32) -> Vec<f64> {
+    let n = coefficient_count(bands);
+    (1..bands as usize)
+        .flat_map(|l| {
+            let block = l * l..(l + 1) * (l + 1);
+            block
+                .clone()
+                .flat_map(move |i| block.clone().map(move |j| matrix[i * n + j]))
+        })
+        .collect()
+}
+
+/// `file` turned by `rotation`, in place: the SH on `gpu` by the bulk
+/// kernel where one is given and f_dc and f_rest are adjacent, else on the
+/// CPU's threads, as the rest of each splat.
+pub fn rotate(
+    file: &mut SplatFile,
+    rotation: &Rotation,
+    #[cfg(feature = "gpu")] gpu: Option<&crate::gpu::Gpu>,
+) -> crate::error::Result<RotationTiming> {
     let start = Instant::now();
     let bands = file.degree() as u32 + 1;
     let n = coefficient_count(bands);
@@ -109,7 +132,20 @@ pub fn rotate(file: &mut SplatFile, rotation: &Rotation) -> RotationTiming {
     let position = [index("x"), index("y"), index("z")].map(|i| i.expect("checked when read"));
     let normal = [index("nx"), index("ny"), index("nz")];
     let orientation = [0, 1, 2, 3].map(|k| index(&format!("rot_{k}")).expect("checked when read"));
+    #[cfg(feature = "gpu")]
+    let dc = index("f_dc_0").expect("checked when read");
     let rest = index("f_rest_0");
+    #[cfg(feature = "gpu")]
+    let kernel_seconds =
+        match gpu {
+            Some(gpu) if rest.is_some_and(|rest| rest == dc + 3) => Some(
+                super::gpu::rotate_sh_on_gpu(gpu, file, dc, &band_blocks(&matrix, bands))?,
+            ),
+            _ => None,
+        };
+    #[cfg(not(feature = "gpu"))]
+    let kernel_seconds = None;
+    let rest = rest.filter(|_| kernel_seconds.is_none());
     let stride = file.stride();
     let vector = |splat: &mut [f32], at: [usize; 3]| {
         let turned = rotation.apply(at.map(|i| f64::from(splat[i])));
@@ -140,10 +176,11 @@ pub fn rotate(file: &mut SplatFile, rotation: &Rotation) -> RotationTiming {
             }
         }
     });
-    RotationTiming {
+    Ok(RotationTiming {
         splats: file.count(),
         seconds: start.elapsed().as_secs_f64(),
-    }
+        kernel_seconds,
+    })
 }
 
 #[cfg(test)]

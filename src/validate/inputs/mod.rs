@@ -106,7 +106,7 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             .map(|(label, values)| (format!("{name} of {label}"), to_f32(values)))
             .collect(),
         Role::Carried { count } => magnitudes(name, count),
-        Role::Splat { .. } => magnitudes(name, role.ty().components()),
+        Role::Splat { .. } | Role::BandBlocks { .. } => magnitudes(name, role.ty().components()),
         Role::Exponent => [1.0, 10.0, 100.0, 1e3, 1e4]
             .iter()
             .map(|&s: &f64| (format!("{name} = {s}"), vec![s as f32]))
@@ -152,6 +152,7 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
         | Role::ShRgbPadded { .. }
         | Role::Zonal { .. }
         | Role::Splat { .. }
+        | Role::BandBlocks { .. }
         | Role::Carried { .. } => {
             // Log-uniform over the radiance range; the label names the decade.
             let exponent = random.uniform() * 12.0 - 6.0;
