@@ -5,6 +5,7 @@ use crate::common;
 
 use common::binary::{failure, shgen};
 use shgen::environment::{Basis, Rotation};
+use shgen::methods::splat_index;
 use shgen::splats::SplatFile;
 
 /// A file of `count` splats of SH `degree` with values from a fixed LCG.
@@ -33,14 +34,11 @@ fn run(args: &[&std::ffi::OsStr]) -> std::process::Output {
 /// Channel `c` of splat `k`'s colour (before the +0.5 and the clamp) from d.
 fn colour(file: &SplatFile, basis: &Basis, k: usize, c: usize, d: [f64; 3]) -> f64 {
     let splat = &file.values[k * file.stride()..(k + 1) * file.stride()];
+    // f_dc and f_rest are adjacent in the files these tests write.
     let dc = file.index("f_dc_0").unwrap();
-    let rest = file.index("f_rest_0").unwrap();
     let mut y = vec![0.0; 16];
     basis.eval(d, &mut y);
-    let coefficient = |i: usize| match i {
-        0 => f64::from(splat[dc + c]),
-        _ => f64::from(splat[rest + c * 15 + i - 1]),
-    };
+    let coefficient = |i: usize| f64::from(splat[dc + splat_index(4, i, c)]);
     (0..16).map(|i| coefficient(i) * y[i]).sum()
 }
 

@@ -13,7 +13,7 @@ use super::low_order::evaluate_channels;
 
 /// Floats of one splat's SH at `bands` in the .ply's layout: 3 per coefficient.
 pub fn splat_floats(bands: u32) -> usize {
-    3 * coefficient_count(bands)
+    Role::Splat { bands }.ty().components()
 }
 
 /// Index, in the .ply's layout, of channel `c` of coefficient `i` at `bands`.
@@ -69,7 +69,7 @@ pub fn splat_colour(bands: u32) -> Function {
 
 /// Floats of the band blocks of a rotation past band 0: Σ_{1≤l<N} (2l+1)².
 pub fn band_block_floats(bands: u32) -> usize {
-    (1..bands as usize).map(|l| (2 * l + 1) * (2 * l + 1)).sum()
+    Role::BandBlocks { bands }.ty().components()
 }
 
 /// `rotate_splat(sh, blocks) -> array<f32, 3N²>`: a splat's SH in the .ply's

@@ -28,26 +28,34 @@ impl RotationTiming {
     }
 }
 
-/// The N²×N² matrix, row-major, of `rotate_matrix` at `bands` for
-/// `rotation`, in f64: its columns are the function run on each unit vector.
-fn band_matrix(bands: u32, rotation: &Rotation) -> Vec<f64> {
+/// The band blocks of `rotate_matrix` at `bands` for `rotation`, in f64,
+/// row-major band by band from band 1 (band 0 does not turn): what
+/// `rotate_splat` takes. Column j of the whole matrix is the function run
+/// on the unit vector e_j.
+fn band_blocks(bands: u32, rotation: &Rotation) -> Vec<f64> {
     let n = coefficient_count(bands);
     let module = module_of(&[Name::RotateMatrix], bands);
     let interpreter = Interpreter::new(&module);
     let rows = rotation.rows();
     let column_major: Vec<f64> = (0..9).map(|k| rows[k % 3][k / 3]).collect();
-    let mut matrix = vec![0.0; n * n];
-    for j in 0..n {
-        let mut unit = vec![0.0; n];
-        unit[j] = 1.0;
-        let column = interpreter
-            .run(Name::RotateMatrix, &[unit, column_major.clone()])
-            .expect("rotate_matrix runs on any finite input");
-        for (i, value) in column.into_iter().enumerate() {
-            matrix[i * n + j] = value;
-        }
-    }
-    matrix
+    let columns: Vec<Vec<f64>> = (0..n)
+        .map(|j| {
+            let mut unit = vec![0.0; n];
+            unit[j] = 1.0;
+            interpreter
+                .run(Name::RotateMatrix, &[unit, column_major.clone()])
+                .expect("rotate_matrix runs on any finite input")
+        })
+        .collect();
+    (1..bands as usize)
+        .flat_map(|l| {
+            let block = l * l..(l + 1) * (l + 1);
+            let columns = &columns;
+            block
+                .clone()
+                .flat_map(move |i| block.clone().map(move |j| columns[j][i]))
+        })
+        .collect()
 }
 
 /// The unit quaternion (w, x, y, z) of a rotation matrix (Shepperd).
@@ -100,21 +108,6 @@ fn hamilton([aw, ax, ay, az]: [f64; 4], [bw, bx, by, bz]: [f64; 4]) -> [f64; 4] 
     ]
 }
 
-/// The band blocks of `matrix` (N²×N², row-major) past band 0, row-major
-/// band by band: what `rotate_splat` takes.
-#[cfg(feature = "gpu")]
-fn band_blocks(matrix: &[f64], bands: u32) -> Vec<f64> {
-    let n = coefficient_count(bands);
-    (1..bands as usize)
-        .flat_map(|l| {
-            let block = l * l..(l + 1) * (l + 1);
-            block
-                .clone()
-                .flat_map(move |i| block.clone().map(move |j| matrix[i * n + j]))
-        })
-        .collect()
-}
-
 /// `file` turned by `rotation`, in place: the SH on `gpu` by the bulk
 /// kernel where one is given and f_dc and f_rest are adjacent, else on the
 /// CPU's threads, as the rest of each splat.
@@ -126,7 +119,7 @@ pub fn rotate(
     let start = Instant::now();
     let bands = file.degree() as u32 + 1;
     let n = coefficient_count(bands);
-    let matrix = band_matrix(bands, rotation);
+    let blocks = band_blocks(bands, rotation);
     let turn = quaternion_of(rotation.rows());
     let index = |name: &str| file.index(name);
     let position = [index("x"), index("y"), index("z")].map(|i| i.expect("checked when read"));
@@ -136,13 +129,12 @@ pub fn rotate(
     let dc = index("f_dc_0").expect("checked when read");
     let rest = index("f_rest_0");
     #[cfg(feature = "gpu")]
-    let kernel_seconds =
-        match gpu {
-            Some(gpu) if rest.is_some_and(|rest| rest == dc + 3) => Some(
-                super::gpu::rotate_sh_on_gpu(gpu, file, dc, &band_blocks(&matrix, bands))?,
-            ),
-            _ => None,
-        };
+    let kernel_seconds = match gpu {
+        Some(gpu) if rest.is_some_and(|rest| rest == dc + 3) => {
+            Some(super::gpu::rotate_sh_on_gpu(gpu, file, dc, &blocks)?)
+        }
+        _ => None,
+    };
     #[cfg(not(feature = "gpu"))]
     let kernel_seconds = None;
     let rest = rest.filter(|_| kernel_seconds.is_none());
@@ -167,12 +159,15 @@ pub fn rotate(
             // Coefficient i ≥ 1 of this channel; band 0 does not turn.
             let at = |i: usize| rest + channel * (n - 1) + i - 1;
             let c: Vec<f64> = (1..n).map(|i| f64::from(splat[at(i)])).collect();
+            let mut entries = blocks.as_slice();
             for l in 1..bands as usize {
-                let block = l * l..(l + 1) * (l + 1);
-                for i in block.clone() {
-                    let sum: f64 = block.clone().map(|j| matrix[i * n + j] * c[j - 1]).sum();
-                    splat[at(i)] = sum as f32;
+                let (first, size) = (l * l, 2 * l + 1);
+                let (block, later) = entries.split_at(size * size);
+                for (i, row) in block.chunks_exact(size).enumerate() {
+                    let sum: f64 = row.iter().zip(&c[first - 1..]).map(|(d, c)| d * c).sum();
+                    splat[at(first + i)] = sum as f32;
                 }
+                entries = later;
             }
         }
     });
