@@ -36,8 +36,7 @@ fn band_blocks(bands: u32, rotation: &Rotation) -> Vec<f64> {
     let n = coefficient_count(bands);
     let module = module_of(&[Name::RotateMatrix], bands);
     let interpreter = Interpreter::new(&module);
-    let rows = rotation.rows();
-    let column_major: Vec<f64> = (0..9).map(|k| rows[k % 3][k / 3]).collect();
+    let column_major = crate::methods::column_major(&rotation.rows()).to_vec();
     let columns: Vec<Vec<f64>> = (0..n)
         .map(|j| {
             let mut unit = vec![0.0; n];

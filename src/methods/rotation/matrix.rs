@@ -28,6 +28,28 @@ use super::{x90_band_product, z_rotation_band};
 /// The powers (cos mθ, sin mθ) of an angle, m from 0.
 type Powers = (Vec<Operand>, Vec<Operand>);
 
+/// A matrix given row by row as a `mat3x3` parameter holds it: column-major.
+pub fn column_major(rows: &[[f64; 3]; 3]) -> [f64; 9] {
+    std::array::from_fn(|k| rows[k % 3][k / 3])
+}
+
+/// Rz(α)·Ry(β)·Rz(γ), row-major: the decomposition whose angles zxzxz takes.
+pub fn zyz(alpha: f64, beta: f64, gamma: f64) -> [[f64; 3]; 3] {
+    let (ca, sa, cb, sb, cg, sg) = (
+        alpha.cos(),
+        alpha.sin(),
+        beta.cos(),
+        beta.sin(),
+        gamma.cos(),
+        gamma.sin(),
+    );
+    [
+        [ca * cb * cg - sa * sg, -ca * cb * sg - sa * cg, ca * sb],
+        [sa * cb * cg + ca * sg, -sa * cb * sg + ca * cg, sa * sb],
+        [-sb * cg, sb * sg, cb],
+    ]
+}
+
 /// M's entry at row `r`, column `c`: a `mat3x3` parameter is column-major.
 fn entry(m: &[Operand], r: usize, c: usize) -> Operand {
     m[3 * c + r].clone()
@@ -280,27 +302,6 @@ mod tests {
     use crate::ir::{Interpreter, Module, OpCount};
     use crate::methods::registry::module_of;
 
-    /// Rz(α)·Ry(β)·Rz(γ), row-major.
-    fn zyz(alpha: f64, beta: f64, gamma: f64) -> [[f64; 3]; 3] {
-        let (ca, sa, cb, sb, cg, sg) = (
-            alpha.cos(),
-            alpha.sin(),
-            beta.cos(),
-            beta.sin(),
-            gamma.cos(),
-            gamma.sin(),
-        );
-        [
-            [ca * cb * cg - sa * sg, -ca * cb * sg - sa * cg, ca * sb],
-            [sa * cb * cg + ca * sg, -sa * cb * sg + ca * cg, sa * sb],
-            [-sb * cg, sb * sg, cb],
-        ]
-    }
-
-    fn column_major(m: &[[f64; 3]; 3]) -> Vec<f64> {
-        (0..9).map(|k| m[k % 3][k / 3]).collect()
-    }
-
     /// Σ c_i·Y_i(d) by the CPU basis, an independent evaluation.
     fn value(basis: &Basis, c: &[f64], d: [f64; 3]) -> f64 {
         let mut y = vec![0.0; c.len()];
@@ -311,7 +312,7 @@ mod tests {
     fn turned(name: Name, bands: u32, c: &[f64], m: &[[f64; 3]; 3]) -> Vec<f64> {
         let module: Module = module_of(&[name], bands);
         Interpreter::new(&module)
-            .run(name, &[c.to_vec(), column_major(m)])
+            .run(name, &[c.to_vec(), column_major(m).to_vec()])
             .unwrap()
     }
 

@@ -23,7 +23,7 @@ use coefficients::{
 };
 use directions::{angles_of, hard_directions, normalise};
 use probes::{Lights, hard_probes, probe_value, random_lights};
-use rotations::{column_major, from_quaternion, hard_rotations};
+use rotations::{column_major_f32, from_quaternion, hard_rotations};
 
 /// Finite records per function, hard cases included.
 pub const RECORDS: usize = 512;
@@ -62,7 +62,7 @@ fn hard_cases(role: Role, name: &str) -> Vec<(String, Vec<f32>)> {
             .collect(),
         Role::Rotation => hard_rotations()
             .into_iter()
-            .map(|(label, m)| (format!("{name} {label}"), column_major(&m)))
+            .map(|(label, m)| (format!("{name} {label}"), column_major_f32(&m)))
             .collect(),
         Role::Sh { bands } => {
             let mut cases = magnitudes(name, role.ty().components());
@@ -144,7 +144,7 @@ fn random_value(role: Role, name: &str, random: &mut Random) -> (String, Vec<f32
         ),
         Role::Rotation => (
             format!("random {name}"),
-            column_major(&from_quaternion(random.quaternion())),
+            column_major_f32(&from_quaternion(random.quaternion())),
         ),
         Role::Sh { .. }
         | Role::ShRgb { .. }

@@ -6,28 +6,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Rz(α)·Ry(β)·Rz(γ), row-major.
-pub(super) fn zyz(alpha: f64, beta: f64, gamma: f64) -> [[f64; 3]; 3] {
-    let z = |t: f64| {
-        [
-            [t.cos(), -t.sin(), 0.0],
-            [t.sin(), t.cos(), 0.0],
-            [0.0, 0.0, 1.0],
-        ]
-    };
-    let y = |t: f64| {
-        [
-            [t.cos(), 0.0, t.sin()],
-            [0.0, 1.0, 0.0],
-            [-t.sin(), 0.0, t.cos()],
-        ]
-    };
-    product(&product(&z(alpha), &y(beta)), &z(gamma))
-}
-
-fn product(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|r| std::array::from_fn(|c| (0..3).map(|k| a[r][k] * b[k][c]).sum()))
-}
+use crate::methods::{column_major, zyz};
 
 /// The rotation of unit quaternion `q` = (w, x, y, z), row-major.
 pub(super) fn from_quaternion([w, x, y, z]: [f64; 4]) -> [[f64; 3]; 3] {
@@ -51,8 +30,8 @@ pub(super) fn from_quaternion([w, x, y, z]: [f64; 4]) -> [[f64; 3]; 3] {
 }
 
 /// A matrix as a `mat3x3<f32>` parameter holds it: column-major, in f32.
-pub(super) fn column_major(m: &[[f64; 3]; 3]) -> Vec<f32> {
-    (0..9).map(|k| m[k % 3][k / 3] as f32).collect()
+pub(super) fn column_major_f32(m: &[[f64; 3]; 3]) -> Vec<f32> {
+    column_major(m).map(|v| v as f32).to_vec()
 }
 
 /// `a·b` with every product and sum rounded to f32, as a shader composing
