@@ -126,18 +126,20 @@ fn json_lists_every_method_and_band_count_and_svg_is_written() {
 }
 
 /// `ops --rotation` as JSON: rotate_matrix under the Euler path's
-/// multiplies at every band count past 1, the dense count by its formula,
-/// and the table's 3-band line.
+/// multiplies at every band count past 1 (to 16 in the unit tests, without
+/// naga's check, which takes seconds on rotation_blocks there), the dense
+/// count by its formula, the blocks' construction above what it saves per
+/// set, and the table's 3-band line.
 #[test]
 fn rotation_counts_beat_the_euler_path_at_every_band_count() {
-    let output = shgen(&["ops", "--rotation", "--bands", "1..=16", "--format", "json"]);
+    let output = shgen(&["ops", "--rotation", "--bands", "1..=9", "--format", "json"]);
     assert!(
         output.status.success(),
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
     let rows: Vec<serde_json::Value> = serde_json::from_slice(&output.stdout).unwrap();
-    assert_eq!(rows.len(), 3 * 16);
+    assert_eq!(rows.len(), 4 * 9);
     let mul = |product: &str, bands: u64| {
         rows.iter()
             .find(|r| r["product"] == product && r["bands"] == bands)
@@ -145,7 +147,7 @@ fn rotation_counts_beat_the_euler_path_at_every_band_count() {
             .unwrap_or_else(|| panic!("{product} at {bands}"))
     };
     assert_eq!(mul("rotate_matrix", 3), 47);
-    for n in 2..=16u64 {
+    for n in 2..=9u64 {
         assert!(
             mul("rotate_matrix", n) < mul("rotate_matrix_euler", n),
             "{n} bands"
@@ -153,6 +155,11 @@ fn rotation_counts_beat_the_euler_path_at_every_band_count() {
         assert_eq!(
             mul("dense", n),
             (0..n).map(|l| (2 * l + 1).pow(2)).sum::<u64>()
+        );
+        // Building the blocks costs more than applying them saves on one set.
+        assert!(
+            mul("rotation_blocks", n) + mul("dense", n) > mul("rotate_matrix", n),
+            "{n} bands"
         );
     }
     let table = shgen(&["ops", "--rotation", "--bands", "3"]);

@@ -669,14 +669,22 @@ float[12] sh_rotate_splat(float sh_1[12], float blocks[9]) {
     return float[12](sh_1[0], sh_1[1], sh_1[2], v4_25, v9_19, v14_11, v19_9, v24_6, v29_3, v34_2, v39_2, v44_1);
 }
 
+float[9] sh_rotation_blocks(mat3x3 m_1) {
+    float v0_26 = (m_1[1].z * -1.0);
+    float v1_28 = (m_1[2].x * -1.0);
+    float v2_29 = (m_1[2].y * -1.0);
+    float v3_29 = (m_1[0].z * -1.0);
+    return float[9](m_1[1].y, v2_29, m_1[0].y, v0_26, m_1[2].z, v3_29, m_1[1].x, v1_28, m_1[0].x);
+}
+
 vec3 sh_dot_rgb(vec3 a_2[4], float b_3[4]) {
-    float v0_26 = (a_2[0].x * b_3[0]);
-    float v1_28 = (a_2[1].x * b_3[1]);
-    float v2_29 = (a_2[2].x * b_3[2]);
-    float v3_29 = (a_2[3].x * b_3[3]);
-    float v4_26 = (v0_26 + v1_28);
-    float v5_24 = (v4_26 + v2_29);
-    float v6_22 = (v5_24 + v3_29);
+    float v0_27 = (a_2[0].x * b_3[0]);
+    float v1_29 = (a_2[1].x * b_3[1]);
+    float v2_30 = (a_2[2].x * b_3[2]);
+    float v3_30 = (a_2[3].x * b_3[3]);
+    float v4_26 = (v0_27 + v1_29);
+    float v5_24 = (v4_26 + v2_30);
+    float v6_22 = (v5_24 + v3_30);
     float v7_21 = (a_2[0].y * b_3[0]);
     float v8_20 = (a_2[1].y * b_3[1]);
     float v9_20 = (a_2[2].y * b_3[2]);
@@ -695,17 +703,17 @@ vec3 sh_dot_rgb(vec3 a_2[4], float b_3[4]) {
 }
 
 vec3 sh_diffuse_from_product_rgb(vec3 t_2[4]) {
-    float v0_27 = (t_2[0].x * 3.5449078);
-    float v1_29 = (t_2[0].y * 3.5449078);
-    float v2_30 = (t_2[0].z * 3.5449078);
-    return vec3(v0_27, v1_29, v2_30);
+    float v0_28 = (t_2[0].x * 3.5449078);
+    float v1_30 = (t_2[0].y * 3.5449078);
+    float v2_31 = (t_2[0].z * 3.5449078);
+    return vec3(v0_28, v1_30, v2_31);
 }
 
 vec4[3] sh_prescale_irradiance_rgb(vec3 l_17[4]) {
-    float v0_28 = (l_17[0].x * 0.2820948);
-    float v1_30 = (l_17[3].x * -0.325735);
-    float v2_31 = (l_17[2].x * 0.325735);
-    float v3_30 = (l_17[1].x * -0.325735);
+    float v0_29 = (l_17[0].x * 0.2820948);
+    float v1_31 = (l_17[3].x * -0.325735);
+    float v2_32 = (l_17[2].x * 0.325735);
+    float v3_31 = (l_17[1].x * -0.325735);
     float v4_27 = (l_17[0].y * 0.2820948);
     float v5_25 = (l_17[3].y * -0.325735);
     float v6_23 = (l_17[2].y * 0.325735);
@@ -714,18 +722,18 @@ vec4[3] sh_prescale_irradiance_rgb(vec3 l_17[4]) {
     float v9_21 = (l_17[3].z * -0.325735);
     float v10_18 = (l_17[2].z * 0.325735);
     float v11_18 = (l_17[1].z * -0.325735);
-    return vec4[3](vec4(v0_28, v4_27, v8_21, v1_30), vec4(v5_25, v9_21, v2_31, v6_23), vec4(v10_18, v3_30, v7_22, v11_18));
+    return vec4[3](vec4(v0_29, v4_27, v8_21, v1_31), vec4(v5_25, v9_21, v2_32, v6_23), vec4(v10_18, v3_31, v7_22, v11_18));
 }
 
 vec3 sh_irradiance_prescaled_rgb(vec4 b_4[3], vec3 n_12) {
-    float v0_29 = (n_12.x * b_4[0].w);
-    float v1_31 = (n_12.z * b_4[1].z);
-    float v2_32 = (n_12.y * b_4[2].y);
-    float v3_31 = (b_4[0].x + v0_29);
+    float v0_30 = (n_12.x * b_4[0].w);
+    float v1_32 = (n_12.z * b_4[1].z);
+    float v2_33 = (n_12.y * b_4[2].y);
+    float v3_32 = (b_4[0].x + v0_30);
     float v4_28 = (n_12.x * b_4[1].x);
-    float v5_26 = (v3_31 + v1_31);
+    float v5_26 = (v3_32 + v1_32);
     float v6_24 = (n_12.z * b_4[1].w);
-    float v7_23 = (v5_26 + v2_32);
+    float v7_23 = (v5_26 + v2_33);
     float v8_22 = (n_12.y * b_4[2].z);
     float v9_22 = (b_4[0].y + v4_28);
     float v10_19 = (n_12.x * b_4[1].y);
@@ -740,10 +748,10 @@ vec3 sh_irradiance_prescaled_rgb(vec4 b_4[3], vec3 n_12) {
 }
 
 vec3[4] sh_mul_cos_rgb(vec3 l_18[4]) {
-    float v0_30 = (l_18[0].x * 0.25);
-    float v1_32 = (l_18[2].x * 0.28867513);
-    float v2_33 = (l_18[1].x * 0.1875);
-    float v3_32 = (v0_30 + v1_32);
+    float v0_31 = (l_18[0].x * 0.25);
+    float v1_33 = (l_18[2].x * 0.28867513);
+    float v2_34 = (l_18[1].x * 0.1875);
+    float v3_33 = (v0_31 + v1_33);
     float v4_29 = (l_18[0].x * 0.28867513);
     float v5_27 = (l_18[2].x * 0.375);
     float v6_25 = (l_18[3].x * 0.1875);
@@ -764,16 +772,16 @@ vec3[4] sh_mul_cos_rgb(vec3 l_18[4]) {
     float v21_8 = (l_18[2].z * 0.375);
     float v22_8 = (l_18[3].z * 0.1875);
     float v23_7 = (v20_10 + v21_8);
-    return vec3[4](vec3(v3_32, v11_20, v19_11), vec3(v2_33, v10_20, v18_11), vec3(v7_24, v15_13, v23_7), vec3(v6_25, v14_14, v22_8));
+    return vec3[4](vec3(v3_33, v11_20, v19_11), vec3(v2_34, v10_20, v18_11), vec3(v7_24, v15_13, v23_7), vec3(v6_25, v14_14, v22_8));
 }
 
 vec3[4] sh_rotate_zxzxz_rgb(vec3 l_19[4], vec4 angles_4) {
-    float v0_31 = (l_19[3].x * angles_4.x);
-    float v1_33 = (l_19[1].x * angles_4.y);
-    float v2_34 = (l_19[3].x * angles_4.y);
-    float v3_33 = (l_19[1].x * angles_4.x);
-    float v4_30 = (v0_31 - v1_33);
-    float v5_28 = (v2_34 + v3_33);
+    float v0_32 = (l_19[3].x * angles_4.x);
+    float v1_34 = (l_19[1].x * angles_4.y);
+    float v2_35 = (l_19[3].x * angles_4.y);
+    float v3_34 = (l_19[1].x * angles_4.x);
+    float v4_30 = (v0_32 - v1_34);
+    float v5_28 = (v2_35 + v3_34);
     float v6_26 = (v4_30 * angles_4.z);
     float v7_25 = (l_19[2].x * angles_4.w);
     float v8_24 = (v4_30 * angles_4.w);
@@ -808,12 +816,12 @@ vec3[4] sh_rotate_zxzxz_rgb(vec3 l_19[4], vec4 angles_4) {
 }
 
 vec3[4] sh_mul_cos_world_rgb(vec3 l_20[4], vec4 angles_5) {
-    float v0_32 = (l_20[3].x * angles_5.x);
-    float v1_34 = (l_20[1].x * angles_5.y);
-    float v2_35 = (l_20[3].x * angles_5.y);
-    float v3_34 = (l_20[1].x * angles_5.x);
-    float v4_31 = (v0_32 - v1_34);
-    float v5_29 = (v2_35 + v3_34);
+    float v0_33 = (l_20[3].x * angles_5.x);
+    float v1_35 = (l_20[1].x * angles_5.y);
+    float v2_36 = (l_20[3].x * angles_5.y);
+    float v3_35 = (l_20[1].x * angles_5.x);
+    float v4_31 = (v0_33 - v1_35);
+    float v5_29 = (v2_36 + v3_35);
     float v6_27 = (v4_31 * angles_5.z);
     float v7_26 = (l_20[2].x * angles_5.w);
     float v8_25 = (v4_31 * angles_5.w);
@@ -872,12 +880,12 @@ vec3[4] sh_mul_cos_world_rgb(vec3 l_20[4], vec4 angles_5) {
 }
 
 vec3[4] sh_rotate_to_world_rgb(vec3 l_21[4], vec4 angles_6) {
-    float v0_33 = (l_21[3].x * angles_6.z);
-    float v1_35 = (l_21[2].x * angles_6.w);
-    float v2_36 = (l_21[3].x * angles_6.w);
-    float v3_35 = (l_21[2].x * angles_6.z);
-    float v4_32 = (v0_33 + v1_35);
-    float v5_30 = (v3_35 - v2_36);
+    float v0_34 = (l_21[3].x * angles_6.z);
+    float v1_36 = (l_21[2].x * angles_6.w);
+    float v2_37 = (l_21[3].x * angles_6.w);
+    float v3_36 = (l_21[2].x * angles_6.z);
+    float v4_32 = (v0_34 + v1_36);
+    float v5_30 = (v3_36 - v2_37);
     float v6_28 = (v4_32 * angles_6.x);
     float v7_27 = (l_21[1].x * angles_6.y);
     float v8_26 = (v4_32 * angles_6.y);
@@ -912,27 +920,27 @@ vec3[4] sh_rotate_to_world_rgb(vec3 l_21[4], vec4 angles_6) {
 }
 
 vec3 sh_irradiance_rgb(vec3 l_22[4], vec3 n_13) {
-    float v0_34 = (n_13.z * 0.48860252);
-    float v1_36 = (-0.48860252 * n_13.x);
-    float v2_37 = (-0.48860252 * n_13.y);
-    float v3_36 = (l_22[2].x * v0_34);
-    float v4_33 = (l_22[1].x * v2_37);
-    float v5_31 = (l_22[3].x * v1_36);
+    float v0_35 = (n_13.z * 0.48860252);
+    float v1_37 = (-0.48860252 * n_13.x);
+    float v2_38 = (-0.48860252 * n_13.y);
+    float v3_37 = (l_22[2].x * v0_35);
+    float v4_33 = (l_22[1].x * v2_38);
+    float v5_31 = (l_22[3].x * v1_37);
     float v6_29 = (l_22[0].x * 0.88622695);
-    float v7_28 = (v4_33 + v3_36);
-    float v8_27 = (l_22[1].y * v2_37);
+    float v7_28 = (v4_33 + v3_37);
+    float v8_27 = (l_22[1].y * v2_38);
     float v9_27 = (v7_28 + v5_31);
-    float v10_24 = (l_22[2].y * v0_34);
+    float v10_24 = (l_22[2].y * v0_35);
     float v11_24 = (v9_27 * 2.0943952);
-    float v12_18 = (l_22[3].y * v1_36);
+    float v12_18 = (l_22[3].y * v1_37);
     float v13_18 = (v6_29 + v11_24);
     float v14_18 = (l_22[0].y * 0.88622695);
     float v15_17 = (v8_27 + v10_24);
-    float v16_17 = (l_22[1].z * v2_37);
+    float v16_17 = (l_22[1].z * v2_38);
     float v17_17 = (v15_17 + v12_18);
-    float v18_15 = (l_22[2].z * v0_34);
+    float v18_15 = (l_22[2].z * v0_35);
     float v19_15 = (v17_17 * 2.0943952);
-    float v20_14 = (l_22[3].z * v1_36);
+    float v20_14 = (l_22[3].z * v1_37);
     float v21_12 = (v14_18 + v19_15);
     float v22_12 = (l_22[0].z * 0.88622695);
     float v23_11 = (v16_17 + v18_15);
@@ -943,18 +951,18 @@ vec3 sh_irradiance_rgb(vec3 l_22[4], vec3 n_13) {
 }
 
 vec3 sh_evaluate_rgb(vec3 l_23[4], vec3 d_5) {
-    float v0_35 = (l_23[0].x * 0.2820948);
-    float v1_37 = (l_23[0].y * 0.2820948);
-    float v2_38 = (l_23[0].z * 0.2820948);
-    float v3_37 = (d_5.z * 0.48860252);
+    float v0_36 = (l_23[0].x * 0.2820948);
+    float v1_38 = (l_23[0].y * 0.2820948);
+    float v2_39 = (l_23[0].z * 0.2820948);
+    float v3_38 = (d_5.z * 0.48860252);
     float v4_34 = (-0.48860252 * d_5.x);
-    float v5_32 = (l_23[2].x * v3_37);
-    float v6_30 = (l_23[2].y * v3_37);
-    float v7_29 = (v0_35 + v5_32);
-    float v8_28 = (v1_37 + v6_30);
-    float v9_28 = (l_23[2].z * v3_37);
+    float v5_32 = (l_23[2].x * v3_38);
+    float v6_30 = (l_23[2].y * v3_38);
+    float v7_29 = (v0_36 + v5_32);
+    float v8_28 = (v1_38 + v6_30);
+    float v9_28 = (l_23[2].z * v3_38);
     float v10_25 = (l_23[3].x * v4_34);
-    float v11_25 = (v2_38 + v9_28);
+    float v11_25 = (v2_39 + v9_28);
     float v12_19 = (v7_29 + v10_25);
     float v13_19 = (l_23[3].y * v4_34);
     float v14_19 = (l_23[3].z * v4_34);
@@ -971,11 +979,11 @@ vec3 sh_evaluate_rgb(vec3 l_23[4], vec3 d_5) {
 }
 
 vec3[4] sh_lerp_rgb(vec3 a_3[4], vec3 b_5[4], float t_3) {
-    float v0_36 = (b_5[0].x - a_3[0].x);
-    float v1_38 = (t_3 * v0_36);
-    float v2_39 = (a_3[0].x + v1_38);
-    float v3_38 = (b_5[1].x - a_3[1].x);
-    float v4_35 = (t_3 * v3_38);
+    float v0_37 = (b_5[0].x - a_3[0].x);
+    float v1_39 = (t_3 * v0_37);
+    float v2_40 = (a_3[0].x + v1_39);
+    float v3_39 = (b_5[1].x - a_3[1].x);
+    float v4_35 = (t_3 * v3_39);
     float v5_33 = (a_3[1].x + v4_35);
     float v6_31 = (b_5[2].x - a_3[2].x);
     float v7_30 = (t_3 * v6_31);
@@ -1007,14 +1015,14 @@ vec3[4] sh_lerp_rgb(vec3 a_3[4], vec3 b_5[4], float t_3) {
     float v33_6 = (b_5[3].z - a_3[3].z);
     float v34_6 = (t_3 * v33_6);
     float v35_6 = (a_3[3].z + v34_6);
-    return vec3[4](vec3(v2_39, v14_20, v26_10), vec3(v5_33, v17_19, v29_7), vec3(v8_29, v20_16, v32_7), vec3(v11_26, v23_13, v35_6));
+    return vec3[4](vec3(v2_40, v14_20, v26_10), vec3(v5_33, v17_19, v29_7), vec3(v8_29, v20_16, v32_7), vec3(v11_26, v23_13, v35_6));
 }
 
 vec3[4] sh_convolve_cos_rgb(vec3 l_24[4]) {
-    float v0_37 = (l_24[0].x * 3.1415927);
-    float v1_39 = (l_24[1].x * 2.0943952);
-    float v2_40 = (l_24[2].x * 2.0943952);
-    float v3_39 = (l_24[3].x * 2.0943952);
+    float v0_38 = (l_24[0].x * 3.1415927);
+    float v1_40 = (l_24[1].x * 2.0943952);
+    float v2_41 = (l_24[2].x * 2.0943952);
+    float v3_40 = (l_24[3].x * 2.0943952);
     float v4_36 = (l_24[0].y * 3.1415927);
     float v5_34 = (l_24[1].y * 2.0943952);
     float v6_32 = (l_24[2].y * 2.0943952);
@@ -1023,15 +1031,15 @@ vec3[4] sh_convolve_cos_rgb(vec3 l_24[4]) {
     float v9_30 = (l_24[1].z * 2.0943952);
     float v10_27 = (l_24[2].z * 2.0943952);
     float v11_27 = (l_24[3].z * 2.0943952);
-    return vec3[4](vec3(v0_37, v4_36, v8_30), vec3(v1_39, v5_34, v9_30), vec3(v2_40, v6_32, v10_27), vec3(v3_39, v7_31, v11_27));
+    return vec3[4](vec3(v0_38, v4_36, v8_30), vec3(v1_40, v5_34, v9_30), vec3(v2_41, v6_32, v10_27), vec3(v3_40, v7_31, v11_27));
 }
 
 vec3 sh_geomerics_irradiance_rgb(vec3 l_25[4], vec3 n_14) {
-    float v0_38 = (l_25[3].x * l_25[3].x);
-    float v1_40 = (l_25[1].x * l_25[1].x);
-    float v2_41 = (v0_38 + v1_40);
-    float v3_40 = (l_25[2].x * l_25[2].x);
-    float v4_37 = (v2_41 + v3_40);
+    float v0_39 = (l_25[3].x * l_25[3].x);
+    float v1_41 = (l_25[1].x * l_25[1].x);
+    float v2_42 = (v0_39 + v1_41);
+    float v3_41 = (l_25[2].x * l_25[2].x);
+    float v4_37 = (v2_42 + v3_41);
     float v5_35 = max(v4_37, 1.1754944e-38);
     float v6_33 = inversesqrt(v5_35);
     float v7_32 = (v4_37 * v6_33);
@@ -1130,12 +1138,12 @@ vec3 sh_geomerics_irradiance_rgb(vec3 l_25[4], vec3 n_14) {
 }
 
 vec3[6] sh_prescale_geomerics_rgb(vec3 l_26[4]) {
-    float v0_39 = (l_26[3].x * -1.0);
-    float v1_41 = (l_26[1].x * -1.0);
-    float v2_42 = (v0_39 * v0_39);
-    float v3_41 = (v1_41 * v1_41);
+    float v0_40 = (l_26[3].x * -1.0);
+    float v1_42 = (l_26[1].x * -1.0);
+    float v2_43 = (v0_40 * v0_40);
+    float v3_42 = (v1_42 * v1_42);
     float v4_38 = (l_26[2].x * l_26[2].x);
-    float v5_36 = (v2_42 + v3_41);
+    float v5_36 = (v2_43 + v3_42);
     float v6_34 = (v5_36 + v4_38);
     float v7_33 = max(v6_34, 1.1754944e-38);
     float v8_32 = inversesqrt(v7_33);
@@ -1154,8 +1162,8 @@ vec3[6] sh_prescale_geomerics_rgb(vec3 l_26[4]) {
     float v21_16 = (l_26[0].x * v13_22);
     float v22_16 = (v21_16 * 3.5449078);
     float v23_15 = (v8_32 * 0.5);
-    float v24_13 = (v0_39 * v23_15);
-    float v25_12 = (v1_41 * v23_15);
+    float v24_13 = (v0_40 * v23_15);
+    float v25_12 = (v1_42 * v23_15);
     float v26_12 = (l_26[2].x * v23_15);
     float v27_10 = (l_26[3].y * -1.0);
     float v28_9 = (l_26[1].y * -1.0);
@@ -1215,11 +1223,11 @@ vec3[6] sh_prescale_geomerics_rgb(vec3 l_26[4]) {
 }
 
 vec3 sh_geomerics_irradiance_prescaled_rgb(vec3 g_1[6], vec3 n_15) {
-    float v0_40 = (g_1[0].x * n_15.x);
-    float v1_42 = (g_1[1].x * n_15.y);
-    float v2_43 = (g_1[2].x * n_15.z);
-    float v3_42 = (v0_40 + v1_42);
-    float v4_39 = (v3_42 + v2_43);
+    float v0_41 = (g_1[0].x * n_15.x);
+    float v1_43 = (g_1[1].x * n_15.y);
+    float v2_44 = (g_1[2].x * n_15.z);
+    float v3_43 = (v0_41 + v1_43);
+    float v4_39 = (v3_43 + v2_44);
     float v5_37 = (v4_39 + 0.5);
     float v6_35 = max(v5_37, 1.1754944e-38);
     float v7_34 = pow(v6_35, g_1[3].x);
@@ -1249,11 +1257,11 @@ vec3 sh_geomerics_irradiance_prescaled_rgb(vec3 g_1[6], vec3 n_15) {
 }
 
 vec3 sh_zh3_irradiance_rgb(vec3 z_2[5], vec3 n_16) {
-    float v0_41 = (z_2[3].x * n_16.x);
-    float v1_43 = (z_2[1].x * n_16.y);
-    float v2_44 = (z_2[2].x * n_16.z);
-    float v3_43 = (v0_41 + v1_43);
-    float v4_40 = (v2_44 - v3_43);
+    float v0_42 = (z_2[3].x * n_16.x);
+    float v1_44 = (z_2[1].x * n_16.y);
+    float v2_45 = (z_2[2].x * n_16.z);
+    float v3_44 = (v0_42 + v1_44);
+    float v4_40 = (v2_45 - v3_44);
     float v5_38 = (z_2[3].x * z_2[3].x);
     float v6_36 = (z_2[1].x * z_2[1].x);
     float v7_35 = (z_2[2].x * z_2[2].x);
@@ -1316,14 +1324,14 @@ vec3 sh_zh3_irradiance_rgb(vec3 z_2[5], vec3 n_16) {
 }
 
 vec3 sh_zh3_luminance_irradiance_rgb(vec3 z_3[5], vec3 n_17) {
-    float v0_42 = (z_3[0].x * 0.88622695);
-    float v1_44 = (z_3[2].x * n_17.z);
-    float v2_45 = (z_3[3].x * n_17.x);
-    float v3_44 = (z_3[1].x * n_17.y);
-    float v4_41 = (v2_45 + v3_44);
-    float v5_39 = (v1_44 - v4_41);
+    float v0_43 = (z_3[0].x * 0.88622695);
+    float v1_45 = (z_3[2].x * n_17.z);
+    float v2_46 = (z_3[3].x * n_17.x);
+    float v3_45 = (z_3[1].x * n_17.y);
+    float v4_41 = (v2_46 + v3_45);
+    float v5_39 = (v1_45 - v4_41);
     float v6_37 = (v5_39 * 1.0233268);
-    float v7_36 = (v0_42 + v6_37);
+    float v7_36 = (v0_43 + v6_37);
     float v8_35 = (z_3[3].x * -0.2126);
     float v9_35 = (z_3[3].y * -0.7152);
     float v10_32 = (v8_35 + v9_35);
@@ -1381,11 +1389,11 @@ vec3 sh_zh3_luminance_irradiance_rgb(vec3 z_3[5], vec3 n_17) {
 }
 
 vec3 sh_zh3_hallucinate_irradiance_rgb(vec3 l_27[4], vec3 n_18) {
-    float v0_43 = (l_27[2].x * n_18.z);
-    float v1_45 = (l_27[3].x * n_18.x);
-    float v2_46 = (l_27[1].x * n_18.y);
-    float v3_45 = (v1_45 + v2_46);
-    float v4_42 = (v0_43 - v3_45);
+    float v0_44 = (l_27[2].x * n_18.z);
+    float v1_46 = (l_27[3].x * n_18.x);
+    float v2_47 = (l_27[1].x * n_18.y);
+    float v3_46 = (v1_46 + v2_47);
+    float v4_42 = (v0_44 - v3_46);
     float v5_40 = (v4_42 * 1.1547005);
     float v6_38 = (l_27[0].x + v5_40);
     float v7_37 = (l_27[3].y * 3.364064);
@@ -1481,21 +1489,21 @@ vec3 sh_zh3_hallucinate_irradiance_rgb(vec3 l_27[4], vec3 n_18) {
 }
 
 vec3 sh_dominant_direction_rgb(vec3 l_28[4]) {
-    float v0_44 = (l_28[3].x + l_28[3].y);
-    float v1_46 = (l_28[1].x + l_28[1].y);
-    float v2_47 = (v0_44 + l_28[3].z);
-    float v3_46 = (v1_46 + l_28[1].z);
+    float v0_45 = (l_28[3].x + l_28[3].y);
+    float v1_47 = (l_28[1].x + l_28[1].y);
+    float v2_48 = (v0_45 + l_28[3].z);
+    float v3_47 = (v1_47 + l_28[1].z);
     float v4_43 = (l_28[2].x + l_28[2].y);
-    float v5_41 = (v2_47 * v2_47);
+    float v5_41 = (v2_48 * v2_48);
     float v6_39 = (v4_43 + l_28[2].z);
-    float v7_38 = (v3_46 * v3_46);
+    float v7_38 = (v3_47 * v3_47);
     float v8_37 = (v6_39 * v6_39);
     float v9_37 = (v5_41 + v7_38);
     float v10_34 = (v9_37 + v8_37);
     float v11_34 = max(v10_34, 1.1754944e-38);
     float v12_27 = inversesqrt(v11_34);
-    float v13_27 = (v2_47 * v12_27);
-    float v14_27 = (v3_46 * v12_27);
+    float v13_27 = (v2_48 * v12_27);
+    float v14_27 = (v3_47 * v12_27);
     float v15_26 = (v13_27 * -1.0);
     float v16_26 = (v14_27 * -1.0);
     float v17_26 = (v6_39 * v12_27);
@@ -1503,12 +1511,12 @@ vec3 sh_dominant_direction_rgb(vec3 l_28[4]) {
 }
 
 vec3 sh_dominant_colour_rgb(vec3 l_29[4], vec3 d_6) {
-    float v0_45 = (l_29[3].x * d_6.x);
-    float v1_47 = (l_29[1].x * d_6.y);
-    float v2_48 = (l_29[2].x * d_6.z);
-    float v3_47 = (v0_45 + v1_47);
+    float v0_46 = (l_29[3].x * d_6.x);
+    float v1_48 = (l_29[1].x * d_6.y);
+    float v2_49 = (l_29[2].x * d_6.z);
+    float v3_48 = (v0_46 + v1_48);
     float v4_44 = (l_29[3].y * d_6.x);
-    float v5_42 = (v2_48 - v3_47);
+    float v5_42 = (v2_49 - v3_48);
     float v6_40 = (l_29[1].y * d_6.y);
     float v7_39 = (v5_42 * 2.0466535);
     float v8_38 = (l_29[2].y * d_6.z);
@@ -1525,21 +1533,21 @@ vec3 sh_dominant_colour_rgb(vec3 l_29[4], vec3 d_6) {
 }
 
 vec3 sh_dominant_specular_rgb(vec3 l_30[4], vec3 n_19, vec3 r_5, float s_6) {
-    float v0_46 = (l_30[2].x + l_30[2].y);
-    float v1_48 = (v0_46 + l_30[2].z);
-    float v2_49 = (v1_48 * r_5.z);
-    float v3_48 = (l_30[3].x + l_30[3].y);
-    float v4_45 = (v3_48 + l_30[3].z);
+    float v0_47 = (l_30[2].x + l_30[2].y);
+    float v1_49 = (v0_47 + l_30[2].z);
+    float v2_50 = (v1_49 * r_5.z);
+    float v3_49 = (l_30[3].x + l_30[3].y);
+    float v4_45 = (v3_49 + l_30[3].z);
     float v5_43 = (v4_45 * r_5.x);
     float v6_41 = (l_30[1].x + l_30[1].y);
     float v7_40 = (v6_41 + l_30[1].z);
     float v8_39 = (v7_40 * r_5.y);
     float v9_39 = (v5_43 + v8_39);
-    float v10_36 = (v2_49 - v9_39);
+    float v10_36 = (v2_50 - v9_39);
     float v11_36 = (v4_45 * v4_45);
     float v12_29 = (v7_40 * v7_40);
     float v13_29 = (v11_36 + v12_29);
-    float v14_29 = (v1_48 * v1_48);
+    float v14_29 = (v1_49 * v1_49);
     float v15_28 = (v13_29 + v14_29);
     float v16_28 = max(v15_28, 1.1754944e-38);
     float v17_28 = inversesqrt(v16_28);
@@ -1550,10 +1558,10 @@ vec3 sh_dominant_specular_rgb(vec3 l_30[4], vec3 n_19, vec3 r_5, float s_6) {
     float v22_21 = (l_30[3].x * v4_45);
     float v23_20 = (l_30[1].x * v7_40);
     float v24_18 = (v22_21 + v23_20);
-    float v25_17 = (l_30[2].x * v1_48);
+    float v25_17 = (l_30[2].x * v1_49);
     float v26_17 = (v24_18 + v25_17);
     float v27_15 = (s_6 + 1.0);
-    float v28_14 = (v1_48 * n_19.z);
+    float v28_14 = (v1_49 * n_19.z);
     float v29_14 = (v4_45 * n_19.x);
     float v30_13 = (v7_40 * n_19.y);
     float v31_13 = (v29_14 + v30_13);
@@ -1567,65 +1575,65 @@ vec3 sh_dominant_specular_rgb(vec3 l_30[4], vec3 n_19, vec3 r_5, float s_6) {
     float v39_9 = (l_30[3].y * v4_45);
     float v40_8 = (l_30[1].y * v7_40);
     float v41_8 = (v39_9 + v40_8);
-    float v42_8 = (l_30[2].y * v1_48);
+    float v42_8 = (l_30[2].y * v1_49);
     float v43_8 = (v41_8 + v42_8);
     float v44_8 = (v43_8 * v36_9);
     float v45_7 = (v21_21 * v44_8);
     float v46_7 = (l_30[3].z * v4_45);
     float v47_7 = (l_30[1].z * v7_40);
     float v48_7 = (v46_7 + v47_7);
-    float v49_7 = (l_30[2].z * v1_48);
+    float v49_7 = (l_30[2].z * v1_49);
     float v50_7 = (v48_7 + v49_7);
     float v51_7 = (v50_7 * v36_9);
     float v52_7 = (v21_21 * v51_7);
     return vec3(v38_9, v45_7, v52_7);
 }
 
-vec3[4] sh_rotate_matrix_rgb(vec3 l_31[4], mat3x3 m_1) {
-    float v0_47 = (m_1[0].y * l_31[3].x);
-    float v1_49 = (m_1[1].y * l_31[1].x);
-    float v2_50 = (v0_47 + v1_49);
-    float v3_49 = (m_1[2].y * l_31[2].x);
-    float v4_46 = (v2_50 - v3_49);
-    float v5_44 = (m_1[0].y * l_31[3].y);
-    float v6_42 = (m_1[1].y * l_31[1].y);
+vec3[4] sh_rotate_matrix_rgb(vec3 l_31[4], mat3x3 m_2) {
+    float v0_48 = (m_2[0].y * l_31[3].x);
+    float v1_50 = (m_2[1].y * l_31[1].x);
+    float v2_51 = (v0_48 + v1_50);
+    float v3_50 = (m_2[2].y * l_31[2].x);
+    float v4_46 = (v2_51 - v3_50);
+    float v5_44 = (m_2[0].y * l_31[3].y);
+    float v6_42 = (m_2[1].y * l_31[1].y);
     float v7_41 = (v5_44 + v6_42);
-    float v8_40 = (m_1[2].y * l_31[2].y);
+    float v8_40 = (m_2[2].y * l_31[2].y);
     float v9_40 = (v7_41 - v8_40);
-    float v10_37 = (m_1[0].y * l_31[3].z);
-    float v11_37 = (m_1[1].y * l_31[1].z);
+    float v10_37 = (m_2[0].y * l_31[3].z);
+    float v11_37 = (m_2[1].y * l_31[1].z);
     float v12_30 = (v10_37 + v11_37);
-    float v13_30 = (m_1[2].y * l_31[2].z);
+    float v13_30 = (m_2[2].y * l_31[2].z);
     float v14_30 = (v12_30 - v13_30);
-    float v15_29 = (m_1[2].z * l_31[2].x);
-    float v16_29 = (m_1[0].z * l_31[3].x);
+    float v15_29 = (m_2[2].z * l_31[2].x);
+    float v16_29 = (m_2[0].z * l_31[3].x);
     float v17_29 = (v15_29 - v16_29);
-    float v18_25 = (m_1[1].z * l_31[1].x);
+    float v18_25 = (m_2[1].z * l_31[1].x);
     float v19_25 = (v17_29 - v18_25);
-    float v20_24 = (m_1[2].z * l_31[2].y);
-    float v21_22 = (m_1[0].z * l_31[3].y);
+    float v20_24 = (m_2[2].z * l_31[2].y);
+    float v21_22 = (m_2[0].z * l_31[3].y);
     float v22_22 = (v20_24 - v21_22);
-    float v23_21 = (m_1[1].z * l_31[1].y);
+    float v23_21 = (m_2[1].z * l_31[1].y);
     float v24_19 = (v22_22 - v23_21);
-    float v25_18 = (m_1[2].z * l_31[2].z);
-    float v26_18 = (m_1[0].z * l_31[3].z);
+    float v25_18 = (m_2[2].z * l_31[2].z);
+    float v26_18 = (m_2[0].z * l_31[3].z);
     float v27_16 = (v25_18 - v26_18);
-    float v28_15 = (m_1[1].z * l_31[1].z);
+    float v28_15 = (m_2[1].z * l_31[1].z);
     float v29_15 = (v27_16 - v28_15);
-    float v30_14 = (m_1[0].x * l_31[3].x);
-    float v31_14 = (m_1[1].x * l_31[1].x);
+    float v30_14 = (m_2[0].x * l_31[3].x);
+    float v31_14 = (m_2[1].x * l_31[1].x);
     float v32_14 = (v30_14 + v31_14);
-    float v33_13 = (m_1[2].x * l_31[2].x);
+    float v33_13 = (m_2[2].x * l_31[2].x);
     float v34_13 = (v32_14 - v33_13);
-    float v35_13 = (m_1[0].x * l_31[3].y);
-    float v36_10 = (m_1[1].x * l_31[1].y);
+    float v35_13 = (m_2[0].x * l_31[3].y);
+    float v36_10 = (m_2[1].x * l_31[1].y);
     float v37_10 = (v35_13 + v36_10);
-    float v38_10 = (m_1[2].x * l_31[2].y);
+    float v38_10 = (m_2[2].x * l_31[2].y);
     float v39_10 = (v37_10 - v38_10);
-    float v40_9 = (m_1[0].x * l_31[3].z);
-    float v41_9 = (m_1[1].x * l_31[1].z);
+    float v40_9 = (m_2[0].x * l_31[3].z);
+    float v41_9 = (m_2[1].x * l_31[1].z);
     float v42_9 = (v40_9 + v41_9);
-    float v43_9 = (m_1[2].x * l_31[2].z);
+    float v43_9 = (m_2[2].x * l_31[2].z);
     float v44_9 = (v42_9 - v43_9);
     return vec3[4](vec3(l_31[0].x, l_31[0].y, l_31[0].z), vec3(v4_46, v9_40, v14_30), vec3(v19_25, v24_19, v29_15), vec3(v34_13, v39_10, v44_9));
 }
@@ -1725,8 +1733,8 @@ vec3 sh_dominant_specular_rgb_padded(vec4 l_47[4], vec3 n_24, vec3 r_7, float s_
     return _e13;
 }
 
-vec3[4] sh_rotate_matrix_rgb_padded(vec4 l_48[4], mat3x3 m_2) {
-    vec3 _e11[4] = sh_rotate_matrix_rgb(vec3[4](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz), m_2);
+vec3[4] sh_rotate_matrix_rgb_padded(vec4 l_48[4], mat3x3 m_3) {
+    vec3 _e11[4] = sh_rotate_matrix_rgb(vec3[4](l_48[0].xyz, l_48[1].xyz, l_48[2].xyz, l_48[3].xyz), m_3);
     return _e11;
 }
 

@@ -705,6 +705,15 @@ fn sh_rotate_splat(sh: array<f32, 12>, blocks: array<f32, 9>) -> array<f32, 12> 
     return array<f32, 12>(sh[0], sh[1], sh[2], v4, v9, v14, v19, v24, v29, v34, v39, v44);
 }
 
+// The band blocks of rotate_matrix for the rotation matrix m, row-major band by band from band 1: what rotate_splat takes, built once per matrix.
+fn sh_rotation_blocks(m: mat3x3<f32>) -> array<f32, 9> {
+    let v0 = m[1].z * -1.0f;
+    let v1 = m[2].x * -1.0f;
+    let v2 = m[2].y * -1.0f;
+    let v3 = m[0].z * -1.0f;
+    return array<f32, 9>(m[1].y, v2, m[0].y, v0, m[2].z, v3, m[1].x, v1, m[0].x);
+}
+
 // ∫ f g dω = Σ_i a_i b_i (Eq. 4). Per channel: one vec3 per SH coefficient.
 fn sh_dot_rgb(a: array<vec3<f32>, 4>, b: array<f32, 4>) -> vec3<f32> {
     let v0 = a[0].x * b[0];

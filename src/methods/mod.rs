@@ -25,7 +25,7 @@ pub use rgb::{padded_form, rgb_form};
 pub use rotation::{
     NORMAL_FRAME_ANGLES_WGSL, column_major, mul_cos_world, normal_frame_angles,
     normal_frame_angles_f64, rotate_direction, rotate_matrix, rotate_matrix_euler, rotate_to_world,
-    rotate_zxzxz, signed_permutation_band, x90_band, zyz,
+    rotate_zxzxz, rotation_blocks, signed_permutation_band, x90_band, zyz,
 };
 pub use splat::{band_block_floats, rotate_splat, splat_colour, splat_floats, splat_index};
 pub use triple::{TripleProduct, triple};

@@ -229,6 +229,8 @@ registry! {
     /// A splat's SH turned by one rotation's band blocks: the bulk kernel's
     /// work (from 2 bands: band 0 does not turn).
     RotateSplat = "rotate_splat", Within(2, 4), Bands(splat::rotate_splat), No;
+    /// The band blocks `rotate_splat` takes, built from a rotation matrix.
+    RotationBlocks = "rotation_blocks", Within(2, 4), Bands(rotation::rotation_blocks), No;
     /// Row 0 of K: the diffuse term in the normal frame.
     DiffuseLocal = "diffuse_local", Elsewhere, Bands(irradiance::diffuse_local), No;
     /// The one top-level function of a path's module.

@@ -30,31 +30,13 @@ impl RotationTiming {
 
 /// The band blocks of `rotate_matrix` at `bands` for `rotation`, in f64,
 /// row-major band by band from band 1 (band 0 does not turn): what
-/// `rotate_splat` takes. Column j of the whole matrix is the function run
-/// on the unit vector e_j.
-fn band_blocks(bands: u32, rotation: &Rotation) -> Vec<f64> {
-    let n = coefficient_count(bands);
-    let module = module_of(&[Name::RotateMatrix], bands);
-    let interpreter = Interpreter::new(&module);
+/// `rotate_splat` takes, from the emitted `rotation_blocks`.
+pub fn band_blocks(bands: u32, rotation: &Rotation) -> Vec<f64> {
+    let module = module_of(&[Name::RotationBlocks], bands);
     let column_major = crate::methods::column_major(&rotation.rows()).to_vec();
-    let columns: Vec<Vec<f64>> = (0..n)
-        .map(|j| {
-            let mut unit = vec![0.0; n];
-            unit[j] = 1.0;
-            interpreter
-                .run(Name::RotateMatrix, &[unit, column_major.clone()])
-                .expect("rotate_matrix runs on any finite input")
-        })
-        .collect();
-    (1..bands as usize)
-        .flat_map(|l| {
-            let block = l * l..(l + 1) * (l + 1);
-            let columns = &columns;
-            block
-                .clone()
-                .flat_map(move |i| block.clone().map(move |j| columns[j][i]))
-        })
-        .collect()
+    Interpreter::new(&module)
+        .run(Name::RotationBlocks, &[column_major])
+        .expect("rotation_blocks runs on any finite matrix")
 }
 
 /// The unit quaternion (w, x, y, z) of a rotation matrix (Shepperd).

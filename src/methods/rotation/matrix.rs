@@ -90,32 +90,88 @@ fn build(bands: u32, extraction: Extraction) -> Function {
         ),
     };
     let mut f = FunctionBuilder::new(name, doc);
-    let l = f.param("l", Role::Sh { bands });
+    let mut v = f.param("l", Role::Sh { bands });
     let m = f.param("m", Role::Rotation);
-    let mut v = l;
-    let euler = extraction == Extraction::FromThirdRow;
-    if bands >= 2 && !euler {
-        band_one(&mut f, &mut v, &m);
-    }
-    // Band 2 by M·Q·Mᵀ costs more than zxzxz once the angles are there.
-    let zyz_from = match (euler, bands) {
-        (true, _) => 1,
-        (false, 3) => {
-            band_two(&mut f, &mut v, &m);
-            3
-        }
-        (false, _) => 2,
-    };
-    if zyz_from < bands {
-        let first = zyz_from;
-        let [alpha, beta, gamma] = zyz_angles(&mut f, &m, bands, extraction);
-        for band in first..bands {
-            let start = index(band, -(band as i32));
-            let slice = &mut v[start..start + 2 * band as usize + 1];
-            zyz_band(&mut f, slice, band, [&alpha, &beta, &gamma]);
-        }
+    let mut turn = Turn::new(bands, extraction);
+    for band in 1..bands {
+        turn.band(&mut f, &mut v, &m, band);
     }
     f.finish(Ty::Array(n), v)
+}
+
+/// `rotation_blocks(m) -> array<f32, B>`: the band blocks of `rotate_matrix`
+/// for m, row-major band by band from band 1, as `rotate_splat` takes them.
+/// Column j of band l's block is the band turned from the unit vector e_j,
+/// so the passes fold every product by 0 and 1 away: what building the
+/// dense block-diagonal matrix costs, once per matrix.
+pub fn rotation_blocks(bands: u32) -> Function {
+    let mut f = FunctionBuilder::new(
+        Name::RotationBlocks,
+        "The band blocks of rotate_matrix for the rotation matrix m, row-major band by band from band 1: what rotate_splat takes, built once per matrix.",
+    );
+    let m = f.param("m", Role::Rotation);
+    let n = coefficient_count(bands);
+    let mut turn = Turn::new(bands, Extraction::FromSecondRow);
+    let mut blocks = Vec::new();
+    for band in 1..bands {
+        let start = index(band, -(band as i32));
+        let width = 2 * band as usize + 1;
+        let columns: Vec<Vec<Operand>> = (start..start + width)
+            .map(|j| {
+                let mut v: Vec<Operand> = (0..n)
+                    .map(|i| Operand::Const(Radical::from_integer(i64::from(i == j))))
+                    .collect();
+                turn.band(&mut f, &mut v, &m, band);
+                v[start..start + width].to_vec()
+            })
+            .collect();
+        blocks.extend((0..width).flat_map(|i| columns.iter().map(move |column| column[i].clone())));
+    }
+    f.finish(Role::BandBlocks { bands }.ty(), blocks)
+}
+
+/// How each band past 0 turns, the zxzxz angles built at their first use.
+struct Turn {
+    bands: u32,
+    extraction: Extraction,
+    /// The first band that zxzxz turns.
+    zyz_from: u32,
+    angles: Option<[Powers; 3]>,
+}
+
+impl Turn {
+    fn new(bands: u32, extraction: Extraction) -> Turn {
+        // Band 2 by M·Q·Mᵀ costs more than zxzxz once the angles are there.
+        let zyz_from = match (extraction, bands) {
+            (Extraction::FromThirdRow, _) => 1,
+            (Extraction::FromSecondRow, 3) => 3,
+            (Extraction::FromSecondRow, _) => 2,
+        };
+        Turn {
+            bands,
+            extraction,
+            zyz_from,
+            angles: None,
+        }
+    }
+
+    /// Band `band` of `v` (every coefficient) turned by M in place.
+    fn band(&mut self, f: &mut FunctionBuilder, v: &mut [Operand], m: &[Operand], band: u32) {
+        if band < self.zyz_from {
+            match band {
+                1 => band_one(f, v, m),
+                _ => band_two(f, v, m),
+            }
+            return;
+        }
+        let (bands, extraction) = (self.bands, self.extraction);
+        let [alpha, beta, gamma] = self
+            .angles
+            .get_or_insert_with(|| zyz_angles(f, m, bands, extraction));
+        let start = index(band, -(band as i32));
+        let slice = &mut v[start..start + 2 * band as usize + 1];
+        zyz_band(f, slice, band, [alpha, beta, gamma]);
+    }
 }
 
 /// The sign of `monomial`'s coefficient in band `l`, order `m`'s polynomial:
@@ -376,6 +432,45 @@ mod tests {
                 multiplies(Name::RotateMatrixEuler, bands),
             );
             assert!(ours < euler, "{bands} bands: {ours} against {euler}");
+        }
+    }
+
+    /// The blocks applied band by band are rotate_matrix itself, at the
+    /// pole and away from it, and they are orthogonal.
+    #[test]
+    fn the_blocks_applied_turn_as_rotate_matrix_does() {
+        for bands in 2..=9 {
+            let n = coefficient_count(bands);
+            let module = module_of(&[Name::RotationBlocks], bands);
+            let c: Vec<f64> = (0..n).map(|i| ((i * 29 % 13) as f64 - 6.0) / 6.0).collect();
+            for m in rotations() {
+                let blocks = Interpreter::new(&module)
+                    .run(Name::RotationBlocks, &[column_major(&m).to_vec()])
+                    .unwrap();
+                let expected = turned(Name::RotateMatrix, bands, &c, &m);
+                let mut offset = 0;
+                for l in 1..bands as usize {
+                    let (start, width) = (l * l, 2 * l + 1);
+                    let block = &blocks[offset..offset + width * width];
+                    offset += width * width;
+                    for i in 0..width {
+                        let row = &block[i * width..(i + 1) * width];
+                        let got: f64 = (0..width).map(|j| row[j] * c[start + j]).sum();
+                        let error = got - expected[start + i];
+                        assert!(error.abs() < 1e-12, "{bands} bands, band {l}: {error}");
+                        for k in 0..width {
+                            let other = &block[k * width..(k + 1) * width];
+                            let dot: f64 = row.iter().zip(other).map(|(a, b)| a * b).sum();
+                            let identity = f64::from(u8::from(i == k));
+                            assert!(
+                                (dot - identity).abs() < 1e-12,
+                                "{bands} bands: not orthogonal"
+                            );
+                        }
+                    }
+                }
+                assert_eq!(offset, blocks.len());
+            }
         }
     }
 

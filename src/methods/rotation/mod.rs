@@ -29,7 +29,7 @@ use super::eval::emit_complex_powers;
 
 mod matrix;
 
-pub use matrix::{column_major, rotate_matrix, rotate_matrix_euler, zyz};
+pub use matrix::{column_major, rotate_matrix, rotate_matrix_euler, rotation_blocks, zyz};
 
 /// x² + y² at or below which n counts as ±z: well above the f32 subnormals,
 /// whose square roots GPUs may flush to zero.

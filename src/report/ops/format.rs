@@ -76,9 +76,12 @@ pub fn rotation_table(rows: &[ProductRow]) -> String {
     out += &aligned(&header, &lines);
     out += &format!("\n{COUNTED}\n");
     out += &format!(
-        "{} takes bands 1 and 2 from the matrix's entries and the rest by zxzxz; {} extracts Euler angles from the matrix and turns every band by zxzxz; dense applies a block-diagonal matrix already built (by formula, its construction not counted).\n",
+        "{} takes bands 1 and 2 from the matrix's entries and the rest by zxzxz; {} extracts Euler angles from the matrix and turns every band by zxzxz; dense applies a block-diagonal matrix already built (by formula); {} builds that matrix's blocks from the matrix, once per matrix, so that k sets turned by one matrix cost {} + k·dense against k·{}.\n",
         Name::RotateMatrix,
-        Name::RotateMatrixEuler
+        Name::RotateMatrixEuler,
+        Name::RotationBlocks,
+        Name::RotationBlocks,
+        Name::RotateMatrix,
     );
     out
 }

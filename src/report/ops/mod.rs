@@ -321,16 +321,20 @@ pub fn zonal_count(
 
 /// `rotate_matrix` at each band count, beside the textbook path it is
 /// measured against (Euler angles from the matrix, then zxzxz:
-/// `rotate_matrix_euler`) and a dense block-diagonal matrix applied, its
-/// construction not counted: Σ(2l+1)² multiplies, by formula.
+/// `rotate_matrix_euler`), a dense block-diagonal matrix applied
+/// (Σ(2l+1)² multiplies, by formula) and what building its blocks from the
+/// matrix costs (`rotation_blocks`, from 2 bands), once per matrix.
 pub fn rotation_count(bands: &[Bands], fuse_fma: bool) -> Result<Vec<ProductRow>> {
     let mut rows = Vec::new();
     for &n in bands {
-        let meaning =
-            methods::registry::module_of(&[Name::RotateMatrix, Name::RotateMatrixEuler], n.get());
+        let mut names = vec![Name::RotateMatrix, Name::RotateMatrixEuler];
+        if n.get() >= 2 {
+            names.push(Name::RotationBlocks);
+        }
+        let meaning = methods::registry::module_of(&names, n.get());
         let (plain, _) = checked_counts(&meaning, n, fuse_fma)?;
         let (fused, _) = checked_counts(&meaning, n, true)?;
-        for name in [Name::RotateMatrix, Name::RotateMatrixEuler] {
+        for &name in &names[..2] {
             rows.push(ProductRow {
                 product: name.to_string(),
                 bands: n.get(),
@@ -355,6 +359,15 @@ pub fn rotation_count(bands: &[Bands], fuse_fma: bool) -> Result<Vec<ProductRow>
             product: "dense".to_string(),
             bands: n.get(),
             cost: Cost::new(dense(fuse_fma), dense(true)),
+        });
+        let blocks = Name::RotationBlocks.into();
+        rows.push(ProductRow {
+            product: Name::RotationBlocks.to_string(),
+            bands: n.get(),
+            cost: match n.get() {
+                1 => Cost::new(OpCount::default(), OpCount::default()),
+                _ => Cost::new(plain[&blocks], fused[&blocks]),
+            },
         });
     }
     Ok(rows)
