@@ -1,8 +1,14 @@
+{%- for line in header %}
+// {{ line }}
+{%- endfor %}
 {{ functions }}
 // A buffer of Gaussian splats' SH turned by one rotation: each invocation
 // reads one splat's {{ floats }} SH floats (f_dc, then f_rest, from float
 // `first` of its `stride`), turns them by the band blocks with
 // {{ p }}rotate_splat, and writes them to its own {{ floats }} floats.
+// The blocks are what {{ p }}rotation_blocks(m) of the include gives for the
+// rotation matrix m (shgen::splats::band_blocks on the CPU), four floats to
+// a vec4, the last padded with zeros.
 struct {{ p }}SplatLayout {
     count: u32,
     stride: u32,

@@ -247,3 +247,86 @@ fn the_gpu_kernel_and_the_cpu_turn_the_sh_alike() {
         assert!(largest < 4e-6, "degree {degree}: {largest}");
     }
 }
+
+/// `shgen rotate --kernel`: the bulk kernel at degrees 1 to 3 in every
+/// language that holds an entry point, checked by naga, spirv-val and
+/// glslang; WESL, a degree without a turn and a failing scene beside it
+/// are one line, exit 2, and nothing written.
+#[test]
+fn the_bulk_kernel_is_written_in_every_language_and_refused_where_it_cannot_be() {
+    let dir = tempfile::tempdir().unwrap();
+    for bands in ["2", "3", "4"] {
+        for (lang, file) in [
+            ("wgsl", "k.wgsl"),
+            ("spirv", "k.spv"),
+            ("glsl", "k.comp"),
+            ("glsl-es", "k.es.comp"),
+            ("msl", "k.metal"),
+            ("hlsl", "k.hlsl"),
+        ] {
+            let path = dir.path().join(format!("{bands}-{file}"));
+            run(&[
+                "rotate".as_ref(),
+                "--kernel".as_ref(),
+                path.as_os_str(),
+                "--bands".as_ref(),
+                bands.as_ref(),
+                "--lang".as_ref(),
+                lang.as_ref(),
+            ]);
+            let bytes = std::fs::read(&path).unwrap();
+            let text = || String::from_utf8(bytes.clone()).unwrap();
+            match lang {
+                "wgsl" => {
+                    assert!(text().contains("fn sh_rotate_splats("));
+                    shgen::backends::parse(&text()).unwrap();
+                }
+                "spirv" => common::tools::spirv_val(&bytes).unwrap(),
+                "glsl" | "glsl-es" => common::tools::glslang_validate(&text(), "comp").unwrap(),
+                _ => assert!(text().contains("sh_rotate_splat"), "{lang}"),
+            }
+        }
+    }
+    let kernel = dir.path().join("refused.wgsl");
+    let turned = dir.path().join("out.ply");
+    let scene = dir.path().join("truncated.ply");
+    std::fs::write(&scene, &random_file(4, 2, false).bytes()[..100]).unwrap();
+    let cases: [(Vec<&std::ffi::OsStr>, &str); 3] = [
+        (
+            vec!["--bands".as_ref(), "1".as_ref()],
+            "SH degree 1 to 3, --bands 2 to 4, got --bands 1",
+        ),
+        (
+            vec![
+                "--bands".as_ref(),
+                "3".as_ref(),
+                "--lang".as_ref(),
+                "wesl".as_ref(),
+            ],
+            "WESL",
+        ),
+        (
+            vec![
+                "--bands".as_ref(),
+                "3".as_ref(),
+                scene.as_os_str(),
+                "--axis".as_ref(),
+                "0,0,1".as_ref(),
+                "--degrees".as_ref(),
+                "9".as_ref(),
+                "-o".as_ref(),
+                turned.as_os_str(),
+            ],
+            "truncated",
+        ),
+    ];
+    for (extra, message) in cases {
+        let mut args: Vec<&std::ffi::OsStr> =
+            vec!["rotate".as_ref(), "--kernel".as_ref(), kernel.as_os_str()];
+        args.extend(extra);
+        let (code, line) = failure(&shgen(&args));
+        assert_eq!(code, 2, "{line}");
+        assert!(line.contains(message), "{line}");
+        assert!(!kernel.exists() && !turned.exists(), "{line}");
+    }
+}

@@ -17,6 +17,7 @@ use std::io::Write;
 
 use clap::{Parser, Subcommand};
 
+use crate::backends::{self, Lang, Output};
 use crate::bands::{Bands, MAX_BANDS};
 use crate::error::{Error, Result};
 use crate::methods::{Method, TripleProduct};
@@ -209,6 +210,17 @@ fn command_line(args: &[OsString]) -> String {
     format!("shgen {}", args.join(" "))
 }
 
+/// A kernel's WGSL in `lang`; `what` names it where WESL, which holds
+/// functions alone, is asked for.
+pub fn translate_kernel(wgsl: &str, lang: Lang, what: &str) -> Result<Output> {
+    if matches!(lang, Lang::Wesl) {
+        return Err(Error::usage(format!(
+            "{what} is an entry point, which WESL's include has none of: use wgsl"
+        )));
+    }
+    backends::translate(wgsl, lang, &backends::Options::default())
+}
+
 /// Parses `--bands`: a whole number in 1..=[`MAX_BANDS`].
 pub fn parse_bands(text: &str) -> Result<Bands, String> {
     text.parse::<u32>()
@@ -312,7 +324,7 @@ pub fn main() -> i32 {
         Command::Bench(args) => bench::run(&args),
         Command::Coeffs(args) => coeffs::run(&args),
         Command::Convert(args) => convert::run(&args),
-        Command::Rotate(args) => rotate::run(&args),
+        Command::Rotate(rotate) => rotate::run(&rotate, command_line(&args)),
         Command::Emit(emit) => emit::run(&emit, command_line(&args)),
         Command::Forms(args) => forms::run(&args),
         Command::Isa(args) => isa::run(&args),

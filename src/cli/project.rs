@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::Window;
-use crate::backends::{self, Lang, Output};
+use crate::backends::{Lang, Output};
 use crate::bands::Bands;
 use crate::emit::{self, DEFAULT_PREFIX};
 use crate::environment::{
@@ -112,13 +112,8 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
 
 /// The projection kernel at `bands` in `lang`.
 fn kernel(bands: Bands, lang: Lang, command_line: &str) -> Result<Output> {
-    if matches!(lang, Lang::Wesl) {
-        return Err(Error::usage(
-            "the projection kernel is an entry point, which WESL's include has none of: use wgsl",
-        ));
-    }
     let wgsl = environment::kernel_wgsl(bands, DEFAULT_PREFIX, &emit::header(command_line, bands))?;
-    backends::translate(&wgsl, lang, &backends::Options::default())
+    super::translate_kernel(&wgsl, lang, "the projection kernel")
 }
 
 /// The report (or JSON) for standard output and the probe's JSON.

@@ -22,6 +22,7 @@ const CHUNK_BYTES: usize = 128 << 20;
 #[derive(Template)]
 #[template(path = "splat_rotation.wgsl")]
 struct SplatRotation<'a> {
+    header: &'a [String],
     functions: &'a str,
     p: &'a str,
     floats: usize,
@@ -31,22 +32,35 @@ struct SplatRotation<'a> {
     workgroup_size: u32,
 }
 
-/// The bulk kernel's WGSL at `bands`.
-pub fn kernel_wgsl(bands: Bands) -> Result<String> {
+/// The bulk kernel's WGSL at `bands` (2 to 4: SH degree 1 to 3, as splat
+/// files hold it; band 0 does not turn), after the `header` comment lines;
+/// its entry point is [`entry_point`].
+pub fn kernel_wgsl(bands: Bands, header: &[String]) -> Result<String> {
+    if !(2..=4).contains(&bands.get()) {
+        return Err(Error::usage(format!(
+            "the bulk rotation kernel turns splats of SH degree 1 to 3, --bands 2 to 4, got --bands {bands}"
+        )));
+    }
     let module = module_of(&[Name::RotateSplat], bands.get());
     let functions = Pipeline::of_module(module, &ModuleOptions::new(bands)).functions()?;
     let block_floats = band_block_floats(bands.get());
     SplatRotation {
+        header,
         functions: &functions,
         p: DEFAULT_PREFIX,
         floats: splat_floats(bands.get()),
         block_floats,
-        block_vec4s: block_floats.div_ceil(4).max(1),
+        block_vec4s: block_floats.div_ceil(4),
         lanes: ["x", "y", "z", "w"],
         workgroup_size: WORKGROUP_SIZE,
     }
     .render()
     .map_err(|e| Error::internal(format!("splat rotation template: {e}")))
+}
+
+/// The bulk kernel's entry point.
+pub fn entry_point() -> String {
+    format!("{DEFAULT_PREFIX}rotate_splats")
 }
 
 /// Every splat's SH of `file` (f_dc at float `first`) turned by `blocks`
@@ -58,16 +72,16 @@ pub fn rotate_sh_on_gpu(
     blocks: &[f64],
 ) -> Result<f64> {
     let bands = Bands::new(file.degree() as u32 + 1)?;
-    let wgsl = kernel_wgsl(bands)?;
+    let wgsl = kernel_wgsl(bands, &[])?;
     let floats = splat_floats(bands.get());
     let stride = file.stride();
     let mut uniform_blocks: Vec<u8> = blocks
         .iter()
         .flat_map(|b| (*b as f32).to_le_bytes())
         .collect();
-    uniform_blocks.resize(16 * band_block_floats(bands.get()).div_ceil(4).max(1), 0);
+    uniform_blocks.resize(16 * band_block_floats(bands.get()).div_ceil(4), 0);
     let per_chunk = (CHUNK_BYTES / (4 * stride)).min(WORKGROUP_SIZE as usize * 65535);
-    let entry = format!("{DEFAULT_PREFIX}rotate_splats");
+    let entry = entry_point();
     let mut seconds = 0.0;
     for chunk in file.values.chunks_mut(per_chunk * stride) {
         let count = chunk.len() / stride;

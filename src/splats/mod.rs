@@ -8,8 +8,8 @@ mod gpu;
 mod rotate;
 
 #[cfg(feature = "gpu")]
-pub use gpu::kernel_wgsl;
-pub use rotate::{RotationTiming, rotate};
+pub use gpu::{entry_point, kernel_wgsl};
+pub use rotate::{RotationTiming, band_blocks, rotate};
 
 use crate::error::{Error, Result};
 
