@@ -99,16 +99,24 @@ impl Radical {
         Self::build(sign, square, pi_half)
     }
 
+    /// From a radicand of the caller's: checked to be in lowest terms when
+    /// the checks are on, since equality and hashing compare fields (see
+    /// `PartialEq`) and `Ratio::new_raw` can make any fraction.
     fn build(sign: i8, square: BigRational, pi_half: i32) -> Self {
-        if sign == 0 || square.is_zero() {
-            return Self::zero();
-        }
-        // Equality and hashing compare fields (see `PartialEq`).
         assert!(
             !crate::checks::enabled()
                 || square.denom().is_positive() && square.numer().gcd(square.denom()).is_one(),
             "radicand {square} not in lowest terms"
         );
+        Self::reduced(sign, square, pi_half)
+    }
+
+    /// From a radicand that num-rational's arithmetic made: its results are
+    /// in lowest terms.
+    fn reduced(sign: i8, square: BigRational, pi_half: i32) -> Self {
+        if sign == 0 || square.is_zero() {
+            return Self::zero();
+        }
         Radical {
             sign: sign.signum(),
             square,
@@ -143,15 +151,15 @@ impl Radical {
     }
 
     pub fn abs(&self) -> Self {
-        Self::build(self.sign.abs(), self.square.clone(), self.pi_half)
+        Self::reduced(self.sign.abs(), self.square.clone(), self.pi_half)
     }
 
     pub fn neg(&self) -> Self {
-        Self::build(-self.sign, self.square.clone(), self.pi_half)
+        Self::reduced(-self.sign, self.square.clone(), self.pi_half)
     }
 
     pub fn mul(&self, other: &Radical) -> Self {
-        Self::build(
+        Self::reduced(
             self.sign * other.sign,
             &self.square * &other.square,
             self.pi_half + other.pi_half,
@@ -161,7 +169,7 @@ impl Radical {
     /// self / other; other must be non-zero.
     pub fn div(&self, other: &Radical) -> Self {
         assert!(!other.is_zero(), "division by an exact zero");
-        Self::build(
+        Self::reduced(
             self.sign * other.sign,
             &self.square / &other.square,
             self.pi_half - other.pi_half,
@@ -194,7 +202,7 @@ impl Radical {
         let signed_ratio = if other.sign < 0 { -ratio } else { ratio };
         factor += signed_ratio;
         let sign = sign_of(&factor);
-        Some(Self::build(
+        Some(Self::reduced(
             sign,
             &self.square * &factor * &factor,
             self.pi_half,
