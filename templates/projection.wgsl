@@ -23,7 +23,7 @@ struct {{ p }}ProjectionMap {
 // host adds them up.
 @group(0) @binding(3) var<storage, read_write> {{ p }}projection_sums: array<vec4<f32>>;
 
-var<workgroup> {{ p }}projection_scratch: array<vec3<f32>, {{ workgroup_size }}>;
+var<workgroup> {{ p }}projection_scratch: array<vec3<f32>, {{ workgroup_size * lanes }}>;
 
 // The direction through texel `index`'s sample (xyz) and its solid angle
 // (w; 0 in a cross's unread cells).
@@ -101,22 +101,30 @@ fn {{ p }}project_environment(
 {%- endfor %}
         }
     }
-{%- for i in 0..count %}
-    {{ p }}projection_scratch[lane] = sums[{{ i }}];
+    // The workgroup adds {{ lanes }} coefficients at a time: each of its
+    // barriers is a suspension point that a CPU driver compiles as such, and
+    // one per coefficient took lavapipe seconds at 9 bands.
+{%- for (first, width) in chunks %}
+{%- for k in 0..*width %}
+    {{ p }}projection_scratch[lane * {{ lanes }}u + {{ k }}u] = sums[{{ first + k }}];
+{%- endfor %}
     {{ p }}reduce(lane);
-    if lane == 0u {
-        {{ p }}projection_sums[group.x * {{ count }}u + {{ i }}u] = vec4<f32>({{ p }}projection_scratch[0], 0.0);
+    if lane < {{ width }}u {
+        {{ p }}projection_sums[group.x * {{ count }}u + {{ first }}u + lane] = vec4<f32>({{ p }}projection_scratch[lane], 0.0);
     }
     workgroupBarrier();
 {%- endfor %}
 }
 
-// Adds the workgroup's scratch values into scratch[0], halving in turn.
+// Adds the workgroup's scratch values into scratch[0..{{ lanes }}], each of
+// the {{ lanes }} coefficients halving in turn.
 fn {{ p }}reduce(lane: u32) {
     workgroupBarrier();
     for (var half = {{ workgroup_size / 2 }}u; half > 0u; half >>= 1u) {
         if lane < half {
-            {{ p }}projection_scratch[lane] += {{ p }}projection_scratch[lane + half];
+{%- for k in 0..lanes %}
+            {{ p }}projection_scratch[lane * {{ lanes }}u + {{ k }}u] += {{ p }}projection_scratch[(lane + half) * {{ lanes }}u + {{ k }}u];
+{%- endfor %}
         }
         workgroupBarrier();
     }

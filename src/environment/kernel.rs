@@ -28,7 +28,14 @@ struct ProjectionTemplate<'a> {
     eval: String,
     count: usize,
     workgroup_size: u32,
+    /// Coefficients reduced at once, and the (first, count) of each group.
+    lanes: u32,
+    chunks: Vec<(usize, usize)>,
 }
+
+/// Coefficients the workgroup reduces at once: 8 KB of workgroup memory at
+/// 64 invocations, half WebGPU's least limit.
+const REDUCED_AT_ONCE: u32 = 8;
 
 /// The kernel's WGSL at `bands`, its names under `prefix`, after the
 /// `header` comment lines; the entry point is [`entry_point`].
@@ -39,13 +46,19 @@ pub fn kernel_wgsl(bands: Bands, prefix: &str, header: &[String]) -> Result<Stri
         prefix: prefix.to_string(),
         ..ModuleOptions::new(bands)
     };
+    let count = coefficient_count(bands.get());
     ProjectionTemplate {
         header,
         functions: Pipeline::of_module(module, &options).functions()?,
         p: prefix,
         eval: format!("{prefix}{}", Name::Eval),
-        count: coefficient_count(bands.get()),
+        count,
         workgroup_size: WORKGROUP_SIZE,
+        lanes: REDUCED_AT_ONCE,
+        chunks: (0..count)
+            .step_by(REDUCED_AT_ONCE as usize)
+            .map(|first| (first, (REDUCED_AT_ONCE as usize).min(count - first)))
+            .collect(),
     }
     .render()
     .map_err(|e| Error::internal(format!("projection template: {e}")))
