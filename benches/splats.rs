@@ -46,7 +46,8 @@ fn colour(gpu: &Gpu, bands: Bands) -> f64 {
     let wgsl = Pipeline::of_module(module, &options)
         .kernels_wgsl()
         .expect("the colour kernel is emitted");
-    let record = splat_floats(bands.get()) + 6;
+    // Each record (SH, position, camera) in whole vec4s, as the kernel reads it.
+    let record = (splat_floats(bands.get()) + 6).next_multiple_of(4);
     let input: Vec<u8> = values(COLOUR_SPLATS * record, 7)
         .iter()
         .flat_map(|v| v.to_le_bytes())
@@ -61,7 +62,7 @@ fn colour(gpu: &Gpu, bands: Bands) -> f64 {
             buffers: vec![
                 Buffer::Storage(&input),
                 Buffer::ReadWrite {
-                    size: (12 * COLOUR_SPLATS) as u64,
+                    size: (16 * COLOUR_SPLATS) as u64,
                 },
                 Buffer::Uniform(&count),
             ],

@@ -125,11 +125,14 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
             ]
         })
         .collect();
+    // Each record padded to whole vec4s, as the batch kernels read it.
     let input: Vec<f32> = points
         .iter()
-        .flatten()
-        .flatten()
-        .map(|&x| x as f32)
+        .flat_map(|record| {
+            let floats: Vec<f32> = record.iter().flatten().map(|&x| x as f32).collect();
+            let zeros = floats.len().next_multiple_of(4) - floats.len();
+            floats.into_iter().chain(std::iter::repeat_n(0.0, zeros))
+        })
         .collect();
     let mut batch = (POINTS as u32).to_le_bytes().to_vec();
     batch.resize(16, 0);
@@ -143,7 +146,7 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
             buffers: vec![
                 Buffer::Storage(&input),
                 Buffer::ReadWrite {
-                    size: (POINTS * 3 * 4) as u64,
+                    size: (POINTS * 4 * 4) as u64,
                 },
                 Buffer::Uniform(&batch),
                 Buffer::Storage(&sphere_bytes),
@@ -192,7 +195,7 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
         for c in 0..3 {
             let expected: f64 = terms.iter().map(|t| t[c]).sum();
             let scale: f64 = terms.iter().map(|t| t[c].abs()).sum();
-            let got = f64::from(gpu[3 * k + c]);
+            let got = f64::from(gpu[4 * k + c]);
             assert!(
                 (got - expected).abs() <= 1e-4 * scale + 1e-6,
                 "point {k}, channel {c}: GPU {got}, f64 {expected} (scale {scale})"

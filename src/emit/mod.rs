@@ -222,15 +222,12 @@ struct Statement {
 struct RenderedKernel {
     name: String,
     function: String,
-    input_stride: usize,
-    output_stride: usize,
+    /// Whole vec4s of a record's parameters, and of its result.
+    input_vec4s: usize,
+    output_vec4s: usize,
     args: String,
-    stores: Vec<Store>,
-}
-
-struct Store {
-    offset: usize,
-    access: String,
+    /// Each output vec4's four components, the last padded with zeros.
+    stores: Vec<String>,
 }
 
 fn type_name(ty: Ty) -> String {
@@ -436,7 +433,10 @@ fn render_kernel(id: FunctionId, params: &[Param], result: Ty, prefix: &str) -> 
         .iter()
         .map(|p| {
             let parts: Vec<String> = (0..p.ty().components())
-                .map(|c| format!("{prefix}batch_input[src + {}u]", offset + c))
+                .map(|c| {
+                    let float = offset + c;
+                    format!("q{}.{}", float / 4, VECTOR_COMPONENTS[float % 4])
+                })
                 .collect();
             offset += p.ty().components();
             match p.ty() {
@@ -445,17 +445,26 @@ fn render_kernel(id: FunctionId, params: &[Param], result: Ty, prefix: &str) -> 
             }
         })
         .collect();
-    let stores = (0..result.components())
-        .map(|c| Store {
-            offset: c,
-            access: component("", result, c),
+    let outputs: Vec<String> = (0..result.components())
+        .map(|c| format!("result{}", component("", result, c)))
+        .collect();
+    let stores = outputs
+        .chunks(4)
+        .map(|lanes| {
+            let zeros = std::iter::repeat_n("0.0".to_string(), 4 - lanes.len());
+            lanes
+                .iter()
+                .cloned()
+                .chain(zeros)
+                .collect::<Vec<_>>()
+                .join(", ")
         })
         .collect();
     RenderedKernel {
         name: kernel_name(prefix, id),
         function: format!("{prefix}{id}"),
-        input_stride: offset.max(1),
-        output_stride: result.components(),
+        input_vec4s: offset.div_ceil(4).max(1),
+        output_vec4s: result.components().div_ceil(4),
         args: args.join(", "),
         stores,
     }

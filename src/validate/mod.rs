@@ -286,10 +286,10 @@ pub fn validate(
 /// Validates `function` of `subject` as a shader of the caller's own runs
 /// it: `entry_point` of `shader`, composed from shgen's output by a shader
 /// composer, must read the records and write the outputs as shgen's batch
-/// kernels do (binding 0 the parameters flattened, binding 1 the results,
-/// binding 2 the record count in a uniform `vec4<u32>`'s x, workgroups of
-/// [`emit::WORKGROUP_SIZE`]). The inputs, reference and tolerance are
-/// `validate`'s for that function.
+/// kernels do, but flat, one float after another (binding 0 the parameters
+/// flattened, binding 1 the results, binding 2 the record count in a
+/// uniform `vec4<u32>`'s x, workgroups of [`emit::WORKGROUP_SIZE`]). The
+/// inputs, reference and tolerance are `validate`'s for that function.
 pub fn validate_composed(
     gpu: &Gpu,
     subject: &Subject,
@@ -305,7 +305,7 @@ pub fn validate_composed(
         .find(|(_, (id, _, _))| *id == function)
         .ok_or_else(|| Error::usage(format!("no function {function} to validate")))?;
     Context::new(subject).check(index, signature, |records, components| {
-        dispatch(gpu, shader, entry_point, records, components)
+        dispatch(gpu, shader, entry_point, records, components, 1)
     })
 }
 
@@ -343,7 +343,7 @@ impl Context<'_> {
         let wgsl = Pipeline::of_optimised(module, &self.options).kernels_wgsl()?;
         let kernel = emit::kernel_name(&self.options.prefix, name);
         self.check(index, signature, |records, components| {
-            dispatch(gpu, Shader::Wgsl(&wgsl), &kernel, records, components)
+            dispatch(gpu, Shader::Wgsl(&wgsl), &kernel, records, components, 4)
         })
     }
 
@@ -420,18 +420,28 @@ fn statements(module: &Module, name: FunctionId) -> usize {
 }
 
 /// Runs `kernel` of `shader` on `records` and returns each record's outputs.
+/// Each record's parameters, and its outputs, take a whole number of
+/// `floats_per_unit` floats, padded with zeros: 4 for shgen's batch kernels,
+/// which read and write vec4s, and 1 for a composed shader's flat records.
 fn dispatch(
     gpu: &Gpu,
     shader: Shader,
     kernel: &str,
     records: &[&Record],
     outputs_per_record: usize,
+    floats_per_unit: usize,
 ) -> Result<Vec<Vec<f32>>> {
+    let padded = |floats: usize| floats.div_ceil(floats_per_unit).max(1) * floats_per_unit;
     let input: Vec<u8> = records
         .iter()
-        .flat_map(|r| r.args.iter().flatten())
+        .flat_map(|r| {
+            let floats: Vec<f32> = r.args.iter().flatten().copied().collect();
+            let zeros = padded(floats.len()) - floats.len();
+            floats.into_iter().chain(std::iter::repeat_n(0.0, zeros))
+        })
         .flat_map(|x| x.to_le_bytes())
         .collect();
+    let output_stride = outputs_per_record.div_ceil(floats_per_unit) * floats_per_unit;
     // `{count: u32}`, padded to the 16 bytes of a uniform block.
     let mut batch = (records.len() as u32).to_le_bytes().to_vec();
     batch.resize(16, 0);
@@ -442,7 +452,7 @@ fn dispatch(
         buffers: vec![
             Buffer::Storage(&input),
             Buffer::ReadWrite {
-                size: (records.len() * outputs_per_record * 4) as u64,
+                size: (records.len() * output_stride * 4) as u64,
             },
             Buffer::Uniform(&batch),
         ],
@@ -455,7 +465,7 @@ fn dispatch(
         .map(|b| f32::from_le_bytes(b.try_into().expect("4 bytes")))
         .collect();
     Ok(values
-        .chunks_exact(outputs_per_record)
-        .map(<[f32]>::to_vec)
+        .chunks_exact(output_stride)
+        .map(|record| record[..outputs_per_record].to_vec())
         .collect())
 }
