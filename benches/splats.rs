@@ -5,7 +5,7 @@
 //! at SH degrees 1 to 3. `cargo bench --bench splats`; docs/cli.md quotes it.
 
 use shgen::bands::Bands;
-use shgen::emit::{DEFAULT_PREFIX, WORKGROUP_SIZE, kernel_name};
+use shgen::emit::{DEFAULT_PREFIX, WORKGROUP_SIZE, batch_record_floats, kernel_name};
 use shgen::environment::Rotation;
 use shgen::generate::{ModuleOptions, Pipeline};
 use shgen::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
@@ -47,7 +47,7 @@ fn colour(gpu: &Gpu, bands: Bands) -> f64 {
         .kernels_wgsl()
         .expect("the colour kernel is emitted");
     // Each record (SH, position, camera) in whole vec4s, as the kernel reads it.
-    let record = (splat_floats(bands.get()) + 6).next_multiple_of(4);
+    let record = batch_record_floats(splat_floats(bands.get()) + 6);
     let input: Vec<u8> = values(COLOUR_SPLATS * record, 7)
         .iter()
         .flat_map(|v| v.to_le_bytes())
@@ -62,7 +62,7 @@ fn colour(gpu: &Gpu, bands: Bands) -> f64 {
             buffers: vec![
                 Buffer::Storage(&input),
                 Buffer::ReadWrite {
-                    size: (16 * COLOUR_SPLATS) as u64,
+                    size: (4 * batch_record_floats(3) * COLOUR_SPLATS) as u64,
                 },
                 Buffer::Uniform(&count),
             ],

@@ -10,6 +10,7 @@ use std::sync::LazyLock;
 use common::random::Random;
 use shgen::backends::Lang;
 use shgen::bands::Bands;
+use shgen::emit::batch_record_floats;
 use shgen::generate::{Contents, Request};
 use shgen::gpu::{AdapterChoice, Buffer, Gpu, Job, Shader};
 use shgen::ir::{Interpreter, LIGHT_STRIDE, Name};
@@ -130,7 +131,7 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
         .iter()
         .flat_map(|record| {
             let floats: Vec<f32> = record.iter().flatten().map(|&x| x as f32).collect();
-            let zeros = floats.len().next_multiple_of(4) - floats.len();
+            let zeros = batch_record_floats(floats.len()) - floats.len();
             floats.into_iter().chain(std::iter::repeat_n(0.0, zeros))
         })
         .collect();
@@ -146,7 +147,7 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
             buffers: vec![
                 Buffer::Storage(&input),
                 Buffer::ReadWrite {
-                    size: (POINTS * 4 * 4) as u64,
+                    size: (POINTS * batch_record_floats(3) * 4) as u64,
                 },
                 Buffer::Uniform(&batch),
                 Buffer::Storage(&sphere_bytes),
@@ -195,7 +196,7 @@ fn the_light_loop_equals_the_sum_of_its_lights_on_the_gpu() {
         for c in 0..3 {
             let expected: f64 = terms.iter().map(|t| t[c]).sum();
             let scale: f64 = terms.iter().map(|t| t[c].abs()).sum();
-            let got = f64::from(gpu[4 * k + c]);
+            let got = f64::from(gpu[batch_record_floats(3) * k + c]);
             assert!(
                 (got - expected).abs() <= 1e-4 * scale + 1e-6,
                 "point {k}, channel {c}: GPU {got}, f64 {expected} (scale {scale})"

@@ -40,6 +40,13 @@ pub fn header(command_line: &str, bands: Bands) -> Vec<String> {
     ]
 }
 
+/// Floats that a batch kernel's record of `floats` parameters, or of a
+/// result of `floats` components, takes in its buffer: whole vec4s, the
+/// last padded with zeros, at least one.
+pub fn batch_record_floats(floats: usize) -> usize {
+    floats.div_ceil(4).max(1) * 4
+}
+
 /// Name of the batch kernel of `function` under `prefix`.
 pub fn kernel_name(prefix: &str, function: FunctionId) -> String {
     format!("{prefix}{function}_kernel")
@@ -463,8 +470,8 @@ fn render_kernel(id: FunctionId, params: &[Param], result: Ty, prefix: &str) -> 
     RenderedKernel {
         name: kernel_name(prefix, id),
         function: format!("{prefix}{id}"),
-        input_vec4s: offset.div_ceil(4).max(1),
-        output_vec4s: result.components().div_ceil(4),
+        input_vec4s: batch_record_floats(offset) / 4,
+        output_vec4s: batch_record_floats(result.components()) / 4,
         args: args.join(", "),
         stores,
     }

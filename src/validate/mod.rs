@@ -305,7 +305,9 @@ pub fn validate_composed(
         .find(|(_, (id, _, _))| *id == function)
         .ok_or_else(|| Error::usage(format!("no function {function} to validate")))?;
     Context::new(subject).check(index, signature, |records, components| {
-        dispatch(gpu, shader, entry_point, records, components, 1)
+        dispatch(gpu, shader, entry_point, records, components, |floats| {
+            floats
+        })
     })
 }
 
@@ -343,7 +345,14 @@ impl Context<'_> {
         let wgsl = Pipeline::of_optimised(module, &self.options).kernels_wgsl()?;
         let kernel = emit::kernel_name(&self.options.prefix, name);
         self.check(index, signature, |records, components| {
-            dispatch(gpu, Shader::Wgsl(&wgsl), &kernel, records, components, 4)
+            dispatch(
+                gpu,
+                Shader::Wgsl(&wgsl),
+                &kernel,
+                records,
+                components,
+                emit::batch_record_floats,
+            )
         })
     }
 
@@ -420,28 +429,27 @@ fn statements(module: &Module, name: FunctionId) -> usize {
 }
 
 /// Runs `kernel` of `shader` on `records` and returns each record's outputs.
-/// Each record's parameters, and its outputs, take a whole number of
-/// `floats_per_unit` floats, padded with zeros: 4 for shgen's batch kernels,
-/// which read and write vec4s, and 1 for a composed shader's flat records.
+/// A record of n floats, parameters or outputs, takes `record_floats(n)` in
+/// its buffer, padded with zeros: [`emit::batch_record_floats`] for shgen's
+/// batch kernels, n itself for a composed shader's flat records.
 fn dispatch(
     gpu: &Gpu,
     shader: Shader,
     kernel: &str,
     records: &[&Record],
     outputs_per_record: usize,
-    floats_per_unit: usize,
+    record_floats: fn(usize) -> usize,
 ) -> Result<Vec<Vec<f32>>> {
-    let padded = |floats: usize| floats.div_ceil(floats_per_unit).max(1) * floats_per_unit;
     let input: Vec<u8> = records
         .iter()
         .flat_map(|r| {
             let floats: Vec<f32> = r.args.iter().flatten().copied().collect();
-            let zeros = padded(floats.len()) - floats.len();
+            let zeros = record_floats(floats.len()) - floats.len();
             floats.into_iter().chain(std::iter::repeat_n(0.0, zeros))
         })
         .flat_map(|x| x.to_le_bytes())
         .collect();
-    let output_stride = outputs_per_record.div_ceil(floats_per_unit) * floats_per_unit;
+    let output_stride = record_floats(outputs_per_record);
     // `{count: u32}`, padded to the 16 bytes of a uniform block.
     let mut batch = (records.len() as u32).to_le_bytes().to_vec();
     batch.resize(16, 0);
