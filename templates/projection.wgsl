@@ -14,13 +14,14 @@ struct {{ p }}ProjectionMap {
 }
 
 @group(0) @binding(0) var<uniform> {{ p }}projection_map: {{ p }}ProjectionMap;
-// RGB radiance, row-major from the top row; alpha unused.
+// RGB radiance, row-major from the top row, one map after another (the
+// dispatch's y is the map); alpha unused.
 @group(0) @binding(1) var<storage, read> {{ p }}projection_texels: array<vec4<f32>>;
 // Exact solid angles rounded once from f64: one per row (equirectangular),
 // or one per texel of a face (cube, the same on all six).
 @group(0) @binding(2) var<storage, read> {{ p }}projection_solid_angles: array<f32>;
-// Σ L·Y_i·Ω over each workgroup's texels, {{ count }} per workgroup: the
-// host adds them up.
+// Σ L·Y_i·Ω over each workgroup's texels, {{ count }} per workgroup, the
+// workgroups of one map after another: the host adds them up.
 @group(0) @binding(3) var<storage, read_write> {{ p }}projection_sums: array<vec4<f32>>;
 
 var<workgroup> {{ p }}projection_scratch: array<vec3<f32>, {{ workgroup_size * lanes }}>;
@@ -80,14 +81,17 @@ fn {{ p }}projection_texel(index: u32) -> vec4<f32> {
     return vec4<f32>(normalize(direction), {{ p }}projection_solid_angles[v * n + u]);
 }
 
-// Workgroup g sums texels [g·K·{{ workgroup_size }}, (g + 1)·K·{{ workgroup_size }}), K = texels_per_invocation.
+// Workgroup (g, m) sums texels [g·K·{{ workgroup_size }}, (g + 1)·K·{{ workgroup_size }}) of map m, K = texels_per_invocation.
 @compute @workgroup_size({{ workgroup_size }})
 fn {{ p }}project_environment(
     @builtin(local_invocation_index) lane: u32,
     @builtin(workgroup_id) group: vec3<u32>,
+    @builtin(num_workgroups) groups: vec3<u32>,
 ) {
     let map = {{ p }}projection_map;
     let count = map.width * map.height;
+    let first_texel = group.y * count;
+    let first_sum = (group.y * groups.x + group.x) * {{ count }}u;
     var sums: array<vec3<f32>, {{ count }}>;
     for (var k = 0u; k < map.texels_per_invocation; k++) {
         let index = (group.x * map.texels_per_invocation + k) * {{ workgroup_size }}u + lane;
@@ -95,7 +99,7 @@ fn {{ p }}project_environment(
         // Past the end, or in a cross's unread cells (which may hold anything).
         if index < count && texel.w > 0.0 {
             let y = {{ eval }}(texel.xyz);
-            let weighted = {{ p }}projection_texels[index].rgb * texel.w;
+            let weighted = {{ p }}projection_texels[first_texel + index].rgb * texel.w;
 {%- for i in 0..count %}
             sums[{{ i }}] += weighted * y[{{ i }}];
 {%- endfor %}
@@ -110,7 +114,7 @@ fn {{ p }}project_environment(
 {%- endfor %}
     {{ p }}reduce(lane);
     if lane < {{ width }}u {
-        {{ p }}projection_sums[group.x * {{ count }}u + {{ first }}u + lane] = vec4<f32>({{ p }}projection_scratch[lane], 0.0);
+        {{ p }}projection_sums[first_sum + {{ first }}u + lane] = vec4<f32>({{ p }}projection_scratch[lane], 0.0);
     }
     workgroupBarrier();
 {%- endfor %}

@@ -49,10 +49,14 @@ fn the_kernel_agrees_with_the_cpu_within_f32_summation_error() {
                     rotation: Rotation::IDENTITY,
                 },
             );
-            let gpu = project_on_gpu(&gpu, &map, bands, 1).unwrap();
+            let gpu = project_on_gpu(&gpu, &[&map], bands, 1).unwrap();
             // M_i = Σ |L·Y_i·Ω|: the scale of each sum's rounding.
             let magnitude = magnitudes(&map, bands.get());
-            for (i, (g, c)) in gpu.coefficients.iter().zip(&cpu.coefficients).enumerate() {
+            for (i, (g, c)) in gpu.coefficients[0]
+                .iter()
+                .zip(&cpu.coefficients)
+                .enumerate()
+            {
                 for ch in 0..3 {
                     // Measured: at most 1.7·ε·M, at 9 bands.
                     let bound = 8.0 * f64::from(f32::EPSILON) * magnitude[i][ch];

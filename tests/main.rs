@@ -37,6 +37,7 @@ mod ops;
 mod packaging;
 mod paths;
 mod prescale;
+mod probe_grid;
 mod project;
 mod reassociate;
 mod rotation;

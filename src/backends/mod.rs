@@ -162,7 +162,8 @@ fn resource_slots(module: &Module) -> Result<Vec<(ResourceBinding, u8)>> {
     Ok(bindings.into_iter().zip(0..).collect())
 }
 
-/// Parses and validates WGSL with naga's default capabilities.
+/// Parses and validates WGSL with naga's default capabilities and
+/// [`CORE_CAPABILITIES`].
 pub fn parse(wgsl: &str) -> Result<(Module, ModuleInfo)> {
     let module = naga::front::wgsl::parse_str(wgsl).map_err(|error| {
         let at = error
@@ -185,20 +186,28 @@ pub fn parse(wgsl: &str) -> Result<(Module, ModuleInfo)> {
     Ok((module, info))
 }
 
+/// What WGSL's core holds beyond naga's default capabilities:
+/// `unpack2x16float`, which the probe decoders of f16 words call, and
+/// which every backend writes.
+const CORE_CAPABILITIES: Capabilities = Capabilities::SHADER_FLOAT16_IN_FLOAT32;
+
 /// Validates a module; `source` locates errors in modules parsed from text.
 fn validate(module: &Module, source: &str) -> Result<ModuleInfo> {
-    Validator::new(ValidationFlags::all(), Capabilities::default())
-        .validate(module)
-        .map_err(|error| {
-            let context = match error.location(source) {
-                Some(l) => format!(
-                    "WGSL validation error at {}:{}",
-                    l.line_number, l.line_position
-                ),
-                None => "WGSL validation error".to_string(),
-            };
-            chain(&context, error.as_inner())
-        })
+    Validator::new(
+        ValidationFlags::all(),
+        Capabilities::default() | CORE_CAPABILITIES,
+    )
+    .validate(module)
+    .map_err(|error| {
+        let context = match error.location(source) {
+            Some(l) => format!(
+                "WGSL validation error at {}:{}",
+                l.line_number, l.line_position
+            ),
+            None => "WGSL validation error".to_string(),
+        };
+        chain(&context, error.as_inner())
+    })
 }
 
 /// Translates a WGSL module into `lang`: [`parse`], then [`write()`].

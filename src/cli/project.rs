@@ -166,7 +166,7 @@ fn project_map(args: &Args, path: &std::path::Path) -> Result<(String, String)> 
 fn gpu_report(map: &EnvironmentMap, bands: Bands, probe: &Probe) -> Result<String> {
     const REPEATS: u32 = 5;
     let gpu = Gpu::new(&AdapterChoice::Auto)?;
-    let projection = environment::project_on_gpu(&gpu, map, bands, REPEATS)?;
+    let projection = environment::project_on_gpu(&gpu, &[map], bands, REPEATS)?;
     let mut times = projection.times_ms.clone();
     times.sort_by(f64::total_cmp);
     // The window scales the CPU's coefficients; the kernel's are plain.
@@ -176,8 +176,7 @@ fn gpu_report(map: &EnvironmentMap, bands: Bands, probe: &Probe) -> Result<Strin
         .flatten()
         .fold(0.0f64, |m, c| m.max(c.abs()));
     let mut difference = 0.0f64;
-    for (i, (g, c)) in projection
-        .coefficients
+    for (i, (g, c)) in projection.coefficients[0]
         .iter()
         .zip(&probe.coefficients)
         .enumerate()

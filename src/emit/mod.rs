@@ -280,7 +280,7 @@ fn literals(module: &Module) -> HashMap<&Radical, String> {
 
 /// An f32 literal, correctly rounded from the exact value, printed with
 /// the shortest digits that round-trip.
-fn literal(c: &Radical) -> String {
+pub(crate) fn literal(c: &Radical) -> String {
     let value = c.to_f32();
     let text = format!("{value:?}");
     format!("{text}f")

@@ -78,6 +78,19 @@ impl Basis {
     }
 }
 
+/// `count` points spread evenly over the unit sphere.
+pub fn fibonacci_sphere(count: usize) -> Vec<[f64; 3]> {
+    let golden_angle = PI * (3.0 - 5f64.sqrt());
+    (0..count)
+        .map(|j| {
+            let z = 1.0 - 2.0 * (j as f64 + 0.5) / count as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden_angle * j as f64;
+            [r * phi.cos(), r * phi.sin(), z]
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

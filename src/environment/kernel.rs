@@ -69,25 +69,43 @@ pub fn entry_point(prefix: &str) -> String {
     format!("{prefix}project_environment")
 }
 
-/// A map as the kernel's buffers hold it.
+/// A batch of maps of one size and layout as the kernel's buffers hold
+/// them: one dispatch projects them all, the dispatch's y the map.
 pub struct KernelInputs {
     /// `ProjectionMap`: width, height, arrangement (the layout), texels per invocation.
     pub uniform: Vec<u8>,
-    /// vec4 per texel.
+    /// vec4 per texel, one map after another.
     pub texels: Vec<u8>,
     /// f32 per distinct solid angle ([`EnvironmentMap::solid_angles`]).
     pub solid_angles: Vec<u8>,
-    /// Workgroups to dispatch, in x.
-    pub workgroups: u32,
+    /// Workgroups to dispatch: per map in x, the maps in y.
+    pub workgroups: [u32; 3],
     /// Bytes of the sums: N² vec4 per workgroup.
     pub sums_size: u64,
 }
 
 impl KernelInputs {
-    /// `map`'s buffers for the kernel at `bands`, with the fewest
-    /// workgroups that one dispatch dimension holds.
-    pub fn of(map: &EnvironmentMap, bands: Bands) -> Result<KernelInputs> {
-        let count = map.width() * map.height();
+    /// The buffers of `maps`, all of the first's size and layout, for the
+    /// kernel at `bands`, with the fewest workgroups per map that one
+    /// dispatch dimension holds.
+    pub fn of(maps: &[&EnvironmentMap], bands: Bands) -> Result<KernelInputs> {
+        let first = maps[0];
+        if let Some(other) = maps.iter().find(|m| {
+            (m.width(), m.height(), m.layout()) != (first.width(), first.height(), first.layout())
+        }) {
+            return Err(Error::internal(format!(
+                "a batch of maps of {}×{} holds one of {}×{}",
+                first.width(),
+                first.height(),
+                other.width(),
+                other.height()
+            )));
+        }
+        let batch = u32::try_from(maps.len())
+            .ok()
+            .filter(|&n| n <= MAX_WORKGROUPS)
+            .ok_or_else(|| Error::internal(format!("a batch of {} maps", maps.len())))?;
+        let count = first.width() * first.height();
         let per_workgroup = |k: u32| u64::from(k) * u64::from(WORKGROUP_SIZE);
         let fewest = (count as u64)
             .div_ceil(per_workgroup(MAX_WORKGROUPS))
@@ -96,16 +114,16 @@ impl KernelInputs {
             .map_err(|_| Error::usage("the map has too many texels for one dispatch"))?
             .max(MIN_TEXELS_PER_INVOCATION);
         let workgroups = (count as u64).div_ceil(per_workgroup(texels_per_invocation)) as u32;
-        let layout = map.layout().arrangement();
+        let layout = first.layout().arrangement();
         let words = |w: &[u32]| w.iter().flat_map(|w| w.to_le_bytes()).collect::<Vec<u8>>();
         let uniform = words(&[
-            map.width() as u32,
-            map.height() as u32,
+            first.width() as u32,
+            first.height() as u32,
             layout,
             texels_per_invocation,
         ]);
-        let texels = map.texel_bytes();
-        let solid_angles = map
+        let texels = maps.iter().flat_map(|m| m.texel_bytes()).collect();
+        let solid_angles = first
             .solid_angles()
             .into_iter()
             .flat_map(|omega| (omega as f32).to_le_bytes())
@@ -114,27 +132,35 @@ impl KernelInputs {
             uniform,
             texels,
             solid_angles,
-            workgroups,
-            sums_size: u64::from(workgroups) * coefficient_count(bands.get()) as u64 * 16,
+            workgroups: [workgroups, batch, 1],
+            sums_size: u64::from(workgroups)
+                * u64::from(batch)
+                * coefficient_count(bands.get()) as u64
+                * 16,
         })
     }
 }
 
-/// The projection from the kernel's sums: each coefficient's workgroup
-/// sums added in f64.
-pub fn coefficients_from_sums(sums: &[u8], bands: Bands) -> Vec<[f64; 3]> {
+/// Each map's projection from the kernel's sums: each coefficient's
+/// workgroup sums added in f64.
+pub fn coefficients_from_sums(sums: &[u8], bands: Bands, maps: usize) -> Vec<Vec<[f64; 3]>> {
     let count = coefficient_count(bands.get());
     let values: Vec<f32> = sums
         .chunks_exact(4)
         .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
         .collect();
-    let mut out = vec![[0.0; 3]; count];
-    for group in values.chunks_exact(4 * count) {
-        for (i, c) in out.iter_mut().enumerate() {
-            for ch in 0..3 {
-                c[ch] += f64::from(group[4 * i + ch]);
+    values
+        .chunks_exact(values.len() / maps)
+        .map(|map| {
+            let mut out = vec![[0.0; 3]; count];
+            for group in map.chunks_exact(4 * count) {
+                for (i, c) in out.iter_mut().enumerate() {
+                    for ch in 0..3 {
+                        c[ch] += f64::from(group[4 * i + ch]);
+                    }
+                }
             }
-        }
-    }
-    out
+            out
+        })
+        .collect()
 }

@@ -8,27 +8,35 @@
 mod basis;
 #[cfg(feature = "maps")]
 mod decode;
+mod encoding;
 mod engine;
 mod file;
 mod form;
 #[cfg(feature = "gpu")]
 mod gpu;
+mod grid;
 mod kernel;
 mod map;
 mod project;
 mod rotate;
+mod sampler;
 mod synthetic;
 
-pub use basis::Basis;
+pub use basis::{Basis, fibonacci_sphere};
 #[cfg(feature = "maps")]
 pub use decode::load;
+pub use encoding::{Encoding, EncodingError};
 pub use engine::EngineLayout;
 pub use file::{LayoutValues, Source, probe_json, read_coefficients};
 pub use form::{FormValues, ProbeForm};
 #[cfg(feature = "gpu")]
 pub use gpu::{GpuProjection, project_on_gpu};
+pub use grid::{Bounds, GRID_HEADER_WORDS, ProbeGrid, parse_dimensions};
 pub use kernel::{KernelInputs, coefficients_from_sums, entry_point, kernel_wgsl};
 pub use map::{EnvironmentMap, Layout};
 pub use project::{Probe, Projection, Rotation, check_within_f32, project};
 pub use rotate::rotate_probe;
+#[cfg(feature = "gpu")]
+pub use sampler::sample_on_gpu;
+pub use sampler::{GridBinding, sampler_entry_point, sampler_wgsl};
 pub use synthetic::Synthetic;

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 use crate::bands::Bands;
 use crate::brackets::{self, Window, ZonalKernel};
+use crate::environment::fibonacci_sphere;
 use crate::exact::Cut;
 use crate::exact::{coefficient_count, degree_order};
 use crate::ir::{Interpreter, Module, Name};
@@ -372,19 +373,6 @@ fn tangents(d: [f64; 3]) -> ([f64; 3], [f64; 3]) {
     let length = dot(e1, e1).sqrt();
     let e1 = e1.map(|c| c / length);
     (e1, cross(d, e1))
-}
-
-/// `count` points spread evenly over the unit sphere.
-fn fibonacci_sphere(count: usize) -> Vec<[f64; 3]> {
-    let golden_angle = PI * (3.0 - 5f64.sqrt());
-    (0..count)
-        .map(|j| {
-            let z = 1.0 - 2.0 * (j as f64 + 0.5) / count as f64;
-            let r = (1.0 - z * z).sqrt();
-            let phi = golden_angle * j as f64;
-            [r * phi.cos(), r * phi.sin(), z]
-        })
-        .collect()
 }
 
 /// Legendre P_0..=P_n at x.
