@@ -5,6 +5,7 @@ mod coeffs;
 mod convert;
 mod emit;
 mod forms;
+mod grid;
 mod isa;
 mod ops;
 mod project;

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::brackets::{monomials, prescale_probe};
 use crate::generate::Channels;
 
+use super::encoding::EncodingError;
 use super::engine::EngineLayout;
 use super::form::FormValues;
 use super::map::Layout;
@@ -40,6 +41,21 @@ struct ProbeFile<'a> {
     /// The engines' layouts asked for (`shgen project --layout`).
     #[serde(skip_serializing_if = "<[LayoutValues]>::is_empty")]
     layouts: &'a [LayoutValues],
+    /// The encodings asked for (`shgen project --encoding`).
+    #[serde(skip_serializing_if = "<[EncodedValues]>::is_empty")]
+    encodings: &'a [EncodedValues],
+}
+
+/// A probe in one encoding, as the probe file holds it.
+#[derive(Clone, Debug, Serialize)]
+pub struct EncodedValues {
+    /// The encoding, its bytes and the error it adds.
+    #[serde(flatten)]
+    pub error: EncodingError,
+    /// What the words hold.
+    pub layout: &'static str,
+    /// The words.
+    pub words: Vec<u32>,
 }
 
 /// A probe in an engine's layout, as the probe file holds it.
@@ -58,14 +74,15 @@ struct Prescaled {
     coefficients: Vec<[f64; 3]>,
 }
 
-/// The probe as pretty JSON, ending in a newline, with its `forms` and
-/// `layouts`.
+/// The probe as pretty JSON, ending in a newline, with its `forms`,
+/// `layouts` and `encodings`.
 pub fn probe_json(
     probe: &Probe,
     window: crate::Window,
     source: &Source,
     forms: &[FormValues],
     layouts: &[LayoutValues],
+    encodings: &[EncodedValues],
 ) -> String {
     let bands = probe.bands.get();
     let file = ProbeFile {
@@ -81,6 +98,7 @@ pub fn probe_json(
         },
         forms,
         layouts,
+        encodings,
     };
     serde_json::to_string_pretty(&file).expect("a probe serialises") + "\n"
 }

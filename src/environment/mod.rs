@@ -27,7 +27,7 @@ pub use basis::{Basis, fibonacci_sphere};
 pub use decode::load;
 pub use encoding::{Encoding, EncodingError};
 pub use engine::EngineLayout;
-pub use file::{LayoutValues, Source, probe_json, read_coefficients};
+pub use file::{EncodedValues, LayoutValues, Source, probe_json, read_coefficients};
 pub use form::{FormValues, ProbeForm};
 #[cfg(feature = "gpu")]
 pub use gpu::{GpuProjection, project_on_gpu};
