@@ -240,15 +240,20 @@ fn spectrum_rmse_and_window_agree() {
     // Band-limited: the bands hold the map's energy; the rest is quadrature.
     let held: f64 = plain.energy_per_band.iter().map(|e| e[0]).sum();
     assert!((held / plain.map_energy[0] - 1.0).abs() < 1e-3);
-    assert!(plain.rmse.iter().all(|&e| e < 2e-3), "{:?}", plain.rmse);
+    let rmse_of = |probe: &shgen::environment::Probe| probe.rmse.expect("project measures it");
+    assert!(
+        rmse_of(&plain).iter().all(|&e| e < 2e-3),
+        "{:?}",
+        plain.rmse
+    );
     // Two bands drop the rest, which Parseval puts in the RMSE.
     let truncated = project(&map, &projection(2));
     let dropped: f64 = plain.energy_per_band[2..].iter().map(|e| e[0]).sum();
     let rmse = (dropped / (4.0 * PI)).sqrt();
     assert!(
-        (truncated.rmse[0] / rmse - 1.0).abs() < 1e-2,
+        (rmse_of(&truncated)[0] / rmse - 1.0).abs() < 1e-2,
         "{} vs {rmse}",
-        truncated.rmse[0]
+        rmse_of(&truncated)[0]
     );
     // hann:4 scales band l by (1 + cos(πl/4))/2.
     let window = Window::parse("hann:4").unwrap();

@@ -98,7 +98,7 @@ pub fn project_grid(
         .iter()
         .zip(paths)
         .map(|(map, path)| {
-            let probe = environment::project(map, &projection);
+            let probe = environment::project_without_rmse(map, &projection);
             environment::check_within_f32(&probe.coefficients, path)?;
             Ok(probe)
         })

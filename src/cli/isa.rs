@@ -40,6 +40,9 @@ enum Subjects {
     /// lights, and the RGB probe copied in a loop, declared as vec3s, or
     /// passed padded; the environment before or after the lights.
     User,
+    /// The probe-grid sampler's batch kernel (`shgen project --sampler`)
+    /// in each encoding (see --encoding), at the --bands counts.
+    Grid,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -111,6 +114,9 @@ pub struct Args {
         default_value = "none,filament,threejs,plain,prescaled"
     )]
     irradiance: Vec<isa::Irradiance>,
+    /// The grid sampler's encodings; all when absent.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    encoding: Vec<crate::environment::Encoding>,
     /// The form passes' forms; all when absent.
     #[arg(long, value_enum, value_delimiter = ',')]
     forms: Vec<isa::Form>,
@@ -186,6 +192,13 @@ pub fn run(args: &Args) -> Result<()> {
         }
         if chosen.contains(&Subjects::User) {
             subjects.extend(isa::user_passes(bands, &isa::UserPass::ALL, &fronts)?);
+        }
+        if chosen.contains(&Subjects::Grid) {
+            let encodings = match args.encoding.as_slice() {
+                [] => crate::environment::Encoding::ALL.as_slice(),
+                chosen => chosen,
+            };
+            subjects.extend(isa::grid_samplers(bands, encodings, &fronts)?);
         }
     }
     if let Some(path) = &args.scene {

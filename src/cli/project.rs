@@ -362,9 +362,11 @@ fn table(
         rest[2],
         share(rest)
     );
-    out += &format!(
-        "RMSE of the reconstruction against the map (r, g, b): {:.4e} {:.4e} {:.4e}\n",
-        probe.rmse[0], probe.rmse[1], probe.rmse[2]
-    );
+    if let Some(rmse) = probe.rmse {
+        out += &format!(
+            "RMSE of the reconstruction against the map (r, g, b): {:.4e} {:.4e} {:.4e}\n",
+            rmse[0], rmse[1], rmse[2]
+        );
+    }
     out
 }

@@ -11,36 +11,49 @@ use crate::exact::{coefficient_count, index};
 #[derive(Clone, Debug)]
 pub struct Basis {
     bands: u32,
-    /// K_lm (times √2 for m > 0) by ACN index of (l, m ≥ 0).
-    scale: Vec<f64>,
-    /// (2l − 1)/(l − m) and (l + m − 1)/(l − m), for l ≥ m + 2.
-    recurrence: Vec<(f64, f64)>,
+    /// One step per (l, m ≥ 0), m-major as [`Basis::eval`] takes them.
+    steps: Vec<Step>,
+}
+
+/// What the recurrence needs at one (l, m ≥ 0).
+#[derive(Clone, Copy, Debug)]
+struct Step {
+    /// The ACN indices of (l, m) and (l, −m).
+    plus: usize,
+    minus: usize,
+    /// K_lm, times √2 for m > 0.
+    scale: f64,
+    /// Q_lm = a·z·Q_(l−1)m − b·Q_(l−2)m for l > m: a = (2l − 1)/(l − m)
+    /// and b = (l + m − 1)/(l − m), which give (2m + 1)·z·Q_mm at l = m + 1.
+    a: f64,
+    b: f64,
 }
 
 impl Basis {
     /// The constants of Y_lm for l < `bands`.
     pub fn new(bands: u32) -> Basis {
-        let count = coefficient_count(bands);
-        let mut scale = vec![0.0; count];
-        let mut recurrence = vec![(0.0, 0.0); count];
-        for l in 0..bands {
-            for m in 0..=l {
+        let mut steps = Vec::with_capacity(coefficient_count(bands));
+        for m in 0..bands {
+            for l in m..bands {
                 // (l − m)!/(l + m)! as a product, which stays in range.
                 let ratio: f64 = (l - m + 1..=l + m).map(|k| 1.0 / f64::from(k)).product();
                 let k = (f64::from(2 * l + 1) / (4.0 * PI) * ratio).sqrt();
-                let i = index(l, m as i32);
-                scale[i] = if m == 0 { k } else { 2f64.sqrt() * k };
-                if l >= m + 2 {
+                let (a, b) = if l > m {
                     let d = f64::from(l - m);
-                    recurrence[i] = (f64::from(2 * l - 1) / d, f64::from(l + m - 1) / d);
-                }
+                    (f64::from(2 * l - 1) / d, f64::from(l + m - 1) / d)
+                } else {
+                    (0.0, 0.0)
+                };
+                steps.push(Step {
+                    plus: index(l, m as i32),
+                    minus: index(l, -(m as i32)),
+                    scale: if m == 0 { k } else { 2f64.sqrt() * k },
+                    a,
+                    b,
+                });
             }
         }
-        Basis {
-            bands,
-            scale,
-            recurrence,
-        }
+        Basis { bands, steps }
     }
 
     /// The band count N: [`Basis::eval`] writes N² values.
@@ -51,25 +64,23 @@ impl Basis {
     /// Y_i(d) for i < N² into `out`, for a unit direction d.
     pub fn eval(&self, [x, y, z]: [f64; 3], out: &mut [f64]) {
         let bands = self.bands;
+        let mut steps = self.steps.iter();
         // (x + iy)^m = sin^m θ·e^{imφ}; P_l^m = (−1)^m·sin^m θ·Q_lm(z).
         let (mut cos_m, mut sin_m) = (1.0, 0.0);
         // Q_mm·(−1)^m = (−1)^m·(2m − 1)!!.
         let mut q_mm = 1.0;
         for m in 0..bands {
             let (mut previous, mut current) = (0.0, q_mm);
-            for l in m..bands {
-                if l == m + 1 {
-                    (previous, current) = (current, z * f64::from(2 * m + 1) * current);
-                } else if l > m + 1 {
-                    let (a, b) = self.recurrence[index(l, m as i32)];
-                    (previous, current) = (current, a * z * current - b * previous);
+            for (n, step) in steps.by_ref().take((bands - m) as usize).enumerate() {
+                if n > 0 {
+                    (previous, current) = (current, step.a * z * current - step.b * previous);
                 }
-                let k = self.scale[index(l, m as i32)] * current;
+                let k = step.scale * current;
                 if m == 0 {
-                    out[index(l, 0)] = k;
+                    out[step.plus] = k;
                 } else {
-                    out[index(l, m as i32)] = k * cos_m;
-                    out[index(l, -(m as i32))] = k * sin_m;
+                    out[step.plus] = k * cos_m;
+                    out[step.minus] = k * sin_m;
                 }
             }
             (cos_m, sin_m) = (cos_m * x - sin_m * y, sin_m * x + cos_m * y);

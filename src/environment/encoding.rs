@@ -288,14 +288,16 @@ impl Encoding {
                 }
             }
             Encoding::SharedExponent => {
+                // 2^(e − 23) built as f32 bits, and each sign bit moved to
+                // bit 31: no exp2, no multiply by ±1.
                 for i in 0..count {
                     lines.push(format!("let {tag}w{i} = {};", word(i)));
                     lines.push(format!(
-                        "let {tag}m{i} = vec3<u32>({tag}w{i}, {tag}w{i} >> 9u, {tag}w{i} >> 18u) & vec3<u32>(511u);"
+                        "let {tag}m{i} = vec3<u32>({tag}w{i}, {tag}w{i} >> 9u, {tag}w{i} >> 18u);"
                     ));
                     lines.push(format!(
-                        "let {tag}c{i} = vec3<f32>({tag}m{i} & vec3<u32>(255u)) * (1.0 - 2.0 * vec3<f32>({tag}m{i} >> vec3<u32>(8u))) * exp2(f32({tag}w{i} >> 27u) - {}.0);",
-                        EXPONENT_BIAS + MANTISSA_BITS
+                        "let {tag}c{i} = bitcast<vec3<f32>>(bitcast<vec3<u32>>(vec3<f32>({tag}m{i} & vec3<u32>(255u)) * bitcast<f32>((({tag}w{i} >> 27u) + {}u) << 23u)) | (({tag}m{i} & vec3<u32>(256u)) << vec3<u32>(23u)));",
+                        127 - EXPONENT_BIAS - MANTISSA_BITS
                     ));
                 }
             }

@@ -289,6 +289,8 @@ pub(crate) struct Geometry {
     azimuths: Vec<(f64, f64)>,
     /// Cube: the solid angle of texel (u, v) of a face, the same on all six.
     face_solid_angles: Vec<f64>,
+    /// Cube: 2(k + ½)/n − 1, the face coordinate of texel k's centre.
+    face_centres: Vec<f64>,
 }
 
 impl Geometry {
@@ -303,12 +305,19 @@ impl Geometry {
             ),
             _ => (Vec::new(), cube_face_solid_angles(face)),
         };
+        let face_centres = match layout {
+            Layout::Equirect => Vec::new(),
+            _ => (0..face)
+                .map(|k| 2.0 * (k as f64 + 0.5) / face as f64 - 1.0)
+                .collect(),
+        };
         Geometry {
             layout,
             width,
             height,
             azimuths,
             face_solid_angles,
+            face_centres,
         }
     }
 
@@ -354,12 +363,15 @@ impl Geometry {
                 }
             }
             layout => {
-                let n = layout.face_size(self.width, self.height);
-                let centre = |k: usize| 2.0 * (k as f64 + 0.5) / n as f64 - 1.0;
-                for column in 0..self.width {
-                    if let Some((face, u, v)) = layout.cube_texel(n, column, row) {
-                        let direction = normalised(cube_direction(face, centre(u), centre(v)));
-                        texel(column, direction, self.face_solid_angles[v * n + u]);
+                // One face per block of n columns, u running along it.
+                let n = self.face_centres.len();
+                for first in (0..self.width).step_by(n) {
+                    if let Some((face, _, v)) = layout.cube_texel(n, first, row) {
+                        let t = self.face_centres[v];
+                        for (u, &s) in self.face_centres.iter().enumerate() {
+                            let direction = normalised(cube_direction(face, s, t));
+                            texel(first + u, direction, self.face_solid_angles[v * n + u]);
+                        }
                     }
                 }
             }
@@ -386,16 +398,19 @@ fn normalised([x, y, z]: [f64; 3]) -> [f64; 3] {
 }
 
 /// Ω of each texel of an n×n face: A(x0, y0) − A(x0, y1) − A(x1, y0) +
-/// A(x1, y1) over its corners, A(x, y) = atan2(x·y, √(x² + y² + 1)).
+/// A(x1, y1) over its corners, A(x, y) = atan2(x·y, √(x² + y² + 1)), each
+/// corner's A computed once for the texels that share it.
 fn cube_face_solid_angles(n: usize) -> Vec<f64> {
     let corner = |k: usize| 2.0 * k as f64 / n as f64 - 1.0;
     let a = |x: f64, y: f64| (x * y).atan2((x * x + y * y + 1.0).sqrt());
+    let corners: Vec<f64> = (0..=n)
+        .flat_map(|v| (0..=n).map(move |u| a(corner(u), corner(v))))
+        .collect();
+    let at = |u: usize, v: usize| corners[v * (n + 1) + u];
     let mut out = Vec::with_capacity(n * n);
     for v in 0..n {
-        let (y0, y1) = (corner(v), corner(v + 1));
         for u in 0..n {
-            let (x0, x1) = (corner(u), corner(u + 1));
-            out.push(a(x0, y0) - a(x0, y1) - a(x1, y0) + a(x1, y1));
+            out.push(at(u, v) - at(u, v + 1) - at(u + 1, v) + at(u + 1, v + 1));
         }
     }
     out

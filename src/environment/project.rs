@@ -111,8 +111,10 @@ pub struct Probe {
     pub energy_per_band: Vec<[f64; 3]>,
     /// ∫ L² over the sphere: what the bands hold of it, and the rest.
     pub map_energy: [f64; 3],
-    /// √(∫ (L − L_N)² dω / 4π): the map against the probe's reconstruction.
-    pub rmse: [f64; 3],
+    /// √(∫ (L − L_N)² dω / 4π): the map against the probe's
+    /// reconstruction; [`project_without_rmse`] leaves it out.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rmse: Option<[f64; 3]>,
 }
 
 /// Checks that every coefficient of a projection of the map at `file` is
@@ -135,8 +137,23 @@ pub fn check_within_f32(coefficients: &[[f64; 3]], file: &std::path::Path) -> Re
     Ok(())
 }
 
-/// Projects `map` to SH as `projection` asks.
+/// Projects `map` to SH as `projection` asks, and measures the
+/// reconstruction against the map.
 pub fn project(map: &EnvironmentMap, projection: &Projection) -> Probe {
+    let mut probe = project_without_rmse(map, projection);
+    let basis = Basis::new(projection.bands.get());
+    probe.rmse = Some(reconstruction_rmse(
+        map,
+        &basis,
+        &probe.coefficients,
+        projection.rotation,
+    ));
+    probe
+}
+
+/// [`project`] without the reconstruction's RMSE, which takes a second
+/// pass over the texels: what a grid's probes need.
+pub fn project_without_rmse(map: &EnvironmentMap, projection: &Projection) -> Probe {
     let bands = projection.bands.get();
     let count = coefficient_count(bands);
     let basis = Basis::new(bands);
@@ -155,13 +172,14 @@ pub fn project(map: &EnvironmentMap, projection: &Projection) -> Probe {
                     let radiance = texels[row * width + column].map(f64::from);
                     basis.eval(rotation.apply(direction), &mut y);
                     let weighted = radiance.map(|c| c * omega);
-                    for (i, y) in y.iter().enumerate() {
-                        for ch in 0..3 {
-                            sums[3 * i + ch] += weighted[ch] * y;
-                        }
+                    let (coefficients, energy) = sums.split_at_mut(3 * count);
+                    for (sum, y) in coefficients.chunks_exact_mut(3).zip(&y) {
+                        sum[0] += weighted[0] * y;
+                        sum[1] += weighted[1] * y;
+                        sum[2] += weighted[2] * y;
                     }
                     for ch in 0..3 {
-                        sums[3 * count + ch] += weighted[ch] * radiance[ch];
+                        energy[ch] += weighted[ch] * radiance[ch];
                     }
                 });
                 sums
@@ -189,14 +207,13 @@ pub fn project(map: &EnvironmentMap, projection: &Projection) -> Probe {
         .enumerate()
         .map(|(i, c)| c.map(|c| c * weights[degree_order(i).0 as usize]))
         .collect();
-    let rmse = reconstruction_rmse(map, &basis, &coefficients, rotation);
     Probe {
         bands: projection.bands,
         coefficients,
         window_weights: weights,
         energy_per_band,
         map_energy: [sums[3 * count], sums[3 * count + 1], sums[3 * count + 2]],
-        rmse,
+        rmse: None,
     }
 }
 
@@ -226,9 +243,9 @@ fn reconstruction_rmse(
                     basis.eval(rotation.apply(direction), &mut y);
                     let mut value = [0.0; 3];
                     for (c, y) in coefficients.iter().zip(&y) {
-                        for ch in 0..3 {
-                            value[ch] += c[ch] * y;
-                        }
+                        value[0] += c[0] * y;
+                        value[1] += c[1] * y;
+                        value[2] += c[2] * y;
                     }
                     let radiance = texels[row * width + column];
                     for ch in 0..3 {

@@ -29,7 +29,9 @@ pub use eval::{eval_passes, sloan_eval};
 pub use forms::{Author, Form, form_passes};
 pub use irradiance::{Irradiance, irradiance_passes};
 pub use reflect::{Binding, bindings};
-pub use subjects::{Front, Pass, Subject, What, kernels, passes, request_kernels, shader};
+pub use subjects::{
+    Front, Pass, Subject, What, grid_samplers, kernels, passes, request_kernels, shader,
+};
 pub use user::{UserPass, UserProbe, user_passes};
 
 /// The statistics by RADV's names that the table shows, with their headings.

@@ -85,6 +85,10 @@ pub enum What {
     },
     /// A pass as users write it, with a light loop and a probe.
     User(super::UserPass),
+    /// The grid sampler's batch kernel, its probes in one encoding.
+    GridSample {
+        encoding: crate::environment::Encoding,
+    },
     /// A compute shader of the user's own, from a file.
     Shader {
         file: String,
@@ -100,6 +104,7 @@ impl What {
             What::Form { form, author } => format!("form, {form}, {}", author.name()),
             What::Eval { author } => format!("eval, {}", author.name()),
             What::User(pass) => format!("user, {}", pass.name()),
+            What::GridSample { encoding } => format!("grid sample, {encoding}"),
             What::Shader { file } => file.clone(),
         }
     }
@@ -325,6 +330,53 @@ pub fn shader(file: &std::path::Path, source: &str, entry_point: Option<&str>) -
         entry_point,
         ir_live: None,
     })
+}
+
+/// The grid sampler's batch kernel at `bands` in each of `encodings`
+/// (what `shgen project --sampler` writes), through each front end of
+/// `fronts`: the kernel as naga's SPIR-V, or naga's GLSL of it through glslang.
+pub fn grid_samplers(
+    bands: Bands,
+    encodings: &[crate::environment::Encoding],
+    fronts: &[Front],
+) -> Result<Vec<Subject>> {
+    let entry = crate::environment::sampler_entry_point(DEFAULT_PREFIX);
+    let mut subjects = Vec::new();
+    for &encoding in encodings {
+        let wgsl = crate::environment::sampler_wgsl(
+            bands,
+            encoding,
+            crate::environment::GridBinding::default(),
+            DEFAULT_PREFIX,
+            &[],
+        )?;
+        let (module, info) = backends::parse(&wgsl)?;
+        for &front in fronts {
+            let (spirv, entry_point) = match front {
+                Front::Naga => (
+                    naga_spirv(&module, &info, &wgsl, Some(&entry))?,
+                    entry.clone(),
+                ),
+                Front::Glslang => {
+                    let options = backends::Options {
+                        entry_point: Some(entry.clone()),
+                        ..Default::default()
+                    };
+                    let glsl = backends::write(&module, &info, &wgsl, Lang::Glsl, &options)?;
+                    (glslang(text_of(&glsl)?, &[])?, "main".to_string())
+                }
+            };
+            subjects.push(Subject {
+                what: What::GridSample { encoding },
+                bands,
+                front,
+                spirv: Arc::new(spirv),
+                entry_point,
+                ir_live: None,
+            });
+        }
+    }
+    Ok(subjects)
 }
 
 /// What both pass templates fill in.
