@@ -418,3 +418,132 @@ fn zonal_matrices_match_an_independent_quadrature() {
         );
     }
 }
+
+/// K^f_ik = ∫ Y_i Y_k f dω for a zonal f given by its angle θ from +z, by
+/// composite Gauss–Legendre in θ (not z, in which the sharp lobes and
+/// GGX's 1/√(1 + z) are hard), on panels graded from width `h` at θ = 0,
+/// times 4N equally spaced azimuths, exact for the products' cos mφ.
+fn theta_local_f64(bands: u32, h: f64, f: impl Fn(f64) -> f64) -> Table {
+    let n = (bands * bands) as usize;
+    let rule = reference::gauss_legendre(24);
+    let mut edges = vec![0.0];
+    let mut edge = h.min(PI);
+    while edge < PI {
+        edges.push(edge);
+        edge *= 1.5;
+    }
+    edges.push(PI);
+    let azimuths = 4 * bands as usize;
+    let mut values = vec![0.0; n * n];
+    for panel in edges.windows(2) {
+        let (centre, half) = ((panel[0] + panel[1]) / 2.0, (panel[1] - panel[0]) / 2.0);
+        for &(t, w) in &rule {
+            let theta = centre + half * t;
+            let weight = half * w * theta.sin() * f(theta) * 2.0 * PI / azimuths as f64;
+            for a in 0..azimuths {
+                let phi = 2.0 * PI * (a as f64 + 0.5) / azimuths as f64;
+                let d = [
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                ];
+                let y = sh_eval_f64(bands, d);
+                for i in 0..n {
+                    for k in 0..n {
+                        values[i * n + k] += weight * y[i] * y[k];
+                    }
+                }
+            }
+        }
+    }
+    Table {
+        dims: vec![n, n],
+        values,
+    }
+}
+
+/// The lobes of issue 39's hard cases: GGX down to α = 10⁻³ (narrower than
+/// any band limit), the Schlick phase function and Henyey–Greenstein to
+/// |g| = 99/100, against the θ rule above at 3, 6 and 9 bands.
+#[test]
+fn sharp_lobes_match_a_quadrature_in_theta() {
+    let ggx = |alpha: f64| {
+        move |theta: f64| {
+            // D(cos(θ/2))/(4cos(θ/2)), with 1 − cos²(θ/2) = sin²(θ/2) kept exact.
+            let (s, c) = (theta / 2.0).sin_cos();
+            let a2 = alpha * alpha;
+            let denominator = a2 + (1.0 - a2) * s * s;
+            a2 / (PI * denominator * denominator) / (4.0 * c)
+        }
+    };
+    let schlick = |k: f64| {
+        move |theta: f64| {
+            let s = (theta / 2.0).sin();
+            // 1 − k·cos θ = (1 − k) + 2k·sin²(θ/2).
+            let base = (1.0 - k) + 2.0 * k * s * s;
+            (1.0 - k * k) / (4.0 * PI * base * base)
+        }
+    };
+    let hg = |g: f64| {
+        move |theta: f64| {
+            let s = (theta / 2.0).sin();
+            // 1 + g² − 2g·cos θ = (1 − g)² + 4g·sin²(θ/2).
+            let base = (1.0 - g) * (1.0 - g) + 4.0 * g * s * s;
+            (1.0 - g * g) / (4.0 * PI * base.powf(1.5))
+        }
+    };
+    type Lobe = Box<dyn Fn(f64) -> f64>;
+    let lobes: Vec<(&str, f64, Lobe)> = vec![
+        ("ggx:1/1000", 1e-3, Box::new(ggx(1e-3))),
+        ("ggx:1/20", 0.05, Box::new(ggx(0.05))),
+        ("ggx:0.2", 0.2, Box::new(ggx(0.2))),
+        ("ggx:1/2", 0.5, Box::new(ggx(0.5))),
+        ("ggx:1", 1.0, Box::new(ggx(1.0))),
+        ("schlick:0", 1.0, Box::new(schlick(0.0))),
+        ("schlick:1/2", 0.5, Box::new(schlick(0.5))),
+        ("schlick:99/100", 0.1, Box::new(schlick(0.99))),
+        ("schlick:-99/100", 0.1, Box::new(schlick(-0.99))),
+        ("hg:99/100", 0.01, Box::new(hg(0.99))),
+        ("hg:-99/100", 0.01, Box::new(hg(-0.99))),
+    ];
+    for (spec, h, f) in &lobes {
+        let kernel = ZonalKernel::parse(spec).unwrap();
+        for bands in [3, 6, 9] {
+            // A backward lobe peaks at θ = π: the rule grades from 0, so
+            // mirror it (z → −z) and its entries by (−1)^(l_i + l_k).
+            let backward = spec.contains(":-");
+            let reference = if backward {
+                let mut table = theta_local_f64(bands, *h, |t| f(PI - t));
+                let n = (bands * bands) as usize;
+                for i in 0..n {
+                    for k in 0..n {
+                        let parity =
+                            shgen::exact::degree_order(i).0 + shgen::exact::degree_order(k).0;
+                        if parity % 2 == 1 {
+                            table.values[i * n + k] = -table.values[i * n + k];
+                        }
+                    }
+                }
+                table
+            } else {
+                theta_local_f64(bands, *h, f)
+            };
+            // Every entry, listed or not: a lobe this narrow has entries
+            // far below any zero threshold (∫Y²f ~ α² at 10⁻⁶ for ggx:1/1000).
+            let n = (bands * bands) as usize;
+            let mut listed = vec![0.0; n * n];
+            for entry in brackets::entries(Bracket::Zonal, bands, Some(kernel)).unwrap() {
+                let (i, k) = (entry.indices[0].1, entry.indices[1].1);
+                listed[i * n + k] = entry.value.to_f64();
+            }
+            for (offset, (got, wanted)) in listed.iter().zip(&reference.values).enumerate() {
+                assert!(
+                    (got - wanted).abs() <= TOLERANCE,
+                    "{spec} at {bands} bands, entry ({}, {}): {got} against {wanted}",
+                    offset / n,
+                    offset % n
+                );
+            }
+        }
+    }
+}

@@ -98,6 +98,22 @@ fn bad_specs_exit_2_with_one_line() {
             "W must be in [0, 1]",
         ),
         (
+            vec!["emit", "--bands", "3", "--zonal", "ggx:0"],
+            "α must be in (0, 1]",
+        ),
+        (
+            vec!["validate", "--bands", "3", "--zonal", "ggx:-1/5"],
+            "α must be in (0, 1]",
+        ),
+        (
+            vec!["emit", "--bands", "3", "--zonal", "schlick:1"],
+            "k must be in (-1, 1)",
+        ),
+        (
+            vec!["emit", "--bands", "3", "--zonal", "cornette-shanks:-1"],
+            "g must be in (-1, 1)",
+        ),
+        (
             vec!["coeffs", "--bands", "3", "--bracket", "zonal-coefficients"],
             "--bracket zonal-coefficients needs --zonal SPEC",
         ),

@@ -6,6 +6,7 @@ mod cosine;
 mod gaunt;
 mod lobes;
 mod prescale;
+mod quadrature;
 mod rings;
 mod window;
 mod zonal;
@@ -20,6 +21,7 @@ pub use cosine::{
 };
 pub use gaunt::gaunt;
 pub use prescale::{monomials, packed, prescale_probe, prescale_rows};
+pub use quadrature::{NUMERIC_COEFFICIENTS, Numeric};
 pub use rings::{RingRule, ring_rule};
 pub use window::Window;
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};

@@ -17,6 +17,7 @@ use crate::exact::{Cut, Domain, Harmonic, Integrator, Radical, basis};
 use super::PairEntry;
 use super::gaunt::selection_rules_allow;
 use super::lobes;
+use super::quadrature;
 
 /// Largest exponent of `cos-pow` and `phong`: the exact integrals stay
 /// quick, and f32 holds (S+1)/(2π) and its products.
@@ -51,6 +52,16 @@ pub enum ZonalKernel {
     /// at every W (the energy-conserving form of "Righting wrap"; Sloan's
     /// (z + W)/(1 + W) is 1 + W times it).
     Wrap(Cut),
+    /// `ggx:ALPHA`: GGX of roughness α in (0, 1] about the reflection
+    /// vector at normal incidence, D(h)·|∂h/∂ω| = D(h)/(4·(h·ω)) with h
+    /// halfway between ω and r: the lobe of the NDF warped to r, without
+    /// Smith's G or Fresnel. Its coefficients come from quadrature in f64
+    /// (`quadrature::ggx`), each with its error estimate.
+    Ggx(Cut),
+    /// `schlick:K`: the Schlick phase function (1 − k²)/(4π(1 − k·z)²) for
+    /// a rational k in (−1, 1), which integrates to 1; by quadrature in f64
+    /// (its integrals hold logarithms).
+    Schlick(Cut),
     /// `zh:FILE`: f = Σ_l f_l·Y_l0 for the user's numbers f_l, a JSON array.
     /// Exactness ends at that input: K^f = Σ_l f_l·B_l with exact B_l, each
     /// entry's sum taken in f64.
@@ -124,7 +135,8 @@ impl ZhTable {
 
 impl ZonalKernel {
     /// Reads a spec: `cos`, `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C`,
-    /// `hg:G`, `cornette-shanks:G`, `wrap:W` or `zh:FILE`.
+    /// `hg:G`, `cornette-shanks:G`, `wrap:W`, `ggx:ALPHA`, `schlick:K` or
+    /// `zh:FILE`.
     pub fn parse(spec: &str) -> Result<ZonalKernel, String> {
         let (kind, argument) = match spec.split_once(':') {
             Some((kind, argument)) => (kind, Some(argument)),
@@ -173,12 +185,22 @@ impl ZonalKernel {
             "hg" => Ok(ZonalKernel::Hg(rational(G, -1, (true, true))?)),
             "cornette-shanks" => Ok(ZonalKernel::CornetteShanks(rational(G, -1, (true, true))?)),
             "wrap" => Ok(ZonalKernel::Wrap(rational(("W", "W"), 0, (false, false))?)),
+            "ggx" => Ok(ZonalKernel::Ggx(rational(
+                ("ALPHA", "α"),
+                0,
+                (true, false),
+            )?)),
+            "schlick" => Ok(ZonalKernel::Schlick(rational(
+                ("K", "k"),
+                -1,
+                (true, true),
+            )?)),
             "zh" => {
                 let path = argument.ok_or_else(|| "zh needs :FILE".to_string())?;
                 Ok(ZonalKernel::Zh(ZhTable::read(path)?))
             }
             _ => Err(format!(
-                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G, cornette-shanks:G, wrap:W or zh:FILE",
+                "unknown zonal function '{}': expected cos, cos-pow:K, phong:S, cap:C, cos-cap:C, hg:G, cornette-shanks:G, wrap:W, ggx:ALPHA, schlick:K or zh:FILE",
                 excerpt(spec)
             )),
         }
@@ -204,12 +226,14 @@ impl ZonalKernel {
             ZonalKernel::Hg(g) => format!("zonal_hg_{}", cut(g)),
             ZonalKernel::CornetteShanks(g) => format!("zonal_cornette_shanks_{}", cut(g)),
             ZonalKernel::Wrap(w) => format!("zonal_wrap_{}", cut(w)),
+            ZonalKernel::Ggx(a) => format!("zonal_ggx_{}", cut(a)),
+            ZonalKernel::Schlick(k) => format!("zonal_schlick_{}", cut(k)),
             ZonalKernel::Zh(table) => format!("zonal_zh_{:016x}", table.0),
         }
     }
 
     /// f, or its bands up to `degree`, as Σ scale·z^power on the cap
-    /// z ≥ lower; `None` for `zh`, whose coefficients are the user's.
+    /// z ≥ lower; `None` for the kernels given by f64 coefficients.
     fn polynomial(self, degree: u32) -> Option<(Vec<(Radical, u32)>, Cut)> {
         let whole_sphere = || Cut::new(-1, 1).expect("−1");
         match self {
@@ -226,7 +250,7 @@ impl ZonalKernel {
         Some((vec![(scale, power)], lower))
     }
 
-    /// f as scale·z^power on the cap z ≥ lower; `None` for `hg` and `zh`.
+    /// f as scale·z^power on the cap z ≥ lower; `None` for the series.
     fn monomial(self) -> Option<(Radical, u32, Cut)> {
         let one = Radical::from_integer(1);
         Some(match self {
@@ -245,7 +269,29 @@ impl ZonalKernel {
             ZonalKernel::Hg(_)
             | ZonalKernel::CornetteShanks(_)
             | ZonalKernel::Wrap(_)
+            | ZonalKernel::Ggx(_)
+            | ZonalKernel::Schlick(_)
             | ZonalKernel::Zh(_) => return None,
+        })
+    }
+
+    /// The f64 coefficients f_0, f_1, … of a kernel without an exact
+    /// polynomial (`zh`, `ggx`, `schlick`), with each one's error estimate
+    /// (0 for a `zh` table, exact as read); `None` for the others.
+    pub fn numeric(self) -> Option<quadrature::Numeric> {
+        let value = |c: Cut| num_traits::ToPrimitive::to_f64(&c.value()).expect("a finite cut");
+        Some(match self {
+            ZonalKernel::Ggx(alpha) => quadrature::ggx(value(alpha)),
+            ZonalKernel::Schlick(k) => quadrature::schlick(value(k)),
+            ZonalKernel::Zh(table) => {
+                let coefficients = table.coefficients().to_vec();
+                let errors = vec![0.0; coefficients.len()];
+                quadrature::Numeric {
+                    coefficients,
+                    errors,
+                }
+            }
+            _ => return None,
         })
     }
 
@@ -262,6 +308,12 @@ impl ZonalKernel {
                 format!("3(1 − g²)(1 + z²)/(8π(2 + g²)(1 + g² − 2g·z)^(3/2)) with g = {g}")
             }
             ZonalKernel::Wrap(w) => format!("max(0, z + {w})/(1 + {w})²"),
+            ZonalKernel::Ggx(a) => format!(
+                "GGX D(h)/(4·(h·ω)) about r with α = {a}, h halfway between ω and r (its f_l by quadrature in f64)"
+            ),
+            ZonalKernel::Schlick(k) => {
+                format!("(1 − k²)/(4π(1 − k·z)²) with k = {k} (its f_l by quadrature in f64)")
+            }
             ZonalKernel::Zh(table) => format!(
                 "Σ_l f_l·Y_l0 with the f_l of {} (exact only from that input on)",
                 table.entry().0
@@ -282,6 +334,8 @@ impl fmt::Display for ZonalKernel {
             ZonalKernel::Hg(g) => write!(f, "hg:{g}"),
             ZonalKernel::CornetteShanks(g) => write!(f, "cornette-shanks:{g}"),
             ZonalKernel::Wrap(w) => write!(f, "wrap:{w}"),
+            ZonalKernel::Ggx(a) => write!(f, "ggx:{a}"),
+            ZonalKernel::Schlick(k) => write!(f, "schlick:{k}"),
             ZonalKernel::Zh(table) => write!(f, "zh:{}", table.entry().0),
         }
     }
@@ -304,11 +358,9 @@ fn integrate_terms(
 /// f_l = ∫ Y_l0 f(z) dω, the zonal coefficients of f: √(4π)·K^f_{(l,0),0}.
 pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
     let Some((terms, lower)) = kernel.polynomial(l) else {
-        let table = match kernel {
-            ZonalKernel::Zh(table) => table.coefficients(),
-            _ => unreachable!("only zh has no monomial"),
-        };
-        return table
+        let numeric = kernel.numeric().expect("a kernel without a polynomial");
+        return numeric
+            .coefficients
             .get(l as usize)
             .map_or(Radical::zero(), |&f| from_f64(f));
     };
@@ -324,7 +376,7 @@ pub fn zonal_coefficient(kernel: ZonalKernel, l: u32) -> Radical {
 pub fn zonal_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
     // Y_i·Y_k holds bands up to 2(N − 1): f's higher bands integrate to zero.
     let Some((terms, lower)) = kernel.polynomial(2 * bands.saturating_sub(1)) else {
-        return zh_local(kernel, bands);
+        return numeric_local(kernel, bands);
     };
     let mut integrator = Integrator::new(Domain::Above(lower));
     equal_order_pairs(bands, |hi, hk| {
@@ -358,14 +410,15 @@ fn from_f64(x: f64) -> Radical {
     Radical::from_rational(BigRational::from_float(x).expect("a finite coefficient"))
 }
 
-/// K^f_ik = Σ_l f_l·∫ Y_i Y_k Y_l0 dω for `zh`: each B_l entry exact, the
-/// sum over l in f64 from their roundings. An entry is zero exactly when
-/// every term is (f_l = 0 or an exact zero of B_l).
-fn zh_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
-    let ZonalKernel::Zh(table) = kernel else {
-        unreachable!("only zh has no monomial")
-    };
-    let f = table.coefficients();
+/// K^f_ik = Σ_l f_l·∫ Y_i Y_k Y_l0 dω for a kernel of f64 coefficients
+/// (`zh`, `ggx`, `schlick`): each B_l entry exact, the sum over l in f64
+/// from their roundings. An entry is zero exactly when every term is
+/// (f_l = 0 or an exact zero of B_l).
+fn numeric_local(kernel: ZonalKernel, bands: u32) -> Vec<PairEntry> {
+    let f = kernel
+        .numeric()
+        .expect("a kernel without a polynomial")
+        .coefficients;
     let zonal: Vec<Harmonic> = (0..f.len() as u32).map(|l| Harmonic::new(l, 0)).collect();
     let mut integrator = Integrator::new(Domain::Sphere);
     equal_order_pairs(bands, |hi, hk| {
@@ -396,6 +449,9 @@ mod tests {
             "cap:-1/3",
             "cap:1",
             "cos-cap:1/2",
+            "ggx:1/5",
+            "ggx:1",
+            "schlick:-1/2",
         ] {
             assert_eq!(ZonalKernel::parse(spec).unwrap().to_string(), spec);
         }
@@ -418,6 +474,11 @@ mod tests {
             ("cap:x", "is not a rational number"),
             ("cos:2", "unknown zonal function"),
             ("sin", "unknown zonal function"),
+            ("ggx:0", "α must be in (0, 1]"),
+            ("ggx:3/2", "α must be in (0, 1]"),
+            ("ggx", "ggx needs :ALPHA"),
+            ("schlick:-1", "k must be in (-1, 1)"),
+            ("schlick:1", "k must be in (-1, 1)"),
         ] {
             let error = ZonalKernel::parse(spec).unwrap_err();
             assert!(error.contains(says), "{spec}: {error}");
@@ -447,6 +508,9 @@ mod tests {
             "wrap:1/2",
             "wrap:1",
             "cornette-shanks:1/2",
+            "ggx:1/2",
+            "schlick:1/2",
+            "schlick:-1/2",
         ]
         .map(|s| ZonalKernel::parse(s).unwrap().function_suffix());
         let mut sorted = kernels.to_vec();

@@ -21,8 +21,12 @@ pub struct Args {
     bands: Bands,
     /// With `--bracket zonal` or `zonal-coefficients`, the zonal function f(z) about +z: `cos`,
     /// `cos-pow:K`, `phong:S`, `cap:C`, `cos-cap:C` (C rational: `1/2`,
-    /// `0.25`), `hg:G` (Henyey–Greenstein, g rational in (−1, 1)), `wrap:W` (W rational in [0, 1]) or
-    /// `zh:FILE` (a JSON array of zonal coefficients f_l).
+    /// `0.25`), `hg:G` (Henyey–Greenstein, g rational in (−1, 1)),
+    /// `cornette-shanks:G`, `wrap:W` (W rational in [0, 1]), `ggx:ALPHA`
+    /// (α rational in (0, 1]), `schlick:K` (k rational in (−1, 1)) or
+    /// `zh:FILE` (a JSON array of zonal coefficients f_l). ggx's and
+    /// schlick's f_l come from quadrature in f64: `zonal-coefficients`
+    /// gives each one's error estimate.
     #[arg(long, allow_hyphen_values = true, value_parser = ZonalKernel::parse)]
     zonal: Option<ZonalKernel>,
     /// Output format.
@@ -57,11 +61,22 @@ struct Row {
     l: Option<usize>,
     exact: String,
     value: f64,
+    /// A quadrature's error estimate (`ggx`, `schlick`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<f64>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
     let entries =
         brackets::entries(args.bracket, args.bands.get(), args.zonal).map_err(Error::usage)?;
+    // The zonal coefficients of a lobe by quadrature carry its error.
+    let errors = match (args.bracket, args.zonal) {
+        (
+            Bracket::ZonalCoefficients,
+            Some(kernel @ (ZonalKernel::Ggx(_) | ZonalKernel::Schlick(_))),
+        ) => kernel.numeric().map(|n| n.errors),
+        _ => None,
+    };
     // Symmetric brackets repeat each value up to six times: round it once.
     let mut printed: HashMap<&Radical, (String, f64)> = HashMap::new();
     let rows: Vec<Row> = entries
@@ -79,6 +94,7 @@ pub fn run(args: &Args) -> Result<()> {
                 l: index("l"),
                 exact,
                 value,
+                error: errors.as_ref().zip(index("l")).map(|(errors, l)| errors[l]),
             }
         })
         .collect();
@@ -107,12 +123,22 @@ fn table(entries: &[brackets::Entry], rows: &[Row]) -> String {
     for name in &names {
         out += &format!("{name:>4} ");
     }
-    out += &format!(" {:<exact_width$}  value\n", "exact");
+    let with_errors = rows.iter().any(|r| r.error.is_some());
+    out += &format!(" {:<exact_width$}  value", "exact");
+    out += if with_errors {
+        "                    error\n"
+    } else {
+        "\n"
+    };
     for (entry, row) in entries.iter().zip(rows) {
         for (_, v) in &entry.indices {
             out += &format!("{v:>4} ");
         }
-        out += &format!(" {:<exact_width$}  {:e}\n", row.exact, row.value);
+        out += &format!(" {:<exact_width$}  {:e}", row.exact, row.value);
+        out += &match row.error {
+            Some(error) => format!("  {error:.1e}\n"),
+            None => "\n".to_string(),
+        };
     }
     out
 }

@@ -77,9 +77,12 @@ pub struct Args {
     /// Zonal functions f(z) about the normal, each adding `mul_<name>(l)`
     /// (T = K^f·L, exact) and `mul_<name>_world(l, angles)` to the library:
     /// cos, cos-pow:K, phong:S, cap:C, cos-cap:C (C rational, `1/2` or `0.25`),
-    /// hg:G (Henyey–Greenstein, g rational in (−1, 1)), wrap:W (wrap diffuse,
-    /// W rational in [0, 1]), zh:FILE (a JSON array
-    /// of zonal coefficients f_l).
+    /// hg:G (Henyey–Greenstein, g rational in (−1, 1)), cornette-shanks:G,
+    /// wrap:W (wrap diffuse, W rational in [0, 1]), ggx:ALPHA (GGX about the
+    /// reflection vector, α rational in (0, 1]), schlick:K (the Schlick
+    /// phase function, k rational in (−1, 1)), zh:FILE (a JSON array of
+    /// zonal coefficients f_l). ggx's and schlick's f_l are by quadrature in
+    /// f64, each within 10⁻¹² (`shgen coeffs --bracket zonal-coefficients`).
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',', value_parser = ZonalKernel::parse)]
     zonal: Vec<ZonalKernel>,
     /// With --path, the terms of L_o that `shade` computes: diffuse, specular
