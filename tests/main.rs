@@ -15,6 +15,7 @@ mod brackets_reference;
 mod builder;
 mod cli;
 mod composers;
+mod deringing;
 mod docs;
 mod emit_targets;
 mod emit_wgsl;

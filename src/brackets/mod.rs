@@ -23,7 +23,7 @@ pub use gaunt::gaunt;
 pub use prescale::{monomials, packed, prescale_probe, prescale_rows};
 pub use quadrature::{NUMERIC_COEFFICIENTS, Numeric};
 pub use rings::{RingRule, ring_rule};
-pub use window::Window;
+pub use window::{Window, WindowKind};
 pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.

@@ -23,16 +23,39 @@ use crate::exact::{Format, pi_interval, round_enclosed};
 /// The shape of a window.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum WindowKind {
+    /// (1 + cos(πl/W))/2.
     Hann,
+    /// sinc(πl/W).
     Lanczos,
+    /// sinc(πl/W)⁴.
     Sinc4,
 }
 
 impl WindowKind {
     const ALL: [WindowKind; 3] = [WindowKind::Hann, WindowKind::Lanczos, WindowKind::Sinc4];
 
+    /// The kind named `name` in a spec.
+    pub fn parse(name: &str) -> Option<WindowKind> {
+        WindowKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The weight at x = l/W in f64 (0 from x = 1): for searches that
+    /// the exact weights then confirm.
+    pub fn weight_f64(self, x: f64) -> f64 {
+        if x >= 1.0 {
+            return 0.0;
+        }
+        let sinc = |t: f64| if t == 0.0 { 1.0 } else { t.sin() / t };
+        let t = std::f64::consts::PI * x;
+        match self {
+            WindowKind::Hann => (1.0 + t.cos()) / 2.0,
+            WindowKind::Lanczos => sinc(t),
+            WindowKind::Sinc4 => sinc(t).powi(4),
+        }
+    }
+
     /// The name in a spec (`hann:9`).
-    fn name(self) -> &'static str {
+    pub fn name(self) -> &'static str {
         match self {
             WindowKind::Hann => "hann",
             WindowKind::Lanczos => "lanczos",
@@ -68,15 +91,12 @@ impl Window {
             Some((kind, cutoff)) => (kind, Some(cutoff)),
             None => (text, None),
         };
-        let kind = WindowKind::ALL
-            .into_iter()
-            .find(|k| k.name() == kind)
-            .ok_or_else(|| {
-                format!(
-                    "unknown window '{}': expected none, hann, lanczos or sinc4",
-                    excerpt(kind)
-                )
-            })?;
+        let kind = WindowKind::parse(kind).ok_or_else(|| {
+            format!(
+                "unknown window '{}': expected none, hann, lanczos or sinc4",
+                excerpt(kind)
+            )
+        })?;
         let Some(cutoff) = cutoff else {
             return Ok(Window(Some((kind, Cutoff::BandCount))));
         };
@@ -94,6 +114,12 @@ impl Window {
         };
         let g = num_integer::gcd(p, q);
         Ok(Window(Some((kind, Cutoff::Fixed(p / g, q / g)))))
+    }
+
+    /// `kind` with the cutoff W = p/q bands, p and q at least 1.
+    pub fn with_cutoff(kind: WindowKind, p: u32, q: u32) -> Window {
+        let g = num_integer::gcd(p, q);
+        Window(Some((kind, Cutoff::Fixed(p / g, q / g))))
     }
 
     /// Whether it is [`Window::NONE`].

@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use crate::environment::{
     self, EncodingError, EnvironmentMap, GRID_HEADER_WORDS, Probe, ProbeGrid, Projection, Rotation,
+    WindowChoice,
 };
 use crate::error::{Error, Result};
 use crate::gpu::{AdapterChoice, Gpu};
@@ -67,6 +68,11 @@ pub fn check_grid_args(args: &Args, maps: usize) -> Result<()> {
             dimensions[0], dimensions[1], dimensions[2]
         )));
     }
+    if matches!(args.window, WindowChoice::Auto { .. }) {
+        return Err(Error::usage(
+            "--window auto proves one probe's minimum; a grid takes a fixed window",
+        ));
+    }
     if !args.form.is_empty() || !args.layout.is_empty() {
         return Err(Error::usage(
             "--form and --layout write one probe's file, not a grid's",
@@ -89,9 +95,12 @@ pub fn project_grid(
         .collect::<Result<Vec<_>>>()?;
     check_one_size(&maps, paths)?;
     let loaded = started.elapsed();
+    let WindowChoice::Fixed(window) = args.window else {
+        unreachable!("check_grid_args refuses auto")
+    };
     let projection = Projection {
         bands: args.bands,
-        window: args.window,
+        window,
         rotation: Rotation::IDENTITY,
     };
     let cpu: Vec<Probe> = maps
@@ -119,7 +128,7 @@ pub fn project_grid(
         dimensions[2],
         loaded.as_secs_f64(),
         args.bands.get(),
-        args.window,
+        window,
     );
     text += &format!(
         "- CPU (f64, {} threads): {:.3} ms per probe\n",

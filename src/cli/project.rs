@@ -8,8 +8,9 @@ use crate::backends::{self, Lang, Output};
 use crate::bands::Bands;
 use crate::emit::{self, DEFAULT_PREFIX};
 use crate::environment::{
-    self, Bounds, EncodedValues, Encoding, EncodingError, EngineLayout, EnvironmentMap,
-    GridBinding, LayoutValues, Probe, ProbeForm, Projection, Rotation, Source, parse_dimensions,
+    self, Bounds, Deringing, EncodedValues, Encoding, EncodingError, EngineLayout, EnvironmentMap,
+    GridBinding, LayoutValues, Probe, ProbeForm, Projection, Rotation, Source, WindowChoice,
+    parse_dimensions,
 };
 use crate::error::{Error, Result};
 use crate::exact::degree_order;
@@ -29,9 +30,12 @@ pub struct Args {
     /// Number of bands N (l = 0..N-1), 1 to 16.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_bands)]
     pub(super) bands: Bands,
-    /// Scales band l by w_l: none, hann[:W], lanczos[:W] or sinc4[:W].
-    #[arg(long, allow_hyphen_values = true, default_value = "none", value_parser = Window::parse)]
-    pub(super) window: Window,
+    /// Scales band l by w_l: none, hann[:W], lanczos[:W] or sinc4[:W]; or
+    /// auto[:radiance|irradiance][:hann|lanczos|sinc4], the largest cutoff
+    /// (sinc4 by default) whose probe's irradiance (or radiance) is proven
+    /// ≥ 0 over the sphere (docs/environment.md, "De-ringing").
+    #[arg(long, allow_hyphen_values = true, default_value = "none", value_parser = WindowChoice::parse)]
+    pub(super) window: WindowChoice,
     /// Writes the probe as JSON (docs/environment.md, "Probe files"), or
     /// the grid file with --grid.
     #[arg(short, long)]
@@ -202,12 +206,20 @@ fn project_map(args: &Args, path: &Path) -> Result<(String, String)> {
     let started = Instant::now();
     let map = environment::load(path)?;
     let loaded = started.elapsed();
-    let projection = Projection {
+    let projection = |window| Projection {
         bands: args.bands,
-        window: args.window,
+        window,
         rotation: Rotation::IDENTITY,
     };
-    let probe = environment::project(&map, &projection);
+    let (window, deringing) = match args.window {
+        WindowChoice::Fixed(window) => (window, None),
+        WindowChoice::Auto { target, family } => {
+            let plain = environment::project_without_rmse(&map, &projection(Window::NONE));
+            let (window, deringing) = Deringing::choose(&plain.coefficients, target, family);
+            (window, Some(deringing))
+        }
+    };
+    let probe = environment::project(&map, &projection(window));
     environment::check_within_f32(&probe.coefficients, path)?;
     let projected = started.elapsed() - loaded;
     let source = Source {
@@ -242,11 +254,22 @@ fn project_map(args: &Args, path: &Path) -> Result<(String, String)> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    let json = environment::probe_json(&probe, args.window, &source, &forms, &layouts, &encodings);
+    let json = environment::probe_json(
+        &probe,
+        window,
+        &source,
+        &forms,
+        &layouts,
+        &encodings,
+        deringing.as_ref(),
+    );
     let text = match args.format {
         Format::Json => json.clone(),
         Format::Table => {
-            let mut text = table(&probe, &source, args.window, loaded, projected);
+            let mut text = table(&probe, &source, window, loaded, projected);
+            if let Some(deringing) = &deringing {
+                text += &format!("\n{}", deringing.text());
+            }
             if !encodings.is_empty() {
                 let errors: Vec<&EncodingError> = encodings.iter().map(|e| &e.error).collect();
                 text += &format!("\n{}", encoding_table(&errors));

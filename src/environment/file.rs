@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::brackets::{monomials, prescale_probe};
 use crate::generate::Channels;
 
+use super::deringing::Deringing;
 use super::encoding::EncodingError;
 use super::engine::EngineLayout;
 use super::form::FormValues;
@@ -44,6 +45,9 @@ struct ProbeFile<'a> {
     /// The encodings asked for (`shgen project --encoding`).
     #[serde(skip_serializing_if = "<[EncodedValues]>::is_empty")]
     encodings: &'a [EncodedValues],
+    /// What `--window auto` chose, and its proof.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    deringing: Option<&'a Deringing>,
 }
 
 /// A probe in one encoding, as the probe file holds it.
@@ -83,6 +87,7 @@ pub fn probe_json(
     forms: &[FormValues],
     layouts: &[LayoutValues],
     encodings: &[EncodedValues],
+    deringing: Option<&Deringing>,
 ) -> String {
     let bands = probe.bands.get();
     let file = ProbeFile {
@@ -99,6 +104,7 @@ pub fn probe_json(
         forms,
         layouts,
         encodings,
+        deringing,
     };
     serde_json::to_string_pretty(&file).expect("a probe serialises") + "\n"
 }

@@ -8,6 +8,7 @@
 mod basis;
 #[cfg(feature = "maps")]
 mod decode;
+mod deringing;
 mod encoding;
 mod engine;
 mod file;
@@ -25,6 +26,7 @@ mod synthetic;
 pub use basis::{Basis, fibonacci_sphere};
 #[cfg(feature = "maps")]
 pub use decode::load;
+pub use deringing::{Deringing, Minimum, Target, WindowChoice, certified_minimum, find_window};
 pub use encoding::{Encoding, EncodingError};
 pub use engine::EngineLayout;
 pub use file::{EncodedValues, LayoutValues, Source, probe_json, read_coefficients};
