@@ -124,22 +124,16 @@ fn project_writes_the_window_it_proved_and_refuses_a_bad_target() {
         &EnvironmentMap::render(Layout::Equirect, 128, |d| Synthetic::Sun.radiance(d)),
     );
     let out = dir.path().join("probe.json");
-    let run = crate::common::binary::shgen(
-        &[
-            map.as_os_str(),
-            "--bands".as_ref(),
-            "9".as_ref(),
-            "--window".as_ref(),
-            "auto:radiance".as_ref(),
-            "-o".as_ref(),
-            out.as_os_str(),
-        ]
-        .iter()
-        .fold(vec![std::ffi::OsStr::new("project")], |mut all, a| {
-            all.push(a);
-            all
-        }),
-    );
+    let run = crate::common::binary::shgen(&[
+        std::ffi::OsStr::new("project"),
+        map.as_os_str(),
+        "--bands".as_ref(),
+        "9".as_ref(),
+        "--window".as_ref(),
+        "auto:radiance".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
     assert!(
         run.status.success(),
         "{}",
