@@ -68,9 +68,9 @@ pub fn check_grid_args(args: &Args, maps: usize) -> Result<()> {
             dimensions[0], dimensions[1], dimensions[2]
         )));
     }
-    if matches!(args.window, WindowChoice::Auto { .. }) {
+    if !matches!(args.window, WindowChoice::Fixed(_)) {
         return Err(Error::usage(
-            "--window auto proves one probe's minimum; a grid takes a fixed window",
+            "--window auto and constrained prove one probe's minimum; a grid takes a fixed window",
         ));
     }
     if !args.form.is_empty() || !args.layout.is_empty() {
@@ -96,7 +96,7 @@ pub fn project_grid(
     check_one_size(&maps, paths)?;
     let loaded = started.elapsed();
     let WindowChoice::Fixed(window) = args.window else {
-        unreachable!("check_grid_args refuses auto")
+        unreachable!("check_grid_args refuses auto and constrained")
     };
     let projection = Projection {
         bands: args.bands,

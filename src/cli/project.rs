@@ -33,7 +33,9 @@ pub struct Args {
     /// Scales band l by w_l: none, hann[:W], lanczos[:W] or sinc4[:W]; or
     /// auto[:radiance|irradiance][:hann|lanczos|sinc4], the largest cutoff
     /// (sinc4 by default) whose probe's irradiance (or radiance) is proven
-    /// ≥ 0 over the sphere (docs/environment.md, "De-ringing").
+    /// ≥ 0 over the sphere; or constrained[:radiance|irradiance], Sloan's
+    /// least-squares change of the coefficients under that constraint
+    /// (docs/environment.md, "De-ringing").
     #[arg(long, allow_hyphen_values = true, default_value = "none", value_parser = WindowChoice::parse)]
     pub(super) window: WindowChoice,
     /// Writes the probe as JSON (docs/environment.md, "Probe files"), or
@@ -211,15 +213,29 @@ fn project_map(args: &Args, path: &Path) -> Result<(String, String)> {
         window,
         rotation: Rotation::IDENTITY,
     };
-    let (window, deringing) = match args.window {
-        WindowChoice::Fixed(window) => (window, None),
+    let (window, deringing, probe) = match args.window {
+        WindowChoice::Fixed(window) => (
+            window,
+            None,
+            environment::project(&map, &projection(window)),
+        ),
         WindowChoice::Auto { target, family } => {
             let plain = environment::project_without_rmse(&map, &projection(Window::NONE));
             let (window, deringing) = Deringing::choose(&plain.coefficients, target, family);
-            (window, Some(deringing))
+            (
+                window,
+                Some(deringing),
+                environment::project(&map, &projection(window)),
+            )
+        }
+        WindowChoice::Constrained { target } => {
+            let mut probe = environment::project_without_rmse(&map, &projection(Window::NONE));
+            let (coefficients, deringing) = Deringing::constrain(&probe.coefficients, target);
+            probe.rmse = Some(environment::rmse_against(&map, &coefficients));
+            probe.coefficients = coefficients;
+            (Window::NONE, Some(deringing), probe)
         }
     };
-    let probe = environment::project(&map, &projection(window));
     environment::check_within_f32(&probe.coefficients, path)?;
     let projected = started.elapsed() - loaded;
     let source = Source {

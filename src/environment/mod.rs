@@ -36,7 +36,9 @@ pub use gpu::{GpuProjection, project_on_gpu};
 pub use grid::{Bounds, GRID_HEADER_WORDS, ProbeGrid, parse_dimensions};
 pub use kernel::{KernelInputs, coefficients_from_sums, entry_point, kernel_wgsl};
 pub use map::{EnvironmentMap, Layout};
-pub use project::{Probe, Projection, Rotation, check_within_f32, project, project_without_rmse};
+pub use project::{
+    Probe, Projection, Rotation, check_within_f32, project, project_without_rmse, rmse_against,
+};
 pub use rotate::rotate_probe;
 #[cfg(feature = "gpu")]
 pub use sampler::sample_on_gpu;
