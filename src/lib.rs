@@ -57,6 +57,7 @@ pub mod exact;
 pub mod forms;
 #[doc(hidden)]
 pub mod generate;
+mod geometry;
 #[cfg(feature = "gpu")]
 #[doc(hidden)]
 pub mod gpu;

@@ -35,20 +35,11 @@ fn largest_not_refuted(coefficients: &[[f64; 3]], target: Target) -> f64 {
             Target::Irradiance => shgen::brackets::clamped_cosine_convolution(l).to_f64(),
         })
         .collect();
-    let mut state = 0x0123_4567_89ab_cdefu64;
-    let mut uniform = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut random = crate::common::random::Random(0x0123_4567_89ab_cdef);
     let mut y = vec![0.0; 81];
     let per_band: Vec<[[f64; 9]; 3]> = (0..8000)
         .map(|_| {
-            let z = 2.0 * uniform() - 1.0;
-            let phi = 2.0 * PI * uniform();
-            let r = (1.0 - z * z).sqrt();
-            basis.eval([r * phi.cos(), r * phi.sin(), z], &mut y);
+            basis.eval(random.unit(), &mut y);
             let mut bands = [[0.0; 9]; 3];
             for (i, yi) in y.iter().enumerate() {
                 let l = degree_order(i).0 as usize;

@@ -4,30 +4,19 @@
 
 use crate::common;
 
+use common::random::Random;
+
 use shgen::bands::Bands;
 use shgen::environment::{Bounds, Encoding, ProbeGrid, sample_on_gpu, sampler_wgsl};
 use shgen::exact::{coefficient_count, degree_order};
 use shgen::gpu::{AdapterChoice, Gpu};
 
-/// A seeded uniform stream in [0, 1).
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Probes a non-negative radiance could give: L0 in [0.5, 2] per channel,
 /// each other coefficient within a third of its bound √(2l+1)·L0.
-fn probes(count: usize, bands: u32, stream: &mut Stream) -> Vec<Vec<[f64; 3]>> {
+fn probes(count: usize, bands: u32, stream: &mut Random) -> Vec<Vec<[f64; 3]>> {
     (0..count)
         .map(|_| {
-            let l0 = [0, 1, 2].map(|_| 0.5 + 1.5 * stream.next());
+            let l0 = [0, 1, 2].map(|_| 0.5 + 1.5 * stream.unit_interval());
             (0..coefficient_count(bands))
                 .map(|i| {
                     let l = degree_order(i).0;
@@ -35,7 +24,7 @@ fn probes(count: usize, bands: u32, stream: &mut Stream) -> Vec<Vec<[f64; 3]>> {
                         return l0;
                     }
                     let bound = f64::from(2 * l + 1).sqrt() / 3.0;
-                    l0.map(|c| c * bound * (2.0 * stream.next() - 1.0))
+                    l0.map(|c| c * bound * (2.0 * stream.unit_interval() - 1.0))
                 })
                 .collect()
         })
@@ -44,7 +33,7 @@ fn probes(count: usize, bands: u32, stream: &mut Stream) -> Vec<Vec<[f64; 3]>> {
 
 /// The box's corners, edge middles and face centres, the probes' own
 /// points, points just inside and outside, far outside, and random inside.
-fn positions(bounds: Bounds, dimensions: [u32; 3], stream: &mut Stream) -> Vec<[f32; 3]> {
+fn positions(bounds: Bounds, dimensions: [u32; 3], stream: &mut Random) -> Vec<[f32; 3]> {
     let at = |f: [f64; 3]| -> [f32; 3] {
         [0, 1, 2].map(|a| {
             let (low, high) = (f64::from(bounds.min[a]), f64::from(bounds.max[a]));
@@ -78,14 +67,20 @@ fn positions(bounds: Bounds, dimensions: [u32; 3], stream: &mut Stream) -> Vec<[
             }
         }
     }
-    points.extend((0..64).map(|_| at([stream.next(), stream.next(), stream.next()])));
+    points.extend((0..64).map(|_| {
+        at([
+            stream.unit_interval(),
+            stream.unit_interval(),
+            stream.unit_interval(),
+        ])
+    }));
     points
 }
 
 #[test]
 fn the_sampler_matches_the_f64_trilinear_reference_in_every_encoding() {
     let gpu = Gpu::new(&AdapterChoice::Auto).unwrap();
-    let mut stream = Stream(0x5eed);
+    let mut stream = Random(0x5eed);
     let bounds = Bounds::parse("-1,0,2.5:3,0.5,6").unwrap();
     for (e, encoding) in Encoding::ALL.into_iter().enumerate() {
         for (bands, dimensions) in [(3, [3, 2, 4]), (2, [1, 3, 2])] {

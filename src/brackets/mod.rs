@@ -21,6 +21,7 @@ pub use cosine::{
 };
 pub use gaunt::gaunt;
 pub use prescale::{monomials, packed, prescale_probe, prescale_rows};
+pub(crate) use quadrature::gauss_legendre;
 pub use quadrature::{NUMERIC_COEFFICIENTS, Numeric};
 pub use rings::{RingRule, ring_rule};
 pub use window::{Window, WindowKind};

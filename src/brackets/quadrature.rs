@@ -105,13 +105,13 @@ fn numeric(nearest: f64, integrand: impl Fn(f64) -> (f64, f64)) -> Numeric {
 fn sums(
     nearest: f64,
     integrand: &impl Fn(f64) -> (f64, f64),
-    (nodes, weights): &(Vec<f64>, Vec<f64>),
+    rule: &[(f64, f64)],
 ) -> Vec<(f64, f64)> {
     let mut out = vec![(0.0, 0.0); NUMERIC_COEFFICIENTS];
     let mut p = [0.0; NUMERIC_COEFFICIENTS];
     for (low, high) in panels(nearest) {
         let (centre, half) = ((low + high) / 2.0, (high - low) / 2.0);
-        for (node, weight) in nodes.iter().zip(weights) {
+        for (node, weight) in rule {
             let (x, w) = integrand(centre + half * node);
             legendre(x, &mut p);
             for (o, p) in out.iter_mut().zip(&p) {
@@ -146,35 +146,36 @@ fn legendre(x: f64, p: &mut [f64; NUMERIC_COEFFICIENTS]) {
     }
 }
 
-/// The n-point Gauss–Legendre rule on [−1, 1], nodes by Newton's method
-/// from Tricomi's estimates, computed once per n.
-fn rule(n: usize) -> &'static (Vec<f64>, Vec<f64>) {
-    static RULES: [OnceLock<(Vec<f64>, Vec<f64>)>; 2] = [OnceLock::new(), OnceLock::new()];
-    let slot = if n == NODES { 0 } else { 1 };
-    RULES[slot].get_or_init(|| {
-        let mut nodes = Vec::with_capacity(n);
-        let mut weights = Vec::with_capacity(n);
-        for i in 0..n {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+/// The n Gauss–Legendre nodes and weights on [−1, 1], by Newton's method
+/// on the Legendre recurrence from Tricomi's estimates.
+pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|k| {
+            let mut x = (PI * (k as f64 + 0.75) / (n as f64 + 0.5)).cos();
             let mut derivative = 0.0;
             for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 1..n {
-                    let kf = k as f64;
-                    (p0, p1) = (p1, ((2.0 * kf + 1.0) * x * p1 - kf * p0) / (kf + 1.0));
+                let (mut p, mut previous) = (1.0, 0.0);
+                for j in 1..=n {
+                    let j = j as f64;
+                    (p, previous) = (((2.0 * j - 1.0) * x * p - (j - 1.0) * previous) / j, p);
                 }
-                derivative = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let step = p1 / derivative;
+                derivative = n as f64 * (x * p - previous) / (x * x - 1.0);
+                let step = p / derivative;
                 x -= step;
-                if step.abs() < 1e-17 {
+                if step.abs() <= 1e-15 {
                     break;
                 }
             }
-            nodes.push(x);
-            weights.push(2.0 / ((1.0 - x * x) * derivative * derivative));
-        }
-        (nodes, weights)
-    })
+            (x, 2.0 / ((1.0 - x * x) * derivative * derivative))
+        })
+        .collect()
+}
+
+/// The rules of [`NODES`] and [`CHECK_NODES`] points, computed once.
+fn rule(n: usize) -> &'static [(f64, f64)] {
+    static RULES: [OnceLock<Vec<(f64, f64)>>; 2] = [OnceLock::new(), OnceLock::new()];
+    let slot = if n == NODES { 0 } else { 1 };
+    RULES[slot].get_or_init(|| gauss_legendre(n))
 }
 
 #[cfg(test)]
@@ -184,9 +185,7 @@ mod tests {
     #[test]
     fn the_rules_integrate_polynomials_exactly() {
         for n in [NODES, CHECK_NODES] {
-            let (nodes, weights) = rule(n);
-            let integral =
-                |k: i32| -> f64 { nodes.iter().zip(weights).map(|(x, w)| w * x.powi(k)).sum() };
+            let integral = |k: i32| -> f64 { rule(n).iter().map(|(x, w)| w * x.powi(k)).sum() };
             assert!((integral(0) - 2.0).abs() < 1e-14);
             assert!((integral(2 * n as i32 - 2) - 2.0 / (2.0 * n as f64 - 1.0)).abs() < 1e-14);
         }

@@ -9,29 +9,7 @@ use crate::exact::coefficient_count;
 
 use super::basis::Basis;
 use super::project::Rotation;
-
-/// The n Gauss–Legendre nodes and weights on [−1, 1], by Newton's method
-/// on the Legendre recurrence.
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| {
-            let mut x = (PI * (k as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            loop {
-                let (mut p, mut previous) = (1.0, 0.0);
-                for j in 1..=n {
-                    let j = j as f64;
-                    (p, previous) = (((2.0 * j - 1.0) * x * p - (j - 1.0) * previous) / j, p);
-                }
-                let derivative = n as f64 * (x * p - previous) / (x * x - 1.0);
-                let step = p / derivative;
-                x -= step;
-                if step.abs() <= 1e-15 {
-                    return (x, 2.0 / ((1.0 - x * x) * derivative * derivative));
-                }
-            }
-        })
-        .collect()
-}
+use crate::brackets::gauss_legendre;
 
 /// `coefficients` (N² RGB values) turned by `rotation`: the probe of the
 /// same map projected under it ([`super::Projection::rotation`]). The

@@ -4,6 +4,7 @@
 //! equirectangular map.
 
 use super::map::{EnvironmentMap, Layout};
+use crate::geometry::{dot, normalise};
 
 crate::vocabulary::vocabulary! {
     "environment";
@@ -33,15 +34,6 @@ const BENCH_LIGHTS: [([f64; 3], f64, [f64; 3]); 3] = [
     ([3.5, -1.0, 1.6], 1.3, [4.5, 6.7, 10.2]),
     ([0.5, 3.5, 4.5], 2.9, [3.1, 3.1, 3.6]),
 ];
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn normalise(v: [f64; 3]) -> [f64; 3] {
-    let length = dot(v, v).sqrt();
-    v.map(|c| c / length)
-}
 
 impl Synthetic {
     /// The radiance from unit direction `d` (+y up).

@@ -20,6 +20,7 @@ use crate::brackets::{self, Window, ZonalKernel};
 use crate::environment::fibonacci_sphere;
 use crate::exact::Cut;
 use crate::exact::{coefficient_count, degree_order};
+use crate::geometry::{dot, tangents};
 use crate::ir::{Interpreter, Module, Name};
 use crate::methods::{self, normal_frame_angles_f64};
 use crate::report::BandError;
@@ -349,30 +350,6 @@ fn transposed(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 
 fn apply(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     m.map(|row| dot(row, v))
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// Two unit vectors that make an orthonormal frame with the unit vector d.
-fn tangents(d: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-    let helper = if d[0].abs() < 0.9 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 1.0, 0.0]
-    };
-    let cross = |a: [f64; 3], b: [f64; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
-    let e1 = cross(d, helper);
-    let length = dot(e1, e1).sqrt();
-    let e1 = e1.map(|c| c / length);
-    (e1, cross(d, e1))
 }
 
 /// Legendre P_0..=P_n at x.

@@ -16,6 +16,7 @@ use serde::Serialize;
 use crate::brackets::{Window, clamped_cosine_convolution};
 use crate::environment::basis::{Basis, fibonacci_sphere};
 use crate::exact::degree_order;
+use crate::geometry::{add, angle, normalise, scale, tangents};
 
 use super::Target;
 
@@ -286,45 +287,6 @@ pub(super) fn window_weights(window: Window, bands: u32) -> Vec<f64> {
         .iter()
         .map(|w| num_traits::ToPrimitive::to_f64(w).expect("a weight in [0, 1]"))
         .collect()
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    a.map(|c| c * s)
-}
-
-fn normalise(a: [f64; 3]) -> [f64; 3] {
-    let length = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    scale(a, 1.0 / length)
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// The angle between unit vectors, by atan2 (accurate when small).
-fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let c = cross(a, b);
-    let sine = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-    sine.atan2(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
-}
-
-/// Two unit vectors orthogonal to `d` and to each other.
-fn tangents(d: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-    let helper = if d[0].abs() < 0.9 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 1.0, 0.0]
-    };
-    let u = normalise(cross(d, helper));
-    (u, cross(d, u))
 }
 
 #[cfg(test)]
