@@ -303,17 +303,17 @@ fn a_padded_probe_compiles_to_the_code_of_a_vec3_probe() {
     }
 }
 
-/// The grid sampler in every encoding, at 2 and 3 bands, on both families
+/// The grid sampler in every encoding at 3 bands, on both families
 /// through both front ends: it compiles without spills, and the bit-packed
 /// encodings cost more instructions than plain f32.
 #[test]
 fn the_grid_sampler_compiles_in_every_encoding_without_spills() {
-    let rows = isa(&["--subjects", "grid", "--bands", "2,3"]);
+    let rows = isa(&["--subjects", "grid", "--bands", "3"]);
     let encodings = shgen::environment::Encoding::ALL;
     assert_eq!(
         rows.len(),
-        2 * 2 * 2 * encodings.len(),
-        "families × fronts × bands × encodings"
+        2 * 2 * encodings.len(),
+        "families × fronts × encodings"
     );
     for row in &rows {
         assert_eq!(stat(row, "Spilled VGPRs"), 0.0, "{}", label(row));

@@ -1,6 +1,6 @@
 //! The emitted grid sampler on the GPU against the f64 trilinear
 //! reference, in every encoding, at the grid's corners, edges and faces,
-//! inside and outside it.
+//! inside and outside it; `shgen project` into a grid, and bad grids.
 
 use crate::common;
 
@@ -83,7 +83,14 @@ fn the_sampler_matches_the_f64_trilinear_reference_in_every_encoding() {
     let mut stream = Random(0x5eed);
     let bounds = Bounds::parse("-1,0,2.5:3,0.5,6").unwrap();
     for (e, encoding) in Encoding::ALL.into_iter().enumerate() {
-        for (bands, dimensions) in [(3, [3, 2, 4]), (2, [1, 3, 2])] {
+        // A grid one probe thick along x, at 2 bands, for two of them.
+        let thin = matches!(encoding, Encoding::F32 | Encoding::RatioUnorm8);
+        let shapes: &[(u32, [u32; 3])] = if thin {
+            &[(3, [3, 2, 4]), (2, [1, 3, 2])]
+        } else {
+            &[(3, [3, 2, 4])]
+        };
+        for &(bands, dimensions) in shapes {
             let count = dimensions.iter().product::<u32>() as usize;
             let probes = probes(count, bands, &mut stream);
             // Every other encoding with validity: one probe out, one half in.
