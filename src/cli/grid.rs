@@ -14,6 +14,7 @@ use crate::gpu::{AdapterChoice, Gpu};
 
 use super::project::{
     Args, GPU_REPEATS, encoding_table, gpu_difference, median, sole_encoding, timing_source,
+    windowed,
 };
 
 /// The maps named: files as given, and each folder's .hdr and .exr
@@ -159,15 +160,7 @@ pub fn project_grid(
             .coefficients
             .iter()
             .zip(&cpu)
-            .map(|(g, c)| {
-                g.iter()
-                    .enumerate()
-                    .map(|(i, rgb)| {
-                        let w = c.window_weights[crate::exact::degree_order(i).0 as usize];
-                        rgb.map(|v| v * w)
-                    })
-                    .collect()
-            })
+            .map(|(g, c)| windowed(g, c))
             .collect();
     }
     let errors = probes

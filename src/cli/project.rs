@@ -337,14 +337,20 @@ pub(super) fn gpu_difference(gpu: &[[f64; 3]], probe: &Probe) -> (f64, f64) {
         .iter()
         .flatten()
         .fold(0.0f64, |m, c| m.max(c.abs()));
-    let mut difference = 0.0f64;
-    for (i, (g, c)) in gpu.iter().zip(&probe.coefficients).enumerate() {
-        let weight = probe.window_weights[degree_order(i).0 as usize];
-        for ch in 0..3 {
-            difference = difference.max((g[ch] * weight - c[ch]).abs());
-        }
-    }
+    let difference = windowed(gpu, probe)
+        .iter()
+        .zip(&probe.coefficients)
+        .flat_map(|(g, c)| [0, 1, 2].map(|ch| (g[ch] - c[ch]).abs()))
+        .fold(0.0f64, f64::max);
     (difference, difference / largest)
+}
+
+/// The kernel's plain coefficients `gpu` under the window of the CPU's `probe`.
+pub(super) fn windowed(gpu: &[[f64; 3]], probe: &Probe) -> Vec<[f64; 3]> {
+    gpu.iter()
+        .enumerate()
+        .map(|(i, rgb)| rgb.map(|v| v * probe.window_weights[degree_order(i).0 as usize]))
+        .collect()
 }
 
 /// Each encoding's bytes per probe and the error it adds to the irradiance.

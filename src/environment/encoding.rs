@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::emit::literal;
 use crate::error::{Error, Result};
-use crate::exact::{Radical, coefficient_count, degree_order};
+use crate::exact::{Radical, band_count, coefficient_count, degree_order};
 
 crate::vocabulary::vocabulary! {
     "probe encoding";
@@ -110,7 +110,7 @@ impl Encoding {
                     .collect()
             }
         };
-        debug_assert_eq!(words.len(), self.words(bands_of(coefficients.len())));
+        debug_assert_eq!(words.len(), self.words(band_count(coefficients.len())));
         Ok(words)
     }
 
@@ -322,11 +322,6 @@ impl Encoding {
     }
 }
 
-/// The band count of `count` coefficients.
-fn bands_of(count: usize) -> u32 {
-    (count as f64).sqrt().round() as u32
-}
-
 /// √(2l + 1): |L_lm| ≤ √(2l + 1)·L0 for a non-negative radiance, since
 /// Σ_m Y_lm² = (2l + 1)/4π, so the ratio over it lies in [−1, 1].
 fn exact_ratio_bound(l: u32) -> Radical {
@@ -431,13 +426,11 @@ const ERROR_NORMALS: usize = 4096;
 impl EncodingError {
     /// `encoding`'s error on `coefficients`, with the words it stores.
     pub fn of(encoding: Encoding, coefficients: &[[f64; 3]]) -> Result<(EncodingError, Vec<u32>)> {
-        let bands = bands_of(coefficients.len());
+        let bands = band_count(coefficients.len());
         let words = encoding.encode(coefficients)?;
         let decoded = encoding.decode(&words, bands);
         let basis = super::Basis::new(bands);
-        let factors: Vec<f64> = (0..bands)
-            .map(|l| crate::brackets::clamped_cosine_convolution(l).to_f64())
-            .collect();
+        let factors = super::deringing::target_factors(bands, super::Target::Irradiance);
         let mut y = vec![0.0; coefficients.len()];
         let (mut squares, mut max, mut peak) = (0.0f64, 0.0f64, 0.0f64);
         for normal in super::fibonacci_sphere(ERROR_NORMALS) {

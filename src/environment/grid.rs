@@ -104,7 +104,7 @@ impl ProbeGrid {
                 weights.len()
             )));
         }
-        let bands = (probes[0].len() as f64).sqrt().round() as u32;
+        let bands = crate::exact::band_count(probes[0].len());
         let probes = probes
             .iter()
             .enumerate()

@@ -227,7 +227,7 @@ fn add(mut a: Vec<f64>, b: Vec<f64>) -> Vec<f64> {
 /// The solid-angle-weighted RMS of L − Σ c_i·Y_i over `map`'s texels,
 /// per channel, for coefficients made some other way than by [`project`].
 pub fn rmse_against(map: &EnvironmentMap, coefficients: &[[f64; 3]]) -> [f64; 3] {
-    let bands = (coefficients.len() as f64).sqrt().round() as u32;
+    let bands = crate::exact::band_count(coefficients.len());
     reconstruction_rmse(map, &Basis::new(bands), coefficients, Rotation::IDENTITY)
 }
 

@@ -14,5 +14,6 @@ pub use integrate::{
 pub use radical::{Radical, rational_sqrt};
 pub use rounding::{Format, pi_interval, round_enclosed, round_rational};
 pub use sh::{
-    Harmonic, Polynomial, basis, binomial, coefficient_count, degree_order, factorial, index,
+    Harmonic, Polynomial, band_count, basis, binomial, coefficient_count, degree_order, factorial,
+    index,
 };

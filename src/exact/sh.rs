@@ -36,6 +36,12 @@ pub fn coefficient_count(bands: u32) -> usize {
     (bands * bands) as usize
 }
 
+/// The band count of `coefficients` coefficients: [`coefficient_count`]
+/// inverted (its square root, rounded down).
+pub fn band_count(coefficients: usize) -> u32 {
+    coefficients.isqrt() as u32
+}
+
 /// One exact real spherical harmonic.
 #[derive(Clone, Debug)]
 pub struct Harmonic {

@@ -209,7 +209,7 @@ pub(super) fn minimum(channel: &Channel, tolerance: f64, stop_at_zero: bool) -> 
 }
 
 /// Band l's factor of `target`: its value is Σ factor_l·L_lm·Y_lm.
-pub(super) fn target_factors(bands: u32, target: Target) -> Vec<f64> {
+pub(crate) fn target_factors(bands: u32, target: Target) -> Vec<f64> {
     (0..bands)
         .map(|l| match target {
             Target::Radiance => 1.0,
@@ -247,7 +247,7 @@ pub fn certified_minimum(
     window: Window,
     target: Target,
 ) -> [Minimum; 3] {
-    let bands = (coefficients.len() as f64).sqrt().round() as u32;
+    let bands = crate::exact::band_count(coefficients.len());
     let basis = Basis::new(bands);
     let weights = window_weights(window, bands);
     let channels = channels(&basis, coefficients, &weights, target);

@@ -25,7 +25,7 @@ const MARGIN: f64 = 1e-4;
 /// that `target` is ≥ 0, proven, in each channel (as far as [`MAX_CUTS`]
 /// cuts reach: the report's certified minimum says).
 pub fn constrain(coefficients: &[[f64; 3]], target: Target) -> Vec<[f64; 3]> {
-    let bands = (coefficients.len() as f64).sqrt().round() as u32;
+    let bands = crate::exact::band_count(coefficients.len());
     let basis = Basis::new(bands);
     let factors = target_factors(bands, target);
     let mut out = coefficients.to_vec();

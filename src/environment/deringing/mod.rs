@@ -17,6 +17,7 @@ use crate::exact::degree_order;
 pub use bound::{Minimum, certified_minimum};
 pub use search::find_window;
 
+pub(crate) use bound::target_factors;
 use bound::window_weights;
 use search::CUTOFF_DENOMINATOR;
 
@@ -125,7 +126,7 @@ impl Deringing {
         family: WindowKind,
     ) -> (Window, Deringing) {
         let window = find_window(coefficients, target, family);
-        let bands = (coefficients.len() as f64).sqrt().round() as u32;
+        let bands = crate::exact::band_count(coefficients.len());
         let deringing = Deringing {
             target,
             family: family.name(),
@@ -144,7 +145,7 @@ impl Deringing {
     /// coefficients, with their proof.
     pub fn constrain(coefficients: &[[f64; 3]], target: Target) -> (Vec<[f64; 3]>, Deringing) {
         let constrained = constrained::constrain(coefficients, target);
-        let bands = (coefficients.len() as f64).sqrt().round() as usize;
+        let bands = crate::exact::band_count(coefficients.len()) as usize;
         let energy = |c: &[[f64; 3]]| {
             let mut per_band = vec![0.0; bands];
             for (i, rgb) in c.iter().enumerate() {

@@ -20,7 +20,7 @@ const SCAN_STEP: u32 = 4;
 /// down from 4N by the sampled minimum, which no cutoff that holds fails,
 /// and then proven, a 1/256 of a band lower at a time where it is not.
 pub fn find_window(coefficients: &[[f64; 3]], target: Target, family: WindowKind) -> Window {
-    let bands = (coefficients.len() as f64).sqrt().round() as u32;
+    let bands = crate::exact::band_count(coefficients.len());
     let basis = Basis::new(bands);
     if proven_non_negative(&basis, coefficients, Window::NONE, target) {
         return Window::NONE;
