@@ -44,11 +44,13 @@ struct Light {
     colour: vec3<f32>,
 }
 
-// Lambert (albedo) plus normalized Phong (specular, exponent) around the reflection vector.
+// Lambert (albedo) plus normalized Phong (specular, exponent) around the reflection vector,
+// or where ggx_alpha > 0 GGX of that roughness with F0 = specular.
 struct Material {
     albedo: vec3<f32>,
     specular: f32,
     exponent: f32,
+    ggx_alpha: f32,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -211,14 +213,36 @@ fn environment_radiance(w: vec3<f32>) -> vec3<f32> {
     return environment_map[row * width + column].xyz;
 }
 
-// ∫_cap L·(ρ/π + k_s·(s+1)/(2π)·max(0, r·ω)^s)·cos⁺·V dω by strata² stratified uniform cone
+// The specular BRDF toward ω: k_s·(s+1)/(2π)·max(0, r·ω)^s, or GGX's D·G·F/(4·(n·ω)·(n·v))
+// with Smith's height-correlated G and Schlick's F of F0 = k_s.
+fn specular_brdf(material: Material, n: vec3<f32>, view: vec3<f32>, reflected: vec3<f32>, omega: vec3<f32>) -> f32 {
+    if material.ggx_alpha == 0.0 {
+        let scale = material.specular * (material.exponent + 1.0) / (2.0 * PI);
+        return scale * pow(max(0.0, dot(reflected, omega)), material.exponent);
+    }
+    let n_l = dot(n, omega);
+    if n_l <= 0.0 {
+        return 0.0;
+    }
+    let n_v = max(dot(n, view), 1e-4);
+    let h = normalize(omega + view);
+    let n_h = max(dot(n, h), 0.0);
+    let a2 = material.ggx_alpha * material.ggx_alpha;
+    let d_root = n_h * n_h * (a2 - 1.0) + 1.0;
+    let d = a2 / (PI * d_root * d_root);
+    let g_over = 0.5 / (n_l * sqrt(n_v * n_v * (1.0 - a2) + a2) + n_v * sqrt(n_l * n_l * (1.0 - a2) + a2));
+    // pow of a base rounded below 0 is NaN.
+    let fresnel = material.specular + (1.0 - material.specular) * pow(clamp(1.0 - dot(view, h), 0.0, 1.0), 5.0);
+    return d * g_over * fresnel;
+}
+
+// ∫_cap L·(ρ/π + f_s)·cos⁺·V dω, f_s the specular BRDF, by strata² stratified uniform cone
 // samples, with V = [n·ω > cone_cos]; and the same integral of the environment map over the
 // hemisphere about n, by strata² stratified uniform samples.
 fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
     let n = hit.normal;
     let material = materials[hit.material];
     let reflected = reflect(-view, n);
-    let lobe_scale = material.specular * (material.exponent + 1.0) / (2.0 * PI);
     let strata = frame.strata;
     var radiance = vec3<f32>(0.0);
     for (var j = 0u; j < frame.light_count; j++) {
@@ -240,7 +264,7 @@ fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
                 let omega = cos_theta * w + sin_theta * (cos(phi) * u + sin(phi) * v);
                 let cosine = dot(n, omega);
                 if cosine > frame.cone_cos {
-                    let lobe = lobe_scale * pow(max(0.0, dot(reflected, omega)), material.exponent);
+                    let lobe = specular_brdf(material, n, view, reflected, omega);
                     row += (material.albedo / PI + lobe) * cosine;
                 }
             }
@@ -263,7 +287,7 @@ fn shade(hit: Hit, view: vec3<f32>, pixel_key: u32) -> vec3<f32> {
                 let phi = 2.0 * PI * (f32(b) + uniform01(key ^ 0x9e3779b9u)) / f32(strata);
                 let omega = cos_theta * n + sin_theta * (cos(phi) * u + sin(phi) * v);
                 if cos_theta > frame.cone_cos {
-                    let lobe = lobe_scale * pow(max(0.0, dot(reflected, omega)), material.exponent);
+                    let lobe = specular_brdf(material, n, view, reflected, omega);
                     row += environment_radiance(omega) * (material.albedo / PI + lobe) * cos_theta;
                 }
             }

@@ -863,3 +863,44 @@ fn a_band_limited_environment_map_is_shaded_exactly_from_three_bands() {
     // Measured: 7.2, 1.7 and 0.008 (×100).
     assert!(rmse(3) < 0.02, "{}", rmse(3));
 }
+
+#[test]
+fn a_ggx_scene_is_shaded_by_its_zonal_lobe_and_the_fitted_one_against_true_ggx() {
+    let out = tempfile::tempdir().unwrap();
+    let results = bench(
+        out.path(),
+        &[
+            "--scenes",
+            "ggx-0.5",
+            "--bands",
+            "2,3,5",
+            "--methods",
+            "eq11,fitted-ggx,lights",
+        ],
+    );
+    let scene = &results["scenes"][0];
+    assert_eq!(scene["scene"], "ggx-0.5");
+    let rmse = |series: &str, bands: u64| {
+        scene["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["series"] == series && r["bands"] == bands)
+            .map(|r| r["rmse_x100"].as_f64().unwrap())
+    };
+    // The light list takes a Phong exponent; SHforHLSL's fit has 2 and 3 bands.
+    assert_eq!(scene["rows"].as_array().unwrap().len(), 5, "{scene}");
+    assert!(rmse("lights", 3).is_none());
+    assert!(rmse("eq11+fitted-ggx", 5).is_none());
+    let eq11 = [2, 3, 5].map(|b| rmse("eq11", b).unwrap());
+    // The band limit's error falls, to a floor that is the zonal lobe's own:
+    // the reference renders GGX's D, Smith's G and Schlick's F at every view.
+    assert!(eq11[0] > eq11[1] && eq11[1] > eq11[2], "{eq11:?}");
+    assert!(eq11[1] - eq11[2] < (eq11[0] - eq11[1]) / 4.0, "{eq11:?}");
+    assert!(eq11[2] > 5.0, "{eq11:?}");
+    // The fit, made against GGX itself, is the closer lobe at its band counts.
+    for bands in [2, 3] {
+        let fitted = rmse("eq11+fitted-ggx", bands).unwrap();
+        assert!(fitted < rmse("eq11", bands).unwrap(), "{bands}: {fitted}");
+    }
+}

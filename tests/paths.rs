@@ -718,3 +718,47 @@ fn at_nine_bands_rgb_shades_cost_a_fraction_of_three_channels() {
         assert!(one < three, "{path:?}: {one} vs {three}");
     }
 }
+
+#[test]
+fn a_fixed_lobe_shades_as_the_phong_lobe_of_its_exponent() {
+    // phong:8 as a fixed lobe: its f_l are phong_zh(8)'s, exactly, so the
+    // two shadings differ only in the parameter s.
+    let lobe = shgen::brackets::ZonalKernel::Phong(8);
+    let mut random = Random(41);
+    for (bands, method) in [(3, Method::Eq11), (9, Method::Eq11Rot)] {
+        let phong =
+            Shading::new(Bands::of(bands), Path::Magenta, Some(method), Terms::BOTH).unwrap();
+        let fixed = phong.with_lobe(lobe).unwrap();
+        let run = |shading: Shading, args: &[Vec<f64>]| {
+            let module = optimize_module(&shading.module(), Options::default());
+            Interpreter::new(&module).run(Name::Shade, args).unwrap()[0]
+        };
+        let l = random.vector(coefficient_count(bands));
+        let r = random.unit().to_vec();
+        let mut args = vec![l];
+        if method == Method::Eq11Rot {
+            args.push(random.unit().to_vec());
+        }
+        args.push(r);
+        let tail = [vec![0.7], vec![0.4]];
+        let with_s: Vec<Vec<f64>> = args
+            .iter()
+            .cloned()
+            .chain([vec![8.0]])
+            .chain(tail.clone())
+            .collect();
+        let without_s: Vec<Vec<f64>> = args.into_iter().chain(tail).collect();
+        let (expected, got) = (run(phong, &with_s), run(fixed, &without_s));
+        assert!(
+            (expected - got).abs() <= 1e-12 * expected.abs().max(1.0),
+            "{bands} bands: {expected} against {got}"
+        );
+        let shade = fixed.module();
+        let shade = shade.function(Name::Shade).unwrap();
+        assert!(!shade.params.iter().any(|p| p.name == "s"), "no exponent");
+        assert!(shade.doc.contains("phong:8"), "{}", shade.doc);
+    }
+    // Only a shading with a specular term takes a lobe.
+    let diffuse = Shading::new(Bands::of(3), Path::Magenta, None, Terms::DIFFUSE).unwrap();
+    assert!(diffuse.with_lobe(lobe).is_err());
+}

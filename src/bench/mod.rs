@@ -8,6 +8,7 @@
 //! path's `shade` of its method once per colour channel; the light list
 //! calls `shading_point` once and `sphere_light` per light.
 
+mod bytes;
 mod compare;
 mod image;
 mod options;

@@ -209,8 +209,13 @@ impl Options {
     /// The eq11 series comes again under each of `windows`.
     pub(super) fn shaded(&self, scene: &Scene) -> Vec<(Series, Bands, Window)> {
         let cone = scene.cone.is_some();
-        let all: Vec<(Series, Window)> = self
-            .rendered_windows()
+        let ggx = scene.ggx.is_some();
+        // The windows scale the Phong lobe's ZH; a fixed GGX lobe has none.
+        let windows = match ggx {
+            true => vec![Window::NONE],
+            false => self.rendered_windows(),
+        };
+        let all: Vec<(Series, Window)> = windows
             .into_iter()
             .flat_map(|window| match window.is_none() {
                 true => self.series.iter().map(|&s| (s, window)).collect(),
@@ -221,7 +226,9 @@ impl Options {
             .iter()
             .flat_map(|&bands| {
                 all.iter()
-                    .filter(move |(s, _)| s.supports(bands) && (!cone || s.takes_cone()))
+                    .filter(move |(s, _)| {
+                        s.supports(bands) && (!cone || s.takes_cone()) && s.shades_lobe(ggx)
+                    })
                     .map(move |&(s, w)| (s, bands, w))
             })
             .collect()

@@ -50,9 +50,9 @@ pub fn reference_strata(lights: usize) -> u32 {
         .clamp(MIN_REFERENCE_STRATA, REFERENCE_STRATA)
 }
 
-/// What a kernel's shader depends on: the kernel, the scene's cone and
-/// whether the scene has an environment map.
-type ShaderKey = (Kernel, Option<Cut>, bool);
+/// What a kernel's shader depends on: the kernel, the scene's cone,
+/// whether the scene has an environment map, and its GGX α.
+type ShaderKey = (Kernel, Option<Cut>, bool, Option<Cut>);
 
 pub(super) struct Renderer<'a> {
     pub(super) gpu: &'a Gpu,
@@ -269,7 +269,7 @@ impl<'a> Renderer<'a> {
 
     /// `kernel`'s shader for `scene`, generated once for every scene alike.
     pub(super) fn shader(&self, scene: &Scene, kernel: Kernel) -> Result<Rc<shader::Shader>> {
-        let key = (kernel, scene.cone, scene.environment.is_some());
+        let key = (kernel, scene.cone, scene.environment.is_some(), scene.ggx);
         if let Some(shader) = self.shaders.borrow().get(&key) {
             return Ok(shader.clone());
         }

@@ -10,6 +10,8 @@ use crate::exact::Cut;
 use crate::gpu::Buffer;
 use crate::scene::Scene as Description;
 
+use super::bytes::Bytes;
+
 /// The built-in scenes of Table 1's columns (`shgen bench --scenes`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
@@ -23,14 +25,25 @@ pub enum TableScene {
     Glossy,
     /// Lights straddling the horizon of most shading points.
     Horizon,
+    /// The mixed scene's lights on GGX of roughness α = 0.2 (α itself, not
+    /// its square root): the reference renders D, Smith's G and Schlick's F.
+    #[cfg_attr(feature = "cli", value(name = "ggx-0.2"))]
+    #[serde(rename = "ggx-0.2")]
+    GgxSharp,
+    /// The same at α = 0.5.
+    #[cfg_attr(feature = "cli", value(name = "ggx-0.5"))]
+    #[serde(rename = "ggx-0.5")]
+    GgxBroad,
 }
 
 impl TableScene {
-    pub const ALL: [TableScene; 4] = [
+    pub const ALL: [TableScene; 6] = [
         TableScene::Mixed,
         TableScene::Diffuse,
         TableScene::Glossy,
         TableScene::Horizon,
+        TableScene::GgxSharp,
+        TableScene::GgxBroad,
     ];
 
     pub fn name(self) -> &'static str {
@@ -39,6 +52,8 @@ impl TableScene {
             TableScene::Diffuse => "diffuse",
             TableScene::Glossy => "glossy",
             TableScene::Horizon => "horizon",
+            TableScene::GgxSharp => "ggx-0.2",
+            TableScene::GgxBroad => "ggx-0.5",
         }
     }
 
@@ -48,6 +63,8 @@ impl TableScene {
             TableScene::Diffuse => Scene::diffuse(),
             TableScene::Glossy => Scene::glossy(),
             TableScene::Horizon => Scene::horizon(),
+            TableScene::GgxSharp => Scene::ggx(self.name(), Cut::new(1, 5).expect("1/5")),
+            TableScene::GgxBroad => Scene::ggx(self.name(), Cut::new(1, 2).expect("1/2")),
         }
     }
 }
@@ -148,6 +165,10 @@ pub struct Scene {
     /// An environment map around the scene, with its SH.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub environment: Option<Environment>,
+    /// Every material's specular lobe is GGX of this roughness α, with its
+    /// `specular` the Fresnel F0; none: normalized Phong of its `exponent`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ggx: Option<Cut>,
 }
 
 /// An environment map at infinity: the reference samples its texels, the
@@ -292,6 +313,7 @@ impl Scene {
             ],
             cone: None,
             environment: None,
+            ggx: None,
         }
     }
 
@@ -332,6 +354,24 @@ impl Scene {
                 material([0.1, 0.15, 0.5], 0.9, 256.0),
             ],
             ..Scene::standard()
+        }
+    }
+
+    /// The mixed scene's lights and albedos on GGX of roughness `alpha`
+    /// with F0 from 0.04 (the ground, a dielectric's) to 0.9.
+    pub fn ggx(name: &str, alpha: Cut) -> Scene {
+        let standard = Scene::standard();
+        let materials = standard
+            .materials
+            .iter()
+            .zip([0.04, 0.5, 0.7, 0.9])
+            .map(|(m, f0)| material(m.albedo, f0, 1.0))
+            .collect();
+        Scene {
+            name: name.to_string(),
+            materials,
+            ggx: Some(alpha),
+            ..standard
         }
     }
 
@@ -472,12 +512,14 @@ impl Scene {
         bytes.0
     }
 
-    /// `array<Material>`: 32 bytes each.
+    /// `array<Material>`: 32 bytes each, GGX's α after the exponent (0: Phong).
     pub(super) fn material_bytes(&self) -> Vec<u8> {
+        let alpha = self.ggx.map_or(0.0, Cut::to_f64) as f32;
         let mut bytes = Bytes::default();
         for m in &self.materials {
             bytes.vec4(m.albedo, m.specular);
             bytes.f32(m.exponent);
+            bytes.f32(alpha);
             bytes.pad_to(32);
         }
         bytes.0
@@ -505,32 +547,6 @@ fn material(albedo: [f32; 3], specular: f32, exponent: f32) -> Material {
         albedo,
         specular,
         exponent,
-    }
-}
-
-/// Little-endian buffer contents.
-#[derive(Default)]
-struct Bytes(Vec<u8>);
-
-impl Bytes {
-    fn f32(&mut self, value: f32) {
-        self.0.extend(value.to_le_bytes());
-    }
-
-    fn u32(&mut self, value: u32) {
-        self.0.extend(value.to_le_bytes());
-    }
-
-    fn vec4(&mut self, xyz: [f32; 3], w: f32) {
-        for value in xyz {
-            self.f32(value);
-        }
-        self.f32(w);
-    }
-
-    /// Zero-pads to the next multiple of `stride`.
-    fn pad_to(&mut self, stride: usize) {
-        self.0.resize(self.0.len().next_multiple_of(stride), 0);
     }
 }
 

@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::bands::Bands;
+use crate::brackets::{ZhTable, ZonalKernel};
 use crate::methods::Method;
 
 /// How a series computes the diffuse term.
@@ -25,6 +26,30 @@ pub enum Series {
     /// `shading_point` once per pixel, then `sphere_light` per light: RGB,
     /// with every product on the side shared by the lights and channels.
     Lights,
+    /// Eq. 11's per-channel `shade` with the lobe of SHforHLSL's
+    /// `ApproximateGGXAsL2ZH` (our rendition, [`fitted_ggx`]) for a GGX
+    /// scene's α: 2 and 3 bands, as that fit has.
+    FittedGgx,
+}
+
+/// SHforHLSL's fitted GGX lobe of roughness α as a zonal lobe: its per-band
+/// scales k_0 = 1, k_1 = 1.667/(1.657 + α), k_2 = 1.561/(0.970 + α) − 0.600
+/// (`ApproximateGGXAsL2ZH`; `ApproximateGGXAsL1ZH` is its first two) are the
+/// Funk–Hecke factors of a lobe of unit integral, so f_l = √((2l+1)/4π)·k_l.
+pub fn fitted_ggx(alpha: f64) -> ZonalKernel {
+    let scales = [
+        1.0,
+        1.66711256633276 / (1.65715038133932 + alpha),
+        1.56127990596116 / (0.96989757593282 + alpha) - 0.599972342361123,
+    ];
+    let coefficients = (0u32..)
+        .zip(scales)
+        .map(|(l, k)| (f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI)).sqrt() * k)
+        .collect();
+    ZonalKernel::Zh(ZhTable::of(
+        &format!("ApproximateGGXAsL2ZH({alpha})"),
+        coefficients,
+    ))
 }
 
 impl Series {
@@ -40,7 +65,7 @@ impl Series {
         Method::ALL
             .iter()
             .map(|&method| Series::product(method))
-            .chain([Series::TRADITIONAL, Series::Lights])
+            .chain([Series::TRADITIONAL, Series::Lights, Series::FittedGgx])
             .collect()
     }
 
@@ -55,6 +80,7 @@ impl Series {
     pub fn method(&self) -> Option<Method> {
         match self {
             Series::PerChannel { method, .. } => Some(*method),
+            Series::FittedGgx => Some(Method::Eq11),
             Series::Lights => None,
         }
     }
@@ -64,7 +90,7 @@ impl Series {
     pub fn diffuse(&self) -> Diffuse {
         match self {
             Series::PerChannel { diffuse, .. } => *diffuse,
-            Series::Lights => Diffuse::FromProduct,
+            Series::Lights | Series::FittedGgx => Diffuse::FromProduct,
         }
     }
 
@@ -80,6 +106,17 @@ impl Series {
                 (lowest..=method.max_bands()).contains(&bands.get())
             }
             Series::Lights => true,
+            Series::FittedGgx => (2..=3).contains(&bands.get()),
+        }
+    }
+
+    /// Whether the series shades a scene whose lobe is GGX (`ggx`) or
+    /// Phong: the light list takes a Phong exponent, and the fitted lobe is GGX's.
+    pub fn shades_lobe(&self, ggx: bool) -> bool {
+        match self {
+            Series::PerChannel { .. } => true,
+            Series::Lights => !ggx,
+            Series::FittedGgx => ggx,
         }
     }
 
@@ -96,7 +133,7 @@ impl Series {
         )
     }
 
-    /// `eq5`, `eq11-rot`, …, `eq5+irrmap`, or `lights`.
+    /// `eq5`, `eq11-rot`, …, `eq5+irrmap`, `lights` or `eq11+fitted-ggx`.
     pub fn name(&self) -> String {
         match self {
             Series::PerChannel {
@@ -108,6 +145,7 @@ impl Series {
                 diffuse: Diffuse::IrradianceMap,
             } => format!("{}+irrmap", method.name()),
             Series::Lights => "lights".to_string(),
+            Series::FittedGgx => "eq11+fitted-ggx".to_string(),
         }
     }
 }
@@ -124,6 +162,22 @@ mod tests {
         );
         assert_eq!(Series::TRADITIONAL.name(), "eq5+irrmap");
         assert_eq!(Series::Lights.name(), "lights");
-        assert_eq!(Series::all().len(), Method::ALL.len() + 2);
+        assert_eq!(Series::all().len(), Method::ALL.len() + 3);
+    }
+
+    #[test]
+    fn the_fitted_lobe_has_unit_integral_and_the_fits_scales() {
+        let ZonalKernel::Zh(table) = fitted_ggx(0.5) else {
+            panic!("a zh table");
+        };
+        let f = table.coefficients();
+        let norm = |l: u32| (f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI)).sqrt();
+        assert_eq!(f.len(), 3);
+        assert!((f[0] - norm(0)).abs() < 1e-15);
+        assert!((f[1] / norm(1) - 1.66711256633276 / 2.15715038133932).abs() < 1e-15);
+        assert!(
+            (f[2] / norm(2) - (1.56127990596116 / 1.46989757593282 - 0.599972342361123)).abs()
+                < 1e-15
+        );
     }
 }

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use askama::Template;
 
 use crate::bands::Bands;
-use crate::brackets::Window;
+use crate::brackets::{Window, ZonalKernel};
 use crate::emit::DEFAULT_PREFIX as PREFIX;
 use crate::error::{Error, Result};
 use crate::exact::Cut;
@@ -20,6 +20,7 @@ use crate::methods::{
 };
 
 use super::scene::Scene;
+use super::series::fitted_ggx;
 use super::{Diffuse, Series};
 
 /// Prefix of the 3-band irradiance path of the irradiance-map series.
@@ -95,7 +96,8 @@ impl Kernel {
                 bands,
                 window,
             } => {
-                let calls = Calls::of(series, bands, cone, scene.environment.is_some())?;
+                let lobe = lobe(series, scene.ggx)?;
+                let calls = Calls::of(series, bands, cone, scene.environment.is_some(), lobe)?;
                 let mut counts = Vec::new();
                 for (k, (prefix, module)) in calls.modules.iter().enumerate() {
                     // The series' module takes the triple product and the
@@ -118,6 +120,22 @@ impl Kernel {
             .render()
             .map_err(|e| Error::internal(format!("bench template: {e}")))?;
         Ok(Shader { wgsl, ops })
+    }
+}
+
+/// The fixed specular lobe `series` shades a scene with: GGX of the
+/// scene's α, or the fit of it; none for Phong, whose exponent is a parameter.
+fn lobe(series: Series, ggx: Option<Cut>) -> Result<Option<ZonalKernel>> {
+    match (series, ggx) {
+        (Series::FittedGgx, Some(alpha)) => Ok(Some(fitted_ggx(alpha.to_f64()))),
+        (Series::FittedGgx, None) => Err(Error::usage(format!(
+            "{} fits a GGX lobe: it shades the ggx scenes only",
+            series.name()
+        ))),
+        (Series::Lights, Some(_)) => Err(Error::usage(
+            "the light list takes a Phong exponent: it does not shade the ggx scenes",
+        )),
+        (_, ggx) => Ok(ggx.map(ZonalKernel::Ggx)),
     }
 }
 
@@ -173,12 +191,23 @@ struct Calls {
 impl Calls {
     /// What `series` calls at `bands`, through `cone`, with an environment
     /// when `environment`.
-    fn of(series: Series, bands: Bands, cone: Option<Cut>, environment: bool) -> Result<Calls> {
+    fn of(
+        series: Series,
+        bands: Bands,
+        cone: Option<Cut>,
+        environment: bool,
+        lobe: Option<ZonalKernel>,
+    ) -> Result<Calls> {
         match (series, cone) {
             (Series::Lights, None) => Ok(Calls::lights(bands, environment)),
-            (Series::PerChannel { method, diffuse }, _) => {
-                Calls::per_channel(method, diffuse, bands, cone, environment)
-            }
+            (Series::PerChannel { .. } | Series::FittedGgx, _) => Calls::per_channel(
+                series.method().expect("a per-channel series has a method"),
+                series.diffuse(),
+                bands,
+                cone,
+                environment,
+                lobe,
+            ),
             (Series::Lights, Some(_)) => Err(Error::usage(
                 "the light list has no visibility cone; the eq11 and eq11-rot series have",
             )),
@@ -243,13 +272,23 @@ impl Calls {
         bands: Bands,
         cone: Option<Cut>,
         environment: bool,
+        lobe: Option<ZonalKernel>,
     ) -> Result<Calls> {
         let local = method == Method::Eq11;
         let terms = match diffuse {
             Diffuse::FromProduct => Terms::BOTH,
             Diffuse::IrradianceMap => Terms::SPECULAR,
         };
-        let shading = Shading::new(bands, Path::Magenta, Some(method), terms)?.with_cone(cone)?;
+        let mut shading =
+            Shading::new(bands, Path::Magenta, Some(method), terms)?.with_cone(cone)?;
+        if let Some(lobe) = lobe {
+            shading = shading.with_lobe(lobe)?;
+        }
+        // A fixed lobe takes no exponent.
+        let exponent = match lobe {
+            Some(_) => "",
+            None => "material.exponent, ",
+        };
         let mut module = shading.module();
         module.add(cap_zh(bands.get()));
         let mut setup_lines = Vec::new();
@@ -285,10 +324,10 @@ impl Calls {
                 Name::Shade,
                 &match diffuse {
                     Diffuse::FromProduct => format!(
-                        "{l}, {normal}{reflected}, material.exponent, material.albedo.{c}, material.specular"
+                        "{l}, {normal}{reflected}, {exponent}material.albedo.{c}, material.specular"
                     ),
                     Diffuse::IrradianceMap => {
-                        format!("{l}, {normal}{reflected}, material.exponent, material.specular")
+                        format!("{l}, {normal}{reflected}, {exponent}material.specular")
                     }
                 },
             );

@@ -25,7 +25,7 @@ pub(crate) use quadrature::gauss_legendre;
 pub use quadrature::{NUMERIC_COEFFICIENTS, Numeric};
 pub use rings::{RingRule, ring_rule};
 pub use window::{Window, WindowKind};
-pub use zonal::{MAX_EXPONENT, ZonalKernel, zonal_coefficient, zonal_local};
+pub use zonal::{MAX_EXPONENT, ZhTable, ZonalKernel, zonal_coefficient, zonal_local};
 
 /// Γ_ijk or a bracket with the same three indices.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -106,6 +106,12 @@ impl ZhTable {
                 values[l]
             ));
         }
+        Ok(ZhTable::of(path, values))
+    }
+
+    /// The table of `values`, finite and within f32, which `source` names
+    /// in messages and formulas (a file, or where they come from).
+    pub fn of(source: &str, values: Vec<f64>) -> ZhTable {
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in values.iter().flat_map(|v| v.to_bits().to_le_bytes()) {
             hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
@@ -114,8 +120,8 @@ impl ZhTable {
         let mut tables = ZH_TABLES.lock().expect("no reader panics holding it");
         tables
             .get_or_insert_with(HashMap::new)
-            .insert(table, (path.to_string(), values.into()));
-        Ok(table)
+            .insert(table, (source.to_string(), values.into()));
+        table
     }
 
     fn entry(self) -> (String, Arc<[f64]>) {

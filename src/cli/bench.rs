@@ -17,7 +17,8 @@ pub struct Args {
     #[arg(long, default_value = "3,5,7,9", value_parser = parse_band_list)]
     bands: BandList,
     /// Series: all, a method (shaded per colour channel), irrmap (Eq. 5 specular with the
-    /// 3-band irradiance map for diffuse), or lights (the RGB light-list functions).
+    /// 3-band irradiance map for diffuse), lights (the RGB light-list functions), or
+    /// fitted-ggx (Eq. 11 with SHforHLSL's fitted GGX lobe, in the ggx scenes at 2 and 3 bands).
     #[arg(long, value_delimiter = ',', default_value = "all", value_parser = parse_series)]
     methods: Vec<Vec<Series>>,
     /// Image width in pixels (the paper: 1920).
@@ -44,7 +45,8 @@ pub struct Args {
     #[arg(long, default_value_t = bench::DEFAULT_REFERENCES)]
     references: u32,
     /// The built-in scenes to render, each a column of Table 1: mixed
-    /// (Fig. 1a), diffuse (1b), glossy (1c) and horizon (lights straddling it).
+    /// (Fig. 1a), diffuse (1b), glossy (1c), horizon (lights straddling it),
+    /// and ggx-0.2 and ggx-0.5 (mixed's lights on GGX of that α).
     #[arg(
         long,
         value_enum,
@@ -124,9 +126,10 @@ fn parse_series(text: &str) -> Result<Vec<Series>, String> {
     match text {
         "irrmap" => return Ok(vec![Series::TRADITIONAL]),
         "lights" => return Ok(vec![Series::Lights]),
+        "fitted-ggx" => return Ok(vec![Series::FittedGgx]),
         _ => {}
     }
-    match MethodSelection::parse(text).map_err(|e| e + ", irrmap, lights")? {
+    match MethodSelection::parse(text).map_err(|e| e + ", irrmap, lights, fitted-ggx")? {
         MethodSelection::All => Ok(Series::all()),
         MethodSelection::One(method) => Ok(vec![Series::product(method)]),
     }

@@ -175,6 +175,10 @@ pub struct Shading {
     /// What the light is multiplied by: the clamped cosine, or the cosine
     /// through a visibility cone.
     kernel: ZonalKernel,
+    /// The specular lobe about r: none for the normalised Phong lobe of the
+    /// exponent `s`, a parameter; else a fixed zonal lobe (`ggx:ALPHA`, a
+    /// `zh` table), its f_l constants and no `s`.
+    lobe: Option<ZonalKernel>,
 }
 
 impl Shading {
@@ -224,7 +228,27 @@ impl Shading {
             method,
             terms,
             kernel: ZonalKernel::Cos,
+            lobe: None,
         })
+    }
+
+    /// The specular term with the fixed zonal lobe `lobe` about r in place
+    /// of the Phong lobe: `shade` takes no exponent.
+    pub fn with_lobe(self, lobe: ZonalKernel) -> Result<Shading> {
+        if !self.terms.specular {
+            return Err(Error::usage(format!(
+                "the lobe {lobe} is the specular term's, and this shading has none"
+            )));
+        }
+        Ok(Shading {
+            lobe: Some(lobe),
+            ..self
+        })
+    }
+
+    /// The fixed specular lobe, if any (none: Phong of the exponent `s`).
+    pub fn lobe(self) -> Option<ZonalKernel> {
+        self.lobe
     }
 
     /// The magenta path with visibility a cone of half-angle acos `cone`
@@ -297,7 +321,7 @@ impl Shading {
     pub fn holds(self, name: Name) -> bool {
         match name {
             Name::Triple => takes_triple(self.path, self.method, self.terms),
-            Name::PhongZh => self.terms.specular,
+            Name::PhongZh => self.terms.specular && self.lobe.is_none(),
             _ => false,
         }
     }
@@ -310,6 +334,7 @@ impl Shading {
             method,
             terms,
             kernel,
+            lobe,
         } = self;
         let bands = bands.get();
         // What `shade` calls, in dependency order; reachable_from drops the rest.
@@ -317,7 +342,9 @@ impl Shading {
         module.add(eval(bands));
         module.add(dot(bands));
         if terms.specular {
-            module.add(phong_zh(bands));
+            if lobe.is_none() {
+                module.add(phong_zh(bands));
+            }
             module.add(zh_rotate(bands));
         }
         if takes_triple(path, method, terms) {

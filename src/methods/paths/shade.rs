@@ -5,12 +5,12 @@ use crate::brackets::{ZonalKernel, clamped_cosine_convolution, zonal_coefficient
 use crate::exact::{Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, FunctionId, Name, Operand, Role, Ty};
 
-use super::{Path, Shading, Terms, products, takes_triple};
+use super::{Path, Shading, products, takes_triple};
 use crate::methods::Method;
 
 pub(super) fn shade(shading: Shading) -> Function {
     let (bands, path, method, terms, kernel) = shading.parts();
-    let mut f = FunctionBuilder::new(Name::Shade, doc(path, method, terms, kernel));
+    let mut f = FunctionBuilder::new(Name::Shade, doc(shading));
     let (local, world) = products(kernel);
     let inv_pi = Radical::pi_power(-2);
     let k = Ty::Array(coefficient_count(bands));
@@ -41,7 +41,7 @@ pub(super) fn shade(shading: Shading) -> Function {
         s,
         albedo,
         weight,
-    } = Inputs::declare(&mut f, bands, path, method, terms, false);
+    } = Inputs::declare(&mut f, &shading, false);
     let albedo = albedo.map(|mut a| a.remove(0));
     if let (Some(packed), false) = (second.clone(), takes_triple(path, method, terms)) {
         // D = ∫ a·b dω = a·b, no product (Eq. 4).
@@ -73,8 +73,8 @@ pub(super) fn shade(shading: Shading) -> Function {
         let diffuse = f.mul(albedo, t[0].clone());
         radiance.push((brackets::diffuse_from_product().mul(&inv_pi), diffuse));
     }
-    if let (Some(s), Some(r), Some(weight)) = (s, r, weight) {
-        let z = f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize));
+    if let (Some(r), Some(weight)) = (r, weight) {
+        let z = lobe_zonal(&mut f, bands, shading.lobe(), s);
         let lobe = f.call(Name::ZhRotate, vec![z, r], k);
         let specular = f.call(Name::Dot, vec![t, lobe], Ty::Scalar).remove(0);
         radiance.push((Radical::one(), f.mul(weight, specular)));
@@ -84,7 +84,8 @@ pub(super) fn shade(shading: Shading) -> Function {
 }
 
 /// One line for the emitted code: the path, its method and its inputs.
-fn doc(path: Path, method: Option<Method>, terms: Terms, kernel: ZonalKernel) -> String {
+fn doc(shading: Shading) -> String {
+    let (_, path, method, terms, kernel) = shading.parts();
     let with = method.map_or(String::new(), |m| format!(", method {}", m.name()));
     let cone;
     let inputs = match path {
@@ -102,8 +103,11 @@ fn doc(path: Path, method: Option<Method>, terms: Terms, kernel: ZonalKernel) ->
         Path::Transfer => "t = P_N[L·cos⁺] precomputed per vertex, no visibility",
         Path::Irradiance => "L alone, diffuse only: albedo/π·E(n)",
     };
+    let lobe = shading.lobe().map_or(String::new(), |lobe| {
+        format!("; the specular lobe {lobe}, its f_l as constants")
+    });
     format!(
-        "L_o = {} for one colour channel; path {}{with}: {inputs}.",
+        "L_o = {} for one colour channel; path {}{with}: {inputs}{lobe}.",
         terms.radiance(),
         path.name()
     )
@@ -137,7 +141,7 @@ pub(super) fn shade_rgb(shading: Shading) -> Function {
         FunctionId::from(Name::Shade).rgb(),
         format!(
             "{} RGB: one vec3 per coefficient, albedo per channel, each product once for the three channels.",
-            doc(path, method, terms, kernel).replace(" for one colour channel", "")
+            doc(shading).replace(" for one colour channel", "")
         ),
     );
     let (local, _) = products(kernel);
@@ -198,17 +202,17 @@ pub(super) fn shade_rgb(shading: Shading) -> Function {
         s,
         albedo,
         weight,
-    } = Inputs::declare(&mut f, bands, path, method, terms, true);
+    } = Inputs::declare(&mut f, &shading, true);
     let angles = normal
         .clone()
         .map(|n| f.call(Name::NormalFrameAngles, vec![n], Ty::Vec4));
     // The lobe in T's frame, once.
-    let lobe = r.zip(s).map(|(r, s)| {
+    let lobe = r.map(|r| {
         let r = match &angles {
             Some(angles) => f.call(Name::RotateDirection, vec![r, angles.clone()], Ty::Vec3),
             None => r,
         };
-        let z = f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize));
+        let z = lobe_zonal(&mut f, bands, shading.lobe(), s);
         f.call(Name::ZhRotate, vec![z, r], k)
     });
     // The vectors that T's cosine product leaves on the lobe's side; D is
@@ -271,6 +275,25 @@ pub(super) fn shade_rgb(shading: Shading) -> Function {
     f.finish(Ty::Vec3, out)
 }
 
+/// z_l of the specular lobe about +z: `phong_zh(s)`, or the fixed lobe's
+/// f_l as constants.
+fn lobe_zonal(
+    f: &mut FunctionBuilder,
+    bands: u32,
+    lobe: Option<ZonalKernel>,
+    s: Option<Vec<Operand>>,
+) -> Vec<Operand> {
+    match lobe {
+        Some(lobe) => (0..bands)
+            .map(|l| Operand::Const(zonal_coefficient(lobe, l)))
+            .collect(),
+        None => {
+            let s = s.expect("the Phong lobe's exponent");
+            f.call(Name::PhongZh, vec![s], Ty::Array(bands as usize))
+        }
+    }
+}
+
 /// The parameters of `shade` and `shade_rgb` on every path but irradiance,
 /// in their order.
 struct Inputs {
@@ -287,14 +310,8 @@ struct Inputs {
 }
 
 impl Inputs {
-    fn declare(
-        f: &mut FunctionBuilder,
-        bands: u32,
-        path: Path,
-        method: Option<Method>,
-        terms: Terms,
-        rgb: bool,
-    ) -> Inputs {
+    fn declare(f: &mut FunctionBuilder, shading: &Shading, rgb: bool) -> Inputs {
+        let (bands, path, method, terms, _) = shading.parts();
         let (first, second) = match path {
             Path::Magenta | Path::Irradiance => ("l", None),
             Path::Prt => ("l", Some("t_vis")),
@@ -308,10 +325,8 @@ impl Inputs {
         let normal = method
             .filter(|m| *m != Method::Eq11)
             .map(|_| f.param("n", Role::Direction));
-        let (r, s) = terms
-            .specular
-            .then(|| (f.param("r", Role::Direction), f.param("s", Role::Exponent)))
-            .unzip();
+        let r = terms.specular.then(|| f.param("r", Role::Direction));
+        let s = (terms.specular && shading.lobe().is_none()).then(|| f.param("s", Role::Exponent));
         let albedo_role = if rgb { Role::Albedo } else { Role::Weight };
         let albedo = terms.diffuse.then(|| f.param("albedo", albedo_role));
         let weight = terms
