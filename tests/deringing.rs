@@ -163,3 +163,64 @@ fn project_writes_the_window_it_proved_and_refuses_a_bad_target() {
         assert!(message.contains(says), "{message}");
     }
 }
+
+/// Whether a PNG holds a pure red pixel, `--preview`'s mark of a channel
+/// below 0, and its size.
+fn has_red(png: &[u8]) -> (bool, (u32, u32)) {
+    let mut reader = png::Decoder::new(std::io::Cursor::new(png))
+        .read_info()
+        .unwrap();
+    let mut rgb = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut rgb).unwrap();
+    let red = rgb.chunks(3).any(|p| p == [255, 0, 0]);
+    (red, (frame.width, frame.height))
+}
+
+#[test]
+fn the_preview_shows_the_sky_ringing_and_auto_without_it() {
+    // The sky as tests/deringing.rs's other tests have it, from a 512×256 map.
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("sun.hdr");
+    let sky = EnvironmentMap::render(Layout::Equirect, 256, |d| Synthetic::Sun.radiance(d));
+    crate::common::maps::save_map(&map, &sky);
+    let preview = |window: &str| {
+        let png = dir.path().join(format!("{window}.png"));
+        let run = crate::common::binary::shgen(&[
+            std::ffi::OsStr::new("project"),
+            map.as_os_str(),
+            "--bands".as_ref(),
+            "9".as_ref(),
+            "--window".as_ref(),
+            window.as_ref(),
+            "--preview".as_ref(),
+            png.as_os_str(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        std::fs::read(png).unwrap()
+    };
+    // The README shows these two: refresh them with UPDATE_EXPECT=1.
+    for (window, shown, red) in [
+        ("none", "deringing-none.png", true),
+        ("auto", "deringing-auto.png", false),
+    ] {
+        let png = preview(window);
+        assert_eq!(has_red(&png), (red, (512, 256)), "{window}");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("docs")
+            .join(shown);
+        if std::env::var_os("UPDATE_EXPECT").is_some() {
+            std::fs::write(&path, &png).unwrap();
+        }
+        assert!(
+            std::fs::read(&path).ok() == Some(png),
+            "{} is stale: refresh with UPDATE_EXPECT=1",
+            path.display()
+        );
+    }
+    // With auto:radiance the preview is the radiance, proven ≥ 0 too.
+    assert_eq!(has_red(&preview("auto:radiance")), (false, (512, 256)));
+}

@@ -145,7 +145,8 @@ fn heat(t: f32) -> [u8; 3] {
     [channel(0.0), channel(1.0), channel(2.0)]
 }
 
-fn srgb_byte(linear: f32) -> u8 {
+/// A linear value in [0, 1] on sRGB's curve, as a byte.
+pub(crate) fn srgb_byte(linear: f32) -> u8 {
     let x = linear.clamp(0.0, 1.0);
     let encoded = if x <= 0.003_130_8 {
         12.92 * x
@@ -155,7 +156,8 @@ fn srgb_byte(linear: f32) -> u8 {
     (encoded * 255.0).round() as u8
 }
 
-fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>> {
+/// An 8-bit RGB PNG of `rgb`, row-major.
+pub(crate) fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     let mut encoder = png::Encoder::new(&mut bytes, width, height);
     encoder.set_color(png::ColorType::Rgb);

@@ -37,6 +37,7 @@ use crate::report::BandError;
 pub use compare::{
     Change, Compared, Comparison, Figures, compare, markdown as comparison_markdown,
 };
+pub(crate) use image::{encode_png, srgb_byte};
 pub use options::{
     DEFAULT_HEIGHT, DEFAULT_OUT, DEFAULT_REFERENCES, DEFAULT_SEED, DEFAULT_TIME_LIMIT,
     DEFAULT_WIDTH, DEFAULT_WINDOWS, MAX_SLOW_DOWN, Options, RESOLUTION_X100,

@@ -70,7 +70,10 @@ impl<'r, 's> PairedTiming<'r, 's> {
         let mut pairs = Vec::new();
         // A GGX scene is the mixed scene's work with other constants in its
         // lobe: timing it again would lengthen the run and measure nothing new.
-        let timed_scenes = scenes.iter().enumerate().filter(|(_, (s, _))| s.ggx.is_none());
+        let timed_scenes = scenes
+            .iter()
+            .enumerate()
+            .filter(|(_, (s, _))| s.ggx.is_none());
         for (index, (scene, samples)) in timed_scenes {
             let shaded = options.shaded(scene);
             let timed = |s: Series| shaded.contains(&(s, PAPER_BANDS, Window::NONE));

@@ -74,9 +74,9 @@ pub fn check_grid_args(args: &Args, maps: usize) -> Result<()> {
             "--window auto and constrained prove one probe's minimum; a grid takes a fixed window",
         ));
     }
-    if !args.form.is_empty() || !args.layout.is_empty() {
+    if !args.form.is_empty() || !args.layout.is_empty() || args.preview.is_some() {
         return Err(Error::usage(
-            "--form and --layout write one probe's file, not a grid's",
+            "--form, --layout and --preview write one probe's file, not a grid's",
         ));
     }
     sole_encoding(args).map(|_| ())

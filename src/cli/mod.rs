@@ -8,6 +8,7 @@ mod forms;
 mod grid;
 mod isa;
 mod ops;
+mod preview;
 mod project;
 mod rotate;
 mod scene;

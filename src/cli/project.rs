@@ -9,8 +9,8 @@ use crate::bands::Bands;
 use crate::emit::{self, DEFAULT_PREFIX};
 use crate::environment::{
     self, Bounds, Deringing, EncodedValues, Encoding, EncodingError, EngineLayout, EnvironmentMap,
-    GridBinding, LayoutValues, Probe, ProbeForm, Projection, Rotation, Source, WindowChoice,
-    parse_dimensions,
+    GridBinding, LayoutValues, Probe, ProbeForm, Projection, Rotation, Source, Target,
+    WindowChoice, parse_dimensions,
 };
 use crate::error::{Error, Result};
 use crate::exact::degree_order;
@@ -42,6 +42,12 @@ pub struct Args {
     /// the grid file with --grid.
     #[arg(short, long)]
     pub(super) output: Option<PathBuf>,
+    /// Writes the probe's irradiance over the sphere, its window applied, as
+    /// an equirectangular 512×256 PNG laid out as the maps are read, red
+    /// where a channel is below 0; the radiance with auto:radiance or
+    /// constrained:radiance.
+    #[arg(long)]
+    pub(super) preview: Option<PathBuf>,
     /// What goes to standard output: the spectrum and error, or the probe's JSON.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub(super) format: Format,
@@ -101,7 +107,7 @@ pub(super) enum Format {
 }
 
 pub fn run(args: &Args, command_line: String) -> Result<()> {
-    let outputs: Vec<&Path> = [&args.output, &args.kernel, &args.sampler]
+    let outputs: Vec<&Path> = [&args.output, &args.kernel, &args.sampler, &args.preview]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
@@ -124,6 +130,9 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
     if args.grid.is_some() || maps.len() > 1 {
         super::grid::check_grid_args(args, maps.len())?;
     }
+    if args.preview.is_some() && maps.is_empty() {
+        return Err(Error::usage("--preview draws a map's probe: give the map"));
+    }
     // Everything is made before anything is written.
     let kernel = args
         .kernel
@@ -135,16 +144,16 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
         .as_ref()
         .map(|_| sampler(args, &command_line))
         .transpose()?;
-    let (text, json) = match (args.grid, maps.as_slice()) {
+    let (text, json, preview) = match (args.grid, maps.as_slice()) {
         (Some(dimensions), _) => {
             let (text, json) = super::grid::project_grid(args, dimensions, &maps)?;
-            (text, Some(json))
+            (text, Some(json), None)
         }
         (None, [path]) => {
-            let (text, json) = project_map(args, path)?;
-            (text, Some(json))
+            let (text, json, preview) = project_map(args, path)?;
+            (text, Some(json), preview)
         }
-        _ => (String::new(), None),
+        _ => (String::new(), None, None),
     };
     // Standard output first: a failure there leaves no file behind.
     write_stdout(text.as_bytes())?;
@@ -156,6 +165,9 @@ pub fn run(args: &Args, command_line: String) -> Result<()> {
         if let (Some(path), Some(output)) = (path, output) {
             files.push((path.clone(), output.as_bytes()));
         }
+    }
+    if let (Some(path), Some(preview)) = (&args.preview, &preview) {
+        files.push((path.clone(), preview));
     }
     write_outputs(&files)
 }
@@ -203,8 +215,9 @@ fn sampler(args: &Args, command_line: &str) -> Result<Output> {
     }
 }
 
-/// The report (or JSON) for standard output and the probe's JSON.
-fn project_map(args: &Args, path: &Path) -> Result<(String, String)> {
+/// The report (or JSON) for standard output, the probe's JSON and its
+/// preview when asked for.
+fn project_map(args: &Args, path: &Path) -> Result<(String, String, Option<Vec<u8>>)> {
     let started = Instant::now();
     let map = environment::load(path)?;
     let loaded = started.elapsed();
@@ -296,7 +309,16 @@ fn project_map(args: &Args, path: &Path) -> Result<(String, String)> {
             text
         }
     };
-    Ok((text, json))
+    let preview_target = match args.window {
+        WindowChoice::Auto { target, .. } | WindowChoice::Constrained { target } => target,
+        WindowChoice::Fixed(_) => Target::Irradiance,
+    };
+    let preview = args
+        .preview
+        .as_ref()
+        .map(|_| super::preview::preview_png(&probe.coefficients, preview_target))
+        .transpose()?;
+    Ok((text, json, preview))
 }
 
 /// The kernel's time on a GPU, and how far its sums are from the CPU's.

@@ -26,6 +26,7 @@ mod synthetic;
 pub use basis::{Basis, fibonacci_sphere};
 #[cfg(feature = "maps")]
 pub use decode::load;
+pub(crate) use deringing::target_factors;
 pub use deringing::{Deringing, Minimum, Target, WindowChoice, certified_minimum, find_window};
 pub use encoding::{Encoding, EncodingError};
 pub use engine::EngineLayout;
