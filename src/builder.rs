@@ -87,6 +87,12 @@ impl Builder {
         self.with(|r| r.terms(terms))
     }
 
+    /// A path's specular lobe: this fixed zonal function about r (`ggx:1/5`,
+    /// a `zh` table, …) in place of the Phong lobe of the exponent `s`.
+    pub fn lobe(self, lobe: ZonalKernel) -> Builder {
+        self.with(|r| r.lobe(lobe))
+    }
+
     /// The forms of the functions that come per channel and in RGB.
     pub fn channels(self, channels: Channels) -> Builder {
         self.with(|r| r.channels(channels))

@@ -159,6 +159,25 @@ fn the_command_line_and_a_builder_accept_and_refuse_alike() {
                 .zonal(&[shgen::ZonalKernel::parse("cos").unwrap()]),
         ),
         (
+            &[
+                "--bands", "3", "--path", "magenta", "--lobe", "ggx:1/5", "--window", "hann",
+            ],
+            Builder::new(3)
+                .path(Path::Magenta)
+                .lobe(shgen::ZonalKernel::parse("ggx:1/5").unwrap())
+                .window(shgen::Window::parse("hann").unwrap()),
+        ),
+        (
+            &["--bands", "3", "--lobe", "hg:1/2"],
+            Builder::new(3).lobe(shgen::ZonalKernel::parse("hg:1/2").unwrap()),
+        ),
+        (
+            &["--bands", "3", "--path", "irradiance", "--lobe", "hg:1/2"],
+            Builder::new(3)
+                .path(Path::Irradiance)
+                .lobe(shgen::ZonalKernel::parse("hg:1/2").unwrap()),
+        ),
+        (
             &["--bands", "12", "--method", "eq5"],
             Builder::new(12).methods(&[Method::Eq5]),
         ),
@@ -234,5 +253,5 @@ fn the_command_line_and_a_builder_accept_and_refuse_alike() {
             }
         }
     }
-    assert_eq!(accepted, 4);
+    assert_eq!(accepted, 5);
 }

@@ -160,6 +160,7 @@ const FLAGS: &[&str] = &[
     "--path",
     "--zonal",
     "--terms",
+    "--lobe",
     "--channels",
     "--prefix",
     "--import-path",

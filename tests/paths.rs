@@ -728,7 +728,7 @@ fn a_fixed_lobe_shades_as_the_phong_lobe_of_its_exponent() {
     for (bands, method) in [(3, Method::Eq11), (9, Method::Eq11Rot)] {
         let phong =
             Shading::new(Bands::of(bands), Path::Magenta, Some(method), Terms::BOTH).unwrap();
-        let fixed = phong.with_lobe(lobe).unwrap();
+        let fixed = phong.with_lobe(lobe, shgen::Window::NONE).unwrap();
         let run = |shading: Shading, args: &[Vec<f64>]| {
             let module = optimize_module(&shading.module(), Options::default());
             Interpreter::new(&module).run(Name::Shade, args).unwrap()[0]
@@ -760,5 +760,5 @@ fn a_fixed_lobe_shades_as_the_phong_lobe_of_its_exponent() {
     }
     // Only a shading with a specular term takes a lobe.
     let diffuse = Shading::new(Bands::of(3), Path::Magenta, None, Terms::DIFFUSE).unwrap();
-    assert!(diffuse.with_lobe(lobe).is_err());
+    assert!(diffuse.with_lobe(lobe, shgen::Window::NONE).is_err());
 }

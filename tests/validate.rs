@@ -329,6 +329,29 @@ fn every_path_shading_function_passes() {
 }
 
 #[test]
+fn a_path_with_a_fixed_lobe_passes_under_a_window() {
+    // GGX as the magenta path's zonal lobe at 9 bands, its f_l by quadrature
+    // and each scaled by hann's w_l: shade takes no exponent.
+    let ggx = shgen::ZonalKernel::parse("ggx:1/5").unwrap();
+    let hann = shgen::Window::parse("hann").unwrap();
+    let shading = Shading::new(
+        Bands::of(9),
+        Path::Magenta,
+        None,
+        Path::Magenta.default_terms(),
+    )
+    .unwrap()
+    .with_lobe(ggx, hann)
+    .unwrap();
+    let mut subject = Subject::new(Contents::Path(shading));
+    skip_per_channel_rgb_at_nine(&mut subject, &[Name::Shade]);
+    let reports = run(&subject);
+    let shade = report(&reports, Name::Shade);
+    assert!(shade.pass, "{shade:?}");
+    assert!(reports.iter().all(|r| r.pass), "{reports:?}");
+}
+
+#[test]
 fn eleven_and_eleven_rot_pass_at_sixteen_bands() {
     let start = Instant::now();
     let mut subject = library_subject(16, &[Method::Eq11, Method::Eq11Rot]);

@@ -282,7 +282,7 @@ impl Calls {
         let mut shading =
             Shading::new(bands, Path::Magenta, Some(method), terms)?.with_cone(cone)?;
         if let Some(lobe) = lobe {
-            shading = shading.with_lobe(lobe)?;
+            shading = shading.with_lobe(lobe, Window::NONE)?;
         }
         // A fixed lobe takes no exponent.
         let exponent = match lobe {

@@ -89,6 +89,12 @@ pub struct Args {
     /// or both (the default); the irradiance path computes diffuse alone.
     #[arg(long, value_parser = parse_terms)]
     terms: Option<Terms>,
+    /// With --path, the specular lobe about r: a zonal function as --zonal
+    /// takes it (ggx:ALPHA, hg:G, phong:S, zh:FILE, …), its f_l constants
+    /// under --window, in place of the Phong lobe of the exponent `s`,
+    /// which `shade` then does not take.
+    #[arg(long, allow_hyphen_values = true, value_parser = ZonalKernel::parse)]
+    lobe: Option<ZonalKernel>,
     /// Target language: wgsl, wesl (the functions alone, to import from a WESL
     /// package), glsl, glsl-es, spirv, msl or hlsl; a comma list or `all`
     /// writes one file per language into --out-dir.
@@ -183,6 +189,9 @@ fn builder(args: &Args, bands: u32, command_line: &str) -> Builder {
     }
     if let Some(terms) = args.terms {
         builder = builder.terms(terms);
+    }
+    if let Some(lobe) = args.lobe {
+        builder = builder.lobe(lobe);
     }
     if let Some(import_path) = &args.import_path {
         builder = builder.import_path(import_path);

@@ -84,10 +84,17 @@ impl Request {
                     ));
                 }
                 let terms = self.terms.unwrap_or(path.default_terms());
-                Ok(Contents::Path(Shading::new(bands, path, method, terms)?))
+                let shading = Shading::new(bands, path, method, terms)?;
+                Ok(Contents::Path(match self.lobe {
+                    Some(lobe) => shading.with_lobe(lobe, self.window)?,
+                    None => shading,
+                }))
             }
             None if self.terms.is_some() => Err(Error::usage(
                 "--terms needs a --path: terms are chosen for a path",
+            )),
+            None if self.lobe.is_some() => Err(Error::usage(
+                "--lobe needs a --path: it is the specular lobe of a path's shade",
             )),
             None => {
                 let methods = match self.methods.as_slice() {
@@ -144,9 +151,14 @@ fn check_substitutes(request: &Request, contents: &Contents) -> Result<()> {
             triple.name()
         )));
     }
-    if !request.window.is_none() && !contents.holds(Name::CapZh) && !contents.holds(Name::PhongZh) {
+    let fixed_lobe = matches!(contents, Contents::Path(shading) if shading.lobe().is_some());
+    if !request.window.is_none()
+        && !contents.holds(Name::CapZh)
+        && !contents.holds(Name::PhongZh)
+        && !fixed_lobe
+    {
         return Err(Error::usage(format!(
-            "--window {} scales cap_zh and phong_zh, which this module does not hold (the default methods and the paths with a lobe do)",
+            "--window {} scales cap_zh, phong_zh or a --lobe, which this module does not hold (the default methods and the paths with a specular term do)",
             request.window
         )));
     }

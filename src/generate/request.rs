@@ -23,6 +23,7 @@ pub struct Request {
     pub(super) zonal: Vec<ZonalKernel>,
     pub(super) path: Option<Path>,
     pub(super) terms: Option<Terms>,
+    pub(super) lobe: Option<ZonalKernel>,
     /// Contents a caller made (a scene's light set, a path with a cone).
     pub(super) contents: Option<Contents>,
     pub(super) channels: Channels,
@@ -46,6 +47,7 @@ impl Request {
             zonal: Vec::new(),
             path: None,
             terms: None,
+            lobe: None,
             contents: None,
             channels: Channels::Both,
             languages: vec![Lang::Wgsl],
@@ -100,6 +102,15 @@ impl Request {
     pub fn terms(self, terms: Terms) -> Request {
         Request {
             terms: Some(terms),
+            ..self
+        }
+    }
+
+    /// A path's specular lobe: this fixed zonal function about r (its f_l
+    /// constants, under the window) in place of the Phong lobe of `s`.
+    pub fn lobe(self, lobe: ZonalKernel) -> Request {
+        Request {
+            lobe: Some(lobe),
             ..self
         }
     }
@@ -194,6 +205,9 @@ impl Request {
         }
         if let Some(terms) = self.terms {
             words.push(format!("--terms {}", terms.names()));
+        }
+        if let Some(lobe) = self.lobe {
+            words.push(format!("--lobe {lobe}"));
         }
         if !self.methods.is_empty() {
             let names: Vec<&str> = self.methods.iter().map(|m| m.name()).collect();

@@ -36,7 +36,7 @@
 use serde::Serialize;
 
 use crate::bands::{Bands, MAX_BANDS};
-use crate::brackets::ZonalKernel;
+use crate::brackets::{Window, ZonalKernel};
 use crate::error::{Error, Result};
 use crate::exact::Cut;
 use crate::ir::{FunctionId, Module, Name};
@@ -177,8 +177,8 @@ pub struct Shading {
     kernel: ZonalKernel,
     /// The specular lobe about r: none for the normalised Phong lobe of the
     /// exponent `s`, a parameter; else a fixed zonal lobe (`ggx:ALPHA`, a
-    /// `zh` table), its f_l constants and no `s`.
-    lobe: Option<ZonalKernel>,
+    /// `zh` table) and the window on it, its f_l·w_l constants and no `s`.
+    lobe: Option<(ZonalKernel, Window)>,
 }
 
 impl Shading {
@@ -233,21 +233,23 @@ impl Shading {
     }
 
     /// The specular term with the fixed zonal lobe `lobe` about r in place
-    /// of the Phong lobe: `shade` takes no exponent.
-    pub fn with_lobe(self, lobe: ZonalKernel) -> Result<Shading> {
+    /// of the Phong lobe, each f_l scaled by `window`'s w_l: `shade` takes
+    /// no exponent.
+    pub fn with_lobe(self, lobe: ZonalKernel, window: Window) -> Result<Shading> {
         if !self.terms.specular {
             return Err(Error::usage(format!(
-                "the lobe {lobe} is the specular term's, and this shading has none"
+                "the specular lobe {lobe} needs the specular term, which this shading does not compute"
             )));
         }
         Ok(Shading {
-            lobe: Some(lobe),
+            lobe: Some((lobe, window)),
             ..self
         })
     }
 
-    /// The fixed specular lobe, if any (none: Phong of the exponent `s`).
-    pub fn lobe(self) -> Option<ZonalKernel> {
+    /// The fixed specular lobe and its window, if any (none: Phong of the
+    /// exponent `s`).
+    pub fn lobe(self) -> Option<(ZonalKernel, Window)> {
         self.lobe
     }
 

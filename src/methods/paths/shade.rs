@@ -1,7 +1,7 @@
 //! The IR of each path's `shade` and `shade_rgb`: what [`Shading`] specifies, built.
 
 use crate::brackets;
-use crate::brackets::{ZonalKernel, clamped_cosine_convolution, zonal_coefficient};
+use crate::brackets::{Window, ZonalKernel, clamped_cosine_convolution, zonal_coefficient};
 use crate::exact::{Radical, coefficient_count, degree_order, index};
 use crate::ir::{Function, FunctionBuilder, FunctionId, Name, Operand, Role, Ty};
 
@@ -103,8 +103,12 @@ fn doc(shading: Shading) -> String {
         Path::Transfer => "t = P_N[L·cos⁺] precomputed per vertex, no visibility",
         Path::Irradiance => "L alone, diffuse only: albedo/π·E(n)",
     };
-    let lobe = shading.lobe().map_or(String::new(), |lobe| {
-        format!("; the specular lobe {lobe}, its f_l as constants")
+    let lobe = shading.lobe().map_or(String::new(), |(lobe, window)| {
+        let under = match window.is_none() {
+            true => String::new(),
+            false => format!(" under {window}"),
+        };
+        format!("; the specular lobe {lobe}{under}, its f_l as constants")
     });
     format!(
         "L_o = {} for one colour channel; path {}{with}: {inputs}{lobe}.",
@@ -276,16 +280,22 @@ pub(super) fn shade_rgb(shading: Shading) -> Function {
 }
 
 /// z_l of the specular lobe about +z: `phong_zh(s)`, or the fixed lobe's
-/// f_l as constants.
+/// f_l·w_l as constants.
 fn lobe_zonal(
     f: &mut FunctionBuilder,
     bands: u32,
-    lobe: Option<ZonalKernel>,
+    lobe: Option<(ZonalKernel, Window)>,
     s: Option<Vec<Operand>>,
 ) -> Vec<Operand> {
     match lobe {
-        Some(lobe) => (0..bands)
-            .map(|l| Operand::Const(zonal_coefficient(lobe, l)))
+        Some((lobe, window)) => window
+            .weights(bands)
+            .iter()
+            .zip(0..)
+            .map(|(w, l)| {
+                let f_l = zonal_coefficient(lobe, l);
+                Operand::Const(f_l.mul(&Radical::from_rational(w.clone())))
+            })
             .collect(),
         None => {
             let s = s.expect("the Phong lobe's exponent");
