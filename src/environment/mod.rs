@@ -26,6 +26,8 @@ mod synthetic;
 pub use basis::{Basis, fibonacci_sphere};
 #[cfg(feature = "maps")]
 pub use decode::load;
+// For `project --preview`.
+#[cfg(feature = "cli")]
 pub(crate) use deringing::target_factors;
 pub use deringing::{Deringing, Minimum, Target, WindowChoice, certified_minimum, find_window};
 pub use encoding::{Encoding, EncodingError};
