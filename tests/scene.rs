@@ -792,3 +792,67 @@ fn without_the_bench_an_environment_map_is_its_own_reference_on_the_cpu() {
     // The map's sun lies past any band limit: the error never reaches 0.
     assert!(rmse_at(&report, 9) > 1e-3);
 }
+
+#[test]
+fn a_scene_names_a_zonal_lobe_and_shades_it_without_an_exponent() {
+    let lobe = |zonal: &str| {
+        GOOD.replace(
+            "[target]",
+            &format!("[brdf.lobe]\nzonal = \"{zonal}\"\nspecular = [0.5, 0.5, 0.5]\n[target]"),
+        )
+        .replace("bands = 3", "bands = 5")
+    };
+    // phong:8 as a fixed lobe is the Phong lobe of s = 8: the same expected error.
+    let (dir, fixed) = scene_file("fixed.toml", &lobe("phong:8"));
+    let fixed = run_scene(&fixed, &dir.path().join("fixed"));
+    let phong = GOOD
+        .replace(
+            "[target]",
+            "[brdf.phong]\nexponent = [8, 8]\nspecular = [0.5, 0.5, 0.5]\n[target]",
+        )
+        .replace("bands = 3", "bands = 5");
+    let (dir_phong, phong) = scene_file("phong.toml", &phong);
+    let phong = run_scene(&phong, &dir_phong.path().join("phong"));
+    let (a, b) = (rmse_at(&fixed, 5), rmse_at(&phong, 5));
+    assert!((a - b).abs() <= 1e-9 * b, "{a} against {b}");
+    // GGX under hann with a moving light: the per-channel magenta path,
+    // shade without s.
+    let (dir, scene) = scene_file(
+        "ggx.toml",
+        &format!(
+            "{}\n[dynamic]\nlight = true\n",
+            lobe("ggx:1/2").replace("bands = 5", "bands = 5\nwindow = \"hann\"")
+        ),
+    );
+    let report = run_scene(&scene, &dir.path().join("out"));
+    assert_eq!(decision(&report).0, "magenta");
+    assert_eq!(report["light_list"], false);
+    assert!(
+        report["light_list_reason"]
+            .as_str()
+            .unwrap()
+            .contains("fixed lobe")
+    );
+    let wgsl_path = dir.path().join("out/ggx.wgsl");
+    let wgsl = std::fs::read_to_string(&wgsl_path).unwrap();
+    assert!(
+        wgsl.contains("the specular lobe ggx:1/2 under hann"),
+        "{wgsl}"
+    );
+    assert!(!wgsl.contains("s: f32"), "no exponent");
+    check_emitted_functions(&report, &wgsl_path);
+    for (text, says) in [
+        (
+            lobe("ggx:1/2").replace(
+                "[brdf.lobe]",
+                "[brdf.phong]\nexponent = [2, 8]\n[brdf.lobe]",
+            ),
+            "phong or lobe, not both",
+        ),
+        (lobe("ggx:0"), "brdf.lobe.zonal: ggx:0: α must be in (0, 1]"),
+        (lobe("zh:missing.json"), "brdf.lobe.zonal: cannot read"),
+    ] {
+        let error = rejected(&text);
+        assert!(error.contains(says), "{error}");
+    }
+}

@@ -89,6 +89,8 @@ impl Scene {
             Some("lights in the normal frame")
         } else if scene.spherical.is_empty() && scene.environment.is_empty() {
             Some("no spherical light")
+        } else if scene.lobe.is_some() {
+            Some("a fixed zonal lobe (brdf.lobe), where it renders Phong")
         } else {
             None
         };

@@ -5,6 +5,7 @@
 mod cosine;
 mod gaunt;
 mod lobes;
+mod pointwise;
 mod prescale;
 mod quadrature;
 mod rings;

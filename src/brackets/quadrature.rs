@@ -137,7 +137,7 @@ fn panels(nearest: f64) -> Vec<(f64, f64)> {
 }
 
 /// P_0(x) … P_30(x) by Bonnet's recurrence.
-fn legendre(x: f64, p: &mut [f64; NUMERIC_COEFFICIENTS]) {
+pub(super) fn legendre(x: f64, p: &mut [f64; NUMERIC_COEFFICIENTS]) {
     p[0] = 1.0;
     p[1] = x;
     for l in 1..NUMERIC_COEFFICIENTS - 1 {

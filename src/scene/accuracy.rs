@@ -66,6 +66,9 @@ pub struct Accuracy {
     k: Vec<(usize, usize, f64)>,
     albedo: [f64; 3],
     specular: [f64; 3],
+    /// A fixed lobe's k_l = √(4π/(2l+1))·f_l, at the most bands; none: each
+    /// sample's Phong exponent.
+    fixed_lobe: Option<Vec<f64>>,
 }
 
 impl Accuracy {
@@ -94,7 +97,12 @@ impl Accuracy {
         let kernel = cone.map_or(ZonalKernel::Cos, ZonalKernel::CosCap);
         let cone_cos = cone.map_or(0.0, Cut::to_f64);
         let albedo = scene.lambert.as_ref().map_or([0.0; 3], |l| l.albedo);
-        let specular = scene.phong.as_ref().map_or([0.0; 3], |p| p.specular);
+        let fixed = scene.lobe.as_ref().map(|l| l.zonal);
+        let specular = match (&scene.phong, &scene.lobe) {
+            (Some(p), _) => p.specular,
+            (None, Some(l)) => l.specular,
+            (None, None) => [0.0; 3],
+        };
         let env_bands = scene.environment.len().isqrt() as u32;
         let eval_bands = max_bands.max(env_bands);
         let mut module = Module::default();
@@ -165,8 +173,13 @@ impl Accuracy {
                 let exponent = min_s * (max_s / min_s).powf(golden);
                 let brdf_cos = |w: [f64; 3]| -> [f64; 3] {
                     let cos = if w[2] > cone_cos { w[2] } else { 0.0 };
-                    let lobe =
-                        (exponent + 1.0) / (2.0 * PI) * dot(reflected, w).max(0.0).powf(exponent);
+                    let lobe = match fixed {
+                        Some(kernel) => kernel.value(dot(reflected, w)),
+                        None => {
+                            (exponent + 1.0) / (2.0 * PI)
+                                * dot(reflected, w).max(0.0).powf(exponent)
+                        }
+                    };
                     [0, 1, 2].map(|c| (albedo[c] / PI + specular[c] * lobe) * cos)
                 };
                 let mut light = vec![[0.0; 3]; count];
@@ -256,11 +269,20 @@ impl Accuracy {
             .into_iter()
             .map(|e| (e.i, e.k, e.value.to_f64()))
             .collect();
+        let fixed_lobe = fixed.map(|kernel| {
+            (0..max_bands)
+                .map(|l| {
+                    let f = brackets::zonal_coefficient(kernel, l).to_f64();
+                    (4.0 * PI / f64::from(2 * l + 1)).sqrt() * f
+                })
+                .collect()
+        });
         Accuracy {
             samples,
             k,
             albedo,
             specular,
+            fixed_lobe,
         }
     }
 
@@ -286,7 +308,10 @@ impl Accuracy {
             for &(i, k, value) in self.k.iter().filter(|e| e.0 < count && e.1 < count) {
                 add_scaled(&mut t[k], light[i], value);
             }
-            let lobe = phong_zonal(sample.exponent, bands.get());
+            let lobe = match &self.fixed_lobe {
+                Some(k) => k[..bands.get() as usize].to_vec(),
+                None => phong_zonal(sample.exponent, bands.get()),
+            };
             let mut specular = [0.0; 3];
             for (i, ti) in t.iter().enumerate() {
                 let f = weight(i) * lobe[degree_order(i).0 as usize] * sample.reflection[i];

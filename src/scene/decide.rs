@@ -47,7 +47,7 @@ fn light_static_in_normal_frame(scene: &Scene) -> bool {
 /// The cheapest Fig. 3 path that fits what the scene has dynamic.
 pub fn choose_path(scene: &Scene) -> (Path, &'static str) {
     match scene.visibility {
-        Visibility::None if scene.phong.is_none() => (
+        Visibility::None if !terms(scene).specular => (
             Path::Irradiance,
             "diffuse-only BRDF without visibility: D needs row 0 of K alone, no product",
         ),
@@ -124,6 +124,11 @@ pub fn choose_light_list(scene: &Scene, path: Path) -> (bool, &'static str) {
             false,
             "the light list's G = K·F_N has no visibility: the per-channel path takes the cone's matrix",
         )
+    } else if scene.lobe.is_some() {
+        (
+            false,
+            "the light list takes a Phong exponent: a fixed lobe is shaded by the per-channel path",
+        )
     } else if scene.light_frame != Frame::World {
         (
             false,
@@ -141,7 +146,7 @@ pub fn choose_light_list(scene: &Scene, path: Path) -> (bool, &'static str) {
 pub fn terms(scene: &Scene) -> Terms {
     Terms {
         diffuse: scene.lambert.is_some(),
-        specular: scene.phong.is_some(),
+        specular: scene.phong.is_some() || scene.lobe.is_some(),
     }
 }
 
@@ -208,7 +213,7 @@ pub fn decide(scene: &Scene, bench: Option<BenchErrors>) -> Result<Decision> {
         && !(terms.specular || projects_spheres)
     {
         return Err(fail(format!(
-            "target.window = \"{window}\" scales the ZH of a Phong lobe or of sphere lights the light list projects, and this scene's code has neither"
+            "target.window = \"{window}\" scales the ZH of the specular lobe or of sphere lights the light list projects, and this scene's code has neither"
         )));
     }
     let (bands, window, bands_reason, measured_by, expected_rmse) = match scene.target {

@@ -22,7 +22,7 @@ use crate::report::{PerPixel, ShaderStatistics, per_pixel};
 pub use accuracy::Accuracy;
 pub use decide::{BenchErrors, Decision, decide};
 pub use description::{
-    DirectionalLight, Dynamic, Format, Frame, Lambert, Outputs, Phong, Scene, SphericalLight,
+    DirectionalLight, Dynamic, Format, Frame, Lambert, Lobe, Outputs, Phong, Scene, SphericalLight,
     Target, Visibility, load, parse,
 };
 
@@ -121,6 +121,10 @@ pub fn plan(scene: &Scene, command_line: &str, bench: Option<BenchErrors>) -> Re
             decision.terms,
         )
         .and_then(|shading| shading.with_cone(scene.visibility.cone()))
+        .and_then(|shading| match &scene.lobe {
+            Some(lobe) => shading.with_lobe(lobe.zonal, decision.window),
+            None => Ok(shading),
+        })
         .map_err(in_scene)?;
         (Contents::Path(shading), None)
     };

@@ -13,7 +13,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 pub use scene::{
-    DirectionalLight, Dynamic, Frame, Lambert, Outputs, Phong, Scene, SphericalLight, Target,
+    DirectionalLight, Dynamic, Frame, Lambert, Lobe, Outputs, Phong, Scene, SphericalLight, Target,
     Visibility,
 };
 use validate::validate;

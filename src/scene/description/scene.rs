@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use serde::Deserialize;
 
 use crate::backends::Lang;
-use crate::brackets::Window;
+use crate::brackets::{Window, ZonalKernel};
 use crate::environment::{EnvironmentMap, Rotation};
 use crate::exact::Cut;
 use crate::methods::lights::LightBuffers;
@@ -94,6 +94,14 @@ pub struct Phong {
     pub specular: [f64; 3],
 }
 
+/// A fixed zonal specular lobe about the reflection vector (`[brdf.lobe]`):
+/// `specular`·f(r·ω), f any zonal function `emit --lobe` takes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lobe {
+    pub zonal: ZonalKernel,
+    pub specular: [f64; 3],
+}
+
 /// What is dynamic at run time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Dynamic {
@@ -147,6 +155,8 @@ pub struct Scene {
     pub visibility: Visibility,
     pub lambert: Option<Lambert>,
     pub phong: Option<Phong>,
+    /// In place of `phong`, a fixed zonal lobe.
+    pub lobe: Option<Lobe>,
     pub dynamic: Dynamic,
     pub target: Target,
     pub outputs: Outputs,

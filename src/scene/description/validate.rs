@@ -5,16 +5,16 @@
 use std::path::Path;
 
 use crate::backends::Lang;
-use crate::brackets::Window;
+use crate::brackets::{Window, ZonalKernel};
 use crate::methods::lights::LightBuffers;
 
 use super::environment::environment_light;
 use super::scene::{
-    DirectionalLight, Dynamic, Outputs, Phong, Scene, SphericalLight, Target, Visibility,
+    DirectionalLight, Dynamic, Lobe, Outputs, Phong, Scene, SphericalLight, Target, Visibility,
 };
 use super::wire::{
-    Description, OutputsDescription, PhongDescription, SphericalDescription, TargetDescription,
-    WindowDescription,
+    Description, LobeDescription, OutputsDescription, PhongDescription, SphericalDescription,
+    TargetDescription, WindowDescription,
 };
 
 pub(super) fn validate(d: Description, source: &Path) -> Result<Scene, String> {
@@ -54,8 +54,12 @@ pub(super) fn validate(d: Description, source: &Path) -> Result<Scene, String> {
         non_negative(&l.albedo, "brdf.lambert.albedo")?;
     }
     let phong = d.brdf.phong.map(phong).transpose()?;
-    if lambert.is_none() && phong.is_none() {
-        return Err("brdf: expected lambert, phong or both".to_string());
+    let lobe = d.brdf.lobe.map(|l| lobe(l, directory)).transpose()?;
+    if phong.is_some() && lobe.is_some() {
+        return Err("brdf: phong or lobe, not both: each is the specular term".to_string());
+    }
+    if lambert.is_none() && phong.is_none() && lobe.is_none() {
+        return Err("brdf: expected lambert, phong or lobe".to_string());
     }
     let is_dynamic = d.visibility == Visibility::Dynamic;
     if let Some(v) = d.dynamic.visibility
@@ -80,6 +84,7 @@ pub(super) fn validate(d: Description, source: &Path) -> Result<Scene, String> {
         visibility: d.visibility,
         lambert,
         phong,
+        lobe,
         dynamic: Dynamic {
             light: d.dynamic.light,
             visibility: is_dynamic,
@@ -152,6 +157,20 @@ fn phong(p: PhongDescription) -> Result<Phong, String> {
         exponent_min: min,
         exponent_max: max,
         specular: p.specular,
+    })
+}
+
+/// A `zh:FILE` lobe's file is found beside the scene, as its environment's is.
+fn lobe(l: LobeDescription, directory: &Path) -> Result<Lobe, String> {
+    let spec = match l.zonal.strip_prefix("zh:") {
+        Some(file) => format!("zh:{}", directory.join(file).display()),
+        None => l.zonal,
+    };
+    let zonal = ZonalKernel::parse(&spec).map_err(|e| format!("brdf.lobe.zonal: {e}"))?;
+    non_negative(&l.specular, "brdf.lobe.specular")?;
+    Ok(Lobe {
+        zonal,
+        specular: l.specular,
     })
 }
 

@@ -100,6 +100,16 @@ pub(super) fn cone_cos<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Res
 pub(super) struct BrdfDescription {
     pub(super) lambert: Option<Lambert>,
     pub(super) phong: Option<PhongDescription>,
+    pub(super) lobe: Option<LobeDescription>,
+}
+
+/// `[brdf.lobe]`: a fixed zonal specular lobe about r, as `emit --lobe`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LobeDescription {
+    pub(super) zonal: String,
+    #[serde(default = "white", deserialize_with = "numbers")]
+    pub(super) specular: [f64; 3],
 }
 
 #[derive(Deserialize)]
