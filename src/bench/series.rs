@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::bands::Bands;
-use crate::brackets::{ZhTable, ZonalKernel};
+use crate::brackets::{ZhTable, ZonalKernel, y_l0_scale};
 use crate::methods::Method;
 
 /// How a series computes the diffuse term.
@@ -44,7 +44,7 @@ pub fn fitted_ggx(alpha: f64) -> ZonalKernel {
     ];
     let coefficients = (0u32..)
         .zip(scales)
-        .map(|(l, k)| (f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI)).sqrt() * k)
+        .map(|(l, k)| y_l0_scale(l) * k)
         .collect();
     ZonalKernel::Zh(ZhTable::of(
         &format!("ApproximateGGXAsL2ZH({alpha})"),
@@ -171,7 +171,7 @@ mod tests {
             panic!("a zh table");
         };
         let f = table.coefficients();
-        let norm = |l: u32| (f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI)).sqrt();
+        let norm = y_l0_scale;
         assert_eq!(f.len(), 3);
         assert!((f[0] - norm(0)).abs() < 1e-15);
         assert!((f[1] / norm(1) - 1.66711256633276 / 2.15715038133932).abs() < 1e-15);

@@ -23,7 +23,7 @@ pub use cosine::{
 pub use gaunt::gaunt;
 pub use prescale::{monomials, packed, prescale_probe, prescale_rows};
 pub(crate) use quadrature::gauss_legendre;
-pub use quadrature::{NUMERIC_COEFFICIENTS, Numeric};
+pub use quadrature::{NUMERIC_COEFFICIENTS, Numeric, y_l0_scale};
 pub use rings::{RingRule, ring_rule};
 pub use window::{Window, WindowKind};
 pub use zonal::{MAX_EXPONENT, ZhTable, ZonalKernel, zonal_coefficient, zonal_local};

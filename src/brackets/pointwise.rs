@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use super::ZonalKernel;
-use super::quadrature::{NUMERIC_COEFFICIENTS, legendre};
+use super::quadrature::{NUMERIC_COEFFICIENTS, legendre, y_l0_scale};
 
 impl ZonalKernel {
     /// f(z), z the cosine between ω and the axis; 0 off its cap.
@@ -41,7 +41,7 @@ impl ZonalKernel {
                 legendre(z, &mut p);
                 (0u32..)
                     .zip(table.coefficients().iter())
-                    .map(|(l, f)| f * (f64::from(2 * l + 1) / (4.0 * PI)).sqrt() * p[l as usize])
+                    .map(|(l, f)| f * y_l0_scale(l) * p[l as usize])
                     .sum()
             }
         }
@@ -80,7 +80,7 @@ mod tests {
                     .sum::<f64>()
             })
             .sum();
-        2.0 * PI * (f64::from(2 * l + 1) / (4.0 * PI)).sqrt() * integral
+        2.0 * PI * y_l0_scale(l) * integral
     }
 
     #[test]

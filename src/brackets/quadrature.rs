@@ -19,6 +19,12 @@ pub const NUMERIC_COEFFICIENTS: usize = 31;
 const NODES: usize = 64;
 const CHECK_NODES: usize = 96;
 
+/// Y_l0's constant √((2l+1)/4π): a zonal f's f_l = ∫ Y_l0·f dω is it times
+/// the Funk–Hecke factor ∫ P_l·f dω.
+pub fn y_l0_scale(l: u32) -> f64 {
+    (f64::from(2 * l + 1) / (4.0 * PI)).sqrt()
+}
+
 /// f_l = ∫ Y_l0·f dω for l < [`NUMERIC_COEFFICIENTS`], with |f_l(NODES) −
 /// f_l(CHECK_NODES)| plus the rounding of the sums as each one's error.
 #[derive(Clone, Debug, PartialEq)]
@@ -71,7 +77,7 @@ pub fn schlick(k: f64) -> Numeric {
         })
     };
     let sign = |l: u32| if k < 0.0 && l % 2 == 1 { -1.0 } else { 1.0 };
-    forward.scaled(|l| sign(l) * (f64::from(2 * l + 1) / (4.0 * PI)).sqrt())
+    forward.scaled(|l| sign(l) * y_l0_scale(l))
 }
 
 impl Numeric {

@@ -145,7 +145,7 @@ impl Accuracy {
             .map(|sphere| {
                 let cos_alpha = (1.0 - sphere.sin_half_angle.powi(2)).sqrt();
                 let rotated = (0..max_bands)
-                    .map(|l| cap_zonal(l, cos_alpha) * (4.0 * PI / f64::from(2 * l + 1)).sqrt())
+                    .map(|l| cap_zonal(l, cos_alpha) / brackets::y_l0_scale(l))
                     .collect();
                 (cos_alpha, rotated)
             })
@@ -271,10 +271,7 @@ impl Accuracy {
             .collect();
         let fixed_lobe = fixed.map(|kernel| {
             (0..max_bands)
-                .map(|l| {
-                    let f = brackets::zonal_coefficient(kernel, l).to_f64();
-                    (4.0 * PI / f64::from(2 * l + 1)).sqrt() * f
-                })
+                .map(|l| brackets::zonal_coefficient(kernel, l).to_f64() / brackets::y_l0_scale(l))
                 .collect()
         });
         Accuracy {
