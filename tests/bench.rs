@@ -892,6 +892,10 @@ fn a_ggx_scene_is_shaded_by_its_zonal_lobe_and_the_fitted_one_against_true_ggx()
     assert_eq!(scene["rows"].as_array().unwrap().len(), 5, "{scene}");
     assert!(rmse("lights", 3).is_none());
     assert!(rmse("eq11+fitted-ggx", 5).is_none());
+    // Table 1 leaves out a series that no scene shades at a band count.
+    let table = std::fs::read_to_string(out.path().join("results.md")).unwrap();
+    assert!(table.contains("`eq11+fitted-ggx` | 3 |"), "{table}");
+    assert!(!table.contains("`eq11+fitted-ggx` | 5 |"), "{table}");
     let eq11 = [2, 3, 5].map(|b| rmse("eq11", b).unwrap());
     // The band limit's error falls, to a floor that is the zonal lobe's own:
     // the reference renders GGX's D, Smith's G and Schlick's F at every view.

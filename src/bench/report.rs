@@ -136,13 +136,20 @@ fn table_1(results: &Results) -> String {
     text += "\n";
     for b in &bands {
         for first in &series {
+            fn row<'a>(scene: &'a SceneResults, first: &Row, bands: Bands) -> Option<&'a Row> {
+                (scene.rows.iter()).find(|r| r.series == first.series && r.bands == bands)
+            }
+            // A series that no scene shades at this band count has no row.
+            if results
+                .scenes
+                .iter()
+                .all(|scene| row(scene, first, *b).is_none())
+            {
+                continue;
+            }
             text += &format!("| {} | {b} |", label(first));
             for scene in &results.scenes {
-                match scene
-                    .rows
-                    .iter()
-                    .find(|r| r.series == first.series && r.bands == *b)
-                {
+                match row(scene, first, *b) {
                     Some(r) => {
                         text += &format!(
                             " {:.3} ± {:.3} |",
