@@ -115,22 +115,8 @@ fn project_writes_the_window_it_proved_and_refuses_a_bad_target() {
         &EnvironmentMap::render(Layout::Equirect, 128, |d| Synthetic::Sun.radiance(d)),
     );
     let out = dir.path().join("probe.json");
-    let run = crate::common::binary::shgen(&[
-        std::ffi::OsStr::new("project"),
-        map.as_os_str(),
-        "--bands".as_ref(),
-        "9".as_ref(),
-        "--window".as_ref(),
-        "auto:radiance".as_ref(),
-        "-o".as_ref(),
-        out.as_os_str(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let stdout = String::from_utf8(run.stdout).unwrap();
+    let run = project_at_nine_bands(&map, "auto:radiance", "-o", &out);
+    let stdout = crate::common::binary::success(&run);
     assert!(stdout.contains("window auto (radiance, sinc4)"), "{stdout}");
     let probe: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
@@ -148,20 +134,30 @@ fn project_writes_the_window_it_proved_and_refuses_a_bad_target() {
             "expected auto[:radiance|irradiance]",
         ),
     ] {
-        let run = crate::common::binary::shgen(&[
-            std::ffi::OsStr::new("project"),
-            map.as_os_str(),
-            "--bands".as_ref(),
-            "9".as_ref(),
-            "--window".as_ref(),
-            window.as_ref(),
-            "-o".as_ref(),
-            out.as_os_str(),
-        ]);
+        let run = project_at_nine_bands(&map, window, "-o", &out);
         let (code, message) = crate::common::binary::failure(&run);
         assert_eq!(code, 2);
         assert!(message.contains(says), "{message}");
     }
+}
+
+/// Runs `shgen project MAP --bands 9 --window WINDOW OUTPUT_FLAG OUTPUT`.
+fn project_at_nine_bands(
+    map: &std::path::Path,
+    window: &str,
+    output_flag: &str,
+    output: &std::path::Path,
+) -> std::process::Output {
+    crate::common::binary::shgen(&[
+        std::ffi::OsStr::new("project"),
+        map.as_os_str(),
+        "--bands".as_ref(),
+        "9".as_ref(),
+        "--window".as_ref(),
+        window.as_ref(),
+        output_flag.as_ref(),
+        output.as_os_str(),
+    ])
 }
 
 /// Whether a PNG holds a pure red pixel, `--preview`'s mark of a channel
@@ -185,21 +181,8 @@ fn the_preview_shows_the_sky_ringing_and_auto_without_it() {
     crate::common::maps::save_map(&map, &sky);
     let preview = |window: &str| {
         let png = dir.path().join(format!("{window}.png"));
-        let run = crate::common::binary::shgen(&[
-            std::ffi::OsStr::new("project"),
-            map.as_os_str(),
-            "--bands".as_ref(),
-            "9".as_ref(),
-            "--window".as_ref(),
-            window.as_ref(),
-            "--preview".as_ref(),
-            png.as_os_str(),
-        ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        let run = project_at_nine_bands(&map, window, "--preview", &png);
+        crate::common::binary::success(&run);
         std::fs::read(png).unwrap()
     };
     // The README shows these two: refresh them with UPDATE_EXPECT=1.

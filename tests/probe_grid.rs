@@ -183,12 +183,7 @@ fn sixty_four_maps_project_to_a_grid_in_one_gpu_run() {
         "-o".as_ref(),
         out.as_os_str(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let stdout = String::from_utf8(run.stdout).unwrap();
+    let stdout = crate::common::binary::success(&run);
     assert!(
         stdout.contains("1 dispatch of the projection kernel") && stdout.contains("ms per probe"),
         "{stdout}"

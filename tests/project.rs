@@ -42,12 +42,7 @@ fn an_exr_map_projects_to_its_coefficients() {
         "-o".as_ref(),
         out.as_os_str(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let stdout = String::from_utf8(run.stdout).unwrap();
+    let stdout = crate::common::binary::success(&run);
     assert!(
         stdout.contains("equirect 256×128") && stdout.contains("| ≥ 3 |"),
         "{stdout}"
@@ -95,11 +90,7 @@ fn hdr_cube_strips_and_the_equirect_map_agree() {
             "--format".as_ref(),
             "json".as_ref(),
         ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        crate::common::binary::success(&run);
         results.push(coefficients(&serde_json::from_slice(&run.stdout).unwrap()));
     }
     // RGBE keeps 8 bits of mantissa: within 1% of band 0.
@@ -267,11 +258,7 @@ fn every_form_is_written_from_the_projection_and_a_bad_one_is_refused() {
         "-o".as_ref(),
         out.as_os_str(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    crate::common::binary::success(&run);
     let probe = probe(&out);
     let l = coefficients(&probe);
     let written = probe["forms"].as_array().unwrap();

@@ -4,9 +4,8 @@
 
 use std::f64::consts::PI;
 
-use crate::environment::{Basis, Target, target_factors};
+use crate::environment::{Target, target_values};
 use crate::error::Result;
-use crate::exact::{band_count, degree_order};
 
 /// The preview's width in pixels; its height is half that.
 pub const WIDTH: usize = 512;
@@ -17,28 +16,18 @@ const NEGATIVE: [u8; 3] = [255, 0, 0];
 /// The PNG of `coefficients`' `target` over the sphere, each channel over
 /// the largest value of any channel, on sRGB's curve.
 pub fn preview_png(coefficients: &[[f64; 3]], target: Target) -> Result<Vec<u8>> {
-    let basis = Basis::new(band_count(coefficients.len()));
-    let factors = target_factors(basis.bands(), target);
     let height = WIDTH / 2;
-    let mut y = vec![0.0; coefficients.len()];
-    let values: Vec<[f64; 3]> = (0..WIDTH * height)
-        .map(|pixel| {
-            let theta = ((pixel / WIDTH) as f64 + 0.5) / height as f64 * PI;
-            let phi = ((pixel % WIDTH) as f64 + 0.5) / WIDTH as f64 * 2.0 * PI;
-            // The inverse of the reader's θ = acos y, φ = atan2(−x, z).
-            let d = [
-                -theta.sin() * phi.sin(),
-                theta.cos(),
-                theta.sin() * phi.cos(),
-            ];
-            basis.eval(d, &mut y);
-            [0, 1, 2].map(|c| {
-                (0..coefficients.len())
-                    .map(|i| coefficients[i][c] * factors[degree_order(i).0 as usize] * y[i])
-                    .sum()
-            })
-        })
-        .collect();
+    let directions = (0..WIDTH * height).map(|pixel| {
+        let theta = ((pixel / WIDTH) as f64 + 0.5) / height as f64 * PI;
+        let phi = ((pixel % WIDTH) as f64 + 0.5) / WIDTH as f64 * 2.0 * PI;
+        // The inverse of the reader's θ = acos y, φ = atan2(−x, z).
+        [
+            -theta.sin() * phi.sin(),
+            theta.cos(),
+            theta.sin() * phi.cos(),
+        ]
+    });
+    let values = target_values(coefficients, target, directions);
     let peak = values.iter().flatten().fold(0.0_f64, |a, &v| a.max(v));
     let rgb: Vec<u8> = values
         .iter()
@@ -53,6 +42,7 @@ pub fn preview_png(coefficients: &[[f64; 3]], target: Target) -> Result<Vec<u8>>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::environment::Basis;
 
     /// The colour of the pixel nearest direction d in a decoded preview.
     fn pixel_toward(png: &[u8], [x, y, z]: [f64; 3]) -> [u8; 3] {

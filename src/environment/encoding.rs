@@ -429,22 +429,24 @@ impl EncodingError {
         let bands = band_count(coefficients.len());
         let words = encoding.encode(coefficients)?;
         let decoded = encoding.decode(&words, bands);
-        let basis = super::Basis::new(bands);
-        let factors = super::deringing::target_factors(bands, super::Target::Irradiance);
-        let mut y = vec![0.0; coefficients.len()];
+        let differences: Vec<[f64; 3]> = decoded
+            .iter()
+            .zip(coefficients)
+            .map(|(d, c)| [0, 1, 2].map(|ch| d[ch] - c[ch]))
+            .collect();
+        let irradiance = |of: &[[f64; 3]]| {
+            let normals = super::fibonacci_sphere(ERROR_NORMALS);
+            super::deringing::target_values(of, super::Target::Irradiance, normals)
+        };
         let (mut squares, mut max, mut peak) = (0.0f64, 0.0f64, 0.0f64);
-        for normal in super::fibonacci_sphere(ERROR_NORMALS) {
-            basis.eval(normal, &mut y);
+        for (exact, error) in irradiance(coefficients)
+            .iter()
+            .zip(irradiance(&differences))
+        {
             for ch in 0..3 {
-                let (mut exact, mut error) = (0.0, 0.0);
-                for (i, yi) in y.iter().enumerate() {
-                    let weight = factors[degree_order(i).0 as usize] * yi;
-                    exact += weight * coefficients[i][ch];
-                    error += weight * (decoded[i][ch] - coefficients[i][ch]);
-                }
-                squares += error * error;
-                max = max.max(error.abs());
-                peak = peak.max(exact.abs());
+                squares += error[ch] * error[ch];
+                max = max.max(error[ch].abs());
+                peak = peak.max(exact[ch].abs());
             }
         }
         let rmse = (squares / (3 * ERROR_NORMALS) as f64).sqrt();

@@ -28,7 +28,7 @@ pub use basis::{Basis, fibonacci_sphere};
 pub use decode::load;
 // For `project --preview`.
 #[cfg(feature = "cli")]
-pub(crate) use deringing::target_factors;
+pub(crate) use deringing::target_values;
 pub use deringing::{Deringing, Minimum, Target, WindowChoice, certified_minimum, find_window};
 pub use encoding::{Encoding, EncodingError};
 pub use engine::EngineLayout;

@@ -75,6 +75,16 @@ pub fn shgen_measured<S: AsRef<OsStr>>(args: &[S]) -> (Output, Cost) {
     (output, cost)
 }
 
+/// Standard output of a run that must have succeeded (else its stderr).
+pub fn success(output: &Output) -> String {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout.clone()).expect("UTF-8 output")
+}
+
 /// The exit code, and stderr, which must be one line.
 pub fn failure(output: &Output) -> (i32, String) {
     let text = String::from_utf8_lossy(&output.stderr).into_owned();

@@ -218,6 +218,32 @@ pub(crate) fn target_factors(bands: u32, target: Target) -> Vec<f64> {
         .collect()
 }
 
+/// The RGB radiance or irradiance (`target`) of `coefficients` toward each
+/// of `directions`.
+pub(crate) fn target_values(
+    coefficients: &[[f64; 3]],
+    target: Target,
+    directions: impl IntoIterator<Item = [f64; 3]>,
+) -> Vec<[f64; 3]> {
+    let basis = Basis::new(crate::exact::band_count(coefficients.len()));
+    let factors = target_factors(basis.bands(), target);
+    let mut y = vec![0.0; coefficients.len()];
+    directions
+        .into_iter()
+        .map(|d| {
+            basis.eval(d, &mut y);
+            let mut rgb = [0.0; 3];
+            for (i, yi) in y.iter().enumerate() {
+                let weight = factors[degree_order(i).0 as usize] * yi;
+                for (value, c) in rgb.iter_mut().zip(coefficients[i]) {
+                    *value += weight * c;
+                }
+            }
+            rgb
+        })
+        .collect()
+}
+
 /// Each channel's function under `target`, weights `weights` applied.
 pub(super) fn channels<'a>(
     basis: &'a Basis,
