@@ -19,11 +19,12 @@ use super::stats::{Estimate, Ratio};
 use super::timing::{Samples, Subject};
 use super::{PAPER_BANDS, Renderer};
 
-/// Blocks per pair and run. Their spread is pooled over the run's pairs:
-/// 8 in a default run, so Student's t has 72 degrees of freedom.
-pub const BLOCKS: usize = 10;
+/// Blocks per pair and run: the moments of the run whose machine states
+/// the interval is made of. Their spread is pooled over the run's pairs:
+/// 8 in a default run, so Student's t has 112 degrees of freedom.
+pub const BLOCKS: usize = 15;
 /// Rounds of each block, each timing both passes in turn.
-const ROUNDS_PER_BLOCK: usize = 3;
+const ROUNDS_PER_BLOCK: usize = 2;
 
 /// The pairs timed in turn: eq5 over eq11 (Table 2), and the light list
 /// over per-channel eq11-rot.

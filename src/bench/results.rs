@@ -210,7 +210,8 @@ pub struct SceneResults {
 
 /// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
 /// blocks spread across the run. Each figure is the mean over the blocks,
-/// with the 95% interval of Student's t over their spread.
+/// with the 90% interval of Student's t over their spread, which another
+/// run's overlaps (docs/bench.md, "Why 90%").
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Paired {
     pub numerator: String,

@@ -17,8 +17,8 @@ use crate::exact::degree_order;
 pub use bound::{Minimum, certified_minimum};
 pub use search::find_window;
 
-use bound::window_weights;
 pub(crate) use bound::target_values;
+use bound::window_weights;
 use search::CUTOFF_DENOMINATOR;
 
 /// What must stay ≥ 0.
