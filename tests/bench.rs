@@ -514,11 +514,21 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     let rows = results["scenes"][0]["rows"].as_array().unwrap();
     let eq11 = rows.iter().find(|r| r["series"] == "eq11").unwrap();
     assert!(eq11["repeats"].as_u64().unwrap() >= 10, "{eq11}");
-    // The paired block ratios are in the run's order, one per block.
+    // The paired blocks are in the run's order, one per block, and the
+    // ratio is the fastest numerator's over the fastest denominator's.
     let paired = &results["scenes"][0]["paired"][0];
-    assert_eq!(
-        paired["block_ratios"].as_array().unwrap().len(),
-        shgen::bench::BLOCKS
+    let blocks = paired["block_ms"].as_array().unwrap();
+    assert_eq!(blocks.len(), shgen::bench::BLOCKS);
+    let fastest = |pass: usize| {
+        blocks
+            .iter()
+            .map(|b| b[pass].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let ratio = paired["ratio"]["value"].as_f64().unwrap();
+    assert!(
+        (ratio - fastest(0) / fastest(1)).abs() <= 1e-12 * ratio,
+        "{paired}"
     );
 }
 

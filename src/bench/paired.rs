@@ -1,10 +1,10 @@
 //! The ratios of two shading passes timed in turn, in blocks spread across
 //! the whole run. lavapipe on a shared host is fast or slow by stretches of
-//! tens of seconds (docs/bench.md, "From one run to the next"), the same
-//! for every round within a stretch, so an interval from one stretch's
-//! rounds does not hold for another run. Blocks far apart in time sample
-//! different stretches, and the spread between blocks, pooled over every
-//! pair of the run, gives the interval.
+//! tens of seconds to minutes (docs/bench.md, "From one run to the next"),
+//! and a slow stretch slows eq5 more than eq11, so a run's mean ratio is
+//! set by how much of it was slow. Blocks far apart in time find the
+//! stretches where nothing else ran: each pass's floor, its fastest block,
+//! is the same from one run to the next, and so is the ratio of the floors.
 
 use crate::brackets::Window;
 use crate::error::Result;
@@ -15,14 +15,13 @@ use super::results::Paired;
 use super::scene::Scene;
 use super::series::Series;
 use super::shader::Kernel;
-use super::stats::{Estimate, Ratio};
+use super::stats::Floors;
 use super::timing::{Samples, Subject};
 use super::{PAPER_BANDS, Renderer};
 
-/// Blocks per pair and run: the moments of the run whose machine states
-/// the interval is made of. Their spread is pooled over the run's pairs:
-/// 8 in a default run, so Student's t has 112 degrees of freedom.
-pub const BLOCKS: usize = 15;
+/// Blocks per pair and run: the moments of the run at which the floor is
+/// looked for, and which the bootstrap resamples.
+pub const BLOCKS: usize = 20;
 /// Rounds of each block, each timing both passes in turn.
 const ROUNDS_PER_BLOCK: usize = 2;
 
@@ -35,18 +34,12 @@ fn pairs() -> [(Series, Series); 2] {
     ]
 }
 
-/// One block: each pass's time per shading of the samples (the median of
-/// the block's rounds), and the median of the rounds' ratios.
-struct Block {
-    ms: [f64; 2],
-    ratio: f64,
-}
-
 struct Pair<'s> {
     scene: usize,
     series: (Series, Series),
     subjects: [Subject<'s>; 2],
-    blocks: Vec<Block>,
+    /// Each block's fastest round of each pass, per shading of the samples.
+    blocks: Vec<[f64; 2]>,
 }
 
 /// Every pair of every scene, and when their blocks are due: block k after
@@ -123,49 +116,30 @@ impl<'r, 's> PairedTiming<'r, 's> {
     fn block(&mut self) -> Result<()> {
         for pair in &mut self.pairs {
             let rounds = self.renderer.rounds(&pair.subjects, ROUNDS_PER_BLOCK)?;
-            let ratios: Vec<f64> = rounds[0]
-                .iter()
-                .zip(&rounds[1])
-                .map(|(a, b)| a / b)
-                .collect();
-            let median = |times: &[f64]| Estimate::of(times).median_ms;
-            pair.blocks.push(Block {
-                ms: [median(&rounds[0]), median(&rounds[1])],
-                ratio: median(&ratios),
-            });
+            let fastest = |times: &[f64]| times.iter().copied().fold(f64::INFINITY, f64::min);
+            pair.blocks.push([fastest(&rounds[0]), fastest(&rounds[1])]);
         }
         Ok(())
     }
 
-    /// The blocks not yet run, then every pair's figures, by scene index:
-    /// the ratios' interval from the spread pooled over every pair.
+    /// The blocks not yet run, then every pair's figures, by scene index.
     pub fn finish(mut self) -> Result<Vec<(usize, Paired)>> {
         while self.pairs.first().is_some_and(|p| p.blocks.len() < BLOCKS) {
             self.block()?;
         }
-        let block_ratios: Vec<Vec<f64>> = self
-            .pairs
-            .iter()
-            .map(|pair| pair.blocks.iter().map(|b| b.ratio).collect())
-            .collect();
-        let slices: Vec<&[f64]> = block_ratios.iter().map(Vec::as_slice).collect();
-        let ratios = Ratio::across_blocks_pooled(&slices);
         Ok(self
             .pairs
             .into_iter()
-            .zip(ratios.into_iter().zip(block_ratios))
-            .map(|(pair, (ratio, block_ratios))| {
-                let across = |f: &dyn Fn(&Block) -> f64| {
-                    Ratio::across_blocks(&pair.blocks.iter().map(f).collect::<Vec<_>>())
-                };
+            .map(|pair| {
+                let floors = Floors::of(&pair.blocks);
                 let paired = Paired {
                     numerator: pair.series.0.name(),
                     denominator: pair.series.1.name(),
                     bands: PAPER_BANDS.get(),
-                    ratio,
-                    numerator_ms: across(&|b| b.ms[0]),
-                    denominator_ms: across(&|b| b.ms[1]),
-                    block_ratios,
+                    ratio: floors.ratio,
+                    numerator_ms: floors.ms[0],
+                    denominator_ms: floors.ms[1],
+                    block_ms: pair.blocks,
                 };
                 (pair.scene, paired)
             })

@@ -209,9 +209,9 @@ pub struct SceneResults {
 }
 
 /// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
-/// blocks spread across the run. Each figure is the mean over the blocks,
-/// with the 90% interval of Student's t over their spread, which another
-/// run's overlaps (docs/bench.md, "Why 90%").
+/// blocks spread across the run: each pass's floor, its fastest block, and
+/// the ratio of the floors, each with the 90% interval of a bootstrap over
+/// the blocks ([`Floors`](super::stats::Floors)).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Paired {
     pub numerator: String,
@@ -221,8 +221,9 @@ pub struct Paired {
     /// Per shading of the covered pixels.
     pub numerator_ms: TimeRatio,
     pub denominator_ms: TimeRatio,
-    /// Each block's ratio, in the order they ran.
-    pub block_ratios: Vec<f64>,
+    /// Each block's fastest round of the numerator and of the denominator,
+    /// per shading, in the order the blocks ran.
+    pub block_ms: Vec<[f64; 2]>,
 }
 
 /// One series' shading time per covered pixel in every scene, timed in

@@ -2,6 +2,8 @@
 //! median, differences and ratios with propagated uncertainty, and the
 //! rule that says when enough runs have been timed.
 
+use rand::{RngExt, SeedableRng};
+use rand_xorshift::XorShiftRng;
 use serde::{Deserialize, Serialize};
 
 /// Repeats stop once their robust spread is below this share of their median.
@@ -10,8 +12,6 @@ pub const TARGET_SPREAD: f64 = 0.03;
 pub const MIN_RUNS: usize = 5;
 /// z of a two-sided 95% interval.
 const Z95: f64 = 1.96;
-/// z of a two-sided 90% interval.
-const Z90: f64 = 1.644_853_626_951_472;
 /// The median's standard error is √(π/2) times the mean's for normal noise.
 const MEDIAN_EFFICIENCY: f64 = 1.253_314_137_315_500_3;
 /// The median absolute deviation times this estimates a normal σ.
@@ -141,52 +141,6 @@ impl From<Estimate> for Ratio {
 }
 
 impl Ratio {
-    /// The mean of `blocks`, independent measurements of one figure, with
-    /// the 90% interval of Student's t over their spread: another set of
-    /// blocks of the same distribution gives an interval that overlaps it,
-    /// the interval's job, about 98 times in 100.
-    pub fn across_blocks(blocks: &[f64]) -> Ratio {
-        assert!(blocks.len() >= 2, "a spread needs two blocks");
-        let n = blocks.len() as f64;
-        let mean = blocks.iter().sum::<f64>() / n;
-        let variance = blocks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (n - 1.0);
-        Ratio {
-            value: mean,
-            uncertainty: student_t90(blocks.len() - 1) * (variance / n).sqrt(),
-        }
-    }
-
-    /// The mean of each pair's `blocks`, with one relative spread pooled
-    /// over every pair: the blocks of one moment were timed in the same
-    /// machine state, which moves every ratio by about the same fraction,
-    /// so each pair's few blocks alone under- or overstate a spread that
-    /// all of them share (docs/bench.md, "Pooling the blocks' spread").
-    pub fn across_blocks_pooled(pairs: &[&[f64]]) -> Vec<Ratio> {
-        if pairs.is_empty() {
-            return Vec::new();
-        }
-        let means: Vec<f64> = pairs
-            .iter()
-            .map(|blocks| blocks.iter().sum::<f64>() / blocks.len() as f64)
-            .collect();
-        let freedom: usize = pairs.iter().map(|blocks| blocks.len() - 1).sum();
-        assert!(freedom >= 1, "a spread needs two blocks");
-        let squares: f64 = pairs
-            .iter()
-            .zip(&means)
-            .flat_map(|(blocks, mean)| blocks.iter().map(move |b| (b / mean - 1.0).powi(2)))
-            .sum();
-        let relative = (squares / freedom as f64).sqrt();
-        pairs
-            .iter()
-            .zip(means)
-            .map(|(blocks, mean)| Ratio {
-                value: mean,
-                uncertainty: student_t90(freedom) * mean * relative / (blocks.len() as f64).sqrt(),
-            })
-            .collect()
-    }
-
     /// Whether `self` and `other` differ beyond both intervals: theirs do not overlap.
     pub fn resolved_from(self, other: Ratio) -> bool {
         (self.value - other.value).abs() > self.uncertainty + other.uncertainty
@@ -208,24 +162,54 @@ impl Ratio {
     }
 }
 
-/// The two-sided 90% quantile of Student's t with `freedom` degrees of
-/// freedom: the level of the blocks' intervals, which another run's must
-/// overlap (docs/bench.md, "Why 90%").
-fn student_t90(freedom: usize) -> f64 {
-    const TABLE: [f64; 30] = [
-        6.314, 2.920, 2.353, 2.132, 2.015, 1.943, 1.895, 1.860, 1.833, 1.812, 1.796, 1.782, 1.771,
-        1.761, 1.753, 1.746, 1.740, 1.734, 1.729, 1.725, 1.721, 1.717, 1.714, 1.711, 1.708, 1.706,
-        1.703, 1.701, 1.699, 1.697,
-    ];
-    TABLE
-        .get(freedom.wrapping_sub(1))
-        .copied()
-        .unwrap_or_else(|| {
-            // Cornish–Fisher beyond the table: within 1e-3 of t from 31 on.
-            let (z, v) = (Z90, freedom as f64);
-            z + (z.powi(3) + z) / (4.0 * v)
-                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
-        })
+/// Resamples of the blocks in [`Floors::of`]'s bootstrap.
+const RESAMPLES: usize = 2000;
+/// The bootstrap's seed: a run's intervals follow from its blocks alone.
+const RESAMPLING_SEED: u64 = 41;
+
+/// Two passes timed in turn in blocks across a run: each pass's floor, its
+/// fastest block, and the ratio of the floors. The host's load only ever
+/// slows a pass, and slows one kernel more than another, so a run's mean
+/// ratio is set by how much of it fell in slow stretches, while the
+/// floors are what the kernels cost when nothing else runs: the same
+/// from one run to the next (docs/bench.md, "The floor").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Floors {
+    pub ratio: Ratio,
+    pub ms: [Ratio; 2],
+}
+
+impl Floors {
+    /// The floors of `blocks`, each block's fastest round of the two
+    /// passes. Each interval is the central 90% of a bootstrap over the
+    /// blocks, resampled with replacement: a run that found the floor in
+    /// few blocks loses it in many resamples, and its interval widens.
+    pub fn of(blocks: &[[f64; 2]]) -> Floors {
+        assert!(blocks.len() >= 2, "a bootstrap needs two blocks");
+        let floor = |picked: &mut dyn Iterator<Item = [f64; 2]>| {
+            picked.fold([f64::INFINITY; 2], |f, b| [f[0].min(b[0]), f[1].min(b[1])])
+        };
+        let whole = floor(&mut blocks.iter().copied());
+        let mut rng = XorShiftRng::seed_from_u64(RESAMPLING_SEED);
+        let mut resampled: [Vec<f64>; 3] = Default::default();
+        for _ in 0..RESAMPLES {
+            let f =
+                floor(&mut (0..blocks.len()).map(|_| blocks[rng.random_range(0..blocks.len())]));
+            for (samples, value) in resampled.iter_mut().zip([f[0] / f[1], f[0], f[1]]) {
+                samples.push(value);
+            }
+        }
+        let [ratios, numerators, denominators] = resampled.map(|mut samples| {
+            samples.sort_by(f64::total_cmp);
+            let at = |p: f64| samples[((samples.len() - 1) as f64 * p).round() as usize];
+            (at(0.95) - at(0.05)) / 2.0
+        });
+        let with = |value, uncertainty| Ratio { value, uncertainty };
+        Floors {
+            ratio: with(whole[0] / whole[1], ratios),
+            ms: [with(whole[0], numerators), with(whole[1], denominators)],
+        }
+    }
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -336,62 +320,69 @@ mod tests {
         assert!((twice.value - 2.0).abs() < 1e-12 && (twice.uncertainty - 0.1).abs() < 1e-12);
     }
 
-    #[test]
-    fn the_interval_over_blocks_covers_the_mean_about_90_times_in_100() {
-        let covered = (0..1000)
-            .filter(|&k| {
-                let r = Ratio::across_blocks(&series(6.0, 0.4, 10, k + 1));
-                (r.value - 6.0).abs() <= r.uncertainty
+    /// Blocks of a pair whose floors are 6 ms and 1 ms, each pass slowed
+    /// at random above its floor, and eq5-like more than eq11-like: a
+    /// block is fast (within 1%) with probability `fast`, else slow by up
+    /// to 40% and 20%.
+    fn blocks(fast: f64, count: usize, seed: u64) -> Vec<[f64; 2]> {
+        let noise = series(0.0, 1.0, 3 * count, seed);
+        noise
+            .chunks(3)
+            .map(|n| {
+                let u = 0.5 * (1.0 + (n[0] / std::f64::consts::SQRT_2).tanh());
+                let load = if u < fast { 0.0 } else { n[1].abs().min(1.0) };
+                let jitter = 0.005 * n[2].abs();
+                [6.0 * (1.0 + 0.4 * load + jitter), 1.0 + 0.2 * load + jitter]
             })
-            .count();
-        assert!((870..=930).contains(&covered), "{covered} of 1000");
-        // Two sets of blocks of one distribution seldom resolve apart: two
-        // 90% intervals of known σ miss each other 2 times in 100.
-        let apart = (0..500)
-            .filter(|&k| {
-                let a = Ratio::across_blocks(&series(6.0, 0.4, 10, 2 * k + 1));
-                let b = Ratio::across_blocks(&series(6.0, 0.4, 10, 2 * k + 2));
-                a.resolved_from(b)
-            })
-            .count();
-        assert!(apart <= 20, "{apart} of 500");
-        let slower = Ratio::across_blocks(&series(6.0 / 1.3, 0.4 / 1.3, 10, 9));
-        assert!(slower.resolved_from(Ratio::across_blocks(&series(6.0, 0.4, 10, 10))));
+            .collect()
     }
 
     #[test]
-    fn pooling_gives_each_pair_the_shared_spread_and_its_own_mean() {
-        let steady = series(6.0, 0.3, 10, 1);
-        let lucky = [3.0, 3.001, 2.999, 3.0, 3.0, 3.001, 2.999, 3.0, 3.0, 3.0];
-        let pooled = Ratio::across_blocks_pooled(&[&steady, &lucky]);
-        let alone = Ratio::across_blocks(&lucky);
-        assert_eq!(pooled[1].value, alone.value);
+    fn the_floors_are_the_fastest_blocks_and_hold_from_one_run_to_the_next() {
+        let run = blocks(0.3, 15, 1);
+        let floors = Floors::of(&run);
+        let fastest = |pass: usize| run.iter().map(|b| b[pass]).fold(f64::INFINITY, f64::min);
+        assert_eq!(floors.ms[0].value, fastest(0));
+        assert_eq!(floors.ratio.value, fastest(0) / fastest(1));
+        // The same blocks give the same intervals: the bootstrap's seed is fixed.
+        assert_eq!(Floors::of(&run), floors);
+        // Runs whose slow share differs (50% or 70% of their blocks) still
+        // overlap: their means would not.
+        let runs: Vec<Floors> = (0..40)
+            .map(|k| Floors::of(&blocks(0.3 + 0.2 * (k % 2) as f64, 15, k + 2)))
+            .collect();
+        let mut overlapping = 0;
+        let mut pairs = 0;
+        for (k, a) in runs.iter().enumerate() {
+            for b in &runs[k + 1..] {
+                pairs += 1;
+                overlapping += usize::from(!a.ratio.resolved_from(b.ratio));
+            }
+        }
+        assert!(10 * overlapping >= 9 * pairs, "{overlapping} of {pairs}");
+        // eq11 made 1.3× slower: resolved against every one of them.
+        let slowed: Vec<[f64; 2]> = blocks(0.3, 15, 99)
+            .into_iter()
+            .map(|[a, b]| [a, 1.3 * b])
+            .collect();
+        let slowed = Floors::of(&slowed);
+        assert!(runs.iter().all(|r| slowed.ratio.resolved_from(r.ratio)));
+    }
+
+    #[test]
+    fn a_run_that_found_the_floor_once_gets_a_wider_interval() {
+        let mut once = blocks(0.0, 15, 7);
+        once[4] = [6.0, 1.0];
+        let mut often = once.clone();
+        for k in [1, 6, 9, 12] {
+            often[k] = [6.01, 1.002];
+        }
+        let (once, often) = (Floors::of(&once), Floors::of(&often));
+        assert_eq!(once.ratio.value, often.ratio.value);
         assert!(
-            pooled[1].uncertainty > 20.0 * alone.uncertainty,
-            "{pooled:?}"
+            once.ratio.uncertainty > 5.0 * often.ratio.uncertainty,
+            "{once:?} {often:?}"
         );
-        // Equal relative spreads: each pair's interval scales with its mean.
-        let half: Vec<f64> = steady.iter().map(|x| x / 2.0).collect();
-        let [a, b] = Ratio::across_blocks_pooled(&[&steady, &half])[..] else {
-            unreachable!()
-        };
-        assert!((a.uncertainty - 2.0 * b.uncertainty).abs() < 1e-12);
-        assert!((student_t90(112) - 1.6586).abs() < 1e-3 && student_t90(30) == 1.697);
-        // Eight pairs of one relative spread: each interval covers its mean
-        // about 90 times in 100.
-        let covered: usize = (0..250)
-            .map(|trial| {
-                let pairs: Vec<Vec<f64>> = (1..=8)
-                    .map(|k| series(k as f64, 0.05 * k as f64, 10, 8 * trial + k))
-                    .collect();
-                let slices: Vec<&[f64]> = pairs.iter().map(Vec::as_slice).collect();
-                (1..=8)
-                    .zip(Ratio::across_blocks_pooled(&slices))
-                    .filter(|&(k, r)| (r.value - k as f64).abs() <= r.uncertainty)
-                    .count()
-            })
-            .sum();
-        assert!((1740..=1860).contains(&covered), "{covered} of 2000");
     }
 
     #[test]
