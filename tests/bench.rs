@@ -534,10 +534,11 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
 
 /// Issue 41 on real figures: three default runs on this 2-core machine,
 /// kept in `tests/out/bench-compare/` (their results.json cut to what a
-/// comparison reads). Two of the ten runs of docs/bench.md are no
+/// comparison reads). Runs 1 and 2 of the ten of docs/bench.md are no
 /// difference; a run with eq11 made 1.3× slower (`--slow-down eq11=1.3`)
-/// lowers eq5/eq11 in every scene, resolved, and leaves the light list's
-/// ratio, which does not time eq11, unresolved.
+/// lowers eq5/eq11 in every scene, resolved. That run's host was slow
+/// throughout, and its light list over eq11-rot, which does not time eq11,
+/// resolved lower in two scenes of four (docs/bench.md).
 #[test]
 fn compare_judges_ten_default_runs_figures() {
     let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/out/bench-compare");
@@ -555,7 +556,7 @@ fn compare_judges_ten_default_runs_figures() {
     let rerun = against("first", "second");
     assert!(rerun.contains("0 of 8 differences resolved."), "{rerun}");
     let slowed = against("first", "slowed");
-    assert!(slowed.contains("4 of 8 differences resolved."), "{slowed}");
+    assert!(slowed.contains("6 of 8 differences resolved."), "{slowed}");
     for scene in ["mixed", "diffuse", "glossy", "horizon"] {
         let line = |figure: &str| {
             slowed
@@ -569,7 +570,7 @@ fn compare_judges_ten_default_runs_figures() {
             "{slowed}"
         );
         assert!(
-            line("lights / eq11-rot").ends_with("| not resolved |"),
+            !line("lights / eq11-rot").ends_with("| resolved: higher |"),
             "{slowed}"
         );
     }

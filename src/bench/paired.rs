@@ -127,11 +127,13 @@ impl<'r, 's> PairedTiming<'r, 's> {
         while self.pairs.first().is_some_and(|p| p.blocks.len() < BLOCKS) {
             self.block()?;
         }
+        let blocks: Vec<&[[f64; 2]]> = self.pairs.iter().map(|p| p.blocks.as_slice()).collect();
+        let floors = Floors::pooled(&blocks);
         Ok(self
             .pairs
             .into_iter()
-            .map(|pair| {
-                let floors = Floors::of(&pair.blocks);
+            .zip(floors)
+            .map(|(pair, floors)| {
                 let paired = Paired {
                     numerator: pair.series.0.name(),
                     denominator: pair.series.1.name(),

@@ -211,7 +211,8 @@ pub struct SceneResults {
 /// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
 /// blocks spread across the run: each pass's floor, its fastest block, and
 /// the ratio of the floors, each with the 90% interval of a bootstrap over
-/// the blocks ([`Floors`](super::stats::Floors)).
+/// the blocks, the ratio's relative one the median of the run's pairs'
+/// ([`Floors`](super::stats::Floors)).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Paired {
     pub numerator: String,

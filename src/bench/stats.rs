@@ -210,6 +210,27 @@ impl Floors {
             ms: [with(whole[0], numerators), with(whole[1], denominators)],
         }
     }
+
+    /// The floors of each pair of a run, each ratio's interval the median
+    /// of the pairs' relative ones: the pairs were timed at the same
+    /// moments, so how well the run found its floor is the run's, and one
+    /// pair's bootstrap alone swings with which block was fastest
+    /// (docs/bench.md, "Ten runs of the floors").
+    pub fn pooled(pairs: &[&[[f64; 2]]]) -> Vec<Floors> {
+        let mut floors: Vec<Floors> = pairs.iter().map(|blocks| Floors::of(blocks)).collect();
+        if floors.is_empty() {
+            return floors;
+        }
+        let relative: Vec<f64> = floors
+            .iter()
+            .map(|f| f.ratio.uncertainty / f.ratio.value)
+            .collect();
+        let relative = median(&relative);
+        for f in &mut floors {
+            f.ratio.uncertainty = relative * f.ratio.value;
+        }
+        floors
+    }
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -383,6 +404,94 @@ mod tests {
             once.ratio.uncertainty > 5.0 * often.ratio.uncertainty,
             "{once:?} {often:?}"
         );
+    }
+
+    #[test]
+    fn pooling_gives_every_pair_the_median_relative_interval() {
+        let runs: Vec<Vec<[f64; 2]>> = (0..5).map(|k| blocks(0.3, 20, 50 + k)).collect();
+        let slices: Vec<&[[f64; 2]]> = runs.iter().map(Vec::as_slice).collect();
+        let pooled = Floors::pooled(&slices);
+        let alone: Vec<Floors> = slices.iter().map(|b| Floors::of(b)).collect();
+        let mut relative: Vec<f64> = alone
+            .iter()
+            .map(|f| f.ratio.uncertainty / f.ratio.value)
+            .collect();
+        relative.sort_by(f64::total_cmp);
+        for (p, a) in pooled.iter().zip(&alone) {
+            assert_eq!(p.ratio.value, a.ratio.value);
+            assert_eq!(p.ms, a.ms);
+            assert!((p.ratio.uncertainty - relative[2] * p.ratio.value).abs() < 1e-15);
+        }
+        assert!(Floors::pooled(&[]).is_empty());
+    }
+
+    /// The eq5/eq11 figures of every run of `recorded` (ten default runs'
+    /// blocks, as results.json keeps them), by scene: the floors as
+    /// `shgen bench` reports them, and the blocks' mean ratio.
+    fn eq5_figures(recorded: &str) -> Vec<(String, Vec<(Ratio, f64)>)> {
+        #[derive(Deserialize)]
+        struct Recorded {
+            scene: String,
+            numerator: String,
+            block_ms: Vec<[f64; 2]>,
+        }
+        let runs: Vec<Vec<Recorded>> = serde_json::from_str(recorded).unwrap();
+        let mut by_scene: Vec<(String, Vec<(Ratio, f64)>)> = Vec::new();
+        for run in &runs {
+            let slices: Vec<&[[f64; 2]]> = run.iter().map(|p| p.block_ms.as_slice()).collect();
+            for (pair, floors) in run.iter().zip(Floors::pooled(&slices)) {
+                if pair.numerator != "eq5" {
+                    continue;
+                }
+                let blocks = &pair.block_ms;
+                let mean = blocks.iter().map(|b| b[0] / b[1]).sum::<f64>() / blocks.len() as f64;
+                match by_scene.iter_mut().find(|(s, _)| *s == pair.scene) {
+                    Some((_, figures)) => figures.push((floors.ratio, mean)),
+                    None => by_scene.push((pair.scene.clone(), vec![(floors.ratio, mean)])),
+                }
+            }
+        }
+        by_scene
+    }
+
+    fn standard_deviation(values: &[f64]) -> f64 {
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    }
+
+    /// Ten default runs at 582df68 on the 2-core machine of docs/bench.md
+    /// ("Ten runs of the floors"). The floors move between runs by a
+    /// third of what the blocks' means move, and at least 84% of the pairs
+    /// of runs overlap in every scene; issue 41 asks 90%, and a widest
+    /// half-width within 2.5 standard deviations, where these reach 3.1.
+    #[test]
+    fn recorded_runs_give_floors_that_hold_from_one_run_to_the_next() {
+        let recorded = include_str!("../../tests/out/bench-blocks/ten-runs-582df68.json");
+        let by_scene = eq5_figures(recorded);
+        assert_eq!(by_scene.len(), 4);
+        for (scene, figures) in &by_scene {
+            assert_eq!(figures.len(), 10, "{scene}");
+            let floors: Vec<Ratio> = figures.iter().map(|f| f.0).collect();
+            let values: Vec<f64> = floors.iter().map(|r| r.value).collect();
+            let means: Vec<f64> = figures.iter().map(|f| f.1).collect();
+            let sd = standard_deviation(&values);
+            assert!(sd <= 0.4 * standard_deviation(&means), "{scene}");
+            let widest = floors.iter().map(|r| r.uncertainty).fold(0.0, f64::max);
+            assert!(widest <= 3.2 * sd, "{scene}: {widest} against {sd}");
+            let mut pairs = 0;
+            let mut overlapping = 0;
+            for (k, a) in floors.iter().enumerate() {
+                for b in &floors[k + 1..] {
+                    pairs += 1;
+                    overlapping += usize::from(!a.resolved_from(*b));
+                }
+            }
+            assert!(
+                100 * overlapping >= 84 * pairs,
+                "{scene}: {overlapping} of {pairs}"
+            );
+        }
     }
 
     #[test]
