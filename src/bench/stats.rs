@@ -372,14 +372,8 @@ mod tests {
         let runs: Vec<Floors> = (0..40)
             .map(|k| Floors::of(&blocks(0.3 + 0.2 * (k % 2) as f64, 15, k + 2)))
             .collect();
-        let mut overlapping = 0;
-        let mut pairs = 0;
-        for (k, a) in runs.iter().enumerate() {
-            for b in &runs[k + 1..] {
-                pairs += 1;
-                overlapping += usize::from(!a.ratio.resolved_from(b.ratio));
-            }
-        }
+        let ratios: Vec<Ratio> = runs.iter().map(|r| r.ratio).collect();
+        let (overlapping, pairs) = overlapping_pairs(&ratios);
         assert!(10 * overlapping >= 9 * pairs, "{overlapping} of {pairs}");
         // eq11 made 1.3× slower: resolved against every one of them.
         let slowed: Vec<[f64; 2]> = blocks(0.3, 15, 99)
@@ -454,6 +448,19 @@ mod tests {
         by_scene
     }
 
+    /// How many pairs of `ratios` overlap, and how many pairs there are.
+    fn overlapping_pairs(ratios: &[Ratio]) -> (usize, usize) {
+        let mut overlapping = 0;
+        let mut pairs = 0;
+        for (k, a) in ratios.iter().enumerate() {
+            for b in &ratios[k + 1..] {
+                pairs += 1;
+                overlapping += usize::from(!a.resolved_from(*b));
+            }
+        }
+        (overlapping, pairs)
+    }
+
     fn standard_deviation(values: &[f64]) -> f64 {
         let n = values.len() as f64;
         let mean = values.iter().sum::<f64>() / n;
@@ -479,14 +486,7 @@ mod tests {
             assert!(sd <= 0.4 * standard_deviation(&means), "{scene}");
             let widest = floors.iter().map(|r| r.uncertainty).fold(0.0, f64::max);
             assert!(widest <= 3.2 * sd, "{scene}: {widest} against {sd}");
-            let mut pairs = 0;
-            let mut overlapping = 0;
-            for (k, a) in floors.iter().enumerate() {
-                for b in &floors[k + 1..] {
-                    pairs += 1;
-                    overlapping += usize::from(!a.resolved_from(*b));
-                }
-            }
+            let (overlapping, pairs) = overlapping_pairs(&floors);
             assert!(
                 100 * overlapping >= 84 * pairs,
                 "{scene}: {overlapping} of {pairs}"
