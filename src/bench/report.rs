@@ -134,11 +134,11 @@ fn table_1(results: &Results) -> String {
     text += "\n|---|---:|";
     text += &"---:|".repeat(results.scenes.len());
     text += "\n";
+    fn row<'a>(scene: &'a SceneResults, first: &Row, bands: Bands) -> Option<&'a Row> {
+        (scene.rows.iter()).find(|r| r.series == first.series && r.bands == bands)
+    }
     for b in &bands {
         for first in &series {
-            fn row<'a>(scene: &'a SceneResults, first: &Row, bands: Bands) -> Option<&'a Row> {
-                (scene.rows.iter()).find(|r| r.series == first.series && r.bands == bands)
-            }
             // A series that no scene shades at this band count has no row.
             if results
                 .scenes

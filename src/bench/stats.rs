@@ -343,8 +343,9 @@ mod tests {
 
     /// Blocks of a pair whose floors are 6 ms and 1 ms, each pass slowed
     /// at random above its floor, and eq5-like more than eq11-like: a
-    /// block is fast (within 1%) with probability `fast`, else slow by up
-    /// to 40% and 20%.
+    /// block is fast (within 1%) with probability about `fast` (a normal
+    /// squashed by tanh, near enough to uniform), else slow by up to 40%
+    /// and 20%.
     fn blocks(fast: f64, count: usize, seed: u64) -> Vec<[f64; 2]> {
         let noise = series(0.0, 1.0, 3 * count, seed);
         noise

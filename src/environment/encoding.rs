@@ -434,9 +434,9 @@ impl EncodingError {
             .zip(coefficients)
             .map(|(d, c)| [0, 1, 2].map(|ch| d[ch] - c[ch]))
             .collect();
+        let normals = super::fibonacci_sphere(ERROR_NORMALS);
         let irradiance = |of: &[[f64; 3]]| {
-            let normals = super::fibonacci_sphere(ERROR_NORMALS);
-            super::deringing::target_values(of, super::Target::Irradiance, normals)
+            super::deringing::target_values(of, super::Target::Irradiance, normals.iter().copied())
         };
         let (mut squares, mut max, mut peak) = (0.0f64, 0.0f64, 0.0f64);
         for (exact, error) in irradiance(coefficients)
