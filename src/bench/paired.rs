@@ -5,6 +5,8 @@
 //! set by how much of it was slow. Blocks far apart in time find the
 //! stretches where nothing else ran: each pass's floor, its fastest block,
 //! is the same from one run to the next, and so is the ratio of the floors.
+//! Each block times its pair in [`REPLICAS`] rounds back to back, and how
+//! far the replicas' floors part gives the figures' intervals.
 
 use crate::brackets::Window;
 use crate::error::Result;
@@ -15,15 +17,13 @@ use super::results::Paired;
 use super::scene::Scene;
 use super::series::Series;
 use super::shader::Kernel;
-use super::stats::Floors;
+use super::stats::{Block, Floors, REPLICAS};
 use super::timing::{Samples, Subject};
 use super::{PAPER_BANDS, Renderer};
 
 /// Blocks per pair and run: the moments of the run at which the floor is
-/// looked for, and which the bootstrap resamples.
+/// looked for.
 pub const BLOCKS: usize = 20;
-/// Rounds of each block, each timing both passes in turn.
-const ROUNDS_PER_BLOCK: usize = 2;
 
 /// The pairs timed in turn: eq5 over eq11 (Table 2), and the light list
 /// over per-channel eq11-rot.
@@ -38,8 +38,8 @@ struct Pair<'s> {
     scene: usize,
     series: (Series, Series),
     subjects: [Subject<'s>; 2],
-    /// Each block's fastest round of each pass, per shading of the samples.
-    blocks: Vec<[f64; 2]>,
+    /// Each block's replicas of both passes, per shading of the samples.
+    blocks: Vec<Block>,
 }
 
 /// Every pair of every scene, and when their blocks are due: block k after
@@ -115,9 +115,10 @@ impl<'r, 's> PairedTiming<'r, 's> {
     /// One block of every pair.
     fn block(&mut self) -> Result<()> {
         for pair in &mut self.pairs {
-            let rounds = self.renderer.rounds(&pair.subjects, ROUNDS_PER_BLOCK)?;
-            let fastest = |times: &[f64]| times.iter().copied().fold(f64::INFINITY, f64::min);
-            pair.blocks.push([fastest(&rounds[0]), fastest(&rounds[1])]);
+            let rounds = self.renderer.rounds(&pair.subjects, REPLICAS)?;
+            pair.blocks.push(std::array::from_fn(|round| {
+                [rounds[0][round], rounds[1][round]]
+            }));
         }
         Ok(())
     }
@@ -127,12 +128,25 @@ impl<'r, 's> PairedTiming<'r, 's> {
         while self.pairs.first().is_some_and(|p| p.blocks.len() < BLOCKS) {
             self.block()?;
         }
-        let blocks: Vec<&[[f64; 2]]> = self.pairs.iter().map(|p| p.blocks.as_slice()).collect();
-        let floors = Floors::pooled(&blocks);
+        // Each pair's interval is pooled over the scenes' pairs of the same
+        // two series: how far the replicas part depends on the kernels.
+        let mut floors = vec![None; self.pairs.len()];
+        for kind in pairs() {
+            let same: Vec<usize> = (0..self.pairs.len())
+                .filter(|&k| self.pairs[k].series == kind)
+                .collect();
+            let blocks: Vec<&[Block]> = same
+                .iter()
+                .map(|&k| self.pairs[k].blocks.as_slice())
+                .collect();
+            for (k, pooled) in same.into_iter().zip(Floors::pooled(&blocks)) {
+                floors[k] = Some(pooled);
+            }
+        }
         Ok(self
             .pairs
             .into_iter()
-            .zip(floors)
+            .zip(floors.into_iter().flatten())
             .map(|(pair, floors)| {
                 let paired = Paired {
                     numerator: pair.series.0.name(),

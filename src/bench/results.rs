@@ -10,7 +10,7 @@ use crate::methods::{Method, TripleProduct};
 use crate::report::ShaderStatistics;
 
 use super::Diffuse;
-use super::stats::{Difference, Estimate, Ratio as TimeRatio};
+use super::stats::{Block, Difference, Estimate, Ratio as TimeRatio};
 
 /// One series at one band count.
 #[derive(Clone, Debug, Serialize)]
@@ -209,10 +209,10 @@ pub struct SceneResults {
 }
 
 /// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
-/// blocks spread across the run: each pass's floor, its fastest block, and
-/// the ratio of the floors, each with the 90% interval of a bootstrap over
-/// the blocks, the ratio's relative one the median of the run's pairs'
-/// ([`Floors`](super::stats::Floors)).
+/// blocks spread across the run, each block in two replicas: each pass's
+/// floor and the ratio of the floors, the mean of the replicas', each with
+/// the 95% comparison interval that the replicas' spread over the run's
+/// pairs gives ([`Floors`](super::stats::Floors)).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Paired {
     pub numerator: String,
@@ -222,9 +222,9 @@ pub struct Paired {
     /// Per shading of the covered pixels.
     pub numerator_ms: TimeRatio,
     pub denominator_ms: TimeRatio,
-    /// Each block's fastest round of the numerator and of the denominator,
-    /// per shading, in the order the blocks ran.
-    pub block_ms: Vec<[f64; 2]>,
+    /// Each block's replicas, each the numerator's time and the
+    /// denominator's per shading, in the order the blocks ran.
+    pub block_ms: Vec<Block>,
 }
 
 /// One series' shading time per covered pixel in every scene, timed in

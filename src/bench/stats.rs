@@ -2,8 +2,6 @@
 //! median, differences and ratios with propagated uncertainty, and the
 //! rule that says when enough runs have been timed.
 
-use rand::{RngExt, SeedableRng};
-use rand_xorshift::XorShiftRng;
 use serde::{Deserialize, Serialize};
 
 /// Repeats stop once their robust spread is below this share of their median.
@@ -162,17 +160,19 @@ impl Ratio {
     }
 }
 
-/// Resamples of the blocks in [`Floors::of`]'s bootstrap.
-const RESAMPLES: usize = 2000;
-/// The bootstrap's seed: a run's intervals follow from its blocks alone.
-const RESAMPLING_SEED: u64 = 41;
+/// Rounds of each block, timed back to back: round r of every block makes
+/// replica r of a pair, a run of its own at the same moments as the others.
+pub const REPLICAS: usize = 4;
 
-/// Two passes timed in turn in blocks across a run: each pass's floor, its
-/// fastest block, and the ratio of the floors. The host's load only ever
-/// slows a pass, and slows one kernel more than another, so a run's mean
-/// ratio is set by how much of it fell in slow stretches, while the
-/// floors are what the kernels cost when nothing else runs: the same
-/// from one run to the next (docs/bench.md, "The floor").
+/// One block of a pair: per replica, the numerator's time and the denominator's.
+pub type Block = [[f64; 2]; REPLICAS];
+
+/// Two passes timed in turn in blocks across a run: each pass's floor and
+/// the ratio of the floors. The host's load only ever slows a pass, and
+/// slows one kernel more than another, so a run's mean ratio is set by how
+/// much of it fell in slow stretches, while the floors are what the
+/// kernels cost when nothing else runs: the same from one run to the next
+/// (docs/bench.md, "The floor").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Floors {
     pub ratio: Ratio,
@@ -180,57 +180,91 @@ pub struct Floors {
 }
 
 impl Floors {
-    /// The floors of `blocks`, each block's fastest round of the two
-    /// passes. Each interval is the central 90% of a bootstrap over the
-    /// blocks, resampled with replacement: a run that found the floor in
-    /// few blocks loses it in many resamples, and its interval widens.
-    pub fn of(blocks: &[[f64; 2]]) -> Floors {
-        assert!(blocks.len() >= 2, "a bootstrap needs two blocks");
-        let floor = |picked: &mut dyn Iterator<Item = [f64; 2]>| {
-            picked.fold([f64::INFINITY; 2], |f, b| [f[0].min(b[0]), f[1].min(b[1])])
-        };
-        let whole = floor(&mut blocks.iter().copied());
-        let mut rng = XorShiftRng::seed_from_u64(RESAMPLING_SEED);
-        let mut resampled: [Vec<f64>; 3] = Default::default();
-        for _ in 0..RESAMPLES {
-            let f =
-                floor(&mut (0..blocks.len()).map(|_| blocks[rng.random_range(0..blocks.len())]));
-            for (samples, value) in resampled.iter_mut().zip([f[0] / f[1], f[0], f[1]]) {
-                samples.push(value);
-            }
-        }
-        let [ratios, numerators, denominators] = resampled.map(|mut samples| {
-            samples.sort_by(f64::total_cmp);
-            let at = |p: f64| samples[((samples.len() - 1) as f64 * p).round() as usize];
-            (at(0.95) - at(0.05)) / 2.0
-        });
-        let with = |value, uncertainty| Ratio { value, uncertainty };
-        Floors {
-            ratio: with(whole[0] / whole[1], ratios),
-            ms: [with(whole[0], numerators), with(whole[1], denominators)],
-        }
-    }
-
-    /// The floors of each pair of a run, each ratio's interval the median
-    /// of the pairs' relative ones: the pairs were timed at the same
-    /// moments, so how well the run found its floor is the run's, and one
-    /// pair's bootstrap alone swings with which block was fastest
-    /// (docs/bench.md, "Ten runs of the floors").
-    pub fn pooled(pairs: &[&[[f64; 2]]]) -> Vec<Floors> {
-        let mut floors: Vec<Floors> = pairs.iter().map(|blocks| Floors::of(blocks)).collect();
-        if floors.is_empty() {
-            return floors;
-        }
-        let relative: Vec<f64> = floors
+    /// The floors of each of a run's pairs of the same two series (in its
+    /// scenes). A replica's floor is its fastest block, and a figure is the
+    /// mean of its replicas'. How far the replicas part about that mean,
+    /// pooled over the pairs, gives its standard error, and the half-width
+    /// is a 95% comparison interval: t/√2 standard errors, t at the pooled
+    /// degrees of freedom. Two runs of one build then overlap 95 times in
+    /// 100, and intervals that do not overlap differ at the 5% level
+    /// (docs/bench.md, "Replicas").
+    pub fn pooled(pairs: &[&[Block]]) -> Vec<Floors> {
+        let replica_floors: Vec<[[f64; 2]; REPLICAS]> = pairs
             .iter()
-            .map(|f| f.ratio.uncertainty / f.ratio.value)
+            .map(|blocks| {
+                assert!(!blocks.is_empty(), "a floor needs a block");
+                std::array::from_fn(|replica| {
+                    std::array::from_fn(|pass| {
+                        blocks
+                            .iter()
+                            .map(|b| b[replica][pass])
+                            .fold(f64::INFINITY, f64::min)
+                    })
+                })
+            })
             .collect();
-        let relative = median(&relative);
-        for f in &mut floors {
-            f.ratio.uncertainty = relative * f.ratio.value;
-        }
-        floors
+        let ratios: Vec<[f64; REPLICAS]> = replica_floors
+            .iter()
+            .map(|floors| floors.map(|[numerator, denominator]| numerator / denominator))
+            .collect();
+        let times: [Vec<[f64; REPLICAS]>; 2] = [0, 1].map(|pass| {
+            replica_floors
+                .iter()
+                .map(|floors| floors.map(|f| f[pass]))
+                .collect()
+        });
+        let ratio_width = relative_half_width(&ratios);
+        let time_widths = times.each_ref().map(|t| relative_half_width(t));
+        (0..pairs.len())
+            .map(|k| Floors {
+                ratio: Ratio::of_replicas(ratios[k], ratio_width),
+                ms: [0, 1].map(|pass| Ratio::of_replicas(times[pass][k], time_widths[pass])),
+            })
+            .collect()
     }
+}
+
+impl Ratio {
+    /// The mean of `replicas`, its half-width `relative` of it.
+    fn of_replicas(replicas: [f64; REPLICAS], relative: f64) -> Ratio {
+        let value = replicas.iter().sum::<f64>() / REPLICAS as f64;
+        Ratio {
+            value,
+            uncertainty: relative * value,
+        }
+    }
+}
+
+/// The relative half-width of the 95% comparison interval of a mean of
+/// [`REPLICAS`] replicas, pooled over `figures`: the replicas' relative
+/// spread about each figure's mean, `REPLICAS − 1` degrees of freedom per
+/// figure.
+fn relative_half_width(figures: &[[f64; REPLICAS]]) -> f64 {
+    let mut squares = 0.0;
+    for replicas in figures {
+        let mean = replicas.iter().sum::<f64>() / REPLICAS as f64;
+        squares += replicas
+            .iter()
+            .map(|r| (r / mean - 1.0).powi(2))
+            .sum::<f64>();
+    }
+    let degrees = figures.len() * (REPLICAS - 1);
+    if degrees == 0 {
+        return f64::INFINITY;
+    }
+    let standard_error = (squares / degrees as f64 / REPLICAS as f64).sqrt();
+    student_t975(degrees) / std::f64::consts::SQRT_2 * standard_error
+}
+
+/// Student's t at 97.5% for `degrees` degrees of freedom; above 30, that
+/// of 30, which overstates 1.96 by 4%.
+fn student_t975(degrees: usize) -> f64 {
+    const T975: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    T975[degrees.clamp(1, T975.len()) - 1]
 }
 
 fn median(values: &[f64]) -> f64 {
@@ -341,112 +375,108 @@ mod tests {
         assert!((twice.value - 2.0).abs() < 1e-12 && (twice.uncertainty - 0.1).abs() < 1e-12);
     }
 
-    /// Blocks of a pair whose floors are 6 ms and 1 ms, each pass slowed
-    /// at random above its floor, and eq5-like more than eq11-like: a
-    /// block is fast (within 1%) with probability about `fast` (a normal
-    /// squashed by tanh, near enough to uniform), else slow by up to 40%
-    /// and 20%.
-    fn blocks(fast: f64, count: usize, seed: u64) -> Vec<[f64; 2]> {
-        let noise = series(0.0, 1.0, 3 * count, seed);
+    /// Blocks of a pair whose floors are 6 ms and 1 ms: a block is fast
+    /// with probability about `fast` (a normal squashed by tanh, near
+    /// enough to uniform), else slowed at random by up to 40% and 20%,
+    /// eq5-like more than eq11-like; each of its replicas then has noise
+    /// of its own, 0.5% and 0.3%.
+    fn blocks(fast: f64, count: usize, seed: u64) -> Vec<Block> {
+        let per_block = 2 + 2 * REPLICAS;
+        let noise = series(0.0, 1.0, per_block * count, seed);
         noise
-            .chunks(3)
+            .chunks(per_block)
             .map(|n| {
                 let u = 0.5 * (1.0 + (n[0] / std::f64::consts::SQRT_2).tanh());
                 let load = if u < fast { 0.0 } else { n[1].abs().min(1.0) };
-                let jitter = 0.005 * n[2].abs();
-                [6.0 * (1.0 + 0.4 * load + jitter), 1.0 + 0.2 * load + jitter]
+                std::array::from_fn(|r| {
+                    let (a, b) = (n[2 + 2 * r].abs(), n[3 + 2 * r].abs());
+                    [
+                        6.0 * (1.0 + 0.4 * load + 0.005 * a),
+                        1.0 + 0.2 * load + 0.003 * b,
+                    ]
+                })
             })
             .collect()
     }
 
-    #[test]
-    fn the_floors_are_the_fastest_blocks_and_hold_from_one_run_to_the_next() {
-        let run = blocks(0.3, 15, 1);
-        let floors = Floors::of(&run);
-        let fastest = |pass: usize| run.iter().map(|b| b[pass]).fold(f64::INFINITY, f64::min);
-        assert_eq!(floors.ms[0].value, fastest(0));
-        assert_eq!(floors.ratio.value, fastest(0) / fastest(1));
-        // The same blocks give the same intervals: the bootstrap's seed is fixed.
-        assert_eq!(Floors::of(&run), floors);
-        // Runs whose slow share differs (50% or 70% of their blocks) still
-        // overlap: their means would not.
-        let runs: Vec<Floors> = (0..40)
-            .map(|k| Floors::of(&blocks(0.3 + 0.2 * (k % 2) as f64, 15, k + 2)))
-            .collect();
-        let ratios: Vec<Ratio> = runs.iter().map(|r| r.ratio).collect();
-        let (overlapping, pairs) = overlapping_pairs(&ratios);
-        assert!(10 * overlapping >= 9 * pairs, "{overlapping} of {pairs}");
-        // eq11 made 1.3× slower: resolved against every one of them.
-        let slowed: Vec<[f64; 2]> = blocks(0.3, 15, 99)
-            .into_iter()
-            .map(|[a, b]| [a, 1.3 * b])
-            .collect();
-        let slowed = Floors::of(&slowed);
-        assert!(runs.iter().all(|r| slowed.ratio.resolved_from(r.ratio)));
+    fn pooled(runs: &[Vec<Block>]) -> Vec<Floors> {
+        let slices: Vec<&[Block]> = runs.iter().map(Vec::as_slice).collect();
+        Floors::pooled(&slices)
     }
 
     #[test]
-    fn a_run_that_found_the_floor_once_gets_a_wider_interval() {
-        let mut once = blocks(0.0, 15, 7);
-        once[4] = [6.0, 1.0];
-        let mut often = once.clone();
-        for k in [1, 6, 9, 12] {
-            often[k] = [6.01, 1.002];
-        }
-        let (once, often) = (Floors::of(&once), Floors::of(&often));
-        assert_eq!(once.ratio.value, often.ratio.value);
-        assert!(
-            once.ratio.uncertainty > 5.0 * often.ratio.uncertainty,
-            "{once:?} {often:?}"
-        );
+    fn a_figure_is_the_mean_of_its_replicas_floors() {
+        let run = blocks(0.3, 20, 1);
+        let floors = pooled(std::slice::from_ref(&run))[0];
+        let floor = |replica: usize, pass: usize| {
+            run.iter()
+                .map(|b| b[replica][pass])
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mean = |f: &dyn Fn(usize) -> f64| (0..REPLICAS).map(f).sum::<f64>() / REPLICAS as f64;
+        assert_eq!(floors.ms[0].value, mean(&|r| floor(r, 0)));
+        assert_eq!(floors.ms[1].value, mean(&|r| floor(r, 1)));
+        assert_eq!(floors.ratio.value, mean(&|r| floor(r, 0) / floor(r, 1)));
     }
 
     #[test]
-    fn pooling_gives_every_pair_the_median_relative_interval() {
-        let runs: Vec<Vec<[f64; 2]>> = (0..5).map(|k| blocks(0.3, 20, 50 + k)).collect();
-        let slices: Vec<&[[f64; 2]]> = runs.iter().map(Vec::as_slice).collect();
-        let pooled = Floors::pooled(&slices);
-        let alone: Vec<Floors> = slices.iter().map(|b| Floors::of(b)).collect();
-        let mut relative: Vec<f64> = alone
-            .iter()
-            .map(|f| f.ratio.uncertainty / f.ratio.value)
-            .collect();
-        relative.sort_by(f64::total_cmp);
-        for (p, a) in pooled.iter().zip(&alone) {
-            assert_eq!(p.ratio.value, a.ratio.value);
-            assert_eq!(p.ms, a.ms);
-            assert!((p.ratio.uncertainty - relative[2] * p.ratio.value).abs() < 1e-15);
+    fn the_half_width_is_the_pooled_comparison_interval() {
+        // Two pairs whose replicas' ratios part by ±1% and ±3% of their means.
+        let pair = |value: f64, part: f64| -> Vec<Block> {
+            let replica = |r: usize| {
+                let sign = if r % 2 == 0 { 1.0 } else { -1.0 };
+                [value * (1.0 + sign * part), 1.0]
+            };
+            vec![std::array::from_fn(replica)]
+        };
+        let floors = pooled(&[pair(6.0, 0.01), pair(3.0, 0.03)]);
+        // Pooled variance (0.01² + 0.03²)·REPLICAS / (2·(REPLICAS − 1)), the
+        // mean's standard error its √REPLICAS'th part, t at 2·(REPLICAS − 1).
+        let degrees = 2 * (REPLICAS - 1);
+        let variance = (0.01f64.powi(2) + 0.03f64.powi(2)) * REPLICAS as f64 / degrees as f64;
+        let expected =
+            student_t975(degrees) / std::f64::consts::SQRT_2 * (variance / REPLICAS as f64).sqrt();
+        for (f, value) in floors.iter().zip([6.0, 3.0]) {
+            assert!((f.ratio.value - value).abs() < 1e-12);
+            assert!(
+                (f.ratio.uncertainty / value - expected).abs() < 1e-12,
+                "{f:?}"
+            );
+            // The denominators agree in every replica: an exact time.
+            assert_eq!(f.ms[1].uncertainty, 0.0);
         }
         assert!(Floors::pooled(&[]).is_empty());
+        assert_eq!(student_t975(1), 12.706);
+        assert_eq!(student_t975(100), student_t975(30));
     }
 
-    /// The eq5/eq11 figures of every run of `recorded` (ten default runs'
-    /// blocks, as results.json keeps them), by scene: the floors as
-    /// `shgen bench` reports them, and the blocks' mean ratio.
-    fn eq5_figures(recorded: &str) -> Vec<(String, Vec<(Ratio, f64)>)> {
-        #[derive(Deserialize)]
-        struct Recorded {
-            scene: String,
-            numerator: String,
-            block_ms: Vec<[f64; 2]>,
-        }
-        let runs: Vec<Vec<Recorded>> = serde_json::from_str(recorded).unwrap();
-        let mut by_scene: Vec<(String, Vec<(Ratio, f64)>)> = Vec::new();
-        for run in &runs {
-            let slices: Vec<&[[f64; 2]]> = run.iter().map(|p| p.block_ms.as_slice()).collect();
-            for (pair, floors) in run.iter().zip(Floors::pooled(&slices)) {
-                if pair.numerator != "eq5" {
-                    continue;
-                }
-                let blocks = &pair.block_ms;
-                let mean = blocks.iter().map(|b| b[0] / b[1]).sum::<f64>() / blocks.len() as f64;
-                match by_scene.iter_mut().find(|(s, _)| *s == pair.scene) {
-                    Some((_, figures)) => figures.push((floors.ratio, mean)),
-                    None => by_scene.push((pair.scene.clone(), vec![(floors.ratio, mean)])),
-                }
-            }
-        }
-        by_scene
+    #[test]
+    fn runs_of_one_build_overlap_and_a_slower_denominator_is_resolved() {
+        // Forty runs of four pairs each, whose slow share differs (70% or
+        // 50% of the blocks): their floors' intervals overlap about 95
+        // times in 100, as a comparison interval should.
+        let runs: Vec<Ratio> = (0..40u64)
+            .flat_map(|k| {
+                let fast = 0.3 + 0.2 * (k % 2) as f64;
+                let pairs: Vec<Vec<Block>> =
+                    (0..4).map(|p| blocks(fast, 20, 100 * k + p)).collect();
+                pooled(&pairs).into_iter().map(|f| f.ratio).take(1)
+            })
+            .collect();
+        let (overlapping, pairs) = overlapping_pairs(&runs);
+        assert!(
+            (88 * pairs..=99 * pairs).contains(&(100 * overlapping)),
+            "{overlapping} of {pairs}"
+        );
+        // eq11 made 1.3× slower: resolved against every one of them.
+        let slowed: Vec<Vec<Block>> = (0..4)
+            .map(|p| {
+                let slowed = |b: Block| b.map(|[n, d]| [n, 1.3 * d]);
+                blocks(0.3, 20, 9000 + p).into_iter().map(slowed).collect()
+            })
+            .collect();
+        let slowed = pooled(&slowed)[0].ratio;
+        assert!(runs.iter().all(|r| slowed.resolved_from(*r)), "{slowed:?}");
     }
 
     /// How many pairs of `ratios` overlap, and how many pairs there are.
@@ -460,39 +490,6 @@ mod tests {
             }
         }
         (overlapping, pairs)
-    }
-
-    fn standard_deviation(values: &[f64]) -> f64 {
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    }
-
-    /// Ten default runs at 582df68 on the 2-core machine of docs/bench.md
-    /// ("Ten runs of the floors"). The floors move between runs by a
-    /// third of what the blocks' means move, and at least 84% of the pairs
-    /// of runs overlap in every scene; issue 41 asks 90%, and a widest
-    /// half-width within 2.5 standard deviations, where these reach 3.1.
-    #[test]
-    fn recorded_runs_give_floors_that_hold_from_one_run_to_the_next() {
-        let recorded = include_str!("../../tests/out/bench-blocks/ten-runs-582df68.json");
-        let by_scene = eq5_figures(recorded);
-        assert_eq!(by_scene.len(), 4);
-        for (scene, figures) in &by_scene {
-            assert_eq!(figures.len(), 10, "{scene}");
-            let floors: Vec<Ratio> = figures.iter().map(|f| f.0).collect();
-            let values: Vec<f64> = floors.iter().map(|r| r.value).collect();
-            let means: Vec<f64> = figures.iter().map(|f| f.1).collect();
-            let sd = standard_deviation(&values);
-            assert!(sd <= 0.4 * standard_deviation(&means), "{scene}");
-            let widest = floors.iter().map(|r| r.uncertainty).fold(0.0, f64::max);
-            assert!(widest <= 3.2 * sd, "{scene}: {widest} against {sd}");
-            let (overlapping, pairs) = overlapping_pairs(&floors);
-            assert!(
-                100 * overlapping >= 84 * pairs,
-                "{scene}: {overlapping} of {pairs}"
-            );
-        }
     }
 
     #[test]
