@@ -128,25 +128,16 @@ impl<'r, 's> PairedTiming<'r, 's> {
         while self.pairs.first().is_some_and(|p| p.blocks.len() < BLOCKS) {
             self.block()?;
         }
-        // Each pair's interval is pooled over the scenes' pairs of the same
-        // two series: how far the replicas part depends on the kernels.
-        let mut floors = vec![None; self.pairs.len()];
-        for kind in pairs() {
-            let same: Vec<usize> = (0..self.pairs.len())
-                .filter(|&k| self.pairs[k].series == kind)
-                .collect();
-            let blocks: Vec<&[Block]> = same
-                .iter()
-                .map(|&k| self.pairs[k].blocks.as_slice())
-                .collect();
-            for (k, pooled) in same.into_iter().zip(Floors::pooled(&blocks)) {
-                floors[k] = Some(pooled);
-            }
-        }
+        let kinds: Vec<((Series, Series), &[Block])> = self
+            .pairs
+            .iter()
+            .map(|p| (p.series, p.blocks.as_slice()))
+            .collect();
+        let floors = Floors::pooled_by_kind(&kinds);
         Ok(self
             .pairs
             .into_iter()
-            .zip(floors.into_iter().flatten())
+            .zip(floors)
             .map(|(pair, floors)| {
                 let paired = Paired {
                     numerator: pair.series.0.name(),

@@ -180,6 +180,26 @@ pub struct Floors {
 }
 
 impl Floors {
+    /// The floors of each of a run's pairs, each pooled with the pairs of
+    /// the same `kind` (the same two series, in the other scenes): how far
+    /// the replicas part depends on the kernels.
+    pub fn pooled_by_kind<K: PartialEq>(pairs: &[(K, &[Block])]) -> Vec<Floors> {
+        let mut floors = vec![None; pairs.len()];
+        for (first, (kind, _)) in pairs.iter().enumerate() {
+            if floors[first].is_some() {
+                continue;
+            }
+            let same: Vec<usize> = (first..pairs.len())
+                .filter(|&k| pairs[k].0 == *kind)
+                .collect();
+            let blocks: Vec<&[Block]> = same.iter().map(|&k| pairs[k].1).collect();
+            for (k, pooled) in same.into_iter().zip(Floors::pooled(&blocks)) {
+                floors[k] = Some(pooled);
+            }
+        }
+        floors.into_iter().flatten().collect()
+    }
+
     /// The floors of each of a run's pairs of the same two series (in its
     /// scenes). A replica's floor is its fastest block, and a figure is the
     /// mean of its replicas'. How far the replicas part about that mean,
@@ -188,7 +208,7 @@ impl Floors {
     /// degrees of freedom. Two runs of one build then overlap 95 times in
     /// 100, and intervals that do not overlap differ at the 5% level
     /// (docs/bench.md, "Replicas").
-    pub fn pooled(pairs: &[&[Block]]) -> Vec<Floors> {
+    fn pooled(pairs: &[&[Block]]) -> Vec<Floors> {
         let replica_floors: Vec<[[f64; 2]; REPLICAS]> = pairs
             .iter()
             .map(|blocks| {
@@ -446,6 +466,16 @@ mod tests {
             assert_eq!(f.ms[1].uncertainty, 0.0);
         }
         assert!(Floors::pooled(&[]).is_empty());
+        // Pooled by kind, each pair alone: t at REPLICAS − 1 degrees of freedom.
+        let (narrow, wide) = (pair(6.0, 0.01), pair(3.0, 0.03));
+        let by_kind = Floors::pooled_by_kind(&[("eq5", &narrow[..]), ("lights", &wide[..])]);
+        let alone = |part: f64| {
+            let degrees = REPLICAS - 1;
+            let variance = part * part * REPLICAS as f64 / degrees as f64;
+            student_t975(degrees) / std::f64::consts::SQRT_2 * (variance / REPLICAS as f64).sqrt()
+        };
+        assert!((by_kind[0].ratio.uncertainty / 6.0 - alone(0.01)).abs() < 1e-12);
+        assert!((by_kind[1].ratio.uncertainty / 3.0 - alone(0.03)).abs() < 1e-12);
         assert_eq!(student_t975(1), 12.706);
         assert_eq!(student_t975(100), student_t975(30));
     }
