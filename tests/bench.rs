@@ -515,25 +515,23 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     let eq11 = rows.iter().find(|r| r["series"] == "eq11").unwrap();
     assert!(eq11["repeats"].as_u64().unwrap() >= 10, "{eq11}");
     // The paired blocks are in the run's order, one per block, each with
-    // its replicas, and the ratio is the mean of the replicas' ratios of
-    // their fastest numerator to their fastest denominator.
+    // its replicas, and the ratio is that of the fastest numerator of every
+    // round to the fastest denominator.
     let paired = &results["scenes"][0]["paired"][0];
     let blocks = paired["block_ms"].as_array().unwrap();
     assert_eq!(blocks.len(), shgen::bench::BLOCKS);
     let replicas = blocks[0].as_array().unwrap().len();
     assert!(replicas >= 2, "{paired}");
-    let fastest = |replica: usize, pass: usize| {
+    let fastest = |pass: usize| {
         blocks
             .iter()
-            .map(|b| b[replica][pass].as_f64().unwrap())
+            .flat_map(|b| b.as_array().unwrap().iter())
+            .map(|replica| replica[pass].as_f64().unwrap())
             .fold(f64::INFINITY, f64::min)
     };
-    let mean = (0..replicas)
-        .map(|r| fastest(r, 0) / fastest(r, 1))
-        .sum::<f64>()
-        / replicas as f64;
+    let floor = fastest(0) / fastest(1);
     let ratio = paired["ratio"]["value"].as_f64().unwrap();
-    assert!((ratio - mean).abs() <= 1e-12 * ratio, "{paired}");
+    assert!((ratio - floor).abs() <= 1e-12 * ratio, "{paired}");
 }
 
 /// Issue 41 on real figures: three default runs on this 2-core machine,

@@ -3,7 +3,7 @@
 //! tens of seconds to minutes (docs/bench.md, "From one run to the next"),
 //! and a slow stretch slows eq5 more than eq11, so a run's mean ratio is
 //! set by how much of it was slow. Blocks far apart in time find the
-//! stretches where nothing else ran: each pass's floor, its fastest block,
+//! stretches where nothing else ran: each pass's floor, its fastest round,
 //! is the same from one run to the next, and so is the ratio of the floors.
 //! Each block times its pair in [`REPLICAS`] rounds back to back, and how
 //! far the replicas' floors part gives the figures' intervals.
@@ -128,12 +128,8 @@ impl<'r, 's> PairedTiming<'r, 's> {
         while self.pairs.first().is_some_and(|p| p.blocks.len() < BLOCKS) {
             self.block()?;
         }
-        let kinds: Vec<((Series, Series), &[Block])> = self
-            .pairs
-            .iter()
-            .map(|p| (p.series, p.blocks.as_slice()))
-            .collect();
-        let floors = Floors::pooled_by_kind(&kinds);
+        let blocks: Vec<&[Block]> = self.pairs.iter().map(|p| p.blocks.as_slice()).collect();
+        let floors = Floors::pooled(&blocks);
         Ok(self
             .pairs
             .into_iter()

@@ -339,8 +339,8 @@ pub fn markdown(results: &Results) -> String {
                 .collect();
             text += &format!(
                 "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: shading time {}× \
-                 (the ratio of each pass's fastest of {} blocks timed across the run, the mean of \
-                 two replicas, ± the 95% comparison interval that the replicas' spread gives), \
+                 (the ratio of each pass's fastest round of {} blocks timed across the run, ± the \
+                 95% comparison interval that its replicas' spread gives), \
                  operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
                  {:.1}× (836.34/6.09), against a naive Eq. 5.\n",
                 ratio.bands,

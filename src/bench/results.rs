@@ -209,10 +209,10 @@ pub struct SceneResults {
 }
 
 /// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
-/// blocks spread across the run, each block in two replicas: each pass's
-/// floor and the ratio of the floors, the mean of the replicas', each with
-/// the 95% comparison interval that the replicas' spread over the run's
-/// pairs gives ([`Floors`](super::stats::Floors)).
+/// blocks spread across the run, each block in [`REPLICAS`](super::stats::REPLICAS)
+/// rounds: each pass's floor and the ratio of the floors, each with the 95%
+/// comparison interval that the replicas' spread over the run's pairs
+/// gives ([`Floors`](super::stats::Floors)).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Paired {
     pub numerator: String,
