@@ -475,7 +475,7 @@ fn a_scene_file_replaces_the_lights_and_the_brdf() {
 /// `--slow-down` shading eq11 at least 10 times a dispatch so that 1.3 is
 /// kept. The times are not asserted: a run of 48×32 lasts seconds, too short
 /// for its blocks to sample lavapipe's fast and slow stretches (docs/bench.md),
-/// which `compare_judges_ten_default_runs_figures` covers.
+/// which `compare_judges_three_default_runs_figures` covers.
 #[test]
 fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     let runs = tempfile::tempdir().unwrap();
@@ -534,15 +534,17 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     assert!((ratio - floor).abs() <= 1e-12 * ratio, "{paired}");
 }
 
-/// Issue 41 on real figures: three default runs on this 2-core machine,
-/// kept in `tests/out/bench-compare/` (their results.json cut to what a
-/// comparison reads). Runs 1 and 2 of the ten of docs/bench.md are no
-/// difference; a run with eq11 made 1.3× slower (`--slow-down eq11=1.3`)
-/// lowers eq5/eq11 in every scene, resolved. That run's host was slow
-/// throughout, and its light list over eq11-rot, which does not time eq11,
-/// resolved lower in two scenes of four (docs/bench.md).
+/// Issue 41 on real figures: three default runs at 5279637 on this 2-core
+/// machine, one after another, kept in `tests/out/bench-compare/` (their
+/// results.json cut to what a comparison reads). A run with eq11 made 1.3×
+/// slower (`--slow-down eq11=1.3`) lowers eq5/eq11 in every scene against
+/// both of the others, resolved, and leaves the light list over eq11-rot,
+/// which does not time eq11, unresolved. The two plain runs are the same
+/// build, yet the first found eq5's floor 4% high through the whole run and
+/// resolves three scenes of four against the second: the case issue 41
+/// still misses (docs/bench.md, "Replicas").
 #[test]
-fn compare_judges_ten_default_runs_figures() {
+fn compare_judges_three_default_runs_figures() {
     let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/out/bench-compare");
     let against = |earlier: &str, later: &str| {
         let output = shgen(&[
@@ -555,27 +557,37 @@ fn compare_judges_ten_default_runs_figures() {
         assert!(output.status.success(), "{output:?}");
         String::from_utf8(output.stdout).unwrap()
     };
-    let rerun = against("first", "second");
-    assert!(rerun.contains("0 of 8 differences resolved."), "{rerun}");
-    let slowed = against("first", "slowed");
-    assert!(slowed.contains("6 of 8 differences resolved."), "{slowed}");
-    for scene in ["mixed", "diffuse", "glossy", "horizon"] {
-        let line = |figure: &str| {
-            slowed
-                .lines()
-                .find(|l| l.starts_with(&format!("| {scene} | {figure} |")))
-                .unwrap_or_else(|| panic!("{scene} {figure}: {slowed}"))
-                .to_string()
-        };
-        assert!(
-            line("eq5 / eq11").ends_with("| resolved: lower |"),
-            "{slowed}"
-        );
-        assert!(
-            !line("lights / eq11-rot").ends_with("| resolved: higher |"),
-            "{slowed}"
-        );
+    let verdict = |comparison: &str, scene: &str, figure: &str| {
+        let line = comparison
+            .lines()
+            .find(|l| l.starts_with(&format!("| {scene} | {figure} |")))
+            .unwrap_or_else(|| panic!("{scene} {figure}: {comparison}"));
+        line.rsplit('|').nth(1).unwrap().trim().to_string()
+    };
+    let scenes = ["mixed", "diffuse", "glossy", "horizon"];
+    for earlier in ["first", "second"] {
+        let slowed = against(earlier, "slowed");
+        assert!(slowed.contains("4 of 8 differences resolved."), "{slowed}");
+        for scene in scenes {
+            assert_eq!(verdict(&slowed, scene, "eq5 / eq11"), "resolved: lower");
+            assert_eq!(verdict(&slowed, scene, "lights / eq11-rot"), "not resolved");
+        }
     }
+    let rerun = against("first", "second");
+    let eq5: Vec<String> = scenes
+        .iter()
+        .map(|scene| verdict(&rerun, scene, "eq5 / eq11"))
+        .collect();
+    assert_eq!(
+        eq5,
+        [
+            "not resolved",
+            "resolved: lower",
+            "resolved: lower",
+            "resolved: lower"
+        ],
+        "{rerun}"
+    );
     let (code, stderr) = common::binary::failure(&shgen(&["bench", "--against", folder]));
     assert_eq!(code, 2, "{stderr}");
 }

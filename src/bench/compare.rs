@@ -197,7 +197,7 @@ pub fn markdown(comparison: &Comparison) -> String {
     if !comparison.same_machine {
         text += "The earlier run is from another machine (CPU, cores or adapter): a difference may be the machine's.\n\n";
     }
-    text += "Each ratio is of its two passes' floors, their fastest blocks timed across the run, ± the interval its run gives it; a difference is resolved where the two intervals do not overlap.\n\n";
+    text += "Each ratio is of its two passes' floors, their fastest rounds in blocks timed across the run, ± the interval its run gives it; a difference is resolved where the two intervals do not overlap.\n\n";
     text += "| scene | figure | earlier | now | now / earlier | |\n|---|---|---:|---:|---:|---|\n";
     for c in &comparison.judged {
         let verdict = match (c.resolved, c.change > 1.0) {
