@@ -154,9 +154,18 @@ impl Ratio {
         }
     }
 
-    /// `25.12 ± 0.43`.
+    /// `25.12 ± 0.43`, or `0.2368 ± 0.0038`: at least two decimals, and
+    /// as many as give the uncertainty two significant digits (at most six).
     pub fn display(&self) -> String {
-        format!("{:.2} ± {:.2}", self.value, self.uncertainty)
+        let decimals = if self.uncertainty > 0.0 && self.uncertainty.is_finite() {
+            (1.0 - self.uncertainty.log10().floor()).clamp(2.0, 6.0) as usize
+        } else {
+            2
+        };
+        format!(
+            "{:.*} ± {:.*}",
+            decimals, self.value, decimals, self.uncertainty
+        )
     }
 }
 
@@ -546,6 +555,16 @@ mod tests {
                 "{scene}: {overlapping} of {pairs}"
             );
         }
+    }
+
+    #[test]
+    fn a_ratio_shows_its_uncertainty_to_two_significant_digits() {
+        let shown = |value, uncertainty| Ratio { value, uncertainty }.display();
+        assert_eq!(shown(11.714, 0.152), "11.71 ± 0.15");
+        assert_eq!(shown(6.39, 1.02), "6.39 ± 1.02");
+        assert_eq!(shown(0.23683, 0.00381), "0.2368 ± 0.0038");
+        assert_eq!(shown(0.5, 0.0), "0.50 ± 0.00");
+        assert_eq!(shown(1.0, 1e-12), "1.000000 ± 0.000000");
     }
 
     #[test]
