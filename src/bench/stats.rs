@@ -196,10 +196,9 @@ impl Floors {
     /// relative and pooled over the run's pairs, which were timed at the
     /// same moments, gives the half-width, a 95% comparison interval: t/√2
     /// standard errors of a mean of the replicas, t at the pooled degrees
-    /// of freedom. The floor of every round parts less from run to run than
-    /// the replicas' mean would, so two runs of one build overlap at least
-    /// 95 times in 100, and intervals that do not overlap differ
-    /// (docs/bench.md, "Replicas").
+    /// of freedom. It covers how well the run found the floor; a state of
+    /// the host that lasts the whole run the replicas share, and cannot
+    /// show (docs/bench.md, "Replicas").
     pub fn pooled(pairs: &[&[Block]]) -> Vec<Floors> {
         let floor = |blocks: &[Block], replicas: &[usize], pass: usize| {
             blocks
