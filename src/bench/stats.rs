@@ -200,18 +200,18 @@ impl Floors {
     /// the host that lasts the whole run the replicas share, and cannot
     /// show (docs/bench.md, "Replicas").
     pub fn pooled(pairs: &[&[Block]]) -> Vec<Floors> {
-        let floor = |blocks: &[Block], replicas: &[usize], pass: usize| {
-            blocks
-                .iter()
-                .flat_map(|b| replicas.iter().map(move |&r| b[r][pass]))
-                .fold(f64::INFINITY, f64::min)
-        };
-        let every_round: Vec<usize> = (0..REPLICAS).collect();
         let replica_floors: Vec<[[f64; 2]; REPLICAS]> = pairs
             .iter()
             .map(|blocks| {
                 assert!(!blocks.is_empty(), "a floor needs a block");
-                std::array::from_fn(|r| [0, 1].map(|pass| floor(blocks, &[r], pass)))
+                std::array::from_fn(|r| {
+                    [0, 1].map(|pass| {
+                        blocks
+                            .iter()
+                            .map(|b| b[r][pass])
+                            .fold(f64::INFINITY, f64::min)
+                    })
+                })
             })
             .collect();
         let ratios: Vec<[f64; REPLICAS]> = replica_floors
@@ -230,10 +230,12 @@ impl Floors {
             value,
             uncertainty: relative * value,
         };
-        pairs
+        // The floor of every round is the fastest of the replicas' floors.
+        replica_floors
             .iter()
-            .map(|blocks| {
-                let ms = [0, 1].map(|pass| floor(blocks, &every_round, pass));
+            .map(|floors| {
+                let ms =
+                    [0, 1].map(|pass| floors.iter().map(|f| f[pass]).fold(f64::INFINITY, f64::min));
                 Floors {
                     ratio: within(ms[0] / ms[1], ratio_width),
                     ms: [0, 1].map(|pass| within(ms[pass], time_widths[pass])),
@@ -288,6 +290,7 @@ fn median(values: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::summary::mean_and_deviation;
     use super::*;
 
     /// Normal noise of deviation `sigma` about `mean`, from a fixed LCG.
@@ -475,7 +478,7 @@ mod tests {
         assert!(100 * overlapping >= 90 * pairs, "{overlapping} of {pairs}");
         let values: Vec<f64> = runs.iter().map(|r| r.value).collect();
         let widths: Vec<f64> = runs.iter().map(|r| r.uncertainty).collect();
-        let sd = standard_deviation(&values);
+        let sd = mean_and_deviation(&values).1;
         assert!(median(&widths) <= 2.5 * sd, "{widths:?} against {sd}");
         // eq11 made 1.3× slower: resolved against every one of them.
         let slowed: Vec<Vec<Block>> = (0..4)
@@ -499,12 +502,6 @@ mod tests {
             }
         }
         (overlapping, pairs)
-    }
-
-    fn standard_deviation(values: &[f64]) -> f64 {
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
     }
 
     /// Ten default runs at 074e114 on the 2-core machine of docs/bench.md
@@ -540,7 +537,7 @@ mod tests {
         assert_eq!(by_scene.len(), 4);
         for (scene, ratios) in &by_scene {
             let values: Vec<f64> = ratios.iter().map(|r| r.value).collect();
-            let sd = standard_deviation(&values);
+            let sd = mean_and_deviation(&values).1;
             let widths: Vec<f64> = ratios.iter().map(|r| r.uncertainty).collect();
             assert!(
                 median(&widths) <= 2.5 * sd,
