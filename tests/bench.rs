@@ -36,6 +36,10 @@ fn bench_with(out: &Path, extra: &[&str], environment: &[(&str, &str)]) -> Value
     if !extra.contains(&"--time-limit") {
         args.extend(["--time-limit", "0"]);
     }
+    // No test joins the user's history of runs unless it names its own.
+    if !extra.contains(&"--history") {
+        args.extend(["--history", "none"]);
+    }
     args.extend(extra);
     common::references::lend(out);
     let output = common::binary::command()
@@ -479,6 +483,7 @@ fn a_scene_file_replaces_the_lights_and_the_brdf() {
 #[test]
 fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     let runs = tempfile::tempdir().unwrap();
+    let history = runs.path().join("cache").join("history.jsonl");
     let earlier = runs.path().join("earlier");
     let earlier_arg = earlier.to_str().unwrap();
     let timed = [
@@ -490,8 +495,19 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
         "1",
         "--time-limit",
         "0.05",
+        "--history",
+        history.to_str().unwrap(),
     ];
-    bench(&earlier, &timed);
+    // A build's first run has its own intervals alone; its second, the
+    // spread of both.
+    let first = bench(&runs.path().join("first"), &timed);
+    assert_eq!(first["scenes"][0]["paired"][0]["between_runs"], Value::Null);
+    let second = bench(&earlier, &timed);
+    let between = &second["scenes"][0]["paired"][0]["between_runs"];
+    assert_eq!(
+        (&between["runs"], &between["degrees"]),
+        (&2.into(), &1.into())
+    );
     let out = runs.path().join("slowed");
     let args: Vec<&str> = timed
         .iter()
@@ -499,6 +515,8 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
         .chain(["--compare", earlier_arg, "--slow-down", "eq11=1.3"])
         .collect();
     let results = bench(&out, &args);
+    let recorded = std::fs::read_to_string(&history).unwrap();
+    assert_eq!(recorded.lines().count(), 3, "{recorded}");
     let markdown = std::fs::read_to_string(out.join("results.md")).unwrap();
     assert!(
         markdown.contains(&format!("against the run in `{earlier_arg}`")),
@@ -506,9 +524,15 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     );
     let comparison = &results["comparison"];
     assert_eq!(comparison["same_machine"], true, "{comparison}");
+    assert_eq!(comparison["earlier_runs_measured"], 2, "{comparison}");
+    // The slowed run is a setup of its own, widened by the other's spread.
+    assert_eq!(comparison["now_runs_measured"], 3, "{comparison}");
     let judged = comparison["judged"].as_array().unwrap();
-    assert_eq!(judged.len(), 1, "{comparison}");
-    assert_eq!(judged[0]["figure"], "eq5 / eq11", "{comparison}");
+    let figures: Vec<&str> = judged
+        .iter()
+        .map(|c| c["figure"].as_str().unwrap())
+        .collect();
+    assert_eq!(figures, ["eq5 / eq11", "eq5", "eq11"], "{comparison}");
     // Every series row is in both runs, and none of them is judged.
     assert_eq!(comparison["not_judged"].as_array().unwrap().len(), 2);
     let rows = results["scenes"][0]["rows"].as_array().unwrap();
@@ -638,6 +662,10 @@ fn bad_arguments_fail_in_one_line() {
             "a factor from 1 to 16",
         ),
         (&["bench", "--slow-down", "eq11"][..], "SERIES=FACTOR"),
+        (
+            &["bench", "--history", "Cargo.toml"][..],
+            "--history Cargo.toml: line 1: not a run of shgen bench's history",
+        ),
         (
             &["bench", "--methods", "eq5", "--slow-down", "eq11=1.3"][..],
             "--slow-down eq11: not a series of this run",

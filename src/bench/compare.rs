@@ -1,9 +1,11 @@
 //! `shgen bench --compare EARLIER`: this run against an earlier run's
-//! results.json, figure by figure. Only the paired ratios carry intervals
-//! that hold from one run to the next, so only they are judged: a time of
-//! its own moves with the machine's state by more than its interval says
-//! (docs/bench.md, "From one run to the next"), and a ratio of two passes
-//! timed in turn cancels most of it.
+//! results.json, figure by figure. Only the paired figures carry intervals
+//! that hold from one run to the next, so only they are judged: the ratio
+//! of two passes timed in turn, which cancels most of the machine's state,
+//! and, where both runs' histories measured how far they move between
+//! runs, each pass's floor (docs/bench.md, "Between runs"). A series
+//! row's time moves with the machine's state by more than its interval
+//! says.
 
 use std::path::Path;
 
@@ -88,7 +90,13 @@ pub struct Comparison {
     pub now_commit: String,
     /// The same CPU, core count and adapter in both runs.
     pub same_machine: bool,
-    /// The ratios both runs timed across the run, judged.
+    /// The machine's runs each run's spread between runs comes from (the
+    /// fewest over its figures): 0 where its intervals are its own alone.
+    pub earlier_runs_measured: usize,
+    pub now_runs_measured: usize,
+    /// The paired figures both runs timed across the run, judged: the
+    /// ratios, and the floors where both runs measured their spread
+    /// between runs.
     pub judged: Vec<Compared>,
     /// The series timed in both runs whose intervals hold within a run
     /// only: their change, not judged.
@@ -101,7 +109,8 @@ pub struct Comparison {
 #[derive(Clone, Debug, Serialize)]
 pub struct Compared {
     pub scene: String,
-    /// `eq5 / eq11`: the ratio of two series' shading times.
+    /// `eq5 / eq11`: the ratio of two series' shading times; `eq11`: a
+    /// series' floor, in ms.
     pub figure: String,
     pub earlier: Ratio,
     pub now: Ratio,
@@ -121,12 +130,34 @@ pub struct Change {
     pub change: f64,
 }
 
-/// A paired entry's figure: the ratio of its two series.
-fn figure(paired: &Paired) -> (String, Ratio) {
-    (
+/// A paired entry's figures: the ratio of its two series, and with
+/// `times` each series' floor.
+fn figures(paired: &Paired, times: bool) -> Vec<(String, Ratio)> {
+    let ratio = (
         format!("{} / {}", paired.numerator, paired.denominator),
         paired.ratio,
-    )
+    );
+    let floors = [
+        (paired.numerator.clone(), paired.numerator_ms),
+        (paired.denominator.clone(), paired.denominator_ms),
+    ];
+    let floors = floors.into_iter().filter(|_| times);
+    std::iter::once(ratio).chain(floors).collect()
+}
+
+impl Figures {
+    /// The fewest of the machine's runs that any paired figure's spread
+    /// between runs comes from; 0 where one has none.
+    fn runs_measured(&self) -> usize {
+        let mut paired = self.scenes.iter().flat_map(|s| &s.paired).peekable();
+        match paired.peek() {
+            None => 0,
+            Some(_) => paired
+                .map(|p| p.between_runs.map_or(0, |b| b.runs))
+                .min()
+                .unwrap_or(0),
+        }
+    }
 }
 
 /// `now` against `earlier`.
@@ -134,13 +165,15 @@ pub fn compare(earlier: &Figures, now: &Figures) -> Comparison {
     let mut judged: Vec<Compared> = Vec::new();
     let mut not_judged = Vec::new();
     let mut in_one_run_only = Vec::new();
+    let (earlier_runs, now_runs) = (earlier.runs_measured(), now.runs_measured());
+    let times = earlier_runs > 0 && now_runs > 0;
     for scene in &now.scenes {
         let before = earlier.scenes.iter().find(|s| s.scene == scene.scene);
         let earlier_figures: Vec<(String, Ratio)> = before
-            .map(|b| b.paired.iter().map(figure).collect())
+            .map(|b| b.paired.iter().flat_map(|p| figures(p, times)).collect())
             .unwrap_or_default();
         let mut seen = Vec::new();
-        for (figure, value) in scene.paired.iter().map(figure) {
+        for (figure, value) in scene.paired.iter().flat_map(|p| figures(p, times)) {
             seen.push(figure.clone());
             match earlier_figures.iter().find(|(f, _)| *f == figure) {
                 Some(&(_, was)) => judged.push(Compared {
@@ -182,6 +215,8 @@ pub fn compare(earlier: &Figures, now: &Figures) -> Comparison {
         now: now.folder.clone(),
         now_commit: is.commit.clone(),
         same_machine: was.cpu == is.cpu && was.cores == is.cores && was.adapter == is.adapter,
+        earlier_runs_measured: earlier_runs,
+        now_runs_measured: now_runs,
         judged,
         not_judged,
         in_one_run_only,
@@ -197,7 +232,20 @@ pub fn markdown(comparison: &Comparison) -> String {
     if !comparison.same_machine {
         text += "The earlier run is from another machine (CPU, cores or adapter): a difference may be the machine's.\n\n";
     }
-    text += "Each ratio is of its two passes' floors, their fastest rounds in blocks timed across the run, ± the interval its run gives it; a difference is resolved where the two intervals do not overlap.\n\n";
+    text += "Each figure is a pass's floor, its fastest round of the blocks timed across the run (ms), or the ratio of two passes' floors, ± the interval its run gives it: the wider of the run's own and the spread of the machine's runs in its history. A difference is resolved where the two intervals do not overlap.";
+    let measured = |runs: usize| match runs {
+        0 => "its own alone (no build timed twice in its history)".to_string(),
+        runs => format!("widened by the spread of {runs} runs"),
+    };
+    text += &format!(
+        " The earlier run's intervals are {}; this run's {}.",
+        measured(comparison.earlier_runs_measured),
+        measured(comparison.now_runs_measured)
+    );
+    if comparison.earlier_runs_measured == 0 || comparison.now_runs_measured == 0 {
+        text += " The floors are judged only where both runs measured their spread between runs, so only the ratios are.";
+    }
+    text += "\n\n";
     text += "| scene | figure | earlier | now | now / earlier | |\n|---|---|---:|---:|---:|---|\n";
     for c in &comparison.judged {
         let verdict = match (c.resolved, c.change > 1.0) {

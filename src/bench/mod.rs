@@ -10,6 +10,7 @@
 
 mod bytes;
 mod compare;
+mod history;
 mod image;
 mod options;
 mod paired;
@@ -37,6 +38,7 @@ use crate::report::BandError;
 pub use compare::{
     Change, Compared, Comparison, Figures, compare, markdown as comparison_markdown,
 };
+pub use history::{BetweenRuns, HISTORY_RUNS, History, default_history};
 pub(crate) use image::{encode_png, srgb_byte};
 pub use options::{
     DEFAULT_HEIGHT, DEFAULT_OUT, DEFAULT_REFERENCES, DEFAULT_SEED, DEFAULT_TIME_LIMIT,
@@ -175,17 +177,20 @@ pub struct Run {
     /// results.json, results.csv, results.md, speed_vs_error.svg and the
     /// images, by name.
     pub files: Vec<(String, Vec<u8>)>,
+    /// The machine's history with this run added, written after the files.
+    pub history: Option<History>,
 }
 
 impl Run {
-    /// Writes every file into `out`, all or none.
+    /// Writes every file into `out`, all or none, then the history.
     pub fn write(&self, out: &Path) -> Result<()> {
         let paths: Vec<(PathBuf, &[u8])> = self
             .files
             .iter()
             .map(|(name, bytes)| (out.join(name), bytes.as_slice()))
             .collect();
-        write_outputs(&paths)
+        write_outputs(&paths)?;
+        self.history.as_ref().map_or(Ok(()), History::write)
     }
 }
 
@@ -198,6 +203,7 @@ pub fn run(options: &Options) -> Result<Run> {
         .as_deref()
         .map(|folder| Figures::read(folder, "--compare"))
         .transpose()?;
+    let mut history = options.history.as_deref().map(History::read).transpose()?;
     // The compilers open first: RADV's null device needs the environment
     // set while no other Vulkan user runs.
     let (compilers, compiled_by) = open_compilers(&options.compile_for);
@@ -240,7 +246,12 @@ pub fn run(options: &Options) -> Result<Run> {
         first_reference.get_or_insert(reference);
         scenes.push(measured);
     }
-    for (index, figures) in paired.finish()? {
+    let machine = results::Machine::here(gpu.adapter_name());
+    let mut figures = paired.finish()?;
+    if let Some(history) = &mut history {
+        history.add_and_widen(&machine, &options.setup(), &options.scenes, &mut figures);
+    }
+    for (index, figures) in figures {
         renderer.paired(&mut scenes[index], figures, options.triple);
     }
     let measured: Vec<(&Scene, &SceneResults, &Samples)> = sampled
@@ -266,7 +277,7 @@ pub fn run(options: &Options) -> Result<Run> {
 
     let mut results = Results {
         comparison: None,
-        machine: results::Machine::here(gpu.adapter_name()),
+        machine,
         adapter: gpu.adapter_name(),
         timing_source: if gpu.has_timestamps() {
             "gpu-timestamps"
@@ -287,7 +298,11 @@ pub fn run(options: &Options) -> Result<Run> {
     };
     results.comparison = earlier.map(|e| compare(&e, &Figures::of(&results, &options.out)));
     files.extend(report::files(&results)?);
-    Ok(Run { results, files })
+    Ok(Run {
+        results,
+        files,
+        history,
+    })
 }
 
 /// A driver for each family of `families`, and the line the results give:

@@ -50,6 +50,11 @@ pub struct Options {
     pub slow_down: Option<SlowDown>,
     /// An earlier run's folder, whose results.json the run is compared with.
     pub compare: Option<PathBuf>,
+    /// The machine's history of runs (JSON Lines), read before the run and
+    /// written with its files: how far the paired figures moved between
+    /// its runs widens their intervals ([`History`](super::History)).
+    /// None: the run's own intervals alone.
+    pub history: Option<PathBuf>,
 }
 
 /// One series made slower on purpose: each dispatch shades its samples
@@ -107,6 +112,7 @@ impl Default for Options {
             time_limit: DEFAULT_TIME_LIMIT,
             slow_down: None,
             compare: None,
+            history: None,
         }
     }
 }
@@ -232,6 +238,30 @@ impl Options {
                     .map(move |&(s, w)| (s, bands, w))
             })
             .collect()
+    }
+
+    /// What decides the paired timings besides the build: the image, the
+    /// scenes, what else the run shades between the blocks, and a
+    /// slow-down. Runs of one build and setup are repeats of each other.
+    pub(super) fn setup(&self) -> String {
+        let list = |items: Vec<String>| items.join(",");
+        format!(
+            "{}x{} scenes {} series {} bands {} windows {} references {} triple {} time-limit {}s slow-down {}",
+            self.width,
+            self.height,
+            list(self.scenes.iter().map(|s| s.name.clone()).collect()),
+            list(self.series.iter().map(Series::name).collect()),
+            list(self.bands.iter().map(Bands::to_string).collect()),
+            list(self.windows.iter().map(Window::to_string).collect()),
+            self.references,
+            self.triple.map_or("default", TripleProduct::name),
+            self.time_limit.as_secs_f64(),
+            self.slow_down.map_or("none".to_string(), |s| format!(
+                "{}={}",
+                s.series.name(),
+                s.factor
+            )),
+        )
     }
 
     /// The band counts of the Fig. 5 case: those from 3, where the 3-band

@@ -143,6 +143,8 @@ impl<'r, 's> PairedTiming<'r, 's> {
                     numerator_ms: floors.ms[0],
                     denominator_ms: floors.ms[1],
                     block_ms: pair.blocks,
+                    within_run: [floors.ratio, floors.ms[0], floors.ms[1]].map(|f| f.uncertainty),
+                    between_runs: None,
                 };
                 (pair.scene, paired)
             })

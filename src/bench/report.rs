@@ -337,11 +337,23 @@ pub fn markdown(results: &Results) -> String {
                 .iter()
                 .map(|(t, r)| format!("{r:.1}× with {}", t.name()))
                 .collect();
+            let between = scene
+                .paired
+                .iter()
+                .find(|p| p.ratio == ratio.shading_time)
+                .and_then(|p| p.between_runs);
+            let interval = match between {
+                Some(b) => format!(
+                    "the wider of the 95% comparison intervals that its replicas' spread and \
+                     this machine's {} runs in its history give",
+                    b.runs
+                ),
+                None => "the 95% comparison interval that its replicas' spread gives".to_string(),
+            };
             text += &format!(
                 "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: shading time {}× \
-                 (the ratio of each pass's fastest round of {} blocks timed across the run, ± the \
-                 95% comparison interval that its replicas' spread gives), \
-                 operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
+                 (the ratio of each pass's fastest round of {} blocks timed across the run, ± \
+                 {interval}), operations {:.1}× ({}); paper (RTX 2080, 1920×968) \
                  {:.1}× (836.34/6.09), against a naive Eq. 5.\n",
                 ratio.bands,
                 ratio.triple.name(),

@@ -10,6 +10,7 @@ use crate::methods::{Method, TripleProduct};
 use crate::report::ShaderStatistics;
 
 use super::Diffuse;
+use super::history::BetweenRuns;
 use super::stats::{Block, Difference, Estimate, Ratio as TimeRatio};
 
 /// One series at one band count.
@@ -210,9 +211,10 @@ pub struct SceneResults {
 
 /// Two series' shading passes timed in turn in [`BLOCKS`](super::BLOCKS)
 /// blocks spread across the run, each block in [`REPLICAS`](super::stats::REPLICAS)
-/// rounds: each pass's floor and the ratio of the floors, each with the 95%
-/// comparison interval that the replicas' spread over the run's pairs
-/// gives ([`Floors`](super::stats::Floors)).
+/// rounds: each pass's floor and the ratio of the floors, each with a 95%
+/// comparison interval, the larger of the one the replicas' spread over
+/// the run's pairs gives ([`Floors`](super::stats::Floors)) and the one
+/// the machine's runs give ([`History`](super::History)).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Paired {
     pub numerator: String,
@@ -225,6 +227,16 @@ pub struct Paired {
     /// Each block's replicas, each the numerator's time and the
     /// denominator's per shading, in the order the blocks ran.
     pub block_ms: Vec<Block>,
+    /// The half-widths the run's replicas alone give: the ratio's, the
+    /// numerator's and the denominator's.
+    #[serde(default)]
+    pub within_run: [f64; 3],
+    /// How far the figures move from one run to the next on this machine,
+    /// from its history (`--history`): each interval above is the larger
+    /// of the run's own and this one's. None without a history, or before
+    /// a build's second run.
+    #[serde(default)]
+    pub between_runs: Option<BetweenRuns>,
 }
 
 /// One series' shading time per covered pixel in every scene, timed in

@@ -268,7 +268,7 @@ fn relative_half_width(figures: &[[f64; REPLICAS]]) -> f64 {
 
 /// Student's t at 97.5% for `degrees` degrees of freedom; above 30, that
 /// of 30, which overstates 1.96 by 4%.
-fn student_t975(degrees: usize) -> f64 {
+pub(super) fn student_t975(degrees: usize) -> f64 {
     const T975: [f64; 30] = [
         12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
         2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,

@@ -86,6 +86,11 @@ pub struct Args {
     /// shades its samples FACTOR times, as a regression would, to check what --compare resolves.
     #[arg(long, value_parser = parse_slow_down)]
     slow_down: Option<bench::SlowDown>,
+    /// The machine's history of runs, a JSON Lines file the run reads and joins: how far the
+    /// paired figures moved between its runs widens their intervals. `none` for none; by
+    /// default `shgen/bench-history.jsonl` in the user's cache folder.
+    #[arg(long, value_name = "FILE")]
+    history: Option<PathBuf>,
 }
 
 fn parse_slow_down(text: &str) -> Result<bench::SlowDown, String> {
@@ -183,6 +188,11 @@ pub fn run(args: &Args) -> Result<()> {
             .collect(),
         slow_down: args.slow_down,
         compare: args.compare.clone(),
+        history: match &args.history {
+            Some(path) if path.as_os_str() == "none" => None,
+            Some(path) => Some(path.clone()),
+            None => bench::default_history(),
+        },
     };
     let run = bench::run(&options)?;
     // Standard output first: if it fails, no file is written.

@@ -1,0 +1,444 @@
+//! The machine's runs, kept in a history file, for how far each paired
+//! figure moves from one run to the next: what no single run can see. On
+//! a shared host a state can last minutes and hold eq5 a quarter slower
+//! through a whole default run, and a run's replicas share it
+//! (docs/bench.md, "Between runs"). The runs of one build on this machine,
+//! this one among them, show it: their figures' deviation about their
+//! build's mean, pooled over the scenes and the builds of the machine's
+//! latest runs, widens each paired interval to what another run gives.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::output::write_outputs;
+
+use super::results::{Machine, Paired};
+use super::scene::Scene;
+use super::stats::{Ratio, student_t975};
+
+/// The latest runs of this machine whose spread widens a run's intervals:
+/// enough for the pooled spread to settle, few enough that the host's
+/// states of other days age out.
+pub const HISTORY_RUNS: usize = 20;
+/// The runs of all machines a history file keeps.
+const KEPT_RUNS: usize = 200;
+
+/// How far a paired figure moves from one run to the next on this machine.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BetweenRuns {
+    /// The machine's runs with the figure it is measured from, this one included.
+    pub runs: usize,
+    /// The pooled deviation's degrees of freedom: per build and scene, its runs less one.
+    pub degrees: usize,
+    /// The standard deviation of one run's log ratio, log numerator time
+    /// and log denominator time: each a relative deviation.
+    pub relative_deviation: [f64; 3],
+}
+
+/// A history file and the runs it holds, oldest first.
+#[derive(Debug)]
+pub struct History {
+    path: PathBuf,
+    runs: Vec<Recorded>,
+}
+
+/// One run as the history keeps it.
+#[derive(Debug, Serialize, Deserialize)]
+struct Recorded {
+    cpu: String,
+    cores: usize,
+    adapter: String,
+    /// The commit and the options that decide what is timed: the runs of
+    /// one build are the repeats whose spread is pooled.
+    build: String,
+    figures: Vec<Figure>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+struct Figure {
+    scene: String,
+    numerator: String,
+    denominator: String,
+    bands: u32,
+    /// The ratio, the numerator's time and the denominator's.
+    values: [f64; 3],
+}
+
+/// The default history file: `shgen/bench-history.jsonl` in the user's
+/// cache folder (`$XDG_CACHE_HOME`, else `~/.cache`), if there is one.
+pub fn default_history() -> Option<PathBuf> {
+    let absolute = |name: &str| {
+        std::env::var_os(name)
+            .map(PathBuf::from)
+            .filter(|p| p.is_absolute())
+    };
+    let cache =
+        absolute("XDG_CACHE_HOME").or_else(|| absolute("HOME").map(|h| h.join(".cache")))?;
+    Some(cache.join("shgen").join("bench-history.jsonl"))
+}
+
+impl History {
+    /// The runs in `path`, none if it does not exist yet.
+    pub fn read(path: &Path) -> Result<History> {
+        let fail = |what: String| Error::usage(format!("--history {}: {what}", path.display()));
+        let text = match std::fs::read_to_string(path) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+            Err(e) => return Err(fail(e.to_string())),
+        };
+        let runs = text
+            .lines()
+            .enumerate()
+            .filter(|(_, line)| !line.trim().is_empty())
+            .map(|(number, line)| {
+                serde_json::from_str(line).map_err(|e| {
+                    fail(format!(
+                        "line {}: not a run of shgen bench's history ({e})",
+                        number + 1
+                    ))
+                })
+            })
+            .collect::<Result<_>>()?;
+        Ok(History {
+            path: path.to_path_buf(),
+            runs,
+        })
+    }
+
+    /// Adds this run's paired figures (by index into `scenes`) to the
+    /// history and widens each interval to the larger of the run's own and
+    /// the spread between runs: the latest [`HISTORY_RUNS`] of `machine`
+    /// and this one, `setup` the options that decide what the run timed.
+    pub fn add_and_widen(
+        &mut self,
+        machine: &Machine,
+        setup: &str,
+        scenes: &[Scene],
+        paired: &mut [(usize, Paired)],
+    ) {
+        self.runs.push(Recorded {
+            cpu: machine.cpu.clone(),
+            cores: machine.cores,
+            adapter: machine.adapter.clone(),
+            build: format!("{} {setup}", machine.commit),
+            figures: paired
+                .iter()
+                .filter(|(_, p)| {
+                    [p.ratio, p.numerator_ms, p.denominator_ms]
+                        .iter()
+                        .all(|f| f.value.is_finite() && f.value > 0.0)
+                })
+                .map(|(scene, p)| Figure {
+                    scene: scenes[*scene].name.clone(),
+                    numerator: p.numerator.clone(),
+                    denominator: p.denominator.clone(),
+                    bands: p.bands,
+                    values: [p.ratio.value, p.numerator_ms.value, p.denominator_ms.value],
+                })
+                .collect(),
+        });
+        let now = self.runs.last().expect("this run was just added");
+        let same_machine: Vec<&Recorded> = self
+            .runs
+            .iter()
+            .rev()
+            .filter(|r| r.cpu == now.cpu && r.cores == now.cores && r.adapter == now.adapter)
+            .take(HISTORY_RUNS + 1)
+            .collect();
+        for (_, figures) in paired.iter_mut() {
+            if let Some(between) = spread(&same_machine, figures) {
+                widen(figures, between);
+            }
+        }
+    }
+
+    /// Writes the history back, the oldest runs beyond [`KEPT_RUNS`] dropped.
+    pub fn write(&self) -> Result<()> {
+        let kept = &self.runs[self.runs.len().saturating_sub(KEPT_RUNS)..];
+        let mut text = String::new();
+        for run in kept {
+            text += &serde_json::to_string(run).expect("a run serialises");
+            text.push('\n');
+        }
+        if let Some(folder) = self.path.parent().filter(|f| !f.as_os_str().is_empty()) {
+            std::fs::create_dir_all(folder).map_err(|e| {
+                Error::usage(format!(
+                    "--history: cannot create {}: {e}",
+                    folder.display()
+                ))
+            })?;
+        }
+        write_outputs(&[(self.path.clone(), text.as_bytes())])
+    }
+}
+
+/// How far `figures`' kind (its two series and band count) moves between
+/// `runs`: per build and scene, the deviation of the logs about their mean,
+/// pooled. None with no build timed twice.
+fn spread(runs: &[&Recorded], figures: &Paired) -> Option<BetweenRuns> {
+    let mut by_build_and_scene: BTreeMap<(&str, &str), Vec<[f64; 3]>> = BTreeMap::new();
+    let mut timed_in = 0;
+    for run in runs {
+        let mut timed = false;
+        for figure in &run.figures {
+            if figure.numerator == figures.numerator
+                && figure.denominator == figures.denominator
+                && figure.bands == figures.bands
+            {
+                timed = true;
+                by_build_and_scene
+                    .entry((&run.build, &figure.scene))
+                    .or_default()
+                    .push(figure.values.map(f64::ln));
+            }
+        }
+        timed_in += usize::from(timed);
+    }
+    let mut squares = [0.0; 3];
+    let mut degrees = 0;
+    for logs in by_build_and_scene.values() {
+        let n = logs.len() as f64;
+        for (q, square) in squares.iter_mut().enumerate() {
+            let mean = logs.iter().map(|l| l[q]).sum::<f64>() / n;
+            *square += logs.iter().map(|l| (l[q] - mean).powi(2)).sum::<f64>();
+        }
+        degrees += logs.len() - 1;
+    }
+    (degrees > 0).then(|| BetweenRuns {
+        runs: timed_in,
+        degrees,
+        relative_deviation: squares.map(|s| (s / degrees as f64).sqrt()),
+    })
+}
+
+/// Each of `figures`' intervals the larger of its own and the 95%
+/// comparison interval of `between`: t/√2 of one run's deviation, as two
+/// runs' intervals overlap unless they differ by t·√2 deviations.
+fn widen(figures: &mut Paired, between: BetweenRuns) {
+    let factor = student_t975(between.degrees) / std::f64::consts::SQRT_2;
+    let widened = |figure: &mut Ratio, deviation: f64| {
+        figure.uncertainty = figure.uncertainty.max(factor * deviation * figure.value);
+    };
+    let [ratio, numerator, denominator] = between.relative_deviation;
+    widened(&mut figures.ratio, ratio);
+    widened(&mut figures.numerator_ms, numerator);
+    widened(&mut figures.denominator_ms, denominator);
+    figures.between_runs = Some(between);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::scene::TableScene;
+    use super::super::stats::{Block, Floors};
+    use super::super::summary::mean_and_deviation;
+    use super::*;
+
+    fn machine(cpu: &str) -> Machine {
+        Machine {
+            cpu: cpu.to_string(),
+            cores: 2,
+            adapter: "lavapipe".to_string(),
+            commit: "abc1234",
+        }
+    }
+
+    fn scenes() -> Vec<Scene> {
+        TableScene::ALL.map(TableScene::scene).to_vec()
+    }
+
+    /// eq5 over eq11 with these floors, each interval `within` of its value.
+    fn paired(numerator_ms: f64, denominator_ms: f64, within: f64) -> Paired {
+        let figure = |value: f64| Ratio {
+            value,
+            uncertainty: within * value,
+        };
+        let ratio = numerator_ms / denominator_ms;
+        Paired {
+            numerator: "eq5".to_string(),
+            denominator: "eq11".to_string(),
+            bands: 9,
+            ratio: figure(ratio),
+            numerator_ms: figure(numerator_ms),
+            denominator_ms: figure(denominator_ms),
+            block_ms: Vec::new(),
+            within_run: [ratio, numerator_ms, denominator_ms].map(|v| within * v),
+            between_runs: None,
+        }
+    }
+
+    /// One run of the first scene with these floors, added to `history`.
+    fn add(history: &mut History, cpu: &str, setup: &str, ms: [f64; 2]) -> Paired {
+        let mut figures = [(0, paired(ms[0], ms[1], 0.001))];
+        history.add_and_widen(&machine(cpu), setup, &scenes(), &mut figures);
+        figures[0].1.clone()
+    }
+
+    fn empty() -> History {
+        History {
+            path: PathBuf::from("unused"),
+            runs: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_spread_pools_each_builds_deviation_on_this_machine_only() {
+        let mut history = empty();
+        for ms in [[9.0, 1.0], [10.0, 1.0], [11.0, 1.0]] {
+            add(&mut history, "EPYC", "a", ms);
+        }
+        // Another machine's runs, however far apart, do not count.
+        for ms in [[1.0, 1.0], [50.0, 1.0]] {
+            add(&mut history, "Xeon", "a", ms);
+        }
+        // Another build's runs are repeats of each other, not of the first
+        // build's: its shift to 20 ms is not spread.
+        add(&mut history, "EPYC", "b", [20.0, 2.0]);
+        let last = add(&mut history, "EPYC", "b", [22.0, 2.0]);
+        let logs = |v: &[f64]| -> f64 {
+            let logs: Vec<f64> = v.iter().map(|x| x.ln()).collect();
+            let mean = logs.iter().sum::<f64>() / logs.len() as f64;
+            logs.iter().map(|l| (l - mean).powi(2)).sum()
+        };
+        let squares = logs(&[9.0, 10.0, 11.0]) + logs(&[20.0, 22.0]);
+        let between = last.between_runs.unwrap();
+        assert_eq!((between.runs, between.degrees), (5, 3));
+        let deviation = (squares / 3.0).sqrt();
+        assert!((between.relative_deviation[1] - deviation).abs() < 1e-12);
+        assert!((between.relative_deviation[0] - deviation).abs() < 1e-12);
+        assert_eq!(between.relative_deviation[2], 0.0);
+        // t at 3 degrees of freedom over √2, of the deviation, of the value.
+        let expected = 3.182 / std::f64::consts::SQRT_2 * deviation * 22.0;
+        assert!((last.numerator_ms.uncertainty - expected).abs() < 1e-9);
+        // eq11's floor never moved: its own interval stays.
+        assert_eq!(last.denominator_ms.uncertainty, 0.002);
+        assert_eq!(last.within_run[2], 0.002);
+    }
+
+    #[test]
+    fn a_first_run_keeps_its_own_interval_and_a_new_build_takes_the_machines_spread() {
+        let mut history = empty();
+        let first = add(&mut history, "EPYC", "a", [9.0, 1.0]);
+        assert_eq!(first.between_runs, None);
+        assert_eq!(first.ratio.uncertainty, first.within_run[0]);
+        add(&mut history, "EPYC", "a", [10.0, 1.0]);
+        let new_build = add(&mut history, "EPYC", "b", [30.0, 1.0]);
+        let between = new_build.between_runs.unwrap();
+        assert_eq!((between.runs, between.degrees), (3, 1));
+        assert!(new_build.ratio.uncertainty > 10.0 * new_build.within_run[0]);
+    }
+
+    #[test]
+    fn only_the_machines_latest_runs_count() {
+        let mut history = empty();
+        for k in 0..10 {
+            add(
+                &mut history,
+                "EPYC",
+                "a",
+                [if k % 2 == 0 { 5.0 } else { 20.0 }, 1.0],
+            );
+        }
+        let mut last = None;
+        for k in 0..HISTORY_RUNS {
+            last = Some(add(
+                &mut history,
+                "EPYC",
+                "a",
+                [10.0 + 0.01 * k as f64, 1.0],
+            ));
+        }
+        let between = last.unwrap().between_runs.unwrap();
+        assert_eq!(between.runs, HISTORY_RUNS + 1);
+        assert!(between.relative_deviation[0] < 0.2, "{between:?}");
+    }
+
+    #[test]
+    fn a_history_is_read_back_and_a_bad_line_is_refused() {
+        let folder = tempfile::tempdir().unwrap();
+        let path = folder.path().join("cache").join("history.jsonl");
+        let mut history = History::read(&path).unwrap();
+        add(&mut history, "EPYC", "a", [9.0, 1.0]);
+        history.write().unwrap();
+        let mut again = History::read(&path).unwrap();
+        assert_eq!(again.runs.len(), 1);
+        assert!(
+            add(&mut again, "EPYC", "a", [10.0, 1.0])
+                .between_runs
+                .is_some()
+        );
+        std::fs::write(&path, "{\"cpu\": 1}\n").unwrap();
+        let error = History::read(&path).unwrap_err().to_string();
+        assert!(
+            error.contains("line 1: not a run of shgen bench's history"),
+            "{error}"
+        );
+        assert!(!error.contains('\n'), "{error}");
+    }
+
+    /// Issue 41 on two recorded sets of ten default runs, each run's floors
+    /// and replicas' intervals from its blocks, then widened by the runs
+    /// before it and itself, as `--history` does: at 074e114, where the
+    /// host stayed in one state, and at 320fc1e, where eq5's floor was 25
+    /// to 45% high through the whole of runs 3, 5 and 9. In every scene
+    /// eq5/eq11's intervals overlap in at least 90% of the 45 pairs, and
+    /// the median half-width is within 2.5 standard deviations of the ten.
+    #[test]
+    fn recorded_sets_of_ten_runs_hold_once_widened_by_their_history() {
+        #[derive(Deserialize)]
+        struct Recorded {
+            scene: String,
+            numerator: String,
+            denominator: String,
+            block_ms: Vec<Block>,
+        }
+        let sets = [
+            include_str!("../../tests/out/bench-blocks/ten-runs-074e114.json"),
+            include_str!("../../tests/out/bench-blocks/ten-runs-320fc1e.json"),
+        ];
+        let scenes = scenes();
+        for set in sets {
+            let runs: Vec<Vec<Recorded>> = serde_json::from_str(set).unwrap();
+            let mut history = empty();
+            let mut by_scene: BTreeMap<usize, Vec<Ratio>> = BTreeMap::new();
+            for run in &runs {
+                let slices: Vec<&[Block]> = run.iter().map(|p| p.block_ms.as_slice()).collect();
+                let mut figures: Vec<(usize, Paired)> = run
+                    .iter()
+                    .zip(Floors::pooled(&slices))
+                    .map(|(pair, floors)| {
+                        let scene = scenes.iter().position(|s| s.name == pair.scene).unwrap();
+                        let mut figures = paired(floors.ms[0].value, floors.ms[1].value, 0.0);
+                        figures.numerator = pair.numerator.clone();
+                        figures.denominator = pair.denominator.clone();
+                        (figures.ratio, figures.numerator_ms, figures.denominator_ms) =
+                            (floors.ratio, floors.ms[0], floors.ms[1]);
+                        (scene, figures)
+                    })
+                    .collect();
+                history.add_and_widen(&machine("EPYC"), "default", &scenes, &mut figures);
+                for (scene, figures) in figures {
+                    if figures.numerator == "eq5" {
+                        by_scene.entry(scene).or_default().push(figures.ratio);
+                    }
+                }
+            }
+            assert_eq!(by_scene.len(), 4);
+            for (scene, ratios) in &by_scene {
+                let values: Vec<f64> = ratios.iter().map(|r| r.value).collect();
+                let sd = mean_and_deviation(&values).1;
+                let mut widths: Vec<f64> = ratios.iter().map(|r| r.uncertainty).collect();
+                widths.sort_by(f64::total_cmp);
+                let median = (widths[4] + widths[5]) / 2.0;
+                assert!(median <= 2.5 * sd, "{scene}: {widths:?} against {sd}");
+                let overlapping = (0..10)
+                    .flat_map(|i| (i + 1..10).map(move |j| (i, j)))
+                    .filter(|&(i, j)| !ratios[i].resolved_from(ratios[j]))
+                    .count();
+                assert!(overlapping >= 41, "{scene}: {overlapping} of 45");
+            }
+        }
+    }
+}
