@@ -558,6 +558,19 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     assert!((ratio - floor).abs() <= 1e-12 * ratio, "{paired}");
 }
 
+/// `shgen bench --compare folder/earlier --against folder/later`'s output.
+fn compare_recorded(folder: &str, earlier: &str, later: &str) -> String {
+    let output = shgen(&[
+        "bench",
+        "--compare",
+        &format!("{folder}/{earlier}"),
+        "--against",
+        &format!("{folder}/{later}"),
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    String::from_utf8(output.stdout).unwrap()
+}
+
 /// Issue 41 on real figures: three default runs at 5279637 on this 2-core
 /// machine, one after another, kept in `tests/out/bench-compare/` (their
 /// results.json cut to what a comparison reads). A run with eq11 made 1.3×
@@ -566,21 +579,12 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
 /// which does not time eq11, unresolved. The two plain runs are the same
 /// build, yet the first found eq5's floor 4% high through the whole run and
 /// resolves three scenes of four against the second: the case issue 41
-/// still misses (docs/bench.md, "Replicas").
+/// still misses (docs/bench.md, "Replicas"). These runs had no history, so
+/// their intervals are their own and only the ratios are judged.
 #[test]
 fn compare_judges_three_default_runs_figures() {
     let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/out/bench-compare");
-    let against = |earlier: &str, later: &str| {
-        let output = shgen(&[
-            "bench",
-            "--compare",
-            &format!("{folder}/{earlier}"),
-            "--against",
-            &format!("{folder}/{later}"),
-        ]);
-        assert!(output.status.success(), "{output:?}");
-        String::from_utf8(output.stdout).unwrap()
-    };
+    let against = |earlier: &str, later: &str| compare_recorded(folder, earlier, later);
     let verdict = |comparison: &str, scene: &str, figure: &str| {
         let line = comparison
             .lines()
@@ -592,6 +596,7 @@ fn compare_judges_three_default_runs_figures() {
     for earlier in ["first", "second"] {
         let slowed = against(earlier, "slowed");
         assert!(slowed.contains("4 of 8 differences resolved."), "{slowed}");
+        assert!(slowed.contains("so only the ratios are."), "{slowed}");
         for scene in scenes {
             assert_eq!(verdict(&slowed, scene, "eq5 / eq11"), "resolved: lower");
             assert_eq!(verdict(&slowed, scene, "lights / eq11-rot"), "not resolved");
@@ -614,6 +619,57 @@ fn compare_judges_three_default_runs_figures() {
     );
     let (code, stderr) = common::binary::failure(&shgen(&["bench", "--against", folder]));
     assert_eq!(code, 2, "{stderr}");
+}
+
+/// The same with `--history`: runs 9 and 10 of a set of ten default runs at
+/// 391f337 and a run with eq11 made 1.3× slower after them, each widened by
+/// the machine's runs before it (`tests/out/bench-compare-history/`). Both
+/// runs' intervals hold the spread between runs, so each pass's floor is
+/// judged too. The host drifted over those runs (eq11's floor 0.63 to 0.98
+/// ms over the ten), the intervals widened to match, and neither case is
+/// what issue 41 asks: the rerun resolves horizon's eq5/eq11 (1.28×), and
+/// the slower eq11 lowers eq5/eq11 resolved in two scenes of four, its own
+/// floor 1.26× to 1.37× in three, resolved against the second run in
+/// horizon only.
+#[test]
+fn compare_judges_the_floors_of_runs_widened_by_their_history() {
+    let folder = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/out/bench-compare-history"
+    );
+    let against = |earlier: &str, later: &str| compare_recorded(folder, earlier, later);
+    let resolved = |comparison: &str| -> Vec<String> {
+        comparison
+            .lines()
+            .filter(|l| l.ends_with("| resolved: lower |") || l.ends_with("| resolved: higher |"))
+            .map(|l| {
+                let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+                format!("{} {} {}", cells[1], cells[2], cells[6])
+            })
+            .collect()
+    };
+    let rerun = against("first", "second");
+    assert!(
+        rerun.contains("widened by the spread of 10 runs"),
+        "{rerun}"
+    );
+    assert!(rerun.contains("1 of 24 differences resolved."), "{rerun}");
+    assert_eq!(resolved(&rerun), ["horizon eq5 / eq11 resolved: higher"]);
+    assert_eq!(
+        resolved(&against("first", "slowed")),
+        [
+            "mixed eq5 / eq11 resolved: lower",
+            "horizon eq5 / eq11 resolved: lower"
+        ]
+    );
+    assert_eq!(
+        resolved(&against("second", "slowed")),
+        [
+            "mixed eq5 / eq11 resolved: lower",
+            "horizon eq5 / eq11 resolved: lower",
+            "horizon eq11 resolved: higher"
+        ]
+    );
 }
 
 #[test]

@@ -56,7 +56,7 @@ fn hostile() -> Vec<OsString> {
 }
 
 /// A bench run small enough to finish at once.
-const QUICK_BENCH: [&str; 19] = [
+const QUICK_BENCH: [&str; 21] = [
     "bench",
     "--time-limit",
     "0",
@@ -76,6 +76,8 @@ const QUICK_BENCH: [&str; 19] = [
     "none",
     "--references",
     "1",
+    "--history",
+    "none",
 ];
 
 #[test]

@@ -130,6 +130,8 @@ fn bench_eq11(scene: &Path, bands: &str, window: &str) -> Vec<serde_json::Value>
         "0",
         "--compile-for",
         "none",
+        "--history",
+        "none",
     ]);
     assert!(
         output.status.success(),

@@ -6,7 +6,8 @@
 //! stretches where nothing else ran: each pass's floor, its fastest round,
 //! is the same from one run to the next, and so is the ratio of the floors.
 //! Each block times its pair in [`REPLICAS`] rounds back to back, and how
-//! far the replicas' floors part gives the figures' intervals.
+//! far the replicas' floors part gives the figures' intervals, which the
+//! machine's history of runs widens ([`History`](super::History)).
 
 use crate::brackets::Window;
 use crate::error::Result;

@@ -198,7 +198,8 @@ impl Floors {
     /// standard errors of a mean of the replicas, t at the pooled degrees
     /// of freedom. It covers how well the run found the floor; a state of
     /// the host that lasts the whole run the replicas share, and cannot
-    /// show (docs/bench.md, "Replicas").
+    /// show (docs/bench.md, "Replicas"): the machine's runs do
+    /// ([`History`](super::History)).
     pub fn pooled(pairs: &[&[Block]]) -> Vec<Floors> {
         let replica_floors: Vec<[[f64; 2]; REPLICAS]> = pairs
             .iter()
