@@ -621,23 +621,19 @@ fn compare_judges_three_default_runs_figures() {
     assert_eq!(code, 2, "{stderr}");
 }
 
-/// The same with `--history`: runs 9 and 10 of a set of ten default runs at
-/// 391f337 and a run with eq11 made 1.3× slower after them, each widened by
-/// the machine's runs before it (`tests/out/bench-compare-history/`). Both
-/// runs' intervals hold the spread between runs, so each pass's floor is
-/// judged too. The host drifted over those runs (eq11's floor 0.63 to 0.98
-/// ms over the ten), the intervals widened to match, and neither case is
-/// what issue 41 asks: the rerun resolves horizon's eq5/eq11 (1.28×), and
-/// the slower eq11 lowers eq5/eq11 resolved in two scenes of four, its own
-/// floor 1.26× to 1.37× in three, resolved against the second run in
-/// horizon only.
+/// The same with `--history`: runs 9 and 10 of each of two sets of ten
+/// default runs at 391f337 and a run with eq11 made 1.3× slower after them,
+/// each widened by the machine's runs before it
+/// (`tests/out/bench-compare-set{1,2}/`). Both runs' intervals hold the
+/// spread between runs, so each pass's floor is judged too. In the first
+/// set the host drifted (eq11's floor 0.63 to 0.98 ms over the ten) and the
+/// intervals widened to match: the rerun resolves horizon's eq5/eq11
+/// (1.28×), and the slower eq11 lowers eq5/eq11 resolved in two scenes of
+/// four. In the second, what issue 41 asks: the rerun resolves nothing, and
+/// the slower eq11 lowers eq5/eq11 resolved in every scene, though its own
+/// floor (1.15× to 1.27×) in none.
 #[test]
 fn compare_judges_the_floors_of_runs_widened_by_their_history() {
-    let folder = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/out/bench-compare-history"
-    );
-    let against = |earlier: &str, later: &str| compare_recorded(folder, earlier, later);
     let resolved = |comparison: &str| -> Vec<String> {
         comparison
             .lines()
@@ -648,28 +644,59 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
             })
             .collect()
     };
-    let rerun = against("first", "second");
-    assert!(
-        rerun.contains("widened by the spread of 10 runs"),
-        "{rerun}"
-    );
-    assert!(rerun.contains("1 of 24 differences resolved."), "{rerun}");
-    assert_eq!(resolved(&rerun), ["horizon eq5 / eq11 resolved: higher"]);
-    assert_eq!(
-        resolved(&against("first", "slowed")),
-        [
-            "mixed eq5 / eq11 resolved: lower",
-            "horizon eq5 / eq11 resolved: lower"
-        ]
-    );
-    assert_eq!(
-        resolved(&against("second", "slowed")),
-        [
-            "mixed eq5 / eq11 resolved: lower",
-            "horizon eq5 / eq11 resolved: lower",
-            "horizon eq11 resolved: higher"
-        ]
-    );
+    let every_scene = |figure: &str| -> Vec<String> {
+        ["mixed", "diffuse", "glossy", "horizon"]
+            .map(|scene| format!("{scene} {figure} resolved: lower"))
+            .to_vec()
+    };
+    let sets: [(&str, [Vec<String>; 3]); 2] = [
+        (
+            "set1",
+            [
+                vec!["horizon eq5 / eq11 resolved: higher".to_string()],
+                vec![
+                    "mixed eq5 / eq11 resolved: lower".to_string(),
+                    "horizon eq5 / eq11 resolved: lower".to_string(),
+                ],
+                vec![
+                    "mixed eq5 / eq11 resolved: lower".to_string(),
+                    "horizon eq5 / eq11 resolved: lower".to_string(),
+                    "horizon eq11 resolved: higher".to_string(),
+                ],
+            ],
+        ),
+        (
+            "set2",
+            [
+                Vec::new(),
+                {
+                    let mut v = every_scene("eq5 / eq11");
+                    v.insert(1, "mixed eq5 resolved: lower".to_string());
+                    v
+                },
+                every_scene("eq5 / eq11"),
+            ],
+        ),
+    ];
+    for (set, [rerun, slowed_first, slowed_second]) in sets {
+        let folder = format!(
+            "{}/tests/out/bench-compare-{set}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let against = |earlier: &str, later: &str| compare_recorded(&folder, earlier, later);
+        let first_second = against("first", "second");
+        assert!(
+            first_second.contains("widened by the spread of 10 runs"),
+            "{first_second}"
+        );
+        assert_eq!(resolved(&first_second), rerun, "{set}");
+        assert_eq!(resolved(&against("first", "slowed")), slowed_first, "{set}");
+        assert_eq!(
+            resolved(&against("second", "slowed")),
+            slowed_second,
+            "{set}"
+        );
+    }
 }
 
 #[test]
