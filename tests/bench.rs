@@ -522,6 +522,10 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
         markdown.contains(&format!("against the run in `{earlier_arg}`")),
         "{markdown}"
     );
+    assert!(
+        markdown.contains("this machine's 3 runs in its history give"),
+        "{markdown}"
+    );
     let comparison = &results["comparison"];
     assert_eq!(comparison["same_machine"], true, "{comparison}");
     assert_eq!(comparison["earlier_runs_measured"], 2, "{comparison}");

@@ -133,30 +133,27 @@ pub struct Change {
 /// A paired entry's figures: the ratio of its two series, and with
 /// `times` each series' floor.
 fn figures(paired: &Paired, times: bool) -> Vec<(String, Ratio)> {
-    let ratio = (
+    let mut figures = vec![(
         format!("{} / {}", paired.numerator, paired.denominator),
         paired.ratio,
-    );
-    let floors = [
-        (paired.numerator.clone(), paired.numerator_ms),
-        (paired.denominator.clone(), paired.denominator_ms),
-    ];
-    let floors = floors.into_iter().filter(|_| times);
-    std::iter::once(ratio).chain(floors).collect()
+    )];
+    if times {
+        figures.push((paired.numerator.clone(), paired.numerator_ms));
+        figures.push((paired.denominator.clone(), paired.denominator_ms));
+    }
+    figures
 }
 
 impl Figures {
     /// The fewest of the machine's runs that any paired figure's spread
     /// between runs comes from; 0 where one has none.
     fn runs_measured(&self) -> usize {
-        let mut paired = self.scenes.iter().flat_map(|s| &s.paired).peekable();
-        match paired.peek() {
-            None => 0,
-            Some(_) => paired
-                .map(|p| p.between_runs.map_or(0, |b| b.runs))
-                .min()
-                .unwrap_or(0),
-        }
+        self.scenes
+            .iter()
+            .flat_map(|s| &s.paired)
+            .map(|p| p.between_runs.map_or(0, |b| b.runs))
+            .min()
+            .unwrap_or(0)
     }
 }
 

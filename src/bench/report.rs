@@ -4,7 +4,7 @@ use std::collections::BTreeSet;
 
 use plotters::prelude::*;
 
-use super::{Diffuse, Results, Row, SceneResults};
+use super::{Diffuse, Results, Row, SceneResults, Series};
 use crate::bands::Bands;
 use crate::error::{Error, Result};
 use crate::methods::Method;
@@ -340,7 +340,10 @@ pub fn markdown(results: &Results) -> String {
             let between = scene
                 .paired
                 .iter()
-                .find(|p| p.ratio == ratio.shading_time)
+                .find(|p| {
+                    p.numerator == Series::product(Method::Eq5).name()
+                        && p.denominator == Series::product(Method::Eq11).name()
+                })
                 .and_then(|p| p.between_runs);
             let interval = match between {
                 Some(b) => format!(
