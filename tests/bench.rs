@@ -67,6 +67,18 @@ fn bench_with(out: &Path, extra: &[&str], environment: &[(&str, &str)]) -> Value
         );
     }
     assert!(machine["cores"].as_u64().unwrap() >= 1, "{machine}");
+    // lavapipe's threads: the caller's where set, else the one the bench sets.
+    let threads = environment
+        .iter()
+        .find(|(name, _)| *name == "LP_NUM_THREADS")
+        .map(|(_, value)| value.to_string())
+        .or_else(|| std::env::var("LP_NUM_THREADS").ok())
+        .unwrap_or_else(|| "1".to_string());
+    assert_eq!(machine["lp_num_threads"], threads.as_str(), "{machine}");
+    assert!(
+        stdout.contains(&format!("LP_NUM_THREADS={threads};")),
+        "{stdout}"
+    );
     every_time_carries_its_uncertainty(&results);
     no_negative_time_in(&std::fs::read_to_string(out.join("results.md")).unwrap());
     results
@@ -440,10 +452,12 @@ fn irradiance_map_is_eq5_diffuse_at_3_bands() {
         .as_str()
         .unwrap()
         .to_string();
-    // The cached reference is reused; another seed makes another file.
-    let again = bench(
+    // The cached reference is reused; another seed makes another file. The
+    // user's own lavapipe threads are kept (and recorded, as `bench_with` asserts).
+    let again = bench_with(
         out.path(),
         &["--bands", "3", "--methods", "eq11", "--seed", "7"],
+        &[("LP_NUM_THREADS", "2")],
     );
     assert_ne!(
         again["scenes"][0]["reference_file"].as_str().unwrap(),
@@ -502,6 +516,11 @@ fn compare_writes_the_comparison_and_slow_down_repeats_the_series() {
     // spread of both.
     let first = bench(&runs.path().join("first"), &timed);
     assert_eq!(first["scenes"][0]["paired"][0]["between_runs"], Value::Null);
+    let first_markdown = std::fs::read_to_string(runs.path().join("first/results.md")).unwrap();
+    assert!(
+        first_markdown.contains("which holds within this run only"),
+        "{first_markdown}"
+    );
     let second = bench(&earlier, &timed);
     let between = &second["scenes"][0]["paired"][0]["between_runs"];
     assert_eq!(
@@ -625,17 +644,20 @@ fn compare_judges_three_default_runs_figures() {
     assert_eq!(code, 2, "{stderr}");
 }
 
-/// The same with `--history`: runs 9 and 10 of each of two sets of ten
-/// default runs at 391f337 and a run with eq11 made 1.3× slower after them,
+/// The same with `--history`: runs 9 and 10 of each of five sets of ten
+/// default runs (twice at 391f337, then at 413a860, c7cc82b and 5424bb9 on
+/// one lavapipe thread) and a run with eq11 made 1.3× slower after them,
 /// each widened by the machine's runs before it
-/// (`tests/out/bench-compare-set{1,2}/`). Both runs' intervals hold the
+/// (`tests/out/bench-compare-set{1,2,3,4,5}/`). Both runs' intervals hold the
 /// spread between runs, so each pass's floor is judged too. In the first
 /// set the host drifted (eq11's floor 0.63 to 0.98 ms over the ten) and the
 /// intervals widened to match: the rerun resolves horizon's eq5/eq11
 /// (1.28×), and the slower eq11 lowers eq5/eq11 resolved in two scenes of
 /// four. In the second, what issue 41 asks: the rerun resolves nothing, and
 /// the slower eq11 lowers eq5/eq11 resolved in every scene, though its own
-/// floor (1.15× to 1.27×) in none.
+/// floor (1.15× to 1.27×) in none. On one thread, the same and more: the
+/// slower eq11's own floor (1.25× to 1.32×) is resolved in every scene too,
+/// in all three sets.
 #[test]
 fn compare_judges_the_floors_of_runs_widened_by_their_history() {
     let resolved = |comparison: &str| -> Vec<String> {
@@ -648,12 +670,17 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
             })
             .collect()
     };
-    let every_scene = |figure: &str| -> Vec<String> {
+    // These verdicts in each scene, scene by scene.
+    let in_every_scene = |verdicts: &[&str]| -> Vec<String> {
         ["mixed", "diffuse", "glossy", "horizon"]
-            .map(|scene| format!("{scene} {figure} resolved: lower"))
-            .to_vec()
+            .into_iter()
+            .flat_map(|scene| verdicts.iter().map(move |v| format!("{scene} {v}")))
+            .collect()
     };
-    let sets: [(&str, [Vec<String>; 3]); 2] = [
+    let every_scene = |figure: &str| in_every_scene(&[&format!("{figure} resolved: lower")]);
+    let eq11_slower_in_every_scene =
+        || in_every_scene(&["eq5 / eq11 resolved: lower", "eq11 resolved: higher"]);
+    let sets: [(&str, [Vec<String>; 3]); 5] = [
         (
             "set1",
             [
@@ -681,7 +708,41 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
                 every_scene("eq5 / eq11"),
             ],
         ),
+        (
+            "set3",
+            [
+                Vec::new(),
+                eq11_slower_in_every_scene(),
+                eq11_slower_in_every_scene(),
+            ],
+        ),
+        (
+            "set4",
+            [Vec::new(), eq11_slower_in_every_scene(), {
+                // Run 10 found eq5 slower than any run before it: its floor
+                // is resolved too, as the host's state, not the build's.
+                let mut v = eq11_slower_in_every_scene();
+                for (at, scene) in [(3, "diffuse"), (6, "glossy"), (9, "horizon")] {
+                    v.insert(at, format!("{scene} eq5 resolved: lower"));
+                }
+                v
+            }],
+        ),
+        (
+            "set5",
+            [
+                Vec::new(),
+                eq11_slower_in_every_scene(),
+                eq11_slower_in_every_scene(),
+            ],
+        ),
     ];
+    // The runs each comparison's intervals were widened by: set4 went on
+    // from set3's history, up to the window of 20 runs and the run itself.
+    let runs_measured = |set: &str| match set {
+        "set4" => (20, 21),
+        _ => (9, 10),
+    };
     for (set, [rerun, slowed_first, slowed_second]) in sets {
         let folder = format!(
             "{}/tests/out/bench-compare-{set}",
@@ -689,8 +750,11 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         );
         let against = |earlier: &str, later: &str| compare_recorded(&folder, earlier, later);
         let first_second = against("first", "second");
+        let (earlier, now) = runs_measured(set);
         assert!(
-            first_second.contains("widened by the spread of 10 runs"),
+            first_second.contains(&format!(
+                "widened by the spread of {earlier} runs; this run's widened by the spread of {now} runs."
+            )),
             "{first_second}"
         );
         assert_eq!(resolved(&first_second), rerun, "{set}");

@@ -30,6 +30,9 @@ struct RunMachine {
     cpu: String,
     cores: usize,
     adapter: String,
+    /// Absent from runs before it was recorded, which ran on every core.
+    #[serde(default)]
+    lp_num_threads: Option<String>,
     commit: String,
 }
 
@@ -211,7 +214,8 @@ pub fn compare(earlier: &Figures, now: &Figures) -> Comparison {
         earlier_commit: was.commit.clone(),
         now: now.folder.clone(),
         now_commit: is.commit.clone(),
-        same_machine: was.cpu == is.cpu && was.cores == is.cores && was.adapter == is.adapter,
+        same_machine: (&was.cpu, was.cores, &was.adapter, &was.lp_num_threads)
+            == (&is.cpu, is.cores, &is.adapter, &is.lp_num_threads),
         earlier_runs_measured: earlier_runs,
         now_runs_measured: now_runs,
         judged,
@@ -227,7 +231,7 @@ pub fn markdown(comparison: &Comparison) -> String {
         comparison.now, comparison.now_commit, comparison.earlier, comparison.earlier_commit
     );
     if !comparison.same_machine {
-        text += "The earlier run is from another machine (CPU, cores or adapter): a difference may be the machine's.\n\n";
+        text += "The earlier run is from another machine (CPU, cores, adapter or lavapipe's threads): a difference may be the machine's.\n\n";
     }
     text += "Each figure is a pass's floor, its fastest round of the blocks timed across the run (ms), or the ratio of two passes' floors, ± the interval its run gives it: the wider of the run's own and the spread of the machine's runs in its history. A difference is resolved where the two intervals do not overlap.";
     let measured = |runs: usize| match runs {

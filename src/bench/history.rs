@@ -51,6 +51,9 @@ struct Recorded {
     cpu: String,
     cores: usize,
     adapter: String,
+    /// lavapipe's threads (`LP_NUM_THREADS`), if set: part of the machine.
+    #[serde(default)]
+    lp_num_threads: Option<String>,
     /// The commit and the options that decide what is timed: the runs of
     /// one build are the repeats whose spread is pooled.
     build: String,
@@ -123,6 +126,7 @@ impl History {
             cpu: machine.cpu.clone(),
             cores: machine.cores,
             adapter: machine.adapter.clone(),
+            lp_num_threads: machine.lp_num_threads.clone(),
             build: format!("{} {setup}", machine.commit),
             figures: paired
                 .iter()
@@ -145,7 +149,10 @@ impl History {
             .runs
             .iter()
             .rev()
-            .filter(|r| r.cpu == now.cpu && r.cores == now.cores && r.adapter == now.adapter)
+            .filter(|r| {
+                (&r.cpu, r.cores, &r.adapter, &r.lp_num_threads)
+                    == (&now.cpu, now.cores, &now.adapter, &now.lp_num_threads)
+            })
             .take(HISTORY_RUNS + 1)
             .collect();
         for (_, figures) in paired.iter_mut() {
@@ -241,6 +248,7 @@ mod tests {
             cpu: cpu.to_string(),
             cores: 2,
             adapter: "lavapipe".to_string(),
+            lp_num_threads: Some("1".to_string()),
             commit: "abc1234",
         }
     }
@@ -270,9 +278,9 @@ mod tests {
     }
 
     /// One run of the first scene with these floors, added to `history`.
-    fn add(history: &mut History, cpu: &str, setup: &str, ms: [f64; 2]) -> Paired {
+    fn add(history: &mut History, machine: &Machine, setup: &str, ms: [f64; 2]) -> Paired {
         let mut figures = [(0, paired(ms[0], ms[1], 0.001))];
-        history.add_and_widen(&machine(cpu), setup, &scenes(), &mut figures);
+        history.add_and_widen(machine, setup, &scenes(), &mut figures);
         figures[0].1.clone()
     }
 
@@ -287,16 +295,24 @@ mod tests {
     fn the_spread_pools_each_builds_deviation_on_this_machine_only() {
         let mut history = empty();
         for ms in [[9.0, 1.0], [10.0, 1.0], [11.0, 1.0]] {
-            add(&mut history, "EPYC", "a", ms);
+            add(&mut history, &machine("EPYC"), "a", ms);
         }
         // Another machine's runs, however far apart, do not count.
         for ms in [[1.0, 1.0], [50.0, 1.0]] {
-            add(&mut history, "Xeon", "a", ms);
+            add(&mut history, &machine("Xeon"), "a", ms);
+        }
+        // Nor do the same CPU's on lavapipe's default threads.
+        let every_core = Machine {
+            lp_num_threads: None,
+            ..machine("EPYC")
+        };
+        for ms in [[1.0, 1.0], [50.0, 1.0]] {
+            add(&mut history, &every_core, "a", ms);
         }
         // Another build's runs are repeats of each other, not of the first
         // build's: its shift to 20 ms is not spread.
-        add(&mut history, "EPYC", "b", [20.0, 2.0]);
-        let last = add(&mut history, "EPYC", "b", [22.0, 2.0]);
+        add(&mut history, &machine("EPYC"), "b", [20.0, 2.0]);
+        let last = add(&mut history, &machine("EPYC"), "b", [22.0, 2.0]);
         let logs = |v: &[f64]| -> f64 {
             let logs: Vec<f64> = v.iter().map(|x| x.ln()).collect();
             let mean = logs.iter().sum::<f64>() / logs.len() as f64;
@@ -320,11 +336,11 @@ mod tests {
     #[test]
     fn a_first_run_keeps_its_own_interval_and_a_new_build_takes_the_machines_spread() {
         let mut history = empty();
-        let first = add(&mut history, "EPYC", "a", [9.0, 1.0]);
+        let first = add(&mut history, &machine("EPYC"), "a", [9.0, 1.0]);
         assert_eq!(first.between_runs, None);
         assert_eq!(first.ratio.uncertainty, first.within_run[0]);
-        add(&mut history, "EPYC", "a", [10.0, 1.0]);
-        let new_build = add(&mut history, "EPYC", "b", [30.0, 1.0]);
+        add(&mut history, &machine("EPYC"), "a", [10.0, 1.0]);
+        let new_build = add(&mut history, &machine("EPYC"), "b", [30.0, 1.0]);
         let between = new_build.between_runs.unwrap();
         assert_eq!((between.runs, between.degrees), (3, 1));
         assert!(new_build.ratio.uncertainty > 10.0 * new_build.within_run[0]);
@@ -336,7 +352,7 @@ mod tests {
         for k in 0..10 {
             add(
                 &mut history,
-                "EPYC",
+                &machine("EPYC"),
                 "a",
                 [if k % 2 == 0 { 5.0 } else { 20.0 }, 1.0],
             );
@@ -345,7 +361,7 @@ mod tests {
         for k in 0..HISTORY_RUNS {
             last = Some(add(
                 &mut history,
-                "EPYC",
+                &machine("EPYC"),
                 "a",
                 [10.0 + 0.01 * k as f64, 1.0],
             ));
@@ -360,12 +376,12 @@ mod tests {
         let folder = tempfile::tempdir().unwrap();
         let path = folder.path().join("cache").join("history.jsonl");
         let mut history = History::read(&path).unwrap();
-        add(&mut history, "EPYC", "a", [9.0, 1.0]);
+        add(&mut history, &machine("EPYC"), "a", [9.0, 1.0]);
         history.write().unwrap();
         let mut again = History::read(&path).unwrap();
         assert_eq!(again.runs.len(), 1);
         assert!(
-            add(&mut again, "EPYC", "a", [10.0, 1.0])
+            add(&mut again, &machine("EPYC"), "a", [10.0, 1.0])
                 .between_runs
                 .is_some()
         );
@@ -378,20 +394,25 @@ mod tests {
         assert!(!error.contains('\n'), "{error}");
     }
 
-    /// Issue 41 on three recorded sets of ten default runs, each run's
-    /// floors and replicas' intervals from its blocks, then widened by the
-    /// runs before it and itself, as `--history` does: at 074e114, where
-    /// the host stayed in one state; at 320fc1e, where eq5's floor was 25
-    /// to 45% high through the whole of runs 3, 5 and 9; and at 391f337,
-    /// twice: where eq11's floor drifted 20 to 40% up over the last three
-    /// runs, and where single runs missed eq11's fast state in one scene or
-    /// more (mixed's runs 5 and 6). Per scene, eq5/eq11's intervals overlap
-    /// in at least as many of the 45 pairs as the set gave (`least`; issue
-    /// 41 asks 41, and the fresh sets miss it in two scenes each), more
-    /// than the replicas' intervals alone where those fail, and the median
-    /// half-width is within 2.5 standard deviations of the ten but in the
-    /// second fresh set's diffuse scene (6.0), where the pooling over scenes
-    /// carries mixed's misses into a calm scene.
+    /// Issue 41 on eight recorded sets of ten default runs, each run's floors
+    /// and replicas' intervals from its blocks, then widened by the runs
+    /// before it and itself, as `--history` does: at 074e114, where the host
+    /// stayed in one state; at 320fc1e, where eq5's floor was 25 to 45% high
+    /// through the whole of runs 3, 5 and 9; at 391f337, twice: where eq11's
+    /// floor drifted 20 to 40% up over the last three runs, and where single
+    /// runs missed eq11's fast state in one scene or more; at 413a860, on
+    /// one lavapipe thread, where only the first run, which has no history,
+    /// fails; at c7cc82b straight after, going on from that history, where
+    /// run 10 found eq5 slower than any run before it; at 5424bb9 on a
+    /// steadier host, where all 45 pairs overlap in every scene; and at
+    /// bd39675 straight after, where run 6 found glossy's eq5 alone slow.
+    /// Per scene, eq5/eq11's intervals overlap in at least as many of the 45
+    /// pairs as the set gave (`least`; issue 41 asks 41, which five sets
+    /// miss in one to three scenes), more than the replicas' intervals alone
+    /// where those fail, and the median half-width is within 2.5 standard
+    /// deviations of the ten but in the second set at 391f337's diffuse
+    /// scene (6.0), where the pooling over scenes carried mixed's misses into
+    /// a calm scene.
     #[test]
     fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
         #[derive(Deserialize)]
@@ -401,26 +422,65 @@ mod tests {
             denominator: String,
             block_ms: Vec<Block>,
         }
+        // Each set's commit, its blocks, whether it goes on from the set
+        // before's history (the default, the user's cache) or starts empty,
+        // the overlapping pairs it gave per scene, and the median's bound.
         let sets = [
             (
+                "074e114",
                 include_str!("../../tests/out/bench-blocks/ten-runs-074e114.json"),
+                false,
                 [45, 45, 45, 45],
                 [2.5; 4],
             ),
             (
+                "320fc1e",
                 include_str!("../../tests/out/bench-blocks/ten-runs-320fc1e.json"),
+                false,
                 [43, 42, 45, 43],
                 [2.5; 4],
             ),
             (
+                "391f337",
                 include_str!("../../tests/out/bench-blocks/ten-runs-391f337.json"),
+                false,
                 [41, 37, 45, 37],
                 [2.5; 4],
             ),
             (
+                "391f337",
                 include_str!("../../tests/out/bench-blocks/ten-runs-391f337-second.json"),
+                false,
                 [33, 45, 42, 38],
                 [2.5, 6.1, 2.5, 2.5],
+            ),
+            (
+                "413a860",
+                include_str!("../../tests/out/bench-blocks/ten-runs-413a860.json"),
+                false,
+                [45, 38, 38, 38],
+                [2.5; 4],
+            ),
+            (
+                "c7cc82b",
+                include_str!("../../tests/out/bench-blocks/ten-runs-c7cc82b.json"),
+                true,
+                [41, 38, 40, 41],
+                [2.5; 4],
+            ),
+            (
+                "5424bb9",
+                include_str!("../../tests/out/bench-blocks/ten-runs-5424bb9.json"),
+                false,
+                [45; 4],
+                [2.5; 4],
+            ),
+            (
+                "bd39675",
+                include_str!("../../tests/out/bench-blocks/ten-runs-bd39675.json"),
+                true,
+                [43, 45, 39, 45],
+                [2.5; 4],
             ),
         ];
         let scenes = scenes();
@@ -430,9 +490,16 @@ mod tests {
                 .filter(|&(i, j)| !ratios[i].resolved_from(ratios[j]))
                 .count()
         };
-        for (set, least, median_bounds) in sets {
+        let mut history = empty();
+        for (commit, set, goes_on, least, median_bounds) in sets {
             let runs: Vec<Vec<Recorded>> = serde_json::from_str(set).unwrap();
-            let mut history = empty();
+            if !goes_on {
+                history = empty();
+            }
+            let machine = Machine {
+                commit,
+                ..machine("EPYC")
+            };
             let mut by_scene: BTreeMap<usize, (Vec<Ratio>, Vec<Ratio>)> = BTreeMap::new();
             for run in &runs {
                 let slices: Vec<&[Block]> = run.iter().map(|p| p.block_ms.as_slice()).collect();
@@ -450,7 +517,7 @@ mod tests {
                     })
                     .collect();
                 let own: Vec<Ratio> = figures.iter().map(|(_, f)| f.ratio).collect();
-                history.add_and_widen(&machine("EPYC"), "default", &scenes, &mut figures);
+                history.add_and_widen(&machine, "default", &scenes, &mut figures);
                 for ((scene, figures), own) in figures.into_iter().zip(own) {
                     if figures.numerator == "eq5" {
                         let entry = by_scene.entry(scene).or_default();

@@ -200,8 +200,12 @@ fn orderings(scene: &SceneResults) -> String {
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let machine = &results.machine;
+    let threads = match &machine.lp_num_threads {
+        Some(threads) => format!(", LP_NUM_THREADS={threads}"),
+        None => String::new(),
+    };
     let mut text = format!(
-        "Machine: {}, {} cores; commit {}.\n\n",
+        "Machine: {}, {} cores{threads}; commit {}.\n\n",
         machine.cpu, machine.cores, machine.commit
     );
     text += &format!(
@@ -351,7 +355,10 @@ pub fn markdown(results: &Results) -> String {
                      this machine's {} runs in its history give",
                     b.runs
                 ),
-                None => "the 95% comparison interval that its replicas' spread gives".to_string(),
+                None => "the 95% comparison interval that its replicas' spread gives, which \
+                         holds within this run only: no earlier run of this machine's is in its \
+                         history to show the spread between runs"
+                    .to_string(),
             };
             text += &format!(
                 "\nEq. 5 / Eq. 11 at {} bands, Eq. 5 by the {} triple product: shading time {}× \

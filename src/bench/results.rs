@@ -112,6 +112,9 @@ pub struct ReferenceCheck {
     pub rmse_x100: f64,
 }
 
+/// Mesa's variable for the threads lavapipe and llvmpipe shade on.
+pub const LP_NUM_THREADS: &str = "LP_NUM_THREADS";
+
 /// The machine and build a run's figures come from, which they never
 /// travel without.
 #[derive(Clone, Debug, Serialize)]
@@ -122,6 +125,9 @@ pub struct Machine {
     pub cores: usize,
     /// The adapter, its backend and its driver.
     pub adapter: String,
+    /// `LP_NUM_THREADS`, the threads lavapipe shades on, where the run had it
+    /// (the command line sets 1 where it is unset); none: a thread per core.
+    pub lp_num_threads: Option<String>,
     /// The commit shgen was built from (`unknown` outside a checkout).
     pub commit: &'static str,
 }
@@ -141,6 +147,7 @@ impl Machine {
             cpu,
             cores: std::thread::available_parallelism().map_or(1, usize::from),
             adapter,
+            lp_num_threads: std::env::var(LP_NUM_THREADS).ok(),
             commit: env!("SHGEN_COMMIT"),
         }
     }

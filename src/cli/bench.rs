@@ -140,6 +140,11 @@ fn parse_series(text: &str) -> Result<Vec<Series>, String> {
     }
 }
 
+/// lavapipe's threads where the user has not set them: on one thread a pass
+/// times its own work, where on every core it also times whether the host
+/// lets the second thread share the dispatch (docs/bench.md, "One thread").
+const LAVAPIPE_THREADS: &str = "1";
+
 pub fn run(args: &Args) -> Result<()> {
     if let (Some(earlier), Some(later)) = (&args.compare, &args.against) {
         let earlier = bench::Figures::read(earlier, "--compare")?;
@@ -151,6 +156,9 @@ pub fn run(args: &Args) -> Result<()> {
                 .as_bytes(),
         );
     }
+    // SAFETY: the command line has started no other thread yet; the driver
+    // reads the variable when the run opens its device.
+    unsafe { super::set_unless_set(bench::LP_NUM_THREADS, LAVAPIPE_THREADS) };
     let mut series: Vec<Series> = Vec::new();
     for s in args.methods.iter().flatten() {
         if !series.contains(s) {

@@ -298,6 +298,17 @@ fn clap_message(error: &clap::Error) -> String {
     })
 }
 
+/// Sets a variable the driver reads, unless the user has set it.
+///
+/// # Safety
+/// No other thread may run: the process's environment is not locked.
+unsafe fn set_unless_set(name: &str, value: impl AsRef<std::ffi::OsStr>) {
+    if std::env::var_os(name).is_none() {
+        // SAFETY: the caller's.
+        unsafe { std::env::set_var(name, value) };
+    }
+}
+
 /// Runs the command line and returns the exit code.
 pub fn main() -> i32 {
     // The Vulkan loader writes two lines to stderr without a runtime

@@ -83,10 +83,8 @@ pub fn run(args: &Args) -> Result<()> {
     // LLVM's optimisation passes unless the user set the variable. The
     // results are the same bit for bit (tests/validate.rs), and the cold run
     // over bands 1..9 takes a third of the time.
-    if std::env::var_os(LAVAPIPE_PERF).is_none() {
-        // SAFETY: nothing has started another thread yet.
-        unsafe { std::env::set_var(LAVAPIPE_PERF, "nopt") };
-    }
+    // SAFETY: nothing has started another thread yet.
+    unsafe { super::set_unless_set(LAVAPIPE_PERF, "nopt") };
     let choice = match &args.adapter {
         Some(name) => AdapterChoice::Named(name.clone()),
         None => AdapterChoice::Auto,
