@@ -5,7 +5,8 @@
 //! (docs/bench.md, "Between runs"). The runs of one build on this machine,
 //! this one among them, show it: their figures' deviation about their
 //! build's mean, pooled over the scenes and the builds of the machine's
-//! latest runs, widens each paired interval to what another run gives.
+//! latest runs, and over the figure's own scene alone where that moves
+//! more, widens each paired interval to what another run gives.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -17,7 +18,7 @@ use crate::output::write_outputs;
 
 use super::results::{Machine, Paired};
 use super::scene::Scene;
-use super::stats::{Ratio, student_t975};
+use super::stats::student_t975;
 
 /// The latest runs of this machine whose spread widens a run's intervals:
 /// enough for the pooled spread to settle, few enough that the host's
@@ -31,12 +32,29 @@ const KEPT_RUNS: usize = 200;
 pub struct BetweenRuns {
     /// The machine's runs with the figure it is measured from, this one included.
     pub runs: usize,
-    /// The pooled deviation's degrees of freedom: per build and scene, its runs less one.
+    /// Pooled over the scenes.
+    #[serde(flatten)]
+    pub pooled: Spread,
+    /// The figure's own scene alone, once it has [`SCENE_DEGREES`]: a state
+    /// of the host can fall on one scene's passes, which the pool dilutes.
+    #[serde(default)]
+    pub scene: Option<Spread>,
+}
+
+/// The deviation of runs about their build's mean, pooled over groups.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// Per build (and scene), its runs less one.
     pub degrees: usize,
     /// The standard deviation of one run's log ratio, log numerator time
     /// and log denominator time: each a relative deviation.
     pub relative_deviation: [f64; 3],
 }
+
+/// The degrees of freedom from which a scene's own spread counts: below
+/// them Student's t (12.7 at one, 4.3 at two) would make its interval
+/// wider than any run needs, and the pool over scenes covers those runs.
+pub const SCENE_DEGREES: usize = 3;
 
 /// A history file and the runs it holds, oldest first.
 #[derive(Debug)]
@@ -155,8 +173,8 @@ impl History {
             })
             .take(HISTORY_RUNS + 1)
             .collect();
-        for (_, figures) in paired.iter_mut() {
-            if let Some(between) = spread(&same_machine, figures) {
+        for (scene, figures) in paired.iter_mut() {
+            if let Some(between) = spread(&same_machine, figures, &scenes[*scene].name) {
                 widen(figures, between);
             }
         }
@@ -184,8 +202,9 @@ impl History {
 
 /// How far `figures`' kind (its two series and band count) moves between
 /// `runs`: per build and scene, the deviation of the logs about their mean,
-/// pooled. None with no build timed twice.
-fn spread(runs: &[&Recorded], figures: &Paired) -> Option<BetweenRuns> {
+/// pooled over the scenes and over `scene`'s alone. None with no build
+/// timed twice.
+fn spread(runs: &[&Recorded], figures: &Paired, scene: &str) -> Option<BetweenRuns> {
     let mut by_build_and_scene: BTreeMap<(&str, &str), Vec<[f64; 3]>> = BTreeMap::new();
     let mut timed_in = 0;
     for run in runs {
@@ -204,42 +223,71 @@ fn spread(runs: &[&Recorded], figures: &Paired) -> Option<BetweenRuns> {
         }
         timed_in += usize::from(timed);
     }
-    let mut squares = [0.0; 3];
-    let mut degrees = 0;
-    for logs in by_build_and_scene.values() {
-        let n = logs.len() as f64;
-        for (q, square) in squares.iter_mut().enumerate() {
-            let mean = logs.iter().map(|l| l[q]).sum::<f64>() / n;
-            *square += logs.iter().map(|l| (l[q] - mean).powi(2)).sum::<f64>();
-        }
-        degrees += logs.len() - 1;
-    }
-    (degrees > 0).then(|| BetweenRuns {
+    let pooled = Spread::pooled(by_build_and_scene.values())?;
+    let own = by_build_and_scene
+        .iter()
+        .filter(|((_, of), _)| *of == scene)
+        .map(|(_, logs)| logs);
+    Some(BetweenRuns {
         runs: timed_in,
-        degrees,
-        relative_deviation: squares.map(|s| (s / degrees as f64).sqrt()),
+        pooled,
+        scene: Spread::pooled(own).filter(|s| s.degrees >= SCENE_DEGREES),
     })
 }
 
-/// Each of `figures`' intervals the larger of its own and the 95%
-/// comparison interval of `between`: t/√2 of one run's deviation, as two
-/// runs' intervals overlap unless they differ by t·√2 deviations.
+impl Spread {
+    /// The logs' deviation about each group's mean, pooled; none without
+    /// a degree of freedom.
+    fn pooled<'a>(groups: impl Iterator<Item = &'a Vec<[f64; 3]>>) -> Option<Spread> {
+        let mut squares = [0.0; 3];
+        let mut degrees = 0;
+        for logs in groups {
+            let n = logs.len() as f64;
+            for (q, square) in squares.iter_mut().enumerate() {
+                let mean = logs.iter().map(|l| l[q]).sum::<f64>() / n;
+                *square += logs.iter().map(|l| (l[q] - mean).powi(2)).sum::<f64>();
+            }
+            degrees += logs.len() - 1;
+        }
+        (degrees > 0).then(|| Spread {
+            degrees,
+            relative_deviation: squares.map(|s| (s / degrees as f64).sqrt()),
+        })
+    }
+
+    /// Each relative half-width of the 95% comparison interval: t/√2 of one
+    /// run's deviation, as two runs' intervals overlap unless they differ
+    /// by t·√2 deviations.
+    fn half_widths(&self) -> [f64; 3] {
+        let factor = student_t975(self.degrees) / std::f64::consts::SQRT_2;
+        self.relative_deviation.map(|d| factor * d)
+    }
+}
+
+/// Each of `figures`' intervals the largest of its own and the comparison
+/// intervals of `between`'s spreads, over the scenes and the scene's own.
 fn widen(figures: &mut Paired, between: BetweenRuns) {
-    let factor = student_t975(between.degrees) / std::f64::consts::SQRT_2;
-    let widened = |figure: &mut Ratio, deviation: f64| {
-        figure.uncertainty = figure.uncertainty.max(factor * deviation * figure.value);
-    };
-    let [ratio, numerator, denominator] = between.relative_deviation;
-    widened(&mut figures.ratio, ratio);
-    widened(&mut figures.numerator_ms, numerator);
-    widened(&mut figures.denominator_ms, denominator);
+    let mut half_widths = between.pooled.half_widths();
+    if let Some(scene) = between.scene {
+        for (width, own) in half_widths.iter_mut().zip(scene.half_widths()) {
+            *width = width.max(own);
+        }
+    }
+    let [ratio, numerator, denominator] = half_widths;
+    for (figure, relative) in [
+        (&mut figures.ratio, ratio),
+        (&mut figures.numerator_ms, numerator),
+        (&mut figures.denominator_ms, denominator),
+    ] {
+        figure.uncertainty = figure.uncertainty.max(relative * figure.value);
+    }
     figures.between_runs = Some(between);
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::scene::TableScene;
-    use super::super::stats::{Block, Floors};
+    use super::super::stats::{Block, Floors, Ratio};
     use super::super::summary::mean_and_deviation;
     use super::*;
 
@@ -320,17 +368,59 @@ mod tests {
         };
         let squares = logs(&[9.0, 10.0, 11.0]) + logs(&[20.0, 22.0]);
         let between = last.between_runs.unwrap();
-        assert_eq!((between.runs, between.degrees), (5, 3));
+        assert_eq!((between.runs, between.pooled.degrees), (5, 3));
+        // One scene: its own spread is the pool.
+        assert_eq!(between.scene, Some(between.pooled));
         let deviation = (squares / 3.0).sqrt();
-        assert!((between.relative_deviation[1] - deviation).abs() < 1e-12);
-        assert!((between.relative_deviation[0] - deviation).abs() < 1e-12);
-        assert_eq!(between.relative_deviation[2], 0.0);
+        assert!((between.pooled.relative_deviation[1] - deviation).abs() < 1e-12);
+        assert!((between.pooled.relative_deviation[0] - deviation).abs() < 1e-12);
+        assert_eq!(between.pooled.relative_deviation[2], 0.0);
         // t at 3 degrees of freedom over √2, of the deviation, of the value.
         let expected = 3.182 / std::f64::consts::SQRT_2 * deviation * 22.0;
         assert!((last.numerator_ms.uncertainty - expected).abs() < 1e-9);
         // eq11's floor never moved: its own interval stays.
         assert_eq!(last.denominator_ms.uncertainty, 0.002);
         assert_eq!(last.within_run[2], 0.002);
+    }
+
+    #[test]
+    fn a_scene_that_moves_alone_takes_its_own_spread_once_it_has_three_degrees() {
+        let mut history = empty();
+        // mixed's eq5 moves by 40% from run to run; the other scenes' stay.
+        let mut run = |mixed_ms: f64| {
+            let mut figures: Vec<(usize, Paired)> = (0..4)
+                .map(|scene| {
+                    let ms = if scene == 0 { mixed_ms } else { 10.0 };
+                    (scene, paired(ms, 1.0, 0.001))
+                })
+                .collect();
+            history.add_and_widen(&machine("EPYC"), "a", &scenes(), &mut figures);
+            figures.into_iter().map(|(_, p)| p).collect::<Vec<Paired>>()
+        };
+        run(10.0);
+        let second = run(14.0);
+        let between = second[0].between_runs.unwrap();
+        assert_eq!((between.pooled.degrees, between.scene), (4, None));
+        // Below three degrees every scene takes the pool's interval alike.
+        let relative = |p: &Paired| p.numerator_ms.uncertainty / p.numerator_ms.value;
+        assert!((relative(&second[0]) - relative(&second[1])).abs() < 1e-12);
+        run(10.0);
+        let fourth = run(14.0);
+        let mixed = fourth[0].between_runs.unwrap();
+        let own = mixed.scene.unwrap();
+        assert_eq!((own.degrees, mixed.pooled.degrees), (3, 12));
+        // Its own deviation is twice the pool's, diluted by three calm scenes.
+        assert!(
+            (own.relative_deviation[1] - 2.0 * mixed.pooled.relative_deviation[1]).abs() < 1e-12
+        );
+        let expected = 3.182 / std::f64::consts::SQRT_2 * own.relative_deviation[1];
+        assert!((relative(&fourth[0]) - expected).abs() < 1e-12);
+        // A calm scene keeps the pool's, wider than its own (none).
+        let calm = fourth[1].between_runs.unwrap();
+        assert_eq!(calm.scene.unwrap().relative_deviation[1], 0.0);
+        let pooled = 2.179 / std::f64::consts::SQRT_2 * calm.pooled.relative_deviation[1];
+        assert!((relative(&fourth[1]) - pooled).abs() < 1e-12);
+        assert!(relative(&fourth[0]) > 2.0 * relative(&fourth[1]));
     }
 
     #[test]
@@ -342,7 +432,7 @@ mod tests {
         add(&mut history, &machine("EPYC"), "a", [10.0, 1.0]);
         let new_build = add(&mut history, &machine("EPYC"), "b", [30.0, 1.0]);
         let between = new_build.between_runs.unwrap();
-        assert_eq!((between.runs, between.degrees), (3, 1));
+        assert_eq!((between.runs, between.pooled.degrees), (3, 1));
         assert!(new_build.ratio.uncertainty > 10.0 * new_build.within_run[0]);
     }
 
@@ -368,7 +458,7 @@ mod tests {
         }
         let between = last.unwrap().between_runs.unwrap();
         assert_eq!(between.runs, HISTORY_RUNS + 1);
-        assert!(between.relative_deviation[0] < 0.2, "{between:?}");
+        assert!(between.pooled.relative_deviation[0] < 0.2, "{between:?}");
     }
 
     #[test]
@@ -405,14 +495,14 @@ mod tests {
     /// fails; at c7cc82b straight after, going on from that history, where
     /// run 10 found eq5 slower than any run before it; at 5424bb9 on a
     /// steadier host, where all 45 pairs overlap in every scene; and at
-    /// bd39675 straight after, where run 6 found glossy's eq5 alone slow.
-    /// Per scene, eq5/eq11's intervals overlap in at least as many of the 45
-    /// pairs as the set gave (`least`; issue 41 asks 41, which five sets
-    /// miss in one to three scenes), more than the replicas' intervals alone
-    /// where those fail, and the median half-width is within 2.5 standard
-    /// deviations of the ten but in the second set at 391f337's diffuse
-    /// scene (6.0), where the pooling over scenes carried mixed's misses into
-    /// a calm scene.
+    /// bd39675 straight after, where run 6 found glossy's eq5 alone slow,
+    /// which glossy's own spread covers. Per scene, eq5/eq11's intervals
+    /// overlap in at least as many of the 45 pairs as the replay gives
+    /// (`least`; issue 41 asks 41, which 413a860 misses in three scenes),
+    /// more than the replicas' intervals alone where those fail, and the
+    /// median half-width is within 2.5 standard deviations of the ten but
+    /// in two calm diffuse scenes: the second set at 391f337's (6.0), where
+    /// the pool over scenes carried mixed's misses in, and bd39675's (2.52).
     #[test]
     fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
         #[derive(Deserialize)]
@@ -437,35 +527,35 @@ mod tests {
                 "320fc1e",
                 include_str!("../../tests/out/bench-blocks/ten-runs-320fc1e.json"),
                 false,
-                [43, 42, 45, 43],
+                [44, 44, 45, 44],
                 [2.5; 4],
             ),
             (
                 "391f337",
                 include_str!("../../tests/out/bench-blocks/ten-runs-391f337.json"),
                 false,
-                [41, 37, 45, 37],
+                [41, 41, 45, 41],
                 [2.5; 4],
             ),
             (
                 "391f337",
                 include_str!("../../tests/out/bench-blocks/ten-runs-391f337-second.json"),
                 false,
-                [33, 45, 42, 38],
+                [42, 45, 42, 41],
                 [2.5, 6.1, 2.5, 2.5],
             ),
             (
                 "413a860",
                 include_str!("../../tests/out/bench-blocks/ten-runs-413a860.json"),
                 false,
-                [45, 38, 38, 38],
+                [45, 40, 40, 40],
                 [2.5; 4],
             ),
             (
                 "c7cc82b",
                 include_str!("../../tests/out/bench-blocks/ten-runs-c7cc82b.json"),
                 true,
-                [41, 38, 40, 41],
+                [41, 42, 41, 41],
                 [2.5; 4],
             ),
             (
@@ -479,8 +569,8 @@ mod tests {
                 "bd39675",
                 include_str!("../../tests/out/bench-blocks/ten-runs-bd39675.json"),
                 true,
-                [43, 45, 39, 45],
-                [2.5; 4],
+                [43, 45, 42, 45],
+                [2.5, 2.6, 2.5, 2.5],
             ),
         ];
         let scenes = scenes();

@@ -38,7 +38,7 @@ use crate::report::BandError;
 pub use compare::{
     Change, Compared, Comparison, Figures, compare, markdown as comparison_markdown,
 };
-pub use history::{BetweenRuns, HISTORY_RUNS, History, default_history};
+pub use history::{BetweenRuns, HISTORY_RUNS, History, SCENE_DEGREES, Spread, default_history};
 pub(crate) use image::{encode_png, srgb_byte};
 pub use options::{
     DEFAULT_HEIGHT, DEFAULT_OUT, DEFAULT_REFERENCES, DEFAULT_SEED, DEFAULT_TIME_LIMIT,
