@@ -644,11 +644,11 @@ fn compare_judges_three_default_runs_figures() {
     assert_eq!(code, 2, "{stderr}");
 }
 
-/// The same with `--history`: runs 9 and 10 of each of five sets of ten
-/// default runs (twice at 391f337, then at 413a860, c7cc82b and 5424bb9 on
-/// one lavapipe thread) and a run with eq11 made 1.3× slower after them,
-/// each widened by the machine's runs before it
-/// (`tests/out/bench-compare-set{1,2,3,4,5}/`). Both runs' intervals hold the
+/// The same with `--history`: runs 9 and 10 of each of six sets of ten
+/// default runs (twice at 391f337, then at 413a860, c7cc82b, 5424bb9 and
+/// 115dff0 on one lavapipe thread) and a run with eq11 made 1.3× slower
+/// after them, each widened by the machine's runs before it
+/// (`tests/out/bench-compare-set{1,2,3,4,5,6}/`). Both runs' intervals hold the
 /// spread between runs, so each pass's floor is judged too. In the first
 /// set the host drifted (eq11's floor 0.63 to 0.98 ms over the ten) and the
 /// intervals widened to match: the rerun resolves horizon's eq5/eq11
@@ -657,7 +657,7 @@ fn compare_judges_three_default_runs_figures() {
 /// the slower eq11 lowers eq5/eq11 resolved in every scene, though its own
 /// floor (1.15× to 1.27×) in none. On one thread, the same and more: the
 /// slower eq11's own floor (1.25× to 1.32×) is resolved in every scene too,
-/// in all three sets.
+/// in all four sets.
 #[test]
 fn compare_judges_the_floors_of_runs_widened_by_their_history() {
     let resolved = |comparison: &str| -> Vec<String> {
@@ -680,7 +680,7 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
     let every_scene = |figure: &str| in_every_scene(&[&format!("{figure} resolved: lower")]);
     let eq11_slower_in_every_scene =
         || in_every_scene(&["eq5 / eq11 resolved: lower", "eq11 resolved: higher"]);
-    let sets: [(&str, [Vec<String>; 3]); 5] = [
+    let sets: [(&str, [Vec<String>; 3]); 6] = [
         (
             "set1",
             [
@@ -730,6 +730,14 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         ),
         (
             "set5",
+            [
+                Vec::new(),
+                eq11_slower_in_every_scene(),
+                eq11_slower_in_every_scene(),
+            ],
+        ),
+        (
+            "set6",
             [
                 Vec::new(),
                 eq11_slower_in_every_scene(),

@@ -285,13 +285,15 @@ fn widen(figures: &mut Paired, between: BetweenRuns) {
 }
 
 #[cfg(test)]
+mod replay;
+
+#[cfg(test)]
 mod tests {
     use super::super::scene::TableScene;
-    use super::super::stats::{Block, Floors, Ratio};
-    use super::super::summary::mean_and_deviation;
+    use super::super::stats::Ratio;
     use super::*;
 
-    fn machine(cpu: &str) -> Machine {
+    pub(super) fn machine(cpu: &str) -> Machine {
         Machine {
             cpu: cpu.to_string(),
             cores: 2,
@@ -301,12 +303,12 @@ mod tests {
         }
     }
 
-    fn scenes() -> Vec<Scene> {
+    pub(super) fn scenes() -> Vec<Scene> {
         TableScene::ALL.map(TableScene::scene).to_vec()
     }
 
     /// eq5 over eq11 with these floors, each interval `within` of its value.
-    fn paired(numerator_ms: f64, denominator_ms: f64, within: f64) -> Paired {
+    pub(super) fn paired(numerator_ms: f64, denominator_ms: f64, within: f64) -> Paired {
         let figure = |value: f64| Ratio {
             value,
             uncertainty: within * value,
@@ -332,7 +334,7 @@ mod tests {
         figures[0].1.clone()
     }
 
-    fn empty() -> History {
+    pub(super) fn empty() -> History {
         History {
             path: PathBuf::from("unused"),
             runs: Vec::new(),
@@ -482,159 +484,5 @@ mod tests {
             "{error}"
         );
         assert!(!error.contains('\n'), "{error}");
-    }
-
-    /// Issue 41 on eight recorded sets of ten default runs, each run's floors
-    /// and replicas' intervals from its blocks, then widened by the runs
-    /// before it and itself, as `--history` does: at 074e114, where the host
-    /// stayed in one state; at 320fc1e, where eq5's floor was 25 to 45% high
-    /// through the whole of runs 3, 5 and 9; at 391f337, twice: where eq11's
-    /// floor drifted 20 to 40% up over the last three runs, and where single
-    /// runs missed eq11's fast state in one scene or more; at 413a860, on
-    /// one lavapipe thread, where only the first run, which has no history,
-    /// fails; at c7cc82b straight after, going on from that history, where
-    /// run 10 found eq5 slower than any run before it; at 5424bb9 on a
-    /// steadier host, where all 45 pairs overlap in every scene; and at
-    /// bd39675 straight after, where run 6 found glossy's eq5 alone slow,
-    /// which glossy's own spread covers. Per scene, eq5/eq11's intervals
-    /// overlap in at least as many of the 45 pairs as the replay gives
-    /// (`least`; issue 41 asks 41, which 413a860 misses in three scenes),
-    /// more than the replicas' intervals alone where those fail, and the
-    /// median half-width is within 2.5 standard deviations of the ten but
-    /// in two calm diffuse scenes: the second set at 391f337's (6.0), where
-    /// the pool over scenes carried mixed's misses in, and bd39675's (2.52).
-    #[test]
-    fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
-        #[derive(Deserialize)]
-        struct Recorded {
-            scene: String,
-            numerator: String,
-            denominator: String,
-            block_ms: Vec<Block>,
-        }
-        // Each set's commit, its blocks, whether it goes on from the set
-        // before's history (the default, the user's cache) or starts empty,
-        // the overlapping pairs it gave per scene, and the median's bound.
-        let sets = [
-            (
-                "074e114",
-                include_str!("../../tests/out/bench-blocks/ten-runs-074e114.json"),
-                false,
-                [45, 45, 45, 45],
-                [2.5; 4],
-            ),
-            (
-                "320fc1e",
-                include_str!("../../tests/out/bench-blocks/ten-runs-320fc1e.json"),
-                false,
-                [44, 44, 45, 44],
-                [2.5; 4],
-            ),
-            (
-                "391f337",
-                include_str!("../../tests/out/bench-blocks/ten-runs-391f337.json"),
-                false,
-                [41, 41, 45, 41],
-                [2.5; 4],
-            ),
-            (
-                "391f337",
-                include_str!("../../tests/out/bench-blocks/ten-runs-391f337-second.json"),
-                false,
-                [42, 45, 42, 41],
-                [2.5, 6.1, 2.5, 2.5],
-            ),
-            (
-                "413a860",
-                include_str!("../../tests/out/bench-blocks/ten-runs-413a860.json"),
-                false,
-                [45, 40, 40, 40],
-                [2.5; 4],
-            ),
-            (
-                "c7cc82b",
-                include_str!("../../tests/out/bench-blocks/ten-runs-c7cc82b.json"),
-                true,
-                [41, 42, 41, 41],
-                [2.5; 4],
-            ),
-            (
-                "5424bb9",
-                include_str!("../../tests/out/bench-blocks/ten-runs-5424bb9.json"),
-                false,
-                [45; 4],
-                [2.5; 4],
-            ),
-            (
-                "bd39675",
-                include_str!("../../tests/out/bench-blocks/ten-runs-bd39675.json"),
-                true,
-                [43, 45, 42, 45],
-                [2.5, 2.6, 2.5, 2.5],
-            ),
-        ];
-        let scenes = scenes();
-        let overlapping = |ratios: &[Ratio]| {
-            (0..ratios.len())
-                .flat_map(|i| (i + 1..ratios.len()).map(move |j| (i, j)))
-                .filter(|&(i, j)| !ratios[i].resolved_from(ratios[j]))
-                .count()
-        };
-        let mut history = empty();
-        for (commit, set, goes_on, least, median_bounds) in sets {
-            let runs: Vec<Vec<Recorded>> = serde_json::from_str(set).unwrap();
-            if !goes_on {
-                history = empty();
-            }
-            let machine = Machine {
-                commit,
-                ..machine("EPYC")
-            };
-            let mut by_scene: BTreeMap<usize, (Vec<Ratio>, Vec<Ratio>)> = BTreeMap::new();
-            for run in &runs {
-                let slices: Vec<&[Block]> = run.iter().map(|p| p.block_ms.as_slice()).collect();
-                let mut figures: Vec<(usize, Paired)> = run
-                    .iter()
-                    .zip(Floors::pooled(&slices))
-                    .map(|(pair, floors)| {
-                        let scene = scenes.iter().position(|s| s.name == pair.scene).unwrap();
-                        let mut figures = paired(floors.ms[0].value, floors.ms[1].value, 0.0);
-                        figures.numerator = pair.numerator.clone();
-                        figures.denominator = pair.denominator.clone();
-                        (figures.ratio, figures.numerator_ms, figures.denominator_ms) =
-                            (floors.ratio, floors.ms[0], floors.ms[1]);
-                        (scene, figures)
-                    })
-                    .collect();
-                let own: Vec<Ratio> = figures.iter().map(|(_, f)| f.ratio).collect();
-                history.add_and_widen(&machine, "default", &scenes, &mut figures);
-                for ((scene, figures), own) in figures.into_iter().zip(own) {
-                    if figures.numerator == "eq5" {
-                        let entry = by_scene.entry(scene).or_default();
-                        entry.0.push(figures.ratio);
-                        entry.1.push(own);
-                    }
-                }
-            }
-            assert_eq!(by_scene.len(), 4);
-            let bounds = least.into_iter().zip(median_bounds);
-            for ((scene, (ratios, own)), (least, median_bound)) in by_scene.iter().zip(bounds) {
-                let values: Vec<f64> = ratios.iter().map(|r| r.value).collect();
-                let sd = mean_and_deviation(&values).1;
-                let mut widths: Vec<f64> = ratios.iter().map(|r| r.uncertainty).collect();
-                widths.sort_by(f64::total_cmp);
-                let median = (widths[4] + widths[5]) / 2.0;
-                assert!(
-                    median <= median_bound * sd,
-                    "{scene}: {widths:?} against {sd}"
-                );
-                let (widened, alone) = (overlapping(ratios), overlapping(own));
-                assert!(widened >= least, "{scene}: {widened} of 45");
-                assert!(
-                    widened > alone || alone == 45,
-                    "{scene}: {widened}, alone {alone}"
-                );
-            }
-        }
     }
 }
