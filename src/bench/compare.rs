@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
-use super::results::{Paired, Results};
+use super::results::{Host, Paired, Results};
 use super::stats::Ratio;
 
 /// What a run's results.json holds that a comparison reads.
@@ -27,12 +27,8 @@ pub struct Figures {
 
 #[derive(Debug, Deserialize)]
 struct RunMachine {
-    cpu: String,
-    cores: usize,
-    adapter: String,
-    /// Absent from runs before it was recorded, which ran on every core.
-    #[serde(default)]
-    lp_num_threads: Option<String>,
+    #[serde(flatten)]
+    host: Host,
     commit: String,
 }
 
@@ -214,8 +210,7 @@ pub fn compare(earlier: &Figures, now: &Figures) -> Comparison {
         earlier_commit: was.commit.clone(),
         now: now.folder.clone(),
         now_commit: is.commit.clone(),
-        same_machine: (&was.cpu, was.cores, &was.adapter, &was.lp_num_threads)
-            == (&is.cpu, is.cores, &is.adapter, &is.lp_num_threads),
+        same_machine: was.host == is.host,
         earlier_runs_measured: earlier_runs,
         now_runs_measured: now_runs,
         judged,

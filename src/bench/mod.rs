@@ -52,8 +52,8 @@ use renderer::Renderer;
 pub use renderer::{REFERENCE_STRATA, reference_strata};
 pub use report::markdown;
 pub use results::{
-    AcrossScenes, ImageError, LP_NUM_THREADS, Ordering, Paired, Ratio, ReferenceCheck, Results,
-    Ringing, Row, SceneResults, TRACKS_WITHIN, TimePerOp,
+    AcrossScenes, Host, ImageError, LP_NUM_THREADS, Ordering, Paired, Ratio, ReferenceCheck,
+    Results, Ringing, Row, SceneResults, TRACKS_WITHIN, TimePerOp,
 };
 pub use scene::{Light, Material, Scene, Sphere, TableScene};
 pub use series::{Diffuse, Series};

@@ -200,13 +200,13 @@ fn orderings(scene: &SceneResults) -> String {
 /// The tables of results.md.
 pub fn markdown(results: &Results) -> String {
     let machine = &results.machine;
-    let threads = match &machine.lp_num_threads {
+    let threads = match &machine.host.lp_num_threads {
         Some(threads) => format!(", LP_NUM_THREADS={threads}"),
         None => String::new(),
     };
     let mut text = format!(
         "Machine: {}, {} cores{threads}; commit {}.\n\n",
-        machine.cpu, machine.cores, machine.commit
+        machine.host.cpu, machine.host.cores, machine.commit
     );
     text += &format!(
         "Adapter: {} (timing: {}). Image {}×{}; references: up to {} stratified samples per light and \

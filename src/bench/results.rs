@@ -119,6 +119,16 @@ pub const LP_NUM_THREADS: &str = "LP_NUM_THREADS";
 /// travel without.
 #[derive(Clone, Debug, Serialize)]
 pub struct Machine {
+    #[serde(flatten)]
+    pub host: Host,
+    /// The commit shgen was built from (`unknown` outside a checkout).
+    pub commit: &'static str,
+}
+
+/// What, besides the build, decides a run's times: runs on another host
+/// are another machine's, in the history and in `--compare`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Host {
     /// The CPU's model name (`/proc/cpuinfo`), or `unknown`.
     pub cpu: String,
     /// The threads the CPU offers this process.
@@ -127,9 +137,9 @@ pub struct Machine {
     pub adapter: String,
     /// `LP_NUM_THREADS`, the threads lavapipe shades on, where the run had it
     /// (the command line sets 1 where it is unset); none: a thread per core.
+    /// Absent from runs before it was recorded, which ran on every core.
+    #[serde(default)]
     pub lp_num_threads: Option<String>,
-    /// The commit shgen was built from (`unknown` outside a checkout).
-    pub commit: &'static str,
 }
 
 impl Machine {
@@ -144,10 +154,12 @@ impl Machine {
             })
             .unwrap_or_else(|| "unknown".to_string());
         Machine {
-            cpu,
-            cores: std::thread::available_parallelism().map_or(1, usize::from),
-            adapter,
-            lp_num_threads: std::env::var(LP_NUM_THREADS).ok(),
+            host: Host {
+                cpu,
+                cores: std::thread::available_parallelism().map_or(1, usize::from),
+                adapter,
+                lp_num_threads: std::env::var(LP_NUM_THREADS).ok(),
+            },
             commit: env!("SHGEN_COMMIT"),
         }
     }

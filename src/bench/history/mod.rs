@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::output::write_outputs;
 
-use super::results::{Machine, Paired};
+use super::results::{Host, Machine, Paired};
 use super::scene::Scene;
 use super::stats::student_t975;
 
@@ -66,12 +66,8 @@ pub struct History {
 /// One run as the history keeps it.
 #[derive(Debug, Serialize, Deserialize)]
 struct Recorded {
-    cpu: String,
-    cores: usize,
-    adapter: String,
-    /// lavapipe's threads (`LP_NUM_THREADS`), if set: part of the machine.
-    #[serde(default)]
-    lp_num_threads: Option<String>,
+    #[serde(flatten)]
+    host: Host,
     /// The commit and the options that decide what is timed: the runs of
     /// one build are the repeats whose spread is pooled.
     build: String,
@@ -141,10 +137,7 @@ impl History {
         paired: &mut [(usize, Paired)],
     ) {
         self.runs.push(Recorded {
-            cpu: machine.cpu.clone(),
-            cores: machine.cores,
-            adapter: machine.adapter.clone(),
-            lp_num_threads: machine.lp_num_threads.clone(),
+            host: machine.host.clone(),
             build: format!("{} {setup}", machine.commit),
             figures: paired
                 .iter()
@@ -167,10 +160,7 @@ impl History {
             .runs
             .iter()
             .rev()
-            .filter(|r| {
-                (&r.cpu, r.cores, &r.adapter, &r.lp_num_threads)
-                    == (&now.cpu, now.cores, &now.adapter, &now.lp_num_threads)
-            })
+            .filter(|r| r.host == now.host)
             .take(HISTORY_RUNS + 1)
             .collect();
         for (scene, figures) in paired.iter_mut() {
@@ -295,10 +285,12 @@ mod tests {
 
     pub(super) fn machine(cpu: &str) -> Machine {
         Machine {
-            cpu: cpu.to_string(),
-            cores: 2,
-            adapter: "lavapipe".to_string(),
-            lp_num_threads: Some("1".to_string()),
+            host: Host {
+                cpu: cpu.to_string(),
+                cores: 2,
+                adapter: "lavapipe".to_string(),
+                lp_num_threads: Some("1".to_string()),
+            },
             commit: "abc1234",
         }
     }
@@ -352,10 +344,8 @@ mod tests {
             add(&mut history, &machine("Xeon"), "a", ms);
         }
         // Nor do the same CPU's on lavapipe's default threads.
-        let every_core = Machine {
-            lp_num_threads: None,
-            ..machine("EPYC")
-        };
+        let mut every_core = machine("EPYC");
+        every_core.host.lp_num_threads = None;
         for ms in [[1.0, 1.0], [50.0, 1.0]] {
             add(&mut history, &every_core, "a", ms);
         }

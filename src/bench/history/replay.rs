@@ -25,13 +25,15 @@ use crate::methods::Method;
 /// bd39675 straight after, where run 6 found glossy's eq5 alone slow,
 /// which glossy's own spread covers; and at 115dff0, the first set run
 /// with the scene's own spread, back on a drifting host, where every
-/// pair overlaps and every half-width is within 2.5 SD. Per scene, eq5/eq11's intervals
-/// overlap in at least as many of the 45 pairs as the replay gives
-/// (`least`; issue 41 asks 41, which 413a860 misses in three scenes),
-/// more than the replicas' intervals alone where those fail, and the
-/// median half-width is within 2.5 standard deviations of the ten but
-/// in two calm diffuse scenes: the second set at 391f337's (6.0), where
-/// the pool over scenes carried mixed's misses in, and bd39675's (2.52).
+/// pair overlaps and every half-width is within 2.5 SD. Per scene,
+/// eq5/eq11's intervals overlap in at least as many of the 45 pairs as
+/// the replay gives (`least`; issue 41 asks 41, which 413a860 misses in
+/// three scenes), more than the replicas' intervals alone where those
+/// fail; the median half-width is within 2.5 standard deviations of the
+/// ten but in two calm diffuse scenes: the second set at 391f337's (6.0),
+/// where the pool over scenes carried mixed's misses in, and bd39675's
+/// (2.52); and the widest is within the set's bound (`widest`: 2.5 at
+/// 115dff0).
 #[test]
 fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
     #[derive(Deserialize)]
