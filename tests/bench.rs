@@ -680,9 +680,13 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
     let every_scene = |figure: &str| in_every_scene(&[&format!("{figure} resolved: lower")]);
     let eq11_slower_in_every_scene =
         || in_every_scene(&["eq5 / eq11 resolved: lower", "eq11 resolved: higher"]);
-    let sets: [(&str, [Vec<String>; 3]); 6] = [
+    // Each set, the runs that widened its first run's intervals and its
+    // second's (set4 went on from set3's history, up to the window of 20
+    // runs and the run itself), and what each comparison resolves.
+    let sets = [
         (
             "set1",
+            (9, 10),
             [
                 vec!["horizon eq5 / eq11 resolved: higher".to_string()],
                 vec![
@@ -698,6 +702,7 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         ),
         (
             "set2",
+            (9, 10),
             [
                 Vec::new(),
                 {
@@ -710,6 +715,7 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         ),
         (
             "set3",
+            (9, 10),
             [
                 Vec::new(),
                 eq11_slower_in_every_scene(),
@@ -718,6 +724,7 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         ),
         (
             "set4",
+            (20, 21),
             [Vec::new(), eq11_slower_in_every_scene(), {
                 // Run 10 found eq5 slower than any run before it: its floor
                 // is resolved too, as the host's state, not the build's.
@@ -730,6 +737,7 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         ),
         (
             "set5",
+            (9, 10),
             [
                 Vec::new(),
                 eq11_slower_in_every_scene(),
@@ -738,6 +746,7 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
         ),
         (
             "set6",
+            (9, 10),
             [
                 Vec::new(),
                 eq11_slower_in_every_scene(),
@@ -745,23 +754,16 @@ fn compare_judges_the_floors_of_runs_widened_by_their_history() {
             ],
         ),
     ];
-    // The runs each comparison's intervals were widened by: set4 went on
-    // from set3's history, up to the window of 20 runs and the run itself.
-    let runs_measured = |set: &str| match set {
-        "set4" => (20, 21),
-        _ => (9, 10),
-    };
-    for (set, [rerun, slowed_first, slowed_second]) in sets {
+    for (set, (first_runs, second_runs), [rerun, slowed_first, slowed_second]) in sets {
         let folder = format!(
             "{}/tests/out/bench-compare-{set}",
             env!("CARGO_MANIFEST_DIR")
         );
         let against = |earlier: &str, later: &str| compare_recorded(&folder, earlier, later);
         let first_second = against("first", "second");
-        let (earlier, now) = runs_measured(set);
         assert!(
             first_second.contains(&format!(
-                "widened by the spread of {earlier} runs; this run's widened by the spread of {now} runs."
+                "widened by the spread of {first_runs} runs; this run's widened by the spread of {second_runs} runs."
             )),
             "{first_second}"
         );

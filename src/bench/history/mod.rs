@@ -299,24 +299,31 @@ mod tests {
         TableScene::ALL.map(TableScene::scene).to_vec()
     }
 
+    /// `numerator` over `denominator` at 9 bands with these figures (the
+    /// ratio and the two floors) as the run's own.
+    pub(super) fn paired_of(numerator: &str, denominator: &str, figures: [Ratio; 3]) -> Paired {
+        let [ratio, numerator_ms, denominator_ms] = figures;
+        Paired {
+            numerator: numerator.to_string(),
+            denominator: denominator.to_string(),
+            bands: 9,
+            ratio,
+            numerator_ms,
+            denominator_ms,
+            block_ms: Vec::new(),
+            within_run: figures.map(|f| f.uncertainty),
+            between_runs: None,
+        }
+    }
+
     /// eq5 over eq11 with these floors, each interval `within` of its value.
     pub(super) fn paired(numerator_ms: f64, denominator_ms: f64, within: f64) -> Paired {
         let figure = |value: f64| Ratio {
             value,
             uncertainty: within * value,
         };
-        let ratio = numerator_ms / denominator_ms;
-        Paired {
-            numerator: "eq5".to_string(),
-            denominator: "eq11".to_string(),
-            bands: 9,
-            ratio: figure(ratio),
-            numerator_ms: figure(numerator_ms),
-            denominator_ms: figure(denominator_ms),
-            block_ms: Vec::new(),
-            within_run: [ratio, numerator_ms, denominator_ms].map(|v| within * v),
-            between_runs: None,
-        }
+        let floors = [numerator_ms / denominator_ms, numerator_ms, denominator_ms];
+        paired_of("eq5", "eq11", floors.map(figure))
     }
 
     /// One run of the first scene with these floors, added to `history`.

@@ -7,9 +7,24 @@ use serde::Deserialize;
 use super::super::Series;
 use super::super::stats::{Block, Floors, Ratio};
 use super::super::summary::mean_and_deviation;
-use super::tests::{empty, machine, paired, scenes};
+use super::tests::{empty, machine, paired_of, scenes};
 use super::{Machine, Paired};
 use crate::methods::Method;
+
+/// A recorded set's name and its blocks, read from
+/// `tests/out/bench-blocks/ten-runs-NAME.json`.
+macro_rules! recorded {
+    ($name:literal) => {
+        (
+            $name,
+            include_str!(concat!(
+                "../../../tests/out/bench-blocks/ten-runs-",
+                $name,
+                ".json"
+            )),
+        )
+    };
+}
 
 /// Issue 41 on nine recorded sets of ten default runs, each run's floors
 /// and replicas' intervals from its blocks, then widened by the runs
@@ -43,83 +58,33 @@ fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
         denominator: String,
         block_ms: Vec<Block>,
     }
-    // Each set's commit, its blocks, whether it goes on from the set
-    // before's history (the default, the user's cache) or starts empty,
-    // the overlapping pairs it gives per scene, the median half-width's
-    // bound and the widest's, in SDs of the ten.
+    // Each set's name (its commit, which makes its build) and blocks,
+    // whether it goes on from the set before's history (the default, the
+    // user's cache) or starts empty, the overlapping pairs it gives per
+    // scene, the median half-width's bound and the widest's, in SDs of the
+    // ten.
     let sets = [
+        (recorded!("074e114"), false, [45, 45, 45, 45], [2.5; 4], 7.7),
+        (recorded!("320fc1e"), false, [44, 44, 45, 44], [2.5; 4], 3.4),
+        (recorded!("391f337"), false, [41, 41, 45, 41], [2.5; 4], 3.3),
         (
-            "074e114",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-074e114.json"),
-            false,
-            [45, 45, 45, 45],
-            [2.5; 4],
-            7.7,
-        ),
-        (
-            "320fc1e",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-320fc1e.json"),
-            false,
-            [44, 44, 45, 44],
-            [2.5; 4],
-            3.4,
-        ),
-        (
-            "391f337",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-391f337.json"),
-            false,
-            [41, 41, 45, 41],
-            [2.5; 4],
-            3.3,
-        ),
-        (
-            "391f337",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-391f337-second.json"),
+            recorded!("391f337-second"),
             false,
             [42, 45, 42, 41],
             [2.5, 6.1, 2.5, 2.5],
             8.1,
         ),
+        (recorded!("413a860"), false, [45, 40, 40, 40], [2.5; 4], 3.8),
+        (recorded!("c7cc82b"), true, [41, 42, 41, 41], [2.5; 4], 1.6),
+        (recorded!("5424bb9"), false, [45; 4], [2.5; 4], 5.3),
         (
-            "413a860",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-413a860.json"),
-            false,
-            [45, 40, 40, 40],
-            [2.5; 4],
-            3.8,
-        ),
-        (
-            "c7cc82b",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-c7cc82b.json"),
-            true,
-            [41, 42, 41, 41],
-            [2.5; 4],
-            1.6,
-        ),
-        (
-            "5424bb9",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-5424bb9.json"),
-            false,
-            [45; 4],
-            [2.5; 4],
-            5.3,
-        ),
-        (
-            "bd39675",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-bd39675.json"),
+            recorded!("bd39675"),
             true,
             [43, 45, 42, 45],
             [2.5, 2.6, 2.5, 2.5],
             3.9,
         ),
-        (
-            "115dff0",
-            include_str!("../../../tests/out/bench-blocks/ten-runs-115dff0.json"),
-            false,
-            [45; 4],
-            [2.5; 4],
-            2.5,
-        ),
+        (recorded!("115dff0"), false, [45; 4], [2.5; 4], 2.5),
     ];
     let scenes = scenes();
     let eq5 = Series::product(Method::Eq5).name();
@@ -130,13 +95,13 @@ fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
             .count()
     };
     let mut history = empty();
-    for (commit, set, goes_on, least, median_bounds, widest) in sets {
+    for ((name, set), goes_on, least, median_bounds, widest) in sets {
         let runs: Vec<Vec<Recorded>> = serde_json::from_str(set).unwrap();
         if !goes_on {
             history = empty();
         }
         let machine = Machine {
-            commit,
+            commit: name,
             ..machine("EPYC")
         };
         let mut by_scene: BTreeMap<usize, (Vec<Ratio>, Vec<Ratio>)> = BTreeMap::new();
@@ -147,12 +112,9 @@ fn recorded_sets_of_ten_runs_overlap_once_widened_by_their_history() {
                 .zip(Floors::pooled(&slices))
                 .map(|(pair, floors)| {
                     let scene = scenes.iter().position(|s| s.name == pair.scene).unwrap();
-                    let mut figures = paired(floors.ms[0].value, floors.ms[1].value, 0.0);
-                    figures.numerator = pair.numerator.clone();
-                    figures.denominator = pair.denominator.clone();
-                    (figures.ratio, figures.numerator_ms, figures.denominator_ms) =
-                        (floors.ratio, floors.ms[0], floors.ms[1]);
-                    (scene, figures)
+                    let [numerator, denominator] = floors.ms;
+                    let own = [floors.ratio, numerator, denominator];
+                    (scene, paired_of(&pair.numerator, &pair.denominator, own))
                 })
                 .collect();
             let own: Vec<Ratio> = figures.iter().map(|(_, f)| f.ratio).collect();
